@@ -1,0 +1,18 @@
+add_library(pushgrasp_evaluator
+  src/geometry.cc
+  src/decomposition.cc
+  src/part.cc
+  src/outcome.cc
+  src/force_closure.cc
+  src/scenario.cc
+  src/simulator.cc
+  src/sampling.cc
+  src/quality.cc
+)
+add_library(pushgrasp::evaluator ALIAS pushgrasp_evaluator)
+target_include_directories(pushgrasp_evaluator PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(pushgrasp_evaluator
+  PUBLIC Eigen3::Eigen TBB::tbb
+  PRIVATE box2d::box2d CGAL::CGAL)
+target_link_libraries(pushgrasp_evaluator PRIVATE Boost::headers)  # sobol, erfc_inv (sampling.cc)

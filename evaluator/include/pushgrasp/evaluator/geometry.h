@@ -1,0 +1,59 @@
+// Plane geometry of polygonal parts: area, centroid, hull, support, radius and diameter functions.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace pushgrasp {
+
+using Vec2 = Eigen::Vector2d;
+using Polygon = std::vector<Vec2>;  // vertices in order, first not repeated at the end
+
+inline Vec2 Rotate(const Vec2& p, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * p.x() - s * p.y(), s * p.x() + c * p.y()};
+}
+inline double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+inline Vec2 Direction(double angle) { return {std::cos(angle), std::sin(angle)}; }
+
+// Positive for counter-clockwise polygons.
+double SignedArea(const Polygon& polygon);
+// Area centroid (uniform density) of a simple polygon of non-zero area.
+Vec2 Centroid(const Polygon& polygon);
+// (1/A)∫|r − c| dA over the polygon: the mean distance of its area from `center` (exact, closed form).
+double MeanRadius(const Polygon& polygon, const Vec2& center);
+// Convex hull, counter-clockwise, without collinear points.
+Polygon ConvexHull(const Polygon& points);
+bool IsConvex(const Polygon& polygon);  // counter-clockwise, no reflex vertex
+
+// A pair of non-adjacent edges (edge i joins vertex i and i+1) that touch or cross, if any.
+std::optional<std::pair<int, int>> FindSelfIntersection(const Polygon& polygon);
+
+// max over the polygon of p·direction.
+double Support(const Polygon& polygon, const Vec2& direction);
+// Extent of the polygon along `direction` (unit): its width between two parallel lines normal to it.
+double Width(const Polygon& polygon, const Vec2& direction);
+// Largest distance between two vertices.
+double Diameter(const Polygon& polygon);
+
+// Radius function of Goldberg (1993): distance from `center` to the supporting line whose outward
+// normal has angle `psi`: r(psi) = Support(polygon, Direction(psi)) − center·Direction(psi).
+double RadiusFunction(const Polygon& polygon, const Vec2& center, double psi);
+
+// The polygon rotated by `angle` about the origin, then translated by `offset`.
+Polygon Transformed(const Polygon& polygon, double angle, const Vec2& offset);
+
+// Part of a convex counter-clockwise polygon with lo <= p·axis <= hi (Sutherland–Hodgman).
+Polygon ClipToSlab(const Polygon& convex, const Vec2& axis, double lo, double hi);
+
+// Offset every edge of a convex counter-clockwise polygon inward by `distance`. Returns an empty
+// polygon if it vanishes.
+Polygon ShrinkConvex(const Polygon& convex, double distance);
+
+// True if the two convex polygons overlap with a depth of more than `tolerance` (separating axes).
+bool ConvexOverlap(const Polygon& a, const Polygon& b, double tolerance);
+
+}  // namespace pushgrasp

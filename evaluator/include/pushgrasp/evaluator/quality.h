@@ -1,0 +1,124 @@
+// Monte Carlo grasp quality under pose uncertainty: the success probability of a push-grasp, estimated
+// in parallel over counter-based pose-error samples, bit-identical for any thread count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pushgrasp/evaluator/outcome.h"
+#include "pushgrasp/evaluator/sampling.h"
+#include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/simulator.h"
+
+namespace pushgrasp {
+
+enum class Estimator {
+  kMean,         // fraction of successes, with a Wilson 95% interval
+  kPdfWeighted,  // the paper's Σ p(δi)·s_i / Σ p(δi); see QualityResult::pdf_weighted
+};
+std::string_view ToString(Estimator estimator);
+std::optional<Estimator> EstimatorFromString(std::string_view name);
+
+inline constexpr double kNotEvaluated = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kZ95 = 1.959963984540054;  // two-sided 95% standard normal quantile
+
+struct Interval {
+  double low = 0, high = 1;
+};
+// Wilson score interval for `successes` of `trials` (real, so that an effective sample size can be
+// given); [0, 1] for no trials.
+Interval WilsonInterval(double successes, double trials, double z = kZ95);
+
+// One evaluated sample, for --samples-out.
+struct SampleRecord {
+  int cell = 0;             // index into the grid's uncertainties (0 for EvaluateQuality)
+  std::uint64_t index = 0;  // sample index in the stream
+  PoseSample sample;
+  Outcome outcome = Outcome::kNotSettled;
+};
+
+struct QualityOptions {
+  std::int64_t samples = 100;                // samples per grasp (per cell of a grid), >= 1
+  std::uint64_t seed = 1;                    // seed of the pose-error stream
+  std::uint64_t stream = kEvaluationStream;  // purpose id; same stream = common random numbers
+  Sampler sampler = Sampler::kRandom;
+  Estimator estimator = Estimator::kMean;    // which estimate `quality` reports
+  int threads = 0;                           // worker threads, >= 1; 0 = all the hardware offers
+  // Optional: every sample, in (cell, index) order, called from one thread at a time. Costs a buffer
+  // of a fixed number of records (memory stays flat in the sample count).
+  std::function<void(const SampleRecord&)> sample_sink;
+  // Optional: (samples done, samples in all); called from worker threads, one at a time.
+  std::function<void(std::int64_t, std::int64_t)> progress;
+
+  // Empty if valid, else a message naming the field and its valid range.
+  std::string Validate() const;
+};
+
+// Running sums of one evaluation. Integer counts; the floating sums are bit-identical only if tallies
+// are merged in a fixed order (the evaluator merges fixed-size blocks in block order).
+struct QualityTally {
+  std::array<std::int64_t, kAllOutcomes.size()> counts{};  // indexed by Outcome
+  double weight_sum = 0;         // Σ p(δi)/p(0)
+  double weight_sq_sum = 0;      // Σ (p(δi)/p(0))², for the effective sample size
+  double weighted_successes = 0;  // Σ p(δi)/p(0)·s_i
+
+  void Add(Outcome outcome, double weight);
+  void Merge(const QualityTally& other);
+  std::int64_t samples() const;
+  std::int64_t successes() const { return counts[static_cast<int>(Outcome::kForceClosure)]; }
+};
+
+// Starts "not evaluated": samples 0 and NaN estimates.
+struct QualityResult {
+  Estimator estimator = Estimator::kMean;
+  double quality = kNotEvaluated;       // `mean` or `pdf_weighted`, as `estimator` says
+  double ci_low = kNotEvaluated;        // Wilson 95% interval of `quality` (for pdf_weighted: at the
+  double ci_high = kNotEvaluated;       // effective sample size)
+  double mean = kNotEvaluated;          // successes / samples
+  // Σ p(δi)·s_i / Σ p(δi). With δ drawn from p it estimates ∫p²s / ∫p², the success rate under a
+  // Gaussian narrower by √2: kept to reproduce the paper, not a probability of success under p.
+  double pdf_weighted = kNotEvaluated;
+  double effective_samples = 0;  // Kish's (Σw)² / Σw² of the pdf weights
+  std::array<std::int64_t, kAllOutcomes.size()> outcome_counts{};  // indexed by Outcome
+  std::int64_t samples = 0;
+  std::int64_t successes = 0;
+  int threads = 0;                // worker threads used
+  double seconds = 0;             // wall time
+  double samples_per_second = 0;
+
+  std::int64_t count(Outcome outcome) const { return outcome_counts[static_cast<int>(outcome)]; }
+  std::string BriefReport() const;  // one line
+  std::string FullReport() const;   // a few lines: estimates, interval, every outcome, timing
+};
+
+// The estimates from a tally (timing fields left 0).
+QualityResult Summarize(const QualityTally& tally, Estimator estimator);
+
+// The quality of `grasp` under `uncertainty`: options.samples push-grasps, sample i with the pose error
+// of (options.seed, options.stream, i). Throws InputError if the options or the uncertainty are
+// invalid.
+QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
+                              const QualityOptions& options);
+
+struct QualityGridResult {
+  std::vector<QualityResult> cells;  // one per uncertainty, in order (their timing fields are 0)
+  std::int64_t samples = 0;          // over all cells
+  int threads = 0;
+  double seconds = 0;
+  double samples_per_second = 0;
+};
+
+// Many uncertainties of one grasp as one parallel job (a loop over cell × block). Every cell uses the
+// same stream, so sample i of every cell has the same normal deviates scaled by its stds, and each
+// cell's result equals EvaluateQuality's for that uncertainty bit for bit.
+QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
+                                      const std::vector<Uncertainty>& cells,
+                                      const QualityOptions& options);
+
+}  // namespace pushgrasp

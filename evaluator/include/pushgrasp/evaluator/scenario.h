@@ -1,0 +1,48 @@
+// Plain inputs of a push-grasp: gripper, grasp, pose error, uncertainty. Lengths in the user's unit,
+// angles in radians.
+#pragma once
+
+#include <string>
+
+#include "pushgrasp/evaluator/geometry.h"
+
+namespace pushgrasp {
+
+struct Gripper {
+  double jaw_length = 60;    // along the jaw face
+  double jaw_thickness = 10;  // along the closing axis
+  double max_opening = 200;   // largest distance between the jaw faces
+  double friction = 0.5;      // jaw-part Coulomb coefficient μ ≥ 0
+};
+
+// A pre-grasp pose in the part frame (DESIGN.md, "Frames and conventions").
+struct Grasp {
+  Vec2 center{0, 0};   // gripper origin, in the part frame
+  double angle = 0;    // direction of the closing axis in the part frame [rad]
+  double opening = 0;  // distance between the jaw faces before closing
+};
+
+// Pose of the part in the gripper frame: p_gripper = R(theta)·p_part + (x, y).
+struct Pose2 {
+  double x = 0, y = 0;
+  double theta = 0;  // [rad]
+};
+
+// Error of the part's pose from nominal: translation in the gripper frame, rotation about the centroid.
+struct PoseError {
+  double dx = 0;      // along the closing axis
+  double dy = 0;      // across the closing axis
+  double dtheta = 0;  // [rad]
+};
+
+// Zero-mean independent Gaussian pose uncertainty (standard deviations).
+struct Uncertainty {
+  double position_std = 0;     // across the closing axis (δy)
+  double orientation_std = 0;  // [rad] (δθ)
+  double along_axis_std = 0;   // along the closing axis (δx)
+};
+
+// The part's pose in the gripper frame for `grasp` with `error` applied about the centroid.
+Pose2 PartPose(const Vec2& centroid, const Grasp& grasp, const PoseError& error);
+
+}  // namespace pushgrasp

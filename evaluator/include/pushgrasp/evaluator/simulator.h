@@ -1,0 +1,89 @@
+// Quasi-static push-grasp simulation (Box2D behind this interface) and its result.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/evaluator/outcome.h"
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/scenario.h"
+
+namespace pushgrasp {
+
+enum class Accuracy {
+  kDefault,    // jaws start at contact, adaptive steps
+  kReference,  // the paper's way: jaws start at the pre-grasp opening, small fixed steps
+};
+std::string_view ToString(Accuracy accuracy);
+
+// Numerical settings. Lengths are fractions of the part's diameter so that they mean the same for
+// every part and unit; every settle or stall test is over a window of jaw travel, never per step.
+struct SimulationOptions {
+  Accuracy accuracy = Accuracy::kDefault;
+  double step_scale = 1.0;      // multiplies every step length (0.5 halves the step)
+  int max_steps = 20000;        // step budget for one push-grasp; past it the outcome is not_settled
+  double settle_travel = 0.05;  // window of jaw travel for the settle and stall tests [diameters]
+  double settle_rotation_deg = 0.05;  // push settled: part turns less than this over the window
+  double settle_slide = 0.0005;       // ... and slides along the jaw less than this [diameters]
+  double stall_fraction = 0.01;       // close stalled: the jaw moved under this part of its command
+
+  // Empty if valid, else a message naming the field and its valid range.
+  std::string Validate() const;
+};
+
+struct PhaseRecord {
+  std::string name;  // "push" or "close"
+  Pose2 part_pose;   // at the end of the phase, in the gripper frame
+  double jaw1_x = 0, jaw2_x = 0;  // jaw faces' x in the gripper frame
+  int steps = 0;                  // simulation steps taken by the end of the phase
+};
+
+struct Contact {
+  int jaw = 1;          // 1 pushes, 2 closes
+  Vec2 point{0, 0};     // gripper frame
+  Vec2 normal{1, 0};    // unit, from the jaw into the part
+};
+
+struct SimulationResult {
+  Outcome outcome = Outcome::kNotSettled;
+  std::vector<PhaseRecord> phases;  // the phases that ran, in order
+  std::vector<Contact> contacts;    // final contacts
+  double jaw_separation = 0;        // distance between the jaw faces at the end
+  int steps = 0;                    // simulation steps taken
+};
+
+// Immutable, shareable description of what is simulated: the part, the gripper and the options.
+// One Scene serves every thread; each thread owns its Simulator.
+class Scene {
+ public:
+  Scene(Part part, Gripper gripper, SimulationOptions options = {});
+  const Part& part() const { return part_; }
+  const Gripper& gripper() const { return gripper_; }
+  const SimulationOptions& options() const { return options_; }
+
+ private:
+  Part part_;
+  Gripper gripper_;
+  SimulationOptions options_;
+};
+
+// Per-thread mutable simulation state. Not thread-safe; cheap to keep and reuse across samples.
+class Simulator {
+ public:
+  explicit Simulator(const Scene& scene);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  // One push-grasp at the grasp's nominal pose plus `error`. Fills `detail` if given. Deterministic:
+  // the result depends only on the scene, the grasp and the error, never on earlier runs.
+  Outcome Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail = nullptr);
+
+ private:
+  struct State;
+  const Scene& scene_;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace pushgrasp

@@ -1,0 +1,213 @@
+// Plane geometry of polygonal parts.
+#include "pushgrasp/evaluator/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace pushgrasp {
+
+double SignedArea(const Polygon& polygon) {
+  double twice = 0;
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) twice += Cross(polygon[i], polygon[(i + 1) % n]);
+  return 0.5 * twice;
+}
+
+Vec2 Centroid(const Polygon& polygon) {
+  // Relative to the first vertex, so that far-off coordinates lose no precision.
+  const Vec2 origin = polygon.front();
+  Vec2 sum(0, 0);
+  double twice_area = 0;
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Vec2 a = polygon[i] - origin, b = polygon[(i + 1) % n] - origin;
+    const double c = Cross(a, b);
+    twice_area += c;
+    sum += c * (a + b);
+  }
+  return origin + sum / (3.0 * twice_area);
+}
+
+namespace {
+// ∫ sec³ u du
+double SecCubedIntegral(double u) {
+  const double sec = 1.0 / std::cos(u), tan = std::tan(u);
+  return 0.5 * (sec * tan + std::log(std::abs(sec + tan)));
+}
+}  // namespace
+
+double MeanRadius(const Polygon& polygon, const Vec2& center) {
+  // Sum over edges of the signed triangle (center, a, b). In polar coordinates about the center,
+  // ∫∫ r · r dr dφ = ∫ R(φ)³/3 dφ with R(φ) = h / cos(φ − φ_foot) on the edge's line, h its distance.
+  double integral = 0;
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Vec2 a = polygon[i] - center, b = polygon[(i + 1) % n] - center;
+    const Vec2 edge = b - a;
+    const double len2 = edge.squaredNorm();
+    if (len2 == 0) continue;
+    const Vec2 foot = a - edge * (a.dot(edge) / len2);
+    const double h = foot.norm();
+    if (h < 1e-12 * std::sqrt(len2)) continue;  // the line passes through the center: no area
+    const double foot_angle = std::atan2(foot.y(), foot.x());
+    auto rel = [&](const Vec2& p) { return std::remainder(std::atan2(p.y(), p.x()) - foot_angle, 2 * std::numbers::pi); };
+    integral += h * h * h / 3.0 * (SecCubedIntegral(rel(b)) - SecCubedIntegral(rel(a)));
+  }
+  return integral / SignedArea(polygon);
+}
+
+Polygon ConvexHull(const Polygon& points) {
+  Polygon p = points;
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  Polygon hull(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {  // lower hull
+    while (k >= 2 && Cross(hull[k - 1] - hull[k - 2], p[i] - hull[k - 2]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {  // upper hull
+    while (k >= t && Cross(hull[k - 1] - hull[k - 2], p[i] - hull[k - 2]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+bool IsConvex(const Polygon& polygon) {
+  const size_t n = polygon.size();
+  if (n < 3) return false;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[(i + 1) % n];
+    const Vec2& c = polygon[(i + 2) % n];
+    if (Cross(b - a, c - b) < 0) return false;
+  }
+  return SignedArea(polygon) > 0;
+}
+
+namespace {
+int Orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double v = Cross(b - a, c - a);
+  return (v > 0) - (v < 0);
+}
+bool OnSegment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+}
+bool SegmentsTouch(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
+  const int o1 = Orientation(p1, p2, q1), o2 = Orientation(p1, p2, q2);
+  const int o3 = Orientation(q1, q2, p1), o4 = Orientation(q1, q2, p2);
+  if (o1 != o2 && o3 != o4) return true;
+  return (o1 == 0 && OnSegment(p1, p2, q1)) || (o2 == 0 && OnSegment(p1, p2, q2)) ||
+         (o3 == 0 && OnSegment(q1, q2, p1)) || (o4 == 0 && OnSegment(q1, q2, p2));
+}
+}  // namespace
+
+std::optional<std::pair<int, int>> FindSelfIntersection(const Polygon& polygon) {
+  const int n = static_cast<int>(polygon.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
+      const Vec2 &a = polygon[i], &b = polygon[(i + 1) % n];
+      const Vec2 &c = polygon[j], &d = polygon[(j + 1) % n];
+      if (adjacent) {
+        // Adjacent edges share one vertex; they intersect elsewhere only if they fold back.
+        const Vec2& shared = j == i + 1 ? b : a;
+        const Vec2& p = j == i + 1 ? a : b;
+        const Vec2& q = j == i + 1 ? d : c;
+        if (Orientation(shared, p, q) == 0 && (p - shared).dot(q - shared) > 0) return std::pair{i, j};
+        continue;
+      }
+      if (SegmentsTouch(a, b, c, d)) return std::pair{i, j};
+    }
+  }
+  return std::nullopt;
+}
+
+double Support(const Polygon& polygon, const Vec2& direction) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Vec2& p : polygon) best = std::max(best, p.dot(direction));
+  return best;
+}
+
+double Width(const Polygon& polygon, const Vec2& direction) {
+  return Support(polygon, direction) + Support(polygon, -direction);
+}
+
+double Diameter(const Polygon& polygon) {
+  double best = 0;
+  for (size_t i = 0; i < polygon.size(); ++i)
+    for (size_t j = i + 1; j < polygon.size(); ++j) best = std::max(best, (polygon[i] - polygon[j]).norm());
+  return best;
+}
+
+double RadiusFunction(const Polygon& polygon, const Vec2& center, double psi) {
+  const Vec2 u = Direction(psi);
+  return Support(polygon, u) - center.dot(u);
+}
+
+Polygon Transformed(const Polygon& polygon, double angle, const Vec2& offset) {
+  Polygon out;
+  out.reserve(polygon.size());
+  for (const Vec2& p : polygon) out.push_back(Rotate(p, angle) + offset);
+  return out;
+}
+
+Polygon ClipToSlab(const Polygon& convex, const Vec2& axis, double lo, double hi) {
+  auto clip = [](const Polygon& in, const Vec2& n, double limit) {  // keep p·n <= limit
+    Polygon out;
+    for (size_t i = 0, m = in.size(); i < m; ++i) {
+      const Vec2 &a = in[i], &b = in[(i + 1) % m];
+      const double da = a.dot(n) - limit, db = b.dot(n) - limit;
+      if (da <= 0) out.push_back(a);
+      if ((da < 0 && db > 0) || (da > 0 && db < 0)) out.push_back(a + (b - a) * (da / (da - db)));
+    }
+    return out;
+  };
+  return clip(clip(convex, axis, hi), -axis, -lo);
+}
+
+Polygon ShrinkConvex(const Polygon& convex, double distance) {
+  const size_t n = convex.size();
+  // Each edge's line moved inward; consecutive lines intersect at the new vertices.
+  std::vector<Vec2> normals(n);
+  std::vector<double> offsets(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 e = convex[(i + 1) % n] - convex[i];
+    normals[i] = Vec2(e.y(), -e.x()).normalized();  // outward for counter-clockwise
+    offsets[i] = normals[i].dot(convex[i]) - distance;
+  }
+  Polygon out;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    const double det = Cross(normals[i], normals[j]);
+    if (std::abs(det) < 1e-12) continue;  // parallel consecutive edges: no vertex between them
+    out.emplace_back((offsets[i] * normals[j].y() - offsets[j] * normals[i].y()) / det,
+                     (normals[i].x() * offsets[j] - normals[j].x() * offsets[i]) / det);
+  }
+  // The offset polygon is valid only if every vertex still satisfies every edge's half-plane.
+  for (const Vec2& p : out)
+    for (size_t i = 0; i < n; ++i)
+      if (normals[i].dot(p) > offsets[i] + 1e-9 * (1 + std::abs(offsets[i]))) return {};
+  if (out.size() < 3 || SignedArea(out) <= 0) return {};
+  return out;
+}
+
+bool ConvexOverlap(const Polygon& a, const Polygon& b, double tolerance) {
+  auto separated_along_edges_of = [&](const Polygon& p, const Polygon& q) {
+    for (size_t i = 0, n = p.size(); i < n; ++i) {
+      const Vec2 e = p[(i + 1) % n] - p[i];
+      const Vec2 normal = Vec2(e.y(), -e.x()).normalized();
+      const double p_max = normal.dot(p[i]);
+      const double q_min = -Support(q, -normal);
+      if (q_min >= p_max - tolerance) return true;
+    }
+    return false;
+  };
+  return !separated_along_edges_of(a, b) && !separated_along_edges_of(b, a);
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,60 @@
+// Validation of a part's outline and the quantities derived from it.
+#include "pushgrasp/evaluator/part.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "pushgrasp/evaluator/decomposition.h"
+#include "pushgrasp/evaluator/error.h"
+
+namespace pushgrasp {
+
+Part MakePart(std::string name, Polygon outline) {
+  const size_t n = outline.size();
+  if (n < 3) {
+    throw InputError("a polygon needs at least 3 vertices, got " + std::to_string(n));
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(outline[i].x()) || !std::isfinite(outline[i].y())) {
+      throw InputError("vertex " + std::to_string(i) + " is not a finite number");
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      if (outline[i] == outline[j]) {
+        std::ostringstream msg;
+        msg << "vertices " << i << " and " << j << " are the same point (" << outline[i].x() << ", "
+            << outline[i].y() << "); every vertex must be distinct";
+        throw InputError(msg.str());
+      }
+    }
+  }
+  const double area = SignedArea(outline);
+  const double scale = Diameter(outline);
+  if (std::abs(area) <= 1e-12 * scale * scale) {
+    throw InputError("the polygon has zero area (its vertices are collinear)");
+  }
+  if (auto crossing = FindSelfIntersection(outline)) {
+    const auto [i, j] = *crossing;
+    std::ostringstream msg;
+    msg << "the polygon crosses itself: edge " << i << " (vertex " << i << " to " << (i + 1) % n
+        << ") meets edge " << j << " (vertex " << j << " to " << (j + 1) % n
+        << "); vertices must go once around a simple outline";
+    throw InputError(msg.str());
+  }
+  if (area < 0) std::reverse(outline.begin(), outline.end());  // accept clockwise, store CCW
+
+  Part part;
+  part.name = std::move(name);
+  part.outline = std::move(outline);
+  part.hull = ConvexHull(part.outline);
+  part.pieces = ConvexDecomposition(part.outline);
+  part.centroid = Centroid(part.outline);
+  part.area = std::abs(area);
+  part.mean_radius = MeanRadius(part.outline, part.centroid);
+  part.diameter = scale;
+  return part;
+}
+
+}  // namespace pushgrasp

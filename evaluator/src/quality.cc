@@ -1,0 +1,237 @@
+// Monte Carlo quality: fixed-size blocks of samples evaluated in a oneTBB arena, one Simulator and one
+// PoseSampler per thread, block tallies merged in block order.
+#include "pushgrasp/evaluator/quality.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "pushgrasp/evaluator/error.h"
+
+namespace pushgrasp {
+namespace {
+
+// Samples per task. Fixed — never derived from the thread count — so that the floating-point sums,
+// merged block by block in order, are the same for any number of threads.
+constexpr std::int64_t kBlockSize = 64;
+// Blocks per parallel pass. Block tallies (and sample records, if asked for) are buffered for one
+// pass only, so memory stays flat in the number of samples.
+constexpr std::int64_t kPassBlocks = 512;
+
+std::string Format(const char* format, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, format, args...);
+  return buffer;
+}
+
+// What each thread keeps across samples and blocks.
+struct Worker {
+  Worker(const Scene& scene, const Uncertainty& uncertainty, const QualityOptions& options)
+      : simulator(scene), sampler(uncertainty, options.sampler, options.seed, options.stream) {}
+  Simulator simulator;
+  PoseSampler sampler;
+  int cell = -1;  // whose uncertainty the sampler holds
+};
+
+}  // namespace
+
+std::string_view ToString(Estimator estimator) {
+  switch (estimator) {
+    case Estimator::kMean: return "mean";
+    case Estimator::kPdfWeighted: return "pdf_weighted";
+  }
+  return "?";
+}
+
+std::optional<Estimator> EstimatorFromString(std::string_view name) {
+  for (Estimator e : {Estimator::kMean, Estimator::kPdfWeighted})
+    if (ToString(e) == name) return e;
+  return std::nullopt;
+}
+
+Interval WilsonInterval(double successes, double trials, double z) {
+  if (!(trials > 0)) return {0, 1};
+  const double p = successes / trials, z2 = z * z;
+  const double denominator = 1 + z2 / trials;
+  const double center = (p + z2 / (2 * trials)) / denominator;
+  const double half = z / denominator * std::sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials));
+  // The ends are exactly 0 and 1 at p = 0 and 1; clamp the rounding there.
+  return {successes <= 0 ? 0.0 : std::max(0.0, center - half),
+          successes >= trials ? 1.0 : std::min(1.0, center + half)};
+}
+
+std::string QualityOptions::Validate() const {
+  if (samples < 1) return "samples must be an integer >= 1, got " + std::to_string(samples);
+  if (threads < 0) return "threads must be an integer >= 1 (or 0 for all cores), got " + std::to_string(threads);
+  return {};
+}
+
+void QualityTally::Add(Outcome outcome, double weight) {
+  ++counts[static_cast<int>(outcome)];
+  weight_sum += weight;
+  weight_sq_sum += weight * weight;
+  if (outcome == Outcome::kForceClosure) weighted_successes += weight;
+}
+
+void QualityTally::Merge(const QualityTally& other) {
+  for (std::size_t i = 0; i < counts.size(); ++i) counts[i] += other.counts[i];
+  weight_sum += other.weight_sum;
+  weight_sq_sum += other.weight_sq_sum;
+  weighted_successes += other.weighted_successes;
+}
+
+std::int64_t QualityTally::samples() const {
+  std::int64_t n = 0;
+  for (std::int64_t c : counts) n += c;
+  return n;
+}
+
+QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
+  QualityResult r;
+  r.estimator = estimator;
+  r.outcome_counts = tally.counts;
+  r.samples = tally.samples();
+  r.successes = tally.successes();
+  if (r.samples == 0) return r;
+  const double n = static_cast<double>(r.samples);
+  r.mean = static_cast<double>(r.successes) / n;
+  r.pdf_weighted = tally.weighted_successes / tally.weight_sum;
+  r.effective_samples = tally.weight_sum * tally.weight_sum / tally.weight_sq_sum;
+  const Interval ci = estimator == Estimator::kMean
+                          ? WilsonInterval(static_cast<double>(r.successes), n)
+                          : WilsonInterval(r.pdf_weighted * r.effective_samples, r.effective_samples);
+  r.quality = estimator == Estimator::kMean ? r.mean : r.pdf_weighted;
+  r.ci_low = ci.low;
+  r.ci_high = ci.high;
+  return r;
+}
+
+std::string QualityResult::BriefReport() const {
+  return Format("quality %.4f [%.4f, %.4f] (%s of %lld samples; %d threads, %.3f s, %.0f samples/s)",
+                quality, ci_low, ci_high, std::string(ToString(estimator)).c_str(),
+                static_cast<long long>(samples), threads, seconds, samples_per_second);
+}
+
+std::string QualityResult::FullReport() const {
+  std::string text = Format("quality      %.4f  (%s; 95%% interval [%.4f, %.4f])\n", quality,
+                            std::string(ToString(estimator)).c_str(), ci_low, ci_high);
+  text += Format("mean         %.4f  (%lld of %lld samples succeed)\n", mean,
+                 static_cast<long long>(successes), static_cast<long long>(samples));
+  text += Format("pdf_weighted %.4f  (effective samples %.1f)\n", pdf_weighted, effective_samples);
+  text += "outcomes    ";
+  for (Outcome o : kAllOutcomes)
+    text += Format(" %s %lld", std::string(ToString(o)).c_str(), static_cast<long long>(count(o)));
+  text += Format("\ntime         %.3f s on %d threads (%.0f samples/s)\n", seconds, threads,
+                 samples_per_second);
+  return text;
+}
+
+QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
+                              const QualityOptions& options) {
+  const QualityGridResult grid = EvaluateQualityGrid(scene, grasp, {uncertainty}, options);
+  QualityResult result = grid.cells.front();
+  result.threads = grid.threads;
+  result.seconds = grid.seconds;
+  result.samples_per_second = grid.samples_per_second;
+  return result;
+}
+
+QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
+                                      const std::vector<Uncertainty>& cells,
+                                      const QualityOptions& options) {
+  if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
+      throw InputError("uncertainty " + std::to_string(c) + ": " + error);
+  const auto start = std::chrono::steady_clock::now();
+
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  // An arena wider than the machine is capped by the global limit unless it is raised.
+  std::optional<tbb::global_control> wider;
+  if (threads > tbb::info::default_concurrency())
+    wider.emplace(tbb::global_control::max_allowed_parallelism, threads);
+  tbb::task_arena arena(threads);
+
+  const std::int64_t n = options.samples;
+  const std::int64_t blocks_per_cell = (n + kBlockSize - 1) / kBlockSize;
+  const std::int64_t total_blocks = blocks_per_cell * static_cast<std::int64_t>(cells.size());
+  const std::int64_t total_samples = n * static_cast<std::int64_t>(cells.size());
+  const bool keep_records = static_cast<bool>(options.sample_sink);
+
+  tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
+  std::vector<QualityTally> cell_tallies(cells.size());
+  std::vector<QualityTally> block_tallies(std::min(total_blocks, kPassBlocks));
+  std::vector<SampleRecord> records(keep_records ? block_tallies.size() * kBlockSize : 0);
+  std::atomic<std::int64_t> done{0};
+  std::mutex progress_mutex;
+
+  for (std::int64_t pass = 0; pass < total_blocks; pass += kPassBlocks) {
+    const std::int64_t pass_blocks = std::min(kPassBlocks, total_blocks - pass);
+    const auto run_block = [&](std::int64_t b) {
+      const std::int64_t block = pass + b;
+      const int cell = static_cast<int>(block / blocks_per_cell);
+      const std::int64_t first = (block % blocks_per_cell) * kBlockSize;
+      const std::int64_t count = std::min(kBlockSize, n - first);
+      std::unique_ptr<Worker>& worker = workers.local();
+      if (!worker) worker = std::make_unique<Worker>(scene, cells[cell], options);
+      if (worker->cell != cell) {
+        worker->sampler.SetUncertainty(cells[cell]);
+        worker->cell = cell;
+      }
+      QualityTally tally;
+      for (std::int64_t i = 0; i < count; ++i) {
+        const std::uint64_t index = static_cast<std::uint64_t>(first + i);
+        const PoseSample sample = worker->sampler.Draw(index);
+        const Outcome outcome = worker->simulator.Run(grasp, sample.error, nullptr);
+        tally.Add(outcome, sample.weight);
+        if (keep_records) records[b * kBlockSize + i] = {cell, index, sample, outcome};
+      }
+      block_tallies[b] = tally;
+      const std::int64_t now = done.fetch_add(count) + count;
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(now, total_samples);
+      }
+    };
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::int64_t>(0, pass_blocks, 1),
+          [&](const tbb::blocked_range<std::int64_t>& range) {
+            for (std::int64_t b = range.begin(); b != range.end(); ++b) run_block(b);
+          },
+          tbb::simple_partitioner());
+    });
+    // In block order: the same floating-point sums whatever thread ran which block.
+    for (std::int64_t b = 0; b < pass_blocks; ++b) {
+      const std::int64_t block = pass + b;
+      cell_tallies[block / blocks_per_cell].Merge(block_tallies[b]);
+      if (keep_records) {
+        const std::int64_t count = std::min(kBlockSize, n - (block % blocks_per_cell) * kBlockSize);
+        for (std::int64_t i = 0; i < count; ++i) options.sample_sink(records[b * kBlockSize + i]);
+      }
+    }
+  }
+
+  QualityGridResult result;
+  for (const QualityTally& tally : cell_tallies) result.cells.push_back(Summarize(tally, options.estimator));
+  result.samples = total_samples;
+  result.threads = arena.max_concurrency();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.samples_per_second = result.seconds > 0 ? static_cast<double>(total_samples) / result.seconds : 0;
+  return result;
+}
+
+}  // namespace pushgrasp

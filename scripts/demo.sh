@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Quick start: installs everything, builds, and runs the main job on the bundled default part.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build.sh
+build/bin/pushgrasp evaluate configs/default.yaml "$@"
