@@ -5,6 +5,7 @@ add_library(pushgrasp_evaluator
   src/outcome.cc
   src/force_closure.cc
   src/scenario.cc
+  src/pregrasp.cc
   src/simulator.cc
   src/sampling.cc
   src/quality.cc

@@ -30,9 +30,11 @@ Part MakePart(std::string name, Polygon outline) {
       }
     }
   }
-  const double area = SignedArea(outline);
   const double scale = Diameter(outline);
-  if (std::abs(area) <= 1e-12 * scale * scale) {
+  // All vertices on one line: say so, rather than name the overlapping edges that follow from it.
+  double widest = 0;
+  for (const Vec2& p : outline) widest = std::max(widest, std::abs(Cross(outline[1] - outline[0], p - outline[0])));
+  if (widest <= 1e-12 * scale * scale) {
     throw InputError("the polygon has zero area (its vertices are collinear)");
   }
   if (auto crossing = FindSelfIntersection(outline)) {
@@ -43,6 +45,8 @@ Part MakePart(std::string name, Polygon outline) {
         << "); vertices must go once around a simple outline";
     throw InputError(msg.str());
   }
+  const double area = SignedArea(outline);
+  if (std::abs(area) <= 1e-12 * scale * scale) throw InputError("the polygon has zero area");
   if (area < 0) std::reverse(outline.begin(), outline.end());  // accept clockwise, store CCW
 
   Part part;

@@ -75,7 +75,8 @@ Interval WilsonInterval(double successes, double trials, double z) {
 
 std::string QualityOptions::Validate() const {
   if (samples < 1) return "samples must be an integer >= 1, got " + std::to_string(samples);
-  if (threads < 0) return "threads must be an integer >= 1 (or 0 for all cores), got " + std::to_string(threads);
+  if (threads < 0)
+    return "threads must be an integer >= 1 (or 0 for all cores), got " + std::to_string(threads);
   return {};
 }
 
@@ -120,9 +121,9 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
 }
 
 std::string QualityResult::BriefReport() const {
-  return Format("quality %.4f [%.4f, %.4f] (%s of %lld samples; %d threads, %.3f s, %.0f samples/s)",
-                quality, ci_low, ci_high, std::string(ToString(estimator)).c_str(),
-                static_cast<long long>(samples), threads, seconds, samples_per_second);
+  return Format("quality %.4f [%.4f, %.4f] (%s of %lld samples; %d threads, %.3f s, %.0f samples/s)", quality,
+                ci_low, ci_high, std::string(ToString(estimator)).c_str(), static_cast<long long>(samples),
+                threads, seconds, samples_per_second);
 }
 
 std::string QualityResult::FullReport() const {
@@ -134,8 +135,8 @@ std::string QualityResult::FullReport() const {
   text += "outcomes    ";
   for (Outcome o : kAllOutcomes)
     text += Format(" %s %lld", std::string(ToString(o)).c_str(), static_cast<long long>(count(o)));
-  text += Format("\ntime         %.3f s on %d threads (%.0f samples/s)\n", seconds, threads,
-                 samples_per_second);
+  text +=
+      Format("\ntime         %.3f s on %d threads (%.0f samples/s)\n", seconds, threads, samples_per_second);
   return text;
 }
 
@@ -150,8 +151,7 @@ QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Unce
 }
 
 QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
-                                      const std::vector<Uncertainty>& cells,
-                                      const QualityOptions& options) {
+                                      const std::vector<Uncertainty>& cells, const QualityOptions& options) {
   if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())

@@ -82,7 +82,7 @@ struct PoseSampler::Sobol {
   boost::random::sobol engine;
   std::uint64_t next = 0;  // the index the engine's next point has
   int dimensions = 0;
-  std::array<int, kComponents> component{};   // Sobol dimension → component
+  std::array<int, kComponents> component{};        // Sobol dimension → component
   std::array<std::uint64_t, kComponents> shift{};  // per Sobol dimension, in cells of 2^-52
 };
 

@@ -18,6 +18,7 @@
 #include <optional>
 
 #include "pushgrasp/evaluator/force_closure.h"
+#include "pushgrasp/evaluator/pregrasp.h"
 
 namespace pushgrasp {
 
@@ -32,6 +33,7 @@ std::string SimulationOptions::Validate() const {
   if (!positive(settle_travel)) return "settle_travel must be a finite number > 0";
   if (!positive(settle_rotation_deg)) return "settle_rotation_deg must be a finite number > 0";
   if (!positive(settle_slide)) return "settle_slide must be a finite number > 0";
+  if (!positive(stall_travel)) return "stall_travel must be a finite number > 0";
   if (!positive(stall_fraction) || stall_fraction >= 1) return "stall_fraction must be in (0, 1)";
   return {};
 }
@@ -41,13 +43,13 @@ Scene::Scene(Part part, Gripper gripper, SimulationOptions options)
 
 namespace {
 
-constexpr double kSimDiameter = 4.0;  // part diameter in Box2D units: well inside Box2D's 0.1–10
+constexpr double kSimDiameter = 8.0;  // part diameter in Box2D units: Box2D wants bodies of 0.1–10 units; large keeps the skin small
 constexpr double kSkin = b2_polygonRadius;
 constexpr int kVelocityIterations = 8;  // Box2D's defaults: more did not change outcomes
 constexpr int kPositionIterations = 3;
 // Jaw travel per step, in part diameters, before step_scale.
 constexpr double kDefaultStep = 0.004;
-constexpr double kReferenceStep = 0.001;
+constexpr double kReferenceStep = 0.00025;
 // Contact normals this close to the jaw's own normal are face contacts [rad].
 constexpr double kFaceNormalTolerance = 2.0 * std::numbers::pi / 180.0;
 
@@ -59,6 +61,31 @@ struct StripExtent {
   double min_x = std::numeric_limits<double>::infinity();
   double max_x = -std::numeric_limits<double>::infinity();
   bool empty() const { return min_x > max_x; }
+};
+
+// Ring of (travel, value) samples to look back one window of jaw travel.
+class TravelWindow {
+ public:
+  void Clear() { samples_.clear(); }
+  void Add(double travel, double a, double b) { samples_.push_back({travel, a, b}); }
+  // True if the samples span `window` of travel and both values changed less than the limits over it.
+  bool Still(double window, double max_da, double max_db) {
+    if (samples_.empty()) return false;
+    const Sample& now = samples_.back();
+    // Drop samples older than one window, keeping the last one at or before its start.
+    size_t first = 0;
+    while (first + 1 < samples_.size() && now.travel - samples_[first + 1].travel >= window) ++first;
+    if (first > 0) samples_.erase(samples_.begin(), samples_.begin() + static_cast<long>(first));
+    const Sample& then = samples_.front();
+    if (now.travel - then.travel < window) return false;
+    for (const Sample& s : samples_)
+      if (std::abs(s.a - then.a) >= max_da || std::abs(s.b - then.b) >= max_db) return false;
+    return true;
+  }
+
+ private:
+  struct Sample { double travel, a, b; };
+  std::vector<Sample> samples_;
 };
 
 }  // namespace
@@ -79,6 +106,7 @@ struct Simulator::State {
   b2Body* part = nullptr;
   b2PrismaticJoint* joint = nullptr;
   std::vector<Polygon> scratch;  // pieces in the gripper frame
+  TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
 
   // Pose of the part in the gripper frame, user units, from the body.
   Pose2 PartPoseNow(const Vec2& centroid) const {
@@ -117,14 +145,21 @@ Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_uniqu
     for (const Vec2& p : piece) local.push_back(p - part.centroid);
     s.pieces_local.push_back(local);
     for (Vec2& p : local) p *= s.scale;
-    const Polygon core = ShrinkConvex(local, kSkin);
-    if (core.empty()) continue;  // a sliver thinner than the skin: its skin is all there is of it
+    // A sliver thinner than two skins cannot be shrunk; it keeps its outline (and so gains a skin's
+    // thickness) rather than leave a hole a jaw could pass through.
+    Polygon core = ShrinkConvex(local, kSkin);
+    if (core.empty()) core = local;
     // Box2D welds vertices closer than half a slop and needs 3 left; drop near-duplicates first.
     std::vector<b2Vec2> verts;
     for (const Vec2& p : core)
       if (verts.empty() || (FromB2(verts.back()) - p).norm() > b2_linearSlop) verts.push_back(ToB2(p));
     if (verts.size() > 3 && (FromB2(verts.front()) - FromB2(verts.back())).norm() <= b2_linearSlop) verts.pop_back();
-    if (verts.size() < 3) continue;
+    if (verts.size() < 3) {
+      // Too small for Box2D even unshrunk: a triangle around its centroid with edges of a slop.
+      const Vec2 c = Centroid(local);
+      verts.clear();
+      for (int k = 0; k < 3; ++k) verts.push_back(ToB2(c + b2_linearSlop * Direction(2 * std::numbers::pi * k / 3)));
+    }
     b2PolygonShape shape;
     shape.Set(verts.data(), static_cast<int32>(verts.size()));
     s.piece_shapes.push_back(shape);
@@ -153,38 +188,11 @@ StripExtent ExtentInStrip(const std::vector<Polygon>& pieces, double half_length
   return e;
 }
 
-Polygon Box(double x0, double x1, double y0, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
-
 bool Touching(b2Body* a, b2Body* b) {
   for (b2ContactEdge* e = a->GetContactList(); e; e = e->next)
     if (e->other == b && e->contact->IsTouching()) return true;
   return false;
 }
-
-// Ring of (travel, value) samples to look back one window of jaw travel.
-class TravelWindow {
- public:
-  void Clear() { samples_.clear(); }
-  void Add(double travel, double a, double b) { samples_.push_back({travel, a, b}); }
-  // True if the samples span `window` of travel and both values changed less than the limits over it.
-  bool Still(double window, double max_da, double max_db) {
-    if (samples_.empty()) return false;
-    const Sample& now = samples_.back();
-    // Drop samples older than one window, keeping the last one at or before its start.
-    size_t first = 0;
-    while (first + 1 < samples_.size() && now.travel - samples_[first + 1].travel >= window) ++first;
-    if (first > 0) samples_.erase(samples_.begin(), samples_.begin() + static_cast<long>(first));
-    const Sample& then = samples_.front();
-    if (now.travel - then.travel < window) return false;
-    for (const Sample& s : samples_)
-      if (std::abs(s.a - then.a) >= max_da || std::abs(s.b - then.b) >= max_db) return false;
-    return true;
-  }
-
- private:
-  struct Sample { double travel, a, b; };
-  std::vector<Sample> samples_;
-};
 
 }  // namespace
 
@@ -209,24 +217,14 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   if (detail) *detail = SimulationResult{};
 
   // Pre-grasp checks on the exact geometry.
-  const Polygon jaw1_box = Box(-half_opening - g.jaw_thickness, -half_opening, -half_length, half_length);
-  const Polygon jaw2_box = Box(half_opening, half_opening + g.jaw_thickness, -half_length, half_length);
-  for (const Polygon& piece : s.scratch) {
-    if (ConvexOverlap(piece, jaw1_box, 0) || ConvexOverlap(piece, jaw2_box, 0)) {
-      return finish(Outcome::kJawLandsOnPart);
-    }
-  }
-  const Polygon between = Box(-half_opening, half_opening, -half_length, half_length);
-  if (std::none_of(s.scratch.begin(), s.scratch.end(),
-                   [&](const Polygon& piece) { return ConvexOverlap(piece, between, 0); })) {
-    return finish(Outcome::kMissed);
-  }
+  if (const std::optional<Outcome> decided = PreGraspOutcome(s.scratch, g, grasp.opening)) return finish(*decided);
 
   // Jaws start at contact (default) or at the pre-grasp opening (reference).
   const bool reference = o.accuracy == Accuracy::kReference;
   // User units. Jaws placed at contact start with this much overlap, so that Box2D has the contact
   // from the first step instead of running a step into the part.
-  const double gap = -0.5 * b2_linearSlop / s.scale;
+  const double contact_overlap = 0.5 * b2_linearSlop / s.scale;
+  const double gap = -contact_overlap;
   const StripExtent extent = ExtentInStrip(s.scratch, half_length);
   const double jaw1_start = reference ? -half_opening : std::max(-half_opening, extent.min_x - gap);
 
@@ -280,7 +278,9 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   // Jaw 2 slides along the closing axis, driven by a force-limited motor; while jaw 1 pushes, a
   // limit keeps it from backing off.
   const float speed = static_cast<float>(s.step);  // dt = 1: travel per step
-  const float max_force = 8.0f * speed;  // moves jaw and part at full speed when the part is free
+  // Enough to move jaw and a free part at full speed; more only pushes jaw 2 deeper into the part
+  // each step, which the position solver then spends steps undoing.
+  const float max_force = 3.0f * speed;
   b2PrismaticJointDef joint_def;
   joint_def.Initialize(ground, s.jaw2, s.jaw2->GetPosition(), b2Vec2(-1, 0));
   joint_def.enableLimit = true;
@@ -293,6 +293,7 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
 
   const double diameter_sim = kSimDiameter;
   const double window = o.settle_travel * diameter_sim;
+  const double stall_window = o.stall_travel * diameter_sim;
   const double max_rotation = o.settle_rotation_deg * std::numbers::pi / 180.0;
   const double max_slide = o.settle_slide * diameter_sim;
   int steps = 0;
@@ -305,6 +306,12 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
     const Vec2 c = FromB2(s.part->GetPosition()) / s.scale;
     for (const Polygon& piece : s.pieces_local) s.scratch.push_back(Transformed(piece, s.part->GetAngle(), c));
     return ExtentInStrip(s.scratch, half_length);
+  };
+  auto HullMaxX = [&] {
+    const double theta = s.part->GetAngle();
+    double hi = -std::numeric_limits<double>::infinity();
+    for (const Vec2& p : s.hull_local) hi = std::max(hi, Rotate(p, theta).x());
+    return hi + s.part->GetPosition().x / s.scale;
   };
   auto pushed_out = [&] {
     const double theta = s.part->GetAngle();
@@ -333,16 +340,25 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   };
 
   // Phase 1: push. Jaw 1 advances until the part's pose relative to it settles or the part reaches jaw 2.
-  TravelWindow history;
+  TravelWindow& history = s.history;
+  history.Clear();
   double travel = 0;
-  s.jaw1->SetLinearVelocity(b2Vec2(speed, 0));
   bool reached_jaw2 = false;
+  const double step_user = s.step / s.scale;
   for (;;) {
     if (steps >= o.max_steps) { record("push"); return end_run(Outcome::kNotSettled); }
+    // Within a step of jaw 2, advance only to contact: a kinematic jaw 1 would otherwise squeeze the
+    // part into jaw 2 by up to a step, and the close phase would spend many steps undoing it.
+    double advance = s.step;
+    if (!reference && HullMaxX() > s.Jaw2Face() - 2 * step_user) {
+      const double room = s.Jaw2Face() - ExtentInStripNow().max_x;
+      if (room < step_user) advance = std::max(0.0, room + contact_overlap) * s.scale;
+    }
+    s.jaw1->SetLinearVelocity(b2Vec2(static_cast<float>(advance), 0));
     step_world();
-    travel += s.step;
+    travel += advance;
     if (pushed_out()) { record("push"); return end_run(Outcome::kPushedOut); }
-    if (Touching(s.part, s.jaw2)) { reached_jaw2 = true; break; }
+    if (advance < s.step || Touching(s.part, s.jaw2)) { reached_jaw2 = true; break; }
     if (Touching(s.part, s.jaw1)) {
       history.Add(travel, s.part->GetAngle(), s.part->GetPosition().y);
       if (history.Still(window, max_rotation, max_slide)) break;
@@ -364,7 +380,9 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   // Closing, jaw 2 is held by its motor's force alone: a rigid limit would jam the part.
   s.joint->EnableLimit(false);
   s.joint->SetMotorSpeed(speed);
-  TravelWindow stall, slide;
+  TravelWindow &stall = s.stall, &slide = s.slide;
+  stall.Clear();
+  slide.Clear();
   double commanded = 0;
   for (;;) {
     if (steps >= o.max_steps) { record("close"); return end_run(Outcome::kNotSettled); }
@@ -381,7 +399,8 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
     stall.Add(commanded, s.jaw2->GetPosition().x, s.part->GetAngle());
     slide.Add(commanded, s.part->GetPosition().y, 0);
     if (Touching(s.part, s.jaw1) && Touching(s.part, s.jaw2) &&
-        stall.Still(window, o.stall_fraction * window, max_rotation) && slide.Still(window, max_slide, 1)) {
+        stall.Still(stall_window, o.stall_fraction * stall_window, max_rotation) &&
+        slide.Still(stall_window, max_slide, 1)) {
       break;
     }
   }

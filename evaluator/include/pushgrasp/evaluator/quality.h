@@ -48,8 +48,8 @@ struct QualityOptions {
   std::uint64_t seed = 1;                    // seed of the pose-error stream
   std::uint64_t stream = kEvaluationStream;  // purpose id; same stream = common random numbers
   Sampler sampler = Sampler::kRandom;
-  Estimator estimator = Estimator::kMean;    // which estimate `quality` reports
-  int threads = 0;                           // worker threads, >= 1; 0 = all the hardware offers
+  Estimator estimator = Estimator::kMean;  // which estimate `quality` reports
+  int threads = 0;                         // worker threads, >= 1; 0 = all the hardware offers
   // Optional: every sample, in (cell, index) order, called from one thread at a time. Costs a buffer
   // of a fixed number of records (memory stays flat in the sample count).
   std::function<void(const SampleRecord&)> sample_sink;
@@ -64,8 +64,8 @@ struct QualityOptions {
 // are merged in a fixed order (the evaluator merges fixed-size blocks in block order).
 struct QualityTally {
   std::array<std::int64_t, kAllOutcomes.size()> counts{};  // indexed by Outcome
-  double weight_sum = 0;         // Σ p(δi)/p(0)
-  double weight_sq_sum = 0;      // Σ (p(δi)/p(0))², for the effective sample size
+  double weight_sum = 0;                                   // Σ p(δi)/p(0)
+  double weight_sq_sum = 0;       // Σ (p(δi)/p(0))², for the effective sample size
   double weighted_successes = 0;  // Σ p(δi)/p(0)·s_i
 
   void Add(Outcome outcome, double weight);
@@ -77,10 +77,11 @@ struct QualityTally {
 // Starts "not evaluated": samples 0 and NaN estimates.
 struct QualityResult {
   Estimator estimator = Estimator::kMean;
-  double quality = kNotEvaluated;       // `mean` or `pdf_weighted`, as `estimator` says
-  double ci_low = kNotEvaluated;        // Wilson 95% interval of `quality` (for pdf_weighted: at the
-  double ci_high = kNotEvaluated;       // effective sample size)
-  double mean = kNotEvaluated;          // successes / samples
+  double quality = kNotEvaluated;  // `mean` or `pdf_weighted`, as `estimator` says
+  // Wilson 95% interval of `quality`; for pdf_weighted, at the effective sample size.
+  double ci_low = kNotEvaluated;
+  double ci_high = kNotEvaluated;
+  double mean = kNotEvaluated;  // successes / samples
   // Σ p(δi)·s_i / Σ p(δi). With δ drawn from p it estimates ∫p²s / ∫p², the success rate under a
   // Gaussian narrower by √2: kept to reproduce the paper, not a probability of success under p.
   double pdf_weighted = kNotEvaluated;
@@ -88,8 +89,8 @@ struct QualityResult {
   std::array<std::int64_t, kAllOutcomes.size()> outcome_counts{};  // indexed by Outcome
   std::int64_t samples = 0;
   std::int64_t successes = 0;
-  int threads = 0;                // worker threads used
-  double seconds = 0;             // wall time
+  int threads = 0;     // worker threads used
+  double seconds = 0;  // wall time
   double samples_per_second = 0;
 
   std::int64_t count(Outcome outcome) const { return outcome_counts[static_cast<int>(outcome)]; }
@@ -118,7 +119,6 @@ struct QualityGridResult {
 // same stream, so sample i of every cell has the same normal deviates scaled by its stds, and each
 // cell's result equals EvaluateQuality's for that uncertainty bit for bit.
 QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
-                                      const std::vector<Uncertainty>& cells,
-                                      const QualityOptions& options);
+                                      const std::vector<Uncertainty>& cells, const QualityOptions& options);
 
 }  // namespace pushgrasp

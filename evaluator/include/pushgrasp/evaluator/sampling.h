@@ -27,8 +27,7 @@ inline constexpr std::uint64_t kValidationStream = 1;  // e.g. to re-estimate a 
 
 // A uniform number in (0, 1), a function of its key only (splitmix64 of the key): 52 random bits,
 // centred in their cell so that neither 0 nor 1 occurs.
-double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t index,
-                      std::uint64_t dimension);
+double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t index, std::uint64_t dimension);
 
 // The standard normal quantile Φ⁻¹(u) for u in (0, 1) (Boost.Math's inverse erfc).
 double NormalQuantile(double u);

@@ -12,7 +12,7 @@
 namespace pushgrasp {
 
 enum class Accuracy {
-  kDefault,    // jaws start at contact, adaptive steps
+  kDefault,    // jaws start at contact, steps of 0.004 diameters
   kReference,  // the paper's way: jaws start at the pre-grasp opening, small fixed steps
 };
 std::string_view ToString(Accuracy accuracy);
@@ -23,10 +23,12 @@ struct SimulationOptions {
   Accuracy accuracy = Accuracy::kDefault;
   double step_scale = 1.0;      // multiplies every step length (0.5 halves the step)
   int max_steps = 20000;        // step budget for one push-grasp; past it the outcome is not_settled
-  double settle_travel = 0.05;  // window of jaw travel for the settle and stall tests [diameters]
-  double settle_rotation_deg = 0.05;  // push settled: part turns less than this over the window
-  double settle_slide = 0.0005;       // ... and slides along the jaw less than this [diameters]
-  double stall_fraction = 0.01;       // close stalled: the jaw moved under this part of its command
+  double settle_travel = 0.05;        // push settled: over this much jaw travel [diameters] ...
+  double settle_rotation_deg = 0.05;  // ... the part turned less than this [deg] ...
+  double settle_slide = 0.0005;       // ... and slid along the jaw less than this [diameters]
+  double stall_travel = 0.02;         // close stalled: over this much commanded travel [diameters] ...
+  double stall_fraction = 0.01;       // ... jaw 2 moved under this part of it, and the part turned
+                                      // and slid less than the settle limits
 
   // Empty if valid, else a message naming the field and its valid range.
   std::string Validate() const;
