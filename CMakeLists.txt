@@ -26,6 +26,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # the sweep's heatmap (SVG and PNG)
 
 add_subdirectory(evaluator)
+add_subdirectory(candidates)
+add_subdirectory(planner)
 add_subdirectory(apps)
 
 if(PUSHGRASP_BUILD_TESTS)

@@ -1,0 +1,19 @@
+# The YAML config layer lives at this edge; the CLI is a thin layer over the libraries.
+add_library(pushgrasp_config config.cc)
+target_include_directories(pushgrasp_config PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(pushgrasp_config PUBLIC pushgrasp::evaluator pushgrasp::candidates pushgrasp::planner PRIVATE yaml-cpp)
+
+# One cmd_<name>.cc per subcommand; each registers itself in main.cc (see cli.h).
+add_executable(pushgrasp main.cc
+  cmd_simulate.cc
+  cmd_evaluate.cc
+  cmd_sweep.cc
+  cmd_candidates.cc
+  cmd_rank.cc
+  heatmap.cc  # the sweep's picture (cairo)
+)
+target_link_libraries(pushgrasp PRIVATE pushgrasp_config pushgrasp::candidates pushgrasp::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(pushgrasp PRIVATE PkgConfig::CAIRO)  # heatmap.cc
+target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
+install(TARGETS pushgrasp RUNTIME DESTINATION bin)

@@ -1,0 +1,50 @@
+// Shared pieces of the `pushgrasp` subcommands: how each one registers itself, the arguments every
+// one takes, and the exit codes. A new subcommand is a cmd_<name>.cc defining Add<Name>Command, one
+// line in main.cc and one in apps/CMakeLists.txt.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/apps/config.h"
+
+namespace pushgrasp {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;  // any exception other than InputError
+inline constexpr int kExitInput = 2;     // usage errors and InputError
+
+// What the chosen subcommand does once the whole command line has parsed; returns the exit code.
+// main turns exceptions into exit codes and `pushgrasp: error: ...` lines.
+using Action = std::function<int()>;
+
+// The arguments every subcommand takes: the scenario file and its --set overrides.
+struct ScenarioArgs {
+  std::string config;
+  std::vector<std::string> sets;
+
+  Scenario Load() const { return LoadScenario(config, sets); }
+};
+
+inline void AddScenarioArgs(CLI::App* command, ScenarioArgs* args) {
+  command->add_option("CONFIG", args->config, "scenario YAML file (see configs/README.md)")
+      ->required();
+  command
+      ->add_option("--set", args->sets,
+                   "override a config key, e.g. --set gripper.friction=0 (repeatable, applied in order)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false)  // one value per --set, so CONFIG may follow it
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+// One registration function per subcommand: adds it to `app`; when it is chosen, stores what it
+// does in `*action`.
+void AddSimulateCommand(CLI::App& app, Action* action);
+void AddEvaluateCommand(CLI::App& app, Action* action);
+void AddSweepCommand(CLI::App& app, Action* action);
+void AddCandidatesCommand(CLI::App& app, Action* action);
+void AddRankCommand(CLI::App& app, Action* action);
+
+}  // namespace pushgrasp

@@ -1,0 +1,136 @@
+// `pushgrasp evaluate`: the Monte Carlo quality of the scenario's grasp under its pose uncertainty,
+// printed as a summary or one JSON object; optionally every sample to a CSV file.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "cli.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "quality_args.h"
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180;
+
+struct EvaluateArgs {
+  ScenarioArgs scenario;
+  QualityArgs quality;
+  std::string samples_out;  // CSV path, empty for none
+};
+
+nlohmann::ordered_json OutcomesJson(const QualityResult& r) {
+  nlohmann::ordered_json outcomes;
+  for (Outcome o : kAllOutcomes) outcomes[std::string(ToString(o))] = r.count(o);
+  return outcomes;
+}
+
+nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& options,
+                              const SimulationOptions& simulation, const Uncertainty& u) {
+  nlohmann::ordered_json json;
+  json["quality"] = r.quality;
+  json["ci_low"] = r.ci_low;
+  json["ci_high"] = r.ci_high;
+  json["mean"] = r.mean;
+  json["pdf_weighted"] = r.pdf_weighted;
+  json["effective_samples"] = r.effective_samples;
+  json["samples"] = r.samples;
+  json["successes"] = r.successes;
+  json["outcomes"] = OutcomesJson(r);
+  json["estimator"] = std::string(ToString(options.estimator));
+  json["sampler"] = std::string(ToString(options.sampler));
+  json["seed"] = options.seed;
+  json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["uncertainty"] = {{"position_std", u.position_std},
+                         {"orientation_std_deg", u.orientation_std / kDegree},
+                         {"along_axis_std", u.along_axis_std}};
+  // Timing last: the keys that differ between otherwise identical runs.
+  json["threads"] = r.threads;
+  json["seconds"] = r.seconds;
+  json["samples_per_second"] = r.samples_per_second;
+  return json;
+}
+
+// Writes the --samples-out rows; 17 significant digits so that `simulate --pose-error` on a row
+// runs the very same pose.
+class SampleCsv {
+ public:
+  explicit SampleCsv(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
+    if (file_ == nullptr) throw InputError("--samples-out " + path + ": cannot open the file for writing");
+    std::fputs("index,dx,dy,dtheta_deg,outcome,weight\n", file_);
+  }
+  ~SampleCsv() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  void operator()(const SampleRecord& r) {
+    std::fprintf(file_, "%llu,%.17g,%.17g,%.17g,%s,%.17g\n", static_cast<unsigned long long>(r.index),
+                 r.sample.error.dx, r.sample.error.dy, r.sample.dtheta_deg,
+                 std::string(ToString(r.outcome)).c_str(), r.sample.weight);
+  }
+
+ private:
+  std::FILE* file_;
+};
+
+int RunEvaluate(const EvaluateArgs& args) {
+  CheckQualityArgs(args.quality);
+  const Scenario scenario = args.scenario.Load();
+  QualityOptions options = MakeQualityOptions(args.quality, scenario, scenario.evaluation.samples);
+  const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
+  const Uncertainty& u = scenario.uncertainty;
+
+  std::unique_ptr<SampleCsv> csv;
+  if (!args.samples_out.empty()) {
+    csv = std::make_unique<SampleCsv>(args.samples_out);
+    options.sample_sink = [&csv](const SampleRecord& r) { (*csv)(r); };
+  }
+  ProgressLine progress("evaluate");
+  if (progress.enabled())
+    options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+
+  const Scene scene(scenario.part, scenario.gripper, simulation);
+  const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options);
+  csv.reset();  // flush before reporting
+  progress.Finish();
+
+  if (args.quality.json) {
+    std::cout << ToJson(result, options, simulation, u).dump() << "\n";
+    return kExitOk;
+  }
+  const char* units = scenario.units.c_str();
+  std::printf("scenario     %s (part %s; grasp center (%g, %g) %s, angle %g deg, opening %g %s)\n",
+              scenario.path.c_str(), scenario.part.name.c_str(), scenario.grasp.center.x(),
+              scenario.grasp.center.y(), units, scenario.grasp.angle / kDegree, scenario.grasp.opening,
+              units);
+  std::printf("uncertainty  position_std %g %s, orientation_std %g deg, along_axis_std %g %s\n",
+              u.position_std, units, u.orientation_std / kDegree, u.along_axis_std, units);
+  std::printf("sampling     %lld samples, %s sampler, seed %llu, accuracy %s\n",
+              static_cast<long long>(result.samples), std::string(ToString(options.sampler)).c_str(),
+              static_cast<unsigned long long>(options.seed),
+              std::string(ToString(simulation.accuracy)).c_str());
+  std::fputs(result.FullReport().c_str(), stdout);
+  if (!args.samples_out.empty()) std::printf("wrote        %s\n", args.samples_out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddEvaluateCommand(CLI::App& app, Action* action) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* command =
+      app.add_subcommand("evaluate", "estimate the grasp's success probability under pose uncertainty");
+  AddScenarioArgs(command, &args->scenario);
+  AddQualityArgs(command, &args->quality, "Monte Carlo samples, >= 1 (default: evaluation.samples)");
+  command
+      ->add_option("--samples-out", args->samples_out,
+                   "write every sample to this CSV: index,dx,dy,dtheta_deg,outcome,weight")
+      ->type_name("FILE.csv");
+  command->callback([args, action] { *action = [args] { return RunEvaluate(*args); }; });
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,249 @@
+// `pushgrasp rank`: ranks the candidate grasps by adaptive sampling (a multi-armed bandit over the
+// candidates, planner/bandit.h) and prints the top of the ranking or one JSON object (docs/rank.md).
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "cli.h"
+#include "pushgrasp/candidates/candidate_csv.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/simulator_arms.h"
+#include "quality_args.h"
+
+namespace pushgrasp {
+namespace {
+
+// Numbers stay strings until checked here, so that every bad value gets a message naming its flag.
+struct RankArgs {
+  ScenarioArgs scenario;
+  std::string candidates;  // CSV path; empty: generate from the config's candidates section
+  std::string policy, budget, epsilon, delta, time_limit, batch, seed, threads;  // empty: the config's
+  std::string prune_interval, prune_fraction;
+  std::string trace;  // CSV path, empty for none
+  int top = 10;
+  bool json = false;
+  const CLI::App* command = nullptr;
+  bool Given(const std::string& flag) const { return command != nullptr && command->count(flag) > 0; }
+};
+
+double ParseRealFlag(const std::string& flag, const std::string& text) {
+  double value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+    throw InputError(flag + " " + text + ": must be a finite number");
+  return value;
+}
+
+// The config's planner section with the flags applied. `arms` > 0 also checks the budget against the
+// number of candidates. A bad value is reported at its flag if one gave it, else at planner.<field>.
+PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario, int arms) {
+  PlannerOptions options = scenario.planner;
+  options.seed = scenario.evaluation.seed;
+  if (args.Given("--policy")) {
+    const auto policy = PolicyFromString(args.policy);
+    if (!policy) throw InputError("--policy " + args.policy + ": must be one of " + PolicyNames());
+    options.policy = *policy;
+  }
+  if (args.Given("--budget")) options.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1);
+  if (args.Given("--epsilon")) options.epsilon = ParseRealFlag("--epsilon", args.epsilon);
+  if (args.Given("--delta")) options.delta = ParseRealFlag("--delta", args.delta);
+  if (args.Given("--epsilon") || args.Given("--delta")) options.certify = true;  // asking for one
+  if (args.Given("--time-limit")) options.time_limit = ParseRealFlag("--time-limit", args.time_limit);
+  if (args.Given("--batch")) options.batch = ParseIntegerFlag<int>("--batch", args.batch, 1);
+  if (args.Given("--prune-interval"))
+    options.prune_interval = ParseIntegerFlag<std::int64_t>("--prune-interval", args.prune_interval, 1);
+  if (args.Given("--prune-fraction")) options.prune_fraction = ParseRealFlag("--prune-fraction", args.prune_fraction);
+  if (args.Given("--seed")) options.seed = ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0);
+  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
+
+  if (const std::string error = options.Validate(arms); !error.empty()) {
+    const std::map<std::string, std::pair<std::string, const std::string*>> flags = {
+        {"budget", {"--budget", &args.budget}},        {"epsilon", {"--epsilon", &args.epsilon}},
+        {"delta", {"--delta", &args.delta}},           {"time_limit", {"--time-limit", &args.time_limit}},
+        {"batch", {"--batch", &args.batch}},           {"prune_interval", {"--prune-interval", &args.prune_interval}},
+        {"prune_fraction", {"--prune-fraction", &args.prune_fraction}}};
+    const std::string field = error.substr(0, error.find(' '));
+    const std::string rest = error.substr(error.find(' ') + 1);
+    if (const auto it = flags.find(field); it != flags.end() && args.Given(it->second.first))
+      throw InputError(it->second.first + " " + *it->second.second + ": " + rest);
+    throw InputError(scenario.path + ": planner." + error);
+  }
+  return options;
+}
+
+// Checks the flags that need no scenario, so that a bad flag is reported before the file is read.
+void CheckRankArgs(const RankArgs& args) {
+  Scenario defaults;
+  defaults.path = "(defaults)";
+  MakePlannerOptions(args, defaults, 0);
+  if (args.top < 1) throw InputError("--top " + std::to_string(args.top) + ": must be an integer >= 1");
+}
+
+nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& options,
+                              const std::vector<Candidate>& candidates) {
+  nlohmann::ordered_json json;
+  json["policy"] = std::string(ToString(options.policy));
+  json["seed"] = options.seed;
+  json["budget"] = options.budget;
+  json["batch"] = options.batch;
+  json["certify"] = options.certify || options.policy == Policy::kLucb;
+  json["epsilon"] = options.epsilon;
+  json["delta"] = options.delta;
+  json["candidates"] = candidates.size();
+  json["recommended"] = candidates[summary.recommended].id;
+  json["samples"] = summary.samples;
+  json["batches"] = summary.batches;
+  json["stop_reason"] = std::string(ToString(summary.stop_reason));
+  json["certified"] = summary.certified;
+  json["ranking"] = nlohmann::ordered_json::array();
+  for (const ArmSummary& a : summary.ranking) {
+    nlohmann::ordered_json row = {{"id", candidates[a.arm].id}, {"pulls", a.pulls},    {"successes", a.successes},
+                                  {"mean", a.mean},             {"ci_low", a.ci_low}, {"ci_high", a.ci_high}};
+    if (a.pruned_at >= 0) row["pruned_at"] = a.pruned_at;
+    json["ranking"].push_back(row);
+  }
+  // Timing last: the keys that differ between otherwise identical runs.
+  json["threads"] = summary.threads;
+  json["seconds"] = summary.seconds;
+  return json;
+}
+
+void PrintTable(const Scenario& scenario, const RankSummary& summary, const PlannerOptions& options,
+                const std::vector<Candidate>& candidates, const std::string& source, int top) {
+  std::printf("scenario     %s (part %s, %zu candidates from %s)\n", scenario.path.c_str(),
+              scenario.part.name.c_str(), candidates.size(), source.c_str());
+  std::printf("planner      policy %s, budget %lld, batch %d, seed %llu", std::string(ToString(options.policy)).c_str(),
+              static_cast<long long>(options.budget), options.batch, static_cast<unsigned long long>(options.seed));
+  if (options.certify || options.policy == Policy::kLucb)
+    std::printf(", certificate epsilon %g delta %g", options.epsilon, options.delta);
+  if (options.time_limit > 0) std::printf(", time limit %g s", options.time_limit);
+  std::printf("\nstopped      by %s after %lld samples (%lld batches), %.3f s on %d threads%s\n",
+              std::string(ToString(summary.stop_reason)).c_str(), static_cast<long long>(summary.samples),
+              static_cast<long long>(summary.batches), summary.seconds, summary.threads,
+              summary.certified ? "; certified" : "");
+  const Candidate& best = candidates[summary.recommended];
+  std::printf("recommended  %s (angle %g deg, center (%g, %g) %s, opening %g %s)\n", best.id.c_str(), best.angle_deg,
+              best.center.x(), best.center.y(), scenario.units.c_str(), best.opening, scenario.units.c_str());
+  std::printf("%4s %-8s %8s %9s %8s %8s %8s %10s\n", "rank", "id", "pulls", "successes", "mean", "ci_low", "ci_high",
+              "angle_deg");
+  for (int i = 0; i < static_cast<int>(summary.ranking.size()) && i < top; ++i) {
+    const ArmSummary& a = summary.ranking[i];
+    std::printf("%4d %-8s %8lld %9lld %8.4f %8.4f %8.4f %10.3f%s\n", i + 1, candidates[a.arm].id.c_str(),
+                static_cast<long long>(a.pulls), static_cast<long long>(a.successes), a.mean, a.ci_low, a.ci_high,
+                candidates[a.arm].angle_deg, a.pruned_at >= 0 ? "  (pruned)" : "");
+  }
+  if (static_cast<int>(summary.ranking.size()) > top)
+    std::printf("(%zu more; --top N or --json for all)\n", summary.ranking.size() - top);
+}
+
+// The --trace rows: `batch,samples,recommended,recommended_mean`, one per batch.
+class TraceCsv {
+ public:
+  explicit TraceCsv(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
+    if (file_ == nullptr) throw InputError("--trace " + path + ": cannot open the file for writing");
+    std::fputs("batch,samples,recommended,recommended_mean\n", file_);
+  }
+  ~TraceCsv() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  void Write(const BatchRecord& r, const std::string& id) {
+    std::fprintf(file_, "%lld,%lld,%s,%.17g\n", static_cast<long long>(r.batch), static_cast<long long>(r.samples),
+                 id.c_str(), r.recommended_mean);
+  }
+
+ private:
+  std::FILE* file_;
+};
+
+int RunRank(const RankArgs& args) {
+  CheckRankArgs(args);
+  const Scenario scenario = args.scenario.Load();
+  std::vector<Candidate> candidates;
+  std::string source;
+  if (args.candidates.empty()) {
+    candidates = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+    source = "the config's candidates settings";
+  } else {
+    candidates = ReadCandidatesCsv(args.candidates);
+    source = args.candidates;
+  }
+  if (candidates.empty()) throw InputError("no candidates to rank (" + source + ")");
+  PlannerOptions options = MakePlannerOptions(args, scenario, static_cast<int>(candidates.size()));
+
+  std::unique_ptr<TraceCsv> trace;
+  if (!args.trace.empty()) {
+    trace = std::make_unique<TraceCsv>(args.trace);
+    options.trace = [&](const BatchRecord& r) { trace->Write(r, candidates[r.recommended].id); };
+  }
+  ProgressLine progress("rank");
+  if (progress.enabled()) options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+
+  std::vector<Grasp> grasps;
+  for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  // Pose errors from evaluation stream of the seed: `evaluate` with the same seed sees the same ones.
+  const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, options.seed);
+  const RankSummary summary = Rank(arms, options);
+  trace.reset();  // flush before reporting
+  progress.Finish();
+
+  if (args.json) {
+    std::cout << ToJson(summary, options, candidates).dump() << "\n";
+  } else {
+    PrintTable(scenario, summary, options, candidates, source, args.top);
+    if (!args.trace.empty()) std::printf("wrote        %s\n", args.trace.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddRankCommand(CLI::App& app, Action* action) {
+  auto args = std::make_shared<RankArgs>();
+  CLI::App* command =
+      app.add_subcommand("rank", "rank the candidate grasps by adaptive sampling (a multi-armed bandit)");
+  args->command = command;
+  AddScenarioArgs(command, &args->scenario);
+  command->add_option("--candidates", args->candidates,
+                      "rank the candidates of this CSV file (docs/candidates.md) instead of generating them")
+      ->type_name("FILE.csv");
+  command->add_option("--policy", args->policy, "one of " + PolicyNames() + " (default: planner.policy, thompson)")
+      ->type_name("NAME");
+  command->add_option("--budget", args->budget,
+                      "most samples in all, >= 1; >= the number of candidates except for thompson (default: "
+                      "planner.budget, 20000)")
+      ->type_name("N");
+  command->add_option("--epsilon", args->epsilon,
+                      "certificate: stop once the recommendation is within E of the best, >= 0 (default 0.02); "
+                      "giving --epsilon or --delta turns the certificate on for any policy")
+      ->type_name("E");
+  command->add_option("--delta", args->delta, "certificate: wrong with probability at most D, in (0, 1) (default 0.05)")
+      ->type_name("D");
+  command->add_option("--time-limit", args->time_limit, "stop after S seconds of wall time, >= 0 (0: none)")
+      ->type_name("S");
+  command->add_option("--batch", args->batch, "samples per parallel batch, >= 1 (default: planner.batch, 16)")
+      ->type_name("B");
+  command->add_option("--prune-interval", args->prune_interval, "pruning: prune every N samples (default 1000)")
+      ->type_name("N");
+  command->add_option("--prune-fraction", args->prune_fraction,
+                      "pruning: drop this fraction of the surviving candidates, in (0, 1) (default 0.3)")
+      ->type_name("M");
+  command->add_option("--seed", args->seed, "seed of the pose errors and the policy (default: evaluation.seed)")
+      ->type_name("S");
+  command->add_option("--threads", args->threads, "worker threads, >= 1 (default: every core)")->type_name("T");
+  command->add_option("--top", args->top, "rows of the table to print (default 10)")->type_name("K");
+  command->add_option("--trace", args->trace, "write batch,samples,recommended,recommended_mean per batch")
+      ->type_name("FILE.csv");
+  command->add_flag("--json", args->json, "print one JSON object instead of a table");
+  command->callback([args, action] { *action = [args] { return RunRank(*args); }; });
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,123 @@
+// `pushgrasp simulate`: one push-grasp at the nominal pose plus an optional error, printed as a short
+// summary or as one JSON object.
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "cli.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/simulator.h"
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180;
+
+struct SimulateArgs {
+  ScenarioArgs scenario;
+  std::string pose_error;  // "DX,DY,DTHETA_DEG"
+  bool json = false;
+};
+
+// "DX,DY,DTHETA_DEG" → PoseError (dtheta in radians).
+PoseError ParsePoseError(const std::string& text) {
+  double values[3];
+  std::size_t begin = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = i < 2 ? text.find(',', begin) : text.size();
+    const auto fail = [&] {
+      throw InputError("--pose-error " + text +
+                       ": expected three finite comma-separated numbers DX,DY,DTHETA_DEG, e.g. 0,5,-10");
+    };
+    if (comma == std::string::npos) fail();
+    std::string part = text.substr(begin, comma - begin);
+    if (!part.empty() && part[0] == '+') part.erase(0, 1);
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), values[i]);
+    if (part.empty() || error != std::errc() || end != part.data() + part.size() ||
+        !std::isfinite(values[i]))
+      fail();
+    begin = comma + 1;
+  }
+  return {values[0], values[1], values[2] * kDegree};
+}
+
+nlohmann::ordered_json ToJson(const SimulationResult& result) {
+  nlohmann::ordered_json json;
+  json["outcome"] = std::string(ToString(result.outcome));
+  json["success"] = result.outcome == Outcome::kForceClosure;
+  json["phases"] = nlohmann::ordered_json::array();
+  for (const PhaseRecord& phase : result.phases) {
+    json["phases"].push_back({{"name", phase.name},
+                              {"part_pose",
+                               {{"x", phase.part_pose.x},
+                                {"y", phase.part_pose.y},
+                                {"theta_deg", phase.part_pose.theta / kDegree}}},
+                              {"jaw1_x", phase.jaw1_x},
+                              {"jaw2_x", phase.jaw2_x}});
+  }
+  json["contacts"] = nlohmann::ordered_json::array();
+  for (const Contact& contact : result.contacts) {
+    json["contacts"].push_back({{"jaw", contact.jaw},
+                                {"point", {contact.point.x(), contact.point.y()}},
+                                {"normal", {contact.normal.x(), contact.normal.y()}}});
+  }
+  json["jaw_separation"] = result.jaw_separation;
+  json["steps"] = result.steps;
+  return json;
+}
+
+void PrintSummary(const Scenario& scenario, const PoseError& error, const SimulationResult& result) {
+  const char* u = scenario.units.c_str();
+  std::printf("scenario  %s (part %s, %zu vertices)\n", scenario.path.c_str(),
+              scenario.part.name.c_str(), scenario.part.outline.size());
+  std::printf("grasp     center (%g, %g) %s, angle %g deg, opening %g %s\n", scenario.grasp.center.x(),
+              scenario.grasp.center.y(), u, scenario.grasp.angle / kDegree, scenario.grasp.opening, u);
+  std::printf("error     dx %g %s, dy %g %s, dtheta %g deg\n", error.dx, u, error.dy, u,
+              error.dtheta / kDegree);
+  std::printf("outcome   %s (%s)\n", std::string(ToString(result.outcome)).c_str(),
+              result.outcome == Outcome::kForceClosure ? "success" : "failure");
+  std::printf("phase     part x [%s]  part y [%s]  theta [deg]  jaw1 x [%s]  jaw2 x [%s]\n", u, u, u, u);
+  for (const PhaseRecord& phase : result.phases)
+    std::printf("%-9s %11.4f  %11.4f  %11.4f  %10.4f  %10.4f\n", phase.name.c_str(), phase.part_pose.x,
+                phase.part_pose.y, phase.part_pose.theta / kDegree, phase.jaw1_x, phase.jaw2_x);
+  std::printf("contacts  %zu\n", result.contacts.size());
+  for (const Contact& contact : result.contacts)
+    std::printf("  jaw %d at (%.4f, %.4f) normal (%.4f, %.4f)\n", contact.jaw, contact.point.x(),
+                contact.point.y(), contact.normal.x(), contact.normal.y());
+  std::printf("jaw separation %.4f %s\nsteps     %d\n", result.jaw_separation, u, result.steps);
+}
+
+int RunSimulate(const SimulateArgs& args) {
+  const PoseError error = args.pose_error.empty() ? PoseError{} : ParsePoseError(args.pose_error);
+  const Scenario scenario = args.scenario.Load();
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  Simulator simulator(scene);
+  SimulationResult result;
+  simulator.Run(scenario.grasp, error, &result);
+  if (args.json)
+    std::cout << ToJson(result).dump() << "\n";
+  else
+    PrintSummary(scenario, error, result);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddSimulateCommand(CLI::App& app, Action* action) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* command = app.add_subcommand("simulate", "run one push-grasp and print what happened");
+  AddScenarioArgs(command, &args->scenario);
+  command->add_option("--pose-error", args->pose_error,
+                      "part pose error DX,DY,DTHETA_DEG (gripper frame; lengths in the config's unit)")
+      ->type_name("DX,DY,DTHETA_DEG");
+  command->add_flag("--json", args->json, "print one JSON object instead of a summary");
+  command->callback([args, action] { *action = [args] { return RunSimulate(*args); }; });
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,297 @@
+// `pushgrasp sweep`: the grasp's quality over a grid of position × orientation uncertainties (the
+// paper's Fig. 2) as one parallel job; writes sweep.csv, sweep.json and a heatmap (SVG and PNG).
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "cli.h"
+#include "heatmap.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "quality_args.h"
+
+namespace pushgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDegree = std::numbers::pi / 180;
+
+// The paper's grid: 10 × 10, position 0.055·d to 1.11·d, orientation 5° to 60°, 100 samples a cell.
+constexpr double kPaperPositionLow = 0.055, kPaperPositionHigh = 1.11;  // part diameters
+constexpr double kPaperOrientationLow = 5, kPaperOrientationHigh = 60;  // degrees
+constexpr int kPaperSteps = 10;
+constexpr std::int64_t kPaperSamples = 100;
+
+struct SweepArgs {
+  ScenarioArgs scenario;
+  QualityArgs quality;
+  std::string out, positions, orientations;
+  bool positions_given = false, orientations_given = false;  // an empty value is an error, not the default
+};
+
+std::vector<double> Linspace(double a, double b, std::int64_t n) {
+  if (n == 1) return {a};
+  std::vector<double> values;
+  for (std::int64_t k = 0; k < n; ++k)  // the last one exactly b
+    values.push_back(k == n - 1 ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1));
+  return values;
+}
+
+std::string Trim(const std::string& text) {
+  const auto begin = text.find_first_not_of(" \t");
+  if (begin == std::string::npos) return "";
+  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
+}
+
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> pieces;
+  std::size_t begin = 0;
+  for (std::size_t end; (end = text.find(separator, begin)) != std::string::npos; begin = end + 1)
+    pieces.push_back(Trim(text.substr(begin, end - begin)));
+  pieces.push_back(Trim(text.substr(begin)));
+  return pieces;
+}
+
+// "LIST" (comma-separated numbers >= 0) or "a:b:n" (n >= 1 values from a to b inclusive).
+std::vector<double> ParseGrid(const std::string& flag, const std::string& text) {
+  const auto fail = [&](const std::string& why) -> void {
+    throw InputError(flag + " '" + text + "': " + why +
+                     "; expected a comma-separated list of numbers >= 0 (e.g. 5,10,20) or a:b:n, n >= 1 "
+                     "values from a to b inclusive (e.g. 5:60:10)");
+  };
+  const auto number = [&](const std::string& piece) {
+    double value = 0;
+    const std::string digits = !piece.empty() && piece[0] == '+' ? piece.substr(1) : piece;
+    const char* end = digits.data() + digits.size();
+    const auto [stop, error] = std::from_chars(digits.data(), end, value);
+    if (digits.empty() || error != std::errc() || stop != end || !std::isfinite(value))
+      fail(piece.empty() ? "a value is missing" : "'" + piece + "' is not a finite number");
+    if (value < 0) fail("'" + piece + "' is negative");
+    return value;
+  };
+  if (Trim(text).empty()) fail("the grid is empty");
+  if (text.find(':') != std::string::npos) {
+    const std::vector<std::string> parts = Split(text, ':');
+    if (parts.size() != 3) fail("a:b:n takes exactly three parts");
+    std::int64_t n = 0;
+    const char* end = parts[2].data() + parts[2].size();
+    const auto [stop, error] = std::from_chars(parts[2].data(), end, n);
+    if (parts[2].empty() || error != std::errc() || stop != end || n < 1)
+      fail("n must be an integer >= 1, got '" + parts[2] + "'");
+    return Linspace(number(parts[0]), number(parts[1]), n);
+  }
+  std::vector<double> values;
+  for (const std::string& piece : Split(text, ',')) values.push_back(number(piece));
+  return values;
+}
+
+// Shortest text that reads back as the same double.
+std::string Number(double value) {
+  char buffer[32];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return error == std::errc() ? std::string(buffer, end) : "nan";
+}
+
+std::string Printf(const char* format, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, format, args...);
+  return buffer;
+}
+
+struct Cell {
+  double position_std = 0, orientation_std_deg = 0;
+  QualityResult result;
+};
+
+nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes) {
+  nlohmann::ordered_json json = {{"position_std", cell.position_std},
+                                 {"position_std_over_d", cell.position_std / diameter},
+                                 {"orientation_std_deg", cell.orientation_std_deg},
+                                 {"quality", cell.result.quality},
+                                 {"ci_low", cell.result.ci_low},
+                                 {"ci_high", cell.result.ci_high},
+                                 {"mean", cell.result.mean},
+                                 {"pdf_weighted", cell.result.pdf_weighted},
+                                 {"samples", cell.result.samples}};
+  if (outcomes) {
+    nlohmann::ordered_json counts;
+    for (Outcome o : kAllOutcomes) counts[std::string(ToString(o))] = cell.result.count(o);
+    json["outcomes"] = counts;
+  }
+  return json;
+}
+
+void WriteCsv(const fs::path& path, const std::vector<Cell>& cells) {
+  std::ofstream csv(path);
+  if (!csv) throw InputError("--out: cannot write " + path.string());
+  csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples\n";
+  for (const Cell& c : cells)
+    csv << Number(c.position_std) << ',' << Number(c.orientation_std_deg) << ',' << Number(c.result.quality)
+        << ',' << Number(c.result.ci_low) << ',' << Number(c.result.ci_high) << ',' << Number(c.result.mean)
+        << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << '\n';
+  if (!csv) throw InputError("--out: cannot write " + path.string());
+}
+
+int RunSweep(const SweepArgs& args) {
+  CheckQualityArgs(args.quality);
+  const std::vector<double> given_positions =
+      args.positions_given ? ParseGrid("--positions", args.positions) : std::vector<double>{};
+  const std::vector<double> orientations =
+      args.orientations_given ? ParseGrid("--orientations-deg", args.orientations)
+                              : Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps);
+  const Scenario scenario = args.scenario.Load();
+  const double d = scenario.part.diameter;
+  const std::vector<double> positions =
+      args.positions_given ? given_positions
+                           : Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps);
+  QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
+  const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
+
+  std::error_code error;
+  fs::create_directories(args.out, error);
+  if (error || !fs::is_directory(args.out))
+    throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
+
+  // Cells position-major: row k of sweep.csv is (positions[k / m], orientations[k % m]).
+  std::vector<Uncertainty> uncertainties;
+  for (double p : positions)
+    for (double o : orientations)
+      uncertainties.push_back({p, o * kDegree, scenario.uncertainty.along_axis_std});
+  ProgressLine progress("sweep");
+  if (progress.enabled())
+    options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+  const Scene scene(scenario.part, scenario.gripper, simulation);
+  const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options);
+  progress.Finish();
+
+  std::vector<Cell> cells;
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t k = 0; k < grid.cells.size(); ++k) {
+    cells.push_back(
+        {positions[k / orientations.size()], orientations[k % orientations.size()], grid.cells[k]});
+    if (grid.cells[k].quality < grid.cells[lo].quality) lo = k;
+    if (grid.cells[k].quality > grid.cells[hi].quality) hi = k;
+  }
+
+  const fs::path out(args.out);
+  WriteCsv(out / "sweep.csv", cells);
+
+  const std::string units = scenario.units, estimator(ToString(options.estimator));
+  const Grasp& g = scenario.grasp;
+  nlohmann::ordered_json json;
+  json["scenario"] = scenario.path;
+  json["part"] = scenario.part.name;
+  json["units"] = units;
+  json["diameter"] = d;
+  json["grasp"] = {
+      {"center", {g.center.x(), g.center.y()}}, {"angle_deg", g.angle / kDegree}, {"opening", g.opening}};
+  json["along_axis_std"] = scenario.uncertainty.along_axis_std;
+  json["samples_per_cell"] = options.samples;
+  json["seed"] = options.seed;
+  json["sampler"] = std::string(ToString(options.sampler));
+  json["estimator"] = estimator;
+  json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["positions"] = positions;
+  json["orientations_deg"] = orientations;
+  json["cells"] = nlohmann::ordered_json::array();
+  for (const Cell& c : cells) json["cells"].push_back(CellJson(c, d, true));
+  json["min"] = CellJson(cells[lo], d, false);
+  json["max"] = CellJson(cells[hi], d, false);
+  json["samples"] = grid.samples;
+  json["threads"] = grid.threads;
+  json["seconds"] = grid.seconds;
+  json["samples_per_second"] = grid.samples_per_second;
+  {
+    std::ofstream file(out / "sweep.json");
+    file << json.dump(2) << "\n";
+    if (!file) throw InputError("--out: cannot write " + (out / "sweep.json").string());
+  }
+
+  Heatmap map;
+  map.title = scenario.part.name + ": push-grasp quality under pose uncertainty";
+  map.subtitle = Printf(
+      "grasp center (%g, %g) %s, angle %g°, opening %g %s  ·  %lld samples per cell, %s, "
+      "%s sampler, seed %llu, %s accuracy",
+      g.center.x(), g.center.y(), units.c_str(), g.angle / kDegree, g.opening, units.c_str(),
+      static_cast<long long>(options.samples), estimator.c_str(),
+      std::string(ToString(options.sampler)).c_str(), static_cast<unsigned long long>(options.seed),
+      std::string(ToString(simulation.accuracy)).c_str());
+  if (scenario.uncertainty.along_axis_std > 0)
+    map.subtitle += Printf(", along-axis std %g %s", scenario.uncertainty.along_axis_std, units.c_str());
+  map.x_label =
+      Printf("position std across the closing axis [%s]  (second line: in part diameters, d = %.4g %s)",
+             units.c_str(), d, units.c_str());
+  map.y_label = "orientation std [deg]";
+  map.scale_label = "quality (" + estimator + ")";
+  map.columns = static_cast<int>(positions.size());
+  map.rows = static_cast<int>(orientations.size());
+  for (double p : positions) map.x_ticks.push_back(Printf("%.3g\n%.3gd", p, p / d));
+  for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
+  for (const Cell& c : cells) map.values.push_back(c.result.quality);
+  map.annotate = map.columns <= 20 && map.rows <= 30;
+  WriteHeatmapSvg(map, (out / "sweep.svg").string());
+  WriteHeatmapPng(map, (out / "sweep.png").string());
+
+  if (args.quality.json) {
+    std::cout << json.dump() << "\n";
+    return kExitOk;
+  }
+  const auto describe = [&](const char* what, const Cell& c) {
+    std::printf("%s  quality %.3f [%.3f, %.3f] at position_std %.4g %s (%.3g d), orientation_std %.3g deg\n",
+                what, c.result.quality, c.result.ci_low, c.result.ci_high, c.position_std, units.c_str(),
+                c.position_std / d, c.orientation_std_deg);
+  };
+  std::printf(
+      "sweep %s: %zu position stds x %zu orientation stds, %lld samples each (%s, %s sampler, "
+      "seed %llu, %s accuracy)\n",
+      scenario.path.c_str(), positions.size(), orientations.size(), static_cast<long long>(options.samples),
+      estimator.c_str(), std::string(ToString(options.sampler)).c_str(),
+      static_cast<unsigned long long>(options.seed), std::string(ToString(simulation.accuracy)).c_str());
+  describe("max", cells[hi]);
+  describe("min", cells[lo]);
+  std::printf("time  %.3f s for %lld samples on %d threads (%.0f samples/s)\n", grid.seconds,
+              static_cast<long long>(grid.samples), grid.threads, grid.samples_per_second);
+  std::printf("wrote %s, sweep.json, sweep.svg, sweep.png\n", (out / "sweep.csv").string().c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddSweepCommand(CLI::App& app, Action* action) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* command = app.add_subcommand(
+      "sweep", "quality over a grid of position x orientation uncertainties (the paper's Fig. 2)");
+  AddScenarioArgs(command, &args->scenario);
+  command->add_option("--out", args->out, "directory for sweep.csv, sweep.json, sweep.svg and sweep.png")
+      ->type_name("DIR")
+      ->required();
+  CLI::Option* positions =
+      command
+          ->add_option("--positions", args->positions,
+                       "position stds in the config's unit: a list 1,2,5 or a:b:n, n values from a to b "
+                       "(default: 10 from 0.055 d to 1.11 d, d = the part's diameter)")
+          ->type_name("LIST|a:b:n");
+  CLI::Option* orientations =
+      command
+          ->add_option("--orientations-deg", args->orientations,
+                       "orientation stds in degrees: a list or a:b:n (default: 5:60:10)")
+          ->type_name("LIST|a:b:n");
+  AddQualityArgs(command, &args->quality, "samples per cell, >= 1 (default: 100, the paper's)");
+  command->callback([args, action, positions, orientations] {
+    args->positions_given = positions->count() > 0;
+    args->orientations_given = orientations->count() > 0;
+    *action = [args] { return RunSweep(*args); };
+  });
+}
+
+}  // namespace pushgrasp

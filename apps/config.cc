@@ -1,0 +1,531 @@
+// Loads a scenario YAML file into the libraries' plain structs: `--set` overrides, type and range
+// checks, and error messages that name the file, the line and the key. Only this file knows YAML.
+#include "pushgrasp/apps/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include "pushgrasp/evaluator/error.h"
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180;
+
+using Keys = std::vector<std::string>;
+
+// The known keys of each section: unknown keys are errors with a suggestion of the nearest.
+const Keys kTopKeys = {"units",      "part",       "gripper",    "grasp",  "uncertainty",
+                       "evaluation", "simulation", "candidates", "planner"};
+const Keys kPartKeys = {"name", "vertices", "file"};
+const Keys kPartFileKeys = {"name", "vertices"};
+const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction"};
+const Keys kGraspKeys = {"center", "angle_deg", "opening"};
+const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std"};
+const Keys kEvaluationKeys = {"samples", "seed"};
+const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
+                              "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction"};
+const Keys kCandidatesKeys = {"angle_step_deg", "offsets", "clearance", "lateral_margin"};
+const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify", "epsilon",
+                           "delta",  "batch",          "prune_interval", "prune_fraction"};
+
+const Keys* SectionKeys(const std::string& section) {
+  if (section == "part") return &kPartKeys;
+  if (section == "gripper") return &kGripperKeys;
+  if (section == "grasp") return &kGraspKeys;
+  if (section == "uncertainty") return &kUncertaintyKeys;
+  if (section == "evaluation") return &kEvaluationKeys;
+  if (section == "simulation") return &kSimulationKeys;
+  if (section == "candidates") return &kCandidatesKeys;
+  if (section == "planner") return &kPlannerKeys;
+  return nullptr;  // "units" is a leaf
+}
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string UnknownKeyMessage(const std::string& dotted, const std::string& name, const Keys& known) {
+  const auto nearest = std::min_element(known.begin(), known.end(), [&](const auto& a, const auto& b) {
+    return EditDistance(name, a) < EditDistance(name, b);
+  });
+  return "unknown key '" + dotted + "'; did you mean '" + *nearest + "'?";
+}
+
+std::string Join(const std::string& prefix, const std::string& name) {
+  return prefix.empty() ? name : prefix + "." + name;
+}
+
+// How a node looks in a message: its text if it is a scalar, else its kind.
+std::string Describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar:
+      return node.Tag() == "!" ? "the string \"" + node.Scalar() + "\"" : node.Scalar();
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    default: return "nothing";
+  }
+}
+
+std::optional<double> ParseDouble(const YAML::Node& node) {
+  if (!node.IsScalar() || node.Tag() == "!") return std::nullopt;  // quoted: a string, not a number
+  std::string text = node.Scalar();
+  if (!text.empty() && text[0] == '+') text.erase(0, 1);
+  // YAML's spellings of the special values; they parse so that the message can say "finite".
+  for (const char* nan : {".nan", ".NaN", ".NAN"})
+    if (text == nan) return std::numeric_limits<double>::quiet_NaN();
+  for (const char* inf : {".inf", ".Inf", ".INF"}) {
+    if (text == inf) return std::numeric_limits<double>::infinity();
+    if (text == std::string("-") + inf) return -std::numeric_limits<double>::infinity();
+  }
+  double value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+// One key of a map with its value; the key's node gives the line of the entry (a null value's own
+// mark points past it).
+struct Entry {
+  YAML::Node key, value;
+  std::string dotted;  // e.g. "gripper.friction"
+  bool present() const { return value.IsDefined(); }
+};
+
+// Where nodes come from: one file, plus the --set overrides that replaced parts of its tree.
+class Source {
+ public:
+  explicit Source(std::string file) : file_(std::move(file)) {}
+
+  const std::string& file() const { return file_; }
+
+  // Records that `dotted` (and everything under it) now comes from `--set text`.
+  void Override(const std::string& dotted, const std::string& text) {
+    std::erase_if(overrides_, [&](const auto& o) { return Covers(dotted, o.first); });
+    overrides_.emplace_back(dotted, "--set " + text);
+  }
+
+  // "file:line", or "--set KEY=VALUE" if an override put the node there.
+  std::string Where(const YAML::Node& node, const std::string& dotted) const {
+    for (const auto& [key, text] : overrides_)
+      if (Covers(key, dotted)) return text;
+    const int line = node.IsDefined() ? node.Mark().line : -1;
+    return line < 0 ? file_ : file_ + ":" + std::to_string(line + 1);
+  }
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& dotted,
+                         const std::string& what) const {
+    throw InputError(Where(node, dotted) + ": " + dotted + ": " + what);
+  }
+  [[noreturn]] void Fail(const Entry& entry, const std::string& what) const {
+    Fail(entry.key, entry.dotted, what);
+  }
+
+ private:
+  // True if `inner` is `outer` or lies under it ("part.vertices[3]" under "part.vertices").
+  static bool Covers(const std::string& outer, const std::string& inner) {
+    if (inner.compare(0, outer.size(), outer) != 0) return false;
+    return inner.size() == outer.size() || inner[outer.size()] == '.' || inner[outer.size()] == '[';
+  }
+
+  std::string file_;
+  std::vector<std::pair<std::string, std::string>> overrides_;  // (dotted key, "--set K=V")
+};
+
+// Checks that `map` (the section `prefix`, "" for the top level) is a map with only `known` keys,
+// none repeated. A null section (`gripper:` with nothing under it) counts as empty.
+void CheckSection(const Source& source, const YAML::Node& key, const YAML::Node& map,
+                  const std::string& prefix, const Keys& known) {
+  if (map.IsNull()) return;
+  if (!map.IsMap()) {
+    if (prefix.empty())
+      throw InputError(source.Where(map, prefix) + ": expected a map of keys (" + known[0] + ", " +
+                       known[1] + ", ...), got " + Describe(map));
+    source.Fail(key, prefix, "must be a map of keys, got " + Describe(map));
+  }
+  std::set<std::string> seen;
+  for (const auto& item : map) {
+    const std::string name = item.first.IsScalar() ? item.first.Scalar() : "?";
+    const std::string dotted = Join(prefix, name);
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw InputError(source.Where(item.first, dotted) + ": " + UnknownKeyMessage(dotted, name, known));
+    if (!seen.insert(name).second) source.Fail(item.first, dotted, "key given twice");
+  }
+}
+
+Entry Get(const YAML::Node& map, const std::string& prefix, const std::string& name) {
+  Entry entry{YAML::Node(), YAML::Node(YAML::NodeType::Undefined), Join(prefix, name)};
+  if (!map.IsMap()) return entry;
+  for (const auto& item : map) {
+    if (item.first.IsScalar() && item.first.Scalar() == name) {
+      entry.key = item.first;
+      entry.value = item.second;
+      return entry;
+    }
+  }
+  return entry;
+}
+
+enum class Bound { kAny, kNonNegative, kPositive };
+
+double ReadNumber(const Source& source, const YAML::Node& where, const YAML::Node& value,
+                  const std::string& dotted, Bound bound) {
+  const char* valid = bound == Bound::kAny           ? "must be a finite number"
+                      : bound == Bound::kNonNegative ? "must be a finite number >= 0"
+                                                     : "must be a finite number > 0";
+  const std::optional<double> number = ParseDouble(value);
+  const bool ok = number && std::isfinite(*number) &&
+                  (bound != Bound::kNonNegative || *number >= 0) &&
+                  (bound != Bound::kPositive || *number > 0);
+  if (!ok) source.Fail(where, dotted, std::string(valid) + ", got " + Describe(value));
+  return *number;
+}
+
+// Reads an optional number; leaves `*out` (the struct default) alone if the key is absent.
+void ReadNumber(const Source& source, const Entry& entry, Bound bound, double* out) {
+  if (entry.present()) *out = ReadNumber(source, entry.key, entry.value, entry.dotted, bound);
+}
+
+// Reads an optional integer >= `min`.
+template <typename Int>
+void ReadInteger(const Source& source, const Entry& entry, Int min, Int* out) {
+  if (!entry.present()) return;
+  const std::string text =
+      entry.value.IsScalar() && entry.value.Tag() != "!" ? entry.value.Scalar() : "";
+  Int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || value < min)
+    source.Fail(entry, "must be an integer >= " + std::to_string(min) + ", got " + Describe(entry.value));
+  *out = value;
+}
+
+// A point [x, y]. `where` locates the whole point; elements are checked at their own lines.
+Vec2 ReadPoint(const Source& source, const YAML::Node& where, const YAML::Node& value,
+               const std::string& dotted) {
+  if (!value.IsSequence() || value.size() != 2)
+    source.Fail(where, dotted,
+                "must be a list [x, y] of two finite numbers, got " +
+                    (value.IsSequence() ? "a list of " + std::to_string(value.size()) : Describe(value)));
+  Vec2 point;
+  for (int i = 0; i < 2; ++i)
+    point[i] = ReadNumber(source, value[i], value[i], dotted + "[" + std::to_string(i) + "]", Bound::kAny);
+  return point;
+}
+
+std::string ReadString(const Source& source, const Entry& entry) {
+  if (!entry.value.IsScalar()) source.Fail(entry, "must be a string, got " + Describe(entry.value));
+  return entry.value.Scalar();
+}
+
+// Reads a whole file and parses it; malformed YAML is reported at its line. `missing` is the whole
+// message if the file cannot be read.
+YAML::Node ParseFile(const std::string& path, const std::string& missing) {
+  std::ifstream in(path);
+  if (!std::filesystem::is_regular_file(path) || !in) throw InputError(missing);
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return YAML::Load(text.str());
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+}
+
+// The polygon under `vertices` (a list of [x, y] pairs), validated by MakePart.
+Part ReadPart(const Source& source, const Entry& vertices, const std::string& name) {
+  if (!vertices.value.IsSequence())
+    source.Fail(vertices, "must be a list of [x, y] pairs, got " + Describe(vertices.value));
+  Polygon outline;
+  for (std::size_t i = 0; i < vertices.value.size(); ++i) {
+    const YAML::Node vertex = vertices.value[i];
+    outline.push_back(
+        ReadPoint(source, vertex, vertex, vertices.dotted + "[" + std::to_string(i) + "]"));
+  }
+  try {
+    return MakePart(name, std::move(outline));
+  } catch (const InputError& e) {
+    source.Fail(vertices, e.what());  // MakePart knows nothing of files: add where and which key
+  }
+}
+
+// part: {name, vertices} inline, or {file} naming a part file (relative to the scenario file).
+Part ReadPartSection(const Source& source, const YAML::Node& root) {
+  const Entry section = Get(root, "", "part");
+  if (!section.present())
+    throw InputError(source.Where(root, "part") + ": part: missing; give part.vertices or part.file");
+  CheckSection(source, section.key, section.value, "part", kPartKeys);
+  const Entry name = Get(section.value, "part", "name");
+  const Entry vertices = Get(section.value, "part", "vertices");
+  const Entry file = Get(section.value, "part", "file");
+  if (vertices.present() == file.present())
+    source.Fail(section, vertices.present() ? "give either vertices or file, not both"
+                                            : "needs vertices (a list of [x, y] pairs) or file");
+  if (vertices.present())
+    return ReadPart(source, vertices, name.present() ? ReadString(source, name) : "part");
+
+  const std::string relative = ReadString(source, file);
+  const std::filesystem::path base = std::filesystem::path(source.file()).parent_path();
+  const std::string path = (base / relative).lexically_normal().string();
+  const YAML::Node part_root = ParseFile(
+      path, source.Where(file.key, file.dotted) + ": part.file: cannot open file '" + path + "'");
+  const Source part_source(path);
+  CheckSection(part_source, part_root, part_root, "", kPartFileKeys);
+  const Entry part_vertices = Get(part_root, "", "vertices");
+  if (!part_vertices.present())
+    throw InputError(part_source.Where(part_root, "") + ": vertices: missing (a list of [x, y] pairs)");
+  // A name in the scenario wins over the part file's; without either, the file's stem.
+  const Entry part_name = Get(part_root, "", "name");
+  const std::string part_name_text = name.present()        ? ReadString(source, name)
+                                     : part_name.present() ? ReadString(part_source, part_name)
+                                                           : std::filesystem::path(path).stem().string();
+  return ReadPart(part_source, part_vertices, part_name_text);
+}
+
+SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
+  SimulationOptions options;
+  const Entry section = Get(root, "", "simulation");
+  if (!section.present()) return options;
+  CheckSection(source, section.key, section.value, "simulation", kSimulationKeys);
+  const auto get = [&](const std::string& name) { return Get(section.value, "simulation", name); };
+  if (const Entry accuracy = get("accuracy"); accuracy.present()) {
+    const std::string text = accuracy.value.IsScalar() ? accuracy.value.Scalar() : "";
+    bool found = false;
+    for (const Accuracy a : {Accuracy::kDefault, Accuracy::kReference}) {
+      if (text == ToString(a)) {
+        options.accuracy = a;
+        found = true;
+      }
+    }
+    if (!found)
+      source.Fail(accuracy, "must be " + std::string(ToString(Accuracy::kDefault)) + " or " +
+                                std::string(ToString(Accuracy::kReference)) + ", got " +
+                                Describe(accuracy.value));
+  }
+  ReadNumber(source, get("step_scale"), Bound::kAny, &options.step_scale);
+  ReadInteger(source, get("max_steps"), 1, &options.max_steps);
+  ReadNumber(source, get("settle_travel"), Bound::kAny, &options.settle_travel);
+  ReadNumber(source, get("settle_rotation_deg"), Bound::kAny, &options.settle_rotation_deg);
+  ReadNumber(source, get("settle_slide"), Bound::kAny, &options.settle_slide);
+  ReadNumber(source, get("stall_travel"), Bound::kAny, &options.stall_travel);
+  ReadNumber(source, get("stall_fraction"), Bound::kAny, &options.stall_fraction);
+
+  // The ranges belong to the simulator; report its message at the key it names, if given here.
+  if (const std::string error = options.Validate(); !error.empty()) {
+    Entry blamed = section;
+    std::size_t longest = 0;
+    for (const std::string& key : kSimulationKeys) {
+      const Entry entry = get(key);
+      if (entry.present() && key.size() > longest && error.find(key) != std::string::npos) {
+        blamed = entry;
+        longest = key.size();
+      }
+    }
+    source.Fail(blamed, longest == 0 ? error : error + ", got " + Describe(blamed.value));
+  }
+  return options;
+}
+
+// The optional `candidates:` section: settings of the candidate generator.
+CandidateOptions ReadCandidates(const Source& source, const YAML::Node& root) {
+  CandidateOptions options;
+  const Entry section = Get(root, "", "candidates");
+  if (!section.present()) return options;
+  CheckSection(source, section.key, section.value, "candidates", kCandidatesKeys);
+  const auto get = [&](const std::string& name) { return Get(section.value, "candidates", name); };
+  ReadNumber(source, get("angle_step_deg"), Bound::kPositive, &options.angle_step_deg);
+  ReadInteger(source, get("offsets"), 1, &options.offsets);
+  if (const Entry clearance = get("clearance"); clearance.present()) {
+    double value = 0;
+    ReadNumber(source, clearance, Bound::kNonNegative, &value);
+    options.clearance = value;
+  }
+  ReadNumber(source, get("lateral_margin"), Bound::kNonNegative, &options.lateral_margin);
+  // The remaining ranges (e.g. the step's upper bound) belong to the generator.
+  if (const std::string error = options.Validate(); !error.empty()) {
+    const std::string field = error.substr(0, error.find(' '));
+    const Entry blamed = get(field);
+    if (blamed.present()) source.Fail(blamed, error.substr(error.find(' ') + 1));
+    source.Fail(section, error);
+  }
+  return options;
+}
+
+// The optional `planner:` section: settings of `pushgrasp rank` (the seed is evaluation.seed).
+PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
+  PlannerOptions options;
+  const Entry section = Get(root, "", "planner");
+  if (!section.present()) return options;
+  CheckSection(source, section.key, section.value, "planner", kPlannerKeys);
+  const auto get = [&](const std::string& name) { return Get(section.value, "planner", name); };
+  if (const Entry policy = get("policy"); policy.present()) {
+    const auto parsed = PolicyFromString(policy.value.IsScalar() ? policy.value.Scalar() : "");
+    if (!parsed) source.Fail(policy, "must be one of " + PolicyNames() + ", got " + Describe(policy.value));
+    options.policy = *parsed;
+  }
+  ReadInteger(source, get("budget"), std::int64_t{1}, &options.budget);
+  ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
+  if (const Entry certify = get("certify"); certify.present()) {
+    const std::string text = certify.value.IsScalar() ? certify.value.Scalar() : "";
+    if (text != "true" && text != "false") source.Fail(certify, "must be true or false, got " + Describe(certify.value));
+    options.certify = text == "true";
+  }
+  ReadNumber(source, get("epsilon"), Bound::kNonNegative, &options.epsilon);
+  ReadNumber(source, get("delta"), Bound::kPositive, &options.delta);
+  ReadInteger(source, get("batch"), 1, &options.batch);
+  ReadInteger(source, get("prune_interval"), std::int64_t{1}, &options.prune_interval);
+  ReadNumber(source, get("prune_fraction"), Bound::kPositive, &options.prune_fraction);
+  // The remaining ranges (delta < 1, prune_fraction < 1) belong to the planner.
+  if (const std::string error = options.Validate(); !error.empty()) {
+    const std::string field = error.substr(0, error.find(' '));
+    const Entry blamed = get(field);
+    if (blamed.present()) source.Fail(blamed, error.substr(error.find(' ') + 1));
+    source.Fail(section, error);
+  }
+  return options;
+}
+
+// Applies one "dotted.key=value" override to the tree, checking the key against the known keys.
+void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw InputError("--set " + text +
+                     ": expected KEY=VALUE with a dotted key, e.g. --set gripper.friction=0.3");
+  const std::string key = text.substr(0, equals);
+  const std::string value_text = text.substr(equals + 1);
+
+  const std::size_t dot = key.find('.');
+  const std::string section = key.substr(0, dot);
+  const std::string field = dot == std::string::npos ? "" : key.substr(dot + 1);
+  const auto fail = [&](const std::string& what) { throw InputError("--set " + text + ": " + what); };
+  if (std::find(kTopKeys.begin(), kTopKeys.end(), section) == kTopKeys.end())
+    fail(UnknownKeyMessage(key, section, kTopKeys));
+  const Keys* fields = SectionKeys(section);
+  if (dot != std::string::npos) {
+    if (fields == nullptr) fail("unknown key '" + key + "'; '" + section + "' has no sub-keys");
+    if (std::find(fields->begin(), fields->end(), field) == fields->end())
+      fail(UnknownKeyMessage(key, field, *fields));
+  }
+
+  YAML::Node value;
+  try {
+    value = YAML::Load(value_text);
+  } catch (const YAML::ParserException& e) {
+    fail("malformed YAML value: " + e.msg);
+  }
+
+  if (field.empty()) {
+    root[section] = value;
+  } else {
+    const Entry existing = Get(root, "", section);
+    if (!existing.present() || existing.value.IsNull()) root[section] = YAML::Node(YAML::NodeType::Map);
+    // The file's own section must be a map before a key can go into it.
+    CheckSection(source, existing.key, root[section], section, *fields);
+    YAML::Node map = root[section];
+    map[field] = value;
+    // The part comes from either vertices or a file: setting one drops the other.
+    if (section == "part" && field == "vertices") map.remove(std::string("file"));
+    if (section == "part" && field == "file") {
+      map.remove(std::string("vertices"));
+      map.remove(std::string("name"));
+    }
+  }
+  source.Override(key, text);
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Source source(path);
+  YAML::Node root = ParseFile(path, path + ": cannot open file");
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: part will be missing
+  CheckSection(source, root, root, "", kTopKeys);
+  for (const std::string& text : overrides) ApplyOverride(root, text, source);
+
+  Scenario scenario;
+  scenario.path = path;
+  const auto section = [&](const std::string& name) {
+    const Entry entry = Get(root, "", name);
+    if (entry.present()) CheckSection(source, entry.key, entry.value, name, *SectionKeys(name));
+    return entry;
+  };
+  const auto get = [&](const Entry& s, const char* name) { return Get(s.value, s.dotted, name); };
+
+  if (const Entry units = Get(root, "", "units"); units.present()) {
+    scenario.units = ReadString(source, units);
+    if (scenario.units != "mm" && scenario.units != "m")
+      source.Fail(units, "must be mm or m, got " + Describe(units.value));
+  }
+
+  scenario.part = ReadPartSection(source, root);
+
+  const Entry gripper = section("gripper");
+  Gripper& g = scenario.gripper;
+  ReadNumber(source, get(gripper, "jaw_length"), Bound::kPositive, &g.jaw_length);
+  ReadNumber(source, get(gripper, "jaw_thickness"), Bound::kPositive, &g.jaw_thickness);
+  ReadNumber(source, get(gripper, "max_opening"), Bound::kPositive, &g.max_opening);
+  ReadNumber(source, get(gripper, "friction"), Bound::kNonNegative, &g.friction);
+
+  const Entry grasp = section("grasp");
+  if (!grasp.present())
+    throw InputError(source.Where(root, "grasp") +
+                     ": grasp: missing; add a grasp section (center, angle_deg, opening)");
+  Grasp& grasp_out = scenario.grasp;
+  grasp_out.center = scenario.part.centroid;  // default: grasp across the centroid
+  if (const Entry center = get(grasp, "center"); center.present())
+    grasp_out.center = ReadPoint(source, center.key, center.value, center.dotted);
+  double angle_deg = 0;
+  ReadNumber(source, get(grasp, "angle_deg"), Bound::kAny, &angle_deg);
+  grasp_out.angle = angle_deg * kDegree;
+  grasp_out.opening = g.max_opening;  // default: fully open
+  if (const Entry opening = get(grasp, "opening"); opening.present()) {
+    const std::optional<double> number = ParseDouble(opening.value);
+    if (!number || !std::isfinite(*number) || *number <= 0 || *number > g.max_opening) {
+      std::ostringstream valid;
+      valid << "must be a finite number > 0 and <= gripper.max_opening (" << g.max_opening << "), got "
+            << Describe(opening.value);
+      source.Fail(opening, valid.str());
+    }
+    grasp_out.opening = *number;
+  }
+
+  const Entry uncertainty = section("uncertainty");
+  Uncertainty& u = scenario.uncertainty;
+  ReadNumber(source, get(uncertainty, "position_std"), Bound::kNonNegative, &u.position_std);
+  double orientation_std_deg = u.orientation_std / kDegree;
+  ReadNumber(source, get(uncertainty, "orientation_std_deg"), Bound::kNonNegative, &orientation_std_deg);
+  u.orientation_std = orientation_std_deg * kDegree;
+  ReadNumber(source, get(uncertainty, "along_axis_std"), Bound::kNonNegative, &u.along_axis_std);
+
+  const Entry evaluation = section("evaluation");
+  ReadInteger(source, get(evaluation, "samples"), 1, &scenario.evaluation.samples);
+  ReadInteger(source, get(evaluation, "seed"), std::uint64_t{0}, &scenario.evaluation.seed);
+
+  scenario.simulation = ReadSimulation(source, root);
+  scenario.candidates = ReadCandidates(source, root);
+  scenario.planner = ReadPlanner(source, root);
+  return scenario;
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,43 @@
+// The YAML scenario file: loading, `--set` overrides and validation. Only this layer knows YAML.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/planner/bandit.h"
+
+namespace pushgrasp {
+
+struct EvaluationSettings {
+  int samples = 100;       // Monte Carlo samples per grasp
+  std::uint64_t seed = 1;  // seed of the pose-error streams
+};
+
+// Everything a scenario file says, converted to the libraries' plain structs: lengths stay in the
+// file's unit, angles become radians.
+struct Scenario {
+  std::string path;         // the file it came from
+  std::string units = "mm";  // "mm" or "m"
+  Part part;
+  Gripper gripper;
+  Grasp grasp;
+  Uncertainty uncertainty;
+  EvaluationSettings evaluation;
+  SimulationOptions simulation;  // optional `simulation:` section
+  CandidateOptions candidates;   // optional `candidates:` section (pushgrasp candidates)
+  PlannerOptions planner;        // optional `planner:` section (pushgrasp rank)
+};
+
+// Loads `path`, applies `overrides` ("dotted.key=value", in order, each validated exactly like the
+// file), and validates the result. Throws InputError whose message names the file, the line and the
+// key, and what would be valid. Omitted keys take the structs' defaults, except that grasp.center
+// defaults to the part's centroid and grasp.opening to gripper.max_opening; `part` and `grasp` are
+// required. configs/README.md documents every key.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace pushgrasp

@@ -1,0 +1,164 @@
+// Sample efficiency of the bandit policies on a scenario's candidate set (issue 5): how many samples
+// each policy needs until its recommendation is within `tolerance` of the best candidate's true quality
+// and stays there. Not a timing benchmark, so a plain program rather than Google Benchmark.
+//
+// The true qualities come from one large uniform run: every candidate with the same `samples_per_arm`
+// pose errors (stream seed 1000), which is also an outcome table. Each benchmark seed then runs the
+// planner's own Rank() on arms that replay that table with the pose errors in a seed-specific random
+// order — pull j of every arm is table column perm_s(j) (common random numbers kept) — so a run costs
+// milliseconds instead of a fresh simulation. Arms pulled more than samples_per_arm times wrap around.
+// Writes one CSV row per (policy, seed) and the true qualities; bench/rank_bench.py summarises.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/apps/config.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/simulator_arms.h"
+
+namespace pushgrasp {
+namespace {
+
+struct Settings {
+  std::string config, name = "default", true_out, cache, out;
+  std::vector<std::string> sets;
+  int samples_per_arm = 2000, seeds = 20;
+  std::int64_t budget = 100000;
+  double tolerance = 0.02, epsilon = 0.02, delta = 0.1;
+};
+
+// Replays the outcome table; pull j of arm k is column perm[j mod N] of row k.
+class TableArms : public Arms {
+ public:
+  TableArms(const std::vector<std::uint8_t>& table, int arms, int columns, std::uint64_t seed)
+      : table_(table), arms_(arms), columns_(columns), perm_(columns) {
+    std::iota(perm_.begin(), perm_.end(), 0);
+    std::mt19937_64 random(seed);
+    std::shuffle(perm_.begin(), perm_.end(), random);
+  }
+  int size() const override { return arms_; }
+  bool Pull(int arm, std::int64_t pull) const override {
+    return table_[static_cast<std::size_t>(arm) * columns_ + perm_[pull % columns_]] != 0;
+  }
+
+ private:
+  const std::vector<std::uint8_t>& table_;
+  int arms_, columns_;
+  std::vector<int> perm_;
+};
+
+int Main(int argc, char** argv) {
+  Settings s;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i], value = argv[i + 1];
+    if (key == "--config") s.config = value;
+    else if (key == "--set") s.sets.push_back(value);
+    else if (key == "--name") s.name = value;
+    else if (key == "--true-out") s.true_out = value;
+    else if (key == "--cache") s.cache = value;
+    else if (key == "--out") s.out = value;
+    else if (key == "--samples-per-arm") s.samples_per_arm = std::stoi(value);
+    else if (key == "--seeds") s.seeds = std::stoi(value);
+    else if (key == "--budget") s.budget = std::stoll(value);
+    else if (key == "--delta") s.delta = std::stod(value);
+    else {
+      std::cerr << "rank_benchmark: unknown option " << key << "\n";
+      return 2;
+    }
+  }
+  if (s.config.empty() || s.out.empty() || s.true_out.empty() || s.cache.empty()) {
+    std::cerr << "usage: rank_benchmark --config FILE [--set K=V]... --name NAME --true-out FILE.csv "
+                 "--cache FILE.bin --out FILE.csv [--samples-per-arm N] [--seeds S] [--budget B] [--delta D]\n";
+    return 2;
+  }
+  const Scenario scenario = LoadScenario(s.config, s.sets);
+  const std::vector<Candidate> candidates =
+      GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+  const int arms = static_cast<int>(candidates.size()), columns = s.samples_per_arm;
+
+  // The outcome table: cached, as it is the expensive part (arms × columns push-grasps).
+  std::vector<std::uint8_t> table(static_cast<std::size_t>(arms) * columns);
+  std::ifstream cached(s.cache, std::ios::binary);
+  int cached_arms = 0, cached_columns = 0;
+  if (cached && cached.read(reinterpret_cast<char*>(&cached_arms), sizeof cached_arms) &&
+      cached.read(reinterpret_cast<char*>(&cached_columns), sizeof cached_columns) && cached_arms == arms &&
+      cached_columns == columns && cached.read(reinterpret_cast<char*>(table.data()), table.size())) {
+    std::cerr << s.name << ": outcome table from " << s.cache << "\n";
+  } else {
+    std::cerr << s.name << ": simulating " << arms << " x " << columns << " push-grasps...\n";
+    std::vector<Grasp> grasps;
+    for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
+    const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+    const SimulatorArms simulated(scene, grasps, scenario.uncertainty, Sampler::kRandom, 1000);
+    tbb::parallel_for(std::size_t{0}, table.size(), [&](std::size_t i) {
+      table[i] = simulated.Pull(static_cast<int>(i / columns), static_cast<std::int64_t>(i % columns)) ? 1 : 0;
+    });
+    std::ofstream out(s.cache, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(&arms), sizeof arms);
+    out.write(reinterpret_cast<const char*>(&columns), sizeof columns);
+    out.write(reinterpret_cast<const char*>(table.data()), table.size());
+  }
+
+  std::vector<double> quality(arms);
+  {
+    std::ofstream out(s.true_out);
+    out << "# true qualities: " << columns << " samples per candidate, uniform, pose-error seed 1000; "
+        << s.config;
+    for (const std::string& set : s.sets) out << " --set " << set;
+    out << "\nid,angle_deg,center_x,center_y,opening,samples,successes,quality\n";
+    for (int k = 0; k < arms; ++k) {
+      const int successes = std::accumulate(table.begin() + static_cast<std::ptrdiff_t>(k) * columns,
+                                            table.begin() + static_cast<std::ptrdiff_t>(k + 1) * columns, 0);
+      quality[k] = static_cast<double>(successes) / columns;
+      const Candidate& c = candidates[k];
+      out << c.id << "," << c.angle_deg << "," << c.center.x() << "," << c.center.y() << "," << c.opening << ","
+          << columns << "," << successes << "," << quality[k] << "\n";
+    }
+  }
+  const double best = *std::max_element(quality.begin(), quality.end());
+
+  std::ofstream out(s.out);
+  out << "scenario,policy,seed,budget,samples_needed,converged,stop_reason,samples,recommended,"
+         "recommended_quality,best_quality,certified,wrong\n";
+  for (Policy policy : {Policy::kUniform, Policy::kPruning, Policy::kUcb1, Policy::kBayesUcb, Policy::kThompson,
+                        Policy::kLucb}) {
+    for (int seed = 1; seed <= s.seeds; ++seed) {
+      PlannerOptions options;  // the defaults, as `pushgrasp rank` uses them
+      options.policy = policy;
+      options.budget = s.budget;
+      options.seed = static_cast<std::uint64_t>(seed);
+      options.threads = 2;
+      options.epsilon = s.epsilon;
+      options.delta = s.delta;
+      std::int64_t needed = -1;  // the samples at the first batch of the final good stretch
+      options.trace = [&](const BatchRecord& r) {
+        const bool good = quality[r.recommended] >= best - s.tolerance;
+        if (!good) needed = -1;
+        else if (needed < 0) needed = r.samples;
+      };
+      const TableArms table_arms(table, arms, columns, static_cast<std::uint64_t>(seed) * 7919);
+      const RankSummary summary = Rank(table_arms, options);
+      const double q = quality[summary.recommended];
+      const bool wrong = summary.stop_reason == StopReason::kCertified && q < best - s.epsilon;
+      out << s.name << "," << ToString(policy) << "," << seed << "," << s.budget << "," << needed << ","
+          << (needed >= 0 ? 1 : 0) << "," << ToString(summary.stop_reason) << "," << summary.samples << ","
+          << candidates[summary.recommended].id << "," << q << "," << best << "," << (summary.certified ? 1 : 0)
+          << "," << (wrong ? 1 : 0) << "\n";
+    }
+    std::cerr << s.name << ": " << ToString(policy) << " done\n";
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace pushgrasp
+
+int main(int argc, char** argv) { return pushgrasp::Main(argc, argv); }

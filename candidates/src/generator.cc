@@ -1,0 +1,214 @@
+// Candidate generation: the angle rules, the lateral offsets, the filters and the id order
+// (generator.h describes them).
+#include "pushgrasp/candidates/generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <tuple>
+
+#include "pushgrasp/candidates/symmetry.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/pregrasp.h"
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDegree = kPi / 180;
+constexpr double kMinStepDeg = 0.01;  // at most 36,000 grid angles
+constexpr int kMaxOffsets = 10000;
+
+// Into [0, 360).
+double NormalizeDeg(double deg) {
+  double a = std::fmod(deg, 360.0);
+  if (a < 0) a += 360;
+  return a >= 360 ? a - 360 : a;
+}
+
+// Rounds a computed angle to 1e-9° so that axis-aligned edges give exact multiples of 90°.
+double RoundDeg(double deg) { return NormalizeDeg(std::round(deg * 1e9) / 1e9); }
+
+// |a − b| on the circle [deg].
+double AngleDistanceDeg(double a, double b) {
+  const double d = std::abs(NormalizeDeg(a - b));
+  return std::min(d, 360 - d);
+}
+
+// Sorted, each angle once (within `tolerance_deg`, across 0° too).
+std::vector<double> UniqueAngles(std::vector<double> angles, double tolerance_deg) {
+  std::sort(angles.begin(), angles.end());
+  std::vector<double> unique;
+  for (double a : angles)
+    if (unique.empty() || AngleDistanceDeg(a, unique.back()) > tolerance_deg) unique.push_back(a);
+  if (unique.size() > 1 && AngleDistanceDeg(unique.front(), unique.back()) <= tolerance_deg) unique.pop_back();
+  return unique;
+}
+
+// Outward normal angles of the hull's edges [rad].
+std::vector<double> HullNormals(const Polygon& hull) {
+  std::vector<double> normals;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 e = hull[(i + 1) % hull.size()] - hull[i];
+    normals.push_back(std::atan2(-e.x(), e.y()));  // (e.y, −e.x) points out of a counter-clockwise hull
+  }
+  return normals;
+}
+
+constexpr double kAngleDedupDeg = 1e-7;  // one rule's angles closer than this are one angle
+
+// One proposed grasp with what the ordering needs.
+struct Proposal {
+  Candidate candidate;
+  double lateral = 0;  // s: offset of the center from the centroid along v
+};
+
+}  // namespace
+
+std::string CandidateOptions::Validate() const {
+  const auto finite_at_least = [](double v, double lo) { return std::isfinite(v) && v >= lo; };
+  std::ostringstream out;
+  if (!std::isfinite(angle_step_deg) || angle_step_deg < kMinStepDeg || angle_step_deg > 360)
+    out << "angle_step_deg must be a finite number in [" << kMinStepDeg << ", 360], got " << angle_step_deg;
+  else if (offsets < 1 || offsets > kMaxOffsets)
+    out << "offsets must be an integer in [1, " << kMaxOffsets << "], got " << offsets;
+  else if (clearance && !finite_at_least(*clearance, 0))
+    out << "clearance must be a finite number >= 0, got " << *clearance;
+  else if (!finite_at_least(clearance_diameters, 0))
+    out << "clearance_diameters must be a finite number >= 0, got " << clearance_diameters;
+  else if (!finite_at_least(lateral_margin, 0))
+    out << "lateral_margin must be a finite number >= 0, got " << lateral_margin;
+  else if (!finite_at_least(angle_tolerance_deg, 0))
+    out << "angle_tolerance_deg must be a finite number >= 0, got " << angle_tolerance_deg;
+  else if (!finite_at_least(position_tolerance, 0))
+    out << "position_tolerance must be a finite number >= 0, got " << position_tolerance;
+  else if (!finite_at_least(symmetry_tolerance, 0))
+    out << "symmetry_tolerance must be a finite number >= 0, got " << symmetry_tolerance;
+  return out.str();
+}
+
+double CandidateOptions::ClearanceFor(const Part& part) const {
+  return clearance ? *clearance : clearance_diameters * part.diameter;
+}
+
+std::string_view ToString(FilterReason reason) {
+  switch (reason) {
+    case FilterReason::kTooWide: return "too_wide";
+    case FilterReason::kJawLandsOnPart: return "jaw_lands_on_part";
+    case FilterReason::kMissed: return "missed";
+    case FilterReason::kDuplicate: return "duplicate";
+  }
+  return "unknown";
+}
+
+std::vector<double> GridAnglesDeg(double step_deg) {
+  std::vector<double> angles;
+  // i·step rather than a running sum: exact multiples, no drift.
+  for (int i = 0; i * step_deg < 360 - 1e-9; ++i) angles.push_back(i * step_deg);
+  return angles;
+}
+
+std::vector<double> HullEdgeAnglesDeg(const Part& part) {
+  std::vector<double> angles;
+  for (double normal : HullNormals(part.hull)) angles.push_back(RoundDeg((normal + kPi) / kDegree));
+  return UniqueAngles(angles, kAngleDedupDeg);
+}
+
+std::vector<double> DiameterMinAnglesDeg(const Part& part) {
+  // The width is concave between the hull's edge normals, so its local minima lie at those normals.
+  const auto width = [&](double psi) { return Width(part.hull, Direction(psi)); };
+  constexpr double kProbe = 1e-6;  // [rad]
+  std::vector<double> angles;
+  for (double normal : HullNormals(part.hull)) {
+    const double w = width(normal);
+    if (width(normal - kProbe) > w && width(normal + kProbe) > w) {
+      angles.push_back(RoundDeg(normal / kDegree));
+      angles.push_back(RoundDeg(normal / kDegree + 180));
+    }
+  }
+  return UniqueAngles(angles, kAngleDedupDeg);
+}
+
+std::optional<FilterReason> ScreenGrasp(const Part& part, const Gripper& gripper, const Grasp& grasp) {
+  if (Width(part.hull, Direction(grasp.angle)) > gripper.max_opening) return FilterReason::kTooWide;
+  switch (PreGraspOutcome(part, gripper, grasp).value_or(Outcome::kForceClosure)) {
+    case Outcome::kJawLandsOnPart: return FilterReason::kJawLandsOnPart;
+    case Outcome::kMissed: return FilterReason::kMissed;
+    default: return std::nullopt;
+  }
+}
+
+CandidateSet GenerateCandidates(const Part& part, const Gripper& gripper, const CandidateOptions& options) {
+  if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
+  CandidateSet set;
+  set.clearance = options.ClearanceFor(part);
+  const double position_tolerance = options.position_tolerance * part.diameter;
+  const std::vector<Symmetry> symmetries =
+      options.dedup_symmetry ? FindSymmetries(part.outline, part.centroid, options.symmetry_tolerance * part.diameter)
+                             : std::vector<Symmetry>{Symmetry{}};
+  set.symmetries = static_cast<int>(symmetries.size());
+
+  // Does `g` repeat a kept grasp, directly or through a symmetry of the part?
+  std::vector<Proposal> kept;
+  const auto is_duplicate = [&](const Grasp& g) {
+    for (const Symmetry& symmetry : symmetries) {
+      const Grasp mapped = symmetry.ApplyToGrasp(g, part.centroid);
+      for (const Proposal& k : kept) {
+        const Grasp other = k.candidate.ToGrasp();
+        if (AngleDistanceDeg(mapped.angle / kDegree, other.angle / kDegree) <= options.angle_tolerance_deg &&
+            (mapped.center - other.center).norm() <= position_tolerance &&
+            std::abs(mapped.opening - other.opening) <= position_tolerance)
+          return true;
+      }
+    }
+    return false;
+  };
+
+  const std::pair<CandidateSource, std::vector<double>> rules[] = {
+      {CandidateSource::kHullEdge, HullEdgeAnglesDeg(part)},
+      {CandidateSource::kDiameterMin, DiameterMinAnglesDeg(part)},
+      {CandidateSource::kGrid, GridAnglesDeg(options.angle_step_deg)},
+  };
+  for (const auto& [source, angles] : rules) {
+    for (double angle_deg : angles) {
+      const double angle = angle_deg * kDegree;
+      const Vec2 u = Direction(angle), v(-u.y(), u.x());
+      const double width = Width(part.hull, u);
+      // Extent along u and v, relative to the centroid.
+      const double mid_u = 0.5 * (Support(part.hull, u) - Support(part.hull, -u)) - part.centroid.dot(u);
+      const double lo = -Support(part.hull, -v) - part.centroid.dot(v) - options.lateral_margin;
+      const double hi = Support(part.hull, v) - part.centroid.dot(v) + options.lateral_margin;
+      for (int k = 0; k < options.offsets; ++k) {
+        ++set.generated;
+        Proposal p;
+        p.lateral = options.offsets == 1 ? 0.0 : lo + (hi - lo) * k / (options.offsets - 1);
+        p.candidate.center = part.centroid + mid_u * u + p.lateral * v;
+        p.candidate.angle_deg = angle_deg;
+        p.candidate.opening = std::min(gripper.max_opening, width + set.clearance);
+        p.candidate.source = source;
+        const Grasp grasp = p.candidate.ToGrasp();
+        std::optional<FilterReason> reason = ScreenGrasp(part, gripper, grasp);
+        if (!reason && is_duplicate(grasp)) reason = FilterReason::kDuplicate;
+        if (reason)
+          ++set.filtered[static_cast<int>(*reason)];
+        else
+          kept.push_back(p);
+      }
+    }
+  }
+
+  std::stable_sort(kept.begin(), kept.end(), [](const Proposal& a, const Proposal& b) {
+    return std::tie(a.candidate.angle_deg, a.lateral) < std::tie(b.candidate.angle_deg, b.lateral);
+  });
+  const std::size_t digits = std::max<std::size_t>(3, std::to_string(kept.empty() ? 0 : kept.size() - 1).size());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const std::string number = std::to_string(i);
+    std::string& id = kept[i].candidate.id;
+    id.assign(1, 'c').append(digits - number.size(), '0').append(number);
+    set.candidates.push_back(kept[i].candidate);
+  }
+  return set;
+}
+
+}  // namespace pushgrasp

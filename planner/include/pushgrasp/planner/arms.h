@@ -1,0 +1,34 @@
+// The bandit's view of the candidates: an arm is "pull j of arm k -> 0 or 1", nothing more, so that
+// policies can be tested on synthetic arms with known means and run unchanged on the simulator.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace pushgrasp {
+
+// A set of arms. Pull(k, j) must be thread-safe and a function of (k, j) only: the planner calls it
+// from worker threads in any order, and relies on that for results independent of the thread count.
+class Arms {
+ public:
+  virtual ~Arms() = default;
+  virtual int size() const = 0;
+  // The reward of pull j (0-based, the arm's own count) of arm k: true for a success.
+  virtual bool Pull(int arm, std::int64_t pull) const = 0;
+};
+
+// Synthetic Bernoulli arms with known success probabilities. Pull j of arm k succeeds iff
+// u(seed, k, j) < means[k] with u a counter-based uniform: deterministic, independent across arms.
+class BernoulliArms : public Arms {
+ public:
+  BernoulliArms(std::vector<double> means, std::uint64_t seed) : means_(std::move(means)), seed_(seed) {}
+  int size() const override { return static_cast<int>(means_.size()); }
+  bool Pull(int arm, std::int64_t pull) const override;
+  const std::vector<double>& means() const { return means_; }
+
+ private:
+  std::vector<double> means_;
+  std::uint64_t seed_;
+};
+
+}  // namespace pushgrasp

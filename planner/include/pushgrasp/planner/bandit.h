@@ -1,0 +1,118 @@
+// Ranking candidates as a multi-armed bandit: the policies that choose which arm gets the next pulls,
+// the stopping rules (budget, wall clock, (ε, δ) certificate), and the summary of a run.
+//
+// A run proceeds in batches of `batch` pulls. The policy picks a whole batch from the statistics at
+// its start (pending pulls count as taken, so a batch spreads over the contenders); the pulls run in
+// parallel and their rewards are applied in batch order. Neither the batch nor the order depends on
+// the thread count, so a seed gives identical results for any `threads`.
+//
+// Recommendation: the arm with the highest posterior mean (Beta(1 + s, 1 + f)); ties go to the arm
+// with more pulls, then to the lower index. Under pruning only surviving arms are recommended. When
+// the certificate ends a run, the recommended arm is the certified one.
+//
+// Certificate: with β(n) = log(K·π²·n²/(3δ)) and KL bounds L_k, U_k at level β(n_k) (posterior.h),
+// every bound holds for every arm at every pull count with probability >= 1 − δ (a union bound over
+// arms and counts). The run is certified when L_h > U_l − ε for the recommended arm h and the other
+// arm l with the highest U: then μ_h >= μ_k − ε for all k with probability >= 1 − δ, whatever the
+// policy that chose the pulls.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pushgrasp/planner/arms.h"
+
+namespace pushgrasp {
+
+enum class Policy {
+  kUniform,   // "uniform": round robin over all arms
+  kPruning,   // "pruning": round robin over the survivors; every prune_interval pulls drop the worst
+              // prune_fraction of them (iterative pruning)
+  kUcb1,      // "ucb1": empirical mean + sqrt(2 ln t / n)
+  kBayesUcb,  // "bayes_ucb": the 1 − 1/t quantile of the Beta posterior
+  kThompson,  // "thompson": each pull goes to the argmax of one posterior draw per arm
+  kLucb,      // "lucb": KL-LUCB best-arm identification; pulls the leader and its strongest rival,
+              // stops when certified
+};
+std::string_view ToString(Policy policy);
+std::optional<Policy> PolicyFromString(std::string_view name);
+std::string PolicyNames();  // "uniform, pruning, ucb1, bayes_ucb, thompson, lucb"
+// Whether the policy needs every arm pulled once (so a budget below the number of arms is an error).
+bool NeedsPullPerArm(Policy policy);
+
+enum class StopReason {
+  kNotRun,      // "not_run": Rank has not been called
+  kBudget,      // "budget": `budget` pulls spent
+  kTimeLimit,   // "time_limit": `time_limit` seconds passed
+  kCertified,   // "certified": the (ε, δ) certificate holds
+  kSingleArm,   // "single_arm": pruning left one arm, nothing more to decide
+};
+std::string_view ToString(StopReason reason);
+
+// One line of the trace: the state after a batch.
+struct BatchRecord {
+  std::int64_t batch = 0;    // 1-based
+  std::int64_t samples = 0;  // pulls so far
+  int recommended = 0;       // arm index
+  double recommended_mean = 0;  // its posterior mean
+};
+
+struct PlannerOptions {
+  Policy policy = Policy::kThompson;
+  std::int64_t budget = 20000;  // most pulls in all, >= 1 (>= the number of arms if NeedsPullPerArm)
+  double time_limit = 0;        // wall-clock limit [s], >= 0; 0 = none. Checked between batches
+  bool certify = false;         // also stop on the (ε, δ) certificate (always on for lucb)
+  double epsilon = 0.02;        // certificate: within this of the best, >= 0
+  double delta = 0.05;          // certificate: wrong with probability at most this, in (0, 1)
+  int batch = 16;               // pulls per batch, >= 1; fixes the results (never derived from threads)
+  std::int64_t prune_interval = 1000;  // pruning: drop arms every this many pulls, >= 1
+  double prune_fraction = 0.3;  // pruning: the fraction of survivors dropped, in (0, 1); at least one
+  std::uint64_t seed = 1;       // seed of the policy's own randomness (thompson)
+  int threads = 0;              // worker threads, >= 0; 0 = all the hardware offers
+  // Optional: called after every batch, from the calling thread.
+  std::function<void(const BatchRecord&)> trace;
+  // Optional: (pulls so far, budget), after every batch, from the calling thread.
+  std::function<void(std::int64_t, std::int64_t)> progress;
+
+  // Empty if valid, else a message that starts with the field's name and gives the valid range.
+  // `arms` > 0 also checks the budget against the number of arms.
+  std::string Validate(int arms = 0) const;
+};
+
+struct ArmSummary {
+  int arm = 0;                // index into the arms
+  std::int64_t pulls = 0;
+  std::int64_t successes = 0;
+  double mean = 0;            // posterior mean (1 + s) / (2 + n)
+  double ci_low = 0, ci_high = 1;  // equal-tailed 95% interval of the Beta posterior
+  std::int64_t pruned_at = -1;     // pulls in all when pruning dropped it; -1 while it survives
+};
+
+// Starts "not run": StopReason::kNotRun and no arms.
+struct RankSummary {
+  Policy policy = Policy::kThompson;
+  StopReason stop_reason = StopReason::kNotRun;
+  std::vector<ArmSummary> ranking;  // best first: survivors, then by mean, pulls, index
+  int recommended = -1;             // arm index, ranking[0].arm
+  bool certified = false;           // the certificate held at the end (checked even if not a stop rule)
+  std::int64_t samples = 0;         // pulls in all
+  std::int64_t batches = 0;
+  int threads = 0;
+  double seconds = 0;               // wall time
+
+  std::string BriefReport() const;  // one line
+  std::string FullReport(int top = 10) const;  // the stop, then the top arms as a table
+};
+
+// Ranks `arms`. Throws InputError if the options are invalid for them.
+RankSummary Rank(const Arms& arms, const PlannerOptions& options);
+
+// Whether the certificate holds for these counts (the rule above), with h = `leader`.
+bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,
+               double epsilon, double delta);
+
+}  // namespace pushgrasp

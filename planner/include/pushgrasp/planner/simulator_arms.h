@@ -1,0 +1,32 @@
+// Arms backed by the quasi-static simulator: arm k is candidate grasp k, pull j runs the push-grasp
+// with pose error j of one (seed, stream) — the same error j for every arm (common random numbers,
+// DESIGN.md) — and rewards force closure.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "pushgrasp/evaluator/sampling.h"
+#include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/planner/arms.h"
+
+namespace pushgrasp {
+
+// Pull(k, j) equals sample j of EvaluateQuality(scene, grasps[k], uncertainty, {seed, stream, sampler})
+// being a success. Keeps one Simulator and one PoseSampler per worker thread. `scene` must outlive it.
+class SimulatorArms : public Arms {
+ public:
+  SimulatorArms(const Scene& scene, std::vector<Grasp> grasps, const Uncertainty& uncertainty,
+                Sampler sampler, std::uint64_t seed, std::uint64_t stream = kEvaluationStream);
+  ~SimulatorArms() override;
+  int size() const override;
+  bool Pull(int arm, std::int64_t pull) const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pushgrasp

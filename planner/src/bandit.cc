@@ -1,0 +1,261 @@
+// The bandit run: validation, the batch loop with its stopping rules, pruning, and the summary.
+#include "pushgrasp/planner/bandit.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "policies.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/planner/posterior.h"
+
+namespace pushgrasp {
+
+namespace {
+
+constexpr std::array<std::pair<Policy, std::string_view>, 6> kPolicyNames = {{{Policy::kUniform, "uniform"},
+                                                                               {Policy::kPruning, "pruning"},
+                                                                               {Policy::kUcb1, "ucb1"},
+                                                                               {Policy::kBayesUcb, "bayes_ucb"},
+                                                                               {Policy::kThompson, "thompson"},
+                                                                               {Policy::kLucb, "lucb"}}};
+
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+// The recommendation rule of bandit.h, over the active arms.
+int Recommend(const BanditState& s) {
+  int best = -1;
+  double best_mean = -1;
+  for (int k = 0; k < s.size(); ++k) {
+    if (!s.active[k]) continue;
+    const double mean = s.PosteriorMean(k);
+    if (best < 0 || mean > best_mean || (mean == best_mean && s.pulls[k] > s.pulls[best])) best = k, best_mean = mean;
+  }
+  return best;
+}
+
+// Drops the worst prune_fraction of the active arms (at least one, never the last): lowest posterior
+// mean first; among equal means fewer pulls, then the higher index.
+void Prune(BanditState& s, double fraction, std::vector<std::int64_t>& pruned_at) {
+  std::vector<int> alive;
+  for (int k = 0; k < s.size(); ++k)
+    if (s.active[k]) alive.push_back(k);
+  const int count = static_cast<int>(alive.size());
+  const int drop = std::min(count - 1, std::max(1, static_cast<int>(std::floor(fraction * count))));
+  std::sort(alive.begin(), alive.end(), [&](int a, int b) {
+    const double ma = s.PosteriorMean(a), mb = s.PosteriorMean(b);
+    if (ma != mb) return ma < mb;
+    if (s.pulls[a] != s.pulls[b]) return s.pulls[a] < s.pulls[b];
+    return a > b;
+  });
+  for (int i = 0; i < drop; ++i) {
+    s.active[alive[i]] = 0;
+    pruned_at[alive[i]] = s.samples;
+  }
+}
+
+}  // namespace
+
+std::string_view ToString(Policy policy) {
+  for (const auto& [p, name] : kPolicyNames)
+    if (p == policy) return name;
+  return "unknown";
+}
+
+std::optional<Policy> PolicyFromString(std::string_view name) {
+  for (const auto& [p, n] : kPolicyNames)
+    if (n == name) return p;
+  return std::nullopt;
+}
+
+std::string PolicyNames() {
+  std::string names;
+  for (const auto& [p, name] : kPolicyNames) names += (names.empty() ? "" : ", ") + std::string(name);
+  return names;
+}
+
+bool NeedsPullPerArm(Policy policy) { return policy != Policy::kThompson; }
+
+std::string_view ToString(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNotRun: return "not_run";
+    case StopReason::kBudget: return "budget";
+    case StopReason::kTimeLimit: return "time_limit";
+    case StopReason::kCertified: return "certified";
+    case StopReason::kSingleArm: return "single_arm";
+  }
+  return "unknown";
+}
+
+std::string PlannerOptions::Validate(int arms) const {
+  if (ToString(policy) == "unknown") return "policy must be one of " + PolicyNames();
+  if (budget < 1) return "budget must be >= 1, got " + std::to_string(budget);
+  if (arms > 0 && NeedsPullPerArm(policy) && budget < arms)
+    return "budget must be >= the number of arms (" + std::to_string(arms) + ") for policy " +
+           std::string(ToString(policy)) + ", got " + std::to_string(budget);
+  if (!(time_limit >= 0) || !std::isfinite(time_limit)) return "time_limit must be a finite number >= 0, got " + Number(time_limit);
+  if (!(epsilon >= 0) || !std::isfinite(epsilon)) return "epsilon must be a finite number >= 0, got " + Number(epsilon);
+  if (!(delta > 0 && delta < 1)) return "delta must be in (0, 1), got " + Number(delta);
+  if (batch < 1) return "batch must be >= 1, got " + std::to_string(batch);
+  if (prune_interval < 1) return "prune_interval must be >= 1, got " + std::to_string(prune_interval);
+  if (!(prune_fraction > 0 && prune_fraction < 1)) return "prune_fraction must be in (0, 1), got " + Number(prune_fraction);
+  if (threads < 0) return "threads must be >= 0 (0: every core), got " + std::to_string(threads);
+  return {};
+}
+
+bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,
+               double epsilon, double delta) {
+  const int arms = static_cast<int>(pulls.size());
+  if (arms == 1) return pulls[0] > 0;
+  const auto bound = [&](int k, bool upper) {
+    if (pulls[k] == 0) return upper ? 1.0 : 0.0;
+    const double n = static_cast<double>(pulls[k]);
+    const double mean = successes[k] / n, level = CertificateLevel(arms, n, delta);
+    return upper ? KlUpperBound(mean, n, level) : KlLowerBound(mean, n, level);
+  };
+  const double low = bound(leader, false);
+  for (int k = 0; k < arms; ++k)
+    if (k != leader && !(low > bound(k, true) - epsilon)) return false;
+  return true;
+}
+
+RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
+  const int count = arms.size();
+  if (count < 1) throw InputError("no arms to rank");
+  if (const std::string error = options.Validate(count); !error.empty()) throw InputError(error);
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+
+  RankSummary summary;
+  summary.policy = options.policy;
+  summary.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(summary.threads);
+
+  BanditState s;
+  s.pulls.assign(count, 0);
+  s.successes.assign(count, 0);
+  s.active.assign(count, 1);
+  std::vector<std::int64_t> pruned_at(count, -1);
+  const bool pruning = options.policy == Policy::kPruning;
+  const bool certify = options.certify || options.policy == Policy::kLucb;
+  std::int64_t next_prune = options.prune_interval;
+  int active = count;
+  std::unique_ptr<Selector> selector = MakeSelector(options, count);
+  std::vector<int> picks;
+  std::vector<std::int64_t> pull_index;
+  std::vector<char> rewards;
+
+  for (;;) {
+    if (certify && s.samples > 0 && Certified(s.pulls, s.successes, Recommend(s), options.epsilon, options.delta)) {
+      summary.stop_reason = StopReason::kCertified;
+      break;
+    }
+    if (s.samples >= options.budget) {
+      summary.stop_reason = StopReason::kBudget;
+      break;
+    }
+    if (options.time_limit > 0 && elapsed() >= options.time_limit) {
+      summary.stop_reason = StopReason::kTimeLimit;
+      break;
+    }
+    if (pruning && active == 1) {
+      summary.stop_reason = StopReason::kSingleArm;
+      break;
+    }
+    std::int64_t n = std::min<std::int64_t>(options.batch, options.budget - s.samples);
+    if (pruning) n = std::min(n, next_prune - s.samples);  // prune exactly every prune_interval pulls
+    s.leader = Recommend(s);
+    picks.clear();
+    selector->Select(s, static_cast<int>(n), arena, &picks);
+
+    // Pull j of arm k is the arm's j-th pull: its pose error j (common random numbers).
+    pull_index.resize(n);
+    {
+      std::vector<std::int64_t> taken = s.pulls;
+      for (std::int64_t i = 0; i < n; ++i) pull_index[i] = taken[picks[i]]++;
+    }
+    rewards.assign(n, 0);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
+        for (std::int64_t i = r.begin(); i < r.end(); ++i) rewards[i] = arms.Pull(picks[i], pull_index[i]) ? 1 : 0;
+      });
+    });
+    for (std::int64_t i = 0; i < n; ++i) {  // in batch order
+      ++s.pulls[picks[i]];
+      s.successes[picks[i]] += rewards[i];
+    }
+    s.samples += n;
+    ++s.batch;
+    if (pruning && s.samples >= next_prune) {
+      Prune(s, options.prune_fraction, pruned_at);
+      active = static_cast<int>(std::count(s.active.begin(), s.active.end(), 1));
+      next_prune += options.prune_interval;
+    }
+    if (options.trace) {
+      const int best = Recommend(s);
+      options.trace({s.batch, s.samples, best, s.PosteriorMean(best)});
+    }
+    if (options.progress) options.progress(s.samples, options.budget);
+  }
+
+  summary.samples = s.samples;
+  summary.batches = s.batch;
+  summary.certified = s.samples > 0 && Certified(s.pulls, s.successes, Recommend(s), options.epsilon, options.delta);
+  for (int k = 0; k < count; ++k) {
+    const BetaPosterior p = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
+    summary.ranking.push_back({k, s.pulls[k], s.successes[k], p.Mean(), p.Quantile(0.025), p.Quantile(0.975), pruned_at[k]});
+  }
+  // Survivors first (so that ranking[0] is the recommendation), then by the recommendation's order.
+  std::stable_sort(summary.ranking.begin(), summary.ranking.end(), [](const ArmSummary& a, const ArmSummary& b) {
+    if ((a.pruned_at < 0) != (b.pruned_at < 0)) return a.pruned_at < 0;
+    if (a.mean != b.mean) return a.mean > b.mean;
+    if (a.pulls != b.pulls) return a.pulls > b.pulls;
+    return a.arm < b.arm;
+  });
+  summary.recommended = summary.ranking.front().arm;
+  summary.seconds = elapsed();
+  return summary;
+}
+
+std::string RankSummary::BriefReport() const {
+  char line[256];
+  if (ranking.empty()) return std::string(ToString(policy)) + ": not run";
+  const ArmSummary& best = ranking.front();
+  std::snprintf(line, sizeof line,
+                "%s: stopped by %s after %lld samples (%lld batches, %.3f s); recommended arm %d, mean %.4f "
+                "[%.4f, %.4f] from %lld/%lld%s",
+                std::string(ToString(policy)).c_str(), std::string(ToString(stop_reason)).c_str(),
+                static_cast<long long>(samples), static_cast<long long>(batches), seconds, best.arm, best.mean,
+                best.ci_low, best.ci_high, static_cast<long long>(best.successes), static_cast<long long>(best.pulls),
+                certified ? ", certified" : "");
+  return line;
+}
+
+std::string RankSummary::FullReport(int top) const {
+  std::string report = BriefReport() + "\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "%5s %6s %9s %10s %8s %8s %8s\n", "rank", "arm", "pulls", "successes", "mean",
+                "ci_low", "ci_high");
+  report += line;
+  for (int i = 0; i < static_cast<int>(ranking.size()) && i < top; ++i) {
+    const ArmSummary& a = ranking[i];
+    std::snprintf(line, sizeof line, "%5d %6d %9lld %10lld %8.4f %8.4f %8.4f\n", i + 1, a.arm,
+                  static_cast<long long>(a.pulls), static_cast<long long>(a.successes), a.mean, a.ci_low, a.ci_high);
+    report += line;
+  }
+  return report;
+}
+
+}  // namespace pushgrasp

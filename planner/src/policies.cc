@@ -1,0 +1,182 @@
+// The policies' batch choice. Within a batch the counts stay those of its start; the index policies
+// count the batch's earlier picks as pulls already taken (without a reward), so that a batch spreads
+// over the contenders instead of repeating one arm — and the batch depends only on the counts.
+#include "policies.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "pushgrasp/planner/posterior.h"
+
+namespace pushgrasp {
+
+double BanditState::PosteriorMean(int k) const {
+  return BetaPosterior::From(static_cast<double>(successes[k]), static_cast<double>(pulls[k])).Mean();
+}
+
+double CertificateLevel(int arms, double pulls, double delta) {
+  return std::log(arms * std::numbers::pi * std::numbers::pi * std::max(pulls, 1.0) * std::max(pulls, 1.0) /
+                  (3 * delta));
+}
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Round robin over the active arms, continuing where the last batch stopped.
+class RoundRobin : public Selector {
+ public:
+  void Select(const BanditState& state, int n, tbb::task_arena&, std::vector<int>* picks) override {
+    for (int i = 0; i < n; ++i) {
+      while (!state.active[next_]) next_ = (next_ + 1) % state.size();
+      picks->push_back(next_);
+      next_ = (next_ + 1) % state.size();
+    }
+  }
+
+ private:
+  int next_ = 0;
+};
+
+// Picks the arm with the highest index, refreshing only the picked arm's index after each pick.
+// Arms never pulled (counting pending picks) come first, in index order.
+class IndexPolicy : public Selector {
+ public:
+  void Select(const BanditState& state, int n, tbb::task_arena&, std::vector<int>* picks) override {
+    const int arms = state.size();
+    pending_.assign(arms, 0);
+    index_.resize(arms);
+    for (int k = 0; k < arms; ++k) index_[k] = Index(state, k, 0);
+    for (int i = 0; i < n; ++i) {
+      int best = 0;
+      for (int k = 1; k < arms; ++k)
+        if (index_[k] > index_[best]) best = k;
+      picks->push_back(best);
+      index_[best] = Index(state, best, ++pending_[best]);
+    }
+  }
+
+ protected:
+  // The arm's index with `pending` picks not yet rewarded; +inf for an arm with no pull at all.
+  virtual double Index(const BanditState& state, int k, std::int64_t pending) const = 0;
+
+ private:
+  std::vector<std::int64_t> pending_;
+  std::vector<double> index_;
+};
+
+class Ucb1 : public IndexPolicy {
+  double Index(const BanditState& s, int k, std::int64_t pending) const override {
+    if (s.pulls[k] == 0) return pending == 0 ? kInfinity : -kInfinity;  // wait for its first reward
+    const double n = static_cast<double>(s.pulls[k]);
+    const double t = static_cast<double>(s.samples) + 1;
+    return s.successes[k] / n + std::sqrt(2 * std::log(t) / (n + pending));
+  }
+};
+
+// Bayes-UCB (Kaufmann, Cappé, Garivier 2012) with c = 0: the 1 − 1/t quantile. Pending picks add
+// pseudo-counts at the posterior mean, which narrows the posterior without moving it.
+class BayesUcb : public IndexPolicy {
+  double Index(const BanditState& s, int k, std::int64_t pending) const override {
+    if (s.pulls[k] == 0) return pending == 0 ? kInfinity : -kInfinity;  // wait for its first reward
+    BetaPosterior p = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
+    const double m = p.Mean();
+    p.alpha += pending * m;
+    p.beta += pending * (1 - m);
+    const double t = static_cast<double>(s.samples) + 2;
+    return p.Quantile(1 - 1 / t);
+  }
+};
+
+// KL-LUCB (Kaufmann, Kalyanakrishnan 2013): pull the leader h and the rival l = argmax_{k != h} U_k,
+// with U_k the KL upper bound at the certificate's level. Pending picks count in n_k.
+class Lucb : public Selector {
+ public:
+  explicit Lucb(double delta) : delta_(delta) {}
+  void Select(const BanditState& s, int n, tbb::task_arena&, std::vector<int>* picks) override {
+    const int arms = s.size();
+    std::vector<std::int64_t> pending(arms, 0);
+    std::vector<double> upper(arms);
+    const auto refresh = [&](int k) {
+      const double pulls = static_cast<double>(s.pulls[k] + pending[k]);
+      const double mean = s.pulls[k] > 0 ? static_cast<double>(s.successes[k]) / s.pulls[k] : 0.5;
+      upper[k] = pulls == 0 ? kInfinity : KlUpperBound(mean, pulls, CertificateLevel(arms, pulls, delta_));
+    };
+    for (int k = 0; k < arms; ++k) refresh(k);
+    bool leader_turn = true;  // alternate: the leader, then its rival
+    for (int i = 0; i < n; ++i) {
+      int k = -1;
+      for (int j = 0; j < arms && k < 0; ++j)  // first every arm once, in index order
+        if (s.pulls[j] + pending[j] == 0) k = j;
+      if (k < 0) {
+        if (leader_turn || arms == 1) {
+          k = s.leader;
+        } else {
+          for (int j = 0; j < arms; ++j)
+            if (j != s.leader && (k < 0 || upper[j] > upper[k])) k = j;
+        }
+        leader_turn = !leader_turn;
+      }
+      picks->push_back(k);
+      ++pending[k];
+      refresh(k);
+    }
+  }
+
+ private:
+  double delta_;
+};
+
+// Thompson sampling: pull i of a batch goes to the argmax of one draw from each arm's posterior, the
+// draws keyed by (seed, batch, pull i, arm) so that they are the same on every run and thread count.
+class Thompson : public Selector {
+ public:
+  explicit Thompson(std::uint64_t seed) : seed_(seed) {}
+  void Select(const BanditState& s, int n, tbb::task_arena& arena, std::vector<int>* picks) override {
+    constexpr std::uint64_t kStream = 0x5453;  // "TS": apart from the pose-error streams
+    const int arms = s.size();
+    std::vector<BetaPosterior> posterior(arms);
+    for (int k = 0; k < arms; ++k)
+      posterior[k] = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
+    std::vector<int> chosen(n);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& range) {
+        for (int i = range.begin(); i < range.end(); ++i) {
+          int best = 0;
+          double best_draw = -1;
+          for (int k = 0; k < arms; ++k) {
+            const std::uint64_t dimension = (static_cast<std::uint64_t>(i) * arms + k) * 2048;
+            const double draw = DrawBeta(posterior[k].alpha, posterior[k].beta, seed_, kStream,
+                                         static_cast<std::uint64_t>(s.batch), dimension);
+            if (draw > best_draw) best = k, best_draw = draw;
+          }
+          chosen[i] = best;
+        }
+      });
+    });
+    picks->insert(picks->end(), chosen.begin(), chosen.end());
+  }
+
+ private:
+  std::uint64_t seed_;
+};
+
+}  // namespace
+
+std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, int /*arms*/) {
+  switch (options.policy) {
+    case Policy::kUniform:
+    case Policy::kPruning: return std::make_unique<RoundRobin>();
+    case Policy::kUcb1: return std::make_unique<Ucb1>();
+    case Policy::kBayesUcb: return std::make_unique<BayesUcb>();
+    case Policy::kThompson: return std::make_unique<Thompson>(options.seed);
+    case Policy::kLucb: return std::make_unique<Lucb>(options.delta);
+  }
+  return nullptr;
+}
+
+}  // namespace pushgrasp

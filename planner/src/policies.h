@@ -1,0 +1,38 @@
+// The policies' batch choice (private to the planner): given the counts at the start of a batch, the
+// arms of its n pulls, in order.
+#pragma once
+
+#include <tbb/task_arena.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "pushgrasp/planner/bandit.h"
+
+namespace pushgrasp {
+
+struct BanditState {
+  std::vector<std::int64_t> pulls, successes;
+  std::vector<char> active;  // pruning drops arms; every other policy keeps all active
+  std::int64_t samples = 0;  // pulls in all
+  std::int64_t batch = 0;    // batches done (the 0-based index of the one being chosen)
+  int leader = 0;            // the recommended arm at the start of the batch
+
+  int size() const { return static_cast<int>(pulls.size()); }
+  double PosteriorMean(int k) const;
+};
+
+// The per-arm exploration level β(n) = log(K·π²·n²/(3δ)) of the certificate (bandit.h).
+double CertificateLevel(int arms, double pulls, double delta);
+
+class Selector {
+ public:
+  virtual ~Selector() = default;
+  // Appends n arm indices to `picks`. `arena` runs any parallel work (Thompson's draws).
+  virtual void Select(const BanditState& state, int n, tbb::task_arena& arena, std::vector<int>* picks) = 0;
+};
+
+std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, int arms);
+
+}  // namespace pushgrasp

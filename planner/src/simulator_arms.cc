@@ -1,0 +1,42 @@
+// Simulator-backed arms: one Simulator and PoseSampler per worker thread (oneTBB thread-local storage).
+#include "pushgrasp/planner/simulator_arms.h"
+
+#include <tbb/enumerable_thread_specific.h>
+
+namespace pushgrasp {
+
+struct SimulatorArms::Impl {
+  struct Worker {
+    Simulator simulator;
+    PoseSampler sampler;
+  };
+  const Scene& scene;
+  std::vector<Grasp> grasps;
+  Uncertainty uncertainty;
+  Sampler sampler;
+  std::uint64_t seed, stream;
+  // unique_ptr: a Simulator can be neither copied nor moved.
+  tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
+
+  Worker& Local() {
+    std::unique_ptr<Worker>& worker = workers.local();
+    if (!worker) worker.reset(new Worker{Simulator(scene), PoseSampler(uncertainty, sampler, seed, stream)});
+    return *worker;
+  }
+};
+
+SimulatorArms::SimulatorArms(const Scene& scene, std::vector<Grasp> grasps, const Uncertainty& uncertainty,
+                             Sampler sampler, std::uint64_t seed, std::uint64_t stream)
+    : impl_(new Impl{scene, std::move(grasps), uncertainty, sampler, seed, stream, {}}) {}
+
+SimulatorArms::~SimulatorArms() = default;
+
+int SimulatorArms::size() const { return static_cast<int>(impl_->grasps.size()); }
+
+bool SimulatorArms::Pull(int arm, std::int64_t pull) const {
+  Impl::Worker& worker = impl_->Local();
+  const PoseSample sample = worker.sampler.Draw(static_cast<std::uint64_t>(pull));
+  return worker.simulator.Run(impl_->grasps[arm], sample.error) == Outcome::kForceClosure;
+}
+
+}  // namespace pushgrasp

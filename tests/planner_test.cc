@@ -1,0 +1,412 @@
+// Tests of the planner: the bandit policies on synthetic Bernoulli arms with known means (finding the
+// best arm, the certified stop's error rate, uniform's spread, pruning's drops, determinism across
+// thread counts), the simulator-backed arms, and `pushgrasp rank` end to end.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pushgrasp/apps/config.h"
+#include "pushgrasp/candidates/candidate_csv.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/posterior.h"
+#include "pushgrasp/planner/simulator_arms.h"
+
+namespace pushgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr Policy kAllPolicies[] = {Policy::kUniform,  Policy::kPruning,  Policy::kUcb1,
+                                   Policy::kBayesUcb, Policy::kThompson, Policy::kLucb};
+
+// Arm 3 is best by 0.05.
+const std::vector<double> kMeans = {0.5, 0.6, 0.7, 0.85, 0.8, 0.65, 0.3, 0.75};
+
+PlannerOptions Options(Policy policy, std::int64_t budget, int threads = 1) {
+  PlannerOptions options;
+  options.policy = policy;
+  options.budget = budget;
+  options.threads = threads;
+  return options;
+}
+
+TEST(PlannerOptions, ValidateNamesTheField) {
+  EXPECT_EQ(PlannerOptions{}.Validate(), "");
+  PlannerOptions o;
+  o.delta = 1;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("delta "));
+  o = {};
+  o.delta = 0;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("delta "));
+  o = {};
+  o.epsilon = -0.1;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("epsilon "));
+  o = {};
+  o.batch = 0;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("batch "));
+  o = {};
+  o.prune_fraction = 1;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("prune_fraction "));
+  o = Options(Policy::kUcb1, 5);
+  EXPECT_THAT(o.Validate(8), ::testing::StartsWith("budget "));
+  o.policy = Policy::kThompson;  // needs no pull per arm
+  EXPECT_EQ(o.Validate(8), "");
+  EXPECT_THROW(Rank(BernoulliArms(kMeans, 1), Options(Policy::kLucb, 5)), InputError);
+}
+
+TEST(PlannerPolicy, NamesRoundTrip) {
+  for (Policy p : kAllPolicies) EXPECT_EQ(PolicyFromString(ToString(p)), p);
+  EXPECT_FALSE(PolicyFromString("best"));
+}
+
+TEST(Posterior, QuantilesDrawsAndKlBounds) {
+  const BetaPosterior p = BetaPosterior::From(8, 10);
+  EXPECT_DOUBLE_EQ(p.Mean(), 9.0 / 12);
+  EXPECT_LT(p.Quantile(0.025), p.Mean());
+  EXPECT_GT(p.Quantile(0.975), p.Mean());
+  // The draws' mean matches the posterior's, and a key gives the same draw.
+  double sum = 0;
+  for (int i = 0; i < 20000; ++i) sum += DrawBeta(p.alpha, p.beta, 7, 3, i, 0);
+  EXPECT_NEAR(sum / 20000, p.Mean(), 0.005);
+  EXPECT_EQ(DrawBeta(3, 4, 1, 2, 3, 4), DrawBeta(3, 4, 1, 2, 3, 4));
+  const double upper = KlUpperBound(0.8, 100, 2), lower = KlLowerBound(0.8, 100, 2);
+  EXPECT_NEAR(100 * BernoulliKl(0.8, upper), 2, 1e-9);
+  EXPECT_NEAR(100 * BernoulliKl(0.8, lower), 2, 1e-9);
+  EXPECT_LT(lower, 0.8);
+  EXPECT_GT(upper, 0.8);
+  EXPECT_EQ(KlUpperBound(1, 50, 3), 1);
+}
+
+// Each policy recommends the best arm given enough budget, on several arm seeds.
+TEST(PlannerPolicy, EveryPolicyFindsTheBestArm) {
+  for (Policy policy : kAllPolicies) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      PlannerOptions options = Options(policy, 16000);
+      options.prune_interval = 1600;
+      options.seed = seed;
+      options.epsilon = 0;  // lucb: certify the best arm itself
+      const RankSummary s = Rank(BernoulliArms(kMeans, seed), options);
+      EXPECT_EQ(s.recommended, 3) << ToString(policy) << " seed " << seed << ": " << s.BriefReport();
+      EXPECT_EQ(s.ranking.front().arm, s.recommended);
+      EXPECT_LE(s.samples, 16000);
+      if (policy != Policy::kPruning && policy != Policy::kLucb) {
+        EXPECT_EQ(s.stop_reason, StopReason::kBudget);
+      }
+    }
+  }
+}
+
+// Adaptive policies spend most of their pulls on the contenders (arms 3 and 4).
+TEST(PlannerPolicy, AdaptivePoliciesFocusOnTheContenders) {
+  for (Policy policy : {Policy::kUcb1, Policy::kBayesUcb, Policy::kThompson}) {
+    const RankSummary s = Rank(BernoulliArms(kMeans, 5), Options(policy, 16000));
+    std::int64_t top = 0;
+    for (const ArmSummary& a : s.ranking)
+      if (a.arm == 3 || a.arm == 4) top += a.pulls;
+    EXPECT_GT(top, 16000 / 2) << ToString(policy);
+  }
+}
+
+// The certificate's promise: the recommendation is within ε of the best with probability >= 1 − δ.
+// Over 200 seeds at δ = 0.1 the number of wrong answers is Binomial(200, p <= 0.1): at most 20 on
+// average and at most 31 with probability > 99.5% (the binomial's upper tail) — we allow 31. The union
+// bound makes the actual rate much lower (expected 0 here), so a rise is a real regression.
+TEST(PlannerLucb, CertifiedStopErrsAtMostDelta) {
+  const std::vector<double> means = {0.5, 0.44, 0.42, 0.35, 0.2};
+  int wrong = 0, certified = 0;
+  std::int64_t samples = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    PlannerOptions options = Options(Policy::kLucb, 2000000);
+    options.epsilon = 0.02;
+    options.delta = 0.1;
+    options.batch = 32;
+    const RankSummary s = Rank(BernoulliArms(means, seed), options);
+    certified += s.stop_reason == StopReason::kCertified;
+    wrong += means[0] - means[s.recommended] > options.epsilon;
+    samples += s.samples;
+  }
+  EXPECT_EQ(certified, 200);
+  EXPECT_LE(wrong, 31);
+  RecordProperty("wrong", wrong);
+  RecordProperty("mean_samples", static_cast<int>(samples / 200));
+}
+
+// The certificate works as a stop rule for any policy, and never certifies a clearly worse arm.
+TEST(PlannerLucb, CertificateStopsOtherPolicies) {
+  // Uniform samples every rival enough to certify; Thompson would starve them (by design).
+  PlannerOptions options = Options(Policy::kUniform, 200000);
+  options.certify = true;
+  options.epsilon = 0.05;
+  options.delta = 0.05;
+  const RankSummary s = Rank(BernoulliArms(kMeans, 2), options);
+  EXPECT_EQ(s.stop_reason, StopReason::kCertified);
+  EXPECT_TRUE(s.certified);
+  EXPECT_GE(kMeans[s.recommended], 0.8);
+  EXPECT_LT(s.samples, 200000);
+  // Clear cases of the rule itself.
+  EXPECT_TRUE(Certified({10000, 10000}, {9000, 5000}, 0, 0, 0.05));
+  EXPECT_FALSE(Certified({10000, 10000}, {9000, 5000}, 1, 0, 0.05));
+  EXPECT_FALSE(Certified({10, 10}, {9, 5}, 0, 0, 0.05));
+}
+
+TEST(PlannerUniform, SpreadsPullsEvenly) {
+  for (std::int64_t budget : {7, 100, 1001}) {
+    PlannerOptions options = Options(Policy::kUniform, budget);
+    options.batch = 16;
+    const RankSummary s = Rank(BernoulliArms({0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7}, 1), options);
+    std::int64_t low = budget, high = 0, total = 0;
+    for (const ArmSummary& a : s.ranking) low = std::min(low, a.pulls), high = std::max(high, a.pulls), total += a.pulls;
+    EXPECT_LE(high - low, 1) << budget;
+    EXPECT_EQ(total, budget);
+    EXPECT_EQ(s.stop_reason, StopReason::kBudget);
+  }
+}
+
+// Every prune_interval pulls, floor(M · survivors) (at least one) of the worst survivors go; the ones
+// that go at the first prune are the lowest posterior means after prune_interval round-robin pulls.
+TEST(PlannerPruning, DropsTheWorstFractionAtEachInterval) {
+  std::vector<double> means;
+  for (int k = 0; k < 10; ++k) means.push_back(0.05 + 0.09 * ((k * 7) % 10));  // a permutation
+  const BernoulliArms arms(means, 3);
+  PlannerOptions options = Options(Policy::kPruning, 100000);
+  options.prune_interval = 100;
+  options.prune_fraction = 0.3;
+  options.batch = 16;  // not a divisor of 100: the batch is cut at the interval
+  const RankSummary s = Rank(arms, options);
+  std::map<std::int64_t, int> dropped;
+  for (const ArmSummary& a : s.ranking)
+    if (a.pruned_at >= 0) ++dropped[a.pruned_at];
+  // 10 → 7 → 5 → 4 → 3 → 2 → 1 survivors.
+  const std::map<std::int64_t, int> expected = {{100, 3}, {200, 2}, {300, 1}, {400, 1}, {500, 1}, {600, 1}};
+  EXPECT_EQ(dropped, expected);
+  EXPECT_EQ(s.stop_reason, StopReason::kSingleArm);
+  EXPECT_EQ(s.samples, 600);
+  EXPECT_EQ(s.ranking.front().pruned_at, -1);
+
+  const RankSummary first = Rank(arms, Options(Policy::kUniform, 100));  // the same first 100 pulls
+  std::vector<int> lowest;
+  for (int i = 9; i >= 7; --i) lowest.push_back(first.ranking[i].arm);
+  for (const ArmSummary& a : s.ranking) {
+    const bool in_lowest = std::find(lowest.begin(), lowest.end(), a.arm) != lowest.end();
+    EXPECT_EQ(a.pruned_at == 100, in_lowest) << "arm " << a.arm;
+    if (a.pruned_at == 100) {
+      EXPECT_EQ(a.pulls, 10);  // no pulls after it was dropped
+    }
+  }
+}
+
+void ExpectSameRanking(const RankSummary& a, const RankSummary& b, const std::string& what) {
+  EXPECT_EQ(a.samples, b.samples) << what;
+  EXPECT_EQ(a.recommended, b.recommended) << what;
+  EXPECT_EQ(a.stop_reason, b.stop_reason) << what;
+  ASSERT_EQ(a.ranking.size(), b.ranking.size());
+  for (std::size_t i = 0; i < a.ranking.size(); ++i) {
+    EXPECT_EQ(a.ranking[i].arm, b.ranking[i].arm) << what;
+    EXPECT_EQ(a.ranking[i].pulls, b.ranking[i].pulls) << what;
+    EXPECT_EQ(a.ranking[i].successes, b.ranking[i].successes) << what;
+    EXPECT_EQ(a.ranking[i].mean, b.ranking[i].mean) << what;
+    EXPECT_EQ(a.ranking[i].pruned_at, b.ranking[i].pruned_at) << what;
+  }
+}
+
+TEST(PlannerDeterminism, SameRankingAtAnyThreadCount) {
+  for (Policy policy : kAllPolicies) {
+    PlannerOptions options = Options(policy, 3000, 1);
+    options.prune_interval = 400;
+    options.seed = 11;
+    std::vector<BatchRecord> trace1, trace2;
+    options.trace = [&](const BatchRecord& r) { trace1.push_back(r); };
+    const RankSummary one = Rank(BernoulliArms(kMeans, 4), options);
+    options.threads = 2;
+    options.trace = [&](const BatchRecord& r) { trace2.push_back(r); };
+    const RankSummary two = Rank(BernoulliArms(kMeans, 4), options);
+    ExpectSameRanking(one, two, std::string(ToString(policy)));
+    ASSERT_EQ(trace1.size(), trace2.size());
+    for (std::size_t i = 0; i < trace1.size(); ++i) EXPECT_EQ(trace1[i].recommended, trace2[i].recommended);
+  }
+}
+
+TEST(PlannerThompson, SeedChangesTheDrawsNotTheResultQuality) {
+  PlannerOptions options = Options(Policy::kThompson, 4000);
+  const RankSummary a = Rank(BernoulliArms(kMeans, 1), options);
+  const RankSummary again = Rank(BernoulliArms(kMeans, 1), options);
+  ExpectSameRanking(a, again, "same seed");
+  options.seed = 2;
+  const RankSummary b = Rank(BernoulliArms(kMeans, 1), options);
+  bool differ = false;
+  for (std::size_t i = 0; i < a.ranking.size(); ++i) differ |= a.ranking[i].pulls != b.ranking[i].pulls;
+  EXPECT_TRUE(differ);
+}
+
+// An arm that takes a while, for the wall-clock stop.
+class SlowArms : public Arms {
+ public:
+  int size() const override { return 2; }
+  bool Pull(int arm, std::int64_t) const override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    return arm == 0;
+  }
+};
+
+TEST(PlannerStop, TimeLimitEndsTheRun) {
+  PlannerOptions options = Options(Policy::kUniform, 1000000, 2);
+  options.time_limit = 0.1;
+  options.batch = 4;
+  const RankSummary s = Rank(SlowArms(), options);
+  EXPECT_EQ(s.stop_reason, StopReason::kTimeLimit);
+  EXPECT_LT(s.seconds, 1.0);
+  EXPECT_GT(s.samples, 0);
+  EXPECT_THAT(s.BriefReport(), HasSubstr("time_limit"));
+}
+
+// Pull j of a candidate is sample j of EvaluateQuality with the same seed (common random numbers).
+TEST(SimulatorArms, PullsAreTheEvaluationSamples) {
+  const Scenario scenario = LoadScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml",
+                                         {"uncertainty.position_std=25", "uncertainty.orientation_std_deg=20"});
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  const SimulatorArms arms(scene, {scenario.grasp}, scenario.uncertainty, Sampler::kRandom, 9);
+  QualityOptions q;
+  q.samples = 150;
+  q.seed = 9;
+  q.threads = 1;
+  const QualityResult expected = EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, q);
+  const RankSummary s = Rank(arms, Options(Policy::kUniform, 150, 2));
+  EXPECT_EQ(s.ranking[0].successes, expected.successes);
+  EXPECT_EQ(s.ranking[0].pulls, 150);
+}
+
+// --- pushgrasp rank, end to end ---
+
+const std::string kDefault = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string Quote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+CliRun Pushgrasp(const std::vector<std::string>& args) {
+  const fs::path err_path = fs::temp_directory_path() / ("pushgrasp_planner_test_" + std::to_string(getpid()) + ".err");
+  std::string command = Quote(PUSHGRASP_BINARY);
+  for (const std::string& arg : args) command.append(" ").append(Quote(arg));
+  command.append(" 2>").append(Quote(err_path.string()));
+  CliRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_path);
+  std::stringstream text;
+  text << err.rdbuf();
+  run.err = text.str();
+  fs::remove(err_path);
+  return run;
+}
+
+TEST(RankCli, JsonIsIdenticalAcrossThreadCounts) {
+  for (const std::string policy : {"thompson", "lucb", "pruning"}) {
+    const std::vector<std::string> args = {"rank", kDefault, "--policy", policy, "--budget", "700",
+                                           "--prune-interval", "300", "--json"};
+    std::vector<std::string> one = args, two = args;
+    one.insert(one.end(), {"--threads", "1"});
+    two.insert(two.end(), {"--threads", "2"});
+    const CliRun a = Pushgrasp(one), b = Pushgrasp(two);
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+    EXPECT_EQ(ja["threads"], 1);
+    EXPECT_EQ(jb["threads"], 2);
+    for (auto* j : {&ja, &jb}) j->erase("threads"), j->erase("seconds");
+    EXPECT_EQ(ja, jb) << policy;
+    EXPECT_EQ(ja["policy"], policy);
+    EXPECT_EQ(ja["ranking"][0]["id"], ja["recommended"]);
+    EXPECT_EQ(ja["ranking"].size(), ja["candidates"]);
+    for (const char* key : {"id", "pulls", "successes", "mean", "ci_low", "ci_high"})
+      EXPECT_TRUE(ja["ranking"][0].contains(key)) << key;
+    EXPECT_LE(ja["samples"].get<int>(), 700);
+    EXPECT_TRUE(ja["stop_reason"] == "budget" || ja["stop_reason"] == "certified" ||
+                ja["stop_reason"] == "single_arm");
+  }
+}
+
+TEST(RankCli, TableTraceAndCandidateFile) {
+  const fs::path dir = fs::temp_directory_path() / ("pushgrasp_rank_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const Scenario scenario = LoadScenario(kDefault);
+  std::vector<Candidate> some = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+  some.resize(5);
+  WriteCandidatesCsv((dir / "five.csv").string(), some);
+  const std::string trace = (dir / "trace.csv").string();
+  const CliRun run = Pushgrasp({"rank", kDefault, "--candidates", (dir / "five.csv").string(), "--budget", "100",
+                                "--batch", "10", "--policy", "ucb1", "--trace", trace, "--threads", "2"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("recommended"));
+  EXPECT_THAT(run.out, HasSubstr(some[0].id));
+  EXPECT_EQ(run.err, "");  // no progress line: stderr is not a terminal
+  std::ifstream in(trace);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "batch,samples,recommended,recommended_mean");
+  int rows = 0;
+  std::string last;
+  while (std::getline(in, line)) ++rows, last = line;
+  EXPECT_EQ(rows, 10);
+  EXPECT_EQ(last.rfind("10,100,", 0), 0u) << last;
+  fs::remove_all(dir);
+}
+
+TEST(RankCli, BadSettingsExitTwoNamingTheFlag) {
+  const struct {
+    std::vector<std::string> args;
+    std::string message;
+  } cases[] = {
+      {{"--policy", "best"}, "--policy best"},
+      {{"--delta", "1"}, "--delta 1"},
+      {{"--delta", "0"}, "--delta 0"},
+      {{"--epsilon", "-0.1"}, "--epsilon -0.1"},
+      {{"--budget", "10", "--policy", "uniform"}, "--budget 10"},
+      {{"--budget", "10", "--policy", "lucb"}, "--budget 10"},
+      {{"--threads", "0"}, "--threads 0"},
+      {{"--batch", "0"}, "--batch 0"},
+      {{"--budget", "many"}, "--budget many"},
+      {{"--set", "planner.policy=best"}, "planner.policy"},
+      {{"--set", "planner.delta=1.5"}, "planner.delta"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"rank", kDefault};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const CliRun run = Pushgrasp(args);
+    EXPECT_EQ(run.exit_code, 2) << c.message << ": " << run.err;
+    EXPECT_THAT(run.err, HasSubstr(c.message));
+  }
+  // Thompson needs no pull per arm: a budget below the number of candidates is fine.
+  const CliRun ok = Pushgrasp({"rank", kDefault, "--budget", "10", "--policy", "thompson", "--json"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
+}  // namespace
+}  // namespace pushgrasp
