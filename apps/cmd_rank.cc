@@ -26,7 +26,7 @@ struct RankArgs {
   ScenarioArgs scenario;
   std::string candidates;  // CSV path; empty: generate from the config's candidates section
   std::string policy, budget, epsilon, delta, time_limit, batch, seed, threads;  // empty: the config's
-  std::string prune_interval, prune_fraction;
+  std::string prune_interval, prune_fraction, recommend;
   std::string trace;  // CSV path, empty for none
   int top = 10;
   bool json = false;
@@ -61,6 +61,11 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
   if (args.Given("--prune-interval"))
     options.prune_interval = ParseIntegerFlag<std::int64_t>("--prune-interval", args.prune_interval, 1);
   if (args.Given("--prune-fraction")) options.prune_fraction = ParseRealFlag("--prune-fraction", args.prune_fraction);
+  if (args.Given("--recommend")) {
+    if (args.recommend != "lower_bound" && args.recommend != "mean")
+      throw InputError("--recommend " + args.recommend + ": must be lower_bound or mean");
+    options.recommend_lower_bound = args.recommend == "lower_bound";
+  }
   if (args.Given("--seed")) options.seed = ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0);
   options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
 
@@ -95,6 +100,7 @@ nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& 
   json["budget"] = options.budget;
   json["batch"] = options.batch;
   json["certify"] = options.certify || options.policy == Policy::kLucb;
+  json["recommend"] = options.recommend_lower_bound ? "lower_bound" : "mean";
   json["epsilon"] = options.epsilon;
   json["delta"] = options.delta;
   json["candidates"] = candidates.size();
@@ -236,6 +242,10 @@ void AddRankCommand(CLI::App& app, Action* action) {
   command->add_option("--prune-fraction", args->prune_fraction,
                       "pruning: drop this fraction of the surviving candidates, in (0, 1) (default 0.3)")
       ->type_name("M");
+  command->add_option("--recommend", args->recommend,
+                      "lower_bound (the highest ci_low; default: planner.recommend) or mean (the highest "
+                      "posterior mean)")
+      ->type_name("RULE");
   command->add_option("--seed", args->seed, "seed of the pose errors and the policy (default: evaluation.seed)")
       ->type_name("S");
   command->add_option("--threads", args->threads, "worker threads, >= 1 (default: every core)")->type_name("T");

@@ -38,7 +38,7 @@ const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps"
                               "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction"};
 const Keys kCandidatesKeys = {"angle_step_deg", "offsets", "clearance", "lateral_margin"};
 const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify", "epsilon",
-                           "delta",  "batch",          "prune_interval", "prune_fraction"};
+                           "delta",  "batch",          "prune_interval", "prune_fraction", "recommend"};
 
 const Keys* SectionKeys(const std::string& section) {
   if (section == "part") return &kPartKeys;
@@ -383,6 +383,12 @@ PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
     const auto parsed = PolicyFromString(policy.value.IsScalar() ? policy.value.Scalar() : "");
     if (!parsed) source.Fail(policy, "must be one of " + PolicyNames() + ", got " + Describe(policy.value));
     options.policy = *parsed;
+  }
+  if (const Entry recommend = get("recommend"); recommend.present()) {
+    const std::string text = recommend.value.IsScalar() ? recommend.value.Scalar() : "";
+    if (text != "lower_bound" && text != "mean")
+      source.Fail(recommend, "must be lower_bound or mean, got " + Describe(recommend.value));
+    options.recommend_lower_bound = text == "lower_bound";
   }
   ReadInteger(source, get("budget"), std::int64_t{1}, &options.budget);
   ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);

@@ -114,7 +114,7 @@ def main():
                  f"budget {args.budget} samples per run, {platform.machine()}). Release build.\n")
     lines.append("**Method.** The true quality of every candidate comes from one uniform run with 2,000 samples per "
                  "candidate (pose-error seed 1000), cached in `bench/rank_true_<scenario>.csv`. That run is also an "
-                 "outcome table. Each benchmark seed runs the planner's own `Rank()` with default settings (batch 16) "
+                 "outcome table. Each benchmark seed runs the planner's own `Rank()` with default settings (batch 16, `recommend lower_bound`) "
                  "on arms that replay the table with the 2,000 pose errors in a random order specific to the seed. "
                  "Pull j of every candidate is the same table column, so the common random numbers are kept, and "
                  "a run costs milliseconds instead of a new simulation. A candidate pulled more than 2,000 times "
@@ -159,6 +159,21 @@ def main():
         lines.append(f"Best adaptive policy by median: **{best_policy}**. uniform / {best_policy} = "
                      f"{ratio('uniform', best_policy)} (target ≥ 10×), pruning / {best_policy} = "
                      f"{ratio('pruning', best_policy)} (target ≥ 5×).\n")
+    lines.append("**Reading.** The bundled scenario is nearly degenerate. Its best qualities cluster at 0.99–0.998, "
+                 "15 candidates lie within the 0.02 band, and three of them (c001–c003, angle 0°) are among the first "
+                 "candidates in index order. So a recommendation made after the first batch is often already in the "
+                 "band (the minimum of 16 samples). After that, the adaptive policies' floor is about one sample per "
+                 "candidate (224). The wider uncertainty spreads the qualities (best 0.863, 7 candidates in the band) "
+                 "and is the more telling case. The tables above give the ratios against the issue's targets "
+                 "(≥ 10× fewer samples than uniform, ≥ 5× fewer than pruning) as measured, met or not. "
+                 "The certificate's union bound is conservative: no certified `lucb` answer was wrong, against "
+                 "the δ it allows. On the wide scenario `lucb` does not certify within the budget, because too many "
+                 "candidates sit within a few ε of each other. "
+                 "An earlier run of this benchmark (same tables and seeds) used the posterior-mean recommendation "
+                 "(`--recommend mean`). On wide, its medians were uniform 18336, pruning 5988, ucb1 6768, "
+                 "bayes_ucb 4568, thompson 6136 and lucb 9744. On default they were uniform 1472, pruning 1328, "
+                 "ucb1 1104, bayes_ucb 328, thompson 840 and lucb 256. Those numbers are why `lower_bound` "
+                 "became the default.\n")
     svg_plot(stats, args.budget, os.path.join(HERE, "rank_bench.svg"))
     lines.append("![samples needed per policy](rank_bench.svg)\n")
     section = BEGIN + "\n" + "\n".join(lines) + END + "\n"

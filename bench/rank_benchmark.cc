@@ -33,6 +33,7 @@ struct Settings {
   int samples_per_arm = 2000, seeds = 20;
   std::int64_t budget = 100000;
   double tolerance = 0.02, epsilon = 0.02, delta = 0.1;
+  bool lower_bound = true;  // --recommend mean|lower_bound, as `pushgrasp rank --recommend`
 };
 
 // Replays the outcome table; pull j of arm k is column perm[j mod N] of row k.
@@ -69,6 +70,7 @@ int Main(int argc, char** argv) {
     else if (key == "--seeds") s.seeds = std::stoi(value);
     else if (key == "--budget") s.budget = std::stoll(value);
     else if (key == "--delta") s.delta = std::stod(value);
+    else if (key == "--recommend") s.lower_bound = value != "mean";
     else {
       std::cerr << "rank_benchmark: unknown option " << key << "\n";
       return 2;
@@ -138,6 +140,7 @@ int Main(int argc, char** argv) {
       options.threads = 2;
       options.epsilon = s.epsilon;
       options.delta = s.delta;
+      options.recommend_lower_bound = s.lower_bound;
       std::int64_t needed = -1;  // the samples at the first batch of the final good stretch
       options.trace = [&](const BatchRecord& r) {
         const bool good = quality[r.recommended] >= best - s.tolerance;

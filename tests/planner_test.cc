@@ -113,6 +113,16 @@ TEST(PlannerPolicy, EveryPolicyFindsTheBestArm) {
   }
 }
 
+// recommend_lower_bound: the recommendation (ranking[0]) has the highest ci_low, and the ranking follows it.
+TEST(PlannerPolicy, LowerBoundRecommendation) {
+  PlannerOptions options = Options(Policy::kThompson, 3000);
+  options.recommend_lower_bound = true;
+  const RankSummary s = Rank(BernoulliArms(kMeans, 6), options);
+  EXPECT_EQ(s.ranking.front().arm, s.recommended);
+  for (std::size_t i = 1; i < s.ranking.size(); ++i) EXPECT_GE(s.ranking[i - 1].ci_low, s.ranking[i].ci_low);
+  EXPECT_EQ(s.recommended, 3);
+}
+
 // Adaptive policies spend most of their pulls on the contenders (arms 3 and 4).
 TEST(PlannerPolicy, AdaptivePoliciesFocusOnTheContenders) {
   for (Policy policy : {Policy::kUcb1, Policy::kBayesUcb, Policy::kThompson}) {
@@ -395,6 +405,8 @@ TEST(RankCli, BadSettingsExitTwoNamingTheFlag) {
       {{"--budget", "many"}, "--budget many"},
       {{"--set", "planner.policy=best"}, "planner.policy"},
       {{"--set", "planner.delta=1.5"}, "planner.delta"},
+      {{"--recommend", "best"}, "--recommend best"},
+      {{"--set", "planner.recommend=best"}, "planner.recommend"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> args = {"rank", kDefault};

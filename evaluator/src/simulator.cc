@@ -177,12 +177,28 @@ Simulator::~Simulator() = default;
 
 namespace {
 
-StripExtent ExtentInStrip(const std::vector<Polygon>& pieces, double half_length) {
+// The x-extent of the pieces, placed by (angle, offset), clipped to the strip |y| <= half_length:
+// vertices inside the strip and the points where edges cross its borders. Allocates nothing, since
+// it runs inside the stepping loop.
+StripExtent ExtentInStrip(const std::vector<Polygon>& pieces, double angle, const Vec2& offset,
+                          double half_length) {
   StripExtent e;
+  const double c = std::cos(angle), sn = std::sin(angle);
+  auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
+  auto take = [&](double x) {
+    e.min_x = std::min(e.min_x, x);
+    e.max_x = std::max(e.max_x, x);
+  };
   for (const Polygon& piece : pieces) {
-    for (const Vec2& p : ClipToSlab(piece, Vec2(0, 1), -half_length, half_length)) {
-      e.min_x = std::min(e.min_x, p.x());
-      e.max_x = std::max(e.max_x, p.x());
+    const size_t n = piece.size();
+    Vec2 a = place(piece[n - 1]);
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 b = place(piece[i]);
+      if (std::abs(b.y()) <= half_length) take(b.x());
+      for (const double border : {-half_length, half_length}) {
+        if ((a.y() - border) * (b.y() - border) < 0) take(a.x() + (b.x() - a.x()) * (border - a.y()) / (b.y() - a.y()));
+      }
+      a = b;
     }
   }
   return e;
@@ -225,7 +241,7 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   // from the first step instead of running a step into the part.
   const double contact_overlap = 0.5 * b2_linearSlop / s.scale;
   const double gap = -contact_overlap;
-  const StripExtent extent = ExtentInStrip(s.scratch, half_length);
+  const StripExtent extent = ExtentInStrip(s.pieces_local, start.theta, centroid_start, half_length);
   const double jaw1_start = reference ? -half_opening : std::max(-half_opening, extent.min_x - gap);
 
   // A fresh world for every run: Box2D's contact order depends on its broad-phase history, so reusing
@@ -302,27 +318,18 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   // solver's slop, so that only a jaw really going past the part counts.
   const double tolerance = (std::max(4 * s.step, 0.01 * kSimDiameter) + 2 * b2_linearSlop) / s.scale;
   auto ExtentInStripNow = [&] {
-    s.scratch.clear();
-    const Vec2 c = FromB2(s.part->GetPosition()) / s.scale;
-    for (const Polygon& piece : s.pieces_local) s.scratch.push_back(Transformed(piece, s.part->GetAngle(), c));
-    return ExtentInStrip(s.scratch, half_length);
+    return ExtentInStrip(s.pieces_local, s.part->GetAngle(), FromB2(s.part->GetPosition()) / s.scale, half_length);
   };
+  // Extents of the part's hull in the gripper frame: support along the world axes seen in the part.
   auto HullMaxX = [&] {
     const double theta = s.part->GetAngle();
-    double hi = -std::numeric_limits<double>::infinity();
-    for (const Vec2& p : s.hull_local) hi = std::max(hi, Rotate(p, theta).x());
-    return hi + s.part->GetPosition().x / s.scale;
+    return Support(s.hull_local, Vec2(std::cos(theta), -std::sin(theta))) + s.part->GetPosition().x / s.scale;
   };
   auto pushed_out = [&] {
     const double theta = s.part->GetAngle();
-    const Vec2 c = FromB2(s.part->GetPosition()) / s.scale;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Vec2& p : s.hull_local) {
-      const double y = Rotate(p, theta).y() + c.y();
-      lo = std::min(lo, y);
-      hi = std::max(hi, y);
-    }
-    return lo >= half_length || hi <= -half_length;
+    const Vec2 up(std::sin(theta), std::cos(theta));
+    const double y = s.part->GetPosition().y / s.scale;
+    return y - Support(s.hull_local, -up) >= half_length || y + Support(s.hull_local, up) <= -half_length;
   };
   auto step_world = [&] {
     world.Step(1.0f, kVelocityIterations, kPositionIterations);

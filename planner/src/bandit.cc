@@ -37,11 +37,12 @@ std::string Number(double value) {
 // The recommendation rule of bandit.h, over the active arms.
 int Recommend(const BanditState& s) {
   int best = -1;
-  double best_mean = -1;
+  double best_score = -1;
   for (int k = 0; k < s.size(); ++k) {
     if (!s.active[k]) continue;
-    const double mean = s.PosteriorMean(k);
-    if (best < 0 || mean > best_mean || (mean == best_mean && s.pulls[k] > s.pulls[best])) best = k, best_mean = mean;
+    const double score = s.score[k];
+    if (best < 0 || score > best_score || (score == best_score && s.pulls[k] > s.pulls[best]))
+      best = k, best_score = score;
   }
   return best;
 }
@@ -64,6 +65,12 @@ void Prune(BanditState& s, double fraction, std::vector<std::int64_t>& pruned_at
     s.active[alive[i]] = 0;
     pruned_at[alive[i]] = s.samples;
   }
+}
+
+// The recommendation's score of arm k: its posterior mean, or its 2.5% quantile (recommend_lower_bound).
+double Score(const BanditState& s, int k, bool lower_bound) {
+  const BetaPosterior p = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
+  return lower_bound ? p.Quantile(0.025) : p.Mean();
 }
 
 }  // namespace
@@ -147,6 +154,8 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
   s.pulls.assign(count, 0);
   s.successes.assign(count, 0);
   s.active.assign(count, 1);
+  s.score.resize(count);
+  for (int k = 0; k < count; ++k) s.score[k] = Score(s, k, options.recommend_lower_bound);
   std::vector<std::int64_t> pruned_at(count, -1);
   const bool pruning = options.policy == Policy::kPruning;
   const bool certify = options.certify || options.policy == Policy::kLucb;
@@ -196,6 +205,7 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
       ++s.pulls[picks[i]];
       s.successes[picks[i]] += rewards[i];
     }
+    for (std::int64_t i = 0; i < n; ++i) s.score[picks[i]] = Score(s, picks[i], options.recommend_lower_bound);
     s.samples += n;
     ++s.batch;
     if (pruning && s.samples >= next_prune) {
@@ -218,8 +228,9 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
     summary.ranking.push_back({k, s.pulls[k], s.successes[k], p.Mean(), p.Quantile(0.025), p.Quantile(0.975), pruned_at[k]});
   }
   // Survivors first (so that ranking[0] is the recommendation), then by the recommendation's order.
-  std::stable_sort(summary.ranking.begin(), summary.ranking.end(), [](const ArmSummary& a, const ArmSummary& b) {
+  std::stable_sort(summary.ranking.begin(), summary.ranking.end(), [&](const ArmSummary& a, const ArmSummary& b) {
     if ((a.pruned_at < 0) != (b.pruned_at < 0)) return a.pruned_at < 0;
+    if (s.score[a.arm] != s.score[b.arm]) return s.score[a.arm] > s.score[b.arm];
     if (a.mean != b.mean) return a.mean > b.mean;
     if (a.pulls != b.pulls) return a.pulls > b.pulls;
     return a.arm < b.arm;

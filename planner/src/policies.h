@@ -18,6 +18,7 @@ struct BanditState {
   std::int64_t samples = 0;  // pulls in all
   std::int64_t batch = 0;    // batches done (the 0-based index of the one being chosen)
   int leader = 0;            // the recommended arm at the start of the batch
+  std::vector<double> score;  // what the recommendation maximises (bandit.h), kept current per arm
 
   int size() const { return static_cast<int>(pulls.size()); }
   double PosteriorMean(int k) const;

@@ -6,8 +6,9 @@
 // parallel and their rewards are applied in batch order. Neither the batch nor the order depends on
 // the thread count, so a seed gives identical results for any `threads`.
 //
-// Recommendation: the arm with the highest posterior mean (Beta(1 + s, 1 + f)); ties go to the arm
-// with more pulls, then to the lower index. Under pruning only surviving arms are recommended. When
+// Recommendation: the arm with the highest 2.5% quantile of its Beta(1 + s, 1 + f) posterior (its
+// ci_low; or the highest posterior mean if !recommend_lower_bound); ties go to the arm with more
+// pulls, then to the lower index. Under pruning only surviving arms are recommended. When
 // the certificate ends a run, the recommended arm is the certified one.
 //
 // Certificate: with β(n) = log(K·π²·n²/(3δ)) and KL bounds L_k, U_k at level β(n_k) (posterior.h),
@@ -71,6 +72,9 @@ struct PlannerOptions {
   int batch = 16;               // pulls per batch, >= 1; fixes the results (never derived from threads)
   std::int64_t prune_interval = 1000;  // pruning: drop arms every this many pulls, >= 1
   double prune_fraction = 0.3;  // pruning: the fraction of survivors dropped, in (0, 1); at least one
+  // Recommend by the posterior's 2.5% quantile (ci_low) rather than its mean: an arm with few lucky
+  // pulls does not displace a well-sampled one (benchmarked: fewer samples to a stable answer).
+  bool recommend_lower_bound = true;
   std::uint64_t seed = 1;       // seed of the policy's own randomness (thompson)
   int threads = 0;              // worker threads, >= 0; 0 = all the hardware offers
   // Optional: called after every batch, from the calling thread.
@@ -96,7 +100,7 @@ struct ArmSummary {
 struct RankSummary {
   Policy policy = Policy::kThompson;
   StopReason stop_reason = StopReason::kNotRun;
-  std::vector<ArmSummary> ranking;  // best first: survivors, then by mean, pulls, index
+  std::vector<ArmSummary> ranking;  // best first: survivors, then by the recommendation's order
   int recommended = -1;             // arm index, ranking[0].arm
   bool certified = false;           // the certificate held at the end (checked even if not a stop rule)
   std::int64_t samples = 0;         // pulls in all
