@@ -24,6 +24,7 @@
 #include "pushgrasp/candidates/symmetry.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/pregrasp.h"
+#include "cli_runner.h"
 #include "test_parts.h"
 
 namespace pushgrasp {
@@ -34,6 +35,9 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 namespace fs = std::filesystem;
+using pushgrasp::testing::CliRun;
+using pushgrasp::testing::Pushgrasp;
+using pushgrasp::testing::Quote;
 
 Gripper RoomyGripper(double max_opening = 200) {
   Gripper g;
@@ -498,37 +502,6 @@ TEST_F(CandidatesFiles, ConfigSectionIsRead) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), StartsWith(bad + ":5: candidates.angle_step_deg: must be a finite number > 0"));
   }
-}
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliRun Pushgrasp(const std::vector<std::string>& args) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path err_path = fs::temp_directory_path() /
-                            ("pushgrasp_candidates_test_" + std::to_string(getpid()) + "_" + info->name() + ".err");
-  const auto quote = [](const std::string& arg) {
-    std::string q = "'";
-    for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-  };
-  std::string command = quote(PUSHGRASP_BINARY);
-  for (const std::string& arg : args) command.append(" ").append(quote(arg));
-  command.append(" 2>").append(quote(err_path.string()));
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buffer[4096];
-  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::stringstream err;
-  err << std::ifstream(err_path).rdbuf();
-  run.err = err.str();
-  fs::remove(err_path);
-  return run;
 }
 
 const std::string kDefault = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";

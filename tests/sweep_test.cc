@@ -18,10 +18,15 @@
 
 #include "pushgrasp/apps/config.h"
 
+#include "cli_runner.h"
+
 namespace pushgrasp {
 namespace {
 
 namespace fs = std::filesystem;
+using pushgrasp::testing::CliRun;
+using pushgrasp::testing::Pushgrasp;
+using pushgrasp::testing::Quote;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -31,46 +36,12 @@ const std::vector<std::string> kWide = {"--set", "uncertainty.position_std=40", 
 const std::vector<std::string> kOutcomes = {"force_closure", "jaw_lands_on_part", "missed",
                                             "pushed_out",    "no_force_closure",  "not_settled"};
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string Quote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
 fs::path TempDir(const std::string& name) {
   const fs::path dir =
       fs::temp_directory_path() / ("pushgrasp_sweep_test_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-// Runs the pushgrasp binary with `args`, capturing stdout, stderr and the exit code.
-CliRun Pushgrasp(const std::vector<std::string>& args) {
-  const fs::path err_path =
-      fs::temp_directory_path() / ("pushgrasp_sweep_test_" + std::to_string(getpid()) + ".err");
-  std::string command = Quote(PUSHGRASP_BINARY);
-  // Appends, not " " + Quote(...): GCC 12 warns falsely (-Wrestrict) on that operator+.
-  for (const std::string& arg : args) command.append(" ").append(Quote(arg));
-  command.append(" 2>").append(Quote(err_path.string()));
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buffer[4096];
-  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  std::stringstream text;
-  text << err.rdbuf();
-  run.err = text.str();
-  fs::remove(err_path);
-  return run;
 }
 
 std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
