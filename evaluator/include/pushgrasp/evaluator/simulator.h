@@ -13,7 +13,7 @@ namespace pushgrasp {
 
 enum class Accuracy {
   kDefault,    // jaws start at contact, steps of 0.004 diameters
-  kReference,  // the paper's way: jaws start at the pre-grasp opening, small fixed steps
+  kReference,  // the paper's way: jaws start at the pre-grasp opening, steps of 0.00025 diameters
 };
 std::string_view ToString(Accuracy accuracy);
 
@@ -73,7 +73,7 @@ class Scene {
 // Per-thread mutable simulation state. Not thread-safe; cheap to keep and reuse across samples.
 class Simulator {
  public:
-  explicit Simulator(const Scene& scene);
+  explicit Simulator(const Scene& scene);  // `scene` must outlive the simulator
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
