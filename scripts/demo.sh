@@ -3,4 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
-build/bin/pushgrasp evaluate configs/default.yaml "$@"
+# 10,000 samples: the paper's headline experiment (317 s there).
+build/bin/pushgrasp evaluate configs/default.yaml --samples 10000 "$@"
