@@ -347,6 +347,16 @@ SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
   return options;
 }
 
+// Reports an options struct's Validate() message, which starts with the field's name, at that key
+// of `section` if the file gives it, else at the section.
+void FailIfInvalid(const Source& source, const Entry& section, const std::string& error) {
+  if (error.empty()) return;
+  const std::size_t space = error.find(' ');
+  const Entry blamed = Get(section.value, section.dotted, error.substr(0, space));
+  if (blamed.present()) source.Fail(blamed, error.substr(space + 1));
+  source.Fail(section, error);
+}
+
 // The optional `candidates:` section: settings of the candidate generator.
 CandidateOptions ReadCandidates(const Source& source, const YAML::Node& root) {
   CandidateOptions options;
@@ -363,12 +373,7 @@ CandidateOptions ReadCandidates(const Source& source, const YAML::Node& root) {
   }
   ReadNumber(source, get("lateral_margin"), Bound::kNonNegative, &options.lateral_margin);
   // The remaining ranges (e.g. the step's upper bound) belong to the generator.
-  if (const std::string error = options.Validate(); !error.empty()) {
-    const std::string field = error.substr(0, error.find(' '));
-    const Entry blamed = get(field);
-    if (blamed.present()) source.Fail(blamed, error.substr(error.find(' ') + 1));
-    source.Fail(section, error);
-  }
+  FailIfInvalid(source, section, options.Validate());
   return options;
 }
 
@@ -403,12 +408,7 @@ PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
   ReadInteger(source, get("prune_interval"), std::int64_t{1}, &options.prune_interval);
   ReadNumber(source, get("prune_fraction"), Bound::kPositive, &options.prune_fraction);
   // The remaining ranges (delta < 1, prune_fraction < 1) belong to the planner.
-  if (const std::string error = options.Validate(); !error.empty()) {
-    const std::string field = error.substr(0, error.find(' '));
-    const Entry blamed = get(field);
-    if (blamed.present()) source.Fail(blamed, error.substr(error.find(' ') + 1));
-    source.Fail(section, error);
-  }
+  FailIfInvalid(source, section, options.Validate());
   return options;
 }
 
