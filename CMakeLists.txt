@@ -21,6 +21,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Debian ships NLopt's C and C++ libraries with one config name each; the C++ one is nlopt_cxx.
+find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Random's sobol, Boost.Math
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # the sweep's heatmap (SVG and PNG)

@@ -11,6 +11,7 @@ add_executable(pushgrasp main.cc
   cmd_sweep.cc
   cmd_candidates.cc
   cmd_rank.cc
+  cmd_plan.cc
   heatmap.cc  # the sweep's picture (cairo)
 )
 target_link_libraries(pushgrasp PRIVATE pushgrasp_config pushgrasp::candidates pushgrasp::planner CLI11::CLI11 nlohmann_json::nlohmann_json)

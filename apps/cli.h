@@ -46,5 +46,6 @@ void AddEvaluateCommand(CLI::App& app, Action* action);
 void AddSweepCommand(CLI::App& app, Action* action);
 void AddCandidatesCommand(CLI::App& app, Action* action);
 void AddRankCommand(CLI::App& app, Action* action);
+void AddPlanCommand(CLI::App& app, Action* action);
 
 }  // namespace pushgrasp

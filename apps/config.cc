@@ -26,8 +26,8 @@ constexpr double kDegree = std::numbers::pi / 180;
 using Keys = std::vector<std::string>;
 
 // The known keys of each section: unknown keys are errors with a suggestion of the nearest.
-const Keys kTopKeys = {"units",      "part",       "gripper",    "grasp",  "uncertainty",
-                       "evaluation", "simulation", "candidates", "planner"};
+const Keys kTopKeys = {"units",      "part",       "gripper",    "grasp",   "uncertainty", "evaluation",
+                       "simulation", "candidates", "planner",    "refine",  "plan"};
 const Keys kPartKeys = {"name", "vertices", "file"};
 const Keys kPartFileKeys = {"name", "vertices"};
 const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction"};
@@ -39,6 +39,9 @@ const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps"
 const Keys kCandidatesKeys = {"angle_step_deg", "offsets", "clearance", "lateral_margin"};
 const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify", "epsilon",
                            "delta",  "batch",          "prune_interval", "prune_fraction", "recommend"};
+const Keys kRefineKeys = {"algorithm", "max_evaluations", "samples", "xtol", "time_limit", "angle",
+                          "lateral",   "clearance",       "angle_deg_bounds", "lateral_bounds", "clearance_bounds"};
+const Keys kPlanKeys = {"refine", "validation_samples", "top", "time_limit"};
 
 const Keys* SectionKeys(const std::string& section) {
   if (section == "part") return &kPartKeys;
@@ -49,6 +52,8 @@ const Keys* SectionKeys(const std::string& section) {
   if (section == "simulation") return &kSimulationKeys;
   if (section == "candidates") return &kCandidatesKeys;
   if (section == "planner") return &kPlannerKeys;
+  if (section == "refine") return &kRefineKeys;
+  if (section == "plan") return &kPlanKeys;
   return nullptr;  // "units" is a leaf
 }
 
@@ -239,6 +244,27 @@ std::string ReadString(const Source& source, const Entry& entry) {
   return entry.value.Scalar();
 }
 
+// Reads an optional true/false.
+void ReadBool(const Source& source, const Entry& entry, bool* out) {
+  if (!entry.present()) return;
+  const std::string text = entry.value.IsScalar() && entry.value.Tag() != "!" ? entry.value.Scalar() : "";
+  if (text != "true" && text != "false") source.Fail(entry, "must be true or false, got " + Describe(entry.value));
+  *out = text == "true";
+}
+
+// Reads an optional range [low, high] with low <= high.
+void ReadRange(const Source& source, const Entry& entry, std::optional<Range>* out) {
+  if (!entry.present()) return;
+  const YAML::Node& value = entry.value;
+  if (!value.IsSequence() || value.size() != 2)
+    source.Fail(entry, "must be a list [low, high] of two finite numbers, got " +
+                           (value.IsSequence() ? "a list of " + std::to_string(value.size()) : Describe(value)));
+  const double low = ReadNumber(source, value[0], value[0], entry.dotted + "[0]", Bound::kAny);
+  const double high = ReadNumber(source, value[1], value[1], entry.dotted + "[1]", Bound::kAny);
+  if (low > high) source.Fail(entry, "must be [low, high] with low <= high, got [" + value[0].Scalar() + ", " + value[1].Scalar() + "]");
+  *out = Range{low, high};
+}
+
 // Reads a whole file and parses it; malformed YAML is reported at its line. `missing` is the whole
 // message if the file cannot be read.
 YAML::Node ParseFile(const std::string& path, const std::string& missing) {
@@ -397,11 +423,7 @@ PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
   }
   ReadInteger(source, get("budget"), std::int64_t{1}, &options.budget);
   ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
-  if (const Entry certify = get("certify"); certify.present()) {
-    const std::string text = certify.value.IsScalar() ? certify.value.Scalar() : "";
-    if (text != "true" && text != "false") source.Fail(certify, "must be true or false, got " + Describe(certify.value));
-    options.certify = text == "true";
-  }
+  ReadBool(source, get("certify"), &options.certify);
   ReadNumber(source, get("epsilon"), Bound::kNonNegative, &options.epsilon);
   ReadNumber(source, get("delta"), Bound::kPositive, &options.delta);
   ReadInteger(source, get("batch"), 1, &options.batch);
@@ -409,6 +431,49 @@ PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
   ReadNumber(source, get("prune_fraction"), Bound::kPositive, &options.prune_fraction);
   // The remaining ranges (delta < 1, prune_fraction < 1) belong to the planner.
   FailIfInvalid(source, section, options.Validate());
+  return options;
+}
+
+// The optional `refine:` section: the NLopt refinement of `pushgrasp plan` (refine.h).
+RefineOptions ReadRefine(const Source& source, const YAML::Node& root) {
+  RefineOptions options;
+  const Entry section = Get(root, "", "refine");
+  if (!section.present()) return options;
+  CheckSection(source, section.key, section.value, "refine", kRefineKeys);
+  const auto get = [&](const std::string& name) { return Get(section.value, "refine", name); };
+  if (const Entry algorithm = get("algorithm"); algorithm.present()) {
+    options.algorithm = algorithm.value.IsScalar() ? algorithm.value.Scalar() : "";
+    if (!IsRefineAlgorithm(options.algorithm))
+      source.Fail(algorithm, "must be one of " + RefineAlgorithmNames() + " (NLopt's derivative-free algorithms), got " +
+                                 Describe(algorithm.value));
+  }
+  ReadInteger(source, get("max_evaluations"), 1, &options.max_evaluations);
+  ReadInteger(source, get("samples"), std::int64_t{1}, &options.samples);
+  ReadNumber(source, get("xtol"), Bound::kPositive, &options.xtol);
+  ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
+  ReadBool(source, get("angle"), &options.angle);
+  ReadBool(source, get("lateral"), &options.lateral);
+  ReadBool(source, get("clearance"), &options.clearance);
+  ReadRange(source, get("angle_deg_bounds"), &options.angle_deg_bounds);
+  ReadRange(source, get("lateral_bounds"), &options.lateral_bounds);
+  ReadRange(source, get("clearance_bounds"), &options.clearance_bounds);
+  FailIfInvalid(source, section, options.Validate());  // xtol < 1
+  return options;
+}
+
+// The optional `plan:` section: the stages of `pushgrasp plan` (plan.h); rank and refine settings come
+// from their own sections.
+PlanOptions ReadPlan(const Source& source, const YAML::Node& root) {
+  PlanOptions options;
+  const Entry section = Get(root, "", "plan");
+  if (!section.present()) return options;
+  CheckSection(source, section.key, section.value, "plan", kPlanKeys);
+  const auto get = [&](const std::string& name) { return Get(section.value, "plan", name); };
+  ReadBool(source, get("refine"), &options.refine_enabled);
+  ReadInteger(source, get("validation_samples"), std::int64_t{1}, &options.validation_samples);
+  ReadInteger(source, get("top"), 1, &options.top);
+  ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
+  FailIfInvalid(source, section, options.Validate());  // validation_samples >= 2000
   return options;
 }
 
@@ -531,6 +596,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   scenario.simulation = ReadSimulation(source, root);
   scenario.candidates = ReadCandidates(source, root);
   scenario.planner = ReadPlanner(source, root);
+  scenario.refine = ReadRefine(source, root);
+  scenario.plan = ReadPlan(source, root);
   return scenario;
 }
 

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   AddSweepCommand(app, &action);
   AddCandidatesCommand(app, &action);
   AddRankCommand(app, &action);
+  AddPlanCommand(app, &action);
 
   try {
     app.parse(argc, argv);

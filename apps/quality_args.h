@@ -102,7 +102,8 @@ inline void CheckQualityArgs(const QualityArgs& args) {
 // "evaluate: 1234/10000 samples" on stderr, redrawn in place, only if stderr is a terminal.
 class ProgressLine {
  public:
-  explicit ProgressLine(std::string what) : what_(std::move(what)), enabled_(isatty(STDERR_FILENO)) {}
+  explicit ProgressLine(std::string what, std::string unit = "samples")
+      : what_(std::move(what)), unit_(std::move(unit)), enabled_(isatty(STDERR_FILENO)) {}
   ~ProgressLine() { Finish(); }
   // Clears the line, so that what is printed next starts clean.
   void Finish() {
@@ -115,13 +116,13 @@ class ProgressLine {
     if (percent == last_percent_) return;  // a redraw per percent is plenty
     last_percent_ = percent;
     shown_ = true;
-    std::fprintf(stderr, "\r%s: %lld/%lld samples (%d%%)", what_.c_str(), static_cast<long long>(done),
-                 static_cast<long long>(total), percent);
+    std::fprintf(stderr, "\r%s: %lld/%lld %s (%d%%)", what_.c_str(), static_cast<long long>(done),
+                 static_cast<long long>(total), unit_.c_str(), percent);
     std::fflush(stderr);
   }
 
  private:
-  std::string what_;
+  std::string what_, unit_;
   bool enabled_;
   bool shown_ = false;
   int last_percent_ = -1;

@@ -174,18 +174,14 @@ CandidateSet GenerateCandidates(const Part& part, const Gripper& gripper, const 
     for (double angle_deg : angles) {
       const double angle = angle_deg * kDegree;
       const Vec2 u = Direction(angle), v(-u.y(), u.x());
-      const double width = Width(part.hull, u);
-      // Extent along u and v, relative to the centroid.
-      const double mid_u = 0.5 * (Support(part.hull, u) - Support(part.hull, -u)) - part.centroid.dot(u);
+      // Extent along v, relative to the centroid.
       const double lo = -Support(part.hull, -v) - part.centroid.dot(v) - options.lateral_margin;
       const double hi = Support(part.hull, v) - part.centroid.dot(v) + options.lateral_margin;
       for (int k = 0; k < options.offsets; ++k) {
         ++set.generated;
         Proposal p;
         p.lateral = options.offsets == 1 ? 0.0 : lo + (hi - lo) * k / (options.offsets - 1);
-        p.candidate.center = part.centroid + mid_u * u + p.lateral * v;
-        p.candidate.angle_deg = angle_deg;
-        p.candidate.opening = std::min(gripper.max_opening, width + set.clearance);
+        p.candidate = PlaceGrasp(part, gripper, {angle_deg, p.lateral, set.clearance});
         p.candidate.source = source;
         const Grasp grasp = p.candidate.ToGrasp();
         std::optional<FilterReason> reason = ScreenGrasp(part, gripper, grasp);
@@ -209,6 +205,21 @@ CandidateSet GenerateCandidates(const Part& part, const Gripper& gripper, const 
     set.candidates.push_back(kept[i].candidate);
   }
   return set;
+}
+
+Candidate PlaceGrasp(const Part& part, const Gripper& gripper, const GraspPlacement& placement) {
+  const Vec2 u = Direction(placement.angle_deg * kDegree), v(-u.y(), u.x());
+  const double mid_u = 0.5 * (Support(part.hull, u) - Support(part.hull, -u)) - part.centroid.dot(u);
+  Candidate c;
+  c.center = part.centroid + mid_u * u + placement.lateral * v;
+  c.angle_deg = placement.angle_deg;
+  c.opening = std::min(gripper.max_opening, Width(part.hull, u) + placement.clearance);
+  return c;
+}
+
+GraspPlacement PlacementOf(const Part& part, const Candidate& candidate) {
+  const Vec2 u = Direction(candidate.angle_deg * kDegree), v(-u.y(), u.x());
+  return {candidate.angle_deg, (candidate.center - part.centroid).dot(v), candidate.opening - Width(part.hull, u)};
 }
 
 }  // namespace pushgrasp

@@ -10,6 +10,8 @@
 #include "pushgrasp/evaluator/scenario.h"
 #include "pushgrasp/evaluator/simulator.h"
 #include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/plan.h"
+#include "pushgrasp/planner/refine.h"
 
 namespace pushgrasp {
 
@@ -30,7 +32,9 @@ struct Scenario {
   EvaluationSettings evaluation;
   SimulationOptions simulation;  // optional `simulation:` section
   CandidateOptions candidates;   // optional `candidates:` section (pushgrasp candidates)
-  PlannerOptions planner;        // optional `planner:` section (pushgrasp rank)
+  PlannerOptions planner;        // optional `planner:` section (pushgrasp rank, plan)
+  RefineOptions refine;          // optional `refine:` section (pushgrasp plan)
+  PlanOptions plan;              // optional `plan:` section; its rank and refine fields are unset here
 };
 
 // Loads `path`, applies `overrides` ("dotted.key=value", in order, each validated exactly like the

@@ -89,6 +89,21 @@ CandidateSet GenerateCandidates(const Part& part, const Gripper& gripper, const 
 // if the push can start. Also for candidates supplied by hand.
 std::optional<FilterReason> ScreenGrasp(const Part& part, const Gripper& gripper, const Grasp& grasp);
 
+// Where a grasp sits in the generator's terms: the closing-axis angle, the lateral offset s of the
+// center from the centroid along v, and the clearance added to the width for the opening. The
+// refinement (planner/refine.h) moves grasps in these coordinates.
+struct GraspPlacement {
+  double angle_deg = 0;
+  double lateral = 0;    // s [length]
+  double clearance = 0;  // opening − W(θ) [length]
+};
+
+// The grasp the generator makes for `placement` (center at the middle of the extent along u, opening
+// min(max_opening, W(θ) + clearance)), with no id and source kUser.
+Candidate PlaceGrasp(const Part& part, const Gripper& gripper, const GraspPlacement& placement);
+// The placement of `candidate` (its opening may be below the width: the clearance is then negative).
+GraspPlacement PlacementOf(const Part& part, const Candidate& candidate);
+
 // The rules' angles for `part` [deg, in [0, 360)], sorted, each listed once.
 std::vector<double> HullEdgeAnglesDeg(const Part& part);
 std::vector<double> DiameterMinAnglesDeg(const Part& part);

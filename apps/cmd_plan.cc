@@ -1,0 +1,292 @@
+// `pushgrasp plan`: the main job. Candidates → bandit ranking → NLopt refinement → validation on fresh
+// pose errors (planner/plan.h); prints the best grasp and the runner-ups, writes DIR/plan.json.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "cli.h"
+#include "pushgrasp/candidates/candidate_csv.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/planner/plan.h"
+#include "quality_args.h"
+
+namespace pushgrasp {
+namespace {
+
+struct PlanArgs {
+  ScenarioArgs scenario;
+  std::string candidates;  // CSV path; empty: generate from the config
+  std::string out;         // directory for plan.json; empty: none
+  std::string budget, time_limit, seed, threads;  // empty: the config's
+  bool json = false;
+  const CLI::App* command = nullptr;
+  bool Given(const std::string& flag) const { return command != nullptr && command->count(flag) > 0; }
+};
+
+double ParseSecondsFlag(const std::string& flag, const std::string& text) {
+  std::size_t end = 0;
+  double value = -1;
+  try {
+    value = std::stod(text, &end);
+  } catch (const std::exception&) {
+    end = 0;
+  }
+  if (text.empty() || end != text.size() || !(value >= 0 && value < 1e300))
+    throw InputError(flag + " " + text + ": must be a number of seconds >= 0 (0: no limit)");
+  return value;
+}
+
+// The scenario's plan settings with its planner and refine sections and the flags applied.
+PlanOptions MakePlanOptions(const PlanArgs& args, const Scenario& scenario, int candidates) {
+  PlanOptions options = scenario.plan;
+  options.rank = scenario.planner;
+  options.refine = scenario.refine;
+  options.seed = args.Given("--seed") ? ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0) : scenario.evaluation.seed;
+  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
+  if (args.Given("--budget")) options.rank.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1);
+  if (args.Given("--time-limit")) options.time_limit = ParseSecondsFlag("--time-limit", args.time_limit);
+  if (const std::string error = options.Validate(candidates); !error.empty()) {
+    if (args.Given("--budget") && error.rfind("planner.budget", 0) == 0)
+      throw InputError("--budget " + args.budget + ": " + error.substr(error.find(' ') + 1));
+    const bool nested = error.rfind("planner.", 0) == 0 || error.rfind("refine.", 0) == 0;
+    throw InputError(scenario.path + ": " + (nested ? "" : "plan.") + error);
+  }
+  return options;
+}
+
+nlohmann::ordered_json GraspJson(const Candidate& c) {
+  return {{"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
+}
+
+nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
+  return {{"id", g.candidate.id},
+          {"grasp", GraspJson(g.candidate)},
+          {"quality", g.validation.mean},
+          {"ci_low", g.validation.ci_low},
+          {"ci_high", g.validation.ci_high},
+          {"successes", g.validation.successes},
+          {"samples", g.validation.samples}};
+}
+
+nlohmann::ordered_json ToJson(const Scenario& scenario, const PlanOptions& options, const PlanResult& r,
+                              int candidates, const std::string& source) {
+  nlohmann::ordered_json json;
+  json["scenario"] = scenario.path;
+  json["part"] = scenario.part.name;
+  json["units"] = scenario.units;
+  json["seed"] = options.seed;
+  json["candidates"] = candidates;
+  json["candidates_from"] = source;
+  nlohmann::ordered_json best = ValidatedJson(r.best);
+  best["refined"] = r.refined_won;
+  json["best"] = best;
+  nlohmann::ordered_json recommended = ValidatedJson(r.recommended);
+  recommended["rank_mean"] = r.recommended.rank.mean;
+  recommended["pulls"] = r.recommended.rank.pulls;
+  json["recommended"] = recommended;
+  nlohmann::ordered_json refinement;
+  refinement["ran"] = r.refinement_ran;
+  if (r.refinement_ran) {
+    const RefineResult& f = r.refinement;
+    refinement["algorithm"] = options.refine.algorithm;
+    refinement["evaluations"] = f.evaluations;
+    refinement["samples_per_evaluation"] = options.refine.samples;
+    refinement["stop"] = f.stop;
+    refinement["start_objective"] = f.start_objective;
+    refinement["best_objective"] = f.best_objective;
+    refinement["bounds"] = {{"angle_deg", {f.bounds.angle_deg.low, f.bounds.angle_deg.high}},
+                            {"lateral", {f.bounds.lateral.low, f.bounds.lateral.high}},
+                            {"clearance", {f.bounds.clearance.low, f.bounds.clearance.high}}};
+    refinement["grasp"] = ValidatedJson(r.refined);
+    refinement["won"] = r.refined_won;
+  }
+  json["refinement"] = refinement;
+  json["ranking"] = {{"policy", std::string(ToString(options.rank.policy))},
+                     {"stop_reason", std::string(ToString(r.ranking.stop_reason))},
+                     {"certified", r.ranking.certified}};
+  json["top"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.top.size(); ++i) {
+    nlohmann::ordered_json row = ValidatedJson(r.top[i]);
+    row["rank"] = i + 1;
+    row["pulls"] = r.top[i].rank.pulls;
+    row["rank_successes"] = r.top[i].rank.successes;
+    row["rank_mean"] = r.top[i].rank.mean;
+    json["top"].push_back(row);
+  }
+  nlohmann::ordered_json samples, seconds;
+  for (const StageRecord& s : r.stages) {
+    samples[s.name] = s.samples;
+    seconds[s.name] = s.seconds;
+  }
+  samples["total"] = r.samples;
+  seconds["total"] = r.seconds;
+  json["samples"] = samples;
+  // Timing last: the keys that differ between otherwise identical runs.
+  json["threads"] = r.ranking.threads;
+  json["seconds"] = seconds;
+  return json;
+}
+
+void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanResult& r, int candidates,
+               const std::string& source) {
+  const char* units = scenario.units.c_str();
+  const auto quality = [](const QualityResult& q) {
+    char text[96];
+    std::snprintf(text, sizeof text, "%.4f [%.4f, %.4f] (%lld/%lld)", q.mean, q.ci_low, q.ci_high,
+                  static_cast<long long>(q.successes), static_cast<long long>(q.samples));
+    return std::string(text);
+  };
+  std::printf("scenario     %s (part %s, %d candidates from %s)\n", scenario.path.c_str(), scenario.part.name.c_str(),
+              candidates, source.c_str());
+  const Candidate& best = r.best.candidate;
+  std::printf("best grasp   %s: center (%.6g, %.6g) %s, angle %.6g deg, opening %.6g %s\n", best.id.c_str(),
+              best.center.x(), best.center.y(), units, best.angle_deg, best.opening, units);
+  std::printf("quality      %s on fresh pose errors, 95%% interval\n", quality(r.best.validation).c_str());
+  std::printf("recommended  %-6s %s (the ranking's pick)\n", r.recommended.candidate.id.c_str(),
+              quality(r.recommended.validation).c_str());
+  if (r.refinement_ran) {
+    std::printf("refined      %-6s %s: %s (%s, %d evaluations, %s)\n", r.refined.candidate.id.c_str(),
+                quality(r.refined.validation).c_str(),
+                r.refined_won ? "better, returned" : "not better, the recommendation stands",
+                options.refine.algorithm.c_str(), r.refinement.evaluations, r.refinement.stop.c_str());
+  } else {
+    std::printf("refined      (refinement off)\n");
+  }
+  std::printf("ranking      policy %s, stopped by %s%s\n", std::string(ToString(options.rank.policy)).c_str(),
+              std::string(ToString(r.ranking.stop_reason)).c_str(), r.ranking.certified ? ", certified" : "");
+  std::printf("%4s %-7s %9s %12s %12s %9s %8s %8s %8s %7s\n", "rank", "id", "angle_deg", "center_x", "center_y",
+              "opening", "quality", "ci_low", "ci_high", "pulls");
+  for (std::size_t i = 0; i < r.top.size(); ++i) {
+    const ValidatedGrasp& g = r.top[i];
+    std::printf("%4zu %-7s %9.3f %12.6g %12.6g %9.6g %8.4f %8.4f %8.4f %7lld\n", i + 1, g.candidate.id.c_str(),
+                g.candidate.angle_deg, g.candidate.center.x(), g.candidate.center.y(), g.candidate.opening,
+                g.validation.mean, g.validation.ci_low, g.validation.ci_high, static_cast<long long>(g.rank.pulls));
+  }
+  std::printf("samples     ");
+  for (const StageRecord& s : r.stages) std::printf(" %s %lld,", s.name.c_str(), static_cast<long long>(s.samples));
+  std::printf(" total %lld\n", static_cast<long long>(r.samples));
+  std::printf("time        ");
+  for (const StageRecord& s : r.stages) std::printf(" %s %.2f s,", s.name.c_str(), s.seconds);
+  std::printf(" total %.2f s on %d threads\n", r.seconds, r.ranking.threads);
+}
+
+// A line per stage on stderr (only if it is a terminal), redrawn in place.
+class StageProgress {
+ public:
+  bool enabled() const { return isatty(STDERR_FILENO) != 0; }
+  void operator()(std::string_view stage, std::int64_t done, std::int64_t total) {
+    if (stage != stage_) {
+      line_.reset();  // clears the previous stage's line
+      stage_ = stage;
+      line_.emplace("plan: " + stage_, stage == "refine" ? "evaluations" : "samples");
+    }
+    (*line_)(done, total);
+  }
+  void Finish() { line_.reset(); }
+
+ private:
+  std::string stage_;
+  std::optional<ProgressLine> line_;
+};
+
+int RunPlan(const PlanArgs& args) {
+  {  // the flags that need no scenario first, so that a bad flag is reported before the file is read
+    Scenario defaults;
+    defaults.path = "(defaults)";
+    MakePlanOptions(args, defaults, 0);
+  }
+  const Scenario scenario = args.scenario.Load();
+  std::vector<Candidate> candidates;
+  std::string source;
+  if (args.candidates.empty()) {
+    const CandidateSet set = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates);
+    if (set.candidates.empty()) {
+      std::string why;
+      for (FilterReason reason : kAllFilterReasons)
+        if (set.count(reason) > 0) why += " " + std::string(ToString(reason)) + " " + std::to_string(set.count(reason));
+      throw InputError(scenario.path + ": no feasible candidate grasp: all " + std::to_string(set.generated) +
+                       " proposed were filtered (" + why.substr(why.empty() ? 0 : 1) +
+                       "); check gripper.max_opening against the part's width and the candidates section");
+    }
+    candidates = set.candidates;
+    source = "the config's candidates settings";
+  } else {
+    candidates = ReadCandidatesCsv(args.candidates);
+    if (candidates.empty()) throw InputError(args.candidates + ": no candidates in the file");
+    source = args.candidates;
+  }
+  PlanOptions options = MakePlanOptions(args, scenario, static_cast<int>(candidates.size()));
+  std::filesystem::path out;
+  if (!args.out.empty()) {
+    out = args.out;
+    std::error_code error;
+    std::filesystem::create_directories(out, error);
+    if (error || !std::filesystem::is_directory(out))
+      throw InputError("--out " + args.out + ": cannot create the directory" + (error ? ": " + error.message() : ""));
+  }
+
+  StageProgress progress;
+  if (progress.enabled())
+    options.progress = [&progress](std::string_view stage, std::int64_t done, std::int64_t total) {
+      progress(stage, done, total);
+    };
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  PlanResult result;
+  try {
+    result = Plan(scene, scenario.uncertainty, candidates, options);
+  } catch (const InputError& e) {
+    throw InputError(scenario.path + ": " + e.what());  // e.g. refine bounds that exclude the start
+  }
+  progress.Finish();
+
+  const nlohmann::ordered_json json = ToJson(scenario, options, result, static_cast<int>(candidates.size()), source);
+  if (!out.empty()) {
+    const std::filesystem::path path = out / "plan.json";
+    std::ofstream file(path);
+    file << json.dump(2) << "\n";
+    if (!file) throw InputError("--out " + args.out + ": cannot write " + path.string());
+  }
+  if (args.json) {
+    std::cout << json.dump() << "\n";
+  } else {
+    PrintPlan(scenario, options, result, static_cast<int>(candidates.size()), source);
+    if (!out.empty()) std::printf("wrote        %s\n", (out / "plan.json").c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddPlanCommand(CLI::App& app, Action* action) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* command = app.add_subcommand(
+      "plan", "find the best grasp: candidates, bandit ranking, NLopt refinement, validation on fresh samples");
+  args->command = command;
+  AddScenarioArgs(command, &args->scenario);
+  command->add_option("--out", args->out, "write DIR/plan.json (the directory is created)")->type_name("DIR");
+  command->add_flag("--json", args->json, "print the plan as one JSON object instead of a summary");
+  command->add_option("--budget", args->budget, "samples for the ranking, >= 1 (default: planner.budget, 20000)")
+      ->type_name("N");
+  command
+      ->add_option("--time-limit", args->time_limit,
+                   "wall-clock limit of the search in seconds (60% ranking, the rest refinement; validation "
+                   "runs after it), >= 0, 0: none (default: plan.time_limit)")
+      ->type_name("S");
+  command->add_option("--seed", args->seed, "seed of every pose-error stream and the policy (default: evaluation.seed)")
+      ->type_name("S");
+  command->add_option("--threads", args->threads, "worker threads, >= 1 (default: every core)")->type_name("T");
+  command->add_option("--candidates", args->candidates,
+                      "plan over the candidates of this CSV file (docs/candidates.md) instead of generating them")
+      ->type_name("FILE.csv");
+  command->callback([args, action] { *action = [args] { return RunPlan(*args); }; });
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,128 @@
+// Local refinement of one grasp with NLopt: the continuous parameters of a candidate (closing-axis
+// angle, lateral offset, clearance of the opening) are moved within bounds set by the neighbouring
+// candidates to maximise the quality on one fixed set of pose errors.
+//
+// The objective. Sample i of every evaluation uses pose error i of (seed, kRefinementStream), so the
+// objective is a deterministic function of the parameters and differences between two grasps are
+// not blurred by sampling noise (common random numbers). It is the success rate on those `samples`
+// errors: a step function with steps of 1/samples. It is not smoothed further, by choice: the success
+// probability under the Gaussian pose uncertainty is already the pose-error density convolved with
+// the success region, so with a few hundred errors the staircase follows a smooth hill closely, and
+// its steps only show at parameter scales far below the bounds. What the optimizer must not do is
+// chase those steps, so the search starts with steps of a quarter of each bound's width and stops at
+// `xtol` of it (no ftol: on a plateau ftol would stop at once). Surrogates such as a graded outcome
+// or the force-closure margin were considered and rejected: they reward something else than the
+// success probability, and a grasp that wins on them can lose on it.
+//
+// The objective's optimum is biased upwards (the best of many evaluations on one error set), so the
+// caller re-estimates it on fresh errors (plan.h).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/candidates/candidate.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/evaluator/sampling.h"
+#include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/simulator.h"
+
+namespace pushgrasp {
+
+// The pose-error stream of the refinement's objective: never the ranking's (kEvaluationStream) nor the
+// validation's (kValidationStream).
+inline constexpr std::uint64_t kRefinementStream = 2;
+
+struct Range {
+  double low = 0, high = 0;
+  double width() const { return high - low; }
+  bool Contains(double x) const { return low <= x && x <= high; }
+};
+
+// NLopt's derivative-free algorithms pushgrasp accepts, by NLopt's own names.
+std::string RefineAlgorithmNames();  // "LN_SBPLX, LN_NELDERMEAD, ..."
+bool IsRefineAlgorithm(const std::string& name);
+
+struct RefineOptions {
+  std::string algorithm = "LN_SBPLX";  // one of RefineAlgorithmNames()
+  int max_evaluations = 60;            // objective evaluations, >= 1 (the start counts as one)
+  std::int64_t samples = 400;          // pose errors per evaluation, >= 1
+  double xtol = 0.02;                  // stop when a step moves every parameter by less than this
+                                       // fraction of its bound's width, in (0, 1)
+  double time_limit = 0;               // [s], >= 0; 0 = none
+  // Which parameters move; a fixed one keeps the start's value.
+  bool angle = true, lateral = true, clearance = true;
+  // Absolute bounds [deg, length, length]; unset: from the neighbouring candidates (NeighbourBounds).
+  std::optional<Range> angle_deg_bounds, lateral_bounds, clearance_bounds;
+  std::uint64_t seed = 1;  // of the objective's pose errors (stream kRefinementStream)
+  int threads = 0;         // worker threads, >= 0; 0 = all the hardware offers
+  // Optional: after every evaluation, (evaluations so far, max_evaluations), from the calling thread.
+  std::function<void(int, int)> progress;
+  // Optional: every sample of every evaluation (QualityOptions::sample_sink).
+  std::function<void(const SampleRecord&)> sample_sink;
+
+  // Empty if valid, else a message that starts with the field's name and gives the valid range.
+  std::string Validate() const;
+};
+
+// The bounds of the start's placement that the neighbouring candidates set: the angle between the
+// nearest other candidate angles below and above (on the circle), the lateral offset between the
+// nearest offsets of candidates at the start's angle, the clearance from half the start's to the most
+// the gripper opens. A side with no neighbour mirrors the other side; with none at all the angle gets
+// ±15° and the offset ±1/4 of the part's diameter.
+struct PlacementBounds {
+  Range angle_deg, lateral, clearance;
+};
+PlacementBounds NeighbourBounds(const Part& part, const Gripper& gripper, const Candidate& start,
+                                const std::vector<Candidate>& candidates);
+
+struct RefineResult {
+  Candidate start;                   // as given
+  Candidate best;                    // the best grasp evaluated (the start if nothing beat it); id
+                                     // start.id + "r", source kUser
+  GraspPlacement start_placement, best_placement;
+  PlacementBounds bounds;            // the bounds used
+  double start_objective = 0;        // success rate on the objective's errors
+  double best_objective = 0;
+  int evaluations = 0;
+  std::string stop;                  // NLopt's reason, e.g. "xtol_reached", "maxeval_reached"
+  std::int64_t samples = 0;          // simulations run
+  double seconds = 0;
+};
+
+// The success rate of grasps on the fixed pose errors of (seed, kRefinementStream): the objective.
+class RefineObjective {
+ public:
+  RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options);
+  double operator()(const Candidate& grasp) const;
+
+ private:
+  const Scene& scene_;
+  Uncertainty uncertainty_;
+  QualityOptions quality_;
+};
+
+// One NLopt maximisation over a box (the wrapper Refine uses): starts at `start`, steps first by
+// `initial_step`, stops at `xtol` (absolute, per coordinate), `max_evaluations` or `time_limit` [s].
+struct BoxProblem {
+  std::vector<double> start, low, high, initial_step, xtol;
+  int max_evaluations = 100;
+  double time_limit = 0;  // 0: none
+  std::uint64_t seed = 1;  // NLopt's own random numbers (CRS2, PRAXIS)
+};
+// Maximises `f` with `algorithm` (one of RefineAlgorithmNames()); returns NLopt's stop reason
+// ("xtol_reached", "maxeval_reached", ...). Rethrows whatever `f` throws; throws std::runtime_error
+// naming the algorithm and NLopt's message if NLopt fails (e.g. invalid bounds).
+std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& problem,
+                          const std::function<double(const std::vector<double>&)>& f);
+
+// Refines `start` (one of `candidates` or not; they only set the bounds). Throws InputError for
+// invalid options or bounds that exclude the start, std::runtime_error if NLopt fails.
+RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Candidate& start,
+                    const std::vector<Candidate>& candidates, const RefineOptions& options);
+
+}  // namespace pushgrasp

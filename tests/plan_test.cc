@@ -1,0 +1,329 @@
+// The NLopt refinement and the plan pipeline: bounds from the neighbours, a deterministic objective,
+// the NLopt wrapper's failures, "never reported worse", known best grasps, and `pushgrasp plan`.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+#include "pushgrasp/apps/config.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/planner/plan.h"
+#include "pushgrasp/planner/refine.h"
+
+namespace pushgrasp {
+namespace {
+
+using testing::Pushgrasp;
+
+const std::string kConfigs = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/";
+
+// The 120 x 40 rectangle with enough clearance that the opening never limits it: the best grasp
+// closes across the short width (angle 90° or 270°) through the middle.
+const std::vector<std::string> kRectangleSets = {"--set", "uncertainty.position_std=20", "--set",
+                                                 "candidates.clearance=80"};
+// Small but real settings, so that a plan takes a few seconds.
+const std::vector<std::string> kQuick = {"--budget", "3000", "--set", "refine.max_evaluations=25",
+                                         "--set",    "refine.samples=200", "--set", "plan.top=3"};
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+struct Fixture {
+  Scenario scenario;
+  Scene scene;
+  std::vector<Candidate> candidates;
+  explicit Fixture(const std::vector<std::string>& sets)
+      : scenario(LoadScenario(kConfigs + "rectangle.yaml", sets)),
+        scene(scenario.part, scenario.gripper, scenario.simulation),
+        candidates(GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates) {}
+  const Candidate& At(double angle_deg, double lateral) const {
+    for (const Candidate& c : candidates) {
+      const GraspPlacement p = PlacementOf(scenario.part, c);
+      if (std::abs(p.angle_deg - angle_deg) < 1e-6 && std::abs(p.lateral - lateral) < 1e-6) return c;
+    }
+    throw std::logic_error("no such candidate");
+  }
+};
+
+double AngleDistance(double a, double b) {
+  const double d = std::abs(std::remainder(a - b, 360.0));
+  return d;
+}
+
+TEST(PlacementTest, PlaceGraspInvertsPlacementOf) {
+  const Fixture f({"candidates.clearance=80"});
+  for (const Candidate& c : f.candidates) {
+    const Candidate back = PlaceGrasp(f.scenario.part, f.scenario.gripper, PlacementOf(f.scenario.part, c));
+    EXPECT_NEAR((back.center - c.center).norm(), 0, 1e-9) << c.id;
+    EXPECT_NEAR(back.opening, c.opening, 1e-9) << c.id;
+  }
+}
+
+TEST(NeighbourBoundsTest, SpanTheNeighbouringCandidates) {
+  const Fixture f({"candidates.clearance=80"});  // angles every 15°, 7 offsets over the 120 mm length
+  const Candidate& start = f.At(90, 0);
+  const PlacementBounds b = NeighbourBounds(f.scenario.part, f.scenario.gripper, start, f.candidates);
+  EXPECT_NEAR(b.angle_deg.low, 75, 1e-9);
+  EXPECT_NEAR(b.angle_deg.high, 105, 1e-9);
+  EXPECT_NEAR(b.lateral.low, -20, 1e-9);  // offsets 20 mm apart
+  EXPECT_NEAR(b.lateral.high, 20, 1e-9);
+  EXPECT_NEAR(b.clearance.low, 40, 1e-9);                 // half the start's 80
+  EXPECT_NEAR(b.clearance.high, 200 - 40, 1e-9);          // all the gripper opens past the width
+  // At 0° the lower neighbour is 345°: the bounds reach across 0°.
+  const PlacementBounds zero = NeighbourBounds(f.scenario.part, f.scenario.gripper, f.At(0, 0), f.candidates);
+  EXPECT_NEAR(zero.angle_deg.low, -15, 1e-9);
+  EXPECT_NEAR(zero.angle_deg.high, 15, 1e-9);
+}
+
+TEST(RefineObjectiveTest, SeesTheSamePoseErrorsAtEveryEvaluation) {
+  const Fixture f({"candidates.clearance=80"});
+  std::vector<std::vector<PoseError>> seen(3);
+  int evaluation = 0;
+  RefineOptions options;
+  options.samples = 150;
+  options.threads = 2;
+  options.sample_sink = [&](const SampleRecord& r) { seen[evaluation].push_back(r.sample.error); };
+  const RefineObjective objective(f.scene, f.scenario.uncertainty, options);
+  const double first = objective(f.At(90, 0));
+  evaluation = 1;
+  objective(f.At(60, 0));
+  evaluation = 2;
+  const double again = objective(f.At(90, 0));
+  EXPECT_EQ(first, again);
+  for (int e = 1; e < 3; ++e) {
+    ASSERT_EQ(seen[e].size(), seen[0].size());
+    for (std::size_t i = 0; i < seen[0].size(); ++i) {
+      EXPECT_EQ(seen[e][i].dx, seen[0][i].dx);
+      EXPECT_EQ(seen[e][i].dy, seen[0][i].dy);
+      EXPECT_EQ(seen[e][i].dtheta, seen[0][i].dtheta);
+    }
+  }
+  // Its errors are the refinement stream's, not the ranking's or the validation's.
+  QualityOptions q;
+  q.samples = 150;
+  q.stream = kRefinementStream;
+  EXPECT_EQ(first, EvaluateQuality(f.scene, f.At(90, 0).ToGrasp(), f.scenario.uncertainty, q).mean);
+}
+
+TEST(MaximizeInBoxTest, EveryAlgorithmFindsTheTopOfASmoothHill) {
+  for (const std::string name : {"LN_SBPLX", "LN_NELDERMEAD", "LN_COBYLA", "LN_BOBYQA", "LN_NEWUOA_BOUND",
+                                 "LN_PRAXIS", "GN_DIRECT", "GN_DIRECT_L", "GN_CRS2_LM"}) {
+    BoxProblem p{{0, 0}, {-1, -1}, {1, 1}, {0.25, 0.25}, {1e-4, 1e-4}, 2000};
+    std::vector<double> best;
+    double best_value = -1e9;
+    MaximizeInBox(name, p, [&](const std::vector<double>& x) {
+      const double v = -(x[0] - 0.3) * (x[0] - 0.3) - (x[1] + 0.2) * (x[1] + 0.2);
+      if (v > best_value) best_value = v, best = x;
+      return v;
+    });
+    EXPECT_NEAR(best[0], 0.3, 0.01) << name;
+    EXPECT_NEAR(best[1], -0.2, 0.01) << name;
+  }
+}
+
+TEST(MaximizeInBoxTest, FailuresAreClearErrors) {
+  // NLopt refuses bounds with low > high: a runtime_error naming NLopt and the algorithm.
+  const BoxProblem bad{{0}, {1}, {0}, {0.1}, {1e-3}, 10};
+  try {
+    MaximizeInBox("LN_SBPLX", bad, [](const std::vector<double>&) { return 0.0; });
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("NLopt LN_SBPLX failed"), std::string::npos) << e.what();
+  }
+  // What the objective throws comes through as it was, not as an NLopt failure.
+  const BoxProblem ok{{0}, {-1}, {1}, {0.1}, {1e-3}, 10};
+  EXPECT_THROW(MaximizeInBox("LN_SBPLX", ok, [](const std::vector<double>&) -> double { throw std::out_of_range("x"); }),
+               std::out_of_range);
+  EXPECT_THROW(MaximizeInBox("LD_LBFGS", ok, [](const std::vector<double>&) { return 0.0; }), InputError);
+}
+
+TEST(RefineTest, StaysInItsBoundsAndNeverLosesTheStart) {
+  const Fixture f({"uncertainty.position_std=30"});  // opening limits it: refinement has room to win
+  const Candidate& start = f.At(90, 0);
+  RefineOptions options;
+  options.samples = 200;
+  options.max_evaluations = 30;
+  int progress_calls = 0;
+  options.progress = [&](int done, int total) {
+    ++progress_calls;
+    EXPECT_LE(done, total);
+  };
+  const RefineResult r = Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options);
+  EXPECT_GE(r.best_objective, r.start_objective);
+  EXPECT_GT(r.best_objective, r.start_objective) << "a clearance of 0.2 d is too small at 10 deg";
+  EXPECT_LE(r.evaluations, options.max_evaluations);
+  EXPECT_EQ(progress_calls, r.evaluations);
+  EXPECT_EQ(r.samples, r.evaluations * options.samples);
+  EXPECT_TRUE(r.bounds.angle_deg.Contains(r.best_placement.angle_deg));
+  EXPECT_TRUE(r.bounds.lateral.Contains(r.best_placement.lateral));
+  EXPECT_TRUE(r.bounds.clearance.Contains(r.best_placement.clearance));
+  EXPECT_EQ(r.best.id, start.id + "r");
+  // The best objective is what the objective says of the best grasp.
+  EXPECT_EQ(r.best_objective, RefineObjective(f.scene, f.scenario.uncertainty, options)(r.best));
+}
+
+TEST(RefineTest, RejectsBoundsThatExcludeTheStartAndBadSettings) {
+  const Fixture f({});
+  const Candidate& start = f.At(90, 0);
+  RefineOptions options;
+  options.angle_deg_bounds = Range{0, 10};
+  try {
+    Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("angle_deg_bounds [0, 10] must contain the start's angle_deg 90"),
+              std::string::npos)
+        << e.what();
+  }
+  options = {};
+  options.max_evaluations = 0;
+  EXPECT_THROW(Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options), InputError);
+  options = {};
+  options.algorithm = "GN_NOPE";
+  EXPECT_THROW(Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options), InputError);
+}
+
+TEST(PlanTest, TheRefinedGraspIsNeverReportedWorse) {
+  for (const char* std : {"uncertainty.position_std=10", "uncertainty.position_std=30"}) {
+    const Fixture f({std});
+    PlanOptions options;
+    options.rank.budget = 2000;
+    options.refine.samples = 200;
+    options.refine.max_evaluations = 20;
+    options.top = 2;
+    for (std::uint64_t seed : {1, 2}) {
+      options.seed = seed;
+      const PlanResult r = Plan(f.scene, f.scenario.uncertainty, f.candidates, options);
+      ASSERT_TRUE(r.refinement_ran);
+      EXPECT_GE(r.best.validation.successes, r.recommended.validation.successes) << std << " seed " << seed;
+      EXPECT_EQ(r.refined_won, r.refined.validation.successes > r.recommended.validation.successes);
+      EXPECT_EQ(r.best.candidate, r.refined_won ? r.refined.candidate : r.recommended.candidate);
+      EXPECT_EQ(r.best.validation.samples, 2000);
+      // The recommendation's validation is the top list's first row (one grasp, one estimate).
+      EXPECT_EQ(r.top.front().candidate, r.recommended.candidate);
+      EXPECT_EQ(r.top.front().validation.successes, r.recommended.validation.successes);
+      EXPECT_EQ(r.samples, r.ranking.samples + r.refinement.samples + r.stages.back().samples);
+    }
+  }
+}
+
+TEST(PlanTest, NoCandidatesAndBadOptionsAreInputErrors) {
+  const Fixture f({});
+  PlanOptions options;
+  EXPECT_THROW(Plan(f.scene, f.scenario.uncertainty, {}, options), InputError);
+  options.validation_samples = 500;  // below the honest minimum
+  EXPECT_THROW(Plan(f.scene, f.scenario.uncertainty, f.candidates, options), InputError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// `pushgrasp plan`, end to end.
+
+nlohmann::json PlanJson(const std::vector<std::string>& args) {
+  const testing::CliRun run = Pushgrasp(Concat({"plan", "--json"}, args));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return nlohmann::json::parse(run.out);
+}
+
+TEST(PlanCliTest, FindsTheShortWidthOfALongRectangleThroughItsMiddle) {
+  const nlohmann::json j = PlanJson(Concat(Concat({kConfigs + "rectangle.yaml"}, kRectangleSets), kQuick));
+  const nlohmann::json& grasp = j["best"]["grasp"];
+  const double angle = grasp["angle_deg"];
+  EXPECT_LE(std::min(AngleDistance(angle, 90), AngleDistance(angle, 270)), 5.0) << j.dump(1);
+  EXPECT_NEAR(grasp["center"][0].get<double>(), 60, 12) << "through the middle of the 120 mm length";
+  EXPECT_NEAR(grasp["center"][1].get<double>(), 20, 1);
+  EXPECT_GT(j["best"]["quality"].get<double>(), 0.97);
+}
+
+TEST(PlanCliTest, FindsTheOnePairOfParallelEdgesOfATrapezoid) {
+  const nlohmann::json j = PlanJson(Concat({kConfigs + "rectangle.yaml", "--set",
+                                            "part.vertices=[[0,0],[100,0],[75,40],[25,40]]", "--set",
+                                            "candidates.clearance=60"},
+                                           kQuick));
+  const double angle = j["best"]["grasp"]["angle_deg"];
+  EXPECT_LE(std::min(AngleDistance(angle, 90), AngleDistance(angle, 270)), 8.0) << j.dump(1);
+  EXPECT_GT(j["best"]["quality"].get<double>(), 0.97);
+}
+
+TEST(PlanCliTest, JsonHasTheIssuesKeysAndPlanJsonMatchesIt) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pushgrasp_plan_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const nlohmann::json j = PlanJson(Concat({kConfigs + "rectangle.yaml", "--out", (dir / "sub").string()}, kQuick));
+  const nlohmann::json& best = j["best"];
+  for (const char* key : {"quality", "ci_low", "ci_high", "refined"}) EXPECT_TRUE(best.contains(key)) << key;
+  ASSERT_EQ(best["grasp"]["center"].size(), 2u);
+  EXPECT_TRUE(best["grasp"].contains("angle_deg"));
+  EXPECT_TRUE(best["grasp"].contains("opening"));
+  EXPECT_LE(best["ci_low"].get<double>(), best["quality"].get<double>());
+  EXPECT_GE(best["ci_high"].get<double>(), best["quality"].get<double>());
+  EXPECT_EQ(best["samples"], 2000);
+  ASSERT_EQ(j["top"].size(), 3u);  // plan.top=3
+  for (const auto& row : j["top"]) EXPECT_EQ(row["samples"], 2000);
+  EXPECT_EQ(j["samples"]["rank"], 3000);
+  EXPECT_EQ(j["samples"]["total"].get<long long>(),
+            j["samples"]["rank"].get<long long>() + j["samples"]["refine"].get<long long>() +
+                j["samples"]["validate"].get<long long>());
+  for (const char* stage : {"rank", "refine", "validate", "total"}) EXPECT_TRUE(j["seconds"].contains(stage));
+  std::ifstream file(dir / "sub" / "plan.json");
+  ASSERT_TRUE(file) << "plan.json written";
+  nlohmann::json written = nlohmann::json::parse(file);
+  nlohmann::json printed = j;
+  for (nlohmann::json* k : {&written, &printed}) k->erase("seconds");
+  EXPECT_EQ(written, printed);
+  fs::remove_all(dir);
+}
+
+TEST(PlanCliTest, ASeedGivesTheSamePlanAtOneAndTwoThreads) {
+  const std::vector<std::string> args = Concat({kConfigs + "rectangle.yaml", "--seed", "7"}, kQuick);
+  nlohmann::json one = PlanJson(Concat(args, {"--threads", "1"}));
+  nlohmann::json two = PlanJson(Concat(args, {"--threads", "2"}));
+  for (nlohmann::json* j : {&one, &two}) {
+    j->erase("seconds");
+    j->erase("threads");
+  }
+  EXPECT_EQ(one, two);
+}
+
+TEST(PlanCliTest, TheTimeLimitStopsTheRanking) {
+  const nlohmann::json j = PlanJson({kConfigs + "rectangle.yaml", "--budget", "100000000", "--time-limit", "1",
+                                     "--set", "refine.samples=100", "--set", "plan.top=1"});
+  EXPECT_EQ(j["ranking"]["stop_reason"], "time_limit");
+  EXPECT_LT(j["samples"]["rank"].get<long long>(), 100000000);
+}
+
+TEST(PlanCliTest, BadSettingsAreUsageErrors) {
+  const std::string config = kConfigs + "rectangle.yaml";
+  const struct {
+    std::vector<std::string> args;
+    std::string message;
+  } cases[] = {
+      {{"--set", "refine.algorithm=LN_FOO"}, "refine.algorithm: must be one of LN_SBPLX"},
+      {{"--set", "refine.max_evaluations=0"}, "refine.max_evaluations: must be an integer >= 1"},
+      {{"--set", "refine.angle_deg_bounds=[1, 2]", "--budget", "300", "--set", "plan.top=1"},
+       "refine.angle_deg_bounds [1, 2] must contain the start's angle_deg"},
+      {{"--set", "refine.lateral_bounds=[5, 1]"}, "refine.lateral_bounds: must be [low, high] with low <= high"},
+      {{"--set", "plan.validation_samples=100"}, "plan.validation_samples: must be an integer >= 2000"},
+      {{"--budget", "0"}, "--budget 0: must be an integer >= 1"},
+      {{"--time-limit", "-1"}, "--time-limit -1: must be a number of seconds >= 0"},
+      {{"--set", "planner.policy=uniform", "--budget", "10"}, "--budget 10: must be"},
+      {{"--set", "gripper.max_opening=30", "--set", "grasp.opening=20"}, "no feasible candidate grasp"},
+  };
+  for (const auto& c : cases) {
+    const testing::CliRun run = Pushgrasp(Concat({"plan", config}, c.args));
+    EXPECT_EQ(run.exit_code, 2) << c.message << "\n" << run.err;
+    EXPECT_NE(run.err.find(c.message), std::string::npos) << run.err;
+    EXPECT_TRUE(run.out.empty()) << run.out;
+  }
+}
+
+}  // namespace
+}  // namespace pushgrasp
