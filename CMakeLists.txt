@@ -23,11 +23,12 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Random's sobol, Boost.Math
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # the sweep's heatmap (SVG and PNG)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # drawing/: PNG, SVG and PDF pictures
 
 add_subdirectory(evaluator)
 add_subdirectory(candidates)
 add_subdirectory(planner)
+add_subdirectory(drawing)
 add_subdirectory(apps)
 
 if(PUSHGRASP_BUILD_TESTS)

@@ -11,9 +11,16 @@ add_executable(pushgrasp main.cc
   cmd_sweep.cc
   cmd_candidates.cc
   cmd_rank.cc
-  heatmap.cc  # the sweep's picture (cairo)
+  cmd_render.cc
+  cmd_plot_convergence.cc
 )
-target_link_libraries(pushgrasp PRIVATE pushgrasp_config pushgrasp::candidates pushgrasp::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(pushgrasp PRIVATE PkgConfig::CAIRO)  # heatmap.cc
+target_link_libraries(pushgrasp PRIVATE pushgrasp_config pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
 install(TARGETS pushgrasp RUNTIME DESTINATION bin)
+
+# docs/rank_convergence.{svg,png} from the ranking benchmark's convergence table (bench/rank_convergence.csv).
+add_custom_target(docs_convergence
+  COMMAND pushgrasp plot-convergence ${PROJECT_SOURCE_DIR}/bench/rank_convergence.csv
+    --out ${PROJECT_SOURCE_DIR}/docs/rank_convergence.svg --out ${PROJECT_SOURCE_DIR}/docs/rank_convergence.png
+  DEPENDS pushgrasp)

@@ -39,6 +39,10 @@ inline void AddScenarioArgs(CLI::App* command, ScenarioArgs* args) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
+// "DX,DY,DTHETA_DEG" (the --pose-error of simulate and render) → PoseError, dtheta in radians.
+// Throws InputError naming --pose-error.
+PoseError ParsePoseError(const std::string& text);
+
 // One registration function per subcommand: adds it to `app`; when it is chosen, stores what it
 // does in `*action`.
 void AddSimulateCommand(CLI::App& app, Action* action);
@@ -46,5 +50,7 @@ void AddEvaluateCommand(CLI::App& app, Action* action);
 void AddSweepCommand(CLI::App& app, Action* action);
 void AddCandidatesCommand(CLI::App& app, Action* action);
 void AddRankCommand(CLI::App& app, Action* action);
+void AddRenderCommand(CLI::App& app, Action* action);
+void AddPlotConvergenceCommand(CLI::App& app, Action* action);
 
 }  // namespace pushgrasp

@@ -13,6 +13,8 @@
 #include "cli.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/drawing/image_format.h"
+#include "pushgrasp/drawing/scene_pictures.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/bandit.h"
 #include "pushgrasp/planner/simulator_arms.h"
@@ -28,6 +30,7 @@ struct RankArgs {
   std::string policy, budget, epsilon, delta, time_limit, batch, seed, threads;  // empty: the config's
   std::string prune_interval, prune_fraction, recommend;
   std::string trace;  // CSV path, empty for none
+  std::string picture;  // grasp map path (.png, .svg, .pdf), empty for none
   int top = 10;
   bool json = false;
   const CLI::App* command = nullptr;
@@ -90,6 +93,27 @@ void CheckRankArgs(const RankArgs& args) {
   defaults.path = "(defaults)";
   MakePlannerOptions(args, defaults, 0);
   if (args.top < 1) throw InputError("--top " + std::to_string(args.top) + ": must be an integer >= 1");
+  if (args.Given("--picture")) RequireImageFormat("--picture", args.picture);
+}
+
+// The grasp map: every ranked candidate coloured by its posterior mean, the recommended one highlighted.
+void WriteRankPicture(const std::string& path, const Scenario& scenario, const RankSummary& summary,
+                      const PlannerOptions& options, const std::vector<Candidate>& candidates) {
+  GraspMap map;
+  map.title = scenario.part.name + ": grasp map";
+  char subtitle[256];
+  std::snprintf(subtitle, sizeof subtitle, "%zu candidates ranked by %s on %lld samples, seed %llu  ·  best %s",
+                candidates.size(), std::string(ToString(options.policy)).c_str(),
+                static_cast<long long>(summary.samples), static_cast<unsigned long long>(options.seed),
+                candidates[summary.recommended].id.c_str());
+  map.subtitle = subtitle;
+  map.units = scenario.units;
+  map.part = scenario.part;
+  for (const ArmSummary& a : summary.ranking) {
+    if (a.arm == summary.recommended) map.best = static_cast<int>(map.grasps.size());
+    map.grasps.push_back({candidates[a.arm].id, candidates[a.arm].ToGrasp(), a.mean});
+  }
+  WriteGraspMap(map, path);
 }
 
 nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& options,
@@ -201,11 +225,14 @@ int RunRank(const RankArgs& args) {
   trace.reset();  // flush before reporting
   progress.Finish();
 
+  if (!args.picture.empty()) WriteRankPicture(args.picture, scenario, summary, options, candidates);
+
   if (args.json) {
     std::cout << ToJson(summary, options, candidates).dump() << "\n";
   } else {
     PrintTable(scenario, summary, options, candidates, source, args.top);
     if (!args.trace.empty()) std::printf("wrote        %s\n", args.trace.c_str());
+    if (!args.picture.empty()) std::printf("wrote        %s\n", args.picture.c_str());
   }
   return kExitOk;
 }
@@ -252,6 +279,10 @@ void AddRankCommand(CLI::App& app, Action* action) {
   command->add_option("--top", args->top, "rows of the table to print (default 10)")->type_name("K");
   command->add_option("--trace", args->trace, "write batch,samples,recommended,recommended_mean per batch")
       ->type_name("FILE.csv");
+  command->add_option("--picture", args->picture,
+                      "draw the grasp map: every candidate along its closing axis, coloured by posterior mean, "
+                      "the recommended one highlighted (.png, .svg or .pdf)")
+      ->type_name("FILE");
   command->add_flag("--json", args->json, "print one JSON object instead of a table");
   command->callback([args, action] { *action = [args] { return RunRank(*args); }; });
 }

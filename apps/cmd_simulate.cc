@@ -25,28 +25,6 @@ struct SimulateArgs {
   bool json = false;
 };
 
-// "DX,DY,DTHETA_DEG" → PoseError (dtheta in radians).
-PoseError ParsePoseError(const std::string& text) {
-  double values[3];
-  std::size_t begin = 0;
-  for (int i = 0; i < 3; ++i) {
-    const std::size_t comma = i < 2 ? text.find(',', begin) : text.size();
-    const auto fail = [&] {
-      throw InputError("--pose-error " + text +
-                       ": expected three finite comma-separated numbers DX,DY,DTHETA_DEG, e.g. 0,5,-10");
-    };
-    if (comma == std::string::npos) fail();
-    std::string part = text.substr(begin, comma - begin);
-    if (!part.empty() && part[0] == '+') part.erase(0, 1);
-    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), values[i]);
-    if (part.empty() || error != std::errc() || end != part.data() + part.size() ||
-        !std::isfinite(values[i]))
-      fail();
-    begin = comma + 1;
-  }
-  return {values[0], values[1], values[2] * kDegree};
-}
-
 nlohmann::ordered_json ToJson(const SimulationResult& result) {
   nlohmann::ordered_json json;
   json["outcome"] = std::string(ToString(result.outcome));
@@ -108,6 +86,27 @@ int RunSimulate(const SimulateArgs& args) {
 }
 
 }  // namespace
+
+PoseError ParsePoseError(const std::string& text) {
+  double values[3];
+  std::size_t begin = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = i < 2 ? text.find(',', begin) : text.size();
+    const auto fail = [&] {
+      throw InputError("--pose-error " + text +
+                       ": expected three finite comma-separated numbers DX,DY,DTHETA_DEG, e.g. 0,5,-10");
+    };
+    if (comma == std::string::npos) fail();
+    std::string part = text.substr(begin, comma - begin);
+    if (!part.empty() && part[0] == '+') part.erase(0, 1);
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), values[i]);
+    if (part.empty() || error != std::errc() || end != part.data() + part.size() ||
+        !std::isfinite(values[i]))
+      fail();
+    begin = comma + 1;
+  }
+  return {values[0], values[1], values[2] * kDegree};
+}
 
 void AddSimulateCommand(CLI::App& app, Action* action) {
   auto args = std::make_shared<SimulateArgs>();

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "cli.h"
-#include "heatmap.h"
+#include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "quality_args.h"
@@ -239,8 +239,8 @@ int RunSweep(const SweepArgs& args) {
   for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
   for (const Cell& c : cells) map.values.push_back(c.result.quality);
   map.annotate = map.columns <= 20 && map.rows <= 30;
-  WriteHeatmapSvg(map, (out / "sweep.svg").string());
-  WriteHeatmapPng(map, (out / "sweep.png").string());
+  WriteHeatmap(map, (out / "sweep.svg").string());
+  WriteHeatmap(map, (out / "sweep.png").string());
 
   if (args.quality.json) {
     std::cout << json.dump() << "\n";

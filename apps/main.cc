@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   AddSweepCommand(app, &action);
   AddCandidatesCommand(app, &action);
   AddRankCommand(app, &action);
+  AddRenderCommand(app, &action);
+  AddPlotConvergenceCommand(app, &action);
 
   try {
     app.parse(argc, argv);

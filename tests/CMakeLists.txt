@@ -1,7 +1,7 @@
 # One test binary for the whole suite (fast to link); every *_test.cc here is part of it.
 file(GLOB PUSHGRASP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(pushgrasp_tests ${PUSHGRASP_TEST_SOURCES})
-target_link_libraries(pushgrasp_tests PRIVATE pushgrasp_config pushgrasp::candidates pushgrasp::planner GTest::gtest_main GTest::gmock
+target_link_libraries(pushgrasp_tests PRIVATE pushgrasp_config pushgrasp::candidates pushgrasp::planner pushgrasp::drawing GTest::gtest_main GTest::gmock
   nlohmann_json::nlohmann_json)
 target_compile_definitions(pushgrasp_tests PRIVATE
   PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

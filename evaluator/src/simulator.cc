@@ -230,7 +230,11 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
     if (detail) detail->outcome = outcome;
     return outcome;
   };
-  if (detail) *detail = SimulationResult{};
+  const bool record_steps = detail != nullptr && detail->record_steps;
+  if (detail) {
+    *detail = SimulationResult{};
+    detail->record_steps = record_steps;
+  }
 
   // Pre-grasp checks on the exact geometry.
   if (const std::optional<Outcome> decided = PreGraspOutcome(s.scratch, g, grasp.opening)) return finish(*decided);
@@ -331,12 +335,15 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
     const double y = s.part->GetPosition().y / s.scale;
     return y - Support(s.hull_local, -up) >= half_length || y + Support(s.hull_local, up) <= -half_length;
   };
+  const char* phase = "push";
   auto step_world = [&] {
     world.Step(1.0f, kVelocityIterations, kPositionIterations);
     s.part->SetLinearVelocity(b2Vec2(0, 0));
     s.part->SetAngularVelocity(0);
     s.jaw2->SetLinearVelocity(b2Vec2(0, 0));
     ++steps;
+    if (record_steps)
+      detail->step_records.push_back({phase, s.PartPoseNow(part.centroid), s.Jaw1Surface(), s.Jaw2Surface(), steps});
   };
   auto record = [&](const char* name) {
     if (detail) detail->phases.push_back({name, s.PartPoseNow(part.centroid), s.Jaw1Surface(), s.Jaw2Surface(), steps});
@@ -385,6 +392,7 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
     s.jaw2->SetTransform(ToB2(Vec2(face + jaw_half_x, 0) * s.scale), 0);
   }
   // Closing, jaw 2 is held by its motor's force alone: a rigid limit would jam the part.
+  phase = "close";
   s.joint->EnableLimit(false);
   s.joint->SetMotorSpeed(speed);
   TravelWindow &stall = s.stall, &slide = s.slide;

@@ -48,11 +48,15 @@ struct Contact {
 };
 
 struct SimulationResult {
+  // Input, kept by Run: also record the state after every step in `step_records` (for animations;
+  // off, the stepping loop does no extra work).
+  bool record_steps = false;
   Outcome outcome = Outcome::kNotSettled;
   std::vector<PhaseRecord> phases;  // the phases that ran, in order
   std::vector<Contact> contacts;    // final contacts
   double jaw_separation = 0;        // distance between the jaw faces at the end
   int steps = 0;                    // simulation steps taken
+  std::vector<PhaseRecord> step_records;  // if record_steps: after every step, named by its phase
 };
 
 // Immutable, shareable description of what is simulated: the part, the gripper and the options.

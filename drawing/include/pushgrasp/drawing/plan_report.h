@@ -1,0 +1,46 @@
+// The plan report: one self-contained HTML page (every picture a PNG in a data: URI, no outside
+// resource) with the best grasp, its runner-ups, the grasp map, an outcome strip and the settings.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/drawing/scene_pictures.h"
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/simulator.h"
+
+namespace pushgrasp {
+
+// A grasp with its estimated quality.
+struct ReportGrasp {
+  std::string id;  // e.g. the candidate's id, or "refined"
+  Grasp grasp;
+  double quality = 0;                // estimated success probability
+  double ci_low = 0, ci_high = 1;    // its 95% interval
+  std::int64_t samples = 0;          // samples behind the estimate
+};
+
+struct PlanReportInput {
+  std::string title;          // e.g. the scenario file
+  std::string units = "mm";   // the length unit of every length here
+  Part part;
+  Gripper gripper;
+  SimulationOptions simulation;  // for the outcome strip's simulations
+  Uncertainty uncertainty;       // the pose uncertainty planned for
+  std::uint64_t seed = 1;        // the outcome strip shows samples 0 … K−1 of this seed's evaluation stream
+  ReportGrasp best;
+  bool refined = false;          // the best grasp came out of the refiner (not a candidate as generated)
+  std::vector<ReportGrasp> runner_ups;  // best first
+  std::vector<MappedGrasp> ranked;      // every ranked candidate, value = its posterior mean
+  int outcome_samples = 8;       // K, the sampled poses of the outcome strip, >= 1
+  std::string settings;          // shown verbatim, e.g. the YAML of the settings used
+};
+
+// Writes `dir`/report.html (creating `dir`) and returns its path. Runs the simulator for the outcome
+// strip. Throws InputError if the directory or the file cannot be written, or K < 1.
+std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const PlanReportInput& input);
+
+}  // namespace pushgrasp
