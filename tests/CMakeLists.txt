@@ -2,7 +2,8 @@
 file(GLOB PUSHGRASP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(pushgrasp_tests ${PUSHGRASP_TEST_SOURCES})
 target_link_libraries(pushgrasp_tests PRIVATE pushgrasp_config pushgrasp::candidates pushgrasp::planner pushgrasp::drawing GTest::gtest_main GTest::gmock
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json
+  PkgConfig::CAIRO)  # drawing_test.cc reads PNGs back
 target_compile_definitions(pushgrasp_tests PRIVATE
   PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PUSHGRASP_BINARY="$<TARGET_FILE:pushgrasp>")
