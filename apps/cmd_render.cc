@@ -29,7 +29,7 @@ struct RenderArgs {
 };
 
 int RunRender(const RenderArgs& args) {
-  const ImageFormat format = RequireImageFormat("--out", args.out);
+  RequireImageFormat("--out", args.out);
   const bool sampled = args.Given("--samples");
   if (sampled && args.Given("--pose-error"))
     throw InputError("--samples and --pose-error: give one (--samples draws the pose errors from the config's uncertainty)");
@@ -81,19 +81,19 @@ int RunRender(const RenderArgs& args) {
     picture.runs.push_back(std::move(run));
   }
 
+  // Drawn first, so that nothing is printed when the file cannot be written.
+  std::vector<std::string> files = {args.out};
+  if (args.animate)
+    files = WritePushGraspAnimation(picture, args.out);
+  else
+    WritePushGraspPicture(picture, args.out);
   for (const PushGraspRun& run : picture.runs)
     std::printf("%-12s dx %.6g, dy %.6g %s, dtheta %.6g deg: %s\n", run.label.c_str(), run.error.dx, run.error.dy, u,
                 run.error.dtheta / kDegree, std::string(ToString(run.result.outcome)).c_str());
-  if (args.animate) {
-    const std::vector<std::string> files = WritePushGraspAnimation(picture, args.out);
-    if (format == ImageFormat::kPng)
-      std::printf("wrote %zu frames %s … %s\n", files.size(), files.front().c_str(), files.back().c_str());
-    else
-      std::printf("wrote %s\n", args.out.c_str());
-  } else {
-    WritePushGraspPicture(picture, args.out);
+  if (files.size() > 1)
+    std::printf("wrote %zu frames %s … %s\n", files.size(), files.front().c_str(), files.back().c_str());
+  else
     std::printf("wrote %s\n", args.out.c_str());
-  }
   return kExitOk;
 }
 
