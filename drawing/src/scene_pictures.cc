@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <numeric>
 #include <optional>
 
@@ -14,7 +15,7 @@
 namespace pushgrasp {
 namespace {
 
-constexpr double kDegree = 3.14159265358979323846 / 180;
+constexpr double kPi = std::numbers::pi, kDegree = kPi / 180;
 constexpr double kHeader = 70;      // title and subtitle
 constexpr double kLegend = 46;      // the legend under the panels
 constexpr double kMinPageWidth = 640;
@@ -127,7 +128,7 @@ void DrawScene(cairo_t* cr, const PanelView& view, double width, double height, 
     SetColour(cr, Hex(0xF58518));
     cairo_set_line_width(cr, 0.8);
     cairo_stroke(cr);
-    cairo_arc(cr, p.x(), p.y(), 2.4, 0, 2 * 3.14159265358979323846);
+    cairo_arc(cr, p.x(), p.y(), 2.4, 0, 2 * kPi);
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_fill(cr);
   }
@@ -242,7 +243,7 @@ Figure PushGraspFigure(const PushGraspPicture& picture) {
       Text(cr, ErrorText(run.error, picture.units), first.origin_x, top - 7, 9.5, Align::kCenter);
       for (int row = 0; row < 3; ++row) {
         const PanelView& view = layout.panels[3 * r + static_cast<std::size_t>(row)];
-        if (r % 8 == 0) {
+        if (r % kColumnsPerStrip == 0) {  // the first column of a strip
           cairo_set_source_rgb(cr, 0, 0, 0);
           Text(cr, kRows[row], x0 - 10, view.origin_y + 4, 11, Align::kRight);
         }
@@ -442,7 +443,7 @@ Figure GraspMapFigure(const GraspMap& map) {
       Line(cr, a.x(), a.y(), b.x(), b.y());
       const Vec2 c = view.ToPage(map.grasps[k].grasp.center);
       if (best) {
-        cairo_arc(cr, c.x(), c.y(), 4.5, 0, 2 * 3.14159265358979323846);
+        cairo_arc(cr, c.x(), c.y(), 4.5, 0, 2 * kPi);
         cairo_set_source_rgb(cr, 0, 0, 0);
         cairo_fill(cr);
       }
