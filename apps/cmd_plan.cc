@@ -1,5 +1,6 @@
 // `pushgrasp plan`: the main job. Candidates → bandit ranking → NLopt refinement → validation on fresh
-// pose errors (planner/plan.h); prints the best grasp and the runner-ups, writes DIR/plan.json.
+// pose errors (planner/plan.h); prints the best grasp and the runner-ups, writes DIR/plan.json and
+// DIR/report.html.
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -9,11 +10,13 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "cli.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/drawing/plan_report.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/plan.h"
 #include "quality_args.h"
@@ -178,6 +181,45 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
   std::printf(" total %.2f s on %d threads\n", r.seconds, r.ranking.threads);
 }
 
+ReportGrasp ToReportGrasp(const ValidatedGrasp& g) {
+  return {g.candidate.id, g.candidate.ToGrasp(), g.validation.mean, g.validation.ci_low, g.validation.ci_high,
+          g.validation.samples};
+}
+
+// The settings shown in the report: the file as written, the overrides, and the effective options.
+std::string SettingsText(const PlanArgs& args, const Scenario& scenario, const PlanOptions& options) {
+  std::ostringstream out;
+  out << "# " << scenario.path << "\n";
+  std::ifstream file(scenario.path);
+  out << file.rdbuf() << "\n";
+  for (const std::string& set : args.scenario.sets) out << "# --set " << set << "\n";
+  out << "# effective: policy " << ToString(options.rank.policy) << ", budget " << options.rank.budget
+      << ", refine " << (options.refine_enabled ? options.refine.algorithm : "off") << " (" << options.refine.max_evaluations
+      << " evaluations of " << options.refine.samples << " samples), validation " << options.validation_samples
+      << " samples, seed " << options.seed << "\n";
+  return out.str();
+}
+
+void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const Scenario& scenario,
+                 const PlanOptions& options, const PlanResult& r, const std::vector<Candidate>& candidates) {
+  PlanReportInput input;
+  input.title = scenario.path;
+  input.units = scenario.units;
+  input.part = scenario.part;
+  input.gripper = scenario.gripper;
+  input.simulation = scenario.simulation;
+  input.uncertainty = scenario.uncertainty;
+  input.seed = options.seed;
+  input.best = ToReportGrasp(r.best);
+  input.refined = r.refined_won;
+  for (const ValidatedGrasp& g : r.top)
+    if (!(g.candidate == r.best.candidate)) input.runner_ups.push_back(ToReportGrasp(g));
+  for (const ArmSummary& a : r.ranking.ranking)
+    input.ranked.push_back({candidates[a.arm].id, candidates[a.arm].ToGrasp(), a.mean});
+  input.settings = SettingsText(args, scenario, options);
+  WritePlanReport(dir, input);
+}
+
 // A line per stage on stderr (only if it is a terminal), redrawn in place.
 class StageProgress {
  public:
@@ -253,12 +295,14 @@ int RunPlan(const PlanArgs& args) {
     std::ofstream file(path);
     file << json.dump(2) << "\n";
     if (!file) throw InputError("--out " + args.out + ": cannot write " + path.string());
+    WriteReport(out, args, scenario, options, result, candidates);
   }
   if (args.json) {
     std::cout << json.dump() << "\n";
   } else {
     PrintPlan(scenario, options, result, static_cast<int>(candidates.size()), source);
-    if (!out.empty()) std::printf("wrote        %s\n", (out / "plan.json").c_str());
+    if (!out.empty())
+      std::printf("wrote        %s, %s\n", (out / "plan.json").c_str(), (out / "report.html").c_str());
   }
   return kExitOk;
 }
@@ -271,7 +315,7 @@ void AddPlanCommand(CLI::App& app, Action* action) {
       "plan", "find the best grasp: candidates, bandit ranking, NLopt refinement, validation on fresh samples");
   args->command = command;
   AddScenarioArgs(command, &args->scenario);
-  command->add_option("--out", args->out, "write DIR/plan.json (the directory is created)")->type_name("DIR");
+  command->add_option("--out", args->out, "write DIR/plan.json and DIR/report.html (the directory is created)")->type_name("DIR");
   command->add_flag("--json", args->json, "print the plan as one JSON object instead of a summary");
   command->add_option("--budget", args->budget, "samples for the ranking, >= 1 (default: planner.budget, 20000)")
       ->type_name("N");

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   AddCandidatesCommand(app, &action);
   AddRankCommand(app, &action);
   AddPlanCommand(app, &action);
+  AddRenderCommand(app, &action);
+  AddPlotConvergenceCommand(app, &action);
 
   try {
     app.parse(argc, argv);

@@ -3,5 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
-# 10,000 samples: the paper's headline experiment (317 s there).
-build/bin/pushgrasp evaluate configs/default.yaml --samples 10000 "$@"
+# The main job: the best grasp of the bundled tape dispenser, with plan.json and report.html.
+build/bin/pushgrasp plan configs/default.yaml --out out/plan "$@"
