@@ -24,6 +24,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Random's sobol, Boost.Math
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # the sweep's heatmap (SVG and PNG)
+# Under mpirun or srun the library splits its samples across processes (docs/cluster.md). OFF, or no
+# MPI found: one process, no MPI dependency.
+find_package(MPI QUIET COMPONENTS CXX)
+option(PUSHGRASP_WITH_MPI "Split the work across MPI processes (needs MPI)" ${MPI_CXX_FOUND})
+if(PUSHGRASP_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 add_subdirectory(evaluator)
 add_subdirectory(candidates)

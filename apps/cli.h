@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pushgrasp/apps/config.h"
+#include "pushgrasp/evaluator/processes.h"
 
 namespace pushgrasp {
 
@@ -19,6 +20,12 @@ inline constexpr int kExitInput = 2;     // usage errors and InputError
 // What the chosen subcommand does once the whole command line has parsed; returns the exit code.
 // main turns exceptions into exit codes and `pushgrasp: error: ...` lines.
 using Action = std::function<int()>;
+
+// Under mpirun every process runs the chosen command (docs/cluster.md): each loads the same input and
+// makes the same library calls, which split the work and give every process the same result. Only
+// the root writes output: a command creates its files and directories only if WritesOutput(), and
+// returns kExitOk before printing or writing its results if not.
+inline bool WritesOutput() { return processes::IsRoot(); }
 
 // The arguments every subcommand takes: the scenario file and its --set overrides.
 struct ScenarioArgs {

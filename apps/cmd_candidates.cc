@@ -111,6 +111,7 @@ int RunCandidates(const CandidatesArgs& args) {
   const Scenario scenario = args.scenario.Load();
   const CandidateOptions options = MakeOptions(args, scenario);
   const CandidateSet set = GenerateCandidates(scenario.part, scenario.gripper, options);
+  if (!WritesOutput()) return kExitOk;  // under mpirun every process computed the same set
   if (!args.out.empty()) WriteCandidatesCsv(args.out, set.candidates);
   if (args.json) {
     std::cout << ToJson(scenario, options, set).dump() << "\n";

@@ -51,6 +51,7 @@ nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& opti
                          {"along_axis_std", u.along_axis_std}};
   // Timing last: the keys that differ between otherwise identical runs.
   json["threads"] = r.threads;
+  json["processes"] = r.processes;
   json["seconds"] = r.seconds;
   json["samples_per_second"] = r.samples_per_second;
   return json;
@@ -85,7 +86,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   const Uncertainty& u = scenario.uncertainty;
 
   std::unique_ptr<SampleCsv> csv;
-  if (!args.samples_out.empty()) {
+  if (!args.samples_out.empty() && WritesOutput()) {
     csv = std::make_unique<SampleCsv>(args.samples_out);
     options.sample_sink = [&csv](const SampleRecord& r) { (*csv)(r); };
   }
@@ -97,6 +98,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options);
   csv.reset();  // flush before reporting
   progress.Finish();
+  if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
   if (args.quality.json) {
     std::cout << ToJson(result, options, simulation, u).dump() << "\n";

@@ -118,6 +118,7 @@ nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& 
   }
   // Timing last: the keys that differ between otherwise identical runs.
   json["threads"] = summary.threads;
+  json["processes"] = summary.processes;
   json["seconds"] = summary.seconds;
   return json;
 }
@@ -131,9 +132,11 @@ void PrintTable(const Scenario& scenario, const RankSummary& summary, const Plan
   if (options.certify || options.policy == Policy::kLucb)
     std::printf(", certificate epsilon %g delta %g", options.epsilon, options.delta);
   if (options.time_limit > 0) std::printf(", time limit %g s", options.time_limit);
-  std::printf("\nstopped      by %s after %lld samples (%lld batches), %.3f s on %d threads%s\n",
+  const std::string processes =
+      summary.processes > 1 ? std::to_string(summary.processes) + " processes x " : std::string();
+  std::printf("\nstopped      by %s after %lld samples (%lld batches), %.3f s on %s%d threads%s\n",
               std::string(ToString(summary.stop_reason)).c_str(), static_cast<long long>(summary.samples),
-              static_cast<long long>(summary.batches), summary.seconds, summary.threads,
+              static_cast<long long>(summary.batches), summary.seconds, processes.c_str(), summary.threads,
               summary.certified ? "; certified" : "");
   const Candidate& best = candidates[summary.recommended];
   std::printf("recommended  %s (angle %g deg, center (%g, %g) %s, opening %g %s)\n", best.id.c_str(), best.angle_deg,
@@ -185,7 +188,7 @@ int RunRank(const RankArgs& args) {
   PlannerOptions options = MakePlannerOptions(args, scenario, static_cast<int>(candidates.size()));
 
   std::unique_ptr<TraceCsv> trace;
-  if (!args.trace.empty()) {
+  if (!args.trace.empty() && WritesOutput()) {
     trace = std::make_unique<TraceCsv>(args.trace);
     options.trace = [&](const BatchRecord& r) { trace->Write(r, candidates[r.recommended].id); };
   }
@@ -200,6 +203,7 @@ int RunRank(const RankArgs& args) {
   const RankSummary summary = Rank(arms, options);
   trace.reset();  // flush before reporting
   progress.Finish();
+  if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
   if (args.json) {
     std::cout << ToJson(summary, options, candidates).dump() << "\n";

@@ -100,6 +100,7 @@ int RunSimulate(const SimulateArgs& args) {
   Simulator simulator(scene);
   SimulationResult result;
   simulator.Run(scenario.grasp, error, &result);
+  if (!WritesOutput()) return kExitOk;  // under mpirun every process ran the same simulation
   if (args.json)
     std::cout << ToJson(result).dump() << "\n";
   else

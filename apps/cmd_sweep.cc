@@ -157,10 +157,12 @@ int RunSweep(const SweepArgs& args) {
   QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
   const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
 
-  std::error_code error;
-  fs::create_directories(args.out, error);
-  if (error || !fs::is_directory(args.out))
-    throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
+  if (WritesOutput()) {  // before the work, so that a bad --out fails at once
+    std::error_code error;
+    fs::create_directories(args.out, error);
+    if (error || !fs::is_directory(args.out))
+      throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
+  }
 
   // Cells position-major: row k of sweep.csv is (positions[k / m], orientations[k % m]).
   std::vector<Uncertainty> uncertainties;
@@ -173,6 +175,7 @@ int RunSweep(const SweepArgs& args) {
   const Scene scene(scenario.part, scenario.gripper, simulation);
   const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options);
   progress.Finish();
+  if (!WritesOutput()) return kExitOk;  // the root writes the result every process has
 
   std::vector<Cell> cells;
   std::size_t lo = 0, hi = 0;
@@ -209,6 +212,7 @@ int RunSweep(const SweepArgs& args) {
   json["max"] = CellJson(cells[hi], d, false);
   json["samples"] = grid.samples;
   json["threads"] = grid.threads;
+  json["processes"] = grid.processes;
   json["seconds"] = grid.seconds;
   json["samples_per_second"] = grid.samples_per_second;
   {
@@ -259,8 +263,10 @@ int RunSweep(const SweepArgs& args) {
       static_cast<unsigned long long>(options.seed), std::string(ToString(simulation.accuracy)).c_str());
   describe("max", cells[hi]);
   describe("min", cells[lo]);
-  std::printf("time  %.3f s for %lld samples on %d threads (%.0f samples/s)\n", grid.seconds,
-              static_cast<long long>(grid.samples), grid.threads, grid.samples_per_second);
+  std::printf("time  %.3f s for %lld samples on %s%d threads (%.0f samples/s)\n", grid.seconds,
+              static_cast<long long>(grid.samples),
+              grid.processes > 1 ? Printf("%d processes x ", grid.processes).c_str() : "", grid.threads,
+              grid.samples_per_second);
   std::printf("wrote %s, sweep.json, sweep.svg, sweep.png\n", (out / "sweep.csv").string().c_str());
   return kExitOk;
 }

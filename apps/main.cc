@@ -1,12 +1,24 @@
 // The `pushgrasp` command line: registers the subcommands, parses, and maps errors to exit codes
-// (0 ok, 2 usage or input error, 1 internal failure).
+// (0 ok, 2 usage or input error, 1 internal failure). Under mpirun every process runs this; an error
+// on any one of them ends the whole job with its exit code (docs/cluster.md).
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "cli.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/processes.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// " (process 1 of 3)" when there are several, so that a failing process can be told apart.
+std::string WhichProcess() {
+  using namespace pushgrasp;
+  if (processes::Count() == 1) return "";
+  return " (process " + std::to_string(processes::Index()) + " of " + std::to_string(processes::Count()) + ")";
+}
+
+int RunCommandLine(int argc, char** argv) {
   using namespace pushgrasp;
   CLI::App app{"pushgrasp: the best push-grasp of a flat part for a parallel-jaw gripper under pose "
                "uncertainty"};
@@ -24,17 +36,28 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << "pushgrasp: error: " << e.what() << " (see pushgrasp --help)\n";
+    if (e.get_exit_code() == 0) return processes::IsRoot() ? app.exit(e) : kExitOk;  // --help, --version
+    std::cerr << "pushgrasp: error: " << e.what() << " (see pushgrasp --help)" << WhichProcess() << "\n";
     return kExitInput;
   }
   try {
     return action ? action() : kExitOk;
   } catch (const InputError& e) {
-    std::cerr << "pushgrasp: error: " << e.what() << "\n";
+    std::cerr << "pushgrasp: error: " << e.what() << WhichProcess() << "\n";
     return kExitInput;
   } catch (const std::exception& e) {
-    std::cerr << "pushgrasp: error: internal error: " << e.what() << "\n";
+    std::cerr << "pushgrasp: error: internal error: " << e.what() << WhichProcess() << "\n";
     return kExitInternal;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pushgrasp;
+  const ProcessGroup process_group(&argc, &argv);  // MPI under mpirun or srun; else one process
+  const int code = RunCommandLine(argc, argv);
+  // The other processes may be waiting for this one in a collective: end them all, never hang.
+  if (code != kExitOk && processes::Count() > 1) processes::Abort(code);
+  return code;
 }

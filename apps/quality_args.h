@@ -14,6 +14,7 @@
 
 #include "pushgrasp/apps/config.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulator.h"
 
@@ -99,10 +100,12 @@ inline void CheckQualityArgs(const QualityArgs& args) {
   MakeSimulationOptions(args, Scenario{});
 }
 
-// "evaluate: 1234/10000 samples" on stderr, redrawn in place, only if stderr is a terminal.
+// "evaluate: 1234/10000 samples" on stderr, redrawn in place, only if stderr is a terminal and only on
+// the root process (under mpirun every process's stderr goes to the same terminal).
 class ProgressLine {
  public:
-  explicit ProgressLine(std::string what) : what_(std::move(what)), enabled_(isatty(STDERR_FILENO)) {}
+  explicit ProgressLine(std::string what)
+      : what_(std::move(what)), enabled_(processes::IsRoot() && isatty(STDERR_FILENO)) {}
   ~ProgressLine() { Finish(); }
   // Clears the line, so that what is printed next starts clean.
   void Finish() {

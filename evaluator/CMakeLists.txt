@@ -9,6 +9,7 @@ add_library(pushgrasp_evaluator
   src/simulator.cc
   src/sampling.cc
   src/quality.cc
+  src/processes.cc
 )
 add_library(pushgrasp::evaluator ALIAS pushgrasp_evaluator)
 target_include_directories(pushgrasp_evaluator PUBLIC
@@ -17,3 +18,7 @@ target_link_libraries(pushgrasp_evaluator
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE box2d::box2d CGAL::CGAL)
 target_link_libraries(pushgrasp_evaluator PRIVATE Boost::headers)  # sobol, erfc_inv (sampling.cc)
+if(PUSHGRASP_WITH_MPI)  # only processes.cc includes mpi.h
+  target_link_libraries(pushgrasp_evaluator PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(pushgrasp_evaluator PRIVATE PUSHGRASP_WITH_MPI=1)
+endif()

@@ -8,6 +8,7 @@ packages=(
   libbox2d-dev libeigen3-dev libnlopt-cxx-dev libtbb-dev libyaml-cpp-dev libcgal-dev libboost-dev
   libcli11-dev nlohmann-json3-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -1,4 +1,5 @@
-// Runs the built `pushgrasp` binary for the end-to-end tests: its stdout, stderr and exit code.
+// Runs the built `pushgrasp` binary (alone or under a launcher) for the end-to-end tests: its stdout,
+// stderr and exit code.
 #pragma once
 
 #include <sys/wait.h>
@@ -25,15 +26,12 @@ inline std::string Quote(const std::string& arg) {
   return quoted + "'";
 }
 
-// Runs the pushgrasp binary with `args`, capturing stdout, stderr and the exit code.
-inline CliRun Pushgrasp(const std::vector<std::string>& args) {
+// Runs a shell command line, capturing stdout, stderr and the exit code.
+inline CliRun RunCommand(std::string command) {
   namespace fs = std::filesystem;
   static int calls = 0;  // the tests of one process run one after another
   const fs::path err_path = fs::temp_directory_path() /
                             ("pushgrasp_test_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".err");
-  std::string command = Quote(PUSHGRASP_BINARY);
-  // Appends, not " " + Quote(...): GCC 12 warns falsely (-Wrestrict) on that operator+.
-  for (const std::string& arg : args) command.append(" ").append(Quote(arg));
   command.append(" 2>").append(Quote(err_path.string()));
   CliRun run;
   FILE* pipe = popen(command.c_str(), "r");
@@ -48,5 +46,16 @@ inline CliRun Pushgrasp(const std::vector<std::string>& args) {
   fs::remove(err_path);
   return run;
 }
+
+// `prefix` (a launcher such as mpirun, or nothing) then the pushgrasp binary with `args`, quoted.
+inline std::string PushgraspCommand(const std::vector<std::string>& args, const std::string& prefix = "") {
+  std::string command = prefix + Quote(PUSHGRASP_BINARY);
+  // Appends, not " " + Quote(...): GCC 12 warns falsely (-Wrestrict) on that operator+.
+  for (const std::string& arg : args) command.append(" ").append(Quote(arg));
+  return command;
+}
+
+// Runs the pushgrasp binary with `args`, capturing stdout, stderr and the exit code.
+inline CliRun Pushgrasp(const std::vector<std::string>& args) { return RunCommand(PushgraspCommand(args)); }
 
 }  // namespace pushgrasp::testing

@@ -1,5 +1,6 @@
-// Monte Carlo quality: fixed-size blocks of samples evaluated in a oneTBB arena, one Simulator and one
-// PoseSampler per thread, block tallies merged in block order.
+// Monte Carlo quality: fixed-size blocks of samples dealt to the processes (processes.h), each
+// evaluating its blocks in a oneTBB arena, one Simulator and one PoseSampler per thread; the block
+// tallies gathered and merged in block order.
 #include "pushgrasp/evaluator/quality.h"
 
 #include <tbb/blocked_range.h>
@@ -20,6 +21,7 @@
 #include <optional>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/processes.h"
 
 namespace pushgrasp {
 namespace {
@@ -45,6 +47,48 @@ struct Worker {
   PoseSampler sampler;
   int cell = -1;  // whose uncertainty the sampler holds
 };
+
+// Which process evaluates which block of a pass. Dealt in block order, each block to the process with
+// the fewest samples so far (ties to the lower index): a plain round robin would give one process
+// every cell's short last block. Depends only on the sizes and the process count, so every process
+// computes the same deal.
+struct BlockDeal {
+  std::vector<std::vector<std::int64_t>> blocks;  // per process, its blocks in order
+  std::vector<std::int64_t> owner, slot;          // per block of the pass: its process, its place there
+  std::int64_t most = 0;                          // the longest share
+};
+
+BlockDeal DealBlocks(std::int64_t pass, std::int64_t pass_blocks, const auto& block_size) {
+  const int count = processes::Count();
+  BlockDeal deal;
+  deal.blocks.resize(count);
+  std::vector<std::int64_t> load(count, 0);
+  for (std::int64_t b = 0; b < pass_blocks; ++b) {
+    const int p = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
+    load[p] += block_size(pass + b);
+    deal.owner.push_back(p);
+    deal.slot.push_back(static_cast<std::int64_t>(deal.blocks[p].size()));
+    deal.blocks[p].push_back(pass + b);
+    deal.most = std::max(deal.most, static_cast<std::int64_t>(deal.blocks[p].size()));
+  }
+  return deal;
+}
+
+// What every process must agree on (threads aside: each process may use its own).
+std::uint64_t JobFingerprint(const Grasp& grasp, const std::vector<Uncertainty>& cells,
+                             const QualityOptions& options) {
+  using processes::Fingerprint;
+  std::uint64_t h = processes::kFingerprintStart;
+  for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);
+  for (const Uncertainty& u : cells)
+    for (double v : {u.position_std, u.orientation_std, u.along_axis_std}) h = Fingerprint(h, v);
+  h = Fingerprint(h, cells.size());
+  h = Fingerprint(h, options.samples);
+  h = Fingerprint(h, options.seed);
+  h = Fingerprint(h, options.stream);
+  h = Fingerprint(h, options.sampler);
+  return Fingerprint(h, options.estimator);
+}
 
 }  // namespace
 
@@ -120,10 +164,18 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
   return r;
 }
 
+namespace {
+// "2 threads", or "3 processes x 2 threads".
+std::string Workers(int processes, int threads) {
+  const std::string per_process = Format("%d threads", threads);
+  return processes > 1 ? Format("%d processes x ", processes) + per_process : per_process;
+}
+}  // namespace
+
 std::string QualityResult::BriefReport() const {
-  return Format("quality %.4f [%.4f, %.4f] (%s of %lld samples; %d threads, %.3f s, %.0f samples/s)", quality,
+  return Format("quality %.4f [%.4f, %.4f] (%s of %lld samples; %s, %.3f s, %.0f samples/s)", quality,
                 ci_low, ci_high, std::string(ToString(estimator)).c_str(), static_cast<long long>(samples),
-                threads, seconds, samples_per_second);
+                Workers(processes, threads).c_str(), seconds, samples_per_second);
 }
 
 std::string QualityResult::FullReport() const {
@@ -136,7 +188,8 @@ std::string QualityResult::FullReport() const {
   for (Outcome o : kAllOutcomes)
     text += Format(" %s %lld", std::string(ToString(o)).c_str(), static_cast<long long>(count(o)));
   text +=
-      Format("\ntime         %.3f s on %d threads (%.0f samples/s)\n", seconds, threads, samples_per_second);
+      Format("\ntime         %.3f s on %s (%.0f samples/s)\n", seconds, Workers(processes, threads).c_str(),
+             samples_per_second);
   return text;
 }
 
@@ -145,6 +198,7 @@ QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Unce
   const QualityGridResult grid = EvaluateQualityGrid(scene, grasp, {uncertainty}, options);
   QualityResult result = grid.cells.front();
   result.threads = grid.threads;
+  result.processes = grid.processes;
   result.seconds = grid.seconds;
   result.samples_per_second = grid.samples_per_second;
   return result;
@@ -156,6 +210,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
       throw InputError("uncertainty " + std::to_string(c) + ": " + error);
+  processes::CheckSameJob(JobFingerprint(grasp, cells, options), "evaluate");
   const auto start = std::chrono::steady_clock::now();
 
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
@@ -169,22 +224,37 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   const std::int64_t blocks_per_cell = (n + kBlockSize - 1) / kBlockSize;
   const std::int64_t total_blocks = blocks_per_cell * static_cast<std::int64_t>(cells.size());
   const std::int64_t total_samples = n * static_cast<std::int64_t>(cells.size());
-  const bool keep_records = static_cast<bool>(options.sample_sink);
+  const auto block_size = [&](std::int64_t block) {
+    return std::min(kBlockSize, n - (block % blocks_per_cell) * kBlockSize);
+  };
+  // The root's sink decides: only the root receives the records.
+  const bool keep_records = processes::BroadcastFromRoot<char>(options.sample_sink ? 1 : 0) != 0;
+  const bool root = processes::IsRoot();
+  const int process = processes::Index();
 
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
   std::vector<QualityTally> cell_tallies(cells.size());
-  std::vector<QualityTally> block_tallies(std::min(total_blocks, kPassBlocks));
-  std::vector<SampleRecord> records(keep_records ? block_tallies.size() * kBlockSize : 0);
-  std::atomic<std::int64_t> done{0};
+  std::int64_t done_before_pass = 0;  // by every process
   std::mutex progress_mutex;
 
   for (std::int64_t pass = 0; pass < total_blocks; pass += kPassBlocks) {
     const std::int64_t pass_blocks = std::min(kPassBlocks, total_blocks - pass);
-    const auto run_block = [&](std::int64_t b) {
-      const std::int64_t block = pass + b;
+    const BlockDeal deal = DealBlocks(pass, pass_blocks, block_size);
+    const std::vector<std::int64_t>& mine = deal.blocks[process];
+    std::int64_t my_samples = 0;
+    for (std::int64_t block : mine) my_samples += block_size(block);
+    std::int64_t pass_samples = 0;
+    for (std::int64_t b = 0; b < pass_blocks; ++b) pass_samples += block_size(pass + b);
+
+    // This process's blocks, padded to the longest share so that every process sends the same size.
+    std::vector<QualityTally> my_tallies(deal.most);
+    std::vector<SampleRecord> my_records(keep_records ? deal.most * kBlockSize : 0);
+    std::atomic<std::int64_t> my_done{0};
+    const auto run_block = [&](std::int64_t slot) {
+      const std::int64_t block = mine[slot];
       const int cell = static_cast<int>(block / blocks_per_cell);
       const std::int64_t first = (block % blocks_per_cell) * kBlockSize;
-      const std::int64_t count = std::min(kBlockSize, n - first);
+      const std::int64_t count = block_size(block);
       std::unique_ptr<Worker>& worker = workers.local();
       if (!worker) worker = std::make_unique<Worker>(scene, cells[cell], options);
       if (worker->cell != cell) {
@@ -197,38 +267,43 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
         const PoseSample sample = worker->sampler.Draw(index);
         const Outcome outcome = worker->simulator.Run(grasp, sample.error, nullptr);
         tally.Add(outcome, sample.weight);
-        if (keep_records) records[b * kBlockSize + i] = {cell, index, sample, outcome};
+        if (keep_records) my_records[slot * kBlockSize + i] = {cell, index, sample, outcome};
       }
-      block_tallies[b] = tally;
-      const std::int64_t now = done.fetch_add(count) + count;
-      if (options.progress) {
+      my_tallies[slot] = tally;
+      const std::int64_t now = my_done.fetch_add(count) + count;
+      if (options.progress && root) {
+        // The root sees only its own share: scale it to the pass (exact with one process).
         std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(now, total_samples);
+        options.progress(done_before_pass + now * pass_samples / my_samples, total_samples);
       }
     };
     arena.execute([&] {
       tbb::parallel_for(
-          tbb::blocked_range<std::int64_t>(0, pass_blocks, 1),
+          tbb::blocked_range<std::int64_t>(0, static_cast<std::int64_t>(mine.size()), 1),
           [&](const tbb::blocked_range<std::int64_t>& range) {
-            for (std::int64_t b = range.begin(); b != range.end(); ++b) run_block(b);
+            for (std::int64_t slot = range.begin(); slot != range.end(); ++slot) run_block(slot);
           },
           tbb::simple_partitioner());
     });
-    // In block order: the same floating-point sums whatever thread ran which block.
+    const std::vector<QualityTally> tallies = processes::AllGather(my_tallies);
+    const std::vector<SampleRecord> records =
+        keep_records ? processes::GatherToRoot(my_records) : std::vector<SampleRecord>{};
+    // In block order: the same floating-point sums whatever process and thread ran which block.
     for (std::int64_t b = 0; b < pass_blocks; ++b) {
       const std::int64_t block = pass + b;
-      cell_tallies[block / blocks_per_cell].Merge(block_tallies[b]);
-      if (keep_records) {
-        const std::int64_t count = std::min(kBlockSize, n - (block % blocks_per_cell) * kBlockSize);
-        for (std::int64_t i = 0; i < count; ++i) options.sample_sink(records[b * kBlockSize + i]);
-      }
+      const std::int64_t at = deal.owner[b] * deal.most + deal.slot[b];  // in the gathered arrays
+      cell_tallies[block / blocks_per_cell].Merge(tallies[at]);
+      if (keep_records && root)
+        for (std::int64_t i = 0; i < block_size(block); ++i) options.sample_sink(records[at * kBlockSize + i]);
     }
+    done_before_pass += pass_samples;
   }
 
   QualityGridResult result;
   for (const QualityTally& tally : cell_tallies) result.cells.push_back(Summarize(tally, options.estimator));
   result.samples = total_samples;
   result.threads = arena.max_concurrency();
+  result.processes = processes::Count();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.samples_per_second = result.seconds > 0 ? static_cast<double>(total_samples) / result.seconds : 0;
   return result;

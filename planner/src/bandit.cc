@@ -1,4 +1,5 @@
-// The bandit run: validation, the batch loop with its stopping rules, pruning, and the summary.
+// The bandit run: validation, the batch loop with its stopping rules, pruning, and the summary. Each
+// batch's pulls are split among the processes (processes.h); every process runs the same policy state.
 #include "pushgrasp/planner/bandit.h"
 
 #include <tbb/blocked_range.h>
@@ -15,6 +16,7 @@
 
 #include "policies.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/posterior.h"
 
 namespace pushgrasp {
@@ -71,6 +73,23 @@ void Prune(BanditState& s, double fraction, std::vector<std::int64_t>& pruned_at
 double Score(const BanditState& s, int k, bool lower_bound) {
   const BetaPosterior p = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
   return lower_bound ? p.Quantile(0.025) : p.Mean();
+}
+
+// What every process must agree on (threads aside: each process may use its own).
+std::uint64_t JobFingerprint(int arms, const PlannerOptions& o) {
+  using processes::Fingerprint;
+  std::uint64_t h = Fingerprint(processes::kFingerprintStart, arms);
+  h = Fingerprint(h, o.policy);
+  h = Fingerprint(h, o.budget);
+  h = Fingerprint(h, o.time_limit);
+  h = Fingerprint(h, o.certify);
+  h = Fingerprint(h, o.epsilon);
+  h = Fingerprint(h, o.delta);
+  h = Fingerprint(h, o.batch);
+  h = Fingerprint(h, o.prune_interval);
+  h = Fingerprint(h, o.prune_fraction);
+  h = Fingerprint(h, o.recommend_lower_bound);
+  return Fingerprint(h, o.seed);
 }
 
 }  // namespace
@@ -145,9 +164,14 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
+  processes::CheckSameJob(JobFingerprint(count, options), "rank");
+  const int process = processes::Index(), process_count = processes::Count();
+  const bool root = processes::IsRoot();
+
   RankSummary summary;
   summary.policy = options.policy;
   summary.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  summary.processes = process_count;
   tbb::task_arena arena(summary.threads);
 
   BanditState s;
@@ -175,7 +199,8 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
       summary.stop_reason = StopReason::kBudget;
       break;
     }
-    if (options.time_limit > 0 && elapsed() >= options.time_limit) {
+    // The root's clock decides for all: processes that stopped at different batches would deadlock.
+    if (options.time_limit > 0 && processes::BroadcastFromRoot<char>(elapsed() >= options.time_limit)) {
       summary.stop_reason = StopReason::kTimeLimit;
       break;
     }
@@ -195,12 +220,21 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
       std::vector<std::int64_t> taken = s.pulls;
       for (std::int64_t i = 0; i < n; ++i) pull_index[i] = taken[picks[i]]++;
     }
-    rewards.assign(n, 0);
+    // This process's pulls are i = process, process + P, ...; every process sends `share` rewards
+    // (padded) and receives all of them, so that every one applies the same rewards in batch order.
+    const std::int64_t share = (n + process_count - 1) / process_count;
+    std::vector<char> my_rewards(share, 0);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
-        for (std::int64_t i = r.begin(); i < r.end(); ++i) rewards[i] = arms.Pull(picks[i], pull_index[i]) ? 1 : 0;
+      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, share, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
+        for (std::int64_t j = r.begin(); j < r.end(); ++j) {
+          const std::int64_t i = process + j * process_count;
+          if (i < n) my_rewards[j] = arms.Pull(picks[i], pull_index[i]) ? 1 : 0;
+        }
       });
     });
+    const std::vector<char> gathered = processes::AllGather(my_rewards);
+    rewards.resize(n);
+    for (std::int64_t i = 0; i < n; ++i) rewards[i] = gathered[(i % process_count) * share + i / process_count];
     for (std::int64_t i = 0; i < n; ++i) {  // in batch order
       ++s.pulls[picks[i]];
       s.successes[picks[i]] += rewards[i];
@@ -213,11 +247,11 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
       active = static_cast<int>(std::count(s.active.begin(), s.active.end(), 1));
       next_prune += options.prune_interval;
     }
-    if (options.trace) {
+    if (options.trace && root) {
       const int best = Recommend(s);
       options.trace({s.batch, s.samples, best, s.PosteriorMean(best)});
     }
-    if (options.progress) options.progress(s.samples, options.budget);
+    if (options.progress && root) options.progress(s.samples, options.budget);
   }
 
   summary.samples = s.samples;

@@ -50,10 +50,12 @@ struct QualityOptions {
   Sampler sampler = Sampler::kRandom;
   Estimator estimator = Estimator::kMean;  // which estimate `quality` reports
   int threads = 0;                         // worker threads, >= 1; 0 = all the hardware offers
-  // Optional: every sample, in (cell, index) order, called from one thread at a time. Costs a buffer
+  // Optional: every sample, in (cell, index) order, called from one thread at a time, on the root
+  // process only (processes.h; the root's sink decides whether records are gathered). Costs a buffer
   // of a fixed number of records (memory stays flat in the sample count).
   std::function<void(const SampleRecord&)> sample_sink;
-  // Optional: (samples done, samples in all); called from worker threads, one at a time.
+  // Optional: (samples done, samples in all); called from worker threads, one at a time, on the root
+  // process only (with several processes `done` is the root's share scaled up, an estimate).
   std::function<void(std::int64_t, std::int64_t)> progress;
 
   // Empty if valid, else a message naming the field and its valid range.
@@ -89,7 +91,8 @@ struct QualityResult {
   std::array<std::int64_t, kAllOutcomes.size()> outcome_counts{};  // indexed by Outcome
   std::int64_t samples = 0;
   std::int64_t successes = 0;
-  int threads = 0;     // worker threads used
+  int threads = 0;     // worker threads used (per process)
+  int processes = 1;   // processes that shared the samples (processes.h)
   double seconds = 0;  // wall time
   double samples_per_second = 0;
 
@@ -103,21 +106,24 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator);
 
 // The quality of `grasp` under `uncertainty`: options.samples push-grasps, sample i with the pose error
 // of (options.seed, options.stream, i). Throws InputError if the options or the uncertainty are
-// invalid.
+// invalid. Under MPI a collective: every process calls it with the same inputs, the blocks of samples
+// are split among them, and every process gets the same result, bit for bit that of one process.
 QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
                               const QualityOptions& options);
 
 struct QualityGridResult {
   std::vector<QualityResult> cells;  // one per uncertainty, in order (their timing fields are 0)
   std::int64_t samples = 0;          // over all cells
-  int threads = 0;
+  int threads = 0;                   // per process
+  int processes = 1;
   double seconds = 0;
   double samples_per_second = 0;
 };
 
 // Many uncertainties of one grasp as one parallel job (a loop over cell × block). Every cell uses the
 // same stream, so sample i of every cell has the same normal deviates scaled by its stds, and each
-// cell's result equals EvaluateQuality's for that uncertainty bit for bit.
+// cell's result equals EvaluateQuality's for that uncertainty bit for bit. A collective like
+// EvaluateQuality: the cells' blocks are split among the processes.
 QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
                                       const std::vector<Uncertainty>& cells, const QualityOptions& options);
 

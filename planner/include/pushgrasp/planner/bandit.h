@@ -4,7 +4,8 @@
 // A run proceeds in batches of `batch` pulls. The policy picks a whole batch from the statistics at
 // its start (pending pulls count as taken, so a batch spreads over the contenders); the pulls run in
 // parallel and their rewards are applied in batch order. Neither the batch nor the order depends on
-// the thread count, so a seed gives identical results for any `threads`.
+// the thread count, so a seed gives identical results for any `threads` (and any number of MPI
+// processes: the pulls of a batch are split among them and the rewards shared).
 //
 // Recommendation: the arm with the highest 2.5% quantile of its Beta(1 + s, 1 + f) posterior (its
 // ci_low; or the highest posterior mean if !recommend_lower_bound); ties go to the arm with more
@@ -77,9 +78,9 @@ struct PlannerOptions {
   bool recommend_lower_bound = true;
   std::uint64_t seed = 1;       // seed of the policy's own randomness (thompson)
   int threads = 0;              // worker threads, >= 0; 0 = all the hardware offers
-  // Optional: called after every batch, from the calling thread.
+  // Optional: called after every batch, from the calling thread, on the root process only.
   std::function<void(const BatchRecord&)> trace;
-  // Optional: (pulls so far, budget), after every batch, from the calling thread.
+  // Optional: (pulls so far, budget), after every batch, from the calling thread, on the root only.
   std::function<void(std::int64_t, std::int64_t)> progress;
 
   // Empty if valid, else a message that starts with the field's name and gives the valid range.
@@ -105,14 +106,18 @@ struct RankSummary {
   bool certified = false;           // the certificate held at the end (checked even if not a stop rule)
   std::int64_t samples = 0;         // pulls in all
   std::int64_t batches = 0;
-  int threads = 0;
+  int threads = 0;                  // per process
+  int processes = 1;                // that shared each batch's pulls (processes.h)
   double seconds = 0;               // wall time
 
   std::string BriefReport() const;  // one line
   std::string FullReport(int top = 10) const;  // the stop, then the top arms as a table
 };
 
-// Ranks `arms`. Throws InputError if the options are invalid for them.
+// Ranks `arms`. Throws InputError if the options are invalid for them. Under MPI a collective: every
+// process calls it with the same arms and options, each batch's pulls are split among them, and every
+// process gets the same summary (timing aside), that of one process. A time_limit is judged by the
+// root's clock.
 RankSummary Rank(const Arms& arms, const PlannerOptions& options);
 
 // Whether the certificate holds for these counts (the rule above), with h = `leader`.

@@ -1,0 +1,195 @@
+// End-to-end tests under mpirun (built only with PUSHGRASP_WITH_MPI): evaluate, sweep and rank give
+// one process's results bit for bit at 2 and 3 processes, and a process that fails ends the job with
+// a non-zero exit and a message instead of a hang.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+
+namespace pushgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliRun;
+using testing::PushgraspCommand;
+using testing::Quote;
+using testing::RunCommand;
+
+const std::string kDefault = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";
+constexpr int kTimeoutSeconds = 120;  // far above any of these runs: reaching it means a hang
+constexpr int kTimedOut = 124;        // timeout(1)'s exit code
+
+// `timeout mpirun -np N` in front of a program, for the CI's root user and its two cores.
+std::string Mpirun(int processes) {
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  return "timeout " + std::to_string(kTimeoutSeconds) + " " + Quote(PUSHGRASP_MPIEXEC) + " --oversubscribe -np " +
+         std::to_string(processes) + " ";
+}
+
+CliRun Pushgrasp(const std::vector<std::string>& args, int processes = 0) {
+  return RunCommand(PushgraspCommand(args, processes > 0 ? Mpirun(processes) : ""));
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::stringstream text;
+  text << std::ifstream(path).rdbuf();
+  return text.str();
+}
+
+// The JSON without the keys that differ between identical runs (timing, threads, processes).
+nlohmann::json WithoutTiming(const std::string& text) {
+  nlohmann::json json = nlohmann::json::parse(text);
+  for (const char* key : {"threads", "processes", "seconds", "samples_per_second"}) json.erase(key);
+  return json;
+}
+
+class Mpi : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("pushgrasp_mpi_test_" + std::to_string(getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A launcher script: process 1 runs `one`, every other process `others` (shell command lines).
+  std::string Wrapper(const std::string& one, const std::string& others) {
+    const fs::path path = dir_ / "wrapper.sh";
+    std::ofstream(path) << "#!/bin/sh\nif [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then\n  " << one << "\nfi\n"
+                        << others << "\n";
+    fs::permissions(path, fs::perms::owner_all);
+    return path.string();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Mpi, EvaluateMatchesOneProcessWithItsSamples) {
+  // 1000 samples: 15 full blocks and a short one, dealt unevenly over 2 and 3 processes.
+  const std::vector<std::string> args = {"evaluate", kDefault, "--samples", "1000", "--threads", "1", "--json"};
+  auto with_csv = [&](const std::string& name) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--samples-out", (dir_ / name).string()});
+    return a;
+  };
+  const CliRun one = Pushgrasp(with_csv("one.csv"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  for (int processes : {2, 3}) {
+    SCOPED_TRACE(processes);
+    const std::string csv = std::to_string(processes) + ".csv";
+    const CliRun many = Pushgrasp(with_csv(csv), processes);
+    ASSERT_EQ(many.exit_code, 0) << many.err;
+    EXPECT_EQ(nlohmann::json::parse(many.out)["processes"], processes);
+    EXPECT_EQ(WithoutTiming(many.out), WithoutTiming(one.out));  // one JSON line: the root's only
+    EXPECT_EQ(ReadFile(dir_ / csv), ReadFile(dir_ / "one.csv"));
+  }
+  // Without --samples-out (no records gathered) the same numbers too.
+  const CliRun plain = Pushgrasp(args, 2);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(WithoutTiming(plain.out), WithoutTiming(one.out));
+}
+
+TEST_F(Mpi, EvaluateOverSeveralPassesMatchesOneProcess) {
+  // Past one pass of 512 blocks (32768 samples); a position std of 10 part sizes makes most samples
+  // misses, which cost next to nothing.
+  const std::vector<std::string> args = {"evaluate", kDefault, "--samples", "40000", "--threads", "1",
+                                         "--set", "uncertainty.position_std=3000", "--json"};
+  const CliRun one = Pushgrasp(args);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const CliRun many = Pushgrasp(args, 3);
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  EXPECT_EQ(WithoutTiming(many.out), WithoutTiming(one.out));
+}
+
+TEST_F(Mpi, SweepMatchesOneProcess) {
+  // 100 samples a cell: a block of 64 and one of 36 per cell.
+  const auto args = [&](const std::string& out) {
+    return std::vector<std::string>{"sweep",   kDefault, "--out",       (dir_ / out).string(), "--positions",
+                                    "2,10,40", "--orientations-deg", "5,30", "--samples",      "100",
+                                    "--threads", "1",    "--json"};
+  };
+  const CliRun one = Pushgrasp(args("one"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  for (int processes : {2, 3}) {
+    SCOPED_TRACE(processes);
+    const std::string out = std::to_string(processes);
+    const CliRun many = Pushgrasp(args(out), processes);
+    ASSERT_EQ(many.exit_code, 0) << many.err;
+    EXPECT_EQ(WithoutTiming(many.out), WithoutTiming(one.out));
+    EXPECT_EQ(WithoutTiming(ReadFile(dir_ / out / "sweep.json")), WithoutTiming(ReadFile(dir_ / "one" / "sweep.json")));
+    EXPECT_EQ(ReadFile(dir_ / out / "sweep.csv"), ReadFile(dir_ / "one" / "sweep.csv"));
+  }
+}
+
+TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
+  const auto args = [&](const std::string& trace, const std::string& policy) {
+    return std::vector<std::string>{"rank",   kDefault, "--policy",  policy, "--budget", "300", "--batch", "12",
+                                    "--prune-interval", "60", "--threads", "1",   "--trace", (dir_ / trace).string(), "--json"};
+  };
+  for (const std::string policy : {"thompson", "pruning"}) {
+    SCOPED_TRACE(policy);
+    const CliRun one = Pushgrasp(args(policy + "1.csv", policy));
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    for (int processes : {2, 3}) {
+      SCOPED_TRACE(processes);
+      const std::string trace = policy + std::to_string(processes) + ".csv";
+      const CliRun many = Pushgrasp(args(trace, policy), processes);
+      ASSERT_EQ(many.exit_code, 0) << many.err;
+      EXPECT_EQ(WithoutTiming(many.out), WithoutTiming(one.out));
+      EXPECT_EQ(ReadFile(dir_ / trace), ReadFile(dir_ / (policy + "1.csv")));
+    }
+  }
+}
+
+TEST_F(Mpi, RankTimeLimitStopsEveryProcessTogether) {
+  // Each process's own clock would stop it at its own batch and leave the others waiting.
+  const CliRun run = Pushgrasp(
+      {"rank", kDefault, "--budget", "100000000", "--time-limit", "1", "--threads", "1", "--json"}, 3);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["stop_reason"], "time_limit");
+}
+
+TEST_F(Mpi, BadConfigOnOneProcessEndsTheJob) {
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "units: mm\npart: [\n";
+  const std::string good = PushgraspCommand({"evaluate", kDefault, "--samples", "200", "--threads", "1"});
+  const std::string failing = PushgraspCommand({"evaluate", bad.string()});
+  // Process 1 fails at once (the others are still computing), or only after the others have reached
+  // the first collective and wait there.
+  for (const std::string& delay : {std::string(), std::string("sleep 2; ")}) {
+    SCOPED_TRACE(delay);
+    const CliRun run = RunCommand(Mpirun(3) + Quote(Wrapper(delay + "exec " + failing, "exec " + good)));
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find("pushgrasp: error: " + bad.string()), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find("(process 1 of 3)"), std::string::npos) << run.err;
+  }
+}
+
+TEST_F(Mpi, DifferentJobOnOneProcessEndsTheJob) {
+  // A valid config that differs (another file on one node, say) must not mix into the result.
+  const std::string job = PushgraspCommand({"evaluate", kDefault, "--threads", "1", "--samples"});
+  const CliRun run = RunCommand(Mpirun(2) + Quote(Wrapper("exec " + job + " 500", "exec " + job + " 400")));
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("process 1 of 2 was given a different job"), std::string::npos) << run.err;
+}
+
+TEST_F(Mpi, KilledProcessEndsTheJob) {
+  // Process 1 is killed seconds into a run that would take minutes.
+  const std::string job = PushgraspCommand({"evaluate", kDefault, "--samples", "1000000", "--threads", "1"});
+  const CliRun run = RunCommand(Mpirun(2) + Quote(Wrapper("(sleep 3; kill -KILL $$) & exec " + job, "exec " + job)));
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.exit_code, kTimedOut) << "the job hung";
+  EXPECT_NE(run.err.find("signal 9"), std::string::npos) << run.err;
+}
+
+}  // namespace
+}  // namespace pushgrasp
