@@ -16,3 +16,13 @@ add_custom_target(bench_evaluate
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_bench.py --binary $<TARGET_FILE:pushgrasp>
   DEPENDS pushgrasp
   USES_TERMINAL)
+
+# Speed of `evaluate` under mpirun at 1 and 2 processes against 1 and 2 threads; updates its section
+# of bench/RESULTS.md.
+if(PUSHGRASP_WITH_MPI)
+  add_custom_target(bench_mpi
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_bench.py --binary $<TARGET_FILE:pushgrasp>
+            --mpirun ${MPIEXEC_EXECUTABLE}
+    DEPENDS pushgrasp
+    USES_TERMINAL)
+endif()

@@ -20,10 +20,11 @@
 namespace pushgrasp {
 namespace {
 
-bool mpi_started = false;  // by ProcessGroup
 int process_index = 0, process_count = 1;
 
 #if PUSHGRASP_WITH_MPI
+bool mpi_started = false;  // by ProcessGroup
+
 // What the launchers set: Open MPI's mpirun, PMIx (Open MPI; Slurm's srun --mpi=pmix) and PMI (MPICH;
 // srun --mpi=pmi2). Without one MPI_Init would start a singleton, which costs ~1 s here and gains nothing.
 bool StartedByLauncher() {

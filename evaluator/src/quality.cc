@@ -39,6 +39,12 @@ std::string Format(const char* format, auto... args) {
   return buffer;
 }
 
+// "2 threads", or "3 processes x 2 threads".
+std::string Workers(int processes, int threads) {
+  const std::string per_process = Format("%d threads", threads);
+  return processes > 1 ? Format("%d processes x ", processes) + per_process : per_process;
+}
+
 // What each thread keeps across samples and blocks.
 struct Worker {
   Worker(const Scene& scene, const Uncertainty& uncertainty, const QualityOptions& options)
@@ -163,14 +169,6 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
   r.ci_high = ci.high;
   return r;
 }
-
-namespace {
-// "2 threads", or "3 processes x 2 threads".
-std::string Workers(int processes, int threads) {
-  const std::string per_process = Format("%d threads", threads);
-  return processes > 1 ? Format("%d processes x ", processes) + per_process : per_process;
-}
-}  // namespace
 
 std::string QualityResult::BriefReport() const {
   return Format("quality %.4f [%.4f, %.4f] (%s of %lld samples; %s, %.3f s, %.0f samples/s)", quality,

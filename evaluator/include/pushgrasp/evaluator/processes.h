@@ -2,9 +2,11 @@
 // and built with PUSHGRASP_WITH_MPI, else one process. The evaluator and the planner split their work
 // across them through the few collectives below; nothing else in the project sees MPI.
 //
-// Every collective must be called by every process, in the same order, with the same sizes: the
-// library calls them inside EvaluateQuality(Grid) and Rank, so every process must make the same
-// library calls with the same inputs (the command line and config are the same everywhere).
+// Every collective must be called by every process, in the same order, with the same sizes, from the
+// thread that started MPI (main's; never from inside a parallel loop): the library calls them inside
+// EvaluateQuality(Grid) and Rank, so every process must make the same library calls, one at a time,
+// with the same inputs (the command line and config are the same everywhere). A decision that depends
+// on anything else, such as the clock, must be taken on the root and shared (BroadcastFromRoot).
 #pragma once
 
 #include <cstddef>
