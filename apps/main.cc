@@ -11,11 +11,14 @@
 
 namespace {
 
-// " (process 1 of 3)" when there are several, so that a failing process can be told apart.
-std::string WhichProcess() {
+// "pushgrasp: error: MESSAGE", with " (process 1 of 3)" when there are several so that a failing one
+// can be told apart, written at once so that processes sharing the terminal do not interleave it.
+void PrintError(const std::string& message) {
   using namespace pushgrasp;
-  if (processes::Count() == 1) return "";
-  return " (process " + std::to_string(processes::Index()) + " of " + std::to_string(processes::Count()) + ")";
+  std::string line = "pushgrasp: error: " + message;
+  if (processes::Count() > 1)
+    line += " (process " + std::to_string(processes::Index()) + " of " + std::to_string(processes::Count()) + ")";
+  std::cerr << line + "\n" << std::flush;
 }
 
 int RunCommandLine(int argc, char** argv) {
@@ -37,16 +40,16 @@ int RunCommandLine(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return processes::IsRoot() ? app.exit(e) : kExitOk;  // --help, --version
-    std::cerr << "pushgrasp: error: " << e.what() << " (see pushgrasp --help)" << WhichProcess() << "\n";
+    PrintError(std::string(e.what()) + " (see pushgrasp --help)");
     return kExitInput;
   }
   try {
     return action ? action() : kExitOk;
   } catch (const InputError& e) {
-    std::cerr << "pushgrasp: error: " << e.what() << WhichProcess() << "\n";
+    PrintError(e.what());
     return kExitInput;
   } catch (const std::exception& e) {
-    std::cerr << "pushgrasp: error: internal error: " << e.what() << WhichProcess() << "\n";
+    PrintError(std::string("internal error: ") + e.what());
     return kExitInternal;
   }
 }
