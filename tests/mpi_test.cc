@@ -92,10 +92,13 @@ TEST_F(Mpi, EvaluateMatchesOneProcessWithItsSamples) {
     EXPECT_EQ(WithoutTiming(many.out), WithoutTiming(one.out));  // one JSON line: the root's only
     EXPECT_EQ(ReadFile(dir_ / csv), ReadFile(dir_ / "one.csv"));
   }
-  // Without --samples-out (no records gathered) the same numbers too.
-  const CliRun plain = Pushgrasp(args, 2);
-  ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  EXPECT_EQ(WithoutTiming(plain.out), WithoutTiming(one.out));
+  // Without --samples-out (no records gathered), and with 2 threads in each process, the same numbers.
+  std::vector<std::string> hybrid = args;
+  hybrid[5] = "2";  // --threads
+  const CliRun threaded = Pushgrasp(hybrid, 2);
+  ASSERT_EQ(threaded.exit_code, 0) << threaded.err;
+  EXPECT_EQ(nlohmann::json::parse(threaded.out)["threads"], 2);
+  EXPECT_EQ(WithoutTiming(threaded.out), WithoutTiming(one.out));
 }
 
 TEST_F(Mpi, EvaluateOverSeveralPassesMatchesOneProcess) {
