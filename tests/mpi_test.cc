@@ -116,9 +116,8 @@ TEST_F(Mpi, EvaluateOverSeveralPassesMatchesOneProcess) {
 TEST_F(Mpi, SweepMatchesOneProcess) {
   // 100 samples a cell: a block of 64 and one of 36 per cell.
   const auto args = [&](const std::string& out) {
-    return std::vector<std::string>{"sweep",   kDefault, "--out",       (dir_ / out).string(), "--positions",
-                                    "2,10,40", "--orientations-deg", "5,30", "--samples",      "100",
-                                    "--threads", "1",    "--json"};
+    return std::vector<std::string>{"sweep", kDefault, "--out", (dir_ / out).string(), "--positions", "2,10,40",
+                                    "--orientations-deg", "5,30", "--samples", "100", "--threads", "1", "--json"};
   };
   const CliRun one = Pushgrasp(args("one"));
   ASSERT_EQ(one.exit_code, 0) << one.err;
@@ -135,8 +134,9 @@ TEST_F(Mpi, SweepMatchesOneProcess) {
 
 TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
   const auto args = [&](const std::string& trace, const std::string& policy) {
-    return std::vector<std::string>{"rank",   kDefault, "--policy",  policy, "--budget", "300", "--batch", "12",
-                                    "--prune-interval", "60", "--threads", "1",   "--trace", (dir_ / trace).string(), "--json"};
+    return std::vector<std::string>{"rank", kDefault, "--policy", policy, "--budget", "300", "--batch", "12",
+                                    "--prune-interval", "60", "--threads", "1", "--trace", (dir_ / trace).string(),
+                                    "--json"};
   };
   for (const std::string policy : {"thompson", "pruning"}) {
     SCOPED_TRACE(policy);
@@ -178,11 +178,15 @@ TEST_F(Mpi, BadConfigOnOneProcessEndsTheJob) {
 }
 
 TEST_F(Mpi, DifferentJobOnOneProcessEndsTheJob) {
-  // A valid config that differs (another file on one node, say) must not mix into the result.
-  const std::string job = PushgraspCommand({"evaluate", kDefault, "--threads", "1", "--samples"});
-  const CliRun run = RunCommand(Mpirun(2) + Quote(Wrapper("exec " + job + " 500", "exec " + job + " 400")));
-  EXPECT_EQ(run.exit_code, 2) << run.err;
-  EXPECT_NE(run.err.find("process 1 of 2 was given a different job"), std::string::npos) << run.err;
+  // A valid config that differs (another file on one node, say) must not mix into the result: another
+  // sample count, or another friction in the scene.
+  const std::string job = PushgraspCommand({"evaluate", kDefault, "--threads", "1"});
+  for (const std::string other : {" --samples 500", " --samples 400 --set gripper.friction=0.4"}) {
+    SCOPED_TRACE(other);
+    const CliRun run = RunCommand(Mpirun(2) + Quote(Wrapper("exec " + job + other, "exec " + job + " --samples 400")));
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find("process 1 of 2 was given a different job"), std::string::npos) << run.err;
+  }
 }
 
 TEST_F(Mpi, KilledProcessEndsTheJob) {

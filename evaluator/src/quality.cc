@@ -81,10 +81,17 @@ BlockDeal DealBlocks(std::int64_t pass, std::int64_t pass_blocks, const auto& bl
 }
 
 // What every process must agree on (threads aside: each process may use its own).
-std::uint64_t JobFingerprint(const Grasp& grasp, const std::vector<Uncertainty>& cells,
+std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::vector<Uncertainty>& cells,
                              const QualityOptions& options) {
   using processes::Fingerprint;
   std::uint64_t h = processes::kFingerprintStart;
+  for (const Vec2& v : scene.part().outline) h = Fingerprint(Fingerprint(h, v.x()), v.y());
+  const Gripper& g = scene.gripper();
+  const SimulationOptions& s = scene.options();
+  for (double v : {g.jaw_length, g.jaw_thickness, g.max_opening, g.friction, s.step_scale, s.settle_travel,
+                   s.settle_rotation_deg, s.settle_slide, s.stall_travel, s.stall_fraction})
+    h = Fingerprint(h, v);
+  h = Fingerprint(Fingerprint(h, s.accuracy), s.max_steps);
   for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);
   for (const Uncertainty& u : cells)
     for (double v : {u.position_std, u.orientation_std, u.along_axis_std}) h = Fingerprint(h, v);
@@ -208,7 +215,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
       throw InputError("uncertainty " + std::to_string(c) + ": " + error);
-  processes::CheckSameJob(JobFingerprint(grasp, cells, options), "evaluate");
+  processes::CheckSameJob(JobFingerprint(scene, grasp, cells, options), "evaluate");
   const auto start = std::chrono::steady_clock::now();
 
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
