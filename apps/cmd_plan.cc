@@ -18,6 +18,7 @@
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/plan_report.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/plan.h"
 #include "quality_args.h"
 
@@ -133,6 +134,7 @@ nlohmann::ordered_json ToJson(const Scenario& scenario, const PlanOptions& optio
   seconds["total"] = r.seconds;
   json["samples"] = samples;
   // Timing last: the keys that differ between otherwise identical runs.
+  json["processes"] = r.ranking.processes;
   json["threads"] = r.ranking.threads;
   json["seconds"] = seconds;
   return json;
@@ -178,7 +180,8 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
   std::printf(" total %lld\n", static_cast<long long>(r.samples));
   std::printf("time        ");
   for (const StageRecord& s : r.stages) std::printf(" %s %.2f s,", s.name.c_str(), s.seconds);
-  std::printf(" total %.2f s on %d threads\n", r.seconds, r.ranking.threads);
+  if (r.ranking.processes > 1) std::printf(" total %.2f s on %d processes x %d threads\n", r.seconds, r.ranking.processes, r.ranking.threads);
+  else std::printf(" total %.2f s on %d threads\n", r.seconds, r.ranking.threads);
 }
 
 ReportGrasp ToReportGrasp(const ValidatedGrasp& g) {
@@ -223,7 +226,7 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
 // A line per stage on stderr (only if it is a terminal), redrawn in place.
 class StageProgress {
  public:
-  bool enabled() const { return isatty(STDERR_FILENO) != 0; }
+  bool enabled() const { return processes::IsRoot() && isatty(STDERR_FILENO) != 0; }
   void operator()(std::string_view stage, std::int64_t done, std::int64_t total) {
     if (stage != stage_) {
       line_.reset();  // clears the previous stage's line
@@ -267,7 +270,7 @@ int RunPlan(const PlanArgs& args) {
   }
   PlanOptions options = MakePlanOptions(args, scenario, static_cast<int>(candidates.size()));
   std::filesystem::path out;
-  if (!args.out.empty()) {
+  if (!args.out.empty() && WritesOutput()) {
     out = args.out;
     std::error_code error;
     std::filesystem::create_directories(out, error);
@@ -288,6 +291,7 @@ int RunPlan(const PlanArgs& args) {
     throw InputError(scenario.path + ": " + e.what());  // e.g. refine bounds that exclude the start
   }
   progress.Finish();
+  if (!WritesOutput()) return kExitOk;
 
   const nlohmann::ordered_json json = ToJson(scenario, options, result, static_cast<int>(candidates.size()), source);
   if (!out.empty()) {

@@ -111,6 +111,7 @@ LineChart ReadConvergence(const std::string& path) {
 int RunPlotConvergence(const PlotConvergenceArgs& args) {
   for (const std::string& out : args.outs) RequireImageFormat("--out", out);
   const LineChart chart = ReadConvergence(args.csv);
+  if (!WritesOutput()) return kExitOk;  // under mpirun one picture, by the root
   for (const std::string& out : args.outs) {
     WriteLineChart(chart, out);
     std::printf("wrote %s\n", out.c_str());

@@ -39,6 +39,7 @@ int RunRender(const RenderArgs& args) {
     throw InputError("--samples " + args.samples + ": must be an integer from 1 to " + std::to_string(kMostSamples));
   const PoseError error = args.Given("--pose-error") ? ParsePoseError(args.pose_error) : PoseError{};
   const Scenario scenario = args.scenario.Load();
+  if (!WritesOutput()) return kExitOk;  // under mpirun one picture, by the root
 
   PushGraspPicture picture;
   picture.units = scenario.units;

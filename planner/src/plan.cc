@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/simulator_arms.h"
 
 namespace pushgrasp {
@@ -64,7 +65,9 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   result.recommended.rank = rank_summary(result.ranking.recommended);
 
   // Refine the recommendation.
-  const double remaining = options.time_limit > 0 ? options.time_limit - SecondsSince(started) : 0;
+  // The root's clock decides for every process (processes.h).
+  const double remaining =
+      processes::BroadcastFromRoot(options.time_limit > 0 ? options.time_limit - SecondsSince(started) : 0.0);
   const bool refine = options.refine_enabled && (options.time_limit == 0 || remaining > 0);
   if (refine) {
     RefineOptions refine_options = options.refine;

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/processes.h"
 
 namespace pushgrasp {
 namespace {
@@ -133,12 +134,17 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
   if (name == kAlgorithms.end())
     throw InputError("algorithm must be one of " + RefineAlgorithmNames() + ", got " + algorithm);
   // The objective must not throw through NLopt's C code: keep the exception, stop, rethrow.
+  // The time limit is checked here, not by NLopt's maxtime: the root's clock decides for every process,
+  // so that under MPI all of them stop after the same evaluation (processes.h).
   struct Context {
     const std::function<double(const std::vector<double>&)>* f;
     std::exception_ptr error;
     nlopt::opt* opt;
+    double time_limit;
+    std::chrono::steady_clock::time_point started;
+    bool out_of_time = false;
   };
-  Context context{&f, nullptr, nullptr};
+  Context context{&f, nullptr, nullptr, problem.time_limit, std::chrono::steady_clock::now()};
   std::string stop;
   try {
     nlopt::opt opt(name->algorithm, static_cast<unsigned>(problem.start.size()));
@@ -148,12 +154,19 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
     opt.set_initial_step(problem.initial_step);
     opt.set_xtol_abs(problem.xtol);
     opt.set_maxeval(problem.max_evaluations);
-    if (problem.time_limit > 0) opt.set_maxtime(problem.time_limit);
     nlopt::srand(problem.seed);  // for the algorithms with randomness: the same run every time
     opt.set_max_objective(
         [](const std::vector<double>& x, std::vector<double>& /*gradient*/, void* data) {
           auto* c = static_cast<Context*>(data);
           try {
+            if (c->time_limit > 0) {
+              const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - c->started).count();
+              c->out_of_time = processes::BroadcastFromRoot<char>(elapsed >= c->time_limit) != 0;
+              if (c->out_of_time) {
+                c->opt->force_stop();
+                return -HUGE_VAL;
+              }
+            }
             return (*c->f)(x);
           } catch (...) {
             c->error = std::current_exception();
@@ -167,6 +180,9 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
     stop = StopName(opt.optimize(x, value));
   } catch (const nlopt::roundoff_limited&) {
     stop = "roundoff_limited";  // benign: the best point so far stands
+  } catch (const nlopt::forced_stop&) {
+    if (context.out_of_time) stop = "maxtime_reached";
+    else if (!context.error) throw std::runtime_error("refinement: NLopt " + algorithm + " stopped unexpectedly");
   } catch (const std::exception& e) {
     if (!context.error) throw std::runtime_error("refinement: NLopt " + algorithm + " failed: " + e.what());
   }
