@@ -12,6 +12,11 @@ add_custom_target(bench_rank
   USES_TERMINAL)
 
 # Speed of `pushgrasp evaluate` from the CLI's own timing; updates its section of bench/RESULTS.md.
+add_custom_target(bench_plan
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/plan_bench.py --binary $<TARGET_FILE:pushgrasp>
+  DEPENDS pushgrasp
+  USES_TERMINAL)
+
 add_custom_target(bench_evaluate
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_bench.py --binary $<TARGET_FILE:pushgrasp>
   DEPENDS pushgrasp

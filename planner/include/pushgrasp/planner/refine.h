@@ -48,9 +48,9 @@ std::string RefineAlgorithmNames();  // "LN_SBPLX, LN_NELDERMEAD, ..."
 bool IsRefineAlgorithm(const std::string& name);
 
 struct RefineOptions {
-  std::string algorithm = "LN_SBPLX";  // one of RefineAlgorithmNames()
+  std::string algorithm = "LN_BOBYQA";  // one of RefineAlgorithmNames(); docs/plan.md compares them
   int max_evaluations = 60;            // objective evaluations, >= 1 (the start counts as one)
-  std::int64_t samples = 400;          // pose errors per evaluation, >= 1
+  std::int64_t samples = 1000;         // pose errors per evaluation, >= 1
   double xtol = 0.02;                  // stop when a step moves every parameter by less than this
                                        // fraction of its bound's width, in (0, 1)
   double time_limit = 0;               // [s], >= 0; 0 = none
