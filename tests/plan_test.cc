@@ -300,6 +300,21 @@ TEST(PlanCliTest, TheTimeLimitStopsTheRanking) {
   EXPECT_LT(j["samples"]["rank"].get<long long>(), 100000000);
 }
 
+TEST(PlanCliTest, ProgressOnlyWhenStderrIsATerminal) {
+  const std::vector<std::string> args = Concat({"plan", kConfigs + "rectangle.yaml"}, kQuick);
+  const testing::CliRun piped = Pushgrasp(args);
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.err, "");
+  // script(1) gives the command a pseudo-terminal; its output is the terminal's.
+  const testing::CliRun tty =
+      testing::RunCommand("script -qec " + testing::Quote(testing::PushgraspCommand(args)) + " /dev/null");
+  ASSERT_EQ(tty.exit_code, 0) << tty.err;
+  for (const char* stage : {"plan: rank: ", "plan: refine: ", "plan: validate: "})
+    EXPECT_NE(tty.out.find(stage), std::string::npos) << stage << " in\n" << tty.out;
+  EXPECT_NE(tty.out.find("evaluations"), std::string::npos);
+  EXPECT_NE(tty.out.find("best grasp"), std::string::npos);
+}
+
 TEST(PlanCliTest, BadSettingsAreUsageErrors) {
   const std::string config = kConfigs + "rectangle.yaml";
   const struct {
