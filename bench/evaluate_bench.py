@@ -17,6 +17,8 @@ import sys
 import tempfile
 import time
 
+from results_md import replace_section
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 BEGIN = "<!-- evaluate-bench:begin (written by bench/evaluate_bench.py) -->"
@@ -163,13 +165,7 @@ def main():
         END,
     ])
 
-    old = open(args.out).read() if os.path.exists(args.out) else "# Benchmark results\n"
-    if BEGIN in old and END in old:
-        new = old[:old.index(BEGIN)] + text + old[old.index(END) + len(END):]
-    else:
-        new = old.rstrip("\n") + "\n\n" + text + "\n"
-    with open(args.out, "w") as f:
-        f.write(new)
+    replace_section(args.out, BEGIN, END, text)
     print(text)
 
 

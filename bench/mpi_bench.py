@@ -16,6 +16,8 @@ import subprocess
 import sys
 import time
 
+from results_md import replace_section
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 BEGIN = "<!-- mpi-bench:begin (written by bench/mpi_bench.py) -->"
@@ -114,13 +116,7 @@ def main():
         END,
     ])
 
-    old = open(args.out).read() if os.path.exists(args.out) else "# Benchmark results\n"
-    if BEGIN in old and END in old:
-        new = old[:old.index(BEGIN)] + text + old[old.index(END) + len(END):]
-    else:
-        new = old.rstrip("\n") + "\n\n" + text + "\n"
-    with open(args.out, "w") as f:
-        f.write(new)
+    replace_section(args.out, BEGIN, END, text)
     print(text)
 
 

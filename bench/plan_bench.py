@@ -13,6 +13,8 @@ import statistics
 import subprocess
 import time
 
+from results_md import replace_section
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 BEGIN = "<!-- plan-bench:begin (written by bench/plan_bench.py) -->"
@@ -35,16 +37,6 @@ def plan(binary, config, sets=(), extra=()):
     start = time.perf_counter()
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     return json.loads(out), time.perf_counter() - start
-
-
-def replace_section(path, begin, end, text):
-    old = open(path).read() if os.path.exists(path) else ""
-    if begin in old and end in old:
-        new = old[:old.index(begin)] + text + old[old.index(end) + len(end):]
-    else:
-        new = old.rstrip("\n") + "\n\n" + text + "\n"
-    with open(path, "w") as f:
-        f.write(new)
 
 
 def main():
