@@ -26,7 +26,7 @@ struct RankArgs {
   ScenarioArgs scenario;
   std::string candidates;  // CSV path; empty: generate from the config's candidates section
   std::string policy, budget, epsilon, delta, time_limit, batch, seed, threads;  // empty: the config's
-  std::string prune_interval, prune_fraction, recommend;
+  std::string prune_interval, prune_fraction, neighbour_weight, recommend;
   std::string trace;  // CSV path, empty for none
   int top = 10;
   bool json = false;
@@ -61,6 +61,8 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
   if (args.Given("--prune-interval"))
     options.prune_interval = ParseIntegerFlag<std::int64_t>("--prune-interval", args.prune_interval, 1);
   if (args.Given("--prune-fraction")) options.prune_fraction = ParseRealFlag("--prune-fraction", args.prune_fraction);
+  if (args.Given("--neighbour-weight"))
+    options.neighbour_weight = ParseRealFlag("--neighbour-weight", args.neighbour_weight);
   if (args.Given("--recommend")) {
     if (args.recommend != "lower_bound" && args.recommend != "mean")
       throw InputError("--recommend " + args.recommend + ": must be lower_bound or mean");
@@ -74,7 +76,8 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
         {"budget", {"--budget", &args.budget}},        {"epsilon", {"--epsilon", &args.epsilon}},
         {"delta", {"--delta", &args.delta}},           {"time_limit", {"--time-limit", &args.time_limit}},
         {"batch", {"--batch", &args.batch}},           {"prune_interval", {"--prune-interval", &args.prune_interval}},
-        {"prune_fraction", {"--prune-fraction", &args.prune_fraction}}};
+        {"prune_fraction", {"--prune-fraction", &args.prune_fraction}},
+        {"neighbour_weight", {"--neighbour-weight", &args.neighbour_weight}}};
     const std::string field = error.substr(0, error.find(' '));
     const std::string rest = error.substr(error.find(' ') + 1);
     if (const auto it = flags.find(field); it != flags.end() && args.Given(it->second.first))
@@ -99,8 +102,9 @@ nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& 
   json["seed"] = options.seed;
   json["budget"] = options.budget;
   json["batch"] = options.batch;
-  json["certify"] = options.certify || options.policy == Policy::kLucb;
+  json["certify"] = StopsOnCertificate(options);
   json["recommend"] = options.recommend_lower_bound ? "lower_bound" : "mean";
+  if (options.policy == Policy::kNeighbourThompson) json["neighbour_weight"] = options.neighbour_weight;
   json["epsilon"] = options.epsilon;
   json["delta"] = options.delta;
   json["candidates"] = candidates.size();
@@ -128,7 +132,7 @@ void PrintTable(const Scenario& scenario, const RankSummary& summary, const Plan
               scenario.part.name.c_str(), candidates.size(), source.c_str());
   std::printf("planner      policy %s, budget %lld, batch %d, seed %llu", std::string(ToString(options.policy)).c_str(),
               static_cast<long long>(options.budget), options.batch, static_cast<unsigned long long>(options.seed));
-  if (options.certify || options.policy == Policy::kLucb)
+  if (StopsOnCertificate(options))
     std::printf(", certificate epsilon %g delta %g", options.epsilon, options.delta);
   if (options.time_limit > 0) std::printf(", time limit %g s", options.time_limit);
   std::printf("\nstopped      by %s after %lld samples (%lld batches), %.3f s on %d threads%s\n",
@@ -242,6 +246,10 @@ void AddRankCommand(CLI::App& app, Action* action) {
   command->add_option("--prune-fraction", args->prune_fraction,
                       "pruning: drop this fraction of the surviving candidates, in (0, 1) (default 0.3)")
       ->type_name("M");
+  command->add_option("--neighbour-weight", args->neighbour_weight,
+                      "neighbour_thompson: the most samples' worth of evidence a candidate borrows from its "
+                      "neighbours, >= 0 (default: planner.neighbour_weight, 100)")
+      ->type_name("W");
   command->add_option("--recommend", args->recommend,
                       "lower_bound (the highest ci_low; default: planner.recommend) or mean (the highest "
                       "posterior mean)")

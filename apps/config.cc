@@ -37,8 +37,9 @@ const Keys kEvaluationKeys = {"samples", "seed"};
 const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
                               "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction"};
 const Keys kCandidatesKeys = {"angle_step_deg", "offsets", "clearance", "lateral_margin"};
-const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify", "epsilon",
-                           "delta",  "batch",          "prune_interval", "prune_fraction", "recommend"};
+const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify",        "epsilon",
+                           "delta",  "batch",          "prune_interval", "prune_fraction", "recommend",
+                           "neighbour_weight"};
 
 const Keys* SectionKeys(const std::string& section) {
   if (section == "part") return &kPartKeys;
@@ -407,6 +408,7 @@ PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
   ReadInteger(source, get("batch"), 1, &options.batch);
   ReadInteger(source, get("prune_interval"), std::int64_t{1}, &options.prune_interval);
   ReadNumber(source, get("prune_fraction"), Bound::kPositive, &options.prune_fraction);
+  ReadNumber(source, get("neighbour_weight"), Bound::kNonNegative, &options.neighbour_weight);
   // The remaining ranges (delta < 1, prune_fraction < 1) belong to the planner.
   FailIfInvalid(source, section, options.Validate());
   return options;

@@ -2,8 +2,9 @@
 """Sample efficiency of `pushgrasp rank`'s policies (issue 5): runs bench/rank_benchmark.cc on the tape
 dispenser's default candidate set (configs/default.yaml) and on a wider uncertainty, then writes the
 median and quartiles of the samples each policy needs into its own section of bench/RESULTS.md and a
-plot into bench/rank_bench.svg. The true qualities are cached in bench/rank_true_<scenario>.csv, the
-outcome table (the expensive part) in the build directory."""
+plot into bench/rank_bench.svg, and the simple regret against samples (quartiles over the seeds, at
+log-spaced sample counts) into bench/rank_convergence.csv. The true qualities are cached in
+bench/rank_true_<scenario>.csv, the outcome table (the expensive part) in the build directory."""
 import argparse
 import csv
 import datetime
@@ -15,7 +16,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-POLICIES = ["uniform", "pruning", "ucb1", "bayes_ucb", "thompson", "lucb"]
+POLICIES = ["uniform", "pruning", "ucb1", "bayes_ucb", "thompson", "lucb", "top_two", "neighbour_thompson"]
 SCENARIOS = [
     ("default", [], "configs/default.yaml as bundled (position_std 10 mm, orientation_std 10°)"),
     ("wide", ["uncertainty.position_std=25", "uncertainty.orientation_std_deg=20"],
@@ -40,16 +41,31 @@ def fmt(x, budget):
 
 def run(args, name, sets):
     out = os.path.join(args.work, f"rank_runs_{name}.csv")
-    if not args.skip_run or not os.path.exists(out):
-        command = [args.program, "--config", os.path.join(ROOT, "configs/default.yaml"), "--name", name,
+    regret = os.path.join(args.work, f"rank_regret_{name}.csv")
+    if not args.skip_run or not os.path.exists(out) or not os.path.exists(regret):
+        command = [os.path.abspath(args.program), "--config", "configs/default.yaml", "--name", name,
                    "--true-out", os.path.join(HERE, f"rank_true_{name}.csv"),
                    "--cache", os.path.join(args.work, f"rank_outcomes_{name}.bin"), "--out", out,
+                   "--regret-out", regret,
                    "--seeds", str(args.seeds), "--budget", str(args.budget), "--delta", str(args.delta)]
         for s in sets:
             command += ["--set", s]
-        subprocess.run(command, check=True)
-    with open(out) as f:
-        return list(csv.DictReader(f))
+        subprocess.run(command, check=True, cwd=ROOT)
+    with open(out) as f, open(regret) as g:
+        return list(csv.DictReader(f)), list(csv.DictReader(g))
+
+
+def convergence_rows(name, regret_rows):
+    """bench/rank_convergence.csv rows: per policy and sample count, the regret's median and quartiles."""
+    by = {}
+    for r in regret_rows:
+        by.setdefault((r["policy"], int(r["samples"])), []).append(float(r["regret"]))
+    rows = []
+    for policy in POLICIES:
+        for samples in sorted(s for p, s in by if p == policy):
+            v = by[(policy, samples)]
+            rows.append([name, policy, samples] + [f"{quantile(v, q):.6g}" for q in (0.5, 0.25, 0.75)])
+    return rows
 
 
 def true_summary(name):
@@ -123,8 +139,10 @@ def main():
                  "A run that ends while still outside this band counts as more than its budget (\"> budget\"). For "
                  "`lucb` (ε = 0.02, δ = " + f"{args.delta:g}" + ") the run ends at its certified stop; *wrong* "
                  "counts certified answers more than ε below the best.\n")
+    convergence = []
     for name, sets, description in SCENARIOS:
-        rows = run(args, name, sets)
+        rows, regret_rows = run(args, name, sets)
+        convergence += convergence_rows(name, regret_rows)
         arms, best, near, per_arm = true_summary(name)
         lines.append(f"### {name}: {description}\n")
         lines.append(f"{arms} candidates; best true quality {best:.4f}; {near} candidates lie within 0.02 of it.\n")
@@ -174,6 +192,10 @@ def main():
                  "bayes_ucb 4568, thompson 6136 and lucb 9744. On default they were uniform 1472, pruning 1328, "
                  "ucb1 1104, bayes_ucb 328, thompson 840 and lucb 256. Those numbers are why `lower_bound` "
                  "became the default.\n")
+    with open(os.path.join(HERE, "rank_convergence.csv"), "w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(["scenario", "policy", "samples", "regret_median", "regret_q1", "regret_q3"])
+        writer.writerows(convergence)
     svg_plot(stats, args.budget, os.path.join(HERE, "rank_bench.svg"))
     lines.append("![samples needed per policy](rank_bench.svg)\n")
     section = BEGIN + "\n" + "\n".join(lines) + END + "\n"

@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -28,19 +29,25 @@ namespace pushgrasp {
 namespace {
 
 struct Settings {
-  std::string config, name = "default", true_out, cache, out;
+  std::string config, name = "default", true_out, cache, out, regret_out;
+  std::vector<Policy> policies = {Policy::kUniform, Policy::kPruning,  Policy::kUcb1,   Policy::kBayesUcb,
+                                  Policy::kThompson, Policy::kLucb, Policy::kTopTwo, Policy::kNeighbourThompson};
   std::vector<std::string> sets;
   int samples_per_arm = 2000, seeds = 20;
   std::int64_t budget = 100000;
   double tolerance = 0.02, epsilon = 0.02, delta = 0.1;
+  double shortlist = -1;  // >= 0: rank only the candidates within this of the best (a genie's short list)
   bool lower_bound = true;  // --recommend mean|lower_bound, as `pushgrasp rank --recommend`
 };
 
-// Replays the outcome table; pull j of arm k is column perm[j mod N] of row k.
+// Replays the outcome table; pull j of arm k is column perm[j mod N] of row k. The coordinates are the
+// candidates' own, as SimulatorArms gives them.
 class TableArms : public Arms {
  public:
-  TableArms(const std::vector<std::uint8_t>& table, int arms, int columns, std::uint64_t seed)
-      : table_(table), arms_(arms), columns_(columns), perm_(columns) {
+  TableArms(const std::vector<std::uint8_t>& table, const std::vector<std::vector<double>>& coordinates,
+            int columns, std::uint64_t seed)
+      : table_(table), coordinates_(coordinates), arms_(static_cast<int>(coordinates.size())), columns_(columns),
+        perm_(columns) {
     std::iota(perm_.begin(), perm_.end(), 0);
     std::mt19937_64 random(seed);
     std::shuffle(perm_.begin(), perm_.end(), random);
@@ -49,9 +56,11 @@ class TableArms : public Arms {
   bool Pull(int arm, std::int64_t pull) const override {
     return table_[static_cast<std::size_t>(arm) * columns_ + perm_[pull % columns_]] != 0;
   }
+  std::vector<double> Coordinates(int arm) const override { return coordinates_[arm]; }
 
  private:
   const std::vector<std::uint8_t>& table_;
+  const std::vector<std::vector<double>>& coordinates_;
   int arms_, columns_;
   std::vector<int> perm_;
 };
@@ -66,10 +75,25 @@ int Main(int argc, char** argv) {
     else if (key == "--true-out") s.true_out = value;
     else if (key == "--cache") s.cache = value;
     else if (key == "--out") s.out = value;
+    else if (key == "--regret-out") s.regret_out = value;
+    else if (key == "--policies") {
+      s.policies.clear();
+      for (std::size_t at = 0; at <= value.size();) {
+        const std::size_t comma = std::min(value.find(',', at), value.size());
+        const auto policy = PolicyFromString(value.substr(at, comma - at));
+        if (!policy) {
+          std::cerr << "rank_benchmark: --policies: unknown policy " << value.substr(at, comma - at) << "\n";
+          return 2;
+        }
+        s.policies.push_back(*policy);
+        at = comma + 1;
+      }
+    }
     else if (key == "--samples-per-arm") s.samples_per_arm = std::stoi(value);
     else if (key == "--seeds") s.seeds = std::stoi(value);
     else if (key == "--budget") s.budget = std::stoll(value);
     else if (key == "--delta") s.delta = std::stod(value);
+    else if (key == "--shortlist") s.shortlist = std::stod(value);
     else if (key == "--recommend") s.lower_bound = value != "mean";
     else {
       std::cerr << "rank_benchmark: unknown option " << key << "\n";
@@ -127,11 +151,41 @@ int Main(int argc, char** argv) {
   }
   const double best = *std::max_element(quality.begin(), quality.end());
 
+  // The arms the planner sees: every candidate, or with --shortlist only those the genie knows to be
+  // within D of the best.
+  std::vector<std::uint8_t> rows;
+  std::vector<double> row_quality;
+  std::vector<std::string> ids;
+  std::vector<std::vector<double>> coordinates;
+  for (int k = 0; k < arms; ++k) {
+    if (s.shortlist >= 0 && quality[k] < best - s.shortlist) continue;
+    rows.insert(rows.end(), table.begin() + static_cast<std::ptrdiff_t>(k) * columns,
+                table.begin() + static_cast<std::ptrdiff_t>(k + 1) * columns);
+    row_quality.push_back(quality[k]);
+    ids.push_back(candidates[k].id);
+    coordinates.push_back(GraspCoordinates(scenario.part.centroid, candidates[k].ToGrasp(), scenario.uncertainty));
+  }
+  table.swap(rows);
+  quality.swap(row_quality);
+  // Simple regret against samples, at log-spaced counts (10 a decade from 16 to the budget): the regret
+  // of the recommendation after the last batch that ended at or before the count. A run that stopped
+  // earlier keeps its final answer.
+  std::vector<std::int64_t> checkpoints;
+  for (int i = 0;; ++i) {
+    const auto count = static_cast<std::int64_t>(std::llround(16 * std::pow(10.0, i / 10.0)));
+    if (count > s.budget) break;
+    if (checkpoints.empty() || count > checkpoints.back()) checkpoints.push_back(count);
+  }
+  std::ofstream regret_out;
+  if (!s.regret_out.empty()) {
+    regret_out.open(s.regret_out);
+    regret_out << "scenario,policy,seed,samples,regret\n";
+  }
+
   std::ofstream out(s.out);
   out << "scenario,policy,seed,budget,samples_needed,converged,stop_reason,samples,recommended,"
          "recommended_quality,best_quality,certified,wrong\n";
-  for (Policy policy : {Policy::kUniform, Policy::kPruning, Policy::kUcb1, Policy::kBayesUcb, Policy::kThompson,
-                        Policy::kLucb}) {
+  for (Policy policy : s.policies) {
     for (int seed = 1; seed <= s.seeds; ++seed) {
       PlannerOptions options;  // the defaults, as `pushgrasp rank` uses them
       options.policy = policy;
@@ -142,19 +196,30 @@ int Main(int argc, char** argv) {
       options.delta = s.delta;
       options.recommend_lower_bound = s.lower_bound;
       std::int64_t needed = -1;  // the samples at the first batch of the final good stretch
+      std::vector<std::pair<std::int64_t, double>> regret;  // (samples, regret) after each batch
       options.trace = [&](const BatchRecord& r) {
         const bool good = quality[r.recommended] >= best - s.tolerance;
         if (!good) needed = -1;
         else if (needed < 0) needed = r.samples;
+        regret.push_back({r.samples, best - quality[r.recommended]});
       };
-      const TableArms table_arms(table, arms, columns, static_cast<std::uint64_t>(seed) * 7919);
+      const TableArms table_arms(table, coordinates, columns, static_cast<std::uint64_t>(seed) * 7919);
       const RankSummary summary = Rank(table_arms, options);
       const double q = quality[summary.recommended];
       const bool wrong = summary.stop_reason == StopReason::kCertified && q < best - s.epsilon;
       out << s.name << "," << ToString(policy) << "," << seed << "," << s.budget << "," << needed << ","
           << (needed >= 0 ? 1 : 0) << "," << ToString(summary.stop_reason) << "," << summary.samples << ","
-          << candidates[summary.recommended].id << "," << q << "," << best << "," << (summary.certified ? 1 : 0)
+          << ids[summary.recommended] << "," << q << "," << best << "," << (summary.certified ? 1 : 0)
           << "," << (wrong ? 1 : 0) << "\n";
+      if (regret_out.is_open()) {
+        std::size_t at = 0;
+        for (const std::int64_t count : checkpoints) {
+          while (at + 1 < regret.size() && regret[at + 1].first <= count) ++at;
+          if (regret.empty() || regret[at].first > count) continue;  // no batch done yet
+          regret_out << s.name << "," << ToString(policy) << "," << seed << "," << count << "," << regret[at].second
+                     << "\n";
+        }
+      }
     }
     std::cerr << s.name << ": " << ToString(policy) << " done\n";
   }

@@ -12,7 +12,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <limits>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -38,11 +41,42 @@ using pushgrasp::testing::Pushgrasp;
 using pushgrasp::testing::Quote;
 using ::testing::HasSubstr;
 
-constexpr Policy kAllPolicies[] = {Policy::kUniform,  Policy::kPruning,  Policy::kUcb1,
-                                   Policy::kBayesUcb, Policy::kThompson, Policy::kLucb};
+constexpr Policy kAllPolicies[] = {Policy::kUniform, Policy::kPruning, Policy::kUcb1,
+                                   Policy::kBayesUcb, Policy::kThompson, Policy::kLucb,
+                                   Policy::kTopTwo, Policy::kNeighbourThompson};
 
 // Arm 3 is best by 0.05.
 const std::vector<double> kMeans = {0.5, 0.6, 0.7, 0.85, 0.8, 0.65, 0.3, 0.75};
+
+// Smooth arms for the neighbour-sharing policy: `count` arms 0.4 apart on a line, their means a bump
+// of width 3 (in coordinate units) peaking at 0.95 at arm `peak`, on a floor of 0.2.
+std::vector<double> BumpMeans(int count, int peak) {
+  std::vector<double> means;
+  for (int k = 0; k < count; ++k) {
+    const double x = 0.4 * (k - peak);
+    means.push_back(0.2 + 0.75 * std::exp(-x * x / (2 * 3.0 * 3.0)));
+  }
+  return means;
+}
+std::vector<std::vector<double>> LineCoordinates(int count) {
+  std::vector<std::vector<double>> at;
+  for (int k = 0; k < count; ++k) at.push_back({0.4 * k});
+  return at;
+}
+
+void ExpectSameRanking(const RankSummary& a, const RankSummary& b, const std::string& what) {
+  EXPECT_EQ(a.samples, b.samples) << what;
+  EXPECT_EQ(a.recommended, b.recommended) << what;
+  EXPECT_EQ(a.stop_reason, b.stop_reason) << what;
+  ASSERT_EQ(a.ranking.size(), b.ranking.size());
+  for (std::size_t i = 0; i < a.ranking.size(); ++i) {
+    EXPECT_EQ(a.ranking[i].arm, b.ranking[i].arm) << what;
+    EXPECT_EQ(a.ranking[i].pulls, b.ranking[i].pulls) << what;
+    EXPECT_EQ(a.ranking[i].successes, b.ranking[i].successes) << what;
+    EXPECT_EQ(a.ranking[i].mean, b.ranking[i].mean) << what;
+    EXPECT_EQ(a.ranking[i].pruned_at, b.ranking[i].pruned_at) << what;
+  }
+}
 
 PlannerOptions Options(Policy policy, std::int64_t budget, int threads = 1) {
   PlannerOptions options;
@@ -69,10 +103,17 @@ TEST(PlannerOptions, ValidateNamesTheField) {
   o = {};
   o.prune_fraction = 1;
   EXPECT_THAT(o.Validate(), ::testing::StartsWith("prune_fraction "));
+  o = {};
+  o.neighbour_weight = -1;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("neighbour_weight "));
+  o.neighbour_weight = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("neighbour_weight "));
   o = Options(Policy::kUcb1, 5);
   EXPECT_THAT(o.Validate(8), ::testing::StartsWith("budget "));
-  o.policy = Policy::kThompson;  // needs no pull per arm
-  EXPECT_EQ(o.Validate(8), "");
+  for (Policy p : {Policy::kThompson, Policy::kTopTwo, Policy::kNeighbourThompson}) {  // need no pull per arm
+    o.policy = p;
+    EXPECT_EQ(o.Validate(8), "") << ToString(p);
+  }
   EXPECT_THROW(Rank(BernoulliArms(kMeans, 1), Options(Policy::kLucb, 5)), InputError);
 }
 
@@ -111,7 +152,7 @@ TEST(PlannerPolicy, EveryPolicyFindsTheBestArm) {
       EXPECT_EQ(s.recommended, 3) << ToString(policy) << " seed " << seed << ": " << s.BriefReport();
       EXPECT_EQ(s.ranking.front().arm, s.recommended);
       EXPECT_LE(s.samples, 16000);
-      if (policy != Policy::kPruning && policy != Policy::kLucb) {
+      if (policy != Policy::kPruning && policy != Policy::kLucb && policy != Policy::kTopTwo) {
         EXPECT_EQ(s.stop_reason, StopReason::kBudget);
       }
     }
@@ -161,6 +202,74 @@ TEST(PlannerLucb, CertifiedStopErrsAtMostDelta) {
   EXPECT_LE(wrong, 31);
   RecordProperty("wrong", wrong);
   RecordProperty("mean_samples", static_cast<int>(samples / 200));
+}
+
+// Top-two Thompson stops on the same certificate, without a pull per arm first; over 40 seeds at
+// δ = 0.1 its wrong answers (arms 1 and 2, more than ε below arm 0) stay within Binomial(40, 0.1)'s
+// 99.5% bound (10).
+TEST(PlannerTopTwo, CertifiedStopErrsAtMostDelta) {
+  const std::vector<double> means = {0.6, 0.5, 0.3};
+  int wrong = 0, certified = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    PlannerOptions options = Options(Policy::kTopTwo, 2000000);
+    options.epsilon = 0.05;
+    options.delta = 0.1;
+    options.batch = 32;
+    options.seed = seed;
+    const RankSummary s = Rank(BernoulliArms(means, seed), options);
+    certified += s.stop_reason == StopReason::kCertified;
+    wrong += means[0] - means[s.recommended] > options.epsilon;
+  }
+  EXPECT_EQ(certified, 40);
+  EXPECT_LE(wrong, 10);
+}
+
+// Top-two splits the pulls between the leader and its rivals: the best arm gets about half, and far
+// more than under Thompson, which keeps pulling the leader.
+TEST(PlannerTopTwo, LeaderGetsAboutHalfThePulls) {
+  const std::vector<double> means = {0.5, 0.6, 0.9, 0.85, 0.3};
+  const RankSummary s = Rank(BernoulliArms(means, 3), Options(Policy::kTopTwo, 20000));
+  ASSERT_EQ(s.recommended, 2);
+  const double share = static_cast<double>(s.ranking.front().pulls) / s.samples;
+  EXPECT_GT(share, 0.4);
+  EXPECT_LT(share, 0.65);
+}
+
+// Borrowing the neighbours' evidence: on 200 smooth arms with a budget of 160 pulls (fewer than the
+// arms), neighbour_thompson ends nearer the best arm than plain Thompson (averaged over 10 seeds) and
+// tries fewer arms; without coordinates or with neighbour_weight 0 it is plain
+// Thompson, pull for pull.
+TEST(PlannerNeighbourThompson, SharesEvidenceBetweenNeighbours) {
+  const int count = 200;
+  double regret_neighbours = 0, regret_plain = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const std::vector<double> means = BumpMeans(count, 37 + 13 * static_cast<int>(seed));
+    const double best = *std::max_element(means.begin(), means.end());
+    const BernoulliArms arms(means, seed, LineCoordinates(count));
+    PlannerOptions options = Options(Policy::kNeighbourThompson, 160);
+    options.seed = seed;
+    const RankSummary shared = Rank(arms, options);
+    regret_neighbours += best - means[shared.recommended];
+    options.policy = Policy::kThompson;
+    const RankSummary alone = Rank(arms, options);
+    regret_plain += best - means[alone.recommended];
+    int pulled_shared = 0, pulled_alone = 0;
+    for (const ArmSummary& a : shared.ranking) pulled_shared += a.pulls > 0;
+    for (const ArmSummary& a : alone.ranking) pulled_alone += a.pulls > 0;
+    EXPECT_LT(pulled_shared, pulled_alone) << seed;  // it need not try every arm
+  }
+  EXPECT_LT(regret_neighbours / 10, 0.02);
+  EXPECT_GT(regret_plain / 10, 2 * regret_neighbours / 10);
+
+  PlannerOptions options = Options(Policy::kNeighbourThompson, 3000);
+  PlannerOptions plain = options;
+  plain.policy = Policy::kThompson;
+  const RankSummary reference = Rank(BernoulliArms(kMeans, 2), plain);
+  ExpectSameRanking(Rank(BernoulliArms(kMeans, 2), options), reference, "no coordinates");
+  options.neighbour_weight = 0;
+  std::vector<std::vector<double>> at;
+  for (std::size_t k = 0; k < kMeans.size(); ++k) at.push_back({0.1 * static_cast<double>(k)});
+  ExpectSameRanking(Rank(BernoulliArms(kMeans, 2, at), options), reference, "neighbour_weight 0");
 }
 
 // The certificate works as a stop rule for any policy, and never certifies a clearly worse arm.
@@ -227,20 +336,6 @@ TEST(PlannerPruning, DropsTheWorstFractionAtEachInterval) {
   }
 }
 
-void ExpectSameRanking(const RankSummary& a, const RankSummary& b, const std::string& what) {
-  EXPECT_EQ(a.samples, b.samples) << what;
-  EXPECT_EQ(a.recommended, b.recommended) << what;
-  EXPECT_EQ(a.stop_reason, b.stop_reason) << what;
-  ASSERT_EQ(a.ranking.size(), b.ranking.size());
-  for (std::size_t i = 0; i < a.ranking.size(); ++i) {
-    EXPECT_EQ(a.ranking[i].arm, b.ranking[i].arm) << what;
-    EXPECT_EQ(a.ranking[i].pulls, b.ranking[i].pulls) << what;
-    EXPECT_EQ(a.ranking[i].successes, b.ranking[i].successes) << what;
-    EXPECT_EQ(a.ranking[i].mean, b.ranking[i].mean) << what;
-    EXPECT_EQ(a.ranking[i].pruned_at, b.ranking[i].pruned_at) << what;
-  }
-}
-
 TEST(PlannerDeterminism, SameRankingAtAnyThreadCount) {
   for (Policy policy : kAllPolicies) {
     PlannerOptions options = Options(policy, 3000, 1);
@@ -248,10 +343,12 @@ TEST(PlannerDeterminism, SameRankingAtAnyThreadCount) {
     options.seed = 11;
     std::vector<BatchRecord> trace1, trace2;
     options.trace = [&](const BatchRecord& r) { trace1.push_back(r); };
-    const RankSummary one = Rank(BernoulliArms(kMeans, 4), options);
+    std::vector<std::vector<double>> at;  // neighbour_thompson shares evidence along this line
+    for (std::size_t k = 0; k < kMeans.size(); ++k) at.push_back({0.7 * static_cast<double>(k)});
+    const RankSummary one = Rank(BernoulliArms(kMeans, 4, at), options);
     options.threads = 2;
     options.trace = [&](const BatchRecord& r) { trace2.push_back(r); };
-    const RankSummary two = Rank(BernoulliArms(kMeans, 4), options);
+    const RankSummary two = Rank(BernoulliArms(kMeans, 4, at), options);
     ExpectSameRanking(one, two, std::string(ToString(policy)));
     ASSERT_EQ(trace1.size(), trace2.size());
     for (std::size_t i = 0; i < trace1.size(); ++i) EXPECT_EQ(trace1[i].recommended, trace2[i].recommended);
@@ -307,12 +404,32 @@ TEST(SimulatorArms, PullsAreTheEvaluationSamples) {
   EXPECT_EQ(s.ranking[0].pulls, 150);
 }
 
+// The coordinates: the lateral offset from the centroid in position stds, the angle on a circle of
+// radius 1 / orientation_std; SimulatorArms gives them for its grasps.
+TEST(SimulatorArms, CoordinatesScaleByThePoseUncertainty) {
+  Uncertainty uncertainty;
+  uncertainty.position_std = 10;
+  uncertainty.orientation_std = 0.2;
+  const Vec2 centroid(5, 1);
+  const Grasp a{{5, 31}, 0, 100}, b{{-25, 1}, std::numbers::pi / 2, 100};  // 30 left of the centroid, -30 ...
+  const std::vector<double> ca = GraspCoordinates(centroid, a, uncertainty);
+  const std::vector<double> cb = GraspCoordinates(centroid, b, uncertainty);
+  ASSERT_EQ(ca.size(), 3u);
+  EXPECT_NEAR(ca[0], 3, 1e-12);
+  EXPECT_NEAR(cb[0], 3, 1e-12);  // across the axis at 90° is -x: the same lateral offset
+  EXPECT_NEAR(std::hypot(ca[1] - cb[1], ca[2] - cb[2]), 2 * std::sin(std::numbers::pi / 4) / 0.2, 1e-12);
+  const Scenario scenario = LoadScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml");
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  const SimulatorArms arms(scene, {scenario.grasp}, scenario.uncertainty, Sampler::kRandom, 9);
+  EXPECT_EQ(arms.Coordinates(0), GraspCoordinates(scenario.part.centroid, scenario.grasp, scenario.uncertainty));
+}
+
 // --- pushgrasp rank, end to end ---
 
 const std::string kDefault = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";
 
 TEST(RankCli, JsonIsIdenticalAcrossThreadCounts) {
-  for (const std::string policy : {"thompson", "lucb", "pruning"}) {
+  for (const std::string policy : {"thompson", "lucb", "pruning", "neighbour_thompson"}) {
     const std::vector<std::string> args = {"rank", kDefault, "--policy", policy, "--budget", "700",
                                            "--prune-interval", "300", "--json"};
     std::vector<std::string> one = args, two = args;
@@ -381,6 +498,8 @@ TEST(RankCli, BadSettingsExitTwoNamingTheFlag) {
       {{"--set", "planner.delta=1.5"}, "planner.delta"},
       {{"--recommend", "best"}, "--recommend best"},
       {{"--set", "planner.recommend=best"}, "planner.recommend"},
+      {{"--neighbour-weight", "-1"}, "--neighbour-weight -1"},
+      {{"--set", "planner.neighbour_weight=-1"}, "planner.neighbour_weight"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> args = {"rank", kDefault};
@@ -390,8 +509,10 @@ TEST(RankCli, BadSettingsExitTwoNamingTheFlag) {
     EXPECT_THAT(run.err, HasSubstr(c.message));
   }
   // Thompson needs no pull per arm: a budget below the number of candidates is fine.
-  const CliRun ok = Pushgrasp({"rank", kDefault, "--budget", "10", "--policy", "thompson", "--json"});
-  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  for (const std::string policy : {"thompson", "top_two", "neighbour_thompson"}) {
+    const CliRun ok = Pushgrasp({"rank", kDefault, "--budget", "10", "--policy", policy, "--json"});
+    EXPECT_EQ(ok.exit_code, 0) << policy << ": " << ok.err;
+  }
 }
 
 }  // namespace

@@ -21,12 +21,15 @@ namespace pushgrasp {
 
 namespace {
 
-constexpr std::array<std::pair<Policy, std::string_view>, 6> kPolicyNames = {{{Policy::kUniform, "uniform"},
-                                                                               {Policy::kPruning, "pruning"},
-                                                                               {Policy::kUcb1, "ucb1"},
-                                                                               {Policy::kBayesUcb, "bayes_ucb"},
-                                                                               {Policy::kThompson, "thompson"},
-                                                                               {Policy::kLucb, "lucb"}}};
+constexpr std::array<std::pair<Policy, std::string_view>, 8> kPolicyNames = {
+    {{Policy::kUniform, "uniform"},
+     {Policy::kPruning, "pruning"},
+     {Policy::kUcb1, "ucb1"},
+     {Policy::kBayesUcb, "bayes_ucb"},
+     {Policy::kThompson, "thompson"},
+     {Policy::kLucb, "lucb"},
+     {Policy::kTopTwo, "top_two"},
+     {Policy::kNeighbourThompson, "neighbour_thompson"}}};
 
 std::string Number(double value) {
   char text[32];
@@ -39,7 +42,7 @@ int Recommend(const BanditState& s) {
   int best = -1;
   double best_score = -1;
   for (int k = 0; k < s.size(); ++k) {
-    if (!s.active[k]) continue;
+    if (!s.active[k] || (s.pulls[k] == 0 && s.samples > 0)) continue;
     const double score = s.score[k];
     if (best < 0 || score > best_score || (score == best_score && s.pulls[k] > s.pulls[best]))
       best = k, best_score = score;
@@ -67,9 +70,10 @@ void Prune(BanditState& s, double fraction, std::vector<std::int64_t>& pruned_at
   }
 }
 
-// The recommendation's score of arm k: its posterior mean, or its 2.5% quantile (recommend_lower_bound).
-double Score(const BanditState& s, int k, bool lower_bound) {
-  const BetaPosterior p = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
+// The recommendation's score of arm k: the mean of the policy's posterior, or its 2.5% quantile
+// (recommend_lower_bound).
+double Score(const BanditState& s, const Selector& selector, int k, bool lower_bound) {
+  const BetaPosterior p = selector.Posterior(s, k);
   return lower_bound ? p.Quantile(0.025) : p.Mean();
 }
 
@@ -93,7 +97,13 @@ std::string PolicyNames() {
   return names;
 }
 
-bool NeedsPullPerArm(Policy policy) { return policy != Policy::kThompson; }
+bool NeedsPullPerArm(Policy policy) {
+  return policy != Policy::kThompson && policy != Policy::kTopTwo && policy != Policy::kNeighbourThompson;
+}
+
+bool StopsOnCertificate(const PlannerOptions& options) {
+  return options.certify || options.policy == Policy::kLucb || options.policy == Policy::kTopTwo;
+}
 
 std::string_view ToString(StopReason reason) {
   switch (reason) {
@@ -118,6 +128,8 @@ std::string PlannerOptions::Validate(int arms) const {
   if (batch < 1) return "batch must be >= 1, got " + std::to_string(batch);
   if (prune_interval < 1) return "prune_interval must be >= 1, got " + std::to_string(prune_interval);
   if (!(prune_fraction > 0 && prune_fraction < 1)) return "prune_fraction must be in (0, 1), got " + Number(prune_fraction);
+  if (!(neighbour_weight >= 0) || !std::isfinite(neighbour_weight))
+    return "neighbour_weight must be a finite number >= 0, got " + Number(neighbour_weight);
   if (threads < 0) return "threads must be >= 0 (0: every core), got " + std::to_string(threads);
   return {};
 }
@@ -154,15 +166,15 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
   s.pulls.assign(count, 0);
   s.successes.assign(count, 0);
   s.active.assign(count, 1);
+  std::unique_ptr<Selector> selector = MakeSelector(options, arms);
   s.score.resize(count);
-  for (int k = 0; k < count; ++k) s.score[k] = Score(s, k, options.recommend_lower_bound);
+  for (int k = 0; k < count; ++k) s.score[k] = Score(s, *selector, k, options.recommend_lower_bound);
   std::vector<std::int64_t> pruned_at(count, -1);
   const bool pruning = options.policy == Policy::kPruning;
-  const bool certify = options.certify || options.policy == Policy::kLucb;
+  const bool certify = StopsOnCertificate(options);
   std::int64_t next_prune = options.prune_interval;
   int active = count;
-  std::unique_ptr<Selector> selector = MakeSelector(options, count);
-  std::vector<int> picks;
+  std::vector<int> picks, rescore;
   std::vector<std::int64_t> pull_index;
   std::vector<char> rewards;
 
@@ -205,7 +217,11 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
       ++s.pulls[picks[i]];
       s.successes[picks[i]] += rewards[i];
     }
-    for (std::int64_t i = 0; i < n; ++i) s.score[picks[i]] = Score(s, picks[i], options.recommend_lower_bound);
+    rescore.clear();
+    for (std::int64_t i = 0; i < n; ++i) selector->Dependents(picks[i], &rescore);
+    std::sort(rescore.begin(), rescore.end());
+    rescore.erase(std::unique(rescore.begin(), rescore.end()), rescore.end());
+    for (const int k : rescore) s.score[k] = Score(s, *selector, k, options.recommend_lower_bound);
     s.samples += n;
     ++s.batch;
     if (pruning && s.samples >= next_prune) {

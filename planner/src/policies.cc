@@ -10,12 +10,17 @@
 #include <limits>
 #include <numbers>
 
+#include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/planner/posterior.h"
 
 namespace pushgrasp {
 
 double BanditState::PosteriorMean(int k) const {
   return BetaPosterior::From(static_cast<double>(successes[k]), static_cast<double>(pulls[k])).Mean();
+}
+
+BetaPosterior Selector::Posterior(const BanditState& s, int k) const {
+  return BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
 }
 
 double CertificateLevel(int arms, double pulls, double delta) {
@@ -131,50 +136,118 @@ class Lucb : public Selector {
   double delta_;
 };
 
+struct Neighbour {
+  int arm;
+  double weight;  // in (0, 1]: the share of its counts that is borrowed
+};
+
+// Each arm's neighbours and their weights exp(−d²/2) by the distance d of Arms::Coordinates, those of
+// at least kMinWeight (d < 3); no neighbours at all unless every arm has coordinates of one length.
+std::vector<std::vector<Neighbour>> FindNeighbours(const Arms& arms) {
+  constexpr double kMinWeight = 0.01;
+  const int count = arms.size();
+  std::vector<std::vector<double>> at(count);
+  for (int k = 0; k < count; ++k) {
+    at[k] = arms.Coordinates(k);
+    if (at[k].empty() || at[k].size() != at[0].size()) return std::vector<std::vector<Neighbour>>(count);
+  }
+  std::vector<std::vector<Neighbour>> neighbours(count);
+  for (int k = 0; k < count; ++k)
+    for (int j = 0; j < count; ++j) {
+      double d2 = 0;
+      for (std::size_t i = 0; i < at[k].size(); ++i) d2 += (at[k][i] - at[j][i]) * (at[k][i] - at[j][i]);
+      if (const double w = std::exp(-d2 / 2); j != k && w >= kMinWeight) neighbours[k].push_back({j, w});
+    }
+  return neighbours;
+}
+
 // Thompson sampling: pull i of a batch goes to the argmax of one draw from each arm's posterior, the
 // draws keyed by (seed, batch, pull i, arm) so that they are the same on every run and thread count.
+// Top-two (Russo 2016): with probability 1/2 (a keyed coin) the pull goes instead to the challenger,
+// the argmax of fresh draws that differs from the first draw's; so the leader and its strongest rival
+// share the pulls and no arm needs a pull of its own first. With neighbours (neighbour_thompson) each
+// arm's posterior borrows their evidence (bandit.h).
 class Thompson : public Selector {
  public:
-  explicit Thompson(std::uint64_t seed) : seed_(seed) {}
+  Thompson(std::uint64_t seed, bool top_two, std::vector<std::vector<Neighbour>> neighbours, double neighbour_weight)
+      : seed_(seed), top_two_(top_two), neighbours_(std::move(neighbours)), neighbour_weight_(neighbour_weight) {}
+
   void Select(const BanditState& s, int n, tbb::task_arena& arena, std::vector<int>* picks) override {
-    constexpr std::uint64_t kStream = 0x5453;  // "TS": apart from the pose-error streams
+    constexpr std::uint64_t kStream = 0x5453;      // "TS": apart from the pose-error streams
+    constexpr std::uint64_t kCoinStream = 0x5443;  // "TC"
+    constexpr int kRedraws = 64;  // challenger draws before settling for the first draw's runner-up
     const int arms = s.size();
     std::vector<BetaPosterior> posterior(arms);
-    for (int k = 0; k < arms; ++k)
-      posterior[k] = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));
+    for (int k = 0; k < arms; ++k) posterior[k] = Posterior(s, k);
+    // The argmax of draw `redraw` for pull i, skipping arm `skip`. Redraw r > 0 has its own stream.
+    const auto argmax = [&](int i, int redraw, int skip) {
+      int best = -1;
+      double best_draw = -1;
+      for (int k = 0; k < arms; ++k) {
+        const std::uint64_t dimension = (static_cast<std::uint64_t>(i) * arms + k) * 2048;
+        const double draw = DrawBeta(posterior[k].alpha, posterior[k].beta, seed_,
+                                     kStream + (static_cast<std::uint64_t>(redraw) << 16),
+                                     static_cast<std::uint64_t>(s.batch), dimension);
+        if (k != skip && draw > best_draw) best = k, best_draw = draw;
+      }
+      return best;
+    };
     std::vector<int> chosen(n);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& range) {
         for (int i = range.begin(); i < range.end(); ++i) {
-          int best = 0;
-          double best_draw = -1;
-          for (int k = 0; k < arms; ++k) {
-            const std::uint64_t dimension = (static_cast<std::uint64_t>(i) * arms + k) * 2048;
-            const double draw = DrawBeta(posterior[k].alpha, posterior[k].beta, seed_, kStream,
-                                         static_cast<std::uint64_t>(s.batch), dimension);
-            if (draw > best_draw) best = k, best_draw = draw;
-          }
-          chosen[i] = best;
+          const int leader = argmax(i, 0, -1);
+          chosen[i] = leader;
+          if (!top_two_ || arms == 1 ||
+              CounterUniform(seed_, kCoinStream, static_cast<std::uint64_t>(s.batch), static_cast<std::uint64_t>(i)) < 0.5)
+            continue;
+          int challenger = leader;
+          for (int r = 1; r <= kRedraws && challenger == leader; ++r) challenger = argmax(i, r, -1);
+          chosen[i] = challenger != leader ? challenger : argmax(i, 0, leader);
         }
       });
     });
     picks->insert(picks->end(), chosen.begin(), chosen.end());
   }
 
+  // Own counts plus the neighbours' weighted counts, scaled down to at most neighbour_weight pulls.
+  BetaPosterior Posterior(const BanditState& s, int k) const override {
+    BetaPosterior p = Selector::Posterior(s, k);
+    double pulls = 0, successes = 0;
+    for (const auto& [j, w] : neighbours_[k]) pulls += w * s.pulls[j], successes += w * s.successes[j];
+    if (pulls == 0 || neighbour_weight_ == 0) return p;
+    const double scale = std::min(neighbour_weight_, pulls) / pulls;
+    p.alpha += scale * successes;
+    p.beta += scale * (pulls - successes);
+    return p;
+  }
+
+  void Dependents(int k, std::vector<int>* arms) const override {
+    arms->push_back(k);
+    for (const auto& [j, w] : neighbours_[k]) arms->push_back(j);
+  }
+
  private:
   std::uint64_t seed_;
+  bool top_two_;
+  std::vector<std::vector<Neighbour>> neighbours_;  // per arm; all empty for plain Thompson
+  double neighbour_weight_;
 };
 
 }  // namespace
 
-std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, int /*arms*/) {
+std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, const Arms& arms) {
+  const std::vector<std::vector<Neighbour>> alone(arms.size());
   switch (options.policy) {
     case Policy::kUniform:
     case Policy::kPruning: return std::make_unique<RoundRobin>();
     case Policy::kUcb1: return std::make_unique<Ucb1>();
     case Policy::kBayesUcb: return std::make_unique<BayesUcb>();
-    case Policy::kThompson: return std::make_unique<Thompson>(options.seed);
+    case Policy::kThompson: return std::make_unique<Thompson>(options.seed, false, alone, 0);
     case Policy::kLucb: return std::make_unique<Lucb>(options.delta);
+    case Policy::kTopTwo: return std::make_unique<Thompson>(options.seed, true, alone, 0);
+    case Policy::kNeighbourThompson:
+      return std::make_unique<Thompson>(options.seed, false, FindNeighbours(arms), options.neighbour_weight);
   }
   return nullptr;
 }

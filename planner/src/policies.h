@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/posterior.h"
 
 namespace pushgrasp {
 
@@ -32,8 +33,13 @@ class Selector {
   virtual ~Selector() = default;
   // Appends n arm indices to `picks`. `arena` runs any parallel work (Thompson's draws).
   virtual void Select(const BanditState& state, int n, tbb::task_arena& arena, std::vector<int>* picks) = 0;
+  // The posterior of arm k that the policy and the recommendation use: the arm's own Beta(1 + s, 1 + f)
+  // unless the policy shares evidence between neighbours.
+  virtual BetaPosterior Posterior(const BanditState& state, int k) const;
+  // Appends the arms whose Posterior depends on arm k's counts: k itself, and any neighbours.
+  virtual void Dependents(int k, std::vector<int>* arms) const { arms->push_back(k); }
 };
 
-std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, int arms);
+std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, const Arms& arms);
 
 }  // namespace pushgrasp

@@ -3,6 +3,9 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace pushgrasp {
 
 struct SimulatorArms::Impl {
@@ -32,6 +35,18 @@ SimulatorArms::SimulatorArms(const Scene& scene, std::vector<Grasp> grasps, cons
 SimulatorArms::~SimulatorArms() = default;
 
 int SimulatorArms::size() const { return static_cast<int>(impl_->grasps.size()); }
+
+std::vector<double> SimulatorArms::Coordinates(int arm) const {
+  return GraspCoordinates(impl_->scene.part().centroid, impl_->grasps[arm], impl_->uncertainty);
+}
+
+std::vector<double> GraspCoordinates(const Vec2& centroid, const Grasp& grasp, const Uncertainty& uncertainty) {
+  constexpr double kSmallest = 1e-9;
+  const Vec2 across(-std::sin(grasp.angle), std::cos(grasp.angle));  // the closing axis' left normal
+  const double lateral = (grasp.center - centroid).dot(across) / std::max(uncertainty.position_std, kSmallest);
+  const double radius = 1 / std::max(uncertainty.orientation_std, kSmallest);
+  return {lateral, radius * std::cos(grasp.angle), radius * std::sin(grasp.angle)};
+}
 
 bool SimulatorArms::Pull(int arm, std::int64_t pull) const {
   Impl::Worker& worker = impl_->Local();

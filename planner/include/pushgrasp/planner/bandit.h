@@ -6,10 +6,15 @@
 // parallel and their rewards are applied in batch order. Neither the batch nor the order depends on
 // the thread count, so a seed gives identical results for any `threads`.
 //
-// Recommendation: the arm with the highest 2.5% quantile of its Beta(1 + s, 1 + f) posterior (its
-// ci_low; or the highest posterior mean if !recommend_lower_bound); ties go to the arm with more
-// pulls, then to the lower index. Under pruning only surviving arms are recommended. When
-// the certificate ends a run, the recommended arm is the certified one.
+// Recommendation: the arm with the highest 2.5% quantile of its posterior (or the highest posterior
+// mean if !recommend_lower_bound); ties go to the arm with more pulls, then to the lower index. The
+// posterior is Beta(1 + s, 1 + f) (so the quantile is the arm's ci_low), except under
+// neighbour_thompson: there arm k also borrows its neighbours' evidence, the counts of each arm j at
+// distance d (Arms::Coordinates) weighted by exp(−d²/2) and scaled down to at most neighbour_weight
+// pulls in all — a quality is a success rate averaged over the pose error, so it changes little within
+// one std of it, and the own counts outweigh the borrowed ones once the arm has many pulls. An arm never
+// pulled is not recommended once any arm has been. Under pruning only surviving arms are recommended.
+// When the certificate ends a run, the recommended arm is the certified one.
 //
 // Certificate: with β(n) = log(K·π²·n²/(3δ)) and KL bounds L_k, U_k at level β(n_k) (posterior.h),
 // every bound holds for every arm at every pull count with probability >= 1 − δ (a union bound over
@@ -38,10 +43,15 @@ enum class Policy {
   kThompson,  // "thompson": each pull goes to the argmax of one posterior draw per arm
   kLucb,      // "lucb": KL-LUCB best-arm identification; pulls the leader and its strongest rival,
               // stops when certified
+  kTopTwo,    // "top_two": top-two Thompson sampling (Russo 2016): each pull goes with probability 1/2
+              // to the argmax of a posterior draw, else to the argmax of fresh draws that differs from
+              // it; stops when certified. Needs no pull per arm
+  kNeighbourThompson,  // "neighbour_thompson": Thompson sampling on posteriors that borrow the evidence
+                       // of neighbouring arms (above); arms without coordinates: plain thompson
 };
 std::string_view ToString(Policy policy);
 std::optional<Policy> PolicyFromString(std::string_view name);
-std::string PolicyNames();  // "uniform, pruning, ucb1, bayes_ucb, thompson, lucb"
+std::string PolicyNames();  // "uniform, pruning, ucb1, bayes_ucb, thompson, lucb, top_two, neighbour_thompson"
 // Whether the policy needs every arm pulled once (so a budget below the number of arms is an error).
 bool NeedsPullPerArm(Policy policy);
 
@@ -66,12 +76,15 @@ struct PlannerOptions {
   Policy policy = Policy::kThompson;
   std::int64_t budget = 20000;  // most pulls in all, >= 1 (>= the number of arms if NeedsPullPerArm)
   double time_limit = 0;        // wall-clock limit [s], >= 0; 0 = none. Checked between batches
-  bool certify = false;         // also stop on the (ε, δ) certificate (always on for lucb)
+  bool certify = false;         // also stop on the (ε, δ) certificate (always on for lucb and top_two)
   double epsilon = 0.02;        // certificate: within this of the best, >= 0
   double delta = 0.05;          // certificate: wrong with probability at most this, in (0, 1)
   int batch = 16;               // pulls per batch, >= 1; fixes the results (never derived from threads)
   std::int64_t prune_interval = 1000;  // pruning: drop arms every this many pulls, >= 1
   double prune_fraction = 0.3;  // pruning: the fraction of survivors dropped, in (0, 1); at least one
+  // neighbour_thompson: the most pulls' worth of evidence an arm borrows from its neighbours, finite,
+  // >= 0 (0: none, plain thompson). Benchmarked: 100 beats 30 on both bench scenarios.
+  double neighbour_weight = 100;
   // Recommend by the posterior's 2.5% quantile (ci_low) rather than its mean: an arm with few lucky
   // pulls does not displace a well-sampled one (benchmarked: fewer samples to a stable answer).
   bool recommend_lower_bound = true;
@@ -86,6 +99,9 @@ struct PlannerOptions {
   // `arms` > 0 also checks the budget against the number of arms.
   std::string Validate(int arms = 0) const;
 };
+
+// Whether the (ε, δ) certificate is a stopping rule: `certify`, or a policy that always stops on it.
+bool StopsOnCertificate(const PlannerOptions& options);
 
 struct ArmSummary {
   int arm = 0;                // index into the arms

@@ -23,10 +23,19 @@ class SimulatorArms : public Arms {
   ~SimulatorArms() override;
   int size() const override;
   bool Pull(int arm, std::int64_t pull) const override;
+  std::vector<double> Coordinates(int arm) const override;  // GraspCoordinates of the grasp
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Where `grasp` sits among the candidates, for the policies that share evidence between neighbours
+// (Arms::Coordinates): its lateral offset from the centroid across the closing axis in position stds,
+// and its closing angle on a circle of radius 1 / orientation_std (chord ≈ angle in orientation stds).
+// A lateral pose error moves only the first and a rotation about the centroid only the second, and a
+// quality averages over those errors, so it changes little within about one std. A zero std counts as
+// 1e-9 (no sharing along that axis).
+std::vector<double> GraspCoordinates(const Vec2& centroid, const Grasp& grasp, const Uncertainty& uncertainty);
 
 }  // namespace pushgrasp
