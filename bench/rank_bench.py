@@ -179,19 +179,29 @@ def main():
                      f"{ratio('pruning', best_policy)} (target ≥ 5×).\n")
     lines.append("**Reading.** The bundled scenario is nearly degenerate. Its best qualities cluster at 0.99–0.998, "
                  "15 candidates lie within the 0.02 band, and three of them (c001–c003, angle 0°) are among the first "
-                 "candidates in index order. So a recommendation made after the first batch is often already in the "
-                 "band (the minimum of 16 samples). After that, the adaptive policies' floor is about one sample per "
-                 "candidate (224). The wider uncertainty spreads the qualities (best 0.863, 7 candidates in the band) "
-                 "and is the more telling case. The tables above give the ratios against the issue's targets "
-                 "(≥ 10× fewer samples than uniform, ≥ 5× fewer than pruning) as measured, met or not. "
-                 "The certificate's union bound is conservative: no certified `lucb` answer was wrong, against "
-                 "the δ it allows. On the wide scenario `lucb` does not certify within the budget, because too many "
-                 "candidates sit within a few ε of each other. "
+                 "candidates in index order, so a recommendation made after the first batch is often already in the "
+                 "band (the minimum of 16 samples). The wider uncertainty spreads the qualities (best 0.863, 7 "
+                 "candidates in the band) and is the more telling case. The tables give the ratios against the issue's "
+                 "targets (≥ 10× fewer samples than uniform, ≥ 5× fewer than pruning) as measured, met or not. "
+                 "The certificate's union bound is conservative: no certified `lucb` or `top_two` answer was wrong, "
+                 "against the δ it allows. On the wide scenario they do not certify within the budget, because too "
+                 "many candidates sit within a few ε of each other. "
                  "An earlier run of this benchmark (same tables and seeds) used the posterior-mean recommendation "
                  "(`--recommend mean`). On wide, its medians were uniform 18336, pruning 5988, ucb1 6768, "
                  "bayes_ucb 4568, thompson 6136 and lucb 9744. On default they were uniform 1472, pruning 1328, "
                  "ucb1 1104, bayes_ucb 328, thompson 840 and lucb 256. Those numbers are why `lower_bound` "
                  "became the default.\n")
+    lines.append("**Why 10× uniform is out of reach on the default scenario.** 10× means under 147 samples for 224 "
+                 "candidates. The 15 candidates in the band fail at most 2.25% of the time, and 14 more (0.95–0.975) "
+                 "fail 2.5–5% of the time; the recommendation must avoid all of them until the run ends. Even a "
+                 "single comparison costs about that much: a 0.975 candidate succeeds 119 times in a row with "
+                 "probability 5%, so ~120 samples on one candidate only just tell it from one near miss, leaving "
+                 "under 30 samples to find it among 224. Below ~150 samples a policy can only guess right from the "
+                 "structure (`neighbour_thompson` does so in its best quarter of seeds) and then keep the guess. "
+                 "`neighbour_thompson` uses the one extra piece of knowledge a policy has, that neighbouring candidates "
+                 "(angle and offset within a pose-error std) have similar qualities, and is the only policy that "
+                 "need not sample every candidate yet beats those that do. `top_two` also skips the pull per "
+                 "candidate but, with Beta(1, 1) priors and 224 candidates, spreads its samples like `thompson`.\n")
     with open(os.path.join(HERE, "rank_convergence.csv"), "w", newline="") as f:
         writer = csv.writer(f, lineterminator="\n")
         writer.writerow(["scenario", "policy", "samples", "regret_median", "regret_q1", "regret_q3"])
