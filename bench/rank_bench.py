@@ -2,8 +2,9 @@
 """Sample efficiency of `pushgrasp rank`'s policies (issue 5): runs bench/rank_benchmark.cc on the tape
 dispenser's default candidate set (configs/default.yaml) and on a wider uncertainty, then writes the
 median and quartiles of the samples each policy needs into its own section of bench/RESULTS.md and a
-plot into bench/rank_bench.svg. The true qualities are cached in bench/rank_true_<scenario>.csv, the
-outcome table (the expensive part) in the build directory."""
+plot into bench/rank_bench.svg, and the simple regret against samples (quartiles over the seeds, at
+log-spaced sample counts) into bench/rank_convergence.csv. The true qualities are cached in
+bench/rank_true_<scenario>.csv, the outcome table (the expensive part) in the build directory."""
 import argparse
 import csv
 import datetime
@@ -15,7 +16,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-POLICIES = ["uniform", "pruning", "ucb1", "bayes_ucb", "thompson", "lucb"]
+POLICIES = ["uniform", "pruning", "ucb1", "bayes_ucb", "thompson", "lucb", "top_two", "neighbour_thompson"]
 SCENARIOS = [
     ("default", [], "configs/default.yaml as bundled (position_std 10 mm, orientation_std 10°)"),
     ("wide", ["uncertainty.position_std=25", "uncertainty.orientation_std_deg=20"],
@@ -40,16 +41,31 @@ def fmt(x, budget):
 
 def run(args, name, sets):
     out = os.path.join(args.work, f"rank_runs_{name}.csv")
-    if not args.skip_run or not os.path.exists(out):
-        command = [args.program, "--config", os.path.join(ROOT, "configs/default.yaml"), "--name", name,
+    regret = os.path.join(args.work, f"rank_regret_{name}.csv")
+    if not args.skip_run or not os.path.exists(out) or not os.path.exists(regret):
+        command = [os.path.abspath(args.program), "--config", "configs/default.yaml", "--name", name,
                    "--true-out", os.path.join(HERE, f"rank_true_{name}.csv"),
                    "--cache", os.path.join(args.work, f"rank_outcomes_{name}.bin"), "--out", out,
+                   "--regret-out", regret,
                    "--seeds", str(args.seeds), "--budget", str(args.budget), "--delta", str(args.delta)]
         for s in sets:
             command += ["--set", s]
-        subprocess.run(command, check=True)
-    with open(out) as f:
-        return list(csv.DictReader(f))
+        subprocess.run(command, check=True, cwd=ROOT)
+    with open(out) as f, open(regret) as g:
+        return list(csv.DictReader(f)), list(csv.DictReader(g))
+
+
+def convergence_rows(name, regret_rows):
+    """bench/rank_convergence.csv rows: per policy and sample count, the regret's median and quartiles."""
+    by = {}
+    for r in regret_rows:
+        by.setdefault((r["policy"], int(r["samples"])), []).append(float(r["regret"]))
+    rows = []
+    for policy in POLICIES:
+        for samples in sorted(s for p, s in by if p == policy):
+            v = by[(policy, samples)]
+            rows.append([name, policy, samples] + [f"{quantile(v, q):.6g}" for q in (0.5, 0.25, 0.75)])
+    return rows
 
 
 def true_summary(name):
@@ -123,8 +139,10 @@ def main():
                  "A run that ends while still outside this band counts as more than its budget (\"> budget\"). For "
                  "`lucb` (ε = 0.02, δ = " + f"{args.delta:g}" + ") the run ends at its certified stop; *wrong* "
                  "counts certified answers more than ε below the best.\n")
+    convergence = []
     for name, sets, description in SCENARIOS:
-        rows = run(args, name, sets)
+        rows, regret_rows = run(args, name, sets)
+        convergence += convergence_rows(name, regret_rows)
         arms, best, near, per_arm = true_summary(name)
         lines.append(f"### {name}: {description}\n")
         lines.append(f"{arms} candidates; best true quality {best:.4f}; {near} candidates lie within 0.02 of it.\n")
@@ -161,19 +179,33 @@ def main():
                      f"{ratio('pruning', best_policy)} (target ≥ 5×).\n")
     lines.append("**Reading.** The bundled scenario is nearly degenerate. Its best qualities cluster at 0.99–0.998, "
                  "15 candidates lie within the 0.02 band, and three of them (c001–c003, angle 0°) are among the first "
-                 "candidates in index order. So a recommendation made after the first batch is often already in the "
-                 "band (the minimum of 16 samples). After that, the adaptive policies' floor is about one sample per "
-                 "candidate (224). The wider uncertainty spreads the qualities (best 0.863, 7 candidates in the band) "
-                 "and is the more telling case. The tables above give the ratios against the issue's targets "
-                 "(≥ 10× fewer samples than uniform, ≥ 5× fewer than pruning) as measured, met or not. "
-                 "The certificate's union bound is conservative: no certified `lucb` answer was wrong, against "
-                 "the δ it allows. On the wide scenario `lucb` does not certify within the budget, because too many "
-                 "candidates sit within a few ε of each other. "
+                 "candidates in index order, so a recommendation made after the first batch is often already in the "
+                 "band (the minimum of 16 samples). The wider uncertainty spreads the qualities (best 0.863, 7 "
+                 "candidates in the band) and is the more telling case. The tables give the ratios against the issue's "
+                 "targets (≥ 10× fewer samples than uniform, ≥ 5× fewer than pruning) as measured, met or not. "
+                 "The certificate's union bound is conservative: no certified `lucb` or `top_two` answer was wrong, "
+                 "against the δ it allows. On the wide scenario they do not certify within the budget, because too "
+                 "many candidates sit within a few ε of each other. "
                  "An earlier run of this benchmark (same tables and seeds) used the posterior-mean recommendation "
                  "(`--recommend mean`). On wide, its medians were uniform 18336, pruning 5988, ucb1 6768, "
                  "bayes_ucb 4568, thompson 6136 and lucb 9744. On default they were uniform 1472, pruning 1328, "
                  "ucb1 1104, bayes_ucb 328, thompson 840 and lucb 256. Those numbers are why `lower_bound` "
                  "became the default.\n")
+    lines.append("**Why 10× uniform is out of reach on the default scenario.** 10× means under 147 samples for 224 "
+                 "candidates. The 15 candidates in the band fail at most 2.25% of the time, and 14 more (0.95–0.975) "
+                 "fail 2.5–5% of the time; the recommendation must avoid all of them until the run ends. Even a "
+                 "single comparison costs about that much: a 0.975 candidate succeeds 119 times in a row with "
+                 "probability 5%, so ~120 samples on one candidate only just tell it from one near miss, leaving "
+                 "under 30 samples to find it among 224. Below ~150 samples a policy can only guess right from the "
+                 "structure (`neighbour_thompson` does so in its best quarter of seeds) and then keep the guess. "
+                 "`neighbour_thompson` uses the one extra piece of knowledge a policy has, that neighbouring candidates "
+                 "(angle and offset within a pose-error std) have similar qualities, and is the only policy that "
+                 "need not sample every candidate yet beats those that do. `top_two` also skips the pull per "
+                 "candidate but, with Beta(1, 1) priors and 224 candidates, spreads its samples like `thompson`.\n")
+    with open(os.path.join(HERE, "rank_convergence.csv"), "w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(["scenario", "policy", "samples", "regret_median", "regret_q1", "regret_q3"])
+        writer.writerows(convergence)
     svg_plot(stats, args.budget, os.path.join(HERE, "rank_bench.svg"))
     lines.append("![samples needed per policy](rank_bench.svg)\n")
     section = BEGIN + "\n" + "\n".join(lines) + END + "\n"
