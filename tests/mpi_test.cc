@@ -138,7 +138,7 @@ TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
                                     "--prune-interval", "60", "--threads", "1", "--trace", (dir_ / trace).string(),
                                     "--json"};
   };
-  for (const std::string policy : {"thompson", "pruning"}) {
+  for (const std::string policy : {"thompson", "pruning", "neighbour_thompson"}) {
     SCOPED_TRACE(policy);
     const CliRun one = Pushgrasp(args(policy + "1.csv", policy));
     ASSERT_EQ(one.exit_code, 0) << one.err;

@@ -93,6 +93,7 @@ std::uint64_t JobFingerprint(int arms, const PlannerOptions& o) {
   h = Fingerprint(h, o.prune_interval);
   h = Fingerprint(h, o.prune_fraction);
   h = Fingerprint(h, o.recommend_lower_bound);
+  h = Fingerprint(h, o.neighbour_weight);
   return Fingerprint(h, o.seed);
 }
 
