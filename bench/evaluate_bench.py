@@ -17,7 +17,7 @@ import sys
 import tempfile
 import time
 
-from results_md import replace_section
+from results_md import cpu_model, replace_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -67,13 +67,7 @@ def outcomes(path):
 
 
 def machine():
-    model = "unknown"
-    with open("/proc/cpuinfo") as f:
-        for line in f:
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    return {"nproc": os.cpu_count(), "cpu": model, "load": os.getloadavg()}
+    return {"nproc": os.cpu_count(), "cpu": cpu_model(), "load": os.getloadavg()}
 
 
 def main():

@@ -16,7 +16,7 @@ import subprocess
 import sys
 import time
 
-from results_md import replace_section
+from results_md import cpu_model, replace_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -78,12 +78,7 @@ def main():
                 f"| {statistics.median(w for _, w in runs):.3f} | {rate[name]:.0f} "
                 f"| {', '.join('%.3f' % j['seconds'] for j, _ in runs)} |")
 
-    model = "unknown"
-    with open("/proc/cpuinfo") as f:
-        for line in f:
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
+    model = cpu_model()
     config = os.path.relpath(args.config, ROOT)
     busy = max(load_before[0], load_after[0]) > 0.5
     text = "\n".join([

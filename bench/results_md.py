@@ -1,4 +1,5 @@
-"""Shared by the bench scripts: writing a marked section of a Markdown file (bench/RESULTS.md)."""
+"""Shared by the bench scripts: the CPU model, and writing a marked section of a Markdown file
+(bench/RESULTS.md)."""
 import os
 
 
@@ -12,3 +13,12 @@ def replace_section(path, begin, end, text):
         new = old.rstrip("\n") + "\n\n" + text + "\n"
     with open(path, "w") as f:
         f.write(new)
+
+
+def cpu_model():
+    """The CPU's model name from /proc/cpuinfo, "unknown" if it gives none."""
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    return "unknown"
