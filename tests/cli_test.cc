@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "temp_dir_test.h"
 
 namespace pushgrasp {
 namespace {
@@ -29,26 +30,11 @@ using ::testing::StartsWith;
 const std::string kDefault = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";
 
 // A scenario file with the given part vertices, in a fresh temp dir.
-class CliFiles : public ::testing::Test {
+class CliFiles : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("pushgrasp_cli_test_" + std::to_string(getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
   std::string Scenario(const std::string& vertices) {
     return Write("s.yaml", "units: mm\npart:\n  vertices: " + vertices + "\ngrasp:\n  angle_deg: 0\n");
   }
-
-  fs::path dir_;
 };
 
 // Exit code 2 and exactly one `pushgrasp: error:` line on stderr, nothing on stdout.

@@ -2,6 +2,8 @@
 // the file, the line and the key, and --set overrides are applied and validated like the file.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "temp_dir_test.h"
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,23 +28,8 @@ constexpr double kDegree = std::numbers::pi / 180;
 const fs::path kConfigs = fs::path(PUSHGRASP_SOURCE_DIR) / "configs";
 
 // A fresh directory per test for small YAML files.
-class ConfigFiles : public ::testing::Test {
+class ConfigFiles : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("pushgrasp_config_test_" + std::to_string(getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
-
   // The InputError message of loading `path`; fails the test if it loads.
   static std::string ErrorOf(const std::string& path, const std::vector<std::string>& sets = {}) {
     try {
@@ -53,8 +40,6 @@ class ConfigFiles : public ::testing::Test {
     ADD_FAILURE() << path << " loaded without error";
     return "";
   }
-
-  fs::path dir_;
 };
 
 // A valid scenario; the bad-input cases below each change one line of it.

@@ -21,6 +21,7 @@
 #include "pushgrasp/drawing/scene_pictures.h"
 #include "pushgrasp/evaluator/error.h"
 #include "cli_runner.h"
+#include "temp_dir_test.h"
 #include "test_parts.h"
 
 namespace pushgrasp {
@@ -107,17 +108,8 @@ class Png {
   cairo_surface_t* surface_;
 };
 
-class DrawingFiles : public ::testing::Test {
+class DrawingFiles : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("pushgrasp_drawing_test_" + std::to_string(getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
   // The L-shape (two convex pieces) pushed along its x axis through (40, 12.5).
   PushGraspPicture LPicture(const PoseError& error = {}, bool record_steps = false) const {
     PushGraspPicture picture;
@@ -132,8 +124,6 @@ class DrawingFiles : public ::testing::Test {
     picture.runs.push_back(run);
     return picture;
   }
-
-  fs::path dir_;
 };
 
 Vec2 InGripperFrame(const Pose2& pose, const Vec2& p) { return Rotate(p, pose.theta) + Vec2(pose.x, pose.y); }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "temp_dir_test.h"
 
 namespace pushgrasp {
 namespace {
@@ -51,16 +52,8 @@ nlohmann::json WithoutTiming(const std::string& text) {
   return json;
 }
 
-class Mpi : public ::testing::Test {
+class Mpi : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("pushgrasp_mpi_test_" + std::to_string(getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A launcher script: process 1 runs `one`, every other process `others` (shell command lines).
   std::string Wrapper(const std::string& one, const std::string& others) {
     const fs::path path = dir_ / "wrapper.sh";
@@ -69,8 +62,6 @@ class Mpi : public ::testing::Test {
     fs::permissions(path, fs::perms::owner_all);
     return path.string();
   }
-
-  fs::path dir_;
 };
 
 TEST_F(Mpi, EvaluateMatchesOneProcessWithItsSamples) {

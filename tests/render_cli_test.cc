@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "temp_dir_test.h"
 
 namespace pushgrasp {
 namespace {
@@ -36,18 +37,7 @@ std::size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-class PictureCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("pushgrasp_picture_cli_" + std::to_string(getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
-};
+class PictureCli : public testing::TempDirTest {};
 
 // Exit code 2, one `pushgrasp: error:` line containing `what`, nothing on stdout.
 void ExpectInputError(const CliRun& run, const std::string& what) {
