@@ -28,7 +28,7 @@ struct RankArgs {
   ScenarioArgs scenario;
   std::string candidates;  // CSV path; empty: generate from the config's candidates section
   std::string policy, budget, epsilon, delta, time_limit, batch, seed, threads;  // empty: the config's
-  std::string prune_interval, prune_fraction, neighbour_weight, recommend;
+  std::string prune_interval, prune_fraction, neighbour_weight, twin_weight, recommend;
   std::string trace;  // CSV path, empty for none
   std::string picture;  // grasp map path (.png, .svg, .pdf), empty for none
   int top = 10;
@@ -66,6 +66,7 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
   if (args.Given("--prune-fraction")) options.prune_fraction = ParseRealFlag("--prune-fraction", args.prune_fraction);
   if (args.Given("--neighbour-weight"))
     options.neighbour_weight = ParseRealFlag("--neighbour-weight", args.neighbour_weight);
+  if (args.Given("--twin-weight")) options.twin_weight = ParseRealFlag("--twin-weight", args.twin_weight);
   if (args.Given("--recommend")) {
     if (args.recommend != "lower_bound" && args.recommend != "mean")
       throw InputError("--recommend " + args.recommend + ": must be lower_bound or mean");
@@ -80,7 +81,8 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
         {"delta", {"--delta", &args.delta}},           {"time_limit", {"--time-limit", &args.time_limit}},
         {"batch", {"--batch", &args.batch}},           {"prune_interval", {"--prune-interval", &args.prune_interval}},
         {"prune_fraction", {"--prune-fraction", &args.prune_fraction}},
-        {"neighbour_weight", {"--neighbour-weight", &args.neighbour_weight}}};
+        {"neighbour_weight", {"--neighbour-weight", &args.neighbour_weight}},
+        {"twin_weight", {"--twin-weight", &args.twin_weight}}};
     const std::string field = error.substr(0, error.find(' '));
     const std::string rest = error.substr(error.find(' ') + 1);
     if (const auto it = flags.find(field); it != flags.end() && args.Given(it->second.first))
@@ -128,7 +130,10 @@ nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& 
   json["batch"] = options.batch;
   json["certify"] = StopsOnCertificate(options);
   json["recommend"] = options.recommend_lower_bound ? "lower_bound" : "mean";
-  if (options.policy == Policy::kNeighbourThompson) json["neighbour_weight"] = options.neighbour_weight;
+  if (options.policy == Policy::kNeighbourThompson) {
+    json["neighbour_weight"] = options.neighbour_weight;
+    json["twin_weight"] = options.twin_weight;
+  }
   json["epsilon"] = options.epsilon;
   json["delta"] = options.delta;
   json["candidates"] = candidates.size();
@@ -279,8 +284,12 @@ void AddRankCommand(CLI::App& app, Action* action) {
       ->type_name("M");
   command->add_option("--neighbour-weight", args->neighbour_weight,
                       "neighbour_thompson: the most samples' worth of evidence a candidate borrows from its "
-                      "neighbours, >= 0 (default: planner.neighbour_weight, 100)")
+                      "neighbours, >= 0 (default: planner.neighbour_weight, 200)")
       ->type_name("W");
+  command->add_option("--twin-weight", args->twin_weight,
+                      "neighbour_thompson: how much a candidate near another's twin (the jaws swapped) counts as "
+                      "its neighbour, in [0, 1] (default: planner.twin_weight, 1)")
+      ->type_name("T");
   command->add_option("--recommend", args->recommend,
                       "lower_bound (the highest ci_low; default: planner.recommend) or mean (the highest "
                       "posterior mean)")

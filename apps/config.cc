@@ -39,7 +39,7 @@ const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps"
 const Keys kCandidatesKeys = {"angle_step_deg", "offsets", "clearance", "lateral_margin"};
 const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify",        "epsilon",
                            "delta",  "batch",          "prune_interval", "prune_fraction", "recommend",
-                           "neighbour_weight"};
+                           "neighbour_weight", "twin_weight"};
 const Keys kRefineKeys = {"algorithm", "max_evaluations", "samples", "xtol", "time_limit", "angle",
                           "lateral",   "clearance",       "angle_deg_bounds", "lateral_bounds", "clearance_bounds"};
 const Keys kPlanKeys = {"refine", "validation_samples", "top", "time_limit"};
@@ -431,7 +431,8 @@ PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
   ReadInteger(source, get("prune_interval"), std::int64_t{1}, &options.prune_interval);
   ReadNumber(source, get("prune_fraction"), Bound::kPositive, &options.prune_fraction);
   ReadNumber(source, get("neighbour_weight"), Bound::kNonNegative, &options.neighbour_weight);
-  // The remaining ranges (delta < 1, prune_fraction < 1) belong to the planner.
+  ReadNumber(source, get("twin_weight"), Bound::kNonNegative, &options.twin_weight);
+  // The remaining ranges (delta < 1, prune_fraction < 1, twin_weight <= 1) belong to the planner.
   FailIfInvalid(source, section, options.Validate());
   return options;
 }

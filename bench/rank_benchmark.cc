@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <string>
@@ -36,17 +37,19 @@ struct Settings {
   int samples_per_arm = 2000, seeds = 20;
   std::int64_t budget = 100000;
   double tolerance = 0.02, epsilon = 0.02, delta = 0.1;
+  double neighbour_weight = PlannerOptions{}.neighbour_weight, twin_weight = PlannerOptions{}.twin_weight;
   double shortlist = -1;  // >= 0: rank only the candidates within this of the best (a genie's short list)
   bool lower_bound = true;  // --recommend mean|lower_bound, as `pushgrasp rank --recommend`
 };
 
-// Replays the outcome table; pull j of arm k is column perm[j mod N] of row k. The coordinates are the
-// candidates' own, as SimulatorArms gives them.
+// Replays the outcome table; pull j of arm k is column perm[j mod N] of row k. The coordinates and twin
+// coordinates are the candidates' own, as SimulatorArms gives them.
 class TableArms : public Arms {
  public:
   TableArms(const std::vector<std::uint8_t>& table, const std::vector<std::vector<double>>& coordinates,
-            int columns, std::uint64_t seed)
-      : table_(table), coordinates_(coordinates), arms_(static_cast<int>(coordinates.size())), columns_(columns),
+            const std::vector<std::vector<double>>& twins, int columns, std::uint64_t seed)
+      : table_(table), coordinates_(coordinates), twins_(twins), arms_(static_cast<int>(coordinates.size())),
+        columns_(columns),
         perm_(columns) {
     std::iota(perm_.begin(), perm_.end(), 0);
     std::mt19937_64 random(seed);
@@ -57,10 +60,11 @@ class TableArms : public Arms {
     return table_[static_cast<std::size_t>(arm) * columns_ + perm_[pull % columns_]] != 0;
   }
   std::vector<double> Coordinates(int arm) const override { return coordinates_[arm]; }
+  std::vector<double> TwinCoordinates(int arm) const override { return twins_[arm]; }
 
  private:
   const std::vector<std::uint8_t>& table_;
-  const std::vector<std::vector<double>>& coordinates_;
+  const std::vector<std::vector<double>>& coordinates_, twins_;
   int arms_, columns_;
   std::vector<int> perm_;
 };
@@ -93,6 +97,8 @@ int Main(int argc, char** argv) {
     else if (key == "--seeds") s.seeds = std::stoi(value);
     else if (key == "--budget") s.budget = std::stoll(value);
     else if (key == "--delta") s.delta = std::stod(value);
+    else if (key == "--neighbour-weight") s.neighbour_weight = std::stod(value);
+    else if (key == "--twin-weight") s.twin_weight = std::stod(value);
     else if (key == "--shortlist") s.shortlist = std::stod(value);
     else if (key == "--recommend") s.lower_bound = value != "mean";
     else {
@@ -156,14 +162,17 @@ int Main(int argc, char** argv) {
   std::vector<std::uint8_t> rows;
   std::vector<double> row_quality;
   std::vector<std::string> ids;
-  std::vector<std::vector<double>> coordinates;
+  std::vector<std::vector<double>> coordinates, twins;
   for (int k = 0; k < arms; ++k) {
     if (s.shortlist >= 0 && quality[k] < best - s.shortlist) continue;
     rows.insert(rows.end(), table.begin() + static_cast<std::ptrdiff_t>(k) * columns,
                 table.begin() + static_cast<std::ptrdiff_t>(k + 1) * columns);
     row_quality.push_back(quality[k]);
     ids.push_back(candidates[k].id);
-    coordinates.push_back(GraspCoordinates(scenario.part.centroid, candidates[k].ToGrasp(), scenario.uncertainty));
+    Grasp grasp = candidates[k].ToGrasp();
+    coordinates.push_back(GraspCoordinates(scenario.part.centroid, grasp, scenario.uncertainty));
+    grasp.angle += std::numbers::pi;  // the twin, as SimulatorArms::TwinCoordinates
+    twins.push_back(GraspCoordinates(scenario.part.centroid, grasp, scenario.uncertainty));
   }
   table.swap(rows);
   quality.swap(row_quality);
@@ -195,6 +204,8 @@ int Main(int argc, char** argv) {
       options.epsilon = s.epsilon;
       options.delta = s.delta;
       options.recommend_lower_bound = s.lower_bound;
+      options.neighbour_weight = s.neighbour_weight;
+      options.twin_weight = s.twin_weight;
       std::int64_t needed = -1;  // the samples at the first batch of the final good stretch
       std::vector<std::pair<std::int64_t, double>> regret;  // (samples, regret) after each batch
       options.trace = [&](const BatchRecord& r) {
@@ -203,7 +214,7 @@ int Main(int argc, char** argv) {
         else if (needed < 0) needed = r.samples;
         regret.push_back({r.samples, best - quality[r.recommended]});
       };
-      const TableArms table_arms(table, coordinates, columns, static_cast<std::uint64_t>(seed) * 7919);
+      const TableArms table_arms(table, coordinates, twins, columns, static_cast<std::uint64_t>(seed) * 7919);
       const RankSummary summary = Rank(table_arms, options);
       const double q = quality[summary.recommended];
       const bool wrong = summary.stop_reason == StopReason::kCertified && q < best - s.epsilon;

@@ -108,6 +108,11 @@ TEST(PlannerOptions, ValidateNamesTheField) {
   EXPECT_THAT(o.Validate(), ::testing::StartsWith("neighbour_weight "));
   o.neighbour_weight = std::numeric_limits<double>::infinity();
   EXPECT_THAT(o.Validate(), ::testing::StartsWith("neighbour_weight "));
+  o = {};
+  o.twin_weight = 1.5;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("twin_weight "));
+  o.twin_weight = -0.5;
+  EXPECT_THAT(o.Validate(), ::testing::StartsWith("twin_weight "));
   o = Options(Policy::kUcb1, 5);
   EXPECT_THAT(o.Validate(8), ::testing::StartsWith("budget "));
   for (Policy p : {Policy::kThompson, Policy::kTopTwo, Policy::kNeighbourThompson}) {  // need no pull per arm
@@ -272,6 +277,64 @@ TEST(PlannerNeighbourThompson, SharesEvidenceBetweenNeighbours) {
   ExpectSameRanking(Rank(BernoulliArms(kMeans, 2, at), options), reference, "neighbour_weight 0");
 }
 
+// Arms on a line whose twins are given explicitly (BernoulliArms has none).
+class TwinArms : public BernoulliArms {
+ public:
+  TwinArms(std::vector<double> means, std::uint64_t seed, std::vector<std::vector<double>> at,
+           std::vector<std::vector<double>> twins)
+      : BernoulliArms(std::move(means), seed, std::move(at)), twins_(std::move(twins)) {}
+  std::vector<double> TwinCoordinates(int arm) const override { return twins_[arm]; }
+
+ private:
+  std::vector<std::vector<double>> twins_;
+};
+
+// Twins (the jaws swapped) as neighbours: two copies of a smooth line of 100 arms, far apart, each arm
+// the twin of its copy and with the same mean. Borrowing across twins leaves the policy nearer the best
+// at a budget of 120 pulls (averaged over 10 seeds); with twin_weight 0 it is the policy without twins,
+// pull for pull.
+TEST(PlannerNeighbourThompson, TwinsShareEvidence) {
+  const int half = 100;
+  double regret_twins = 0, regret_alone = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    std::vector<double> means = BumpMeans(half, 20 + 6 * static_cast<int>(seed));
+    means.insert(means.end(), means.begin(), means.end());
+    const double best = *std::max_element(means.begin(), means.end());
+    std::vector<std::vector<double>> at, twins;
+    for (int k = 0; k < 2 * half; ++k) {
+      const double x = 0.4 * (k % half), far = 1000;
+      at.push_back({k < half ? x : far + x});
+      twins.push_back({k < half ? far + x : x});
+    }
+    PlannerOptions options = Options(Policy::kNeighbourThompson, 120);
+    options.seed = seed;
+    const RankSummary shared = Rank(TwinArms(means, seed, at, twins), options);
+    regret_twins += best - means[shared.recommended];
+    options.twin_weight = 0;
+    const RankSummary alone = Rank(TwinArms(means, seed, at, twins), options);
+    regret_alone += best - means[alone.recommended];
+    ExpectSameRanking(alone, Rank(BernoulliArms(means, seed, at), options), "twin_weight 0");
+  }
+  EXPECT_LT(regret_twins, regret_alone);
+}
+
+// Borrowed evidence must not hide a good arm among poor neighbours for good: on a line of 40 arms at
+// 0.7 where arm 20 (0.8) sits among poor ones (0.2, arms 14 to 26), neighbour_thompson still ends on
+// arm 20, thanks to its share of draws from the arms' own posteriors (without them it never does).
+TEST(PlannerNeighbourThompson, FindsAPeakAmongPoorNeighbours) {
+  std::vector<double> means(40, 0.7);
+  for (int k = 14; k <= 26; ++k) means[k] = 0.2;
+  means[20] = 0.8;
+  std::vector<std::vector<double>> at;
+  for (int k = 0; k < 40; ++k) at.push_back({0.3 * k});
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    PlannerOptions options = Options(Policy::kNeighbourThompson, 20000);
+    options.seed = seed;
+    const RankSummary summary = Rank(BernoulliArms(means, seed, at), options);
+    EXPECT_EQ(summary.recommended, 20) << "seed " << seed;
+  }
+}
+
 // The certificate works as a stop rule for any policy, and never certifies a clearly worse arm.
 TEST(PlannerLucb, CertificateStopsOtherPolicies) {
   // Uniform samples every rival enough to certify; Thompson would starve them (by design).
@@ -422,6 +485,10 @@ TEST(SimulatorArms, CoordinatesScaleByThePoseUncertainty) {
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   const SimulatorArms arms(scene, {scenario.grasp}, scenario.uncertainty, Sampler::kRandom, 9);
   EXPECT_EQ(arms.Coordinates(0), GraspCoordinates(scenario.part.centroid, scenario.grasp, scenario.uncertainty));
+  // The twin, the same line with the jaws swapped: the lateral offset and the angle's point negated.
+  const std::vector<double> twin = arms.TwinCoordinates(0), at = arms.Coordinates(0);
+  ASSERT_EQ(twin.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(twin[i], -at[i], 1e-9) << i;
 }
 
 // --- pushgrasp rank, end to end ---
@@ -500,6 +567,8 @@ TEST(RankCli, BadSettingsExitTwoNamingTheFlag) {
       {{"--set", "planner.recommend=best"}, "planner.recommend"},
       {{"--neighbour-weight", "-1"}, "--neighbour-weight -1"},
       {{"--set", "planner.neighbour_weight=-1"}, "planner.neighbour_weight"},
+      {{"--twin-weight", "1.5"}, "--twin-weight 1.5: must be in [0, 1]"},
+      {{"--set", "planner.twin_weight=2"}, "planner.twin_weight"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> args = {"rank", kDefault};

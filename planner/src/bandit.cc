@@ -94,6 +94,7 @@ std::uint64_t JobFingerprint(int arms, const PlannerOptions& o) {
   h = Fingerprint(h, o.prune_fraction);
   h = Fingerprint(h, o.recommend_lower_bound);
   h = Fingerprint(h, o.neighbour_weight);
+  h = Fingerprint(h, o.twin_weight);
   return Fingerprint(h, o.seed);
 }
 
@@ -150,6 +151,7 @@ std::string PlannerOptions::Validate(int arms) const {
   if (!(prune_fraction > 0 && prune_fraction < 1)) return "prune_fraction must be in (0, 1), got " + Number(prune_fraction);
   if (!(neighbour_weight >= 0) || !std::isfinite(neighbour_weight))
     return "neighbour_weight must be a finite number >= 0, got " + Number(neighbour_weight);
+  if (!(twin_weight >= 0 && twin_weight <= 1)) return "twin_weight must be in [0, 1], got " + Number(twin_weight);
   if (threads < 0) return "threads must be >= 0 (0: every core), got " + std::to_string(threads);
   return {};
 }

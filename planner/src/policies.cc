@@ -6,6 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -141,22 +142,33 @@ struct Neighbour {
   double weight;  // in (0, 1]: the share of its counts that is borrowed
 };
 
-// Each arm's neighbours and their weights exp(−d²/2) by the distance d of Arms::Coordinates, those of
-// at least kMinWeight (d < 3); no neighbours at all unless every arm has coordinates of one length.
-std::vector<std::vector<Neighbour>> FindNeighbours(const Arms& arms) {
+// Each arm's neighbours and their weights exp(−d²/2) by the distance d of Arms::Coordinates, or
+// twin_weight·exp(−d_t²/2) by the distance d_t to the other arm's twin (Arms::TwinCoordinates) if that
+// is larger; those of at least kMinWeight (d < 3). No neighbours at all unless every arm has
+// coordinates of one length; no twins unless every arm has twin coordinates of that length too.
+std::vector<std::vector<Neighbour>> FindNeighbours(const Arms& arms, double twin_weight) {
   constexpr double kMinWeight = 0.01;
   const int count = arms.size();
-  std::vector<std::vector<double>> at(count);
+  std::vector<std::vector<double>> at(count), twin(count);
+  bool twins = twin_weight > 0;
   for (int k = 0; k < count; ++k) {
     at[k] = arms.Coordinates(k);
     if (at[k].empty() || at[k].size() != at[0].size()) return std::vector<std::vector<Neighbour>>(count);
+    twin[k] = arms.TwinCoordinates(k);
+    twins = twins && twin[k].size() == at[k].size();
   }
+  const auto squared_distance = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double d2 = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) d2 += (a[i] - b[i]) * (a[i] - b[i]);
+    return d2;
+  };
   std::vector<std::vector<Neighbour>> neighbours(count);
   for (int k = 0; k < count; ++k)
     for (int j = 0; j < count; ++j) {
-      double d2 = 0;
-      for (std::size_t i = 0; i < at[k].size(); ++i) d2 += (at[k][i] - at[j][i]) * (at[k][i] - at[j][i]);
-      if (const double w = std::exp(-d2 / 2); j != k && w >= kMinWeight) neighbours[k].push_back({j, w});
+      if (j == k) continue;
+      double w = std::exp(-squared_distance(at[k], at[j]) / 2);
+      if (twins) w = std::max(w, twin_weight * std::exp(-squared_distance(at[k], twin[j]) / 2));
+      if (w >= kMinWeight) neighbours[k].push_back({j, w});
     }
   return neighbours;
 }
@@ -166,7 +178,10 @@ std::vector<std::vector<Neighbour>> FindNeighbours(const Arms& arms) {
 // Top-two (Russo 2016): with probability 1/2 (a keyed coin) the pull goes instead to the challenger,
 // the argmax of fresh draws that differs from the first draw's; so the leader and its strongest rival
 // share the pulls and no arm needs a pull of its own first. With neighbours (neighbour_thompson) each
-// arm's posterior borrows their evidence (bandit.h).
+// arm's posterior borrows their evidence (bandit.h), except in the draws of a keyed share
+// kOwnDrawShare of the pulls, which use the arms' own posteriors: borrowed evidence can make a good arm
+// among poor neighbours look poor for good, and these draws keep sampling it as plain Thompson would,
+// so the policy still finds the best arm in the end (a bench part never converged without them).
 class Thompson : public Selector {
  public:
   Thompson(std::uint64_t seed, bool top_two, std::vector<std::vector<Neighbour>> neighbours, double neighbour_weight)
@@ -175,12 +190,19 @@ class Thompson : public Selector {
   void Select(const BanditState& s, int n, tbb::task_arena& arena, std::vector<int>* picks) override {
     constexpr std::uint64_t kStream = 0x5453;      // "TS": apart from the pose-error streams
     constexpr std::uint64_t kCoinStream = 0x5443;  // "TC"
+    constexpr std::uint64_t kOwnStream = 0x544f;   // "TO"
+    constexpr double kOwnDrawShare = 0.2;  // benchmarked: 0.1 still left a bench part unsolved, 0.5 slows
     constexpr int kRedraws = 64;  // challenger draws before settling for the first draw's runner-up
     const int arms = s.size();
-    std::vector<BetaPosterior> posterior(arms);
-    for (int k = 0; k < arms; ++k) posterior[k] = Posterior(s, k);
+    std::vector<BetaPosterior> borrowed(arms), own(arms);
+    for (int k = 0; k < arms; ++k) borrowed[k] = Posterior(s, k), own[k] = Selector::Posterior(s, k);
+    const bool borrows = neighbour_weight_ > 0 &&
+                         std::any_of(neighbours_.begin(), neighbours_.end(), [](const auto& n) { return !n.empty(); });
     // The argmax of draw `redraw` for pull i, skipping arm `skip`. Redraw r > 0 has its own stream.
     const auto argmax = [&](int i, int redraw, int skip) {
+      const bool own_draw = borrows && CounterUniform(seed_, kOwnStream, static_cast<std::uint64_t>(s.batch),
+                                                      static_cast<std::uint64_t>(i)) < kOwnDrawShare;
+      const std::vector<BetaPosterior>& posterior = own_draw ? own : borrowed;
       int best = -1;
       double best_draw = -1;
       for (int k = 0; k < arms; ++k) {
@@ -247,7 +269,8 @@ std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, const Arms
     case Policy::kLucb: return std::make_unique<Lucb>(options.delta);
     case Policy::kTopTwo: return std::make_unique<Thompson>(options.seed, true, alone, 0);
     case Policy::kNeighbourThompson:
-      return std::make_unique<Thompson>(options.seed, false, FindNeighbours(arms), options.neighbour_weight);
+      return std::make_unique<Thompson>(options.seed, false, FindNeighbours(arms, options.twin_weight),
+                                        options.neighbour_weight);
   }
   return nullptr;
 }

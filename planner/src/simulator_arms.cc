@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace pushgrasp {
 
@@ -38,6 +39,12 @@ int SimulatorArms::size() const { return static_cast<int>(impl_->grasps.size());
 
 std::vector<double> SimulatorArms::Coordinates(int arm) const {
   return GraspCoordinates(impl_->scene.part().centroid, impl_->grasps[arm], impl_->uncertainty);
+}
+
+std::vector<double> SimulatorArms::TwinCoordinates(int arm) const {
+  Grasp twin = impl_->grasps[arm];
+  twin.angle += std::numbers::pi;
+  return GraspCoordinates(impl_->scene.part().centroid, twin, impl_->uncertainty);
 }
 
 std::vector<double> GraspCoordinates(const Vec2& centroid, const Grasp& grasp, const Uncertainty& uncertainty) {

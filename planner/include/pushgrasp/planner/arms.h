@@ -19,6 +19,11 @@ class Arms {
   // The arm's coordinates in a space where arms about 1 apart have similar means (the same length for
   // every arm), or empty: no structure known, every arm stands alone. Used by `neighbour_thompson`.
   virtual std::vector<double> Coordinates(int /*arm*/) const { return {}; }
+  // Where the arm's twin would sit in that space, or empty: none. For a grasp, the twin is the same
+  // closing line and opening with the jaws swapped (the gripper turned by 180°), so the other jaw
+  // pushes; its quality is often close. `neighbour_thompson` counts arms near the twin as neighbours too,
+  // weighted by PlannerOptions::twin_weight.
+  virtual std::vector<double> TwinCoordinates(int /*arm*/) const { return {}; }
 };
 
 // Synthetic Bernoulli arms with known success probabilities. Pull j of arm k succeeds iff

@@ -11,8 +11,9 @@
 // mean if !recommend_lower_bound); ties go to the arm with more pulls, then to the lower index. The
 // posterior is Beta(1 + s, 1 + f) (so the quantile is the arm's ci_low), except under
 // neighbour_thompson: there arm k also borrows its neighbours' evidence, the counts of each arm j at
-// distance d (Arms::Coordinates) weighted by exp(−d²/2) and scaled down to at most neighbour_weight
-// pulls in all — a quality is a success rate averaged over the pose error, so it changes little within
+// distance d (Arms::Coordinates) weighted by exp(−d²/2) — or, if larger, by twin_weight·exp(−d_t²/2)
+// with d_t the distance to j's twin (Arms::TwinCoordinates) — and scaled down to at most neighbour_weight
+// pulls in all. A quality is a success rate averaged over the pose error, so it changes little within
 // one std of it, and the own counts outweigh the borrowed ones once the arm has many pulls. An arm never
 // pulled is not recommended once any arm has been. Under pruning only surviving arms are recommended.
 // When the certificate ends a run, the recommended arm is the certified one.
@@ -84,8 +85,11 @@ struct PlannerOptions {
   std::int64_t prune_interval = 1000;  // pruning: drop arms every this many pulls, >= 1
   double prune_fraction = 0.3;  // pruning: the fraction of survivors dropped, in (0, 1); at least one
   // neighbour_thompson: the most pulls' worth of evidence an arm borrows from its neighbours, finite,
-  // >= 0 (0: none, plain thompson). Benchmarked: 100 beats 30 on both bench scenarios.
-  double neighbour_weight = 100;
+  // >= 0 (0: none, plain thompson). Benchmarked (bench/RESULTS.md): 200 beats 100 and 50.
+  double neighbour_weight = 200;
+  // neighbour_thompson: how much an arm near another's twin (the jaws swapped) counts as its neighbour,
+  // in [0, 1] (0: twins are not neighbours; 1: as much as an arm at the twin's place).
+  double twin_weight = 1;
   // Recommend by the posterior's 2.5% quantile (ci_low) rather than its mean: an arm with few lucky
   // pulls does not displace a well-sampled one (benchmarked: fewer samples to a stable answer).
   bool recommend_lower_bound = true;

@@ -23,7 +23,8 @@ class SimulatorArms : public Arms {
   ~SimulatorArms() override;
   int size() const override;
   bool Pull(int arm, std::int64_t pull) const override;
-  std::vector<double> Coordinates(int arm) const override;  // GraspCoordinates of the grasp
+  std::vector<double> Coordinates(int arm) const override;      // GraspCoordinates of the grasp
+  std::vector<double> TwinCoordinates(int arm) const override;  // of the grasp turned by 180°
 
  private:
   struct Impl;
