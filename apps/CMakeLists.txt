@@ -21,7 +21,9 @@ target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSIO
 install(TARGETS pushgrasp RUNTIME DESTINATION bin)
 
 # docs/rank_convergence.{svg,png} from the ranking benchmark's convergence table (bench/rank_convergence.csv).
+# Relative paths, so that the pictures' subtitle names the file as the repository does.
 add_custom_target(docs_convergence
-  COMMAND pushgrasp plot-convergence ${PROJECT_SOURCE_DIR}/bench/rank_convergence.csv
-    --out ${PROJECT_SOURCE_DIR}/docs/rank_convergence.svg --out ${PROJECT_SOURCE_DIR}/docs/rank_convergence.png
+  COMMAND pushgrasp plot-convergence bench/rank_convergence.csv
+    --out docs/rank_convergence.svg --out docs/rank_convergence.png
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   DEPENDS pushgrasp)

@@ -215,10 +215,12 @@ std::vector<double> Ticks(double lo, double hi, int count, bool log) {
   if (log) {
     const int first = static_cast<int>(std::ceil(std::log10(lo) - 1e-9));
     const int last = static_cast<int>(std::floor(std::log10(hi) + 1e-9));
-    const bool between = last - first < 3;  // few decades: 2 and 5 as well
+    // Few decades: 2 and 5 as well, or only 5 when labels such as 10000 and 20000 would touch.
+    const std::vector<double> steps = last - first < 2 ? std::vector{1.0, 2.0, 5.0}
+                                      : last - first < 3 ? std::vector{1.0, 5.0}
+                                                         : std::vector{1.0};
     for (int k = first - 1; k <= last; ++k) {
-      for (double m : {1.0, 2.0, 5.0}) {
-        if (m != 1 && !between) continue;
+      for (double m : steps) {
         const double v = m * std::pow(10.0, k);
         if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) ticks.push_back(v);
       }

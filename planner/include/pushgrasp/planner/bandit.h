@@ -49,7 +49,8 @@ enum class Policy {
               // to the argmax of a posterior draw, else to the argmax of fresh draws that differs from
               // it; stops when certified. Needs no pull per arm
   kNeighbourThompson,  // "neighbour_thompson": Thompson sampling on posteriors that borrow the evidence
-                       // of neighbouring arms (above); arms without coordinates: plain thompson
+                       // of neighbouring arms and twins (above), except that a fifth of the draws use the
+                       // arms' own posteriors; arms without coordinates: plain thompson
 };
 std::string_view ToString(Policy policy);
 std::optional<Policy> PolicyFromString(std::string_view name);
