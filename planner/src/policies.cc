@@ -181,7 +181,8 @@ std::vector<std::vector<Neighbour>> FindNeighbours(const Arms& arms, double twin
 // arm's posterior borrows their evidence (bandit.h), except in the draws of a keyed share
 // kOwnDrawShare of the pulls, which use the arms' own posteriors: borrowed evidence can make a good arm
 // among poor neighbours look poor for good, and these draws keep sampling it as plain Thompson would,
-// so the policy still finds the best arm in the end (a bench part never converged without them).
+// so the policy still finds the best arm in the end (without them, 6 of 20 seeds on the triangle at
+// 25 mm / 20° never reached a candidate within 0.02 of the best in 60,000 pulls).
 class Thompson : public Selector {
  public:
   Thompson(std::uint64_t seed, bool top_two, std::vector<std::vector<Neighbour>> neighbours, double neighbour_weight)
@@ -191,7 +192,7 @@ class Thompson : public Selector {
     constexpr std::uint64_t kStream = 0x5453;      // "TS": apart from the pose-error streams
     constexpr std::uint64_t kCoinStream = 0x5443;  // "TC"
     constexpr std::uint64_t kOwnStream = 0x544f;   // "TO"
-    constexpr double kOwnDrawShare = 0.2;  // benchmarked: 0.1 still left a bench part unsolved, 0.5 slows
+    constexpr double kOwnDrawShare = 0.2;  // benchmarked: at 0.1 that triangle still had a seed unsolved; 0.5 slows
     constexpr int kRedraws = 64;  // challenger draws before settling for the first draw's runner-up
     const int arms = s.size();
     std::vector<BetaPosterior> borrowed(arms), own(arms);

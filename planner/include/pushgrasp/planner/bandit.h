@@ -86,7 +86,8 @@ struct PlannerOptions {
   std::int64_t prune_interval = 1000;  // pruning: drop arms every this many pulls, >= 1
   double prune_fraction = 0.3;  // pruning: the fraction of survivors dropped, in (0, 1); at least one
   // neighbour_thompson: the most pulls' worth of evidence an arm borrows from its neighbours, finite,
-  // >= 0 (0: none, plain thompson). Benchmarked (bench/RESULTS.md): 200 beats 100 and 50.
+  // >= 0 (0: none, plain thompson). Benchmarked on the wide bench scenario (40 seeds, before the own
+  // draws): median samples needed 504 at 200, 1280 at 100, 1632 at 50.
   double neighbour_weight = 200;
   // neighbour_thompson: how much an arm near another's twin (the jaws swapped) counts as its neighbour,
   // in [0, 1] (0: twins are not neighbours; 1: as much as an arm at the twin's place).
