@@ -216,8 +216,9 @@ def main():
                  "`neighbour_weight` 200, the twin weight 1 and the own-draw share 0.2 were chosen on the two "
                  "bundled scenarios (with the triangle at 25 mm / 20° for the own-draw share).\n")
     lines.append("### Held-out parts\n")
-    lines.append(f"The same measure on parts that no setting was tuned on ({args.seeds} seeds, budget "
-                 f"{args.held_out_budget}; their true qualities stay in the build directory). Median samples "
+    lines.append(f"The same measure on other parts ({args.seeds} seeds, budget {args.held_out_budget}; their true "
+                 "qualities stay in the build directory). No setting was tuned on them, except that the triangle "
+                 "at 25 mm / 20° is where the own draws of neighbour_thompson proved necessary. Median samples "
                  "needed (quartiles); the last columns divide uniform's and pruning's medians by neighbour_thompson's.\n")
     lines.append("| scenario | candidates (in band) | " + " | ".join(HELD_OUT_POLICIES) + " | uniform / nt | pruning / nt |")
     lines.append("|---|---|" + "---|" * (len(HELD_OUT_POLICIES) + 2))
