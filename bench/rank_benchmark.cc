@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <numbers>
 #include <numeric>
 #include <random>
 #include <string>
@@ -169,10 +168,9 @@ int Main(int argc, char** argv) {
                 table.begin() + static_cast<std::ptrdiff_t>(k + 1) * columns);
     row_quality.push_back(quality[k]);
     ids.push_back(candidates[k].id);
-    Grasp grasp = candidates[k].ToGrasp();
+    const Grasp grasp = candidates[k].ToGrasp();
     coordinates.push_back(GraspCoordinates(scenario.part.centroid, grasp, scenario.uncertainty));
-    grasp.angle += std::numbers::pi;  // the twin, as SimulatorArms::TwinCoordinates
-    twins.push_back(GraspCoordinates(scenario.part.centroid, grasp, scenario.uncertainty));
+    twins.push_back(TwinGraspCoordinates(scenario.part.centroid, grasp, scenario.uncertainty));
   }
   table.swap(rows);
   quality.swap(row_quality);

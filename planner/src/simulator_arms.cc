@@ -42,9 +42,13 @@ std::vector<double> SimulatorArms::Coordinates(int arm) const {
 }
 
 std::vector<double> SimulatorArms::TwinCoordinates(int arm) const {
-  Grasp twin = impl_->grasps[arm];
+  return TwinGraspCoordinates(impl_->scene.part().centroid, impl_->grasps[arm], impl_->uncertainty);
+}
+
+std::vector<double> TwinGraspCoordinates(const Vec2& centroid, const Grasp& grasp, const Uncertainty& uncertainty) {
+  Grasp twin = grasp;
   twin.angle += std::numbers::pi;
-  return GraspCoordinates(impl_->scene.part().centroid, twin, impl_->uncertainty);
+  return GraspCoordinates(centroid, twin, uncertainty);
 }
 
 std::vector<double> GraspCoordinates(const Vec2& centroid, const Grasp& grasp, const Uncertainty& uncertainty) {

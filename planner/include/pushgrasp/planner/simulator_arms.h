@@ -38,5 +38,7 @@ class SimulatorArms : public Arms {
 // quality averages over those errors, so it changes little within about one std. A zero std counts as
 // 1e-9 (no sharing along that axis).
 std::vector<double> GraspCoordinates(const Vec2& centroid, const Grasp& grasp, const Uncertainty& uncertainty);
+// The GraspCoordinates of the grasp's twin (Arms::TwinCoordinates): the gripper turned by 180°.
+std::vector<double> TwinGraspCoordinates(const Vec2& centroid, const Grasp& grasp, const Uncertainty& uncertainty);
 
 }  // namespace pushgrasp
