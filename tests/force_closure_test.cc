@@ -1,10 +1,18 @@
-// Nguyen's force-closure test: flat parallel jaws exactly at g = μ·w, and jaw-corner contacts.
+// Force closure: the wrench-space test over all contacts against Nguyen's closed forms and an
+// independent support-function check; Ferrari–Canny ε against a hand-computed case; the friction a
+// contact set needs. Nguyen's tests: flat parallel jaws exactly at g = μ·w, and jaw-corner contacts.
 #include "pushgrasp/evaluator/force_closure.h"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "test_parts.h"
 
@@ -135,6 +143,195 @@ TEST(TwoContactForceClosure, ConeBoundaryAtTheFrictionAngle) {
           << "mu " << mu << " angle " << Deg(a);
     }
   }
+}
+
+
+// Contacts of a flat interval [a, b] at x on a jaw face with the given normal: its two end points.
+std::vector<Contact> Interval(int jaw, double x, double a, double b, const Vec2& normal) {
+  if (a == b) return {{jaw, Vec2(x, a), normal}};
+  return {{jaw, Vec2(x, a), normal}, {jaw, Vec2(x, b), normal}};
+}
+
+std::vector<Contact> Joined(std::vector<Contact> a, const std::vector<Contact>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::vector<Eigen::Vector3d> Wrenches(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
+                                      double length) {
+  std::vector<Eigen::Vector3d> w;
+  for (const Contact& c : contacts)
+    for (double side : {-1.0, 1.0}) {
+      const Vec2 f = c.normal + side * mu * Vec2(-c.normal.y(), c.normal.x());
+      w.emplace_back(f.x(), f.y(), Cross(c.point - reference, f) / length);
+    }
+  return w;
+}
+
+// Independent check of force closure through the dual cone: the edge wrenches positively span R³ iff
+// they have rank 3 and no direction u ≠ 0 has u·w ≤ 0 for all of them; such a u, if any, includes an
+// extreme ray of that cone, which lies on two of the planes u·w_i = 0: u = ±(w_i × w_j).
+bool DualConeClosure(const std::vector<Contact>& contacts, double mu) {
+  if (!(mu > 0)) return false;
+  const std::vector<Eigen::Vector3d> w = Wrenches(contacts, mu, contacts[0].point, 10);
+  Eigen::MatrixXd m(w.size(), 3);
+  for (std::size_t i = 0; i < w.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = w[i].transpose();
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+  lu.setThreshold(1e-9);
+  if (lu.rank() < 3) return false;
+  for (std::size_t i = 0; i < w.size(); ++i)
+    for (std::size_t j = i + 1; j < w.size(); ++j) {
+      const Eigen::Vector3d u = w[i].cross(w[j]);
+      if (u.norm() < 1e-12) continue;
+      for (double sign : {-1.0, 1.0})
+        if (std::all_of(w.begin(), w.end(), [&](const auto& p) { return sign * u.dot(p) <= 1e-9 * u.norm(); }))
+          return false;
+    }
+  return true;
+}
+
+// Not within 0.1% of the friction at which the verdict flips (where both checks are rounding-bound).
+bool ClearOfTheBoundary(const std::vector<Contact>& contacts, double mu) {
+  return DualConeClosure(contacts, mu * 0.999) == DualConeClosure(contacts, mu * 1.001);
+}
+
+// The smallest support of the wrench hull over many directions (Fibonacci sphere): an upper bound on ε
+// that converges to it.
+double MinSupport(const std::vector<Contact>& contacts, double mu, const Vec2& reference, double length) {
+  const std::vector<Eigen::Vector3d> w = Wrenches(contacts, mu, reference, length);
+  double lowest = std::numeric_limits<double>::infinity();
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - (2 * i + 1.0) / n, r = std::sqrt(1 - z * z), phi = i * 2.399963229728653;
+    const Eigen::Vector3d u(r * std::cos(phi), r * std::sin(phi), z);
+    double support = -std::numeric_limits<double>::infinity();
+    for (const auto& p : w) support = std::max(support, u.dot(p));
+    lowest = std::min(lowest, support);
+  }
+  return lowest;
+}
+
+TEST(ForceClosure, AgreesWithNguyenForFlatParallelJaws) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(-30, 30), len(0, 10), muu(0, 1.2), ww(5, 100);
+  int accepted = 0, rejected = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double a1 = pos(rng), b1 = a1 + len(rng) * (i % 3 == 0 ? 0 : 1);
+    const double a2 = pos(rng), b2 = a2 + len(rng) * (i % 5 == 0 ? 0 : 1);
+    const double w = ww(rng), mu = muu(rng);
+    const double g = std::max({0.0, a2 - b1, a1 - b2});
+    if (std::abs(g - mu * w) < 1e-6 * w) continue;
+    const bool nguyen = ParallelJawForceClosure(a1, b1, a2, b2, w, mu);
+    EXPECT_EQ(ForceClosure(Joined(Interval(1, 0, a1, b1, {1, 0}), Interval(2, w, a2, b2, {-1, 0})), mu), nguyen)
+        << "i " << i << " g " << g << " mu*w " << mu * w;
+    (nguyen ? accepted : rejected)++;
+  }
+  EXPECT_GT(accepted, 200);
+  EXPECT_GT(rejected, 200);
+}
+
+TEST(ForceClosure, AgreesWithTheTwoContactConeTestAtTiltedCorners) {
+  // A corner contact with a tilted normal against a flat interval: the cases of
+  // JawCornerUsesThePartsEdgeNormal, and random ones.
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> angle(-0.6, 0.6), pos(-8, 8), len(0, 6), muu(0.05, 1.0);
+  int agree = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec2 n1 = Direction(angle(rng));
+    const Vec2 p1(0, pos(rng));
+    const double a2 = pos(rng), b2 = a2 + len(rng), mu = muu(rng);
+    const ContactRegion r1{p1, p1, n1}, r2{Vec2(10, a2), Vec2(10, b2), Vec2(-1, 0)};
+    const std::vector<Contact> contacts = Joined({{1, p1, n1}}, Interval(2, 10, a2, b2, {-1, 0}));
+    if (!ClearOfTheBoundary(contacts, mu)) continue;
+    const bool expected = TwoContactForceClosure(r1, r2, mu);
+    EXPECT_EQ(ForceClosure(contacts, mu), expected) << "i " << i;
+    EXPECT_EQ(DualConeClosure(contacts, mu), expected) << "i " << i;
+    ++agree;
+  }
+  EXPECT_GT(agree, 1500);
+}
+
+TEST(ForceClosure, ThreeContactsCanCloseWhereNoPairDoes) {
+  // Jaw 1's face at x = 0 touches at y = 0; jaw 2 touches at (10, 3) with its face and at (10, -3)
+  // with its tip on a shoulder of the part whose edge normal is 30 degrees off the jaw's. With μ = 0.2
+  // (cone half-angle 11.3 degrees) no pair is in force closure (jaw 1 to either: 16.7 and 46.7 degrees
+  // off; the two on jaw 2 face 30 degrees apart along a segment at 90 degrees to them), but the three
+  // together are: the face contact's torque about jaw 1's contact balances the tip's.
+  const double mu = 0.2;
+  const Contact a{1, Vec2(0, 0), Vec2(1, 0)};
+  const Contact b{2, Vec2(10, 3), Vec2(-1, 0)};
+  const Contact c{2, Vec2(10, -3), Direction(Rad(210)), true};
+  auto region = [](const Contact& k) { return ContactRegion{k.point, k.point, k.normal}; };
+  EXPECT_FALSE(TwoContactForceClosure(region(a), region(b), mu));
+  EXPECT_FALSE(TwoContactForceClosure(region(a), region(c), mu));
+  EXPECT_FALSE(ForceClosure({a, b}, mu));
+  EXPECT_FALSE(ForceClosure({a, c}, mu));
+  EXPECT_FALSE(TwoContactForceClosure(region(b), region(c), mu));
+  EXPECT_FALSE(ForceClosure({b, c}, mu));
+  EXPECT_TRUE(ForceClosure({a, b, c}, mu));
+  EXPECT_TRUE(DualConeClosure({a, b, c}, mu));
+  // Random contact sets: the hull test agrees with the dual-cone check away from the boundary.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1, 1), muu(0.05, 0.8);
+  std::uniform_int_distribution<int> count(2, 5);
+  int closed = 0, open = 0;
+  for (int i = 0; i < 400; ++i) {
+    std::vector<Contact> contacts;
+    for (int k = count(rng); k > 0; --k) contacts.push_back({1, Vec2(5 * u(rng), 5 * u(rng)), Direction(3.2 * u(rng))});
+    const double mu_i = muu(rng);
+    if (!ClearOfTheBoundary(contacts, mu_i)) continue;
+    const bool expected = DualConeClosure(contacts, mu_i);
+    EXPECT_EQ(ForceClosure(contacts, mu_i), expected) << "i " << i;
+    (expected ? closed : open)++;
+  }
+  EXPECT_GT(closed, 20);
+  EXPECT_GT(open, 20);
+}
+
+TEST(ForceClosure, NeedsFrictionAndTwoContacts) {
+  const std::vector<Contact> pinch = Joined(Interval(1, 0, -5, 5, {1, 0}), Interval(2, 20, -5, 5, {-1, 0}));
+  EXPECT_TRUE(ForceClosure(pinch, 0.01));
+  EXPECT_FALSE(ForceClosure(pinch, 0));
+  EXPECT_FALSE(ForceClosure(pinch, -0.5));
+  EXPECT_FALSE(ForceClosure(Interval(1, 0, -5, 5, {1, 0}), 1.0));  // one jaw only
+  EXPECT_FALSE(ForceClosure({}, 1.0));
+}
+
+TEST(FerrariCannyEpsilon, AntipodalPointsByHand) {
+  // Points (-1, 0) and (1, 0) with opposite normals, reference at the origin, torque length 1: the four
+  // edge wrenches (1, ±μ, ∓μ) and (-1, ±μ, ±μ) form a tetrahedron whose faces all lie at μ/√(μ² + 2).
+  for (double mu : {0.1, 0.5, 1.0, 2.0}) {
+    const std::vector<Contact> c = {{1, Vec2(-1, 0), Vec2(1, 0)}, {2, Vec2(1, 0), Vec2(-1, 0)}};
+    EXPECT_NEAR(FerrariCannyEpsilon(c, mu, Vec2(0, 0), 1), mu / std::sqrt(mu * mu + 2), 1e-12) << mu;
+    const double e = FerrariCannyEpsilon(c, mu, Vec2(0, 0), 1);
+    EXPECT_LE(e, MinSupport(c, mu, Vec2(0, 0), 1)) << mu;  // the sampled minimum bounds ε from above
+    EXPECT_NEAR(e, MinSupport(c, mu, Vec2(0, 0), 1), 0.01) << mu;
+  }
+}
+
+TEST(FerrariCannyEpsilon, ScaleInvariantAndZeroWithoutClosure) {
+  const std::vector<Contact> mm = Joined(Interval(1, -30, -10, 12, {1, 0}), Interval(2, 30, -4, 20, {-1, 0}));
+  std::vector<Contact> m = mm;
+  for (Contact& c : m) c.point /= 1000;
+  const double e_mm = FerrariCannyEpsilon(mm, 0.4, Vec2(1, 2), 25);
+  EXPECT_GT(e_mm, 0.01);
+  EXPECT_NEAR(FerrariCannyEpsilon(m, 0.4, Vec2(0.001, 0.002), 0.025), e_mm, 1e-12);
+  EXPECT_NEAR(e_mm, MinSupport(mm, 0.4, Vec2(1, 2), 25), 0.02 * e_mm);
+  // Jaw 2's interval far off jaw 1's: g = 40 > μ·w = 24.
+  const std::vector<Contact> apart = Joined(Interval(1, -30, -10, 0, {1, 0}), Interval(2, 30, 40, 50, {-1, 0}));
+  EXPECT_EQ(FerrariCannyEpsilon(apart, 0.4, Vec2(0, 0), 25), 0);
+  EXPECT_EQ(FerrariCannyEpsilon(mm, 0, Vec2(0, 0), 25), 0);
+}
+
+TEST(FrictionNeeded, IsGapOverSeparationForParallelJaws) {
+  // Nguyen: force closure iff g < μ·w, so the friction needed is g / w.
+  for (double g : {0.0, 3.0, 12.5, 40.0}) {
+    const double w = 50;
+    const std::vector<Contact> c = Joined(Interval(1, 0, -10, 0, {1, 0}), Interval(2, w, g, g + 5, {-1, 0}));
+    EXPECT_NEAR(FrictionNeeded(c), g / w, 1e-8) << g;
+  }
+  // All normals pointing one way: no friction suffices.
+  EXPECT_EQ(FrictionNeeded(Interval(1, 0, -5, 5, {1, 0})), std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

@@ -1,11 +1,136 @@
-// Nguyen's force-closure test for two frictional contacts.
+// Force closure in the planar wrench space, its Ferrari–Canny quality, and Nguyen's two-contact tests.
 #include "pushgrasp/evaluator/force_closure.h"
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace pushgrasp {
+namespace {
+
+using Wrench = Eigen::Vector3d;  // (fx, fy, τ / torque_length)
+
+// Contacts with one normal on one line (an edge flush on a jaw face) add nothing between their two
+// extreme points, since the wrenches are affine along the line: keep the extremes only, so that the
+// hull below stays small.
+std::vector<Contact> Extremes(const std::vector<Contact>& contacts, double tolerance) {
+  struct Line { Contact lo, hi; };
+  std::vector<Line> lines;
+  for (const Contact& c : contacts) {
+    const Vec2 t(-c.normal.y(), c.normal.x());
+    auto same = [&](const Line& l) {
+      return (l.lo.normal - c.normal).norm() <= 1e-9 && std::abs(c.normal.dot(l.lo.point - c.point)) <= tolerance;
+    };
+    auto line = std::find_if(lines.begin(), lines.end(), same);
+    if (line == lines.end()) {
+      lines.push_back({c, c});
+      continue;
+    }
+    if (t.dot(c.point) < t.dot(line->lo.point)) line->lo = c;
+    if (t.dot(c.point) > t.dot(line->hi.point)) line->hi = c;
+  }
+  std::vector<Contact> out;
+  for (const Line& l : lines) {
+    out.push_back(l.lo);
+    if ((l.hi.point - l.lo.point).norm() > tolerance) out.push_back(l.hi);
+  }
+  return out;
+}
+
+std::vector<Wrench> EdgeWrenches(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
+                                 double torque_length) {
+  std::vector<Wrench> w;
+  for (const Contact& c : contacts) {
+    const Vec2 t(-c.normal.y(), c.normal.x());
+    const Vec2 r = c.point - reference;
+    for (const double side : {-1.0, 1.0}) {
+      const Vec2 f = c.normal + side * mu * t;
+      w.emplace_back(f.x(), f.y(), Cross(r, f) / torque_length);
+    }
+  }
+  return w;
+}
+
+// Distance from the origin to the boundary of the points' convex hull, 0 unless the origin is strictly
+// inside. Every supporting plane through three of the points is a facet's plane; the hull has few
+// points (two per contact), so the cubic enumeration is cheap and has no degenerate cases to handle.
+double OriginDepth(const std::vector<Wrench>& w) {
+  double scale = 0;
+  for (const Wrench& p : w) scale = std::max(scale, p.norm());
+  if (!(scale > 0)) return 0;
+  const double side_tolerance = 1e-12 * scale;
+  double depth = std::numeric_limits<double>::infinity();
+  bool facet = false;
+  const std::size_t n = w.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        Wrench normal = (w[j] - w[i]).cross(w[k] - w[i]);
+        const double length = normal.norm();
+        if (!(length > 1e-12 * scale * scale)) continue;  // collinear
+        normal /= length;
+        const double offset = normal.dot(w[i]);
+        bool below = true, above = true;
+        for (const Wrench& p : w) {
+          const double s = normal.dot(p) - offset;
+          below = below && s <= side_tolerance;
+          above = above && s >= -side_tolerance;
+        }
+        // A supporting plane with the hull on one side; its outward normal points away from the hull.
+        if (below) depth = std::min(depth, offset), facet = true;
+        if (above) depth = std::min(depth, -offset), facet = true;
+      }
+  return facet ? std::max(0.0, depth) : 0.0;
+}
+
+// ε with the contacts' own centre and spread as reference and torque length: well conditioned, and
+// force closure does not depend on either.
+double SelfScaledDepth(const std::vector<Contact>& contacts, double mu) {
+  Vec2 center(0, 0);
+  for (const Contact& c : contacts) center += c.point;
+  center /= static_cast<double>(contacts.size());
+  double spread = 0;
+  for (const Contact& c : contacts) spread = std::max(spread, (c.point - center).norm());
+  if (!(spread > 0)) spread = 1;
+  return OriginDepth(EdgeWrenches(Extremes(contacts, 1e-9 * spread), mu, center, spread));
+}
+
+// Depths below this (unitless, of a hull whose points have norm ~1) are the boundary: not strictly inside.
+constexpr double kStrictDepth = 1e-10;
+
+}  // namespace
+
+bool ForceClosure(const std::vector<Contact>& contacts, double mu) {
+  if (!(mu > 0) || contacts.size() < 2) return false;
+  return SelfScaledDepth(contacts, mu) > kStrictDepth;
+}
+
+double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
+                           double torque_length) {
+  if (!ForceClosure(contacts, mu)) return 0;
+  double spread = 0;
+  for (const Contact& c : contacts) spread = std::max(spread, (c.point - reference).norm());
+  return OriginDepth(EdgeWrenches(Extremes(contacts, 1e-9 * std::max(spread, torque_length)), mu, reference,
+                                  torque_length));
+}
+
+double FrictionNeeded(const std::vector<Contact>& contacts) {
+  // Force closure is monotone in μ (a wider cone's edges span the narrower one's), so bisect.
+  double hi = 1;
+  while (!ForceClosure(contacts, hi)) {
+    hi *= 2;
+    if (hi > 1e12) return std::numeric_limits<double>::infinity();
+  }
+  double lo = 0;
+  while (hi - lo > 1e-9 * hi && hi > 1e-12) {
+    const double mid = 0.5 * (lo + hi);
+    (ForceClosure(contacts, mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
 
 bool ParallelJawForceClosure(double a1, double b1, double a2, double b2, double w, double mu) {
   const double gap = std::max({0.0, a2 - b1, a1 - b2});

@@ -1,4 +1,6 @@
-// Nguyen's two-contact force-closure test for a parallel-jaw grasp.
+// Force closure of the final contacts: the planar wrench-space test over any number of contacts, the
+// Ferrari–Canny quality ε, the friction a contact set needs, and Nguyen's two-contact tests (the
+// special case, kept because their closed forms are what the theory tests check against).
 #pragma once
 
 #include <vector>
@@ -6,6 +8,29 @@
 #include "pushgrasp/evaluator/geometry.h"
 
 namespace pushgrasp {
+
+// One point contact between a jaw and the part.
+struct Contact {
+  int jaw = 1;         // 1 pushes, 2 closes
+  Vec2 point{0, 0};    // gripper frame
+  Vec2 normal{1, 0};   // unit, from the jaw into the part
+  bool tip = false;    // on a jaw's tip (its rounded end), not its flat face
+};
+
+// Force closure: the origin lies strictly inside the convex hull of the contacts' friction-cone edge
+// wrenches (fx, fy, τ), i.e. the contact forces can resist every planar wrench. False for μ <= 0 or
+// fewer than two contacts. Independent of the reference point and the torque scale.
+bool ForceClosure(const std::vector<Contact>& contacts, double mu);
+
+// Ferrari–Canny ε (L1 version): the radius of the largest origin-centred ball inside the convex hull
+// of the cone-edge wrenches, each edge with unit normal force (f = n ± μ·t), torque about `reference`
+// divided by `torque_length` so that ε is unitless. 0 when the contacts are not in force closure.
+double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
+                           double torque_length);
+
+// The smallest μ at which the contacts are in force closure (relative accuracy 1e-9); +infinity if no
+// friction coefficient would do (e.g. all normals on one side).
+double FrictionNeeded(const std::vector<Contact>& contacts);
 
 // One contact between a jaw and the part: a point, or a segment where an edge lies flush on the jaw.
 struct ContactRegion {
@@ -18,8 +43,7 @@ struct ContactRegion {
 bool ParallelJawForceClosure(double a1, double b1, double a2, double b2, double w, double mu);
 
 // General two-contact test: some point of `c1` and some point of `c2` are joined by a segment that
-// lies strictly inside both friction cones (half-angle atan μ). Used when a jaw's corner touches the
-// part, where the contact normal is the part's edge normal.
+// lies strictly inside both friction cones (half-angle atan μ).
 bool TwoContactForceClosure(const ContactRegion& c1, const ContactRegion& c2, double mu);
 
 }  // namespace pushgrasp

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pushgrasp/evaluator/force_closure.h"
 #include "pushgrasp/evaluator/outcome.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
@@ -39,12 +40,6 @@ struct PhaseRecord {
   Pose2 part_pose;   // at the end of the phase, in the gripper frame
   double jaw1_x = 0, jaw2_x = 0;  // jaw faces' x in the gripper frame
   int steps = 0;                  // simulation steps taken by the end of the phase
-};
-
-struct Contact {
-  int jaw = 1;          // 1 pushes, 2 closes
-  Vec2 point{0, 0};     // gripper frame
-  Vec2 normal{1, 0};    // unit, from the jaw into the part
 };
 
 struct SimulationResult {
