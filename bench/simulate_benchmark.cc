@@ -1,10 +1,13 @@
-// Time of one push-grasp of the bundled default scenario, at both accuracies.
+// Time of one push-grasp of the bundled default scenario, at both accuracies; and how scene set-up and
+// one push-grasp scale with the part's vertex count.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "pushgrasp/apps/config.h"
+#include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/simulator.h"
 
 namespace {
@@ -49,6 +52,53 @@ void BM_PushGraspSampledReference(benchmark::State& state) { RunPushGrasps(state
 BENCHMARK(BM_PushGraspNominal)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PushGraspSampled)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PushGraspSampledReference)->Unit(benchmark::kMicrosecond);
+
+// A gear-like outline of n vertices about the origin, 60 across: radius 30·(1 + 0.15·cos(t·φ)) with
+// t = n/8 waves (a square at n = 4, a finely sampled wavy profile with reflex vertices from n = 16).
+Polygon WavyOutline(int n) {
+  const int waves = n / 8;
+  Polygon outline;
+  for (int i = 0; i < n; ++i) {
+    const double phi = 2 * 3.141592653589793 * i / n + 0.25 * 3.141592653589793;
+    outline.emplace_back(Direction(phi) * 30 * (1 + 0.15 * std::cos(waves * phi)));
+  }
+  return outline;
+}
+
+// Part validation, convex decomposition, Scene and Simulator: what one evaluation pays once.
+void BM_SceneSetup(benchmark::State& state) {
+  const Polygon outline = WavyOutline(static_cast<int>(state.range(0)));
+  const Gripper gripper = DefaultScenario().gripper;
+  size_t pieces = 0;
+  for (auto _ : state) {
+    const Scene scene(MakePart("wavy", outline), gripper, DefaultScenario().simulation);
+    Simulator simulator(scene);
+    pieces = scene.part().pieces.size();
+    benchmark::DoNotOptimize(simulator);
+  }
+  state.counters["pieces"] = static_cast<double>(pieces);
+}
+
+// One push-grasp through the centroid across the closing axis at angle 0, under the default
+// scenario's uncertainty.
+void BM_PushGraspVertices(benchmark::State& state) {
+  const Scenario& sc = DefaultScenario();
+  const Scene scene(MakePart("wavy", WavyOutline(static_cast<int>(state.range(0)))), sc.gripper, sc.simulation);
+  Simulator simulator(scene);
+  const Grasp grasp{scene.part().centroid, 0, std::min(sc.gripper.max_opening, Width(scene.part().hull, Vec2(1, 0)) + 20)};
+  const std::vector<PoseError> errors = Errors(sc.uncertainty, 1000);
+  size_t i = 0, successes = 0;
+  for (auto _ : state) {
+    const Outcome o = simulator.Run(grasp, errors[i++ % errors.size()]);
+    successes += o == Outcome::kForceClosure;
+    benchmark::DoNotOptimize(o);
+  }
+  state.counters["success_rate"] = static_cast<double>(successes) / static_cast<double>(i);
+  state.counters["pieces"] = static_cast<double>(scene.part().pieces.size());
+}
+
+BENCHMARK(BM_SceneSetup)->Arg(4)->Arg(14)->Arg(40)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PushGraspVertices)->Arg(4)->Arg(14)->Arg(40)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
