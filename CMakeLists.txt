@@ -38,6 +38,7 @@ add_subdirectory(evaluator)
 add_subdirectory(candidates)
 add_subdirectory(planner)
 add_subdirectory(drawing)
+add_subdirectory(io)
 add_subdirectory(apps)
 
 if(PUSHGRASP_BUILD_TESTS)

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,13 @@ struct ScenarioArgs {
   std::string config;
   std::vector<std::string> sets;
 
-  Scenario Load() const { return LoadScenario(config, sets); }
+  // Loads the scenario and prints its notes and warnings on stderr (once, from the root process).
+  Scenario Load() const {
+    Scenario scenario = LoadScenario(config, sets);
+    if (processes::IsRoot())
+      for (const std::string& note : scenario.notes) std::cerr << "pushgrasp: " << note << "\n";
+    return scenario;
+  }
 };
 
 inline void AddScenarioArgs(CLI::App* command, ScenarioArgs* args) {
@@ -60,5 +67,6 @@ void AddRankCommand(CLI::App& app, Action* action);
 void AddPlanCommand(CLI::App& app, Action* action);
 void AddRenderCommand(CLI::App& app, Action* action);
 void AddPlotConvergenceCommand(CLI::App& app, Action* action);
+void AddPartCommand(CLI::App& app, Action* action);
 
 }  // namespace pushgrasp

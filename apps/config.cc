@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/io/part_file.h"
 
 namespace pushgrasp {
 namespace {
@@ -28,8 +29,10 @@ using Keys = std::vector<std::string>;
 // The known keys of each section: unknown keys are errors with a suggestion of the nearest.
 const Keys kTopKeys = {"units",      "part",       "gripper",    "grasp",   "uncertainty", "evaluation",
                        "simulation", "candidates", "planner",    "refine",  "plan"};
-const Keys kPartKeys = {"name", "vertices", "file"};
-const Keys kPartFileKeys = {"name", "vertices"};
+const Keys kPartKeys = {"name", "vertices", "holes", "file", "layer", "element_id", "chord_tolerance", "file_units"};
+const Keys kPartFileKeys = {"name", "vertices", "holes"};
+// Only with a DXF or SVG part.file.
+const Keys kCadKeys = {"layer", "element_id", "chord_tolerance", "file_units"};
 const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction"};
 const Keys kGraspKeys = {"center", "angle_deg", "opening"};
 const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std"};
@@ -280,25 +283,68 @@ YAML::Node ParseFile(const std::string& path, const std::string& missing) {
   }
 }
 
-// The polygon under `vertices` (a list of [x, y] pairs), validated by MakePart.
-Part ReadPart(const Source& source, const Entry& vertices, const std::string& name) {
-  if (!vertices.value.IsSequence())
-    source.Fail(vertices, "must be a list of [x, y] pairs, got " + Describe(vertices.value));
-  Polygon outline;
-  for (std::size_t i = 0; i < vertices.value.size(); ++i) {
-    const YAML::Node vertex = vertices.value[i];
-    outline.push_back(
-        ReadPoint(source, vertex, vertex, vertices.dotted + "[" + std::to_string(i) + "]"));
+// A list of [x, y] pairs; a last vertex repeating the first is dropped with a note.
+Polygon ReadVertices(const Source& source, const YAML::Node& where, const YAML::Node& value,
+                     const std::string& dotted, std::vector<std::string>* notes) {
+  if (!value.IsSequence()) source.Fail(where, dotted, "must be a list of [x, y] pairs, got " + Describe(value));
+  Polygon polygon;
+  for (std::size_t i = 0; i < value.size(); ++i)
+    polygon.push_back(ReadPoint(source, value[i], value[i], dotted + "[" + std::to_string(i) + "]"));
+  if (DropRepeatedClosingVertex(&polygon))
+    notes->push_back("note: " + source.Where(where, dotted) + ": " + dotted +
+                     ": the last vertex repeats the first; dropped it");
+  return polygon;
+}
+
+// The polygon under `vertices` and the optional `holes` (a list of such lists), validated by MakePart.
+Part ReadPart(const Source& source, const Entry& vertices, const Entry& holes, const std::string& name,
+              std::vector<std::string>* notes) {
+  Polygon outline = ReadVertices(source, vertices.key, vertices.value, vertices.dotted, notes);
+  std::vector<Polygon> hole_polygons;
+  if (holes.present()) {
+    if (!holes.value.IsSequence()) source.Fail(holes, "must be a list of vertex lists, got " + Describe(holes.value));
+    for (std::size_t h = 0; h < holes.value.size(); ++h)
+      hole_polygons.push_back(ReadVertices(source, holes.value[h], holes.value[h],
+                                           holes.dotted + "[" + std::to_string(h) + "]", notes));
   }
   try {
-    return MakePart(name, std::move(outline));
+    return MakePart(name, std::move(outline), std::move(hole_polygons));
   } catch (const InputError& e) {
-    source.Fail(vertices, e.what());  // MakePart knows nothing of files: add where and which key
+    // MakePart knows nothing of files: add where and which key.
+    const std::string what = e.what();
+    if (holes.present() && what.rfind("hole ", 0) == 0) source.Fail(holes, what);
+    source.Fail(vertices, what);
   }
 }
 
-// part: {name, vertices} inline, or {file} naming a part file (relative to the scenario file).
-Part ReadPartSection(const Source& source, const YAML::Node& root) {
+// A DXF or SVG part.file: its loops in the scenario's unit, the first the outline.
+Part ReadCadPart(const Source& source, const Entry& section, const Entry& file, const std::string& path,
+                 const std::string& name, const std::string& units, std::vector<std::string>* notes) {
+  const auto get = [&](const char* key) { return Get(section.value, "part", key); };
+  PartFileOptions options;
+  if (const Entry layer = get("layer"); layer.present()) options.layer = ReadString(source, layer);
+  if (const Entry id = get("element_id"); id.present()) options.element_id = ReadString(source, id);
+  ReadNumber(source, get("chord_tolerance"), Bound::kNonNegative, &options.chord_tolerance);
+  if (const Entry file_units = get("file_units"); file_units.present()) {
+    options.file_units = ReadString(source, file_units);
+    if (const std::string error = options.Validate(); !error.empty()) source.Fail(file_units, error.substr(error.find(' ') + 1));
+  }
+  const std::string at = source.Where(file.key, file.dotted) + ": part.file: ";
+  try {
+    PartFile read = ReadPartFile(path, options, units);
+    for (const std::string& note : read.notes) notes->push_back("note: " + path + ": " + note);
+    std::vector<Polygon> holes(read.loops.begin() + 1, read.loops.end());
+    return MakePart(name, std::move(read.loops.front()), std::move(holes));
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    throw InputError(at + (what.rfind(path, 0) == 0 ? what : path + ": " + what));
+  }
+}
+
+// part: {name, vertices, holes} inline, or {file} naming a part file (relative to the scenario file):
+// YAML, or DXF or SVG with the CAD keys.
+Part ReadPartSection(const Source& source, const YAML::Node& root, const std::string& units,
+                     std::vector<std::string>* notes) {
   const Entry section = Get(root, "", "part");
   if (!section.present())
     throw InputError(source.Where(root, "part") + ": part: missing; give part.vertices or part.file");
@@ -309,12 +355,23 @@ Part ReadPartSection(const Source& source, const YAML::Node& root) {
   if (vertices.present() == file.present())
     source.Fail(section, vertices.present() ? "give either vertices or file, not both"
                                             : "needs vertices (a list of [x, y] pairs) or file");
+  const Entry holes = Get(section.value, "part", "holes");
+  if (holes.present() && !vertices.present()) source.Fail(holes, "goes with part.vertices; a part file gives its own holes");
+  const bool cad = file.present() && IsCadFile(file.value.IsScalar() ? file.value.Scalar() : "");
+  for (const std::string& key : kCadKeys) {
+    const Entry entry = Get(section.value, "part", key);
+    if (entry.present() && !cad) source.Fail(entry, "goes with a DXF or SVG part.file only");
+  }
   if (vertices.present())
-    return ReadPart(source, vertices, name.present() ? ReadString(source, name) : "part");
+    return ReadPart(source, vertices, holes, name.present() ? ReadString(source, name) : "part", notes);
 
   const std::string relative = ReadString(source, file);
   const std::filesystem::path base = std::filesystem::path(source.file()).parent_path();
   const std::string path = (base / relative).lexically_normal().string();
+  if (cad)
+    return ReadCadPart(source, section, file, path,
+                       name.present() ? ReadString(source, name) : std::filesystem::path(path).stem().string(), units,
+                       notes);
   const YAML::Node part_root = ParseFile(
       path, source.Where(file.key, file.dotted) + ": part.file: cannot open file '" + path + "'");
   const Source part_source(path);
@@ -327,7 +384,7 @@ Part ReadPartSection(const Source& source, const YAML::Node& root) {
   const std::string part_name_text = name.present()        ? ReadString(source, name)
                                      : part_name.present() ? ReadString(part_source, part_name)
                                                            : std::filesystem::path(path).stem().string();
-  return ReadPart(part_source, part_vertices, part_name_text);
+  return ReadPart(part_source, part_vertices, Get(part_root, "", "holes"), part_name_text, notes);
 }
 
 SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
@@ -480,6 +537,44 @@ PlanOptions ReadPlan(const Source& source, const YAML::Node& root) {
   return options;
 }
 
+// The nearest usual unit mix-up to a part `factor` times too small (or, below 1, too large).
+std::string LikelyMixUp(double factor) {
+  const std::pair<double, const char*> mixups[] = {{10, "cm"}, {25.4, "in"}, {1000, "m"}};
+  const double f = factor >= 1 ? factor : 1 / factor;
+  const auto* best = &mixups[0];
+  for (const auto& m : mixups)
+    if (std::abs(std::log(f / m.first)) < std::abs(std::log(f / best->first))) best = &m;
+  std::ostringstream text;
+  text << "about " << f << " times too " << (factor >= 1 ? "small" : "large") << ": a part drawn in "
+       << (factor >= 1 ? best->second : "mm") << " read as " << (factor >= 1 ? "mm" : best->second)
+       << "? (check units, part.file_units, or the CAD file's unit)";
+  return text.str();
+}
+
+// Warnings, not errors: a part implausibly small or large for the gripper, in the stated unit.
+void CheckUnitSanity(const Scenario& scenario, std::vector<std::string>* notes) {
+  const Part& part = scenario.part;
+  const Gripper& g = scenario.gripper;
+  std::ostringstream text;
+  if (part.diameter < g.max_opening / 100) {
+    text << "warning: the part is " << part.diameter << " " << scenario.units << " across, tiny against gripper.max_opening "
+         << g.max_opening << " " << scenario.units << ", " << LikelyMixUp(g.max_opening / 2 / part.diameter);
+    notes->push_back(text.str());
+    return;
+  }
+  double narrowest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0, n = part.hull.size(); i < n; ++i) {
+    const Vec2 edge = part.hull[(i + 1) % n] - part.hull[i];
+    narrowest = std::min(narrowest, Width(part.hull, Vec2(-edge.y(), edge.x()).normalized()));
+  }
+  if (narrowest > g.max_opening) {
+    text << "warning: the part is wider than gripper.max_opening (" << g.max_opening << " " << scenario.units
+         << ") in every direction (narrowest " << narrowest << "): no grasp can close on it; "
+         << LikelyMixUp(g.max_opening / 2 / part.diameter);
+    notes->push_back(text.str());
+  }
+}
+
 // Applies one "dotted.key=value" override to the tree, checking the key against the known keys.
 void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
   const std::size_t equals = text.find('=');
@@ -522,6 +617,7 @@ void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
     if (section == "part" && field == "vertices") map.remove(std::string("file"));
     if (section == "part" && field == "file") {
       map.remove(std::string("vertices"));
+      map.remove(std::string("holes"));
       map.remove(std::string("name"));
     }
   }
@@ -552,7 +648,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       source.Fail(units, "must be mm or m, got " + Describe(units.value));
   }
 
-  scenario.part = ReadPartSection(source, root);
+  scenario.part = ReadPartSection(source, root, scenario.units, &scenario.notes);
 
   const Entry gripper = section("gripper");
   Gripper& g = scenario.gripper;
@@ -560,6 +656,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ReadNumber(source, get(gripper, "jaw_thickness"), Bound::kPositive, &g.jaw_thickness);
   ReadNumber(source, get(gripper, "max_opening"), Bound::kPositive, &g.max_opening);
   ReadNumber(source, get(gripper, "friction"), Bound::kNonNegative, &g.friction);
+
+  CheckUnitSanity(scenario, &scenario.notes);
 
   const Entry grasp = section("grasp");
   if (!grasp.present())

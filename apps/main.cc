@@ -38,6 +38,7 @@ int RunCommandLine(int argc, char** argv) {
   AddPlanCommand(app, &action);
   AddRenderCommand(app, &action);
   AddPlotConvergenceCommand(app, &action);
+  AddPartCommand(app, &action);
 
   try {
     app.parse(argc, argv);

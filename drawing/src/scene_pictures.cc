@@ -478,4 +478,47 @@ PictureLayout WriteGraspMap(const GraspMap& map, const std::string& path) {
   return figure.layout;
 }
 
+void WritePartPicture(const Part& part, const std::string& units, const std::string& title,
+                      const std::string& subtitle, const std::string& path) {
+  const ImageFormat format = RequireImageFormat("part picture", path);
+  constexpr double kLeft = 90, kTop = 78, kBottomSpace = 60, kRightSpace = 40, kMaxW = 560, kMaxH = 500;
+  Vec2 lo = part.outline[0], hi = part.outline[0];
+  for (const Vec2& v : part.outline) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec2 margin = Vec2::Constant(0.05 * part.diameter);
+  lo -= margin, hi += margin;
+  const double scale = std::min(kMaxW / (hi.x() - lo.x()), kMaxH / (hi.y() - lo.y()));
+  const double w = (hi.x() - lo.x()) * scale, h = (hi.y() - lo.y()) * scale;
+  const double width = std::max(kMinPageWidth, kLeft + w + kRightSpace), height = kTop + h + kBottomSpace;
+  const Scale x{lo.x(), hi.x(), kLeft, kLeft + w}, y{lo.y(), hi.y(), kTop + h, kTop};
+  const PanelView view{x(0), y(0), scale};
+  WritePage(path, format, width, height, [&](cairo_t* cr) {
+    PageHeader(cr, width, title, subtitle);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);  // the holes cut out of the outline
+    FillPolygon(cr, view, part.outline);
+    for (const Polygon& hole : part.holes) FillPolygon(cr, view, hole);
+    SetColour(cr, kPartColour, 0.35);
+    cairo_fill_preserve(cr);
+    SetColour(cr, kPartEdge);
+    cairo_set_line_width(cr, 1.2);
+    cairo_stroke(cr);
+    const auto dots = [&](const Polygon& polygon) {
+      for (const Vec2& v : polygon) {
+        const Vec2 p = view.ToPage(v);
+        cairo_arc(cr, p.x(), p.y(), 1.6, 0, 2 * kPi);
+        cairo_fill(cr);
+      }
+    };
+    dots(part.outline);
+    for (const Polygon& hole : part.holes) dots(hole);
+    const Vec2 c = view.ToPage(part.centroid);  // a cross at the centroid
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.5);
+    Line(cr, c.x() - 6, c.y(), c.x() + 6, c.y());
+    Line(cr, c.x(), c.y() - 6, c.x(), c.y() + 6);
+    Text(cr, "+ centroid; dots: the vertices", x.page_lo, height - 12, 10.5);
+    const std::string u = " [" + units + "]";
+    Axes(cr, x, y, Ticks(x.lo, x.hi, 6), Ticks(y.lo, y.hi, 6), "x in the part frame" + u, "y in the part frame" + u);
+  });
+}
+
 }  // namespace pushgrasp

@@ -55,6 +55,28 @@ double MeanRadius(const Polygon& polygon, const Vec2& center) {
   return integral / SignedArea(polygon);
 }
 
+double AreaWithHoles(const Polygon& outline, const std::vector<Polygon>& holes) {
+  double area = SignedArea(outline);
+  for (const Polygon& hole : holes) area -= SignedArea(hole);
+  return area;
+}
+
+Vec2 CentroidWithHoles(const Polygon& outline, const std::vector<Polygon>& holes) {
+  if (holes.empty()) return Centroid(outline);
+  // The area-weighted centroids: the holes' are subtracted.
+  Vec2 moment = SignedArea(outline) * Centroid(outline);
+  for (const Polygon& hole : holes) moment -= SignedArea(hole) * Centroid(hole);
+  return moment / AreaWithHoles(outline, holes);
+}
+
+double MeanRadiusWithHoles(const Polygon& outline, const std::vector<Polygon>& holes, const Vec2& center) {
+  if (holes.empty()) return MeanRadius(outline, center);
+  // ∫|r − c| dA of each polygon is its mean radius times its area; the holes' are subtracted.
+  double integral = MeanRadius(outline, center) * SignedArea(outline);
+  for (const Polygon& hole : holes) integral -= MeanRadius(hole, center) * SignedArea(hole);
+  return integral / AreaWithHoles(outline, holes);
+}
+
 Polygon ConvexHull(const Polygon& points) {
   Polygon p = points;
   std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {

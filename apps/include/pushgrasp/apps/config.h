@@ -35,6 +35,7 @@ struct Scenario {
   PlannerOptions planner;        // optional `planner:` section (pushgrasp rank, plan)
   RefineOptions refine;          // optional `refine:` section (pushgrasp plan)
   PlanOptions plan;              // optional `plan:` section; its rank and refine fields are unset here
+  std::vector<std::string> notes;  // "note: ..." and "warning: ..." lines for stderr (not errors)
 };
 
 // Loads `path`, applies `overrides` ("dotted.key=value", in order, each validated exactly like the

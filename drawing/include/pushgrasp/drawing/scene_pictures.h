@@ -79,4 +79,9 @@ struct GraspMap {
 // on top, the best drawn last, thicker and outlined. Layout: one panel, in the part frame.
 PictureLayout WriteGraspMap(const GraspMap& map, const std::string& path);
 
+// The part alone in its own frame (what `pushgrasp part` read): the outline filled with its holes cut
+// out, every vertex dotted so that the flattening of curves shows, the centroid marked, axes in `units`.
+void WritePartPicture(const Part& part, const std::string& units, const std::string& title,
+                      const std::string& subtitle, const std::string& path);
+
 }  // namespace pushgrasp

@@ -25,6 +25,11 @@ double SignedArea(const Polygon& polygon);
 Vec2 Centroid(const Polygon& polygon);
 // (1/A)∫|r − c| dA over the polygon: the mean distance of its area from `center` (exact, closed form).
 double MeanRadius(const Polygon& polygon, const Vec2& center);
+// The same three for a region: `outline` minus `holes` (simple polygons inside it, disjoint), every
+// polygon counter-clockwise. Without holes they equal SignedArea, Centroid and MeanRadius exactly.
+double AreaWithHoles(const Polygon& outline, const std::vector<Polygon>& holes);
+Vec2 CentroidWithHoles(const Polygon& outline, const std::vector<Polygon>& holes);
+double MeanRadiusWithHoles(const Polygon& outline, const std::vector<Polygon>& holes, const Vec2& center);
 // Convex hull, counter-clockwise, without collinear points.
 Polygon ConvexHull(const Polygon& points);
 bool IsConvex(const Polygon& polygon);  // counter-clockwise, no reflex vertex

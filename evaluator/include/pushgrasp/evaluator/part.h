@@ -11,17 +11,23 @@ namespace pushgrasp {
 struct Part {
   std::string name;
   Polygon outline;              // counter-clockwise, in the part frame (the user's coordinates)
+  std::vector<Polygon> holes;   // inside the outline, each counter-clockwise; only mass properties see them
   Polygon hull;                 // convex hull of the outline, counter-clockwise
   std::vector<Polygon> pieces;  // convex decomposition of the outline, each ≤ 8 vertices
-  Vec2 centroid{0, 0};          // area centroid: the reference point for rotations
-  double area = 0;
-  double mean_radius = 0;  // ρ̄ = (1/A)∫|r − c| dA, sets the limit surface
+  Vec2 centroid{0, 0};          // area centroid (holes subtracted): the reference point for rotations
+  double area = 0;              // of the outline minus the holes
+  double mean_radius = 0;  // ρ̄ = (1/A)∫|r − c| dA over the outline minus the holes, sets the limit surface
   double diameter = 0;     // largest vertex-to-vertex distance
 };
 
-// Validates the outline and builds the part. Clockwise outlines are reversed. Throws InputError for
-// fewer than 3 vertices, non-finite numbers, repeated vertices, zero area or self-intersection (naming
-// the two edges by their vertex indices in the order given).
-Part MakePart(std::string name, Polygon outline);
+// Validates the outline and the holes and builds the part. Clockwise polygons are reversed. Throws
+// InputError for fewer than 3 vertices, non-finite numbers, repeated vertices, zero area or
+// self-intersection (naming the two edges by their vertex indices in the order given); for holes the
+// message starts with "hole N: ", and a hole must lie strictly inside the outline and apart from the
+// other holes. The jaws touch the outline only: hull and pieces are the outline's.
+Part MakePart(std::string name, Polygon outline, std::vector<Polygon> holes = {});
+
+// CAD exports often repeat the first vertex at the end: drops it and returns true if so.
+bool DropRepeatedClosingVertex(Polygon* polygon);
 
 }  // namespace pushgrasp

@@ -1,0 +1,180 @@
+// Joining chains into loops and flattening their curves to a chord tolerance.
+#include "curves.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "pushgrasp/evaluator/error.h"
+
+namespace pushgrasp::io {
+
+Curve Curve::Line(const Vec2& a, const Vec2& b) {
+  Curve c;
+  c.start = a;
+  c.end = b;
+  return c;
+}
+
+Curve Curve::Arc(const Vec2& center, const Vec2& u, const Vec2& v, double t0, double sweep) {
+  Curve c;
+  c.kind = Kind::kArc;
+  c.center = center;
+  c.u = u;
+  c.v = v;
+  c.t0 = t0;
+  c.sweep = sweep;
+  c.start = c.ArcPoint(t0);
+  c.end = c.ArcPoint(t0 + sweep);
+  return c;
+}
+
+void Curve::Reverse() {
+  std::swap(start, end);
+  if (kind == Kind::kCubic) std::swap(c1, c2);
+  if (kind == Kind::kArc) {
+    t0 += sweep;
+    sweep = -sweep;
+  }
+}
+
+void Transform(const Affine& map, Chain* chain) {
+  for (Curve& c : chain->curves) {
+    c.start = map(c.start);
+    c.end = map(c.end);
+    c.c1 = map(c.c1);
+    c.c2 = map(c.c2);
+    c.center = map(c.center);
+    c.u = map.m * c.u;
+    c.v = map.m * c.v;
+  }
+}
+
+void Flatten(const Curve& c, double tolerance, Polygon* out) {
+  int n = 1;
+  switch (c.kind) {
+    case Curve::Kind::kLine: break;
+    case Curve::Kind::kArc: {
+      // The chord over a parameter step h strays at most a·(1 − cos(h/2)) from the arc, a the
+      // largest semi-axis (exact for circles); at least one segment per quarter turn.
+      const double uu = c.u.squaredNorm(), vv = c.v.squaredNorm(), uv = c.u.dot(c.v);
+      const double a = std::sqrt(0.5 * (uu + vv + std::hypot(uu - vv, 2 * uv)));  // largest singular value of [u v]
+      const double step = tolerance < a ? 2 * std::acos(1 - tolerance / a) : std::numbers::pi;
+      n = std::max(static_cast<int>(std::ceil(std::abs(c.sweep) / std::min(step, std::numbers::pi / 2))), 1);
+      for (int i = 1; i < n; ++i) out->push_back(c.ArcPoint(c.t0 + c.sweep * i / n));
+      break;
+    }
+    case Curve::Kind::kQuadratic:
+    case Curve::Kind::kCubic: {
+      // A polyline through n + 1 evenly spaced parameters strays at most max|B''|/(8 n²) from the
+      // curve; |B''| is bounded by the control polygon's second differences.
+      const bool cubic = c.kind == Curve::Kind::kCubic;
+      const Vec2 p0 = c.start, p1 = c.c1, p2 = cubic ? c.c2 : c.end, p3 = c.end;
+      const double second = cubic ? 6 * std::max((p0 - 2 * p1 + p2).norm(), (p1 - 2 * p2 + p3).norm())
+                                  : 2 * (p0 - 2 * p1 + p2).norm();
+      n = std::max(static_cast<int>(std::ceil(std::sqrt(second / (8 * tolerance)))), 1);
+      for (int i = 1; i < n; ++i) {
+        const double t = static_cast<double>(i) / n, s = 1 - t;
+        out->push_back(cubic ? Vec2(s * s * s * p0 + 3 * s * s * t * p1 + 3 * s * t * t * p2 + t * t * t * p3)
+                             : Vec2(s * s * p0 + 2 * s * t * p1 + t * t * p2));
+      }
+      break;
+    }
+  }
+  out->push_back(c.end);
+}
+
+namespace {
+
+std::string Point(const Vec2& p) {
+  std::ostringstream s;
+  s << "(" << p.x() << ", " << p.y() << ")";
+  return s.str();
+}
+
+// Joins the open chains end to end; each result is closed or throws.
+std::vector<Chain> JoinOpenChains(const std::string& path, std::vector<Chain> open, double join_tolerance) {
+  std::vector<Chain> loops;
+  std::vector<bool> used(open.size(), false);
+  for (size_t first = 0; first < open.size(); ++first) {
+    if (used[first]) continue;
+    used[first] = true;
+    Chain loop = std::move(open[first]);
+    const Vec2 start = loop.curves.front().start;
+    while ((loop.curves.back().end - start).norm() > join_tolerance) {
+      const Vec2 end = loop.curves.back().end;
+      size_t next = open.size();
+      bool reverse = false;
+      for (size_t k = 0; k < open.size() && next == open.size(); ++k) {
+        if (used[k]) continue;
+        if ((open[k].curves.front().start - end).norm() <= join_tolerance) next = k;
+        else if ((open[k].curves.back().end - end).norm() <= join_tolerance) next = k, reverse = true;
+      }
+      if (next == open.size()) {
+        // Name the gap: this end, and the nearest end of anything else that is not part of this chain.
+        double nearest = (start - end).norm();
+        Vec2 other = start;
+        for (size_t k = 0; k < open.size(); ++k) {
+          if (used[k]) continue;
+          for (const Vec2& p : {open[k].curves.front().start, open[k].curves.back().end}) {
+            if ((p - end).norm() < nearest) nearest = (p - end).norm(), other = p;
+          }
+        }
+        std::ostringstream msg;
+        msg << path << ": open outline: the chain of " << loop.curves.size() << " segment(s) starting with "
+            << loop.origin << " at " << Point(start) << " ends at " << Point(end)
+            << " with nothing there; the nearest end is " << Point(other) << ", a gap of " << nearest
+            << " (ends join within " << join_tolerance << "); close the outline in CAD";
+        throw InputError(msg.str());
+      }
+      used[next] = true;
+      Chain& piece = open[next];
+      if (reverse) {
+        std::reverse(piece.curves.begin(), piece.curves.end());
+        for (Curve& c : piece.curves) c.Reverse();
+      }
+      piece.curves.front().start = end;  // within the tolerance: make it exact
+      loop.curves.insert(loop.curves.end(), piece.curves.begin(), piece.curves.end());
+    }
+    loop.curves.back().end = start;
+    loop.closed = true;
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+}  // namespace
+
+std::vector<Polygon> AssembleLoops(const std::string& path, std::vector<Chain> chains, double tolerance,
+                                   double join_tolerance, PartFile* report) {
+  std::vector<Chain> closed, open;
+  for (Chain& chain : chains) {
+    if (chain.curves.empty()) continue;
+    // A chain whose ends meet closes by itself, whatever the file says.
+    const bool ends_meet = (chain.curves.back().end - chain.curves.front().start).norm() <= join_tolerance;
+    (chain.closed || ends_meet ? closed : open).push_back(std::move(chain));
+  }
+  for (Chain& loop : JoinOpenChains(path, std::move(open), join_tolerance)) closed.push_back(std::move(loop));
+
+  std::vector<Polygon> loops;
+  for (const Chain& chain : closed) {
+    if (chain.repeated_closing) report->notes.push_back(chain.origin + ": the last vertex repeats the first; dropped it");
+    Polygon loop{chain.curves.front().start};
+    for (const Curve& c : chain.curves) {
+      const size_t before = loop.size();
+      Flatten(c, tolerance, &loop);
+      if (c.kind != Curve::Kind::kLine) {
+        ++report->curves;
+        report->curve_vertices += static_cast<int>(loop.size() - before);
+      }
+    }
+    // The end is back at the start (a closed chain), and zero-length segments add nothing.
+    loop.erase(std::unique(loop.begin(), loop.end()), loop.end());
+    if (loop.size() > 1 && (loop.back() - loop.front()).norm() <= join_tolerance) loop.pop_back();
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+}  // namespace pushgrasp::io
