@@ -9,6 +9,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  libdxflib-dev libsvgpp-dev libxml2-dev  # io/: DXF and SVG parts
   chromium  # the plan report test loads report.html in headless Chromium
 )
 
