@@ -614,7 +614,10 @@ void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
     YAML::Node map = root[section];
     map[field] = value;
     // The part comes from either vertices or a file: setting one drops the other.
-    if (section == "part" && field == "vertices") map.remove(std::string("file"));
+    if (section == "part" && field == "vertices") {
+      map.remove(std::string("file"));
+      for (const std::string& key : kCadKeys) map.remove(key);
+    }
     if (section == "part" && field == "file") {
       map.remove(std::string("vertices"));
       map.remove(std::string("holes"));

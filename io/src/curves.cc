@@ -3,12 +3,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
 
 namespace pushgrasp::io {
+
+std::string ReadWholeFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": cannot open file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return buffer.str();
+}
 
 Curve Curve::Line(const Vec2& a, const Vec2& b) {
   Curve c;

@@ -50,6 +50,9 @@ struct Drawing {
   std::vector<std::string> notes;
 };
 
+// The file's bytes; throws InputError "<path>: cannot open file".
+std::string ReadWholeFile(const std::string& path);
+
 Drawing ReadDxf(const std::string& path, const PartFileOptions& options);
 Drawing ReadSvg(const std::string& path, const PartFileOptions& options);
 

@@ -6,7 +6,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <set>
@@ -95,7 +94,7 @@ class Collector : public DL_CreationAdapter {
 
   void addLine(const DL_LineData& d) override {
     if (!Take("LINE")) return;
-    AddOpen({Curve::Line(Ocs({d.x1, d.y1}), Ocs({d.x2, d.y2}))}, "LINE");
+    AddOpen({Curve::Line({d.x1, d.y1}, {d.x2, d.y2})}, "LINE");  // world coordinates, unlike arcs
   }
   void addArc(const DL_ArcData& d) override {
     if (!Take("ARC")) return;
@@ -199,13 +198,13 @@ class Collector : public DL_CreationAdapter {
     return std::string(type) + " on layer '" + layer + "'";
   }
   double Extruded() { return getExtrusion()->getDirection()[2]; }
-  // Entities drawn with extrusion (0, 0, −1) are mirrored in x (DXF's object coordinate system).
-  Vec2 Ocs(const Vec2& p) { return Extruded() < 0 ? Vec2(-p.x(), p.y()) : p; }
   Curve OcsArc(const Vec2& center, double radius, double t0, double sweep) {
     Curve c = Curve::Arc(center, {radius, 0}, {0, radius}, t0, sweep);
     MirrorIfNeeded(&c, Extruded());
     return c;
   }
+  // Arcs, circles and polylines drawn with extrusion (0, 0, −1) are mirrored in x (DXF's object
+  // coordinate system).
   static void MirrorIfNeeded(Curve* c, double extrusion_z) {
     if (extrusion_z >= 0) return;
     Chain one;
@@ -244,11 +243,7 @@ class Collector : public DL_CreationAdapter {
 }  // namespace
 
 Drawing ReadDxf(const std::string& path, const PartFileOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = ReadWholeFile(path);
   CheckStructure(path, text);
 
   Collector collector(options);

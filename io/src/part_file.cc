@@ -104,6 +104,9 @@ PartFile ReadPartFile(const std::string& path, const PartFileOptions& options, c
   if (!(size > 0) || !std::isfinite(size))
     throw InputError(path + ": no closed loop: nothing drawn" + where + " (lines, arcs, polylines, shapes)");
   result.chord_tolerance = options.chord_tolerance > 0 ? options.chord_tolerance : kDefaultChordFraction * size;
+  if (result.chord_tolerance < 1e-7 * size)  // more vertices than anything could use
+    throw InputError(path + ": chord_tolerance " + Format(result.chord_tolerance) + " is below 1e-7 of the drawing's size (" +
+                     Format(size) + " " + units + ")");
   std::vector<Polygon> loops =
       io::AssembleLoops(path, std::move(drawing.chains), result.chord_tolerance, kJoinFraction * size, &result);
   std::erase_if(loops, [](const Polygon& loop) { return loop.size() < 3; });  // strokes that went back on themselves

@@ -8,7 +8,6 @@
 #include <svgpp/svgpp.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -176,11 +175,7 @@ std::optional<double> LengthInMm(const std::string& text) {
 }  // namespace
 
 Drawing ReadSvg(const std::string& path, const PartFileOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = ReadWholeFile(path);
   const std::unique_ptr<xmlDoc, void (*)(xmlDocPtr)> doc(
       xmlReadMemory(text.data(), static_cast<int>(text.size()), path.c_str(), nullptr,
                     XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING),
