@@ -1,12 +1,22 @@
 // Plane geometry of polygonal parts.
 #include "pushgrasp/evaluator/geometry.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numbers>
+#include <set>
 
 namespace pushgrasp {
+
+namespace {
+using CgalKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CgalPolygon = CGAL::Polygon_2<CgalKernel>;
+}  // namespace
 
 double SignedArea(const Polygon& polygon) {
   double twice = 0;
@@ -106,25 +116,112 @@ bool SegmentsTouch(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q
 }
 }  // namespace
 
-std::optional<std::pair<int, int>> FindSelfIntersection(const Polygon& polygon) {
+namespace {
+bool Adjacent(int i, int j, int n) { return j == (i + 1) % n || i == (j + 1) % n; }
+
+bool EdgesTouch(const Polygon& polygon, int i, int j) {
   const int n = static_cast<int>(polygon.size());
+  return !Adjacent(i, j, n) && SegmentsTouch(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n]);
+}
+
+bool LexLess(const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); }
+
+// Shamos–Hoey sweep: edges enter at their lexicographically smaller end and leave at the other, and
+// only edges next to each other in the vertical order are tested. O(n log n). Every pair it returns
+// is checked; if it finds none the polygon is simple unless the order became inconsistent in a
+// degenerate case, which the caller catches with an exact test.
+std::optional<std::pair<int, int>> SweepForCrossing(const Polygon& polygon) {
+  const int n = static_cast<int>(polygon.size());
+  std::vector<Vec2> left(n), right(n);
   for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
-      const Vec2 &a = polygon[i], &b = polygon[(i + 1) % n];
-      const Vec2 &c = polygon[j], &d = polygon[(j + 1) % n];
-      if (adjacent) {
-        // Adjacent edges share one vertex; they intersect elsewhere only if they fold back.
-        const Vec2& shared = j == i + 1 ? b : a;
-        const Vec2& p = j == i + 1 ? a : b;
-        const Vec2& q = j == i + 1 ? d : c;
-        if (Orientation(shared, p, q) == 0 && (p - shared).dot(q - shared) > 0) return std::pair{i, j};
-        continue;
-      }
-      if (SegmentsTouch(a, b, c, d)) return std::pair{i, j};
+    left[i] = polygon[i];
+    right[i] = polygon[(i + 1) % n];
+    if (LexLess(right[i], left[i])) std::swap(left[i], right[i]);
+  }
+  // a below b: decided on the edge that starts first, by the side the other one leaves it on.
+  auto below = [&](int a, int b) {
+    if (a == b) return false;
+    const bool a_first = !LexLess(left[b], left[a]);
+    const int first = a_first ? a : b, second = a_first ? b : a;
+    int side = Orientation(left[first], right[first], left[second]);
+    if (side == 0) side = Orientation(left[first], right[first], right[second]);
+    if (side == 0) return a < b;  // collinear: the neighbour tests find the overlap
+    return a_first ? side > 0 : side < 0;
+  };
+  struct Event {
+    Vec2 point;
+    int leaves;  // 0 enters, 1 leaves: at a shared point both edges are present together
+    int edge;
+  };
+  std::vector<Event> events;
+  events.reserve(2 * n);
+  for (int i = 0; i < n; ++i) {
+    events.push_back({left[i], 0, i});
+    events.push_back({right[i], 1, i});
+  }
+  std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
+    if (a.point != b.point) return LexLess(a.point, b.point);
+    return a.leaves != b.leaves ? a.leaves < b.leaves : a.edge < b.edge;
+  });
+  std::set<int, decltype(below)> status(below);
+  std::vector<std::set<int, decltype(below)>::iterator> where(n, status.end());
+  auto pair_of = [](int i, int j) { return std::pair{std::min(i, j), std::max(i, j)}; };
+  for (const Event& e : events) {
+    if (e.leaves == 0) {
+      const auto [it, inserted] = status.insert(e.edge);
+      if (!inserted) return std::nullopt;  // inconsistent order: leave it to the exact test
+      where[e.edge] = it;
+      if (it != status.begin() && EdgesTouch(polygon, *std::prev(it), e.edge)) return pair_of(*std::prev(it), e.edge);
+      if (std::next(it) != status.end() && EdgesTouch(polygon, *std::next(it), e.edge)) return pair_of(*std::next(it), e.edge);
+    } else {
+      const auto it = where[e.edge];
+      if (it == status.end()) return std::nullopt;
+      const auto next = std::next(it);
+      if (it != status.begin() && next != status.end() && EdgesTouch(polygon, *std::prev(it), *next))
+        return pair_of(*std::prev(it), *next);
+      status.erase(it);
     }
   }
   return std::nullopt;
+}
+
+// Every pair of edges: O(n²), only where the sweep's order failed.
+std::optional<std::pair<int, int>> AllPairsCrossing(const Polygon& polygon) {
+  const int n = static_cast<int>(polygon.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (EdgesTouch(polygon, i, j)) return std::pair{i, j};
+  return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::pair<int, int>> FindSelfIntersection(const Polygon& polygon) {
+  const int n = static_cast<int>(polygon.size());
+  // Adjacent edges share one vertex; they intersect elsewhere only if they fold back.
+  for (int i = 0; i < n; ++i) {
+    const Vec2 &p = polygon[i], &shared = polygon[(i + 1) % n], &q = polygon[(i + 2) % n];
+    if (Orientation(shared, p, q) == 0 && (p - shared).dot(q - shared) > 0)
+      return std::pair{std::min(i, (i + 1) % n), std::max(i, (i + 1) % n)};
+  }
+  if (const auto crossing = SweepForCrossing(polygon)) return crossing;
+  CgalPolygon exact;
+  for (const Vec2& p : polygon) exact.push_back(CgalKernel::Point_2(p.x(), p.y()));
+  if (exact.is_simple()) return std::nullopt;
+  return AllPairsCrossing(polygon);
+}
+
+std::optional<std::pair<int, int>> FindDuplicateVertices(const Polygon& polygon) {
+  std::vector<int> order(polygon.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return LexLess(polygon[a], polygon[b]); });
+  // In a run of equal points the first two indices are the run's smallest: report the smallest pair.
+  std::optional<std::pair<int, int>> first;
+  for (size_t k = 0; k + 1 < order.size(); ++k) {
+    if (polygon[order[k]] != polygon[order[k + 1]] || (k > 0 && polygon[order[k - 1]] == polygon[order[k]])) continue;
+    const std::pair<int, int> pair{order[k], order[k + 1]};
+    if (!first || pair < *first) first = pair;
+  }
+  return first;
 }
 
 double Support(const Polygon& polygon, const Vec2& direction) {
@@ -137,10 +234,28 @@ double Width(const Polygon& polygon, const Vec2& direction) {
   return Support(polygon, direction) + Support(polygon, -direction);
 }
 
-double Diameter(const Polygon& polygon) {
+namespace {
+double AllPairsDiameter(const Polygon& points) {
   double best = 0;
-  for (size_t i = 0; i < polygon.size(); ++i)
-    for (size_t j = i + 1; j < polygon.size(); ++j) best = std::max(best, (polygon[i] - polygon[j]).norm());
+  for (size_t i = 0; i < points.size(); ++i)
+    for (size_t j = i + 1; j < points.size(); ++j) best = std::max(best, (points[i] - points[j]).norm());
+  return best;
+}
+constexpr size_t kAllPairsDiameterLimit = 2000;  // up to here every pair: a few ms
+}  // namespace
+
+double Diameter(const Polygon& polygon) {
+  if (polygon.size() <= kAllPairsDiameterLimit) return AllPairsDiameter(polygon);
+  // The farthest pair are hull vertices; on a large hull, only its antipodal pairs (rotating calipers).
+  const Polygon hull = ConvexHull(polygon);
+  const size_t h = hull.size();
+  if (h <= kAllPairsDiameterLimit) return AllPairsDiameter(hull);
+  double best = 0;
+  for (size_t i = 0, j = 1; i < h; ++i) {
+    const Vec2 edge = hull[(i + 1) % h] - hull[i];
+    for (size_t guard = 0; guard < h && Cross(edge, hull[(j + 1) % h] - hull[j]) > 0; ++guard) j = (j + 1) % h;
+    best = std::max({best, (hull[i] - hull[j]).norm(), (hull[(i + 1) % h] - hull[j]).norm()});
+  }
   return best;
 }
 

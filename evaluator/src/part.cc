@@ -20,15 +20,12 @@ Part MakePart(std::string name, Polygon outline) {
       throw InputError("vertex " + std::to_string(i) + " is not a finite number");
     }
   }
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      if (outline[i] == outline[j]) {
-        std::ostringstream msg;
-        msg << "vertices " << i << " and " << j << " are the same point (" << outline[i].x() << ", "
-            << outline[i].y() << "); every vertex must be distinct";
-        throw InputError(msg.str());
-      }
-    }
+  if (const auto duplicate = FindDuplicateVertices(outline)) {
+    const auto [i, j] = *duplicate;
+    std::ostringstream msg;
+    msg << "vertices " << i << " and " << j << " are the same point (" << outline[i].x() << ", "
+        << outline[i].y() << "); every vertex must be distinct";
+    throw InputError(msg.str());
   }
   const double scale = Diameter(outline);
   // All vertices on one line: say so, rather than name the overlapping edges that follow from it.

@@ -29,8 +29,12 @@ double MeanRadius(const Polygon& polygon, const Vec2& center);
 Polygon ConvexHull(const Polygon& points);
 bool IsConvex(const Polygon& polygon);  // counter-clockwise, no reflex vertex
 
-// A pair of non-adjacent edges (edge i joins vertex i and i+1) that touch or cross, if any.
+// A pair of edges (edge i joins vertex i and i+1), smaller index first, that touch or cross where
+// they should not (non-adjacent edges anywhere, adjacent ones folding back), if any. O(n log n): a
+// sweep line, confirmed by CGAL's exact simplicity test. Assumes no repeated vertex.
 std::optional<std::pair<int, int>> FindSelfIntersection(const Polygon& polygon);
+// The smallest pair (i, j), i < j, of vertices at the same point, if any. O(n log n).
+std::optional<std::pair<int, int>> FindDuplicateVertices(const Polygon& polygon);
 
 // max over the polygon of p·direction.
 double Support(const Polygon& polygon, const Vec2& direction);
