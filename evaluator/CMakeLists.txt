@@ -7,6 +7,7 @@ add_library(pushgrasp_evaluator
   src/scenario.cc
   src/pregrasp.cc
   src/simulator.cc
+  src/simulation_limits.cc
   src/sampling.cc
   src/quality.cc
   src/processes.cc

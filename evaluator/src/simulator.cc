@@ -19,6 +19,7 @@
 
 #include "pushgrasp/evaluator/force_closure.h"
 #include "pushgrasp/evaluator/pregrasp.h"
+#include "pushgrasp/evaluator/simulation_limits.h"
 
 namespace pushgrasp {
 
@@ -39,7 +40,9 @@ std::string SimulationOptions::Validate() const {
 }
 
 Scene::Scene(Part part, Gripper gripper, SimulationOptions options)
-    : part_(std::move(part)), gripper_(gripper), options_(options) {}
+    : part_(std::move(part)), gripper_(gripper), options_(options) {
+  ValidateForSimulation(part_, gripper_);  // Box2D aborts on what it cannot simulate: refuse it first
+}
 
 namespace {
 

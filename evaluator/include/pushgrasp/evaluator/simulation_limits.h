@@ -1,0 +1,23 @@
+// What Box2D can simulate: the limits a part and a gripper must meet in the simulation's scale
+// (part diameter kSimDiameter units), checked before any Box2D call so that no Box2D assertion is
+// reachable from input.
+#pragma once
+
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/scenario.h"
+
+namespace pushgrasp {
+
+// Jaw length and thickness, in part diameters: below the minimum the jaw's box minus Box2D's skin
+// vanishes; above the maximum (and for the opening) float positions lose the precision of Box2D's
+// tolerances (a thousandth of its linear slop).
+inline constexpr double kMinJawSizeInDiameters = 1.0 / 200;
+inline constexpr double kMaxGripperSizeInDiameters = 1000;
+
+// Throws InputError naming the key (gripper.jaw_length, gripper.jaw_thickness, gripper.max_opening,
+// part.vertices) and the limit in the part's unit if the scene is outside what Box2D can simulate:
+// a jaw or opening outside the sizes above, or a convex piece of the part too small or thin for
+// Box2D's polygon (its vertices weld at half a linear slop, and it needs a non-degenerate hull).
+void ValidateForSimulation(const Part& part, const Gripper& gripper);
+
+}  // namespace pushgrasp

@@ -1,0 +1,93 @@
+// Box2D's limits on the shapes the simulator builds, in the simulation's scale. Box2D (Debian builds
+// it with assertions on) aborts on a degenerate polygon or box: these checks run first.
+#include "pushgrasp/evaluator/simulation_limits.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "pushgrasp/evaluator/error.h"
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kSimDiameter = 8.0;  // as in simulator.cc
+// A piece's hull must be at least this large [sim units, units²]: far above where float rounding
+// could make Box2D's hull collinear or its area fall below b2_epsilon.
+constexpr double kMinPieceEdge = 1e-3;
+constexpr double kMinPieceArea = 1e-5;
+
+b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
+
+// The vertices the simulator hands b2PolygonShape::Set for `local` (a piece about the centroid, in
+// sim units): shrunk by the skin if it can be, near-duplicates dropped, a slop triangle if too small.
+std::vector<b2Vec2> SimulatorVertices(const Polygon& local) {
+  Polygon core = ShrinkConvex(local, b2_polygonRadius);
+  if (core.empty()) core = local;
+  std::vector<b2Vec2> verts;
+  auto from = [](const b2Vec2& v) { return Vec2(v.x, v.y); };
+  for (const Vec2& p : core)
+    if (verts.empty() || (from(verts.back()) - p).norm() > b2_linearSlop) verts.push_back(ToB2(p));
+  if (verts.size() > 3 && (from(verts.front()) - from(verts.back())).norm() <= b2_linearSlop) verts.pop_back();
+  if (verts.size() < 3) return {};  // the simulator's slop triangle: always valid
+  return verts;
+}
+
+// True if Box2D's Set accepts the vertices: at least 3 left after welding at half a slop, and a hull
+// with no short edge and a clear area.
+bool Box2dAccepts(const std::vector<b2Vec2>& vertices) {
+  if (vertices.empty()) return true;
+  if (vertices.size() > static_cast<size_t>(b2_maxPolygonVertices)) return false;
+  Polygon welded;
+  const double weld = 0.5 * b2_linearSlop;
+  for (const b2Vec2& v : vertices) {
+    const Vec2 p(v.x, v.y);
+    if (std::none_of(welded.begin(), welded.end(), [&](const Vec2& q) { return (p - q).norm() < weld; })) welded.push_back(p);
+  }
+  if (welded.size() < 3) return false;
+  const Polygon hull = ConvexHull(welded);
+  if (hull.size() < 3 || SignedArea(hull) < kMinPieceArea) return false;
+  for (size_t i = 0; i < hull.size(); ++i)
+    if ((hull[(i + 1) % hull.size()] - hull[i]).norm() < kMinPieceEdge) return false;
+  return true;
+}
+
+std::string Number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+void ValidateForSimulation(const Part& part, const Gripper& gripper) {
+  const double d = part.diameter;
+  auto check = [&](const char* key, double value, double min_diameters, double max_diameters) {
+    if (value >= min_diameters * d && value <= max_diameters * d) return;
+    throw InputError(std::string(key) + ": " + Number(value) + " is outside what the simulation can resolve for a part of diameter " +
+                     Number(d) + ": it must be from " + Number(min_diameters * d) + " to " +
+                     Number(max_diameters * d) + " (" + Number(min_diameters) + " to " + Number(max_diameters) +
+                     " part diameters)");
+  };
+  check("gripper.jaw_length", gripper.jaw_length, kMinJawSizeInDiameters, kMaxGripperSizeInDiameters);
+  check("gripper.jaw_thickness", gripper.jaw_thickness, kMinJawSizeInDiameters, kMaxGripperSizeInDiameters);
+  check("gripper.max_opening", gripper.max_opening, 0, kMaxGripperSizeInDiameters);
+
+  const double scale = kSimDiameter / d;
+  for (size_t k = 0; k < part.pieces.size(); ++k) {
+    Polygon local;
+    for (const Vec2& p : part.pieces[k]) local.push_back((p - part.centroid) * scale);
+    if (Box2dAccepts(SimulatorVertices(local))) continue;
+    const Vec2 at = Centroid(part.pieces[k]);
+    std::ostringstream msg;
+    msg << "part.vertices: the outline has a feature too small or thin for the simulation near (" << at.x() << ", "
+        << at.y() << "): Box2D merges points closer than " << 0.5 * b2_linearSlop / scale
+        << " (1/" << kSimDiameter / (0.5 * b2_linearSlop) << " of the part's diameter) and needs every convex piece wider "
+        << "than that; thicken the part or drop vertices closer than that";
+    throw InputError(msg.str());
+  }
+}
+
+}  // namespace pushgrasp
