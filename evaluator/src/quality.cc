@@ -131,7 +131,8 @@ Interval WilsonInterval(double successes, double trials, double z) {
 }
 
 std::string QualityOptions::Validate() const {
-  if (samples < 1) return "samples must be an integer >= 1, got " + std::to_string(samples);
+  if (samples < 1 || samples > kMaxSamples)
+    return "samples must be an integer from 1 to " + std::to_string(kMaxSamples) + ", got " + std::to_string(samples);
   if (threads < 0)
     return "threads must be an integer >= 1 (or 0 for all cores), got " + std::to_string(threads);
   return {};
@@ -215,6 +216,9 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
       throw InputError("uncertainty " + std::to_string(c) + ": " + error);
+  if (!cells.empty() && options.samples > kMaxSamples / static_cast<std::int64_t>(cells.size()))
+    throw InputError("samples " + std::to_string(options.samples) + " in each of " + std::to_string(cells.size()) +
+                     " cells: at most " + std::to_string(kMaxSamples) + " samples in all");
   processes::CheckSameJob(JobFingerprint(scene, grasp, cells, options), "evaluate");
   const auto start = std::chrono::steady_clock::now();
 
@@ -226,7 +230,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   tbb::task_arena arena(threads);
 
   const std::int64_t n = options.samples;
-  const std::int64_t blocks_per_cell = (n + kBlockSize - 1) / kBlockSize;
+  const std::int64_t blocks_per_cell = n / kBlockSize + (n % kBlockSize != 0);  // no n + 63: n may be near the maximum
   const std::int64_t total_blocks = blocks_per_cell * static_cast<std::int64_t>(cells.size());
   const std::int64_t total_samples = n * static_cast<std::int64_t>(cells.size());
   const auto block_size = [&](std::int64_t block) {

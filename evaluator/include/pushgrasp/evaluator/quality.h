@@ -43,8 +43,13 @@ struct SampleRecord {
   Outcome outcome = Outcome::kNotSettled;
 };
 
+// Bounds of the integer settings (their one documented range, in the CLI and the YAML alike): a
+// trillion samples is ~4 months of one core; more threads than this only oversubscribe.
+inline constexpr std::int64_t kMaxSamples = 1'000'000'000'000;
+inline constexpr int kMaxThreads = 256;
+
 struct QualityOptions {
-  std::int64_t samples = 100;                // samples per grasp (per cell of a grid), >= 1
+  std::int64_t samples = 100;                // samples per grasp (per cell of a grid), 1..kMaxSamples
   std::uint64_t seed = 1;                    // seed of the pose-error stream
   std::uint64_t stream = kEvaluationStream;  // purpose id; same stream = common random numbers
   Sampler sampler = Sampler::kRandom;
