@@ -69,6 +69,8 @@ std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& na
   bool header_seen = false;
   while (std::getline(in, line)) {
     ++number;
+    // A UTF-8 byte-order mark, as Excel writes it, is not part of the header.
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     const std::string where = name + ":" + std::to_string(number) + ": ";
     if (Trim(line).empty()) continue;
     const std::vector<std::string> fields = SplitFields(line);

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
 #include "pushgrasp/candidates/symmetry.h"
 #include "pushgrasp/evaluator/error.h"
@@ -149,18 +151,47 @@ CandidateSet GenerateCandidates(const Part& part, const Gripper& gripper, const 
                              : std::vector<Symmetry>{Symmetry{}};
   set.symmetries = static_cast<int>(symmetries.size());
 
-  // Does `g` repeat a kept grasp, directly or through a symmetry of the part?
+  // Does `g` repeat a kept grasp, directly or through a symmetry of the part? Kept grasps are hashed
+  // by cells of (center, angle) as wide as the tolerances, so a grasp is compared only with those in
+  // its own and the neighbouring cells: near-linear in the number of proposals, same verdicts as
+  // comparing with all.
   std::vector<Proposal> kept;
+  const double center_cell = position_tolerance > 0 ? position_tolerance : 1e-9 * part.diameter;
+  const double angle_cell = std::clamp(options.angle_tolerance_deg, 1e-9, 360.0);
+  const auto angle_cells = static_cast<std::int64_t>(std::ceil(360 / angle_cell));
+  using CellKey = std::tuple<std::int64_t, std::int64_t, std::int64_t>;
+  const auto cell_of = [&](const Grasp& g) {
+    double a = std::fmod(g.angle / kDegree, 360.0);
+    if (a < 0) a += 360;
+    const auto index = [](double v) { return static_cast<std::int64_t>(std::clamp(std::floor(v), -1e18, 1e18)); };
+    return CellKey{index(g.center.x() / center_cell), index(g.center.y() / center_cell),
+                   index(a / angle_cell) % angle_cells};
+  };
+  struct CellHash {
+    std::size_t operator()(const CellKey& k) const {
+      const auto [x, y, a] = k;
+      const auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v); };
+      return std::hash<std::uint64_t>()(u(x) * 73856093u ^ u(y) * 19349663u ^ u(a) * 83492791u);
+    }
+  };
+  std::unordered_map<CellKey, std::vector<std::size_t>, CellHash> cells;
   const auto is_duplicate = [&](const Grasp& g) {
     for (const Symmetry& symmetry : symmetries) {
       const Grasp mapped = symmetry.ApplyToGrasp(g, part.centroid);
-      for (const Proposal& k : kept) {
-        const Grasp other = k.candidate.ToGrasp();
-        if (AngleDistanceDeg(mapped.angle / kDegree, other.angle / kDegree) <= options.angle_tolerance_deg &&
-            (mapped.center - other.center).norm() <= position_tolerance &&
-            std::abs(mapped.opening - other.opening) <= position_tolerance)
-          return true;
-      }
+      const auto [cx, cy, ca] = cell_of(mapped);
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t da = -1; da <= 1; ++da) {
+            const auto found = cells.find({cx + dx, cy + dy, ((ca + da) % angle_cells + angle_cells) % angle_cells});
+            if (found == cells.end()) continue;
+            for (std::size_t index : found->second) {
+              const Grasp other = kept[index].candidate.ToGrasp();
+              if (AngleDistanceDeg(mapped.angle / kDegree, other.angle / kDegree) <= options.angle_tolerance_deg &&
+                  (mapped.center - other.center).norm() <= position_tolerance &&
+                  std::abs(mapped.opening - other.opening) <= position_tolerance)
+                return true;
+            }
+          }
     }
     return false;
   };
@@ -188,8 +219,10 @@ CandidateSet GenerateCandidates(const Part& part, const Gripper& gripper, const 
         if (!reason && is_duplicate(grasp)) reason = FilterReason::kDuplicate;
         if (reason)
           ++set.filtered[static_cast<int>(*reason)];
-        else
+        else {
+          cells[cell_of(grasp)].push_back(kept.size());
           kept.push_back(p);
+        }
       }
     }
   }
