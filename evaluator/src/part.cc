@@ -10,6 +10,12 @@
 
 namespace pushgrasp {
 
+namespace {
+// Largest coordinate magnitude of a vertex (any unit): areas and moments multiply coordinates up to
+// three times, and stay far from overflow.
+constexpr double kMaxCoordinate = 1e15;
+}  // namespace
+
 Part MakePart(std::string name, Polygon outline) {
   const size_t n = outline.size();
   if (n < 3) {
@@ -18,6 +24,12 @@ Part MakePart(std::string name, Polygon outline) {
   for (size_t i = 0; i < n; ++i) {
     if (!std::isfinite(outline[i].x()) || !std::isfinite(outline[i].y())) {
       throw InputError("vertex " + std::to_string(i) + " is not a finite number");
+    }
+    if (std::abs(outline[i].x()) > kMaxCoordinate || std::abs(outline[i].y()) > kMaxCoordinate) {
+      std::ostringstream msg;
+      msg << "vertex " << i << " (" << outline[i].x() << ", " << outline[i].y() << ") is out of range: coordinates "
+          << "must be at most " << kMaxCoordinate << " in magnitude";
+      throw InputError(msg.str());
     }
   }
   if (const auto duplicate = FindDuplicateVertices(outline)) {
