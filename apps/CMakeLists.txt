@@ -6,6 +6,7 @@ target_link_libraries(pushgrasp_config PUBLIC pushgrasp::evaluator pushgrasp::ca
 
 # One cmd_<name>.cc per subcommand; each registers itself in main.cc (see cli.h).
 add_executable(pushgrasp main.cc
+  output_files.cc
   cmd_simulate.cc
   cmd_evaluate.cc
   cmd_sweep.cc

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
@@ -112,7 +113,11 @@ int RunCandidates(const CandidatesArgs& args) {
   const CandidateOptions options = MakeOptions(args, scenario);
   const CandidateSet set = GenerateCandidates(scenario.part, scenario.gripper, options);
   if (!WritesOutput()) return kExitOk;  // under mpirun every process computed the same set
-  if (!args.out.empty()) WriteCandidatesCsv(args.out, set.candidates);
+  if (!args.out.empty()) {
+    OutputSet outputs({scenario.path, scenario.part_file});
+    WriteCandidatesCsv(outputs.Open("--out", args.out), set.candidates);
+    outputs.Commit();
+  }
   if (args.json) {
     std::cout << ToJson(scenario, options, set).dump() << "\n";
   } else {

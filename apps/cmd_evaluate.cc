@@ -3,12 +3,15 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "quality_args.h"
@@ -68,6 +71,13 @@ class SampleCsv {
   ~SampleCsv() {
     if (file_ != nullptr) std::fclose(file_);
   }
+  // Closes the file; throws if any row was lost (e.g. a full disk).
+  void Close() {
+    const bool failed = std::ferror(file_) != 0;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (failed || !closed) throw std::runtime_error("--samples-out: cannot write the file: " + std::string(std::strerror(errno)));
+  }
   void operator()(const SampleRecord& r) {
     std::fprintf(file_, "%llu,%.17g,%.17g,%.17g,%s,%.17g\n", static_cast<unsigned long long>(r.index),
                  r.sample.error.dx, r.sample.error.dy, r.sample.dtheta_deg,
@@ -85,9 +95,10 @@ int RunEvaluate(const EvaluateArgs& args) {
   const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
   const Uncertainty& u = scenario.uncertainty;
 
+  OutputSet outputs({scenario.path, scenario.part_file});
   std::unique_ptr<SampleCsv> csv;
   if (!args.samples_out.empty() && WritesOutput()) {
-    csv = std::make_unique<SampleCsv>(args.samples_out);
+    csv = std::make_unique<SampleCsv>(outputs.Add("--samples-out", args.samples_out));
     options.sample_sink = [&csv](const SampleRecord& r) { (*csv)(r); };
   }
   ProgressLine progress("evaluate");
@@ -96,7 +107,8 @@ int RunEvaluate(const EvaluateArgs& args) {
 
   const Scene scene(scenario.part, scenario.gripper, simulation);
   const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options);
-  csv.reset();  // flush before reporting
+  if (csv) csv->Close();  // flush before reporting
+  outputs.Commit();
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 

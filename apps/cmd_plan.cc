@@ -14,6 +14,7 @@
 #include <string>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/plan_report.h"
@@ -54,8 +55,8 @@ PlanOptions MakePlanOptions(const PlanArgs& args, const Scenario& scenario, int 
   options.rank = scenario.planner;
   options.refine = scenario.refine;
   options.seed = args.Given("--seed") ? ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0) : scenario.evaluation.seed;
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
-  if (args.Given("--budget")) options.rank.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1);
+  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
+  if (args.Given("--budget")) options.rank.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1, kMaxSamples);
   if (args.Given("--time-limit")) options.time_limit = ParseSecondsFlag("--time-limit", args.time_limit);
   if (const std::string error = options.Validate(candidates); !error.empty()) {
     if (args.Given("--budget") && error.rfind("planner.budget", 0) == 0)
@@ -294,12 +295,11 @@ int RunPlan(const PlanArgs& args) {
   if (!WritesOutput()) return kExitOk;
 
   const nlohmann::ordered_json json = ToJson(scenario, options, result, static_cast<int>(candidates.size()), source);
-  if (!out.empty()) {
-    const std::filesystem::path path = out / "plan.json";
-    std::ofstream file(path);
-    file << json.dump(2) << "\n";
-    if (!file) throw InputError("--out " + args.out + ": cannot write " + path.string());
-    WriteReport(out, args, scenario, options, result, candidates);
+  if (!out.empty()) {  // plan.json and report.html replaced together
+    OutputSet outputs({scenario.path, scenario.part_file, args.candidates});
+    outputs.Open("--out", (out / "plan.json").string()) << json.dump(2) << "\n";
+    WriteReport(outputs.AddDirectory("--out", out, {"report.html"}), args, scenario, options, result, candidates);
+    outputs.Commit();
   }
   if (args.json) {
     std::cout << json.dump() << "\n";

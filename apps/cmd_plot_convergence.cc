@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/line_chart.h"
 #include "pushgrasp/evaluator/error.h"
@@ -112,10 +113,10 @@ int RunPlotConvergence(const PlotConvergenceArgs& args) {
   for (const std::string& out : args.outs) RequireImageFormat("--out", out);
   const LineChart chart = ReadConvergence(args.csv);
   if (!WritesOutput()) return kExitOk;  // under mpirun one picture, by the root
-  for (const std::string& out : args.outs) {
-    WriteLineChart(chart, out);
-    std::printf("wrote %s\n", out.c_str());
-  }
+  OutputSet outputs({args.csv});
+  for (const std::string& out : args.outs) WriteLineChart(chart, outputs.Add("--out", out));
+  outputs.Commit();
+  for (const std::string& out : args.outs) std::printf("wrote %s\n", out.c_str());
   return kExitOk;
 }
 

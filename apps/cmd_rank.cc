@@ -5,12 +5,15 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/image_format.h"
@@ -55,7 +58,7 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
     if (!policy) throw InputError("--policy " + args.policy + ": must be one of " + PolicyNames());
     options.policy = *policy;
   }
-  if (args.Given("--budget")) options.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1);
+  if (args.Given("--budget")) options.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1, kMaxSamples);
   if (args.Given("--epsilon")) options.epsilon = ParseRealFlag("--epsilon", args.epsilon);
   if (args.Given("--delta")) options.delta = ParseRealFlag("--delta", args.delta);
   if (args.Given("--epsilon") || args.Given("--delta")) options.certify = true;  // asking for one
@@ -73,7 +76,7 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
     options.recommend_lower_bound = args.recommend == "lower_bound";
   }
   if (args.Given("--seed")) options.seed = ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0);
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
+  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
 
   if (const std::string error = options.Validate(arms); !error.empty()) {
     const std::map<std::string, std::pair<std::string, const std::string*>> flags = {
@@ -196,6 +199,13 @@ class TraceCsv {
   ~TraceCsv() {
     if (file_ != nullptr) std::fclose(file_);
   }
+  // Closes the file; throws if any row was lost (e.g. a full disk).
+  void Close() {
+    const bool failed = std::ferror(file_) != 0;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (failed || !closed) throw std::runtime_error("--trace: cannot write the file: " + std::string(std::strerror(errno)));
+  }
   void Write(const BatchRecord& r, const std::string& id) {
     std::fprintf(file_, "%lld,%lld,%s,%.17g\n", static_cast<long long>(r.batch), static_cast<long long>(r.samples),
                  id.c_str(), r.recommended_mean);
@@ -220,9 +230,10 @@ int RunRank(const RankArgs& args) {
   if (candidates.empty()) throw InputError("no candidates to rank (" + source + ")");
   PlannerOptions options = MakePlannerOptions(args, scenario, static_cast<int>(candidates.size()));
 
+  OutputSet outputs({scenario.path, scenario.part_file, args.candidates});
   std::unique_ptr<TraceCsv> trace;
   if (!args.trace.empty() && WritesOutput()) {
-    trace = std::make_unique<TraceCsv>(args.trace);
+    trace = std::make_unique<TraceCsv>(outputs.Add("--trace", args.trace));
     options.trace = [&](const BatchRecord& r) { trace->Write(r, candidates[r.recommended].id); };
   }
   ProgressLine progress("rank");
@@ -233,12 +244,15 @@ int RunRank(const RankArgs& args) {
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   // Pose errors from evaluation stream of the seed: `evaluate` with the same seed sees the same ones.
   const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, options.seed);
+  // Checked before the ranking, written after it.
+  const std::string picture = args.picture.empty() || !WritesOutput() ? "" : outputs.Add("--picture", args.picture);
   const RankSummary summary = Rank(arms, options);
-  trace.reset();  // flush before reporting
+  if (trace) trace->Close();  // flush before reporting
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
-  if (!args.picture.empty()) WriteRankPicture(args.picture, scenario, summary, options, candidates);
+  if (!picture.empty()) WriteRankPicture(picture, scenario, summary, options, candidates);
+  outputs.Commit();
 
   if (args.json) {
     std::cout << ToJson(summary, options, candidates).dump() << "\n";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/scene_pictures.h"
 #include "pushgrasp/evaluator/error.h"
@@ -84,10 +85,13 @@ int RunRender(const RenderArgs& args) {
 
   // Drawn first, so that nothing is printed when the file cannot be written.
   std::vector<std::string> files = {args.out};
-  if (args.animate)
+  if (args.animate) {
     files = WritePushGraspAnimation(picture, args.out);
-  else
-    WritePushGraspPicture(picture, args.out);
+  } else {
+    OutputSet outputs({scenario.path, scenario.part_file});
+    WritePushGraspPicture(picture, outputs.Add("--out", args.out));
+    outputs.Commit();
+  }
   for (const PushGraspRun& run : picture.runs)
     std::printf("%-12s dx %.6g, dy %.6g %s, dtheta %.6g deg: %s\n", run.label.c_str(), run.error.dx, run.error.dy, u,
                 run.error.dtheta / kDegree, std::string(ToString(run.result.outcome)).c_str());

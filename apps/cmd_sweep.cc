@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
@@ -62,7 +63,10 @@ std::vector<std::string> Split(const std::string& text, char separator) {
   return pieces;
 }
 
-// "LIST" (comma-separated numbers >= 0) or "a:b:n" (n >= 1 values from a to b inclusive).
+// Values per grid axis: a million cells at most, allocated before any work.
+constexpr std::int64_t kMaxGridValues = 1000;
+
+// "LIST" (comma-separated numbers >= 0) or "a:b:n" (n from 1 to kMaxGridValues values from a to b inclusive).
 std::vector<double> ParseGrid(const std::string& flag, const std::string& text) {
   const auto fail = [&](const std::string& why) -> void {
     throw InputError(flag + " '" + text + "': " + why +
@@ -86,12 +90,13 @@ std::vector<double> ParseGrid(const std::string& flag, const std::string& text) 
     std::int64_t n = 0;
     const char* end = parts[2].data() + parts[2].size();
     const auto [stop, error] = std::from_chars(parts[2].data(), end, n);
-    if (parts[2].empty() || error != std::errc() || stop != end || n < 1)
-      fail("n must be an integer >= 1, got '" + parts[2] + "'");
+    if (parts[2].empty() || error != std::errc() || stop != end || n < 1 || n > kMaxGridValues)
+      fail("n must be an integer from 1 to " + std::to_string(kMaxGridValues) + ", got '" + parts[2] + "'");
     return Linspace(number(parts[0]), number(parts[1]), n);
   }
   std::vector<double> values;
   for (const std::string& piece : Split(text, ',')) values.push_back(number(piece));
+  if (values.size() > static_cast<std::size_t>(kMaxGridValues)) fail("more than " + std::to_string(kMaxGridValues) + " values");
   return values;
 }
 
@@ -131,15 +136,12 @@ nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes
   return json;
 }
 
-void WriteCsv(const fs::path& path, const std::vector<Cell>& cells) {
-  std::ofstream csv(path);
-  if (!csv) throw InputError("--out: cannot write " + path.string());
+void WriteCsv(std::ostream& csv, const std::vector<Cell>& cells) {
   csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples\n";
   for (const Cell& c : cells)
     csv << Number(c.position_std) << ',' << Number(c.orientation_std_deg) << ',' << Number(c.result.quality)
         << ',' << Number(c.result.ci_low) << ',' << Number(c.result.ci_high) << ',' << Number(c.result.mean)
         << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << '\n';
-  if (!csv) throw InputError("--out: cannot write " + path.string());
 }
 
 int RunSweep(const SweepArgs& args) {
@@ -187,7 +189,8 @@ int RunSweep(const SweepArgs& args) {
   }
 
   const fs::path out(args.out);
-  WriteCsv(out / "sweep.csv", cells);
+  OutputSet outputs({scenario.path, scenario.part_file});  // all four files replaced together
+  WriteCsv(outputs.Open("--out", (out / "sweep.csv").string()), cells);
 
   const std::string units = scenario.units, estimator(ToString(options.estimator));
   const Grasp& g = scenario.grasp;
@@ -215,11 +218,7 @@ int RunSweep(const SweepArgs& args) {
   json["processes"] = grid.processes;
   json["seconds"] = grid.seconds;
   json["samples_per_second"] = grid.samples_per_second;
-  {
-    std::ofstream file(out / "sweep.json");
-    file << json.dump(2) << "\n";
-    if (!file) throw InputError("--out: cannot write " + (out / "sweep.json").string());
-  }
+  outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
 
   Heatmap map;
   map.title = scenario.part.name + ": push-grasp quality under pose uncertainty";
@@ -243,8 +242,9 @@ int RunSweep(const SweepArgs& args) {
   for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
   for (const Cell& c : cells) map.values.push_back(c.result.quality);
   map.annotate = map.columns <= 20 && map.rows <= 30;
-  WriteHeatmap(map, (out / "sweep.svg").string());
-  WriteHeatmap(map, (out / "sweep.png").string());
+  WriteHeatmap(map, outputs.Add("--out", (out / "sweep.svg").string()));
+  WriteHeatmap(map, outputs.Add("--out", (out / "sweep.png").string()));
+  outputs.Commit();
 
   if (args.quality.json) {
     std::cout << json.dump() << "\n";

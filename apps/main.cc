@@ -1,11 +1,16 @@
 // The `pushgrasp` command line: registers the subcommands, parses, and maps errors to exit codes
 // (0 ok, 2 usage or input error, 1 internal failure). Under mpirun every process runs this; an error
 // on any one of them ends the whole job with its exit code (docs/cluster.md).
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <exception>
 #include <iostream>
 #include <string>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 
@@ -39,6 +44,17 @@ int RunCommandLine(int argc, char** argv) {
   AddRenderCommand(app, &action);
   AddPlotConvergenceCommand(app, &action);
 
+  // CLI11 would call an unknown command an unexpected argument: name it, and the commands there are.
+  std::string commands;
+  bool known = false;
+  for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands += (commands.empty() ? "" : ", ") + command->get_name();
+    known = known || (argc > 1 && command->check_name(argv[1]));
+  }
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    PrintError("unknown command '" + std::string(argv[1]) + "'; the commands are " + commands + " (see pushgrasp --help)");
+    return kExitInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -47,7 +63,9 @@ int RunCommandLine(int argc, char** argv) {
     return kExitInput;
   }
   try {
-    return action ? action() : kExitOk;
+    const int code = action ? action() : kExitOk;
+    CheckStdout();  // a result lost on the way out is not a success
+    return code;
   } catch (const InputError& e) {
     PrintError(e.what());
     return kExitInput;
@@ -59,8 +77,27 @@ int RunCommandLine(int argc, char** argv) {
 
 }  // namespace
 
+// A closed stdout (>&-) would let the next file opened take descriptor 1 and receive the JSON: give
+// it a pipe with no reader instead, so writes fail (EPIPE, SIGPIPE ignored) and CheckStdout says so.
+void GuardStandardStreams() {
+  std::signal(SIGPIPE, SIG_IGN);
+  if (fcntl(STDOUT_FILENO, F_GETFD) == -1) {
+    int ends[2];
+    if (pipe(ends) == 0) {
+      close(ends[0]);
+      if (ends[1] != STDOUT_FILENO) {
+        dup2(ends[1], STDOUT_FILENO);
+        close(ends[1]);
+      }
+    }
+  }
+  if (fcntl(STDERR_FILENO, F_GETFD) == -1) open("/dev/null", O_WRONLY);  // takes descriptor 2
+}
+
 int main(int argc, char** argv) {
   using namespace pushgrasp;
+  GuardStandardStreams();
+  InstallInterruptHandler();
   const ProcessGroup process_group(&argc, &argv);  // MPI under mpirun or srun; else one process
   const int code = RunCommandLine(argc, argv);
   // The other processes may be waiting for this one in a collective: end them all, never hang.
