@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/simulation_limits.h"
 
 namespace pushgrasp {
 namespace {
@@ -84,11 +85,50 @@ std::string Join(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;
 }
 
+// True if `text` is well-formed UTF-8 (JSON output can carry it).
+bool IsUtf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const int length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    std::uint32_t code = length == 1 ? byte : byte & (0x7F >> length);
+    for (int k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if ((next >> 6) != 0x2) return false;
+      code = (code << 6) | (next & 0x3F);
+    }
+    const std::uint32_t smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < smallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+    i += length;
+  }
+  return true;
+}
+
+// User text as a message shows it: at most 60 bytes, control and non-UTF-8 bytes as \xNN, so that a
+// binary file given as a scenario yields one readable line.
+std::string Printable(const std::string& text) {
+  constexpr std::size_t kShown = 60;
+  const std::string head = text.substr(0, kShown);
+  std::string out;
+  const bool utf8 = IsUtf8(head);
+  for (const char c : head) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7F || (byte >= 0x80 && !utf8)) {
+      const char* digits = "0123456789abcdef";
+      out += std::string("\\x") + digits[byte >> 4] + digits[byte & 0xF];
+    } else {
+      out += c;
+    }
+  }
+  if (text.size() > kShown) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
+
 // How a node looks in a message: its text if it is a scalar, else its kind.
 std::string Describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
-      return node.Tag() == "!" ? "the string \"" + node.Scalar() + "\"" : node.Scalar();
+      return node.Tag() == "!" ? "the string \"" + Printable(node.Scalar()) + "\"" : Printable(node.Scalar());
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Map: return "a map";
     default: return "nothing";
@@ -214,16 +254,17 @@ void ReadNumber(const Source& source, const Entry& entry, Bound bound, double* o
   if (entry.present()) *out = ReadNumber(source, entry.key, entry.value, entry.dotted, bound);
 }
 
-// Reads an optional integer >= `min`.
+// Reads an optional integer from `min` to `max` (the key's one range, as its flag states it too).
 template <typename Int>
-void ReadInteger(const Source& source, const Entry& entry, Int min, Int* out) {
+void ReadInteger(const Source& source, const Entry& entry, Int min, Int* out, Int max = std::numeric_limits<Int>::max()) {
   if (!entry.present()) return;
   const std::string text =
       entry.value.IsScalar() && entry.value.Tag() != "!" ? entry.value.Scalar() : "";
   Int value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size() || value < min)
-    source.Fail(entry, "must be an integer >= " + std::to_string(min) + ", got " + Describe(entry.value));
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || value < min || value > max)
+    source.Fail(entry, "must be an integer from " + std::to_string(min) + " to " + std::to_string(max) + ", got " +
+                           Describe(entry.value));
   *out = value;
 }
 
@@ -242,6 +283,7 @@ Vec2 ReadPoint(const Source& source, const YAML::Node& where, const YAML::Node& 
 
 std::string ReadString(const Source& source, const Entry& entry) {
   if (!entry.value.IsScalar()) source.Fail(entry, "must be a string, got " + Describe(entry.value));
+  if (!IsUtf8(entry.value.Scalar())) source.Fail(entry, "must be UTF-8 text, got " + Describe(entry.value));
   return entry.value.Scalar();
 }
 
@@ -266,15 +308,28 @@ void ReadRange(const Source& source, const Entry& entry, std::optional<Range>* o
   *out = Range{low, high};
 }
 
+// Largest scenario or part file read: a 100,000-vertex outline takes ~3 MB.
+constexpr std::size_t kMaxFileBytes = 64 << 20;
+
 // Reads a whole file and parses it; malformed YAML is reported at its line. `missing` is the whole
-// message if the file cannot be read.
+// message if the file cannot be read. Only a regular file is opened (a FIFO would block the open).
 YAML::Node ParseFile(const std::string& path, const std::string& missing) {
-  std::ifstream in(path);
-  if (!std::filesystem::is_regular_file(path) || !in) throw InputError(missing);
-  std::stringstream text;
-  text << in.rdbuf();
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw InputError(missing);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(missing);
+  std::string text;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxFileBytes)
+      throw InputError(path + ": larger than " + std::to_string(kMaxFileBytes >> 20) + " MiB; not a scenario or part file");
+  }
+  if (in.bad()) throw InputError(path + ": cannot read the file");
+  // A file that says it has bytes but yields none (/proc/self/mem, an unreadable device) is unreadable.
+  if (text.empty() && std::filesystem::file_size(path, error) > 0) throw InputError(path + ": cannot read the file");
   try {
-    return YAML::Load(text.str());
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
@@ -297,8 +352,9 @@ Part ReadPart(const Source& source, const Entry& vertices, const std::string& na
   }
 }
 
-// part: {name, vertices} inline, or {file} naming a part file (relative to the scenario file).
-Part ReadPartSection(const Source& source, const YAML::Node& root) {
+// part: {name, vertices} inline, or {file} naming a part file (relative to the scenario file), whose
+// path goes to `*part_file`.
+Part ReadPartSection(const Source& source, const YAML::Node& root, std::string* part_file) {
   const Entry section = Get(root, "", "part");
   if (!section.present())
     throw InputError(source.Where(root, "part") + ": part: missing; give part.vertices or part.file");
@@ -315,6 +371,7 @@ Part ReadPartSection(const Source& source, const YAML::Node& root) {
   const std::string relative = ReadString(source, file);
   const std::filesystem::path base = std::filesystem::path(source.file()).parent_path();
   const std::string path = (base / relative).lexically_normal().string();
+  *part_file = path;
   const YAML::Node part_root = ParseFile(
       path, source.Where(file.key, file.dotted) + ": part.file: cannot open file '" + path + "'");
   const Source part_source(path);
@@ -422,7 +479,7 @@ PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
       source.Fail(recommend, "must be lower_bound or mean, got " + Describe(recommend.value));
     options.recommend_lower_bound = text == "lower_bound";
   }
-  ReadInteger(source, get("budget"), std::int64_t{1}, &options.budget);
+  ReadInteger(source, get("budget"), std::int64_t{1}, &options.budget, kMaxSamples);
   ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
   ReadBool(source, get("certify"), &options.certify);
   ReadNumber(source, get("epsilon"), Bound::kNonNegative, &options.epsilon);
@@ -451,7 +508,7 @@ RefineOptions ReadRefine(const Source& source, const YAML::Node& root) {
                                  Describe(algorithm.value));
   }
   ReadInteger(source, get("max_evaluations"), 1, &options.max_evaluations);
-  ReadInteger(source, get("samples"), std::int64_t{1}, &options.samples);
+  ReadInteger(source, get("samples"), std::int64_t{1}, &options.samples, kMaxSamples);
   ReadNumber(source, get("xtol"), Bound::kPositive, &options.xtol);
   ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
   ReadBool(source, get("angle"), &options.angle);
@@ -473,7 +530,7 @@ PlanOptions ReadPlan(const Source& source, const YAML::Node& root) {
   CheckSection(source, section.key, section.value, "plan", kPlanKeys);
   const auto get = [&](const std::string& name) { return Get(section.value, "plan", name); };
   ReadBool(source, get("refine"), &options.refine_enabled);
-  ReadInteger(source, get("validation_samples"), std::int64_t{1}, &options.validation_samples);
+  ReadInteger(source, get("validation_samples"), kMinValidationSamples, &options.validation_samples, kMaxSamples);
   ReadInteger(source, get("top"), 1, &options.top);
   ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
   FailIfInvalid(source, section, options.Validate());  // validation_samples >= 2000
@@ -531,6 +588,8 @@ void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
 }  // namespace
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  // The path goes into JSON output, which holds only UTF-8.
+  if (!IsUtf8(path)) throw InputError(Printable(path) + ": the scenario's path is not UTF-8; rename the file");
   Source source(path);
   YAML::Node root = ParseFile(path, path + ": cannot open file");
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: part will be missing
@@ -552,7 +611,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       source.Fail(units, "must be mm or m, got " + Describe(units.value));
   }
 
-  scenario.part = ReadPartSection(source, root);
+  scenario.part = ReadPartSection(source, root, &scenario.part_file);
 
   const Entry gripper = section("gripper");
   Gripper& g = scenario.gripper;
@@ -560,6 +619,15 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ReadNumber(source, get(gripper, "jaw_thickness"), Bound::kPositive, &g.jaw_thickness);
   ReadNumber(source, get(gripper, "max_opening"), Bound::kPositive, &g.max_opening);
   ReadNumber(source, get(gripper, "friction"), Bound::kNonNegative, &g.friction);
+  try {  // what Box2D can simulate, reported at the key if this file gives it
+    ValidateForSimulation(scenario.part, g);
+  } catch (const InputError& e) {
+    const std::string what = e.what(), key = what.substr(0, what.find(':'));
+    const Entry entry = key.rfind("gripper.", 0) == 0 ? get(gripper, key.substr(8).c_str())
+                                                          : Entry{YAML::Node(), YAML::Node(YAML::NodeType::Undefined), key};
+    if (entry.present()) source.Fail(entry, what.substr(key.size() + 2));
+    throw InputError(source.file() + ": " + what);
+  }
 
   const Entry grasp = section("grasp");
   if (!grasp.present())
@@ -593,7 +661,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ReadNumber(source, get(uncertainty, "along_axis_std"), Bound::kNonNegative, &u.along_axis_std);
 
   const Entry evaluation = section("evaluation");
-  ReadInteger(source, get(evaluation, "samples"), 1, &scenario.evaluation.samples);
+  ReadInteger(source, get(evaluation, "samples"), std::int64_t{1}, &scenario.evaluation.samples, kMaxSamples);
   ReadInteger(source, get(evaluation, "seed"), std::uint64_t{0}, &scenario.evaluation.seed);
 
   scenario.simulation = ReadSimulation(source, root);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -52,14 +53,16 @@ inline void AddQualityArgs(CLI::App* command, QualityArgs* args, const std::stri
   command->add_flag("--json", args->json, "print one JSON object instead of a summary");
 }
 
-// An integer flag value >= `min`.
+// An integer flag value from `min` to `max`.
 template <typename Int>
-Int ParseIntegerFlag(const std::string& flag, const std::string& text, Int min) {
+Int ParseIntegerFlag(const std::string& flag, const std::string& text, Int min,
+                     Int max = std::numeric_limits<Int>::max()) {
   Int value{};
   const char* end = text.data() + text.size();
   const auto [stop, error] = std::from_chars(text.data(), end, value);
-  if (text.empty() || error != std::errc() || stop != end || value < min)
-    throw InputError(flag + " " + text + ": must be an integer >= " + std::to_string(min));
+  if (text.empty() || error != std::errc() || stop != end || value < min || value > max)
+    throw InputError(flag + " " + text + ": must be an integer from " + std::to_string(min) + " to " +
+                     std::to_string(max));
   return value;
 }
 
@@ -67,11 +70,11 @@ Int ParseIntegerFlag(const std::string& flag, const std::string& text, Int min) 
 inline QualityOptions MakeQualityOptions(const QualityArgs& args, const Scenario& scenario,
                                          std::int64_t default_samples) {
   QualityOptions options;
-  options.samples = args.Given("--samples") ? ParseIntegerFlag<std::int64_t>("--samples", args.samples, 1)
+  options.samples = args.Given("--samples") ? ParseIntegerFlag<std::int64_t>("--samples", args.samples, 1, kMaxSamples)
                                             : default_samples;
   options.seed = args.Given("--seed") ? ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0)
                                       : scenario.evaluation.seed;
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
+  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
   const auto estimator = EstimatorFromString(args.estimator);
   if (!estimator) throw InputError("--estimator " + args.estimator + ": must be mean or pdf_weighted");
   options.estimator = *estimator;

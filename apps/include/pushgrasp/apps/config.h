@@ -7,6 +7,7 @@
 
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/scenario.h"
 #include "pushgrasp/evaluator/simulator.h"
 #include "pushgrasp/planner/bandit.h"
@@ -16,7 +17,7 @@
 namespace pushgrasp {
 
 struct EvaluationSettings {
-  int samples = 100;       // Monte Carlo samples per grasp
+  std::int64_t samples = 100;  // Monte Carlo samples per grasp, 1..kMaxSamples
   std::uint64_t seed = 1;  // seed of the pose-error streams
 };
 
@@ -24,6 +25,7 @@ struct EvaluationSettings {
 // file's unit, angles become radians.
 struct Scenario {
   std::string path;         // the file it came from
+  std::string part_file;    // part.file resolved against it; empty for inline vertices
   std::string units = "mm";  // "mm" or "m"
   Part part;
   Gripper gripper;
