@@ -242,7 +242,9 @@ TEST(GenerateCandidates, SquareSymmetryDedupByHand) {
   for (const auto& [angle, group] : ByAngle(set.candidates)) per_angle[angle] = static_cast<int>(group.size());
   EXPECT_EQ(per_angle, (std::map<double, int>{{0, 4}, {15, 7}, {30, 7}, {45, 4}}));
   // The kept offsets at 0° are one of each mirror pair: s ≤ 0 (the −v side comes first).
-  for (const Candidate& c : ByAngle(set.candidates)[0]) EXPECT_LE(Lateral(part, c), 1e-9);
+  const auto by_angle = ByAngle(set.candidates);  // named: a loop over a temporary's member reads freed memory
+  ASSERT_EQ(by_angle.count(0), 1u);
+  for (const Candidate& c : by_angle.at(0)) EXPECT_LE(Lateral(part, c), 1e-9);
   // A 180° turn of the gripper swaps the pushing jaw: without a part symmetry it is a new grasp.
   const Part triangle = MakePart("t", TrianglePolygon());
   CandidateOptions one;

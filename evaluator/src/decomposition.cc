@@ -44,24 +44,30 @@ void SplitFan(const Polygon& convex, int max_vertices, std::vector<Polygon>* out
     if (piece.size() >= 3) out->push_back(piece);
   }
 }
-// A convex polygon (or the cap of one cut off by the chord from its last vertex to its first) with
-// too many vertices: the polygon of `max_vertices` of its vertices spread evenly, and the caps it
-// leaves, split the same way. Unlike a fan the pieces share no corner, so their boxes barely overlap
-// in Box2D's broad phase; the pieces near the outline are small, those inside large.
-void SplitBalanced(const Polygon& convex, int max_vertices, std::vector<Polygon>* out) {
+
+// A convex polygon with too many vertices, cut into strips across it: its outline is split at
+// vertex 0 and vertex n/2 into two chains, and each strip takes the next few vertices of both. Unlike
+// a fan the strips share no corner (each vertex is in at most two), so their boxes barely overlap in
+// Box2D's broad phase, and each strip is as wide as the polygon: no slivers but at the two ends.
+void SplitStrips(const Polygon& convex, int max_vertices, std::vector<Polygon>* out) {
   const size_t n = convex.size();
   if (n <= static_cast<size_t>(max_vertices)) {
-    if (n >= 3) out->push_back(convex);
+    out->push_back(convex);
     return;
   }
-  std::vector<size_t> corners;  // first and last vertex included, so a cap's chord is an edge
-  for (int k = 0; k < max_vertices; ++k) corners.push_back(k * (n - 1) / (max_vertices - 1));
-  Polygon core;
-  for (size_t c : corners) core.push_back(convex[c]);
-  out->push_back(core);
-  for (size_t k = 0; k + 1 < corners.size(); ++k) {
-    if (corners[k + 1] - corners[k] < 2) continue;  // no vertex between: no cap
-    SplitBalanced(Polygon(convex.begin() + corners[k], convex.begin() + corners[k + 1] + 1), max_vertices, out);
+  // Chain one runs forward from vertex 0 to `half`, chain two backward from vertex n (= 0) to `half`;
+  // strip t ends at the t-th of `strips` even steps along both, each step at most `per_side` vertices.
+  const size_t half = n / 2, per_side = static_cast<size_t>(max_vertices) / 2 - 1;
+  const size_t strips = (n - half + per_side - 1) / per_side;
+  for (size_t t = 1, i = 0, j = n; t <= strips; ++t) {
+    const size_t next_i = (t * half + strips / 2) / strips, next_j = n - (t * (n - half) + strips / 2) / strips;
+    Polygon piece;
+    for (size_t k = i; k <= next_i; ++k) piece.push_back(convex[k]);
+    for (size_t k = next_j; k <= j; ++k)
+      if (k % n != i && k != next_i) piece.push_back(convex[k % n]);  // the chains' shared ends once
+    out->push_back(piece);
+    i = next_i;
+    j = next_j;
   }
 }
 }  // namespace
@@ -69,11 +75,11 @@ void SplitBalanced(const Polygon& convex, int max_vertices, std::vector<Polygon>
 std::vector<Polygon> ConvexDecomposition(const Polygon& polygon, int max_vertices) {
   const Polygon clean = WithoutCollinearVertices(polygon);
   // Small outlines keep the optimal partition and the fan split they always had (same pieces, same
-  // results); large ones get the fast partition and the balanced split.
+  // results); large ones get the fast partition and the strip split.
   const bool large = clean.size() > kOptimalPartitionLimit;
   std::vector<Polygon> pieces;
   auto split = [&](const Polygon& convex) {
-    if (large) SplitBalanced(convex, max_vertices, &pieces);
+    if (large) SplitStrips(convex, max_vertices, &pieces);
     else SplitFan(convex, max_vertices, &pieces);
   };
   if (IsConvex(clean)) {

@@ -14,10 +14,10 @@ namespace pushgrasp {
 namespace {
 
 constexpr double kSimDiameter = 8.0;  // as in simulator.cc
-// A piece's hull must be at least this large [sim units, units²]: far above where float rounding
-// could make Box2D's hull collinear or its area fall below b2_epsilon.
+// A piece's hull must be at least this large [sim units, units²]: above where float rounding could
+// make Box2D's hull collinear or its area (taken about its first vertex) fall below b2_epsilon (1.2e-7).
 constexpr double kMinPieceEdge = 1e-3;
-constexpr double kMinPieceArea = 1e-5;
+constexpr double kMinPieceArea = 1e-6;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 
@@ -72,7 +72,7 @@ void ValidateForSimulation(const Part& part, const Gripper& gripper) {
                      " part diameters)");
   };
   check("gripper.jaw_length", gripper.jaw_length, kMinJawSizeInDiameters, kMaxGripperSizeInDiameters);
-  check("gripper.jaw_thickness", gripper.jaw_thickness, kMinJawSizeInDiameters, kMaxGripperSizeInDiameters);
+  check("gripper.jaw_thickness", gripper.jaw_thickness, kMinJawSizeInDiameters, kMaxJawThicknessInDiameters);
   check("gripper.max_opening", gripper.max_opening, 0, kMaxGripperSizeInDiameters);
 
   const double scale = kSimDiameter / d;

@@ -8,15 +8,17 @@
 
 namespace pushgrasp {
 
-// Above this many vertices (after dropping collinear ones) the optimal partition takes too long
-// (0.5 s at 100 vertices, 20 s at 200): the approximate one takes its place.
+// Above this many vertices (after dropping collinear ones) the optimal partition takes too long:
+// measured on gear-like outlines (loaded 2-core machine) 0.06 s at 40 vertices, 0.16 s at 64, 0.48 s
+// at 100, 1.45 s at 140, ~20 s at 200; the approximate one takes under 1 ms up to 200 and 0.04 s at
+// 1000, for about twice the pieces. The bundled parts (at most 40 vertices) stay below the limit.
 inline constexpr size_t kOptimalPartitionLimit = 64;
 
 // Splits a simple counter-clockwise polygon into convex counter-clockwise pieces of at most
 // `max_vertices` (>= 4) vertices each whose areas add up to the polygon's. Up to
 // kOptimalPartitionLimit vertices: CGAL's optimal convex partition, then a fan split of pieces that
-// have too many vertices; above it: CGAL's approximate partition (Hertel–Mehlhorn), then a balanced
-// split whose pieces share no corner. Near-linear above the limit.
+// have too many vertices; above it: CGAL's approximate partition (Hertel–Mehlhorn), then a split
+// into strips across each piece, which share no corner. Near-linear above the limit.
 std::vector<Polygon> ConvexDecomposition(const Polygon& polygon, int max_vertices = 8);
 
 }  // namespace pushgrasp

@@ -9,10 +9,12 @@
 namespace pushgrasp {
 
 // Jaw length and thickness, in part diameters: below the minimum the jaw's box minus Box2D's skin
-// vanishes; above the maximum (and for the opening) float positions lose the precision of Box2D's
-// tolerances (a thousandth of its linear slop).
+// vanishes; above the maximum float positions lose the precision of Box2D's tolerances. Measured on
+// the default scenario at 40 mm / 30° (300 samples): jaw length and opening up to 1000 diameters and
+// thickness up to 100 give the outcomes of the bundled gripper; a thickness of 1000 changed 5.
 inline constexpr double kMinJawSizeInDiameters = 1.0 / 200;
-inline constexpr double kMaxGripperSizeInDiameters = 1000;
+inline constexpr double kMaxGripperSizeInDiameters = 1000;  // jaw length, opening
+inline constexpr double kMaxJawThicknessInDiameters = 100;  // the jaw's body centre is this far off its face
 
 // Throws InputError naming the key (gripper.jaw_length, gripper.jaw_thickness, gripper.max_opening,
 // part.vertices) and the limit in the part's unit if the scene is outside what Box2D can simulate:
