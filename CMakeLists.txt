@@ -13,6 +13,17 @@ option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PUSHGRASP_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The sanitizer job (scripts/test.sh, build-asan): ASan + UBSan, any UB report fails the run.
+option(PUSHGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PUSHGRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer harnesses in fuzz/ (clang only); the libraries get coverage instrumentation.
+option(PUSHGRASP_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+if(PUSHGRASP_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(box2d 2.4.1 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -39,6 +50,9 @@ add_subdirectory(candidates)
 add_subdirectory(planner)
 add_subdirectory(drawing)
 add_subdirectory(apps)
+if(PUSHGRASP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(PUSHGRASP_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   chromium  # the plan report test loads report.html in headless Chromium
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev  # the sanitizer job and the fuzz harnesses (scripts/sanitize.sh)
 )
 
 missing=()

@@ -1,0 +1,10 @@
+# libFuzzer harnesses (clang only): configure with -DPUSHGRASP_FUZZ=ON and clang++ (scripts/test.sh
+# does, in build-asan). Each harness's seed corpus is fuzz/corpus/<name>/; docs in fuzz/README.md.
+foreach(name fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate)
+  add_executable(${name} ${name}.cc)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(fuzz_scenario PRIVATE pushgrasp_config)
+target_link_libraries(fuzz_polygon PRIVATE pushgrasp::evaluator)
+target_link_libraries(fuzz_candidates_csv PRIVATE pushgrasp::candidates)
+target_link_libraries(fuzz_simulate PRIVATE pushgrasp::evaluator)

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The sanitizer job: builds with clang, AddressSanitizer + UndefinedBehaviorSanitizer and the libFuzzer
+# harnesses into build-asan/, runs the whole test suite there, then each harness for FUZZ_SECONDS
+# (default 15) on its corpus in fuzz/corpus/<harness>/. Any sanitizer report or fuzzer crash fails it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+fuzz_seconds="${FUZZ_SECONDS:-15}"
+
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPUSHGRASP_SANITIZE=ON -DPUSHGRASP_FUZZ=ON -DPUSHGRASP_BUILD_BENCH=OFF
+cmake --build build-asan -j "$(nproc)"
+
+# fontconfig (through cairo's text) keeps its caches until exit on purpose: LeakSanitizer reports
+# them. fuzz/lsan.supp suppresses exactly those; every other leak fails the run.
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+
+for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate; do
+  corpus="fuzz/corpus/${harness#fuzz_}"
+  work="$(mktemp -d)"  # new inputs go here; the repository's corpus stays as it is
+  echo "sanitize: fuzzing $harness for ${fuzz_seconds}s" >&2
+  "build-asan/bin/$harness" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=4096 -print_final_stats=1 "$work" "$corpus" 2>&1 | tail -n 12
+  rm -rf "$work"
+done
