@@ -449,7 +449,7 @@ CandidateOptions ReadCandidates(const Source& source, const YAML::Node& root) {
   CheckSection(source, section.key, section.value, "candidates", kCandidatesKeys);
   const auto get = [&](const std::string& name) { return Get(section.value, "candidates", name); };
   ReadNumber(source, get("angle_step_deg"), Bound::kPositive, &options.angle_step_deg);
-  ReadInteger(source, get("offsets"), 1, &options.offsets);
+  ReadInteger(source, get("offsets"), 1, &options.offsets, 10000);  // the generator's kMaxOffsets
   if (const Entry clearance = get("clearance"); clearance.present()) {
     double value = 0;
     ReadNumber(source, clearance, Bound::kNonNegative, &value);

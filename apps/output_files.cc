@@ -80,7 +80,7 @@ void OutputSet::Refuse(const std::string& flag, const std::string& path) const {
   const fs::path parent = fs::path(path).parent_path();
   std::error_code error;
   if (!parent.empty() && !fs::is_directory(parent, error))
-    throw InputError(flag + " " + path + ": the directory " + parent.string() + " does not exist");
+    throw InputError(flag + " " + path + ": cannot write there: the directory " + parent.string() + " does not exist");
   if (fs::is_directory(path, error)) throw InputError(flag + " " + path + ": is a directory; give a file path");
 }
 

@@ -490,7 +490,7 @@ TEST_F(CandidatesFiles, ConfigSectionIsRead) {
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(message({"candidates.offsets=0"}), "--set candidates.offsets=0: candidates.offsets: must be an integer >= 1, got 0");
+  EXPECT_EQ(message({"candidates.offsets=0"}), "--set candidates.offsets=0: candidates.offsets: must be an integer from 1 to 10000, got 0");
   EXPECT_THAT(message({"candidates.angle_step_deg=400"}),
               StartsWith("--set candidates.angle_step_deg=400: candidates.angle_step_deg: must be a finite number in [0.01, 360]"));
   EXPECT_THAT(message({"candidates.clearance=-1"}), StartsWith("--set candidates.clearance=-1: candidates.clearance: must be"));
@@ -520,7 +520,7 @@ TEST(CandidatesCli, BadSettingsExitTwoNamingTheFlag) {
       {{"--offsets", "2.5"}, "--offsets 2.5: must be an integer"},
       {{"--clearance", "-1"}, "--clearance -1: must be a finite number >= 0"},
       {{"--clearance", "nan"}, "--clearance nan: must be a finite number"},
-      {{"--set", "candidates.offsets=0"}, "--set candidates.offsets=0: candidates.offsets: must be an integer >= 1"},
+      {{"--set", "candidates.offsets=0"}, "--set candidates.offsets=0: candidates.offsets: must be an integer from 1 to 10000"},
   };
   for (const auto& [flags, message] : cases) {
     std::vector<std::string> args = {"candidates", kDefault};

@@ -227,9 +227,9 @@ TEST_F(ConfigFiles, EveryBadInputNamesFileLineAndKey) {
       {"negative orientation std", 16, "  orientation_std_deg: -2", "uncertainty.orientation_std_deg",
        ">= 0"},
       {"NaN along-axis std", 17, "  along_axis_std: .NaN", "uncertainty.along_axis_std", "finite"},
-      {"zero samples", 19, "  samples: 0", "evaluation.samples", "integer >= 1"},
-      {"fractional samples", 19, "  samples: 1.5", "evaluation.samples", "integer >= 1"},
-      {"negative seed", 20, "  seed: -3", "evaluation.seed", "integer >= 0"},
+      {"zero samples", 19, "  samples: 0", "evaluation.samples", "integer from 1 to 1000000000000"},
+      {"fractional samples", 19, "  samples: 1.5", "evaluation.samples", "integer from 1 to 1000000000000"},
+      {"negative seed", 20, "  seed: -3", "evaluation.seed", "integer from 0 to 18446744073709551615"},
       {"unknown units", 1, "units: cm", "units", "mm or m"},
       {"duplicate key", 9, "  jaw_length: 70", "gripper.jaw_length", "twice"},
   };

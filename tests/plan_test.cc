@@ -322,12 +322,12 @@ TEST(PlanCliTest, BadSettingsAreUsageErrors) {
     std::string message;
   } cases[] = {
       {{"--set", "refine.algorithm=LN_FOO"}, "refine.algorithm: must be one of LN_SBPLX"},
-      {{"--set", "refine.max_evaluations=0"}, "refine.max_evaluations: must be an integer >= 1"},
+      {{"--set", "refine.max_evaluations=0"}, "refine.max_evaluations: must be an integer from 1 to 2147483647"},
       {{"--set", "refine.angle_deg_bounds=[1, 2]", "--budget", "300", "--set", "plan.top=1"},
        "refine.angle_deg_bounds [1, 2] must contain the start's angle_deg"},
       {{"--set", "refine.lateral_bounds=[5, 1]"}, "refine.lateral_bounds: must be [low, high] with low <= high"},
-      {{"--set", "plan.validation_samples=100"}, "plan.validation_samples: must be an integer >= 2000"},
-      {{"--budget", "0"}, "--budget 0: must be an integer >= 1"},
+      {{"--set", "plan.validation_samples=100"}, "plan.validation_samples: must be an integer from 2000 to 1000000000000"},
+      {{"--budget", "0"}, "--budget 0: must be an integer from 1 to 1000000000000"},
       {{"--time-limit", "-1"}, "--time-limit -1: must be a number of seconds >= 0"},
       {{"--set", "planner.policy=uniform", "--budget", "10"}, "--budget 10: must be"},
       {{"--set", "gripper.max_opening=30", "--set", "grasp.opening=20"}, "no feasible candidate grasp"},

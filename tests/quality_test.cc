@@ -283,7 +283,7 @@ TEST(QualityOptions, ValidateNamesTheField) {
   QualityOptions options;
   EXPECT_EQ(options.Validate(), "");
   options.samples = 0;
-  EXPECT_THAT(options.Validate(), HasSubstr("samples must be an integer >= 1"));
+  EXPECT_THAT(options.Validate(), HasSubstr("samples must be an integer from 1 to 1000000000000"));
   options.samples = 10;
   options.threads = -1;
   EXPECT_THAT(options.Validate(), HasSubstr("threads"));
