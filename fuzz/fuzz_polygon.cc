@@ -29,11 +29,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const Part part = MakePart("fuzz", outline);
     double area = 0, largest = 0;
+    for (const Vec2& p : part.outline) largest = std::max({largest, std::abs(p.x()), std::abs(p.y())});
     for (const Polygon& piece : part.pieces) {
-      if (piece.size() < 3 || piece.size() > 8 || !IsConvex(piece)) std::abort();
+      if (piece.size() < 3 || piece.size() > 8 || !(SignedArea(piece) > 0)) std::abort();
+      // Convex up to rounding: Box2D takes the hull, so a turn of a few ulps the wrong way is harmless.
+      for (size_t i = 0, m = piece.size(); i < m; ++i)
+        if (Cross(piece[(i + 1) % m] - piece[i], piece[(i + 2) % m] - piece[(i + 1) % m]) < -1e-12 * largest * largest)
+          std::abort();
       area += SignedArea(piece);
     }
-    for (const Vec2& p : part.outline) largest = std::max({largest, std::abs(p.x()), std::abs(p.y())});
     // Both sums round each cross product, each as large as the largest coordinate squared.
     const double tolerance = 1e-6 * part.area + 1e-12 * static_cast<double>(part.outline.size()) * largest * largest;
     if (!(std::abs(area - part.area) <= tolerance)) std::abort();

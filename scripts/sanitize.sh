@@ -10,8 +10,8 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDe
   -DPUSHGRASP_SANITIZE=ON -DPUSHGRASP_FUZZ=ON -DPUSHGRASP_BUILD_BENCH=OFF
 cmake --build build-asan -j "$(nproc)"
 
-# fontconfig (through cairo's text) keeps its caches until exit on purpose: LeakSanitizer reports
-# them. fuzz/lsan.supp suppresses exactly those; every other leak fails the run.
+# fontconfig (through cairo's text) and Open MPI keep their caches and runtime until exit on purpose:
+# LeakSanitizer reports them. fuzz/lsan.supp suppresses exactly those libraries; every other leak fails.
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

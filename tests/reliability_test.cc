@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -162,6 +164,24 @@ TEST(ReliabilityDecomposition, ScalesToTenThousandVertices) {
   ExpectTiles(gear, ConvexDecomposition(gear));
   const Polygon circle = Circle(10000, 50);
   ExpectTiles(circle, ConvexDecomposition(circle));
+}
+
+TEST(ReliabilityDecomposition, NearDuplicateVerticesLeaveNoDegeneratePiece) {
+  // Found by fuzz_polygon: 200 vertices, two of them ulps apart; the approximate partition gave a
+  // piece of negative area. The file holds a mode byte, then (x, y) doubles.
+  std::ifstream in(std::string(PUSHGRASP_SOURCE_DIR) + "/fuzz/corpus/polygon/near_duplicate_vertices", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  Polygon outline;
+  for (size_t i = 1; i + 16 <= bytes.size(); i += 16) {
+    double x, y;
+    std::memcpy(&x, bytes.data() + i, 8);
+    std::memcpy(&y, bytes.data() + i + 8, 8);
+    outline.emplace_back(x, y);
+  }
+  ASSERT_EQ(outline.size(), 200u);
+  const Part part = MakePart("fuzzed", outline);
+  for (const Polygon& piece : part.pieces) EXPECT_GT(SignedArea(piece), 0);
+  ExpectTiles(part.outline, part.pieces);
 }
 
 TEST(ReliabilityDecomposition, SmallOutlinesKeepTheOptimalPartition) {

@@ -98,6 +98,8 @@ std::vector<Polygon> ConvexDecomposition(const Polygon& polygon, int max_vertice
     for (auto v = part.vertices_begin(); v != part.vertices_end(); ++v) piece.emplace_back(v->x(), v->y());
     split(WithoutCollinearVertices(piece));
   }
+  // Near-duplicate vertices (ulps apart) can leave a piece of zero or negative area: it tiles nothing.
+  std::erase_if(pieces, [](const Polygon& piece) { return SignedArea(piece) <= 0; });
   return pieces;
 }
 
