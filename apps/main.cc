@@ -75,8 +75,6 @@ int RunCommandLine(int argc, char** argv) {
   }
 }
 
-}  // namespace
-
 // A closed stdout (>&-) would let the next file opened take descriptor 1 and receive the JSON: give
 // it a pipe with no reader instead, so writes fail (EPIPE, SIGPIPE ignored) and CheckStdout says so.
 void GuardStandardStreams() {
@@ -93,6 +91,8 @@ void GuardStandardStreams() {
   }
   if (fcntl(STDERR_FILENO, F_GETFD) == -1) open("/dev/null", O_WRONLY);  // takes descriptor 2
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace pushgrasp;

@@ -306,12 +306,16 @@ TEST(ReliabilityQuality, SamplesBeyondTheRangeAreRefusedNotOverflowed) {
   EXPECT_EQ(options.Validate(), "");
 }
 
+CandidateOptions GridOptions(double angle_step_deg, int offsets) {
+  CandidateOptions options;
+  options.angle_step_deg = angle_step_deg;
+  options.offsets = offsets;
+  return options;
+}
+
 TEST(ReliabilityCandidates, DedupOfManyProposalsIsNearLinear) {
   const Part part = MakePart("s", SquarePolygon());
-  CandidateOptions options;
-  options.angle_step_deg = 1;
-  options.offsets = 300;
-  const CandidateSet set = GenerateCandidates(part, RoomyGripper(), options);
+  const CandidateSet set = GenerateCandidates(part, RoomyGripper(), GridOptions(1, 300));
   EXPECT_GE(set.generated, 360 * 300);
   // The square's eight symmetries leave about one grasp in eight.
   EXPECT_GT(set.count(FilterReason::kDuplicate), set.generated / 2);
@@ -319,9 +323,7 @@ TEST(ReliabilityCandidates, DedupOfManyProposalsIsNearLinear) {
 
 TEST(ReliabilityCandidates, HashedDedupKeepsNoTwoGraspsThatAreOneUpToASymmetry) {
   const Part part = MakePart("s", SquarePolygon());
-  CandidateOptions options;
-  options.angle_step_deg = 5;
-  options.offsets = 40;
+  const CandidateOptions options = GridOptions(5, 40);
   const CandidateSet set = GenerateCandidates(part, RoomyGripper(), options);
   const std::vector<Symmetry> symmetries = FindSymmetries(part.outline, part.centroid, 1e-9 * part.diameter);
   ASSERT_EQ(symmetries.size(), 8u);
