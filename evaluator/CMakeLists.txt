@@ -8,6 +8,7 @@ add_library(pushgrasp_evaluator
   src/pregrasp.cc
   src/simulator.cc
   src/simulation_limits.cc
+  src/text.cc
   src/sampling.cc
   src/quality.cc
   src/processes.cc

@@ -31,6 +31,7 @@
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulation_limits.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/evaluator/text.h"
 #include "temp_dir_test.h"
 #include "test_parts.h"
 
@@ -339,6 +340,18 @@ TEST(ReliabilityCandidates, HashedDedupKeepsNoTwoGraspsThatAreOneUpToASymmetry) 
             << set.candidates[a].id << " and " << set.candidates[b].id;
       }
   // That it drops no more than the rule says, GenerateCandidates.SquareSymmetryDedupByHand counts.
+}
+
+TEST(ReliabilityText, Utf8IsRecognised) {
+  EXPECT_TRUE(IsUtf8("tape_dispenser"));
+  EXPECT_TRUE(IsUtf8("gr\xC3\xB6\xC3\x9F" "e \xE2\x82\xAC \xF0\x9F\x94\xA7"));  // größe € 🔧
+  EXPECT_FALSE(IsUtf8("a\xFF"));
+  EXPECT_FALSE(IsUtf8("\xC0\xAF"));      // overlong '/'
+  EXPECT_FALSE(IsUtf8("\xED\xA0\x80"));  // a surrogate
+  EXPECT_FALSE(IsUtf8("\xE2\x82"));      // cut short
+  // A candidates file whose path JSON cannot carry is refused before any work.
+  const std::string error = InputErrorOf([] { ReadCandidatesCsv(std::string("/tmp/c\xFE.csv")); });
+  EXPECT_NE(error.find("not UTF-8"), std::string::npos) << error;
 }
 
 TEST(ReliabilityCandidates, CsvWithAByteOrderMarkReads) {

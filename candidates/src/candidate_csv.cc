@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/text.h"
 
 namespace pushgrasp {
 namespace {
@@ -119,6 +120,8 @@ std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& na
 }
 
 std::vector<Candidate> ReadCandidatesCsv(const std::string& path) {
+  // The path goes into JSON output (plan's candidates_from), which holds only UTF-8.
+  if (!IsUtf8(path)) throw InputError("--candidates: the file's path is not UTF-8; rename the file");
   std::ifstream in(path);
   if (!std::filesystem::is_regular_file(path) || !in) throw InputError(path + ": cannot open file");
   return ReadCandidatesCsv(in, path);
