@@ -11,6 +11,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   libdxflib-dev libsvgpp-dev libxml2-dev  # io/: DXF and SVG parts
   chromium  # the plan report test loads report.html in headless Chromium
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev  # the sanitizer job and the fuzz harnesses (scripts/sanitize.sh)
 )
 
 missing=()

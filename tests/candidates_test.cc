@@ -242,7 +242,9 @@ TEST(GenerateCandidates, SquareSymmetryDedupByHand) {
   for (const auto& [angle, group] : ByAngle(set.candidates)) per_angle[angle] = static_cast<int>(group.size());
   EXPECT_EQ(per_angle, (std::map<double, int>{{0, 4}, {15, 7}, {30, 7}, {45, 4}}));
   // The kept offsets at 0° are one of each mirror pair: s ≤ 0 (the −v side comes first).
-  for (const Candidate& c : ByAngle(set.candidates)[0]) EXPECT_LE(Lateral(part, c), 1e-9);
+  const auto by_angle = ByAngle(set.candidates);  // named: a loop over a temporary's member reads freed memory
+  ASSERT_EQ(by_angle.count(0), 1u);
+  for (const Candidate& c : by_angle.at(0)) EXPECT_LE(Lateral(part, c), 1e-9);
   // A 180° turn of the gripper swaps the pushing jaw: without a part symmetry it is a new grasp.
   const Part triangle = MakePart("t", TrianglePolygon());
   CandidateOptions one;
@@ -488,7 +490,7 @@ TEST_F(CandidatesFiles, ConfigSectionIsRead) {
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(message({"candidates.offsets=0"}), "--set candidates.offsets=0: candidates.offsets: must be an integer >= 1, got 0");
+  EXPECT_EQ(message({"candidates.offsets=0"}), "--set candidates.offsets=0: candidates.offsets: must be an integer from 1 to 10000, got 0");
   EXPECT_THAT(message({"candidates.angle_step_deg=400"}),
               StartsWith("--set candidates.angle_step_deg=400: candidates.angle_step_deg: must be a finite number in [0.01, 360]"));
   EXPECT_THAT(message({"candidates.clearance=-1"}), StartsWith("--set candidates.clearance=-1: candidates.clearance: must be"));
@@ -518,7 +520,7 @@ TEST(CandidatesCli, BadSettingsExitTwoNamingTheFlag) {
       {{"--offsets", "2.5"}, "--offsets 2.5: must be an integer"},
       {{"--clearance", "-1"}, "--clearance -1: must be a finite number >= 0"},
       {{"--clearance", "nan"}, "--clearance nan: must be a finite number"},
-      {{"--set", "candidates.offsets=0"}, "--set candidates.offsets=0: candidates.offsets: must be an integer >= 1"},
+      {{"--set", "candidates.offsets=0"}, "--set candidates.offsets=0: candidates.offsets: must be an integer from 1 to 10000"},
   };
   for (const auto& [flags, message] : cases) {
     std::vector<std::string> args = {"candidates", kDefault};

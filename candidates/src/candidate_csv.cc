@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/text.h"
 
 namespace pushgrasp {
 namespace {
@@ -69,6 +70,8 @@ std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& na
   bool header_seen = false;
   while (std::getline(in, line)) {
     ++number;
+    // A UTF-8 byte-order mark, as Excel writes it, is not part of the header.
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     const std::string where = name + ":" + std::to_string(number) + ": ";
     if (Trim(line).empty()) continue;
     const std::vector<std::string> fields = SplitFields(line);
@@ -117,6 +120,8 @@ std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& na
 }
 
 std::vector<Candidate> ReadCandidatesCsv(const std::string& path) {
+  // The path goes into JSON output (plan's candidates_from), which holds only UTF-8.
+  if (!IsUtf8(path)) throw InputError("--candidates: the file's path is not UTF-8; rename the file");
   std::ifstream in(path);
   if (!std::filesystem::is_regular_file(path) || !in) throw InputError(path + ": cannot open file");
   return ReadCandidatesCsv(in, path);

@@ -11,6 +11,10 @@
 namespace pushgrasp {
 namespace {
 
+// Largest coordinate magnitude of a vertex (any unit): areas and moments multiply coordinates up to
+// three times, and stay far from overflow.
+constexpr double kMaxCoordinate = 1e15;
+
 // Checks one simple polygon and returns it counter-clockwise.
 Polygon ValidatePolygon(Polygon polygon) {
   const size_t n = polygon.size();
@@ -21,16 +25,19 @@ Polygon ValidatePolygon(Polygon polygon) {
     if (!std::isfinite(polygon[i].x()) || !std::isfinite(polygon[i].y())) {
       throw InputError("vertex " + std::to_string(i) + " is not a finite number");
     }
-  }
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      if (polygon[i] == polygon[j]) {
-        std::ostringstream msg;
-        msg << "vertices " << i << " and " << j << " are the same point (" << polygon[i].x() << ", "
-            << polygon[i].y() << "); every vertex must be distinct";
-        throw InputError(msg.str());
-      }
+    if (std::abs(polygon[i].x()) > kMaxCoordinate || std::abs(polygon[i].y()) > kMaxCoordinate) {
+      std::ostringstream msg;
+      msg << "vertex " << i << " (" << polygon[i].x() << ", " << polygon[i].y() << ") is out of range: coordinates "
+          << "must be at most " << kMaxCoordinate << " in magnitude";
+      throw InputError(msg.str());
     }
+  }
+  if (const auto duplicate = FindDuplicateVertices(polygon)) {
+    const auto [i, j] = *duplicate;
+    std::ostringstream msg;
+    msg << "vertices " << i << " and " << j << " are the same point (" << polygon[i].x() << ", "
+        << polygon[i].y() << "); every vertex must be distinct";
+    throw InputError(msg.str());
   }
   const double scale = Diameter(polygon);
   // All vertices on one line: say so, rather than name the overlapping edges that follow from it.

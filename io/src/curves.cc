@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -12,6 +14,12 @@
 namespace pushgrasp::io {
 
 std::string ReadWholeFile(const std::string& path) {
+  // Only a regular file is opened (a FIFO would block the open), and at most 64 MiB of it is read.
+  constexpr std::uintmax_t kMaxBytes = 64u << 20;
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw InputError(path + ": cannot open file (not a regular file)");
+  if (const std::uintmax_t size = std::filesystem::file_size(path, error); !error && size > kMaxBytes)
+    throw InputError(path + ": the file is larger than 64 MiB");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path + ": cannot open file");
   std::stringstream buffer;
