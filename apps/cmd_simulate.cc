@@ -43,7 +43,8 @@ nlohmann::ordered_json ToJson(const SimulationResult& result) {
   for (const Contact& contact : result.contacts) {
     json["contacts"].push_back({{"jaw", contact.jaw},
                                 {"point", {contact.point.x(), contact.point.y()}},
-                                {"normal", {contact.normal.x(), contact.normal.y()}}});
+                                {"normal", {contact.normal.x(), contact.normal.y()}},
+                                {"on", contact.tip ? "tip" : "face"}});
   }
   json["jaw_separation"] = result.jaw_separation;
   json["steps"] = result.steps;
@@ -66,8 +67,8 @@ void PrintSummary(const Scenario& scenario, const PoseError& error, const Simula
                 phase.part_pose.y, phase.part_pose.theta / kDegree, phase.jaw1_x, phase.jaw2_x);
   std::printf("contacts  %zu\n", result.contacts.size());
   for (const Contact& contact : result.contacts)
-    std::printf("  jaw %d at (%.4f, %.4f) normal (%.4f, %.4f)\n", contact.jaw, contact.point.x(),
-                contact.point.y(), contact.normal.x(), contact.normal.y());
+    std::printf("  jaw %d at (%.4f, %.4f) normal (%.4f, %.4f) on its %s\n", contact.jaw, contact.point.x(),
+                contact.point.y(), contact.normal.x(), contact.normal.y(), contact.tip ? "tip" : "face");
   std::printf("jaw separation %.4f %s\nsteps     %d\n", result.jaw_separation, u, result.steps);
 }
 

@@ -30,12 +30,13 @@ const Keys kTopKeys = {"units",      "part",       "gripper",    "grasp",   "unc
                        "simulation", "candidates", "planner",    "refine",  "plan"};
 const Keys kPartKeys = {"name", "vertices", "file"};
 const Keys kPartFileKeys = {"name", "vertices"};
-const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction"};
+const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction", "tip_radius"};
 const Keys kGraspKeys = {"center", "angle_deg", "opening"};
 const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std"};
 const Keys kEvaluationKeys = {"samples", "seed"};
 const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
-                              "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction"};
+                              "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction",
+                              "stick_margin", "window_scale"};
 const Keys kCandidatesKeys = {"angle_step_deg", "offsets", "clearance", "lateral_margin"};
 const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify",        "epsilon",
                            "delta",  "batch",          "prune_interval", "prune_fraction", "recommend",
@@ -357,6 +358,8 @@ SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
   ReadNumber(source, get("settle_slide"), Bound::kAny, &options.settle_slide);
   ReadNumber(source, get("stall_travel"), Bound::kAny, &options.stall_travel);
   ReadNumber(source, get("stall_fraction"), Bound::kAny, &options.stall_fraction);
+  ReadNumber(source, get("stick_margin"), Bound::kAny, &options.stick_margin);
+  ReadNumber(source, get("window_scale"), Bound::kAny, &options.window_scale);
 
   // The ranges belong to the simulator; report its message at the key it names, if given here.
   if (const std::string error = options.Validate(); !error.empty()) {
@@ -560,6 +563,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ReadNumber(source, get(gripper, "jaw_thickness"), Bound::kPositive, &g.jaw_thickness);
   ReadNumber(source, get(gripper, "max_opening"), Bound::kPositive, &g.max_opening);
   ReadNumber(source, get(gripper, "friction"), Bound::kNonNegative, &g.friction);
+  if (const Entry tip = get(gripper, "tip_radius"); tip.present()) {
+    ReadNumber(source, tip, Bound::kNonNegative, &g.tip_radius);
+    if (g.tip_radius >= g.jaw_thickness || g.tip_radius > 0.5 * g.jaw_length)
+      source.Fail(tip, "must be less than gripper.jaw_thickness and at most half gripper.jaw_length, got " +
+                           Describe(tip.value));
+  }
 
   const Entry grasp = section("grasp");
   if (!grasp.present())

@@ -88,8 +88,9 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
   for (const Vec2& v : scene.part().outline) h = Fingerprint(Fingerprint(h, v.x()), v.y());
   const Gripper& g = scene.gripper();
   const SimulationOptions& s = scene.options();
-  for (double v : {g.jaw_length, g.jaw_thickness, g.max_opening, g.friction, s.step_scale, s.settle_travel,
-                   s.settle_rotation_deg, s.settle_slide, s.stall_travel, s.stall_fraction})
+  for (double v : {g.jaw_length, g.jaw_thickness, g.max_opening, g.friction, g.tip_radius, s.step_scale,
+                   s.settle_travel, s.settle_rotation_deg, s.settle_slide, s.stall_travel, s.stall_fraction,
+                   s.stick_margin, s.window_scale})
     h = Fingerprint(h, v);
   h = Fingerprint(Fingerprint(h, s.accuracy), s.max_steps);
   for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);

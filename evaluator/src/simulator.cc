@@ -7,6 +7,13 @@
 //
 // Box2D's tolerances are absolute, so the scene is simulated in a frame scaled to a fixed part
 // diameter, with every fixture shrunk by Box2D's polygon skin: skin surfaces are the real surfaces.
+// A jaw is a rectangle whose two face-side corners are rounded by the gripper's tip radius (circle
+// fixtures), so that a contact on a tip gets the normal of the actual geometry.
+//
+// Each phase ends on mechanics (docs/physics.md): the push when the part rests stably on jaw 1 or
+// meets jaw 2, the close when every contact sticks and nothing moves, or when no part material is left
+// between the jaw faces within the jaws' length (pushed_out). The verdict is ForceClosure over all
+// final contacts.
 #include "pushgrasp/evaluator/simulator.h"
 
 #include <box2d/box2d.h>
@@ -35,6 +42,8 @@ std::string SimulationOptions::Validate() const {
   if (!positive(settle_slide)) return "settle_slide must be a finite number > 0";
   if (!positive(stall_travel)) return "stall_travel must be a finite number > 0";
   if (!positive(stall_fraction) || stall_fraction >= 1) return "stall_fraction must be in (0, 1)";
+  if (!(stick_margin >= 0 && stick_margin < 1)) return "stick_margin must be in [0, 1)";
+  if (!positive(window_scale)) return "window_scale must be a finite number > 0";
   return {};
 }
 
@@ -50,13 +59,13 @@ constexpr int kPositionIterations = 3;
 // Jaw travel per step, in part diameters, before step_scale.
 constexpr double kDefaultStep = 0.004;
 constexpr double kReferenceStep = 0.00025;
-// Contact normals this close to the jaw's own normal are face contacts [rad].
-constexpr double kFaceNormalTolerance = 2.0 * std::numbers::pi / 180.0;
+// The reference's windows are this much longer and its tolerances this much stricter.
+constexpr double kReferenceWindowScale = 4;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 Vec2 FromB2(const b2Vec2& v) { return {v.x, v.y}; }
 
-// Smallest and largest x of the part inside the jaws' lateral strip |y| <= half_length.
+// Smallest and largest x of part material between the jaw faces within the jaws' length.
 struct StripExtent {
   double min_x = std::numeric_limits<double>::infinity();
   double max_x = -std::numeric_limits<double>::infinity();
@@ -88,16 +97,85 @@ class TravelWindow {
   std::vector<Sample> samples_;
 };
 
+// Whether a jaw-part contact slid in the step just solved: Coulomb sliding is friction on the cone
+// (Box2D clamps a sliding contact's friction impulse to μ times its normal impulse) and motion along
+// the contact. Friction on the cone without motion is impending slip, kinematically blocked (a tip
+// wedged against a slope while jaw 1 holds the part): static. Points where one straight edge touches
+// one jaw (its face and the start of a tip's arc; two pieces meeting at a vertex) slide together and
+// the solver splits their load arbitrarily, so the test is on the resultant of each jaw's points with
+// a common normal (within kSameNormal).
+class SlipListener : public b2ContactListener {
+ public:
+  const b2Body* part = nullptr;
+  double mu = 0;
+  double margin = 0;  // sticking: friction under (1 − margin)·μ·normal, or slip under margin·jaw_speed
+  double jaw_speed = 0;  // jaw 2's commanded travel per step [sim units]
+
+  void Clear() { count_ = 0; }
+  bool Slipped() const {
+    for (int i = 0; i < count_; ++i) {
+      const Vec2 n = groups_[i].normal.normalized();
+      const double fn = groups_[i].force.dot(n), ft = std::abs(Cross(n, groups_[i].force));
+      if (fn > 0 && ft >= (1 - margin) * mu * fn && groups_[i].slip > margin * jaw_speed) return true;
+    }
+    return false;
+  }
+  void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override {
+    const bool part_is_a = contact->GetFixtureA()->GetBody() == part;
+    if (!part_is_a && contact->GetFixtureB()->GetBody() != part) return;
+    const b2Body* jaw = (part_is_a ? contact->GetFixtureB() : contact->GetFixtureA())->GetBody();
+    b2WorldManifold wm;
+    contact->GetWorldManifold(&wm);
+    const Vec2 normal = FromB2(wm.normal) * (part_is_a ? -1.0 : 1.0);  // jaw into part
+    const Vec2 tangent(normal.y(), -normal.x());                          // Box2D's, turned with it
+    int g = 0;
+    while (g < count_ && (groups_[g].jaw != jaw || groups_[g].first_normal.dot(normal) < std::cos(kSameNormal))) ++g;
+    if (g == count_) {
+      if (count_ == kMaxGroups) return;
+      groups_[count_++] = {jaw, normal, Vec2(0, 0), Vec2(0, 0), 0};
+    }
+    for (int k = 0; k < impulse->count; ++k) {
+      groups_[g].force += impulse->normalImpulses[k] * normal + impulse->tangentImpulses[k] * tangent;
+      groups_[g].normal += impulse->normalImpulses[k] * normal;
+      // The bodies hold the solved velocities here (dt = 1: travel per step).
+      const b2Vec2 v = part->GetLinearVelocityFromWorldPoint(wm.points[k]) - jaw->GetLinearVelocityFromWorldPoint(wm.points[k]);
+      groups_[g].slip = std::max(groups_[g].slip, std::abs(FromB2(v).dot(tangent)));
+    }
+  }
+
+ private:
+  static constexpr int kMaxGroups = 16;
+  // Normals closer than this are one edge's: Box2D reports a flush edge's normal from either shape,
+  // which differ by the edge's tilt within the contact tolerance (a few 0.01°) [rad].
+  static constexpr double kSameNormal = 0.5 * std::numbers::pi / 180;
+  struct Group {
+    const b2Body* jaw;
+    Vec2 first_normal;
+    Vec2 force;   // resultant on the part
+    Vec2 normal;  // normal-impulse-weighted normal
+    double slip;  // fastest motion of the part along the contact, relative to the jaw [sim units per step]
+  };
+  Group groups_[kMaxGroups];
+  int count_ = 0;
+};
+
 }  // namespace
 
 struct Simulator::State {
   // Fixed for the scene, in simulation units (part frame relative to the centroid, scaled).
+  const Scene* scene = nullptr;
   double scale = 1;  // simulation units per user unit
   std::vector<b2PolygonShape> piece_shapes;
   std::vector<Polygon> pieces_local;  // unshrunk pieces about the centroid, user units
   Polygon hull_local;                 // hull about the centroid, user units
-  b2PolygonShape jaw_shape;
-  double step = 0;  // jaw travel per step [sim units]
+  // Jaw fixtures in the jaw's frame; [0] is jaw 1 (face at +x), [1] jaw 2 (face at −x).
+  b2PolygonShape jaw_back[2];  // from the back face to the tips' centres, full length
+  b2PolygonShape jaw_face[2];  // the flat face between the tips
+  b2CircleShape jaw_tip[2][2];  // the rounded tips
+  double tip_radius = 0;        // as modelled [user units]
+  double step = 0;              // jaw travel per step [sim units]
+  double window_scale = 1;      // the options' times the reference's
+  bool reference = false;
 
   // Per run.
   std::optional<b2World> world;
@@ -105,14 +183,25 @@ struct Simulator::State {
   b2Body* jaw2 = nullptr;
   b2Body* part = nullptr;
   b2PrismaticJoint* joint = nullptr;
-  std::vector<Polygon> scratch;  // pieces in the gripper frame
+  const b2Fixture* face_fixture[2] = {nullptr, nullptr};  // the jaws' flat faces (fixtures copy their shapes)
+  SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
+  double half_length = 0, half_opening = 0;  // user units
+  int steps = 0;
+  const char* phase = "push";
+  SimulationResult* detail = nullptr;
+
+  double jaw_half_x_user = 0;
+  double step_user() const { return step / scale; }
+  // Jaws placed at contact start with this much overlap [user units], so that Box2D has the contact
+  // from the first step instead of running a step into the part.
+  double contact_overlap() const { return 0.5 * b2_linearSlop / scale; }
 
   // Pose of the part in the gripper frame, user units, from the body.
-  Pose2 PartPoseNow(const Vec2& centroid) const {
+  Pose2 PartPoseNow() const {
     const double theta = part->GetAngle();
     const Vec2 c = FromB2(part->GetPosition()) / scale;
-    const Vec2 t = c - Rotate(centroid, theta);
+    const Vec2 t = c - Rotate(scene->part().centroid, theta);
     return {t.x(), t.y(), theta};
   }
   double Jaw1Face() const { return jaw1->GetPosition().x / scale + jaw_half_x_user; }
@@ -132,11 +221,45 @@ struct Simulator::State {
   }
   double Jaw1Surface() const { return Jaw1Face() - Overlap(jaw1); }
   double Jaw2Surface() const { return Jaw2Face() + Overlap(jaw2); }
-  double jaw_half_x_user = 0;
+
+  void SetUpWorld(const Grasp& grasp, const Pose2& start, const Vec2& centroid_start);
+  std::optional<Outcome> Push(bool* reached_jaw2);
+  std::optional<Outcome> Close(bool reached_jaw2);
+  std::vector<Contact> ReadContacts() const;
+
+  void StepWorld();
+  void Record(const char* name) {
+    if (detail) detail->phases.push_back({name, PartPoseNow(), Jaw1Surface(), Jaw2Surface(), steps});
+  }
+  StripExtent Between(double face1, double face2) const;
+  StripExtent BetweenNow() const { return Between(Jaw1Face(), Jaw2Face()); }
+  // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
+  void FaceInterval(int j, double* lo, double* hi) const;
+  bool RestsStablyOnJaw1() const;
+  bool FrictionlessEquilibrium() const;
 };
+
+namespace {
+
+// Jaw shapes for a jaw of `thickness` x `length` (sim units) whose face is at `side`·thickness/2.
+void MakeJawShapes(double thickness, double length, double radius, double side, b2PolygonShape* back,
+                   b2PolygonShape* face, b2CircleShape tips[2]) {
+  const double hx = 0.5 * thickness, hy = 0.5 * length;
+  back->SetAsBox(static_cast<float>(0.5 * (thickness - radius) - kSkin), static_cast<float>(hy - kSkin),
+                 b2Vec2(static_cast<float>(-side * 0.5 * radius), 0), 0);
+  face->SetAsBox(static_cast<float>(0.5 * radius - kSkin), static_cast<float>(hy - radius - kSkin),
+                 b2Vec2(static_cast<float>(side * (hx - 0.5 * radius)), 0), 0);
+  for (int k = 0; k < 2; ++k) {
+    tips[k].m_radius = static_cast<float>(radius);
+    tips[k].m_p.Set(static_cast<float>(side * (hx - radius)), static_cast<float>((k == 0 ? -1 : 1) * (hy - radius)));
+  }
+}
+
+}  // namespace
 
 Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_unique<State>()) {
   State& s = *state_;
+  s.scene = &scene;
   const Part& part = scene.part();
   const Gripper& g = scene.gripper();
   s.scale = kSimDiameter / part.diameter;
@@ -166,30 +289,38 @@ Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_uniqu
   }
   for (const Vec2& p : part.hull) s.hull_local.push_back(p - part.centroid);
   s.jaw_half_x_user = 0.5 * g.jaw_thickness;
-  s.jaw_shape.SetAsBox(static_cast<float>(0.5 * g.jaw_thickness * s.scale - kSkin),
-                       static_cast<float>(0.5 * g.jaw_length * s.scale - kSkin));
+  // The tip radius as modelled: at least three skins (so that the face fixture keeps a core), at most
+  // what leaves the back fixture one.
+  const double t = g.jaw_thickness * s.scale, l = g.jaw_length * s.scale;
+  const double radius = std::clamp(g.tip_radius * s.scale, 3 * kSkin, std::max(3 * kSkin, std::min(t, 0.5 * l) - 3 * kSkin));
+  s.tip_radius = radius / s.scale;
+  for (int j = 0; j < 2; ++j) MakeJawShapes(t, l, radius, j == 0 ? 1 : -1, &s.jaw_back[j], &s.jaw_face[j], s.jaw_tip[j]);
   const SimulationOptions& o = scene.options();
-  const double step = o.accuracy == Accuracy::kReference ? kReferenceStep : kDefaultStep;
+  s.reference = o.accuracy == Accuracy::kReference;
+  const double step = s.reference ? kReferenceStep : kDefaultStep;
   s.step = step * o.step_scale * kSimDiameter;
+  s.window_scale = o.window_scale * (s.reference ? kReferenceWindowScale : 1.0);
 }
 
 Simulator::~Simulator() = default;
 
 namespace {
 
-// The x-extent of the pieces, placed by (angle, offset), clipped to the strip |y| <= half_length:
-// vertices inside the strip and the points where edges cross its borders. Allocates nothing, since
-// it runs inside the stepping loop.
-StripExtent ExtentInStrip(const std::vector<Polygon>& pieces, double angle, const Vec2& offset,
-                          double half_length) {
+// The x-extent of the pieces, placed by (angle, offset), that reach into the open box
+// face1 < x < face2, |y| < half_length: a convex piece clipped to the strip |y| <= half_length spans
+// the x-range of its vertices inside the strip and of the points where its edges cross the strip's
+// borders. Pieces within a slop of the box are not in it. Allocates nothing: it runs every step.
+StripExtent ExtentBetween(const std::vector<Polygon>& pieces, double angle, const Vec2& offset,
+                          double half_length, double face1, double face2, double slop) {
   StripExtent e;
   const double c = std::cos(angle), sn = std::sin(angle);
   auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
-  auto take = [&](double x) {
-    e.min_x = std::min(e.min_x, x);
-    e.max_x = std::max(e.max_x, x);
-  };
   for (const Polygon& piece : pieces) {
+    StripExtent p;
+    auto take = [&](double x) {
+      p.min_x = std::min(p.min_x, x);
+      p.max_x = std::max(p.max_x, x);
+    };
     const size_t n = piece.size();
     Vec2 a = place(piece[n - 1]);
     for (size_t i = 0; i < n; ++i) {
@@ -200,6 +331,9 @@ StripExtent ExtentInStrip(const std::vector<Polygon>& pieces, double angle, cons
       }
       a = b;
     }
+    if (p.empty() || p.min_x >= face2 - slop || p.max_x <= face1 + slop) continue;
+    e.min_x = std::min(e.min_x, p.min_x);
+    e.max_x = std::max(e.max_x, p.max_x);
   }
   return e;
 }
@@ -212,264 +346,297 @@ bool Touching(b2Body* a, b2Body* b) {
 
 }  // namespace
 
-Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail) {
-  State& s = *state_;
-  const Part& part = scene_.part();
-  const Gripper& g = scene_.gripper();
-  const SimulationOptions& o = scene_.options();
-  const double half_length = 0.5 * g.jaw_length;
-  const double half_opening = 0.5 * grasp.opening;
-  const double mu = g.friction;
+StripExtent Simulator::State::Between(double face1, double face2) const {
+  return ExtentBetween(pieces_local, part->GetAngle(), FromB2(part->GetPosition()) / scale, half_length, face1,
+                       face2, b2_linearSlop / scale);
+}
 
-  const Pose2 start = PartPose(part.centroid, grasp, error);
-  const Vec2 centroid_start = Rotate(part.centroid, start.theta) + Vec2(start.x, start.y);
-  s.scratch.clear();
-  for (const Polygon& piece : s.pieces_local) s.scratch.push_back(Transformed(piece, start.theta, centroid_start));
-
-  auto finish = [&](Outcome outcome) {
-    if (detail) detail->outcome = outcome;
-    return outcome;
-  };
-  const bool record_steps = detail != nullptr && detail->record_steps;
-  if (detail) {
-    *detail = SimulationResult{};
-    detail->record_steps = record_steps;
+void Simulator::State::FaceInterval(int j, double* lo, double* hi) const {
+  *lo = std::numeric_limits<double>::infinity();
+  *hi = -*lo;
+  b2Body* jaw = j == 0 ? jaw1 : jaw2;
+  for (b2ContactEdge* e = jaw->GetContactList(); e; e = e->next) {
+    if (e->other != part || !e->contact->IsTouching()) continue;
+    if (e->contact->GetFixtureA() != face_fixture[j] && e->contact->GetFixtureB() != face_fixture[j]) continue;
+    b2WorldManifold wm;
+    e->contact->GetWorldManifold(&wm);
+    for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
+      *lo = std::min(*lo, static_cast<double>(wm.points[k].y) / scale);
+      *hi = std::max(*hi, static_cast<double>(wm.points[k].y) / scale);
+    }
   }
+}
 
-  // Pre-grasp checks on the exact geometry.
-  if (const std::optional<Outcome> decided = PreGraspOutcome(s.scratch, g, grasp.opening)) return finish(*decided);
+// Mason's stable push: the part touches jaw 1's face over an interval (an edge flush, to Box2D's
+// contact tolerance) that strictly contains the centroid's projection.
+bool Simulator::State::RestsStablyOnJaw1() const {
+  double lo, hi;
+  FaceInterval(0, &lo, &hi);
+  const double y = part->GetPosition().y / scale;
+  return lo < y && y < hi;
+}
 
+// Frictionless jaws hold the part only where the squeeze forces are collinear and the width is at
+// a local minimum: the face intervals overlap, and a single point on one jaw lies strictly inside
+// the other's interval (vertex against vertex is a width maximum).
+bool Simulator::State::FrictionlessEquilibrium() const {
+  double lo1, hi1, lo2, hi2;
+  FaceInterval(0, &lo1, &hi1);
+  FaceInterval(1, &lo2, &hi2);
+  return lo1 < hi2 && lo2 < hi1;
+}
+
+void Simulator::State::StepWorld() {
+  world->Step(1.0f, kVelocityIterations, kPositionIterations);
+  part->SetLinearVelocity(b2Vec2(0, 0));
+  part->SetAngularVelocity(0);
+  jaw2->SetLinearVelocity(b2Vec2(0, 0));
+  ++steps;
+  if (detail && detail->record_steps)
+    detail->step_records.push_back({phase, PartPoseNow(), Jaw1Surface(), Jaw2Surface(), steps});
+}
+
+void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const Vec2& centroid_start) {
+  const Gripper& g = scene->gripper();
+  const double mu = g.friction;
+  half_length = 0.5 * g.jaw_length;
+  half_opening = 0.5 * grasp.opening;
+  steps = 0;
   // Jaws start at contact (default) or at the pre-grasp opening (reference).
-  const bool reference = o.accuracy == Accuracy::kReference;
-  // User units. Jaws placed at contact start with this much overlap, so that Box2D has the contact
-  // from the first step instead of running a step into the part.
-  const double contact_overlap = 0.5 * b2_linearSlop / s.scale;
-  const double gap = -contact_overlap;
-  const StripExtent extent = ExtentInStrip(s.pieces_local, start.theta, centroid_start, half_length);
-  const double jaw1_start = reference ? -half_opening : std::max(-half_opening, extent.min_x - gap);
+  const StripExtent extent = ExtentBetween(pieces_local, start.theta, centroid_start, half_length, -half_opening,
+                                           half_opening, 0);
+  const double jaw1_start = reference ? -half_opening : std::max(-half_opening, extent.min_x + contact_overlap());
 
   // A fresh world for every run: Box2D's contact order depends on its broad-phase history, so reusing
   // a world would make results depend on earlier samples (and so on the thread count).
-  s.world.emplace(b2Vec2(0, 0));
-  b2World& world = *s.world;
-  world.SetAllowSleeping(false);  // kinematic jaws would fall asleep
-  world.SetContinuousPhysics(false);  // steps are far shorter than any body
+  world.emplace(b2Vec2(0, 0));
+  world->SetAllowSleeping(false);  // kinematic jaws would fall asleep
+  world->SetContinuousPhysics(false);  // steps are far shorter than any body
+  slips = SlipListener{};
+  slips.mu = mu;
+  slips.margin = scene->options().stick_margin / window_scale;
+  slips.jaw_speed = step;
+  world->SetContactListener(&slips);
 
   b2BodyDef ground_def;
-  b2Body* ground = world.CreateBody(&ground_def);
+  b2Body* ground = world->CreateBody(&ground_def);
 
-  const double jaw_half_x = 0.5 * g.jaw_thickness;
-  b2FixtureDef jaw_fixture;
-  jaw_fixture.shape = &s.jaw_shape;
-  jaw_fixture.friction = static_cast<float>(mu);  // mixed as √(μ·μ), exactly μ in IEEE arithmetic
-  jaw_fixture.density = 1;
-
+  auto add_jaw_fixtures = [&](b2Body* jaw, int j) {
+    b2FixtureDef f;
+    f.friction = static_cast<float>(mu);  // mixed as √(μ·μ), exactly μ in IEEE arithmetic
+    f.density = 1;
+    for (const b2Shape* shape : {static_cast<const b2Shape*>(&jaw_back[j]), static_cast<const b2Shape*>(&jaw_face[j]),
+                                 static_cast<const b2Shape*>(&jaw_tip[j][0]), static_cast<const b2Shape*>(&jaw_tip[j][1])}) {
+      f.shape = shape;
+      const b2Fixture* fixture = jaw->CreateFixture(&f);
+      if (shape == &jaw_face[j]) face_fixture[j] = fixture;
+    }
+  };
   b2BodyDef jaw1_def;
   jaw1_def.type = b2_kinematicBody;
-  jaw1_def.position = ToB2(Vec2(jaw1_start - jaw_half_x, 0) * s.scale);
-  s.jaw1 = world.CreateBody(&jaw1_def);
-  s.jaw1->CreateFixture(&jaw_fixture);
+  jaw1_def.position = ToB2(Vec2(jaw1_start - jaw_half_x_user, 0) * scale);
+  jaw1 = world->CreateBody(&jaw1_def);
+  add_jaw_fixtures(jaw1, 0);
 
   b2BodyDef jaw2_def;
   jaw2_def.type = b2_dynamicBody;
   jaw2_def.fixedRotation = true;
-  jaw2_def.position = ToB2(Vec2(half_opening + jaw_half_x, 0) * s.scale);
-  s.jaw2 = world.CreateBody(&jaw2_def);
-  s.jaw2->CreateFixture(&jaw_fixture);
+  jaw2_def.position = ToB2(Vec2(half_opening + jaw_half_x_user, 0) * scale);
+  jaw2 = world->CreateBody(&jaw2_def);
+  add_jaw_fixtures(jaw2, 1);
   b2MassData jaw_mass{1.0f, b2Vec2(0, 0), 0.0f};
-  s.jaw2->SetMassData(&jaw_mass);
+  jaw2->SetMassData(&jaw_mass);
 
   b2BodyDef part_def;
   part_def.type = b2_dynamicBody;
-  part_def.position = ToB2(centroid_start * s.scale);
+  part_def.position = ToB2(centroid_start * scale);
   part_def.angle = static_cast<float>(start.theta);
-  s.part = world.CreateBody(&part_def);
-  for (const b2PolygonShape& shape : s.piece_shapes) {
+  part = world->CreateBody(&part_def);
+  for (const b2PolygonShape& shape : piece_shapes) {
     b2FixtureDef f;
     f.shape = &shape;
     f.friction = static_cast<float>(mu);
     f.density = 1;
-    s.part->CreateFixture(&f);
+    part->CreateFixture(&f);
   }
-  const double rho = part.mean_radius * s.scale;
+  slips.part = part;
+  const double rho = scene->part().mean_radius * scale;
   b2MassData part_mass{1.0f, b2Vec2(0, 0), static_cast<float>(rho * rho)};
-  s.part->SetMassData(&part_mass);
+  part->SetMassData(&part_mass);
 
   // Jaw 2 slides along the closing axis, driven by a force-limited motor; while jaw 1 pushes, a
   // limit keeps it from backing off.
-  const float speed = static_cast<float>(s.step);  // dt = 1: travel per step
+  const float speed = static_cast<float>(step);  // dt = 1: travel per step
   // Enough to move jaw and a free part at full speed; more only pushes jaw 2 deeper into the part
   // each step, which the position solver then spends steps undoing.
   const float max_force = 3.0f * speed;
   b2PrismaticJointDef joint_def;
-  joint_def.Initialize(ground, s.jaw2, s.jaw2->GetPosition(), b2Vec2(-1, 0));
+  joint_def.Initialize(ground, jaw2, jaw2->GetPosition(), b2Vec2(-1, 0));
   joint_def.enableLimit = true;
   joint_def.lowerTranslation = 0;
   joint_def.upperTranslation = 1e6f;
   joint_def.enableMotor = true;
   joint_def.motorSpeed = 0;
   joint_def.maxMotorForce = max_force;
-  s.joint = static_cast<b2PrismaticJoint*>(world.CreateJoint(&joint_def));
+  joint = static_cast<b2PrismaticJoint*>(world->CreateJoint(&joint_def));
+}
 
-  const double diameter_sim = kSimDiameter;
-  const double window = o.settle_travel * diameter_sim;
-  const double stall_window = o.stall_travel * diameter_sim;
-  const double max_rotation = o.settle_rotation_deg * std::numbers::pi / 180.0;
-  const double max_slide = o.settle_slide * diameter_sim;
-  int steps = 0;
-
-  // User units: more than a fresh contact can overlap (a few steps of jaw and part motion) plus the
-  // solver's slop, so that only a jaw really going past the part counts.
-  const double tolerance = (std::max(4 * s.step, 0.01 * kSimDiameter) + 2 * b2_linearSlop) / s.scale;
-  auto ExtentInStripNow = [&] {
-    return ExtentInStrip(s.pieces_local, s.part->GetAngle(), FromB2(s.part->GetPosition()) / s.scale, half_length);
-  };
-  // Extents of the part's hull in the gripper frame: support along the world axes seen in the part.
-  auto HullMaxX = [&] {
-    const double theta = s.part->GetAngle();
-    return Support(s.hull_local, Vec2(std::cos(theta), -std::sin(theta))) + s.part->GetPosition().x / s.scale;
-  };
-  auto pushed_out = [&] {
-    const double theta = s.part->GetAngle();
-    const Vec2 up(std::sin(theta), std::cos(theta));
-    const double y = s.part->GetPosition().y / s.scale;
-    return y - Support(s.hull_local, -up) >= half_length || y + Support(s.hull_local, up) <= -half_length;
-  };
-  const char* phase = "push";
-  auto step_world = [&] {
-    world.Step(1.0f, kVelocityIterations, kPositionIterations);
-    s.part->SetLinearVelocity(b2Vec2(0, 0));
-    s.part->SetAngularVelocity(0);
-    s.jaw2->SetLinearVelocity(b2Vec2(0, 0));
-    ++steps;
-    if (record_steps)
-      detail->step_records.push_back({phase, s.PartPoseNow(part.centroid), s.Jaw1Surface(), s.Jaw2Surface(), steps});
-  };
-  auto record = [&](const char* name) {
-    if (detail) detail->phases.push_back({name, s.PartPoseNow(part.centroid), s.Jaw1Surface(), s.Jaw2Surface(), steps});
-  };
-  auto end_run = [&](Outcome outcome) {
-    if (detail) detail->steps = steps;
-    return finish(outcome);
-  };
-
-  // Phase 1: push. Jaw 1 advances until the part's pose relative to it settles or the part reaches jaw 2.
-  TravelWindow& history = s.history;
+// Phase 1: jaw 1 advances until the part rests stably on it over the settle window, or the part
+// reaches jaw 2. A part balanced on a vertex is not at rest, however slowly it turns: it is pushed on.
+std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
+  const SimulationOptions& o = scene->options();
+  const double window = o.settle_travel * window_scale * kSimDiameter;
+  const double max_rotation = o.settle_rotation_deg / window_scale * std::numbers::pi / 180.0;
+  const double max_slide = o.settle_slide / window_scale * kSimDiameter;
+  phase = "push";
   history.Clear();
   double travel = 0;
-  bool reached_jaw2 = false;
-  const double step_user = s.step / s.scale;
+  *reached_jaw2 = false;
   for (;;) {
-    if (steps >= o.max_steps) { record("push"); return end_run(Outcome::kNotSettled); }
+    if (steps >= o.max_steps) { Record("push"); return Outcome::kNotSettled; }
     // Within a step of jaw 2, advance only to contact: a kinematic jaw 1 would otherwise squeeze the
     // part into jaw 2 by up to a step, and the close phase would spend many steps undoing it.
-    double advance = s.step;
-    if (!reference && HullMaxX() > s.Jaw2Face() - 2 * step_user) {
-      const double room = s.Jaw2Face() - ExtentInStripNow().max_x;
-      if (room < step_user) advance = std::max(0.0, room + contact_overlap) * s.scale;
+    double advance = step;
+    const double theta = part->GetAngle();
+    const double hull_max_x = Support(hull_local, Vec2(std::cos(theta), -std::sin(theta))) + part->GetPosition().x / scale;
+    if (!reference && hull_max_x > Jaw2Face() - 2 * step_user()) {
+      const double room = Jaw2Face() - BetweenNow().max_x;
+      if (room < step_user()) advance = std::max(0.0, room + contact_overlap()) * scale;
     }
-    s.jaw1->SetLinearVelocity(b2Vec2(static_cast<float>(advance), 0));
-    step_world();
+    jaw1->SetLinearVelocity(b2Vec2(static_cast<float>(advance), 0));
+    StepWorld();
     travel += advance;
-    if (pushed_out()) { record("push"); return end_run(Outcome::kPushedOut); }
-    if (advance < s.step || Touching(s.part, s.jaw2)) { reached_jaw2 = true; break; }
-    if (Touching(s.part, s.jaw1)) {
-      history.Add(travel, s.part->GetAngle(), s.part->GetPosition().y);
+    if (BetweenNow().empty()) { Record("push"); return Outcome::kPushedOut; }
+    if (advance < step || Touching(part, jaw2)) { *reached_jaw2 = true; break; }
+    if (RestsStablyOnJaw1()) {
+      history.Add(travel, part->GetAngle(), part->GetPosition().y);
       if (history.Still(window, max_rotation, max_slide)) break;
     } else {
       history.Clear();
-      // Jaw 1 has gone past part of the part: that part is beside the jaw, off its end.
-      if (s.Jaw1Face() > ExtentInStripNow().min_x + tolerance) { record("push"); return end_run(Outcome::kPushedOut); }
     }
   }
-  s.jaw1->SetLinearVelocity(b2Vec2(0, 0));
-  record("push");
+  jaw1->SetLinearVelocity(b2Vec2(0, 0));
+  Record("push");
+  return std::nullopt;
+}
 
-  // Phase 2: close. Jaw 2, force-limited, advances until it stalls with the part held.
+// Phase 2: jaw 2, force-limited, advances until the grasp is static: over the stall window both
+// jaws touch the part, every contact sticks (frictionless: the part is in equilibrium), jaw 2 has
+// stopped and the part neither turns nor slides.
+std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
+  const SimulationOptions& o = scene->options();
+  const double stall_window = o.stall_travel * window_scale * kSimDiameter;
+  const double max_rotation = o.settle_rotation_deg / window_scale * std::numbers::pi / 180.0;
+  const double max_slide = o.settle_slide / window_scale * kSimDiameter;
+  const double max_jaw_motion = o.stall_fraction / window_scale * stall_window;
   if (!reached_jaw2 && !reference) {
     // Skip jaw 2's free travel: move it to just short of the part.
-    const double face = std::min(half_opening, ExtentInStripNow().max_x + gap);
-    s.jaw2->SetTransform(ToB2(Vec2(face + jaw_half_x, 0) * s.scale), 0);
+    const double face = std::min(half_opening, BetweenNow().max_x - contact_overlap());
+    jaw2->SetTransform(ToB2(Vec2(face + jaw_half_x_user, 0) * scale), 0);
   }
   // Closing, jaw 2 is held by its motor's force alone: a rigid limit would jam the part.
   phase = "close";
-  s.joint->EnableLimit(false);
-  s.joint->SetMotorSpeed(speed);
-  TravelWindow &stall = s.stall, &slide = s.slide;
+  joint->EnableLimit(false);
+  joint->SetMotorSpeed(static_cast<float>(step));
   stall.Clear();
   slide.Clear();
-  double commanded = 0;
+  const bool frictionless = !(scene->gripper().friction > 0);
+  double commanded = 0, static_since = 0;
   for (;;) {
-    if (steps >= o.max_steps) { record("close"); return end_run(Outcome::kNotSettled); }
-    step_world();
-    commanded += s.step;
-    if (pushed_out()) { record("close"); return end_run(Outcome::kPushedOut); }
-    if (s.Jaw2Face() - s.Jaw1Face() <= 0) { record("close"); return end_run(Outcome::kPushedOut); }
-    // Held: jaw 2 has stopped and the part neither turns nor slides along the jaws. A part that is
-    // not in equilibrium keeps slipping, however slowly jaw 2 creeps.
-    if (!Touching(s.part, s.jaw2) && s.Jaw2Face() < ExtentInStripNow().max_x - tolerance) {
-      record("close");
-      return end_run(Outcome::kPushedOut);
-    }
-    stall.Add(commanded, s.jaw2->GetPosition().x, s.part->GetAngle());
-    slide.Add(commanded, s.part->GetPosition().y, 0);
-    if (Touching(s.part, s.jaw1) && Touching(s.part, s.jaw2) &&
-        stall.Still(stall_window, o.stall_fraction * stall_window, max_rotation) &&
+    if (steps >= o.max_steps) { Record("close"); return Outcome::kNotSettled; }
+    slips.Clear();
+    StepWorld();
+    commanded += step;
+    if (BetweenNow().empty()) { Record("close"); return Outcome::kPushedOut; }
+    const bool held = Touching(part, jaw1) && Touching(part, jaw2) &&
+                      (frictionless ? FrictionlessEquilibrium() : !slips.Slipped());
+    if (!held) static_since = commanded;
+    stall.Add(commanded, jaw2->GetPosition().x, part->GetAngle());
+    slide.Add(commanded, part->GetPosition().y, 0);
+    if (commanded - static_since >= stall_window && stall.Still(stall_window, max_jaw_motion, max_rotation) &&
         slide.Still(stall_window, max_slide, 1)) {
       break;
     }
   }
-  record("close");
+  Record("close");
+  return std::nullopt;
+}
 
-  // Phase 3: Nguyen's test on the final contacts. Contacts lie on the jaw faces: on the face's line
-  // and within the jaw's length (Box2D's points sit between the two skins).
-  const double jaw_x[2] = {s.Jaw1Surface(), s.Jaw2Surface()};
-  const double separation = jaw_x[1] - jaw_x[0];
-  struct JawContacts {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;  // face interval along y
-    std::vector<ContactRegion> corners;  // a jaw corner on a part edge: the edge's normal
-  } jaw_contacts[2];
+// Every touching point between a jaw and the part, in the gripper frame. Points on a jaw's flat
+// face lie on its surface line; points on a tip lie on its circle; each normal is Box2D's, from the
+// actual geometry of the two shapes.
+std::vector<Contact> Simulator::State::ReadContacts() const {
+  std::vector<Contact> contacts;
+  const double surface[2] = {Jaw1Surface(), Jaw2Surface()};
+  const double face_half_length = half_length - tip_radius;
   for (int j = 0; j < 2; ++j) {
-    b2Body* jaw = j == 0 ? s.jaw1 : s.jaw2;
-    const Vec2 jaw_normal(j == 0 ? 1 : -1, 0);
-    JawContacts& jc = jaw_contacts[j];
+    b2Body* jaw = j == 0 ? jaw1 : jaw2;
     for (b2ContactEdge* e = jaw->GetContactList(); e; e = e->next) {
-      if (e->other != s.part || !e->contact->IsTouching()) continue;
+      if (e->other != part || !e->contact->IsTouching()) continue;
       b2WorldManifold wm;
       e->contact->GetWorldManifold(&wm);
       const bool jaw_is_a = e->contact->GetFixtureA()->GetBody() == jaw;
+      const b2Fixture* fixture = jaw_is_a ? e->contact->GetFixtureA() : e->contact->GetFixtureB();
+      const b2Shape* shape = fixture->GetShape();
       const Vec2 normal = (FromB2(wm.normal) * (jaw_is_a ? 1.0 : -1.0)).normalized();
-      const bool face = std::acos(std::clamp(normal.dot(jaw_normal), -1.0, 1.0)) < kFaceNormalTolerance;
+      const bool tip = shape->GetType() == b2Shape::e_circle;
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
-        const Vec2 p(jaw_x[j], std::clamp(static_cast<double>(wm.points[k].y) / s.scale, -half_length, half_length));
-        if (face) {
-          jc.lo = std::min(jc.lo, p.y());
-          jc.hi = std::max(jc.hi, p.y());
-        } else {
-          jc.corners.push_back({p, p, normal});
+        Vec2 p = FromB2(wm.points[k]) / scale;
+        if (fixture == face_fixture[j]) {
+          p = Vec2(surface[j], std::clamp(p.y(), -face_half_length, face_half_length));
+        } else if (tip) {
+          const auto* circle = static_cast<const b2CircleShape*>(shape);
+          // On the part's surface, as the face points are: the solver's overlap taken off the radius.
+          p = FromB2(jaw->GetWorldPoint(circle->m_p)) / scale + (tip_radius + wm.separations[k] / scale) * normal;
         }
-        if (detail) detail->contacts.push_back({j + 1, p, face ? jaw_normal : normal});
+        contacts.push_back({j + 1, p, normal, tip});
       }
     }
   }
+  return contacts;
+}
+
+Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail) {
+  State& s = *state_;
+  const Part& part = scene_.part();
+  const Gripper& g = scene_.gripper();
+
+  const Pose2 start = PartPose(part.centroid, grasp, error);
+  const Vec2 centroid_start = Rotate(part.centroid, start.theta) + Vec2(start.x, start.y);
+  const bool record_steps = detail != nullptr && detail->record_steps;
   if (detail) {
-    detail->jaw_separation = separation;
-    detail->steps = steps;
+    *detail = SimulationResult{};
+    detail->record_steps = record_steps;
   }
-  auto regions = [&](const JawContacts& jc, int j) {
-    std::vector<ContactRegion> r = jc.corners;
-    if (jc.lo <= jc.hi) r.push_back({Vec2(jaw_x[j], jc.lo), Vec2(jaw_x[j], jc.hi), Vec2(j == 0 ? 1 : -1, 0)});
-    return r;
+  s.detail = detail;
+  auto finish = [&](Outcome outcome) {
+    if (detail) {
+      detail->outcome = outcome;
+      detail->steps = s.steps;
+    }
+    return outcome;
   };
-  const JawContacts &c1 = jaw_contacts[0], &c2 = jaw_contacts[1];
-  bool closure = c1.lo <= c1.hi && c2.lo <= c2.hi &&
-                 ParallelJawForceClosure(c1.lo, c1.hi, c2.lo, c2.hi, separation, mu);
-  if (!closure) {
-    for (const ContactRegion& r1 : regions(c1, 0))
-      for (const ContactRegion& r2 : regions(c2, 1)) closure = closure || TwoContactForceClosure(r1, r2, mu);
+
+  // Pre-grasp checks on the exact geometry.
+  std::vector<Polygon> placed;
+  placed.reserve(s.pieces_local.size());
+  for (const Polygon& piece : s.pieces_local) placed.push_back(Transformed(piece, start.theta, centroid_start));
+  s.steps = 0;
+  if (const std::optional<Outcome> decided = PreGraspOutcome(placed, g, grasp.opening)) return finish(*decided);
+
+  s.SetUpWorld(grasp, start, centroid_start);
+  bool reached_jaw2 = false;
+  if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return finish(*ended);
+  if (const std::optional<Outcome> ended = s.Close(reached_jaw2)) return finish(*ended);
+
+  // Phase 3: the wrench test over every final contact.
+  std::vector<Contact> contacts = s.ReadContacts();
+  const bool closure = ForceClosure(contacts, g.friction);
+  if (detail) {
+    detail->jaw_separation = s.Jaw2Surface() - s.Jaw1Surface();
+    detail->contacts = std::move(contacts);
   }
-  return end_run(closure ? Outcome::kForceClosure : Outcome::kNoForceClosure);
+  return finish(closure ? Outcome::kForceClosure : Outcome::kNoForceClosure);
 }
 
 }  // namespace pushgrasp
-

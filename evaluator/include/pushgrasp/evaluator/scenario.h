@@ -13,6 +13,7 @@ struct Gripper {
   double jaw_thickness = 10;  // along the closing axis
   double max_opening = 200;   // largest distance between the jaw faces
   double friction = 0.5;      // jaw-part Coulomb coefficient μ ≥ 0
+  double tip_radius = 1;      // radius of the rounded edge where a jaw's face meets its tip end
 };
 
 // A pre-grasp pose in the part frame (DESIGN.md, "Frames and conventions").

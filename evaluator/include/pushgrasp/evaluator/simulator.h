@@ -14,22 +14,29 @@ namespace pushgrasp {
 
 enum class Accuracy {
   kDefault,    // jaws start at contact, steps of 0.004 diameters
-  kReference,  // the paper's way: jaws start at the pre-grasp opening, steps of 0.00025 diameters
+  kReference,  // converged: jaws start at the pre-grasp opening, steps of 0.00025 diameters, and every
+               // window 4x longer and every tolerance 4x stricter (window_scale 4 on top of the options)
 };
 std::string_view ToString(Accuracy accuracy);
 
 // Numerical settings. Lengths are fractions of the part's diameter so that they mean the same for
 // every part and unit; every settle or stall test is over a window of jaw travel, never per step.
+// They only confirm what mechanics decides: the push ends when the part rests stably on jaw 1 (an
+// edge on the face, the centroid strictly between the contacts), the close when every contact sticks.
 struct SimulationOptions {
   Accuracy accuracy = Accuracy::kDefault;
   double step_scale = 1.0;      // multiplies every step length (0.5 halves the step)
   int max_steps = 20000;        // step budget for one push-grasp; past it the outcome is not_settled
-  double settle_travel = 0.05;        // push settled: over this much jaw travel [diameters] ...
-  double settle_rotation_deg = 0.05;  // ... the part turned less than this [deg] ...
+  double settle_travel = 0.05;        // push settled: resting stably on jaw 1 over this much jaw travel [diameters] ...
+  double settle_rotation_deg = 0.05;  // ... while the part turned less than this [deg] ...
   double settle_slide = 0.0005;       // ... and slid along the jaw less than this [diameters]
-  double stall_travel = 0.02;         // close stalled: over this much commanded travel [diameters] ...
+  double stall_travel = 0.02;         // close static: over this much commanded travel [diameters] every
+                                      // contact sticks, ...
   double stall_fraction = 0.01;       // ... jaw 2 moved under this part of it, and the part turned
                                       // and slid less than the settle limits
+  double stick_margin = 0.001;        // a contact slides if its friction is over (1 − this)·μ·normal and
+                                      // it moves along the contact faster than this times jaw 2's speed
+  double window_scale = 1.0;          // multiplies every window above and divides every tolerance
 
   // Empty if valid, else a message naming the field and its valid range.
   std::string Validate() const;
@@ -48,7 +55,7 @@ struct SimulationResult {
   bool record_steps = false;
   Outcome outcome = Outcome::kNotSettled;
   std::vector<PhaseRecord> phases;  // the phases that ran, in order
-  std::vector<Contact> contacts;    // final contacts
+  std::vector<Contact> contacts;    // final contacts (tip: on a jaw's rounded tip, else on a flat face)
   double jaw_separation = 0;        // distance between the jaw faces at the end
   int steps = 0;                    // simulation steps taken
   std::vector<PhaseRecord> step_records;  // if record_steps: after every step, named by its phase
