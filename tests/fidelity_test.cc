@@ -1,0 +1,183 @@
+// Issue 13: each phase ends on mechanics, not on slowness. Pushes started next to a watershed end on
+// the theory edge, a squeeze that meets jaw 2 at a width maximum goes on to a minimum, a jaw's
+// rounded tip on a tilted edge gets that edge's geometry, and material behind a jaw's back face
+// does not make the part `pushed_out`.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "test_parts.h"
+
+namespace pushgrasp {
+namespace {
+
+using namespace pushgrasp::testing;
+
+// Starts this far from a radius-function maximum (a vertex pointing at jaw 1): the old settle test
+// stopped such pushes while the part was still turning away from the balance.
+constexpr double kWatershedOffsetDeg = 0.5;
+
+Polygon IrregularHexagon() { return {{0, 0}, {50, -8}, {85, 15}, {80, 55}, {30, 70}, {-10, 35}}; }
+
+TEST(Fidelity, PushesStartedNextToAWatershedEndOnTheTheoryEdge) {
+  const std::vector<NamedPolygon> parts = {{"rectangle", RectanglePolygon()},
+                                           {"triangle", TrianglePolygon()},
+                                           {"pentagon", PentagonPolygon()},
+                                           {"hexagon", IrregularHexagon()}};
+  int checked = 0;
+  std::string failures;
+  for (const auto& [name, vertices] : parts) {
+    const Part part = MakePart(name, vertices);
+    const Vec2 c = OwnCentroid(vertices);
+    const double d = OwnDiameter(vertices);
+    const CircleFunction r = [&](double psi) { return OwnRadius(vertices, c, psi); };
+    for (const double mu : {0.0, 0.5}) {
+      const Scene scene(part, LongJawGripper(d, mu));
+      Simulator sim(scene);
+      for (const double maximum : LocalMaxima(r)) {
+        for (const double side : {-1.0, 1.0}) {
+          const double theta0 = ThetaFromPushPsi(maximum + side * Rad(kWatershedOffsetDeg));
+          const double expected = TheoryPushTheta(vertices, c, theta0);
+          SimulationResult result;
+          sim.Run(CentredGrasp(part, 0, 20), PoseError{0, 0, theta0}, &result);
+          ASSERT_FALSE(result.phases.empty()) << name << ": " << ToString(result.outcome);
+          const PhaseRecord& push = result.phases[0];
+          const double err = Deg(std::abs(AngleDiff(push.part_pose.theta, expected)));
+          ++checked;
+          if (err > 1.0 || push.jaw2_x - push.jaw1_x < 2 * d) {
+            char line[200];
+            std::snprintf(line, sizeof line, "  %s mu %.1f start %.2f°: expected %.2f°, got %.2f° (jaws %.2f D apart)\n",
+                          name.c_str(), mu, Deg(std::remainder(theta0, 2 * kPi)),
+                          Deg(std::remainder(expected, 2 * kPi)), Deg(std::remainder(push.part_pose.theta, 2 * kPi)),
+                          (push.jaw2_x - push.jaw1_x) / d);
+            failures += line;
+          }
+        }
+      }
+    }
+  }
+  std::printf("[ watershed ] %d pushes started %.1f° from a watershed\n", checked, kWatershedOffsetDeg);
+  EXPECT_GE(checked, 40);
+  EXPECT_TRUE(failures.empty()) << "pushes that stopped off the theory edge (or ran into jaw 2):\n" << failures;
+}
+
+// Frictionless jaws 1% wider than the rectangle's diagonal, the diagonal 0.5° off the closing axis:
+// jaw 1 pushes a vertex (a balance it barely leaves) until the far vertex meets jaw 2, at a width
+// maximum. The squeeze must go on to the width minimum theory reaches from there, not stop because
+// the part turns slowly at first.
+TEST(Fidelity, ASqueezeThatMeetsJaw2AtAWidthMaximumDoesNotStallThere) {
+  const Polygon rect = RectanglePolygon();
+  const Part part = MakePart("rectangle", rect);
+  const double d = OwnDiameter(rect);
+  Gripper g = LongJawGripper(d, 0.0);
+  const Scene scene(part, g);
+  Simulator sim(scene);
+  const double diagonal = std::atan2(40, 100);
+  for (const double side : {-1.0, 1.0}) {
+    Grasp grasp = CentredGrasp(part, diagonal + side * Rad(0.5), 1.01);
+    SimulationResult result;
+    sim.Run(grasp, PoseError{}, &result);
+    ASSERT_EQ(result.outcome, Outcome::kNoForceClosure) << ToString(result.outcome);
+    ASSERT_EQ(result.phases.size(), 2u);
+    const double theta0 = -grasp.angle;
+    const double expected = TheorySqueezeTheta(rect, theta0);
+    const double got = result.phases[1].part_pose.theta;
+    EXPECT_LT(Deg(std::abs(AngleDiff(got, expected))), 1.0)
+        << "side " << side << ": expected " << Deg(expected) << "°, got " << Deg(got) << "°";
+    EXPECT_NEAR(result.jaw_separation, OwnWidth(rect, SqueezePsi(got)), 0.005 * d);
+    EXPECT_LT(result.jaw_separation, 0.95 * d) << "still pinched across the diagonal";
+  }
+}
+
+// A trapezoid whose left edge lies flush on jaw 1 and whose right edge slopes: the strip of the jaws
+// begins 15 above the bottom, so jaw 2's lower tip meets the sloping edge. That contact must carry
+// the edge's normal (neither jaw 2's face normal nor its end face's), lie on the part's outline and
+// on the tip, and the grasp is force closure when the cone admits the 26.6° slope.
+TEST(Fidelity, ATipContactOnATiltedEdgeGetsTheEdgesGeometry) {
+  const Polygon trapezoid = {{0, 0}, {60, 0}, {30, 60}, {0, 60}};
+  const Part part = MakePart("trapezoid", trapezoid);
+  const Vec2 edge_normal = Vec2(60, 30).normalized();  // outward normal of the sloping edge
+  for (const double step_scale : {1.0, 0.5}) {
+    Gripper g;
+    g.jaw_length = 60;
+    g.jaw_thickness = 10;
+    g.max_opening = 200;
+    g.friction = 0.8;
+    g.tip_radius = 1;
+    SimulationOptions options;
+    options.step_scale = step_scale;
+    const Scene scene(part, g, options);
+    Grasp grasp;
+    grasp.center = Vec2(30, 45);  // the jaws reach from y = 15 to y = 75 of the part
+    grasp.angle = 0;
+    grasp.opening = 100;
+    SimulationResult result;
+    Simulator sim(scene);
+    sim.Run(grasp, PoseError{}, &result);
+    ASSERT_EQ(result.outcome, Outcome::kForceClosure) << "step " << step_scale;
+    ASSERT_EQ(result.phases.size(), 2u);
+    const Pose2& pose = result.phases[1].part_pose;
+    const Polygon placed = InGripperFrame(trapezoid, pose);
+    const Vec2 expected_normal = -Rotate(edge_normal, pose.theta);  // from the jaw into the part
+    int tips = 0;
+    for (const Contact& c : result.contacts) {
+      EXPECT_LT(BoundaryDistance(placed, c.point), 0.005 * part.diameter)
+          << "jaw " << c.jaw << " contact at (" << c.point.x() << ", " << c.point.y() << ")";
+      if (c.jaw != 2) continue;
+      EXPECT_TRUE(c.tip) << "jaw 2 touches only with its tip";
+      ++tips;
+      EXPECT_LT(Deg(std::acos(std::clamp(c.normal.dot(expected_normal), -1.0, 1.0))), 0.5)
+          << "step " << step_scale << ": normal (" << c.normal.x() << ", " << c.normal.y() << "), edge's ("
+          << expected_normal.x() << ", " << expected_normal.y() << ")";
+      // On the lower tip's circle: its centre is a tip radius inside both the face and the jaw's end.
+      const Vec2 centre(result.phases[1].jaw2_x + g.tip_radius, -0.5 * g.jaw_length + g.tip_radius);
+      EXPECT_NEAR((c.point - centre).norm(), g.tip_radius, 0.002 * part.diameter);
+    }
+    EXPECT_GE(tips, 1);
+    // With μ under the slope's tangent (0.5), the tip cannot hold the part: no force closure.
+    g.friction = 0.45;
+    const Scene slippery(part, g, options);
+    Simulator sim2(slippery);
+    EXPECT_NE(sim2.Run(grasp, PoseError{}), Outcome::kForceClosure) << "step " << step_scale;
+  }
+}
+
+// A U-shaped part grasped across its right arm, jaw 1 inside the cup: the left arm lies in the jaws'
+// strip behind jaw 1's back face, never touched. It must not make the part `pushed_out`; the grasp
+// ends as it does with the left arm cut away.
+TEST(Fidelity, MaterialBehindJaw1IsNotPushedOut) {
+  const Polygon cup = {{0, 0}, {70, 0}, {70, 80}, {55, 80}, {55, 15}, {15, 15}, {15, 80}, {0, 80}};
+  const Polygon cut = {{15, 0}, {70, 0}, {70, 80}, {55, 80}, {55, 15}, {15, 15}};
+  Gripper g;
+  g.jaw_length = 60;
+  g.jaw_thickness = 10;
+  g.max_opening = 200;
+  g.friction = 0.5;
+  Grasp grasp;
+  grasp.center = Vec2(62.5, 55);  // the jaws reach from y = 25 to y = 85
+  grasp.angle = 0;
+  grasp.opening = 30;
+  SimulationResult results[2];
+  for (int k = 0; k < 2; ++k) {
+    const Part part = MakePart(k == 0 ? "cup" : "cut", k == 0 ? cup : cut);
+    const Scene scene(part, g);
+    Simulator sim(scene);
+    for (const double dtheta : {0.0, Rad(2), Rad(-2)}) {
+      SimulationResult r;
+      sim.Run(grasp, PoseError{0, 0, dtheta}, &r);
+      EXPECT_EQ(r.outcome, Outcome::kForceClosure) << part.name << " dtheta " << Deg(dtheta) << ": " << ToString(r.outcome);
+      EXPECT_NEAR(r.jaw_separation, 15, 0.005 * part.diameter) << part.name;
+      if (dtheta == 0) results[k] = r;
+    }
+  }
+  ASSERT_EQ(results[0].phases.size(), 2u);
+  ASSERT_EQ(results[1].phases.size(), 2u);
+  EXPECT_NEAR(results[0].phases[1].part_pose.theta, results[1].phases[1].part_pose.theta, Rad(0.5));
+}
+
+}  // namespace
+}  // namespace pushgrasp
