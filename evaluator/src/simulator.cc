@@ -169,8 +169,8 @@ struct Simulator::State {
   std::vector<Polygon> pieces_local;  // unshrunk pieces about the centroid, user units
   Polygon hull_local;                 // hull about the centroid, user units
   // Jaw fixtures in the jaw's frame; [0] is jaw 1 (face at +x), [1] jaw 2 (face at −x).
-  b2PolygonShape jaw_back[2];  // from the back face to the tips' centres, full length
-  b2PolygonShape jaw_face[2];  // the flat face between the tips
+  b2PolygonShape jaw_body[2];    // back face to flat face, between the tips' centres
+  b2PolygonShape jaw_end[2][2];  // behind each tip, out to the jaw's end
   b2CircleShape jaw_tip[2][2];  // the rounded tips
   double tip_radius = 0;        // as modelled [user units]
   double step = 0;              // jaw travel per step [sim units]
@@ -183,7 +183,7 @@ struct Simulator::State {
   b2Body* jaw2 = nullptr;
   b2Body* part = nullptr;
   b2PrismaticJoint* joint = nullptr;
-  const b2Fixture* face_fixture[2] = {nullptr, nullptr};  // the jaws' flat faces (fixtures copy their shapes)
+  const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // holds the flat face (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
   double half_length = 0, half_opening = 0;  // user units
@@ -236,22 +236,29 @@ struct Simulator::State {
   // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
   void FaceInterval(int j, double* lo, double* hi) const;
   bool RestsStablyOnJaw1() const;
+  // A contact of jaw `j`'s body on its flat face (not its back face): its normal points forward.
+  bool OnFace(int j, b2Contact* contact, const b2WorldManifold& wm) const {
+    const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
+    return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) > 0;
+  }
   bool FrictionlessEquilibrium() const;
 };
 
 namespace {
 
-// Jaw shapes for a jaw of `thickness` x `length` (sim units) whose face is at `side`·thickness/2.
-void MakeJawShapes(double thickness, double length, double radius, double side, b2PolygonShape* back,
-                   b2PolygonShape* face, b2CircleShape tips[2]) {
+// Jaw shapes for a jaw of `thickness` x `length` (sim units) whose face is at `side`·thickness/2:
+// a body holding the flat face between the tips (the one fixture near most parts, as cheap as a plain
+// box), a box behind each tip out to the jaw's end, and the tips' circles.
+void MakeJawShapes(double thickness, double length, double radius, double side, b2PolygonShape* body,
+                   b2PolygonShape ends[2], b2CircleShape tips[2]) {
   const double hx = 0.5 * thickness, hy = 0.5 * length;
-  back->SetAsBox(static_cast<float>(0.5 * (thickness - radius) - kSkin), static_cast<float>(hy - kSkin),
-                 b2Vec2(static_cast<float>(-side * 0.5 * radius), 0), 0);
-  face->SetAsBox(static_cast<float>(0.5 * radius - kSkin), static_cast<float>(hy - radius - kSkin),
-                 b2Vec2(static_cast<float>(side * (hx - 0.5 * radius)), 0), 0);
+  body->SetAsBox(static_cast<float>(hx - kSkin), static_cast<float>(hy - radius - kSkin));
   for (int k = 0; k < 2; ++k) {
+    const double sign = k == 0 ? -1 : 1;
+    ends[k].SetAsBox(static_cast<float>(0.5 * (thickness - radius) - kSkin), static_cast<float>(0.5 * radius - kSkin),
+                     b2Vec2(static_cast<float>(-side * 0.5 * radius), static_cast<float>(sign * (hy - 0.5 * radius))), 0);
     tips[k].m_radius = static_cast<float>(radius);
-    tips[k].m_p.Set(static_cast<float>(side * (hx - radius)), static_cast<float>((k == 0 ? -1 : 1) * (hy - radius)));
+    tips[k].m_p.Set(static_cast<float>(side * (hx - radius)), static_cast<float>(sign * (hy - radius)));
   }
 }
 
@@ -294,7 +301,7 @@ Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_uniqu
   const double t = g.jaw_thickness * s.scale, l = g.jaw_length * s.scale;
   const double radius = std::clamp(g.tip_radius * s.scale, 3 * kSkin, std::max(3 * kSkin, std::min(t, 0.5 * l) - 3 * kSkin));
   s.tip_radius = radius / s.scale;
-  for (int j = 0; j < 2; ++j) MakeJawShapes(t, l, radius, j == 0 ? 1 : -1, &s.jaw_back[j], &s.jaw_face[j], s.jaw_tip[j]);
+  for (int j = 0; j < 2; ++j) MakeJawShapes(t, l, radius, j == 0 ? 1 : -1, &s.jaw_body[j], s.jaw_end[j], s.jaw_tip[j]);
   const SimulationOptions& o = scene.options();
   s.reference = o.accuracy == Accuracy::kReference;
   const double step = s.reference ? kReferenceStep : kDefaultStep;
@@ -313,6 +320,7 @@ namespace {
 StripExtent ExtentBetween(const std::vector<Polygon>& pieces, double angle, const Vec2& offset,
                           double half_length, double face1, double face2, double slop) {
   StripExtent e;
+  if (face2 - face1 <= 2 * slop) return e;  // the jaws have met
   const double c = std::cos(angle), sn = std::sin(angle);
   auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
   for (const Polygon& piece : pieces) {
@@ -357,9 +365,10 @@ void Simulator::State::FaceInterval(int j, double* lo, double* hi) const {
   b2Body* jaw = j == 0 ? jaw1 : jaw2;
   for (b2ContactEdge* e = jaw->GetContactList(); e; e = e->next) {
     if (e->other != part || !e->contact->IsTouching()) continue;
-    if (e->contact->GetFixtureA() != face_fixture[j] && e->contact->GetFixtureB() != face_fixture[j]) continue;
+    if (e->contact->GetFixtureA() != body_fixture[j] && e->contact->GetFixtureB() != body_fixture[j]) continue;
     b2WorldManifold wm;
     e->contact->GetWorldManifold(&wm);
+    if (!OnFace(j, e->contact, wm)) continue;
     for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
       *lo = std::min(*lo, static_cast<double>(wm.points[k].y) / scale);
       *hi = std::max(*hi, static_cast<double>(wm.points[k].y) / scale);
@@ -425,11 +434,13 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
     b2FixtureDef f;
     f.friction = static_cast<float>(mu);  // mixed as √(μ·μ), exactly μ in IEEE arithmetic
     f.density = 1;
-    for (const b2Shape* shape : {static_cast<const b2Shape*>(&jaw_back[j]), static_cast<const b2Shape*>(&jaw_face[j]),
-                                 static_cast<const b2Shape*>(&jaw_tip[j][0]), static_cast<const b2Shape*>(&jaw_tip[j][1])}) {
-      f.shape = shape;
-      const b2Fixture* fixture = jaw->CreateFixture(&f);
-      if (shape == &jaw_face[j]) face_fixture[j] = fixture;
+    f.shape = &jaw_body[j];
+    body_fixture[j] = jaw->CreateFixture(&f);
+    for (int k = 0; k < 2; ++k) {
+      f.shape = &jaw_end[j][k];
+      jaw->CreateFixture(&f);
+      f.shape = &jaw_tip[j][k];
+      jaw->CreateFixture(&f);
     }
   };
   b2BodyDef jaw1_def;
@@ -459,7 +470,6 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
     f.density = 1;
     part->CreateFixture(&f);
   }
-  slips.part = part;
   const double rho = scene->part().mean_radius * scale;
   b2MassData part_mass{1.0f, b2Vec2(0, 0), static_cast<float>(rho * rho)};
   part->SetMassData(&part_mass);
@@ -536,6 +546,7 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
   }
   // Closing, jaw 2 is held by its motor's force alone: a rigid limit would jam the part.
   phase = "close";
+  slips.part = part;  // sticking matters only here
   joint->EnableLimit(false);
   joint->SetMotorSpeed(static_cast<float>(step));
   stall.Clear();
@@ -582,7 +593,7 @@ std::vector<Contact> Simulator::State::ReadContacts() const {
       const bool tip = shape->GetType() == b2Shape::e_circle;
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
         Vec2 p = FromB2(wm.points[k]) / scale;
-        if (fixture == face_fixture[j]) {
+        if (fixture == body_fixture[j] && OnFace(j, e->contact, wm)) {
           p = Vec2(surface[j], std::clamp(p.y(), -face_half_length, face_half_length));
         } else if (tip) {
           const auto* circle = static_cast<const b2CircleShape*>(shape);
