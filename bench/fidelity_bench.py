@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""Evaluator fidelity (issue 13): on every bundled scenario and on held-out parts, at narrow
+(0.055·d, 5°) and wide (0.3·d, 30°) uncertainty, on common samples: how often the default simulation
+agrees with the converged reference (`--accuracy reference`), how many outcomes change when every
+numerical window is 4x longer and every tolerance 4x stricter (`simulation.window_scale=4`), and what
+raising μ from 0.05 to 0.5 does to quality. Optionally the per-sample cost against an older binary.
+Writes its section of bench/RESULTS.md.
+
+    python3 bench/fidelity_bench.py --binary build/bin/pushgrasp --samples 200 --reference-samples 100 \\
+        [--before /path/to/old/pushgrasp]
+"""
+import argparse
+import csv
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+
+from results_md import cpu_model, replace_section
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+BEGIN = "<!-- fidelity-bench:begin (written by bench/fidelity_bench.py) -->"
+END = "<!-- fidelity-bench:end -->"
+
+BUNDLED = ["default", "gear", "l_shape", "rectangle", "square", "triangle"]
+
+# Held-out parts, invented for this benchmark (nothing was tuned on them): name, vertices, grasp
+# centre (None: the centroid), closing-axis angle [deg], opening [mm].
+HELD_OUT = [
+    ("hexagon", [[0, 0], [50, -8], [85, 15], [80, 55], [30, 70], [-10, 35]], None, 20, 150),
+    # A C: jaw 1 closes into the mouth onto the top arm; the bottom arm lies behind jaw 1.
+    ("c_shape", [[0, 0], [80, 0], [80, 20], [25, 20], [25, 60], [80, 60], [80, 80], [0, 80]], [60, 70], 90, 60),
+    ("hook", [[0, 0], [70, 0], [70, 70], [55, 70], [55, 15], [15, 15], [15, 35], [0, 35]], None, 0, 160),
+    ("short_edge", [[0, 0], [90, 0], [92, 3], [60, 55], [5, 50]], None, 0, 160),
+    ("near_square", [[0, 0], [60, 1.5], [59, 61], [-1, 60]], None, 45, 150),
+    ("thin_bar", [[0, 0], [150, 0], [150, 12], [0, 12]], None, 90, 60),
+]
+
+
+def diameter(vertices):
+    return max(((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2) ** 0.5 for a in vertices for b in vertices)
+
+
+def centroid(v):
+    a = cx = cy = 0.0
+    for i in range(len(v)):
+        x0, y0 = v[i]
+        x1, y1 = v[(i + 1) % len(v)]
+        c = x0 * y1 - x1 * y0
+        a += c
+        cx += (x0 + x1) * c
+        cy += (y0 + y1) * c
+    return [cx / (3 * a), cy / (3 * a)]
+
+
+def scenarios(tmp):
+    """(name, config path, diameter) for the bundled configs and the held-out parts."""
+    out = []
+    for name in BUNDLED:
+        path = os.path.join(ROOT, "configs", name + ".yaml")
+        part = os.path.join(ROOT, "configs", "parts", ("tape_dispenser" if name == "default" else name) + ".yaml")
+        with open(part) as f:
+            text = f.read().split("vertices:", 1)[1]
+        vertices = [[float(x), float(y)] for x, y in re.findall(r"\[\s*([-0-9.eE]+)\s*,\s*([-0-9.eE]+)\s*\]", text)]
+        out.append((name, path, diameter(vertices)))
+    for name, vertices, center, angle, opening in HELD_OUT:
+        path = os.path.join(tmp, name + ".yaml")
+        with open(path, "w") as f:
+            f.write("units: mm\n")
+            f.write(f"part:\n  name: {name}\n  vertices: {json.dumps(vertices)}\n")
+            f.write("gripper:\n  jaw_length: 60\n  jaw_thickness: 10\n  max_opening: 200\n  friction: 0.5\n")
+            f.write(f"grasp:\n  center: {json.dumps(center or centroid(vertices))}\n  angle_deg: {angle}\n"
+                    f"  opening: {opening}\n")
+            f.write("evaluation:\n  samples: 100\n  seed: 1\n")
+        out.append((name, path, diameter(vertices)))
+    return out
+
+
+def evaluate(binary, config, samples, sets, accuracy, tmp, tag):
+    """One `evaluate` run: its JSON and the per-sample success list."""
+    csv_path = os.path.join(tmp, tag + ".csv")
+    args = [binary, "evaluate", config, "--samples", str(samples), "--threads", "2", "--json",
+            "--accuracy", accuracy, "--samples-out", csv_path]
+    for s in sets:
+        args += ["--set", s]
+    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
+    with open(csv_path) as f:
+        rows = sorted(csv.DictReader(f), key=lambda r: int(r["index"]))
+    return json.loads(out), [r["outcome"] for r in rows]
+
+
+def success(outcomes):
+    return [o == "force_closure" for o in outcomes]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--binary", default=os.path.join(ROOT, "build", "bin", "pushgrasp"))
+    parser.add_argument("--before", help="an older pushgrasp binary for the per-sample cost ratio")
+    parser.add_argument("--samples", type=int, default=200)
+    parser.add_argument("--reference-samples", type=int, default=100)
+    parser.add_argument("--out", default=os.path.join(HERE, "RESULTS.md"))
+    args = parser.parse_args()
+
+    rows, totals = [], {"n": 0, "agree": 0, "nref": 0, "w4_changed": 0, "nw": 0}
+    worst_mu, worst_ref_q = [], []
+    cost = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, config, d in scenarios(tmp):
+            for cell, (pos, ori) in {"narrow": (0.055, 5), "wide": (0.3, 30)}.items():
+                unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
+                tag = f"{name}_{cell}"
+                base, base_o = evaluate(args.binary, config, args.samples, unc, "default", tmp, tag + "_d")
+                w4, w4_o = evaluate(args.binary, config, args.samples, unc + ["simulation.window_scale=4"],
+                                    "default", tmp, tag + "_w4")
+                lo, lo_o = evaluate(args.binary, config, args.samples, unc + ["gripper.friction=0.05"], "default",
+                                    tmp, tag + "_mu")
+                hi, hi_o = evaluate(args.binary, config, args.samples, unc + ["gripper.friction=0.5"], "default",
+                                    tmp, tag + "_mu5")
+                n_ref = args.reference_samples
+                ref, ref_o = evaluate(args.binary, config, n_ref, unc, "reference", tmp, tag + "_r")
+                agree = sum(a == b for a, b in zip(success(base_o[:n_ref]), success(ref_o)))
+                q_base_ref = sum(success(base_o[:n_ref])) / n_ref
+                changed = sum(a != b for a, b in zip(base_o, w4_o))
+                lost = sum(a and not b for a, b in zip(success(lo_o), success(hi_o)))
+                row = {
+                    "scenario": name, "cell": cell, "quality": base["quality"], "w4_quality": w4["quality"],
+                    "w4_changed": changed, "ref_quality": ref["quality"], "default_quality_on_ref": q_base_ref,
+                    "ref_agree": agree, "n_ref": n_ref, "q_mu005": lo["quality"], "q_mu05": hi["quality"],
+                    "lost_mu": lost, "not_settled": base_o.count("not_settled"),
+                }
+                if args.before:
+                    b, _ = evaluate(args.before, config, args.samples, unc, "default", tmp, tag + "_b")
+                    a, _ = evaluate(args.binary, config, args.samples, unc, "default", tmp, tag + "_a")
+                    row["cost_ratio"] = (a["seconds"] / b["seconds"]) if b["seconds"] > 0 else float("nan")
+                    cost.append(row["cost_ratio"])
+                rows.append(row)
+                totals["n"] += args.samples
+                totals["nref"] += n_ref
+                totals["agree"] += agree
+                totals["w4_changed"] += changed
+                worst_mu.append(row["q_mu05"] - row["q_mu005"])
+                worst_ref_q.append(abs(q_base_ref - ref["quality"]))
+                print(json.dumps(row), file=sys.stderr)
+
+    lines = [BEGIN, "## Evaluator fidelity (issue 13)", "",
+             f"`python3 bench/fidelity_bench.py --samples {args.samples} --reference-samples "
+             f"{args.reference_samples}{' --before OLD' if args.before else ''}` on {cpu_model()} (2 threads; "
+             "the machine was shared with other jobs, so times are noisy). Same seed (1) in every column: "
+             "common samples. Narrow: 0.055·d, 5°; wide: 0.3·d, 30°. Held-out parts (below the line) were "
+             "invented for this benchmark; no setting was chosen on them.", "",
+             "| scenario | cell | quality | reference (on its samples: default) | agree with reference | "
+             "window_scale 4: quality, outcomes changed | μ 0.05 → 0.5 | lost FC as μ rises | not_settled |"
+             + (" cost vs before |" if args.before else ""),
+             "|---|---|---|---|---|---|---|---|---|" + ("---|" if args.before else "")]
+    for r in rows:
+        line = (f"| {r['scenario']} | {r['cell']} | {r['quality']:.3f} | {r['ref_quality']:.3f} "
+                f"({r['default_quality_on_ref']:.3f}) | {r['ref_agree']}/{r['n_ref']} | {r['w4_quality']:.3f}, "
+                f"{r['w4_changed']}/{args.samples} | {r['q_mu005']:.3f} → {r['q_mu05']:.3f} | {r['lost_mu']} | "
+                f"{r['not_settled']} |")
+        if args.before:
+            line += f" {r['cost_ratio']:.2f}× |"
+        lines.append(line)
+    lines += ["",
+              f"Overall: default and reference agree on {totals['agree']}/{totals['nref']} samples' success "
+              f"({100 * totals['agree'] / totals['nref']:.1f}%), largest |quality difference| "
+              f"{max(worst_ref_q):.3f}; window_scale 4 changes {totals['w4_changed']}/{totals['n']} outcomes "
+              f"({100 * totals['w4_changed'] / totals['n']:.2f}%); raising μ from 0.05 to 0.5 changes quality by "
+              f"{min(worst_mu):+.3f} at worst."]
+    if cost:
+        lines.append(f"Per-sample cost against the older binary (evaluate's own seconds, one paired run per "
+                     f"cell): median {statistics.median(cost):.2f}×, range {min(cost):.2f}–{max(cost):.2f}×.")
+    lines.append(END)
+    replace_section(args.out, BEGIN, END, "\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
