@@ -52,7 +52,7 @@ std::string Summary(const SimulationResult& r) {
 }
 
 // Empty if a held outcome (force closure or not) is geometrically consistent: both phases ran,
-// each jaw has a contact, and every contact lies on its jaw's face (within the jaw's length) and on
+// each jaw has a contact, and every contact lies on its jaw's face or tip (within the jaw's length) and on
 // the part's outline at its final pose; else what is wrong.
 std::string HeldInconsistency(const SimulationResult& r, const Polygon& vertices, const Gripper& g) {
   if (r.outcome != Outcome::kForceClosure && r.outcome != Outcome::kNoForceClosure) return {};
@@ -69,7 +69,10 @@ std::string HeldInconsistency(const SimulationResult& r, const Polygon& vertices
     }
     on[c.jaw] = true;
     const double face = c.jaw == 1 ? close.jaw1_x : close.jaw2_x;
-    if (std::abs(c.point.x() - face) > tol || std::abs(c.point.y()) > g.jaw_length / 2 + tol ||
+    // A tip contact lies on the tip's arc: up to a tip radius behind the face line.
+    const double behind = (c.jaw == 1 ? face - c.point.x() : c.point.x() - face);
+    const bool off_face = c.tip ? behind < -tol || behind > g.tip_radius + tol : std::abs(c.point.x() - face) > tol;
+    if (off_face || std::abs(c.point.y()) > g.jaw_length / 2 + tol ||
         BoundaryDistance(placed, c.point) > tol) {
       os << "contact on jaw " << c.jaw << " at (" << c.point.x() << ", " << c.point.y()
          << ") is " << BoundaryDistance(placed, c.point) << " from the outline, jaw face at x "
@@ -112,6 +115,12 @@ TEST(SimulationOptions, ValidateNamesTheField) {
   o = {};
   o.settle_travel = -1;
   EXPECT_NE(o.Validate().find("settle_travel"), std::string::npos) << o.Validate();
+  o = {};
+  o.stick_margin = 1;
+  EXPECT_NE(o.Validate().find("stick_margin"), std::string::npos) << o.Validate();
+  o = {};
+  o.window_scale = 0;
+  EXPECT_NE(o.Validate().find("window_scale"), std::string::npos) << o.Validate();
 }
 
 TEST(PartPose, NominalAndErrorFollowTheConventions) {
