@@ -306,12 +306,12 @@ TEST_F(ConfigFiles, SimulationOptionsAreValidated) {
 
 // gripper.tip_radius: read, and rejected where the rounded tip would not fit the jaw.
 TEST_F(ConfigFiles, TipRadiusIsReadAndBounded) {
-  EXPECT_EQ(LoadScenario(Write("d.yaml", WithLine(54, "  friction: 0.5\n  tip_radius: 2"))).gripper.tip_radius, 2);
+  EXPECT_EQ(LoadScenario(Write("d.yaml", WithLine(9, "  friction: 0.5\n  tip_radius: 2"))).gripper.tip_radius, 2);
   EXPECT_EQ(LoadScenario(Write("e.yaml", kGood)).gripper.tip_radius, Gripper{}.tip_radius);
-  const std::string path = Write("f.yaml", WithLine(54, "  friction: 0.5\n  tip_radius: 10"));
+  const std::string path = Write("f.yaml", WithLine(9, "  friction: 0.5\n  tip_radius: 10"));
   EXPECT_EQ(ErrorOf(path), path + ":10: gripper.tip_radius: must be less than gripper.jaw_thickness and at most "
                                   "half gripper.jaw_length, got 10");
-  const std::string negative = Write("g.yaml", WithLine(54, "  friction: 0.5\n  tip_radius: -1"));
+  const std::string negative = Write("g.yaml", WithLine(9, "  friction: 0.5\n  tip_radius: -1"));
   EXPECT_THAT(ErrorOf(negative), StartsWith(negative + ":10: gripper.tip_radius: "));
 }
 
