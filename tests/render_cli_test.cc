@@ -50,7 +50,7 @@ void ExpectInputError(const CliRun& run, const std::string& what) {
 
 TEST_F(PictureCli, RenderSamplesAreTheEvaluationsSamples) {
   // Wide uncertainty, so that some of the 6 samples fail.
-  const std::vector<std::string> wide = {"--set", "uncertainty.position_std=30", "--set",
+  const std::vector<std::string> wide = {"--set", "uncertainty.position_std=45", "--set",
                                          "uncertainty.orientation_std_deg=30"};
   std::vector<std::string> render = {"render", kDefault, "--out", Path("s.svg"), "--samples", "6"};
   render.insert(render.end(), wide.begin(), wide.end());
