@@ -69,9 +69,10 @@ std::string HeldInconsistency(const SimulationResult& r, const Polygon& vertices
     }
     on[c.jaw] = true;
     const double face = c.jaw == 1 ? close.jaw1_x : close.jaw2_x;
-    // A tip contact lies on the tip's arc: up to a tip radius behind the face line.
+    // A tip contact lies on the jaw's end (its rounded tip or the end face behind it): behind the
+    // face line by at most the jaw's thickness.
     const double behind = (c.jaw == 1 ? face - c.point.x() : c.point.x() - face);
-    const bool off_face = c.tip ? behind < -tol || behind > g.tip_radius + tol : std::abs(c.point.x() - face) > tol;
+    const bool off_face = c.tip ? behind < -tol || behind > g.jaw_thickness + tol : std::abs(c.point.x() - face) > tol;
     if (off_face || std::abs(c.point.y()) > g.jaw_length / 2 + tol ||
         BoundaryDistance(placed, c.point) > tol) {
       os << "contact on jaw " << c.jaw << " at (" << c.point.x() << ", " << c.point.y()

@@ -590,12 +590,13 @@ std::vector<Contact> Simulator::State::ReadContacts() const {
       const b2Fixture* fixture = jaw_is_a ? e->contact->GetFixtureA() : e->contact->GetFixtureB();
       const b2Shape* shape = fixture->GetShape();
       const Vec2 normal = (FromB2(wm.normal) * (jaw_is_a ? 1.0 : -1.0)).normalized();
-      const bool tip = shape->GetType() == b2Shape::e_circle;
+      // On the jaw's end, not its flat face or back: the rounded tip or the end face behind it.
+      const bool tip = fixture != body_fixture[j];
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
         Vec2 p = FromB2(wm.points[k]) / scale;
         if (fixture == body_fixture[j] && OnFace(j, e->contact, wm)) {
           p = Vec2(surface[j], std::clamp(p.y(), -face_half_length, face_half_length));
-        } else if (tip) {
+        } else if (shape->GetType() == b2Shape::e_circle) {
           const auto* circle = static_cast<const b2CircleShape*>(shape);
           // On the part's surface, as the face points are: the solver's overlap taken off the radius.
           p = FromB2(jaw->GetWorldPoint(circle->m_p)) / scale + (tip_radius + wm.separations[k] / scale) * normal;
