@@ -9,6 +9,7 @@ add_executable(pushgrasp main.cc
   cmd_simulate.cc
   cmd_evaluate.cc
   cmd_sweep.cc
+  cmd_tradeoff.cc
   cmd_candidates.cc
   cmd_rank.cc
   cmd_plan.cc

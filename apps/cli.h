@@ -55,6 +55,7 @@ PoseError ParsePoseError(const std::string& text);
 void AddSimulateCommand(CLI::App& app, Action* action);
 void AddEvaluateCommand(CLI::App& app, Action* action);
 void AddSweepCommand(CLI::App& app, Action* action);
+void AddTradeoffCommand(CLI::App& app, Action* action);
 void AddCandidatesCommand(CLI::App& app, Action* action);
 void AddRankCommand(CLI::App& app, Action* action);
 void AddPlanCommand(CLI::App& app, Action* action);

@@ -48,7 +48,8 @@ nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& opti
   json["accuracy"] = std::string(ToString(simulation.accuracy));
   json["uncertainty"] = {{"position_std", u.position_std},
                          {"orientation_std_deg", u.orientation_std / kDegree},
-                         {"along_axis_std", u.along_axis_std}};
+                         {"along_axis_std", u.AlongAxisStd()},
+                         {"isotropic", u.isotropic}};
   // Timing last: the keys that differ between otherwise identical runs.
   json["threads"] = r.threads;
   json["processes"] = r.processes;
@@ -110,7 +111,7 @@ int RunEvaluate(const EvaluateArgs& args) {
               scenario.grasp.center.y(), units, scenario.grasp.angle / kDegree, scenario.grasp.opening,
               units);
   std::printf("uncertainty  position_std %g %s, orientation_std %g deg, along_axis_std %g %s\n",
-              u.position_std, units, u.orientation_std / kDegree, u.along_axis_std, units);
+              u.position_std, units, u.orientation_std / kDegree, u.AlongAxisStd(), units);
   std::printf("sampling     %lld samples, %s sampler, seed %llu, accuracy %s\n",
               static_cast<long long>(result.samples), std::string(ToString(options.sampler)).c_str(),
               static_cast<unsigned long long>(options.seed),

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "grid_args.h"
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
@@ -26,11 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDegree = std::numbers::pi / 180;
 
-// The paper's grid: 10 × 10, position 0.055·d to 1.11·d, orientation 5° to 60°, 100 samples a cell.
-constexpr double kPaperPositionLow = 0.055, kPaperPositionHigh = 1.11;  // part diameters
-constexpr double kPaperOrientationLow = 5, kPaperOrientationHigh = 60;  // degrees
-constexpr int kPaperSteps = 10;
-constexpr std::int64_t kPaperSamples = 100;
+constexpr std::int64_t kPaperSamples = 100;  // samples per cell, the paper's
 
 struct SweepArgs {
   ScenarioArgs scenario;
@@ -38,75 +35,6 @@ struct SweepArgs {
   std::string out, positions, orientations;
   bool positions_given = false, orientations_given = false;  // an empty value is an error, not the default
 };
-
-std::vector<double> Linspace(double a, double b, std::int64_t n) {
-  if (n == 1) return {a};
-  std::vector<double> values;
-  for (std::int64_t k = 0; k < n; ++k)  // the last one exactly b
-    values.push_back(k == n - 1 ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1));
-  return values;
-}
-
-std::string Trim(const std::string& text) {
-  const auto begin = text.find_first_not_of(" \t");
-  if (begin == std::string::npos) return "";
-  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
-}
-
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> pieces;
-  std::size_t begin = 0;
-  for (std::size_t end; (end = text.find(separator, begin)) != std::string::npos; begin = end + 1)
-    pieces.push_back(Trim(text.substr(begin, end - begin)));
-  pieces.push_back(Trim(text.substr(begin)));
-  return pieces;
-}
-
-// "LIST" (comma-separated numbers >= 0) or "a:b:n" (n >= 1 values from a to b inclusive).
-std::vector<double> ParseGrid(const std::string& flag, const std::string& text) {
-  const auto fail = [&](const std::string& why) -> void {
-    throw InputError(flag + " '" + text + "': " + why +
-                     "; expected a comma-separated list of numbers >= 0 (e.g. 5,10,20) or a:b:n, n >= 1 "
-                     "values from a to b inclusive (e.g. 5:60:10)");
-  };
-  const auto number = [&](const std::string& piece) {
-    double value = 0;
-    const std::string digits = !piece.empty() && piece[0] == '+' ? piece.substr(1) : piece;
-    const char* end = digits.data() + digits.size();
-    const auto [stop, error] = std::from_chars(digits.data(), end, value);
-    if (digits.empty() || error != std::errc() || stop != end || !std::isfinite(value))
-      fail(piece.empty() ? "a value is missing" : "'" + piece + "' is not a finite number");
-    if (value < 0) fail("'" + piece + "' is negative");
-    return value;
-  };
-  if (Trim(text).empty()) fail("the grid is empty");
-  if (text.find(':') != std::string::npos) {
-    const std::vector<std::string> parts = Split(text, ':');
-    if (parts.size() != 3) fail("a:b:n takes exactly three parts");
-    std::int64_t n = 0;
-    const char* end = parts[2].data() + parts[2].size();
-    const auto [stop, error] = std::from_chars(parts[2].data(), end, n);
-    if (parts[2].empty() || error != std::errc() || stop != end || n < 1)
-      fail("n must be an integer >= 1, got '" + parts[2] + "'");
-    return Linspace(number(parts[0]), number(parts[1]), n);
-  }
-  std::vector<double> values;
-  for (const std::string& piece : Split(text, ',')) values.push_back(number(piece));
-  return values;
-}
-
-// Shortest text that reads back as the same double.
-std::string Number(double value) {
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return error == std::errc() ? std::string(buffer, end) : "nan";
-}
-
-std::string Printf(const char* format, auto... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
-}
 
 struct Cell {
   double position_std = 0, orientation_std_deg = 0;

@@ -32,7 +32,7 @@ const Keys kPartKeys = {"name", "vertices", "file"};
 const Keys kPartFileKeys = {"name", "vertices"};
 const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction"};
 const Keys kGraspKeys = {"center", "angle_deg", "opening"};
-const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std"};
+const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std", "isotropic"};
 const Keys kEvaluationKeys = {"samples", "seed"};
 const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
                               "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction"};
@@ -591,6 +591,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ReadNumber(source, get(uncertainty, "orientation_std_deg"), Bound::kNonNegative, &orientation_std_deg);
   u.orientation_std = orientation_std_deg * kDegree;
   ReadNumber(source, get(uncertainty, "along_axis_std"), Bound::kNonNegative, &u.along_axis_std);
+  ReadBool(source, get(uncertainty, "isotropic"), &u.isotropic);
+  if (const Entry along = get(uncertainty, "along_axis_std"); u.isotropic && u.along_axis_std > 0)
+    source.Fail(along, "must be 0 or absent with isotropic: true (the along-axis std is then position_std)");
 
   const Entry evaluation = section("evaluation");
   ReadInteger(source, get(evaluation, "samples"), 1, &scenario.evaluation.samples);
@@ -602,6 +605,43 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   scenario.refine = ReadRefine(source, root);
   scenario.plan = ReadPlan(source, root);
   return scenario;
+}
+
+SensorsFile LoadSensors(const std::string& path) {
+  static const Keys kSensorsTopKeys = {"sensors", "pick_time_s", "retry_time_s"};
+  static const Keys kSensorKeys = {"name", "position_std", "orientation_std_deg", "along_axis_std", "sensing_time_s"};
+  const YAML::Node root = ParseFile(path, "--sensors " + path + ": cannot open the file");
+  const Source source(path);
+  if (!root.IsMap()) throw InputError(path + ": expected a map with sensors (a list), pick_time_s, retry_time_s");
+  CheckSection(source, root, root, "", kSensorsTopKeys);
+  SensorsFile file;
+  ReadNumber(source, Get(root, "", "pick_time_s"), Bound::kNonNegative, &file.pick_time_s);
+  ReadNumber(source, Get(root, "", "retry_time_s"), Bound::kNonNegative, &file.retry_time_s);
+  const Entry list = Get(root, "", "sensors");
+  if (!list.present()) throw InputError(path + ": sensors: missing; give a list of {name, position_std, orientation_std_deg}");
+  if (!list.value.IsSequence() || list.value.size() == 0)
+    source.Fail(list, "must be a non-empty list of {name, position_std, orientation_std_deg}, got " + Describe(list.value));
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.value.size(); ++i) {
+    const YAML::Node item = list.value[i];
+    const std::string prefix = "sensors[" + std::to_string(i) + "]";
+    CheckSection(source, item, item, prefix, kSensorKeys);
+    if (!item.IsMap()) source.Fail(item, prefix, "must be a map {name, position_std, orientation_std_deg}");
+    const auto get = [&](const char* name) { return Get(item, prefix, name); };
+    SensorOption sensor;
+    for (const char* required : {"name", "position_std", "orientation_std_deg"})
+      if (!get(required).present()) source.Fail(item, prefix + "." + required, "missing");
+    sensor.name = ReadString(source, get("name"));
+    if (sensor.name.empty() || !names.insert(sensor.name).second)
+      source.Fail(get("name"), "must be a non-empty name used by no other sensor, got '" + sensor.name + "'");
+    ReadNumber(source, get("position_std"), Bound::kNonNegative, &sensor.position_std);
+    ReadNumber(source, get("orientation_std_deg"), Bound::kNonNegative, &sensor.orientation_std_deg);
+    if (const Entry along = get("along_axis_std"); along.present())
+      sensor.along_axis_std = ReadNumber(source, along.key, along.value, along.dotted, Bound::kNonNegative);
+    ReadNumber(source, get("sensing_time_s"), Bound::kNonNegative, &sensor.sensing_time_s);
+    file.sensors.push_back(sensor);
+  }
+  return file;
 }
 
 }  // namespace pushgrasp

@@ -33,6 +33,7 @@ int RunCommandLine(int argc, char** argv) {
   AddSimulateCommand(app, &action);
   AddEvaluateCommand(app, &action);
   AddSweepCommand(app, &action);
+  AddTradeoffCommand(app, &action);
   AddCandidatesCommand(app, &action);
   AddRankCommand(app, &action);
   AddPlanCommand(app, &action);

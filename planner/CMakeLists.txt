@@ -9,6 +9,7 @@ add_library(pushgrasp_planner
   src/bandit.cc
   src/refine.cc
   src/plan.cc
+  src/tradeoff.cc
 )
 add_library(pushgrasp::planner ALIAS pushgrasp_planner)
 target_include_directories(pushgrasp_planner PUBLIC

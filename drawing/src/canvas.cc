@@ -183,7 +183,29 @@ void PageHeader(cairo_t* cr, double width, const std::string& title, const std::
   cairo_paint(cr);
   cairo_set_source_rgb(cr, 0, 0, 0);
   Text(cr, title, width / 2, 30, 17, Align::kCenter, true);
-  Text(cr, subtitle, width / 2, 52, 11.5, Align::kCenter);
+  // A long subtitle shrinks a little, then breaks in two at the separator that balances the lines best,
+  // so that it is never cut off at the page's sides.
+  const double room = width - 30;
+  for (double size = 11.5; size >= 9.5; size -= 0.5) {
+    if (TextWidth(cr, subtitle, size) <= room) {
+      Text(cr, subtitle, width / 2, 52, size, Align::kCenter);
+      return;
+    }
+  }
+  std::string first, second;  // a comma stays on the first line, other separators go
+  double best_width = 1e300;
+  for (const std::string separator : {"  ·  ", ", ", " "}) {
+    for (std::size_t at = subtitle.find(separator); at != std::string::npos; at = subtitle.find(separator, at + 1)) {
+      const std::string a = subtitle.substr(0, at) + (separator == ", " ? "," : ""),
+                        b = subtitle.substr(at + separator.size());
+      if (const double w = std::max(TextWidth(cr, a, 10.5), TextWidth(cr, b, 10.5)); w < best_width)
+        best_width = w, first = a, second = b;
+    }
+    if (best_width <= room) break;
+  }
+  if (first.empty()) return Text(cr, subtitle, width / 2, 52, 9.5, Align::kCenter);  // no place to break
+  Text(cr, first, width / 2, 48, 10.5, Align::kCenter);
+  Text(cr, second, width / 2, 62, 10.5, Align::kCenter);
 }
 
 void ColourBar(cairo_t* cr, double x, double top, double bottom, const std::string& label, double lo, double hi) {

@@ -163,7 +163,7 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
 
   html << "<h2>Settings</h2>\n<p>Pose uncertainty: position std "
        << Format("%.4g %s, orientation std %.4g°, along-axis std %.4g %s", in.uncertainty.position_std,
-                 in.units.c_str(), in.uncertainty.orientation_std / kDegree, in.uncertainty.along_axis_std,
+                 in.units.c_str(), in.uncertainty.orientation_std / kDegree, in.uncertainty.AlongAxisStd(),
                  in.units.c_str())
        << "; seed " << in.seed << ".</p>\n<pre>" << Escape(in.settings) << "</pre>\n</body>\n</html>\n";
 

@@ -94,7 +94,7 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
   h = Fingerprint(Fingerprint(h, s.accuracy), s.max_steps);
   for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);
   for (const Uncertainty& u : cells)
-    for (double v : {u.position_std, u.orientation_std, u.along_axis_std}) h = Fingerprint(h, v);
+    for (double v : {u.position_std, u.orientation_std, u.AlongAxisStd()}) h = Fingerprint(h, v);
   h = Fingerprint(h, cells.size());
   h = Fingerprint(h, options.samples);
   h = Fingerprint(h, options.seed);

@@ -42,7 +42,7 @@ std::uint64_t KeyHash(std::uint64_t seed, std::uint64_t stream, std::uint64_t in
 double CellMidpoint(std::uint64_t k) { return (static_cast<double>(k) + 0.5) * kCell; }
 
 std::array<double, kComponents> Stds(const Uncertainty& u) {
-  return {u.position_std, u.orientation_std, u.along_axis_std};
+  return {u.position_std, u.orientation_std, u.AlongAxisStd()};
 }
 
 }  // namespace
@@ -134,7 +134,7 @@ PoseSample PoseSampler::Draw(std::uint64_t index) {
   }
   PoseSample sample;
   sample.error.dy = z[kDy] * uncertainty_.position_std;
-  sample.error.dx = z[kDx] * uncertainty_.along_axis_std;
+  sample.error.dx = z[kDx] * uncertainty_.AlongAxisStd();
   sample.dtheta_deg = z[kDtheta] * (uncertainty_.orientation_std / kDegree);
   sample.error.dtheta = sample.dtheta_deg * kDegree;
   sample.weight = std::exp(-0.5 * (z[0] * z[0] + z[1] * z[1] + z[2] * z[2]));

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,5 +44,21 @@ struct Scenario {
 // defaults to the part's centroid and grasp.opening to gripper.max_opening; `part` and `grasp` are
 // required. configs/README.md documents every key.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// One named sensing option of a `tradeoff --sensors` file (docs/tradeoff.md).
+struct SensorOption {
+  std::string name;
+  double position_std = 0;                // across the closing axis, in the scenario's unit
+  double orientation_std_deg = 0;
+  std::optional<double> along_axis_std;   // absent: as the scenario's uncertainty says
+  double sensing_time_s = 0;              // time to sense once [s]
+};
+struct SensorsFile {
+  std::vector<SensorOption> sensors;  // at least one, names unique
+  double pick_time_s = 0;             // one pick attempt after sensing [s]
+  double retry_time_s = 0;            // extra time a failed attempt costs [s]
+};
+// Loads a sensors file; throws InputError naming the file, the line and the key.
+SensorsFile LoadSensors(const std::string& path);
 
 }  // namespace pushgrasp

@@ -14,11 +14,20 @@ struct Heatmap {
   int columns = 0, rows = 0;
   std::vector<double> values;  // values[column * rows + row], in [0, 1]
   bool annotate = true;        // print each cell's value in it
+  double lo = 0, hi = 1;       // the colour scale's range, lo < hi in [0, 1]; values outside take its ends
+  int digits = 2;              // decimals of the cell labels, 0..6 (3 tells 0.985 from 0.99)
+  // Iso-value lines (e.g. at a target quality): drawn along the cell edges between a cell >= the value
+  // and its neighbour below it, each labelled in the legend under the scale.
+  std::vector<double> contours;
+  // Optional, per cell like `values`: colour by category (distinct colours, no scale bar) and print
+  // `labels` instead of the values (e.g. which grasp wins where).
+  std::vector<int> categories;
+  std::vector<std::string> labels;
 };
 
 // Writes the heatmap as PNG, SVG or PDF by the path's extension. Each cell is one solid-colour
 // filled path (and the only ones: the background is a paint and the scale bar a gradient), which is
-// what the tests count. Throws InputError for a bad grid, extension or unwritable file.
+// what the tests count; contours are stroked paths. Throws InputError for a bad grid, extension or unwritable file.
 void WriteHeatmap(const Heatmap& map, const std::string& path);
 
 }  // namespace pushgrasp

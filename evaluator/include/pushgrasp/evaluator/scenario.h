@@ -40,6 +40,10 @@ struct Uncertainty {
   double position_std = 0;     // across the closing axis (δy)
   double orientation_std = 0;  // [rad] (δθ)
   double along_axis_std = 0;   // along the closing axis (δx)
+  // The position error is the same along and across the closing axis (a camera's): δx then has
+  // std position_std and along_axis_std is ignored.
+  bool isotropic = false;
+  double AlongAxisStd() const { return isotropic ? position_std : along_axis_std; }
 };
 
 // The part's pose in the gripper frame for `grasp` with `error` applied about the centroid.

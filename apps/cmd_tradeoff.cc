@@ -1,0 +1,537 @@
+// `pushgrasp tradeoff`: how accurate must sensing be? The best grasp re-planned at every accuracy level
+// (a grid or named sensors), the fixed grasp beside it, the largest uncertainty that still reaches a
+// target quality, and the time per successful pick of each sensor (planner/tradeoff.h,
+// docs/tradeoff.md). Writes tradeoff.csv, tradeoff.json, the pictures and tradeoff.html.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "grid_args.h"
+#include "pushgrasp/candidates/candidate_csv.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/drawing/heatmap.h"
+#include "pushgrasp/drawing/line_chart.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/planner/tradeoff.h"
+#include "quality_args.h"
+
+namespace pushgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDegree = std::numbers::pi / 180;
+constexpr std::int64_t kDefaultBudget = 1000;  // ranking pulls per level (benchmarked: bench/RESULTS.md)
+
+struct TradeoffArgs {
+  ScenarioArgs scenario;
+  std::string out, positions, orientations, sensors, targets, target_axis = "ray", grasp, candidates;
+  std::string budget, validation_samples, seed, threads;  // empty: the defaults
+  bool refine = false;
+  const CLI::App* command = nullptr;
+  bool Given(const std::string& flag) const { return command != nullptr && command->count(flag) > 0; }
+};
+
+ScaleAxis ParseAxis(const std::string& text) {
+  if (text == "ray") return ScaleAxis::kRay;
+  if (text == "position") return ScaleAxis::kPosition;
+  if (text == "orientation") return ScaleAxis::kOrientation;
+  throw InputError("--target-axis " + text + ": must be ray, position or orientation");
+}
+
+std::vector<Candidate> LoadCandidates(const TradeoffArgs& args, const Scenario& scenario, std::string* source) {
+  if (!args.candidates.empty()) {
+    std::vector<Candidate> candidates = ReadCandidatesCsv(args.candidates);
+    if (candidates.empty()) throw InputError("--candidates " + args.candidates + ": no candidates in the file");
+    *source = args.candidates;
+    return candidates;
+  }
+  const CandidateSet set = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates);
+  if (set.candidates.empty())
+    throw InputError(scenario.path + ": no feasible candidate grasp: all " + std::to_string(set.generated) +
+                     " proposed were filtered; check gripper.max_opening and the candidates section");
+  *source = "the config's candidates settings";
+  return set.candidates;
+}
+
+// --grasp config: the scenario's grasp; --grasp ID: that candidate; not given: none (planned).
+std::optional<Candidate> FixedGrasp(const TradeoffArgs& args, const Scenario& scenario,
+                                    const std::vector<Candidate>& candidates) {
+  if (!args.Given("--grasp")) return std::nullopt;
+  if (args.grasp == "config") {
+    const Grasp& g = scenario.grasp;
+    return Candidate{"config", g.center, g.angle / kDegree, g.opening, CandidateSource::kUser};
+  }
+  for (const Candidate& c : candidates)
+    if (c.id == args.grasp) return c;
+  throw InputError("--grasp " + args.grasp + ": no candidate has this id; give a candidate id (e.g. " +
+                   candidates.front().id + ") or config (the scenario's grasp section)");
+}
+
+nlohmann::ordered_json GraspJson(const Candidate& c) {
+  return {{"id", c.id}, {"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
+}
+
+nlohmann::ordered_json QualityJson(const QualityResult& q) {
+  return {{"quality", q.mean}, {"ci_low", q.ci_low}, {"ci_high", q.ci_high}, {"successes", q.successes},
+          {"samples", q.samples}};
+}
+
+struct Throughput {
+  bool enabled = false;
+  double pick_s = 0, retry_s = 0;
+};
+
+std::string Base64(const std::string& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0);
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63] : '=';
+  }
+  return out;
+}
+
+std::string PngImage(const fs::path& path, const std::string& alt) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return "<p><img alt=\"" + alt + "\" style=\"max-width:100%\" src=\"data:image/png;base64," + Base64(bytes.str()) +
+         "\"></p>\n";
+}
+
+int RunTradeoff(const TradeoffArgs& args) {
+  // The flags that need no scenario first, so that a bad flag is reported before any file is read.
+  const std::vector<double> targets = args.Given("--target") ? ParseTargets(args.targets) : std::vector<double>{};
+  const ScaleAxis axis = ParseAxis(args.target_axis);
+  if (args.Given("--sensors") && (args.Given("--positions") || args.Given("--orientations-deg")))
+    throw InputError("--sensors: give either a sensors file or a grid (--positions, --orientations-deg), not both");
+  const std::vector<double> given_positions =
+      args.Given("--positions") ? ParseGrid("--positions", args.positions) : std::vector<double>{};
+  const std::vector<double> orientations =
+      args.Given("--orientations-deg") ? ParseGrid("--orientations-deg", args.orientations)
+                                       : Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps);
+  TradeoffOptions options;
+  options.refine_enabled = args.refine;
+  const std::int64_t budget =
+      args.Given("--budget") ? ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1) : kDefaultBudget;
+  if (args.Given("--validation-samples"))
+    options.validation_samples = ParseIntegerFlag<std::int64_t>("--validation-samples", args.validation_samples, 100);
+  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
+
+  const Scenario scenario = args.scenario.Load();
+  const SensorsFile sensors = args.Given("--sensors") ? LoadSensors(args.sensors) : SensorsFile{};
+  const double d = scenario.part.diameter;
+  const std::vector<double> positions =
+      args.Given("--positions") ? given_positions : Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps);
+  options.rank = scenario.planner;
+  options.rank.budget = budget;
+  options.refine = scenario.refine;
+  options.seed = args.Given("--seed") ? ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0) : scenario.evaluation.seed;
+  std::string source;
+  const std::vector<Candidate> candidates = LoadCandidates(args, scenario, &source);
+  if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty()) {
+    if (error.rfind("planner.budget", 0) == 0) throw InputError("--budget " + std::to_string(budget) + ": " + error);
+    throw InputError(scenario.path + ": " + error);
+  }
+  const std::optional<Candidate> given_fixed = FixedGrasp(args, scenario, candidates);
+
+  // The levels: named sensors, or the grid position-major (level k = positions[k / m], orientations[k % m]).
+  std::vector<AccuracyLevel> levels;
+  const bool grid = !args.Given("--sensors");
+  if (grid) {
+    for (double p : positions)
+      for (double o : orientations) {
+        Uncertainty u = scenario.uncertainty;
+        u.position_std = p;
+        u.orientation_std = o * kDegree;
+        levels.push_back({Printf("p%g_o%g", p, o), u, 0});
+      }
+  } else {
+    for (const SensorOption& s : sensors.sensors) {
+      Uncertainty u = scenario.uncertainty;
+      u.position_std = s.position_std;
+      u.orientation_std = s.orientation_std_deg * kDegree;
+      if (s.along_axis_std) u.along_axis_std = *s.along_axis_std, u.isotropic = false;
+      levels.push_back({s.name, u, s.sensing_time_s});
+    }
+  }
+  const Throughput throughput{!grid, sensors.pick_time_s, sensors.retry_time_s};
+
+  fs::path out(args.out);
+  if (WritesOutput()) {  // before the work, so that a bad --out fails at once
+    std::error_code error;
+    fs::create_directories(out, error);
+    if (error || !fs::is_directory(out))
+      throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
+  }
+
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  ProgressLine progress("tradeoff", "levels");
+  if (progress.enabled()) options.progress = [&](std::int64_t done, std::int64_t total) { progress(done, total); };
+  const TradeoffResult result = pushgrasp::RunTradeoff(scene, levels, candidates, given_fixed, options);
+  progress.Finish();
+
+  // The inverse queries: re-plan at scaled copies of the configured uncertainty.
+  struct Inverse {
+    double target = 0;
+    ScaleAnswer answer;
+    std::optional<LevelResult> at;  // the plan at the answer's scale
+    double seconds = 0;
+  };
+  std::vector<Inverse> inverses;
+  for (double target : targets) {
+    const Uncertainty base = scenario.uncertainty;
+    const Uncertainty doubled = ScaleUncertainty(base, 2, axis);
+    if (doubled.position_std == base.position_std && doubled.orientation_std == base.orientation_std &&
+        doubled.AlongAxisStd() == base.AlongAxisStd())
+      throw InputError("--target-axis " + args.target_axis + ": " + scenario.path +
+                       ": the configured uncertainty is 0 along it, so scaling it changes nothing; set uncertainty.*");
+    const auto started = std::chrono::steady_clock::now();
+    std::map<double, LevelResult> plans;
+    std::optional<Candidate> last;
+    const auto passes = [&](double s) {
+      const AccuracyLevel level{Printf("scale %g", s), ScaleUncertainty(base, s, axis), 0};
+      LevelResult r = PlanLevel(scene, level, candidates, std::nullopt, last, options);
+      last = r.best;
+      const bool ok = r.quality.ci_low >= target;
+      plans.emplace(s, std::move(r));
+      return ok;
+    };
+    ProgressLine line("tradeoff: target " + Number(target), "steps");
+    Inverse inverse{target, LargestPassingScale(passes, ScaleQuery{}), std::nullopt, 0};
+    line.Finish();
+    if (inverse.answer.reachable) inverse.at = plans.at(inverse.answer.scale);
+    inverse.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    inverses.push_back(std::move(inverse));
+  }
+  if (!WritesOutput()) return kExitOk;
+
+  const auto time_per_pick = [&](const LevelResult& l, const QualityResult& q) {
+    return ExpectedTimePerPick(q.mean, l.level.sensing_time_s, throughput.pick_s, throughput.retry_s);
+  };
+
+  // tradeoff.csv
+  {
+    std::ofstream csv(out / "tradeoff.csv");
+    csv << "level,name,position_std,orientation_std_deg,along_axis_std,best_id,best_center_x,best_center_y,"
+           "best_angle_deg,best_opening,quality,ci_low,ci_high,successes,samples,chosen_from,fixed_id,"
+           "fixed_quality,fixed_ci_low,fixed_ci_high,sensing_time_s,time_per_pick_s,fixed_time_per_pick_s\n";
+    for (std::size_t k = 0; k < result.levels.size(); ++k) {
+      const LevelResult& l = result.levels[k];
+      const Uncertainty& u = l.level.uncertainty;
+      const Candidate& b = l.best;
+      csv << k << ',' << l.level.name << ',' << Number(u.position_std) << ',' << Number(u.orientation_std / kDegree)
+          << ',' << Number(u.AlongAxisStd()) << ',' << b.id << ',' << Number(b.center.x()) << ','
+          << Number(b.center.y()) << ',' << Number(b.angle_deg) << ',' << Number(b.opening) << ','
+          << Number(l.quality.mean) << ',' << Number(l.quality.ci_low) << ',' << Number(l.quality.ci_high) << ','
+          << l.quality.successes << ',' << l.quality.samples << ',' << l.chosen_from << ',' << result.fixed.id << ','
+          << Number(l.fixed.mean) << ',' << Number(l.fixed.ci_low) << ',' << Number(l.fixed.ci_high) << ','
+          << Number(l.level.sensing_time_s) << ','
+          << (throughput.enabled ? Number(time_per_pick(l, l.quality)) : "") << ','
+          << (throughput.enabled ? Number(time_per_pick(l, l.fixed)) : "") << '\n';
+    }
+    if (!csv) throw InputError("--out: cannot write " + (out / "tradeoff.csv").string());
+  }
+
+  // The sensors ranked by time per successful pick (ties: the given order).
+  std::vector<std::size_t> by_time(result.levels.size());
+  for (std::size_t k = 0; k < by_time.size(); ++k) by_time[k] = k;
+  if (throughput.enabled)
+    std::stable_sort(by_time.begin(), by_time.end(), [&](std::size_t a, std::size_t b) {
+      return time_per_pick(result.levels[a], result.levels[a].quality) <
+             time_per_pick(result.levels[b], result.levels[b].quality);
+    });
+
+  // tradeoff.json
+  nlohmann::ordered_json json;
+  json["scenario"] = scenario.path;
+  json["part"] = scenario.part.name;
+  json["units"] = scenario.units;
+  json["diameter"] = d;
+  json["seed"] = options.seed;
+  json["candidates"] = candidates.size();
+  json["candidates_from"] = source;
+  json["budget_per_level"] = budget;
+  json["validation_samples"] = options.validation_samples;
+  json["refine"] = options.refine_enabled;
+  json["isotropic"] = scenario.uncertainty.isotropic;
+  json["levels_from"] = grid ? "grid" : args.sensors;
+  if (grid) {
+    json["positions"] = positions;
+    json["orientations_deg"] = orientations;
+  }
+  json["fixed"] = GraspJson(result.fixed);
+  json["fixed"]["from"] = given_fixed ? "--grasp" : "the most accurate level's best";
+  json["levels"] = nlohmann::ordered_json::array();
+  for (const LevelResult& l : result.levels) {
+    nlohmann::ordered_json row = {{"name", l.level.name},
+                                  {"position_std", l.level.uncertainty.position_std},
+                                  {"orientation_std_deg", l.level.uncertainty.orientation_std / kDegree},
+                                  {"along_axis_std", l.level.uncertainty.AlongAxisStd()},
+                                  {"best", GraspJson(l.best)},
+                                  {"chosen_from", l.chosen_from}};
+    row.update(QualityJson(l.quality));
+    row["fixed"] = QualityJson(l.fixed);
+    if (throughput.enabled) {
+      row["sensing_time_s"] = l.level.sensing_time_s;
+      row["time_per_pick_s"] = time_per_pick(l, l.quality);
+      row["fixed_time_per_pick_s"] = time_per_pick(l, l.fixed);
+    }
+    row["samples_simulated"] = l.samples;
+    json["levels"].push_back(row);
+  }
+  if (throughput.enabled) {
+    json["pick_time_s"] = throughput.pick_s;
+    json["retry_time_s"] = throughput.retry_s;
+    json["sensors_by_time_per_pick"] = nlohmann::ordered_json::array();
+    for (std::size_t k : by_time) json["sensors_by_time_per_pick"].push_back(result.levels[k].level.name);
+  }
+  json["targets"] = nlohmann::ordered_json::array();
+  for (const Inverse& inv : inverses) {
+    nlohmann::ordered_json row = {{"target", inv.target},
+                                  {"axis", args.target_axis},
+                                  {"reachable", inv.answer.reachable},
+                                  {"scale", inv.answer.scale},
+                                  {"failing_scale", std::isinf(inv.answer.failing) ? nlohmann::ordered_json()
+                                                                                    : nlohmann::ordered_json(inv.answer.failing)},
+                                  {"plans", inv.answer.evaluations}};
+    if (inv.at) {
+      const Uncertainty& u = inv.at->level.uncertainty;
+      row["position_std"] = u.position_std;
+      row["orientation_std_deg"] = u.orientation_std / kDegree;
+      row["along_axis_std"] = u.AlongAxisStd();
+      row["best"] = GraspJson(inv.at->best);
+      row.update(QualityJson(inv.at->quality));
+    }
+    row["seconds"] = inv.seconds;
+    json["targets"].push_back(row);
+  }
+  json["samples"] = result.samples;
+  json["seconds"] = result.seconds;  // timing last: differs between otherwise identical runs
+  {
+    std::ofstream file(out / "tradeoff.json");
+    file << json.dump(2) << "\n";
+    if (!file) throw InputError("--out: cannot write " + (out / "tradeoff.json").string());
+  }
+
+  // Pictures.
+  const std::string units = scenario.units;
+  const std::string settings = Printf("%zu candidates, ranking %lld pulls per level, %lld validation samples, seed %llu%s",
+                                      candidates.size(), static_cast<long long>(budget),
+                                      static_cast<long long>(options.validation_samples),
+                                      static_cast<unsigned long long>(options.seed),
+                                      scenario.uncertainty.isotropic ? ", isotropic position error" : "");
+  const auto series = [&](const std::string& name, const std::vector<std::size_t>& ks, auto x, bool fixed) {
+    LineSeries s;
+    s.name = name;
+    for (std::size_t k : ks) {
+      const QualityResult& q = fixed ? result.levels[k].fixed : result.levels[k].quality;
+      s.x.push_back(x(result.levels[k]));
+      s.y.push_back(q.mean);
+      s.low.push_back(q.ci_low);
+      s.high.push_back(q.ci_high);
+    }
+    return s;
+  };
+  const auto position_of = [](const LevelResult& l) { return l.level.uncertainty.position_std; };
+  const auto orientation_of = [](const LevelResult& l) { return l.level.uncertainty.orientation_std / kDegree; };
+  LineChart frontier;
+  frontier.title = scenario.part.name + ": best quality per sensing accuracy, re-planned vs fixed grasp";
+  frontier.subtitle = settings + "; bands: 95% intervals";
+  const std::string fixed_name = "fixed grasp " + result.fixed.id;
+  if (grid) {
+    const std::size_t m = orientations.size();
+    std::vector<std::size_t> row, column;
+    for (std::size_t i = 0; i < positions.size(); ++i) row.push_back(i * m);
+    for (std::size_t j = 0; j < m; ++j) column.push_back(j);
+    ChartPanel a{Printf("orientation std %g deg", orientations[0]), "position std [" + units + "]", "quality", false, false, {}};
+    a.series = {series("re-planned best", row, position_of, false), series(fixed_name, row, position_of, true)};
+    ChartPanel b{Printf("position std %g %s", positions[0], units.c_str()), "orientation std [deg]", "quality", false, false, {}};
+    b.series = {series("re-planned best", column, orientation_of, false), series(fixed_name, column, orientation_of, true)};
+    frontier.panels = {a, b};
+  } else {
+    std::vector<std::size_t> ks(result.levels.size());
+    for (std::size_t k = 0; k < ks.size(); ++k) ks[k] = k;
+    std::stable_sort(ks.begin(), ks.end(), [&](std::size_t x, std::size_t y) {
+      return position_of(result.levels[x]) < position_of(result.levels[y]);
+    });
+    ChartPanel a{"sensors, by position std", "position std [" + units + "]", "quality", false, false, {}};
+    a.series = {series("re-planned best", ks, position_of, false), series(fixed_name, ks, position_of, true)};
+    frontier.panels = {a};
+  }
+  std::vector<std::string> written = {"tradeoff.csv", "tradeoff.json"};
+  for (const char* ext : {".svg", ".png"}) WriteLineChart(frontier, (out / ("tradeoff_frontier" + std::string(ext))).string());
+  written.push_back("tradeoff_frontier.svg/.png");
+
+  std::map<std::string, int> winner_index;  // grasp id → category, by first appearance
+  if (grid) {
+    Heatmap map;
+    map.title = scenario.part.name + ": quality of the re-planned best grasp";
+    map.subtitle = settings;
+    map.x_label = Printf("position std across the closing axis [%s]  (second line: in part diameters, d = %.4g %s)",
+                         units.c_str(), d, units.c_str());
+    map.y_label = "orientation std [deg]";
+    map.scale_label = "validated quality (success rate)";
+    map.columns = static_cast<int>(positions.size());
+    map.rows = static_cast<int>(orientations.size());
+    for (double p : positions) map.x_ticks.push_back(Printf("%.3g\n%.3gd", p, p / d));
+    for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
+    for (const LevelResult& l : result.levels) map.values.push_back(l.quality.mean);
+    map.annotate = map.columns <= 20 && map.rows <= 30;
+    map.digits = DigitsFor(targets);
+    map.contours = targets;
+    for (const char* ext : {".svg", ".png"}) WriteHeatmap(map, (out / ("tradeoff_heatmap" + std::string(ext))).string());
+    written.push_back("tradeoff_heatmap.svg/.png");
+
+    Heatmap winners = map;
+    winners.title = scenario.part.name + ": which grasp wins where";
+    winners.scale_label = "";
+    winners.contours.clear();
+    for (const LevelResult& l : result.levels) {
+      winner_index.emplace(l.best.id, static_cast<int>(winner_index.size()));
+      winners.categories.push_back(winner_index.at(l.best.id));
+      winners.labels.push_back(l.best.id);
+    }
+    for (const char* ext : {".svg", ".png"}) WriteHeatmap(winners, (out / ("tradeoff_winners" + std::string(ext))).string());
+    written.push_back("tradeoff_winners.svg/.png");
+  }
+
+  // tradeoff.html: the pictures and the numbers, self-contained.
+  {
+    std::ofstream html(out / "tradeoff.html");
+    html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>tradeoff " << scenario.path
+         << "</title></head>\n<body style=\"font-family:sans-serif;max-width:1100px\">\n<h1>Sensing accuracy trade-off: "
+         << scenario.part.name << "</h1>\n<p>" << scenario.path << "; " << settings << ". Fixed grasp " << result.fixed.id
+         << " (" << (given_fixed ? "given by --grasp" : "the most accurate level's best") << ").</p>\n";
+    for (const Inverse& inv : inverses) {
+      html << "<p><b>Target " << inv.target << "</b>: ";
+      if (inv.at)
+        html << Printf("reached up to scale %.4g of the configured uncertainty along %s (position std %.4g %s, "
+                       "orientation std %.4g deg): grasp %s, quality %.4f [%.4f, %.4f].",
+                       inv.answer.scale, args.target_axis.c_str(), inv.at->level.uncertainty.position_std, units.c_str(),
+                       inv.at->level.uncertainty.orientation_std / kDegree, inv.at->best.id.c_str(), inv.at->quality.mean,
+                       inv.at->quality.ci_low, inv.at->quality.ci_high);
+      else
+        html << "not reached at any scale searched.";
+      html << "</p>\n";
+    }
+    html << "<h2>Frontier</h2>\n" << PngImage(out / "tradeoff_frontier.png", "frontier");
+    if (grid)
+      html << "<h2>Best quality</h2>\n" << PngImage(out / "tradeoff_heatmap.png", "heatmap")
+           << "<h2>Which grasp wins where</h2>\n" << PngImage(out / "tradeoff_winners.png", "winners");
+    html << "<h2>Levels</h2>\n<table border=\"1\" cellpadding=\"3\" style=\"border-collapse:collapse\">\n<tr><th>level"
+            "</th><th>position std</th><th>orientation std [deg]</th><th>best</th><th>quality [95%]</th><th>fixed "
+         << result.fixed.id << "</th>" << (throughput.enabled ? "<th>time per pick [s]</th>" : "") << "</tr>\n";
+    for (std::size_t k : by_time) {
+      const LevelResult& l = result.levels[k];
+      html << "<tr><td>" << l.level.name << "</td><td>" << Printf("%.4g", l.level.uncertainty.position_std) << "</td><td>"
+           << Printf("%.4g", l.level.uncertainty.orientation_std / kDegree) << "</td><td>" << l.best.id << "</td><td>"
+           << Printf("%.4f [%.4f, %.4f]", l.quality.mean, l.quality.ci_low, l.quality.ci_high) << "</td><td>"
+           << Printf("%.4f [%.4f, %.4f]", l.fixed.mean, l.fixed.ci_low, l.fixed.ci_high) << "</td>"
+           << (throughput.enabled ? "<td>" + Printf("%.4g", time_per_pick(l, l.quality)) + "</td>" : "") << "</tr>\n";
+    }
+    html << "</table>\n</body></html>\n";
+    if (!html) throw InputError("--out: cannot write " + (out / "tradeoff.html").string());
+    written.push_back("tradeoff.html");
+  }
+
+  // The summary.
+  std::printf("tradeoff %s: %zu levels (%s), %zu candidates, fixed grasp %s\n", scenario.path.c_str(),
+              result.levels.size(), grid ? "grid" : args.sensors.c_str(), candidates.size(), result.fixed.id.c_str());
+  std::printf("%-16s %10s %8s %-7s %24s %24s%s\n", "level", "pos_std", "ori_deg", "best", "quality [95%]",
+              "fixed [95%]", throughput.enabled ? "  time/pick s" : "");
+  for (std::size_t k : by_time) {
+    const LevelResult& l = result.levels[k];
+    std::printf("%-16s %10.4g %8.4g %-7s %8.4f [%.4f, %.4f] %8.4f [%.4f, %.4f]", l.level.name.c_str(),
+                l.level.uncertainty.position_std, l.level.uncertainty.orientation_std / kDegree, l.best.id.c_str(),
+                l.quality.mean, l.quality.ci_low, l.quality.ci_high, l.fixed.mean, l.fixed.ci_low, l.fixed.ci_high);
+    if (throughput.enabled) std::printf("  %11.4g", time_per_pick(l, l.quality));
+    std::printf("\n");
+  }
+  for (const Inverse& inv : inverses) {
+    if (!inv.at) {
+      std::printf("target %g: not reached at any scale down to %g of the configured uncertainty (%d plans)\n",
+                  inv.target, ScaleQuery{}.smallest, inv.answer.evaluations);
+      continue;
+    }
+    const Uncertainty& u = inv.at->level.uncertainty;
+    const Candidate& b = inv.at->best;
+    std::printf("target %g: largest scale %.4g along %s (fails at %s): position std %.4g %s, orientation std %.4g deg, "
+                "along-axis std %.4g %s; grasp %s center (%.6g, %.6g) angle %.6g deg opening %.6g, quality %.4f "
+                "[%.4f, %.4f] (%d plans, %.1f s)\n",
+                inv.target, inv.answer.scale, args.target_axis.c_str(),
+                std::isinf(inv.answer.failing) ? "no scale searched" : Printf("%.4g", inv.answer.failing).c_str(),
+                u.position_std, units.c_str(), u.orientation_std / kDegree, u.AlongAxisStd(), units.c_str(),
+                b.id.c_str(), b.center.x(), b.center.y(), b.angle_deg, b.opening, inv.at->quality.mean,
+                inv.at->quality.ci_low, inv.at->quality.ci_high, inv.answer.evaluations, inv.seconds);
+  }
+  std::printf("time  %.2f s for the levels, %lld samples\n", result.seconds, static_cast<long long>(result.samples));
+  std::printf("wrote %s:", out.string().c_str());
+  for (const std::string& w : written) std::printf(" %s", w.c_str());
+  std::printf("\n");
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddTradeoffCommand(CLI::App& app, Action* action) {
+  auto args = std::make_shared<TradeoffArgs>();
+  CLI::App* command = app.add_subcommand(
+      "tradeoff", "how accurate must sensing be: the best grasp re-planned per accuracy level, the fixed grasp, "
+                  "the inverse query and the time per pick");
+  args->command = command;
+  AddScenarioArgs(command, &args->scenario);
+  command->add_option("--out", args->out, "directory for tradeoff.csv, tradeoff.json, the pictures and tradeoff.html")
+      ->type_name("DIR")
+      ->required();
+  command->add_option("--positions", args->positions,
+                      "grid: position stds in the config's unit, a list or a:b:n (default: 10 from 0.055 d to 1.11 d)")
+      ->type_name("LIST|a:b:n");
+  command->add_option("--orientations-deg", args->orientations, "grid: orientation stds in degrees (default: 5:60:10)")
+      ->type_name("LIST|a:b:n");
+  command->add_option("--sensors", args->sensors,
+                      "named sensing options instead of a grid (docs/tradeoff.md): name, position_std, "
+                      "orientation_std_deg, along_axis_std, sensing_time_s; pick_time_s, retry_time_s")
+      ->type_name("FILE.yaml");
+  command->add_option("--target", args->targets,
+                      "inverse query: the largest scale of the configured uncertainty at which the best grasp's "
+                      "validated lower bound reaches each target, in (0, 1); also the heatmap's contours")
+      ->type_name("Q[,Q...]");
+  command->add_option("--target-axis", args->target_axis,
+                      "what the inverse query scales: ray (every std, the configured ratio; default), position or "
+                      "orientation")
+      ->type_name("AXIS");
+  command->add_option("--grasp", args->grasp,
+                      "the fixed grasp evaluated at every level: a candidate id, or config (the scenario's grasp); "
+                      "default: the best grasp of the most accurate level")
+      ->type_name("ID|config");
+  command->add_option("--candidates", args->candidates, "plan over the candidates of this CSV file instead of generating them")
+      ->type_name("FILE.csv");
+  command->add_flag("--refine", args->refine, "run the NLopt refinement at every level (slower)");
+  command->add_option("--budget", args->budget, "ranking pulls per level, >= 1 (default: 1000)")->type_name("N");
+  command->add_option("--validation-samples", args->validation_samples,
+                      "fresh pose errors per validated grasp per level, >= 100 (default: 1000)")
+      ->type_name("N");
+  command->add_option("--seed", args->seed, "seed of every stream (default: evaluation.seed)")->type_name("S");
+  command->add_option("--threads", args->threads, "worker threads, >= 1 (default: every core)")->type_name("T");
+  command->callback([args, action] { *action = [args] { return RunTradeoff(*args); }; });
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,111 @@
+// Sensing accuracy against grasp quality: the best grasp re-planned at every accuracy level, the cost
+// of not re-planning (one fixed grasp at every level), the largest uncertainty at which a target
+// quality is still reached, and the expected time per successful pick of a sensor (docs/tradeoff.md).
+//
+// Common random numbers. Every level ranks on (seed, kEvaluationStream) and validates on (seed,
+// kValidationStream), so pose error i of a level is that level's stds times the same standard normal
+// deviates i (PoseSampler): levels differ by their stds, not by chance, and the inverse query's
+// bisection moves along one fixed table of normals.
+//
+// Honest numbers, as in plan.h: the ranking selects on its own samples; every reported quality comes
+// from the validation stream. The contenders validated at a level are the ranking's recommendation,
+// the fixed grasp (evaluated there anyway) and the best grasp of the nearest level already solved (the
+// warm start); the one with the most successes wins, ties to that order. Picking the best of at most
+// three on the same validation samples is a mild selection (bench/RESULTS.md checks the claims against
+// fresh `evaluate` runs). Ranking evidence is not carried between levels: a pull's outcome belongs to
+// its level's stds, and pooling them would bias every level towards its neighbours.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/candidates/candidate.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/refine.h"
+
+namespace pushgrasp {
+
+// One accuracy to plan for: a cell of a grid or a named sensing option.
+struct AccuracyLevel {
+  std::string name;          // e.g. "camera_a", or the grid cell's stds
+  Uncertainty uncertainty;   // the pose error this sensing leaves
+  double sensing_time_s = 0; // time to sense once [s], >= 0 (throughput only)
+};
+
+struct TradeoffOptions {
+  PlannerOptions rank;            // the ranking at every level (its seed and threads are these)
+  RefineOptions refine;           // its seed and threads too
+  bool refine_enabled = false;    // run the NLopt stage per level on the recommendation
+  std::int64_t validation_samples = 1000;  // fresh pose errors per contender per level, >= 100
+  std::uint64_t seed = 1;                  // of every stream and the policy
+  int threads = 0;                         // worker threads, >= 0; 0 = all the hardware offers
+  // Optional: (levels done, levels in all), from the calling thread.
+  std::function<void(std::int64_t, std::int64_t)> progress;
+
+  std::string Validate(int candidates = 0) const;  // empty if valid, else "field: ..." with the range
+};
+
+// The result at one level.
+struct LevelResult {
+  AccuracyLevel level;
+  Candidate best;            // the re-planned best grasp
+  QualityResult quality;     // its validation
+  QualityResult fixed;       // the fixed grasp on the same validation samples
+  std::string chosen_from;   // "ranking", "refined", "fixed" or "neighbour": which contender won
+  std::int64_t samples = 0;  // simulations at this level (ranking, refinement, validation)
+};
+
+struct TradeoffResult {
+  std::vector<LevelResult> levels;  // in the order given
+  Candidate fixed;                  // the grasp evaluated at every level
+  std::int64_t samples = 0;
+  double seconds = 0;
+};
+
+// Plans at one level: rank `candidates` at level.uncertainty, optionally refine, validate the
+// contenders (the recommendation, `fixed` and `incumbent` if given) and keep the best. Without
+// `fixed`, LevelResult::fixed is the best's validation.
+LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
+                      const std::optional<Candidate>& fixed, const std::optional<Candidate>& incumbent,
+                      const TradeoffOptions& options);
+
+// Plans at every level in order; each warm-starts from the nearest level already solved (stds
+// normalised by their largest value over the levels). `fixed` empty: the best grasp of the most
+// accurate level (the smallest sum of normalised stds, planned first). Throws InputError for no
+// levels, no candidates, invalid options or an invalid uncertainty.
+TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>& levels,
+                           const std::vector<Candidate>& candidates, const std::optional<Candidate>& fixed,
+                           const TradeoffOptions& options);
+
+// The uncertainty `base` scaled by `scale` along the chosen axes (the others as in `base`).
+enum class ScaleAxis { kRay, kPosition, kOrientation };  // "ray" scales every std together
+Uncertainty ScaleUncertainty(const Uncertainty& base, double scale, ScaleAxis axis);
+
+// The inverse query: the largest scale s at which passes(s) holds, for a predicate that holds at
+// small scales and fails at large ones (the validated lower bound of the best grasp >= the target).
+// From `start`, doubles (or halves) until the answer is bracketed, then bisects geometrically until
+// the bracket's ratio is below 1 + relative_tolerance.
+struct ScaleQuery {
+  double start = 1;                  // > 0
+  double smallest = 1.0 / 1024;      // below it: not reachable
+  double largest = 1024;             // above it: reached everywhere searched
+  double relative_tolerance = 0.02;  // > 0
+};
+struct ScaleAnswer {
+  bool reachable = false;  // passes(s) held at some s searched
+  double scale = 0;        // the largest passing scale found (0 if none)
+  double failing = 0;      // the failing scale that brackets it (infinity if none failed)
+  int evaluations = 0;
+};
+ScaleAnswer LargestPassingScale(const std::function<bool(double)>& passes, const ScaleQuery& query);
+
+// Expected time per successful pick: every attempt senses and picks, a failed one also costs the
+// retry; attempts succeed independently with probability `quality`, so 1/quality attempts are
+// expected: (sensing + pick)/q + retry·(1 − q)/q. Infinity for q = 0.
+double ExpectedTimePerPick(double quality, double sensing_s, double pick_s, double retry_s);
+
+}  // namespace pushgrasp

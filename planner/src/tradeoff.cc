@@ -1,0 +1,196 @@
+// The trade-off study (tradeoff.h): per-level planning with common random numbers, the warm start
+// from the nearest solved level, the scale bisection and the throughput arithmetic.
+#include "pushgrasp/planner/tradeoff.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/planner/simulator_arms.h"
+
+namespace pushgrasp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::int64_t kMinTradeoffValidationSamples = 100;
+
+// The stds of a level as a point, each divided by its largest value over the levels (1 if all 0).
+std::vector<std::vector<double>> NormalisedStds(const std::vector<AccuracyLevel>& levels) {
+  std::vector<std::vector<double>> points;
+  for (const AccuracyLevel& l : levels)
+    points.push_back({l.uncertainty.position_std, l.uncertainty.orientation_std, l.uncertainty.AlongAxisStd()});
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    double largest = 0;
+    for (const auto& p : points) largest = std::max(largest, p[axis]);
+    for (auto& p : points) p[axis] /= largest > 0 ? largest : 1;
+  }
+  return points;
+}
+
+double SquaredDistance(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) sum += (a[k] - b[k]) * (a[k] - b[k]);
+  return sum;
+}
+
+}  // namespace
+
+std::string TradeoffOptions::Validate(int candidates) const {
+  std::ostringstream out;
+  if (validation_samples < kMinTradeoffValidationSamples)
+    out << "validation_samples must be an integer >= " << kMinTradeoffValidationSamples << ", got "
+        << validation_samples;
+  else if (threads < 0)
+    out << "threads must be >= 0, got " << threads;
+  if (!out.str().empty()) return out.str();
+  if (std::string e = rank.Validate(candidates); !e.empty()) return "planner." + e;
+  if (std::string e = refine.Validate(); !e.empty()) return "refine." + e;
+  return "";
+}
+
+LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
+                      const std::optional<Candidate>& fixed, const std::optional<Candidate>& incumbent,
+                      const TradeoffOptions& options) {
+  if (const std::string error = ValidateUncertainty(level.uncertainty); !error.empty())
+    throw InputError("level " + level.name + ": " + error);
+  LevelResult result;
+  result.level = level;
+
+  PlannerOptions rank = options.rank;
+  rank.seed = options.seed;
+  rank.threads = options.threads;
+  std::vector<Grasp> grasps;
+  for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
+  const SimulatorArms arms(scene, grasps, level.uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
+  const RankSummary ranking = Rank(arms, rank);
+  result.samples += ranking.samples;
+
+  // Contenders in tie order: recommendation (or its refinement), fixed, neighbour's best.
+  std::vector<std::pair<Candidate, std::string>> contenders = {{candidates[ranking.recommended], "ranking"}};
+  if (options.refine_enabled) {
+    RefineOptions refine = options.refine;
+    refine.seed = options.seed;
+    refine.threads = options.threads;
+    const RefineResult refined = Refine(scene, level.uncertainty, contenders[0].first, candidates, refine);
+    result.samples += refined.samples;
+    if (!(refined.best == contenders[0].first)) contenders.push_back({refined.best, "refined"});
+  }
+  const std::size_t fixed_index = contenders.size();
+  if (fixed) contenders.push_back({*fixed, "fixed"});
+  if (incumbent) contenders.push_back({*incumbent, "neighbour"});
+
+  QualityOptions validation;
+  validation.samples = options.validation_samples;
+  validation.seed = options.seed;
+  validation.stream = kValidationStream;
+  validation.threads = options.threads;
+  std::vector<QualityResult> qualities;
+  for (std::size_t i = 0; i < contenders.size(); ++i) {
+    const auto same = std::find_if(contenders.begin(), contenders.begin() + static_cast<std::ptrdiff_t>(i),
+                                   [&](const auto& c) { return c.first == contenders[i].first; });
+    if (same != contenders.begin() + static_cast<std::ptrdiff_t>(i)) {  // the same grasp: the same samples
+      qualities.push_back(qualities[static_cast<std::size_t>(same - contenders.begin())]);
+      continue;
+    }
+    qualities.push_back(EvaluateQuality(scene, contenders[i].first.ToGrasp(), level.uncertainty, validation));
+    result.samples += qualities.back().samples;
+  }
+  std::size_t winner = 0;
+  for (std::size_t i = 1; i < contenders.size(); ++i)
+    if (qualities[i].successes > qualities[winner].successes) winner = i;
+  result.best = contenders[winner].first;
+  result.chosen_from = contenders[winner].second;
+  result.quality = qualities[winner];
+  result.fixed = fixed ? qualities[fixed_index] : result.quality;
+  return result;
+}
+
+TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>& levels,
+                           const std::vector<Candidate>& candidates, const std::optional<Candidate>& fixed,
+                           const TradeoffOptions& options) {
+  if (levels.empty()) throw InputError("no accuracy level to plan for");
+  if (candidates.empty()) throw InputError("no feasible candidate grasp to plan with");
+  if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty())
+    throw InputError(error);
+  for (const AccuracyLevel& l : levels)
+    if (const std::string error = ValidateUncertainty(l.uncertainty); !error.empty())
+      throw InputError("level " + l.name + ": " + error);
+  const auto started = Clock::now();
+  const std::vector<std::vector<double>> points = NormalisedStds(levels);
+  const auto size = [](const std::vector<double>& p) { return p[0] + p[1] + p[2]; };
+
+  // The most accurate level first: without a given fixed grasp, its best becomes the fixed one.
+  std::vector<std::size_t> order(levels.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return size(points[a]) < size(points[b]); });
+
+  TradeoffResult result;
+  result.levels.resize(levels.size());
+  std::vector<bool> solved(levels.size(), false);
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const std::size_t k = order[n];
+    std::optional<Candidate> incumbent;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < levels.size(); ++j) {
+      if (!solved[j]) continue;
+      if (const double d = SquaredDistance(points[j], points[k]); d < nearest) {
+        nearest = d;
+        incumbent = result.levels[j].best;
+      }
+    }
+    // Without a given fixed grasp, the first (most accurate) level's best becomes it.
+    const std::optional<Candidate> fixed_here = fixed ? fixed : n == 0 ? std::nullopt : std::optional(result.fixed);
+    LevelResult level = PlanLevel(scene, levels[k], candidates, fixed_here, incumbent, options);
+    if (n == 0) result.fixed = fixed ? *fixed : level.best;
+    result.samples += level.samples;
+    result.levels[k] = std::move(level);
+    solved[k] = true;
+    if (options.progress) options.progress(static_cast<std::int64_t>(n + 1), static_cast<std::int64_t>(order.size()));
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+Uncertainty ScaleUncertainty(const Uncertainty& base, double scale, ScaleAxis axis) {
+  Uncertainty u = base;
+  if (axis == ScaleAxis::kRay || axis == ScaleAxis::kPosition) {
+    u.position_std *= scale;
+    u.along_axis_std *= scale;
+  }
+  if (axis == ScaleAxis::kRay || axis == ScaleAxis::kOrientation) u.orientation_std *= scale;
+  return u;
+}
+
+ScaleAnswer LargestPassingScale(const std::function<bool(double)>& passes, const ScaleQuery& query) {
+  ScaleAnswer answer;
+  double pass = 0, fail = std::numeric_limits<double>::infinity();  // the bracket
+  const auto test = [&](double s) {
+    ++answer.evaluations;
+    const bool ok = passes(s);
+    (ok ? pass : fail) = s;
+    return ok;
+  };
+  double s = query.start;
+  if (test(s)) {
+    while (std::isinf(fail) && s * 2 <= query.largest) test(s *= 2);
+  } else {
+    while (pass == 0 && s / 2 >= query.smallest) test(s /= 2);
+  }
+  if (pass > 0 && !std::isinf(fail))
+    while (fail / pass > 1 + query.relative_tolerance) test(std::sqrt(pass * fail));
+  answer.reachable = pass > 0;
+  answer.scale = pass;
+  answer.failing = fail;
+  return answer;
+}
+
+double ExpectedTimePerPick(double quality, double sensing_s, double pick_s, double retry_s) {
+  if (!(quality > 0)) return std::numeric_limits<double>::infinity();
+  return (sensing_s + pick_s) / quality + retry_s * (1 - quality) / quality;
+}
+
+}  // namespace pushgrasp
