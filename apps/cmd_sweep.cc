@@ -32,12 +32,25 @@ constexpr std::int64_t kPaperSamples = 100;  // samples per cell, the paper's
 struct SweepArgs {
   ScenarioArgs scenario;
   QualityArgs quality;
-  std::string out, positions, orientations;
+  std::string out, positions, orientations, along, range, targets;
   bool positions_given = false, orientations_given = false;  // an empty value is an error, not the default
 };
 
+// "lo:hi", 0 <= lo < hi <= 1: the colour scale's range.
+std::pair<double, double> ParseRange(const std::string& text) {
+  const std::vector<std::string> parts = Split(text, ':');
+  double lo = -1, hi = -1;
+  if (parts.size() == 2) {
+    std::from_chars(parts[0].data(), parts[0].data() + parts[0].size(), lo);
+    std::from_chars(parts[1].data(), parts[1].data() + parts[1].size(), hi);
+  }
+  if (parts.size() != 2 || parts[0].empty() || parts[1].empty() || !(lo >= 0 && lo < hi && hi <= 1))
+    throw InputError("--range '" + text + "': expected lo:hi with 0 <= lo < hi <= 1, e.g. 0.9:1");
+  return {lo, hi};
+}
+
 struct Cell {
-  double position_std = 0, orientation_std_deg = 0;
+  double position_std = 0, orientation_std_deg = 0, along_axis_std = 0;
   QualityResult result;
 };
 
@@ -45,6 +58,7 @@ nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes
   nlohmann::ordered_json json = {{"position_std", cell.position_std},
                                  {"position_std_over_d", cell.position_std / diameter},
                                  {"orientation_std_deg", cell.orientation_std_deg},
+                                 {"along_axis_std", cell.along_axis_std},
                                  {"quality", cell.result.quality},
                                  {"ci_low", cell.result.ci_low},
                                  {"ci_high", cell.result.ci_high},
@@ -62,16 +76,20 @@ nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes
 void WriteCsv(const fs::path& path, const std::vector<Cell>& cells) {
   std::ofstream csv(path);
   if (!csv) throw InputError("--out: cannot write " + path.string());
-  csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples\n";
+  csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std\n";
   for (const Cell& c : cells)
     csv << Number(c.position_std) << ',' << Number(c.orientation_std_deg) << ',' << Number(c.result.quality)
         << ',' << Number(c.result.ci_low) << ',' << Number(c.result.ci_high) << ',' << Number(c.result.mean)
-        << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << '\n';
+        << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << ',' << Number(c.along_axis_std) << '\n';
   if (!csv) throw InputError("--out: cannot write " + path.string());
 }
 
 int RunSweep(const SweepArgs& args) {
   CheckQualityArgs(args.quality);
+  const auto given = [&](const char* flag) { return args.quality.Given(flag); };
+  const std::vector<double> targets = given("--target") ? ParseTargets(args.targets) : std::vector<double>{};
+  const auto [range_lo, range_hi] = given("--range") ? ParseRange(args.range) : std::pair{0.0, 1.0};
+  const std::vector<double> given_along = given("--along-axis") ? ParseGrid("--along-axis", args.along) : std::vector<double>{};
   const std::vector<double> given_positions =
       args.positions_given ? ParseGrid("--positions", args.positions) : std::vector<double>{};
   const std::vector<double> orientations =
@@ -82,7 +100,18 @@ int RunSweep(const SweepArgs& args) {
   const std::vector<double> positions =
       args.positions_given ? given_positions
                            : Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps);
+  if (given("--along-axis") && scenario.uncertainty.isotropic)
+    throw InputError("--along-axis: " + scenario.path + " says uncertainty.isotropic: true (the along-axis std is the "
+                     "position std); drop one of them");
+  const std::vector<double> along = given("--along-axis") ? given_along : std::vector{scenario.uncertainty.along_axis_std};
   QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
+  for (double t : targets)  // all successes must be able to clear the target
+    if (const Interval best = WilsonInterval(options.samples, options.samples); best.low < t)
+      std::fprintf(stderr,
+                   "sweep: warning: %lld samples per cell cannot resolve the target %g: even %lld/%lld successes has "
+                   "a 95%% lower bound of %.3f; use --samples %lld or more\n",
+                   static_cast<long long>(options.samples), t, static_cast<long long>(options.samples),
+                   static_cast<long long>(options.samples), best.low, static_cast<long long>(SamplesToResolve(t)));
   const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
 
   if (WritesOutput()) {  // before the work, so that a bad --out fails at once
@@ -92,11 +121,12 @@ int RunSweep(const SweepArgs& args) {
       throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
   }
 
-  // Cells position-major: row k of sweep.csv is (positions[k / m], orientations[k % m]).
+  // Cells position-major, along-axis fastest: row k of sweep.csv is (positions[k / (m·a)],
+  // orientations[(k / a) % m], along[k % a]), m orientations and a along-axis stds.
   std::vector<Uncertainty> uncertainties;
   for (double p : positions)
     for (double o : orientations)
-      uncertainties.push_back({p, o * kDegree, scenario.uncertainty.along_axis_std});
+      for (double x : along) uncertainties.push_back({p, o * kDegree, x, scenario.uncertainty.isotropic});
   ProgressLine progress("sweep");
   if (progress.enabled())
     options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
@@ -107,9 +137,9 @@ int RunSweep(const SweepArgs& args) {
 
   std::vector<Cell> cells;
   std::size_t lo = 0, hi = 0;
+  const std::size_t m = orientations.size(), a = along.size();
   for (std::size_t k = 0; k < grid.cells.size(); ++k) {
-    cells.push_back(
-        {positions[k / orientations.size()], orientations[k % orientations.size()], grid.cells[k]});
+    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k]});
     if (grid.cells[k].quality < grid.cells[lo].quality) lo = k;
     if (grid.cells[k].quality > grid.cells[hi].quality) hi = k;
   }
@@ -127,6 +157,9 @@ int RunSweep(const SweepArgs& args) {
   json["grasp"] = {
       {"center", {g.center.x(), g.center.y()}}, {"angle_deg", g.angle / kDegree}, {"opening", g.opening}};
   json["along_axis_std"] = scenario.uncertainty.along_axis_std;
+  json["isotropic"] = scenario.uncertainty.isotropic;
+  json["along_axis_stds"] = along;
+  json["targets"] = targets;
   json["samples_per_cell"] = options.samples;
   json["seed"] = options.seed;
   json["sampler"] = std::string(ToString(options.sampler));
@@ -158,8 +191,7 @@ int RunSweep(const SweepArgs& args) {
       static_cast<long long>(options.samples), estimator.c_str(),
       std::string(ToString(options.sampler)).c_str(), static_cast<unsigned long long>(options.seed),
       std::string(ToString(simulation.accuracy)).c_str());
-  if (scenario.uncertainty.along_axis_std > 0)
-    map.subtitle += Printf(", along-axis std %g %s", scenario.uncertainty.along_axis_std, units.c_str());
+  if (scenario.uncertainty.isotropic) map.subtitle += ", isotropic position error";
   map.x_label =
       Printf("position std across the closing axis [%s]  (second line: in part diameters, d = %.4g %s)",
              units.c_str(), d, units.c_str());
@@ -169,10 +201,22 @@ int RunSweep(const SweepArgs& args) {
   map.rows = static_cast<int>(orientations.size());
   for (double p : positions) map.x_ticks.push_back(Printf("%.3g\n%.3gd", p, p / d));
   for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
-  for (const Cell& c : cells) map.values.push_back(c.result.quality);
   map.annotate = map.columns <= 20 && map.rows <= 30;
-  WriteHeatmap(map, (out / "sweep.svg").string());
-  WriteHeatmap(map, (out / "sweep.png").string());
+  map.lo = range_lo;
+  map.hi = range_hi;
+  map.digits = DigitsFor(targets);
+  map.contours = targets;
+  // One map per along-axis std: sweep.svg/png for the first, sweep_along<i>.svg/png for the others.
+  const std::string base_subtitle = map.subtitle;
+  for (std::size_t i = 0; i < a; ++i) {
+    map.values.clear();
+    for (std::size_t k = i; k < cells.size(); k += a) map.values.push_back(cells[k].result.quality);
+    map.subtitle = base_subtitle;
+    if (!scenario.uncertainty.isotropic && along[i] > 0) map.subtitle += Printf(", along-axis std %g %s", along[i], units.c_str());
+    const std::string stem = i == 0 ? "sweep" : Printf("sweep_along%zu", i);
+    WriteHeatmap(map, (out / (stem + ".svg")).string());
+    WriteHeatmap(map, (out / (stem + ".png")).string());
+  }
 
   if (args.quality.json) {
     std::cout << json.dump() << "\n";
@@ -184,9 +228,9 @@ int RunSweep(const SweepArgs& args) {
                 c.position_std / d, c.orientation_std_deg);
   };
   std::printf(
-      "sweep %s: %zu position stds x %zu orientation stds, %lld samples each (%s, %s sampler, "
-      "seed %llu, %s accuracy)\n",
-      scenario.path.c_str(), positions.size(), orientations.size(), static_cast<long long>(options.samples),
+      "sweep %s: %zu position stds x %zu orientation stds x %zu along-axis stds, %lld samples each (%s, %s "
+      "sampler, seed %llu, %s accuracy)\n",
+      scenario.path.c_str(), positions.size(), orientations.size(), a, static_cast<long long>(options.samples),
       estimator.c_str(), std::string(ToString(options.sampler)).c_str(),
       static_cast<unsigned long long>(options.seed), std::string(ToString(simulation.accuracy)).c_str());
   describe("max", cells[hi]);
@@ -195,7 +239,8 @@ int RunSweep(const SweepArgs& args) {
               static_cast<long long>(grid.samples),
               grid.processes > 1 ? Printf("%d processes x ", grid.processes).c_str() : "", grid.threads,
               grid.samples_per_second);
-  std::printf("wrote %s, sweep.json, sweep.svg, sweep.png\n", (out / "sweep.csv").string().c_str());
+  std::printf("wrote %s, sweep.json, sweep.svg, sweep.png%s\n", (out / "sweep.csv").string().c_str(),
+              a > 1 ? Printf(", sweep_along1..%zu.svg/.png", a - 1).c_str() : "");
   return kExitOk;
 }
 
@@ -220,6 +265,16 @@ void AddSweepCommand(CLI::App& app, Action* action) {
           ->add_option("--orientations-deg", args->orientations,
                        "orientation stds in degrees: a list or a:b:n (default: 5:60:10)")
           ->type_name("LIST|a:b:n");
+  command->add_option("--along-axis", args->along,
+                      "along-axis stds in the config's unit, a third sweep axis: a list or a:b:n (default: the "
+                      "config's uncertainty.along_axis_std); one heatmap per value")
+      ->type_name("LIST|a:b:n");
+  command->add_option("--target", args->targets,
+                      "target qualities in (0, 1): contours on the heatmap, labels with the digits they need, "
+                      "and a warning if the samples per cell cannot resolve them")
+      ->type_name("Q[,Q...]");
+  command->add_option("--range", args->range, "the colour scale's range lo:hi within [0, 1] (default 0:1), e.g. 0.9:1")
+      ->type_name("lo:hi");
   AddQualityArgs(command, &args->quality, "samples per cell, >= 1 (default: 100, the paper's)");
   command->callback([args, action, positions, orientations] {
     args->positions_given = positions->count() > 0;

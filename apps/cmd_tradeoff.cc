@@ -363,7 +363,7 @@ int RunTradeoff(const TradeoffArgs& args) {
     for (std::size_t j = 0; j < m; ++j) column.push_back(j);
     ChartPanel a{Printf("orientation std %g deg", orientations[0]), "position std [" + units + "]", "quality", false, false, {}};
     a.series = {series("re-planned best", row, position_of, false), series(fixed_name, row, position_of, true)};
-    ChartPanel b{Printf("position std %g %s", positions[0], units.c_str()), "orientation std [deg]", "quality", false, false, {}};
+    ChartPanel b{Printf("position std %.4g %s", positions[0], units.c_str()), "orientation std [deg]", "quality", false, false, {}};
     b.series = {series("re-planned best", column, orientation_of, false), series(fixed_name, column, orientation_of, true)};
     frontier.panels = {a, b};
   } else {

@@ -221,12 +221,13 @@ TEST(SweepCli, WritesCsvJsonAndPictures) {
 
   std::string header;
   const auto rows = ReadCsv(dir / "sweep.csv", &header);
-  EXPECT_EQ(header, "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples");
+  EXPECT_EQ(header, "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std");
   ASSERT_EQ(rows.size(), 6u);
   const std::vector<std::pair<double, double>> expected = {{0, 5},   {0, 25}, {10, 5},
                                                            {10, 25}, {40, 5}, {40, 25}};
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    ASSERT_EQ(rows[i].size(), 8u);
+    ASSERT_EQ(rows[i].size(), 9u);
+    EXPECT_EQ(rows[i][8], "0");
     EXPECT_EQ(std::stod(rows[i][0]), expected[i].first) << i;
     EXPECT_EQ(std::stod(rows[i][1]), expected[i].second) << i;
     EXPECT_EQ(rows[i][7], "12");
@@ -300,6 +301,36 @@ TEST(SweepCli, SameResultsForOneAndTwoThreads) {
   fs::remove_all(dir);
 }
 
+// --along-axis is a third axis (fastest in the rows), one heatmap per value; --target draws contours,
+// labels cells with the digits it needs and warns when the samples cannot resolve it.
+TEST(SweepCli, AlongAxisTargetAndRange) {
+  const fs::path dir = TempDir("along");
+  const CliRun run = Pushgrasp({"sweep", kDefault, "--out", dir.string(), "--positions", "5,20", "--orientations-deg",
+                                "5", "--along-axis", "0,15", "--samples", "60", "--target", "0.99", "--range", "0.5:1"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("60 samples per cell cannot resolve the target 0.99"));
+  EXPECT_THAT(run.err, HasSubstr("--samples 381"));
+  std::string header;
+  const auto rows = ReadCsv(dir / "sweep.csv", &header);
+  ASSERT_EQ(rows.size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> expected = {{"5", "0"}, {"5", "15"}, {"20", "0"}, {"20", "15"}};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(rows[i][0], expected[i].first);
+    EXPECT_EQ(rows[i][8], expected[i].second);
+  }
+  // The along-axis error changes the outcomes (the same normals, scaled by 0 or 15).
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "sweep.json"));
+  EXPECT_NE(j["cells"][2]["outcomes"], j["cells"][3]["outcomes"]);
+  EXPECT_TRUE(fs::exists(dir / "sweep_along1.svg"));
+  // Isotropic: the along-axis std of every cell is its position std.
+  const nlohmann::json iso = JsonOf(Pushgrasp({"sweep", kDefault, "--out", dir.string(), "--positions", "5,20",
+                                               "--orientations-deg", "5", "--samples", "60", "--json", "--set",
+                                               "uncertainty.isotropic=true"}));
+  EXPECT_EQ(iso["cells"][0]["along_axis_std"], 5);
+  EXPECT_EQ(iso["cells"][1]["along_axis_std"], 20);
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, BadInputExitsTwo) {
   const fs::path dir = TempDir("bad");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
@@ -319,6 +350,12 @@ TEST(SweepCli, BadInputExitsTwo) {
       {{"--threads", "0"}, "--threads"},
       {{"--sampler", "grid"}, "--sampler"},
       {{"--estimator", "max"}, "--estimator"},
+      {{"--range", "0.9"}, "--range"},
+      {{"--range", "1:0.5"}, "--range"},
+      {{"--range", "0:1.5"}, "--range"},
+      {{"--target", "1"}, "--target"},
+      {{"--along-axis", "-3"}, "--along-axis"},
+      {{"--along-axis", "5", "--set", "uncertainty.isotropic=true"}, "--along-axis"},
   };
   for (const auto& [args, flag] : cases) {
     SCOPED_TRACE(flag + " " + (args.size() > 1 ? args[1] : args[0]));

@@ -103,7 +103,7 @@ void Draw(cairo_t* cr, const Heatmap& map) {
     Line(cr, kRight + 20, y, kRight + 50, y);
     cairo_set_dash(cr, nullptr, 0, 0);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    Text(cr, Format("= %g", map.contours[i]), kRight + 56, y + 4, 10.5);
+    Text(cr, Format("q = %g", map.contours[i]), kRight + 56, y + 4, 10.5);
   }
 }
 
