@@ -353,7 +353,7 @@ int RunTradeoff(const TradeoffArgs& args) {
   const auto position_of = [](const LevelResult& l) { return l.level.uncertainty.position_std; };
   const auto orientation_of = [](const LevelResult& l) { return l.level.uncertainty.orientation_std / kDegree; };
   LineChart frontier;
-  frontier.title = scenario.part.name + ": best quality per sensing accuracy, re-planned vs fixed grasp";
+  frontier.title = scenario.part.name + ": quality per sensing accuracy, re-planned vs fixed grasp";
   frontier.subtitle = settings + "; bands: 95% intervals";
   const std::string fixed_name = "fixed grasp " + result.fixed.id;
   if (grid) {

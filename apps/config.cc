@@ -632,8 +632,9 @@ SensorsFile LoadSensors(const std::string& path) {
     for (const char* required : {"name", "position_std", "orientation_std_deg"})
       if (!get(required).present()) source.Fail(item, prefix + "." + required, "missing");
     sensor.name = ReadString(source, get("name"));
-    if (sensor.name.empty() || !names.insert(sensor.name).second)
-      source.Fail(get("name"), "must be a non-empty name used by no other sensor, got '" + sensor.name + "'");
+    if (sensor.name.empty() || sensor.name.find_first_of(",\"\n") != std::string::npos || !names.insert(sensor.name).second)
+      source.Fail(get("name"), "must be a non-empty name without commas or quotes, used by no other sensor, got '" +
+                                   sensor.name + "'");
     ReadNumber(source, get("position_std"), Bound::kNonNegative, &sensor.position_std);
     ReadNumber(source, get("orientation_std_deg"), Bound::kNonNegative, &sensor.orientation_std_deg);
     if (const Entry along = get("along_axis_std"); along.present())

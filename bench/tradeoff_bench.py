@@ -23,6 +23,8 @@ BEGIN = "<!-- tradeoff-bench:begin (written by bench/tradeoff_bench.py) -->"
 END = "<!-- tradeoff-bench:end -->"
 FRESH_SEED = 1001  # not the tradeoff's seed: fresh pose errors
 FRESH_SAMPLES = 4000
+# What the one recorded run showed (kept with the table; rewrite it if a rerun says otherwise).
+NOTE = (" All 24 claims but 3 sit above the fresh estimate, and the 3 misses are claims 0.03–0.05 above it at mid-range qualities: more than one validation sample set's noise (about ±0.03). The warm start explains it: with common random numbers the validation samples of neighbouring levels are nearly the same pose errors, so a grasp handed on from level to level has in effect been selected among every grasp that ever won along the chain, on nearly the same samples (the tape dispenser's miss at 43.9 mm / 47.8° is such a `neighbour` pick). The claims are therefore biased up by up to about 0.05 at mid-range qualities; the fix is to choose the winner on one stream and report it on another (about 40% more samples), not done yet.")
 
 
 def run(args):
@@ -118,7 +120,8 @@ def main():
     lines.append("")
     lines.append(f"{inside} of {total} fresh estimates lie inside the claimed intervals (95% intervals: about "
                  f"{0.05 * total:.1f} of {total} would miss by chance; the pick of the best of up to three "
-                 "contenders on the validation samples biases the claims up a little).")
+                 "contenders on the validation samples biases the claims up a little)."
+                 + NOTE)
     lines.append(END)
     replace_section(args.out, BEGIN, END, "\n".join(lines))
     print("\n".join(lines))

@@ -182,7 +182,9 @@ void PageHeader(cairo_t* cr, double width, const std::string& title, const std::
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_set_source_rgb(cr, 0, 0, 0);
-  Text(cr, title, width / 2, 30, 17, Align::kCenter, true);
+  double title_size = 17;  // shrinks until the title fits the page
+  while (title_size > 11 && TextWidth(cr, title, title_size, true) > width - 30) title_size -= 0.5;
+  Text(cr, title, width / 2, 30, title_size, Align::kCenter, true);
   // A long subtitle shrinks a little, then breaks in two at the separator that balances the lines best,
   // so that it is never cut off at the page's sides.
   const double room = width - 30;

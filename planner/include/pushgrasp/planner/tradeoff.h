@@ -10,10 +10,12 @@
 // Honest numbers, as in plan.h: the ranking selects on its own samples; every reported quality comes
 // from the validation stream. The contenders validated at a level are the ranking's recommendation,
 // the fixed grasp (evaluated there anyway) and the best grasp of the nearest level already solved (the
-// warm start); the one with the most successes wins, ties to that order. Picking the best of at most
-// three on the same validation samples is a mild selection (bench/RESULTS.md checks the claims against
-// fresh `evaluate` runs). Ranking evidence is not carried between levels: a pull's outcome belongs to
-// its level's stds, and pooling them would bias every level towards its neighbours.
+// warm start); the one with the most successes wins, ties to that order. That is a selection on the
+// validation samples, and with common random numbers a grasp handed on by the warm start was chosen on
+// nearly the same samples at the levels before: bench/RESULTS.md measured claims up to about 0.05
+// above fresh `evaluate` runs at mid-range qualities. Ranking evidence is not carried between levels:
+// a pull's outcome belongs to its level's stds, and pooling them would bias every level towards its
+// neighbours.
 #pragma once
 
 #include <cstdint>
