@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -39,12 +40,15 @@ struct SweepArgs {
 // "lo:hi", 0 <= lo < hi <= 1: the colour scale's range.
 std::pair<double, double> ParseRange(const std::string& text) {
   const std::vector<std::string> parts = Split(text, ':');
-  double lo = -1, hi = -1;
-  if (parts.size() == 2) {
-    std::from_chars(parts[0].data(), parts[0].data() + parts[0].size(), lo);
-    std::from_chars(parts[1].data(), parts[1].data() + parts[1].size(), hi);
-  }
-  if (parts.size() != 2 || parts[0].empty() || parts[1].empty() || !(lo >= 0 && lo < hi && hi <= 1))
+  const auto number = [](const std::string& piece) {  // NaN unless the whole piece is a number
+    double value = std::numeric_limits<double>::quiet_NaN();
+    const char* end = piece.data() + piece.size();
+    if (const auto [stop, error] = std::from_chars(piece.data(), end, value); error != std::errc() || stop != end)
+      return std::numeric_limits<double>::quiet_NaN();
+    return value;
+  };
+  const double lo = parts.size() == 2 ? number(parts[0]) : -1, hi = parts.size() == 2 ? number(parts[1]) : -1;
+  if (!(lo >= 0 && lo < hi && hi <= 1))
     throw InputError("--range '" + text + "': expected lo:hi with 0 <= lo < hi <= 1, e.g. 0.9:1");
   return {lo, hi};
 }

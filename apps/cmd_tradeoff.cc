@@ -214,9 +214,7 @@ int RunTradeoff(const TradeoffArgs& args) {
       plans.emplace(s, std::move(r));
       return ok;
     };
-    ProgressLine line("tradeoff: target " + Number(target), "steps");
     Inverse inverse{target, LargestPassingScale(passes, ScaleQuery{}), std::nullopt, 0};
-    line.Finish();
     if (inverse.answer.reachable) inverse.at = plans.at(inverse.answer.scale);
     inverse.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     inverses.push_back(std::move(inverse));

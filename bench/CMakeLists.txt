@@ -31,3 +31,8 @@ if(PUSHGRASP_WITH_MPI)
     DEPENDS pushgrasp
     USES_TERMINAL)
 endif()
+
+add_custom_target(bench_tradeoff
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tradeoff_bench.py --binary $<TARGET_FILE:pushgrasp>
+  DEPENDS pushgrasp
+  USES_TERMINAL)

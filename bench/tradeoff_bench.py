@@ -4,7 +4,7 @@ inverse query for 0.99, timed in one run; then the claimed best quality of >= 10
 fresh `evaluate` of the printed grasp at that level (another seed, so other pose errors), on the default
 part and on the held-out L-shape. Writes its section of bench/RESULTS.md.
 
-    python3 bench/tradeoff_bench.py --binary build/bin/pushgrasp
+    python3 bench/tradeoff_bench.py --binary build/bin/pushgrasp      # or: cmake --build build --target bench_tradeoff
 """
 import argparse
 import datetime

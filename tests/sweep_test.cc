@@ -353,6 +353,7 @@ TEST(SweepCli, BadInputExitsTwo) {
       {{"--range", "0.9"}, "--range"},
       {{"--range", "1:0.5"}, "--range"},
       {{"--range", "0:1.5"}, "--range"},
+      {{"--range", "0.5x:1"}, "--range"},
       {{"--target", "1"}, "--target"},
       {{"--along-axis", "-3"}, "--along-axis"},
       {{"--along-axis", "5", "--set", "uncertainty.isotropic=true"}, "--along-axis"},
