@@ -24,7 +24,10 @@ END = "<!-- tradeoff-bench:end -->"
 FRESH_SEED = 1001  # not the tradeoff's seed: fresh pose errors
 FRESH_SAMPLES = 4000
 # What the one recorded run showed (kept with the table; rewrite it if a rerun says otherwise).
-NOTE = (" All 24 claims but 3 sit above the fresh estimate, and the 3 misses are claims 0.03–0.05 above it at mid-range qualities: more than one validation sample set's noise (about ±0.03). The warm start explains it: with common random numbers the validation samples of neighbouring levels are nearly the same pose errors, so a grasp handed on from level to level has in effect been selected among every grasp that ever won along the chain, on nearly the same samples (the tape dispenser's miss at 43.9 mm / 47.8° is such a `neighbour` pick). The claims are therefore biased up by up to about 0.05 at mid-range qualities; the fix is to choose the winner on one stream and report it on another (about 40% more samples), not done yet.")
+NOTE = (" The qualities are reported on fresh samples that took part in no choice (`kReportStream`). Before"
+        " that, reported on the validation samples that chose the winner, 21 of 24 claims sat above the fresh"
+        " estimate and 3 missed it by 0.03-0.05: through the common random numbers, a grasp handed on by the"
+        " warm start had been selected on nearly the same samples at the levels before.")
 
 
 def run(args):
@@ -119,9 +122,9 @@ def main():
     total = len(default_rows) + len(held_rows)
     lines.append("")
     lines.append(f"{inside} of {total} fresh estimates lie inside the claimed intervals (95% intervals: about "
-                 f"{0.05 * total:.1f} of {total} would miss by chance; the pick of the best of up to three "
-                 "contenders on the validation samples biases the claims up a little)."
-                 + NOTE)
+                 f"{0.05 * total:.1f} of {total} would miss by chance); "
+                 f"{sum(level['quality'] > f['quality'] for rows in (default_rows, held_rows) for level, f, _ in rows)}"
+                 f" of {total} claims lie above the fresh estimate." + NOTE)
     lines.append(END)
     replace_section(args.out, BEGIN, END, "\n".join(lines))
     print("\n".join(lines))

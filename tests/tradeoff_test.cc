@@ -177,18 +177,20 @@ TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
   const TradeoffResult one = RunTradeoff(scene, levels, candidates, std::nullopt, options);
   options.threads = 2;
   const TradeoffResult two = RunTradeoff(scene, levels, candidates, std::nullopt, options);
-  QualityOptions validation;
-  validation.samples = 200;
-  validation.seed = 5;
+  QualityOptions validation, report;
+  validation.samples = report.samples = 200;
+  validation.seed = report.seed = 5;
   validation.stream = kValidationStream;
+  report.stream = kReportStream;  // the reported qualities come from samples that chose nothing
   ASSERT_EQ(one.levels.size(), 4u);
   for (std::size_t k = 0; k < 4; ++k) {
     const LevelResult& l = one.levels[k];
-    const QualityResult fresh = EvaluateQuality(scene, l.best.ToGrasp(), levels[k].uncertainty, validation);
-    EXPECT_EQ(l.quality.successes, fresh.successes) << k;
-    const QualityResult fixed = EvaluateQuality(scene, one.fixed.ToGrasp(), levels[k].uncertainty, validation);
-    EXPECT_EQ(l.fixed.successes, fixed.successes) << k;
-    EXPECT_GE(l.quality.successes, l.fixed.successes);
+    const Uncertainty& u = levels[k].uncertainty;
+    EXPECT_EQ(l.quality.successes, EvaluateQuality(scene, l.best.ToGrasp(), u, report).successes) << k;
+    EXPECT_EQ(l.fixed.successes, EvaluateQuality(scene, one.fixed.ToGrasp(), u, report).successes) << k;
+    // The winner was chosen on the validation samples: there it has at least the fixed grasp's successes.
+    EXPECT_GE(EvaluateQuality(scene, l.best.ToGrasp(), u, validation).successes,
+              EvaluateQuality(scene, one.fixed.ToGrasp(), u, validation).successes) << k;
     EXPECT_EQ(l.best, two.levels[k].best);
     EXPECT_EQ(l.quality.successes, two.levels[k].quality.successes);
   }

@@ -78,7 +78,6 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
     result.samples += refined.samples;
     if (!(refined.best == contenders[0].first)) contenders.push_back({refined.best, "refined"});
   }
-  const std::size_t fixed_index = contenders.size();
   if (fixed) contenders.push_back({*fixed, "fixed"});
   if (incumbent) contenders.push_back({*incumbent, "neighbour"});
 
@@ -103,8 +102,18 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
     if (qualities[i].successes > qualities[winner].successes) winner = i;
   result.best = contenders[winner].first;
   result.chosen_from = contenders[winner].second;
-  result.quality = qualities[winner];
-  result.fixed = fixed ? qualities[fixed_index] : result.quality;
+  // Reported on samples that chose nothing: the validation samples picked the winner here and, being the
+  // same normals scaled, at the neighbouring levels too; on them the claims ran up to 0.05 high.
+  QualityOptions report = validation;
+  report.stream = kReportStream;
+  result.quality = EvaluateQuality(scene, result.best.ToGrasp(), level.uncertainty, report);
+  result.samples += result.quality.samples;
+  if (!fixed || *fixed == result.best) {
+    result.fixed = result.quality;
+  } else {
+    result.fixed = EvaluateQuality(scene, fixed->ToGrasp(), level.uncertainty, report);
+    result.samples += result.fixed.samples;
+  }
   return result;
 }
 

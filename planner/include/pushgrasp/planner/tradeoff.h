@@ -55,8 +55,8 @@ struct TradeoffOptions {
 struct LevelResult {
   AccuracyLevel level;
   Candidate best;            // the re-planned best grasp
-  QualityResult quality;     // its validation
-  QualityResult fixed;       // the fixed grasp on the same validation samples
+  QualityResult quality;     // its quality on fresh samples (kReportStream) that took no part in choosing it
+  QualityResult fixed;       // the fixed grasp on the same fresh samples
   std::string chosen_from;   // "ranking", "refined", "fixed" or "neighbour": which contender won
   std::int64_t samples = 0;  // simulations at this level (ranking, refinement, validation)
 };
