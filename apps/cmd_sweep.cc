@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "grid_args.h"
 #include "output_files.h"
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
@@ -27,94 +29,33 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDegree = std::numbers::pi / 180;
 
-// The paper's grid: 10 × 10, position 0.055·d to 1.11·d, orientation 5° to 60°, 100 samples a cell.
-constexpr double kPaperPositionLow = 0.055, kPaperPositionHigh = 1.11;  // part diameters
-constexpr double kPaperOrientationLow = 5, kPaperOrientationHigh = 60;  // degrees
-constexpr int kPaperSteps = 10;
-constexpr std::int64_t kPaperSamples = 100;
+constexpr std::int64_t kPaperSamples = 100;  // samples per cell, the paper's
 
 struct SweepArgs {
   ScenarioArgs scenario;
   QualityArgs quality;
-  std::string out, positions, orientations;
+  std::string out, positions, orientations, along, range, targets;
   bool positions_given = false, orientations_given = false;  // an empty value is an error, not the default
 };
 
-std::vector<double> Linspace(double a, double b, std::int64_t n) {
-  if (n == 1) return {a};
-  std::vector<double> values;
-  for (std::int64_t k = 0; k < n; ++k)  // the last one exactly b
-    values.push_back(k == n - 1 ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1));
-  return values;
-}
-
-std::string Trim(const std::string& text) {
-  const auto begin = text.find_first_not_of(" \t");
-  if (begin == std::string::npos) return "";
-  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
-}
-
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> pieces;
-  std::size_t begin = 0;
-  for (std::size_t end; (end = text.find(separator, begin)) != std::string::npos; begin = end + 1)
-    pieces.push_back(Trim(text.substr(begin, end - begin)));
-  pieces.push_back(Trim(text.substr(begin)));
-  return pieces;
-}
-
-// Values per grid axis: a million cells at most, allocated before any work.
-constexpr std::int64_t kMaxGridValues = 1000;
-
-// "LIST" (comma-separated numbers >= 0) or "a:b:n" (n from 1 to kMaxGridValues values from a to b inclusive).
-std::vector<double> ParseGrid(const std::string& flag, const std::string& text) {
-  const auto fail = [&](const std::string& why) -> void {
-    throw InputError(flag + " '" + text + "': " + why +
-                     "; expected a comma-separated list of numbers >= 0 (e.g. 5,10,20) or a:b:n, n >= 1 "
-                     "values from a to b inclusive (e.g. 5:60:10)");
-  };
-  const auto number = [&](const std::string& piece) {
-    double value = 0;
-    const std::string digits = !piece.empty() && piece[0] == '+' ? piece.substr(1) : piece;
-    const char* end = digits.data() + digits.size();
-    const auto [stop, error] = std::from_chars(digits.data(), end, value);
-    if (digits.empty() || error != std::errc() || stop != end || !std::isfinite(value))
-      fail(piece.empty() ? "a value is missing" : "'" + piece + "' is not a finite number");
-    if (value < 0) fail("'" + piece + "' is negative");
+// "lo:hi", 0 <= lo < hi <= 1: the colour scale's range.
+std::pair<double, double> ParseRange(const std::string& text) {
+  const std::vector<std::string> parts = Split(text, ':');
+  const auto number = [](const std::string& piece) {  // NaN unless the whole piece is a number
+    double value = std::numeric_limits<double>::quiet_NaN();
+    const char* end = piece.data() + piece.size();
+    if (const auto [stop, error] = std::from_chars(piece.data(), end, value); error != std::errc() || stop != end)
+      return std::numeric_limits<double>::quiet_NaN();
     return value;
   };
-  if (Trim(text).empty()) fail("the grid is empty");
-  if (text.find(':') != std::string::npos) {
-    const std::vector<std::string> parts = Split(text, ':');
-    if (parts.size() != 3) fail("a:b:n takes exactly three parts");
-    std::int64_t n = 0;
-    const char* end = parts[2].data() + parts[2].size();
-    const auto [stop, error] = std::from_chars(parts[2].data(), end, n);
-    if (parts[2].empty() || error != std::errc() || stop != end || n < 1 || n > kMaxGridValues)
-      fail("n must be an integer from 1 to " + std::to_string(kMaxGridValues) + ", got '" + parts[2] + "'");
-    return Linspace(number(parts[0]), number(parts[1]), n);
-  }
-  std::vector<double> values;
-  for (const std::string& piece : Split(text, ',')) values.push_back(number(piece));
-  if (values.size() > static_cast<std::size_t>(kMaxGridValues)) fail("more than " + std::to_string(kMaxGridValues) + " values");
-  return values;
-}
-
-// Shortest text that reads back as the same double.
-std::string Number(double value) {
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return error == std::errc() ? std::string(buffer, end) : "nan";
-}
-
-std::string Printf(const char* format, auto... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
+  const double lo = parts.size() == 2 ? number(parts[0]) : -1, hi = parts.size() == 2 ? number(parts[1]) : -1;
+  if (!(lo >= 0 && lo < hi && hi <= 1))
+    throw InputError("--range '" + text + "': expected lo:hi with 0 <= lo < hi <= 1, e.g. 0.9:1");
+  return {lo, hi};
 }
 
 struct Cell {
-  double position_std = 0, orientation_std_deg = 0;
+  double position_std = 0, orientation_std_deg = 0, along_axis_std = 0;
   QualityResult result;
 };
 
@@ -122,6 +63,7 @@ nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes
   nlohmann::ordered_json json = {{"position_std", cell.position_std},
                                  {"position_std_over_d", cell.position_std / diameter},
                                  {"orientation_std_deg", cell.orientation_std_deg},
+                                 {"along_axis_std", cell.along_axis_std},
                                  {"quality", cell.result.quality},
                                  {"ci_low", cell.result.ci_low},
                                  {"ci_high", cell.result.ci_high},
@@ -137,15 +79,19 @@ nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes
 }
 
 void WriteCsv(std::ostream& csv, const std::vector<Cell>& cells) {
-  csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples\n";
+  csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std\n";
   for (const Cell& c : cells)
     csv << Number(c.position_std) << ',' << Number(c.orientation_std_deg) << ',' << Number(c.result.quality)
         << ',' << Number(c.result.ci_low) << ',' << Number(c.result.ci_high) << ',' << Number(c.result.mean)
-        << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << '\n';
+        << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << ',' << Number(c.along_axis_std) << '\n';
 }
 
 int RunSweep(const SweepArgs& args) {
   CheckQualityArgs(args.quality);
+  const auto given = [&](const char* flag) { return args.quality.Given(flag); };
+  const std::vector<double> targets = given("--target") ? ParseTargets(args.targets) : std::vector<double>{};
+  const auto [range_lo, range_hi] = given("--range") ? ParseRange(args.range) : std::pair{0.0, 1.0};
+  const std::vector<double> given_along = given("--along-axis") ? ParseGrid("--along-axis", args.along) : std::vector<double>{};
   const std::vector<double> given_positions =
       args.positions_given ? ParseGrid("--positions", args.positions) : std::vector<double>{};
   const std::vector<double> orientations =
@@ -156,7 +102,18 @@ int RunSweep(const SweepArgs& args) {
   const std::vector<double> positions =
       args.positions_given ? given_positions
                            : Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps);
+  if (given("--along-axis") && scenario.uncertainty.isotropic)
+    throw InputError("--along-axis: " + scenario.path + " says uncertainty.isotropic: true (the along-axis std is the "
+                     "position std); drop one of them");
+  const std::vector<double> along = given("--along-axis") ? given_along : std::vector{scenario.uncertainty.along_axis_std};
   QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
+  for (double t : targets)  // all successes must be able to clear the target
+    if (const Interval best = WilsonInterval(options.samples, options.samples); best.low < t)
+      std::fprintf(stderr,
+                   "sweep: warning: %lld samples per cell cannot resolve the target %g: even %lld/%lld successes has "
+                   "a 95%% lower bound of %.3f; use --samples %lld or more\n",
+                   static_cast<long long>(options.samples), t, static_cast<long long>(options.samples),
+                   static_cast<long long>(options.samples), best.low, static_cast<long long>(SamplesToResolve(t)));
   const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
 
   if (WritesOutput()) {  // before the work, so that a bad --out fails at once
@@ -166,11 +123,12 @@ int RunSweep(const SweepArgs& args) {
       throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
   }
 
-  // Cells position-major: row k of sweep.csv is (positions[k / m], orientations[k % m]).
+  // Cells position-major, along-axis fastest: row k of sweep.csv is (positions[k / (m·a)],
+  // orientations[(k / a) % m], along[k % a]), m orientations and a along-axis stds.
   std::vector<Uncertainty> uncertainties;
   for (double p : positions)
     for (double o : orientations)
-      uncertainties.push_back({p, o * kDegree, scenario.uncertainty.along_axis_std});
+      for (double x : along) uncertainties.push_back({p, o * kDegree, x, scenario.uncertainty.isotropic});
   ProgressLine progress("sweep");
   if (progress.enabled())
     options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
@@ -181,15 +139,15 @@ int RunSweep(const SweepArgs& args) {
 
   std::vector<Cell> cells;
   std::size_t lo = 0, hi = 0;
+  const std::size_t m = orientations.size(), a = along.size();
   for (std::size_t k = 0; k < grid.cells.size(); ++k) {
-    cells.push_back(
-        {positions[k / orientations.size()], orientations[k % orientations.size()], grid.cells[k]});
+    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k]});
     if (grid.cells[k].quality < grid.cells[lo].quality) lo = k;
     if (grid.cells[k].quality > grid.cells[hi].quality) hi = k;
   }
 
   const fs::path out(args.out);
-  OutputSet outputs({scenario.path, scenario.part_file});  // all four files replaced together
+  OutputSet outputs({scenario.path, scenario.part_file});  // every file replaced together
   WriteCsv(outputs.Open("--out", (out / "sweep.csv").string()), cells);
 
   const std::string units = scenario.units, estimator(ToString(options.estimator));
@@ -202,6 +160,9 @@ int RunSweep(const SweepArgs& args) {
   json["grasp"] = {
       {"center", {g.center.x(), g.center.y()}}, {"angle_deg", g.angle / kDegree}, {"opening", g.opening}};
   json["along_axis_std"] = scenario.uncertainty.along_axis_std;
+  json["isotropic"] = scenario.uncertainty.isotropic;
+  json["along_axis_stds"] = along;
+  json["targets"] = targets;
   json["samples_per_cell"] = options.samples;
   json["seed"] = options.seed;
   json["sampler"] = std::string(ToString(options.sampler));
@@ -229,8 +190,7 @@ int RunSweep(const SweepArgs& args) {
       static_cast<long long>(options.samples), estimator.c_str(),
       std::string(ToString(options.sampler)).c_str(), static_cast<unsigned long long>(options.seed),
       std::string(ToString(simulation.accuracy)).c_str());
-  if (scenario.uncertainty.along_axis_std > 0)
-    map.subtitle += Printf(", along-axis std %g %s", scenario.uncertainty.along_axis_std, units.c_str());
+  if (scenario.uncertainty.isotropic) map.subtitle += ", isotropic position error";
   map.x_label =
       Printf("position std across the closing axis [%s]  (second line: in part diameters, d = %.4g %s)",
              units.c_str(), d, units.c_str());
@@ -240,10 +200,22 @@ int RunSweep(const SweepArgs& args) {
   map.rows = static_cast<int>(orientations.size());
   for (double p : positions) map.x_ticks.push_back(Printf("%.3g\n%.3gd", p, p / d));
   for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
-  for (const Cell& c : cells) map.values.push_back(c.result.quality);
   map.annotate = map.columns <= 20 && map.rows <= 30;
-  WriteHeatmap(map, outputs.Add("--out", (out / "sweep.svg").string()));
-  WriteHeatmap(map, outputs.Add("--out", (out / "sweep.png").string()));
+  map.lo = range_lo;
+  map.hi = range_hi;
+  map.digits = DigitsFor(targets);
+  map.contours = targets;
+  // One map per along-axis std: sweep.svg/png for the first, sweep_along<i>.svg/png for the others.
+  const std::string base_subtitle = map.subtitle;
+  for (std::size_t i = 0; i < a; ++i) {
+    map.values.clear();
+    for (std::size_t k = i; k < cells.size(); k += a) map.values.push_back(cells[k].result.quality);
+    map.subtitle = base_subtitle;
+    if (!scenario.uncertainty.isotropic && along[i] > 0) map.subtitle += Printf(", along-axis std %g %s", along[i], units.c_str());
+    const std::string stem = i == 0 ? "sweep" : Printf("sweep_along%zu", i);
+    WriteHeatmap(map, outputs.Add("--out", (out / (stem + ".svg")).string()));
+    WriteHeatmap(map, outputs.Add("--out", (out / (stem + ".png")).string()));
+  }
   outputs.Commit();
 
   if (args.quality.json) {
@@ -256,9 +228,9 @@ int RunSweep(const SweepArgs& args) {
                 c.position_std / d, c.orientation_std_deg);
   };
   std::printf(
-      "sweep %s: %zu position stds x %zu orientation stds, %lld samples each (%s, %s sampler, "
-      "seed %llu, %s accuracy)\n",
-      scenario.path.c_str(), positions.size(), orientations.size(), static_cast<long long>(options.samples),
+      "sweep %s: %zu position stds x %zu orientation stds x %zu along-axis stds, %lld samples each (%s, %s "
+      "sampler, seed %llu, %s accuracy)\n",
+      scenario.path.c_str(), positions.size(), orientations.size(), a, static_cast<long long>(options.samples),
       estimator.c_str(), std::string(ToString(options.sampler)).c_str(),
       static_cast<unsigned long long>(options.seed), std::string(ToString(simulation.accuracy)).c_str());
   describe("max", cells[hi]);
@@ -267,7 +239,8 @@ int RunSweep(const SweepArgs& args) {
               static_cast<long long>(grid.samples),
               grid.processes > 1 ? Printf("%d processes x ", grid.processes).c_str() : "", grid.threads,
               grid.samples_per_second);
-  std::printf("wrote %s, sweep.json, sweep.svg, sweep.png\n", (out / "sweep.csv").string().c_str());
+  std::printf("wrote %s, sweep.json, sweep.svg, sweep.png%s\n", (out / "sweep.csv").string().c_str(),
+              a > 1 ? Printf(", sweep_along1..%zu.svg/.png", a - 1).c_str() : "");
   return kExitOk;
 }
 
@@ -292,6 +265,16 @@ void AddSweepCommand(CLI::App& app, Action* action) {
           ->add_option("--orientations-deg", args->orientations,
                        "orientation stds in degrees: a list or a:b:n (default: 5:60:10)")
           ->type_name("LIST|a:b:n");
+  command->add_option("--along-axis", args->along,
+                      "along-axis stds in the config's unit, a third sweep axis: a list or a:b:n (default: the "
+                      "config's uncertainty.along_axis_std); one heatmap per value")
+      ->type_name("LIST|a:b:n");
+  command->add_option("--target", args->targets,
+                      "target qualities in (0, 1): contours on the heatmap, labels with the digits they need, "
+                      "and a warning if the samples per cell cannot resolve them")
+      ->type_name("Q[,Q...]");
+  command->add_option("--range", args->range, "the colour scale's range lo:hi within [0, 1] (default 0:1), e.g. 0.9:1")
+      ->type_name("lo:hi");
   AddQualityArgs(command, &args->quality, "samples per cell, >= 1 (default: 100, the paper's)");
   command->callback([args, action, positions, orientations] {
     args->positions_given = positions->count() > 0;
