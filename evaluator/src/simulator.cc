@@ -655,3 +655,11 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
 }
 
 }  // namespace pushgrasp
+
+// Box2D 2.4.1 times every step for b2World::GetProfile: about 20 gettimeofday calls a step, a fifth of
+// the run time where the clock is a system call. Nothing reads the profile, so the timers are made
+// no-ops: these definitions take precedence over the library's, which calls them through its PLT
+// (measured 1.35x per sample, outcomes bit-identical).
+b2Timer::b2Timer() {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
