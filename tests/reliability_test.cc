@@ -281,9 +281,8 @@ TEST(ReliabilitySimulation, HugeAnglesReduceToOneTurn) {
 }
 
 TEST(ReliabilitySimulation, ThinPartJawSeparationIsTheRealThickness) {
-  GTEST_SKIP() << "issue 13 (evaluator fidelity) owns the simulator's piece shapes: a piece thinner than two "
-                  "Box2D skins keeps its outline and so gains a skin on each side (0.1 mm needle: separation "
-                  "0.35 mm)";
+  // A piece thinner than two Box2D skins cannot be shrunk by one and keeps its outline: the simulator
+  // takes that skin off the jaws' reported positions (a 0.1 mm needle read 0.35 mm before).
   const Part needle = MakePart("needle", {{0, 0}, {60, 0}, {60, 0.1}, {0, 0.1}});
   const Scene scene(needle, RoomyGripper());
   Simulator simulator(scene);

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -169,6 +170,9 @@ struct Simulator::State {
   const Scene* scene = nullptr;
   double scale = 1;  // simulation units per user unit
   std::vector<b2PolygonShape> piece_shapes;
+  // Per piece: how far its Box2D surface lies outside the real one [user units]; a skin for a sliver
+  // that could not be shrunk (so the jaws' reported positions are corrected by it), else 0.
+  std::vector<double> piece_excess;
   std::vector<Polygon> pieces_local;  // unshrunk pieces about the centroid, user units
   Polygon hull_local;                 // hull about the centroid, user units
   // Jaw fixtures in the jaw's frame; [0] is jaw 1 (face at +x), [1] jaw 2 (face at −x).
@@ -212,15 +216,22 @@ struct Simulator::State {
   // Depth by which the solver lets `jaw` overlap the part (user units). Rigid jaws cannot, so the
   // faces are reported this much further back, where the part's surface is.
   double Overlap(b2Body* jaw) const {
-    double overlap = 0;
+    double overlap = -std::numeric_limits<double>::infinity();
     for (b2ContactEdge* e = jaw->GetContactList(); e; e = e->next) {
       if (e->other != part || !e->contact->IsTouching()) continue;
       b2WorldManifold wm;
       e->contact->GetWorldManifold(&wm);
+      const double excess = Excess(e->contact);
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k)
-        overlap = std::max(overlap, -static_cast<double>(wm.separations[k]) / scale);
+        overlap = std::max(overlap, std::max(0.0, -static_cast<double>(wm.separations[k]) / scale) - excess);
     }
-    return overlap;
+    return std::isinf(overlap) ? 0.0 : overlap;
+  }
+  // The excess of the part's piece in a jaw-part contact (fixture user data: piece index + 1).
+  double Excess(b2Contact* contact) const {
+    b2Fixture* f = contact->GetFixtureA()->GetBody() == part ? contact->GetFixtureA() : contact->GetFixtureB();
+    const std::uintptr_t piece = f->GetUserData().pointer;
+    return piece > 0 ? piece_excess[piece - 1] : 0.0;
   }
   double Jaw1Surface() const { return Jaw1Face() - Overlap(jaw1); }
   double Jaw2Surface() const { return Jaw2Face() + Overlap(jaw2); }
@@ -281,6 +292,7 @@ Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_uniqu
     // A sliver thinner than two skins cannot be shrunk; it keeps its outline (and so gains a skin's
     // thickness) rather than leave a hole a jaw could pass through.
     Polygon core = ShrinkConvex(local, kSkin);
+    s.piece_excess.push_back(core.empty() ? kSkin / s.scale : 0.0);
     if (core.empty()) core = local;
     // Box2D welds vertices closer than half a slop and needs 3 left; drop near-duplicates first.
     std::vector<b2Vec2> verts;
@@ -466,9 +478,10 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   part_def.position = ToB2(centroid_start * scale);
   part_def.angle = static_cast<float>(start.theta);
   part = world->CreateBody(&part_def);
-  for (const b2PolygonShape& shape : piece_shapes) {
+  for (std::size_t i = 0; i < piece_shapes.size(); ++i) {
     b2FixtureDef f;
-    f.shape = &shape;
+    f.shape = &piece_shapes[i];
+    f.userData.pointer = i + 1;
     f.friction = static_cast<float>(mu);
     f.density = 1;
     part->CreateFixture(&f);
@@ -602,7 +615,8 @@ std::vector<Contact> Simulator::State::ReadContacts() const {
         } else if (shape->GetType() == b2Shape::e_circle) {
           const auto* circle = static_cast<const b2CircleShape*>(shape);
           // On the part's surface, as the face points are: the solver's overlap taken off the radius.
-          p = FromB2(jaw->GetWorldPoint(circle->m_p)) / scale + (tip_radius + wm.separations[k] / scale) * normal;
+          p = FromB2(jaw->GetWorldPoint(circle->m_p)) / scale +
+              (tip_radius + wm.separations[k] / scale + Excess(e->contact)) * normal;
         }
         contacts.push_back({j + 1, p, normal, tip});
       }
