@@ -8,6 +8,7 @@ add_library(pushgrasp_evaluator
   src/pregrasp.cc
   src/simulator.cc
   src/sampling.cc
+  src/grasp_measures.cc
   src/quality.cc
   src/processes.cc
 )

@@ -100,7 +100,8 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
   h = Fingerprint(h, options.seed);
   h = Fingerprint(h, options.stream);
   h = Fingerprint(h, options.sampler);
-  return Fingerprint(h, options.estimator);
+  h = Fingerprint(h, options.estimator);
+  return Fingerprint(h, options.measures);
 }
 
 }  // namespace
@@ -198,6 +199,10 @@ std::string QualityResult::FullReport() const {
   return text;
 }
 
+Uncertainty ScaledUncertainty(const Uncertainty& u, double factor) {
+  return {u.position_std * factor, u.orientation_std * factor, u.along_axis_std * factor};
+}
+
 QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
                               const QualityOptions& options) {
   const QualityGridResult grid = EvaluateQualityGrid(scene, grasp, {uncertainty}, options);
@@ -239,6 +244,8 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
 
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
   std::vector<QualityTally> cell_tallies(cells.size());
+  // Per cell and measure, the successful samples' values (summarised at the end, order-independently).
+  std::vector<std::array<std::vector<double>, kMeasureCount>> cell_measures(cells.size());
   std::int64_t done_before_pass = 0;  // by every process
   std::mutex progress_mutex;
 
@@ -254,6 +261,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
     // This process's blocks, padded to the longest share so that every process sends the same size.
     std::vector<QualityTally> my_tallies(deal.most);
     std::vector<SampleRecord> my_records(keep_records ? deal.most * kBlockSize : 0);
+    std::vector<MeasureValues> my_measures(options.measures ? deal.most * kBlockSize : 0, kNoMeasures);
     std::atomic<std::int64_t> my_done{0};
     const auto run_block = [&](std::int64_t slot) {
       const std::int64_t block = mine[slot];
@@ -267,12 +275,16 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
         worker->cell = cell;
       }
       QualityTally tally;
+      SimulationResult detail;
       for (std::int64_t i = 0; i < count; ++i) {
         const std::uint64_t index = static_cast<std::uint64_t>(first + i);
         const PoseSample sample = worker->sampler.Draw(index);
-        const Outcome outcome = worker->simulator.Run(grasp, sample.error, nullptr);
+        const Outcome outcome = worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr);
         tally.Add(outcome, sample.weight);
-        if (keep_records) my_records[slot * kBlockSize + i] = {cell, index, sample, outcome};
+        const MeasureValues measures =
+            options.measures ? MeasureGrasp(scene.part(), scene.gripper(), grasp, detail) : kNoMeasures;
+        if (options.measures) my_measures[slot * kBlockSize + i] = measures;
+        if (keep_records) my_records[slot * kBlockSize + i] = {cell, index, sample, outcome, measures};
       }
       my_tallies[slot] = tally;
       const std::int64_t now = my_done.fetch_add(count) + count;
@@ -293,11 +305,18 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
     const std::vector<QualityTally> tallies = processes::AllGather(my_tallies);
     const std::vector<SampleRecord> records =
         keep_records ? processes::GatherToRoot(my_records) : std::vector<SampleRecord>{};
+    const std::vector<MeasureValues> measures =
+        options.measures ? processes::AllGather(my_measures) : std::vector<MeasureValues>{};
     // In block order: the same floating-point sums whatever process and thread ran which block.
     for (std::int64_t b = 0; b < pass_blocks; ++b) {
       const std::int64_t block = pass + b;
       const std::int64_t at = deal.owner[b] * deal.most + deal.slot[b];  // in the gathered arrays
       cell_tallies[block / blocks_per_cell].Merge(tallies[at]);
+      if (options.measures)
+        for (std::int64_t i = 0; i < block_size(block); ++i)
+          for (int m = 0; m < kMeasureCount; ++m)
+            if (const double value = measures[at * kBlockSize + i][m]; !std::isnan(value))
+              cell_measures[block / blocks_per_cell][m].push_back(value);
       if (keep_records && root)
         for (std::int64_t i = 0; i < block_size(block); ++i) options.sample_sink(records[at * kBlockSize + i]);
     }
@@ -305,7 +324,11 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   }
 
   QualityGridResult result;
-  for (const QualityTally& tally : cell_tallies) result.cells.push_back(Summarize(tally, options.estimator));
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    result.cells.push_back(Summarize(cell_tallies[c], options.estimator));
+    for (int m = 0; m < kMeasureCount; ++m)
+      result.cells.back().measures[m] = SummarizeMeasure(std::move(cell_measures[c][m]));
+  }
   result.samples = total_samples;
   result.threads = arena.max_concurrency();
   result.processes = processes::Count();

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pushgrasp/evaluator/grasp_measures.h"
 #include "pushgrasp/evaluator/outcome.h"
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/scenario.h"
@@ -41,6 +42,7 @@ struct SampleRecord {
   std::uint64_t index = 0;  // sample index in the stream
   PoseSample sample;
   Outcome outcome = Outcome::kNotSettled;
+  MeasureValues measures = kNoMeasures;  // if QualityOptions::measures and the sample succeeded
 };
 
 struct QualityOptions {
@@ -50,6 +52,9 @@ struct QualityOptions {
   Sampler sampler = Sampler::kRandom;
   Estimator estimator = Estimator::kMean;  // which estimate `quality` reports
   int threads = 0;                         // worker threads, >= 1; 0 = all the hardware offers
+  // Also the graded measures of every successful sample (grasp_measures.h), summarised per grasp in
+  // QualityResult::measures. Keeps one MeasureValues per successful sample until the end.
+  bool measures = false;
   // Optional: every sample, in (cell, index) order, called from one thread at a time, on the root
   // process only (processes.h; the root's sink decides whether records are gathered). Costs a buffer
   // of a fixed number of records (memory stays flat in the sample count).
@@ -89,6 +94,8 @@ struct QualityResult {
   double pdf_weighted = kNotEvaluated;
   double effective_samples = 0;  // Kish's (Σw)² / Σw² of the pdf weights
   std::array<std::int64_t, kAllOutcomes.size()> outcome_counts{};  // indexed by Outcome
+  // Over the successful samples, indexed by Measure; count 0 unless QualityOptions::measures.
+  std::array<MeasureSummary, kMeasureCount> measures{};
   std::int64_t samples = 0;
   std::int64_t successes = 0;
   int threads = 0;     // worker threads used (per process)
@@ -97,6 +104,7 @@ struct QualityResult {
   double samples_per_second = 0;
 
   std::int64_t count(Outcome outcome) const { return outcome_counts[static_cast<int>(outcome)]; }
+  const MeasureSummary& measure(Measure m) const { return measures[static_cast<int>(m)]; }
   std::string BriefReport() const;  // one line
   std::string FullReport() const;   // a few lines: estimates, interval, every outcome, timing
 };
@@ -110,6 +118,10 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator);
 // are split among them, and every process gets the same result, bit for bit that of one process.
 QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
                               const QualityOptions& options);
+
+// Every std multiplied by `factor` (robustness to more error: with the same stream, sample i at k×
+// the uncertainty has the same normal deviates, k times larger).
+Uncertainty ScaledUncertainty(const Uncertainty& uncertainty, double factor);
 
 struct QualityGridResult {
   std::vector<QualityResult> cells;  // one per uncertainty, in order (their timing fields are 0)
