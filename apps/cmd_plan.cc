@@ -3,6 +3,7 @@
 // DIR/report.html.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,10 @@
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/plan.h"
 #include "quality_args.h"
+
+#ifndef PUSHGRASP_VERSION
+#define PUSHGRASP_VERSION "unknown"
+#endif
 
 namespace pushgrasp {
 namespace {
@@ -70,28 +75,126 @@ nlohmann::ordered_json GraspJson(const Candidate& c) {
   return {{"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
 }
 
-nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
-  return {{"id", g.candidate.id},
-          {"grasp", GraspJson(g.candidate)},
-          {"quality", g.validation.mean},
-          {"ci_low", g.validation.ci_low},
-          {"ci_high", g.validation.ci_high},
-          {"successes", g.validation.successes},
-          {"samples", g.validation.samples}};
+// Per measure over the successful validation samples: mean, q05, median, q95 (null if none).
+nlohmann::ordered_json MeasuresJson(const QualityResult& q) {
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  const auto number = [](double v) { return std::isnan(v) ? nlohmann::ordered_json() : nlohmann::ordered_json(v); };
+  for (Measure m : kAllMeasures) {
+    const MeasureSummary& s = q.measure(m);
+    if (s.count > 0)
+      json[std::string(ToString(m))] = {{"mean", number(s.mean)}, {"q05", number(s.q05)},
+                                        {"median", number(s.median)}, {"q95", number(s.q95)}};
+  }
+  return json;
 }
 
-nlohmann::ordered_json ToJson(const Scenario& scenario, const PlanOptions& options, const PlanResult& r,
-                              int candidates, const std::string& source) {
+nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
+  nlohmann::ordered_json json = {{"id", g.candidate.id},
+                                 {"grasp", GraspJson(g.candidate)},
+                                 {"quality", g.validation.mean},
+                                 {"ci_low", g.validation.ci_low},
+                                 {"ci_high", g.validation.ci_high},
+                                 {"successes", g.validation.successes},
+                                 {"samples", g.validation.samples},
+                                 {"measures", MeasuresJson(g.validation)}};
+  if (g.robustness.samples > 0)
+    json["robustness"] = {{"quality", g.robustness.mean},     {"ci_low", g.robustness.ci_low},
+                          {"ci_high", g.robustness.ci_high}, {"successes", g.robustness.successes},
+                          {"samples", g.robustness.samples}};
+  return json;
+}
+
+// The grasp as a robot executes it (docs/plan.md, "Executing the plan"): in the part frame, the
+// gripper's centre and closing axis; jaw 1 sits at centre − opening/2 along the axis and pushes along
+// +axis, then jaw 2 closes along −axis.
+nlohmann::ordered_json RobotJson(const ValidatedGrasp& g) {
+  const Candidate& c = g.candidate;
+  const double a = c.angle_deg * std::numbers::pi / 180;
+  const Vec2 axis(std::cos(a), std::sin(a));
+  const Vec2 jaw1 = c.center - 0.5 * c.opening * axis, jaw2 = c.center + 0.5 * c.opening * axis;
+  const QualityResult& q = g.validation;
+  const auto summary = [&](Measure m) {
+    const MeasureSummary& s = q.measure(m);
+    if (s.count == 0) return nlohmann::ordered_json();
+    return nlohmann::ordered_json{{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
+  };
+  return {{"frame", "part"},
+          {"center", {c.center.x(), c.center.y()}},
+          {"closing_axis_deg", c.angle_deg},
+          {"opening", c.opening},
+          {"pushing_jaw", 1},
+          {"jaw1_face_start", {jaw1.x(), jaw1.y()}},
+          {"jaw2_face_start", {jaw2.x(), jaw2.y()}},
+          {"push_direction", {axis.x(), axis.y()}},
+          {"push_stroke", summary(Measure::kPushStroke)},
+          {"final_part_pose_in_gripper",
+           {{"x", summary(Measure::kFinalX)}, {"y", summary(Measure::kFinalY)},
+            {"theta_deg", summary(Measure::kFinalThetaDeg)}}},
+          {"final_jaw_separation", summary(Measure::kJawSeparation)}};
+}
+
+// The scenario as it ran: every setting after the file and its --set overrides.
+nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
+  nlohmann::ordered_json outline = nlohmann::ordered_json::array();
+  for (const Vec2& v : sc.part.outline) outline.push_back({v.x(), v.y()});
+  const Gripper& g = sc.gripper;
+  const SimulationOptions& s = sc.simulation;
+  const double degree = std::numbers::pi / 180;
+  return {{"units", sc.units},
+          {"part", {{"name", sc.part.name}, {"outline", outline}, {"centroid", {sc.part.centroid.x(), sc.part.centroid.y()}},
+                    {"mean_radius", sc.part.mean_radius}, {"diameter", sc.part.diameter}}},
+          {"gripper", {{"jaw_length", g.jaw_length}, {"jaw_thickness", g.jaw_thickness},
+                       {"max_opening", g.max_opening}, {"friction", g.friction}}},
+          {"uncertainty", {{"position_std", sc.uncertainty.position_std},
+                           {"orientation_std_deg", sc.uncertainty.orientation_std / degree},
+                           {"along_axis_std", sc.uncertainty.along_axis_std}}},
+          {"simulation", {{"accuracy", std::string(ToString(s.accuracy))}, {"step_scale", s.step_scale},
+                          {"max_steps", s.max_steps}, {"settle_travel", s.settle_travel},
+                          {"settle_rotation_deg", s.settle_rotation_deg}, {"settle_slide", s.settle_slide},
+                          {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction}}},
+          {"planner", {{"policy", std::string(ToString(o.rank.policy))}, {"budget", o.rank.budget},
+                       {"batch", o.rank.batch}, {"time_limit", o.rank.time_limit}}},
+          {"refine", {{"enabled", o.refine_enabled}, {"algorithm", o.refine.algorithm},
+                      {"max_evaluations", o.refine.max_evaluations}, {"samples", o.refine.samples},
+                      {"xtol", o.refine.xtol}}},
+          {"plan", {{"validation_samples", o.validation_samples}, {"top", o.top}, {"time_limit", o.time_limit},
+                    {"tie_break", std::string(ToString(o.tie_break))}, {"robustness_factor", o.robustness_factor},
+                    {"robustness_samples", o.robustness_samples}}},
+          {"seed", o.seed}};
+}
+
+// The command line, rebuilt from what was parsed (the options given, in a fixed order).
+std::string CommandLine(const PlanArgs& args) {
+  std::string line = "pushgrasp plan " + args.scenario.config;
+  for (const std::string& set : args.scenario.sets) line += " --set " + set;
+  const std::pair<const char*, const std::string*> options[] = {
+      {"--candidates", &args.candidates}, {"--out", &args.out},       {"--budget", &args.budget},
+      {"--time-limit", &args.time_limit}, {"--seed", &args.seed},     {"--threads", &args.threads}};
+  for (const auto& [flag, value] : options)
+    if (args.Given(flag)) line += std::string(" ") + flag + " " + *value;
+  if (args.json) line += " --json";
+  return line;
+}
+
+nlohmann::ordered_json ToJson(const PlanArgs& args, const Scenario& scenario, const PlanOptions& options,
+                              const PlanResult& r, int candidates, const std::string& source) {
   nlohmann::ordered_json json;
   json["scenario"] = scenario.path;
+  json["version"] = PUSHGRASP_VERSION;
+  json["command_line"] = CommandLine(args);
   json["part"] = scenario.part.name;
   json["units"] = scenario.units;
   json["seed"] = options.seed;
   json["candidates"] = candidates;
   json["candidates_from"] = source;
   nlohmann::ordered_json best = ValidatedJson(r.best);
-  best["refined"] = r.refined_won;
+  best["refined"] = r.best_is_refined;
+  best["robot"] = RobotJson(r.best);
   json["best"] = best;
+  json["choice"] = {{"tie_break", std::string(ToString(options.tie_break))},
+                    {"tied", r.tied},
+                    {"decided_by", r.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.decided_by)},
+                    {"robustness_factor", options.robustness_factor}};
   nlohmann::ordered_json recommended = ValidatedJson(r.recommended);
   recommended["rank_mean"] = r.recommended.rank.mean;
   recommended["pulls"] = r.recommended.rank.pulls;
@@ -133,6 +236,7 @@ nlohmann::ordered_json ToJson(const Scenario& scenario, const PlanOptions& optio
   samples["total"] = r.samples;
   seconds["total"] = r.seconds;
   json["samples"] = samples;
+  json["effective"] = EffectiveJson(scenario, options);
   // Timing last: the keys that differ between otherwise identical runs.
   json["processes"] = r.ranking.processes;
   json["threads"] = r.ranking.threads;
@@ -155,18 +259,28 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
   std::printf("best grasp   %s: center (%.6g, %.6g) %s, angle %.6g deg, opening %.6g %s\n", best.id.c_str(),
               best.center.x(), best.center.y(), units, best.angle_deg, best.opening, units);
   std::printf("quality      %s on fresh pose errors, 95%% interval\n", quality(r.best.validation).c_str());
+  if (!r.decided_by.empty()) {
+    std::printf("choice       tie-break: %zu grasps tied on quality with %s; decided by %s", r.tied.size(),
+                r.tied.front().c_str(), r.decided_by.c_str());
+    if (r.best.robustness.samples > 0)
+      std::printf(" (%s holds %.4f at %gx the uncertainty)", best.id.c_str(), r.best.robustness.mean,
+                  options.robustness_factor);
+    std::printf("\n");
+  } else if (options.tie_break != TieBreak::kNone) {
+    std::printf("choice       no tie: the highest validated quality\n");
+  }
   std::printf("recommended  %-6s %s (the ranking's pick)\n", r.recommended.candidate.id.c_str(),
               quality(r.recommended.validation).c_str());
   if (r.refinement_ran) {
     std::printf("refined      %-6s %s: %s (%s, %d evaluations, %s)\n", r.refined.candidate.id.c_str(),
                 quality(r.refined.validation).c_str(),
-                r.refined_won ? "better, returned" : "not better, the recommendation stands",
+                r.refined_won ? "better than the recommendation" : "not better than the recommendation",
                 options.refine.algorithm.c_str(), r.refinement.evaluations, r.refinement.stop.c_str());
   } else {
     std::printf("refined      (refinement off)\n");
   }
   std::printf("ranking      policy %s, stopped by %s%s\n", std::string(ToString(options.rank.policy)).c_str(),
-              std::string(ToString(r.ranking.stop_reason)).c_str(), r.ranking.certified ? ", certified" : "");
+              std::string(ToString(r.ranking.stop_reason)).c_str(), r.ranking.certified && StopsOnCertificate(options.rank) ? ", certified" : "");
   std::printf("%4s %-7s %9s %12s %12s %9s %8s %8s %8s %7s\n", "rank", "id", "angle_deg", "center_x", "center_y",
               "opening", "quality", "ci_low", "ci_high", "pulls");
   for (std::size_t i = 0; i < r.top.size(); ++i) {
@@ -293,7 +407,7 @@ int RunPlan(const PlanArgs& args) {
   progress.Finish();
   if (!WritesOutput()) return kExitOk;
 
-  const nlohmann::ordered_json json = ToJson(scenario, options, result, static_cast<int>(candidates.size()), source);
+  const nlohmann::ordered_json json = ToJson(args, scenario, options, result, static_cast<int>(candidates.size()), source);
   if (!out.empty()) {
     const std::filesystem::path path = out / "plan.json";
     std::ofstream file(path);

@@ -42,7 +42,8 @@ const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certif
                            "neighbour_weight", "twin_weight"};
 const Keys kRefineKeys = {"algorithm", "max_evaluations", "samples", "xtol", "time_limit", "angle",
                           "lateral",   "clearance",       "angle_deg_bounds", "lateral_bounds", "clearance_bounds"};
-const Keys kPlanKeys = {"refine", "validation_samples", "top", "time_limit"};
+const Keys kPlanKeys = {"refine", "validation_samples", "top", "time_limit",
+                        "tie_break", "robustness_factor", "robustness_samples"};
 
 const Keys* SectionKeys(const std::string& section) {
   if (section == "part") return &kPartKeys;
@@ -476,6 +477,13 @@ PlanOptions ReadPlan(const Source& source, const YAML::Node& root) {
   ReadInteger(source, get("validation_samples"), std::int64_t{1}, &options.validation_samples);
   ReadInteger(source, get("top"), 1, &options.top);
   ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
+  if (const Entry rule = get("tie_break"); rule.present()) {
+    const auto parsed = TieBreakFromString(rule.value.IsScalar() ? rule.value.Scalar() : "");
+    if (!parsed) source.Fail(rule, "must be robustness, epsilon, com_offset or none, got " + Describe(rule.value));
+    options.tie_break = *parsed;
+  }
+  ReadNumber(source, get("robustness_factor"), Bound::kPositive, &options.robustness_factor);
+  ReadInteger(source, get("robustness_samples"), std::int64_t{1}, &options.robustness_samples);
   FailIfInvalid(source, section, options.Validate());  // validation_samples >= 2000
   return options;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
@@ -17,7 +18,64 @@ double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 
 constexpr double kRankShareOfTimeLimit = 0.6;
 
+// A key's value, larger is better: NaN (not measured) is worst.
+double Score(const ValidatedGrasp& g, std::string_view key) {
+  double v = NAN;
+  if (key == "robustness") v = g.robustness.mean;
+  if (key == "epsilon") v = g.validation.measure(Measure::kEpsilon).q05;
+  if (key == "com_offset") v = -g.validation.measure(Measure::kComOffsetDiameters).mean;
+  return std::isnan(v) ? -INFINITY : v;
+}
+
 }  // namespace
+
+std::string_view ToString(TieBreak rule) {
+  switch (rule) {
+    case TieBreak::kRobustness: return "robustness";
+    case TieBreak::kEpsilon: return "epsilon";
+    case TieBreak::kComOffset: return "com_offset";
+    case TieBreak::kNone: return "none";
+  }
+  return "?";
+}
+
+std::optional<TieBreak> TieBreakFromString(std::string_view name) {
+  for (TieBreak r : {TieBreak::kRobustness, TieBreak::kEpsilon, TieBreak::kComOffset, TieBreak::kNone})
+    if (ToString(r) == name) return r;
+  return std::nullopt;
+}
+
+std::vector<std::string_view> TieBreakKeys(TieBreak rule) {
+  std::vector<std::string_view> keys = {"robustness", "epsilon", "com_offset"};
+  if (rule == TieBreak::kNone) return {};
+  const auto first = std::find(keys.begin(), keys.end(), ToString(rule));
+  std::rotate(keys.begin(), first, first + 1);  // the chosen key first, the others in their order
+  return keys;
+}
+
+std::vector<int> TiedWithBest(const std::vector<ValidatedGrasp>& grasps) {
+  int best = 0;
+  for (int i = 1; i < static_cast<int>(grasps.size()); ++i)
+    if (grasps[i].validation.mean > grasps[best].validation.mean) best = i;
+  std::vector<int> tied = {best};
+  const QualityResult& b = grasps[best].validation;
+  for (int i = 0; i < static_cast<int>(grasps.size()); ++i) {
+    const QualityResult& q = grasps[i].validation;
+    if (i != best && q.ci_high >= b.ci_low && q.ci_low <= b.ci_high) tied.push_back(i);
+  }
+  return tied;
+}
+
+TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::vector<int>& tied, TieBreak rule) {
+  std::vector<int> field = tied;
+  for (std::string_view key : TieBreakKeys(rule)) {
+    double top = -INFINITY;
+    for (int i : field) top = std::max(top, Score(grasps[i], key));
+    std::erase_if(field, [&](int i) { return Score(grasps[i], key) < top; });
+    if (field.size() == 1) return {field.front(), std::string(key)};
+  }
+  return {field.front(), "quality"};
+}
 
 std::string PlanOptions::Validate(int candidates) const {
   std::ostringstream out;
@@ -25,6 +83,10 @@ std::string PlanOptions::Validate(int candidates) const {
     out << "validation_samples must be an integer >= " << kMinValidationSamples << ", got " << validation_samples;
   else if (top < 1)
     out << "top must be an integer >= 1, got " << top;
+  else if (!(robustness_factor >= 1 && robustness_factor <= 100))
+    out << "robustness_factor must be a number in [1, 100], got " << robustness_factor;
+  else if (robustness_samples < 100)
+    out << "robustness_samples must be an integer >= 100, got " << robustness_samples;
   else if (!(time_limit >= 0 && time_limit < 1e300))
     out << "time_limit must be a number >= 0, got " << time_limit;
   else if (threads < 0)
@@ -95,6 +157,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   validation.seed = options.seed;
   validation.stream = kValidationStream;
   validation.threads = options.threads;
+  validation.measures = options.tie_break != TieBreak::kNone;
   const int top = std::min<int>(options.top, static_cast<int>(result.ranking.ranking.size()));
   const std::int64_t total = (top + (refine ? 1 : 0)) * options.validation_samples;
   std::int64_t done = 0;
@@ -121,6 +184,35 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
                                     : validate(result.refined.candidate);
     result.refined_won = result.refined.validation.successes > result.recommended.validation.successes;
     if (result.refined_won) result.best = result.refined;
+  }
+  result.best_is_refined = result.refined_won;
+  if (options.tie_break != TieBreak::kNone) {
+    // Every validated grasp competes: the top of the ranking, the recommendation, the refined grasp.
+    std::vector<ValidatedGrasp> field = result.top;
+    if (listed == result.top.end()) field.push_back(result.recommended);
+    const bool refined_listed = refine && !(result.refined.candidate == result.recommended.candidate);
+    if (refined_listed) field.push_back(result.refined);
+    const std::vector<int> tied = TiedWithBest(field);
+    int chosen = tied.front();
+    if (tied.size() > 1) {
+      QualityOptions robustness = validation;
+      robustness.samples = std::min(options.robustness_samples, options.validation_samples);
+      robustness.measures = false;
+      const Uncertainty wider = ScaledUncertainty(uncertainty, options.robustness_factor);
+      for (int i : tied) {
+        field[i].robustness = EvaluateQuality(scene, field[i].candidate.ToGrasp(), wider, robustness);
+        done += field[i].robustness.samples;
+      }
+      const TieBreakChoice choice = BreakTie(field, tied, options.tie_break);
+      chosen = choice.chosen;
+      result.decided_by = choice.decided_by;
+      for (ValidatedGrasp& g : result.top)  // keep the robustness with the listed grasps
+        for (int i : tied)
+          if (g.candidate == field[i].candidate) g.robustness = field[i].robustness;
+    }
+    for (int i : tied) result.tied.push_back(field[i].candidate.id);
+    result.best = field[chosen];
+    result.best_is_refined = refined_listed && chosen == static_cast<int>(field.size()) - 1;
   }
   result.stages.push_back({"validate", done, SecondsSince(validate_started)});
 

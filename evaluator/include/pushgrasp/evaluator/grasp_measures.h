@@ -24,11 +24,17 @@ enum class Measure {
   kComOffset,        // centroid's distance from the grasp line [unit]
   kComOffsetDiameters,  // the same in part diameters d
   kPushStroke,       // jaw 1's travel from the pre-grasp opening to its final place [unit]
+  kFinalX,           // the part's final pose in the gripper frame: x [unit] ...
+  kFinalY,           // ... y [unit] ...
+  kFinalThetaDeg,    // ... and θ [deg] (part_pose of the last phase)
+  kJawSeparation,    // distance between the jaw faces at the end [unit]
 };
 inline constexpr std::array kAllMeasures = {Measure::kEpsilon,    Measure::kFrictionMargin,
                                             Measure::kJaw1Extent, Measure::kJaw2Extent,
                                             Measure::kComOffset,  Measure::kComOffsetDiameters,
-                                            Measure::kPushStroke};
+                                            Measure::kPushStroke, Measure::kFinalX,
+                                            Measure::kFinalY,     Measure::kFinalThetaDeg,
+                                            Measure::kJawSeparation};
 inline constexpr int kMeasureCount = static_cast<int>(kAllMeasures.size());
 std::string_view ToString(Measure measure);  // "epsilon", "friction_margin", ... (JSON keys, CSV columns)
 

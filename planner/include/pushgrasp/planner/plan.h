@@ -9,11 +9,18 @@
 // sharp). The refined grasp is returned only if it has strictly more successes there than the
 // recommendation; otherwise the recommendation stands. (Picking the better of two on the validation
 // samples is a mild selection again; with two grasps and >= 2,000 samples it is small.)
+//
+// Ties (docs/plan.md, "Tie-breaks"). Success probability alone cannot rank grasps that all succeed.
+// Among the validated grasps, those whose 95% interval overlaps the best's are tied with it; unless
+// tie_break is kNone, a secondary score picks among them: the success rate at robustness_factor times
+// the uncertainty (on the first robustness_samples pose errors of the validation stream, scaled), the
+// 5% quantile of Ferrari–Canny ε, and the mean centre-of-mass offset, in the order tie_break says.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -27,12 +34,25 @@ namespace pushgrasp {
 // Enough fresh samples that the reported interval is honest and narrow (±0.01 at q = 0.95).
 inline constexpr std::int64_t kMinValidationSamples = 2000;
 
+// Which secondary score decides first among tied grasps; the others follow in the default order.
+enum class TieBreak {
+  kRobustness,  // robustness, then epsilon, then com_offset (default)
+  kEpsilon,     // epsilon, then robustness, then com_offset
+  kComOffset,   // com_offset, then robustness, then epsilon
+  kNone,        // no tie-break: the recommendation, or the refined grasp if strictly better
+};
+std::string_view ToString(TieBreak rule);
+std::optional<TieBreak> TieBreakFromString(std::string_view name);
+
 struct PlanOptions {
   PlannerOptions rank;        // the bandit ranking (its seed and threads are overridden by these)
   RefineOptions refine;       // its seed and threads too
   bool refine_enabled = true;
   std::int64_t validation_samples = 2000;  // fresh pose errors per validated grasp, >= kMinValidationSamples
   int top = 10;                            // ranked candidates validated and reported, >= 1
+  TieBreak tie_break = TieBreak::kRobustness;  // how grasps tied on quality are told apart
+  double robustness_factor = 1.5;              // robustness: quality at this multiple of the uncertainty, >= 1
+  std::int64_t robustness_samples = 1000;      // of the validation stream, for tied grasps only, >= 100
   std::uint64_t seed = 1;                  // of every stream and the policy
   int threads = 0;                         // worker threads, >= 0; 0 = all the hardware offers
   // Wall-clock limit of the search [s], >= 0; 0 = none. The ranking gets 60% of it, the refinement the
@@ -48,7 +68,23 @@ struct ValidatedGrasp {
   Candidate candidate;
   QualityResult validation;  // on the validation stream
   ArmSummary rank;           // its ranking statistics (pulls 0 for the refined grasp)
+  // At robustness_factor × the uncertainty; samples 0 unless it was tied and a tie-break ran.
+  QualityResult robustness;
 };
+
+// The secondary score's keys, in the order `rule` compares them: "robustness", "epsilon", "com_offset".
+std::vector<std::string_view> TieBreakKeys(TieBreak rule);
+// Indices of the grasps whose validation interval overlaps that of the best (the highest validated
+// quality, the first listed on equal quality), the best first.
+std::vector<int> TiedWithBest(const std::vector<ValidatedGrasp>& grasps);
+struct TieBreakChoice {
+  int chosen = 0;          // index into the grasps
+  std::string decided_by;  // the key that singled it out; "quality" if every key was equal
+};
+// The tied grasp with the best secondary score: the keys of `rule` compared in order (higher
+// robustness and ε, lower offset), each narrowing the field to the grasps that share its best value;
+// the first listed of those left. `tied` as TiedWithBest gives it, rule not kNone.
+TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::vector<int>& tied, TieBreak rule);
 
 struct StageRecord {
   std::string name;  // "rank", "refine", "validate"
@@ -63,7 +99,10 @@ struct PlanResult {
   ValidatedGrasp refined;           // meaningful if refinement ran
   bool refinement_ran = false;
   bool refined_won = false;         // the refined grasp won on the validation samples
-  ValidatedGrasp best;              // refined if it won, else recommended
+  ValidatedGrasp best;              // the choice (see "Ties" above)
+  bool best_is_refined = false;     // the choice is the refined grasp
+  std::vector<std::string> tied;    // ids of the grasps tied with the highest validated quality, it first
+  std::string decided_by;           // empty if no tie-break ran, else TieBreakChoice::decided_by
   std::vector<ValidatedGrasp> top;  // the ranking's first `top` candidates, in ranking order
   std::vector<StageRecord> stages;  // in order
   std::int64_t samples = 0;         // over all stages
