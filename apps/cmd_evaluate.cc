@@ -2,6 +2,7 @@
 // printed as a summary or one JSON object; optionally every sample to a CSV file.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -22,6 +23,7 @@ struct EvaluateArgs {
   ScenarioArgs scenario;
   QualityArgs quality;
   std::string samples_out;  // CSV path, empty for none
+  double robustness_factor = 0;  // also the quality at this multiple of the uncertainty; 0: not
 };
 
 nlohmann::ordered_json OutcomesJson(const QualityResult& r) {
@@ -42,6 +44,12 @@ nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& opti
   json["samples"] = r.samples;
   json["successes"] = r.successes;
   json["outcomes"] = OutcomesJson(r);
+  json["measures"] = nlohmann::ordered_json::object();  // over the successful samples
+  for (Measure m : kAllMeasures) {
+    const MeasureSummary& s = r.measure(m);
+    if (s.count > 0)
+      json["measures"][std::string(ToString(m))] = {{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
+  }
   json["estimator"] = std::string(ToString(options.estimator));
   json["sampler"] = std::string(ToString(options.sampler));
   json["seed"] = options.seed;
@@ -63,15 +71,19 @@ class SampleCsv {
  public:
   explicit SampleCsv(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
     if (file_ == nullptr) throw InputError("--samples-out " + path + ": cannot open the file for writing");
-    std::fputs("index,dx,dy,dtheta_deg,outcome,weight\n", file_);
+    std::string header = "index,dx,dy,dtheta_deg,outcome,weight";
+    for (Measure m : kAllMeasures) header += "," + std::string(ToString(m));
+    std::fputs((header + "\n").c_str(), file_);
   }
   ~SampleCsv() {
     if (file_ != nullptr) std::fclose(file_);
   }
   void operator()(const SampleRecord& r) {
-    std::fprintf(file_, "%llu,%.17g,%.17g,%.17g,%s,%.17g\n", static_cast<unsigned long long>(r.index),
+    std::fprintf(file_, "%llu,%.17g,%.17g,%.17g,%s,%.17g", static_cast<unsigned long long>(r.index),
                  r.sample.error.dx, r.sample.error.dy, r.sample.dtheta_deg,
                  std::string(ToString(r.outcome)).c_str(), r.sample.weight);
+    for (double v : r.measures) std::isnan(v) ? std::fputs(",", file_) : std::fprintf(file_, ",%.17g", v);
+    std::fputs("\n", file_);
   }
 
  private:
@@ -83,6 +95,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   const Scenario scenario = args.scenario.Load();
   QualityOptions options = MakeQualityOptions(args.quality, scenario, scenario.evaluation.samples);
   const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
+  options.measures = true;
   const Uncertainty& u = scenario.uncertainty;
 
   std::unique_ptr<SampleCsv> csv;
@@ -97,11 +110,23 @@ int RunEvaluate(const EvaluateArgs& args) {
   const Scene scene(scenario.part, scenario.gripper, simulation);
   const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options);
   csv.reset();  // flush before reporting
+  QualityResult robust;  // the same stream's pose errors, scaled: common random numbers
+  if (args.robustness_factor > 0) {
+    QualityOptions wider = options;
+    wider.sample_sink = nullptr;
+    wider.progress = nullptr;
+    wider.measures = false;
+    robust = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(u, args.robustness_factor), wider);
+  }
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
   if (args.quality.json) {
-    std::cout << ToJson(result, options, simulation, u).dump() << "\n";
+    nlohmann::ordered_json json = ToJson(result, options, simulation, u);
+    if (args.robustness_factor > 0)
+      json["robustness"] = {{"factor", args.robustness_factor}, {"quality", robust.mean}, {"ci_low", robust.ci_low},
+                            {"ci_high", robust.ci_high}, {"successes", robust.successes}, {"samples", robust.samples}};
+    std::cout << json.dump() << "\n";
     return kExitOk;
   }
   const char* units = scenario.units.c_str();
@@ -116,6 +141,16 @@ int RunEvaluate(const EvaluateArgs& args) {
               static_cast<unsigned long long>(options.seed),
               std::string(ToString(simulation.accuracy)).c_str());
   std::fputs(result.FullReport().c_str(), stdout);
+  for (Measure m : kAllMeasures) {
+    const MeasureSummary& s = result.measure(m);
+    if (s.count > 0)
+      std::printf("%-20s mean %.6g, q05 %.6g, median %.6g, q95 %.6g\n", std::string(ToString(m)).c_str(), s.mean,
+                  s.q05, s.median, s.q95);
+  }
+  if (args.robustness_factor > 0)
+    std::printf("robustness   %.4f [%.4f, %.4f] at %gx the uncertainty (%lld/%lld)\n", robust.mean, robust.ci_low,
+                robust.ci_high, args.robustness_factor, static_cast<long long>(robust.successes),
+                static_cast<long long>(robust.samples));
   if (!args.samples_out.empty()) std::printf("wrote        %s\n", args.samples_out.c_str());
   return kExitOk;
 }
@@ -130,8 +165,15 @@ void AddEvaluateCommand(CLI::App& app, Action* action) {
   AddQualityArgs(command, &args->quality, "Monte Carlo samples, >= 1 (default: evaluation.samples)");
   command
       ->add_option("--samples-out", args->samples_out,
-                   "write every sample to this CSV: index,dx,dy,dtheta_deg,outcome,weight")
+                   "write every sample to this CSV: index,dx,dy,dtheta_deg,outcome,weight, then the graded "
+                   "measures of a success (empty for a failure)")
       ->type_name("FILE.csv");
+  command
+      ->add_option("--robustness-factor", args->robustness_factor,
+                   "also the quality at K times the uncertainty, on the same pose errors scaled, K >= 1 "
+                   "(default: off)")
+      ->type_name("K")
+      ->check(CLI::Range(1.0, 100.0));
   command->callback([args, action] { *action = [args] { return RunEvaluate(*args); }; });
 }
 

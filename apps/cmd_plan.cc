@@ -128,8 +128,8 @@ nlohmann::ordered_json RobotJson(const ValidatedGrasp& g) {
           {"push_direction", {axis.x(), axis.y()}},
           {"push_stroke", summary(Measure::kPushStroke)},
           {"final_part_pose_in_gripper",
-           {{"x", summary(Measure::kFinalX)}, {"y", summary(Measure::kFinalY)},
-            {"theta_deg", summary(Measure::kFinalThetaDeg)}}},
+           {{"centroid_x", summary(Measure::kFinalX)}, {"centroid_y", summary(Measure::kFinalY)},
+            {"turn_deg", summary(Measure::kFinalThetaDeg)}}},
           {"final_jaw_separation", summary(Measure::kJawSeparation)}};
 }
 
@@ -378,7 +378,7 @@ int RunPlan(const PlanArgs& args) {
     candidates = set.candidates;
     source = "the config's candidates settings";
   } else {
-    candidates = ReadCandidatesCsv(args.candidates);
+    candidates = ReadCandidatesCsv(args.candidates, scenario.gripper.max_opening);
     if (candidates.empty()) throw InputError(args.candidates + ": no candidates in the file");
     source = args.candidates;
   }

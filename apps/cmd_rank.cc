@@ -170,7 +170,7 @@ void PrintTable(const Scenario& scenario, const RankSummary& summary, const Plan
   std::printf("\nstopped      by %s after %lld samples (%lld batches), %.3f s on %s%d threads%s\n",
               std::string(ToString(summary.stop_reason)).c_str(), static_cast<long long>(summary.samples),
               static_cast<long long>(summary.batches), summary.seconds, processes.c_str(), summary.threads,
-              summary.certified ? "; certified" : "");
+              summary.certified && StopsOnCertificate(options) ? "; certified" : "");
   const Candidate& best = candidates[summary.recommended];
   std::printf("recommended  %s (angle %g deg, center (%g, %g) %s, opening %g %s)\n", best.id.c_str(), best.angle_deg,
               best.center.x(), best.center.y(), scenario.units.c_str(), best.opening, scenario.units.c_str());
@@ -214,7 +214,7 @@ int RunRank(const RankArgs& args) {
     candidates = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
     source = "the config's candidates settings";
   } else {
-    candidates = ReadCandidatesCsv(args.candidates);
+    candidates = ReadCandidatesCsv(args.candidates, scenario.gripper.max_opening);
     source = args.candidates;
   }
   if (candidates.empty()) throw InputError("no candidates to rank (" + source + ")");

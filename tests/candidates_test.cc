@@ -447,6 +447,16 @@ TEST(CandidateCsv, BadFilesAreRejectedWithFileLineAndColumn) {
     }
   }
   EXPECT_THROW(ReadCandidatesCsv(std::string("/nonexistent/c.csv")), InputError);
+  // Validated like a grasp: an opening the gripper cannot reach is refused, naming the line and bound.
+  std::stringstream wide(header + good + "c001,1,2,30,200.5,grid\n");
+  try {
+    ReadCandidatesCsv(wide, "f.csv", 200);
+    ADD_FAILURE() << "accepted an opening above max_opening";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), StartsWith("f.csv:3: column 'opening': must be <= gripper.max_opening (200), got '200.5'"));
+  }
+  std::stringstream fits(header + good + "c001,1,2,30,200,grid\n");
+  EXPECT_EQ(ReadCandidatesCsv(fits, "f.csv", 200).size(), 2u);
   EXPECT_THROW(WriteCandidatesCsv(std::string("/nonexistent/c.csv"), {}), InputError);
 }
 

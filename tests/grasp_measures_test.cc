@@ -60,6 +60,9 @@ TEST(GraspMeasures, SquareHeldFaceToFaceByHand) {
     EXPECT_DOUBLE_EQ(Get(v, Measure::kJaw2Extent), 50);
     EXPECT_NEAR(Get(v, Measure::kComOffset), 0, 1e-12);
     EXPECT_DOUBLE_EQ(Get(v, Measure::kPushStroke), 15);  // from −opening/2 = −40 to −25
+    EXPECT_NEAR(Get(v, Measure::kFinalX), 0, 1e-12);
+    EXPECT_NEAR(Get(v, Measure::kFinalY), 3, 1e-12);
+    EXPECT_NEAR(Get(v, Measure::kFinalThetaDeg), 90, 1e-12);  // grasp angle 0: turned by θ itself
   }
 }
 

@@ -1,5 +1,6 @@
 // The NLopt refinement and the plan pipeline: bounds from the neighbours, a deterministic objective,
 // the NLopt wrapper's failures, "never reported worse", known best grasps, and `pushgrasp plan`.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -21,6 +22,7 @@ namespace pushgrasp {
 namespace {
 
 using testing::Pushgrasp;
+using ::testing::HasSubstr;
 
 const std::string kConfigs = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/";
 
@@ -282,6 +284,93 @@ TEST(PlanCliTest, JsonHasTheIssuesKeysAndPlanJsonMatchesIt) {
   fs::remove_all(dir);
 }
 
+// A validated grasp with the given quality interval and secondary scores.
+ValidatedGrasp Synthetic(const std::string& id, double mean, double low, double high, double robustness = NAN,
+                         double epsilon_q05 = NAN, double com_offset = NAN) {
+  ValidatedGrasp g;
+  g.candidate.id = id;
+  g.validation.mean = mean;
+  g.validation.ci_low = low;
+  g.validation.ci_high = high;
+  g.robustness.mean = robustness;
+  g.validation.measures[static_cast<int>(Measure::kEpsilon)].q05 = epsilon_q05;
+  g.validation.measures[static_cast<int>(Measure::kComOffsetDiameters)].mean = com_offset;
+  return g;
+}
+
+TEST(TieBreak, OverlappingIntervalsAreTiedWithTheBest) {
+  const std::vector<ValidatedGrasp> grasps = {Synthetic("a", 0.990, 0.985, 0.994), Synthetic("b", 0.999, 0.996, 1.0),
+                                              Synthetic("c", 0.980, 0.970, 0.9955), Synthetic("d", 0.997, 0.993, 0.999),
+                                              Synthetic("e", 0.999, 0.996, 1.0)};
+  // b is best (first of the two at 0.999); a ends below b's 0.996, c's 0.9955 too; d and e overlap.
+  EXPECT_EQ(TiedWithBest(grasps), (std::vector<int>{1, 3, 4}));
+  EXPECT_EQ(TiedWithBest({Synthetic("only", 0.5, 0.4, 0.6)}), (std::vector<int>{0}));
+}
+
+TEST(TieBreak, KeysInOrderEachNarrowingTheField) {
+  // Robustness first: c and d hold 0.97 at k× the error; c's ε quantile is higher.
+  std::vector<ValidatedGrasp> g = {Synthetic("a", 1, 0.998, 1, 0.95, 0.30, 0.01),
+                                   Synthetic("b", 1, 0.998, 1, 0.90, 0.40, 0.00),
+                                   Synthetic("c", 1, 0.998, 1, 0.97, 0.25, 0.20),
+                                   Synthetic("d", 1, 0.998, 1, 0.97, 0.20, 0.00)};
+  const std::vector<int> all = {0, 1, 2, 3};
+  TieBreakChoice c = BreakTie(g, all, TieBreak::kRobustness);
+  EXPECT_EQ(c.chosen, 2);
+  EXPECT_EQ(c.decided_by, "epsilon");
+  c = BreakTie(g, all, TieBreak::kEpsilon);
+  EXPECT_EQ(c.chosen, 1);
+  EXPECT_EQ(c.decided_by, "epsilon");
+  c = BreakTie(g, all, TieBreak::kComOffset);  // b and d at offset 0; d holds more at k×
+  EXPECT_EQ(c.chosen, 3);
+  EXPECT_EQ(c.decided_by, "robustness");
+  // A single key that settles it, and a grasp not measured (NaN) counts as worst.
+  g[0].robustness.mean = 0.99;
+  c = BreakTie(g, all, TieBreak::kRobustness);
+  EXPECT_EQ(c.chosen, 0);
+  EXPECT_EQ(c.decided_by, "robustness");
+  g[0].robustness.mean = NAN;
+  EXPECT_EQ(BreakTie(g, {0, 1}, TieBreak::kRobustness).chosen, 1);
+  // Equal on every key: the first listed (the highest quality), decided by quality.
+  const std::vector<ValidatedGrasp> same = {Synthetic("x", 1, 0.99, 1, 0.9, 0.2, 0.1), Synthetic("y", 1, 0.99, 1, 0.9, 0.2, 0.1)};
+  EXPECT_EQ(BreakTie(same, {1, 0}, TieBreak::kRobustness).chosen, 1);
+  EXPECT_EQ(BreakTie(same, {1, 0}, TieBreak::kRobustness).decided_by, "quality");
+  EXPECT_EQ(TieBreakKeys(TieBreak::kComOffset), (std::vector<std::string_view>{"com_offset", "robustness", "epsilon"}));
+  EXPECT_TRUE(TieBreakKeys(TieBreak::kNone).empty());
+  EXPECT_EQ(TieBreakFromString("epsilon"), TieBreak::kEpsilon);
+  EXPECT_FALSE(TieBreakFromString("luck").has_value());
+}
+
+TEST(PlanCliTest, SelfDescribingPlanWithTheChoiceAndTheGraspInRobotTerms) {
+  const nlohmann::json j =
+      PlanJson(Concat({kConfigs + "rectangle.yaml", "--set", "gripper.friction=0.6"}, kQuick));
+  EXPECT_EQ(j["effective"]["gripper"]["friction"], 0.6);  // after --set, not the file's
+  EXPECT_EQ(j["effective"]["plan"]["tie_break"], "robustness");
+  EXPECT_EQ(j["effective"]["planner"]["budget"], 3000);
+  EXPECT_EQ(j["effective"]["part"]["outline"].size(), 4u);
+  EXPECT_TRUE(j.contains("version"));
+  EXPECT_THAT(j["command_line"].get<std::string>(), HasSubstr("--set gripper.friction=0.6"));
+  const nlohmann::json& tied = j["choice"]["tied"];
+  ASSERT_GE(tied.size(), 1u);
+  if (tied.size() > 1) {
+    EXPECT_TRUE(j["choice"]["decided_by"].is_string());
+    EXPECT_TRUE(j["best"].contains("robustness"));
+  }
+  const nlohmann::json& robot = j["best"]["robot"];
+  const double opening = j["best"]["grasp"]["opening"];
+  const double a = j["best"]["grasp"]["angle_deg"].get<double>() * std::acos(-1.0) / 180;
+  EXPECT_NEAR(robot["jaw2_face_start"][0].get<double>() - robot["jaw1_face_start"][0].get<double>(),
+              opening * std::cos(a), 1e-9);
+  EXPECT_NEAR(robot["push_direction"][1].get<double>(), std::sin(a), 1e-12);
+  // The jaws end the part's width apart (40 or 120 for the rectangle, more on a slant), and jaw 1
+  // travels no further than the opening less that width.
+  const double separation = robot["final_jaw_separation"]["q05"];
+  EXPECT_GE(separation, 40 - 1.0);
+  EXPECT_LE(robot["final_jaw_separation"]["q95"].get<double>(), opening);
+  EXPECT_GT(robot["push_stroke"]["median"].get<double>(), 0);
+  EXPECT_LT(robot["push_stroke"]["q95"].get<double>(), opening - separation + 1e-9);
+  EXPECT_GT(j["best"]["measures"]["epsilon"]["q05"].get<double>(), 0);
+}
+
 TEST(PlanCliTest, ASeedGivesTheSamePlanAtOneAndTwoThreads) {
   const std::vector<std::string> args = Concat({kConfigs + "rectangle.yaml", "--seed", "7"}, kQuick);
   nlohmann::json one = PlanJson(Concat(args, {"--threads", "1"}));
@@ -289,6 +378,7 @@ TEST(PlanCliTest, ASeedGivesTheSamePlanAtOneAndTwoThreads) {
   for (nlohmann::json* j : {&one, &two}) {
     j->erase("seconds");
     j->erase("threads");
+    j->erase("command_line");
   }
   EXPECT_EQ(one, two);
 }

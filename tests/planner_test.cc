@@ -40,6 +40,7 @@ using pushgrasp::testing::CliRun;
 using pushgrasp::testing::Pushgrasp;
 using pushgrasp::testing::Quote;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr Policy kAllPolicies[] = {Policy::kUniform, Policy::kPruning, Policy::kUcb1,
                                    Policy::kBayesUcb, Policy::kThompson, Policy::kLucb,
@@ -544,6 +545,28 @@ TEST(RankCli, TableTraceAndCandidateFile) {
   while (std::getline(in, line)) ++rows, last = line;
   EXPECT_EQ(rows, 10);
   EXPECT_EQ(last.rfind("10,100,", 0), 0u) << last;
+  fs::remove_all(dir);
+}
+
+TEST(RankCli, CandidateFileOpeningAboveTheGripperExitsTwoAndNoCertificateIsClaimed) {
+  const fs::path dir = fs::temp_directory_path() / ("pushgrasp_rank_wide_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const Scenario scenario = LoadScenario(kDefault);
+  std::vector<Candidate> some = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+  some.resize(3);
+  WriteCandidatesCsv((dir / "ok.csv").string(), some);
+  some[1].opening = scenario.gripper.max_opening + 1;
+  WriteCandidatesCsv((dir / "wide.csv").string(), some);
+  for (const char* command : {"rank", "plan"}) {
+    const CliRun run = Pushgrasp({command, kDefault, "--candidates", (dir / "wide.csv").string(), "--budget", "30"});
+    EXPECT_EQ(run.exit_code, 2) << command << run.out;
+    EXPECT_THAT(run.err, HasSubstr((dir / "wide.csv").string() + ":3: column 'opening': must be <= gripper.max_opening"))
+        << command;
+  }
+  // Thompson without --epsilon/--delta requests no certificate, so the table must not claim one.
+  const CliRun run = Pushgrasp({"rank", kDefault, "--candidates", (dir / "ok.csv").string(), "--budget", "300"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, Not(HasSubstr("certified")));
   fs::remove_all(dir);
 }
 

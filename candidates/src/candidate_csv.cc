@@ -61,7 +61,7 @@ void WriteCandidatesCsv(const std::string& path, const std::vector<Candidate>& c
   if (!out) throw InputError(path + ": cannot write the file");
 }
 
-std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& name) {
+std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& name, double max_opening) {
   std::vector<Candidate> candidates;
   std::map<std::string, int> id_lines;
   std::string line;
@@ -106,6 +106,8 @@ std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& na
     c.center.y() = read_number(2, "center_y", false);
     c.angle_deg = read_number(3, "angle_deg", false);
     c.opening = read_number(4, "opening", true);
+    if (c.opening > max_opening)  // as evaluate checks grasp.opening
+      fail("opening", "must be <= gripper.max_opening (" + Number(max_opening) + ")", fields[4]);
     const auto source = CandidateSourceFromString(fields[5]);
     if (!source) fail("source", "must be grid, hull_edge, diameter_min or user", fields[5]);
     c.source = *source;
@@ -116,10 +118,10 @@ std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& na
   return candidates;
 }
 
-std::vector<Candidate> ReadCandidatesCsv(const std::string& path) {
+std::vector<Candidate> ReadCandidatesCsv(const std::string& path, double max_opening) {
   std::ifstream in(path);
   if (!std::filesystem::is_regular_file(path) || !in) throw InputError(path + ": cannot open file");
-  return ReadCandidatesCsv(in, path);
+  return ReadCandidatesCsv(in, path, max_opening);
 }
 
 }  // namespace pushgrasp

@@ -16,9 +16,9 @@ std::string_view ToString(Measure measure) {
     case Measure::kComOffset: return "com_offset";
     case Measure::kComOffsetDiameters: return "com_offset_diameters";
     case Measure::kPushStroke: return "push_stroke";
-    case Measure::kFinalX: return "final_x";
-    case Measure::kFinalY: return "final_y";
-    case Measure::kFinalThetaDeg: return "final_theta_deg";
+    case Measure::kFinalX: return "final_centroid_x";
+    case Measure::kFinalY: return "final_centroid_y";
+    case Measure::kFinalThetaDeg: return "final_turn_deg";
     case Measure::kJawSeparation: return "jaw_separation";
   }
   return "?";
@@ -51,9 +51,10 @@ MeasureValues MeasureGrasp(const Part& part, const Gripper& gripper, const Grasp
   // Jaw 1 starts at −opening/2 (the pre-grasp pose); with jaws started at contact the simulator skips
   // the free travel, which the robot still makes.
   set(Measure::kPushStroke, last.jaw1_x + 0.5 * grasp.opening);
-  set(Measure::kFinalX, last.part_pose.x);
-  set(Measure::kFinalY, last.part_pose.y);
-  set(Measure::kFinalThetaDeg, std::remainder(last.part_pose.theta, 2 * std::numbers::pi) * 180 / std::numbers::pi);
+  set(Measure::kFinalX, centroid.x());
+  set(Measure::kFinalY, centroid.y());
+  const double turn = std::remainder(last.part_pose.theta + grasp.angle, 2 * std::numbers::pi);
+  set(Measure::kFinalThetaDeg, turn * 180 / std::numbers::pi);
   set(Measure::kJawSeparation, result.jaw_separation);
   return v;
 }

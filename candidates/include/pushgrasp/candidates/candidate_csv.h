@@ -8,6 +8,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,10 @@ void WriteCandidatesCsv(std::ostream& out, const std::vector<Candidate>& candida
 // Throws InputError if the file cannot be written.
 void WriteCandidatesCsv(const std::string& path, const std::vector<Candidate>& candidates);
 
-// `name` is the file name used in messages. Rejects duplicate ids (naming both lines).
-std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& name);
-std::vector<Candidate> ReadCandidatesCsv(const std::string& path);
+// `name` is the file name used in messages. Rejects duplicate ids (naming both lines) and, like a
+// grasp, an opening above `max_opening` (gripper.max_opening; naming the line and the bound).
+std::vector<Candidate> ReadCandidatesCsv(std::istream& in, const std::string& name,
+                                         double max_opening = INFINITY);
+std::vector<Candidate> ReadCandidatesCsv(const std::string& path, double max_opening = INFINITY);
 
 }  // namespace pushgrasp

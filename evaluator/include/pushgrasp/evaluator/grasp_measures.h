@@ -24,9 +24,9 @@ enum class Measure {
   kComOffset,        // centroid's distance from the grasp line [unit]
   kComOffsetDiameters,  // the same in part diameters d
   kPushStroke,       // jaw 1's travel from the pre-grasp opening to its final place [unit]
-  kFinalX,           // the part's final pose in the gripper frame: x [unit] ...
+  kFinalX,           // the part's final pose in the gripper frame: its centroid's x [unit] ...
   kFinalY,           // ... y [unit] ...
-  kFinalThetaDeg,    // ... and θ [deg] (part_pose of the last phase)
+  kFinalThetaDeg,    // ... and its turn from the nominal pose [deg], in (−180, 180]: θ = −angle + turn
   kJawSeparation,    // distance between the jaw faces at the end [unit]
 };
 inline constexpr std::array kAllMeasures = {Measure::kEpsilon,    Measure::kFrictionMargin,
