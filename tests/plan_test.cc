@@ -362,12 +362,14 @@ TEST(PlanCliTest, SelfDescribingPlanWithTheChoiceAndTheGraspInRobotTerms) {
               opening * std::cos(a), 1e-9);
   EXPECT_NEAR(robot["push_direction"][1].get<double>(), std::sin(a), 1e-12);
   // The jaws end the part's width apart (40 or 120 for the rectangle, more on a slant), and jaw 1
-  // travels no further than the opening less that width.
+  // travels no further than the opening less that width: per sample stroke + separation = opening −
+  // jaw 2's travel, so the means obey it too.
   const double separation = robot["final_jaw_separation"]["q05"];
   EXPECT_GE(separation, 40 - 1.0);
   EXPECT_LE(robot["final_jaw_separation"]["q95"].get<double>(), opening);
   EXPECT_GT(robot["push_stroke"]["median"].get<double>(), 0);
-  EXPECT_LT(robot["push_stroke"]["q95"].get<double>(), opening - separation + 1e-9);
+  EXPECT_LE(robot["push_stroke"]["mean"].get<double>() + robot["final_jaw_separation"]["mean"].get<double>(),
+            opening + 1e-9);
   EXPECT_GT(j["best"]["measures"]["epsilon"]["q05"].get<double>(), 0);
 }
 
