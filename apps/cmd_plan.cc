@@ -3,6 +3,7 @@
 // DIR/report.html.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -298,9 +299,16 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
   else std::printf(" total %.2f s on %d threads\n", r.seconds, r.ranking.threads);
 }
 
-ReportGrasp ToReportGrasp(const ValidatedGrasp& g) {
-  return {g.candidate.id, g.candidate.ToGrasp(), g.validation.mean, g.validation.ci_low, g.validation.ci_high,
-          g.validation.samples};
+ReportGrasp ToReportGrasp(const ValidatedGrasp& g, const PlanResult& r) {
+  ReportGrasp report{g.candidate.id, g.candidate.ToGrasp(), g.validation.mean, g.validation.ci_low,
+                     g.validation.ci_high, g.validation.samples, ""};
+  if (std::find(r.tied.begin(), r.tied.end(), g.candidate.id) != r.tied.end() && r.tied.size() > 1) {
+    char text[96];
+    std::snprintf(text, sizeof text, "tied; robustness %.4f, epsilon q05 %.3f", g.robustness.mean,
+                  g.validation.measure(Measure::kEpsilon).q05);
+    report.tie = text;
+  }
+  return report;
 }
 
 // The settings shown in the report: the file as written, the overrides, and the effective options.
@@ -310,6 +318,7 @@ std::string SettingsText(const PlanArgs& args, const Scenario& scenario, const P
   std::ifstream file(scenario.path);
   out << file.rdbuf() << "\n";
   for (const std::string& set : args.scenario.sets) out << "# --set " << set << "\n";
+  out << "# effective, after every --set:\n" << EffectiveJson(scenario, options).dump(2) << "\n";
   out << "# effective: policy " << ToString(options.rank.policy) << ", budget " << options.rank.budget
       << ", refine " << (options.refine_enabled ? options.refine.algorithm : "off") << " (" << options.refine.max_evaluations
       << " evaluations of " << options.refine.samples << " samples), validation " << options.validation_samples
@@ -327,10 +336,15 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
   input.simulation = scenario.simulation;
   input.uncertainty = scenario.uncertainty;
   input.seed = options.seed;
-  input.best = ToReportGrasp(r.best);
-  input.refined = r.refined_won;
+  input.best = ToReportGrasp(r.best, r);
+  input.refined = r.best_is_refined;
+  if (!r.decided_by.empty())
+    input.choice = "tie-break among " + std::to_string(r.tied.size()) + " grasps tied on quality, decided by " +
+                   r.decided_by;
   for (const ValidatedGrasp& g : r.top)
-    if (!(g.candidate == r.best.candidate)) input.runner_ups.push_back(ToReportGrasp(g));
+    if (!(g.candidate == r.best.candidate)) input.runner_ups.push_back(ToReportGrasp(g, r));
+  std::stable_sort(input.runner_ups.begin(), input.runner_ups.end(),
+                   [](const ReportGrasp& a, const ReportGrasp& b) { return a.quality > b.quality; });
   for (const ArmSummary& a : r.ranking.ranking)
     input.ranked.push_back({candidates[a.arm].id, candidates[a.arm].ToGrasp(), a.mean});
   input.settings = SettingsText(args, scenario, options);

@@ -164,6 +164,7 @@ TEST_F(Mpi, PlanMatchesOneProcessWithItsFiles) {
     j.erase("seconds");
     j.erase("threads");
     j.erase("processes");
+    j.erase("command_line");  // names the --out directory, which differs
     return j;
   };
   for (int processes : {2, 3}) {

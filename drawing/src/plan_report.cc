@@ -44,9 +44,10 @@ std::string GraspText(const Grasp& g, const std::string& units) {
 
 std::string GraspRow(int rank, const ReportGrasp& g) {
   return Format("<tr><td>%d</td><td>%s</td><td>%.4g, %.4g</td><td>%.4g</td><td>%.4g</td><td>%.3f</td>"
-                "<td>%.3f – %.3f</td><td>%lld</td></tr>\n",
+                "<td>%.3f – %.3f</td><td>%lld</td><td>%s</td></tr>\n",
                 rank, Escape(g.id).c_str(), g.grasp.center.x(), g.grasp.center.y(), g.grasp.angle / kDegree,
-                g.grasp.opening, g.quality, g.ci_low, g.ci_high, static_cast<long long>(g.samples));
+                g.grasp.opening, g.quality, g.ci_low, g.ci_high, static_cast<long long>(g.samples),
+                Escape(g.tie).c_str());
 }
 
 // The outcome strip: the best grasp on samples 0 … K−1 of the seed's evaluation stream.
@@ -142,11 +143,12 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
        << (in.refined ? "refined by the optimiser (quality re-estimated on fresh samples)"
                       : "a candidate as generated (not refined)")
        << ".</p>\n"
+       << (in.choice.empty() ? "" : "<p>Chosen by " + Escape(in.choice) + ".</p>\n")
        << Image(PushGraspFigure(nominal), "the best grasp at the nominal pose") << "\n";
 
   html << "<h2>Runner-ups</h2>\n<table>\n<tr><th>rank</th><th>id</th><th>center [" << Escape(in.units)
        << "]</th><th>angle [°]</th><th>opening [" << Escape(in.units)
-       << "]</th><th>quality</th><th>95% interval</th><th>samples</th></tr>\n"
+       << "]</th><th>quality</th><th>95% interval</th><th>samples</th><th>tie-break</th></tr>\n"
        << GraspRow(1, in.best);
   for (std::size_t k = 0; k < in.runner_ups.size(); ++k)
     html << GraspRow(static_cast<int>(k) + 2, in.runner_ups[k]);

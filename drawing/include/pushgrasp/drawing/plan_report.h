@@ -21,6 +21,7 @@ struct ReportGrasp {
   double quality = 0;                // estimated success probability
   double ci_low = 0, ci_high = 1;    // its 95% interval
   std::int64_t samples = 0;          // samples behind the estimate
+  std::string tie;                   // empty, or how it fared in the tie-break, e.g. "tied; robustness 0.974"
 };
 
 struct PlanReportInput {
@@ -33,7 +34,8 @@ struct PlanReportInput {
   std::uint64_t seed = 1;        // the outcome strip shows samples 0 … K−1 of this seed's evaluation stream
   ReportGrasp best;
   bool refined = false;          // the best grasp came out of the refiner (not a candidate as generated)
-  std::vector<ReportGrasp> runner_ups;  // best first
+  std::string choice;            // how the best was chosen, e.g. "tie-break among 5 grasps, decided by robustness"
+  std::vector<ReportGrasp> runner_ups;  // by validated quality, highest first
   std::vector<MappedGrasp> ranked;      // every ranked candidate, value = its posterior mean
   int outcome_samples = 8;       // K, the sampled poses of the outcome strip, >= 1
   std::string settings;          // shown verbatim, e.g. the YAML of the settings used
