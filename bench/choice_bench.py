@@ -72,6 +72,8 @@ def main():
              f"`python3 bench/choice_bench.py` on {datetime.date.today()}, a loaded 2-core machine (other jobs ran).",
              "Each cell: the plan's pick, its validated quality at the configured uncertainty → its quality at",
              "twice every std (2,000 fresh pose errors, seed 3), ✓ if ≥ 0.98; after: what decided the choice.",
+             "The tie-break settings (factor 1.5, 1,000 samples, the key order) were fixed before this run,",
+             "not tuned on any of these parts.",
              "", "| scenario | before (no tie-break) | after (tie-break) |", "|---|---|---|"]
     lines += [f"| {r[0]} | {r[1]} | {r[3]} |" for r in rows]
     lines += ["", f"Keeps ≥ 0.98 at twice the error: before {kept['before']} of {len(rows)}, after {kept['after']} "
