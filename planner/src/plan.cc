@@ -157,7 +157,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   validation.seed = options.seed;
   validation.stream = kValidationStream;
   validation.threads = options.threads;
-  validation.measures = options.tie_break != TieBreak::kNone;
+  validation.measures = true;  // the tie-break and the grasp in robot terms use them
   const int top = std::min<int>(options.top, static_cast<int>(result.ranking.ranking.size()));
   const std::int64_t total = (top + (refine ? 1 : 0)) * options.validation_samples;
   std::int64_t done = 0;
