@@ -717,17 +717,20 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       source.Fail(tip, "must be less than gripper.jaw_thickness and at most half gripper.jaw_length, got " +
                            Describe(tip.value));
   }
+  const std::size_t notes_before = scenario.notes.size();
+  CheckUnitSanity(scenario, &scenario.notes);
   try {  // what Box2D can simulate, reported at the key if this file gives it
     ValidateForSimulation(scenario.part, g);
   } catch (const InputError& e) {
-    const std::string what = e.what(), key = what.substr(0, what.find(':'));
+    std::string what = e.what();
+    const std::string key = what.substr(0, what.find(':'));
+    // A size out of range is most often a unit mix-up: say which.
+    if (scenario.notes.size() > notes_before) what += " (" + scenario.notes.back() + ")";
     const Entry entry = key.rfind("gripper.", 0) == 0 ? get(gripper, key.substr(8).c_str())
                                                           : Entry{YAML::Node(), YAML::Node(YAML::NodeType::Undefined), key};
     if (entry.present()) source.Fail(entry, what.substr(key.size() + 2));
     throw InputError(source.file() + ": " + what);
   }
-
-  CheckUnitSanity(scenario, &scenario.notes);
 
   const Entry grasp = section("grasp");
   if (!grasp.present())

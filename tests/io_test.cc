@@ -216,8 +216,18 @@ TEST(PartYaml, RepeatedClosingVertexAndHolesInYaml) {
 
 TEST(PartYaml, UnitMixUpsWarn) {
   // The scenario switched to metres with the gripper left in mm: the 150 mm part is 0.15 m across
-  // against a 200 m opening.
-  const Scenario tiny = LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "units=m"});
+  // against a 200 m opening. At 1300 part diameters that is beyond what the simulation resolves, so it
+  // is refused, and the refusal names the likely mix-up.
+  try {
+    LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "units=m"});
+    ADD_FAILURE() << "a 200 m opening for a 0.15 m part was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gripper.max_opening"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("warning: the part is 0.15"), std::string::npos) << e.what();
+  }
+  // Within the simulation's range (a 20 m opening, 130 diameters), it is a warning.
+  const Scenario tiny = LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "units=m",
+                                                       "gripper.max_opening=20"});
   ASSERT_FALSE(tiny.notes.empty());
   EXPECT_NE(tiny.notes.back().find("warning: the part is 0.15"), std::string::npos) << tiny.notes.back();
   // Read in inches: wider than the 200 mm opening in every direction.
