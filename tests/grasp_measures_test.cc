@@ -153,7 +153,8 @@ Scenario Load(const std::string& name, const std::vector<std::string>& sets = {}
 
 TEST(QualityMeasures, RectangleAcrossItsWidthOnRealSimulations) {
   // The 120 x 40 rectangle closed across its 40 mm width at its centroid, opening 100: the long faces
-  // end flush on both jaws (extent: what the 60 mm jaw face covers of the 120 mm edge), the centroid
+  // end flush on both jaws (extent: what the jaw's flat face covers of the 120 mm edge, the 60 mm jaw
+  // less its two rounded tips), the centroid
   // on the grasp line, jaw 1 travelling (100 − 40)/2 = 30 mm to the part, then at most the settle window
   // further with it (simulation.settle_travel diameters).
   const Scenario sc = Load("rectangle.yaml", {"uncertainty.position_std=0", "uncertainty.orientation_std_deg=0"});
@@ -166,7 +167,7 @@ TEST(QualityMeasures, RectangleAcrossItsWidthOnRealSimulations) {
   EXPECT_EQ(r.measure(Measure::kEpsilon).count, 4);
   EXPECT_GT(r.measure(Measure::kEpsilon).q05, 0.1);
   EXPECT_NEAR(r.measure(Measure::kFrictionMargin).mean, 1, 1e-6);
-  EXPECT_NEAR(r.measure(Measure::kJaw1Extent).mean, 60, 1.0);
+  EXPECT_NEAR(r.measure(Measure::kJaw1Extent).mean, sc.gripper.jaw_length - 2 * sc.gripper.tip_radius, 1.0);
   EXPECT_NEAR(r.measure(Measure::kComOffset).mean, 0, 0.5);
   EXPECT_GE(r.measure(Measure::kPushStroke).q05, 29.5);
   EXPECT_LE(r.measure(Measure::kPushStroke).q95, 30 + sc.simulation.settle_travel * sc.part.diameter + 1);

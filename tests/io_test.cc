@@ -227,14 +227,16 @@ TEST(PartYaml, UnitMixUpsWarn) {
   }
   // Within the simulation's range (a 20 m opening, 130 diameters), it is a warning.
   const Scenario tiny = LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "units=m",
-                                                       "gripper.max_opening=20"});
+                                                       "gripper.max_opening=20", "grasp.opening=0.18"});
   ASSERT_FALSE(tiny.notes.empty());
   EXPECT_NE(tiny.notes.back().find("warning: the part is 0.15"), std::string::npos) << tiny.notes.back();
   // Read in inches: wider than the 200 mm opening in every direction.
-  const Scenario huge = LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "part.file_units=in"});
-  ASSERT_FALSE(huge.notes.empty());
-  EXPECT_NE(huge.notes.back().find("wider than gripper.max_opening"), std::string::npos) << huge.notes.back();
-  EXPECT_NE(huge.notes.back().find("drawn in mm read as in"), std::string::npos) << huge.notes.back();
+  // The 10 mm jaws are then thinner than the simulation resolves (1/200 of 3.9 m): refused, naming the mix-up.
+  const std::string huge = ErrorOf([] {
+    LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "part.file_units=in"});
+  });
+  EXPECT_NE(huge.find("wider than gripper.max_opening"), std::string::npos) << huge;
+  EXPECT_NE(huge.find("drawn in mm read as in"), std::string::npos) << huge;
   const Scenario fine = LoadScenario(DefaultConfig(), {});
   EXPECT_TRUE(fine.notes.empty());
 }
