@@ -264,7 +264,7 @@ TEST(QualityTally, EstimatesByHand) {
 
 TEST(QualityTally, PdfWeightedIsTheRateUnderANarrowerGaussian) {
   // Success iff |δy| < σ. Under p the rate is P(|z| < 1) = 0.6827; the pdf-weighted average
-  // estimates it under σ/√2: P(|z| < √2) = erf(1) = 0.8427 (DESIGN.md's note).
+  // estimates it under σ/√2: P(|z| < √2) = erf(1) = 0.8427 (docs/design.md).
   for (Sampler kind : {Sampler::kRandom, Sampler::kSobol}) {
     PoseSampler sampler({10, 0, 0}, kind, 11);
     QualityTally tally;

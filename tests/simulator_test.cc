@@ -596,7 +596,7 @@ TEST(Simulator, HalvingTheStepChangesAtMostOnePercentOfOutcomes) {
     std::printf("\n");
     if (differ > 0) std::printf("%s", report.c_str());
     EXPECT_LE(differ, n / 100) << spec.name << ": see the samples above";
-    // DESIGN.md: halving the step moves the quality by less than 0.01 (2,000 common samples).
+    // docs/design.md ("Convergence"): halving the step moves the quality by less than 0.01 (2,000 common samples).
     EXPECT_LT(std::abs(success_c - success_f), 0.01 * n) << spec.name;
     EXPECT_EQ(inconsistent, 0) << spec.name << ": held outcomes with inconsistent contacts";
     EXPECT_EQ(counts[static_cast<int>(Outcome::kNotSettled)], 0) << spec.name;

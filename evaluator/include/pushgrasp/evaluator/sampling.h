@@ -1,6 +1,6 @@
 // Pose-error sampling for the Monte Carlo quality: counter-based streams, so that the pose error of
 // sample i depends only on (seed, stream, i) — never on the thread count, the order of evaluation or
-// the grasp (DESIGN.md, "Monte Carlo quality").
+// the grasp (docs/design.md, "Random streams and reproducibility").
 #pragma once
 
 #include <cstdint>

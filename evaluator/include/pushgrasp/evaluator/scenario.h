@@ -16,7 +16,7 @@ struct Gripper {
   double tip_radius = 1;      // radius of the rounded edge where a jaw's face meets its tip end
 };
 
-// A pre-grasp pose in the part frame (DESIGN.md, "Frames and conventions").
+// A pre-grasp pose in the part frame (docs/design.md, "Frames and conventions").
 struct Grasp {
   Vec2 center{0, 0};   // gripper origin, in the part frame
   double angle = 0;    // direction of the closing axis in the part frame [rad]

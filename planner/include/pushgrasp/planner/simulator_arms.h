@@ -1,6 +1,6 @@
 // Arms backed by the quasi-static simulator: arm k is candidate grasp k, pull j runs the push-grasp
 // with pose error j of one (seed, stream) — the same error j for every arm (common random numbers,
-// DESIGN.md) — and rewards force closure.
+// docs/design.md) — and rewards force closure.
 #pragma once
 
 #include <cstdint>
