@@ -34,7 +34,8 @@ TEST(Fidelity, PushesStartedNextToAWatershedEndOnTheTheoryEdge) {
     const Part part = MakePart(name, vertices);
     const Vec2 c = OwnCentroid(vertices);
     const double d = OwnDiameter(vertices);
-    const CircleFunction r = [&](double psi) { return OwnRadius(vertices, c, psi); };
+    const Polygon& outline = vertices;  // clang 14 cannot capture a structured binding
+    const CircleFunction r = [&](double psi) { return OwnRadius(outline, c, psi); };
     for (const double mu : {0.0, 0.5}) {
       const Scene scene(part, LongJawGripper(d, mu));
       Simulator sim(scene);
