@@ -73,7 +73,8 @@ TEST_P(PushFunction, EndsAtTheRadiusFunctionsLocalMinimum) {
     const Scene scene(part, LongJawGripper(d, mu));
     Simulator sim(scene);
     const Grasp grasp = CentredGrasp(part, 0, kPushOpening);
-    const CircleFunction r = [&](double psi) { return OwnRadius(vertices, c, psi); };
+    const Polygon& outline = vertices;  // clang 14 cannot capture a structured binding
+    const CircleFunction r = [&](double psi) { return OwnRadius(outline, c, psi); };
     const std::vector<double> maxima = LocalMaxima(r);
     int checked = 0;
     double worst = 0;
@@ -165,7 +166,8 @@ TEST(SqueezeFunction, FrictionlessEndsAtTheWidthFunctionsLocalMinimum) {
     const Scene scene(part, LongJawGripper(d, 0.0));
     Simulator sim(scene);
     const Grasp grasp = CentredGrasp(part, 0, kPushOpening);
-    const CircleFunction w = [&](double psi) { return OwnWidth(vertices, psi); };
+    const Polygon& outline = vertices;  // clang 14 cannot capture a structured binding
+    const CircleFunction w = [&](double psi) { return OwnWidth(outline, psi); };
     const std::vector<double> maxima = LocalMaxima(w);
     int checked = 0;
     double worst = 0;
