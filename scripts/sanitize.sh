@@ -15,7 +15,11 @@ cmake --build build-asan -j "$(nproc)"
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^Mpi\.'
+# Open MPI's plugins are dlopen'ed and closed again, so their exit-time leaks have no module name that
+# a suppression could match: the mpirun tests run with leak detection off (addresses still checked).
+ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi\.'
+
 
 for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate; do
   corpus="fuzz/corpus/${harness#fuzz_}"
