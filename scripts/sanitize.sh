@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The sanitizer job: builds with clang, AddressSanitizer + UndefinedBehaviorSanitizer and the libFuzzer
-# harnesses into build-asan/, runs the whole test suite there, then each harness for FUZZ_SECONDS
+# harnesses into build-asan/, runs the test suite there (in CI without the planning-level tests; see
+# below), then each harness for FUZZ_SECONDS
 # (default 15) on its corpus in fuzz/corpus/<harness>/. Any sanitizer report or fuzzer crash fails it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,10 +16,18 @@ cmake --build build-asan -j "$(nproc)"
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^Mpi\.'
-# Open MPI's plugins are dlopen'ed and closed again, so their exit-time leaks have no module name that
-# a suppression could match: the mpirun tests run with leak detection off (addresses still checked).
-ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi\.'
+# The planning-level tests (plan, refine, the bandit's statistics, tradeoff, mpirun) simulate tens of
+# thousands of push-grasps each and run 5-20x slower under the sanitizers, beyond CI's time budget: CI
+# leaves them out (the simulator, geometry, input and output tests that exercise the same code stay in).
+# SANITIZE_ALL=1 runs every test.
+heavy='^(Mpi|Plan|Refine|Tradeoff)'
+if [ "${SANITIZE_ALL:-0}" = 1 ]; then heavy='^$'; fi
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E "^Mpi\\.|$heavy"
+if [ "${SANITIZE_ALL:-0}" = 1 ]; then
+  # Open MPI's plugins are dlopen'ed and closed again, so their exit-time leaks have no module name
+  # that a suppression could match: the mpirun tests run with leak detection off (addresses checked).
+  ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi\.'
+fi
 
 
 for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate; do
