@@ -448,7 +448,7 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   auto add_jaw_fixtures = [&](b2Body* jaw, int j) {
     b2FixtureDef f;
     f.friction = static_cast<float>(mu);  // mixed as √(μ·μ), exactly μ in IEEE arithmetic
-    f.density = 1;
+    f.density = 0;  // the mass is set once below: Box2D's own mass computation asserts on tiny shapes
     f.shape = &jaw_body[j];
     body_fixture[j] = jaw->CreateFixture(&f);
     for (int k = 0; k < 2; ++k) {
@@ -483,7 +483,7 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
     f.shape = &piece_shapes[i];
     f.userData.pointer = i + 1;
     f.friction = static_cast<float>(mu);
-    f.density = 1;
+    f.density = 0;  // the mass is set once below: Box2D's own mass computation asserts on tiny pieces
     part->CreateFixture(&f);
   }
   const double rho = scene->part().mean_radius * scale;
