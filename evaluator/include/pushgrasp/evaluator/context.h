@@ -1,0 +1,29 @@
+// How a long library call runs: worker threads, progress reports, cancellation. One context is passed
+// to EvaluateQuality, Rank, Refine, Plan, Sweep and Tradeoff instead of settings scattered over their
+// options, so an embedding program (a ROS node, the Python module) controls all of them in one place.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string_view>
+
+namespace pushgrasp {
+
+// Thrown by a long call whose ExecutionContext::cancel read true; its partial results are discarded.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+struct ExecutionContext {
+  int threads = 0;  // worker threads, >= 1; 0 = all the hardware offers
+  // Optional: (stage, work done, work in all), called on the calling thread, one call at a time.
+  std::function<void(std::string_view stage, std::int64_t done, std::int64_t total)> progress;
+  // Optional: polled between blocks of samples (at least every ~0.1 s of work); once it reads true the
+  // call stops and throws Cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+}  // namespace pushgrasp
