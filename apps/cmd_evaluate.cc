@@ -61,6 +61,16 @@ nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& opti
                          {"orientation_std_deg", u.orientation_std / kDegree},
                          {"along_axis_std", u.AlongAxisStd()},
                          {"isotropic", u.isotropic}};
+  if (u.VariesFriction() || u.VariesBody()) {  // only then: pose-only output stays as it was
+    if (u.friction_uniform) json["uncertainty"]["friction"] = {{"range", {u.friction_low, u.friction_high}}};
+    if (u.friction_std > 0) json["uncertainty"]["friction"] = {{"std", u.friction_std}};
+    if (u.shape_std > 0) json["uncertainty"]["shape_tolerance"] = {{"std", u.shape_std}};
+    if (u.shape_bound > 0) json["uncertainty"]["shape_tolerance"] = {{"bound", u.shape_bound}};
+    if (u.com_offset_std > 0) json["uncertainty"]["com_offset"] = {{"std", u.com_offset_std}};
+    json["shape_redraws"] = r.variation.shape_redraws;
+    json["shape_rejected"] = r.variation.shape_rejected;
+    json["repartitioned"] = r.variation.repartitioned;
+  }
   // Timing last: the keys that differ between otherwise identical runs.
   json["threads"] = r.threads;
   json["processes"] = r.processes;
@@ -73,10 +83,12 @@ nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& opti
 // runs the very same pose.
 class SampleCsv {
  public:
-  explicit SampleCsv(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
+  SampleCsv(const std::string& path, double nominal_friction)
+      : nominal_friction_(nominal_friction), file_(std::fopen(path.c_str(), "w")) {
     if (file_ == nullptr) throw InputError("--samples-out " + path + ": cannot open the file for writing");
     std::string header = "index,dx,dy,dtheta_deg,outcome,weight";
     for (Measure m : kAllMeasures) header += "," + std::string(ToString(m));
+    header += ",friction,com_offset_x,com_offset_y,shape_draws";  // drawn beyond the pose
     std::fputs((header + "\n").c_str(), file_);
   }
   ~SampleCsv() {
@@ -94,10 +106,12 @@ class SampleCsv {
                  r.sample.error.dx, r.sample.error.dy, r.sample.dtheta_deg,
                  std::string(ToString(r.outcome)).c_str(), r.sample.weight);
     for (double v : r.measures) std::isnan(v) ? std::fputs(",", file_) : std::fprintf(file_, ",%.17g", v);
-    std::fputs("\n", file_);
+    std::fprintf(file_, ",%.17g,%.17g,%.17g,%d\n", std::isnan(r.friction) ? nominal_friction_ : r.friction,
+                 r.com_offset_x, r.com_offset_y, r.shape_draws);
   }
 
  private:
+  double nominal_friction_;  // the gripper's μ, for samples that do not draw one
   std::FILE* file_;
 };
 
@@ -112,7 +126,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   OutputSet outputs({scenario.path, scenario.part_file});
   std::unique_ptr<SampleCsv> csv;
   if (!args.samples_out.empty() && WritesOutput()) {
-    csv = std::make_unique<SampleCsv>(outputs.Add("--samples-out", args.samples_out));
+    csv = std::make_unique<SampleCsv>(outputs.Add("--samples-out", args.samples_out), scenario.gripper.friction);
     options.sample_sink = [&csv](const SampleRecord& r) { (*csv)(r); };
   }
   ProgressLine progress("evaluate");
@@ -149,6 +163,16 @@ int RunEvaluate(const EvaluateArgs& args) {
               units);
   std::printf("uncertainty  position_std %g %s, orientation_std %g deg, along_axis_std %g %s\n",
               u.position_std, units, u.orientation_std / kDegree, u.AlongAxisStd(), units);
+  if (u.friction_uniform) std::printf("friction     uniform in [%g, %g]\n", u.friction_low, u.friction_high);
+  if (u.friction_std > 0)
+    std::printf("friction     normal, mean %g, std %g, truncated at 0\n", scenario.gripper.friction, u.friction_std);
+  if (u.VariesShape())
+    std::printf("shape        per-vertex %s %g %s: %lld redraws, %lld rejected, %lld decomposed anew\n",
+                u.shape_std > 0 ? "std" : "bound", u.shape_std > 0 ? u.shape_std : u.shape_bound, units,
+                static_cast<long long>(result.variation.shape_redraws),
+                static_cast<long long>(result.variation.shape_rejected),
+                static_cast<long long>(result.variation.repartitioned));
+  if (u.com_offset_std > 0) std::printf("com offset   std %g %s per axis\n", u.com_offset_std, units);
   std::printf("sampling     %lld samples, %s sampler, seed %llu, accuracy %s\n",
               static_cast<long long>(result.samples), std::string(ToString(options.sampler)).c_str(),
               static_cast<unsigned long long>(options.seed),

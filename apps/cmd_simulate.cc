@@ -8,11 +8,14 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "cli.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/evaluator/variation.h"
 
 namespace pushgrasp {
 namespace {
@@ -23,7 +26,45 @@ struct SimulateArgs {
   ScenarioArgs scenario;
   std::string pose_error;  // "DX,DY,DTHETA_DEG"
   bool json = false;
+  // Beyond the pose, to replay an `evaluate --samples-out` row (docs/uncertainty.md).
+  std::optional<double> friction;  // the jaws' μ
+  std::string com_offset;          // "X,Y": centre of mass off the area centroid
+  std::optional<std::uint64_t> shape_sample;  // redraw this sample's outline from uncertainty.shape_tolerance
+  std::optional<std::uint64_t> seed;          // of the shape sample's stream (default: evaluation.seed)
 };
+
+// "X,Y", two finite numbers.
+Vec2 ParseComOffset(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  double values[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string part = i == 0 ? text.substr(0, comma) : comma == std::string::npos ? "" : text.substr(comma + 1);
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), values[i]);
+    if (part.empty() || error != std::errc() || end != part.data() + part.size() || !std::isfinite(values[i]))
+      throw InputError("--com-offset " + text + ": expected two finite comma-separated numbers X,Y, e.g. 0.5,-1");
+  }
+  return {values[0], values[1]};
+}
+
+// The run's variation from the flags; nothing if none is given.
+PartVariation VariationFromArgs(const SimulateArgs& args, const Scenario& scenario) {
+  PartVariation v;
+  if (args.friction) v.friction = *args.friction;
+  if (!args.shape_sample && args.com_offset.empty()) return v;
+  if (!args.com_offset.empty()) v.com_offset = ParseComOffset(args.com_offset);
+  if (args.shape_sample) {
+    if (!scenario.uncertainty.VariesShape())
+      throw InputError("--shape-sample: " + scenario.path + " sets no uncertainty.shape_tolerance to draw the outline from");
+    Uncertainty shape_only;
+    shape_only.shape_std = scenario.uncertainty.shape_std;
+    shape_only.shape_bound = scenario.uncertainty.shape_bound;
+    const VariationSampler sampler(scenario.part, scenario.gripper.friction, shape_only,
+                                   args.seed.value_or(scenario.evaluation.seed), kEvaluationStream);
+    v.outline = sampler.Draw(*args.shape_sample).outline;
+  }
+  SetBody(scenario.part, PartitionIndices(scenario.part), &v);
+  return v;
+}
 
 nlohmann::ordered_json ToJson(const SimulationResult& result) {
   nlohmann::ordered_json json;
@@ -78,7 +119,8 @@ int RunSimulate(const SimulateArgs& args) {
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   Simulator simulator(scene);
   SimulationResult result;
-  simulator.Run(scenario.grasp, error, &result);
+  const PartVariation variation = VariationFromArgs(args, scenario);
+  simulator.Run(scenario.grasp, error, &result, &variation);
   if (!WritesOutput()) return kExitOk;  // under mpirun every process ran the same simulation
   if (args.json)
     std::cout << ToJson(result).dump() << "\n";
@@ -118,6 +160,16 @@ void AddSimulateCommand(CLI::App& app, Action* action) {
                       "part pose error DX,DY,DTHETA_DEG (gripper frame; lengths in the config's unit)")
       ->type_name("DX,DY,DTHETA_DEG");
   command->add_flag("--json", args->json, "print one JSON object instead of a summary");
+  command->add_option("--friction", args->friction, "the jaws' friction for this run (default: gripper.friction)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("MU");
+  command->add_option("--com-offset", args->com_offset,
+                      "centre of mass this far off the area centroid, part frame (as --samples-out lists it)")
+      ->type_name("X,Y");
+  command->add_option("--shape-sample", args->shape_sample,
+                      "the outline evaluate's sample N drew under uncertainty.shape_tolerance")
+      ->type_name("N");
+  command->add_option("--seed", args->seed, "seed of --shape-sample's stream (default: evaluation.seed)")->type_name("S");
   command->callback([args, action] { *action = [args] { return RunSimulate(*args); }; });
 }
 

@@ -19,6 +19,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/simulation_limits.h"
 #include "pushgrasp/evaluator/text.h"
+#include "pushgrasp/evaluator/variation.h"
 #include "pushgrasp/io/part_file.h"
 
 namespace pushgrasp {
@@ -37,7 +38,12 @@ const Keys kPartFileKeys = {"name", "vertices", "holes"};
 const Keys kCadKeys = {"layer", "element_id", "chord_tolerance", "file_units"};
 const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction", "tip_radius"};
 const Keys kGraspKeys = {"center", "angle_deg", "opening"};
-const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std", "isotropic"};
+const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std", "isotropic",
+                               "friction",     "shape_tolerance",     "com_offset"};
+// Beyond the pose: each a map of its distribution's parameters (docs/uncertainty.md).
+const Keys kFrictionKeys = {"range", "std"};
+const Keys kShapeToleranceKeys = {"std", "bound"};
+const Keys kComOffsetKeys = {"std"};
 const Keys kEvaluationKeys = {"samples", "seed"};
 const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
                               "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction",
@@ -293,6 +299,45 @@ void ReadRange(const Source& source, const Entry& entry, std::optional<Range>* o
   const double high = ReadNumber(source, value[1], value[1], entry.dotted + "[1]", Bound::kAny);
   if (low > high) source.Fail(entry, "must be [low, high] with low <= high, got [" + value[0].Scalar() + ", " + value[1].Scalar() + "]");
   *out = Range{low, high};
+}
+
+// uncertainty.friction, .shape_tolerance and .com_offset (each optional, a map).
+void ReadVariation(const Source& source, const Entry& friction, const Entry& shape, const Entry& com,
+                   const Part& part, Uncertainty* u) {
+  const auto get = [&](const Entry& map, const Keys& keys, const char* name) {
+    if (map.present()) CheckSection(source, map.key, map.value, map.dotted, keys);
+    return Get(map.value, map.dotted, name);
+  };
+  std::optional<Range> range;
+  const Entry range_entry = get(friction, kFrictionKeys, "range");
+  ReadRange(source, range_entry, &range);
+  if (range) {
+    if (range->low < 0) source.Fail(range_entry, "must be [low, high] with 0 <= low <= high");
+    u->friction_uniform = true;
+    u->friction_low = range->low;
+    u->friction_high = range->high;
+  }
+  const Entry friction_std = get(friction, kFrictionKeys, "std");
+  ReadNumber(source, friction_std, Bound::kNonNegative, &u->friction_std);
+  if (range && friction_std.present())
+    source.Fail(friction_std, "give uncertainty.friction.range (uniform) or .std (normal), not both");
+
+  const Entry shape_std = get(shape, kShapeToleranceKeys, "std"), bound = get(shape, kShapeToleranceKeys, "bound");
+  ReadNumber(source, shape_std, Bound::kNonNegative, &u->shape_std);
+  ReadNumber(source, bound, Bound::kNonNegative, &u->shape_bound);
+  if (shape_std.present() && bound.present())
+    source.Fail(bound, "give uncertainty.shape_tolerance.std (Gaussian) or .bound (within a disc), not both");
+  if (u->VariesShape()) {
+    const Entry& given = shape_std.present() ? shape_std : bound;
+    const double tolerance = u->shape_std > 0 ? u->shape_std : u->shape_bound, thinnest = ThinnestFeature(part.outline);
+    if (tolerance > 0.5 * thinnest) {
+      std::ostringstream valid;
+      valid << "must be at most half the part's thinnest feature (" << thinnest << ", so <= " << 0.5 * thinnest
+            << "), got " << tolerance << "; a larger tolerance folds the outline";
+      source.Fail(given, valid.str());
+    }
+  }
+  ReadNumber(source, get(com, kComOffsetKeys, "std"), Bound::kNonNegative, &u->com_offset_std);
 }
 
 // Largest scenario or part file read: a 100,000-vertex outline takes ~3 MB.
@@ -765,6 +810,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ReadBool(source, get(uncertainty, "isotropic"), &u.isotropic);
   if (const Entry along = get(uncertainty, "along_axis_std"); u.isotropic && u.along_axis_std > 0)
     source.Fail(along, "must be 0 or absent with isotropic: true (the along-axis std is then position_std)");
+  ReadVariation(source, get(uncertainty, "friction"), get(uncertainty, "shape_tolerance"),
+                get(uncertainty, "com_offset"), scenario.part, &u);
 
   const Entry evaluation = section("evaluation");
   ReadInteger(source, get(evaluation, "samples"), std::int64_t{1}, &scenario.evaluation.samples, kMaxSamples);

@@ -10,6 +10,7 @@ add_library(pushgrasp_evaluator
   src/simulation_limits.cc
   src/text.cc
   src/sampling.cc
+  src/variation.cc
   src/grasp_measures.cc
   src/quality.cc
   src/processes.cc

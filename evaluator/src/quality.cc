@@ -48,9 +48,11 @@ std::string Workers(int processes, int threads) {
 // What each thread keeps across samples and blocks.
 struct Worker {
   Worker(const Scene& scene, const Uncertainty& uncertainty, const QualityOptions& options)
-      : simulator(scene), sampler(uncertainty, options.sampler, options.seed, options.stream) {}
+      : simulator(scene), sampler(uncertainty, options.sampler, options.seed, options.stream),
+        variations(scene.part(), scene.gripper().friction, uncertainty, options.seed, options.stream) {}
   Simulator simulator;
   PoseSampler sampler;
+  VariationSampler variations;
   int cell = -1;  // whose uncertainty the sampler holds
 };
 
@@ -95,7 +97,9 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
   h = Fingerprint(Fingerprint(h, s.accuracy), s.max_steps);
   for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);
   for (const Uncertainty& u : cells)
-    for (double v : {u.position_std, u.orientation_std, u.AlongAxisStd()}) h = Fingerprint(h, v);
+    for (double v : {u.position_std, u.orientation_std, u.AlongAxisStd(), u.friction_uniform ? 1.0 : 0.0,
+                     u.friction_low, u.friction_high, u.friction_std, u.shape_std, u.shape_bound, u.com_offset_std})
+      h = Fingerprint(h, v);
   h = Fingerprint(h, cells.size());
   h = Fingerprint(h, options.samples);
   h = Fingerprint(h, options.seed);
@@ -103,6 +107,21 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
   h = Fingerprint(h, options.sampler);
   h = Fingerprint(h, options.estimator);
   return Fingerprint(h, options.measures);
+}
+
+// The graded measures of a sample on its own body and friction.
+MeasureValues MeasureVaried(const Scene& scene, const Grasp& grasp, const SimulationResult& detail,
+                            const PartVariation& variation) {
+  if (!variation.VariesBody() && !variation.VariesFriction())
+    return MeasureGrasp(scene.part(), scene.gripper(), grasp, detail);
+  Part part = scene.part();
+  if (variation.VariesBody()) {
+    part.centroid = variation.center_of_mass;
+    part.mean_radius = variation.mean_radius;
+  }
+  Gripper gripper = scene.gripper();
+  if (variation.VariesFriction()) gripper.friction = variation.friction;
+  return MeasureGrasp(part, gripper, grasp, detail);
 }
 
 }  // namespace
@@ -152,6 +171,7 @@ void QualityTally::Merge(const QualityTally& other) {
   weight_sum += other.weight_sum;
   weight_sq_sum += other.weight_sq_sum;
   weighted_successes += other.weighted_successes;
+  variation.Merge(other.variation);
 }
 
 std::int64_t QualityTally::samples() const {
@@ -164,6 +184,7 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
   QualityResult r;
   r.estimator = estimator;
   r.outcome_counts = tally.counts;
+  r.variation = tally.variation;
   r.samples = tally.samples();
   r.successes = tally.successes();
   if (r.samples == 0) return r;
@@ -202,7 +223,11 @@ std::string QualityResult::FullReport() const {
 }
 
 Uncertainty ScaledUncertainty(const Uncertainty& u, double factor) {
-  return {u.position_std * factor, u.orientation_std * factor, u.along_axis_std * factor};
+  Uncertainty scaled = u;  // the pose's stds only; friction, shape and centre of mass as they are
+  scaled.position_std *= factor;
+  scaled.orientation_std *= factor;
+  scaled.along_axis_std *= factor;
+  return scaled;
 }
 
 QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
@@ -277,6 +302,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
       if (!worker) worker = std::make_unique<Worker>(scene, cells[cell], options);
       if (worker->cell != cell) {
         worker->sampler.SetUncertainty(cells[cell]);
+        worker->variations.SetUncertainty(cells[cell]);
         worker->cell = cell;
       }
       QualityTally tally;
@@ -284,12 +310,16 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
       for (std::int64_t i = 0; i < count; ++i) {
         const std::uint64_t index = static_cast<std::uint64_t>(first + i);
         const PoseSample sample = worker->sampler.Draw(index);
-        const Outcome outcome = worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr);
+        const PartVariation variation = worker->variations.Draw(index);
+        const Outcome outcome =
+            worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr, &variation);
         tally.Add(outcome, sample.weight);
-        const MeasureValues measures =
-            options.measures ? MeasureGrasp(scene.part(), scene.gripper(), grasp, detail) : kNoMeasures;
+        tally.variation.Add(variation);
+        const MeasureValues measures = options.measures ? MeasureVaried(scene, grasp, detail, variation) : kNoMeasures;
         if (options.measures) my_measures[slot * kBlockSize + i] = measures;
-        if (keep_records) my_records[slot * kBlockSize + i] = {cell, index, sample, outcome, measures};
+        if (keep_records)
+          my_records[slot * kBlockSize + i] = {cell,          index, sample, variation.friction, variation.com_offset.x(),
+                                               variation.com_offset.y(), variation.shape_draws, outcome, measures};
       }
       my_tallies[slot] = tally;
       const std::int64_t now = my_done.fetch_add(count) + count;

@@ -9,6 +9,8 @@
 #include <limits>
 #include <numbers>
 
+#include "pushgrasp/evaluator/variation.h"
+
 namespace pushgrasp {
 namespace {
 
@@ -73,7 +75,7 @@ std::string ValidateUncertainty(const Uncertainty& u) {
   if (bad(u.position_std)) return "position_std must be a finite number >= 0";
   if (bad(u.orientation_std)) return "orientation_std must be a finite number >= 0";
   if (bad(u.along_axis_std)) return "along_axis_std must be a finite number >= 0";
-  return {};
+  return ValidateVariation(u);
 }
 
 // The Sobol engine over the active components, where it stands, and the seed's shifts.

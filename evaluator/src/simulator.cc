@@ -173,8 +173,13 @@ struct Simulator::State {
   // Per piece: how far its Box2D surface lies outside the real one [user units]; a skin for a sliver
   // that could not be shrunk (so the jaws' reported positions are corrected by it), else 0.
   std::vector<double> piece_excess;
-  std::vector<Polygon> pieces_local;  // unshrunk pieces about the centroid, user units
-  Polygon hull_local;                 // hull about the centroid, user units
+  std::vector<Polygon> pieces_local;  // unshrunk pieces about the body's origin, user units
+  Polygon hull_local;                 // hull about the body's origin, user units
+  // The body: the nominal part's, or a sample's (PartVariation) until the next run without one.
+  Vec2 body_origin{0, 0};  // part-frame point at the body's origin, its centre of mass
+  double mean_radius = 0;  // ρ̄ about it [user units]
+  bool varied_body = false;
+  double mu = 0;           // this run's jaw-part friction
   // Jaw fixtures in the jaw's frame; [0] is jaw 1 (face at +x), [1] jaw 2 (face at −x).
   b2PolygonShape jaw_body[2];    // back face to flat face, between the tips' centres
   b2PolygonShape jaw_end[2][2];  // behind each tip, out to the jaw's end
@@ -208,7 +213,7 @@ struct Simulator::State {
   Pose2 PartPoseNow() const {
     const double theta = part->GetAngle();
     const Vec2 c = FromB2(part->GetPosition()) / scale;
-    const Vec2 t = c - Rotate(scene->part().centroid, theta);
+    const Vec2 t = c - Rotate(body_origin, theta);
     return {t.x(), t.y(), theta};
   }
   double Jaw1Face() const { return jaw1->GetPosition().x / scale + jaw_half_x_user; }
@@ -236,6 +241,7 @@ struct Simulator::State {
   double Jaw1Surface() const { return Jaw1Face() - Overlap(jaw1); }
   double Jaw2Surface() const { return Jaw2Face() + Overlap(jaw2); }
 
+  void SetBody(const std::vector<Polygon>& pieces, const Polygon& hull, const Vec2& origin, double rho);
   void SetUpWorld(const Grasp& grasp, const Pose2& start, const Vec2& centroid_start);
   std::optional<Outcome> Push(bool* reached_jaw2);
   std::optional<Outcome> Close(bool reached_jaw2);
@@ -278,15 +284,18 @@ void MakeJawShapes(double thickness, double length, double radius, double side, 
 
 }  // namespace
 
-Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_unique<State>()) {
-  State& s = *state_;
-  s.scene = &scene;
-  const Part& part = scene.part();
-  const Gripper& g = scene.gripper();
-  s.scale = kSimDiameter / part.diameter;
-  for (const Polygon& piece : part.pieces) {
+// The part's body from its pieces and hull (part frame) about `origin`, its centre of mass.
+void Simulator::State::SetBody(const std::vector<Polygon>& pieces, const Polygon& hull, const Vec2& origin, double rho) {
+  State& s = *this;
+  s.body_origin = origin;
+  s.mean_radius = rho;
+  s.pieces_local.clear();
+  s.piece_excess.clear();
+  s.piece_shapes.clear();
+  s.hull_local.clear();
+  for (const Polygon& piece : pieces) {
     Polygon local;
-    for (const Vec2& p : piece) local.push_back(p - part.centroid);
+    for (const Vec2& p : piece) local.push_back(p - origin);
     s.pieces_local.push_back(local);
     for (Vec2& p : local) p *= s.scale;
     // A sliver thinner than two skins cannot be shrunk; it keeps its outline (and so gains a skin's
@@ -309,7 +318,16 @@ Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_uniqu
     shape.Set(verts.data(), static_cast<int32>(verts.size()));
     s.piece_shapes.push_back(shape);
   }
-  for (const Vec2& p : part.hull) s.hull_local.push_back(p - part.centroid);
+  for (const Vec2& p : hull) s.hull_local.push_back(p - origin);
+}
+
+Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.scene = &scene;
+  const Part& part = scene.part();
+  const Gripper& g = scene.gripper();
+  s.scale = kSimDiameter / part.diameter;
+  s.SetBody(part.pieces, part.hull, part.centroid, part.mean_radius);
   s.jaw_half_x_user = 0.5 * g.jaw_thickness;
   // The tip radius as modelled: at least three skins (so that the face fixture keeps a core), at most
   // what leaves the back fixture one.
@@ -422,7 +440,6 @@ void Simulator::State::StepWorld() {
 
 void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const Vec2& centroid_start) {
   const Gripper& g = scene->gripper();
-  const double mu = g.friction;
   half_length = 0.5 * g.jaw_length;
   half_opening = 0.5 * grasp.opening;
   steps = 0;
@@ -486,7 +503,7 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
     f.density = 0;  // the mass is set once below: Box2D's own mass computation asserts on tiny pieces
     part->CreateFixture(&f);
   }
-  const double rho = scene->part().mean_radius * scale;
+  const double rho = mean_radius * scale;
   b2MassData part_mass{1.0f, b2Vec2(0, 0), static_cast<float>(rho * rho)};
   part->SetMassData(&part_mass);
 
@@ -567,7 +584,7 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
   joint->SetMotorSpeed(static_cast<float>(step));
   stall.Clear();
   slide.Clear();
-  const bool frictionless = !(scene->gripper().friction > 0);
+  const bool frictionless = !(mu > 0);
   double commanded = 0, static_since = 0;
   for (;;) {
     if (steps >= o.max_steps) { Record("close"); return Outcome::kNotSettled; }
@@ -625,13 +642,24 @@ std::vector<Contact> Simulator::State::ReadContacts() const {
   return contacts;
 }
 
-Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail) {
+Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail,
+                       const PartVariation* variation) {
   State& s = *state_;
   const Part& part = scene_.part();
   const Gripper& g = scene_.gripper();
+  // The sample's friction and body, else the nominal ones (restored after a varied run).
+  s.mu = variation && variation->VariesFriction() ? variation->friction : g.friction;
+  if (variation && variation->VariesBody()) {
+    s.SetBody(variation->pieces, variation->hull, variation->center_of_mass, variation->mean_radius);
+    s.varied_body = true;
+  } else if (s.varied_body) {
+    s.SetBody(part.pieces, part.hull, part.centroid, part.mean_radius);
+    s.varied_body = false;
+  }
 
+  // The pose error places the part frame (about the nominal centroid); the body sits at its origin.
   const Pose2 start = PartPose(part.centroid, grasp, error);
-  const Vec2 centroid_start = Rotate(part.centroid, start.theta) + Vec2(start.x, start.y);
+  const Vec2 centroid_start = Rotate(s.body_origin, start.theta) + Vec2(start.x, start.y);
   const bool record_steps = detail != nullptr && detail->record_steps;
   if (detail) {
     *detail = SimulationResult{};
@@ -660,7 +688,7 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
 
   // Phase 3: the wrench test over every final contact.
   std::vector<Contact> contacts = s.ReadContacts();
-  const bool closure = ForceClosure(contacts, g.friction);
+  const bool closure = ForceClosure(contacts, s.mu);
   if (detail) {
     detail->jaw_separation = s.Jaw2Surface() - s.Jaw1Surface();
     detail->contacts = std::move(contacts);

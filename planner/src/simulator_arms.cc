@@ -13,6 +13,7 @@ struct SimulatorArms::Impl {
   struct Worker {
     Simulator simulator;
     PoseSampler sampler;
+    VariationSampler variations;
   };
   const Scene& scene;
   std::vector<Grasp> grasps;
@@ -24,7 +25,9 @@ struct SimulatorArms::Impl {
 
   Worker& Local() {
     std::unique_ptr<Worker>& worker = workers.local();
-    if (!worker) worker.reset(new Worker{Simulator(scene), PoseSampler(uncertainty, sampler, seed, stream)});
+    if (!worker)
+      worker.reset(new Worker{Simulator(scene), PoseSampler(uncertainty, sampler, seed, stream),
+                              VariationSampler(scene.part(), scene.gripper().friction, uncertainty, seed, stream)});
     return *worker;
   }
 };
@@ -62,7 +65,8 @@ std::vector<double> GraspCoordinates(const Vec2& centroid, const Grasp& grasp, c
 bool SimulatorArms::Pull(int arm, std::int64_t pull) const {
   Impl::Worker& worker = impl_->Local();
   const PoseSample sample = worker.sampler.Draw(static_cast<std::uint64_t>(pull));
-  return worker.simulator.Run(impl_->grasps[arm], sample.error) == Outcome::kForceClosure;
+  const PartVariation variation = worker.variations.Draw(static_cast<std::uint64_t>(pull));
+  return worker.simulator.Run(impl_->grasps[arm], sample.error, nullptr, &variation) == Outcome::kForceClosure;
 }
 
 }  // namespace pushgrasp

@@ -16,6 +16,7 @@
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/scenario.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/evaluator/variation.h"
 
 namespace pushgrasp {
 
@@ -41,6 +42,11 @@ struct SampleRecord {
   int cell = 0;             // index into the grid's uncertainties (0 for EvaluateQuality)
   std::uint64_t index = 0;  // sample index in the stream
   PoseSample sample;
+  // Drawn beyond the pose (variation.h): μ (NaN: the gripper's), the centre-of-mass offset, and how
+  // many outlines were drawn (0: the shape does not vary; `simulate --shape-sample` redraws it).
+  double friction = std::numeric_limits<double>::quiet_NaN();
+  double com_offset_x = 0, com_offset_y = 0;
+  int shape_draws = 0;
   Outcome outcome = Outcome::kNotSettled;
   MeasureValues measures = kNoMeasures;  // if QualityOptions::measures and the sample succeeded
 };
@@ -79,6 +85,7 @@ struct QualityTally {
   double weight_sum = 0;                                   // Σ p(δi)/p(0)
   double weight_sq_sum = 0;       // Σ (p(δi)/p(0))², for the effective sample size
   double weighted_successes = 0;  // Σ p(δi)/p(0)·s_i
+  VariationCounts variation;      // what the shape draws cost
 
   void Add(Outcome outcome, double weight);
   void Merge(const QualityTally& other);
@@ -99,6 +106,7 @@ struct QualityResult {
   double pdf_weighted = kNotEvaluated;
   double effective_samples = 0;  // Kish's (Σw)² / Σw² of the pdf weights
   std::array<std::int64_t, kAllOutcomes.size()> outcome_counts{};  // indexed by Outcome
+  VariationCounts variation;  // shape redraws, rejections and fresh decompositions over the samples
   // Over the successful samples, indexed by Measure; count 0 unless QualityOptions::measures.
   std::array<MeasureSummary, kMeasureCount> measures{};
   std::int64_t samples = 0;

@@ -45,6 +45,17 @@ struct Uncertainty {
   // std position_std and along_axis_std is ignored.
   bool isotropic = false;
   double AlongAxisStd() const { return isotropic ? position_std : along_axis_std; }
+
+  // Beyond the pose (docs/uncertainty.md), each off by default, drawn per sample (variation.h).
+  bool friction_uniform = false;  // μ ~ U[friction_low, friction_high] instead of the gripper's μ
+  double friction_low = 0, friction_high = 0;
+  double friction_std = 0;  // μ ~ N(gripper's μ, std²) truncated at 0 (not with friction_uniform)
+  double shape_std = 0;     // each vertex moved by a Gaussian of this std per coordinate [length]
+  double shape_bound = 0;   // each vertex moved uniformly within a disc of this radius [length]
+  double com_offset_std = 0;  // centre of mass off the area centroid, this std per coordinate [length]
+  bool VariesShape() const { return shape_std > 0 || shape_bound > 0; }
+  bool VariesFriction() const { return friction_uniform || friction_std > 0; }
+  bool VariesBody() const { return VariesShape() || com_offset_std > 0; }
 };
 
 // The part's pose in the gripper frame for `grasp` with `error` applied about the centroid.

@@ -9,6 +9,7 @@
 #include "pushgrasp/evaluator/outcome.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/variation.h"
 
 namespace pushgrasp {
 
@@ -84,9 +85,11 @@ class Simulator {
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
-  // One push-grasp at the grasp's nominal pose plus `error`. Fills `detail` if given. Deterministic:
-  // the result depends only on the scene, the grasp and the error, never on earlier runs.
-  Outcome Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail = nullptr);
+  // One push-grasp at the grasp's nominal pose plus `error`. Fills `detail` if given. `variation`, if
+  // given, replaces the jaws' friction and the part's body for this run (variation.h). Deterministic:
+  // the result depends only on the scene, the grasp, the error and the variation, never on earlier runs.
+  Outcome Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail = nullptr,
+              const PartVariation* variation = nullptr);
 
  private:
   struct State;
