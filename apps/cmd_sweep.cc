@@ -35,6 +35,7 @@ struct SweepArgs {
   ScenarioArgs scenario;
   QualityArgs quality;
   std::string out, positions, orientations, along, range, targets;
+  std::string tolerances, friction_ranges;  // axes beyond the pose (docs/uncertainty.md)
   bool positions_given = false, orientations_given = false;  // an empty value is an error, not the default
 };
 
@@ -54,12 +55,41 @@ std::pair<double, double> ParseRange(const std::string& text) {
   return {lo, hi};
 }
 
+// "lo:hi,lo:hi...": friction ranges, each 0 <= lo <= hi.
+std::vector<std::pair<double, double>> ParseFrictionRanges(const std::string& text) {
+  std::vector<std::pair<double, double>> ranges;
+  for (const std::string& piece : Split(text, ',')) {
+    const std::vector<std::string> ends = Split(piece, ':');
+    double lo = -1, hi = -1;
+    const auto read = [](const std::string& t, double* v) {
+      const auto [stop, error] = std::from_chars(t.data(), t.data() + t.size(), *v);
+      return !t.empty() && error == std::errc() && stop == t.data() + t.size() && std::isfinite(*v);
+    };
+    if (ends.size() != 2 || !read(ends[0], &lo) || !read(ends[1], &hi) || !(0 <= lo && lo <= hi))
+      throw InputError("--friction-range '" + text + "': expected lo:hi pairs with 0 <= lo <= hi, comma-separated, "
+                       "e.g. 0.4:0.5,0.3:0.6");
+    ranges.emplace_back(lo, hi);
+  }
+  if (ranges.size() > static_cast<std::size_t>(kMaxGridValues))
+    throw InputError("--friction-range: at most " + std::to_string(kMaxGridValues) + " ranges");
+  return ranges;
+}
+
+// The shape tolerance an uncertainty states: its per-vertex std, or its bound.
+double ShapeTolerance(const Uncertainty& u) { return u.shape_std > 0 ? u.shape_std : u.shape_bound; }
+
 struct Cell {
   double position_std = 0, orientation_std_deg = 0, along_axis_std = 0;
+  Uncertainty uncertainty;  // the cell's, for the axes beyond the pose
   QualityResult result;
 };
 
-nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes) {
+// Which axes beyond the pose the output lists (given as flags or set in the config).
+struct BeyondPose {
+  bool shape = false, friction = false;
+};
+
+nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes, BeyondPose beyond) {
   nlohmann::ordered_json json = {{"position_std", cell.position_std},
                                  {"position_std_over_d", cell.position_std / diameter},
                                  {"orientation_std_deg", cell.orientation_std_deg},
@@ -70,6 +100,8 @@ nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes
                                  {"mean", cell.result.mean},
                                  {"pdf_weighted", cell.result.pdf_weighted},
                                  {"samples", cell.result.samples}};
+  if (beyond.shape) json["shape_tolerance"] = ShapeTolerance(cell.uncertainty);
+  if (beyond.friction) json["friction_range"] = {cell.uncertainty.friction_low, cell.uncertainty.friction_high};
   if (outcomes) {
     nlohmann::ordered_json counts;
     for (Outcome o : kAllOutcomes) counts[std::string(ToString(o))] = cell.result.count(o);
@@ -78,12 +110,17 @@ nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes
   return json;
 }
 
-void WriteCsv(std::ostream& csv, const std::vector<Cell>& cells) {
-  csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std\n";
-  for (const Cell& c : cells)
+void WriteCsv(std::ostream& csv, const std::vector<Cell>& cells, BeyondPose beyond) {
+  csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std"
+      << (beyond.shape ? ",shape_tolerance" : "") << (beyond.friction ? ",friction_low,friction_high" : "") << "\n";
+  for (const Cell& c : cells) {
     csv << Number(c.position_std) << ',' << Number(c.orientation_std_deg) << ',' << Number(c.result.quality)
         << ',' << Number(c.result.ci_low) << ',' << Number(c.result.ci_high) << ',' << Number(c.result.mean)
-        << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << ',' << Number(c.along_axis_std) << '\n';
+        << ',' << Number(c.result.pdf_weighted) << ',' << c.result.samples << ',' << Number(c.along_axis_std);
+    if (beyond.shape) csv << ',' << Number(ShapeTolerance(c.uncertainty));
+    if (beyond.friction) csv << ',' << Number(c.uncertainty.friction_low) << ',' << Number(c.uncertainty.friction_high);
+    csv << '\n';
+  }
 }
 
 int RunSweep(const SweepArgs& args) {
@@ -106,6 +143,34 @@ int RunSweep(const SweepArgs& args) {
     throw InputError("--along-axis: " + scenario.path + " says uncertainty.isotropic: true (the along-axis std is the "
                      "position std); drop one of them");
   const std::vector<double> along = given("--along-axis") ? given_along : std::vector{scenario.uncertainty.along_axis_std};
+  // The axes beyond the pose: each value a variant of the config's uncertainty.
+  std::vector<Uncertainty> variants;
+  const std::vector<double> tolerances = given("--shape-tolerance") ? ParseGrid("--shape-tolerance", args.tolerances)
+                                                                    : std::vector{ShapeTolerance(scenario.uncertainty)};
+  const std::vector<std::pair<double, double>> frictions =
+      given("--friction-range") ? ParseFrictionRanges(args.friction_ranges)
+                                : std::vector{std::pair{scenario.uncertainty.friction_low, scenario.uncertainty.friction_high}};
+  const double thinnest = given("--shape-tolerance") ? ThinnestFeature(scenario.part.outline) : 0;
+  for (double x : along)
+    for (double t : tolerances)
+      for (const auto& [lo, hi] : frictions) {
+        Uncertainty u = scenario.uncertainty;
+        u.along_axis_std = x;
+        if (given("--shape-tolerance")) {
+          if (t > 0.5 * thinnest)
+            throw InputError(Printf("--shape-tolerance: %g is more than half the part's thinnest feature (%g); a "
+                                    "larger tolerance folds the outline",
+                                    t, thinnest));
+          (scenario.uncertainty.shape_bound > 0 ? u.shape_bound : u.shape_std) = t;
+        }
+        if (given("--friction-range")) {
+          u.friction_uniform = true, u.friction_std = 0;
+          u.friction_low = lo, u.friction_high = hi;
+        }
+        variants.push_back(u);
+      }
+  const BeyondPose beyond{given("--shape-tolerance") || scenario.uncertainty.VariesShape(),
+                          given("--friction-range") || scenario.uncertainty.friction_uniform};
   QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
   for (double t : targets)  // all successes must be able to clear the target
     if (const Interval best = WilsonInterval(options.samples, options.samples); best.low < t)
@@ -123,12 +188,17 @@ int RunSweep(const SweepArgs& args) {
       throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
   }
 
-  // Cells position-major, along-axis fastest: row k of sweep.csv is (positions[k / (m·a)],
-  // orientations[(k / a) % m], along[k % a]), m orientations and a along-axis stds.
+  // Cells position-major, variants fastest: row k of sweep.csv is (positions[k / (m·a)],
+  // orientations[(k / a) % m], variants[k % a]), m orientations and a variants (along-axis std,
+  // then shape tolerance, then friction range, the last fastest).
   std::vector<Uncertainty> uncertainties;
   for (double p : positions)
     for (double o : orientations)
-      for (double x : along) uncertainties.push_back({p, o * kDegree, x, scenario.uncertainty.isotropic});
+      for (Uncertainty u : variants) {
+        u.position_std = p;
+        u.orientation_std = o * kDegree;
+        uncertainties.push_back(u);
+      }
   ProgressLine progress("sweep");
   if (progress.enabled())
     options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
@@ -139,16 +209,17 @@ int RunSweep(const SweepArgs& args) {
 
   std::vector<Cell> cells;
   std::size_t lo = 0, hi = 0;
-  const std::size_t m = orientations.size(), a = along.size();
+  const std::size_t m = orientations.size(), a = variants.size();
   for (std::size_t k = 0; k < grid.cells.size(); ++k) {
-    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k]});
+    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), uncertainties[k],
+                     grid.cells[k]});
     if (grid.cells[k].quality < grid.cells[lo].quality) lo = k;
     if (grid.cells[k].quality > grid.cells[hi].quality) hi = k;
   }
 
   const fs::path out(args.out);
   OutputSet outputs({scenario.path, scenario.part_file});  // every file replaced together
-  WriteCsv(outputs.Open("--out", (out / "sweep.csv").string()), cells);
+  WriteCsv(outputs.Open("--out", (out / "sweep.csv").string()), cells, beyond);
 
   const std::string units = scenario.units, estimator(ToString(options.estimator));
   const Grasp& g = scenario.grasp;
@@ -162,6 +233,8 @@ int RunSweep(const SweepArgs& args) {
   json["along_axis_std"] = scenario.uncertainty.along_axis_std;
   json["isotropic"] = scenario.uncertainty.isotropic;
   json["along_axis_stds"] = along;
+  if (beyond.shape) json["shape_tolerances"] = tolerances;
+  if (beyond.friction) json["friction_ranges"] = frictions;
   json["targets"] = targets;
   json["samples_per_cell"] = options.samples;
   json["seed"] = options.seed;
@@ -171,9 +244,9 @@ int RunSweep(const SweepArgs& args) {
   json["positions"] = positions;
   json["orientations_deg"] = orientations;
   json["cells"] = nlohmann::ordered_json::array();
-  for (const Cell& c : cells) json["cells"].push_back(CellJson(c, d, true));
-  json["min"] = CellJson(cells[lo], d, false);
-  json["max"] = CellJson(cells[hi], d, false);
+  for (const Cell& c : cells) json["cells"].push_back(CellJson(c, d, true, beyond));
+  json["min"] = CellJson(cells[lo], d, false, beyond);
+  json["max"] = CellJson(cells[hi], d, false, beyond);
   json["samples"] = grid.samples;
   json["threads"] = grid.threads;
   json["processes"] = grid.processes;
@@ -205,14 +278,21 @@ int RunSweep(const SweepArgs& args) {
   map.hi = range_hi;
   map.digits = DigitsFor(targets);
   map.contours = targets;
-  // One map per along-axis std: sweep.svg/png for the first, sweep_along<i>.svg/png for the others.
+  // One map per variant: sweep.svg/png for the first, sweep_along<i>.svg/png for the others
+  // (sweep_<i> when the axes beyond the pose are swept).
+  const bool beyond_axes = given("--shape-tolerance") || given("--friction-range");
   const std::string base_subtitle = map.subtitle;
   for (std::size_t i = 0; i < a; ++i) {
     map.values.clear();
     for (std::size_t k = i; k < cells.size(); k += a) map.values.push_back(cells[k].result.quality);
     map.subtitle = base_subtitle;
-    if (!scenario.uncertainty.isotropic && along[i] > 0) map.subtitle += Printf(", along-axis std %g %s", along[i], units.c_str());
-    const std::string stem = i == 0 ? "sweep" : Printf("sweep_along%zu", i);
+    const Uncertainty& v = variants[i];
+    if (!scenario.uncertainty.isotropic && v.along_axis_std > 0)
+      map.subtitle += Printf(", along-axis std %g %s", v.along_axis_std, units.c_str());
+    if (v.VariesShape())
+      map.subtitle += Printf(", shape tolerance %s %g %s", v.shape_std > 0 ? "std" : "bound", ShapeTolerance(v), units.c_str());
+    if (v.friction_uniform) map.subtitle += Printf(", friction in [%g, %g]", v.friction_low, v.friction_high);
+    const std::string stem = i == 0 ? "sweep" : Printf(beyond_axes ? "sweep_%zu" : "sweep_along%zu", i);
     WriteHeatmap(map, outputs.Add("--out", (out / (stem + ".svg")).string()));
     WriteHeatmap(map, outputs.Add("--out", (out / (stem + ".png")).string()));
   }
@@ -228,9 +308,11 @@ int RunSweep(const SweepArgs& args) {
                 c.position_std / d, c.orientation_std_deg);
   };
   std::printf(
-      "sweep %s: %zu position stds x %zu orientation stds x %zu along-axis stds, %lld samples each (%s, %s "
+      "sweep %s: %zu position stds x %zu orientation stds x %zu along-axis stds%s, %lld samples each (%s, %s "
       "sampler, seed %llu, %s accuracy)\n",
-      scenario.path.c_str(), positions.size(), orientations.size(), a, static_cast<long long>(options.samples),
+      scenario.path.c_str(), positions.size(), orientations.size(), along.size(),
+      beyond_axes ? Printf(" x %zu shape tolerances x %zu friction ranges", tolerances.size(), frictions.size()).c_str() : "",
+      static_cast<long long>(options.samples),
       estimator.c_str(), std::string(ToString(options.sampler)).c_str(),
       static_cast<unsigned long long>(options.seed), std::string(ToString(simulation.accuracy)).c_str());
   describe("max", cells[hi]);
@@ -240,7 +322,7 @@ int RunSweep(const SweepArgs& args) {
               grid.processes > 1 ? Printf("%d processes x ", grid.processes).c_str() : "", grid.threads,
               grid.samples_per_second);
   std::printf("wrote %s, sweep.json, sweep.svg, sweep.png%s\n", (out / "sweep.csv").string().c_str(),
-              a > 1 ? Printf(", sweep_along1..%zu.svg/.png", a - 1).c_str() : "");
+              a > 1 ? Printf(beyond_axes ? ", sweep_1..%zu.svg/.png" : ", sweep_along1..%zu.svg/.png", a - 1).c_str() : "");
   return kExitOk;
 }
 
@@ -269,6 +351,14 @@ void AddSweepCommand(CLI::App& app, Action* action) {
                       "along-axis stds in the config's unit, a third sweep axis: a list or a:b:n (default: the "
                       "config's uncertainty.along_axis_std); one heatmap per value")
       ->type_name("LIST|a:b:n");
+  command->add_option("--shape-tolerance", args->tolerances,
+                      "shape tolerances in the config's unit, an axis: a list or a:b:n, each at most half the part's "
+                      "thinnest feature (a per-vertex std, or a bound if the config's uncertainty.shape_tolerance "
+                      "gives one); one heatmap per value")
+      ->type_name("LIST|a:b:n");
+  command->add_option("--friction-range", args->friction_ranges,
+                      "friction ranges, an axis: mu uniform in each lo:hi (e.g. 0.45:0.55,0.3:0.7); one heatmap per range")
+      ->type_name("lo:hi[,lo:hi...]");
   command->add_option("--target", args->targets,
                       "target qualities in (0, 1): contours on the heatmap, labels with the digits they need, "
                       "and a warning if the samples per cell cannot resolve them")
