@@ -150,6 +150,9 @@ int RunSweep(const SweepArgs& args) {
   const std::vector<std::pair<double, double>> frictions =
       given("--friction-range") ? ParseFrictionRanges(args.friction_ranges)
                                 : std::vector{std::pair{scenario.uncertainty.friction_low, scenario.uncertainty.friction_high}};
+  if (along.size() * tolerances.size() * frictions.size() > static_cast<std::size_t>(kMaxGridValues))
+    throw InputError("--along-axis x --shape-tolerance x --friction-range: at most " + std::to_string(kMaxGridValues) +
+                     " combinations (one heatmap each)");
   const double thinnest = given("--shape-tolerance") ? ThinnestFeature(scenario.part.outline) : 0;
   for (double x : along)
     for (double t : tolerances)

@@ -310,5 +310,36 @@ evaluation:
   EXPECT_NE(std::count(outcomes.begin(), outcomes.end(), "force_closure"), rows);
 }
 
+// sweep's axes beyond the pose: one row per (tolerance, friction range), the extra columns at the end,
+// the pose-only cell bit-identical to `evaluate` on the same samples; a tolerance past half the thinnest
+// feature is refused naming the flag.
+TEST_F(VariationConfig, SweepTakesToleranceAndFrictionAxes) {
+  const std::string config = Write("s.yaml", std::string(kScenario) + "  orientation_std_deg: 10\nevaluation: {seed: 3}\n");
+  const std::string out = Path("sweep");
+  const CliRun sweep = Pushgrasp({"sweep", config, "--out", out, "--positions", "5", "--orientations-deg", "10",
+                                  "--shape-tolerance", "0,2", "--friction-range", "0.5:0.5,0.1:0.9", "--samples",
+                                  "16", "--threads", "2", "--json"});
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  std::ifstream csv(out + "/sweep.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std,"
+            "shape_tolerance,friction_low,friction_high");
+  std::vector<std::string> rows;
+  for (std::string row; std::getline(csv, row);) rows.push_back(row);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_THAT(rows[0], ::testing::EndsWith(",0,0,0.5,0.5"));
+  EXPECT_THAT(rows[3], ::testing::EndsWith(",0,2,0.1,0.9"));
+  // μ uniform in [0.5, 0.5] is μ = 0.5 (the gripper's default): the cell equals plain evaluate.
+  const CliRun eval = Pushgrasp({"evaluate", config, "--samples", "16", "--json"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json cell = nlohmann::json::parse(sweep.out)["cells"][0];
+  EXPECT_EQ(cell["quality"], nlohmann::json::parse(eval.out)["quality"]);
+  const CliRun bad = Pushgrasp({"sweep", config, "--out", out, "--shape-tolerance", "30"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--shape-tolerance: 30 is more than half the part's thinnest feature (50)"));
+}
+
 }  // namespace
 }  // namespace pushgrasp
