@@ -189,7 +189,7 @@ struct Simulator::State {
   b2Body* jaw1 = nullptr;
   b2Body* jaw2 = nullptr;
   b2Body* part = nullptr;
-  b2PrismaticJoint* joint = nullptr;
+  b2Body* ground = nullptr;  // anchors jaw 2's joint
   const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // holds the flat face (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
@@ -239,6 +239,7 @@ struct Simulator::State {
   void SetUpWorld(const Grasp& grasp, const Pose2& start, const Vec2& centroid_start);
   std::optional<Outcome> Push(bool* reached_jaw2);
   std::optional<Outcome> Close(bool reached_jaw2);
+  void StartJaw2Motor();
   std::vector<Contact> ReadContacts() const;
 
   void StepWorld();
@@ -443,7 +444,7 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   world->SetContactListener(&slips);
 
   b2BodyDef ground_def;
-  b2Body* ground = world->CreateBody(&ground_def);
+  ground = world->CreateBody(&ground_def);
 
   auto add_jaw_fixtures = [&](b2Body* jaw, int j) {
     b2FixtureDef f;
@@ -464,14 +465,14 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   jaw1 = world->CreateBody(&jaw1_def);
   add_jaw_fixtures(jaw1, 0);
 
+  // While jaw 1 pushes, jaw 2 cannot move (the part can only push it back, which it resists), so it is
+  // a static body until the close makes it dynamic (StartJaw2Motor): Box2D solves nothing for it.
   b2BodyDef jaw2_def;
-  jaw2_def.type = b2_dynamicBody;
+  jaw2_def.type = b2_staticBody;
   jaw2_def.fixedRotation = true;
   jaw2_def.position = ToB2(Vec2(half_opening + jaw_half_x_user, 0) * scale);
   jaw2 = world->CreateBody(&jaw2_def);
   add_jaw_fixtures(jaw2, 1);
-  b2MassData jaw_mass{1.0f, b2Vec2(0, 0), 0.0f};
-  jaw2->SetMassData(&jaw_mass);
 
   b2BodyDef part_def;
   part_def.type = b2_dynamicBody;
@@ -489,22 +490,25 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   const double rho = scene->part().mean_radius * scale;
   b2MassData part_mass{1.0f, b2Vec2(0, 0), static_cast<float>(rho * rho)};
   part->SetMassData(&part_mass);
+}
 
-  // Jaw 2 slides along the closing axis, driven by a force-limited motor; while jaw 1 pushes, a
-  // limit keeps it from backing off.
+// Jaw 2 becomes a dynamic body sliding along the closing axis, driven by a force-limited motor (no
+// limit: a rigid one would jam the part).
+void Simulator::State::StartJaw2Motor() {
+  jaw2->SetType(b2_dynamicBody);
+  jaw2->SetTransform(jaw2->GetPosition(), 0);  // Box2D finds the new contacts SetType leaves unfound only on a move
+  b2MassData jaw_mass{1.0f, b2Vec2(0, 0), 0.0f};
+  jaw2->SetMassData(&jaw_mass);
   const float speed = static_cast<float>(step);  // dt = 1: travel per step
   // Enough to move jaw and a free part at full speed; more only pushes jaw 2 deeper into the part
   // each step, which the position solver then spends steps undoing.
   const float max_force = 3.0f * speed;
   b2PrismaticJointDef joint_def;
   joint_def.Initialize(ground, jaw2, jaw2->GetPosition(), b2Vec2(-1, 0));
-  joint_def.enableLimit = true;
-  joint_def.lowerTranslation = 0;
-  joint_def.upperTranslation = 1e6f;
   joint_def.enableMotor = true;
-  joint_def.motorSpeed = 0;
+  joint_def.motorSpeed = speed;
   joint_def.maxMotorForce = max_force;
-  joint = static_cast<b2PrismaticJoint*>(world->CreateJoint(&joint_def));
+  world->CreateJoint(&joint_def);
 }
 
 // Phase 1: jaw 1 advances until the part rests stably on it over the settle window, or the part
@@ -560,11 +564,9 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
     const double face = std::min(half_opening, BetweenNow().max_x - contact_overlap());
     jaw2->SetTransform(ToB2(Vec2(face + jaw_half_x_user, 0) * scale), 0);
   }
-  // Closing, jaw 2 is held by its motor's force alone: a rigid limit would jam the part.
   phase = "close";
   slips.part = part;  // sticking matters only here
-  joint->EnableLimit(false);
-  joint->SetMotorSpeed(static_cast<float>(step));
+  StartJaw2Motor();
   stall.Clear();
   slide.Clear();
   const bool frictionless = !(scene->gripper().friction > 0);
