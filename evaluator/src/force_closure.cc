@@ -57,7 +57,9 @@ std::vector<Wrench> EdgeWrenches(const std::vector<Contact>& contacts, double mu
 // Distance from the origin to the boundary of the points' convex hull, 0 unless the origin is strictly
 // inside. Every supporting plane through three of the points is a facet's plane; the hull has few
 // points (two per contact), so the cubic enumeration is cheap and has no degenerate cases to handle.
-double OriginDepth(const std::vector<Wrench>& w) {
+// Returns as soon as the depth is known to be at most `enough_below` (then some value at most it): a
+// yes-or-no question needs no more.
+double OriginDepth(const std::vector<Wrench>& w, double enough_below = -1) {
   double scale = 0;
   for (const Wrench& p : w) scale = std::max(scale, p.norm());
   if (!(scale > 0)) return 0;
@@ -78,24 +80,26 @@ double OriginDepth(const std::vector<Wrench>& w) {
           const double s = normal.dot(p) - offset;
           below = below && s <= side_tolerance;
           above = above && s >= -side_tolerance;
+          if (!below && !above) break;  // points on both sides: not a supporting plane
         }
         // A supporting plane with the hull on one side; its outward normal points away from the hull.
         if (below) depth = std::min(depth, offset), facet = true;
         if (above) depth = std::min(depth, -offset), facet = true;
+        if (facet && depth <= enough_below) return std::max(0.0, depth);
       }
   return facet ? std::max(0.0, depth) : 0.0;
 }
 
 // ε with the contacts' own centre and spread as reference and torque length: well conditioned, and
 // force closure does not depend on either.
-double SelfScaledDepth(const std::vector<Contact>& contacts, double mu) {
+double SelfScaledDepth(const std::vector<Contact>& contacts, double mu, double enough_below = -1) {
   Vec2 center(0, 0);
   for (const Contact& c : contacts) center += c.point;
   center /= static_cast<double>(contacts.size());
   double spread = 0;
   for (const Contact& c : contacts) spread = std::max(spread, (c.point - center).norm());
   if (!(spread > 0)) spread = 1;
-  return OriginDepth(EdgeWrenches(Extremes(contacts, 1e-9 * spread), mu, center, spread));
+  return OriginDepth(EdgeWrenches(Extremes(contacts, 1e-9 * spread), mu, center, spread), enough_below);
 }
 
 // Depths below this (unitless, of a hull whose points have norm ~1) are the boundary: not strictly inside.
@@ -105,7 +109,7 @@ constexpr double kStrictDepth = 1e-10;
 
 bool ForceClosure(const std::vector<Contact>& contacts, double mu) {
   if (!(mu > 0) || contacts.size() < 2) return false;
-  return SelfScaledDepth(contacts, mu) > kStrictDepth;
+  return SelfScaledDepth(contacts, mu, kStrictDepth) > kStrictDepth;
 }
 
 double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
