@@ -146,6 +146,19 @@ TEST(Posterior, QuantilesDrawsAndKlBounds) {
   EXPECT_EQ(KlUpperBound(1, 50, 3), 1);
 }
 
+// No draw exceeds BetaDrawUpperBound (Thompson sampling skips the arms whose bound is below the best
+// draw so far, so a draw above it would change a pick), and the bound is tight enough to skip a poor arm.
+TEST(Posterior, DrawsStayBelowTheirUpperBound) {
+  for (const double alpha : {1.0, 1.5, 3.0, 20.0, 400.0})
+    for (const double beta : {1.0, 2.0, 9.0, 50.0, 3000.0}) {
+      const double bound = BetaDrawUpperBound(alpha, beta);
+      EXPECT_LE(bound, 1.0);
+      for (int i = 0; i < 2000; ++i) ASSERT_LE(DrawBeta(alpha, beta, 11, 5, i, 0), bound) << alpha << ", " << beta;
+    }
+  EXPECT_LT(BetaDrawUpperBound(2, 200), 0.5);   // a success rate near 0.01 never draws above 0.5
+  EXPECT_EQ(BetaDrawUpperBound(1, 1), 1.0);     // no evidence: any draw is possible
+}
+
 // Each policy recommends the best arm given enough budget, on several arm seeds.
 TEST(PlannerPolicy, EveryPolicyFindsTheBestArm) {
   for (Policy policy : kAllPolicies) {

@@ -199,19 +199,36 @@ class Thompson : public Selector {
     for (int k = 0; k < arms; ++k) borrowed[k] = Posterior(s, k), own[k] = Selector::Posterior(s, k);
     const bool borrows = neighbour_weight_ > 0 &&
                          std::any_of(neighbours_.begin(), neighbours_.end(), [](const auto& n) { return !n.empty(); });
+    // Each posterior's arms by the upper bound of their draws, highest first: a pick draws them in this
+    // order and stops at the first arm whose bound is below the best draw, since no arm after it can
+    // win. The pick is the argmax over all arms, ties to the lower index, as if every arm were drawn.
+    struct Order {
+      std::vector<double> bound;
+      std::vector<int> arms;
+    };
+    const auto order_of = [&](const std::vector<BetaPosterior>& posterior) {
+      Order o{std::vector<double>(arms), std::vector<int>(arms)};
+      for (int k = 0; k < arms; ++k) o.bound[k] = BetaDrawUpperBound(posterior[k].alpha, posterior[k].beta), o.arms[k] = k;
+      std::stable_sort(o.arms.begin(), o.arms.end(), [&](int a, int b) { return o.bound[a] > o.bound[b]; });
+      return o;
+    };
+    const Order borrowed_order = order_of(borrowed), own_order = borrows ? order_of(own) : Order{};
     // The argmax of draw `redraw` for pull i, skipping arm `skip`. Redraw r > 0 has its own stream.
     const auto argmax = [&](int i, int redraw, int skip) {
       const bool own_draw = borrows && CounterUniform(seed_, kOwnStream, static_cast<std::uint64_t>(s.batch),
                                                       static_cast<std::uint64_t>(i)) < kOwnDrawShare;
       const std::vector<BetaPosterior>& posterior = own_draw ? own : borrowed;
+      const Order& order = own_draw ? own_order : borrowed_order;
       int best = -1;
       double best_draw = -1;
-      for (int k = 0; k < arms; ++k) {
+      for (const int k : order.arms) {
+        if (order.bound[k] < best_draw) break;
+        if (k == skip) continue;
         const std::uint64_t dimension = (static_cast<std::uint64_t>(i) * arms + k) * 2048;
         const double draw = DrawBeta(posterior[k].alpha, posterior[k].beta, seed_,
                                      kStream + (static_cast<std::uint64_t>(redraw) << 16),
                                      static_cast<std::uint64_t>(s.batch), dimension);
-        if (k != skip && draw > best_draw) best = k, best_draw = draw;
+        if (draw > best_draw || (draw == best_draw && k < best)) best = k, best_draw = draw;
       }
       return best;
     };

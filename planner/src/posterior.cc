@@ -47,7 +47,24 @@ double DrawGamma(double a, std::uint64_t seed, std::uint64_t stream, std::uint64
   return a;
 }
 
+// DrawGamma's normals are bounded: its uniforms are at least 2^-53 (CounterUniform's first cell
+// midpoint), so |z| <= sqrt(-2 ln 2^-53) < 8.58, and an accepted draw d·(1 + c·z)³ lies within these.
+constexpr double kMaxNormal = 8.58;
+double GammaDrawMax(double a) {
+  const double d = a - 1.0 / 3, c = 1 / std::sqrt(9 * d);
+  return d * std::pow(1 + c * kMaxNormal, 3);
+}
+double GammaDrawMin(double a) {
+  const double d = a - 1.0 / 3, c = 1 / std::sqrt(9 * d);
+  return d * std::pow(std::max(0.0, 1 - c * kMaxNormal), 3);
+}
+
 }  // namespace
+
+double BetaDrawUpperBound(double alpha, double beta) {
+  const double x = GammaDrawMax(alpha), y = GammaDrawMin(beta);
+  return std::min(1.0, x / (x + y) * (1 + 1e-12));  // the margin covers rounding
+}
 
 double DrawBeta(double alpha, double beta, std::uint64_t seed, std::uint64_t stream, std::uint64_t index,
                 std::uint64_t dimension) {

@@ -19,6 +19,9 @@ struct BetaPosterior {
 // index) and dimensions from `dimension` on (up to dimension + 2000): the same key, the same draw.
 double DrawBeta(double alpha, double beta, std::uint64_t seed, std::uint64_t stream, std::uint64_t index,
                 std::uint64_t dimension);
+// A bound no DrawBeta(alpha, beta, ...) exceeds, whatever its key: an arm whose bound is below the best
+// draw so far cannot win an argmax of draws, and need not be drawn.
+double BetaDrawUpperBound(double alpha, double beta);
 
 // kl(p, q) = p log(p/q) + (1-p) log((1-p)/(1-q)), the Bernoulli Kullback–Leibler divergence.
 double BernoulliKl(double p, double q);
