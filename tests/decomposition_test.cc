@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -101,6 +102,35 @@ TEST(ConvexDecomposition, ManyVertexConvexPolygonIsSplitToEight) {
   const auto pieces = ConvexDecomposition(p);
   EXPECT_GE(pieces.size(), 6u);  // 40 vertices, at most 8 per piece (each split adds 2)
   ExpectTiling(p, pieces, 8, rng);
+}
+
+// Above kOptimalPartitionLimit vertices: the approximate partition and the strip split. The strips of
+// a convex outline share no fan corner: every vertex lies in at most two pieces.
+TEST(ConvexDecomposition, LargeConvexOutlineIsCutIntoStripsWithoutASharedCorner) {
+  Polygon p;
+  for (int i = 0; i < 200; ++i) p.push_back(40 * Direction(2 * kPi * i / 200));
+  std::mt19937_64 rng(3);
+  const auto pieces = ConvexDecomposition(p);
+  ExpectTiling(p, pieces, 8, rng);
+  for (const Vec2& v : p) {
+    int holding = 0;
+    for (const Polygon& piece : pieces) holding += std::count(piece.begin(), piece.end(), v) > 0;
+    EXPECT_LE(holding, 2) << "vertex (" << v.x() << ", " << v.y() << ")";
+  }
+}
+
+TEST(ConvexDecomposition, ThousandVertexWavyOutlineIsTiled) {
+  Polygon p;  // the scaling benchmark's part: 125 waves on a 60-wide disc, reflex between the crests
+  for (int i = 0; i < 1000; ++i) {
+    const double phi = 2 * kPi * i / 1000 + 0.25 * kPi;
+    p.push_back(Direction(phi) * 30 * (1 + 0.15 * std::cos(125 * phi)));
+  }
+  ASSERT_GT(p.size(), kOptimalPartitionLimit);
+  std::mt19937_64 rng(4);
+  const auto pieces = ConvexDecomposition(p);
+  ExpectTiling(p, pieces, 8, rng);
+  // Fewer than one piece per two vertices: a partition, not a triangulation.
+  EXPECT_LT(pieces.size(), p.size() / 2);
 }
 
 TEST(ConvexDecomposition, RandomStarShapedPolygons) {
