@@ -90,26 +90,34 @@ double OriginDepth(const std::vector<Wrench>& w, double enough_below = -1) {
   return facet ? std::max(0.0, depth) : 0.0;
 }
 
-// ε with the contacts' own centre and spread as reference and torque length: well conditioned, and
-// force closure does not depend on either.
-double SelfScaledDepth(const std::vector<Contact>& contacts, double mu, double enough_below = -1) {
-  Vec2 center(0, 0);
-  for (const Contact& c : contacts) center += c.point;
-  center /= static_cast<double>(contacts.size());
-  double spread = 0;
-  for (const Contact& c : contacts) spread = std::max(spread, (c.point - center).norm());
-  if (!(spread > 0)) spread = 1;
-  return OriginDepth(EdgeWrenches(Extremes(contacts, 1e-9 * spread), mu, center, spread), enough_below);
-}
+// The contacts as the force-closure test sees them, with their own centre and spread as reference and
+// torque length (well conditioned; force closure depends on neither). Independent of μ, so computed
+// once for any number of tests.
+struct SelfScaled {
+  std::vector<Contact> extremes;
+  Vec2 center{0, 0};
+  double spread = 1;
 
-// Depths below this (unitless, of a hull whose points have norm ~1) are the boundary: not strictly inside.
-constexpr double kStrictDepth = 1e-10;
+  explicit SelfScaled(const std::vector<Contact>& contacts) {
+    for (const Contact& c : contacts) center += c.point;
+    center /= static_cast<double>(contacts.size());
+    spread = 0;
+    for (const Contact& c : contacts) spread = std::max(spread, (c.point - center).norm());
+    if (!(spread > 0)) spread = 1;
+    extremes = Extremes(contacts, 1e-9 * spread);
+  }
+  // Depths below this (unitless, of a hull whose points have norm ~1) are the boundary: not strictly inside.
+  static constexpr double kStrictDepth = 1e-10;
+  bool Closes(double mu) const {
+    return OriginDepth(EdgeWrenches(extremes, mu, center, spread), kStrictDepth) > kStrictDepth;
+  }
+};
 
 }  // namespace
 
 bool ForceClosure(const std::vector<Contact>& contacts, double mu) {
   if (!(mu > 0) || contacts.size() < 2) return false;
-  return SelfScaledDepth(contacts, mu, kStrictDepth) > kStrictDepth;
+  return SelfScaled(contacts).Closes(mu);
 }
 
 double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
@@ -122,16 +130,18 @@ double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, cons
 }
 
 double FrictionNeeded(const std::vector<Contact>& contacts) {
+  if (contacts.size() < 2) return std::numeric_limits<double>::infinity();
+  const SelfScaled scaled(contacts);
   // Force closure is monotone in μ (a wider cone's edges span the narrower one's), so bisect.
   double hi = 1;
-  while (!ForceClosure(contacts, hi)) {
+  while (!scaled.Closes(hi)) {
     hi *= 2;
     if (hi > 1e12) return std::numeric_limits<double>::infinity();
   }
   double lo = 0;
   while (hi - lo > 1e-9 * hi && hi > 1e-12) {
     const double mid = 0.5 * (lo + hi);
-    (ForceClosure(contacts, mid) ? hi : lo) = mid;
+    (mid > 0 && scaled.Closes(mid) ? hi : lo) = mid;
   }
   return hi;
 }
