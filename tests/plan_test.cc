@@ -202,6 +202,7 @@ TEST(PlanTest, TheRefinedGraspIsNeverReportedWorse) {
     options.refine.samples = 200;
     options.refine.max_evaluations = 20;
     options.top = 2;
+    options.tie_break = TieBreak::kNone;  // a tie-break may choose a third grasp: this is about the refinement
     for (std::uint64_t seed : {1, 2}) {
       options.seed = seed;
       const PlanResult r = Plan(f.scene, f.scenario.uncertainty, f.candidates, options);
