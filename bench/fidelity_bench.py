@@ -68,16 +68,21 @@ def scenarios(tmp):
         vertices = [[float(x), float(y)] for x, y in re.findall(r"\[\s*([-0-9.eE]+)\s*,\s*([-0-9.eE]+)\s*\]", text)]
         out.append((name, path, diameter(vertices)))
     for name, vertices, center, angle, opening in HELD_OUT:
-        path = os.path.join(tmp, name + ".yaml")
-        with open(path, "w") as f:
-            f.write("units: mm\n")
-            f.write(f"part:\n  name: {name}\n  vertices: {json.dumps(vertices)}\n")
-            f.write("gripper:\n  jaw_length: 60\n  jaw_thickness: 10\n  max_opening: 200\n  friction: 0.5\n")
-            f.write(f"grasp:\n  center: {json.dumps(center or centroid(vertices))}\n  angle_deg: {angle}\n"
-                    f"  opening: {opening}\n")
-            f.write("evaluation:\n  samples: 100\n  seed: 1\n")
-        out.append((name, path, diameter(vertices)))
+        out.append((name, write_config(tmp, name, vertices, center, angle, opening), diameter(vertices)))
     return out
+
+
+def write_config(tmp, name, vertices, center, angle, opening, extra=""):
+    """A scenario file for a held-out part (grasp centre None: the centroid); `extra`: more YAML lines."""
+    path = os.path.join(tmp, name + ".yaml")
+    with open(path, "w") as f:
+        f.write("units: mm\n")
+        f.write(f"part:\n  name: {name}\n  vertices: {json.dumps(vertices)}\n")
+        f.write("gripper:\n  jaw_length: 60\n  jaw_thickness: 10\n  max_opening: 200\n  friction: 0.5\n")
+        f.write(f"grasp:\n  center: {json.dumps(center or centroid(vertices))}\n  angle_deg: {angle}\n"
+                f"  opening: {opening}\n")
+        f.write("evaluation:\n  samples: 100\n  seed: 1\n" + extra)
+    return path
 
 
 def evaluate(binary, config, samples, sets, accuracy, tmp, tag):
