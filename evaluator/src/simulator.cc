@@ -65,8 +65,6 @@ constexpr double kDefaultStep = 0.004;
 constexpr double kReferenceStep = 0.00025;
 // The reference's windows are this much longer and its tolerances this much stricter.
 constexpr double kReferenceWindowScale = 4;
-// The push's adaptive step grows to at most this many base steps (default accuracy).
-constexpr double kMaxStepGrowth = 2;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 Vec2 FromB2(const b2Vec2& v) { return {v.x, v.y}; }
@@ -82,7 +80,6 @@ struct StripExtent {
 class TravelWindow {
  public:
   void Clear() { samples_.clear(); }
-  bool Empty() const { return samples_.empty(); }
   void Add(double travel, double a, double b) { samples_.push_back({travel, a, b}); }
   // True if the samples span `window` of travel and both values changed less than the limits over it.
   bool Still(double window, double max_da, double max_db) {
@@ -178,7 +175,6 @@ struct Simulator::State {
   std::vector<double> piece_excess;
   std::vector<Polygon> pieces_local;  // unshrunk pieces about the centroid, user units
   Polygon hull_local;                 // hull about the centroid, user units
-  mutable std::vector<Vec2> hull_placed;  // FlushGap's scratch: no allocation per step
   // Jaw fixtures in the jaw's frame; [0] is jaw 1 (face at +x), [1] jaw 2 (face at −x).
   b2PolygonShape jaw_body[2];    // back face to flat face, between the tips' centres
   b2PolygonShape jaw_end[2][2];  // behind each tip, out to the jaw's end
@@ -244,11 +240,6 @@ struct Simulator::State {
   std::optional<Outcome> Push(bool* reached_jaw2);
   std::optional<Outcome> Close(bool reached_jaw2);
   void StartJaw2Motor();
-  // Adaptive push steps (default accuracy).
-  std::uint64_t ContactKey() const;
-  double FlushGap() const;
-  double FaceEndGap() const;
-  double NextPushStep(double h, double advance, double theta_before, double y_before, std::uint64_t* contacts) const;
   std::vector<Contact> ReadContacts() const;
 
   void StepWorld();
@@ -455,20 +446,16 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   b2BodyDef ground_def;
   ground = world->CreateBody(&ground_def);
 
-  // Jaw fixtures' user data numbers them (1 to 5 on jaw 1, 6 to 10 on jaw 2) for ContactKey.
   auto add_jaw_fixtures = [&](b2Body* jaw, int j) {
     b2FixtureDef f;
     f.friction = static_cast<float>(mu);  // mixed as √(μ·μ), exactly μ in IEEE arithmetic
     f.density = 0;  // the mass is set once below: Box2D's own mass computation asserts on tiny shapes
     f.shape = &jaw_body[j];
-    f.userData.pointer = 5 * j + 1;
     body_fixture[j] = jaw->CreateFixture(&f);
     for (int k = 0; k < 2; ++k) {
       f.shape = &jaw_end[j][k];
-      f.userData.pointer = 5 * j + 2 + 2 * k;
       jaw->CreateFixture(&f);
       f.shape = &jaw_tip[j][k];
-      f.userData.pointer = 5 * j + 3 + 2 * k;
       jaw->CreateFixture(&f);
     }
   };
@@ -524,77 +511,6 @@ void Simulator::State::StartJaw2Motor() {
   world->CreateJoint(&joint_def);
 }
 
-// The touching jaw-part contacts with their point counts, as one number that stays the same while no
-// contact begins or ends. Built from fixture numbers, not addresses, so that it is the same on every run.
-std::uint64_t Simulator::State::ContactKey() const {
-  std::uint64_t key = 0;
-  for (b2ContactEdge* e = part->GetContactList(); e; e = e->next) {
-    b2Contact* c = e->contact;
-    if (!c->IsTouching()) continue;
-    const bool part_is_a = c->GetFixtureA()->GetBody() == part;
-    const std::uint64_t piece = (part_is_a ? c->GetFixtureA() : c->GetFixtureB())->GetUserData().pointer;
-    const std::uint64_t jaw = (part_is_a ? c->GetFixtureB() : c->GetFixtureA())->GetUserData().pointer;
-    std::uint64_t x = (piece << 12) ^ (jaw << 4) ^ static_cast<std::uint64_t>(c->GetManifold()->pointCount);
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;  // splitmix64's finaliser: a sum of these rarely collides
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    key += x ^ (x >> 31);
-  }
-  return key;
-}
-
-// How far the part must turn for another hull edge to lie flush on jaw 1 [rad]: from each hull vertex
-// on the face (within two skins), the angle of the next edge off the face on either side.
-double Simulator::State::FlushGap() const {
-  const double theta = part->GetAngle(), c = std::cos(theta), sn = std::sin(theta);
-  const size_t n = hull_local.size();
-  std::vector<Vec2>& placed = hull_placed;
-  placed.resize(n);
-  double min_x = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec2& p = hull_local[i];
-    placed[i] = Vec2(c * p.x() - sn * p.y(), sn * p.x() + c * p.y());
-    min_x = std::min(min_x, placed[i].x());
-  }
-  const double tolerance = 2 * kSkin / scale;
-  double gap = std::numbers::pi;
-  for (size_t i = 0; i < n; ++i) {
-    if (placed[i].x() - min_x > tolerance) continue;
-    for (const size_t k : {(i + 1) % n, (i + n - 1) % n}) {
-      const Vec2 d = placed[k] - placed[i];
-      if (placed[k].x() - min_x > tolerance) gap = std::min(gap, std::atan2(d.x(), std::abs(d.y())));
-    }
-  }
-  return gap;
-}
-
-// How far the part's contacts on jaw 1's flat face may slide before one leaves the face for a tip
-// [user units]; infinite without face contacts.
-double Simulator::State::FaceEndGap() const {
-  double lo, hi;
-  FaceInterval(0, &lo, &hi);
-  if (lo > hi) return std::numeric_limits<double>::infinity();
-  return std::max(0.0, half_length - tip_radius - std::max(std::abs(lo), std::abs(hi)));
-}
-
-// The push's next step [sim units]: twice this one, up to kMaxStepGrowth base steps, while no contact
-// began or ended in it and the last step's rates of turn and slide predict none within the next (an
-// edge turning flush on jaw 1 within half the next step's turn, a face contact sliding onto a tip);
-// after a change, the base step again. Steps only decide where the jaw's travel is sampled: every
-// settle test is over a window of travel.
-double Simulator::State::NextPushStep(double h, double advance, double theta_before, double y_before,
-                                      std::uint64_t* contacts) const {
-  const std::uint64_t now = ContactKey();
-  const bool changed = now != *contacts;
-  *contacts = now;
-  if (changed || advance <= 0) return step;
-  double next = std::min(kMaxStepGrowth * step, 2 * h);
-  const double turn_rate = std::abs(part->GetAngle() - theta_before) / advance;   // per unit of travel
-  const double slide_rate = std::abs(part->GetPosition().y - y_before) / advance;
-  if (turn_rate > 0) next = std::min(next, 0.5 * FlushGap() / turn_rate);
-  if (slide_rate > 0) next = std::min(next, 0.5 * FaceEndGap() * scale / slide_rate);
-  return std::max(step, next);
-}
-
 // Phase 1: jaw 1 advances until the part rests stably on it over the settle window, or the part
 // reaches jaw 2. A part balanced on a vertex is not at rest, however slowly it turns: it is pushed on.
 std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
@@ -605,18 +521,14 @@ std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
   phase = "push";
   history.Clear();
   double travel = 0;
-  double h = step;  // this step's jaw travel [sim units]
-  std::uint64_t contacts = ContactKey();
   *reached_jaw2 = false;
   for (;;) {
     if (steps >= o.max_steps) { Record("push"); return Outcome::kNotSettled; }
-    // Within two steps of jaw 2, the base step; within one, advance only to contact: a kinematic jaw 1
-    // would otherwise squeeze the part into jaw 2 by up to a step, and the close phase would spend
-    // many steps undoing it.
-    const double theta = part->GetAngle(), y = part->GetPosition().y;
+    // Within a step of jaw 2, advance only to contact: a kinematic jaw 1 would otherwise squeeze the
+    // part into jaw 2 by up to a step, and the close phase would spend many steps undoing it.
+    double advance = step;
+    const double theta = part->GetAngle();
     const double hull_max_x = Support(hull_local, Vec2(std::cos(theta), -std::sin(theta))) + part->GetPosition().x / scale;
-    if (hull_max_x > Jaw2Face() - 2 * h / scale) h = step;
-    double advance = h;
     if (!reference && hull_max_x > Jaw2Face() - 2 * step_user()) {
       const double room = Jaw2Face() - BetweenNow().max_x;
       if (room < step_user()) advance = std::max(0.0, room + contact_overlap()) * scale;
@@ -625,15 +537,13 @@ std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
     StepWorld();
     travel += advance;
     if (BetweenNow().empty()) { Record("push"); return Outcome::kPushedOut; }
-    if (advance < h || Touching(part, jaw2)) { *reached_jaw2 = true; break; }
+    if (advance < step || Touching(part, jaw2)) { *reached_jaw2 = true; break; }
     if (RestsStablyOnJaw1()) {
       history.Add(travel, part->GetAngle(), part->GetPosition().y);
       if (history.Still(window, max_rotation, max_slide)) break;
     } else {
       history.Clear();
     }
-    // Resting on jaw 1, base steps: longer ones make the solver's jitter exceed the settle tolerances.
-    if (!reference) h = history.Empty() ? NextPushStep(h, advance, theta, y, &contacts) : step;
   }
   jaw1->SetLinearVelocity(b2Vec2(0, 0));
   Record("push");

@@ -13,7 +13,7 @@
 namespace pushgrasp {
 
 enum class Accuracy {
-  kDefault,    // jaws start at contact, push steps of 0.004 diameters, up to twice that while no contact changes
+  kDefault,    // jaws start at contact, steps of 0.004 diameters
   kReference,  // converged: jaws start at the pre-grasp opening, steps of 0.00025 diameters, and every
                // window 4x longer and every tolerance 4x stricter (window_scale 4 on top of the options)
 };
