@@ -496,7 +496,8 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
 // limit: a rigid one would jam the part).
 void Simulator::State::StartJaw2Motor() {
   jaw2->SetType(b2_dynamicBody);
-  jaw2->SetTransform(jaw2->GetPosition(), 0);  // Box2D finds the new contacts SetType leaves unfound only on a move
+  // SetType drops jaw 2's contacts without telling the world to look for new ones; a move does.
+  jaw2->SetTransform(jaw2->GetPosition(), 0);
   b2MassData jaw_mass{1.0f, b2Vec2(0, 0), 0.0f};
   jaw2->SetMassData(&jaw_mass);
   const float speed = static_cast<float>(step);  // dt = 1: travel per step
