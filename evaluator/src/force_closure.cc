@@ -57,7 +57,9 @@ std::vector<Wrench> EdgeWrenches(const std::vector<Contact>& contacts, double mu
 // Distance from the origin to the boundary of the points' convex hull, 0 unless the origin is strictly
 // inside. Every supporting plane through three of the points is a facet's plane; the hull has few
 // points (two per contact), so the cubic enumeration is cheap and has no degenerate cases to handle.
-double OriginDepth(const std::vector<Wrench>& w) {
+// Returns as soon as the depth is known to be at most `enough_below` (then some value at most it): a
+// yes-or-no question needs no more.
+double OriginDepth(const std::vector<Wrench>& w, double enough_below = -1) {
   double scale = 0;
   for (const Wrench& p : w) scale = std::max(scale, p.norm());
   if (!(scale > 0)) return 0;
@@ -78,34 +80,44 @@ double OriginDepth(const std::vector<Wrench>& w) {
           const double s = normal.dot(p) - offset;
           below = below && s <= side_tolerance;
           above = above && s >= -side_tolerance;
+          if (!below && !above) break;  // points on both sides: not a supporting plane
         }
         // A supporting plane with the hull on one side; its outward normal points away from the hull.
         if (below) depth = std::min(depth, offset), facet = true;
         if (above) depth = std::min(depth, -offset), facet = true;
+        if (facet && depth <= enough_below) return std::max(0.0, depth);
       }
   return facet ? std::max(0.0, depth) : 0.0;
 }
 
-// ε with the contacts' own centre and spread as reference and torque length: well conditioned, and
-// force closure does not depend on either.
-double SelfScaledDepth(const std::vector<Contact>& contacts, double mu) {
-  Vec2 center(0, 0);
-  for (const Contact& c : contacts) center += c.point;
-  center /= static_cast<double>(contacts.size());
-  double spread = 0;
-  for (const Contact& c : contacts) spread = std::max(spread, (c.point - center).norm());
-  if (!(spread > 0)) spread = 1;
-  return OriginDepth(EdgeWrenches(Extremes(contacts, 1e-9 * spread), mu, center, spread));
-}
+// The contacts as the force-closure test sees them, with their own centre and spread as reference and
+// torque length (well conditioned; force closure depends on neither). Independent of μ, so computed
+// once for any number of tests.
+struct SelfScaled {
+  std::vector<Contact> extremes;
+  Vec2 center{0, 0};
+  double spread = 1;
 
-// Depths below this (unitless, of a hull whose points have norm ~1) are the boundary: not strictly inside.
-constexpr double kStrictDepth = 1e-10;
+  explicit SelfScaled(const std::vector<Contact>& contacts) {
+    for (const Contact& c : contacts) center += c.point;
+    center /= static_cast<double>(contacts.size());
+    spread = 0;
+    for (const Contact& c : contacts) spread = std::max(spread, (c.point - center).norm());
+    if (!(spread > 0)) spread = 1;
+    extremes = Extremes(contacts, 1e-9 * spread);
+  }
+  // Depths below this (unitless, of a hull whose points have norm ~1) are the boundary: not strictly inside.
+  static constexpr double kStrictDepth = 1e-10;
+  bool Closes(double mu) const {
+    return OriginDepth(EdgeWrenches(extremes, mu, center, spread), kStrictDepth) > kStrictDepth;
+  }
+};
 
 }  // namespace
 
 bool ForceClosure(const std::vector<Contact>& contacts, double mu) {
   if (!(mu > 0) || contacts.size() < 2) return false;
-  return SelfScaledDepth(contacts, mu) > kStrictDepth;
+  return SelfScaled(contacts).Closes(mu);
 }
 
 double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
@@ -118,16 +130,18 @@ double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, cons
 }
 
 double FrictionNeeded(const std::vector<Contact>& contacts) {
+  if (contacts.size() < 2) return std::numeric_limits<double>::infinity();
+  const SelfScaled scaled(contacts);
   // Force closure is monotone in μ (a wider cone's edges span the narrower one's), so bisect.
   double hi = 1;
-  while (!ForceClosure(contacts, hi)) {
+  while (!scaled.Closes(hi)) {
     hi *= 2;
     if (hi > 1e12) return std::numeric_limits<double>::infinity();
   }
   double lo = 0;
   while (hi - lo > 1e-9 * hi && hi > 1e-12) {
     const double mid = 0.5 * (lo + hi);
-    (ForceClosure(contacts, mid) ? hi : lo) = mid;
+    (mid > 0 && scaled.Closes(mid) ? hi : lo) = mid;
   }
   return hi;
 }
