@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli.h"
+#include "measures_json.h"
 #include "output_files.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
@@ -47,12 +48,7 @@ nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& opti
   json["samples"] = r.samples;
   json["successes"] = r.successes;
   json["outcomes"] = OutcomesJson(r);
-  json["measures"] = nlohmann::ordered_json::object();  // over the successful samples
-  for (Measure m : kAllMeasures) {
-    const MeasureSummary& s = r.measure(m);
-    if (s.count > 0)
-      json["measures"][std::string(ToString(m))] = {{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
-  }
+  json["measures"] = MeasuresJson(r);  // over the successful samples
   json["estimator"] = std::string(ToString(options.estimator));
   json["sampler"] = std::string(ToString(options.sampler));
   json["seed"] = options.seed;

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "cli.h"
+#include "measures_json.h"
 #include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
@@ -68,26 +69,14 @@ PlanOptions MakePlanOptions(const PlanArgs& args, const Scenario& scenario, int 
     if (args.Given("--budget") && error.rfind("planner.budget", 0) == 0)
       throw InputError("--budget " + args.budget + ": " + error.substr(error.find(' ') + 1));
     const bool nested = error.rfind("planner.", 0) == 0 || error.rfind("refine.", 0) == 0;
-    throw InputError(scenario.path + ": " + (nested ? "" : "plan.") + error);
+    const std::string key = (nested ? "" : "plan.") + error.substr(0, error.find(' '));
+    throw InputError(scenario.Where(key) + ": " + (nested ? "" : "plan.") + error);
   }
   return options;
 }
 
 nlohmann::ordered_json GraspJson(const Candidate& c) {
   return {{"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
-}
-
-// Per measure over the successful validation samples: mean, q05, median, q95 (null if none).
-nlohmann::ordered_json MeasuresJson(const QualityResult& q) {
-  nlohmann::ordered_json json = nlohmann::ordered_json::object();
-  const auto number = [](double v) { return std::isnan(v) ? nlohmann::ordered_json() : nlohmann::ordered_json(v); };
-  for (Measure m : kAllMeasures) {
-    const MeasureSummary& s = q.measure(m);
-    if (s.count > 0)
-      json[std::string(ToString(m))] = {{"mean", number(s.mean)}, {"q05", number(s.q05)},
-                                        {"median", number(s.median)}, {"q95", number(s.q95)}};
-  }
-  return json;
 }
 
 nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
@@ -417,7 +406,8 @@ int RunPlan(const PlanArgs& args) {
   try {
     result = Plan(scene, scenario.uncertainty, candidates, options);
   } catch (const InputError& e) {
-    throw InputError(scenario.path + ": " + e.what());  // e.g. refine bounds that exclude the start
+    const std::string what = e.what();  // e.g. refine bounds that exclude the start
+    throw InputError(scenario.Where(what.substr(0, what.find(' '))) + ": " + what);
   }
   progress.Finish();
   if (!WritesOutput()) return kExitOk;

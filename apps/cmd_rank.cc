@@ -2,6 +2,7 @@
 // candidates, planner/bandit.h) and prints the top of the ranking or one JSON object (docs/rank.md).
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "cli.h"
+#include "measures_json.h"
 #include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
@@ -20,6 +22,7 @@
 #include "pushgrasp/drawing/scene_pictures.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
 #include "quality_args.h"
 
@@ -90,7 +93,7 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
     const std::string rest = error.substr(error.find(' ') + 1);
     if (const auto it = flags.find(field); it != flags.end() && args.Given(it->second.first))
       throw InputError(it->second.first + " " + *it->second.second + ": " + rest);
-    throw InputError(scenario.path + ": planner." + error);
+    throw InputError(scenario.Where("planner." + field) + ": planner." + error);
   }
   return options;
 }
@@ -106,26 +109,30 @@ void CheckRankArgs(const RankArgs& args) {
 
 // The grasp map: every ranked candidate coloured by its posterior mean, the recommended one highlighted.
 void WriteRankPicture(const std::string& path, const Scenario& scenario, const RankSummary& summary,
-                      const PlannerOptions& options, const std::vector<Candidate>& candidates) {
+                      const PlannerOptions& options, const std::vector<Candidate>& candidates, int recommended) {
   GraspMap map;
   map.title = scenario.part.name + ": grasp map";
   char subtitle[256];
   std::snprintf(subtitle, sizeof subtitle, "%zu candidates ranked by %s on %lld samples, seed %llu  ·  best %s",
                 candidates.size(), std::string(ToString(options.policy)).c_str(),
                 static_cast<long long>(summary.samples), static_cast<unsigned long long>(options.seed),
-                candidates[summary.recommended].id.c_str());
+                candidates[recommended].id.c_str());
   map.subtitle = subtitle;
   map.units = scenario.units;
   map.part = scenario.part;
   for (const ArmSummary& a : summary.ranking) {
-    if (a.arm == summary.recommended) map.best = static_cast<int>(map.grasps.size());
+    if (a.arm == recommended) map.best = static_cast<int>(map.grasps.size());
     map.grasps.push_back({candidates[a.arm].id, candidates[a.arm].ToGrasp(), a.mean});
   }
   WriteGraspMap(map, path);
 }
 
+// The arm the tie rule chose (ChooseFromRanking), the bandit's recommendation if nothing tied.
+int ChosenArm(const RankChoice& choice) { return choice.grasps[choice.chosen].rank.arm; }
+
 nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& options,
-                              const std::vector<Candidate>& candidates) {
+                              const std::vector<Candidate>& candidates, const RankChoice& choice,
+                              const PlanOptions& tie) {
   nlohmann::ordered_json json;
   json["policy"] = std::string(ToString(options.policy));
   json["seed"] = options.seed;
@@ -140,16 +147,34 @@ nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& 
   json["epsilon"] = options.epsilon;
   json["delta"] = options.delta;
   json["candidates"] = candidates.size();
-  json["recommended"] = candidates[summary.recommended].id;
+  json["recommended"] = candidates[ChosenArm(choice)].id;
   json["samples"] = summary.samples;
   json["batches"] = summary.batches;
   json["stop_reason"] = std::string(ToString(summary.stop_reason));
   json["certified"] = summary.certified;
+  // The measured arms (the recommendation and those tied with it) on the ranking's first errors.
+  const auto measured = [&](int arm) {
+    return std::find_if(choice.grasps.begin(), choice.grasps.end(),
+                        [&](const ValidatedGrasp& g) { return g.rank.arm == arm; });
+  };
+  std::vector<std::string> tied;
+  for (const ValidatedGrasp& g : choice.grasps) tied.push_back(g.candidate.id);
+  json["choice"] = {{"tie_break", std::string(ToString(tie.tie_break))},
+                    {"bandit_recommended", candidates[summary.recommended].id},
+                    {"tied", tied},
+                    {"decided_by", choice.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(choice.decided_by)},
+                    {"robustness_factor", tie.robustness_factor},
+                    {"samples", choice.samples}};
+  json["measures"] = MeasuresJson(measured(ChosenArm(choice))->validation);
   json["ranking"] = nlohmann::ordered_json::array();
   for (const ArmSummary& a : summary.ranking) {
     nlohmann::ordered_json row = {{"id", candidates[a.arm].id}, {"pulls", a.pulls},    {"successes", a.successes},
                                   {"mean", a.mean},             {"ci_low", a.ci_low}, {"ci_high", a.ci_high}};
     if (a.pruned_at >= 0) row["pruned_at"] = a.pruned_at;
+    if (const auto g = measured(a.arm); g != choice.grasps.end()) {
+      row["measures"] = MeasuresJson(g->validation);
+      if (g->robustness.samples > 0) row["robustness"] = g->robustness.mean;
+    }
     json["ranking"].push_back(row);
   }
   // Timing last: the keys that differ between otherwise identical runs.
@@ -160,7 +185,8 @@ nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& 
 }
 
 void PrintTable(const Scenario& scenario, const RankSummary& summary, const PlannerOptions& options,
-                const std::vector<Candidate>& candidates, const std::string& source, int top) {
+                const std::vector<Candidate>& candidates, const std::string& source, int top,
+                const RankChoice& choice) {
   std::printf("scenario     %s (part %s, %zu candidates from %s)\n", scenario.path.c_str(),
               scenario.part.name.c_str(), candidates.size(), source.c_str());
   std::printf("planner      policy %s, budget %lld, batch %d, seed %llu", std::string(ToString(options.policy)).c_str(),
@@ -174,9 +200,18 @@ void PrintTable(const Scenario& scenario, const RankSummary& summary, const Plan
               std::string(ToString(summary.stop_reason)).c_str(), static_cast<long long>(summary.samples),
               static_cast<long long>(summary.batches), summary.seconds, processes.c_str(), summary.threads,
               summary.certified && StopsOnCertificate(options) ? "; certified" : "");
-  const Candidate& best = candidates[summary.recommended];
+  const Candidate& best = candidates[ChosenArm(choice)];
   std::printf("recommended  %s (angle %g deg, center (%g, %g) %s, opening %g %s)\n", best.id.c_str(), best.angle_deg,
               best.center.x(), best.center.y(), scenario.units.c_str(), best.opening, scenario.units.c_str());
+  if (!choice.decided_by.empty())
+    std::printf("choice       tie-break: %zu arms tied with the bandit's %s; decided by %s\n", choice.grasps.size(),
+                candidates[summary.recommended].id.c_str(), choice.decided_by.c_str());
+  const QualityResult& q = choice.grasps[choice.chosen].validation;
+  const MeasureSummary& epsilon = q.measure(Measure::kEpsilon);
+  const MeasureSummary& offset = q.measure(Measure::kComOffsetDiameters);
+  if (epsilon.count > 0)
+    std::printf("measures     epsilon mean %.3f q05 %.3f, com offset mean %.3f d (first %lld samples)\n",
+                epsilon.mean, epsilon.q05, offset.mean, static_cast<long long>(q.samples));
   std::printf("%4s %-8s %8s %9s %8s %8s %8s %10s\n", "rank", "id", "pulls", "successes", "mean", "ci_low", "ci_high",
               "angle_deg");
   for (int i = 0; i < static_cast<int>(summary.ranking.size()) && i < top; ++i) {
@@ -248,16 +283,21 @@ int RunRank(const RankArgs& args) {
   const std::string picture = args.picture.empty() || !WritesOutput() ? "" : outputs.Add("--picture", args.picture);
   const RankSummary summary = Rank(arms, options);
   if (trace) trace->Close();  // flush before reporting
+  // The tie rule of plan (docs/rank.md), on every process: a collective.
+  PlanOptions tie = scenario.plan;
+  tie.seed = options.seed;
+  tie.threads = options.threads;
+  const RankChoice choice = ChooseFromRanking(scene, scenario.uncertainty, candidates, summary, tie);
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
-  if (!picture.empty()) WriteRankPicture(picture, scenario, summary, options, candidates);
+  if (!picture.empty()) WriteRankPicture(picture, scenario, summary, options, candidates, ChosenArm(choice));
   outputs.Commit();
 
   if (args.json) {
-    std::cout << ToJson(summary, options, candidates).dump() << "\n";
+    std::cout << ToJson(summary, options, candidates, choice, tie).dump() << "\n";
   } else {
-    PrintTable(scenario, summary, options, candidates, source, args.top);
+    PrintTable(scenario, summary, options, candidates, source, args.top, choice);
     if (!args.trace.empty()) std::printf("wrote        %s\n", args.trace.c_str());
     if (!args.picture.empty()) std::printf("wrote        %s\n", args.picture.c_str());
   }

@@ -22,6 +22,7 @@
 
 #include "cli.h"
 #include "grid_args.h"
+#include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/heatmap.h"
@@ -148,7 +149,9 @@ int RunTradeoff(const TradeoffArgs& args) {
   const std::vector<Candidate> candidates = LoadCandidates(args, scenario, &source);
   if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty()) {
     if (error.rfind("planner.budget", 0) == 0) throw InputError("--budget " + std::to_string(budget) + ": " + error);
-    throw InputError(scenario.path + ": " + error);
+    const bool nested = error.rfind("planner.", 0) == 0 || error.rfind("refine.", 0) == 0;
+    const std::string key = (nested ? "" : "plan.") + error.substr(0, error.find(' '));
+    throw InputError(scenario.Where(key) + ": " + (nested ? "" : "plan.") + error);
   }
   const std::optional<Candidate> given_fixed = FixedGrasp(args, scenario, candidates);
 
@@ -225,9 +228,10 @@ int RunTradeoff(const TradeoffArgs& args) {
     return ExpectedTimePerPick(q.mean, l.level.sensing_time_s, throughput.pick_s, throughput.retry_s);
   };
 
+  OutputSet outputs({scenario.path, scenario.part_file, args.sensors, args.candidates});  // replaced together
   // tradeoff.csv
   {
-    std::ofstream csv(out / "tradeoff.csv");
+    std::ostream& csv = outputs.Open("--out", (out / "tradeoff.csv").string());
     csv << "level,name,position_std,orientation_std_deg,along_axis_std,best_id,best_center_x,best_center_y,"
            "best_angle_deg,best_opening,quality,ci_low,ci_high,successes,samples,chosen_from,fixed_id,"
            "fixed_quality,fixed_ci_low,fixed_ci_high,sensing_time_s,time_per_pick_s,fixed_time_per_pick_s\n";
@@ -245,7 +249,6 @@ int RunTradeoff(const TradeoffArgs& args) {
           << (throughput.enabled ? Number(time_per_pick(l, l.quality)) : "") << ','
           << (throughput.enabled ? Number(time_per_pick(l, l.fixed)) : "") << '\n';
     }
-    if (!csv) throw InputError("--out: cannot write " + (out / "tradeoff.csv").string());
   }
 
   // The sensors ranked by time per successful pick (ties: the given order).
@@ -323,11 +326,7 @@ int RunTradeoff(const TradeoffArgs& args) {
   }
   json["samples"] = result.samples;
   json["seconds"] = result.seconds;  // timing last: differs between otherwise identical runs
-  {
-    std::ofstream file(out / "tradeoff.json");
-    file << json.dump(2) << "\n";
-    if (!file) throw InputError("--out: cannot write " + (out / "tradeoff.json").string());
-  }
+  outputs.Open("--out", (out / "tradeoff.json").string()) << json.dump(2) << "\n";
 
   // Pictures.
   const std::string units = scenario.units;
@@ -375,7 +374,11 @@ int RunTradeoff(const TradeoffArgs& args) {
     frontier.panels = {a};
   }
   std::vector<std::string> written = {"tradeoff.csv", "tradeoff.json"};
-  for (const char* ext : {".svg", ".png"}) WriteLineChart(frontier, (out / ("tradeoff_frontier" + std::string(ext))).string());
+  std::map<std::string, std::string> staged;  // picture name → its temporary, read back by tradeoff.html
+  const auto picture = [&](const std::string& name) {
+    return staged[name] = outputs.Add("--out", (out / name).string());
+  };
+  for (const char* ext : {".svg", ".png"}) WriteLineChart(frontier, picture("tradeoff_frontier" + std::string(ext)));
   written.push_back("tradeoff_frontier.svg/.png");
 
   std::map<std::string, int> winner_index;  // grasp id → category, by first appearance
@@ -395,7 +398,7 @@ int RunTradeoff(const TradeoffArgs& args) {
     map.annotate = map.columns <= 20 && map.rows <= 30;
     map.digits = DigitsFor(targets);
     map.contours = targets;
-    for (const char* ext : {".svg", ".png"}) WriteHeatmap(map, (out / ("tradeoff_heatmap" + std::string(ext))).string());
+    for (const char* ext : {".svg", ".png"}) WriteHeatmap(map, picture("tradeoff_heatmap" + std::string(ext)));
     written.push_back("tradeoff_heatmap.svg/.png");
 
     Heatmap winners = map;
@@ -407,13 +410,13 @@ int RunTradeoff(const TradeoffArgs& args) {
       winners.categories.push_back(winner_index.at(l.best.id));
       winners.labels.push_back(l.best.id);
     }
-    for (const char* ext : {".svg", ".png"}) WriteHeatmap(winners, (out / ("tradeoff_winners" + std::string(ext))).string());
+    for (const char* ext : {".svg", ".png"}) WriteHeatmap(winners, picture("tradeoff_winners" + std::string(ext)));
     written.push_back("tradeoff_winners.svg/.png");
   }
 
   // tradeoff.html: the pictures and the numbers, self-contained.
   {
-    std::ofstream html(out / "tradeoff.html");
+    std::ostream& html = outputs.Open("--out", (out / "tradeoff.html").string());
     html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>tradeoff " << scenario.path
          << "</title></head>\n<body style=\"font-family:sans-serif;max-width:1100px\">\n<h1>Sensing accuracy trade-off: "
          << scenario.part.name << "</h1>\n<p>" << scenario.path << "; " << settings << ". Fixed grasp " << result.fixed.id
@@ -430,10 +433,10 @@ int RunTradeoff(const TradeoffArgs& args) {
         html << "not reached at any scale searched.";
       html << "</p>\n";
     }
-    html << "<h2>Frontier</h2>\n" << PngImage(out / "tradeoff_frontier.png", "frontier");
+    html << "<h2>Frontier</h2>\n" << PngImage(staged.at("tradeoff_frontier.png"), "frontier");
     if (grid)
-      html << "<h2>Best quality</h2>\n" << PngImage(out / "tradeoff_heatmap.png", "heatmap")
-           << "<h2>Which grasp wins where</h2>\n" << PngImage(out / "tradeoff_winners.png", "winners");
+      html << "<h2>Best quality</h2>\n" << PngImage(staged.at("tradeoff_heatmap.png"), "heatmap")
+           << "<h2>Which grasp wins where</h2>\n" << PngImage(staged.at("tradeoff_winners.png"), "winners");
     html << "<h2>Levels</h2>\n<table border=\"1\" cellpadding=\"3\" style=\"border-collapse:collapse\">\n<tr><th>level"
             "</th><th>position std</th><th>orientation std [deg]</th><th>best</th><th>quality [95%]</th><th>fixed "
          << result.fixed.id << "</th>" << (throughput.enabled ? "<th>time per pick [s]</th>" : "") << "</tr>\n";
@@ -446,9 +449,10 @@ int RunTradeoff(const TradeoffArgs& args) {
            << (throughput.enabled ? "<td>" + Printf("%.4g", time_per_pick(l, l.quality)) + "</td>" : "") << "</tr>\n";
     }
     html << "</table>\n</body></html>\n";
-    if (!html) throw InputError("--out: cannot write " + (out / "tradeoff.html").string());
     written.push_back("tradeoff.html");
   }
+
+  outputs.Commit();
 
   // The summary.
   std::printf("tradeoff %s: %zu levels (%s), %zu candidates, fixed grasp %s\n", scenario.path.c_str(),

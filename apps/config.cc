@@ -775,6 +775,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   scenario.planner = ReadPlanner(source, root);
   scenario.refine = ReadRefine(source, root);
   scenario.plan = ReadPlan(source, root);
+  for (const char* name : {"planner", "refine", "plan"})
+    if (const Entry entry = Get(root, "", name); entry.present() && entry.value.IsMap())
+      for (const auto& key : entry.value) {
+        const std::string dotted = std::string(name) + "." + key.first.as<std::string>();
+        scenario.places[dotted] = source.Where(key.first, dotted);
+      }
   return scenario;
 }
 

@@ -127,7 +127,7 @@ TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
   const auto args = [&](const std::string& trace, const std::string& policy) {
     return std::vector<std::string>{"rank", kDefault, "--policy", policy, "--budget", "300", "--batch", "12",
                                     "--prune-interval", "60", "--threads", "1", "--trace", (dir_ / trace).string(),
-                                    "--json"};
+                                    "--json", "--set", "plan.robustness_samples=100"};
   };
   for (const std::string policy : {"thompson", "pruning", "neighbour_thompson"}) {
     SCOPED_TRACE(policy);
@@ -147,7 +147,8 @@ TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
 TEST_F(Mpi, RankTimeLimitStopsEveryProcessTogether) {
   // Each process's own clock would stop it at its own batch and leave the others waiting.
   const CliRun run = Pushgrasp(
-      {"rank", kDefault, "--budget", "100000000", "--time-limit", "1", "--threads", "1", "--json"}, 3);
+      {"rank", kDefault, "--budget", "100000000", "--time-limit", "1", "--threads", "1", "--json", "--set",
+       "plan.robustness_samples=100"}, 3);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(nlohmann::json::parse(run.out)["stop_reason"], "time_limit");
 }
@@ -177,6 +178,33 @@ TEST_F(Mpi, PlanMatchesOneProcessWithItsFiles) {
               without_seconds(nlohmann::json::parse(ReadFile(dir_ / "one" / "plan.json"))));
     EXPECT_TRUE(fs::exists(dir_ / out / "report.html"));
   }
+}
+
+TEST_F(Mpi, TradeoffMatchesOneProcessWithItsFiles) {
+  // A 2 × 2 grid with the inverse query: every level's ranking, validation and report are collectives.
+  const auto args = [&](const std::string& out) {
+    return std::vector<std::string>{"tradeoff", kDefault, "--out", (dir_ / out).string(), "--positions", "5,30",
+                                    "--orientations-deg", "5,30", "--budget", "150", "--validation-samples",
+                                    "200", "--target", "0.9", "--threads", "1", "--set",
+                                    "candidates.angle_step_deg=45"};
+  };
+  const CliRun one = Pushgrasp(args("one"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto without_seconds = [](nlohmann::json j) {
+    j.erase("seconds");
+    for (nlohmann::json& t : j["targets"]) t.erase("seconds");
+    return j;
+  };
+  const CliRun many = Pushgrasp(args("np2"), 2);
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  EXPECT_EQ(ReadFile(dir_ / "np2" / "tradeoff.csv"), ReadFile(dir_ / "one" / "tradeoff.csv"));
+  EXPECT_EQ(without_seconds(nlohmann::json::parse(ReadFile(dir_ / "np2" / "tradeoff.json"))),
+            without_seconds(nlohmann::json::parse(ReadFile(dir_ / "one" / "tradeoff.json"))));
+  for (const char* file : {"tradeoff.html", "tradeoff_frontier.png", "tradeoff_heatmap.svg", "tradeoff_winners.png"})
+    EXPECT_TRUE(fs::exists(dir_ / "np2" / file)) << file;
+  // Only the committed files: no temporary is left behind by either process.
+  for (const auto& entry : fs::directory_iterator(dir_ / "np2"))
+    EXPECT_NE(entry.path().filename().string().front(), '.') << entry.path();
 }
 
 TEST_F(Mpi, PlanTimeLimitStopsEveryProcessTogether) {

@@ -86,6 +86,35 @@ TEST(NeighbourBoundsTest, SpanTheNeighbouringCandidates) {
   EXPECT_NEAR(zero.angle_deg.high, 15, 1e-9);
 }
 
+TEST(RefineObjectiveTest, EpsilonBreaksTiesBelowOneSuccessWorth) {
+  const Fixture f({"candidates.clearance=80"});
+  RefineOptions with, without;
+  with.samples = without.samples = 200;
+  with.threads = without.threads = 2;
+  without.epsilon_tie_break = false;
+  const RefineObjective tie(f.scene, f.scenario.uncertainty, with), plain(f.scene, f.scenario.uncertainty, without);
+  std::vector<double> values, rates;
+  for (double angle : {0.0, 30.0, 60.0, 90.0}) {
+    const double rate = plain(f.At(angle, 0)), value = tie(f.At(angle, 0));
+    // The success count is unchanged; the ε term lies in [0, 1/samples).
+    EXPECT_EQ(std::floor(rate * 200 + 0.5), std::floor(value * 200 + 1e-9)) << angle;
+    EXPECT_GE(value, rate) << angle;
+    EXPECT_LT(value - rate, 1.0 / 200) << angle;
+    if (rate > 0) {
+      EXPECT_GT(value, rate) << angle << ": a grasp with successes has ε > 0";
+    }
+    values.push_back(value);
+    rates.push_back(rate);
+  }
+  // So the order by success count is kept.
+  for (std::size_t a = 0; a < values.size(); ++a)
+    for (std::size_t b = 0; b < values.size(); ++b) {
+      if (rates[a] > rates[b]) {
+        EXPECT_GT(values[a], values[b]) << a << " " << b;
+      }
+    }
+}
+
 TEST(RefineObjectiveTest, SeesTheSamePoseErrorsAtEveryEvaluation) {
   const Fixture f({"candidates.clearance=80"});
   std::vector<std::vector<PoseError>> seen(3);
@@ -93,6 +122,7 @@ TEST(RefineObjectiveTest, SeesTheSamePoseErrorsAtEveryEvaluation) {
   RefineOptions options;
   options.samples = 150;
   options.threads = 2;
+  options.epsilon_tie_break = false;  // the success rate alone, to compare with EvaluateQuality's
   options.sample_sink = [&](const SampleRecord& r) { seen[evaluation].push_back(r.sample.error); };
   const RefineObjective objective(f.scene, f.scenario.uncertainty, options);
   const double first = objective(f.At(90, 0));

@@ -27,6 +27,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/posterior.h"
 #include "pushgrasp/planner/simulator_arms.h"
 
@@ -121,6 +122,24 @@ TEST(PlannerOptions, ValidateNamesTheField) {
     EXPECT_EQ(o.Validate(8), "") << ToString(p);
   }
   EXPECT_THROW(Rank(BernoulliArms(kMeans, 1), Options(Policy::kLucb, 5)), InputError);
+}
+
+TEST(RankTieRule, ArmsWhoseIntervalOverlapsTheRecommendedAreTied) {
+  // Three perfect arms, two far worse: the perfect ones end with overlapping intervals near 1.
+  const std::vector<double> means = {0.3, 1.0, 0.5, 1.0, 1.0};
+  const RankSummary s = Rank(BernoulliArms(means, 4), Options(Policy::kUniform, 500));
+  std::vector<int> tied = TiedArms(s, 5);
+  ASSERT_FALSE(tied.empty());
+  EXPECT_EQ(tied.front(), s.recommended);
+  std::sort(tied.begin(), tied.end());
+  EXPECT_EQ(tied, (std::vector<int>{1, 3, 4}));
+  // At most `most` of the ranking's first entries are looked at; the recommended arm always counts.
+  EXPECT_EQ(TiedArms(s, 1), (std::vector<int>{s.recommended}));
+  // An arm never pulled has the interval [0, 1] of its prior: it overlaps everything, yet is no rival.
+  const RankSummary few = Rank(BernoulliArms({1.0, 1.0, 1.0}, 2), Options(Policy::kThompson, 40));
+  for (int arm : TiedArms(few, 3))
+    EXPECT_GT(std::find_if(few.ranking.begin(), few.ranking.end(), [&](const ArmSummary& a) { return a.arm == arm; })->pulls, 0);
+  EXPECT_TRUE(TiedArms(RankSummary{}, 3).empty());
 }
 
 TEST(PlannerPolicy, NamesRoundTrip) {
@@ -499,7 +518,7 @@ const std::string kDefault = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/defau
 TEST(RankCli, JsonIsIdenticalAcrossThreadCounts) {
   for (const std::string policy : {"thompson", "lucb", "pruning", "neighbour_thompson"}) {
     const std::vector<std::string> args = {"rank", kDefault, "--policy", policy, "--budget", "700",
-                                           "--prune-interval", "300", "--json"};
+                                           "--prune-interval", "300", "--json", "--set", "plan.robustness_samples=100"};
     std::vector<std::string> one = args, two = args;
     one.insert(one.end(), {"--threads", "1"});
     two.insert(two.end(), {"--threads", "2"});
@@ -512,7 +531,7 @@ TEST(RankCli, JsonIsIdenticalAcrossThreadCounts) {
     for (auto* j : {&ja, &jb}) j->erase("threads"), j->erase("seconds");
     EXPECT_EQ(ja, jb) << policy;
     EXPECT_EQ(ja["policy"], policy);
-    EXPECT_EQ(ja["ranking"][0]["id"], ja["recommended"]);
+    EXPECT_EQ(ja["ranking"][0]["id"], ja["choice"]["bandit_recommended"]);
     EXPECT_EQ(ja["ranking"].size(), ja["candidates"]);
     for (const char* key : {"id", "pulls", "successes", "mean", "ci_low", "ci_high"})
       EXPECT_TRUE(ja["ranking"][0].contains(key)) << key;
@@ -520,6 +539,55 @@ TEST(RankCli, JsonIsIdenticalAcrossThreadCounts) {
     EXPECT_TRUE(ja["stop_reason"] == "budget" || ja["stop_reason"] == "certified" ||
                 ja["stop_reason"] == "single_arm");
   }
+}
+
+TEST(RankCli, RecommendationUnderTheTieRuleWithItsMeasures) {
+  const std::vector<std::string> args = {"rank", kDefault, "--budget", "600", "--json", "--threads", "2",
+                                         "--set", "plan.robustness_samples=100"};
+  const CliRun run = Pushgrasp(args);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  const nlohmann::json& choice = j["choice"];
+  EXPECT_EQ(choice["tie_break"], "robustness");
+  EXPECT_EQ(choice["samples"], 100);
+  ASSERT_GE(choice["tied"].size(), 1u);
+  EXPECT_EQ(choice["tied"][0], choice["bandit_recommended"]);
+  // 600 pulls over the default part's candidates leave several perfect arms tied: a tie-break ran, and
+  // it chose among the tied, each measured (ε, offsets, ...) and with its robustness.
+  ASSERT_GT(choice["tied"].size(), 1u) << run.out;
+  EXPECT_TRUE(choice["decided_by"].is_string());
+  EXPECT_NE(std::find(choice["tied"].begin(), choice["tied"].end(), j["recommended"]), choice["tied"].end());
+  for (const char* m : {"epsilon", "friction_margin", "com_offset", "push_stroke"}) {
+    ASSERT_TRUE(j["measures"].contains(m)) << m;
+    EXPECT_LE(j["measures"][m]["q05"].get<double>(), j["measures"][m]["mean"].get<double>()) << m;
+  }
+  int measured = 0;
+  double best_robustness = -1, chosen_robustness = -1;
+  for (const nlohmann::json& row : j["ranking"]) {
+    if (!row.contains("measures")) continue;
+    ++measured;
+    EXPECT_TRUE(row.contains("robustness"));
+    best_robustness = std::max(best_robustness, row["robustness"].get<double>());
+    if (row["id"] == j["recommended"]) chosen_robustness = row["robustness"].get<double>();
+  }
+  EXPECT_EQ(measured, static_cast<int>(choice["tied"].size()));
+  if (choice["decided_by"] == "robustness" || choice["decided_by"] == "epsilon") {
+    EXPECT_EQ(chosen_robustness, best_robustness);  // robustness decides first: the chosen holds best at k×
+  }
+  // Without a tie-break: the bandit's recommendation, still measured.
+  std::vector<std::string> none = args;
+  none.insert(none.end(), {"--set", "plan.tie_break=none"});
+  const CliRun plain = Pushgrasp(none);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const nlohmann::json p = nlohmann::json::parse(plain.out);
+  EXPECT_EQ(p["recommended"], p["choice"]["bandit_recommended"]);
+  EXPECT_EQ(p["choice"]["tied"].size(), 1u);
+  EXPECT_TRUE(p["choice"]["decided_by"].is_null());
+  EXPECT_TRUE(p["measures"].contains("epsilon"));
+  // The tie rule changes the recommendation, never the bandit's ranking.
+  EXPECT_EQ(p["choice"]["bandit_recommended"], choice["bandit_recommended"]);
+  ASSERT_EQ(p["ranking"].size(), j["ranking"].size());
+  for (std::size_t i = 0; i < p["ranking"].size(); ++i) EXPECT_EQ(p["ranking"][i]["id"], j["ranking"][i]["id"]);
 }
 
 TEST(RankCli, TableTraceAndCandidateFile) {

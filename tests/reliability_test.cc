@@ -380,6 +380,28 @@ class ReliabilityCli : public TempDirTest {
   }
 };
 
+// The checks that need the candidates (a budget below their number, refine bounds that exclude the
+// start) come after the file is read, yet name its line like every other key.
+TEST_F(ReliabilityCli, SettingsCheckedAgainstTheCandidatesNameTheirLine) {
+  const std::string parts = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/parts/rectangle.yaml";
+  const std::string config = Write("c.yaml", "part:\n  file: " + parts +
+                                                 "\ngrasp:\n  angle_deg: 90\nplanner:\n  policy: ucb1\n"
+                                                 "  budget: 5\nrefine:\n  angle_deg_bounds: [0, 10]\n");
+  for (const char* command : {"rank", "plan"}) {
+    const CliRun run = Pushgrasp({command, config});
+    EXPECT_EQ(run.exit_code, 2) << command;
+    EXPECT_NE(run.err.find(config + ":7: planner.budget"), std::string::npos) << command << ": " << run.err;
+  }
+  // Given by --set: named as such.
+  CliRun run = Pushgrasp({"rank", config, "--set", "planner.budget=6"});
+  EXPECT_NE(run.err.find("--set planner.budget=6: planner.budget"), std::string::npos) << run.err;
+  // The refine bounds exclude the recommendation (an angle far from 0..10), known only once it is ranked.
+  run = Pushgrasp({"plan", config, "--set", "planner.policy=thompson", "--set", "planner.budget=50", "--set",
+                   "refine.angle_deg_bounds=[301.5, 302]"});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("--set refine.angle_deg_bounds=[301.5, 302]: refine.angle_deg_bounds"), std::string::npos) << run.err;
+}
+
 TEST_F(ReliabilityCli, UnknownCommandIsNamed) {
   const CliRun run = Pushgrasp({"frobnicate", Config()});
   EXPECT_EQ(run.exit_code, 2);

@@ -77,6 +77,55 @@ TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::ve
   return {field.front(), "quality"};
 }
 
+std::vector<int> TiedArms(const RankSummary& ranking, int most) {
+  const auto recommended = std::find_if(ranking.ranking.begin(), ranking.ranking.end(),
+                                        [&](const ArmSummary& a) { return a.arm == ranking.recommended; });
+  if (recommended == ranking.ranking.end()) return {};
+  std::vector<int> tied = {recommended->arm};
+  for (int i = 0; i < std::min<int>(most, static_cast<int>(ranking.ranking.size())); ++i) {
+    const ArmSummary& a = ranking.ranking[i];
+    if (a.arm != recommended->arm && a.pulls > 0 && a.ci_high >= recommended->ci_low && a.ci_low <= recommended->ci_high)
+      tied.push_back(a.arm);
+  }
+  return tied;
+}
+
+RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
+                             const std::vector<Candidate>& candidates, const RankSummary& ranking,
+                             const PlanOptions& options) {
+  std::vector<int> arms = TiedArms(ranking, options.top);
+  if (options.tie_break == TieBreak::kNone && !arms.empty()) arms = {arms.front()};
+  RankChoice choice;
+  const std::int64_t measures = 1 + 2 * (static_cast<std::int64_t>(arms.size()) - 1);  // tied: also robustness
+  choice.samples = std::clamp<std::int64_t>(ranking.samples / measures, 100, options.robustness_samples);
+  QualityOptions measured;
+  measured.samples = choice.samples;
+  measured.seed = options.seed;
+  measured.stream = kEvaluationStream;  // the ranking's own errors: a choice among its arms, no claim
+  measured.threads = options.threads;
+  measured.measures = true;
+  QualityOptions wider = measured;
+  wider.measures = false;
+  const Uncertainty scaled = ScaledUncertainty(uncertainty, options.robustness_factor);
+  for (int arm : arms) {
+    ValidatedGrasp g;
+    g.candidate = candidates[arm];
+    g.validation = EvaluateQuality(scene, g.candidate.ToGrasp(), uncertainty, measured);
+    if (arms.size() > 1) g.robustness = EvaluateQuality(scene, g.candidate.ToGrasp(), scaled, wider);
+    g.rank = *std::find_if(ranking.ranking.begin(), ranking.ranking.end(),
+                           [&](const ArmSummary& a) { return a.arm == arm; });
+    choice.grasps.push_back(std::move(g));
+  }
+  if (choice.grasps.size() > 1) {
+    std::vector<int> all(choice.grasps.size());
+    for (int i = 0; i < static_cast<int>(all.size()); ++i) all[i] = i;
+    const TieBreakChoice broken = BreakTie(choice.grasps, all, options.tie_break);
+    choice.chosen = broken.chosen;
+    choice.decided_by = broken.decided_by;
+  }
+  return choice;
+}
+
 std::string PlanOptions::Validate(int candidates) const {
   std::ostringstream out;
   if (validation_samples < kMinValidationSamples)
@@ -135,6 +184,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
     RefineOptions refine_options = options.refine;
     refine_options.seed = options.seed;
     refine_options.threads = options.threads;
+    refine_options.epsilon_tie_break = options.tie_break != TieBreak::kNone;
     if (options.time_limit > 0)
       refine_options.time_limit = refine_options.time_limit > 0 ? std::min(refine_options.time_limit, remaining) : remaining;
     if (options.progress)

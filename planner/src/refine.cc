@@ -191,16 +191,20 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
 }
 
 RefineObjective::RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options)
-    : scene_(scene), uncertainty_(uncertainty) {
+    : scene_(scene), uncertainty_(uncertainty), epsilon_tie_break_(options.epsilon_tie_break) {
   quality_.samples = options.samples;
   quality_.seed = options.seed;
   quality_.stream = kRefinementStream;
   quality_.threads = options.threads;
   quality_.sample_sink = options.sample_sink;
+  quality_.measures = options.epsilon_tie_break;
 }
 
 double RefineObjective::operator()(const Candidate& grasp) const {
-  return EvaluateQuality(scene_, grasp.ToGrasp(), uncertainty_, quality_).mean;
+  const QualityResult q = EvaluateQuality(scene_, grasp.ToGrasp(), uncertainty_, quality_);
+  const double epsilon = q.measure(Measure::kEpsilon).mean;
+  if (!epsilon_tie_break_ || q.successes == 0 || !(epsilon > 0)) return q.mean;
+  return q.mean + epsilon / (1 + epsilon) / static_cast<double>(q.samples);  // below one success's worth
 }
 
 RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Candidate& start,

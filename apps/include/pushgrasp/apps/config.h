@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,14 @@ struct Scenario {
   RefineOptions refine;          // optional `refine:` section (pushgrasp plan)
   PlanOptions plan;              // optional `plan:` section; its rank and refine fields are unset here
   std::vector<std::string> notes;  // "note: ..." and "warning: ..." lines for stderr (not errors)
+  // Where each planner.*, refine.* and plan.* key given came from: "file:line" or "--set KEY=VALUE",
+  // for the checks that can only run once the candidates are known (e.g. a budget below their number).
+  std::map<std::string, std::string> places;
+  // places' entry for `dotted`, else the file's path.
+  std::string Where(const std::string& dotted) const {
+    const auto it = places.find(dotted);
+    return it != places.end() ? it->second : path;
+  }
 };
 
 // Loads `path`, applies `overrides` ("dotted.key=value", in order, each validated exactly like the

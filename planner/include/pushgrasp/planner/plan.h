@@ -86,6 +86,26 @@ struct TieBreakChoice {
 // the first listed of those left. `tied` as TiedWithBest gives it, rule not kNone.
 TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::vector<int>& tied, TieBreak rule);
 
+// The ranking's recommendation under the same rule (the `rank` command, docs/rank.md). Tied with the
+// recommended arm are the arms among the ranking's first `most` whose 95% posterior interval overlaps
+// its interval (arms never pulled excluded); the recommended arm first.
+std::vector<int> TiedArms(const RankSummary& ranking, int most);
+struct RankChoice {
+  // The recommended arm first, then the arms tied with it. Their `validation` is on the first
+  // `samples` pose errors of the ranking's own stream (kEvaluationStream), measures on.
+  std::vector<ValidatedGrasp> grasps;
+  int chosen = 0;          // index into grasps
+  std::string decided_by;  // empty unless a tie-break ran (more than one grasp, tie_break not kNone)
+  std::int64_t samples = 0;  // per grasp and measure
+};
+// Measures the recommended arm and, unless tie_break is kNone, the arms tied with it (TiedArms with
+// most = options.top), with robustness for the tied; BreakTie picks among them. The samples per grasp
+// and measure, ranking.samples / (1 + 2·tied) within [100, robustness_samples], keep the cost about
+// that of the ranking. A collective under MPI, like EvaluateQuality.
+RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
+                             const std::vector<Candidate>& candidates, const RankSummary& ranking,
+                             const PlanOptions& options);
+
 struct StageRecord {
   std::string name;  // "rank", "refine", "validate"
   std::int64_t samples = 0;

@@ -11,8 +11,12 @@
 // its steps only show at parameter scales far below the bounds. What the optimizer must not do is
 // chase those steps, so the search starts with steps of a quarter of each bound's width and stops at
 // `xtol` of it (no ftol: on a plateau ftol would stop at once). Surrogates such as a graded outcome
-// or the force-closure margin were considered and rejected: they reward something else than the
-// success probability, and a grasp that wins on them can lose on it.
+// or the force-closure margin were considered and rejected as the objective: they reward something
+// else than the success probability, and a grasp that wins on them can lose on it. They serve only
+// to break ties (plan.h, "Ties"): with `epsilon_tie_break`, the objective adds ε̄/(1 + ε̄)/samples,
+// ε̄ the mean Ferrari–Canny ε over the successful samples. That term is below one success's worth, so
+// it never reorders grasps with different success counts, and it gives the flat top of the staircase
+// (every sample a success) a smooth slope towards the better-held grasp.
 //
 // The objective's optimum is biased upwards (the best of many evaluations on one error set), so the
 // caller re-estimates it on fresh errors (plan.h).
@@ -60,6 +64,7 @@ struct RefineOptions {
   std::optional<Range> angle_deg_bounds, lateral_bounds, clearance_bounds;
   std::uint64_t seed = 1;  // of the objective's pose errors (stream kRefinementStream)
   int threads = 0;         // worker threads, >= 0; 0 = all the hardware offers
+  bool epsilon_tie_break = true;  // equal success counts: the higher mean ε wins (above)
   // Optional: after every evaluation, (evaluations so far, max_evaluations), from the calling thread.
   std::function<void(int, int)> progress;
   // Optional: every sample of every evaluation (QualityOptions::sample_sink).
@@ -86,7 +91,7 @@ struct RefineResult {
                                      // start.id + "r", source kUser
   GraspPlacement start_placement, best_placement;
   PlacementBounds bounds;            // the bounds used
-  double start_objective = 0;        // success rate on the objective's errors
+  double start_objective = 0;        // success rate on the objective's errors (+ the ε term, above)
   double best_objective = 0;
   int evaluations = 0;
   std::string stop;                  // NLopt's reason, e.g. "xtol_reached", "maxeval_reached"
@@ -94,7 +99,8 @@ struct RefineResult {
   double seconds = 0;
 };
 
-// The success rate of grasps on the fixed pose errors of (seed, kRefinementStream): the objective.
+// The success rate of grasps on the fixed pose errors of (seed, kRefinementStream), plus the ε term
+// if epsilon_tie_break: the objective.
 class RefineObjective {
  public:
   RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options);
@@ -104,6 +110,7 @@ class RefineObjective {
   const Scene& scene_;
   Uncertainty uncertainty_;
   QualityOptions quality_;
+  bool epsilon_tie_break_;
 };
 
 // One NLopt maximisation over a box (the wrapper Refine uses): starts at `start`, steps first by
