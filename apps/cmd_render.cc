@@ -85,13 +85,12 @@ int RunRender(const RenderArgs& args) {
 
   // Drawn first, so that nothing is printed when the file cannot be written.
   std::vector<std::string> files = {args.out};
-  if (args.animate) {
-    files = WritePushGraspAnimation(picture, args.out);
-  } else {
-    OutputSet outputs({scenario.path, scenario.part_file});
+  OutputSet outputs({scenario.path, scenario.part_file});  // every frame replaced together
+  if (args.animate)
+    files = WritePushGraspAnimation(picture, args.out, 60, [&](const std::string& name) { return outputs.Add("--out", name); });
+  else
     WritePushGraspPicture(picture, outputs.Add("--out", args.out));
-    outputs.Commit();
-  }
+  outputs.Commit();
   for (const PushGraspRun& run : picture.runs)
     std::printf("%-12s dx %.6g, dy %.6g %s, dtheta %.6g deg: %s\n", run.label.c_str(), run.error.dx, run.error.dy, u,
                 run.error.dtheta / kDegree, std::string(ToString(run.result.outcome)).c_str());

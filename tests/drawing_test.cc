@@ -11,10 +11,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/line_chart.h"
 #include "pushgrasp/drawing/plan_report.h"
@@ -172,6 +174,16 @@ TEST_F(DrawingFiles, SvgHasOnePathPerPieceAndTheJawsWhereTheGraspSays) {
     EXPECT_NEAR(jaw2[row].MaxX(), view.ToPage({jaw_x[row].second + t, 0}).x(), 0.01);
     EXPECT_NEAR(jaw1[row].MinY(), view.ToPage({0, half_length}).y(), 0.01);
     EXPECT_NEAR(jaw1[row].MaxY(), view.ToPage({0, -half_length}).y(), 0.01);
+    // The faces' corners rounded by the tip radius, as simulated: no drawn point at a sharp corner.
+    const double r = picture.gripper.tip_radius * view.scale;
+    ASSERT_GT(r, 0.5);
+    for (const Fill* jaw : {&jaw1[row], &jaw2[row]}) {
+      EXPECT_GT(jaw->points.size(), 4u);
+      const double face_x = jaw == &jaw1[row] ? jaw->MaxX() : jaw->MinX();
+      for (const Vec2& p : jaw->points)
+        for (double corner_y : {jaw->MinY(), jaw->MaxY()})
+          EXPECT_GT((p - Vec2(face_x, corner_y)).norm(), 0.3 * r) << p.transpose();
+    }
     // Every piece's vertices where the pose puts them.
     const Pose2 pose = row == 0 ? PartPose(picture.part.centroid, picture.grasp, {})
                                 : result.phases[static_cast<std::size_t>(row - 1)].part_pose;
@@ -307,6 +319,28 @@ TEST_F(DrawingFiles, GraspMapDrawsTheBestOnTopInItsColour) {
 
   WriteGraspMap(map, Path("map.svg"));
   EXPECT_EQ(FillsOf(SvgFills(ReadFile(Path("map.svg"))), 0xD5DEEA).size(), map.part.pieces.size());
+
+  // The report's map: the chosen grasp's jaws in the part frame, jaw 1 behind the pushing end.
+  map.gripper.jaw_length = 30, map.gripper.jaw_thickness = 8, map.gripper.tip_radius = 2;
+  map.draw_best_gripper = true;
+  map.label_grasps = true;
+  const PictureLayout with_jaws = WriteGraspMap(map, Path("jaws.svg"));
+  const PanelView& v = with_jaws.panels[0];
+  std::vector<Fill> jaw1, jaw2;
+  for (const Fill& f : SvgFills(ReadFile(Path("jaws.svg")))) {
+    if (f.opacity < 1 && f.rgb == kJaw1) jaw1.push_back(f);
+    if (f.opacity < 1 && f.rgb == kJaw2) jaw2.push_back(f);
+  }
+  ASSERT_EQ(jaw1.size(), 1u);
+  ASSERT_EQ(jaw2.size(), 1u);
+  // The best grasp: center (50, 20), angle 0, opening 140: jaw 1's face at x = -20, its back at -28;
+  // jaw 2's face at 120; both 30 long across y = 20.
+  EXPECT_NEAR(jaw1[0].MaxX(), v.ToPage({-20, 0}).x(), 0.01);
+  EXPECT_NEAR(jaw1[0].MinX(), v.ToPage({-28, 0}).x(), 0.01);
+  EXPECT_NEAR(jaw2[0].MinX(), v.ToPage({120, 0}).x(), 0.01);
+  EXPECT_NEAR(jaw1[0].MinY(), v.ToPage({0, 35}).y(), 0.01);
+  EXPECT_NEAR(jaw1[0].MaxY(), v.ToPage({0, 5}).y(), 0.01);
+  EXPECT_GT(jaw1[0].points.size(), 4u);  // the rounded tips
 }
 
 // The page x of the M/L points of the only stroked path drawn in `rgb`.
@@ -429,6 +463,128 @@ TEST_F(DrawingFiles, PlanReportLoadsInChromiumWithEveryImage) {
   std::ofstream(dir_ / "checked.html") << html;
   const std::string dom = ChromiumDom(dir_ / "checked.html", dir_ / "profile");
   EXPECT_THAT(dom, HasSubstr("<p id=\"check\">images 4 of 4</p>")) << dom.substr(0, 300);
+}
+
+}  // namespace
+}  // namespace pushgrasp
+
+namespace pushgrasp {
+namespace {
+
+double SignedArea(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) a += Cross(p[i], p[(i + 1) % p.size()]);
+  return a / 2;
+}
+
+TEST(JawOutline, FaceCornersRoundedByTheTipRadius) {
+  Gripper g;
+  g.jaw_thickness = 10;
+  g.jaw_length = 60;
+  g.tip_radius = 0;
+  for (int side : {1, -1}) {
+    const std::vector<Vec2> square = JawOutline(5, side, g);
+    EXPECT_EQ(square.size(), 4u);
+    EXPECT_NEAR(SignedArea(square), 10 * 60, 1e-9) << side;  // counter-clockwise, the full box
+  }
+  g.tip_radius = 4;
+  for (int side : {1, -1}) {
+    const std::vector<Vec2> jaw = JawOutline(5, side, g);
+    // The box less the two corners a quarter circle of radius 4 leaves out.
+    EXPECT_NEAR(SignedArea(jaw), 600 - 2 * (16 - std::numbers::pi * 4), 1.5) << side;
+    EXPECT_GT(SignedArea(jaw), 0) << side;
+    for (const Vec2& p : jaw) {
+      EXPECT_LE(side * (p.x() - 5), 1e-9) << "nothing beyond the face";
+      EXPECT_GE(side * (p.x() - 5), -10 - 1e-9) << "nothing behind the back";
+      EXPECT_LE(std::abs(p.y()), 30 + 1e-9);
+      // No point near the face's sharp corners: they are cut by the arc.
+      EXPECT_GT((p - Vec2(5, std::copysign(30, p.y()))).norm(), 4 * (1 - std::sqrt(0.5)) - 1e-9) << side;
+    }
+  }
+  g.tip_radius = 100;  // at most the thickness (and half the length)
+  EXPECT_NEAR(SignedArea(JawOutline(0, 1, g)), 600 - 2 * (100 - std::numbers::pi * 25), 3);
+}
+
+TEST(LabelLayout, LabelsNeverOverlapEvenAtOneAnchor) {
+  // Ten labels at one point (ten lines ending together) and five in a row closer than their width.
+  std::vector<Vec2> anchors(10, Vec2(200, 200)), sizes;
+  for (int k = 0; k < 5; ++k) anchors.push_back({300 + 6.0 * k, 100});
+  for (std::size_t k = 0; k < anchors.size(); ++k) sizes.push_back({20 + 3.0 * k, 11});
+  const std::vector<LabelBox> keep_out = {{190, 150, 260, 195}};  // e.g. the title
+  const std::vector<LabelBox> boxes = PlaceLabels(anchors, sizes, keep_out);
+  ASSERT_EQ(boxes.size(), anchors.size());
+  for (std::size_t a = 0; a < boxes.size(); ++a) {
+    EXPECT_NEAR(boxes[a].x1 - boxes[a].x0, sizes[a].x(), 1e-9);
+    EXPECT_NEAR(boxes[a].y1 - boxes[a].y0, sizes[a].y(), 1e-9);
+    EXPECT_FALSE(boxes[a].Overlaps(keep_out[0])) << a;
+    for (std::size_t b = a + 1; b < boxes.size(); ++b) EXPECT_FALSE(boxes[a].Overlaps(boxes[b])) << a << " " << b;
+    // Near its anchor: within a few label heights.
+    const Vec2 centre((boxes[a].x0 + boxes[a].x1) / 2, (boxes[a].y0 + boxes[a].y1) / 2);
+    EXPECT_LT((centre - anchors[a]).norm(), 120) << a;
+  }
+  // A label alone takes its first choice: up and to the right of its anchor.
+  const LabelBox alone = PlaceLabels({{50, 50}}, {{30, 10}})[0];
+  EXPECT_NEAR(alone.x0, 54, 1e-9);
+  EXPECT_NEAR(alone.y1, 46, 1e-9);
+}
+
+TEST(HeatmapContours, EdgesSeparateTheCellsAboveTheLevelFromThoseBelow) {
+  // 3 columns x 2 rows, values[column * rows + row]; level 0.9: the cells >= 0.9 are (0,0), (0,1), (1,0).
+  Heatmap map;
+  map.columns = 3, map.rows = 2;
+  map.values = {0.95, 0.99, 0.90, 0.5, 0.2, 0.85};
+  const std::vector<ContourEdge> edges = ContourEdges(map, 0.9);
+  EXPECT_EQ(edges, (std::vector<ContourEdge>{{0, 1, true}, {1, 0, true}, {1, 0, false}}));
+  // Every edge has one side >= the level and the other below; every such neighbour pair has its edge.
+  const auto v = [&](int c, int r) { return map.values[static_cast<std::size_t>(c * map.rows + r)]; };
+  for (double level : {0.1, 0.5, 0.86, 0.9, 0.96, 1.0}) {
+    const std::vector<ContourEdge> e = ContourEdges(map, level);
+    std::size_t expected = 0;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 2; ++r) {
+        if (c + 1 < 3) expected += (v(c, r) >= level) != (v(c + 1, r) >= level);
+        if (r + 1 < 2) expected += (v(c, r) >= level) != (v(c, r + 1) >= level);
+      }
+    EXPECT_EQ(e.size(), expected) << level;
+    for (const ContourEdge& x : e) {
+      const double other = x.right ? v(x.column + 1, x.row) : v(x.column, x.row + 1);
+      EXPECT_NE(v(x.column, x.row) >= level, other >= level) << level;
+    }
+  }
+  EXPECT_TRUE(ContourEdges(map, 0.0).empty());  // everything above: no line, not even the border
+}
+
+TEST_F(DrawingFiles, HeatmapCategoriesOneColourEach) {
+  // Which grasp wins where: cells of one grasp share a colour, different grasps differ.
+  Heatmap map;
+  map.columns = 3, map.rows = 2;
+  map.values = {0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
+  map.categories = {0, 0, 1, 2, 1, 0};
+  map.labels = {"a", "a", "b", "c", "b", "a"};
+  WriteHeatmap(map, Path("winners.svg"));
+  const std::vector<Fill> fills = SvgFills(ReadFile(Path("winners.svg")));
+  ASSERT_EQ(fills.size(), 6u);  // one filled path per cell (no scale bar for categories)
+  for (std::size_t a = 0; a < 6; ++a)
+    for (std::size_t b = 0; b < 6; ++b)
+      EXPECT_EQ(fills[a].rgb == fills[b].rgb, map.categories[a] == map.categories[b]) << a << " " << b;
+  map.categories.pop_back();
+  EXPECT_THROW(WriteHeatmap(map, Path("bad.svg")), InputError);
+}
+
+TEST(LabelLayout, TwinsAreDrawnApart) {
+  const Vec2 a(100, 100), b(300, 100);
+  // A grasp, its twin (the same line the other way round), a near-identical grasp, and one elsewhere.
+  const std::vector<std::pair<Vec2, Vec2>> lines = {{a, b}, {b, a}, {a + Vec2(1, 1), b + Vec2(-1, 0.5)}, {{100, 200}, {300, 260}}};
+  const std::vector<Vec2> apart = SeparateTwins(lines, 5);
+  ASSERT_EQ(apart.size(), 4u);
+  EXPECT_EQ(apart[3], Vec2::Zero());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(apart[i].x(), 0, 1e-9) << "across the lines, not along them";
+    for (int j = i + 1; j < 3; ++j) EXPECT_GE(std::abs(apart[i].y() - apart[j].y()), 5 - 1e-9) << i << j;
+  }
+  EXPECT_NEAR(apart[0].y() + apart[1].y() + apart[2].y(), 0, 1e-9);  // centred where they were
+  // Lines further apart than the gap stay where they are.
+  for (const Vec2& o : SeparateTwins({{a, b}, {a + Vec2(0, 8), b + Vec2(0, 8)}}, 5)) EXPECT_EQ(o, Vec2::Zero());
 }
 
 }  // namespace

@@ -105,6 +105,26 @@ TEST_F(PictureCli, RenderWritesEachFormat) {
   EXPECT_TRUE(fs::exists(Path("f_001.png")));
 }
 
+TEST_F(PictureCli, AnimationFramesAreWrittenAsOneOutputSet) {
+  const CliRun frames = Pushgrasp({"render", kDefault, "--out", Path("a.png"), "--animate", "--pose-error", "0,5,10"});
+  ASSERT_EQ(frames.exit_code, 0) << frames.err;
+  int written = 0;
+  for (const auto& entry : fs::directory_iterator(Path(""))) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_NE(name.front(), '.') << "a temporary left behind: " << name;
+    if (name.rfind("a_", 0) == 0) {
+      ++written;
+      EXPECT_EQ(ReadFile(entry.path()).substr(0, 8), "\x89PNG\r\n\x1a\n") << name;
+    }
+  }
+  EXPECT_GT(written, 2);
+  EXPECT_THAT(frames.out, HasSubstr("wrote " + std::to_string(written) + " frames"));
+  // A directory that does not exist: refused before any frame is drawn, nothing written.
+  ExpectInputError(Pushgrasp({"render", kDefault, "--out", Path("none/a.svg"), "--animate"}), "--out");
+  ExpectInputError(Pushgrasp({"render", kDefault, "--out", Path("none/a.pdf"), "--animate"}), "--out");
+  EXPECT_FALSE(fs::exists(Path("none")));
+}
+
 TEST_F(PictureCli, RenderRejectsBadFlags) {
   ExpectInputError(Pushgrasp({"render", kDefault, "--out", Path("p.jpg")}), "--out " + Path("p.jpg") + ": must end in .png, .svg or .pdf");
   ExpectInputError(Pushgrasp({"render", kDefault, "--out", Path("p.svg"), "--samples", "0"}), "--samples 0");

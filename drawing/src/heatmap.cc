@@ -18,21 +18,12 @@ const Rgb kContourColour = Hex(0xE8173A);  // red: stands out on every viridis s
 
 double Value(const Heatmap& map, int c, int r) { return map.values[static_cast<std::size_t>(c * map.rows + r)]; }
 
-// The edges between cells on either side of `level`, as one stroked path (grid borders excluded).
+// The contour at `level` as one stroked path along its cell edges.
 void Contour(cairo_t* cr, const Heatmap& map, double level, double cell_w, double cell_h) {
-  const auto above = [&](int c, int r) { return Value(map, c, r) >= level; };
-  for (int c = 0; c < map.columns; ++c) {
-    for (int r = 0; r < map.rows; ++r) {
-      const double x = kLeft + c * cell_w, y = kBottom - (r + 1) * cell_h;
-      if (c + 1 < map.columns && above(c, r) != above(c + 1, r)) {
-        cairo_move_to(cr, x + cell_w, y);
-        cairo_line_to(cr, x + cell_w, y + cell_h);
-      }
-      if (r + 1 < map.rows && above(c, r) != above(c, r + 1)) {
-        cairo_move_to(cr, x, y);
-        cairo_line_to(cr, x + cell_w, y);
-      }
-    }
+  for (const ContourEdge& e : ContourEdges(map, level)) {
+    const double x = kLeft + e.column * cell_w, y = kBottom - (e.row + 1) * cell_h;
+    cairo_move_to(cr, e.right ? x + cell_w : x, y);
+    cairo_line_to(cr, x + cell_w, e.right ? y + cell_h : y);
   }
   cairo_stroke(cr);
 }
@@ -108,6 +99,18 @@ void Draw(cairo_t* cr, const Heatmap& map) {
 }
 
 }  // namespace
+
+std::vector<ContourEdge> ContourEdges(const Heatmap& map, double level) {
+  const auto above = [&](int c, int r) { return Value(map, c, r) >= level; };
+  std::vector<ContourEdge> edges;
+  for (int c = 0; c < map.columns; ++c) {
+    for (int r = 0; r < map.rows; ++r) {
+      if (c + 1 < map.columns && above(c, r) != above(c + 1, r)) edges.push_back({c, r, true});
+      if (r + 1 < map.rows && above(c, r) != above(c, r + 1)) edges.push_back({c, r, false});
+    }
+  }
+  return edges;
+}
 
 void WriteHeatmap(const Heatmap& map, const std::string& path) {
   const ImageFormat format = RequireImageFormat("heatmap", path);

@@ -104,11 +104,13 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
   // The best and the runner-ups on the part, coloured by quality.
   GraspMap top;
   top.title = in.part.name + ": the best grasp and its runner-ups";
-  top.subtitle = "line along each closing axis, coloured by estimated quality";
+  top.subtitle = "line along each closing axis, arrow at the push direction, coloured by estimated quality";
   top.units = in.units;
   top.value_label = "estimated quality";
   top.part = in.part;
   top.label_grasps = true;
+  top.gripper = in.gripper;
+  top.draw_best_gripper = true;
   top.grasps.push_back({in.best.id, in.best.grasp, in.best.quality});
   for (const ReportGrasp& g : in.runner_ups) top.grasps.push_back({g.id, g.grasp, g.quality});
   top.best = 0;

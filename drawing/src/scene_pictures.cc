@@ -86,14 +86,12 @@ void DrawScene(cairo_t* cr, const PanelView& view, double width, double height, 
   Line(cr, left, view.origin_y, left + width, view.origin_y);
   cairo_set_dash(cr, nullptr, 0, 0);
 
-  const double t = gripper.jaw_thickness, h = gripper.jaw_length / 2;
-  const auto jaw = [&](double x0, double x1, const Rgb& colour) {
-    FillPolygon(cr, view, {{x0, -h}, {x1, -h}, {x1, h}, {x0, h}});
-    SetColour(cr, colour);
-    cairo_fill(cr);
-  };
-  jaw(shown.jaw1_x - t, shown.jaw1_x, kJaw1Colour);
-  jaw(shown.jaw2_x, shown.jaw2_x + t, kJaw2Colour);
+  FillPolygon(cr, view, JawOutline(shown.jaw1_x, 1, gripper));
+  SetColour(cr, kJaw1Colour);
+  cairo_fill(cr);
+  FillPolygon(cr, view, JawOutline(shown.jaw2_x, -1, gripper));
+  SetColour(cr, kJaw2Colour);
+  cairo_fill(cr);
 
   // Pieces without antialiasing, so that no seam shows between them; the outline on top smooths the
   // outer edges.
@@ -202,7 +200,94 @@ Segment GraspLine(const Part& part, const Grasp& grasp) {
   return {grasp.center + lo * axis, grasp.center + hi * axis};
 }
 
+// An arrowhead at `tip` pointing along `direction` (page coordinates), `size` points long.
+void ArrowHead(cairo_t* cr, const Vec2& tip, const Vec2& direction, double size) {
+  const Vec2 d = direction.normalized(), n(-d.y(), d.x());
+  const Vec2 a = tip - size * d + 0.45 * size * n, b = tip - size * d - 0.45 * size * n;
+  cairo_move_to(cr, tip.x(), tip.y());
+  cairo_line_to(cr, a.x(), a.y());
+  cairo_line_to(cr, b.x(), b.y());
+  cairo_close_path(cr);
+  cairo_fill(cr);
+}
+
 }  // namespace
+
+std::vector<Vec2> JawOutline(double face_x, int side, const Gripper& gripper) {
+  const double t = gripper.jaw_thickness, h = gripper.jaw_length / 2;
+  const double r = std::clamp(gripper.tip_radius, 0.0, std::min(t, h));
+  const double back = face_x - side * t;
+  const int arc_points = r > 0 ? 8 : 0;  // a square corner is one point
+  std::vector<Vec2> points;
+  // Around the jaw: back corner at −h, the face's two rounded corners (−h, then +h), back corner at +h.
+  points.push_back({back, -h});
+  for (int sign : {-1, 1}) {
+    const Vec2 centre(face_x - side * r, sign * (h - r));
+    for (int k = 0; k <= arc_points; ++k) {
+      // From the jaw's end (pointing ±y) to the face (pointing side·x), or back.
+      const double f = arc_points > 0 ? static_cast<double>(k) / arc_points : 0;
+      const double u = sign < 0 ? f : 1 - f;
+      const double a = u * kPi / 2;
+      points.push_back(centre + r * Vec2(side * std::sin(a), sign * std::cos(a)));
+    }
+  }
+  points.push_back({back, h});
+  if (side < 0) std::reverse(points.begin(), points.end());  // mirrored: keep counter-clockwise
+  return points;
+}
+
+std::vector<LabelBox> PlaceLabels(const std::vector<Vec2>& anchors, const std::vector<Vec2>& sizes,
+                                  const std::vector<LabelBox>& keep_out) {
+  constexpr int kRings = 100, kSpots = 16;
+  std::vector<LabelBox> placed;
+  for (std::size_t k = 0; k < anchors.size(); ++k) {
+    const double w = sizes[k].x(), h = sizes[k].y();
+    const auto box_at = [&](const Vec2& corner) { return LabelBox{corner.x(), corner.y(), corner.x() + w, corner.y() + h}; };
+    const auto fits = [&](const LabelBox& box) {
+      const auto hits = [&](const LabelBox& other) { return box.Overlaps(other); };
+      return std::none_of(placed.begin(), placed.end(), hits) && std::none_of(keep_out.begin(), keep_out.end(), hits);
+    };
+    // First choice: up and to the right of the anchor, as labels of line ends are read.
+    LabelBox chosen = box_at(anchors[k] + Vec2(4, -4 - h));
+    for (int ring = 0; ring < kRings && !fits(chosen); ++ring) {
+      const double distance = 4 + ring * h;
+      bool found = false;
+      for (int spot = 0; spot < kSpots && !found; ++spot) {
+        const double a = -kPi / 4 - 2 * kPi * spot / kSpots;  // clockwise from up-right (page y is down)
+        const Vec2 centre = anchors[k] + Vec2((distance + w / 2) * std::cos(a), (distance + h / 2) * std::sin(a));
+        const LabelBox box = box_at(centre - Vec2(w / 2, h / 2));
+        if (fits(box)) chosen = box, found = true;
+      }
+      if (ring + 1 == kRings && !found) chosen = box_at(anchors[k] + Vec2(4, -4 - h));
+    }
+    placed.push_back(chosen);
+  }
+  return placed;
+}
+
+std::vector<Vec2> SeparateTwins(const std::vector<std::pair<Vec2, Vec2>>& lines, double gap) {
+  const auto near = [&](const Vec2& p, const Vec2& q) { return (p - q).norm() <= gap; };
+  const auto coincide = [&](std::size_t i, std::size_t j) {
+    const auto& [a, b] = lines[i];
+    const auto& [c, d] = lines[j];
+    return (near(a, c) && near(b, d)) || (near(a, d) && near(b, c));
+  };
+  std::vector<Vec2> offsets(lines.size(), Vec2::Zero());
+  std::vector<int> group(lines.size(), -1);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (group[i] >= 0) continue;
+    std::vector<std::size_t> members = {i};
+    group[i] = static_cast<int>(i);
+    for (std::size_t j = i + 1; j < lines.size(); ++j)
+      if (group[j] < 0 && coincide(i, j)) members.push_back(j), group[j] = static_cast<int>(i);
+    if (members.size() < 2) continue;
+    const Vec2 along = lines[i].second - lines[i].first;
+    const Vec2 across = along.norm() > 0 ? Vec2(-along.y(), along.x()).normalized() : Vec2(0, 1);
+    for (std::size_t m = 0; m < members.size(); ++m)
+      offsets[members[m]] = (static_cast<double>(m) - 0.5 * static_cast<double>(members.size() - 1)) * gap * across;
+  }
+  return offsets;
+}
 
 Figure PushGraspFigure(const PushGraspPicture& picture) {
   if (picture.runs.empty()) throw InputError("push-grasp picture: no push-grasps to draw");
@@ -278,7 +363,9 @@ PictureLayout WritePushGraspPicture(const PushGraspPicture& picture, const std::
 }
 
 std::vector<std::string> WritePushGraspAnimation(const PushGraspPicture& picture, const std::string& path,
-                                                 int max_frames) {
+                                                 int max_frames,
+                                                 const std::function<std::string(const std::string&)>& stage) {
+  const auto target = [&](const std::string& name) { return stage ? stage(name) : name; };
   const ImageFormat format = RequireImageFormat("animation", path);
   if (picture.runs.empty()) throw InputError("animation: no push-grasp to draw");
   const PushGraspRun& run = picture.runs[0];
@@ -330,14 +417,14 @@ std::vector<std::string> WritePushGraspAnimation(const PushGraspPicture& picture
 
   std::vector<std::string> written;
   if (format == ImageFormat::kPdf) {
-    WritePdfPages(path, width, height, count, draw);
+    WritePdfPages(target(path), width, height, count, draw);
     return {path};
   }
   if (format == ImageFormat::kPng) {
     const std::string stem = path.substr(0, path.size() - 4);
     for (int i = 0; i < count; ++i) {
       written.push_back(Format("%s_%03d.png", stem.c_str(), i));
-      WritePage(written.back(), ImageFormat::kPng, width, height, [&](cairo_t* cr) { draw(cr, i); });
+      WritePage(target(written.back()), ImageFormat::kPng, width, height, [&](cairo_t* cr) { draw(cr, i); });
     }
     return written;
   }
@@ -346,7 +433,7 @@ std::vector<std::string> WritePushGraspAnimation(const PushGraspPicture& picture
   durations.front() = 0.8;
   durations.back() = 2.0;
   const double total = std::accumulate(durations.begin(), durations.end(), 0.0);
-  std::ofstream svg(path);
+  std::ofstream svg(target(path));
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << Format("<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
                 "width=\"%gpt\" height=\"%gpt\" viewBox=\"0 0 %g %g\">\n",
@@ -393,6 +480,18 @@ Figure GraspMapFigure(const GraspMap& map) {
     take(lines.back().a);
     take(lines.back().b);
   }
+  // The best grasp's jaws at the pre-grasp pose, in the part frame.
+  std::vector<std::vector<Vec2>> jaws;
+  if (map.draw_best_gripper && map.best >= 0) {
+    const Grasp& g = map.grasps[static_cast<std::size_t>(map.best)].grasp;
+    for (int side : {1, -1}) {
+      jaws.emplace_back();
+      for (const Vec2& q : JawOutline(-side * g.opening / 2, side, map.gripper)) {
+        jaws.back().push_back(g.center + Rotate(q, g.angle));
+        take(jaws.back().back());
+      }
+    }
+  }
   const double margin = 0.05 * map.part.diameter;
   xmin -= margin, xmax += margin, ymin -= margin, ymax += margin;
   const double scale = std::min(kMaxW / (xmax - xmin), kMaxH / (ymax - ymin));
@@ -405,8 +504,12 @@ Figure GraspMapFigure(const GraspMap& map) {
   const Scale x{xmin, xmax, kLeft, kLeft + w}, y{ymin, ymax, kTop + h, kTop};
   const PanelView view{x(0), y(0), scale};
   layout.panels = {view};
+  std::vector<std::pair<Vec2, Vec2>> page_lines;
+  for (const Segment& l : lines) page_lines.push_back({view.ToPage(l.a), view.ToPage(l.b)});
+  constexpr double kTwinGap = 5;  // [pt], about two line widths
+  const std::vector<Vec2> apart = SeparateTwins(page_lines, kTwinGap);
 
-  figure.draw = [&map, layout, lines, x, y, view](cairo_t* cr) {
+  figure.draw = [&map, layout, page_lines, apart, jaws, x, y, view](cairo_t* cr) {
     PageHeader(cr, layout.width, map.title, map.subtitle);
     for (const Polygon& piece : map.part.pieces) {
       FillPolygon(cr, view, piece);
@@ -429,9 +532,16 @@ Figure GraspMapFigure(const GraspMap& map) {
       if (best_a != best_b) return best_b;
       return map.grasps[a].value < map.grasps[b].value;
     });
+    for (std::size_t j = 0; j < jaws.size(); ++j) {  // the best grasp's gripper, under the lines
+      FillPolygon(cr, view, jaws[j]);
+      SetColour(cr, j == 0 ? kJaw1Colour : kJaw2Colour, 0.8);
+      cairo_fill(cr);
+    }
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    std::vector<Vec2> label_anchors, label_sizes;
+    std::vector<std::size_t> labelled;
     for (std::size_t k : order) {
-      const Vec2 a = view.ToPage(lines[k].a), b = view.ToPage(lines[k].b);
+      const Vec2 a = page_lines[k].first + apart[k], b = page_lines[k].second + apart[k];
       const bool best = static_cast<int>(k) == map.best;
       if (best) {
         cairo_set_source_rgb(cr, 0, 0, 0);
@@ -447,9 +557,25 @@ Figure GraspMapFigure(const GraspMap& map) {
         cairo_set_source_rgb(cr, 0, 0, 0);
         cairo_fill(cr);
       }
-      if (map.label_grasps) {
-        cairo_set_source_rgb(cr, 0, 0, 0);
-        Text(cr, map.grasps[k].id, b.x() + 4, b.y() - 4, 9, Align::kLeft, best);
+      if (map.label_grasps) {  // the push direction: jaw 1 advances from a towards b
+        SetColour(cr, Viridis(map.grasps[k].value));
+        if ((b - a).norm() > 1) ArrowHead(cr, b, b - a, best ? 11 : 8);
+        label_anchors.push_back(b);
+        label_sizes.push_back({TextWidth(cr, map.grasps[k].id, 9, best), 11});
+        labelled.push_back(k);
+      }
+    }
+    if (map.label_grasps) {  // the best first, so that it keeps its place, then by value
+      std::vector<std::size_t> by_importance(labelled.size());
+      std::iota(by_importance.begin(), by_importance.end(), 0);
+      std::reverse(by_importance.begin(), by_importance.end());  // `order` drew the best last
+      std::vector<Vec2> anchors, sizes;
+      for (std::size_t i : by_importance) anchors.push_back(label_anchors[i]), sizes.push_back(label_sizes[i]);
+      const std::vector<LabelBox> boxes = PlaceLabels(anchors, sizes);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      for (std::size_t n = 0; n < boxes.size(); ++n) {
+        const std::size_t k = labelled[by_importance[n]];
+        Text(cr, map.grasps[k].id, boxes[n].x0, boxes[n].y1 - 2, 9, Align::kLeft, static_cast<int>(k) == map.best);
       }
     }
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
@@ -460,8 +586,9 @@ Figure GraspMapFigure(const GraspMap& map) {
     if (map.best >= 0) {
       const MappedGrasp& best = map.grasps[static_cast<std::size_t>(map.best)];
       cairo_set_source_rgb(cr, 0, 0, 0);
-      Text(cr, Format("outlined, with a dot at its center: the best grasp, %s (%s %.3f)", best.id.c_str(),
-                      map.value_label.c_str(), best.value),
+      Text(cr, Format("outlined, with a dot at its center: the best grasp, %s (%s %.3f)%s", best.id.c_str(),
+                      map.value_label.c_str(), best.value,
+                      jaws.empty() ? "" : "; its jaws at the pre-grasp pose, jaw 1 pushing along the arrow"),
            x.page_lo, layout.height - 12, 10.5);
     }
     const std::string u = " [" + map.units + "]";

@@ -25,6 +25,17 @@ struct Heatmap {
   std::vector<std::string> labels;
 };
 
+// One cell edge of an iso-value line: between cell (column, row) and its right neighbour (`right`)
+// or the cell above it; the cells on its two sides lie on either side of the level (>= and <).
+struct ContourEdge {
+  int column = 0, row = 0;
+  bool right = false;
+  bool operator==(const ContourEdge&) const = default;
+};
+// The edges the contour at `level` is drawn along, column by column, bottom to top (the grid's
+// border is never one).
+std::vector<ContourEdge> ContourEdges(const Heatmap& map, double level);
+
 // Writes the heatmap as PNG, SVG or PDF by the path's extension. Each cell is one solid-colour
 // filled path (and the only ones: the background is a paint and the scale bar a gradient), which is
 // what the tests count; contours are stroked paths. Throws InputError for a bad grid, extension or unwritable file.
