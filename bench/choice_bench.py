@@ -6,6 +6,7 @@ the default part in the same run. Every pick is evaluated by the --after binary 
 of seed 3 (a seed no plan used) at 2x every std. Writes its section of bench/RESULTS.md.
 
     python3 bench/choice_bench.py --before OLD/pushgrasp --after build/bin/pushgrasp
+    python3 bench/choice_bench.py --after build/bin/pushgrasp   # before: the same binary, plan.tie_break=none
 """
 import argparse
 import datetime
@@ -47,7 +48,7 @@ def at_twice(binary, config, grasp, uncertainty):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--before", required=True)
+    parser.add_argument("--before", help="a binary without tie-breaks (default: --after with plan.tie_break=none)")
     parser.add_argument("--after", required=True)
     parser.add_argument("--results", default=os.path.join(HERE, "RESULTS.md"))
     a = parser.parse_args()
@@ -55,8 +56,9 @@ def main():
     for name, config, held_out in SCENARIOS:
         u = run([a.after, "evaluate", os.path.join(ROOT, config), "--samples", "1", "--json"])["uncertainty"]
         row = [name + (" *held out*" if held_out else "")]
-        for label, binary in (("before", a.before), ("after", a.after)):
-            plan = run([binary, "plan", os.path.join(ROOT, config), "--json"])
+        for label, binary in (("before", a.before or a.after), ("after", a.after)):
+            untied = ["--set", "plan.tie_break=none"] if label == "before" and not a.before else []
+            plan = run([binary, "plan", os.path.join(ROOT, config), "--json"] + untied)
             best = plan["best"]
             q2 = at_twice(a.after, config, best["grasp"], u)
             how = plan.get("choice", {}).get("decided_by") or "no tie-break"
@@ -69,7 +71,9 @@ def main():
         print(row, flush=True)
     kept = {k: sum(r[i] for r in rows) for k, i in (("before", 2), ("after", 4))}
     lines = [BEGIN, "",
-             f"`python3 bench/choice_bench.py` on {datetime.date.today()}, a loaded 2-core machine (other jobs ran).",
+             f"`python3 bench/choice_bench.py` on {datetime.date.today()}, a loaded 2-core machine (other jobs ran)"
+             + ("." if a.before else "; before: the same binary with `--set plan.tie_break=none` (no tie-break"
+                " at validation, none in the refinement's objective)."),
              "Each cell: the plan's pick, its validated quality at the configured uncertainty → its quality at",
              "twice every std (2,000 fresh pose errors, seed 3), ✓ if ≥ 0.98; after: what decided the choice.",
              "The tie-break settings (factor 1.5, 1,000 samples, the key order) were fixed before this run,",
