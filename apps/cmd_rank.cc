@@ -204,7 +204,7 @@ void PrintTable(const Scenario& scenario, const RankSummary& summary, const Plan
   std::printf("recommended  %s (angle %g deg, center (%g, %g) %s, opening %g %s)\n", best.id.c_str(), best.angle_deg,
               best.center.x(), best.center.y(), scenario.units.c_str(), best.opening, scenario.units.c_str());
   if (!choice.decided_by.empty())
-    std::printf("choice       tie-break: %zu arms tied with the bandit's %s; decided by %s\n", choice.grasps.size(),
+    std::printf("choice       tie-break: %zu candidates tied with the bandit's %s; decided by %s\n", choice.grasps.size(),
                 candidates[summary.recommended].id.c_str(), choice.decided_by.c_str());
   const QualityResult& q = choice.grasps[choice.chosen].validation;
   const MeasureSummary& epsilon = q.measure(Measure::kEpsilon);
