@@ -4,6 +4,10 @@ target_include_directories(pushgrasp_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pushgrasp_config PUBLIC pushgrasp::evaluator pushgrasp::candidates pushgrasp::planner PRIVATE pushgrasp::io yaml-cpp)
 
+# The commands' JSON, shared by the CLI and the Python module (python/).
+add_library(pushgrasp_results_json results_json.cc)
+target_link_libraries(pushgrasp_results_json PUBLIC pushgrasp_config nlohmann_json::nlohmann_json)
+
 # One cmd_<name>.cc per subcommand; each registers itself in main.cc (see cli.h).
 add_executable(pushgrasp main.cc
   output_files.cc
@@ -18,7 +22,7 @@ add_executable(pushgrasp main.cc
   cmd_plot_convergence.cc
   cmd_part.cc
 )
-target_link_libraries(pushgrasp PRIVATE pushgrasp_config pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
+target_link_libraries(pushgrasp PRIVATE pushgrasp_config pushgrasp_results_json pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
 install(TARGETS pushgrasp RUNTIME DESTINATION bin)

@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "output_files.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
@@ -67,31 +68,6 @@ CandidateOptions MakeOptions(const CandidatesArgs& args, const Scenario& scenari
   return options;
 }
 
-nlohmann::ordered_json ToJson(const Scenario& scenario, const CandidateOptions& options, const CandidateSet& set) {
-  nlohmann::ordered_json json;
-  json["part"] = scenario.part.name;
-  json["units"] = scenario.units;
-  json["settings"] = {{"angle_step_deg", options.angle_step_deg},
-                      {"offsets", options.offsets},
-                      {"clearance", set.clearance},
-                      {"lateral_margin", options.lateral_margin},
-                      {"max_opening", scenario.gripper.max_opening}};
-  json["symmetries"] = set.symmetries;
-  json["generated"] = set.generated;
-  json["kept"] = set.kept();
-  nlohmann::ordered_json filtered;
-  for (FilterReason reason : kAllFilterReasons) filtered[std::string(ToString(reason))] = set.count(reason);
-  json["filtered"] = filtered;
-  json["candidates"] = nlohmann::ordered_json::array();
-  for (const Candidate& c : set.candidates)
-    json["candidates"].push_back({{"id", c.id},
-                                  {"center", {c.center.x(), c.center.y()}},
-                                  {"angle_deg", c.angle_deg},
-                                  {"opening", c.opening},
-                                  {"source", std::string(ToString(c.source))}});
-  return json;
-}
-
 void PrintTable(const Scenario& scenario, const CandidateOptions& options, const CandidateSet& set) {
   const char* u = scenario.units.c_str();
   std::printf("scenario    %s (part %s, %zu vertices, symmetry group of order %d)\n", scenario.path.c_str(),
@@ -119,7 +95,7 @@ int RunCandidates(const CandidatesArgs& args) {
     outputs.Commit();
   }
   if (args.json) {
-    std::cout << ToJson(scenario, options, set).dump() << "\n";
+    std::cout << CandidatesJson(scenario, options, set).dump() << "\n";
   } else {
     PrintTable(scenario, options, set);
     if (!args.out.empty()) std::printf("wrote       %s\n", args.out.c_str());

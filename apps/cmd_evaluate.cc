@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "output_files.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "quality_args.h"
@@ -28,46 +29,6 @@ struct EvaluateArgs {
   std::string samples_out;  // CSV path, empty for none
   double robustness_factor = 0;  // also the quality at this multiple of the uncertainty; 0: not
 };
-
-nlohmann::ordered_json OutcomesJson(const QualityResult& r) {
-  nlohmann::ordered_json outcomes;
-  for (Outcome o : kAllOutcomes) outcomes[std::string(ToString(o))] = r.count(o);
-  return outcomes;
-}
-
-nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& options,
-                              const SimulationOptions& simulation, const Uncertainty& u) {
-  nlohmann::ordered_json json;
-  json["quality"] = r.quality;
-  json["ci_low"] = r.ci_low;
-  json["ci_high"] = r.ci_high;
-  json["mean"] = r.mean;
-  json["pdf_weighted"] = r.pdf_weighted;
-  json["effective_samples"] = r.effective_samples;
-  json["samples"] = r.samples;
-  json["successes"] = r.successes;
-  json["outcomes"] = OutcomesJson(r);
-  json["measures"] = nlohmann::ordered_json::object();  // over the successful samples
-  for (Measure m : kAllMeasures) {
-    const MeasureSummary& s = r.measure(m);
-    if (s.count > 0)
-      json["measures"][std::string(ToString(m))] = {{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
-  }
-  json["estimator"] = std::string(ToString(options.estimator));
-  json["sampler"] = std::string(ToString(options.sampler));
-  json["seed"] = options.seed;
-  json["accuracy"] = std::string(ToString(simulation.accuracy));
-  json["uncertainty"] = {{"position_std", u.position_std},
-                         {"orientation_std_deg", u.orientation_std / kDegree},
-                         {"along_axis_std", u.AlongAxisStd()},
-                         {"isotropic", u.isotropic}};
-  // Timing last: the keys that differ between otherwise identical runs.
-  json["threads"] = r.threads;
-  json["processes"] = r.processes;
-  json["seconds"] = r.seconds;
-  json["samples_per_second"] = r.samples_per_second;
-  return json;
-}
 
 // Writes the --samples-out rows; 17 significant digits so that `simulate --pose-error` on a row
 // runs the very same pose.
@@ -135,10 +96,9 @@ int RunEvaluate(const EvaluateArgs& args) {
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
   if (args.quality.json) {
-    nlohmann::ordered_json json = ToJson(result, options, simulation, u);
+    nlohmann::ordered_json json = EvaluationJson(result, options, simulation, u);
     if (args.robustness_factor > 0)
-      json["robustness"] = {{"factor", args.robustness_factor}, {"quality", robust.mean}, {"ci_low", robust.ci_low},
-                            {"ci_high", robust.ci_high}, {"successes", robust.successes}, {"samples", robust.samples}};
+      json["robustness"] = RobustnessJson(args.robustness_factor, robust);
     std::cout << json.dump() << "\n";
     return kExitOk;
   }

@@ -17,6 +17,7 @@
 
 #include "cli.h"
 #include "output_files.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/plan_report.h"
@@ -73,98 +74,6 @@ PlanOptions MakePlanOptions(const PlanArgs& args, const Scenario& scenario, int 
   return options;
 }
 
-nlohmann::ordered_json GraspJson(const Candidate& c) {
-  return {{"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
-}
-
-// Per measure over the successful validation samples: mean, q05, median, q95 (null if none).
-nlohmann::ordered_json MeasuresJson(const QualityResult& q) {
-  nlohmann::ordered_json json = nlohmann::ordered_json::object();
-  const auto number = [](double v) { return std::isnan(v) ? nlohmann::ordered_json() : nlohmann::ordered_json(v); };
-  for (Measure m : kAllMeasures) {
-    const MeasureSummary& s = q.measure(m);
-    if (s.count > 0)
-      json[std::string(ToString(m))] = {{"mean", number(s.mean)}, {"q05", number(s.q05)},
-                                        {"median", number(s.median)}, {"q95", number(s.q95)}};
-  }
-  return json;
-}
-
-nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
-  nlohmann::ordered_json json = {{"id", g.candidate.id},
-                                 {"grasp", GraspJson(g.candidate)},
-                                 {"quality", g.validation.mean},
-                                 {"ci_low", g.validation.ci_low},
-                                 {"ci_high", g.validation.ci_high},
-                                 {"successes", g.validation.successes},
-                                 {"samples", g.validation.samples},
-                                 {"measures", MeasuresJson(g.validation)}};
-  if (g.robustness.samples > 0)
-    json["robustness"] = {{"quality", g.robustness.mean},     {"ci_low", g.robustness.ci_low},
-                          {"ci_high", g.robustness.ci_high}, {"successes", g.robustness.successes},
-                          {"samples", g.robustness.samples}};
-  return json;
-}
-
-// The grasp as a robot executes it (docs/plan.md, "Executing the plan"): in the part frame, the
-// gripper's centre and closing axis; jaw 1 sits at centre − opening/2 along the axis and pushes along
-// +axis, then jaw 2 closes along −axis.
-nlohmann::ordered_json RobotJson(const ValidatedGrasp& g) {
-  const Candidate& c = g.candidate;
-  const double a = c.angle_deg * std::numbers::pi / 180;
-  const Vec2 axis(std::cos(a), std::sin(a));
-  const Vec2 jaw1 = c.center - 0.5 * c.opening * axis, jaw2 = c.center + 0.5 * c.opening * axis;
-  const QualityResult& q = g.validation;
-  const auto summary = [&](Measure m) {
-    const MeasureSummary& s = q.measure(m);
-    if (s.count == 0) return nlohmann::ordered_json();
-    return nlohmann::ordered_json{{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
-  };
-  return {{"frame", "part"},
-          {"center", {c.center.x(), c.center.y()}},
-          {"closing_axis_deg", c.angle_deg},
-          {"opening", c.opening},
-          {"pushing_jaw", 1},
-          {"jaw1_face_start", {jaw1.x(), jaw1.y()}},
-          {"jaw2_face_start", {jaw2.x(), jaw2.y()}},
-          {"push_direction", {axis.x(), axis.y()}},
-          {"push_stroke", summary(Measure::kPushStroke)},
-          {"final_part_pose_in_gripper",
-           {{"centroid_x", summary(Measure::kFinalX)}, {"centroid_y", summary(Measure::kFinalY)},
-            {"turn_deg", summary(Measure::kFinalThetaDeg)}}},
-          {"final_jaw_separation", summary(Measure::kJawSeparation)}};
-}
-
-// The scenario as it ran: every setting after the file and its --set overrides.
-nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
-  nlohmann::ordered_json outline = nlohmann::ordered_json::array();
-  for (const Vec2& v : sc.part.outline) outline.push_back({v.x(), v.y()});
-  const Gripper& g = sc.gripper;
-  const SimulationOptions& s = sc.simulation;
-  const double degree = std::numbers::pi / 180;
-  return {{"units", sc.units},
-          {"part", {{"name", sc.part.name}, {"outline", outline}, {"centroid", {sc.part.centroid.x(), sc.part.centroid.y()}},
-                    {"mean_radius", sc.part.mean_radius}, {"diameter", sc.part.diameter}}},
-          {"gripper", {{"jaw_length", g.jaw_length}, {"jaw_thickness", g.jaw_thickness},
-                       {"max_opening", g.max_opening}, {"friction", g.friction}}},
-          {"uncertainty", {{"position_std", sc.uncertainty.position_std},
-                           {"orientation_std_deg", sc.uncertainty.orientation_std / degree},
-                           {"along_axis_std", sc.uncertainty.along_axis_std}}},
-          {"simulation", {{"accuracy", std::string(ToString(s.accuracy))}, {"step_scale", s.step_scale},
-                          {"max_steps", s.max_steps}, {"settle_travel", s.settle_travel},
-                          {"settle_rotation_deg", s.settle_rotation_deg}, {"settle_slide", s.settle_slide},
-                          {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction}}},
-          {"planner", {{"policy", std::string(ToString(o.rank.policy))}, {"budget", o.rank.budget},
-                       {"batch", o.rank.batch}, {"time_limit", o.rank.time_limit}}},
-          {"refine", {{"enabled", o.refine_enabled}, {"algorithm", o.refine.algorithm},
-                      {"max_evaluations", o.refine.max_evaluations}, {"samples", o.refine.samples},
-                      {"xtol", o.refine.xtol}}},
-          {"plan", {{"validation_samples", o.validation_samples}, {"top", o.top}, {"time_limit", o.time_limit},
-                    {"tie_break", std::string(ToString(o.tie_break))}, {"robustness_factor", o.robustness_factor},
-                    {"robustness_samples", o.robustness_samples}}},
-          {"seed", o.seed}};
-}
-
 // The command line, rebuilt from what was parsed (the options given, in a fixed order).
 std::string CommandLine(const PlanArgs& args) {
   std::string line = "pushgrasp plan " + args.scenario.config;
@@ -176,74 +85,6 @@ std::string CommandLine(const PlanArgs& args) {
     if (args.Given(flag)) line += std::string(" ") + flag + " " + *value;
   if (args.json) line += " --json";
   return line;
-}
-
-nlohmann::ordered_json ToJson(const PlanArgs& args, const Scenario& scenario, const PlanOptions& options,
-                              const PlanResult& r, int candidates, const std::string& source) {
-  nlohmann::ordered_json json;
-  json["scenario"] = scenario.path;
-  json["version"] = PUSHGRASP_VERSION;
-  json["command_line"] = CommandLine(args);
-  json["part"] = scenario.part.name;
-  json["units"] = scenario.units;
-  json["seed"] = options.seed;
-  json["candidates"] = candidates;
-  json["candidates_from"] = source;
-  nlohmann::ordered_json best = ValidatedJson(r.best);
-  best["refined"] = r.best_is_refined;
-  best["robot"] = RobotJson(r.best);
-  json["best"] = best;
-  json["choice"] = {{"tie_break", std::string(ToString(options.tie_break))},
-                    {"tied", r.tied},
-                    {"decided_by", r.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.decided_by)},
-                    {"robustness_factor", options.robustness_factor}};
-  nlohmann::ordered_json recommended = ValidatedJson(r.recommended);
-  recommended["rank_mean"] = r.recommended.rank.mean;
-  recommended["pulls"] = r.recommended.rank.pulls;
-  json["recommended"] = recommended;
-  nlohmann::ordered_json refinement;
-  refinement["ran"] = r.refinement_ran;
-  if (r.refinement_ran) {
-    const RefineResult& f = r.refinement;
-    refinement["algorithm"] = options.refine.algorithm;
-    refinement["evaluations"] = f.evaluations;
-    refinement["samples_per_evaluation"] = options.refine.samples;
-    refinement["stop"] = f.stop;
-    refinement["start_objective"] = f.start_objective;
-    refinement["best_objective"] = f.best_objective;
-    refinement["bounds"] = {{"angle_deg", {f.bounds.angle_deg.low, f.bounds.angle_deg.high}},
-                            {"lateral", {f.bounds.lateral.low, f.bounds.lateral.high}},
-                            {"clearance", {f.bounds.clearance.low, f.bounds.clearance.high}}};
-    refinement["grasp"] = ValidatedJson(r.refined);
-    refinement["won"] = r.refined_won;
-  }
-  json["refinement"] = refinement;
-  json["ranking"] = {{"policy", std::string(ToString(options.rank.policy))},
-                     {"stop_reason", std::string(ToString(r.ranking.stop_reason))},
-                     {"certified", r.ranking.certified}};
-  json["top"] = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < r.top.size(); ++i) {
-    nlohmann::ordered_json row = ValidatedJson(r.top[i]);
-    row["rank"] = i + 1;
-    row["pulls"] = r.top[i].rank.pulls;
-    row["rank_successes"] = r.top[i].rank.successes;
-    row["rank_mean"] = r.top[i].rank.mean;
-    json["top"].push_back(row);
-  }
-  nlohmann::ordered_json samples, seconds;
-  for (const StageRecord& s : r.stages) {
-    samples[s.name] = s.samples;
-    seconds[s.name] = s.seconds;
-  }
-  samples["total"] = r.samples;
-  seconds["total"] = r.seconds;
-  json["samples"] = samples;
-  json["effective"] = EffectiveJson(scenario, options);
-  // Timing last: the keys that differ between otherwise identical runs.
-  json["processes"] = r.ranking.processes;
-  json["threads"] = r.ranking.threads;
-  json["seconds"] = seconds;
-  return json;
 }
 
 void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanResult& r, int candidates,
@@ -422,7 +263,8 @@ int RunPlan(const PlanArgs& args) {
   progress.Finish();
   if (!WritesOutput()) return kExitOk;
 
-  const nlohmann::ordered_json json = ToJson(args, scenario, options, result, static_cast<int>(candidates.size()), source);
+  const nlohmann::ordered_json json =
+      PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, CommandLine(args), PUSHGRASP_VERSION);
   if (!out.empty()) {  // plan.json and report.html replaced together
     OutputSet outputs({scenario.path, scenario.part_file, args.candidates});
     outputs.Open("--out", (out / "plan.json").string()) << json.dump(2) << "\n";

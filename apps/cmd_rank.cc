@@ -14,6 +14,7 @@
 
 #include "cli.h"
 #include "output_files.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/image_format.h"
@@ -124,41 +125,6 @@ void WriteRankPicture(const std::string& path, const Scenario& scenario, const R
   WriteGraspMap(map, path);
 }
 
-nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& options,
-                              const std::vector<Candidate>& candidates) {
-  nlohmann::ordered_json json;
-  json["policy"] = std::string(ToString(options.policy));
-  json["seed"] = options.seed;
-  json["budget"] = options.budget;
-  json["batch"] = options.batch;
-  json["certify"] = StopsOnCertificate(options);
-  json["recommend"] = options.recommend_lower_bound ? "lower_bound" : "mean";
-  if (options.policy == Policy::kNeighbourThompson) {
-    json["neighbour_weight"] = options.neighbour_weight;
-    json["twin_weight"] = options.twin_weight;
-  }
-  json["epsilon"] = options.epsilon;
-  json["delta"] = options.delta;
-  json["candidates"] = candidates.size();
-  json["recommended"] = candidates[summary.recommended].id;
-  json["samples"] = summary.samples;
-  json["batches"] = summary.batches;
-  json["stop_reason"] = std::string(ToString(summary.stop_reason));
-  json["certified"] = summary.certified;
-  json["ranking"] = nlohmann::ordered_json::array();
-  for (const ArmSummary& a : summary.ranking) {
-    nlohmann::ordered_json row = {{"id", candidates[a.arm].id}, {"pulls", a.pulls},    {"successes", a.successes},
-                                  {"mean", a.mean},             {"ci_low", a.ci_low}, {"ci_high", a.ci_high}};
-    if (a.pruned_at >= 0) row["pruned_at"] = a.pruned_at;
-    json["ranking"].push_back(row);
-  }
-  // Timing last: the keys that differ between otherwise identical runs.
-  json["threads"] = summary.threads;
-  json["processes"] = summary.processes;
-  json["seconds"] = summary.seconds;
-  return json;
-}
-
 void PrintTable(const Scenario& scenario, const RankSummary& summary, const PlannerOptions& options,
                 const std::vector<Candidate>& candidates, const std::string& source, int top) {
   std::printf("scenario     %s (part %s, %zu candidates from %s)\n", scenario.path.c_str(),
@@ -255,7 +221,7 @@ int RunRank(const RankArgs& args) {
   outputs.Commit();
 
   if (args.json) {
-    std::cout << ToJson(summary, options, candidates).dump() << "\n";
+    std::cout << RankJson(summary, options, candidates).dump() << "\n";
   } else {
     PrintTable(scenario, summary, options, candidates, source, args.top);
     if (!args.trace.empty()) std::printf("wrote        %s\n", args.trace.c_str());

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/simulator.h"
 
@@ -24,32 +25,6 @@ struct SimulateArgs {
   std::string pose_error;  // "DX,DY,DTHETA_DEG"
   bool json = false;
 };
-
-nlohmann::ordered_json ToJson(const SimulationResult& result) {
-  nlohmann::ordered_json json;
-  json["outcome"] = std::string(ToString(result.outcome));
-  json["success"] = result.outcome == Outcome::kForceClosure;
-  json["phases"] = nlohmann::ordered_json::array();
-  for (const PhaseRecord& phase : result.phases) {
-    json["phases"].push_back({{"name", phase.name},
-                              {"part_pose",
-                               {{"x", phase.part_pose.x},
-                                {"y", phase.part_pose.y},
-                                {"theta_deg", phase.part_pose.theta / kDegree}}},
-                              {"jaw1_x", phase.jaw1_x},
-                              {"jaw2_x", phase.jaw2_x}});
-  }
-  json["contacts"] = nlohmann::ordered_json::array();
-  for (const Contact& contact : result.contacts) {
-    json["contacts"].push_back({{"jaw", contact.jaw},
-                                {"point", {contact.point.x(), contact.point.y()}},
-                                {"normal", {contact.normal.x(), contact.normal.y()}},
-                                {"on", contact.tip ? "tip" : "face"}});
-  }
-  json["jaw_separation"] = result.jaw_separation;
-  json["steps"] = result.steps;
-  return json;
-}
 
 void PrintSummary(const Scenario& scenario, const PoseError& error, const SimulationResult& result) {
   const char* u = scenario.units.c_str();
@@ -81,7 +56,7 @@ int RunSimulate(const SimulateArgs& args) {
   simulator.Run(scenario.grasp, error, &result);
   if (!WritesOutput()) return kExitOk;  // under mpirun every process ran the same simulation
   if (args.json)
-    std::cout << ToJson(result).dump() << "\n";
+    std::cout << SimulationJson(result).dump() << "\n";
   else
     PrintSummary(scenario, error, result);
   return kExitOk;

@@ -18,6 +18,7 @@
 #include "cli.h"
 #include "grid_args.h"
 #include "output_files.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
@@ -54,29 +55,7 @@ std::pair<double, double> ParseRange(const std::string& text) {
   return {lo, hi};
 }
 
-struct Cell {
-  double position_std = 0, orientation_std_deg = 0, along_axis_std = 0;
-  QualityResult result;
-};
-
-nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes) {
-  nlohmann::ordered_json json = {{"position_std", cell.position_std},
-                                 {"position_std_over_d", cell.position_std / diameter},
-                                 {"orientation_std_deg", cell.orientation_std_deg},
-                                 {"along_axis_std", cell.along_axis_std},
-                                 {"quality", cell.result.quality},
-                                 {"ci_low", cell.result.ci_low},
-                                 {"ci_high", cell.result.ci_high},
-                                 {"mean", cell.result.mean},
-                                 {"pdf_weighted", cell.result.pdf_weighted},
-                                 {"samples", cell.result.samples}};
-  if (outcomes) {
-    nlohmann::ordered_json counts;
-    for (Outcome o : kAllOutcomes) counts[std::string(ToString(o))] = cell.result.count(o);
-    json["outcomes"] = counts;
-  }
-  return json;
-}
+using Cell = SweepCell;
 
 void WriteCsv(std::ostream& csv, const std::vector<Cell>& cells) {
   csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std\n";
@@ -152,33 +131,8 @@ int RunSweep(const SweepArgs& args) {
 
   const std::string units = scenario.units, estimator(ToString(options.estimator));
   const Grasp& g = scenario.grasp;
-  nlohmann::ordered_json json;
-  json["scenario"] = scenario.path;
-  json["part"] = scenario.part.name;
-  json["units"] = units;
-  json["diameter"] = d;
-  json["grasp"] = {
-      {"center", {g.center.x(), g.center.y()}}, {"angle_deg", g.angle / kDegree}, {"opening", g.opening}};
-  json["along_axis_std"] = scenario.uncertainty.along_axis_std;
-  json["isotropic"] = scenario.uncertainty.isotropic;
-  json["along_axis_stds"] = along;
-  json["targets"] = targets;
-  json["samples_per_cell"] = options.samples;
-  json["seed"] = options.seed;
-  json["sampler"] = std::string(ToString(options.sampler));
-  json["estimator"] = estimator;
-  json["accuracy"] = std::string(ToString(simulation.accuracy));
-  json["positions"] = positions;
-  json["orientations_deg"] = orientations;
-  json["cells"] = nlohmann::ordered_json::array();
-  for (const Cell& c : cells) json["cells"].push_back(CellJson(c, d, true));
-  json["min"] = CellJson(cells[lo], d, false);
-  json["max"] = CellJson(cells[hi], d, false);
-  json["samples"] = grid.samples;
-  json["threads"] = grid.threads;
-  json["processes"] = grid.processes;
-  json["seconds"] = grid.seconds;
-  json["samples_per_second"] = grid.samples_per_second;
+  const nlohmann::ordered_json json =
+      SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid);
   outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
 
   Heatmap map;

@@ -1,0 +1,367 @@
+// The commands' JSON, shared by the CLI (apps/cmd_*.cc) and the Python module (python/).
+#include "pushgrasp/apps/results_json.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180;
+
+nlohmann::ordered_json OutcomesJson(const QualityResult& r) {
+  nlohmann::ordered_json outcomes;
+  for (Outcome o : kAllOutcomes) outcomes[std::string(ToString(o))] = r.count(o);
+  return outcomes;
+}
+
+nlohmann::ordered_json GraspJson(const Candidate& c) {
+  return {{"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
+}
+
+// Per measure over the successful validation samples: mean, q05, median, q95 (null if none).
+nlohmann::ordered_json MeasuresJson(const QualityResult& q) {
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  const auto number = [](double v) { return std::isnan(v) ? nlohmann::ordered_json() : nlohmann::ordered_json(v); };
+  for (Measure m : kAllMeasures) {
+    const MeasureSummary& s = q.measure(m);
+    if (s.count > 0)
+      json[std::string(ToString(m))] = {{"mean", number(s.mean)}, {"q05", number(s.q05)},
+                                        {"median", number(s.median)}, {"q95", number(s.q95)}};
+  }
+  return json;
+}
+
+nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
+  nlohmann::ordered_json json = {{"id", g.candidate.id},
+                                 {"grasp", GraspJson(g.candidate)},
+                                 {"quality", g.validation.mean},
+                                 {"ci_low", g.validation.ci_low},
+                                 {"ci_high", g.validation.ci_high},
+                                 {"successes", g.validation.successes},
+                                 {"samples", g.validation.samples},
+                                 {"measures", MeasuresJson(g.validation)}};
+  if (g.robustness.samples > 0)
+    json["robustness"] = {{"quality", g.robustness.mean},     {"ci_low", g.robustness.ci_low},
+                          {"ci_high", g.robustness.ci_high}, {"successes", g.robustness.successes},
+                          {"samples", g.robustness.samples}};
+  return json;
+}
+
+// The grasp as a robot executes it (docs/plan.md, "Executing the plan"): in the part frame, the
+// gripper's centre and closing axis; jaw 1 sits at centre − opening/2 along the axis and pushes along
+// +axis, then jaw 2 closes along −axis.
+nlohmann::ordered_json RobotJson(const ValidatedGrasp& g) {
+  const Candidate& c = g.candidate;
+  const double a = c.angle_deg * std::numbers::pi / 180;
+  const Vec2 axis(std::cos(a), std::sin(a));
+  const Vec2 jaw1 = c.center - 0.5 * c.opening * axis, jaw2 = c.center + 0.5 * c.opening * axis;
+  const QualityResult& q = g.validation;
+  const auto summary = [&](Measure m) {
+    const MeasureSummary& s = q.measure(m);
+    if (s.count == 0) return nlohmann::ordered_json();
+    return nlohmann::ordered_json{{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
+  };
+  return {{"frame", "part"},
+          {"center", {c.center.x(), c.center.y()}},
+          {"closing_axis_deg", c.angle_deg},
+          {"opening", c.opening},
+          {"pushing_jaw", 1},
+          {"jaw1_face_start", {jaw1.x(), jaw1.y()}},
+          {"jaw2_face_start", {jaw2.x(), jaw2.y()}},
+          {"push_direction", {axis.x(), axis.y()}},
+          {"push_stroke", summary(Measure::kPushStroke)},
+          {"final_part_pose_in_gripper",
+           {{"centroid_x", summary(Measure::kFinalX)}, {"centroid_y", summary(Measure::kFinalY)},
+            {"turn_deg", summary(Measure::kFinalThetaDeg)}}},
+          {"final_jaw_separation", summary(Measure::kJawSeparation)}};
+}
+
+// The scenario as it ran: every setting after the file and its --set overrides.
+nlohmann::ordered_json CellJson(const SweepCell& cell, double diameter, bool outcomes) {
+  nlohmann::ordered_json json = {{"position_std", cell.position_std},
+                                 {"position_std_over_d", cell.position_std / diameter},
+                                 {"orientation_std_deg", cell.orientation_std_deg},
+                                 {"along_axis_std", cell.along_axis_std},
+                                 {"quality", cell.result.quality},
+                                 {"ci_low", cell.result.ci_low},
+                                 {"ci_high", cell.result.ci_high},
+                                 {"mean", cell.result.mean},
+                                 {"pdf_weighted", cell.result.pdf_weighted},
+                                 {"samples", cell.result.samples}};
+  if (outcomes) {
+    nlohmann::ordered_json counts;
+    for (Outcome o : kAllOutcomes) counts[std::string(ToString(o))] = cell.result.count(o);
+    json["outcomes"] = counts;
+  }
+  return json;
+}
+
+}  // namespace
+
+nlohmann::ordered_json SweepJson(const Scenario& scenario, const QualityOptions& options,
+                                 const SimulationOptions& simulation, const std::vector<double>& positions,
+                                 const std::vector<double>& orientations, const std::vector<double>& along,
+                                 const std::vector<double>& targets, const std::vector<SweepCell>& cells,
+                                 const QualityGridResult& grid) {
+  const double d = scenario.part.diameter;
+  std::size_t lo = 0, hi = 0;  // the first lowest and highest cells
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (cells[k].result.quality < cells[lo].result.quality) lo = k;
+    if (cells[k].result.quality > cells[hi].result.quality) hi = k;
+  }
+  const std::string estimator(ToString(options.estimator));
+  const Grasp& g = scenario.grasp;
+  nlohmann::ordered_json json;
+  json["scenario"] = scenario.path;
+  json["part"] = scenario.part.name;
+  json["units"] = scenario.units;
+  json["diameter"] = d;
+  json["grasp"] = {
+      {"center", {g.center.x(), g.center.y()}}, {"angle_deg", g.angle / kDegree}, {"opening", g.opening}};
+  json["along_axis_std"] = scenario.uncertainty.along_axis_std;
+  json["isotropic"] = scenario.uncertainty.isotropic;
+  json["along_axis_stds"] = along;
+  json["targets"] = targets;
+  json["samples_per_cell"] = options.samples;
+  json["seed"] = options.seed;
+  json["sampler"] = std::string(ToString(options.sampler));
+  json["estimator"] = estimator;
+  json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["positions"] = positions;
+  json["orientations_deg"] = orientations;
+  json["cells"] = nlohmann::ordered_json::array();
+  for (const SweepCell& c : cells) json["cells"].push_back(CellJson(c, d, true));
+  json["min"] = CellJson(cells[lo], d, false);
+  json["max"] = CellJson(cells[hi], d, false);
+  json["samples"] = grid.samples;
+  json["threads"] = grid.threads;
+  json["processes"] = grid.processes;
+  json["seconds"] = grid.seconds;
+  json["samples_per_second"] = grid.samples_per_second;
+  return json;
+}
+
+nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
+  nlohmann::ordered_json outline = nlohmann::ordered_json::array();
+  for (const Vec2& v : sc.part.outline) outline.push_back({v.x(), v.y()});
+  const Gripper& g = sc.gripper;
+  const SimulationOptions& s = sc.simulation;
+  return {{"units", sc.units},
+          {"part", {{"name", sc.part.name}, {"outline", outline}, {"centroid", {sc.part.centroid.x(), sc.part.centroid.y()}},
+                    {"mean_radius", sc.part.mean_radius}, {"diameter", sc.part.diameter}}},
+          {"gripper", {{"jaw_length", g.jaw_length}, {"jaw_thickness", g.jaw_thickness},
+                       {"max_opening", g.max_opening}, {"friction", g.friction}}},
+          {"uncertainty", {{"position_std", sc.uncertainty.position_std},
+                           {"orientation_std_deg", sc.uncertainty.orientation_std / kDegree},
+                           {"along_axis_std", sc.uncertainty.along_axis_std}}},
+          {"simulation", {{"accuracy", std::string(ToString(s.accuracy))}, {"step_scale", s.step_scale},
+                          {"max_steps", s.max_steps}, {"settle_travel", s.settle_travel},
+                          {"settle_rotation_deg", s.settle_rotation_deg}, {"settle_slide", s.settle_slide},
+                          {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction}}},
+          {"planner", {{"policy", std::string(ToString(o.rank.policy))}, {"budget", o.rank.budget},
+                       {"batch", o.rank.batch}, {"time_limit", o.rank.time_limit}}},
+          {"refine", {{"enabled", o.refine_enabled}, {"algorithm", o.refine.algorithm},
+                      {"max_evaluations", o.refine.max_evaluations}, {"samples", o.refine.samples},
+                      {"xtol", o.refine.xtol}}},
+          {"plan", {{"validation_samples", o.validation_samples}, {"top", o.top}, {"time_limit", o.time_limit},
+                    {"tie_break", std::string(ToString(o.tie_break))}, {"robustness_factor", o.robustness_factor},
+                    {"robustness_samples", o.robustness_samples}}},
+          {"seed", o.seed}};
+}
+
+nlohmann::ordered_json SimulationJson(const SimulationResult& result) {
+  nlohmann::ordered_json json;
+  json["outcome"] = std::string(ToString(result.outcome));
+  json["success"] = result.outcome == Outcome::kForceClosure;
+  json["phases"] = nlohmann::ordered_json::array();
+  for (const PhaseRecord& phase : result.phases) {
+    json["phases"].push_back({{"name", phase.name},
+                              {"part_pose",
+                               {{"x", phase.part_pose.x},
+                                {"y", phase.part_pose.y},
+                                {"theta_deg", phase.part_pose.theta / kDegree}}},
+                              {"jaw1_x", phase.jaw1_x},
+                              {"jaw2_x", phase.jaw2_x}});
+  }
+  json["contacts"] = nlohmann::ordered_json::array();
+  for (const Contact& contact : result.contacts) {
+    json["contacts"].push_back({{"jaw", contact.jaw},
+                                {"point", {contact.point.x(), contact.point.y()}},
+                                {"normal", {contact.normal.x(), contact.normal.y()}},
+                                {"on", contact.tip ? "tip" : "face"}});
+  }
+  json["jaw_separation"] = result.jaw_separation;
+  json["steps"] = result.steps;
+  return json;
+}
+
+nlohmann::ordered_json EvaluationJson(const QualityResult& r, const QualityOptions& options,
+                              const SimulationOptions& simulation, const Uncertainty& u) {
+  nlohmann::ordered_json json;
+  json["quality"] = r.quality;
+  json["ci_low"] = r.ci_low;
+  json["ci_high"] = r.ci_high;
+  json["mean"] = r.mean;
+  json["pdf_weighted"] = r.pdf_weighted;
+  json["effective_samples"] = r.effective_samples;
+  json["samples"] = r.samples;
+  json["successes"] = r.successes;
+  json["outcomes"] = OutcomesJson(r);
+  json["measures"] = nlohmann::ordered_json::object();  // over the successful samples
+  for (Measure m : kAllMeasures) {
+    const MeasureSummary& s = r.measure(m);
+    if (s.count > 0)
+      json["measures"][std::string(ToString(m))] = {{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
+  }
+  json["estimator"] = std::string(ToString(options.estimator));
+  json["sampler"] = std::string(ToString(options.sampler));
+  json["seed"] = options.seed;
+  json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["uncertainty"] = {{"position_std", u.position_std},
+                         {"orientation_std_deg", u.orientation_std / kDegree},
+                         {"along_axis_std", u.AlongAxisStd()},
+                         {"isotropic", u.isotropic}};
+  // Timing last: the keys that differ between otherwise identical runs.
+  json["threads"] = r.threads;
+  json["processes"] = r.processes;
+  json["seconds"] = r.seconds;
+  json["samples_per_second"] = r.samples_per_second;
+  return json;
+}
+
+nlohmann::ordered_json RobustnessJson(double factor, const QualityResult& robust) {
+  return {{"factor", factor},          {"quality", robust.mean},         {"ci_low", robust.ci_low},
+          {"ci_high", robust.ci_high}, {"successes", robust.successes}, {"samples", robust.samples}};
+}
+
+nlohmann::ordered_json CandidatesJson(const Scenario& scenario, const CandidateOptions& options, const CandidateSet& set) {
+  nlohmann::ordered_json json;
+  json["part"] = scenario.part.name;
+  json["units"] = scenario.units;
+  json["settings"] = {{"angle_step_deg", options.angle_step_deg},
+                      {"offsets", options.offsets},
+                      {"clearance", set.clearance},
+                      {"lateral_margin", options.lateral_margin},
+                      {"max_opening", scenario.gripper.max_opening}};
+  json["symmetries"] = set.symmetries;
+  json["generated"] = set.generated;
+  json["kept"] = set.kept();
+  nlohmann::ordered_json filtered;
+  for (FilterReason reason : kAllFilterReasons) filtered[std::string(ToString(reason))] = set.count(reason);
+  json["filtered"] = filtered;
+  json["candidates"] = nlohmann::ordered_json::array();
+  for (const Candidate& c : set.candidates)
+    json["candidates"].push_back({{"id", c.id},
+                                  {"center", {c.center.x(), c.center.y()}},
+                                  {"angle_deg", c.angle_deg},
+                                  {"opening", c.opening},
+                                  {"source", std::string(ToString(c.source))}});
+  return json;
+}
+
+nlohmann::ordered_json RankJson(const RankSummary& summary, const PlannerOptions& options,
+                              const std::vector<Candidate>& candidates) {
+  nlohmann::ordered_json json;
+  json["policy"] = std::string(ToString(options.policy));
+  json["seed"] = options.seed;
+  json["budget"] = options.budget;
+  json["batch"] = options.batch;
+  json["certify"] = StopsOnCertificate(options);
+  json["recommend"] = options.recommend_lower_bound ? "lower_bound" : "mean";
+  if (options.policy == Policy::kNeighbourThompson) {
+    json["neighbour_weight"] = options.neighbour_weight;
+    json["twin_weight"] = options.twin_weight;
+  }
+  json["epsilon"] = options.epsilon;
+  json["delta"] = options.delta;
+  json["candidates"] = candidates.size();
+  json["recommended"] = candidates[summary.recommended].id;
+  json["samples"] = summary.samples;
+  json["batches"] = summary.batches;
+  json["stop_reason"] = std::string(ToString(summary.stop_reason));
+  json["certified"] = summary.certified;
+  json["ranking"] = nlohmann::ordered_json::array();
+  for (const ArmSummary& a : summary.ranking) {
+    nlohmann::ordered_json row = {{"id", candidates[a.arm].id}, {"pulls", a.pulls},    {"successes", a.successes},
+                                  {"mean", a.mean},             {"ci_low", a.ci_low}, {"ci_high", a.ci_high}};
+    if (a.pruned_at >= 0) row["pruned_at"] = a.pruned_at;
+    json["ranking"].push_back(row);
+  }
+  // Timing last: the keys that differ between otherwise identical runs.
+  json["threads"] = summary.threads;
+  json["processes"] = summary.processes;
+  json["seconds"] = summary.seconds;
+  return json;
+}
+
+nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& options, const PlanResult& r,
+                                int candidates, const std::string& source, const std::string& command_line,
+                                const std::string& version) {
+  nlohmann::ordered_json json;
+  json["scenario"] = scenario.path;
+  json["version"] = version;
+  json["command_line"] = command_line;
+  json["part"] = scenario.part.name;
+  json["units"] = scenario.units;
+  json["seed"] = options.seed;
+  json["candidates"] = candidates;
+  json["candidates_from"] = source;
+  nlohmann::ordered_json best = ValidatedJson(r.best);
+  best["refined"] = r.best_is_refined;
+  best["robot"] = RobotJson(r.best);
+  json["best"] = best;
+  json["choice"] = {{"tie_break", std::string(ToString(options.tie_break))},
+                    {"tied", r.tied},
+                    {"decided_by", r.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.decided_by)},
+                    {"robustness_factor", options.robustness_factor}};
+  nlohmann::ordered_json recommended = ValidatedJson(r.recommended);
+  recommended["rank_mean"] = r.recommended.rank.mean;
+  recommended["pulls"] = r.recommended.rank.pulls;
+  json["recommended"] = recommended;
+  nlohmann::ordered_json refinement;
+  refinement["ran"] = r.refinement_ran;
+  if (r.refinement_ran) {
+    const RefineResult& f = r.refinement;
+    refinement["algorithm"] = options.refine.algorithm;
+    refinement["evaluations"] = f.evaluations;
+    refinement["samples_per_evaluation"] = options.refine.samples;
+    refinement["stop"] = f.stop;
+    refinement["start_objective"] = f.start_objective;
+    refinement["best_objective"] = f.best_objective;
+    refinement["bounds"] = {{"angle_deg", {f.bounds.angle_deg.low, f.bounds.angle_deg.high}},
+                            {"lateral", {f.bounds.lateral.low, f.bounds.lateral.high}},
+                            {"clearance", {f.bounds.clearance.low, f.bounds.clearance.high}}};
+    refinement["grasp"] = ValidatedJson(r.refined);
+    refinement["won"] = r.refined_won;
+  }
+  json["refinement"] = refinement;
+  json["ranking"] = {{"policy", std::string(ToString(options.rank.policy))},
+                     {"stop_reason", std::string(ToString(r.ranking.stop_reason))},
+                     {"certified", r.ranking.certified}};
+  json["top"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.top.size(); ++i) {
+    nlohmann::ordered_json row = ValidatedJson(r.top[i]);
+    row["rank"] = i + 1;
+    row["pulls"] = r.top[i].rank.pulls;
+    row["rank_successes"] = r.top[i].rank.successes;
+    row["rank_mean"] = r.top[i].rank.mean;
+    json["top"].push_back(row);
+  }
+  nlohmann::ordered_json samples, seconds;
+  for (const StageRecord& s : r.stages) {
+    samples[s.name] = s.samples;
+    seconds[s.name] = s.seconds;
+  }
+  samples["total"] = r.samples;
+  seconds["total"] = r.seconds;
+  json["samples"] = samples;
+  json["effective"] = EffectiveJson(scenario, options);
+  // Timing last: the keys that differ between otherwise identical runs.
+  json["processes"] = r.ranking.processes;
+  json["threads"] = r.ranking.threads;
+  json["seconds"] = seconds;
+  return json;
+}
+
+}  // namespace pushgrasp
