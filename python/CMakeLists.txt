@@ -1,0 +1,45 @@
+# The `pushgrasp` Python package: the compiled _pushgrasp module plus the pure-Python layer, laid out in
+# build/python/pushgrasp so that PYTHONPATH=build/python imports it (docs/python.md).
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 REQUIRED CONFIG)
+
+# Every pushgrasp library the module links, in one place (a renamed target is a one-line change).
+set(PUSHGRASP_PYTHON_LIBRARIES pushgrasp_results_json pushgrasp_config pushgrasp::candidates pushgrasp::planner
+    pushgrasp::drawing pushgrasp::io)
+
+set(package_dir ${CMAKE_BINARY_DIR}/python/pushgrasp)
+pybind11_add_module(_pushgrasp module.cc)
+target_link_libraries(_pushgrasp PRIVATE ${PUSHGRASP_PYTHON_LIBRARIES})
+target_include_directories(_pushgrasp PRIVATE ${PROJECT_SOURCE_DIR}/apps)  # grid_args.h: the sweep's grid
+target_compile_definitions(_pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
+set_target_properties(_pushgrasp PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+
+set(package_files __init__.py _pushgrasp.pyi py.typed)
+foreach(file ${package_files})
+  configure_file(pushgrasp/${file} ${package_dir}/${file} COPYONLY)
+endforeach()
+
+# Where `cmake --install` puts the package: the interpreter's package directory under the prefix
+# (Debian: lib/python3.X/dist-packages, which its python3 searches under /usr/local).
+if(NOT DEFINED PUSHGRASP_PYTHON_INSTALL_DIR)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c
+      "import sys, sysconfig; v = '%d.%d' % sys.version_info[:2]; print(f'lib/python{v}/dist-packages' if 'posix_local' in sysconfig.get_scheme_names() else sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '', 'base': ''}).lstrip('/'))"
+    OUTPUT_VARIABLE python_dir OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(PUSHGRASP_PYTHON_INSTALL_DIR ${python_dir} CACHE STRING "Python package directory, relative to the prefix")
+endif()
+install(TARGETS _pushgrasp LIBRARY DESTINATION ${PUSHGRASP_PYTHON_INSTALL_DIR}/pushgrasp)
+foreach(file ${package_files})
+  install(FILES ${package_dir}/${file} DESTINATION ${PUSHGRASP_PYTHON_INSTALL_DIR}/pushgrasp)
+endforeach()
+
+if(PUSHGRASP_BUILD_TESTS)
+  # One ctest per test file, so that `ctest -j` runs them side by side.
+  foreach(test simulate evaluate planning errors interrupt)
+    add_test(NAME Python.${test}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${test}.py)
+    set_tests_properties(Python.${test} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PUSHGRASP_CLI=$<TARGET_FILE:pushgrasp>;PUSHGRASP_SOURCE=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

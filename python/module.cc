@@ -1,0 +1,734 @@
+// The compiled part of the `pushgrasp` Python package (docs/python.md): the scenario's structs and the
+// commands' library calls, with the CLI's JSON (apps/results_json.h) as every result. Each long call
+// runs on a worker thread with the GIL released while the Python thread waits in short slices,
+// checking for Ctrl-C and reporting progress; InputError becomes ValueError.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "grid_args.h"  // the sweep's default grid (apps/)
+#include "pushgrasp/apps/config.h"
+#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/candidates/candidate_csv.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/drawing/image_format.h"
+#include "pushgrasp/drawing/scene_pictures.h"
+#include "pushgrasp/evaluator/context.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/evaluator/sampling.h"
+#include "pushgrasp/evaluator/simulation_limits.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/plan.h"
+#include "pushgrasp/planner/simulator_arms.h"
+
+#ifndef PUSHGRASP_VERSION
+#define PUSHGRASP_VERSION "unknown"
+#endif
+
+namespace py = pybind11;
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180;
+
+// nlohmann JSON → Python objects (dict keeps the JSON's key order).
+py::object ToPython(const nlohmann::ordered_json& json) {
+  switch (json.type()) {
+    case nlohmann::ordered_json::value_t::null: return py::none();
+    case nlohmann::ordered_json::value_t::boolean: return py::bool_(json.get<bool>());
+    case nlohmann::ordered_json::value_t::number_integer: return py::int_(json.get<std::int64_t>());
+    case nlohmann::ordered_json::value_t::number_unsigned: return py::int_(json.get<std::uint64_t>());
+    case nlohmann::ordered_json::value_t::number_float: return py::float_(json.get<double>());
+    case nlohmann::ordered_json::value_t::string: return py::str(json.get<std::string>());
+    case nlohmann::ordered_json::value_t::array: {
+      py::list list;
+      for (const auto& item : json) list.append(ToPython(item));
+      return std::move(list);
+    }
+    case nlohmann::ordered_json::value_t::object: {
+      py::dict dict;
+      for (const auto& [key, value] : json.items()) dict[py::str(key)] = ToPython(value);
+      return std::move(dict);
+    }
+    default: return py::none();
+  }
+}
+
+// ---- Running a long call: worker thread, Ctrl-C, progress ----
+
+// The latest progress report, handed from the worker to the waiting Python thread.
+struct ProgressBox {
+  std::mutex mutex;
+  std::string stage;
+  std::int64_t done = 0, total = 0;
+  bool fresh = false;
+};
+
+// The library options' progress callbacks, from the context: each report goes to the context and a
+// set cancel flag stops the call there (throws Cancelled).
+std::function<void(std::int64_t, std::int64_t)> StageProgress(const ExecutionContext& context, std::string stage) {
+  return [&context, stage](std::int64_t done, std::int64_t total) {
+    if (context.progress) context.progress(stage, done, total);
+    if (context.cancel != nullptr && context.cancel->load()) throw Cancelled();
+  };
+}
+
+// Runs work(context) on a worker thread. The calling (Python) thread waits in 50 ms slices without
+// the GIL; between them it calls the progress callback with the latest report and checks for signals:
+// on KeyboardInterrupt (or an exception in the callback) it sets the cancel flag, joins the worker and
+// raises. The worker's exceptions are raised here, InputError as ValueError.
+template <typename Work>
+auto RunCancellable(const py::object& progress, int threads, Work work) -> decltype(work(std::declval<const ExecutionContext&>())) {
+  using Result = decltype(work(std::declval<const ExecutionContext&>()));
+  if (threads < 0 || threads > kMaxThreads)
+    throw InputError("threads " + std::to_string(threads) + ": must be an integer from 0 (every core) to " +
+                     std::to_string(kMaxThreads));
+  std::atomic<bool> cancel{false};
+  ProgressBox box;
+  ExecutionContext context;
+  context.threads = threads;
+  context.cancel = &cancel;
+  context.progress = [&box](std::string_view stage, std::int64_t done, std::int64_t total) {
+    std::lock_guard<std::mutex> lock(box.mutex);
+    box.stage = stage;
+    box.done = done;
+    box.total = total;
+    box.fresh = true;
+  };
+  std::optional<Result> result;
+  std::exception_ptr error;
+  std::mutex finished_mutex;
+  std::condition_variable finished_signal;
+  bool finished = false;
+  std::thread worker([&] {
+    try {
+      result.emplace(work(context));
+    } catch (...) {
+      error = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(finished_mutex);
+    finished = true;
+    finished_signal.notify_all();
+  });
+  const auto stop = [&] {  // with the GIL held
+    cancel = true;
+    py::gil_scoped_release release;
+    worker.join();
+  };
+  for (;;) {
+    bool done;
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(finished_mutex);
+      done = finished_signal.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished; });
+    }
+    if (PyErr_CheckSignals() != 0) {
+      stop();
+      throw py::error_already_set();
+    }
+    if (!progress.is_none()) {
+      std::string stage;
+      std::int64_t now = 0, total = 0;
+      bool fresh;
+      {
+        std::lock_guard<std::mutex> lock(box.mutex);
+        fresh = box.fresh;
+        box.fresh = false;
+        stage = box.stage, now = box.done, total = box.total;
+      }
+      if (fresh) {
+        try {
+          progress(stage, now, total);
+        } catch (...) {
+          stop();
+          throw;
+        }
+      }
+    }
+    if (done) break;
+  }
+  worker.join();
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
+}
+
+// ---- Scenarios built in Python ----
+
+void Require(bool ok, const std::string& field, const std::string& valid, double value) {
+  if (!ok) {
+    std::ostringstream text;
+    text << field << ": must be " << valid << ", got " << value;
+    throw InputError(text.str());
+  }
+}
+
+// What the YAML reader checks of a file's values, for a scenario put together in Python.
+void CheckScenario(const Scenario& s) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+  const Gripper& g = s.gripper;
+  Require(s.units == "mm" || s.units == "m", "units", "mm or m", 0);
+  Require(s.part.outline.size() >= 3, "part", "a Part (pushgrasp.Part(vertices))", 0);
+  Require(positive(g.jaw_length), "gripper.jaw_length", "a finite number > 0", g.jaw_length);
+  Require(positive(g.jaw_thickness), "gripper.jaw_thickness", "a finite number > 0", g.jaw_thickness);
+  Require(positive(g.max_opening), "gripper.max_opening", "a finite number > 0", g.max_opening);
+  Require(non_negative(g.friction), "gripper.friction", "a finite number >= 0", g.friction);
+  Require(non_negative(g.tip_radius) && g.tip_radius < g.jaw_thickness && g.tip_radius <= 0.5 * g.jaw_length,
+          "gripper.tip_radius", "less than gripper.jaw_thickness and at most half gripper.jaw_length", g.tip_radius);
+  ValidateForSimulation(s.part, g);
+  Require(std::isfinite(s.grasp.center.x()) && std::isfinite(s.grasp.center.y()), "grasp.center", "finite",
+          std::isfinite(s.grasp.center.x()) ? s.grasp.center.y() : s.grasp.center.x());
+  Require(std::isfinite(s.grasp.angle), "grasp.angle_deg", "a finite number", s.grasp.angle / kDegree);
+  Require(positive(s.grasp.opening) && s.grasp.opening <= g.max_opening, "grasp.opening",
+          "a finite number > 0 and <= gripper.max_opening", s.grasp.opening);
+  const Uncertainty& u = s.uncertainty;
+  Require(non_negative(u.position_std), "uncertainty.position_std", "a finite number >= 0", u.position_std);
+  Require(non_negative(u.orientation_std), "uncertainty.orientation_std_deg", "a finite number >= 0",
+          u.orientation_std / kDegree);
+  Require(non_negative(u.along_axis_std), "uncertainty.along_axis_std", "a finite number >= 0", u.along_axis_std);
+  Require(!(u.isotropic && u.along_axis_std > 0), "uncertainty.along_axis_std", "0 with isotropic: true",
+          u.along_axis_std);
+  if (const std::string e = s.simulation.Validate(); !e.empty()) throw InputError("simulation." + e);
+}
+
+Polygon ToPolygon(const py::handle& vertices, const std::string& field) {
+  py::array_t<double> array;
+  try {
+    array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(vertices);
+  } catch (const py::error_already_set&) {
+  }
+  if (!array || array.ndim() != 2 || array.shape(1) != 2)
+    throw InputError(field + ": must be an (n, 2) array or a list of [x, y] pairs" +
+                     (array ? ", got an array of shape " + std::string(py::str(py::tuple(py::cast(
+                                                                std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim())))))
+                            : std::string()));
+  Polygon polygon;
+  const auto view = array.unchecked<2>();
+  for (py::ssize_t i = 0; i < view.shape(0); ++i) polygon.emplace_back(view(i, 0), view(i, 1));
+  return polygon;
+}
+
+Part MakePythonPart(const py::object& vertices, const std::string& name, const py::object& holes) {
+  Polygon outline = ToPolygon(vertices, "part.vertices");
+  std::vector<Polygon> hole_polygons;
+  if (!holes.is_none())
+    for (const py::handle& hole : holes)
+      hole_polygons.push_back(ToPolygon(hole, "part.holes[" + std::to_string(hole_polygons.size()) + "]"));
+  try {
+    return MakePart(name, std::move(outline), std::move(hole_polygons));
+  } catch (const InputError& e) {
+    throw InputError(std::string("part.vertices: ") + e.what());
+  }
+}
+
+// "key=value" for the YAML reader: a Python value as YAML text (JSON is YAML).
+std::string OverrideText(const std::string& key, const py::handle& value) {
+  if (py::isinstance<py::str>(value)) return key + "=" + value.cast<std::string>();
+  const py::object json = py::module_::import("json");
+  return key + "=" + json.attr("dumps")(value).cast<std::string>();
+}
+
+Scenario LoadScenarioPy(const std::string& path, const py::object& overrides) {
+  std::vector<std::string> sets;
+  if (!overrides.is_none()) {
+    if (!py::isinstance<py::dict>(overrides))
+      throw InputError("overrides: must be a dict of dotted keys to values, e.g. {\"gripper.friction\": 0.3}");
+    for (const auto& [key, value] : overrides.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(key)) throw InputError("overrides: every key must be a dotted key string");
+      sets.push_back(OverrideText(key.cast<std::string>(), value));
+    }
+  }
+  try {
+    return LoadScenario(path, sets);
+  } catch (const InputError& e) {  // the reader names an override by its flag; here it is a dict entry
+    const std::string what = e.what();
+    if (what.rfind("--set ", 0) == 0) throw InputError("overrides: " + what.substr(6));
+    throw;
+  }
+}
+
+// ---- The commands ----
+
+PoseError ToPoseError(const std::vector<double>& e) {
+  if (e.size() != 3 || !std::isfinite(e[0]) || !std::isfinite(e[1]) || !std::isfinite(e[2]))
+    throw InputError("pose_error: expected three finite numbers (dx, dy, dtheta_deg), e.g. (0, 5, -10)");
+  return {e[0], e[1], e[2] * kDegree};
+}
+
+py::dict Simulate(const Scenario& scenario, const std::vector<double>& pose_error) {
+  CheckScenario(scenario);
+  const PoseError error = ToPoseError(pose_error);
+  SimulationResult result;
+  {
+    py::gil_scoped_release release;  // one push-grasp: milliseconds, no cancelling needed
+    const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+    Simulator simulator(scene);
+    simulator.Run(scenario.grasp, error, &result);
+  }
+  return ToPython(SimulationJson(result));
+}
+
+std::int64_t SamplesOr(const std::optional<std::int64_t>& samples, std::int64_t fallback, const char* field) {
+  const std::int64_t n = samples.value_or(fallback);
+  if (n < 1 || n > kMaxSamples)
+    throw InputError(std::string(field) + " " + std::to_string(n) + ": must be an integer from 1 to " +
+                     std::to_string(kMaxSamples));
+  return n;
+}
+
+QualityOptions MakeQualityOptions(const Scenario& scenario, const std::optional<std::int64_t>& samples,
+                                  const std::optional<std::uint64_t>& seed, const std::string& estimator,
+                                  const std::string& sampler) {
+  QualityOptions options;
+  options.samples = SamplesOr(samples, scenario.evaluation.samples, "samples");
+  options.seed = seed.value_or(scenario.evaluation.seed);
+  const auto e = EstimatorFromString(estimator);
+  if (!e) throw InputError("estimator " + estimator + ": must be mean or pdf_weighted");
+  options.estimator = *e;
+  const auto s = SamplerFromString(sampler);
+  if (!s) throw InputError("sampler " + sampler + ": must be random or sobol");
+  options.sampler = *s;
+  return options;
+}
+
+SimulationOptions WithAccuracy(const Scenario& scenario, const std::optional<std::string>& accuracy) {
+  SimulationOptions options = scenario.simulation;
+  if (!accuracy) return options;
+  for (Accuracy a : {Accuracy::kDefault, Accuracy::kReference})
+    if (ToString(a) == *accuracy) {
+      options.accuracy = a;
+      return options;
+    }
+  throw InputError("accuracy " + *accuracy + ": must be default or reference");
+}
+
+// `evaluate`: the JSON, plus every sample as arrays when `keep_samples`.
+py::dict Evaluate(const Scenario& scenario, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
+                  int threads, const std::string& estimator, const std::string& sampler,
+                  std::optional<std::string> accuracy, std::optional<double> robustness_factor, bool keep_samples,
+                  const py::object& progress) {
+  CheckScenario(scenario);
+  QualityOptions options = MakeQualityOptions(scenario, samples, seed, estimator, sampler);
+  options.measures = true;
+  const SimulationOptions simulation = WithAccuracy(scenario, accuracy);
+  if (robustness_factor && !(*robustness_factor >= 1 && *robustness_factor <= 100))
+    throw InputError("robustness_factor: must be from 1 to 100, got " + std::to_string(*robustness_factor));
+  // Per sample, filled by the sink (one thread at a time, in index order).
+  std::vector<double> errors, weights;
+  std::vector<std::string> outcomes;
+  std::vector<MeasureValues> measures;
+  if (keep_samples) {
+    const auto n = static_cast<std::size_t>(options.samples);
+    errors.reserve(3 * n), weights.reserve(n), outcomes.reserve(n), measures.reserve(n);
+    options.sample_sink = [&](const SampleRecord& r) {
+      errors.insert(errors.end(), {r.sample.error.dx, r.sample.error.dy, r.sample.dtheta_deg});
+      weights.push_back(r.sample.weight);
+      outcomes.emplace_back(ToString(r.outcome));
+      measures.push_back(r.measures);
+    };
+  }
+  const auto [result, robust] = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
+    QualityOptions o = options;
+    o.threads = context.threads;
+    o.progress = StageProgress(context, "evaluate");
+    const Scene scene(scenario.part, scenario.gripper, simulation);
+    const QualityResult main = EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, o);
+    QualityResult wider;
+    if (robustness_factor) {  // the same pose errors scaled, as `evaluate --robustness-factor`
+      o.sample_sink = nullptr;
+      o.measures = false;
+      o.progress = StageProgress(context, "robustness");
+      wider = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(scenario.uncertainty, *robustness_factor), o);
+    }
+    return std::pair{main, wider};
+  });
+  nlohmann::ordered_json json = EvaluationJson(result, options, simulation, scenario.uncertainty);
+  if (robustness_factor) json["robustness"] = RobustnessJson(*robustness_factor, robust);
+  py::dict out;
+  out["json"] = ToPython(json);
+  if (keep_samples) {
+    const auto n = static_cast<py::ssize_t>(weights.size());
+    py::array_t<double> pose({n, py::ssize_t{3}});
+    std::copy(errors.begin(), errors.end(), pose.mutable_data());
+    out["pose_errors"] = pose;
+    out["weights"] = py::array_t<double>(n, weights.data());
+    out["sample_outcomes"] = py::module_::import("numpy").attr("array")(py::cast(outcomes));
+    py::dict per_measure;
+    for (Measure m : kAllMeasures) {
+      py::array_t<double> values(n);
+      double* data = values.mutable_data();
+      for (py::ssize_t i = 0; i < n; ++i) data[i] = measures[i][static_cast<int>(m)];
+      per_measure[py::str(std::string(ToString(m)))] = values;
+    }
+    out["sample_measures"] = per_measure;
+  }
+  return out;
+}
+
+CandidateOptions MakeCandidateOptions(const Scenario& scenario, std::optional<double> angle_step_deg,
+                                      std::optional<int> offsets, std::optional<double> clearance) {
+  CandidateOptions options = scenario.candidates;
+  if (angle_step_deg) options.angle_step_deg = *angle_step_deg;
+  if (offsets) options.offsets = *offsets;
+  if (clearance) options.clearance = *clearance;
+  if (const std::string e = options.Validate(); !e.empty()) throw InputError("candidates." + e);
+  return options;
+}
+
+py::dict Candidates(const Scenario& scenario, std::optional<double> angle_step_deg, std::optional<int> offsets,
+                    std::optional<double> clearance) {
+  CheckScenario(scenario);
+  const CandidateOptions options = MakeCandidateOptions(scenario, angle_step_deg, offsets, clearance);
+  CandidateSet set;
+  {
+    py::gil_scoped_release release;
+    set = GenerateCandidates(scenario.part, scenario.gripper, options);
+  }
+  return ToPython(CandidatesJson(scenario, options, set));
+}
+
+// The candidates of a call: None generates them from the scenario, a str is a CSV file, else a list of
+// dicts with id, center, angle_deg, opening (as `candidates()["candidates"]` gives them).
+std::pair<std::vector<Candidate>, std::string> ChooseCandidates(const Scenario& scenario, const py::object& given) {
+  std::vector<Candidate> candidates;
+  std::string source;
+  if (given.is_none()) {
+    candidates = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+    source = "the config's candidates settings";
+  } else if (py::isinstance<py::str>(given)) {
+    source = given.cast<std::string>();
+    candidates = ReadCandidatesCsv(source, scenario.gripper.max_opening);
+  } else {
+    source = "a list";
+    for (const py::handle& item : given) {
+      const std::string field = "candidates[" + std::to_string(candidates.size()) + "]";
+      Candidate c;
+      try {
+        const py::dict d = item.cast<py::dict>();
+        c.id = d["id"].cast<std::string>();
+        const auto center = d["center"].cast<std::vector<double>>();
+        if (center.size() != 2) throw InputError(field + ".center: must be [x, y]");
+        c.center = Vec2(center[0], center[1]);
+        c.angle_deg = d["angle_deg"].cast<double>();
+        c.opening = d["opening"].cast<double>();
+      } catch (const py::error_already_set&) {
+        throw InputError(field + ": must be a dict with id, center [x, y], angle_deg, opening");
+      } catch (const py::cast_error&) {
+        throw InputError(field + ": must be a dict with id, center [x, y], angle_deg, opening");
+      }
+      if (!std::isfinite(c.center.x()) || !std::isfinite(c.center.y()) || !std::isfinite(c.angle_deg) ||
+          !(c.opening > 0 && c.opening <= scenario.gripper.max_opening))
+        throw InputError(field + ": center and angle_deg must be finite and opening in (0, gripper.max_opening]");
+      candidates.push_back(c);
+    }
+  }
+  if (candidates.empty()) throw InputError("candidates: none to rank (" + source + ")");
+  return {candidates, source};
+}
+
+py::dict RankPy(const Scenario& scenario, const py::object& given, std::optional<std::string> policy,
+                std::optional<std::int64_t> budget, std::optional<std::uint64_t> seed, int threads,
+                const py::object& progress) {
+  CheckScenario(scenario);
+  const auto [candidates, source] = ChooseCandidates(scenario, given);
+  PlannerOptions options = scenario.planner;
+  options.seed = seed.value_or(scenario.evaluation.seed);
+  if (policy) {
+    const auto p = PolicyFromString(*policy);
+    if (!p) throw InputError("policy " + *policy + ": must be one of " + PolicyNames());
+    options.policy = *p;
+  }
+  if (budget) options.budget = *budget;
+  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty())
+    throw InputError("planner." + e);
+  const RankSummary summary = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
+    PlannerOptions o = options;
+    o.threads = context.threads;
+    o.progress = StageProgress(context, "rank");
+    std::vector<Grasp> grasps;
+    for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
+    const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+    const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, o.seed);
+    return Rank(arms, o);
+  });
+  return ToPython(RankJson(summary, options, candidates));
+}
+
+py::dict PlanPy(const Scenario& scenario, const py::object& given, std::optional<std::int64_t> budget,
+                std::optional<double> time_limit, std::optional<std::uint64_t> seed, int threads,
+                const py::object& progress) {
+  CheckScenario(scenario);
+  const auto [candidates, source] = ChooseCandidates(scenario, given);
+  PlanOptions options = scenario.plan;
+  options.rank = scenario.planner;
+  options.refine = scenario.refine;
+  options.seed = seed.value_or(scenario.evaluation.seed);
+  if (budget) options.rank.budget = *budget;
+  if (time_limit) options.time_limit = *time_limit;
+  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty()) {
+    const bool nested = e.rfind("planner.", 0) == 0 || e.rfind("refine.", 0) == 0;
+    throw InputError((nested ? "" : "plan.") + e);
+  }
+  const PlanResult result = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
+    PlanOptions o = options;
+    o.threads = context.threads;
+    o.progress = [&context](std::string_view stage, std::int64_t done, std::int64_t total) {
+      StageProgress(context, std::string(stage))(done, total);
+    };
+    const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+    return Plan(scene, scenario.uncertainty, candidates, o);
+  });
+  return ToPython(PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source,
+                           "python: pushgrasp.plan", PUSHGRASP_VERSION));
+}
+
+// A sweep axis: None (the default), a list of numbers, or "a:b:n" as the CLI's flag takes it.
+std::vector<double> GridAxis(const py::object& given, const std::string& field, std::vector<double> fallback) {
+  if (given.is_none()) return fallback;
+  if (py::isinstance<py::str>(given)) return ParseGrid(field, given.cast<std::string>());
+  std::vector<double> values;
+  try {
+    values = given.cast<std::vector<double>>();
+  } catch (const py::cast_error&) {
+    throw InputError(field + ": must be a list of numbers or \"a:b:n\"");
+  }
+  if (values.empty() || values.size() > static_cast<std::size_t>(kMaxGridValues))
+    throw InputError(field + ": must have 1 to " + std::to_string(kMaxGridValues) + " values");
+  for (double v : values)
+    if (!std::isfinite(v) || v < 0) throw InputError(field + ": every value must be a finite number >= 0");
+  return values;
+}
+
+py::dict SweepPy(const Scenario& scenario, const py::object& positions_given, const py::object& orientations_given,
+                 const py::object& along_given, const std::vector<double>& targets, std::optional<std::int64_t> samples,
+                 std::optional<std::uint64_t> seed, int threads, const std::string& estimator, const std::string& sampler,
+                 std::optional<std::string> accuracy, const py::object& progress) {
+  CheckScenario(scenario);
+  const double d = scenario.part.diameter;
+  const std::vector<double> positions =
+      GridAxis(positions_given, "positions", Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps));
+  const std::vector<double> orientations =
+      GridAxis(orientations_given, "orientations_deg", Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps));
+  if (!along_given.is_none() && scenario.uncertainty.isotropic)
+    throw InputError("along_axis: the scenario's uncertainty is isotropic (the along-axis std is the position std)");
+  const std::vector<double> along = GridAxis(along_given, "along_axis", {scenario.uncertainty.along_axis_std});
+  for (double t : targets)
+    if (!(t > 0 && t < 1)) throw InputError("targets: every target must be in (0, 1), got " + std::to_string(t));
+  QualityOptions options = MakeQualityOptions(scenario, samples.value_or(100), seed, estimator, sampler);
+  const SimulationOptions simulation = WithAccuracy(scenario, accuracy);
+  // Position-major, along-axis fastest, as sweep.csv.
+  std::vector<Uncertainty> uncertainties;
+  for (double p : positions)
+    for (double o : orientations)
+      for (double x : along) uncertainties.push_back({p, o * kDegree, x, scenario.uncertainty.isotropic});
+  const QualityGridResult grid = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
+    QualityOptions o = options;
+    o.threads = context.threads;
+    o.progress = StageProgress(context, "sweep");
+    const Scene scene(scenario.part, scenario.gripper, simulation);
+    return EvaluateQualityGrid(scene, scenario.grasp, uncertainties, o);
+  });
+  std::vector<SweepCell> cells;
+  const std::size_t m = orientations.size(), a = along.size();
+  for (std::size_t k = 0; k < grid.cells.size(); ++k)
+    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k]});
+  return ToPython(SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid));
+}
+
+// `render`: the push-grasp picture (as `pushgrasp render` draws it) to `path`; the files written.
+// `samples` > 0 draws samples 0..K-1 of the scenario's seed (successes first), else one push-grasp at
+// `pose_error`; `animate` draws that one frame by frame.
+std::vector<std::string> RenderPy(const Scenario& scenario, const std::string& path,
+                                  const std::optional<std::vector<double>>& pose_error, int samples, bool animate) {
+  CheckScenario(scenario);
+  RequireImageFormat("path", path);
+  if (samples < 0 || samples > 64) throw InputError("samples " + std::to_string(samples) + ": must be from 1 to 64");
+  if (samples > 0 && (pose_error || animate))
+    throw InputError("samples: give samples or pose_error/animate, not both (samples draws the pose errors)");
+  const PoseError error = pose_error ? ToPoseError(*pose_error) : PoseError{};
+  py::gil_scoped_release release;  // at most 64 push-grasps
+  PushGraspPicture picture;
+  picture.units = scenario.units;
+  picture.part = scenario.part;
+  picture.gripper = scenario.gripper;
+  picture.grasp = scenario.grasp;
+  const Grasp& g = scenario.grasp;
+  char text[256];
+  std::snprintf(text, sizeof text, "grasp center (%g, %g) %s, angle %g°, opening %g %s", g.center.x(), g.center.y(),
+                scenario.units.c_str(), g.angle / kDegree, g.opening, scenario.units.c_str());
+  picture.title = scenario.part.name + ": push-grasp";
+  picture.subtitle = text;
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  Simulator simulator(scene);
+  if (samples > 0) {
+    std::snprintf(text, sizeof text, "  ·  samples 0–%d of seed %llu", samples - 1,
+                  static_cast<unsigned long long>(scenario.evaluation.seed));
+    picture.subtitle += text;
+    PoseSampler sampler(scenario.uncertainty, Sampler::kRandom, scenario.evaluation.seed, kEvaluationStream);
+    std::vector<PushGraspRun> failures;
+    for (int i = 0; i < samples; ++i) {
+      PushGraspRun run{"sample " + std::to_string(i), sampler.Draw(static_cast<std::uint64_t>(i)).error, {}};
+      simulator.Run(scenario.grasp, run.error, &run.result);
+      (run.result.outcome == Outcome::kForceClosure ? picture.runs : failures).push_back(std::move(run));
+    }
+    for (PushGraspRun& run : failures) picture.runs.push_back(std::move(run));
+  } else {
+    PushGraspRun run{pose_error ? "pose error" : "nominal pose", error, {}};
+    run.result.record_steps = animate;
+    simulator.Run(scenario.grasp, run.error, &run.result);
+    picture.runs.push_back(std::move(run));
+  }
+  if (animate) return WritePushGraspAnimation(picture, path);
+  WritePushGraspPicture(picture, path);
+  return {path};
+}
+
+}  // namespace
+}  // namespace pushgrasp
+
+PYBIND11_MODULE(_pushgrasp, m) {
+  using namespace pushgrasp;
+  m.doc() = "pushgrasp's compiled core; use the `pushgrasp` package (docs/python.md).";
+  m.attr("__version__") = PUSHGRASP_VERSION;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const Cancelled& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+    }
+  });
+
+  py::class_<Gripper>(m, "Gripper", "A parallel-jaw gripper; lengths in the scenario's unit.")
+      .def(py::init([](double jaw_length, double jaw_thickness, double max_opening, double friction, double tip_radius) {
+             return Gripper{jaw_length, jaw_thickness, max_opening, friction, tip_radius};
+           }),
+           py::kw_only(), py::arg("jaw_length") = 60.0, py::arg("jaw_thickness") = 10.0, py::arg("max_opening") = 200.0,
+           py::arg("friction") = 0.5, py::arg("tip_radius") = 1.0)
+      .def_readwrite("jaw_length", &Gripper::jaw_length)
+      .def_readwrite("jaw_thickness", &Gripper::jaw_thickness)
+      .def_readwrite("max_opening", &Gripper::max_opening)
+      .def_readwrite("friction", &Gripper::friction)
+      .def_readwrite("tip_radius", &Gripper::tip_radius)
+      .def("__repr__", [](const Gripper& g) {
+        return "Gripper(jaw_length=" + py::repr(py::float_(g.jaw_length)).cast<std::string>() +
+               ", jaw_thickness=" + py::repr(py::float_(g.jaw_thickness)).cast<std::string>() +
+               ", max_opening=" + py::repr(py::float_(g.max_opening)).cast<std::string>() +
+               ", friction=" + py::repr(py::float_(g.friction)).cast<std::string>() +
+               ", tip_radius=" + py::repr(py::float_(g.tip_radius)).cast<std::string>() + ")";
+      });
+
+  py::class_<Grasp>(m, "Grasp", "A pre-grasp pose in the part frame: center, closing-axis angle [deg], opening.")
+      .def(py::init([](std::pair<double, double> center, double angle_deg, double opening) {
+             return Grasp{Vec2(center.first, center.second), angle_deg * kDegree, opening};
+           }),
+           py::kw_only(), py::arg("center"), py::arg("angle_deg") = 0.0, py::arg("opening"))
+      .def_property(
+          "center", [](const Grasp& g) { return std::pair{g.center.x(), g.center.y()}; },
+          [](Grasp& g, std::pair<double, double> c) { g.center = Vec2(c.first, c.second); })
+      .def_property(
+          "angle_deg", [](const Grasp& g) { return g.angle / kDegree; }, [](Grasp& g, double a) { g.angle = a * kDegree; })
+      .def_readwrite("opening", &Grasp::opening)
+      .def("__repr__", [](const Grasp& g) {
+        return "Grasp(center=(" + py::repr(py::float_(g.center.x())).cast<std::string>() + ", " +
+               py::repr(py::float_(g.center.y())).cast<std::string>() +
+               "), angle_deg=" + py::repr(py::float_(g.angle / kDegree)).cast<std::string>() +
+               ", opening=" + py::repr(py::float_(g.opening)).cast<std::string>() + ")";
+      });
+
+  py::class_<Uncertainty>(m, "Uncertainty",
+                          "Gaussian pose uncertainty: stds across and along the closing axis, and of orientation [deg].")
+      .def(py::init([](double position_std, double orientation_std_deg, double along_axis_std, bool isotropic) {
+             return Uncertainty{position_std, orientation_std_deg * kDegree, along_axis_std, isotropic};
+           }),
+           py::kw_only(), py::arg("position_std") = 0.0, py::arg("orientation_std_deg") = 0.0,
+           py::arg("along_axis_std") = 0.0, py::arg("isotropic") = false)
+      .def_readwrite("position_std", &Uncertainty::position_std)
+      .def_property(
+          "orientation_std_deg", [](const Uncertainty& u) { return u.orientation_std / kDegree; },
+          [](Uncertainty& u, double d) { u.orientation_std = d * kDegree; })
+      .def_readwrite("along_axis_std", &Uncertainty::along_axis_std)
+      .def_readwrite("isotropic", &Uncertainty::isotropic);
+
+  py::class_<Part>(m, "Part", "A flat polygonal part, validated (simple, non-zero area); vertices in the scenario's unit.")
+      .def(py::init(&MakePythonPart), py::arg("vertices"), py::kw_only(), py::arg("name") = "part",
+           py::arg("holes") = py::none(),
+           "vertices: an (n, 2) array or a list of [x, y]; holes: a list of such polygons inside it.")
+      .def_readonly("name", &Part::name)
+      .def_property_readonly("vertices",
+                             [](const Part& p) {
+                               py::array_t<double> a({static_cast<py::ssize_t>(p.outline.size()), py::ssize_t{2}});
+                               auto v = a.mutable_unchecked<2>();
+                               for (std::size_t i = 0; i < p.outline.size(); ++i) v(i, 0) = p.outline[i].x(), v(i, 1) = p.outline[i].y();
+                               return a;
+                             })
+      .def_property_readonly("centroid", [](const Part& p) { return std::pair{p.centroid.x(), p.centroid.y()}; })
+      .def_readonly("area", &Part::area)
+      .def_readonly("mean_radius", &Part::mean_radius)
+      .def_readonly("diameter", &Part::diameter);
+
+  py::class_<Scenario>(m, "Scenario", "A part, a gripper, a grasp and the pose uncertainty (a scenario file's content).")
+      .def(py::init([](const Part& part, const Grasp& grasp, const Gripper& gripper, const Uncertainty& uncertainty,
+                       const std::string& units, std::int64_t samples, std::uint64_t seed) {
+             Scenario s;
+             s.path = "(python)";
+             s.part = part, s.grasp = grasp, s.gripper = gripper, s.uncertainty = uncertainty, s.units = units;
+             s.evaluation.samples = samples, s.evaluation.seed = seed;
+             CheckScenario(s);
+             return s;
+           }),
+           py::kw_only(), py::arg("part"), py::arg("grasp"), py::arg("gripper") = Gripper{},
+           py::arg("uncertainty") = Uncertainty{}, py::arg("units") = "mm", py::arg("samples") = 100,
+           py::arg("seed") = 1)
+      .def_readonly("path", &Scenario::path)
+      .def_readwrite("units", &Scenario::units)
+      .def_readwrite("part", &Scenario::part)
+      .def_readwrite("gripper", &Scenario::gripper)
+      .def_readwrite("grasp", &Scenario::grasp)
+      .def_readwrite("uncertainty", &Scenario::uncertainty)
+      .def_property(
+          "samples", [](const Scenario& s) { return s.evaluation.samples; },
+          [](Scenario& s, std::int64_t n) { s.evaluation.samples = n; })
+      .def_property(
+          "seed", [](const Scenario& s) { return s.evaluation.seed; }, [](Scenario& s, std::uint64_t n) { s.evaluation.seed = n; })
+      .def_readonly("notes", &Scenario::notes);
+
+  m.def("load_scenario", &LoadScenarioPy, py::arg("path"), py::arg("overrides") = py::none());
+  m.def("check_scenario", &CheckScenario, py::arg("scenario"));
+  m.def("simulate", &Simulate, py::arg("scenario"), py::arg("pose_error"));
+  m.def("evaluate", &Evaluate, py::arg("scenario"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
+        py::arg("estimator"), py::arg("sampler"), py::arg("accuracy"), py::arg("robustness_factor"),
+        py::arg("keep_samples"), py::arg("progress"));
+  m.def("candidates", &Candidates, py::arg("scenario"), py::arg("angle_step_deg"), py::arg("offsets"),
+        py::arg("clearance"));
+  m.def("rank", &RankPy, py::arg("scenario"), py::arg("candidates"), py::arg("policy"), py::arg("budget"),
+        py::arg("seed"), py::arg("threads"), py::arg("progress"));
+  m.def("sweep", &SweepPy, py::arg("scenario"), py::arg("positions"), py::arg("orientations_deg"),
+        py::arg("along_axis"), py::arg("targets"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
+        py::arg("estimator"), py::arg("sampler"), py::arg("accuracy"), py::arg("progress"));
+  m.def("render", &RenderPy, py::arg("scenario"), py::arg("path"), py::arg("pose_error"), py::arg("samples"),
+        py::arg("animate"));
+  m.def("plan", &PlanPy, py::arg("scenario"), py::arg("candidates"), py::arg("budget"), py::arg("time_limit"),
+        py::arg("seed"), py::arg("threads"), py::arg("progress"));
+}

@@ -1,0 +1,47 @@
+"""candidates, rank, plan: Python equals the CLI's JSON for the same seed."""
+import os
+
+import pushgrasp
+
+from conftest import SCENARIOS, cli_json, without_timing
+
+
+def test_candidates_equal_cli(scenario_path):
+    expected = cli_json("candidates", scenario_path, "--json")
+    result = pushgrasp.candidates(pushgrasp.load_scenario(scenario_path))
+    assert result.to_dict() == expected
+    assert result.kept == len(result.candidates)
+
+
+def test_rank_equals_cli(scenario_path):
+    expected = cli_json("rank", scenario_path, "--json", "--budget", "400", "--seed", "2", "--threads", "2")
+    result = pushgrasp.rank(pushgrasp.load_scenario(scenario_path), budget=400, seed=2, threads=2)
+    assert without_timing(result.to_dict()) == without_timing(expected)
+    assert result.recommended == result.ranking[0].id
+
+
+def test_rank_of_given_candidates_equals_cli_csv(tmp_path):
+    path = SCENARIOS[0]
+    csv_file = tmp_path / "c.csv"
+    cli_json("candidates", path, "--json", "--out", str(csv_file))
+    expected = cli_json("rank", path, "--json", "--budget", "300", "--candidates", str(csv_file))
+    scenario = pushgrasp.load_scenario(path)
+    from_list = pushgrasp.rank(scenario, candidates=pushgrasp.candidates(scenario), budget=300)
+    from_file = pushgrasp.rank(scenario, candidates=str(csv_file), budget=300)
+    assert without_timing(from_file.to_dict()) == without_timing(expected)
+    assert from_list.ranking[0].to_dict() == expected["ranking"][0]
+
+
+SMALL_PLAN = {"plan.top": 2, "refine.max_evaluations": 4, "refine.samples": 40}
+
+
+def test_plan_equals_cli():
+    for path in [SCENARIOS[0], [p for p in SCENARIOS if p.endswith("triangle.yaml")][0]]:
+        sets = [a for k, v in SMALL_PLAN.items() for a in ("--set", f"{k}={v}")]
+        expected = cli_json("plan", path, "--json", "--budget", "300", "--seed", "4", "--threads", "2", *sets)
+        result = pushgrasp.plan(pushgrasp.load_scenario(path, overrides=SMALL_PLAN), budget=300, seed=4, threads=2)
+        got, want = result.to_dict(), expected
+        for key in ("seconds", "command_line"):
+            got.pop(key), want.pop(key)
+        assert got == want, os.path.basename(path)
+        assert result.best.samples >= 2000
