@@ -12,6 +12,7 @@ packages=(
   libdxflib-dev libsvgpp-dev libxml2-dev  # io/: DXF and SVG parts
   chromium  # the plan report test loads report.html in headless Chromium
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # the sanitizer job and the fuzz harnesses (scripts/sanitize.sh)
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
 )
 
 missing=()

@@ -45,3 +45,21 @@ def test_plan_equals_cli():
             got.pop(key), want.pop(key)
         assert got == want, os.path.basename(path)
         assert result.best.samples >= 2000
+
+
+def test_sweep_equals_cli(tmp_path):
+    path = [p for p in SCENARIOS if p.endswith("rectangle.yaml")][0]
+    expected = cli_json("sweep", path, "--out", str(tmp_path), "--json", "--positions", "2,8", "--orientations-deg",
+                        "5:30:3", "--samples", "40", "--target", "0.9", "--seed", "3")
+    result = pushgrasp.sweep(pushgrasp.load_scenario(path), positions=[2, 8], orientations_deg="5:30:3", samples=40,
+                             targets=[0.9], seed=3)
+    assert without_timing(result.to_dict()) == without_timing(expected)
+    assert len(result.cells) == 6 and result.cells[0].position_std == 2
+
+
+def test_sweep_default_grid_is_the_papers():
+    scenario = pushgrasp.load_scenario(SCENARIOS[0])
+    result = pushgrasp.sweep(scenario, samples=1, threads=1)
+    d = scenario.part.diameter
+    assert len(result.positions) == 10 and abs(result.positions[0] - 0.055 * d) < 1e-9
+    assert result.orientations_deg[0] == 5 and result.orientations_deg[-1] == 60 and len(result.cells) == 100
