@@ -2,7 +2,6 @@
 // commands' library calls, with the CLI's JSON (apps/results_json.h) as every result. Each long call
 // runs on a worker thread with the GIL released while the Python thread waits in short slices,
 // checking for Ctrl-C and reporting progress; InputError becomes ValueError.
-#include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -12,8 +11,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -63,12 +60,12 @@ py::object ToPython(const nlohmann::ordered_json& json) {
     case nlohmann::ordered_json::value_t::array: {
       py::list list;
       for (const auto& item : json) list.append(ToPython(item));
-      return std::move(list);
+      return list;
     }
     case nlohmann::ordered_json::value_t::object: {
       py::dict dict;
       for (const auto& [key, value] : json.items()) dict[py::str(key)] = ToPython(value);
-      return std::move(dict);
+      return dict;
     }
     default: return py::none();
   }
@@ -187,8 +184,8 @@ void CheckScenario(const Scenario& s) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
   const Gripper& g = s.gripper;
-  Require(s.units == "mm" || s.units == "m", "units", "mm or m", 0);
-  Require(s.part.outline.size() >= 3, "part", "a Part (pushgrasp.Part(vertices))", 0);
+  if (s.units != "mm" && s.units != "m") throw InputError("units: must be mm or m, got '" + s.units + "'");
+  if (s.part.outline.size() < 3) throw InputError("part: missing; give part=pushgrasp.Part(vertices)");
   Require(positive(g.jaw_length), "gripper.jaw_length", "a finite number > 0", g.jaw_length);
   Require(positive(g.jaw_thickness), "gripper.jaw_thickness", "a finite number > 0", g.jaw_thickness);
   Require(positive(g.max_opening), "gripper.max_opening", "a finite number > 0", g.max_opening);
@@ -219,9 +216,7 @@ Polygon ToPolygon(const py::handle& vertices, const std::string& field) {
   }
   if (!array || array.ndim() != 2 || array.shape(1) != 2)
     throw InputError(field + ": must be an (n, 2) array or a list of [x, y] pairs" +
-                     (array ? ", got an array of shape " + std::string(py::str(py::tuple(py::cast(
-                                                                std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim())))))
-                            : std::string()));
+                     (array ? ", got an array of shape " + py::str(array.attr("shape")).cast<std::string>() : ""));
   Polygon polygon;
   const auto view = array.unchecked<2>();
   for (py::ssize_t i = 0; i < view.shape(0); ++i) polygon.emplace_back(view(i, 0), view(i, 1));
@@ -268,6 +263,7 @@ Scenario LoadScenarioPy(const std::string& path, const py::object& overrides) {
 }
 
 // ---- The commands ----
+// Each takes its scenario by value: the worker reads a copy that no Python thread can change meanwhile.
 
 PoseError ToPoseError(const std::vector<double>& e) {
   if (e.size() != 3 || !std::isfinite(e[0]) || !std::isfinite(e[1]) || !std::isfinite(e[2]))
@@ -275,7 +271,7 @@ PoseError ToPoseError(const std::vector<double>& e) {
   return {e[0], e[1], e[2] * kDegree};
 }
 
-py::dict Simulate(const Scenario& scenario, const std::vector<double>& pose_error) {
+py::dict Simulate(Scenario scenario, const std::vector<double>& pose_error) {
   CheckScenario(scenario);
   const PoseError error = ToPoseError(pose_error);
   SimulationResult result;
@@ -323,7 +319,7 @@ SimulationOptions WithAccuracy(const Scenario& scenario, const std::optional<std
 }
 
 // `evaluate`: the JSON, plus every sample as arrays when `keep_samples`.
-py::dict Evaluate(const Scenario& scenario, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
+py::dict Evaluate(Scenario scenario, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
                   int threads, const std::string& estimator, const std::string& sampler,
                   std::optional<std::string> accuracy, std::optional<double> robustness_factor, bool keep_samples,
                   const py::object& progress) {
@@ -395,7 +391,7 @@ CandidateOptions MakeCandidateOptions(const Scenario& scenario, std::optional<do
   return options;
 }
 
-py::dict Candidates(const Scenario& scenario, std::optional<double> angle_step_deg, std::optional<int> offsets,
+py::dict Candidates(Scenario scenario, std::optional<double> angle_step_deg, std::optional<int> offsets,
                     std::optional<double> clearance) {
   CheckScenario(scenario);
   const CandidateOptions options = MakeCandidateOptions(scenario, angle_step_deg, offsets, clearance);
@@ -446,7 +442,7 @@ std::pair<std::vector<Candidate>, std::string> ChooseCandidates(const Scenario& 
   return {candidates, source};
 }
 
-py::dict RankPy(const Scenario& scenario, const py::object& given, std::optional<std::string> policy,
+py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::string> policy,
                 std::optional<std::int64_t> budget, std::optional<std::uint64_t> seed, int threads,
                 const py::object& progress) {
   CheckScenario(scenario);
@@ -474,7 +470,7 @@ py::dict RankPy(const Scenario& scenario, const py::object& given, std::optional
   return ToPython(RankJson(summary, options, candidates));
 }
 
-py::dict PlanPy(const Scenario& scenario, const py::object& given, std::optional<std::int64_t> budget,
+py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::int64_t> budget,
                 std::optional<double> time_limit, std::optional<std::uint64_t> seed, int threads,
                 const py::object& progress) {
   CheckScenario(scenario);
@@ -519,7 +515,7 @@ std::vector<double> GridAxis(const py::object& given, const std::string& field, 
   return values;
 }
 
-py::dict SweepPy(const Scenario& scenario, const py::object& positions_given, const py::object& orientations_given,
+py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py::object& orientations_given,
                  const py::object& along_given, const std::vector<double>& targets, std::optional<std::int64_t> samples,
                  std::optional<std::uint64_t> seed, int threads, const std::string& estimator, const std::string& sampler,
                  std::optional<std::string> accuracy, const py::object& progress) {
@@ -558,7 +554,7 @@ py::dict SweepPy(const Scenario& scenario, const py::object& positions_given, co
 // `render`: the push-grasp picture (as `pushgrasp render` draws it) to `path`; the files written.
 // `samples` > 0 draws samples 0..K-1 of the scenario's seed (successes first), else one push-grasp at
 // `pose_error`; `animate` draws that one frame by frame.
-std::vector<std::string> RenderPy(const Scenario& scenario, const std::string& path,
+std::vector<std::string> RenderPy(Scenario scenario, const std::string& path,
                                   const std::optional<std::vector<double>>& pose_error, int samples, bool animate) {
   CheckScenario(scenario);
   RequireImageFormat("path", path);
