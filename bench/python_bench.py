@@ -56,6 +56,12 @@ def run_python(config, samples, threads, keep):
     return {"process": wall, "call": data["call"], "result": data["result"]}
 
 
+def run_import():
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import pushgrasp"], check=True)
+    return time.perf_counter() - start
+
+
 def same(a, b):
     timing = {"seconds", "samples_per_second"}
     return {k: v for k, v in a.items() if k not in timing} == {k: v for k, v in b.items() if k not in timing}
@@ -80,6 +86,7 @@ def main():
             py = run_python(args.config, args.samples, args.threads, True)
             cli = run_cli(args.binary, args.config, args.samples, args.threads)
         assert same(cli["result"], py["result"]), "Python and the CLI disagree"
+        py["import"] = run_import()
         pairs.append((cli, py))
         print(f"pair {i}: CLI {cli['process']:.3f} s (library {cli['call']:.3f} s), "
               f"Python {py['process']:.3f} s (call {py['call']:.3f} s)", file=sys.stderr)
@@ -103,6 +110,10 @@ results equal (timing aside). Medians; the ratio is the median of the paired rat
 |---|---|---|---|
 | whole process (start, loading, evaluate, exit) | {rows['process'][0]:.3f} | {rows['process'][1]:.3f} | {rows['process'][2]:.3f} |
 | the evaluation (CLI: JSON `seconds`; Python: the `evaluate()` call, per-sample arrays included) | {rows['call'][0]:.3f} | {rows['call'][1]:.3f} | {rows['call'][2]:.3f} |
+| `python3 -c "import pushgrasp"` alone (the interpreter and NumPy: a fixed cost per process) | | {med(p["import"] for _, p in pairs):.3f} | |
+
+The call's overhead is the Python layer's (worker thread, 50 ms waits, the per-sample arrays); the rest of
+the whole-process difference is the interpreter's start and NumPy's import, the same for any sample count.
 
 Machine: {os.cpu_count()} cores ({cpu_model()}), load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} when it
 finished (the machine was shared with other jobs: noisy), {datetime.date.today().isoformat()}.

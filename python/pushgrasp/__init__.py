@@ -22,6 +22,8 @@ import os
 import tempfile
 from typing import Any, Callable, Optional, Sequence
 
+import numpy  # noqa: F401  (imported here, once, rather than by the first evaluate)
+
 from . import _pushgrasp
 from ._pushgrasp import Grasp, Gripper, Part, Scenario, Uncertainty
 
