@@ -1,10 +1,4 @@
-# The YAML config layer lives at this edge; the CLI is a thin layer over the libraries.
-add_library(pushgrasp_config config.cc)
-target_include_directories(pushgrasp_config PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pushgrasp_config PUBLIC pushgrasp::evaluator pushgrasp::candidates pushgrasp::planner PRIVATE pushgrasp::io yaml-cpp)
-
-# One cmd_<name>.cc per subcommand; each registers itself in main.cc (see cli.h).
+# The CLI is a thin layer over the libraries. One cmd_<name>.cc per subcommand; each registers itself in main.cc (see cli.h).
 add_executable(pushgrasp main.cc
   output_files.cc
   cmd_simulate.cc
@@ -18,7 +12,7 @@ add_executable(pushgrasp main.cc
   cmd_plot_convergence.cc
   cmd_part.cc
 )
-target_link_libraries(pushgrasp PRIVATE pushgrasp_config pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
+target_link_libraries(pushgrasp PRIVATE pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
 install(TARGETS pushgrasp RUNTIME DESTINATION bin)

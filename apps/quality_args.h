@@ -13,7 +13,7 @@
 #include <string>
 #include <utility>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/evaluator/quality.h"

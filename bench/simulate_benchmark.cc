@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/simulator.h"
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/evaluator/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/evaluator/error.h"
 
 namespace pushgrasp {

@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"

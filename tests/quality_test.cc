@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/sampling.h"

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 
 #include "cli_runner.h"
 
