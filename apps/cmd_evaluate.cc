@@ -116,19 +116,18 @@ int RunEvaluate(const EvaluateArgs& args) {
     options.sample_sink = [&csv](const SampleRecord& r) { (*csv)(r); };
   }
   ProgressLine progress("evaluate");
-  if (progress.enabled())
-    options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+  ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
 
   const Scene scene(scenario.part, scenario.gripper, simulation);
-  const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options);
+  const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options, context);
   if (csv) csv->Close();  // flush before reporting
   QualityResult robust;  // the same stream's pose errors, scaled: common random numbers
   if (args.robustness_factor > 0) {
     QualityOptions wider = options;
     wider.sample_sink = nullptr;
-    wider.progress = nullptr;
     wider.measures = false;
-    robust = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(u, args.robustness_factor), wider);
+    context.progress = nullptr;
+    robust = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(u, args.robustness_factor), wider, context);
   }
   outputs.Commit();
   progress.Finish();

@@ -61,7 +61,7 @@ PlanOptions MakePlanOptions(const PlanArgs& args, const Scenario& scenario, int 
   options.rank = scenario.planner;
   options.refine = scenario.refine;
   options.seed = args.Given("--seed") ? ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0) : scenario.evaluation.seed;
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
+  ThreadsFlag(args);  // checked here, used in RunPlan
   if (args.Given("--budget")) options.rank.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1, kMaxSamples);
   if (args.Given("--time-limit")) options.time_limit = ParseSecondsFlag("--time-limit", args.time_limit);
   if (const std::string error = options.Validate(candidates); !error.empty()) {
@@ -408,14 +408,15 @@ int RunPlan(const PlanArgs& args) {
   }
 
   StageProgress progress;
+  ExecutionContext context{.threads = ThreadsFlag(args)};
   if (progress.enabled())
-    options.progress = [&progress](std::string_view stage, std::int64_t done, std::int64_t total) {
+    context.progress = [&progress](std::string_view stage, std::int64_t done, std::int64_t total) {
       progress(stage, done, total);
     };
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   PlanResult result;
   try {
-    result = Plan(scene, scenario.uncertainty, candidates, options);
+    result = Plan(scene, scenario.uncertainty, candidates, options, context);
   } catch (const InputError& e) {
     throw InputError(scenario.path + ": " + e.what());  // e.g. refine bounds that exclude the start
   }

@@ -76,7 +76,7 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
     options.recommend_lower_bound = args.recommend == "lower_bound";
   }
   if (args.Given("--seed")) options.seed = ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0);
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
+  ThreadsFlag(args);  // checked here, used in RunRank
 
   if (const std::string error = options.Validate(arms); !error.empty()) {
     const std::map<std::string, std::pair<std::string, const std::string*>> flags = {
@@ -237,7 +237,7 @@ int RunRank(const RankArgs& args) {
     options.trace = [&](const BatchRecord& r) { trace->Write(r, candidates[r.recommended].id); };
   }
   ProgressLine progress("rank");
-  if (progress.enabled()) options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+  const ExecutionContext context{.threads = ThreadsFlag(args), .progress = progress.Callback()};
 
   std::vector<Grasp> grasps;
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
@@ -246,7 +246,7 @@ int RunRank(const RankArgs& args) {
   const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, options.seed);
   // Checked before the ranking, written after it.
   const std::string picture = args.picture.empty() || !WritesOutput() ? "" : outputs.Add("--picture", args.picture);
-  const RankSummary summary = Rank(arms, options);
+  const RankSummary summary = Rank(arms, options, context);
   if (trace) trace->Close();  // flush before reporting
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has

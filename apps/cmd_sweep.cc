@@ -130,10 +130,9 @@ int RunSweep(const SweepArgs& args) {
     for (double o : orientations)
       for (double x : along) uncertainties.push_back({p, o * kDegree, x, scenario.uncertainty.isotropic});
   ProgressLine progress("sweep");
-  if (progress.enabled())
-    options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+  const ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
   const Scene scene(scenario.part, scenario.gripper, simulation);
-  const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options);
+  const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options, context);
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root writes the result every process has
 

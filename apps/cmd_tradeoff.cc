@@ -133,7 +133,7 @@ int RunTradeoff(const TradeoffArgs& args) {
       args.Given("--budget") ? ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1) : kDefaultBudget;
   if (args.Given("--validation-samples"))
     options.validation_samples = ParseIntegerFlag<std::int64_t>("--validation-samples", args.validation_samples, 100);
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1) : 0;
+  const ExecutionContext context{.threads = ThreadsFlag(args)};
 
   const Scenario scenario = args.scenario.Load();
   const SensorsFile sensors = args.Given("--sensors") ? LoadSensors(args.sensors) : SensorsFile{};
@@ -184,8 +184,9 @@ int RunTradeoff(const TradeoffArgs& args) {
 
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   ProgressLine progress("tradeoff", "levels");
-  if (progress.enabled()) options.progress = [&](std::int64_t done, std::int64_t total) { progress(done, total); };
-  const TradeoffResult result = pushgrasp::RunTradeoff(scene, levels, candidates, given_fixed, options);
+  ExecutionContext with_progress = context;
+  with_progress.progress = progress.Callback();
+  const TradeoffResult result = pushgrasp::RunTradeoff(scene, levels, candidates, given_fixed, options, with_progress);
   progress.Finish();
 
   // The inverse queries: re-plan at scaled copies of the configured uncertainty.
@@ -208,7 +209,7 @@ int RunTradeoff(const TradeoffArgs& args) {
     std::optional<Candidate> last;
     const auto passes = [&](double s) {
       const AccuracyLevel level{Printf("scale %g", s), ScaleUncertainty(base, s, axis), 0};
-      LevelResult r = PlanLevel(scene, level, candidates, std::nullopt, last, options);
+      LevelResult r = PlanLevel(scene, level, candidates, std::nullopt, last, options, context);
       last = r.best;
       const bool ok = r.quality.ci_low >= target;
       plans.emplace(s, std::move(r));

@@ -9,15 +9,18 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <utility>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/io/config.h"
 
 namespace pushgrasp {
 
@@ -74,7 +77,6 @@ inline QualityOptions MakeQualityOptions(const QualityArgs& args, const Scenario
                                             : default_samples;
   options.seed = args.Given("--seed") ? ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0)
                                       : scenario.evaluation.seed;
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
   const auto estimator = EstimatorFromString(args.estimator);
   if (!estimator) throw InputError("--estimator " + args.estimator + ": must be mean or pdf_weighted");
   options.estimator = *estimator;
@@ -82,6 +84,11 @@ inline QualityOptions MakeQualityOptions(const QualityArgs& args, const Scenario
   if (!sampler) throw InputError("--sampler " + args.sampler + ": must be random or sobol");
   options.sampler = *sampler;
   return options;
+}
+
+// --threads of any command (not given: 0, every core).
+inline int ThreadsFlag(const auto& args) {
+  return args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
 }
 
 // The scenario's simulation options with --accuracy applied.
@@ -100,6 +107,7 @@ inline SimulationOptions MakeSimulationOptions(const QualityArgs& args, const Sc
 // Checks the flags that need no scenario, so that a bad flag is reported before the file is read.
 inline void CheckQualityArgs(const QualityArgs& args) {
   MakeQualityOptions(args, Scenario{}, 1);
+  ThreadsFlag(args);
   MakeSimulationOptions(args, Scenario{});
 }
 
@@ -116,6 +124,11 @@ class ProgressLine {
     shown_ = false;
   }
   bool enabled() const { return enabled_; }
+  // For ExecutionContext::progress: every stage drawn as this line; empty if not enabled.
+  std::function<void(std::string_view, std::int64_t, std::int64_t)> Callback() {
+    if (!enabled_) return nullptr;
+    return [this](std::string_view, std::int64_t done, std::int64_t total) { (*this)(done, total); };
+  }
   void operator()(std::int64_t done, std::int64_t total) {
     const int percent = static_cast<int>(100 * done / total);
     if (percent == last_percent_) return;  // a redraw per percent is plenty

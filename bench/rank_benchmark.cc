@@ -198,7 +198,6 @@ int Main(int argc, char** argv) {
       options.policy = policy;
       options.budget = s.budget;
       options.seed = static_cast<std::uint64_t>(seed);
-      options.threads = 2;
       options.epsilon = s.epsilon;
       options.delta = s.delta;
       options.recommend_lower_bound = s.lower_bound;
@@ -213,7 +212,7 @@ int Main(int argc, char** argv) {
         regret.push_back({r.samples, best - quality[r.recommended]});
       };
       const TableArms table_arms(table, coordinates, twins, columns, static_cast<std::uint64_t>(seed) * 7919);
-      const RankSummary summary = Rank(table_arms, options);
+      const RankSummary summary = Rank(table_arms, options, {.threads = 2});
       const double q = quality[summary.recommended];
       const bool wrong = summary.stop_reason == StopReason::kCertified && q < best - s.epsilon;
       out << s.name << "," << ToString(policy) << "," << seed << "," << s.budget << "," << needed << ","

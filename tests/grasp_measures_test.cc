@@ -180,10 +180,8 @@ TEST(QualityMeasures, BitIdenticalForAnyThreadCountAndOffByDefault) {
   options.samples = 150;
   EXPECT_EQ(EvaluateQuality(scene, sc.grasp, sc.uncertainty, options).measure(Measure::kEpsilon).count, 0);
   options.measures = true;
-  options.threads = 1;
-  const QualityResult one = EvaluateQuality(scene, sc.grasp, sc.uncertainty, options);
-  options.threads = 3;
-  const QualityResult three = EvaluateQuality(scene, sc.grasp, sc.uncertainty, options);
+  const QualityResult one = EvaluateQuality(scene, sc.grasp, sc.uncertainty, options, {.threads = 1});
+  const QualityResult three = EvaluateQuality(scene, sc.grasp, sc.uncertainty, options, {.threads = 3});
   ASSERT_GT(one.successes, 10);
   for (Measure m : kAllMeasures) {
     const MeasureSummary &a = one.measure(m), &b = three.measure(m);

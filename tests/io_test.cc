@@ -58,8 +58,7 @@ TEST(PartFile, TapeDispenserFromDxfAndSvgGivesTheYamlPolygonAndQuality) {
     QualityOptions options;
     options.samples = s.evaluation.samples;
     options.seed = s.evaluation.seed;
-    options.threads = 2;
-    return EvaluateQuality(Scene(s.part, s.gripper, s.simulation), s.grasp, s.uncertainty, options);
+    return EvaluateQuality(Scene(s.part, s.gripper, s.simulation), s.grasp, s.uncertainty, options, {.threads = 2});
   };
   const QualityResult from_yaml = quality(yaml);
   for (const Scenario* s : {&dxf, &svg}) {

@@ -92,9 +92,8 @@ TEST(RefineObjectiveTest, SeesTheSamePoseErrorsAtEveryEvaluation) {
   int evaluation = 0;
   RefineOptions options;
   options.samples = 150;
-  options.threads = 2;
   options.sample_sink = [&](const SampleRecord& r) { seen[evaluation].push_back(r.sample.error); };
-  const RefineObjective objective(f.scene, f.scenario.uncertainty, options);
+  const RefineObjective objective(f.scene, f.scenario.uncertainty, options, {.threads = 2});
   const double first = objective(f.At(90, 0));
   evaluation = 1;
   objective(f.At(60, 0));
@@ -155,11 +154,13 @@ TEST(RefineTest, StaysInItsBoundsAndNeverLosesTheStart) {
   options.samples = 200;
   options.max_evaluations = 30;
   int progress_calls = 0;
-  options.progress = [&](int done, int total) {
+  ExecutionContext context;
+  context.progress = [&](std::string_view stage, std::int64_t done, std::int64_t total) {
     ++progress_calls;
+    EXPECT_EQ(stage, "refine");
     EXPECT_LE(done, total);
   };
-  const RefineResult r = Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options);
+  const RefineResult r = Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options, context);
   EXPECT_GE(r.best_objective, r.start_objective);
   EXPECT_GT(r.best_objective, r.start_objective) << "a clearance of 0.2 d is too small at 10 deg";
   EXPECT_LE(r.evaluations, options.max_evaluations);

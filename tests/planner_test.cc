@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -79,11 +80,10 @@ void ExpectSameRanking(const RankSummary& a, const RankSummary& b, const std::st
   }
 }
 
-PlannerOptions Options(Policy policy, std::int64_t budget, int threads = 1) {
+PlannerOptions Options(Policy policy, std::int64_t budget) {
   PlannerOptions options;
   options.policy = policy;
   options.budget = budget;
-  options.threads = threads;
   return options;
 }
 
@@ -402,17 +402,16 @@ TEST(PlannerPruning, DropsTheWorstFractionAtEachInterval) {
 
 TEST(PlannerDeterminism, SameRankingAtAnyThreadCount) {
   for (Policy policy : kAllPolicies) {
-    PlannerOptions options = Options(policy, 3000, 1);
+    PlannerOptions options = Options(policy, 3000);
     options.prune_interval = 400;
     options.seed = 11;
     std::vector<BatchRecord> trace1, trace2;
     options.trace = [&](const BatchRecord& r) { trace1.push_back(r); };
     std::vector<std::vector<double>> at;  // neighbour_thompson shares evidence along this line
     for (std::size_t k = 0; k < kMeans.size(); ++k) at.push_back({0.7 * static_cast<double>(k)});
-    const RankSummary one = Rank(BernoulliArms(kMeans, 4, at), options);
-    options.threads = 2;
+    const RankSummary one = Rank(BernoulliArms(kMeans, 4, at), options, {.threads = 1});
     options.trace = [&](const BatchRecord& r) { trace2.push_back(r); };
-    const RankSummary two = Rank(BernoulliArms(kMeans, 4, at), options);
+    const RankSummary two = Rank(BernoulliArms(kMeans, 4, at), options, {.threads = 2});
     ExpectSameRanking(one, two, std::string(ToString(policy)));
     ASSERT_EQ(trace1.size(), trace2.size());
     for (std::size_t i = 0; i < trace1.size(); ++i) EXPECT_EQ(trace1[i].recommended, trace2[i].recommended);
@@ -442,14 +441,31 @@ class SlowArms : public Arms {
 };
 
 TEST(PlannerStop, TimeLimitEndsTheRun) {
-  PlannerOptions options = Options(Policy::kUniform, 1000000, 2);
+  PlannerOptions options = Options(Policy::kUniform, 1000000);
   options.time_limit = 0.1;
   options.batch = 4;
-  const RankSummary s = Rank(SlowArms(), options);
+  const RankSummary s = Rank(SlowArms(), options, {.threads = 2});
   EXPECT_EQ(s.stop_reason, StopReason::kTimeLimit);
   EXPECT_LT(s.seconds, 1.0);
   EXPECT_GT(s.samples, 0);
   EXPECT_THAT(s.BriefReport(), HasSubstr("time_limit"));
+}
+
+// Rank reports ("rank", pulls, budget) after every batch and stops with Cancelled after the batch in
+// which the context's flag was set.
+TEST(Rank, ProgressAndCancel) {
+  std::atomic<bool> cancel{false};
+  std::vector<std::int64_t> reported;
+  ExecutionContext context{.threads = 2, .cancel = &cancel};
+  context.progress = [&](std::string_view stage, std::int64_t done, std::int64_t total) {
+    EXPECT_EQ(stage, "rank");
+    EXPECT_EQ(total, 1'000'000);
+    reported.push_back(done);
+    if (done >= 64) cancel = true;
+  };
+  EXPECT_THROW(Rank(BernoulliArms(kMeans, 3), Options(Policy::kUniform, 1'000'000), context), Cancelled);
+  EXPECT_EQ(reported, (std::vector<std::int64_t>{16, 32, 48, 64}));  // batches of 16; stopped after the next
+  EXPECT_THROW(Rank(BernoulliArms(kMeans, 3), Options(Policy::kUniform, 100), {.threads = 300}), InputError);
 }
 
 // Pull j of a candidate is sample j of EvaluateQuality with the same seed (common random numbers).
@@ -461,9 +477,8 @@ TEST(SimulatorArms, PullsAreTheEvaluationSamples) {
   QualityOptions q;
   q.samples = 150;
   q.seed = 9;
-  q.threads = 1;
-  const QualityResult expected = EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, q);
-  const RankSummary s = Rank(arms, Options(Policy::kUniform, 150, 2));
+  const QualityResult expected = EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, q, {.threads = 1});
+  const RankSummary s = Rank(arms, Options(Policy::kUniform, 150), {.threads = 2});
   EXPECT_EQ(s.ranking[0].successes, expected.successes);
   EXPECT_EQ(s.ranking[0].pulls, 150);
 }

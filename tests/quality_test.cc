@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pushgrasp/io/config.h"
@@ -49,10 +51,10 @@ double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 std::vector<SampleRecord> Records(const Scene& scene, const Grasp& grasp, const Uncertainty& u,
-                                  QualityOptions options, QualityResult* result = nullptr) {
+                                  QualityOptions options, QualityResult* result = nullptr, int threads = 0) {
   std::vector<SampleRecord> records;
   options.sample_sink = [&](const SampleRecord& r) { records.push_back(r); };
-  const QualityResult r = EvaluateQuality(scene, grasp, u, options);
+  const QualityResult r = EvaluateQuality(scene, grasp, u, options, {.threads = threads});
   if (result != nullptr) *result = r;
   return records;
 }
@@ -284,9 +286,8 @@ TEST(QualityOptions, ValidateNamesTheField) {
   EXPECT_EQ(options.Validate(), "");
   options.samples = 0;
   EXPECT_THAT(options.Validate(), HasSubstr("samples must be an integer from 1 to 1000000000000"));
-  options.samples = 10;
-  options.threads = -1;
-  EXPECT_THAT(options.Validate(), HasSubstr("threads"));
+  EXPECT_THAT((ExecutionContext{.threads = -1}.Validate()), HasSubstr("threads"));
+  EXPECT_THAT((ExecutionContext{.threads = kMaxThreads + 1}.Validate()), HasSubstr("threads"));
   EXPECT_THAT(ValidateUncertainty({NAN, 0, 0}), HasSubstr("position_std"));
   EXPECT_THAT(ValidateUncertainty({1, -0.1, 0}), HasSubstr("orientation_std"));
   EXPECT_THAT(ValidateUncertainty({1, 0.1, INFINITY}), HasSubstr("along_axis_std"));
@@ -308,13 +309,10 @@ TEST_P(EvaluateQualityTest, BitIdenticalForAnyThreadCount) {
   QualityOptions options;
   options.samples = 300;
   options.sampler = GetParam();
-  options.threads = 1;
   QualityResult one, two, three;
-  const std::vector<SampleRecord> r1 = Records(scene, sc.grasp, sc.uncertainty, options, &one);
-  options.threads = 2;
-  const std::vector<SampleRecord> r2 = Records(scene, sc.grasp, sc.uncertainty, options, &two);
-  options.threads = 3;
-  const std::vector<SampleRecord> r3 = Records(scene, sc.grasp, sc.uncertainty, options, &three);
+  const std::vector<SampleRecord> r1 = Records(scene, sc.grasp, sc.uncertainty, options, &one, 1);
+  const std::vector<SampleRecord> r2 = Records(scene, sc.grasp, sc.uncertainty, options, &two, 2);
+  const std::vector<SampleRecord> r3 = Records(scene, sc.grasp, sc.uncertainty, options, &three, 3);
   EXPECT_EQ(one.threads, 1);
   EXPECT_EQ(two.threads, 2);
   ExpectSameResult(one, two);
@@ -366,23 +364,48 @@ TEST_P(EvaluateQualityTest, GridCellsEqualSeparateEvaluations) {
   QualityOptions options;
   options.samples = 130;  // three blocks, the last one partial
   options.sampler = GetParam();
-  options.threads = 2;
   std::int64_t last_progress = 0;
-  options.progress = [&](std::int64_t done, std::int64_t total) {
+  ExecutionContext context{.threads = 2};
+  const std::thread::id caller = std::this_thread::get_id();
+  context.progress = [&](std::string_view stage, std::int64_t done, std::int64_t total) {
+    EXPECT_EQ(stage, "evaluate");
+    EXPECT_EQ(std::this_thread::get_id(), caller);  // never from a worker thread
     EXPECT_EQ(total, 390);
-    EXPECT_GT(done, last_progress);  // serialised and increasing
+    EXPECT_GE(done, last_progress);  // increasing
     last_progress = done;
   };
-  const QualityGridResult grid = EvaluateQualityGrid(scene, sc.grasp, cells, options);
+  const QualityGridResult grid = EvaluateQualityGrid(scene, sc.grasp, cells, options, context);
   EXPECT_EQ(last_progress, 390);
-  options.progress = nullptr;
   ASSERT_EQ(grid.cells.size(), 3u);
   EXPECT_EQ(grid.samples, 390);
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    options.threads = 1;
-    ExpectSameResult(grid.cells[c], EvaluateQuality(scene, sc.grasp, cells[c], options));
-  }
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    ExpectSameResult(grid.cells[c], EvaluateQuality(scene, sc.grasp, cells[c], options, {.threads = 1}));
   EXPECT_GT(grid.cells[0].mean, grid.cells[2].mean);  // more position uncertainty, lower quality
+}
+
+// The context's cancel flag, set from the progress callback (on the calling thread), stops the
+// evaluation: Cancelled, long before the 20000 samples (tens of seconds here) would be done.
+TEST(ExecutionContextTest, CancelStopsEvaluateQuality) {
+  const Scenario sc = Load("default.yaml", kWide);
+  const Scene scene(sc.part, sc.gripper, sc.simulation);
+  QualityOptions options;
+  options.samples = 20000;
+  std::atomic<bool> cancel{false};
+  std::int64_t reported = 0;
+  ExecutionContext context{.threads = 2, .cancel = &cancel};
+  context.progress = [&](std::string_view, std::int64_t done, std::int64_t) {
+    reported = done;
+    cancel = true;
+  };
+  EXPECT_THROW(EvaluateQuality(scene, sc.grasp, sc.uncertainty, options, context), Cancelled);
+  EXPECT_GT(reported, 0);
+  EXPECT_LT(reported, options.samples);
+  // Set before the call: nothing runs. Cleared: the same call runs to the end.
+  options.samples = 100;
+  EXPECT_THROW(EvaluateQuality(scene, sc.grasp, sc.uncertainty, options, {.cancel = &cancel}), Cancelled);
+  cancel = false;
+  EXPECT_EQ(EvaluateQuality(scene, sc.grasp, sc.uncertainty, options, {.cancel = &cancel}).samples, 100);
+  EXPECT_THROW(EvaluateQuality(scene, sc.grasp, sc.uncertainty, options, {.threads = -2}), InputError);
 }
 
 INSTANTIATE_TEST_SUITE_P(Samplers, EvaluateQualityTest, ::testing::Values(Sampler::kRandom, Sampler::kSobol),

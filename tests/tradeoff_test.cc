@@ -173,10 +173,8 @@ TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
   options.rank.budget = 300;
   options.validation_samples = 200;
   options.seed = 5;
-  options.threads = 1;
-  const TradeoffResult one = RunTradeoff(scene, levels, candidates, std::nullopt, options);
-  options.threads = 2;
-  const TradeoffResult two = RunTradeoff(scene, levels, candidates, std::nullopt, options);
+  const TradeoffResult one = RunTradeoff(scene, levels, candidates, std::nullopt, options, {.threads = 1});
+  const TradeoffResult two = RunTradeoff(scene, levels, candidates, std::nullopt, options, {.threads = 2});
   QualityOptions validation, report;
   validation.samples = report.samples = 200;
   validation.seed = report.seed = 5;

@@ -17,8 +17,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
@@ -135,8 +135,6 @@ Interval WilsonInterval(double successes, double trials, double z) {
 std::string QualityOptions::Validate() const {
   if (samples < 1 || samples > kMaxSamples)
     return "samples must be an integer from 1 to " + std::to_string(kMaxSamples) + ", got " + std::to_string(samples);
-  if (threads < 0)
-    return "threads must be an integer >= 1 (or 0 for all cores), got " + std::to_string(threads);
   return {};
 }
 
@@ -206,8 +204,8 @@ Uncertainty ScaledUncertainty(const Uncertainty& u, double factor) {
 }
 
 QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
-                              const QualityOptions& options) {
-  const QualityGridResult grid = EvaluateQualityGrid(scene, grasp, {uncertainty}, options);
+                              const QualityOptions& options, const ExecutionContext& context) {
+  const QualityGridResult grid = EvaluateQualityGrid(scene, grasp, {uncertainty}, options, context);
   QualityResult result = grid.cells.front();
   result.threads = grid.threads;
   result.processes = grid.processes;
@@ -217,8 +215,10 @@ QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Unce
 }
 
 QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
-                                      const std::vector<Uncertainty>& cells, const QualityOptions& options) {
+                                      const std::vector<Uncertainty>& cells, const QualityOptions& options,
+                                      const ExecutionContext& context) {
   if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
+  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
       throw InputError("uncertainty " + std::to_string(c) + ": " + error);
@@ -228,7 +228,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   processes::CheckSameJob(JobFingerprint(scene, grasp, cells, options), "evaluate");
   const auto start = std::chrono::steady_clock::now();
 
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int threads = context.threads > 0 ? context.threads : tbb::info::default_concurrency();
   // An arena wider than the machine is capped by the global limit unless it is raised.
   std::optional<tbb::global_control> wider;
   if (threads > tbb::info::default_concurrency())
@@ -252,7 +252,8 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   // Per cell and measure, the successful samples' values (summarised at the end, order-independently).
   std::vector<std::array<std::vector<double>, kMeasureCount>> cell_measures(cells.size());
   std::int64_t done_before_pass = 0;  // by every process
-  std::mutex progress_mutex;
+  const std::thread::id caller = std::this_thread::get_id();  // the only thread that reports progress
+  const bool report = context.progress && root;
 
   for (std::int64_t pass = 0; pass < total_blocks; pass += kPassBlocks) {
     const std::int64_t pass_blocks = std::min(kPassBlocks, total_blocks - pass);
@@ -268,6 +269,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
     std::vector<SampleRecord> my_records(keep_records ? deal.most * kBlockSize : 0);
     std::vector<MeasureValues> my_measures(options.measures ? deal.most * kBlockSize : 0, kNoMeasures);
     std::atomic<std::int64_t> my_done{0};
+    std::atomic<bool> cancelled{false};
     const auto run_block = [&](std::int64_t slot) {
       const std::int64_t block = mine[slot];
       const int cell = static_cast<int>(block / blocks_per_cell);
@@ -282,6 +284,10 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
       QualityTally tally;
       SimulationResult detail;
       for (std::int64_t i = 0; i < count; ++i) {
+        if (context.Cancelling()) {
+          cancelled = true;
+          return;
+        }
         const std::uint64_t index = static_cast<std::uint64_t>(first + i);
         const PoseSample sample = worker->sampler.Draw(index);
         const Outcome outcome = worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr);
@@ -293,11 +299,9 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
       }
       my_tallies[slot] = tally;
       const std::int64_t now = my_done.fetch_add(count) + count;
-      if (options.progress && root) {
-        // The root sees only its own share: scale it to the pass (exact with one process).
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(done_before_pass + now * pass_samples / my_samples, total_samples);
-      }
+      // The root sees only its own share: scale it to the pass (exact with one process).
+      if (report && std::this_thread::get_id() == caller)
+        context.progress("evaluate", done_before_pass + now * pass_samples / my_samples, total_samples);
     };
     arena.execute([&] {
       tbb::parallel_for(
@@ -307,6 +311,9 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
           },
           tbb::simple_partitioner());
     });
+    // Every process stops at the same pass if any was cancelled (no collective left waiting).
+    const std::vector<char> stops = processes::AllGather(std::vector<char>{cancelled ? char{1} : char{0}});
+    if (std::find(stops.begin(), stops.end(), 1) != stops.end()) throw Cancelled();
     const std::vector<QualityTally> tallies = processes::AllGather(my_tallies);
     const std::vector<SampleRecord> records =
         keep_records ? processes::GatherToRoot(my_records) : std::vector<SampleRecord>{};
@@ -326,6 +333,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
         for (std::int64_t i = 0; i < block_size(block); ++i) options.sample_sink(records[at * kBlockSize + i]);
     }
     done_before_pass += pass_samples;
+    if (report) context.progress("evaluate", done_before_pass, total_samples);
   }
 
   QualityGridResult result;

@@ -152,7 +152,6 @@ std::string PlannerOptions::Validate(int arms) const {
   if (!(neighbour_weight >= 0) || !std::isfinite(neighbour_weight))
     return "neighbour_weight must be a finite number >= 0, got " + Number(neighbour_weight);
   if (!(twin_weight >= 0 && twin_weight <= 1)) return "twin_weight must be in [0, 1], got " + Number(twin_weight);
-  if (threads < 0) return "threads must be >= 0 (0: every core), got " + std::to_string(threads);
   return {};
 }
 
@@ -172,10 +171,11 @@ bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::in
   return true;
 }
 
-RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
+RankSummary Rank(const Arms& arms, const PlannerOptions& options, const ExecutionContext& context) {
   const int count = arms.size();
   if (count < 1) throw InputError("no arms to rank");
   if (const std::string error = options.Validate(count); !error.empty()) throw InputError(error);
+  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
@@ -185,7 +185,7 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
 
   RankSummary summary;
   summary.policy = options.policy;
-  summary.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  summary.threads = context.threads > 0 ? context.threads : tbb::info::default_concurrency();
   summary.processes = process_count;
   tbb::task_arena arena(summary.threads);
 
@@ -237,8 +237,9 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
     }
     // This process's pulls are i = process, process + P, ...; every process sends `share` rewards
     // (padded) and receives all of them, so that every one applies the same rewards in batch order.
+    // After them, whether it was cancelled: every process stops after the same batch.
     const std::int64_t share = (n + process_count - 1) / process_count;
-    std::vector<char> my_rewards(share, 0);
+    std::vector<char> my_rewards(share + 1, 0);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, share, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
         for (std::int64_t j = r.begin(); j < r.end(); ++j) {
@@ -247,9 +248,12 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
         }
       });
     });
+    my_rewards[share] = context.Cancelling() ? 1 : 0;
     const std::vector<char> gathered = processes::AllGather(my_rewards);
+    for (int p = 0; p < process_count; ++p)
+      if (gathered[p * (share + 1) + share]) throw Cancelled();
     rewards.resize(n);
-    for (std::int64_t i = 0; i < n; ++i) rewards[i] = gathered[(i % process_count) * share + i / process_count];
+    for (std::int64_t i = 0; i < n; ++i) rewards[i] = gathered[(i % process_count) * (share + 1) + i / process_count];
     for (std::int64_t i = 0; i < n; ++i) {  // in batch order
       ++s.pulls[picks[i]];
       s.successes[picks[i]] += rewards[i];
@@ -270,7 +274,7 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options) {
       const int best = Recommend(s);
       options.trace({s.batch, s.samples, best, s.PosteriorMean(best)});
     }
-    if (options.progress && root) options.progress(s.samples, options.budget);
+    if (context.progress && root) context.progress("rank", s.samples, options.budget);
   }
 
   summary.samples = s.samples;

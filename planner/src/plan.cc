@@ -89,8 +89,10 @@ std::string PlanOptions::Validate(int candidates) const {
     out << "robustness_samples must be an integer >= 100, got " << robustness_samples;
   else if (!(time_limit >= 0 && time_limit < 1e300))
     out << "time_limit must be a number >= 0, got " << time_limit;
-  else if (threads < 0)
-    out << "threads must be >= 0, got " << threads;
+  else if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
+    out << "planner.seed must be left unset or equal seed (" << seed << "): the plan uses one seed, got " << rank.seed;
+  else if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
+    out << "refine.seed must be left unset or equal seed (" << seed << "): the plan uses one seed, got " << refine.seed;
   if (!out.str().empty()) return out.str();
   if (std::string e = rank.Validate(candidates); !e.empty()) return "planner." + e;
   if (std::string e = refine.Validate(); !e.empty()) return "refine." + e;
@@ -98,25 +100,25 @@ std::string PlanOptions::Validate(int candidates) const {
 }
 
 PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::vector<Candidate>& candidates,
-                const PlanOptions& options) {
+                const PlanOptions& options, const ExecutionContext& context) {
   if (candidates.empty()) throw InputError("no feasible candidate grasp to plan with");
   if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty())
     throw InputError(error);
+  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
+  const ExecutionContext quiet{context.threads, nullptr, context.cancel};  // the stages this reports itself
   const auto started = Clock::now();
   PlanResult result;
 
   // Rank.
   PlannerOptions rank = options.rank;
   rank.seed = options.seed;
-  rank.threads = options.threads;
   if (options.time_limit > 0)
     rank.time_limit = rank.time_limit > 0 ? std::min(rank.time_limit, kRankShareOfTimeLimit * options.time_limit)
                                           : kRankShareOfTimeLimit * options.time_limit;
-  if (options.progress) rank.progress = [&](std::int64_t done, std::int64_t total) { options.progress("rank", done, total); };
   std::vector<Grasp> grasps;
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
   const SimulatorArms arms(scene, grasps, uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
-  result.ranking = Rank(arms, rank);
+  result.ranking = Rank(arms, rank, context);
   result.stages.push_back({"rank", result.ranking.samples, result.ranking.seconds});
 
   const auto rank_summary = [&](int arm) {
@@ -134,13 +136,10 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   if (refine) {
     RefineOptions refine_options = options.refine;
     refine_options.seed = options.seed;
-    refine_options.threads = options.threads;
     if (options.time_limit > 0)
       refine_options.time_limit = refine_options.time_limit > 0 ? std::min(refine_options.time_limit, remaining) : remaining;
-    if (options.progress)
-      refine_options.progress = [&](int done, int total) { options.progress("refine", done, total); };
     try {
-      result.refinement = Refine(scene, uncertainty, result.recommended.candidate, candidates, refine_options);
+      result.refinement = Refine(scene, uncertainty, result.recommended.candidate, candidates, refine_options, context);
     } catch (const InputError& e) {
       throw InputError("refine." + std::string(e.what()) + " (refining the recommendation " +
                        result.recommended.candidate.id + ")");
@@ -156,15 +155,14 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   validation.samples = options.validation_samples;
   validation.seed = options.seed;
   validation.stream = kValidationStream;
-  validation.threads = options.threads;
   validation.measures = true;  // the tie-break and the grasp in robot terms use them
   const int top = std::min<int>(options.top, static_cast<int>(result.ranking.ranking.size()));
   const std::int64_t total = (top + (refine ? 1 : 0)) * options.validation_samples;
   std::int64_t done = 0;
   const auto validate = [&](const Candidate& c) {
-    QualityResult q = EvaluateQuality(scene, c.ToGrasp(), uncertainty, validation);
+    QualityResult q = EvaluateQuality(scene, c.ToGrasp(), uncertainty, validation, quiet);
     done += q.samples;
-    if (options.progress) options.progress("validate", done, total);
+    if (context.progress) context.progress("validate", done, total);
     return q;
   };
   for (int i = 0; i < top; ++i) {
@@ -200,7 +198,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
       robustness.measures = false;
       const Uncertainty wider = ScaledUncertainty(uncertainty, options.robustness_factor);
       for (int i : tied) {
-        field[i].robustness = EvaluateQuality(scene, field[i].candidate.ToGrasp(), wider, robustness);
+        field[i].robustness = EvaluateQuality(scene, field[i].candidate.ToGrasp(), wider, robustness, quiet);
         done += field[i].robustness.samples;
       }
       const TieBreakChoice choice = BreakTie(field, tied, options.tie_break);

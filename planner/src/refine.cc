@@ -96,8 +96,6 @@ std::string RefineOptions::Validate() const {
     out << "xtol must be in (0, 1), got " << xtol;
   else if (!(std::isfinite(time_limit) && time_limit >= 0))
     out << "time_limit must be a number >= 0, got " << time_limit;
-  else if (threads < 0)
-    out << "threads must be >= 0, got " << threads;
   else if (bad_range(angle_deg_bounds))
     out << "angle_deg_bounds must be [low, high] with low <= high";
   else if (bad_range(lateral_bounds))
@@ -190,22 +188,24 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
   return stop;
 }
 
-RefineObjective::RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options)
-    : scene_(scene), uncertainty_(uncertainty) {
+RefineObjective::RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options,
+                                 const ExecutionContext& context)
+    : scene_(scene), uncertainty_(uncertainty), context_{context.threads, nullptr, context.cancel} {
   quality_.samples = options.samples;
   quality_.seed = options.seed;
   quality_.stream = kRefinementStream;
-  quality_.threads = options.threads;
   quality_.sample_sink = options.sample_sink;
 }
 
 double RefineObjective::operator()(const Candidate& grasp) const {
-  return EvaluateQuality(scene_, grasp.ToGrasp(), uncertainty_, quality_).mean;
+  return EvaluateQuality(scene_, grasp.ToGrasp(), uncertainty_, quality_, context_).mean;
 }
 
 RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Candidate& start,
-                    const std::vector<Candidate>& candidates, const RefineOptions& options) {
+                    const std::vector<Candidate>& candidates, const RefineOptions& options,
+                    const ExecutionContext& context) {
   if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
+  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
   const auto started = std::chrono::steady_clock::now();
   const Part& part = scene.part();
   RefineResult result;
@@ -241,7 +241,7 @@ RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Ca
     if (parameter.range.width() > 0) moving.push_back(parameter);  // a point range fixes it
   }
 
-  const RefineObjective objective(scene, uncertainty, options);
+  const RefineObjective objective(scene, uncertainty, options, context);
   const auto place = [&](const std::vector<double>& x) {
     GraspPlacement p = result.start_placement;
     for (std::size_t k = 0; k < moving.size(); ++k) p.*moving[k].field = x[k];
@@ -255,7 +255,7 @@ RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Ca
   result.start_objective = result.best_objective = objective(start);
   result.evaluations = 1;
   result.samples = options.samples;
-  if (options.progress) options.progress(1, options.max_evaluations);
+  if (context.progress) context.progress("refine", 1, options.max_evaluations);
   if (moving.empty() || options.max_evaluations == 1) {
     result.stop = moving.empty() ? "nothing_to_move" : "maxeval_reached";
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -283,7 +283,7 @@ RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Ca
       result.best = c;
       result.best_placement = PlacementOf(part, c);
     }
-    if (options.progress) options.progress(result.evaluations, options.max_evaluations);
+    if (context.progress) context.progress("refine", result.evaluations, options.max_evaluations);
     return value;
   });
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

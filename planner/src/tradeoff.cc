@@ -43,8 +43,10 @@ std::string TradeoffOptions::Validate(int candidates) const {
   if (validation_samples < kMinTradeoffValidationSamples)
     out << "validation_samples must be an integer >= " << kMinTradeoffValidationSamples << ", got "
         << validation_samples;
-  else if (threads < 0)
-    out << "threads must be >= 0, got " << threads;
+  else if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
+    out << "planner.seed must be left unset or equal seed (" << seed << "): the tradeoff uses one seed, got " << rank.seed;
+  else if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
+    out << "refine.seed must be left unset or equal seed (" << seed << "): the tradeoff uses one seed, got " << refine.seed;
   if (!out.str().empty()) return out.str();
   if (std::string e = rank.Validate(candidates); !e.empty()) return "planner." + e;
   if (std::string e = refine.Validate(); !e.empty()) return "refine." + e;
@@ -53,19 +55,19 @@ std::string TradeoffOptions::Validate(int candidates) const {
 
 LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
                       const std::optional<Candidate>& fixed, const std::optional<Candidate>& incumbent,
-                      const TradeoffOptions& options) {
+                      const TradeoffOptions& options, const ExecutionContext& context) {
   if (const std::string error = ValidateUncertainty(level.uncertainty); !error.empty())
     throw InputError("level " + level.name + ": " + error);
+  const ExecutionContext quiet{context.threads, nullptr, context.cancel};
   LevelResult result;
   result.level = level;
 
   PlannerOptions rank = options.rank;
   rank.seed = options.seed;
-  rank.threads = options.threads;
   std::vector<Grasp> grasps;
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
   const SimulatorArms arms(scene, grasps, level.uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
-  const RankSummary ranking = Rank(arms, rank);
+  const RankSummary ranking = Rank(arms, rank, quiet);
   result.samples += ranking.samples;
 
   // Contenders in tie order: recommendation (or its refinement), fixed, neighbour's best.
@@ -73,8 +75,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   if (options.refine_enabled) {
     RefineOptions refine = options.refine;
     refine.seed = options.seed;
-    refine.threads = options.threads;
-    const RefineResult refined = Refine(scene, level.uncertainty, contenders[0].first, candidates, refine);
+    const RefineResult refined = Refine(scene, level.uncertainty, contenders[0].first, candidates, refine, quiet);
     result.samples += refined.samples;
     if (!(refined.best == contenders[0].first)) contenders.push_back({refined.best, "refined"});
   }
@@ -85,7 +86,6 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   validation.samples = options.validation_samples;
   validation.seed = options.seed;
   validation.stream = kValidationStream;
-  validation.threads = options.threads;
   std::vector<QualityResult> qualities;
   for (std::size_t i = 0; i < contenders.size(); ++i) {
     const auto same = std::find_if(contenders.begin(), contenders.begin() + static_cast<std::ptrdiff_t>(i),
@@ -94,7 +94,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
       qualities.push_back(qualities[static_cast<std::size_t>(same - contenders.begin())]);
       continue;
     }
-    qualities.push_back(EvaluateQuality(scene, contenders[i].first.ToGrasp(), level.uncertainty, validation));
+    qualities.push_back(EvaluateQuality(scene, contenders[i].first.ToGrasp(), level.uncertainty, validation, quiet));
     result.samples += qualities.back().samples;
   }
   std::size_t winner = 0;
@@ -106,12 +106,12 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   // same normals scaled, at the neighbouring levels too; on them the claims ran up to 0.05 high.
   QualityOptions report = validation;
   report.stream = kReportStream;
-  result.quality = EvaluateQuality(scene, result.best.ToGrasp(), level.uncertainty, report);
+  result.quality = EvaluateQuality(scene, result.best.ToGrasp(), level.uncertainty, report, quiet);
   result.samples += result.quality.samples;
   if (!fixed || *fixed == result.best) {
     result.fixed = result.quality;
   } else {
-    result.fixed = EvaluateQuality(scene, fixed->ToGrasp(), level.uncertainty, report);
+    result.fixed = EvaluateQuality(scene, fixed->ToGrasp(), level.uncertainty, report, quiet);
     result.samples += result.fixed.samples;
   }
   return result;
@@ -119,11 +119,12 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
 
 TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>& levels,
                            const std::vector<Candidate>& candidates, const std::optional<Candidate>& fixed,
-                           const TradeoffOptions& options) {
+                           const TradeoffOptions& options, const ExecutionContext& context) {
   if (levels.empty()) throw InputError("no accuracy level to plan for");
   if (candidates.empty()) throw InputError("no feasible candidate grasp to plan with");
   if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty())
     throw InputError(error);
+  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
   for (const AccuracyLevel& l : levels)
     if (const std::string error = ValidateUncertainty(l.uncertainty); !error.empty())
       throw InputError("level " + l.name + ": " + error);
@@ -153,12 +154,12 @@ TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>&
     }
     // Without a given fixed grasp, the first (most accurate) level's best becomes it.
     const std::optional<Candidate> fixed_here = fixed ? fixed : n == 0 ? std::nullopt : std::optional(result.fixed);
-    LevelResult level = PlanLevel(scene, levels[k], candidates, fixed_here, incumbent, options);
+    LevelResult level = PlanLevel(scene, levels[k], candidates, fixed_here, incumbent, options, context);
     if (n == 0) result.fixed = fixed ? *fixed : level.best;
     result.samples += level.samples;
     result.levels[k] = std::move(level);
     solved[k] = true;
-    if (options.progress) options.progress(static_cast<std::int64_t>(n + 1), static_cast<std::int64_t>(order.size()));
+    if (context.progress) context.progress("tradeoff", static_cast<std::int64_t>(n + 1), static_cast<std::int64_t>(order.size()));
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return result;

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/evaluator/grasp_measures.h"
 #include "pushgrasp/evaluator/outcome.h"
 #include "pushgrasp/evaluator/sampling.h"
@@ -45,10 +46,9 @@ struct SampleRecord {
   MeasureValues measures = kNoMeasures;  // if QualityOptions::measures and the sample succeeded
 };
 
-// Bounds of the integer settings (their one documented range, in the CLI and the YAML alike): a
-// trillion samples is ~4 months of one core; more threads than this only oversubscribe.
+// The most samples (their one documented range, in the CLI and the YAML alike): a trillion samples is
+// ~4 months of one core.
 inline constexpr std::int64_t kMaxSamples = 1'000'000'000'000;
-inline constexpr int kMaxThreads = 256;
 
 struct QualityOptions {
   std::int64_t samples = 100;                // samples per grasp (per cell of a grid), 1..kMaxSamples
@@ -56,7 +56,6 @@ struct QualityOptions {
   std::uint64_t stream = kEvaluationStream;  // purpose id; same stream = common random numbers
   Sampler sampler = Sampler::kRandom;
   Estimator estimator = Estimator::kMean;  // which estimate `quality` reports
-  int threads = 0;                         // worker threads, >= 1; 0 = all the hardware offers
   // Also the graded measures of every successful sample (grasp_measures.h), summarised per grasp in
   // QualityResult::measures. Keeps one MeasureValues per successful sample until the end.
   bool measures = false;
@@ -64,9 +63,6 @@ struct QualityOptions {
   // process only (processes.h; the root's sink decides whether records are gathered). Costs a buffer
   // of a fixed number of records (memory stays flat in the sample count).
   std::function<void(const SampleRecord&)> sample_sink;
-  // Optional: (samples done, samples in all); called from worker threads, one at a time, on the root
-  // process only (with several processes `done` is the root's share scaled up, an estimate).
-  std::function<void(std::int64_t, std::int64_t)> progress;
 
   // Empty if valid, else a message naming the field and its valid range.
   std::string Validate() const;
@@ -118,11 +114,14 @@ struct QualityResult {
 QualityResult Summarize(const QualityTally& tally, Estimator estimator);
 
 // The quality of `grasp` under `uncertainty`: options.samples push-grasps, sample i with the pose error
-// of (options.seed, options.stream, i). Throws InputError if the options or the uncertainty are
-// invalid. Under MPI a collective: every process calls it with the same inputs, the blocks of samples
-// are split among them, and every process gets the same result, bit for bit that of one process.
+// of (options.seed, options.stream, i), on context.threads threads. Throws InputError if the options,
+// the context or the uncertainty are invalid, Cancelled once context.cancel reads true (polled between
+// samples). context.progress gets ("evaluate", samples done, samples in all) on the calling thread,
+// on the root process only (with several processes `done` is the root's share scaled up, an estimate).
+// Under MPI a collective: every process calls it with the same inputs, the blocks of samples are split
+// among them, and every process gets the same result, bit for bit that of one process.
 QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Uncertainty& uncertainty,
-                              const QualityOptions& options);
+                              const QualityOptions& options, const ExecutionContext& context = {});
 
 // Every std multiplied by `factor` (robustness to more error: with the same stream, sample i at k×
 // the uncertainty has the same normal deviates, k times larger).
@@ -142,6 +141,7 @@ struct QualityGridResult {
 // cell's result equals EvaluateQuality's for that uncertainty bit for bit. A collective like
 // EvaluateQuality: the cells' blocks are split among the processes.
 QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
-                                      const std::vector<Uncertainty>& cells, const QualityOptions& options);
+                                      const std::vector<Uncertainty>& cells, const QualityOptions& options,
+                                      const ExecutionContext& context = {});
 
 }  // namespace pushgrasp

@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/planner/arms.h"
 
 namespace pushgrasp {
@@ -96,11 +97,8 @@ struct PlannerOptions {
   // pulls does not displace a well-sampled one (benchmarked: fewer samples to a stable answer).
   bool recommend_lower_bound = true;
   std::uint64_t seed = 1;       // seed of the policy's own randomness (thompson)
-  int threads = 0;              // worker threads, >= 0; 0 = all the hardware offers
   // Optional: called after every batch, from the calling thread, on the root process only.
   std::function<void(const BatchRecord&)> trace;
-  // Optional: (pulls so far, budget), after every batch, from the calling thread, on the root only.
-  std::function<void(std::int64_t, std::int64_t)> progress;
 
   // Empty if valid, else a message that starts with the field's name and gives the valid range.
   // `arms` > 0 also checks the budget against the number of arms.
@@ -139,8 +137,10 @@ struct RankSummary {
 // Ranks `arms`. Throws InputError if the options are invalid for them. Under MPI a collective: every
 // process calls it with the same arms and options, each batch's pulls are split among them, and every
 // process gets the same summary (timing aside), that of one process. A time_limit is judged by the
-// root's clock.
-RankSummary Rank(const Arms& arms, const PlannerOptions& options);
+// root's clock. Pulls run on context.threads threads; context.progress gets ("rank", pulls so far,
+// budget) after every batch on the root; Cancelled is thrown after the batch in which context.cancel
+// read true on any process.
+RankSummary Rank(const Arms& arms, const PlannerOptions& options, const ExecutionContext& context = {});
 
 // Whether the certificate holds for these counts (the rule above), with h = `leader`.
 bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,

@@ -45,8 +45,8 @@ std::string_view ToString(TieBreak rule);
 std::optional<TieBreak> TieBreakFromString(std::string_view name);
 
 struct PlanOptions {
-  PlannerOptions rank;        // the bandit ranking (its seed and threads are overridden by these)
-  RefineOptions refine;       // its seed and threads too
+  PlannerOptions rank;        // the bandit ranking; its seed must be left at 1 or equal `seed`
+  RefineOptions refine;       // the refinement; its seed too
   bool refine_enabled = true;
   std::int64_t validation_samples = 2000;  // fresh pose errors per validated grasp, >= kMinValidationSamples
   int top = 10;                            // ranked candidates validated and reported, >= 1
@@ -54,12 +54,9 @@ struct PlanOptions {
   double robustness_factor = 1.5;              // robustness: quality at this multiple of the uncertainty, >= 1
   std::int64_t robustness_samples = 1000;      // of the validation stream, for tied grasps only, >= 100
   std::uint64_t seed = 1;                  // of every stream and the policy
-  int threads = 0;                         // worker threads, >= 0; 0 = all the hardware offers
   // Wall-clock limit of the search [s], >= 0; 0 = none. The ranking gets 60% of it, the refinement the
   // rest of it; the validation is not limited (its cost is fixed: (top + 1) · validation_samples).
   double time_limit = 0;
-  // Optional: (stage, done, total) from the calling thread; stage is "rank", "refine" or "validate".
-  std::function<void(std::string_view, std::int64_t, std::int64_t)> progress;
 
   std::string Validate(int candidates = 0) const;  // empty if valid, else "field: ..." with the range
 };
@@ -110,8 +107,10 @@ struct PlanResult {
 };
 
 // Plans over `candidates` (non-empty). Throws InputError for invalid options or no candidates,
-// std::runtime_error if NLopt fails.
+// std::runtime_error if NLopt fails, Cancelled once context.cancel reads true. Every stage runs on
+// context.threads threads; context.progress gets (stage, done, total) on the calling thread, stage
+// "rank", "refine" or "validate".
 PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::vector<Candidate>& candidates,
-                const PlanOptions& options);
+                const PlanOptions& options, const ExecutionContext& context = {});
 
 }  // namespace pushgrasp

@@ -59,9 +59,6 @@ struct RefineOptions {
   // Absolute bounds [deg, length, length]; unset: from the neighbouring candidates (NeighbourBounds).
   std::optional<Range> angle_deg_bounds, lateral_bounds, clearance_bounds;
   std::uint64_t seed = 1;  // of the objective's pose errors (stream kRefinementStream)
-  int threads = 0;         // worker threads, >= 0; 0 = all the hardware offers
-  // Optional: after every evaluation, (evaluations so far, max_evaluations), from the calling thread.
-  std::function<void(int, int)> progress;
   // Optional: every sample of every evaluation (QualityOptions::sample_sink).
   std::function<void(const SampleRecord&)> sample_sink;
 
@@ -97,13 +94,16 @@ struct RefineResult {
 // The success rate of grasps on the fixed pose errors of (seed, kRefinementStream): the objective.
 class RefineObjective {
  public:
-  RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options);
+  // Evaluates on context.threads threads; throws Cancelled as EvaluateQuality does (no progress).
+  RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options,
+                  const ExecutionContext& context = {});
   double operator()(const Candidate& grasp) const;
 
  private:
   const Scene& scene_;
   Uncertainty uncertainty_;
   QualityOptions quality_;
+  ExecutionContext context_;
 };
 
 // One NLopt maximisation over a box (the wrapper Refine uses): starts at `start`, steps first by
@@ -121,8 +121,11 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
                           const std::function<double(const std::vector<double>&)>& f);
 
 // Refines `start` (one of `candidates` or not; they only set the bounds). Throws InputError for
-// invalid options or bounds that exclude the start, std::runtime_error if NLopt fails.
+// invalid options or bounds that exclude the start, std::runtime_error if NLopt fails, Cancelled once
+// context.cancel reads true. context.progress gets ("refine", evaluations so far, max_evaluations)
+// after every evaluation, on the calling thread.
 RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Candidate& start,
-                    const std::vector<Candidate>& candidates, const RefineOptions& options);
+                    const std::vector<Candidate>& candidates, const RefineOptions& options,
+                    const ExecutionContext& context = {});
 
 }  // namespace pushgrasp

@@ -39,14 +39,11 @@ struct AccuracyLevel {
 };
 
 struct TradeoffOptions {
-  PlannerOptions rank;            // the ranking at every level (its seed and threads are these)
-  RefineOptions refine;           // its seed and threads too
+  PlannerOptions rank;            // the ranking at every level; its seed must be left at 1 or equal `seed`
+  RefineOptions refine;           // its seed too
   bool refine_enabled = false;    // run the NLopt stage per level on the recommendation
   std::int64_t validation_samples = 1000;  // fresh pose errors per contender per level, >= 100
   std::uint64_t seed = 1;                  // of every stream and the policy
-  int threads = 0;                         // worker threads, >= 0; 0 = all the hardware offers
-  // Optional: (levels done, levels in all), from the calling thread.
-  std::function<void(std::int64_t, std::int64_t)> progress;
 
   std::string Validate(int candidates = 0) const;  // empty if valid, else "field: ..." with the range
 };
@@ -70,18 +67,20 @@ struct TradeoffResult {
 
 // Plans at one level: rank `candidates` at level.uncertainty, optionally refine, validate the
 // contenders (the recommendation, `fixed` and `incumbent` if given) and keep the best. Without
-// `fixed`, LevelResult::fixed is the best's validation.
+// `fixed`, LevelResult::fixed is the best's validation. Runs on context.threads threads, reports no
+// progress, throws Cancelled once context.cancel reads true.
 LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
                       const std::optional<Candidate>& fixed, const std::optional<Candidate>& incumbent,
-                      const TradeoffOptions& options);
+                      const TradeoffOptions& options, const ExecutionContext& context = {});
 
 // Plans at every level in order; each warm-starts from the nearest level already solved (stds
 // normalised by their largest value over the levels). `fixed` empty: the best grasp of the most
 // accurate level (the smallest sum of normalised stds, planned first). Throws InputError for no
-// levels, no candidates, invalid options or an invalid uncertainty.
+// levels, no candidates, invalid options or an invalid uncertainty, Cancelled once context.cancel
+// reads true. context.progress gets ("tradeoff", levels done, levels in all) on the calling thread.
 TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>& levels,
                            const std::vector<Candidate>& candidates, const std::optional<Candidate>& fixed,
-                           const TradeoffOptions& options);
+                           const TradeoffOptions& options, const ExecutionContext& context = {});
 
 // The uncertainty `base` scaled by `scale` along the chosen axes (the others as in `base`).
 enum class ScaleAxis { kRay, kPosition, kOrientation };  // "ray" scales every std together
