@@ -5,8 +5,8 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 REQUIRED CONFIG)
 
 # Every pushgrasp library the module links, in one place (a renamed target is a one-line change).
-set(PUSHGRASP_PYTHON_LIBRARIES pushgrasp_results_json pushgrasp_config pushgrasp::candidates pushgrasp::planner
-    pushgrasp::drawing pushgrasp::io)
+set(PUSHGRASP_PYTHON_LIBRARIES pushgrasp_results_json pushgrasp::io pushgrasp::candidates pushgrasp::planner
+    pushgrasp::drawing)
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/pushgrasp)
 pybind11_add_module(_pushgrasp module.cc)
@@ -42,4 +42,8 @@ if(PUSHGRASP_BUILD_TESTS)
     set_tests_properties(Python.${test} PROPERTIES
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PUSHGRASP_CLI=$<TARGET_FILE:pushgrasp>;PUSHGRASP_SOURCE=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # `cmake --install` into a scratch prefix: the package lands in PUSHGRASP_PYTHON_INSTALL_DIR and imports.
+  set(prefix ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  add_test(NAME Python.install
+           COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --prefix '${prefix}' >/dev/null && cd / && PYTHONPATH='${prefix}/${PUSHGRASP_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c 'import pushgrasp, sys; assert pushgrasp.__file__.startswith(sys.argv[1]), pushgrasp.__file__; s = pushgrasp.Scenario(part=pushgrasp.Part([[0, 0], [30, 0], [30, 30], [0, 30]]), grasp=pushgrasp.Grasp(center=(15, 15), opening=80)); assert pushgrasp.simulate(s).success' '${prefix}'")
 endif()

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "grid_args.h"  // the sweep's default grid (apps/)
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
@@ -81,15 +81,6 @@ struct ProgressBox {
   bool fresh = false;
 };
 
-// The library options' progress callbacks, from the context: each report goes to the context and a
-// set cancel flag stops the call there (throws Cancelled).
-std::function<void(std::int64_t, std::int64_t)> StageProgress(const ExecutionContext& context, std::string stage) {
-  return [&context, stage](std::int64_t done, std::int64_t total) {
-    if (context.progress) context.progress(stage, done, total);
-    if (context.cancel != nullptr && context.cancel->load()) throw Cancelled();
-  };
-}
-
 // Runs work(context) on a worker thread. The calling (Python) thread waits in 50 ms slices without
 // the GIL; between them it calls the progress callback with the latest report and checks for signals:
 // on KeyboardInterrupt (or an exception in the callback) it sets the cancel flag, joins the worker and
@@ -97,13 +88,11 @@ std::function<void(std::int64_t, std::int64_t)> StageProgress(const ExecutionCon
 template <typename Work>
 auto RunCancellable(const py::object& progress, int threads, Work work) -> decltype(work(std::declval<const ExecutionContext&>())) {
   using Result = decltype(work(std::declval<const ExecutionContext&>()));
-  if (threads < 0 || threads > kMaxThreads)
-    throw InputError("threads " + std::to_string(threads) + ": must be an integer from 0 (every core) to " +
-                     std::to_string(kMaxThreads));
   std::atomic<bool> cancel{false};
   ProgressBox box;
   ExecutionContext context;
   context.threads = threads;
+  if (const std::string e = context.Validate(); !e.empty()) throw InputError(e);
   context.cancel = &cancel;
   context.progress = [&box](std::string_view stage, std::int64_t done, std::int64_t total) {
     std::lock_guard<std::mutex> lock(box.mutex);
@@ -344,17 +333,15 @@ py::dict Evaluate(Scenario scenario, std::optional<std::int64_t> samples, std::o
     };
   }
   const auto [result, robust] = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
-    QualityOptions o = options;
-    o.threads = context.threads;
-    o.progress = StageProgress(context, "evaluate");
     const Scene scene(scenario.part, scenario.gripper, simulation);
-    const QualityResult main = EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, o);
+    const QualityResult main = EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, options, context);
     QualityResult wider;
     if (robustness_factor) {  // the same pose errors scaled, as `evaluate --robustness-factor`
+      QualityOptions o = options;
       o.sample_sink = nullptr;
       o.measures = false;
-      o.progress = StageProgress(context, "robustness");
-      wider = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(scenario.uncertainty, *robustness_factor), o);
+      wider = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(scenario.uncertainty, *robustness_factor), o,
+                              context);
     }
     return std::pair{main, wider};
   });
@@ -458,14 +445,11 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
   if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty())
     throw InputError("planner." + e);
   const RankSummary summary = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
-    PlannerOptions o = options;
-    o.threads = context.threads;
-    o.progress = StageProgress(context, "rank");
     std::vector<Grasp> grasps;
     for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
     const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
-    const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, o.seed);
-    return Rank(arms, o);
+    const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, options.seed);
+    return Rank(arms, options, context);
   });
   return ToPython(RankJson(summary, options, candidates));
 }
@@ -486,13 +470,8 @@ py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::i
     throw InputError((nested ? "" : "plan.") + e);
   }
   const PlanResult result = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
-    PlanOptions o = options;
-    o.threads = context.threads;
-    o.progress = [&context](std::string_view stage, std::int64_t done, std::int64_t total) {
-      StageProgress(context, std::string(stage))(done, total);
-    };
     const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
-    return Plan(scene, scenario.uncertainty, candidates, o);
+    return Plan(scene, scenario.uncertainty, candidates, options, context);
   });
   return ToPython(PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source,
                            "python: pushgrasp.plan", PUSHGRASP_VERSION));
@@ -538,11 +517,8 @@ py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py:
     for (double o : orientations)
       for (double x : along) uncertainties.push_back({p, o * kDegree, x, scenario.uncertainty.isotropic});
   const QualityGridResult grid = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
-    QualityOptions o = options;
-    o.threads = context.threads;
-    o.progress = StageProgress(context, "sweep");
     const Scene scene(scenario.part, scenario.gripper, simulation);
-    return EvaluateQualityGrid(scene, scenario.grasp, uncertainties, o);
+    return EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options, context);
   });
   std::vector<SweepCell> cells;
   const std::size_t m = orientations.size(), a = along.size();

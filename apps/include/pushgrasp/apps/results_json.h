@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/candidates/candidate.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/quality.h"
