@@ -94,13 +94,14 @@ auto RunCancellable(const py::object& progress, int threads, Work work) -> declt
   context.threads = threads;
   if (const std::string e = context.Validate(); !e.empty()) throw InputError(e);
   context.cancel = &cancel;
-  context.progress = [&box](std::string_view stage, std::int64_t done, std::int64_t total) {
-    std::lock_guard<std::mutex> lock(box.mutex);
-    box.stage = stage;
-    box.done = done;
-    box.total = total;
-    box.fresh = true;
-  };
+  if (!progress.is_none())  // no reports to take when nobody reads them
+    context.progress = [&box](std::string_view stage, std::int64_t done, std::int64_t total) {
+      std::lock_guard<std::mutex> lock(box.mutex);
+      box.stage = stage;
+      box.done = done;
+      box.total = total;
+      box.fresh = true;
+    };
   std::optional<Result> result;
   std::exception_ptr error;
   std::mutex finished_mutex;
