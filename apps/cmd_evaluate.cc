@@ -12,7 +12,7 @@
 #include <string>
 
 #include "cli.h"
-#include "measures_json.h"
+#include "pushgrasp/apps/results_json.h"
 #include "output_files.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
@@ -29,51 +29,6 @@ struct EvaluateArgs {
   std::string samples_out;  // CSV path, empty for none
   double robustness_factor = 0;  // also the quality at this multiple of the uncertainty; 0: not
 };
-
-nlohmann::ordered_json OutcomesJson(const QualityResult& r) {
-  nlohmann::ordered_json outcomes;
-  for (Outcome o : kAllOutcomes) outcomes[std::string(ToString(o))] = r.count(o);
-  return outcomes;
-}
-
-nlohmann::ordered_json ToJson(const QualityResult& r, const QualityOptions& options,
-                              const SimulationOptions& simulation, const Uncertainty& u) {
-  nlohmann::ordered_json json;
-  json["quality"] = r.quality;
-  json["ci_low"] = r.ci_low;
-  json["ci_high"] = r.ci_high;
-  json["mean"] = r.mean;
-  json["pdf_weighted"] = r.pdf_weighted;
-  json["effective_samples"] = r.effective_samples;
-  json["samples"] = r.samples;
-  json["successes"] = r.successes;
-  json["outcomes"] = OutcomesJson(r);
-  json["measures"] = MeasuresJson(r);  // over the successful samples
-  json["estimator"] = std::string(ToString(options.estimator));
-  json["sampler"] = std::string(ToString(options.sampler));
-  json["seed"] = options.seed;
-  json["accuracy"] = std::string(ToString(simulation.accuracy));
-  json["uncertainty"] = {{"position_std", u.position_std},
-                         {"orientation_std_deg", u.orientation_std / kDegree},
-                         {"along_axis_std", u.AlongAxisStd()},
-                         {"isotropic", u.isotropic}};
-  if (u.VariesFriction() || u.VariesBody()) {  // only then: pose-only output stays as it was
-    if (u.friction_uniform) json["uncertainty"]["friction"] = {{"range", {u.friction_low, u.friction_high}}};
-    if (u.friction_std > 0) json["uncertainty"]["friction"] = {{"std", u.friction_std}};
-    if (u.shape_std > 0) json["uncertainty"]["shape_tolerance"] = {{"std", u.shape_std}};
-    if (u.shape_bound > 0) json["uncertainty"]["shape_tolerance"] = {{"bound", u.shape_bound}};
-    if (u.com_offset_std > 0) json["uncertainty"]["com_offset"] = {{"std", u.com_offset_std}};
-    json["shape_redraws"] = r.variation.shape_redraws;
-    json["shape_rejected"] = r.variation.shape_rejected;
-    json["repartitioned"] = r.variation.repartitioned;
-  }
-  // Timing last: the keys that differ between otherwise identical runs.
-  json["threads"] = r.threads;
-  json["processes"] = r.processes;
-  json["seconds"] = r.seconds;
-  json["samples_per_second"] = r.samples_per_second;
-  return json;
-}
 
 // Writes the --samples-out rows; 17 significant digits so that `simulate --pose-error` on a row
 // runs the very same pose.
@@ -126,29 +81,27 @@ int RunEvaluate(const EvaluateArgs& args) {
     options.sample_sink = [&csv](const SampleRecord& r) { (*csv)(r); };
   }
   ProgressLine progress("evaluate");
-  if (progress.enabled())
-    options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+  ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
 
   const Scene scene(scenario.part, scenario.gripper, simulation);
-  const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options);
+  const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options, context);
   if (csv) csv->Close();  // flush before reporting
   QualityResult robust;  // the same stream's pose errors, scaled: common random numbers
   if (args.robustness_factor > 0) {
     QualityOptions wider = options;
     wider.sample_sink = nullptr;
-    wider.progress = nullptr;
     wider.measures = false;
-    robust = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(u, args.robustness_factor), wider);
+    context.progress = nullptr;
+    robust = EvaluateQuality(scene, scenario.grasp, ScaledUncertainty(u, args.robustness_factor), wider, context);
   }
   outputs.Commit();
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
   if (args.quality.json) {
-    nlohmann::ordered_json json = ToJson(result, options, simulation, u);
+    nlohmann::ordered_json json = EvaluationJson(result, options, simulation, u);
     if (args.robustness_factor > 0)
-      json["robustness"] = {{"factor", args.robustness_factor}, {"quality", robust.mean}, {"ci_low", robust.ci_low},
-                            {"ci_high", robust.ci_high}, {"successes", robust.successes}, {"samples", robust.samples}};
+      json["robustness"] = RobustnessJson(args.robustness_factor, robust);
     std::cout << json.dump() << "\n";
     return kExitOk;
   }

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "cli.h"
-#include "measures_json.h"
+#include "pushgrasp/apps/results_json.h"
 #include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
@@ -79,7 +79,7 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
     options.recommend_lower_bound = args.recommend == "lower_bound";
   }
   if (args.Given("--seed")) options.seed = ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0);
-  options.threads = args.Given("--threads") ? ParseIntegerFlag<int>("--threads", args.threads, 1, kMaxThreads) : 0;
+  ThreadsFlag(args);  // checked here, used in RunRank
 
   if (const std::string error = options.Validate(arms); !error.empty()) {
     const std::map<std::string, std::pair<std::string, const std::string*>> flags = {
@@ -129,60 +129,6 @@ void WriteRankPicture(const std::string& path, const Scenario& scenario, const R
 
 // The arm the tie rule chose (ChooseFromRanking), the bandit's recommendation if nothing tied.
 int ChosenArm(const RankChoice& choice) { return choice.grasps[choice.chosen].rank.arm; }
-
-nlohmann::ordered_json ToJson(const RankSummary& summary, const PlannerOptions& options,
-                              const std::vector<Candidate>& candidates, const RankChoice& choice,
-                              const PlanOptions& tie) {
-  nlohmann::ordered_json json;
-  json["policy"] = std::string(ToString(options.policy));
-  json["seed"] = options.seed;
-  json["budget"] = options.budget;
-  json["batch"] = options.batch;
-  json["certify"] = StopsOnCertificate(options);
-  json["recommend"] = options.recommend_lower_bound ? "lower_bound" : "mean";
-  if (options.policy == Policy::kNeighbourThompson) {
-    json["neighbour_weight"] = options.neighbour_weight;
-    json["twin_weight"] = options.twin_weight;
-  }
-  json["epsilon"] = options.epsilon;
-  json["delta"] = options.delta;
-  json["candidates"] = candidates.size();
-  json["recommended"] = candidates[ChosenArm(choice)].id;
-  json["samples"] = summary.samples;
-  json["batches"] = summary.batches;
-  json["stop_reason"] = std::string(ToString(summary.stop_reason));
-  json["certified"] = summary.certified;
-  // The measured arms (the recommendation and those tied with it) on the ranking's first errors.
-  const auto measured = [&](int arm) {
-    return std::find_if(choice.grasps.begin(), choice.grasps.end(),
-                        [&](const ValidatedGrasp& g) { return g.rank.arm == arm; });
-  };
-  std::vector<std::string> tied;
-  for (const ValidatedGrasp& g : choice.grasps) tied.push_back(g.candidate.id);
-  json["choice"] = {{"tie_break", std::string(ToString(tie.tie_break))},
-                    {"bandit_recommended", candidates[summary.recommended].id},
-                    {"tied", tied},
-                    {"decided_by", choice.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(choice.decided_by)},
-                    {"robustness_factor", tie.robustness_factor},
-                    {"samples", choice.samples}};
-  json["measures"] = MeasuresJson(measured(ChosenArm(choice))->validation);
-  json["ranking"] = nlohmann::ordered_json::array();
-  for (const ArmSummary& a : summary.ranking) {
-    nlohmann::ordered_json row = {{"id", candidates[a.arm].id}, {"pulls", a.pulls},    {"successes", a.successes},
-                                  {"mean", a.mean},             {"ci_low", a.ci_low}, {"ci_high", a.ci_high}};
-    if (a.pruned_at >= 0) row["pruned_at"] = a.pruned_at;
-    if (const auto g = measured(a.arm); g != choice.grasps.end()) {
-      row["measures"] = MeasuresJson(g->validation);
-      if (g->robustness.samples > 0) row["robustness"] = g->robustness.mean;
-    }
-    json["ranking"].push_back(row);
-  }
-  // Timing last: the keys that differ between otherwise identical runs.
-  json["threads"] = summary.threads;
-  json["processes"] = summary.processes;
-  json["seconds"] = summary.seconds;
-  return json;
-}
 
 void PrintTable(const Scenario& scenario, const RankSummary& summary, const PlannerOptions& options,
                 const std::vector<Candidate>& candidates, const std::string& source, int top,
@@ -272,7 +218,7 @@ int RunRank(const RankArgs& args) {
     options.trace = [&](const BatchRecord& r) { trace->Write(r, candidates[r.recommended].id); };
   }
   ProgressLine progress("rank");
-  if (progress.enabled()) options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+  const ExecutionContext context{.threads = ThreadsFlag(args), .progress = progress.Callback()};
 
   std::vector<Grasp> grasps;
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
@@ -281,13 +227,12 @@ int RunRank(const RankArgs& args) {
   const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, options.seed);
   // Checked before the ranking, written after it.
   const std::string picture = args.picture.empty() || !WritesOutput() ? "" : outputs.Add("--picture", args.picture);
-  const RankSummary summary = Rank(arms, options);
+  const RankSummary summary = Rank(arms, options, context);
   if (trace) trace->Close();  // flush before reporting
   // The tie rule of plan (docs/rank.md), on every process: a collective.
   PlanOptions tie = scenario.plan;
   tie.seed = options.seed;
-  tie.threads = options.threads;
-  const RankChoice choice = ChooseFromRanking(scene, scenario.uncertainty, candidates, summary, tie);
+  const RankChoice choice = ChooseFromRanking(scene, scenario.uncertainty, candidates, summary, tie, context);
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root reports the result every process has
 
@@ -295,7 +240,7 @@ int RunRank(const RankArgs& args) {
   outputs.Commit();
 
   if (args.json) {
-    std::cout << ToJson(summary, options, candidates, choice, tie).dump() << "\n";
+    std::cout << RankJson(summary, options, candidates, choice, tie).dump() << "\n";
   } else {
     PrintTable(scenario, summary, options, candidates, source, args.top, choice);
     if (!args.trace.empty()) std::printf("wrote        %s\n", args.trace.c_str());

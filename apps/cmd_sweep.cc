@@ -18,6 +18,7 @@
 #include "cli.h"
 #include "grid_args.h"
 #include "output_files.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
@@ -75,40 +76,8 @@ std::vector<std::pair<double, double>> ParseFrictionRanges(const std::string& te
   return ranges;
 }
 
-// The shape tolerance an uncertainty states: its per-vertex std, or its bound.
-double ShapeTolerance(const Uncertainty& u) { return u.shape_std > 0 ? u.shape_std : u.shape_bound; }
-
-struct Cell {
-  double position_std = 0, orientation_std_deg = 0, along_axis_std = 0;
-  Uncertainty uncertainty;  // the cell's, for the axes beyond the pose
-  QualityResult result;
-};
-
-// Which axes beyond the pose the output lists (given as flags or set in the config).
-struct BeyondPose {
-  bool shape = false, friction = false;
-};
-
-nlohmann::ordered_json CellJson(const Cell& cell, double diameter, bool outcomes, BeyondPose beyond) {
-  nlohmann::ordered_json json = {{"position_std", cell.position_std},
-                                 {"position_std_over_d", cell.position_std / diameter},
-                                 {"orientation_std_deg", cell.orientation_std_deg},
-                                 {"along_axis_std", cell.along_axis_std},
-                                 {"quality", cell.result.quality},
-                                 {"ci_low", cell.result.ci_low},
-                                 {"ci_high", cell.result.ci_high},
-                                 {"mean", cell.result.mean},
-                                 {"pdf_weighted", cell.result.pdf_weighted},
-                                 {"samples", cell.result.samples}};
-  if (beyond.shape) json["shape_tolerance"] = ShapeTolerance(cell.uncertainty);
-  if (beyond.friction) json["friction_range"] = {cell.uncertainty.friction_low, cell.uncertainty.friction_high};
-  if (outcomes) {
-    nlohmann::ordered_json counts;
-    for (Outcome o : kAllOutcomes) counts[std::string(ToString(o))] = cell.result.count(o);
-    json["outcomes"] = counts;
-  }
-  return json;
-}
+using Cell = SweepCell;
+using BeyondPose = SweepBeyondPose;
 
 void WriteCsv(std::ostream& csv, const std::vector<Cell>& cells, BeyondPose beyond) {
   csv << "position_std,orientation_std_deg,quality,ci_low,ci_high,mean,pdf_weighted,samples,along_axis_std"
@@ -173,7 +142,7 @@ int RunSweep(const SweepArgs& args) {
         variants.push_back(u);
       }
   const BeyondPose beyond{given("--shape-tolerance") || scenario.uncertainty.VariesShape(),
-                          given("--friction-range") || scenario.uncertainty.friction_uniform};
+                          given("--friction-range") || scenario.uncertainty.friction_uniform, tolerances, frictions};
   QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
   for (double t : targets)  // all successes must be able to clear the target
     if (const Interval best = WilsonInterval(options.samples, options.samples); best.low < t)
@@ -203,10 +172,9 @@ int RunSweep(const SweepArgs& args) {
         uncertainties.push_back(u);
       }
   ProgressLine progress("sweep");
-  if (progress.enabled())
-    options.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+  const ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
   const Scene scene(scenario.part, scenario.gripper, simulation);
-  const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options);
+  const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options, context);
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root writes the result every process has
 
@@ -214,8 +182,8 @@ int RunSweep(const SweepArgs& args) {
   std::size_t lo = 0, hi = 0;
   const std::size_t m = orientations.size(), a = variants.size();
   for (std::size_t k = 0; k < grid.cells.size(); ++k) {
-    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), uncertainties[k],
-                     grid.cells[k]});
+    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k],
+                     uncertainties[k]});
     if (grid.cells[k].quality < grid.cells[lo].quality) lo = k;
     if (grid.cells[k].quality > grid.cells[hi].quality) hi = k;
   }
@@ -226,35 +194,8 @@ int RunSweep(const SweepArgs& args) {
 
   const std::string units = scenario.units, estimator(ToString(options.estimator));
   const Grasp& g = scenario.grasp;
-  nlohmann::ordered_json json;
-  json["scenario"] = scenario.path;
-  json["part"] = scenario.part.name;
-  json["units"] = units;
-  json["diameter"] = d;
-  json["grasp"] = {
-      {"center", {g.center.x(), g.center.y()}}, {"angle_deg", g.angle / kDegree}, {"opening", g.opening}};
-  json["along_axis_std"] = scenario.uncertainty.along_axis_std;
-  json["isotropic"] = scenario.uncertainty.isotropic;
-  json["along_axis_stds"] = along;
-  if (beyond.shape) json["shape_tolerances"] = tolerances;
-  if (beyond.friction) json["friction_ranges"] = frictions;
-  json["targets"] = targets;
-  json["samples_per_cell"] = options.samples;
-  json["seed"] = options.seed;
-  json["sampler"] = std::string(ToString(options.sampler));
-  json["estimator"] = estimator;
-  json["accuracy"] = std::string(ToString(simulation.accuracy));
-  json["positions"] = positions;
-  json["orientations_deg"] = orientations;
-  json["cells"] = nlohmann::ordered_json::array();
-  for (const Cell& c : cells) json["cells"].push_back(CellJson(c, d, true, beyond));
-  json["min"] = CellJson(cells[lo], d, false, beyond);
-  json["max"] = CellJson(cells[hi], d, false, beyond);
-  json["samples"] = grid.samples;
-  json["threads"] = grid.threads;
-  json["processes"] = grid.processes;
-  json["seconds"] = grid.seconds;
-  json["samples_per_second"] = grid.samples_per_second;
+  const nlohmann::ordered_json json =
+      SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid, beyond);
   outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
 
   Heatmap map;

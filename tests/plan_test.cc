@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cli_runner.h"
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/plan.h"
@@ -90,9 +90,9 @@ TEST(RefineObjectiveTest, EpsilonBreaksTiesBelowOneSuccessWorth) {
   const Fixture f({"candidates.clearance=80"});
   RefineOptions with, without;
   with.samples = without.samples = 200;
-  with.threads = without.threads = 2;
   without.epsilon_tie_break = false;
-  const RefineObjective tie(f.scene, f.scenario.uncertainty, with), plain(f.scene, f.scenario.uncertainty, without);
+  const ExecutionContext two{.threads = 2};
+  const RefineObjective tie(f.scene, f.scenario.uncertainty, with, two), plain(f.scene, f.scenario.uncertainty, without, two);
   std::vector<double> values, rates;
   for (double angle : {0.0, 30.0, 60.0, 90.0}) {
     const double rate = plain(f.At(angle, 0)), value = tie(f.At(angle, 0));
@@ -121,10 +121,9 @@ TEST(RefineObjectiveTest, SeesTheSamePoseErrorsAtEveryEvaluation) {
   int evaluation = 0;
   RefineOptions options;
   options.samples = 150;
-  options.threads = 2;
   options.epsilon_tie_break = false;  // the success rate alone, to compare with EvaluateQuality's
   options.sample_sink = [&](const SampleRecord& r) { seen[evaluation].push_back(r.sample.error); };
-  const RefineObjective objective(f.scene, f.scenario.uncertainty, options);
+  const RefineObjective objective(f.scene, f.scenario.uncertainty, options, {.threads = 2});
   const double first = objective(f.At(90, 0));
   evaluation = 1;
   objective(f.At(60, 0));
@@ -185,11 +184,13 @@ TEST(RefineTest, StaysInItsBoundsAndNeverLosesTheStart) {
   options.samples = 200;
   options.max_evaluations = 30;
   int progress_calls = 0;
-  options.progress = [&](int done, int total) {
+  ExecutionContext context;
+  context.progress = [&](std::string_view stage, std::int64_t done, std::int64_t total) {
     ++progress_calls;
+    EXPECT_EQ(stage, "refine");
     EXPECT_LE(done, total);
   };
-  const RefineResult r = Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options);
+  const RefineResult r = Refine(f.scene, f.scenario.uncertainty, start, f.candidates, options, context);
   EXPECT_GE(r.best_objective, r.start_objective);
   EXPECT_GT(r.best_objective, r.start_objective) << "a clearance of 0.2 d is too small at 10 deg";
   EXPECT_LE(r.evaluations, options.max_evaluations);

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cli_runner.h"
-#include "pushgrasp/apps/config.h"
+#include "pushgrasp/io/config.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/variation.h"
@@ -39,7 +39,6 @@ QualityOptions Options(std::int64_t samples) {
   QualityOptions o;
   o.samples = samples;
   o.seed = 7;
-  o.threads = 2;
   return o;
 }
 
@@ -99,9 +98,9 @@ TEST(Variation, FrictionRangeLiesBetweenItsEnds) {
   range.friction_high = 0.6;
   QualityOptions o = Options(128);
   o.seed = sc.evaluation.seed;
-  const double q_low = EvaluateQuality(Scene(sc.part, low), sc.grasp, sc.uncertainty, o).mean;
-  const double q_high = EvaluateQuality(Scene(sc.part, high), sc.grasp, sc.uncertainty, o).mean;
-  const double q_range = EvaluateQuality(Scene(sc.part, low), sc.grasp, range, o).mean;
+  const double q_low = EvaluateQuality(Scene(sc.part, low), sc.grasp, sc.uncertainty, o, {.threads = 2}).mean;
+  const double q_high = EvaluateQuality(Scene(sc.part, high), sc.grasp, sc.uncertainty, o, {.threads = 2}).mean;
+  const double q_range = EvaluateQuality(Scene(sc.part, low), sc.grasp, range, o, {.threads = 2}).mean;
   std::printf("[ friction ] quality at 0.3 %.4f, U[0.3, 0.6] %.4f, at 0.6 %.4f\n", q_low, q_range, q_high);
   ASSERT_LT(q_low + 0.02, q_high) << "the grasp must depend on friction for the test to say anything";
   EXPECT_LT(q_low, q_range);
