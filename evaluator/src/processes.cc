@@ -24,6 +24,7 @@ int process_index = 0, process_count = 1;
 
 #if PUSHGRASP_WITH_MPI
 bool mpi_started = false;  // by ProcessGroup
+bool mpi_adopted = false;  // started by the program, joined by ProcessGroup: the program finalizes it
 
 // What the launchers set: Open MPI's mpirun, PMIx (Open MPI; Slurm's srun --mpi=pmix) and PMI (MPICH;
 // srun --mpi=pmi2). Without one MPI_Init would start a singleton, which costs ~1 s here and gains nothing.
@@ -45,7 +46,16 @@ int MpiCount(std::size_t bytes) {
 
 ProcessGroup::ProcessGroup([[maybe_unused]] int* argc, [[maybe_unused]] char*** argv) {
 #if PUSHGRASP_WITH_MPI
-  if (mpi_started || !StartedByLauncher()) return;
+  if (mpi_started) return;
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (initialized) {  // the program's own MPI: share the work over its world
+    MPI_Comm_rank(MPI_COMM_WORLD, &process_index);
+    MPI_Comm_size(MPI_COMM_WORLD, &process_count);
+    mpi_started = mpi_adopted = true;
+    return;
+  }
+  if (!StartedByLauncher()) return;
   int provided = 0;
   // Only the thread that calls the library talks to MPI; the worker threads never do.
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
@@ -57,8 +67,10 @@ ProcessGroup::ProcessGroup([[maybe_unused]] int* argc, [[maybe_unused]] char*** 
 
 ProcessGroup::~ProcessGroup() {
 #if PUSHGRASP_WITH_MPI
-  if (mpi_started) MPI_Finalize();
-  mpi_started = false;
+  if (mpi_started && !mpi_adopted) MPI_Finalize();
+  mpi_started = mpi_adopted = false;
+  process_index = 0;
+  process_count = 1;
 #endif
 }
 

@@ -178,12 +178,6 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
   return r;
 }
 
-std::string QualityResult::BriefReport() const {
-  return Format("quality %.4f [%.4f, %.4f] (%s of %lld samples; %s, %.3f s, %.0f samples/s)", quality,
-                ci_low, ci_high, std::string(ToString(estimator)).c_str(), static_cast<long long>(samples),
-                Workers(processes, threads).c_str(), seconds, samples_per_second);
-}
-
 std::string QualityResult::FullReport() const {
   std::string text = Format("quality      %.4f  (%s; 95%% interval [%.4f, %.4f])\n", quality,
                             std::string(ToString(estimator)).c_str(), ci_low, ci_high);
@@ -218,7 +212,8 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
                                       const std::vector<Uncertainty>& cells, const QualityOptions& options,
                                       const ExecutionContext& context) {
   if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
-  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
+  if (const std::string error = context.Validate(); !error.empty()) throw InputError("threads", error);
+  CheckGrasp(grasp, scene.gripper());
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
       throw InputError("uncertainty " + std::to_string(c) + ": " + error);

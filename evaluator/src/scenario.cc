@@ -3,8 +3,44 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
+
+#include "pushgrasp/evaluator/error.h"
 
 namespace pushgrasp {
+namespace {
+
+// Throws InputError for `field` ("gripper.friction") unless `ok`: "<field> must <rule>, got <value>".
+void Require(bool ok, const char* field, const char* rule, double value) {
+  if (ok) return;
+  std::ostringstream message;
+  message << field << " must " << rule << ", got " << value;
+  throw InputError(field, message.str());
+}
+
+bool Positive(double v) { return std::isfinite(v) && v > 0; }
+
+}  // namespace
+
+void CheckGripper(const Gripper& g) {
+  Require(Positive(g.jaw_length), "gripper.jaw_length", "be a finite number > 0", g.jaw_length);
+  Require(Positive(g.jaw_thickness), "gripper.jaw_thickness", "be a finite number > 0", g.jaw_thickness);
+  Require(Positive(g.max_opening), "gripper.max_opening", "be a finite number > 0", g.max_opening);
+  Require(std::isfinite(g.friction) && g.friction >= 0, "gripper.friction", "be a finite number >= 0", g.friction);
+  Require(g.tip_radius >= 0 && g.tip_radius < g.jaw_thickness && g.tip_radius <= 0.5 * g.jaw_length,
+          "gripper.tip_radius", "be >= 0, less than gripper.jaw_thickness and at most half gripper.jaw_length",
+          g.tip_radius);
+}
+
+void CheckGrasp(const Grasp& grasp, const Gripper& gripper) {
+  Require(std::isfinite(grasp.center.x()), "grasp.center", "be finite", grasp.center.x());
+  Require(std::isfinite(grasp.center.y()), "grasp.center", "be finite", grasp.center.y());
+  Require(std::isfinite(grasp.angle), "grasp.angle_deg", "be finite", grasp.angle);
+  std::ostringstream rule;
+  rule << "be a finite number > 0 and <= gripper.max_opening (" << gripper.max_opening << ")";
+  Require(std::isfinite(grasp.opening) && grasp.opening > 0 && grasp.opening <= gripper.max_opening, "grasp.opening",
+          rule.str().c_str(), grasp.opening);
+}
 
 Pose2 PartPose(const Vec2& centroid, const Grasp& grasp, const PoseError& error) {
   // Nominal: the grasp center maps to the gripper origin and the closing axis to +x.

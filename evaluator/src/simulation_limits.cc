@@ -66,7 +66,7 @@ void ValidateForSimulation(const Part& part, const Gripper& gripper) {
   const double d = part.diameter;
   auto check = [&](const char* key, double value, double min_diameters, double max_diameters) {
     if (value >= min_diameters * d && value <= max_diameters * d) return;
-    throw InputError(std::string(key) + ": " + Number(value) + " is outside what the simulation can resolve for a part of diameter " +
+    throw InputError(key, std::string(key) + ": " + Number(value) + " is outside what the simulation can resolve for a part of diameter " +
                      Number(d) + ": it must be from " + Number(min_diameters * d) + " to " +
                      Number(max_diameters * d) + " (" + Number(min_diameters) + " to " + Number(max_diameters) +
                      " part diameters)");
@@ -86,7 +86,7 @@ void ValidateForSimulation(const Part& part, const Gripper& gripper) {
         << at.y() << "): Box2D merges points closer than " << 0.5 * b2_linearSlop / scale
         << " (1/" << kSimDiameter / (0.5 * b2_linearSlop) << " of the part's diameter) and needs every convex piece wider "
         << "than that; thicken the part or drop vertices closer than that";
-    throw InputError(msg.str());
+    throw InputError("part.vertices", msg.str());
   }
 }
 

@@ -24,7 +24,10 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <utility>
 
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/force_closure.h"
 #include "pushgrasp/evaluator/pregrasp.h"
 #include "pushgrasp/evaluator/simulation_limits.h"
@@ -35,22 +38,40 @@ std::string_view ToString(Accuracy accuracy) {
   return accuracy == Accuracy::kReference ? "reference" : "default";
 }
 
-std::string SimulationOptions::Validate() const {
+namespace {
+
+// The first invalid field of `o` and what it must be; {nullptr, ""} if valid.
+std::pair<const char*, const char*> FirstInvalid(const SimulationOptions& o) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(step_scale)) return "step_scale must be a finite number > 0";
-  if (max_steps < 1) return "max_steps must be at least 1";
-  if (!positive(settle_travel)) return "settle_travel must be a finite number > 0";
-  if (!positive(settle_rotation_deg)) return "settle_rotation_deg must be a finite number > 0";
-  if (!positive(settle_slide)) return "settle_slide must be a finite number > 0";
-  if (!positive(stall_travel)) return "stall_travel must be a finite number > 0";
-  if (!positive(stall_fraction) || stall_fraction >= 1) return "stall_fraction must be in (0, 1)";
-  if (!(stick_margin >= 0 && stick_margin < 1)) return "stick_margin must be in [0, 1)";
-  if (!positive(window_scale)) return "window_scale must be a finite number > 0";
-  return {};
+  if (!positive(o.step_scale)) return {"step_scale", "must be a finite number > 0"};
+  if (o.max_steps < 1) return {"max_steps", "must be at least 1"};
+  if (!positive(o.settle_travel)) return {"settle_travel", "must be a finite number > 0"};
+  if (!positive(o.settle_rotation_deg)) return {"settle_rotation_deg", "must be a finite number > 0"};
+  if (!positive(o.settle_slide)) return {"settle_slide", "must be a finite number > 0"};
+  if (!positive(o.stall_travel)) return {"stall_travel", "must be a finite number > 0"};
+  if (!positive(o.stall_fraction) || o.stall_fraction >= 1) return {"stall_fraction", "must be in (0, 1)"};
+  if (!(o.stick_margin >= 0 && o.stick_margin < 1)) return {"stick_margin", "must be in [0, 1)"};
+  if (!positive(o.window_scale)) return {"window_scale", "must be a finite number > 0"};
+  return {nullptr, ""};
+}
+
+}  // namespace
+
+std::string SimulationOptions::Validate() const {
+  const auto [field, rule] = FirstInvalid(*this);
+  return field == nullptr ? std::string() : std::string(field) + " " + rule;
+}
+
+std::string SimulationOptions::InvalidField() const {
+  const char* field = FirstInvalid(*this).first;
+  return field == nullptr ? std::string() : field;
 }
 
 Scene::Scene(Part part, Gripper gripper, SimulationOptions options)
     : part_(std::move(part)), gripper_(gripper), options_(options) {
+  CheckGripper(gripper_);
+  if (const std::string error = options_.Validate(); !error.empty())
+    throw InputError("simulation." + options_.InvalidField(), "simulation." + error);
   ValidateForSimulation(part_, gripper_);  // Box2D aborts on what it cannot simulate: refuse it first
 }
 

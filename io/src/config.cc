@@ -459,16 +459,8 @@ SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
 
   // The ranges belong to the simulator; report its message at the key it names, if given here.
   if (const std::string error = options.Validate(); !error.empty()) {
-    Entry blamed = section;
-    std::size_t longest = 0;
-    for (const std::string& key : kSimulationKeys) {
-      const Entry entry = get(key);
-      if (entry.present() && key.size() > longest && error.find(key) != std::string::npos) {
-        blamed = entry;
-        longest = key.size();
-      }
-    }
-    source.Fail(blamed, longest == 0 ? error : error + ", got " + Describe(blamed.value));
+    const Entry blamed = get(options.InvalidField());
+    source.Fail(blamed.present() ? blamed : section, blamed.present() ? error + ", got " + Describe(blamed.value) : error);
   }
   return options;
 }
@@ -723,7 +715,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     ValidateForSimulation(scenario.part, g);
   } catch (const InputError& e) {
     std::string what = e.what();
-    const std::string key = what.substr(0, what.find(':'));
+    const std::string& key = e.field();
     // A size out of range is most often a unit mix-up: say which.
     if (scenario.notes.size() > notes_before) what += " (" + scenario.notes.back() + ")";
     const Entry entry = key.rfind("gripper.", 0) == 0 ? get(gripper, key.substr(8).c_str())

@@ -311,19 +311,4 @@ std::string RankSummary::BriefReport() const {
   return line;
 }
 
-std::string RankSummary::FullReport(int top) const {
-  std::string report = BriefReport() + "\n";
-  char line[160];
-  std::snprintf(line, sizeof line, "%5s %6s %9s %10s %8s %8s %8s\n", "rank", "arm", "pulls", "successes", "mean",
-                "ci_low", "ci_high");
-  report += line;
-  for (int i = 0; i < static_cast<int>(ranking.size()) && i < top; ++i) {
-    const ArmSummary& a = ranking[i];
-    std::snprintf(line, sizeof line, "%5d %6d %9lld %10lld %8.4f %8.4f %8.4f\n", i + 1, a.arm,
-                  static_cast<long long>(a.pulls), static_cast<long long>(a.successes), a.mean, a.ci_low, a.ci_high);
-    report += line;
-  }
-  return report;
-}
-
 }  // namespace pushgrasp

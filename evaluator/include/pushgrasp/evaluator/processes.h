@@ -16,9 +16,12 @@
 
 namespace pushgrasp {
 
-// Starts MPI if an MPI launcher started this process (else nothing: a plain run pays no MPI start-up),
-// and finalizes it when destroyed. One per program, in main; the functions below work without it
-// (as one process).
+// The library never starts MPI by itself: without a ProcessGroup every call runs as one process, even
+// in a program that runs MPI for its own purposes. A ProcessGroup opts in: if the program already
+// initialised MPI (with at least MPI_THREAD_FUNNELED), the work is shared over MPI_COMM_WORLD and MPI
+// is left for the program to finalize; else it starts MPI if an MPI launcher started this process
+// (else nothing: a plain run pays no MPI start-up) and finalizes it when destroyed. At most one at a
+// time, made and destroyed on the thread that calls the library.
 class ProcessGroup {
  public:
   ProcessGroup(int* argc, char*** argv);

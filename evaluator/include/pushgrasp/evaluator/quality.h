@@ -106,8 +106,7 @@ struct QualityResult {
 
   std::int64_t count(Outcome outcome) const { return outcome_counts[static_cast<int>(outcome)]; }
   const MeasureSummary& measure(Measure m) const { return measures[static_cast<int>(m)]; }
-  std::string BriefReport() const;  // one line
-  std::string FullReport() const;   // a few lines: estimates, interval, every outcome, timing
+  std::string FullReport() const;  // a few lines: estimates, interval, every outcome, timing
 };
 
 // The estimates from a tally (timing fields left 0).

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/streams.h"
 
 namespace pushgrasp {
 
@@ -19,14 +20,6 @@ enum class Sampler {
 };
 std::string_view ToString(Sampler sampler);
 std::optional<Sampler> SamplerFromString(std::string_view name);
-
-// Stream ids: the purpose of a sample set. The same (seed, stream) gives every grasp the same pose
-// error at sample i (common random numbers); another stream gives a fresh, independent set.
-inline constexpr std::uint64_t kEvaluationStream = 0;  // shared by every grasp compared
-inline constexpr std::uint64_t kValidationStream = 1;  // e.g. to re-estimate a grasp chosen on stream 0
-// The quality `tradeoff` reports for a level's winner and the fixed grasp: the validation stream chose
-// the winner, and through the shared normals it also informed the neighbouring levels' choices.
-inline constexpr std::uint64_t kReportStream = 3;
 
 // A uniform number in (0, 1), a function of its key only (splitmix64 of the key): 52 random bits,
 // centred in their cell so that neither 0 nor 1 occurs.

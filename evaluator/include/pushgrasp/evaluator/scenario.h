@@ -23,6 +23,13 @@ struct Grasp {
   double opening = 0;  // distance between the jaw faces before closing
 };
 
+// Throw InputError with the field ("gripper.friction", "grasp.opening") for values no simulation can
+// take: a jaw_length, jaw_thickness or max_opening not finite and > 0, a friction not finite and >= 0,
+// a tip_radius not in [0, jaw_thickness) or above half the jaw_length; a grasp with a non-finite
+// center or angle, or an opening not in (0, max_opening].
+void CheckGripper(const Gripper& gripper);
+void CheckGrasp(const Grasp& grasp, const Gripper& gripper);
+
 // Pose of the part in the gripper frame: p_gripper = R(theta)·p_part + (x, y).
 struct Pose2 {
   double x = 0, y = 0;

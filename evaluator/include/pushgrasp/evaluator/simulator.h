@@ -40,6 +40,8 @@ struct SimulationOptions {
 
   // Empty if valid, else a message naming the field and its valid range.
   std::string Validate() const;
+  // The field that Validate() blames ("step_scale"), empty if valid.
+  std::string InvalidField() const;
 };
 
 struct PhaseRecord {
@@ -65,6 +67,8 @@ struct SimulationResult {
 // One Scene serves every thread; each thread owns its Simulator.
 class Scene {
  public:
+  // Throws InputError with the field (CheckGripper's, "simulation.step_scale", ...) for a gripper or
+  // options no simulation can take, and ValidateForSimulation's for what Box2D cannot resolve.
   Scene(Part part, Gripper gripper, SimulationOptions options = {});
   const Part& part() const { return part_; }
   const Gripper& gripper() const { return gripper_; }

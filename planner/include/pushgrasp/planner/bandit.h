@@ -131,7 +131,6 @@ struct RankSummary {
   double seconds = 0;               // wall time
 
   std::string BriefReport() const;  // one line
-  std::string FullReport(int top = 10) const;  // the stop, then the top arms as a table
 };
 
 // Ranks `arms`. Throws InputError if the options are invalid for them. Under MPI a collective: every

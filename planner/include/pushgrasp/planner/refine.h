@@ -33,10 +33,6 @@
 
 namespace pushgrasp {
 
-// The pose-error stream of the refinement's objective: never the ranking's (kEvaluationStream) nor the
-// validation's (kValidationStream).
-inline constexpr std::uint64_t kRefinementStream = 2;
-
 struct Range {
   double low = 0, high = 0;
   double width() const { return high - low; }
