@@ -1,18 +1,26 @@
 cmake_minimum_required(VERSION 3.25)
 project(pushgrasp VERSION 0.1.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Settings for the whole build only when pushgrasp is the top-level project: as a subproject
+# (add_subdirectory, FetchContent) it leaves the parent's build type, output directories and warnings
+# alone and builds neither tests nor benchmarks unless asked.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  add_compile_options(-Wall -Wextra -Wpedantic)
 endif()
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(PUSHGRASP_BUILD_BENCH "Build the Google Benchmark programs" ON)
-
-add_compile_options(-Wall -Wextra -Wpedantic)
+option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(PUSHGRASP_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(PUSHGRASP_BUILD_EXAMPLES "Build the examples (examples/)" ${PROJECT_IS_TOP_LEVEL})
 # The sanitizer job (scripts/test.sh, build-asan): ASan + UBSan, any UB report fails the run.
 option(PUSHGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(PUSHGRASP_SANITIZE)
@@ -45,16 +53,41 @@ if(PUSHGRASP_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+# Each module's library is installed and exported as pushgrasp::<module> (pushgrasp_add_module).
+include(cmake/pushgrasp_module.cmake)
 add_subdirectory(evaluator)
 add_subdirectory(candidates)
 add_subdirectory(planner)
 add_subdirectory(drawing)
 add_subdirectory(io)
 add_subdirectory(apps)
+
+# The package: every module and pushgrasp::pushgrasp (all of them), found with find_package(pushgrasp).
+add_library(pushgrasp_umbrella INTERFACE)
+add_library(pushgrasp::pushgrasp ALIAS pushgrasp_umbrella)
+set_target_properties(pushgrasp_umbrella PROPERTIES EXPORT_NAME pushgrasp)
+target_link_libraries(pushgrasp_umbrella INTERFACE pushgrasp::evaluator pushgrasp::candidates pushgrasp::planner
+  pushgrasp::drawing pushgrasp::io)
+install(TARGETS pushgrasp_umbrella EXPORT pushgraspTargets)
+set(PUSHGRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pushgrasp)
+install(EXPORT pushgraspTargets NAMESPACE pushgrasp:: DESTINATION ${PUSHGRASP_CMAKE_DIR})
+if(BUILD_SHARED_LIBS)
+  set(BUILD_SHARED_LIBS_VALUE TRUE)
+else()
+  set(BUILD_SHARED_LIBS_VALUE FALSE)
+endif()
+configure_package_config_file(cmake/pushgraspConfig.cmake.in ${PROJECT_BINARY_DIR}/pushgraspConfig.cmake
+  INSTALL_DESTINATION ${PUSHGRASP_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pushgraspConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pushgraspConfig.cmake ${PROJECT_BINARY_DIR}/pushgraspConfigVersion.cmake
+  DESTINATION ${PUSHGRASP_CMAKE_DIR})
 if(PUSHGRASP_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+if(PUSHGRASP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 if(PUSHGRASP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -15,7 +15,7 @@ add_executable(pushgrasp main.cc
 target_link_libraries(pushgrasp PRIVATE pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
-install(TARGETS pushgrasp RUNTIME DESTINATION bin)
+install(TARGETS pushgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # docs/rank_convergence.{svg,png} from the ranking benchmark's convergence table (bench/rank_convergence.csv).
 # Relative paths, so that the pictures' subtitle names the file as the repository does.

@@ -1,4 +1,4 @@
-add_library(pushgrasp_evaluator
+pushgrasp_add_module(evaluator
   src/geometry.cc
   src/decomposition.cc
   src/part.cc
@@ -14,12 +14,9 @@ add_library(pushgrasp_evaluator
   src/quality.cc
   src/processes.cc
 )
-add_library(pushgrasp::evaluator ALIAS pushgrasp_evaluator)
-target_include_directories(pushgrasp_evaluator PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pushgrasp_evaluator
-  PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE box2d::box2d CGAL::CGAL)
+  PUBLIC Eigen3::Eigen
+  PRIVATE TBB::tbb box2d::box2d CGAL::CGAL)
 target_link_libraries(pushgrasp_evaluator PRIVATE Boost::headers)  # sobol, erfc_inv (sampling.cc)
 if(PUSHGRASP_WITH_MPI)  # only processes.cc includes mpi.h
   target_link_libraries(pushgrasp_evaluator PRIVATE MPI::MPI_CXX)

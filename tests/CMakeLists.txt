@@ -14,3 +14,23 @@ target_compile_definitions(pushgrasp_tests PRIVATE
 add_dependencies(pushgrasp_tests pushgrasp)
 include(GoogleTest)
 gtest_discover_tests(pushgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The installed package, used as a user's project would (tests/cmake_export/); not in the sanitizer
+# build, whose libraries need its compiler flags to link.
+if(NOT PUSHGRASP_SANITIZE AND NOT PUSHGRASP_FUZZ)
+  add_test(NAME cmake_export COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_export -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.cmake)
+  set_tests_properties(cmake_export PROPERTIES TIMEOUT 600)
+endif()
+# The library inside a program that initialised MPI itself (mpi_embed.cc), under mpirun -np 2.
+if(PUSHGRASP_WITH_MPI)
+  add_executable(pushgrasp_mpi_embed mpi_embed.cc)
+  target_link_libraries(pushgrasp_mpi_embed PRIVATE pushgrasp::evaluator MPI::MPI_CXX)
+  add_test(NAME Mpi.EmbeddedProgram
+    COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:pushgrasp_mpi_embed>)
+  set_tests_properties(Mpi.EmbeddedProgram PROPERTIES TIMEOUT 120
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
+if(PUSHGRASP_BUILD_EXAMPLES)
+  add_test(NAME example_evaluate_grasp COMMAND evaluate_grasp)
+endif()
