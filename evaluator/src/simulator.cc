@@ -69,10 +69,10 @@ std::string SimulationOptions::InvalidField() const {
 
 Scene::Scene(Part part, Gripper gripper, SimulationOptions options)
     : part_(std::move(part)), gripper_(gripper), options_(options) {
+  ValidateForSimulation(part_, gripper_);  // Box2D aborts on what it cannot simulate: refuse it first
   CheckGripper(gripper_);
   if (const std::string error = options_.Validate(); !error.empty())
     throw InputError("simulation." + options_.InvalidField(), "simulation." + error);
-  ValidateForSimulation(part_, gripper_);  // Box2D aborts on what it cannot simulate: refuse it first
 }
 
 namespace {
