@@ -25,8 +25,8 @@ struct ExecutionContext {
   int threads = 0;  // worker threads, 1..kMaxThreads; 0 = all the hardware offers
   // Optional: (stage, work done, work in all), called on the calling thread, one call at a time.
   std::function<void(std::string_view stage, std::int64_t done, std::int64_t total)> progress{};
-  // Optional: polled between blocks of samples (at least every ~0.1 s of work); once it reads true the
-  // call stops and throws Cancelled.
+  // Optional: polled between samples (EvaluateQuality) and after every batch (Rank), so at least every
+  // ~0.1 s of work; once it reads true the call stops and throws Cancelled.
   const std::atomic<bool>* cancel = nullptr;
 
   // Empty if valid, else a message naming the field and its valid range.
