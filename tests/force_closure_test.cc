@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -332,6 +333,89 @@ TEST(FrictionNeeded, IsGapOverSeparationForParallelJaws) {
   }
   // All normals pointing one way: no friction suffices.
   EXPECT_EQ(FrictionNeeded(Interval(1, 0, -5, 5, {1, 0})), std::numeric_limits<double>::infinity());
+}
+
+// The algorithm FrictionNeeded used before its closed form: bisection of the wrench test to rel 1e-9.
+double FrictionNeededByLongBisection(const std::vector<Contact>& contacts) {
+  double hi = 1;
+  while (!ForceClosure(contacts, hi)) {
+    hi *= 2;
+    if (hi > 1e12) return std::numeric_limits<double>::infinity();
+  }
+  double lo = 0;
+  while (hi - lo > 1e-9 * hi && hi > 1e-12) {
+    const double mid = 0.5 * (lo + hi);
+    (mid > 0 && ForceClosure(contacts, mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+Contact Moved(Contact c, double angle, const Vec2& shift) {
+  c.point = Rotate(c.point, angle) + shift;
+  c.normal = Rotate(c.normal, angle);
+  return c;
+}
+
+TEST(FrictionNeeded, ParallelJawsInAnyPoseAreGapOverSeparationAsTheWrenchTestFinds) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(-1, 1), positive(0.05, 1);
+  int gapped = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double w = 60 * positive(rng), a1 = 20 * u(rng), a2 = 20 * u(rng);
+    const double b1 = a1 + (i % 3 == 0 ? 0 : 10 * positive(rng)), b2 = a2 + (i % 4 == 0 ? 0 : 10 * positive(rng));
+    const double g = std::max({0.0, a2 - b1, a1 - b2});
+    gapped += g > 0;
+    const double angle = 3.2 * u(rng);
+    const Vec2 shift(100 * u(rng), 100 * u(rng));
+    std::vector<Contact> c = Joined(Interval(1, 0, a1, b1, {1, 0}), Interval(2, w, a2, b2, {-1, 0}));
+    for (Contact& k : c) k = Moved(k, angle, shift);
+    const double needed = FrictionNeeded(c);
+    EXPECT_NEAR(needed, g / w, 1e-12 * (1 + g / w)) << "i " << i;
+    EXPECT_NEAR(needed, FrictionNeededByLongBisection(c), 1e-8 * needed + 1e-9) << "i " << i;
+  }
+  EXPECT_GT(gapped, 50);
+}
+
+TEST(FrictionNeeded, TwoPointContactsNeedTheConeAngleOfTheSegmentBetweenThem) {
+  // Nguyen: the segment must lie strictly inside both cones, so μ must exceed the tangent of the larger
+  // angle between a normal and the segment from its contact to the other.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 200; ++i) {
+    const Vec2 p1(10 * u(rng), 10 * u(rng)), p2(10 * u(rng), 10 * u(rng));
+    const Vec2 d = (p2 - p1).normalized();
+    const double t1 = 1.4 * u(rng), t2 = 1.4 * u(rng);
+    const std::vector<Contact> c = {{1, p1, Rotate(d, t1), true}, {2, p2, Rotate(-d, t2), true}};
+    const double angle = std::max(std::abs(t1), std::abs(t2));
+    EXPECT_NEAR(FrictionNeeded(c), std::tan(angle), 2 * kFrictionNeededTolerance * std::tan(angle) + 1e-9) << "i " << i;
+  }
+}
+
+TEST(FrictionNeeded, AgreesWithTheLongBisectionOnRandomContactSets) {
+  // Tilted tip contacts next to flat intervals, and arbitrary sets: the bisection from a bracket.
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> count(2, 4);
+  int finite = 0;
+  for (int i = 0; i < 300; ++i) {
+    std::vector<Contact> c;
+    if (i % 2 == 0) {
+      const double w = 20 + 30 * std::abs(u(rng));
+      c = Interval(1, 0, -10 * std::abs(u(rng)), 10 * std::abs(u(rng)), {1, 0});
+      c.push_back({2, Vec2(w, 15 * u(rng)), Direction(std::numbers::pi + 0.8 * u(rng)), true});
+    } else {
+      for (int k = count(rng); k > 0; --k) c.push_back({1, Vec2(5 * u(rng), 5 * u(rng)), Direction(3.2 * u(rng))});
+    }
+    const double expected = FrictionNeededByLongBisection(c), needed = FrictionNeeded(c);
+    if (std::isinf(expected)) {
+      EXPECT_EQ(needed, expected) << "i " << i;
+      continue;
+    }
+    ++finite;
+    EXPECT_NEAR(needed, expected, 2 * kFrictionNeededTolerance * expected + 1e-9) << "i " << i;
+    EXPECT_TRUE(ForceClosure(c, needed * (1 + 1e-9))) << "i " << i;
+  }
+  EXPECT_GT(finite, 100);
 }
 
 }  // namespace

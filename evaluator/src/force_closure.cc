@@ -129,19 +129,52 @@ double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, cons
                                   torque_length));
 }
 
+namespace {
+
+// The closed form for flat parallel jaws: every normal is ±n and the contacts of each sign lie on one
+// line across n (a jaw face). Then force closure holds iff g < μ·w (ParallelJawForceClosure), so the
+// friction needed is g / w. Returns NaN when the contacts are not of this kind.
+double ParallelFrictionNeeded(const std::vector<Contact>& contacts, double spread) {
+  const Vec2 n = contacts.front().normal, t(-n.y(), n.x());
+  const double line_tolerance = 1e-9 * spread;
+  double offset[2] = {NAN, NAN}, low[2] = {INFINITY, INFINITY}, high[2] = {-INFINITY, -INFINITY};
+  for (const Contact& c : contacts) {
+    const int side = (c.normal - n).norm() <= 1e-9 ? 0 : (c.normal + n).norm() <= 1e-9 ? 1 : -1;
+    if (side < 0) return NAN;
+    const double across = n.dot(c.point);
+    if (std::isnan(offset[side])) offset[side] = across;
+    if (std::abs(across - offset[side]) > line_tolerance) return NAN;
+    low[side] = std::min(low[side], t.dot(c.point));
+    high[side] = std::max(high[side], t.dot(c.point));
+  }
+  const double w = offset[1] - offset[0];  // face 0's normal points into the part, towards face 1
+  if (std::isnan(w) || !(w > line_tolerance)) return std::numeric_limits<double>::infinity();
+  return std::max({0.0, low[1] - high[0], low[0] - high[1]}) / w;
+}
+
+}  // namespace
+
 double FrictionNeeded(const std::vector<Contact>& contacts) {
   if (contacts.size() < 2) return std::numeric_limits<double>::infinity();
   const SelfScaled scaled(contacts);
-  // Force closure is monotone in μ (a wider cone's edges span the narrower one's), so bisect.
-  double hi = 1;
-  while (!scaled.Closes(hi)) {
-    hi *= 2;
-    if (hi > 1e12) return std::numeric_limits<double>::infinity();
+  if (const double closed = ParallelFrictionNeeded(contacts, scaled.spread); !std::isnan(closed)) return closed;
+  // Force closure is monotone in μ (a wider cone's edges span the narrower one's): bracket by doubling
+  // or halving from 1, then bisect to kFrictionNeededTolerance.
+  double lo = 0.5, hi = 1;
+  if (scaled.Closes(hi)) {
+    while (scaled.Closes(lo)) {
+      hi = lo, lo *= 0.5;
+      if (lo < 1e-12) return hi;
+    }
+  } else {
+    do {
+      lo = hi, hi *= 2;
+      if (hi > 1e12) return std::numeric_limits<double>::infinity();
+    } while (!scaled.Closes(hi));
   }
-  double lo = 0;
-  while (hi - lo > 1e-9 * hi && hi > 1e-12) {
+  while (hi - lo > kFrictionNeededTolerance * hi) {
     const double mid = 0.5 * (lo + hi);
-    (mid > 0 && scaled.Closes(mid) ? hi : lo) = mid;
+    (scaled.Closes(mid) ? hi : lo) = mid;
   }
   return hi;
 }

@@ -28,8 +28,10 @@ bool ForceClosure(const std::vector<Contact>& contacts, double mu);
 double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
                            double torque_length);
 
-// The smallest μ at which the contacts are in force closure (relative accuracy 1e-9); +infinity if no
-// friction coefficient would do (e.g. all normals on one side).
+// The smallest μ at which the contacts are in force closure; +infinity if no friction coefficient would
+// do (e.g. all normals on one side). Exact (g / w) for flat parallel jaws, otherwise by bisection to a
+// relative accuracy kFrictionNeededTolerance (friction_margin is printed to 6 digits at most).
+inline constexpr double kFrictionNeededTolerance = 1e-6;
 double FrictionNeeded(const std::vector<Contact>& contacts);
 
 // One contact between a jaw and the part: a point, or a segment where an edge lies flush on the jaw.
