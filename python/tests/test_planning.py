@@ -17,7 +17,9 @@ def test_rank_equals_cli(scenario_path):
     expected = cli_json("rank", scenario_path, "--json", "--budget", "400", "--seed", "2", "--threads", "2")
     result = pushgrasp.rank(pushgrasp.load_scenario(scenario_path), budget=400, seed=2, threads=2)
     assert without_timing(result.to_dict()) == without_timing(expected)
-    assert result.recommended == result.ranking[0].id
+    # The bandit's pick heads the ranking; the tie rule's choice is among the tied (docs/rank.md).
+    assert result.choice.bandit_recommended == result.ranking[0].id
+    assert result.recommended in result.choice.tied
 
 
 def test_rank_of_given_candidates_equals_cli_csv(tmp_path):
