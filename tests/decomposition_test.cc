@@ -133,6 +133,14 @@ TEST(ConvexDecomposition, ThousandVertexWavyOutlineIsTiled) {
   EXPECT_LT(pieces.size(), p.size() / 2);
 }
 
+// Found by fuzzing: four vertices on the line y = 0, where the optimal partition drew the diagonal
+// (-128, 0)-(1, 0) through the vertex (-127, 0) and returned a reflex piece.
+TEST(ConvexDecomposition, DiagonalThroughACollinearVertexIsNotTaken) {
+  const Polygon p{{0, 90}, {-128, 0}, {96, -128}, {-127, 0}, {96, -103}, {110, -67}, {87, 0}, {1, 0}};
+  std::mt19937_64 rng(7);
+  ExpectTiling(p, ConvexDecomposition(p), 8, rng);
+}
+
 TEST(ConvexDecomposition, RandomStarShapedPolygons) {
   std::mt19937_64 rng(20240601);
   std::uniform_int_distribution<int> count(5, 40);

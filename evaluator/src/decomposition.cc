@@ -89,10 +89,15 @@ std::vector<Polygon> ConvexDecomposition(const Polygon& polygon, int max_vertice
   CgalPolygon input;
   for (const Vec2& p : clean) input.push_back(Traits::Point_2(p.x(), p.y()));
   std::list<CgalPolygon> partition;
-  if (large)
-    CGAL::approx_convex_partition_2(input.vertices_begin(), input.vertices_end(), std::back_inserter(partition), Traits());
-  else
+  if (!large) {
     CGAL::optimal_convex_partition_2(input.vertices_begin(), input.vertices_end(), std::back_inserter(partition), Traits());
+    // Greene's programme can draw a diagonal through a vertex that lies on it (collinear vertices),
+    // leaving a piece that is not convex; the triangulation-based approximation has no such case.
+    if (!std::all_of(partition.begin(), partition.end(), [](const CgalPolygon& part) { return part.is_convex(); }))
+      partition.clear();
+  }
+  if (partition.empty())
+    CGAL::approx_convex_partition_2(input.vertices_begin(), input.vertices_end(), std::back_inserter(partition), Traits());
   for (const CgalPolygon& part : partition) {
     Polygon piece;
     for (auto v = part.vertices_begin(); v != part.vertices_end(); ++v) piece.emplace_back(v->x(), v->y());
