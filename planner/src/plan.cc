@@ -217,7 +217,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   };
   for (int i = 0; i < top; ++i) {
     const ArmSummary& a = result.ranking.ranking[i];
-    result.top.push_back({candidates[a.arm], validate(candidates[a.arm]), a});
+    result.top.push_back({candidates[a.arm], validate(candidates[a.arm]), a, {}});
   }
   const auto listed = std::find_if(result.top.begin(), result.top.end(), [&](const ValidatedGrasp& g) {
     return g.rank.arm == result.ranking.recommended;
