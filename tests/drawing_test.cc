@@ -224,6 +224,23 @@ TEST_F(DrawingFiles, PngHasThePartsColourAtItsCentroidAndBackgroundOutside) {
   EXPECT_EQ(png.At(pre.ToPage({h + t / 2, 0}), layout.pixels_per_point), kJaw2);
 }
 
+TEST_F(DrawingFiles, HolesAreCutOutOfThePart) {
+  PushGraspPicture picture = LPicture();
+  const Polygon hole{{20, 10}, {45, 10}, {45, 30}, {20, 30}};
+  picture.part = MakePart("holed", RectanglePolygon(), {hole});
+  picture.grasp = {Vec2(50, 20), 0, 160};
+  const Scene scene(picture.part, picture.gripper);
+  Simulator(scene).Run(picture.grasp, {}, &picture.runs[0].result);
+  const PictureLayout layout = WritePushGraspPicture(picture, Path("h.png"));
+  const Png png(Path("h.png"));
+  ASSERT_TRUE(png.ok());
+  const PanelView& pre = layout.panels[0];
+  const Pose2 pose = PartPose(picture.part.centroid, picture.grasp, {});
+  const auto at = [&](const Vec2& p) { return png.At(pre.ToPage(InGripperFrame(pose, p)), layout.pixels_per_point); };
+  EXPECT_EQ(at({32.5, 20}), 0xFFFFFFu);  // the hole's middle
+  EXPECT_EQ(at({75, 20}), kPart);        // solid part beside it
+}
+
 TEST_F(DrawingFiles, NotReachedPhasesLeaveTheirPanelsEmpty) {
   PushGraspPicture picture = LPicture();
   picture.grasp.opening = 60;  // narrower than the part: the jaws come down on it

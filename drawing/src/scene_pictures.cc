@@ -104,9 +104,19 @@ void DrawScene(cairo_t* cr, const PanelView& view, double width, double height, 
     cairo_fill(cr);
   }
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-  std::vector<Vec2> outline;
-  for (const Vec2& v : part.outline) outline.push_back(Place(shown.pose, v));
-  FillPolygon(cr, view, outline);
+  const auto placed = [&](const Polygon& polygon) {
+    std::vector<Vec2> out;
+    for (const Vec2& v : polygon) out.push_back(Place(shown.pose, v));
+    return out;
+  };
+  // The pieces tile the outline; the holes (mass only: no jaw reaches them) are cut out in white.
+  for (const Polygon& hole : part.holes) {
+    FillPolygon(cr, view, placed(hole));
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_fill(cr);
+  }
+  FillPolygon(cr, view, placed(part.outline));
+  for (const Polygon& hole : part.holes) FillPolygon(cr, view, placed(hole));
   SetColour(cr, kPartEdge);
   cairo_set_line_width(cr, 1.2);
   cairo_stroke(cr);
@@ -516,8 +526,14 @@ Figure GraspMapFigure(const GraspMap& map) {
       SetColour(cr, Hex(0xD5DEEA));
       cairo_fill(cr);
     }
+    for (const Polygon& hole : map.part.holes) {
+      FillPolygon(cr, view, hole);
+      cairo_set_source_rgb(cr, 1, 1, 1);
+      cairo_fill(cr);
+    }
     const auto outline = [&] {
       FillPolygon(cr, view, map.part.outline);
+      for (const Polygon& hole : map.part.holes) FillPolygon(cr, view, hole);
       SetColour(cr, kPartEdge);
       cairo_set_line_width(cr, 1.2);
       cairo_stroke(cr);
