@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +22,7 @@
 #include "cli.h"
 #include "grid_args.h"
 #include "output_files.h"
+#include "pushgrasp/apps/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/heatmap.h"
@@ -48,9 +48,7 @@ struct TradeoffArgs {
 };
 
 ScaleAxis ParseAxis(const std::string& text) {
-  if (text == "ray") return ScaleAxis::kRay;
-  if (text == "position") return ScaleAxis::kPosition;
-  if (text == "orientation") return ScaleAxis::kOrientation;
+  if (const auto axis = ScaleAxisFromString(text)) return *axis;
   throw InputError("--target-axis " + text + ": must be ray, position or orientation");
 }
 
@@ -68,34 +66,6 @@ std::vector<Candidate> LoadCandidates(const TradeoffArgs& args, const Scenario& 
   *source = "the config's candidates settings";
   return set.candidates;
 }
-
-// --grasp config: the scenario's grasp; --grasp ID: that candidate; not given: none (planned).
-std::optional<Candidate> FixedGrasp(const TradeoffArgs& args, const Scenario& scenario,
-                                    const std::vector<Candidate>& candidates) {
-  if (!args.Given("--grasp")) return std::nullopt;
-  if (args.grasp == "config") {
-    const Grasp& g = scenario.grasp;
-    return Candidate{"config", g.center, g.angle / kDegree, g.opening, CandidateSource::kUser};
-  }
-  for (const Candidate& c : candidates)
-    if (c.id == args.grasp) return c;
-  throw InputError("--grasp " + args.grasp + ": no candidate has this id; give a candidate id (e.g. " +
-                   candidates.front().id + ") or config (the scenario's grasp section)");
-}
-
-nlohmann::ordered_json GraspJson(const Candidate& c) {
-  return {{"id", c.id}, {"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
-}
-
-nlohmann::ordered_json QualityJson(const QualityResult& q) {
-  return {{"quality", q.mean}, {"ci_low", q.ci_low}, {"ci_high", q.ci_high}, {"successes", q.successes},
-          {"samples", q.samples}};
-}
-
-struct Throughput {
-  bool enabled = false;
-  double pick_s = 0, retry_s = 0;
-};
 
 std::string Base64(const std::string& bytes) {
   static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -153,29 +123,16 @@ int RunTradeoff(const TradeoffArgs& args) {
     const std::string key = (nested ? "" : "plan.") + error.substr(0, error.find(' '));
     throw InputError(scenario.Where(key) + ": " + (nested ? "" : "plan.") + error);
   }
-  const std::optional<Candidate> given_fixed = FixedGrasp(args, scenario, candidates);
+  const std::optional<Candidate> given_fixed =
+      args.Given("--grasp") ? std::optional(FixedGrasp("--grasp", args.grasp, scenario, candidates)) : std::nullopt;
 
-  // The levels: named sensors, or the grid position-major (level k = positions[k / m], orientations[k % m]).
-  std::vector<AccuracyLevel> levels;
   const bool grid = !args.Given("--sensors");
-  if (grid) {
-    for (double p : positions)
-      for (double o : orientations) {
-        Uncertainty u = scenario.uncertainty;
-        u.position_std = p;
-        u.orientation_std = o * kDegree;
-        levels.push_back({Printf("p%g_o%g", p, o), u, 0});
-      }
-  } else {
-    for (const SensorOption& s : sensors.sensors) {
-      Uncertainty u = scenario.uncertainty;
-      u.position_std = s.position_std;
-      u.orientation_std = s.orientation_std_deg * kDegree;
-      if (s.along_axis_std) u.along_axis_std = *s.along_axis_std, u.isotropic = false;
-      levels.push_back({s.name, u, s.sensing_time_s});
-    }
-  }
-  const Throughput throughput{!grid, sensors.pick_time_s, sensors.retry_time_s};
+  const std::vector<AccuracyLevel> levels =
+      grid ? GridLevels(scenario.uncertainty, positions, orientations) : SensorLevels(scenario.uncertainty, sensors);
+  TradeoffSetup setup{static_cast<int>(candidates.size()), source, args.sensors, {}, {}, sensors.pick_time_s,
+                      sensors.retry_time_s, given_fixed.has_value(), axis};
+  if (grid) setup.positions = positions, setup.orientations_deg = orientations;
+  const bool throughput = !grid;
 
   fs::path out(args.out);
   if (WritesOutput()) {  // before the work, so that a bad --out fails at once
@@ -193,13 +150,7 @@ int RunTradeoff(const TradeoffArgs& args) {
   progress.Finish();
 
   // The inverse queries: re-plan at scaled copies of the configured uncertainty.
-  struct Inverse {
-    double target = 0;
-    ScaleAnswer answer;
-    std::optional<LevelResult> at;  // the plan at the answer's scale
-    double seconds = 0;
-  };
-  std::vector<Inverse> inverses;
+  std::vector<TargetAnswer> inverses;
   for (double target : targets) {
     const Uncertainty base = scenario.uncertainty;
     const Uncertainty doubled = ScaleUncertainty(base, 2, axis);
@@ -207,27 +158,11 @@ int RunTradeoff(const TradeoffArgs& args) {
         doubled.AlongAxisStd() == base.AlongAxisStd())
       throw InputError("--target-axis " + args.target_axis + ": " + scenario.path +
                        ": the configured uncertainty is 0 along it, so scaling it changes nothing; set uncertainty.*");
-    const auto started = std::chrono::steady_clock::now();
-    std::map<double, LevelResult> plans;
-    std::optional<Candidate> last;
-    const auto passes = [&](double s) {
-      const AccuracyLevel level{Printf("scale %g", s), ScaleUncertainty(base, s, axis), 0};
-      LevelResult r = PlanLevel(scene, level, candidates, std::nullopt, last, options, context);
-      last = r.best;
-      const bool ok = r.quality.ci_low >= target;
-      plans.emplace(s, std::move(r));
-      return ok;
-    };
-    Inverse inverse{target, LargestPassingScale(passes, ScaleQuery{}), std::nullopt, 0};
-    if (inverse.answer.reachable) inverse.at = plans.at(inverse.answer.scale);
-    inverse.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    inverses.push_back(std::move(inverse));
+    inverses.push_back(PlanForTarget(scene, base, target, axis, candidates, options, context));
   }
   if (!WritesOutput()) return kExitOk;
 
-  const auto time_per_pick = [&](const LevelResult& l, const QualityResult& q) {
-    return ExpectedTimePerPick(q.mean, l.level.sensing_time_s, throughput.pick_s, throughput.retry_s);
-  };
+  const auto time_per_pick = [&](const LevelResult& l, const QualityResult& q) { return TimePerPick(setup, l, q); };
 
   OutputSet outputs({scenario.path, scenario.part_file, args.sensors, args.candidates});  // replaced together
   // tradeoff.csv
@@ -247,86 +182,16 @@ int RunTradeoff(const TradeoffArgs& args) {
           << l.quality.successes << ',' << l.quality.samples << ',' << l.chosen_from << ',' << result.fixed.id << ','
           << Number(l.fixed.mean) << ',' << Number(l.fixed.ci_low) << ',' << Number(l.fixed.ci_high) << ','
           << Number(l.level.sensing_time_s) << ','
-          << (throughput.enabled ? Number(time_per_pick(l, l.quality)) : "") << ','
-          << (throughput.enabled ? Number(time_per_pick(l, l.fixed)) : "") << '\n';
+          << (throughput ? Number(time_per_pick(l, l.quality)) : "") << ','
+          << (throughput ? Number(time_per_pick(l, l.fixed)) : "") << '\n';
     }
   }
 
   // The sensors ranked by time per successful pick (ties: the given order).
-  std::vector<std::size_t> by_time(result.levels.size());
-  for (std::size_t k = 0; k < by_time.size(); ++k) by_time[k] = k;
-  if (throughput.enabled)
-    std::stable_sort(by_time.begin(), by_time.end(), [&](std::size_t a, std::size_t b) {
-      return time_per_pick(result.levels[a], result.levels[a].quality) <
-             time_per_pick(result.levels[b], result.levels[b].quality);
-    });
+  const std::vector<std::size_t> by_time = LevelsByTimePerPick(setup, result);
 
   // tradeoff.json
-  nlohmann::ordered_json json;
-  json["scenario"] = scenario.path;
-  json["part"] = scenario.part.name;
-  json["units"] = scenario.units;
-  json["diameter"] = d;
-  json["seed"] = options.seed;
-  json["candidates"] = candidates.size();
-  json["candidates_from"] = source;
-  json["budget_per_level"] = budget;
-  json["validation_samples"] = options.validation_samples;
-  json["refine"] = options.refine_enabled;
-  json["isotropic"] = scenario.uncertainty.isotropic;
-  json["levels_from"] = grid ? "grid" : args.sensors;
-  if (grid) {
-    json["positions"] = positions;
-    json["orientations_deg"] = orientations;
-  }
-  json["fixed"] = GraspJson(result.fixed);
-  json["fixed"]["from"] = given_fixed ? "--grasp" : "the most accurate level's best";
-  json["levels"] = nlohmann::ordered_json::array();
-  for (const LevelResult& l : result.levels) {
-    nlohmann::ordered_json row = {{"name", l.level.name},
-                                  {"position_std", l.level.uncertainty.position_std},
-                                  {"orientation_std_deg", l.level.uncertainty.orientation_std / kDegree},
-                                  {"along_axis_std", l.level.uncertainty.AlongAxisStd()},
-                                  {"best", GraspJson(l.best)},
-                                  {"chosen_from", l.chosen_from}};
-    row.update(QualityJson(l.quality));
-    row["fixed"] = QualityJson(l.fixed);
-    if (throughput.enabled) {
-      row["sensing_time_s"] = l.level.sensing_time_s;
-      row["time_per_pick_s"] = time_per_pick(l, l.quality);
-      row["fixed_time_per_pick_s"] = time_per_pick(l, l.fixed);
-    }
-    row["samples_simulated"] = l.samples;
-    json["levels"].push_back(row);
-  }
-  if (throughput.enabled) {
-    json["pick_time_s"] = throughput.pick_s;
-    json["retry_time_s"] = throughput.retry_s;
-    json["sensors_by_time_per_pick"] = nlohmann::ordered_json::array();
-    for (std::size_t k : by_time) json["sensors_by_time_per_pick"].push_back(result.levels[k].level.name);
-  }
-  json["targets"] = nlohmann::ordered_json::array();
-  for (const Inverse& inv : inverses) {
-    nlohmann::ordered_json row = {{"target", inv.target},
-                                  {"axis", args.target_axis},
-                                  {"reachable", inv.answer.reachable},
-                                  {"scale", inv.answer.scale},
-                                  {"failing_scale", std::isinf(inv.answer.failing) ? nlohmann::ordered_json()
-                                                                                    : nlohmann::ordered_json(inv.answer.failing)},
-                                  {"plans", inv.answer.evaluations}};
-    if (inv.at) {
-      const Uncertainty& u = inv.at->level.uncertainty;
-      row["position_std"] = u.position_std;
-      row["orientation_std_deg"] = u.orientation_std / kDegree;
-      row["along_axis_std"] = u.AlongAxisStd();
-      row["best"] = GraspJson(inv.at->best);
-      row.update(QualityJson(inv.at->quality));
-    }
-    row["seconds"] = inv.seconds;
-    json["targets"].push_back(row);
-  }
-  json["samples"] = result.samples;
-  json["seconds"] = result.seconds;  // timing last: differs between otherwise identical runs
+  const nlohmann::ordered_json json = TradeoffJson(scenario, options, setup, result, inverses);
   outputs.Open("--out", (out / "tradeoff.json").string()) << json.dump(2) << "\n";
 
   // Pictures.
@@ -422,7 +287,7 @@ int RunTradeoff(const TradeoffArgs& args) {
          << "</title></head>\n<body style=\"font-family:sans-serif;max-width:1100px\">\n<h1>Sensing accuracy trade-off: "
          << scenario.part.name << "</h1>\n<p>" << scenario.path << "; " << settings << ". Fixed grasp " << result.fixed.id
          << " (" << (given_fixed ? "given by --grasp" : "the most accurate level's best") << ").</p>\n";
-    for (const Inverse& inv : inverses) {
+    for (const TargetAnswer& inv : inverses) {
       html << "<p><b>Target " << inv.target << "</b>: ";
       if (inv.at)
         html << Printf("reached up to scale %.4g of the configured uncertainty along %s (position std %.4g %s, "
@@ -440,14 +305,14 @@ int RunTradeoff(const TradeoffArgs& args) {
            << "<h2>Which grasp wins where</h2>\n" << PngImage(staged.at("tradeoff_winners.png"), "winners");
     html << "<h2>Levels</h2>\n<table border=\"1\" cellpadding=\"3\" style=\"border-collapse:collapse\">\n<tr><th>level"
             "</th><th>position std</th><th>orientation std [deg]</th><th>best</th><th>quality [95%]</th><th>fixed "
-         << result.fixed.id << "</th>" << (throughput.enabled ? "<th>time per pick [s]</th>" : "") << "</tr>\n";
+         << result.fixed.id << "</th>" << (throughput ? "<th>time per pick [s]</th>" : "") << "</tr>\n";
     for (std::size_t k : by_time) {
       const LevelResult& l = result.levels[k];
       html << "<tr><td>" << l.level.name << "</td><td>" << Printf("%.4g", l.level.uncertainty.position_std) << "</td><td>"
            << Printf("%.4g", l.level.uncertainty.orientation_std / kDegree) << "</td><td>" << l.best.id << "</td><td>"
            << Printf("%.4f [%.4f, %.4f]", l.quality.mean, l.quality.ci_low, l.quality.ci_high) << "</td><td>"
            << Printf("%.4f [%.4f, %.4f]", l.fixed.mean, l.fixed.ci_low, l.fixed.ci_high) << "</td>"
-           << (throughput.enabled ? "<td>" + Printf("%.4g", time_per_pick(l, l.quality)) + "</td>" : "") << "</tr>\n";
+           << (throughput ? "<td>" + Printf("%.4g", time_per_pick(l, l.quality)) + "</td>" : "") << "</tr>\n";
     }
     html << "</table>\n</body></html>\n";
     written.push_back("tradeoff.html");
@@ -459,16 +324,16 @@ int RunTradeoff(const TradeoffArgs& args) {
   std::printf("tradeoff %s: %zu levels (%s), %zu candidates, fixed grasp %s\n", scenario.path.c_str(),
               result.levels.size(), grid ? "grid" : args.sensors.c_str(), candidates.size(), result.fixed.id.c_str());
   std::printf("%-16s %10s %8s %-7s %24s %24s%s\n", "level", "pos_std", "ori_deg", "best", "quality [95%]",
-              "fixed [95%]", throughput.enabled ? "  time/pick s" : "");
+              "fixed [95%]", throughput ? "  time/pick s" : "");
   for (std::size_t k : by_time) {
     const LevelResult& l = result.levels[k];
     std::printf("%-16s %10.4g %8.4g %-7s %8.4f [%.4f, %.4f] %8.4f [%.4f, %.4f]", l.level.name.c_str(),
                 l.level.uncertainty.position_std, l.level.uncertainty.orientation_std / kDegree, l.best.id.c_str(),
                 l.quality.mean, l.quality.ci_low, l.quality.ci_high, l.fixed.mean, l.fixed.ci_low, l.fixed.ci_high);
-    if (throughput.enabled) std::printf("  %11.4g", time_per_pick(l, l.quality));
+    if (throughput) std::printf("  %11.4g", time_per_pick(l, l.quality));
     std::printf("\n");
   }
-  for (const Inverse& inv : inverses) {
+  for (const TargetAnswer& inv : inverses) {
     if (!inv.at) {
       std::printf("target %g: not reached at any scale down to %g of the configured uncertainty (%d plans)\n",
                   inv.target, ScaleQuery{}.smallest, inv.answer.evaluations);

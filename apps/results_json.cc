@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "grid_args.h"  // Printf
+#include "pushgrasp/evaluator/error.h"
+
 namespace pushgrasp {
 
 // Per measure over the successful samples: mean, q05, median, q95 (null if NaN); measures with no
@@ -100,6 +103,15 @@ nlohmann::ordered_json CellJson(const SweepCell& cell, double diameter, bool out
     json["outcomes"] = counts;
   }
   return json;
+}
+
+nlohmann::ordered_json LevelGraspJson(const Candidate& c) {
+  return {{"id", c.id}, {"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
+}
+
+nlohmann::ordered_json LevelQualityJson(const QualityResult& q) {
+  return {{"quality", q.mean}, {"ci_low", q.ci_low}, {"ci_high", q.ci_high}, {"successes", q.successes},
+          {"samples", q.samples}};
 }
 
 }  // namespace
@@ -395,6 +407,130 @@ nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& opt
   json["processes"] = r.ranking.processes;
   json["threads"] = r.ranking.threads;
   json["seconds"] = seconds;
+  return json;
+}
+
+std::vector<AccuracyLevel> GridLevels(const Uncertainty& base, const std::vector<double>& positions,
+                                      const std::vector<double>& orientations_deg) {
+  std::vector<AccuracyLevel> levels;
+  for (double p : positions)
+    for (double o : orientations_deg) {
+      Uncertainty u = base;
+      u.position_std = p;
+      u.orientation_std = o * kDegree;
+      levels.push_back({Printf("p%g_o%g", p, o), u, 0});
+    }
+  return levels;
+}
+
+std::vector<AccuracyLevel> SensorLevels(const Uncertainty& base, const SensorsFile& sensors) {
+  std::vector<AccuracyLevel> levels;
+  for (const SensorOption& s : sensors.sensors) {
+    Uncertainty u = base;
+    u.position_std = s.position_std;
+    u.orientation_std = s.orientation_std_deg * kDegree;
+    if (s.along_axis_std) u.along_axis_std = *s.along_axis_std, u.isotropic = false;
+    levels.push_back({s.name, u, s.sensing_time_s});
+  }
+  return levels;
+}
+
+Candidate FixedGrasp(const std::string& field, const std::string& given, const Scenario& scenario,
+                     const std::vector<Candidate>& candidates) {
+  if (given == "config") {
+    const Grasp& g = scenario.grasp;
+    return Candidate{"config", g.center, g.angle / kDegree, g.opening, CandidateSource::kUser};
+  }
+  for (const Candidate& c : candidates)
+    if (c.id == given) return c;
+  throw InputError(field + " " + given + ": no candidate has this id; give a candidate id (e.g. " +
+                   candidates.front().id + ") or config (the scenario's grasp section)");
+}
+
+double TimePerPick(const TradeoffSetup& setup, const LevelResult& level, const QualityResult& q) {
+  return ExpectedTimePerPick(q.mean, level.level.sensing_time_s, setup.pick_time_s, setup.retry_time_s);
+}
+
+std::vector<std::size_t> LevelsByTimePerPick(const TradeoffSetup& setup, const TradeoffResult& result) {
+  std::vector<std::size_t> order(result.levels.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  if (!setup.Grid()) {
+    const auto time = [&](std::size_t k) { return TimePerPick(setup, result.levels[k], result.levels[k].quality); };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return time(a) < time(b); });
+  }
+  return order;
+}
+
+nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOptions& options,
+                                    const TradeoffSetup& setup, const TradeoffResult& result,
+                                    const std::vector<TargetAnswer>& targets) {
+  const bool throughput = !setup.Grid();
+  nlohmann::ordered_json json;
+  json["scenario"] = scenario.path;
+  json["part"] = scenario.part.name;
+  json["units"] = scenario.units;
+  json["diameter"] = scenario.part.diameter;
+  json["seed"] = options.seed;
+  json["candidates"] = setup.candidates;
+  json["candidates_from"] = setup.candidates_from;
+  json["budget_per_level"] = options.rank.budget;
+  json["validation_samples"] = options.validation_samples;
+  json["refine"] = options.refine_enabled;
+  json["isotropic"] = scenario.uncertainty.isotropic;
+  json["levels_from"] = setup.Grid() ? "grid" : setup.sensors;
+  if (setup.Grid()) {
+    json["positions"] = setup.positions;
+    json["orientations_deg"] = setup.orientations_deg;
+  }
+  json["fixed"] = LevelGraspJson(result.fixed);
+  json["fixed"]["from"] = setup.fixed_given ? "--grasp" : "the most accurate level's best";
+  json["levels"] = nlohmann::ordered_json::array();
+  for (const LevelResult& l : result.levels) {
+    nlohmann::ordered_json row = {{"name", l.level.name},
+                                  {"position_std", l.level.uncertainty.position_std},
+                                  {"orientation_std_deg", l.level.uncertainty.orientation_std / kDegree},
+                                  {"along_axis_std", l.level.uncertainty.AlongAxisStd()},
+                                  {"best", LevelGraspJson(l.best)},
+                                  {"chosen_from", l.chosen_from}};
+    row.update(LevelQualityJson(l.quality));
+    row["fixed"] = LevelQualityJson(l.fixed);
+    if (throughput) {
+      row["sensing_time_s"] = l.level.sensing_time_s;
+      row["time_per_pick_s"] = TimePerPick(setup, l, l.quality);
+      row["fixed_time_per_pick_s"] = TimePerPick(setup, l, l.fixed);
+    }
+    row["samples_simulated"] = l.samples;
+    json["levels"].push_back(row);
+  }
+  if (throughput) {
+    json["pick_time_s"] = setup.pick_time_s;
+    json["retry_time_s"] = setup.retry_time_s;
+    json["sensors_by_time_per_pick"] = nlohmann::ordered_json::array();
+    for (std::size_t k : LevelsByTimePerPick(setup, result))
+      json["sensors_by_time_per_pick"].push_back(result.levels[k].level.name);
+  }
+  json["targets"] = nlohmann::ordered_json::array();
+  for (const TargetAnswer& t : targets) {
+    nlohmann::ordered_json row = {{"target", t.target},
+                                  {"axis", std::string(ToString(setup.target_axis))},
+                                  {"reachable", t.answer.reachable},
+                                  {"scale", t.answer.scale},
+                                  {"failing_scale", std::isinf(t.answer.failing) ? nlohmann::ordered_json()
+                                                                                  : nlohmann::ordered_json(t.answer.failing)},
+                                  {"plans", t.answer.evaluations}};
+    if (t.at) {
+      const Uncertainty& u = t.at->level.uncertainty;
+      row["position_std"] = u.position_std;
+      row["orientation_std_deg"] = u.orientation_std / kDegree;
+      row["along_axis_std"] = u.AlongAxisStd();
+      row["best"] = LevelGraspJson(t.at->best);
+      row.update(LevelQualityJson(t.at->quality));
+    }
+    row["seconds"] = t.seconds;
+    json["targets"].push_back(row);
+  }
+  json["samples"] = result.samples;
+  json["seconds"] = result.seconds;  // timing last: differs between otherwise identical runs
   return json;
 }
 

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
@@ -201,6 +203,43 @@ ScaleAnswer LargestPassingScale(const std::function<bool(double)>& passes, const
 double ExpectedTimePerPick(double quality, double sensing_s, double pick_s, double retry_s) {
   if (!(quality > 0)) return std::numeric_limits<double>::infinity();
   return (sensing_s + pick_s) / quality + retry_s * (1 - quality) / quality;
+}
+
+std::string_view ToString(ScaleAxis axis) {
+  switch (axis) {
+    case ScaleAxis::kRay: return "ray";
+    case ScaleAxis::kPosition: return "position";
+    case ScaleAxis::kOrientation: return "orientation";
+  }
+  return "?";
+}
+
+std::optional<ScaleAxis> ScaleAxisFromString(std::string_view name) {
+  for (ScaleAxis a : {ScaleAxis::kRay, ScaleAxis::kPosition, ScaleAxis::kOrientation})
+    if (ToString(a) == name) return a;
+  return std::nullopt;
+}
+
+TargetAnswer PlanForTarget(const Scene& scene, const Uncertainty& base, double target, ScaleAxis axis,
+                           const std::vector<Candidate>& candidates, const TradeoffOptions& options,
+                           const ExecutionContext& context) {
+  const auto started = Clock::now();
+  std::map<double, LevelResult> plans;
+  std::optional<Candidate> last;
+  const auto passes = [&](double s) {
+    char name[64];
+    std::snprintf(name, sizeof name, "scale %g", s);
+    const AccuracyLevel level{name, ScaleUncertainty(base, s, axis), 0};
+    LevelResult r = PlanLevel(scene, level, candidates, std::nullopt, last, options, context);
+    last = r.best;
+    const bool ok = r.quality.ci_low >= target;
+    plans.emplace(s, std::move(r));
+    return ok;
+  };
+  TargetAnswer result{target, LargestPassingScale(passes, ScaleQuery{}), std::nullopt, 0};
+  if (result.answer.reachable) result.at = plans.at(result.answer.scale);
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
 }
 
 }  // namespace pushgrasp

@@ -15,6 +15,7 @@
 #include "pushgrasp/evaluator/simulator.h"
 #include "pushgrasp/planner/bandit.h"
 #include "pushgrasp/planner/plan.h"
+#include "pushgrasp/planner/tradeoff.h"
 
 namespace pushgrasp {
 
@@ -67,5 +68,34 @@ nlohmann::ordered_json EffectiveJson(const Scenario& scenario, const PlanOptions
 nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& options, const PlanResult& result,
                                 int candidates, const std::string& source, const std::string& command_line,
                                 const std::string& version);
+
+// How a tradeoff was asked: what tradeoff.json states beside the result.
+struct TradeoffSetup {
+  int candidates = 0;                // how many were planned over
+  std::string candidates_from;       // the CSV file, or "the config's candidates settings"
+  std::string sensors;               // the sensors file; empty: the levels are the grid below
+  std::vector<double> positions, orientations_deg;  // the grid's axes, position-major
+  double pick_time_s = 0, retry_time_s = 0;         // the sensors file's, for the time per pick
+  bool fixed_given = false;          // the fixed grasp was asked for (--grasp), not the most accurate level's best
+  ScaleAxis target_axis = ScaleAxis::kRay;  // of the inverse queries
+  bool Grid() const { return sensors.empty(); }
+};
+// The levels of a grid, position-major (level k = positions[k / m], orientations[k % m]), named
+// "p<position>_o<orientation>"; or of a sensors file, in its order. The other stds as in `base`.
+std::vector<AccuracyLevel> GridLevels(const Uncertainty& base, const std::vector<double>& positions,
+                                      const std::vector<double>& orientations_deg);
+std::vector<AccuracyLevel> SensorLevels(const Uncertainty& base, const SensorsFile& sensors);
+// The fixed grasp asked for as `given`: "config" (the scenario's grasp) or a candidate's id; an
+// InputError names `field` otherwise.
+Candidate FixedGrasp(const std::string& field, const std::string& given, const Scenario& scenario,
+                     const std::vector<Candidate>& candidates);
+// A level's expected time per successful pick at quality q.quality (sensors only).
+double TimePerPick(const TradeoffSetup& setup, const LevelResult& level, const QualityResult& q);
+// The level indices by the re-planned best's time per pick (sensors; ties: the given order), else in order.
+std::vector<std::size_t> LevelsByTimePerPick(const TradeoffSetup& setup, const TradeoffResult& result);
+// tradeoff.json: the setup, `levels` in the order given, `targets` the inverse queries.
+nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOptions& options,
+                                    const TradeoffSetup& setup, const TradeoffResult& result,
+                                    const std::vector<TargetAnswer>& targets);
 
 }  // namespace pushgrasp

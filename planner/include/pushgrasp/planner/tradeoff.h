@@ -22,6 +22,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pushgrasp/candidates/candidate.h"
@@ -103,6 +104,23 @@ struct ScaleAnswer {
   int evaluations = 0;
 };
 ScaleAnswer LargestPassingScale(const std::function<bool(double)>& passes, const ScaleQuery& query);
+
+// The axis names of `tradeoff --target-axis`: "ray", "position", "orientation".
+std::string_view ToString(ScaleAxis axis);
+std::optional<ScaleAxis> ScaleAxisFromString(std::string_view name);
+
+// The inverse query for one target, answered by re-planning (PlanLevel, warm-started from the last
+// plan) at scaled copies of `base`: passes(s) is "the best grasp's validated lower bound >= target".
+struct TargetAnswer {
+  double target = 0;
+  ScaleAnswer answer;
+  std::optional<LevelResult> at;  // the plan at answer.scale, if reachable
+  double seconds = 0;             // wall time of the query
+};
+// Throws Cancelled once context.cancel reads true; reports no progress.
+TargetAnswer PlanForTarget(const Scene& scene, const Uncertainty& base, double target, ScaleAxis axis,
+                           const std::vector<Candidate>& candidates, const TradeoffOptions& options,
+                           const ExecutionContext& context = {});
 
 // Expected time per successful pick: every attempt senses and picks, a failed one also costs the
 // retry; attempts succeed independently with probability `quality`, so 1/quality attempts are
