@@ -36,7 +36,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDegree = std::numbers::pi / 180;
-constexpr std::int64_t kDefaultBudget = 1000;  // ranking pulls per level (benchmarked: bench/RESULTS.md)
 
 struct TradeoffArgs {
   ScenarioArgs scenario;
@@ -101,7 +100,7 @@ int RunTradeoff(const TradeoffArgs& args) {
   TradeoffOptions options;
   options.refine_enabled = args.refine;
   const std::int64_t budget =
-      args.Given("--budget") ? ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1) : kDefaultBudget;
+      args.Given("--budget") ? ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1) : kTradeoffBudget;
   if (args.Given("--validation-samples"))
     options.validation_samples = ParseIntegerFlag<std::int64_t>("--validation-samples", args.validation_samples, 100);
   const ExecutionContext context{.threads = ThreadsFlag(args)};
@@ -133,6 +132,7 @@ int RunTradeoff(const TradeoffArgs& args) {
                       sensors.retry_time_s, given_fixed.has_value(), axis};
   if (grid) setup.positions = positions, setup.orientations_deg = orientations;
   const bool throughput = !grid;
+  if (!targets.empty()) RequireScalable("--target-axis", scenario, axis);
 
   fs::path out(args.out);
   if (WritesOutput()) {  // before the work, so that a bad --out fails at once
@@ -151,15 +151,8 @@ int RunTradeoff(const TradeoffArgs& args) {
 
   // The inverse queries: re-plan at scaled copies of the configured uncertainty.
   std::vector<TargetAnswer> inverses;
-  for (double target : targets) {
-    const Uncertainty base = scenario.uncertainty;
-    const Uncertainty doubled = ScaleUncertainty(base, 2, axis);
-    if (doubled.position_std == base.position_std && doubled.orientation_std == base.orientation_std &&
-        doubled.AlongAxisStd() == base.AlongAxisStd())
-      throw InputError("--target-axis " + args.target_axis + ": " + scenario.path +
-                       ": the configured uncertainty is 0 along it, so scaling it changes nothing; set uncertainty.*");
-    inverses.push_back(PlanForTarget(scene, base, target, axis, candidates, options, context));
-  }
+  for (double target : targets)
+    inverses.push_back(PlanForTarget(scene, scenario.uncertainty, target, axis, candidates, options, context));
   if (!WritesOutput()) return kExitOk;
 
   const auto time_per_pick = [&](const LevelResult& l, const QualityResult& q) { return TimePerPick(setup, l, q); };

@@ -447,6 +447,15 @@ Candidate FixedGrasp(const std::string& field, const std::string& given, const S
                    candidates.front().id + ") or config (the scenario's grasp section)");
 }
 
+void RequireScalable(const std::string& field, const Scenario& scenario, ScaleAxis axis) {
+  const Uncertainty& base = scenario.uncertainty;
+  const Uncertainty doubled = ScaleUncertainty(base, 2, axis);
+  if (doubled.position_std == base.position_std && doubled.orientation_std == base.orientation_std &&
+      doubled.AlongAxisStd() == base.AlongAxisStd())
+    throw InputError(field + " " + std::string(ToString(axis)) + ": " + scenario.path +
+                     ": the configured uncertainty is 0 along it, so scaling it changes nothing; set uncertainty.*");
+}
+
 double TimePerPick(const TradeoffSetup& setup, const LevelResult& level, const QualityResult& q) {
   return ExpectedTimePerPick(q.mean, level.level.sensing_time_s, setup.pick_time_s, setup.retry_time_s);
 }

@@ -36,6 +36,7 @@
 #include "pushgrasp/planner/bandit.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "pushgrasp/planner/tradeoff.h"
 
 #ifndef PUSHGRASP_VERSION
 #define PUSHGRASP_VERSION "unknown"
@@ -533,6 +534,55 @@ py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py:
   return ToPython(SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid));
 }
 
+// `tradeoff`: the best grasp re-planned per accuracy level (a grid, or the named sensors of a file),
+// the fixed grasp beside it and the inverse queries: tradeoff.json.
+py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const py::object& orientations_given,
+                    const std::optional<std::string>& sensors_file, const std::vector<double>& targets,
+                    const std::string& target_axis, const std::optional<std::string>& grasp, const py::object& given,
+                    bool refine, std::optional<std::int64_t> budget, std::optional<std::int64_t> validation_samples,
+                    std::optional<std::uint64_t> seed, int threads, const py::object& progress) {
+  CheckScenario(scenario);
+  if (sensors_file && !(positions_given.is_none() && orientations_given.is_none()))
+    throw InputError("sensors: give either a sensors file or a grid (positions, orientations_deg), not both");
+  const auto axis = ScaleAxisFromString(target_axis);
+  if (!axis) throw InputError("target_axis " + target_axis + ": must be ray, position or orientation");
+  for (double t : targets)
+    if (!(t > 0 && t < 1)) throw InputError("targets: every target must be in (0, 1), got " + std::to_string(t));
+  const double d = scenario.part.diameter;
+  const std::vector<double> positions =
+      GridAxis(positions_given, "positions", Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps));
+  const std::vector<double> orientations =
+      GridAxis(orientations_given, "orientations_deg", Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps));
+  const SensorsFile sensors = sensors_file ? LoadSensors(*sensors_file) : SensorsFile{};
+  const auto [candidates, source] = ChooseCandidates(scenario, given);
+  TradeoffOptions options;
+  options.rank = scenario.planner;
+  options.rank.budget = budget.value_or(kTradeoffBudget);
+  options.refine = scenario.refine;
+  options.refine_enabled = refine;
+  if (validation_samples) options.validation_samples = *validation_samples;
+  options.seed = seed.value_or(scenario.evaluation.seed);
+  // Its messages name the argument (validation_samples) or the scenario's key (planner.budget, ...).
+  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty()) throw InputError(e);
+  const std::optional<Candidate> fixed =
+      grasp ? std::optional(FixedGrasp("grasp", *grasp, scenario, candidates)) : std::nullopt;
+  if (!targets.empty()) RequireScalable("target_axis", scenario, *axis);
+  TradeoffSetup setup{static_cast<int>(candidates.size()), source, sensors_file.value_or(""), {}, {},
+                      sensors.pick_time_s, sensors.retry_time_s, fixed.has_value(), *axis};
+  if (setup.Grid()) setup.positions = positions, setup.orientations_deg = orientations;
+  const std::vector<AccuracyLevel> levels = setup.Grid() ? GridLevels(scenario.uncertainty, positions, orientations)
+                                                         : SensorLevels(scenario.uncertainty, sensors);
+  const auto [result, answers] = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
+    const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+    TradeoffResult levels_result = RunTradeoff(scene, levels, candidates, fixed, options, context);
+    std::vector<TargetAnswer> inverse;
+    for (double target : targets)
+      inverse.push_back(PlanForTarget(scene, scenario.uncertainty, target, *axis, candidates, options, context));
+    return std::pair{std::move(levels_result), std::move(inverse)};
+  });
+  return ToPython(TradeoffJson(scenario, options, setup, result, answers));
+}
+
 // `render`: the push-grasp picture (as `pushgrasp render` draws it) to `path`; the files written.
 // `samples` > 0 draws samples 0..K-1 of the scenario's seed (successes first), else one push-grasp at
 // `pose_error`; `animate` draws that one frame by frame.
@@ -707,6 +757,10 @@ PYBIND11_MODULE(_pushgrasp, m) {
         py::arg("estimator"), py::arg("sampler"), py::arg("accuracy"), py::arg("progress"));
   m.def("render", &RenderPy, py::arg("scenario"), py::arg("path"), py::arg("pose_error"), py::arg("samples"),
         py::arg("animate"));
+  m.def("tradeoff", &TradeoffPy, py::arg("scenario"), py::arg("positions"), py::arg("orientations_deg"),
+        py::arg("sensors"), py::arg("targets"), py::arg("target_axis"), py::arg("grasp"), py::arg("candidates"),
+        py::arg("refine"), py::arg("budget"), py::arg("validation_samples"), py::arg("seed"), py::arg("threads"),
+        py::arg("progress"));
   m.def("plan", &PlanPy, py::arg("scenario"), py::arg("candidates"), py::arg("budget"), py::arg("time_limit"),
         py::arg("seed"), py::arg("threads"), py::arg("progress"));
 }

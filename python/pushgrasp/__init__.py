@@ -30,7 +30,7 @@ from ._pushgrasp import Grasp, Gripper, Part, Scenario, Uncertainty
 __version__ = _pushgrasp.__version__
 __all__ = [
     "Grasp", "Gripper", "Part", "Scenario", "Uncertainty", "Result", "EvaluateResult",
-    "load_scenario", "simulate", "evaluate", "candidates", "rank", "plan", "sweep", "render",
+    "load_scenario", "simulate", "evaluate", "candidates", "rank", "plan", "sweep", "tradeoff", "render",
 ]
 
 Progress = Optional[Callable[[str, int, int], None]]
@@ -156,6 +156,24 @@ def sweep(scenario: Scenario, positions: Any = None, orientations_deg: Any = Non
     along-axis fastest."""
     return Result(_pushgrasp.sweep(scenario, positions, orientations_deg, along_axis, list(targets), samples, seed,
                                    threads, estimator, sampler, accuracy, progress))
+
+
+def tradeoff(scenario: Scenario, positions: Any = None, orientations_deg: Any = None,
+             sensors: str | os.PathLike | None = None, targets: Sequence[float] = (), target_axis: str = "ray",
+             grasp: Optional[str] = None, candidates: Any = None, refine: bool = False, budget: Optional[int] = None,
+             validation_samples: Optional[int] = None, seed: Optional[int] = None, threads: int = 0,
+             progress: Progress = None) -> Result:
+    """How accurate must sensing be: tradeoff.json (`pushgrasp tradeoff`). The best grasp re-planned at
+    every level of a grid of position x orientation stds (axes as for sweep; default the paper's
+    10 x 10) or of a ``sensors`` file, the fixed grasp (``grasp``: a candidate id or "config"; default
+    the most accurate level's best) beside it, and per ``targets`` entry the largest scale of the
+    scenario's uncertainty along ``target_axis`` (ray, position or orientation) at which the best
+    grasp's validated lower bound reaches it. ``budget``: ranking pulls per level (default 1000);
+    ``candidates`` as for rank."""
+    return Result(_pushgrasp.tradeoff(scenario, positions, orientations_deg,
+                                      None if sensors is None else os.fspath(sensors), list(targets), target_axis,
+                                      grasp, _candidate_list(candidates), refine, budget, validation_samples, seed,
+                                      threads, progress))
 
 
 def render(scenario: Scenario, path: str | os.PathLike | None = None, pose_error: Optional[Sequence[float]] = None,

@@ -1,4 +1,4 @@
-# Stubs of the compiled module; the documented API is the `pushgrasp` package (__init__.pyi).
+# Stubs of the compiled module; the documented API is the `pushgrasp` package (__init__.py, typed).
 from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
@@ -75,4 +75,8 @@ def plan(scenario: Scenario, candidates: Any, budget: Optional[int], time_limit:
 def sweep(scenario: Scenario, positions: Any, orientations_deg: Any, along_axis: Any, targets: list[float],
           samples: Optional[int], seed: Optional[int], threads: int, estimator: str, sampler: str,
           accuracy: Optional[str], progress: Optional[Callable[[str, int, int], None]]) -> dict[str, Any]: ...
+def tradeoff(scenario: Scenario, positions: Any, orientations_deg: Any, sensors: Optional[str], targets: list[float],
+             target_axis: str, grasp: Optional[str], candidates: Any, refine: bool, budget: Optional[int],
+             validation_samples: Optional[int], seed: Optional[int], threads: int,
+             progress: Optional[Callable[[str, int, int], None]]) -> dict[str, Any]: ...
 def render(scenario: Scenario, path: str, pose_error: Optional[list[float]], samples: int, animate: bool) -> list[str]: ...

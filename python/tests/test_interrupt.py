@@ -16,13 +16,14 @@ def interrupt_after(seconds):
     return timer
 
 
-@pytest.mark.parametrize("call", ["evaluate", "rank", "plan"])
+@pytest.mark.parametrize("call", ["evaluate", "rank", "plan", "tradeoff"])
 def test_sigint_cancels_within_a_second(call):
     scenario = pushgrasp.load_scenario(SCENARIOS[0])
     long_calls = {  # each takes minutes if not cancelled
         "evaluate": lambda: pushgrasp.evaluate(scenario, samples=10_000_000, keep_samples=False),
         "rank": lambda: pushgrasp.rank(scenario, budget=10_000_000),
         "plan": lambda: pushgrasp.plan(scenario, budget=10_000_000),
+        "tradeoff": lambda: pushgrasp.tradeoff(scenario, budget=10_000_000),
     }
     timer = interrupt_after(0.3)
     started = time.monotonic()

@@ -69,6 +69,9 @@ nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& opt
                                 int candidates, const std::string& source, const std::string& command_line,
                                 const std::string& version);
 
+// `tradeoff`'s ranking pulls per level unless asked otherwise (benchmarked: bench/RESULTS.md).
+inline constexpr std::int64_t kTradeoffBudget = 1000;
+
 // How a tradeoff was asked: what tradeoff.json states beside the result.
 struct TradeoffSetup {
   int candidates = 0;                // how many were planned over
@@ -89,6 +92,9 @@ std::vector<AccuracyLevel> SensorLevels(const Uncertainty& base, const SensorsFi
 // InputError names `field` otherwise.
 Candidate FixedGrasp(const std::string& field, const std::string& given, const Scenario& scenario,
                      const std::vector<Candidate>& candidates);
+// Throws an InputError naming `field` if scaling the scenario's uncertainty along `axis` changes
+// nothing (every std along it is 0), so that an inverse query would have nothing to scale.
+void RequireScalable(const std::string& field, const Scenario& scenario, ScaleAxis axis);
 // A level's expected time per successful pick at quality q.quality (sensors only).
 double TimePerPick(const TradeoffSetup& setup, const LevelResult& level, const QualityResult& q);
 // The level indices by the re-planned best's time per pick (sensors; ties: the given order), else in order.
