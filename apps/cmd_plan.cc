@@ -21,6 +21,7 @@
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/plan_report.h"
+#include "pushgrasp/evaluator/push_grasp_runs.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/plan.h"
@@ -176,10 +177,15 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
   input.units = scenario.units;
   input.part = scenario.part;
   input.gripper = scenario.gripper;
-  input.simulation = scenario.simulation;
   input.uncertainty = scenario.uncertainty;
   input.seed = options.seed;
   input.best = ToReportGrasp(r.best, r);
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  input.nominal = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, {}).front();
+  PushGraspRunsRequest strip;
+  strip.samples = 8;  // one row of columns
+  strip.seed = options.seed;
+  input.outcomes = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, strip);
   input.refined = r.best_is_refined;
   if (!r.decided_by.empty())
     input.choice = "tie-break among " + std::to_string(r.tied.size()) + " grasps tied on quality, decided by " +

@@ -12,14 +12,13 @@
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/scene_pictures.h"
 #include "pushgrasp/evaluator/error.h"
-#include "pushgrasp/evaluator/sampling.h"
+#include "pushgrasp/evaluator/push_grasp_runs.h"
 #include "quality_args.h"
 
 namespace pushgrasp {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180;
-constexpr int kMostSamples = 64;  // columns: more would not be readable
 
 struct RenderArgs {
   ScenarioArgs scenario;
@@ -36,52 +35,20 @@ int RunRender(const RenderArgs& args) {
     throw InputError("--samples and --pose-error: give one (--samples draws the pose errors from the config's uncertainty)");
   if (sampled && args.animate) throw InputError("--animate draws one push-grasp: give --pose-error, not --samples");
   const int samples = sampled ? ParseIntegerFlag<int>("--samples", args.samples, 1) : 0;
-  if (samples > kMostSamples)
-    throw InputError("--samples " + args.samples + ": must be an integer from 1 to " + std::to_string(kMostSamples));
+  if (samples > kMaxPictureSamples)
+    throw InputError("--samples " + args.samples + ": must be an integer from 1 to " + std::to_string(kMaxPictureSamples));
   const PoseError error = args.Given("--pose-error") ? ParsePoseError(args.pose_error) : PoseError{};
   const Scenario scenario = args.scenario.Load();
   if (!WritesOutput()) return kExitOk;  // under mpirun one picture, by the root
 
-  PushGraspPicture picture;
-  picture.units = scenario.units;
-  picture.part = scenario.part;
-  picture.gripper = scenario.gripper;
-  picture.grasp = scenario.grasp;
-  const Grasp& g = scenario.grasp;
-  const char* u = scenario.units.c_str();
-  picture.title = scenario.part.name + ": push-grasp";
-  char grasp_text[256];
-  std::snprintf(grasp_text, sizeof grasp_text, "grasp center (%g, %g) %s, angle %g°, opening %g %s", g.center.x(),
-                g.center.y(), u, g.angle / kDegree, g.opening, u);
-  picture.subtitle = grasp_text;
-
+  // The evaluation stream of the config's seed: `evaluate --samples-out` lists the same pose errors.
+  const PushGraspRunsRequest request{samples, scenario.evaluation.seed, error,
+                                     args.Given("--pose-error") ? "pose error" : "nominal pose", args.animate};
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
-  Simulator simulator(scene);
-  if (sampled) {
-    char text[256];
-    std::snprintf(text, sizeof text, "  ·  samples 0–%d of seed %llu: position std %g %s, orientation std %g°",
-                  samples - 1, static_cast<unsigned long long>(scenario.evaluation.seed),
-                  scenario.uncertainty.position_std, u, scenario.uncertainty.orientation_std / kDegree);
-    picture.subtitle += text;
-    // The evaluation stream of the config's seed: `evaluate --samples-out` lists the same pose errors.
-    PoseSampler sampler(scenario.uncertainty, Sampler::kRandom, scenario.evaluation.seed, kEvaluationStream);
-    std::vector<PushGraspRun> failures;
-    for (int i = 0; i < samples; ++i) {
-      PushGraspRun run;
-      run.label = "sample " + std::to_string(i);
-      run.error = sampler.Draw(static_cast<std::uint64_t>(i)).error;
-      simulator.Run(scenario.grasp, run.error, &run.result);
-      (run.result.outcome == Outcome::kForceClosure ? picture.runs : failures).push_back(std::move(run));
-    }
-    for (PushGraspRun& run : failures) picture.runs.push_back(std::move(run));  // successes, then failures
-  } else {
-    PushGraspRun run;
-    run.label = args.Given("--pose-error") ? "pose error" : "nominal pose";
-    run.error = error;
-    run.result.record_steps = args.animate;
-    simulator.Run(scenario.grasp, run.error, &run.result);
-    picture.runs.push_back(std::move(run));
-  }
+  const PushGraspPicture picture =
+      RenderPicture(scenario.units, scenario.part, scenario.gripper, scenario.grasp, scenario.uncertainty, request,
+                    SimulatePushGraspRuns(scene, scenario.grasp, scenario.uncertainty, request));
+  const char* u = scenario.units.c_str();
 
   // Drawn first, so that nothing is printed when the file cannot be written.
   std::vector<std::string> files = {args.out};

@@ -13,6 +13,7 @@ pushgrasp_add_module(evaluator
   src/variation.cc
   src/grasp_measures.cc
   src/quality.cc
+  src/push_grasp_runs.cc
   src/processes.cc
 )
 target_link_libraries(pushgrasp_evaluator

@@ -29,6 +29,7 @@
 #include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/push_grasp_runs.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/simulation_limits.h"
@@ -530,7 +531,8 @@ py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py:
   std::vector<SweepCell> cells;
   const std::size_t m = orientations.size(), a = along.size();
   for (std::size_t k = 0; k < grid.cells.size(); ++k)
-    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k]});
+    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k],
+                     uncertainties[k]});
   return ToPython(SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid));
 }
 
@@ -590,42 +592,17 @@ std::vector<std::string> RenderPy(Scenario scenario, const std::string& path,
                                   const std::optional<std::vector<double>>& pose_error, int samples, bool animate) {
   CheckScenario(scenario);
   RequireImageFormat("path", path);
-  if (samples < 0 || samples > 64) throw InputError("samples " + std::to_string(samples) + ": must be from 1 to 64");
   if (samples > 0 && (pose_error || animate))
     throw InputError("samples: give samples or pose_error/animate, not both (samples draws the pose errors)");
-  const PoseError error = pose_error ? ToPoseError(*pose_error) : PoseError{};
-  py::gil_scoped_release release;  // at most 64 push-grasps
-  PushGraspPicture picture;
-  picture.units = scenario.units;
-  picture.part = scenario.part;
-  picture.gripper = scenario.gripper;
-  picture.grasp = scenario.grasp;
-  const Grasp& g = scenario.grasp;
-  char text[256];
-  std::snprintf(text, sizeof text, "grasp center (%g, %g) %s, angle %g°, opening %g %s", g.center.x(), g.center.y(),
-                scenario.units.c_str(), g.angle / kDegree, g.opening, scenario.units.c_str());
-  picture.title = scenario.part.name + ": push-grasp";
-  picture.subtitle = text;
+  const PushGraspRunsRequest request{samples, scenario.evaluation.seed,
+                                     pose_error ? ToPoseError(*pose_error) : PoseError{},
+                                     pose_error ? "pose error" : "nominal pose", animate};
+  if (const std::string e = request.Validate(); !e.empty()) throw InputError(e);
+  py::gil_scoped_release release;  // at most kMaxPictureSamples push-grasps
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
-  Simulator simulator(scene);
-  if (samples > 0) {
-    std::snprintf(text, sizeof text, "  ·  samples 0–%d of seed %llu", samples - 1,
-                  static_cast<unsigned long long>(scenario.evaluation.seed));
-    picture.subtitle += text;
-    PoseSampler sampler(scenario.uncertainty, Sampler::kRandom, scenario.evaluation.seed, kEvaluationStream);
-    std::vector<PushGraspRun> failures;
-    for (int i = 0; i < samples; ++i) {
-      PushGraspRun run{"sample " + std::to_string(i), sampler.Draw(static_cast<std::uint64_t>(i)).error, {}};
-      simulator.Run(scenario.grasp, run.error, &run.result);
-      (run.result.outcome == Outcome::kForceClosure ? picture.runs : failures).push_back(std::move(run));
-    }
-    for (PushGraspRun& run : failures) picture.runs.push_back(std::move(run));
-  } else {
-    PushGraspRun run{pose_error ? "pose error" : "nominal pose", error, {}};
-    run.result.record_steps = animate;
-    simulator.Run(scenario.grasp, run.error, &run.result);
-    picture.runs.push_back(std::move(run));
-  }
+  const PushGraspPicture picture =
+      RenderPicture(scenario.units, scenario.part, scenario.gripper, scenario.grasp, scenario.uncertainty, request,
+                    SimulatePushGraspRuns(scene, scenario.grasp, scenario.uncertainty, request));
   if (animate) return WritePushGraspAnimation(picture, path);
   WritePushGraspPicture(picture, path);
   return {path};

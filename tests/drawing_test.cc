@@ -410,7 +410,13 @@ PlanReportInput HandMadeReport() {
   for (int k = 0; k < 12; ++k)
     in.ranked.push_back({Id(k), {Vec2(20 + 5 * k, 20), Rad(90 + 4 * k), 80}, k / 11.0});
   in.ranked[1].id = "c001";
-  in.outcome_samples = 5;
+  // What the plan command hands over (the report simulates nothing): the nominal run and 5 samples.
+  const Scene scene(in.part, in.gripper);
+  in.nominal = SimulatePushGraspRuns(scene, in.best.grasp, in.uncertainty, {}).front();
+  PushGraspRunsRequest strip;
+  strip.samples = 5;
+  strip.seed = in.seed;
+  in.outcomes = SimulatePushGraspRuns(scene, in.best.grasp, in.uncertainty, strip);
   in.settings = "planner:\n  policy: thompson  # <not html>\n  budget: 2000\n";
   return in;
 }

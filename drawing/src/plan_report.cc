@@ -9,7 +9,6 @@
 
 #include "figures.h"
 #include "pushgrasp/evaluator/error.h"
-#include "pushgrasp/evaluator/sampling.h"
 
 namespace pushgrasp {
 namespace {
@@ -50,10 +49,10 @@ std::string GraspRow(int rank, const ReportGrasp& g) {
                 Escape(g.tie).c_str());
 }
 
-// The outcome strip: the best grasp on samples 0 … K−1 of the seed's evaluation stream.
+// The outcome strip: the best grasp on samples 0 … K−1 of the seed's evaluation stream, as given.
 PushGraspPicture OutcomeStrip(const PlanReportInput& in) {
   PushGraspPicture picture;
-  picture.title = in.part.name + ": the best grasp on " + std::to_string(in.outcome_samples) + " sampled poses";
+  picture.title = in.part.name + ": the best grasp on " + std::to_string(in.outcomes.size()) + " sampled poses";
   picture.units = in.units;
   picture.part = in.part;
   picture.gripper = in.gripper;
@@ -61,25 +60,14 @@ PushGraspPicture OutcomeStrip(const PlanReportInput& in) {
   picture.subtitle = Format("%s · position std %.3g %s, orientation std %.3g°, seed %llu", in.best.id.c_str(),
                             in.uncertainty.position_std, in.units.c_str(), in.uncertainty.orientation_std / kDegree,
                             static_cast<unsigned long long>(in.seed));
-  const Scene scene(in.part, in.gripper, in.simulation);
-  Simulator simulator(scene);
-  PoseSampler sampler(in.uncertainty, Sampler::kRandom, in.seed, kEvaluationStream);
-  std::vector<PushGraspRun> failures;
-  for (int i = 0; i < in.outcome_samples; ++i) {
-    PushGraspRun run;
-    run.label = "sample " + std::to_string(i);
-    run.error = sampler.Draw(static_cast<std::uint64_t>(i)).error;
-    simulator.Run(in.best.grasp, run.error, &run.result);
-    (run.result.outcome == Outcome::kForceClosure ? picture.runs : failures).push_back(std::move(run));
-  }
-  for (PushGraspRun& run : failures) picture.runs.push_back(std::move(run));  // successes, then failures
+  picture.runs = in.outcomes;
   return picture;
 }
 
 }  // namespace
 
 std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const PlanReportInput& in) {
-  if (in.outcome_samples < 1) throw InputError("plan report: outcome_samples must be at least 1");
+  if (in.outcomes.empty()) throw InputError("plan report: outcomes must hold at least one push-grasp");
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error || !std::filesystem::is_directory(dir))
@@ -93,13 +81,7 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
   nominal.part = in.part;
   nominal.gripper = in.gripper;
   nominal.grasp = in.best.grasp;
-  {
-    const Scene scene(in.part, in.gripper, in.simulation);
-    Simulator simulator(scene);
-    PushGraspRun run{"nominal pose", {}, {}};
-    simulator.Run(in.best.grasp, run.error, &run.result);
-    nominal.runs.push_back(std::move(run));
-  }
+  nominal.runs = {in.nominal};
 
   // The best and the runner-ups on the part, coloured by quality.
   GraspMap top;

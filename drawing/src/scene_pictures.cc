@@ -355,6 +355,26 @@ Figure PushGraspFigure(const PushGraspPicture& picture) {
   return figure;
 }
 
+PushGraspPicture RenderPicture(const std::string& units, const Part& part, const Gripper& gripper, const Grasp& grasp,
+                               const Uncertainty& uncertainty, const PushGraspRunsRequest& request,
+                               std::vector<PushGraspRun> runs) {
+  PushGraspPicture picture;
+  picture.units = units;
+  picture.part = part;
+  picture.gripper = gripper;
+  picture.grasp = grasp;
+  picture.title = part.name + ": push-grasp";
+  const char* u = units.c_str();
+  picture.subtitle = Format("grasp center (%g, %g) %s, angle %g°, opening %g %s", grasp.center.x(), grasp.center.y(),
+                            u, grasp.angle / kDegree, grasp.opening, u);
+  if (request.samples > 0)
+    picture.subtitle += Format("  ·  samples 0–%d of seed %llu: position std %g %s, orientation std %g°",
+                               request.samples - 1, static_cast<unsigned long long>(request.seed),
+                               uncertainty.position_std, u, uncertainty.orientation_std / kDegree);
+  picture.runs = std::move(runs);
+  return picture;
+}
+
 PictureLayout WritePushGraspPicture(const PushGraspPicture& picture, const std::string& path) {
   const ImageFormat format = RequireImageFormat("picture", path);
   const Figure figure = PushGraspFigure(picture);

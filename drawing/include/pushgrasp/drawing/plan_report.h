@@ -10,7 +10,7 @@
 #include "pushgrasp/drawing/scene_pictures.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
-#include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/evaluator/push_grasp_runs.h"
 
 namespace pushgrasp {
 
@@ -29,20 +29,22 @@ struct PlanReportInput {
   std::string units = "mm";   // the length unit of every length here
   Part part;
   Gripper gripper;
-  SimulationOptions simulation;  // for the outcome strip's simulations
   Uncertainty uncertainty;       // the pose uncertainty planned for
   std::uint64_t seed = 1;        // the outcome strip shows samples 0 … K−1 of this seed's evaluation stream
   ReportGrasp best;
+  // The best grasp's push-grasps (SimulatePushGraspRuns): at the nominal pose, and the outcome strip on
+  // samples 0 … K−1 of `seed` (K >= 1, successes first).
+  PushGraspRun nominal;
+  std::vector<PushGraspRun> outcomes;
   bool refined = false;          // the best grasp came out of the refiner (not a candidate as generated)
   std::string choice;            // how the best was chosen, e.g. "tie-break among 5 grasps, decided by robustness"
   std::vector<ReportGrasp> runner_ups;  // by validated quality, highest first
   std::vector<MappedGrasp> ranked;      // every ranked candidate, value = its posterior mean
-  int outcome_samples = 8;       // K, the sampled poses of the outcome strip, >= 1
   std::string settings;          // shown verbatim, e.g. the YAML of the settings used
 };
 
-// Writes `dir`/report.html (creating `dir`) and returns its path. Runs the simulator for the outcome
-// strip. Throws InputError if the directory or the file cannot be written, or K < 1.
+// Writes `dir`/report.html (creating `dir`) and returns its path; simulates nothing. Throws InputError
+// if the directory or the file cannot be written, or the outcome strip is empty.
 std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const PlanReportInput& input);
 
 }  // namespace pushgrasp

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/push_grasp_runs.h"  // PushGraspRun: what is drawn, simulated elsewhere
 #include "pushgrasp/evaluator/scenario.h"
 #include "pushgrasp/evaluator/simulator.h"
 
@@ -27,13 +28,6 @@ struct PictureLayout {
   std::vector<PanelView> panels;  // the order is each writer's
 };
 
-// One push-grasp to show: its pose error and what Simulator::Run reported for it.
-struct PushGraspRun {
-  std::string label;  // the column's heading, e.g. "sample 3"
-  PoseError error;
-  SimulationResult result;
-};
-
 struct PushGraspPicture {
   std::string title, subtitle;  // the title should name the part and the grasp
   std::string units = "mm";
@@ -42,6 +36,13 @@ struct PushGraspPicture {
   Grasp grasp;
   std::vector<PushGraspRun> runs;  // one column each, left to right, at least one
 };
+
+// The picture `pushgrasp render` (and Python's render) draws of `runs`, the push-grasps of `grasp`
+// that SimulatePushGraspRuns(…, uncertainty, request) returned: titled by the part, subtitled by the
+// grasp and, for sampled poses, by the seed and the stds they were drawn with.
+PushGraspPicture RenderPicture(const std::string& units, const Part& part, const Gripper& gripper, const Grasp& grasp,
+                               const Uncertainty& uncertainty, const PushGraspRunsRequest& request,
+                               std::vector<PushGraspRun> runs);
 
 // One column per run (a new strip of columns every 8), one row per pose shown: the pre-grasp pose,
 // after the push and after the close (contacts and friction cones drawn), the outcome under each
