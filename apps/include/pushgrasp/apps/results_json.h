@@ -1,5 +1,6 @@
-// The JSON the commands print (`--json`, plan.json): one function per result, shared by the CLI and
-// the Python module so that both give the same keys and values.
+// The JSON the commands print (`--json`, plan.json, tradeoff.json): one function per result, shared by
+// the CLI and the Python module so that both give the same keys and values; for tradeoff also the
+// levels, the fixed grasp and the times per pick that its JSON states.
 #pragma once
 
 #include <nlohmann/json.hpp>
