@@ -38,6 +38,9 @@ HELD_OUT = [
     ("short_edge", [[0, 0], [90, 0], [92, 3], [60, 55], [5, 50]], None, 0, 160),
     ("near_square", [[0, 0], [60, 1.5], [59, 61], [-1, 60]], None, 45, 150),
     ("thin_bar", [[0, 0], [150, 0], [150, 12], [0, 12]], None, 90, 60),
+    # Added when the close's slip test changed (issue 13's window-scale leftovers); nothing tuned on them.
+    ("kite", [[0, 0], [70, -20], [110, 10], [60, 45]], None, 30, 160),
+    ("chevron", [[0, 0], [45, 25], [90, 0], [90, 30], [45, 55], [0, 30]], None, 90, 100),
 ]
 
 
@@ -109,12 +112,16 @@ def main():
     parser.add_argument("--samples", type=int, default=200)
     parser.add_argument("--reference-samples", type=int, default=100)
     parser.add_argument("--out", default=os.path.join(HERE, "RESULTS.md"))
+    parser.add_argument("--keep", help="keep every run's --samples-out CSV in this directory")
     args = parser.parse_args()
 
     rows, totals = [], {"n": 0, "agree": 0, "nref": 0, "w4_changed": 0, "nw": 0}
     worst_mu, worst_ref_q = [], []
     cost = []
     with tempfile.TemporaryDirectory() as tmp:
+        if args.keep:
+            os.makedirs(args.keep, exist_ok=True)
+            tmp = args.keep
         for name, config, d in scenarios(tmp):
             for cell, (pos, ori) in {"narrow": (0.055, 5), "wide": (0.3, 30)}.items():
                 unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
