@@ -1,9 +1,11 @@
 // Issue 13: each phase ends on mechanics, not on slowness. Pushes started next to a watershed end on
 // the theory edge, a squeeze that meets jaw 2 at a width maximum goes on to a minimum, a jaw's
-// rounded tip on a tilted edge gets that edge's geometry, and material behind a jaw's back face
-// does not make the part `pushed_out`.
+// rounded tip on a tilted edge gets that edge's geometry, material behind a jaw's back face
+// does not make the part `pushed_out`, and a part sliding on a tip stops on its friction cone's edge.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -173,6 +175,48 @@ TEST(Fidelity, MaterialBehindJaw1IsNotPushedOut) {
   ASSERT_EQ(results[0].phases.size(), 2u);
   ASSERT_EQ(results[1].phases.size(), 2u);
   EXPECT_NEAR(results[0].phases[1].part_pose.theta, results[1].phases[1].part_pose.theta, Rad(0.5));
+}
+
+// Why some grasps lose force closure as μ rises (docs/physics.md): the bundled L-shape pushed with
+// its upright near jaw 1's lower tip. With little friction the part slides along the jaws into its
+// flush alignment (a width minimum, foot on the jaws). With more, it slides on jaw 1's tip only until
+// Coulomb's law stops it: at rest the tip's contact force, which lies along the line to jaw 2's
+// contact, sits on the edge of its friction cone, atan μ from the normal. Force closure is then
+// decided by a hair (limiting equilibrium), and the tilt at rest grows with μ.
+TEST(Fidelity, SlidingOnATipStopsOnTheFrictionConesEdge) {
+  const Polygon l_shape = {{0, 0}, {100, 0}, {100, 30}, {30, 30}, {30, 80}, {0, 80}};  // configs/parts/l_shape.yaml
+  const Part part = MakePart("l_shape", l_shape);
+  Grasp grasp;
+  grasp.center = OwnCentroid(l_shape);
+  grasp.angle = 0;
+  grasp.opening = 160;
+  const PoseError error{0, -44.69, Rad(17.76)};
+  double last_tilt = 0;
+  for (const double mu : {0.2, 0.5, 0.6}) {
+    Gripper g;
+    g.jaw_length = 60;
+    g.jaw_thickness = 10;
+    g.max_opening = 200;
+    g.friction = mu;
+    const Scene scene(part, g);
+    SimulationResult result;
+    Simulator(scene).Run(grasp, error, &result);
+    ASSERT_EQ(result.phases.size(), 2u) << "mu " << mu << ": " << ToString(result.outcome);
+    const double tilt = Deg(std::remainder(result.phases[1].part_pose.theta, kPi / 2));
+    if (mu < 0.3) {
+      EXPECT_EQ(result.outcome, Outcome::kForceClosure) << "mu " << mu;
+      EXPECT_LT(std::abs(tilt), 1.0) << "mu " << mu << ": the part should end flush";
+      continue;
+    }
+    ASSERT_EQ(result.contacts.size(), 2u) << "mu " << mu;
+    const Contact& tip = result.contacts[0].jaw == 1 ? result.contacts[0] : result.contacts[1];
+    const Contact& other = result.contacts[0].jaw == 1 ? result.contacts[1] : result.contacts[0];
+    EXPECT_TRUE(tip.tip) << "mu " << mu << ": jaw 1 should hold the part with its tip";
+    const double off_normal = Deg(std::acos(std::clamp(tip.normal.dot((other.point - tip.point).normalized()), -1.0, 1.0)));
+    EXPECT_NEAR(off_normal, Deg(std::atan(mu)), 0.1) << "mu " << mu << ": the tip's force should lie on its cone's edge";
+    EXPECT_GT(std::abs(tilt), last_tilt + 5) << "mu " << mu << ": more friction, less sliding, more tilt";
+    last_tilt = std::abs(tilt);
+  }
 }
 
 }  // namespace
