@@ -1,6 +1,7 @@
 // The sensing-accuracy trade-off (planner/tradeoff.h, `pushgrasp tradeoff`): the shared table of
 // normals behind every level, the inverse query on synthetic monotone curves, the throughput
-// arithmetic, the isotropic position error, the per-level validation, and exit code 2 for bad inputs.
+// arithmetic, the isotropic position error, the per-level validation (its winner is a full validation's),
+// and exit code 2 for bad inputs.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,8 @@
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/sampling.h"
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/simulator_arms.h"
 #include "pushgrasp/planner/tradeoff.h"
 
 namespace pushgrasp {
@@ -195,6 +198,50 @@ TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
   // The fixed grasp is the most accurate level's best (level 0: 5 mm, 5°).
   EXPECT_EQ(one.fixed, one.levels[0].best);
   EXPECT_THROW(RunTradeoff(scene, {}, candidates, std::nullopt, options), InputError);
+}
+
+// The validation stops a contender once it cannot win; the winner must still be the one a full
+// validation picks: the most successes on the validation samples, the earliest of ranking, fixed,
+// neighbour on a tie.
+TEST(TradeoffLevels, TheWinnerIsTheFullValidationsChoice) {
+  const Scenario scenario = LoadScenario(kConfigs + "rectangle.yaml", {"candidates.angle_step_deg=45"});
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  const std::vector<Candidate> candidates =
+      GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+  ASSERT_GT(candidates.size(), 3u);
+  std::vector<Grasp> grasps;
+  for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
+  TradeoffOptions options;
+  options.rank.budget = 300;
+  options.validation_samples = 250;  // not a multiple of the round
+  options.seed = 7;
+  QualityOptions validation;
+  validation.samples = options.validation_samples;
+  validation.seed = options.seed;
+  validation.stream = kValidationStream;
+  int checked = 0;
+  for (const double p : {5.0, 40.0}) {
+    const AccuracyLevel level{"l", Uncertainty{p, 20 * kDegree, 0, true}, 0};
+    PlannerOptions rank = options.rank;
+    rank.seed = options.seed;
+    const SimulatorArms arms(scene, grasps, level.uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
+    const Candidate& ranked = candidates[static_cast<std::size_t>(Rank(arms, rank, {.threads = 1}).recommended)];
+    for (const std::size_t f : {std::size_t{0}, candidates.size() - 1}) {
+      const Candidate& fixed = candidates[f];
+      const Candidate& neighbour = candidates[1];
+      const LevelResult r = PlanLevel(scene, level, candidates, fixed, neighbour, options, {.threads = 2});
+      const std::vector<const Candidate*> order = {&ranked, &fixed, &neighbour};
+      std::size_t expected = 0;
+      std::int64_t most = -1;
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        const std::int64_t s = EvaluateQuality(scene, order[i]->ToGrasp(), level.uncertainty, validation).successes;
+        if (s > most) most = s, expected = i;
+      }
+      EXPECT_EQ(r.best, *order[expected]) << "std " << p << " fixed " << fixed.id << ": chosen from " << r.chosen_from;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4);
 }
 
 // `pushgrasp tradeoff` end to end on a 2 x 2 grid with the inverse query: the files, the CSV columns,
