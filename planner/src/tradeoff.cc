@@ -8,12 +8,7 @@
 #include <limits>
 #include <sstream>
 
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "pushgrasp/evaluator/error.h"
-#include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/simulator_arms.h"
 
 namespace pushgrasp {
@@ -39,65 +34,6 @@ double SquaredDistance(const std::vector<double>& a, const std::vector<double>& 
   double sum = 0;
   for (std::size_t k = 0; k < a.size(); ++k) sum += (a[k] - b[k]) * (a[k] - b[k]);
   return sum;
-}
-
-// Validation samples per contender per round of ValidationWinner.
-constexpr std::int64_t kValidationRound = 100;
-
-// The contender with the most successes on the first `samples` pose errors of (seed,
-// kValidationStream), the earliest on a tie: what evaluating each on all of them and comparing the
-// counts gives. Evaluated in rounds, a contender stops once even all its remaining samples succeeding
-// could not make it win; with one contender there is nothing to compare. Adds the simulations run to
-// `simulated`. The pulls are spread over the processes like Rank's.
-std::size_t ValidationWinner(const Scene& scene, const std::vector<Grasp>& grasps, const Uncertainty& uncertainty,
-                             std::int64_t samples, std::uint64_t seed, const ExecutionContext& context,
-                             std::int64_t* simulated) {
-  const std::size_t count = grasps.size();
-  const SimulatorArms arms(scene, grasps, uncertainty, Sampler::kRandom, seed, kValidationStream);
-  std::vector<std::int64_t> successes(count, 0);
-  std::vector<char> alive(count, 1);
-  std::size_t alive_count = count;
-  tbb::task_arena arena(context.threads > 0 ? context.threads : tbb::info::default_concurrency());
-  const int process = processes::Index(), process_count = processes::Count();
-  for (std::int64_t done = 0; done < samples && alive_count > 1;) {
-    const std::int64_t round = std::min(kValidationRound, samples - done);
-    std::vector<int> arm;
-    for (std::size_t k = 0; k < count; ++k)
-      if (alive[k]) arm.insert(arm.end(), static_cast<std::size_t>(round), static_cast<int>(k));
-    const std::int64_t n = static_cast<std::int64_t>(arm.size());
-    const std::int64_t share = (n + process_count - 1) / process_count;
-    std::vector<char> mine(static_cast<std::size_t>(share), 0);
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, share, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
-        for (std::int64_t j = r.begin(); j < r.end(); ++j) {
-          const std::int64_t i = process + j * process_count;
-          if (i < n) mine[static_cast<std::size_t>(j)] = arms.Pull(arm[static_cast<std::size_t>(i)], done + i % round) ? 1 : 0;
-        }
-      });
-    });
-    const std::vector<char> all = processes::AllGather(mine);
-    for (std::int64_t i = 0; i < n; ++i)
-      successes[static_cast<std::size_t>(arm[static_cast<std::size_t>(i)])] += all[static_cast<std::size_t>((i % process_count) * share + i / process_count)];
-    if (context.Cancelling()) throw Cancelled();
-    *simulated += n;
-    done += round;
-    // Contender k can still win if, with every remaining sample a success and none more for the others,
-    // it beats each earlier one and ties or beats each later one.
-    const std::int64_t left = samples - done;
-    for (std::size_t k = 0; k < count; ++k) {
-      if (!alive[k]) continue;
-      for (std::size_t j = 0; j < count && alive[k]; ++j)
-        if (j != k && (successes[k] + left < successes[j] || (j < k && successes[k] + left == successes[j]))) {
-          alive[k] = 0;
-          --alive_count;
-        }
-    }
-  }
-  std::size_t winner = 0;
-  while (!alive[winner]) ++winner;
-  for (std::size_t k = winner + 1; k < count; ++k)
-    if (alive[k] && successes[k] > successes[winner]) winner = k;
-  return winner;
 }
 
 }  // namespace
@@ -146,23 +82,29 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   if (fixed) contenders.push_back({*fixed, "fixed"});
   if (incumbent) contenders.push_back({*incumbent, "neighbour"});
 
-  // A grasp named twice is validated once: the same samples give it the same count, and the tie goes
-  // to its first place.
-  std::vector<std::size_t> distinct;
-  for (std::size_t i = 0; i < contenders.size(); ++i)
-    if (std::none_of(distinct.begin(), distinct.end(), [&](std::size_t j) { return contenders[j].first == contenders[i].first; }))
-      distinct.push_back(i);
-  std::vector<Grasp> grasps_to_validate;
-  for (std::size_t i : distinct) grasps_to_validate.push_back(contenders[i].first.ToGrasp());
-  const std::size_t winner = distinct[ValidationWinner(scene, grasps_to_validate, level.uncertainty,
-                                                       options.validation_samples, options.seed, quiet, &result.samples)];
+  QualityOptions validation;
+  validation.samples = options.validation_samples;
+  validation.seed = options.seed;
+  validation.stream = kValidationStream;
+  std::vector<QualityResult> qualities;
+  for (std::size_t i = 0; i < contenders.size(); ++i) {
+    const auto same = std::find_if(contenders.begin(), contenders.begin() + static_cast<std::ptrdiff_t>(i),
+                                   [&](const auto& c) { return c.first == contenders[i].first; });
+    if (same != contenders.begin() + static_cast<std::ptrdiff_t>(i)) {  // the same grasp: the same samples
+      qualities.push_back(qualities[static_cast<std::size_t>(same - contenders.begin())]);
+      continue;
+    }
+    qualities.push_back(EvaluateQuality(scene, contenders[i].first.ToGrasp(), level.uncertainty, validation, quiet));
+    result.samples += qualities.back().samples;
+  }
+  std::size_t winner = 0;
+  for (std::size_t i = 1; i < contenders.size(); ++i)
+    if (qualities[i].successes > qualities[winner].successes) winner = i;
   result.best = contenders[winner].first;
   result.chosen_from = contenders[winner].second;
   // Reported on samples that chose nothing: the validation samples picked the winner here and, being the
   // same normals scaled, at the neighbouring levels too; on them the claims ran up to 0.05 high.
-  QualityOptions report;
-  report.samples = options.validation_samples;
-  report.seed = options.seed;
+  QualityOptions report = validation;
   report.stream = kReportStream;
   result.quality = EvaluateQuality(scene, result.best.ToGrasp(), level.uncertainty, report, quiet);
   result.samples += result.quality.samples;
