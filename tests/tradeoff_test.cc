@@ -1,7 +1,7 @@
 // The sensing-accuracy trade-off (planner/tradeoff.h, `pushgrasp tradeoff`): the shared table of
 // normals behind every level, the inverse query on synthetic monotone curves, the throughput
-// arithmetic, the isotropic position error, the per-level validation (its winner is a full validation's),
-// and exit code 2 for bad inputs.
+// arithmetic, the isotropic position error, the per-level validation and its winner, and exit code 2
+// for bad inputs.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -200,9 +200,8 @@ TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
   EXPECT_THROW(RunTradeoff(scene, {}, candidates, std::nullopt, options), InputError);
 }
 
-// The validation stops a contender once it cannot win; the winner must still be the one a full
-// validation picks: the most successes on the validation samples, the earliest of ranking, fixed,
-// neighbour on a tie.
+// The winner is the contender with the most successes on the validation samples, the earliest of
+// ranking, fixed, neighbour on a tie.
 TEST(TradeoffLevels, TheWinnerIsTheFullValidationsChoice) {
   const Scenario scenario = LoadScenario(kConfigs + "rectangle.yaml", {"candidates.angle_step_deg=45"});
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
@@ -213,7 +212,7 @@ TEST(TradeoffLevels, TheWinnerIsTheFullValidationsChoice) {
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
   TradeoffOptions options;
   options.rank.budget = 300;
-  options.validation_samples = 250;  // not a multiple of the round
+  options.validation_samples = 250;
   options.seed = 7;
   QualityOptions validation;
   validation.samples = options.validation_samples;

@@ -86,8 +86,11 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   validation.samples = options.validation_samples;
   validation.seed = options.seed;
   validation.stream = kValidationStream;
+  // One distinct grasp has nothing to be compared with: it wins without validation.
+  const bool alone = std::all_of(contenders.begin(), contenders.end(),
+                                 [&](const auto& c) { return c.first == contenders[0].first; });
   std::vector<QualityResult> qualities;
-  for (std::size_t i = 0; i < contenders.size(); ++i) {
+  for (std::size_t i = 0; i < contenders.size() && !alone; ++i) {
     const auto same = std::find_if(contenders.begin(), contenders.begin() + static_cast<std::ptrdiff_t>(i),
                                    [&](const auto& c) { return c.first == contenders[i].first; });
     if (same != contenders.begin() + static_cast<std::ptrdiff_t>(i)) {  // the same grasp: the same samples
@@ -98,7 +101,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
     result.samples += qualities.back().samples;
   }
   std::size_t winner = 0;
-  for (std::size_t i = 1; i < contenders.size(); ++i)
+  for (std::size_t i = 1; i < qualities.size(); ++i)
     if (qualities[i].successes > qualities[winner].successes) winner = i;
   result.best = contenders[winner].first;
   result.chosen_from = contenders[winner].second;
