@@ -38,7 +38,7 @@ HELD_OUT = [
     ("short_edge", [[0, 0], [90, 0], [92, 3], [60, 55], [5, 50]], None, 0, 160),
     ("near_square", [[0, 0], [60, 1.5], [59, 61], [-1, 60]], None, 45, 150),
     ("thin_bar", [[0, 0], [150, 0], [150, 12], [0, 12]], None, 90, 60),
-    # Added when the close's slip test changed (issue 13's window-scale leftovers); nothing tuned on them.
+    # Added for issue 13's window-scale leftovers (limiting equilibrium, docs/physics.md); nothing tuned on them.
     ("kite", [[0, 0], [70, -20], [110, 10], [60, 45]], None, 30, 160),
     ("chevron", [[0, 0], [45, 25], [90, 0], [90, 30], [45, 55], [0, 30]], None, 90, 100),
 ]
