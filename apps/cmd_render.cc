@@ -78,8 +78,7 @@ int RunRender(const RenderArgs& args) {
     PushGraspRun run;
     run.label = args.Given("--pose-error") ? "pose error" : "nominal pose";
     run.error = error;
-    run.result.record_steps = args.animate;
-    simulator.Run(scenario.grasp, run.error, &run.result);
+    simulator.Run(scenario.grasp, run.error, &run.result, nullptr, /*record_steps=*/args.animate);
     picture.runs.push_back(std::move(run));
   }
 

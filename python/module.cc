@@ -572,8 +572,7 @@ std::vector<std::string> RenderPy(Scenario scenario, const std::string& path,
     for (PushGraspRun& run : failures) picture.runs.push_back(std::move(run));
   } else {
     PushGraspRun run{pose_error ? "pose error" : "nominal pose", error, {}};
-    run.result.record_steps = animate;
-    simulator.Run(scenario.grasp, run.error, &run.result);
+    simulator.Run(scenario.grasp, run.error, &run.result, nullptr, /*record_steps=*/animate);
     picture.runs.push_back(std::move(run));
   }
   if (animate) return WritePushGraspAnimation(picture, path);

@@ -121,8 +121,7 @@ class DrawingFiles : public testing::TempDirTest {
     const Scene scene(picture.part, picture.gripper);
     Simulator simulator(scene);
     PushGraspRun run{"nominal", error, {}};
-    run.result.record_steps = record_steps;
-    simulator.Run(picture.grasp, error, &run.result);
+    simulator.Run(picture.grasp, error, &run.result, nullptr, record_steps);
     picture.runs.push_back(run);
     return picture;
   }
@@ -239,8 +238,6 @@ TEST_F(DrawingFiles, StepRecordsAreOptionalAndChangeNothing) {
   const PushGraspPicture plain = LPicture({0, 4, Rad(10)}), recorded = LPicture({0, 4, Rad(10)}, true);
   const SimulationResult &a = plain.runs[0].result, &b = recorded.runs[0].result;
   EXPECT_TRUE(a.step_records.empty());
-  EXPECT_FALSE(a.record_steps);
-  EXPECT_TRUE(b.record_steps);
   ASSERT_EQ(b.step_records.size(), static_cast<std::size_t>(b.steps));
   EXPECT_EQ(a.outcome, b.outcome);
   EXPECT_EQ(a.steps, b.steps);

@@ -223,6 +223,7 @@ struct Simulator::State {
   int steps = 0;
   const char* phase = "push";
   SimulationResult* detail = nullptr;
+  bool record_steps = false;  // into detail->step_records
 
   double jaw_half_x_user = 0;
   double step_user() const { return step / scale; }
@@ -456,7 +457,7 @@ void Simulator::State::StepWorld() {
   part->SetAngularVelocity(0);
   jaw2->SetLinearVelocity(b2Vec2(0, 0));
   ++steps;
-  if (detail && detail->record_steps)
+  if (record_steps)
     detail->step_records.push_back({phase, PartPoseNow(), Jaw1Surface(), Jaw2Surface(), steps});
 }
 
@@ -667,7 +668,7 @@ std::vector<Contact> Simulator::State::ReadContacts() const {
 }
 
 Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail,
-                       const PartVariation* variation) {
+                       const PartVariation* variation, bool record_steps) {
   State& s = *state_;
   const Part& part = scene_.part();
   const Gripper& g = scene_.gripper();
@@ -684,12 +685,9 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   // The pose error places the part frame (about the nominal centroid); the body sits at its origin.
   const Pose2 start = PartPose(part.centroid, grasp, error);
   const Vec2 centroid_start = Rotate(s.body_origin, start.theta) + Vec2(start.x, start.y);
-  const bool record_steps = detail != nullptr && detail->record_steps;
-  if (detail) {
-    *detail = SimulationResult{};
-    detail->record_steps = record_steps;
-  }
+  if (detail) *detail = SimulationResult{};
   s.detail = detail;
+  s.record_steps = detail != nullptr && record_steps;
   auto finish = [&](Outcome outcome) {
     if (detail) {
       detail->outcome = outcome;

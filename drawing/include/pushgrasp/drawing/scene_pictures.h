@@ -51,7 +51,7 @@ struct PushGraspPicture {
 PictureLayout WritePushGraspPicture(const PushGraspPicture& picture, const std::string& path);
 
 // The push-grasp of runs[0] frame by frame: the pre-grasp pose, then the states after its steps
-// (recorded with SimulationResult::record_steps; at most `max_frames` of them, evenly spaced, the
+// (recorded with Simulator::Run's record_steps; at most `max_frames` of them, evenly spaced, the
 // end of each phase always shown), then the outcome with its contacts. `.svg`: one animated SVG that
 // loops (the frames are PNG images shown in turn); `.png`: numbered frames PATH_000.png, PATH_001.png,
 // …; `.pdf`: one page per frame. Returns the files written. `stage`, if given, maps each file's name

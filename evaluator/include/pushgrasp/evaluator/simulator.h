@@ -53,15 +53,12 @@ struct PhaseRecord {
 };
 
 struct SimulationResult {
-  // Input, kept by Run: also record the state after every step in `step_records` (for animations;
-  // off, the stepping loop does no extra work).
-  bool record_steps = false;
   Outcome outcome = Outcome::kNotSettled;
   std::vector<PhaseRecord> phases;  // the phases that ran, in order
   std::vector<Contact> contacts;    // final contacts (tip: on a jaw's rounded tip, else on a flat face)
   double jaw_separation = 0;        // distance between the jaw faces at the end
   int steps = 0;                    // simulation steps taken
-  std::vector<PhaseRecord> step_records;  // if record_steps: after every step, named by its phase
+  std::vector<PhaseRecord> step_records;  // if Run's record_steps: after every step, named by its phase
 };
 
 // Immutable, shareable description of what is simulated: the part, the gripper and the options.
@@ -92,8 +89,10 @@ class Simulator {
   // One push-grasp at the grasp's nominal pose plus `error`. Fills `detail` if given. `variation`, if
   // given, replaces the jaws' friction and the part's body for this run (variation.h). Deterministic:
   // the result depends only on the scene, the grasp, the error and the variation, never on earlier runs.
+  // `record_steps` (with `detail`) also records the state after every step in detail->step_records,
+  // for animations; off, the stepping loop does no extra work.
   Outcome Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail = nullptr,
-              const PartVariation* variation = nullptr);
+              const PartVariation* variation = nullptr, bool record_steps = false);
 
  private:
   struct State;
