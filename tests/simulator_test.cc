@@ -364,6 +364,47 @@ TEST(Simulator, JawSeparationIsTheWidthAlongTheClosingAxis) {
   EXPECT_TRUE(failures.empty()) << failures.size() << " mismatches:\n" << all;
 }
 
+// A 40 x 40 square whose sides are serrated by `notches` V-notches each, `depth` deep: its tips
+// still lie on the square's sides, so it rests, is squeezed and held like the square itself.
+Polygon SerratedSquare(int notches, double depth) {
+  const Vec2 corners[4] = {{0, 0}, {40, 0}, {40, 40}, {0, 40}};
+  Polygon p;
+  for (int side = 0; side < 4; ++side) {
+    const Vec2 a = corners[side], b = corners[(side + 1) % 4];
+    const Vec2 along = (b - a) / (2.0 * notches), inward(-along.y(), along.x());
+    for (int k = 0; k < 2 * notches; ++k) p.push_back(a + k * along + (k % 2 == 1 ? depth / along.norm() : 0.0) * inward);
+  }
+  return p;
+}
+
+// A part of many convex pieces keeps only the pieces near a jaw as Box2D fixtures (simulator.cc):
+// no piece may reach a jaw unseen, so the serrated square ends edge-flush on the jaws, as far apart
+// as the square is wide, with every contact on its outline, and as the plain square does.
+TEST(Simulator, ManyPiecePartIsHeldLikeItsPlainShape) {
+  const Polygon serrated = SerratedSquare(12, 0.6);
+  const Part part = MakePart("serrated", serrated), square = MakePart("square", Polygon{{0, 0}, {40, 0}, {40, 40}, {0, 40}});
+  ASSERT_GT(part.pieces.size(), 30u) << "the test needs a part of many pieces";
+  const Gripper g = StandardGripper();
+  const Scene scene(part, g), square_scene(square, g);
+  Simulator sim(scene), square_sim(square_scene);
+  int held = 0;
+  for (int k = 0; k < 8; ++k) {
+    const PoseError error{0, 2.0 * (k % 3 - 1), Rad(5.0 * k - 17)};
+    SimulationResult r, plain;
+    sim.Run(MakeGrasp(part.centroid, 0, 80), error, &r);
+    square_sim.Run(MakeGrasp(square.centroid, 0, 80), error, &plain);
+    SCOPED_TRACE("error (0, " + std::to_string(error.dy) + ", " + std::to_string(Deg(error.dtheta)) + "°): " + Summary(r));
+    EXPECT_EQ(r.outcome, plain.outcome) << Summary(plain);
+    if (r.outcome != Outcome::kForceClosure) continue;
+    ++held;
+    EXPECT_EQ(HeldInconsistency(r, serrated, g), "");
+    EXPECT_NEAR(r.jaw_separation, 40, 0.2);
+    const double theta = Deg(r.phases.back().part_pose.theta);
+    EXPECT_NEAR(theta - 90 * std::round(theta / 90), 0, 0.5);
+  }
+  EXPECT_GE(held, 6);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Determinism and thread safety.
 

@@ -86,9 +86,23 @@ constexpr double kDefaultStep = 0.004;
 constexpr double kReferenceStep = 0.00025;
 // The reference's windows are this much longer and its tolerances this much stricter.
 constexpr double kReferenceWindowScale = 4;
+// A part of more pieces keeps as Box2D fixtures only the pieces near a jaw: every step Box2D moves
+// every fixture's box and re-queries its broad phase, which at hundreds of pieces is most of the
+// step. Before every step, a piece becomes a fixture when it comes within kNearJaw diameters of a
+// jaw's box plus twice the most the part and the jaws moved in the step before, and stops being one
+// beyond twice that: a jaw moves 0.004 diameters a step, so no piece reaches a jaw unseen. Parts of
+// up to kAllFixturesUpTo pieces keep every fixture (the contact order, and so every result, as before).
+constexpr std::size_t kAllFixturesUpTo = 16;
+constexpr double kNearJaw = 0.02;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 Vec2 FromB2(const b2Vec2& v) { return {v.x, v.y}; }
+
+// A circle holding a convex piece (part frame about the body's origin, user units).
+struct Bound {
+  Vec2 center;
+  double radius;
+};
 
 // Smallest and largest x of part material between the jaw faces within the jaws' length.
 struct StripExtent {
@@ -195,6 +209,8 @@ struct Simulator::State {
   // that could not be shrunk (so the jaws' reported positions are corrected by it), else 0.
   std::vector<double> piece_excess;
   std::vector<Polygon> pieces_local;  // unshrunk pieces about the body's origin, user units
+  std::vector<Bound> piece_bounds;    // a circle around each of them
+  double part_reach = 0;              // the farthest any of them reaches from the body's origin
   Polygon hull_local;                 // hull about the body's origin, user units
   // The body: the nominal part's, or a sample's (PartVariation) until the next run without one.
   Vec2 body_origin{0, 0};  // part-frame point at the body's origin, its centre of mass
@@ -216,6 +232,11 @@ struct Simulator::State {
   b2Body* jaw2 = nullptr;
   b2Body* part = nullptr;
   b2Body* ground = nullptr;  // anchors jaw 2's joint
+  std::vector<b2Fixture*> piece_fixtures;  // per piece, its fixture or (culled, far from the jaws) none
+  bool cull = false;                       // only pieces near a jaw are fixtures (kAllFixturesUpTo)
+  Vec2 cull_offset{0, 0};                  // the body's position and angle at the last check [user units]
+  double cull_theta = 0;
+  double cull_jaw_x[2] = {0, 0};           // the jaws' centres' x then [user units]
   const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // holds the flat face (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
@@ -271,11 +292,17 @@ struct Simulator::State {
   std::vector<Contact> ReadContacts() const;
 
   void StepWorld();
+  void UpdatePieceFixtures(bool* any_destroyed);
+  b2Fixture* AddPieceFixture(std::size_t i);
+  void SetPartMass();
   void Record(const char* name) {
     if (detail) detail->phases.push_back({name, PartPoseNow(), Jaw1Surface(), Jaw2Surface(), steps});
   }
   StripExtent Between(double face1, double face2) const;
   StripExtent BetweenNow() const { return Between(Jaw1Face(), Jaw2Face()); }
+  // Whether any part material is between the jaws now (BetweenNow() not empty, found sooner).
+  bool MaterialBetweenNow();
+  std::size_t last_between = 0;  // the piece MaterialBetweenNow found last
   // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
   void FaceInterval(int j, double* lo, double* hi) const;
   bool RestsStablyOnJaw1() const;
@@ -313,6 +340,8 @@ void Simulator::State::SetBody(const std::vector<Polygon>& pieces, const Polygon
   s.body_origin = origin;
   s.mean_radius = rho;
   s.pieces_local.clear();
+  s.piece_bounds.clear();
+  s.part_reach = 0;
   s.piece_excess.clear();
   s.piece_shapes.clear();
   s.hull_local.clear();
@@ -320,6 +349,12 @@ void Simulator::State::SetBody(const std::vector<Polygon>& pieces, const Polygon
     Polygon local;
     for (const Vec2& p : piece) local.push_back(p - origin);
     s.pieces_local.push_back(local);
+    const Vec2 center = Centroid(local);
+    double radius = 0;
+    for (const Vec2& p : local) radius = std::max(radius, (p - center).norm());
+    // Grown by far more than rounding in placing the piece, so that the skips it allows are exact.
+    s.piece_bounds.push_back({center, radius + 1e-9 * kSimDiameter / s.scale});
+    s.part_reach = std::max(s.part_reach, center.norm() + s.piece_bounds.back().radius);
     for (Vec2& p : local) p *= s.scale;
     // A sliver thinner than two skins cannot be shrunk; it keeps its outline (and so gains a skin's
     // thickness) rather than leave a hole a jaw could pass through.
@@ -372,14 +407,26 @@ namespace {
 // The x-extent of the pieces, placed by (angle, offset), that reach into the open box
 // face1 < x < face2, |y| < half_length: a convex piece clipped to the strip |y| <= half_length spans
 // the x-range of its vertices inside the strip and of the points where its edges cross the strip's
-// borders. Pieces within a slop of the box are not in it. Allocates nothing: it runs every step.
-StripExtent ExtentBetween(const std::vector<Polygon>& pieces, double angle, const Vec2& offset,
-                          double half_length, double face1, double face2, double slop) {
+// borders. Pieces within a slop of the box are not in it. Allocates nothing: it runs every step. A
+// piece whose bounding circle is outside the box, or within the extent found so far, cannot change it
+// and is skipped (the same result, without walking its vertices). With `first_found`, only whether
+// the box holds material: the pieces are tried from *first_found on, the first in the box ends the
+// search (its extent is returned, not empty) and is remembered there for the next call.
+StripExtent ExtentBetween(const std::vector<Polygon>& pieces, const std::vector<Bound>& bounds, double angle,
+                          const Vec2& offset, double half_length, double face1, double face2, double slop,
+                          std::size_t* first_found = nullptr) {
   StripExtent e;
   if (face2 - face1 <= 2 * slop) return e;  // the jaws have met
   const double c = std::cos(angle), sn = std::sin(angle);
   auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
-  for (const Polygon& piece : pieces) {
+  const size_t start = first_found != nullptr && *first_found < pieces.size() ? *first_found : 0;
+  for (size_t visited = 0; visited < pieces.size(); ++visited) {
+    const size_t k = (start + visited) % pieces.size();
+    const Vec2 center = place(bounds[k].center);
+    const double r = bounds[k].radius;
+    if (std::abs(center.y()) - r > half_length || center.x() - r >= face2 || center.x() + r <= face1) continue;
+    if (center.x() - r >= e.min_x && center.x() + r <= e.max_x) continue;
+    const Polygon& piece = pieces[k];
     StripExtent p;
     auto take = [&](double x) {
       p.min_x = std::min(p.min_x, x);
@@ -398,6 +445,10 @@ StripExtent ExtentBetween(const std::vector<Polygon>& pieces, double angle, cons
     if (p.empty() || p.min_x >= face2 - slop || p.max_x <= face1 + slop) continue;
     e.min_x = std::min(e.min_x, p.min_x);
     e.max_x = std::max(e.max_x, p.max_x);
+    if (first_found != nullptr) {
+      *first_found = k;
+      return e;
+    }
   }
   return e;
 }
@@ -410,9 +461,15 @@ bool Touching(b2Body* a, b2Body* b) {
 
 }  // namespace
 
+bool Simulator::State::MaterialBetweenNow() {
+  return !ExtentBetween(pieces_local, piece_bounds, part->GetAngle(), FromB2(part->GetPosition()) / scale,
+                        half_length, Jaw1Face(), Jaw2Face(), b2_linearSlop / scale, &last_between)
+              .empty();
+}
+
 StripExtent Simulator::State::Between(double face1, double face2) const {
-  return ExtentBetween(pieces_local, part->GetAngle(), FromB2(part->GetPosition()) / scale, half_length, face1,
-                       face2, b2_linearSlop / scale);
+  return ExtentBetween(pieces_local, piece_bounds, part->GetAngle(), FromB2(part->GetPosition()) / scale, half_length,
+                       face1, face2, b2_linearSlop / scale);
 }
 
 void Simulator::State::FaceInterval(int j, double* lo, double* hi) const {
@@ -451,7 +508,79 @@ bool Simulator::State::FrictionlessEquilibrium() const {
   return lo1 < hi2 && lo2 < hi1;
 }
 
+// With culling: makes the pieces near a jaw fixtures and drops those far from both (see kNearJaw).
+void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
+  const double theta = part->GetAngle(), c = std::cos(theta), sn = std::sin(theta);
+  const Vec2 offset = FromB2(part->GetPosition()) / scale;
+  auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
+  // Near: within kNearJaw, plus twice the most any point of the part and a jaw moved in the last step
+  // (the same again may come in the next).
+  const double jaw_x[2] = {jaw1->GetPosition().x / scale, jaw2->GetPosition().x / scale};
+  const double motion = (offset - cull_offset).norm() + std::abs(theta - cull_theta) * part_reach +
+                        std::max(std::abs(jaw_x[0] - cull_jaw_x[0]), std::abs(jaw_x[1] - cull_jaw_x[1]));
+  cull_offset = offset;
+  cull_theta = theta;
+  cull_jaw_x[0] = jaw_x[0];
+  cull_jaw_x[1] = jaw_x[1];
+  const double near = kNearJaw * kSimDiameter / scale + 2 * motion;
+  const double grown = kSkin / scale;  // a sliver's fixture reaches a skin beyond it
+  // Lower bounds of the distance between the jaw boxes and a region of x in [x0, x1], y in [y0, y1].
+  auto gap_to_jaws = [&](double x0, double x1, double y0, double y1) {
+    double gap = std::numeric_limits<double>::infinity();
+    for (const b2Body* jaw : {jaw1, jaw2}) {
+      const double jx = jaw->GetPosition().x / scale, jy = jaw->GetPosition().y / scale;
+      const double gx = std::max({0.0, x0 - (jx + jaw_half_x_user), (jx - jaw_half_x_user) - x1});
+      const double gy = std::max({0.0, y0 - (jy + half_length), (jy - half_length) - y1});
+      gap = std::min(gap, std::max(gx, gy));
+    }
+    return gap;
+  };
+  for (std::size_t i = 0; i < piece_shapes.size(); ++i) {
+    const Vec2 center = place(piece_bounds[i].center);
+    const double r = piece_bounds[i].radius + grown;
+    double gap = gap_to_jaws(center.x() - r, center.x() + r, center.y() - r, center.y() + r);
+    if (gap <= 2 * near) {  // the circle is not far: the piece's own extent decides
+      double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+      for (const Vec2& local : pieces_local[i]) {
+        const Vec2 p = place(local);
+        x0 = std::min(x0, p.x());
+        x1 = std::max(x1, p.x());
+        y0 = std::min(y0, p.y());
+        y1 = std::max(y1, p.y());
+      }
+      gap = gap_to_jaws(x0 - grown, x1 + grown, y0 - grown, y1 + grown);
+    }
+    if (piece_fixtures[i] == nullptr && gap < near) {
+      piece_fixtures[i] = AddPieceFixture(i);
+    } else if (piece_fixtures[i] != nullptr && gap > 2 * near) {
+      part->DestroyFixture(piece_fixtures[i]);
+      piece_fixtures[i] = nullptr;
+      *any_destroyed = true;
+    }
+  }
+}
+
+b2Fixture* Simulator::State::AddPieceFixture(std::size_t i) {
+  b2FixtureDef f;
+  f.shape = &piece_shapes[i];
+  f.userData.pointer = i + 1;
+  f.friction = static_cast<float>(mu);
+  f.density = 0;  // the mass is set once (SetPartMass): Box2D's own mass computation asserts on tiny pieces
+  return part->CreateFixture(&f);
+}
+
+void Simulator::State::SetPartMass() {
+  const double rho = mean_radius * scale;
+  b2MassData part_mass{1.0f, b2Vec2(0, 0), static_cast<float>(rho * rho)};
+  part->SetMassData(&part_mass);
+}
+
 void Simulator::State::StepWorld() {
+  if (cull) {
+    bool any_destroyed = false;
+    UpdatePieceFixtures(&any_destroyed);
+    if (any_destroyed) SetPartMass();  // DestroyFixture recomputes the mass from the (zero) densities
+  }
   world->Step(1.0f, kVelocityIterations, kPositionIterations);
   part->SetLinearVelocity(b2Vec2(0, 0));
   part->SetAngularVelocity(0);
@@ -467,8 +596,8 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   half_opening = 0.5 * grasp.opening;
   steps = 0;
   // Jaws start at contact (default) or at the pre-grasp opening (reference).
-  const StripExtent extent = ExtentBetween(pieces_local, start.theta, centroid_start, half_length, -half_opening,
-                                           half_opening, 0);
+  const StripExtent extent = ExtentBetween(pieces_local, piece_bounds, start.theta, centroid_start, half_length,
+                                           -half_opening, half_opening, 0);
   const double jaw1_start = reference ? -half_opening : std::max(-half_opening, extent.min_x + contact_overlap());
 
   // A fresh world for every run: Box2D's contact order depends on its broad-phase history, so reusing
@@ -518,17 +647,19 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   part_def.position = ToB2(centroid_start * scale);
   part_def.angle = static_cast<float>(start.theta);
   part = world->CreateBody(&part_def);
-  for (std::size_t i = 0; i < piece_shapes.size(); ++i) {
-    b2FixtureDef f;
-    f.shape = &piece_shapes[i];
-    f.userData.pointer = i + 1;
-    f.friction = static_cast<float>(mu);
-    f.density = 0;  // the mass is set once below: Box2D's own mass computation asserts on tiny pieces
-    part->CreateFixture(&f);
+  piece_fixtures.assign(piece_shapes.size(), nullptr);
+  cull = piece_shapes.size() > kAllFixturesUpTo;
+  cull_offset = centroid_start;
+  cull_theta = start.theta;
+  cull_jaw_x[0] = jaw1->GetPosition().x / scale;
+  cull_jaw_x[1] = jaw2->GetPosition().x / scale;
+  if (cull) {
+    bool any_destroyed = false;
+    UpdatePieceFixtures(&any_destroyed);
+  } else {
+    for (std::size_t i = 0; i < piece_shapes.size(); ++i) piece_fixtures[i] = AddPieceFixture(i);
   }
-  const double rho = mean_radius * scale;
-  b2MassData part_mass{1.0f, b2Vec2(0, 0), static_cast<float>(rho * rho)};
-  part->SetMassData(&part_mass);
+  SetPartMass();
 }
 
 // Jaw 2 becomes a dynamic body sliding along the closing axis, driven by a force-limited motor (no
@@ -576,7 +707,7 @@ std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
     jaw1->SetLinearVelocity(b2Vec2(static_cast<float>(advance), 0));
     StepWorld();
     travel += advance;
-    if (BetweenNow().empty()) { Record("push"); return Outcome::kPushedOut; }
+    if (!MaterialBetweenNow()) { Record("push"); return Outcome::kPushedOut; }
     if (advance < step || Touching(part, jaw2)) { *reached_jaw2 = true; break; }
     if (RestsStablyOnJaw1()) {
       history.Add(travel, part->GetAngle(), part->GetPosition().y);
@@ -616,7 +747,7 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
     slips.Clear();
     StepWorld();
     commanded += step;
-    if (BetweenNow().empty()) { Record("close"); return Outcome::kPushedOut; }
+    if (!MaterialBetweenNow()) { Record("close"); return Outcome::kPushedOut; }
     const bool held = Touching(part, jaw1) && Touching(part, jaw2) &&
                       (frictionless ? FrictionlessEquilibrium() : !slips.Slipped());
     if (!held) static_since = commanded;
