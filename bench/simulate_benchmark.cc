@@ -97,8 +97,9 @@ void BM_PushGraspVertices(benchmark::State& state) {
   state.counters["pieces"] = static_cast<double>(scene.part().pieces.size());
 }
 
-BENCHMARK(BM_SceneSetup)->Arg(4)->Arg(14)->Arg(40)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PushGraspVertices)->Arg(4)->Arg(14)->Arg(40)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
+// 20, 30 and 64 for choosing kOptimalPartitionLimit (bench/RESULTS.md).
+BENCHMARK(BM_SceneSetup)->Arg(4)->Arg(14)->Arg(20)->Arg(30)->Arg(40)->Arg(64)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PushGraspVertices)->Arg(4)->Arg(14)->Arg(20)->Arg(30)->Arg(40)->Arg(64)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
