@@ -302,7 +302,7 @@ struct Simulator::State {
   StripExtent BetweenNow() const { return Between(Jaw1Face(), Jaw2Face()); }
   // Whether any part material is between the jaws now (BetweenNow() not empty, found sooner).
   bool MaterialBetweenNow();
-  std::size_t last_between = 0;  // the piece MaterialBetweenNow found last
+  std::size_t last_between = 0;  // the piece MaterialBetweenNow found last: where it looks first (a hint only)
   // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
   void FaceInterval(int j, double* lo, double* hi) const;
   bool RestsStablyOnJaw1() const;
@@ -349,7 +349,8 @@ void Simulator::State::SetBody(const std::vector<Polygon>& pieces, const Polygon
     Polygon local;
     for (const Vec2& p : piece) local.push_back(p - origin);
     s.pieces_local.push_back(local);
-    const Vec2 center = Centroid(local);
+    Vec2 center(0, 0);  // the vertices' mean: defined for any piece, however thin
+    for (const Vec2& p : local) center += p / static_cast<double>(local.size());
     double radius = 0;
     for (const Vec2& p : local) radius = std::max(radius, (p - center).norm());
     // Grown by far more than rounding in placing the piece, so that the skips it allows are exact.

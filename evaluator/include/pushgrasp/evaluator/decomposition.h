@@ -12,6 +12,9 @@ namespace pushgrasp {
 // measured on gear-like outlines (loaded 2-core machine) 0.06 s at 40 vertices, 0.16 s at 64, 0.48 s
 // at 100, 1.45 s at 140, ~20 s at 200; the approximate one takes under 1 ms up to 200 and 0.04 s at
 // 1000, for about twice the pieces. The bundled parts (at most 40 vertices) stay below the limit.
+// Re-measured (bench/RESULTS.md, "The partition threshold"): up to 64 vertices the optimal partition's
+// fewer pieces make each push-grasp 10–20% cheaper, which repays its extra set-up (37 ms at 64
+// vertices) within about 2,000 samples.
 inline constexpr size_t kOptimalPartitionLimit = 64;
 
 // Splits a simple counter-clockwise polygon into convex counter-clockwise pieces of at most
