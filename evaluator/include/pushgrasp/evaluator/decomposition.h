@@ -13,7 +13,7 @@ namespace pushgrasp {
 // at 100, 1.45 s at 140, ~20 s at 200; the approximate one takes under 1 ms up to 200 and 0.04 s at
 // 1000, for about twice the pieces. The bundled parts (at most 40 vertices) stay below the limit.
 // Re-measured (bench/RESULTS.md, "The partition threshold"): up to 64 vertices the optimal partition's
-// fewer pieces make each push-grasp 10–20% cheaper, which repays its extra set-up (37 ms at 64
+// fewer pieces make each push-grasp 3–21% cheaper, which repays its extra set-up (37 ms at 64
 // vertices) within about 2,000 samples.
 inline constexpr size_t kOptimalPartitionLimit = 64;
 
