@@ -21,8 +21,7 @@ std::vector<PushGraspRun> SimulatePushGraspRuns(const Scene& scene, const Grasp&
   std::vector<PushGraspRun> runs;
   if (request.samples == 0) {
     PushGraspRun run{request.label, request.error, {}};
-    run.result.record_steps = request.record_steps;
-    simulator.Run(grasp, run.error, &run.result);
+    simulator.Run(grasp, run.error, &run.result, nullptr, request.record_steps);
     runs.push_back(std::move(run));
     return runs;
   }
