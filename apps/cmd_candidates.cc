@@ -57,13 +57,11 @@ CandidateOptions MakeOptions(const CandidatesArgs& args, const Scenario& scenari
   if (!args.angle_step_deg.empty()) options.angle_step_deg = ParseNumberFlag("--angle-step-deg", args.angle_step_deg);
   if (!args.offsets.empty()) options.offsets = ParseIntFlag("--offsets", args.offsets);
   if (!args.clearance.empty()) options.clearance = ParseNumberFlag("--clearance", args.clearance);
-  if (const std::string error = options.Validate(); !error.empty()) {
-    for (const auto& f : flags) {
-      const std::string field = std::string(f.field) + " ";
-      if (!f.text.empty() && error.rfind(field, 0) == 0)
-        throw InputError(std::string(f.flag) + " " + f.text + ": " + error.substr(field.size()));
-    }
-    throw InputError(error);  // not reached: the config's values were checked when it loaded
+  if (const FieldError error = options.Validate()) {
+    for (const auto& f : flags)
+      if (!f.text.empty() && error.field == f.field)
+        throw InputError(std::string(f.flag) + " " + f.text + ": " + error.problem);
+    throw InputError(error.In("candidates"));  // not reached: the config's values were checked when it loaded
   }
   return options;
 }

@@ -55,10 +55,8 @@ int RunPart(const PartArgs& args) {
   if (args.units != "mm" && args.units != "m") throw InputError("--units " + args.units + ": must be mm or m");
   if (!IsCadFile(args.file)) throw InputError(args.file + ": pushgrasp part reads .dxf and .svg files");
   if (!args.picture.empty()) RequireImageFormat("--picture", args.picture);
-  if (const std::string error = args.options.Validate(); !error.empty()) {
-    const std::string field = error.substr(0, error.find(' '));
-    throw InputError((field == "chord_tolerance" ? "--chord-tolerance: " : "--file-units: ") + error);
-  }
+  if (const FieldError error = args.options.Validate())
+    throw InputError((error.field == "chord_tolerance" ? "--chord-tolerance: " : "--file-units: ") + error.message());
   PartFile read = ReadPartFile(args.file, args.options, args.units);
   std::vector<Polygon> holes(read.loops.begin() + 1, read.loops.end());
   const std::string name = args.name.empty() ? std::filesystem::path(args.file).stem().string() : args.name;

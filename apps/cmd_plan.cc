@@ -65,12 +65,10 @@ PlanOptions MakePlanOptions(const PlanArgs& args, const Scenario& scenario, int 
   ThreadsFlag(args);  // checked here, used in RunPlan
   if (args.Given("--budget")) options.rank.budget = ParseIntegerFlag<std::int64_t>("--budget", args.budget, 1, kMaxSamples);
   if (args.Given("--time-limit")) options.time_limit = ParseSecondsFlag("--time-limit", args.time_limit);
-  if (const std::string error = options.Validate(candidates); !error.empty()) {
-    if (args.Given("--budget") && error.rfind("planner.budget", 0) == 0)
-      throw InputError("--budget " + args.budget + ": " + error.substr(error.find(' ') + 1));
-    const bool nested = error.rfind("planner.", 0) == 0 || error.rfind("refine.", 0) == 0;
-    const std::string key = (nested ? "" : "plan.") + error.substr(0, error.find(' '));
-    throw InputError(scenario.Where(key) + ": " + (nested ? "" : "plan.") + error);
+  if (const FieldError error = options.Validate(candidates).In("plan")) {
+    if (args.Given("--budget") && error.key() == "planner.budget")
+      throw InputError("--budget " + args.budget + ": " + error.problem);
+    throw InputError(error.key(), scenario.Where(error.key()) + ": " + error.message());
   }
   return options;
 }
@@ -260,8 +258,8 @@ int RunPlan(const PlanArgs& args) {
   try {
     result = Plan(scene, scenario.uncertainty, candidates, options, context);
   } catch (const InputError& e) {
-    const std::string what = e.what();  // e.g. refine bounds that exclude the start
-    throw InputError(scenario.Where(what.substr(0, what.find(' '))) + ": " + what);
+    // e.g. refine bounds that exclude the start
+    throw InputError(e.field(), scenario.Where(e.field()) + ": " + e.what());
   }
   progress.Finish();
   if (!WritesOutput()) return kExitOk;

@@ -81,7 +81,7 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
   if (args.Given("--seed")) options.seed = ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0);
   ThreadsFlag(args);  // checked here, used in RunRank
 
-  if (const std::string error = options.Validate(arms); !error.empty()) {
+  if (const FieldError error = options.Validate(arms)) {
     const std::map<std::string, std::pair<std::string, const std::string*>> flags = {
         {"budget", {"--budget", &args.budget}},        {"epsilon", {"--epsilon", &args.epsilon}},
         {"delta", {"--delta", &args.delta}},           {"time_limit", {"--time-limit", &args.time_limit}},
@@ -89,11 +89,10 @@ PlannerOptions MakePlannerOptions(const RankArgs& args, const Scenario& scenario
         {"prune_fraction", {"--prune-fraction", &args.prune_fraction}},
         {"neighbour_weight", {"--neighbour-weight", &args.neighbour_weight}},
         {"twin_weight", {"--twin-weight", &args.twin_weight}}};
-    const std::string field = error.substr(0, error.find(' '));
-    const std::string rest = error.substr(error.find(' ') + 1);
-    if (const auto it = flags.find(field); it != flags.end() && args.Given(it->second.first))
-      throw InputError(it->second.first + " " + *it->second.second + ": " + rest);
-    throw InputError(scenario.Where("planner." + field) + ": planner." + error);
+    if (const auto it = flags.find(error.field); it != flags.end() && args.Given(it->second.first))
+      throw InputError(it->second.first + " " + *it->second.second + ": " + error.problem);
+    const FieldError located = error.In("planner");
+    throw InputError(located.key(), scenario.Where(located.key()) + ": " + located.message());
   }
   return options;
 }

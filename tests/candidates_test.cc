@@ -69,26 +69,26 @@ std::map<double, std::vector<Candidate>> ByAngle(const std::vector<Candidate>& c
 // ---------------------------------------------------------------------------------------------
 // Options.
 
-TEST(CandidateOptions, DefaultsAreValid) { EXPECT_EQ(CandidateOptions{}.Validate(), ""); }
+TEST(CandidateOptions, DefaultsAreValid) { EXPECT_FALSE(CandidateOptions{}.Validate()); }
 
 TEST(CandidateOptions, ValidateNamesTheField) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (double step : {0.0, -15.0, nan, inf, 361.0, 0.001}) {
     CandidateOptions o;
     o.angle_step_deg = step;
-    EXPECT_THAT(o.Validate(), StartsWith("angle_step_deg must be")) << step;
+    EXPECT_EQ(o.Validate().field, "angle_step_deg") << step;
   }
   CandidateOptions o;
   o.offsets = 0;
-  EXPECT_THAT(o.Validate(), StartsWith("offsets must be"));
+  EXPECT_EQ(o.Validate().field, "offsets");
   o = {};
   o.clearance = -1;
-  EXPECT_THAT(o.Validate(), StartsWith("clearance must be"));
+  EXPECT_EQ(o.Validate().field, "clearance");
   o.clearance = nan;
-  EXPECT_THAT(o.Validate(), StartsWith("clearance must be"));
+  EXPECT_EQ(o.Validate().field, "clearance");
   o = {};
   o.lateral_margin = -1;
-  EXPECT_THAT(o.Validate(), StartsWith("lateral_margin must be"));
+  EXPECT_EQ(o.Validate().field, "lateral_margin");
   Part part = MakePart("r", RectanglePolygon());
   CandidateOptions bad;
   bad.angle_step_deg = 0;

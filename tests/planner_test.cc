@@ -89,37 +89,37 @@ PlannerOptions Options(Policy policy, std::int64_t budget) {
 }
 
 TEST(PlannerOptions, ValidateNamesTheField) {
-  EXPECT_EQ(PlannerOptions{}.Validate(), "");
+  EXPECT_FALSE(PlannerOptions{}.Validate());
   PlannerOptions o;
   o.delta = 1;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("delta "));
+  EXPECT_EQ(o.Validate().field, "delta");
   o = {};
   o.delta = 0;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("delta "));
+  EXPECT_EQ(o.Validate().field, "delta");
   o = {};
   o.epsilon = -0.1;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("epsilon "));
+  EXPECT_EQ(o.Validate().field, "epsilon");
   o = {};
   o.batch = 0;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("batch "));
+  EXPECT_EQ(o.Validate().field, "batch");
   o = {};
   o.prune_fraction = 1;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("prune_fraction "));
+  EXPECT_EQ(o.Validate().field, "prune_fraction");
   o = {};
   o.neighbour_weight = -1;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("neighbour_weight "));
+  EXPECT_EQ(o.Validate().field, "neighbour_weight");
   o.neighbour_weight = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("neighbour_weight "));
+  EXPECT_EQ(o.Validate().field, "neighbour_weight");
   o = {};
   o.twin_weight = 1.5;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("twin_weight "));
+  EXPECT_EQ(o.Validate().field, "twin_weight");
   o.twin_weight = -0.5;
-  EXPECT_THAT(o.Validate(), ::testing::StartsWith("twin_weight "));
+  EXPECT_EQ(o.Validate().field, "twin_weight");
   o = Options(Policy::kUcb1, 5);
-  EXPECT_THAT(o.Validate(8), ::testing::StartsWith("budget "));
+  EXPECT_EQ(o.Validate(8).field, "budget");
   for (Policy p : {Policy::kThompson, Policy::kTopTwo, Policy::kNeighbourThompson}) {  // need no pull per arm
     o.policy = p;
-    EXPECT_EQ(o.Validate(8), "") << ToString(p);
+    EXPECT_FALSE(o.Validate(8)) << ToString(p);
   }
   EXPECT_THROW(Rank(BernoulliArms(kMeans, 1), Options(Policy::kLucb, 5)), InputError);
 }

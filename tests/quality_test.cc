@@ -283,11 +283,12 @@ TEST(QualityTally, PdfWeightedIsTheRateUnderANarrowerGaussian) {
 
 TEST(QualityOptions, ValidateNamesTheField) {
   QualityOptions options;
-  EXPECT_EQ(options.Validate(), "");
+  EXPECT_FALSE(options.Validate());
   options.samples = 0;
-  EXPECT_THAT(options.Validate(), HasSubstr("samples must be an integer from 1 to 1000000000000"));
-  EXPECT_THAT((ExecutionContext{.threads = -1}.Validate()), HasSubstr("threads"));
-  EXPECT_THAT((ExecutionContext{.threads = kMaxThreads + 1}.Validate()), HasSubstr("threads"));
+  EXPECT_EQ(options.Validate().field, "samples");
+  EXPECT_EQ(options.Validate().message(), "samples must be an integer from 1 to 1000000000000, got 0");
+  EXPECT_EQ((ExecutionContext{.threads = -1}.Validate().field), "threads");
+  EXPECT_EQ((ExecutionContext{.threads = kMaxThreads + 1}.Validate().field), "threads");
   EXPECT_THAT(ValidateUncertainty({NAN, 0, 0}), HasSubstr("position_std"));
   EXPECT_THAT(ValidateUncertainty({1, -0.1, 0}), HasSubstr("orientation_std"));
   EXPECT_THAT(ValidateUncertainty({1, 0.1, INFINITY}), HasSubstr("along_axis_std"));

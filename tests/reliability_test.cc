@@ -301,9 +301,9 @@ TEST(ReliabilitySimulation, ThinPartJawSeparationIsTheRealThickness) {
 TEST(ReliabilityQuality, SamplesBeyondTheRangeAreRefusedNotOverflowed) {
   QualityOptions options;
   options.samples = std::numeric_limits<std::int64_t>::max();
-  EXPECT_NE(options.Validate().find("from 1 to 1000000000000"), std::string::npos) << options.Validate();
+  EXPECT_NE(options.Validate().problem.find("from 1 to 1000000000000"), std::string::npos) << options.Validate().message();
   options.samples = kMaxSamples;
-  EXPECT_EQ(options.Validate(), "");
+  EXPECT_FALSE(options.Validate());
 }
 
 CandidateOptions GridOptions(double angle_step_deg, int offsets) {

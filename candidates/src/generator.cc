@@ -68,26 +68,31 @@ struct Proposal {
 
 }  // namespace
 
-std::string CandidateOptions::Validate() const {
+FieldError CandidateOptions::Validate() const {
   const auto finite_at_least = [](double v, double lo) { return std::isfinite(v) && v >= lo; };
   std::ostringstream out;
   if (!std::isfinite(angle_step_deg) || angle_step_deg < kMinStepDeg || angle_step_deg > 360)
-    out << "angle_step_deg must be a finite number in [" << kMinStepDeg << ", 360], got " << angle_step_deg;
+    invalid("angle_step_deg") << "must be a finite number in [" << kMinStepDeg << ", 360], got " << angle_step_deg;
+  const char* field = nullptr;
+  const auto invalid = [&](const char* name) -> std::ostream& {
+    field = name;
+    return out;
+  };
   else if (offsets < 1 || offsets > kMaxOffsets)
-    out << "offsets must be an integer in [1, " << kMaxOffsets << "], got " << offsets;
+    invalid("offsets") << "must be an integer in [1, " << kMaxOffsets << "], got " << offsets;
   else if (clearance && !finite_at_least(*clearance, 0))
-    out << "clearance must be a finite number >= 0, got " << *clearance;
+    invalid("clearance") << "must be a finite number >= 0, got " << *clearance;
   else if (!finite_at_least(clearance_diameters, 0))
-    out << "clearance_diameters must be a finite number >= 0, got " << clearance_diameters;
+    invalid("clearance_diameters") << "must be a finite number >= 0, got " << clearance_diameters;
   else if (!finite_at_least(lateral_margin, 0))
-    out << "lateral_margin must be a finite number >= 0, got " << lateral_margin;
+    invalid("lateral_margin") << "must be a finite number >= 0, got " << lateral_margin;
   else if (!finite_at_least(angle_tolerance_deg, 0))
-    out << "angle_tolerance_deg must be a finite number >= 0, got " << angle_tolerance_deg;
+    invalid("angle_tolerance_deg") << "must be a finite number >= 0, got " << angle_tolerance_deg;
   else if (!finite_at_least(position_tolerance, 0))
-    out << "position_tolerance must be a finite number >= 0, got " << position_tolerance;
+    invalid("position_tolerance") << "must be a finite number >= 0, got " << position_tolerance;
   else if (!finite_at_least(symmetry_tolerance, 0))
-    out << "symmetry_tolerance must be a finite number >= 0, got " << symmetry_tolerance;
-  return out.str();
+    invalid("symmetry_tolerance") << "must be a finite number >= 0, got " << symmetry_tolerance;
+  return field == nullptr ? FieldError{} : FieldError{field, out.str()};
 }
 
 double CandidateOptions::ClearanceFor(const Part& part) const {
@@ -142,7 +147,7 @@ std::optional<FilterReason> ScreenGrasp(const Part& part, const Gripper& gripper
 }
 
 CandidateSet GenerateCandidates(const Part& part, const Gripper& gripper, const CandidateOptions& options) {
-  if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
+  if (const FieldError error = options.Validate()) throw InputError(error.In("candidates"));
   CandidateSet set;
   set.clearance = options.ClearanceFor(part);
   const double position_tolerance = options.position_tolerance * part.diameter;

@@ -151,9 +151,9 @@ Interval WilsonInterval(double successes, double trials, double z) {
           successes >= trials ? 1.0 : std::min(1.0, center + half)};
 }
 
-std::string QualityOptions::Validate() const {
+FieldError QualityOptions::Validate() const {
   if (samples < 1 || samples > kMaxSamples)
-    return "samples must be an integer from 1 to " + std::to_string(kMaxSamples) + ", got " + std::to_string(samples);
+    return {"samples", "must be an integer from 1 to " + std::to_string(kMaxSamples) + ", got " + std::to_string(samples)};
   return {};
 }
 
@@ -236,8 +236,8 @@ QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Unce
 QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
                                       const std::vector<Uncertainty>& cells, const QualityOptions& options,
                                       const ExecutionContext& context) {
-  if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
-  if (const std::string error = context.Validate(); !error.empty()) throw InputError("threads", error);
+  if (const FieldError error = options.Validate()) throw InputError(error.In("evaluation"));
+  if (const FieldError error = context.Validate()) throw InputError(error);
   CheckGrasp(grasp, scene.gripper());
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())

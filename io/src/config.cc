@@ -411,7 +411,7 @@ Part ReadCadPart(const Source& source, const Entry& section, const Entry& file, 
   ReadNumber(source, get("chord_tolerance"), Bound::kNonNegative, &options.chord_tolerance);
   if (const Entry file_units = get("file_units"); file_units.present()) {
     options.file_units = ReadString(source, file_units);
-    if (const std::string error = options.Validate(); !error.empty()) source.Fail(file_units, error.substr(error.find(' ') + 1));
+    if (const FieldError error = options.Validate()) source.Fail(get(error.field.c_str()), error.problem);
   }
   const std::string at = source.Where(file.key, file.dotted) + ": part.file: ";
   try {
@@ -510,14 +510,13 @@ SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
   return options;
 }
 
-// Reports an options struct's Validate() message, which starts with the field's name, at that key
-// of `section` if the file gives it, else at the section.
-void FailIfInvalid(const Source& source, const Entry& section, const std::string& error) {
-  if (error.empty()) return;
-  const std::size_t space = error.find(' ');
-  const Entry blamed = Get(section.value, section.dotted, error.substr(0, space));
-  if (blamed.present()) source.Fail(blamed, error.substr(space + 1));
-  source.Fail(section, error);
+// Reports what an options struct's Validate() refuses at the field's key in `section` if the file
+// gives it, else at the section.
+void FailIfInvalid(const Source& source, const Entry& section, const FieldError& error) {
+  if (!error) return;
+  const Entry blamed = Get(section.value, section.dotted, error.field);
+  if (blamed.present()) source.Fail(blamed, error.problem);
+  source.Fail(section, error.message());
 }
 
 // The optional `candidates:` section: settings of the candidate generator.

@@ -58,15 +58,15 @@ std::string Format(double value) {
 
 }  // namespace
 
-std::string PartFileOptions::Validate() const {
+FieldError PartFileOptions::Validate() const {
   if (!std::isfinite(chord_tolerance) || chord_tolerance < 0)
-    return "chord_tolerance must be a finite number >= 0 (0 for the default)";
+    return {"chord_tolerance", "must be a finite number >= 0 (0 for the default)"};
   if (!file_units.empty() && UnitInMm(file_units) == 0) {
     std::string names;
     for (const std::string& unit : kFileUnits) names += (names.empty() ? "" : ", ") + unit;
-    return "file_units must be one of " + names + ", got '" + file_units + "'";
+    return {"file_units", "must be one of " + names + ", got '" + file_units + "'"};
   }
-  return "";
+  return {};
 }
 
 bool IsCadFile(const std::string& path) {
@@ -75,7 +75,7 @@ bool IsCadFile(const std::string& path) {
 }
 
 PartFile ReadPartFile(const std::string& path, const PartFileOptions& options, const std::string& units) {
-  if (const std::string error = options.Validate(); !error.empty()) throw InputError(path + ": " + error);
+  if (const FieldError error = options.Validate()) throw InputError(error.In("part").key(), path + ": " + error.message());
   const std::string ext = Extension(path);
   if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": cannot open file");
   if (ext != ".dxf" && ext != ".svg") throw InputError(path + ": a part file must end in .yaml, .dxf or .svg");

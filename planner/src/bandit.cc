@@ -137,21 +137,21 @@ std::string_view ToString(StopReason reason) {
   return "unknown";
 }
 
-std::string PlannerOptions::Validate(int arms) const {
-  if (ToString(policy) == "unknown") return "policy must be one of " + PolicyNames();
-  if (budget < 1) return "budget must be >= 1, got " + std::to_string(budget);
+FieldError PlannerOptions::Validate(int arms) const {
+  if (ToString(policy) == "unknown") return {"policy", "must be one of " + PolicyNames()};
+  if (budget < 1) return {"budget", "must be >= 1, got " + std::to_string(budget)};
   if (arms > 0 && NeedsPullPerArm(policy) && budget < arms)
-    return "budget must be >= the number of arms (" + std::to_string(arms) + ") for policy " +
-           std::string(ToString(policy)) + ", got " + std::to_string(budget);
-  if (!(time_limit >= 0) || !std::isfinite(time_limit)) return "time_limit must be a finite number >= 0, got " + Number(time_limit);
-  if (!(epsilon >= 0) || !std::isfinite(epsilon)) return "epsilon must be a finite number >= 0, got " + Number(epsilon);
-  if (!(delta > 0 && delta < 1)) return "delta must be in (0, 1), got " + Number(delta);
-  if (batch < 1) return "batch must be >= 1, got " + std::to_string(batch);
-  if (prune_interval < 1) return "prune_interval must be >= 1, got " + std::to_string(prune_interval);
-  if (!(prune_fraction > 0 && prune_fraction < 1)) return "prune_fraction must be in (0, 1), got " + Number(prune_fraction);
+    return {"budget", "must be >= the number of arms (" + std::to_string(arms) + ") for policy " +
+                          std::string(ToString(policy)) + ", got " + std::to_string(budget)};
+  if (!(time_limit >= 0) || !std::isfinite(time_limit)) return {"time_limit", "must be a finite number >= 0, got " + Number(time_limit)};
+  if (!(epsilon >= 0) || !std::isfinite(epsilon)) return {"epsilon", "must be a finite number >= 0, got " + Number(epsilon)};
+  if (!(delta > 0 && delta < 1)) return {"delta", "must be in (0, 1), got " + Number(delta)};
+  if (batch < 1) return {"batch", "must be >= 1, got " + std::to_string(batch)};
+  if (prune_interval < 1) return {"prune_interval", "must be >= 1, got " + std::to_string(prune_interval)};
+  if (!(prune_fraction > 0 && prune_fraction < 1)) return {"prune_fraction", "must be in (0, 1), got " + Number(prune_fraction)};
   if (!(neighbour_weight >= 0) || !std::isfinite(neighbour_weight))
-    return "neighbour_weight must be a finite number >= 0, got " + Number(neighbour_weight);
-  if (!(twin_weight >= 0 && twin_weight <= 1)) return "twin_weight must be in [0, 1], got " + Number(twin_weight);
+    return {"neighbour_weight", "must be a finite number >= 0, got " + Number(neighbour_weight)};
+  if (!(twin_weight >= 0 && twin_weight <= 1)) return {"twin_weight", "must be in [0, 1], got " + Number(twin_weight)};
   return {};
 }
 
@@ -174,8 +174,8 @@ bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::in
 RankSummary Rank(const Arms& arms, const PlannerOptions& options, const ExecutionContext& context) {
   const int count = arms.size();
   if (count < 1) throw InputError("no arms to rank");
-  if (const std::string error = options.Validate(count); !error.empty()) throw InputError(error);
-  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
+  if (const FieldError error = options.Validate(count)) throw InputError(error.In("planner"));
+  if (const FieldError error = context.Validate()) throw InputError(error);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 

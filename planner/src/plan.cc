@@ -126,34 +126,40 @@ RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
   return choice;
 }
 
-std::string PlanOptions::Validate(int candidates) const {
+FieldError PlanOptions::Validate(int candidates) const {
   std::ostringstream out;
   if (validation_samples < kMinValidationSamples)
-    out << "validation_samples must be an integer >= " << kMinValidationSamples << ", got " << validation_samples;
+  const char* field = nullptr;
+  const auto invalid = [&](const char* name) -> std::ostream& {
+    field = name;
+    return out;
+  };
+    invalid("validation_samples") << "must be an integer >= " << kMinValidationSamples << ", got " << validation_samples;
   else if (top < 1)
-    out << "top must be an integer >= 1, got " << top;
+    invalid("top") << "must be an integer >= 1, got " << top;
   else if (!(robustness_factor >= 1 && robustness_factor <= 100))
-    out << "robustness_factor must be a number in [1, 100], got " << robustness_factor;
+    invalid("robustness_factor") << "must be a number in [1, 100], got " << robustness_factor;
   else if (robustness_samples < 100)
-    out << "robustness_samples must be an integer >= 100, got " << robustness_samples;
+    invalid("robustness_samples") << "must be an integer >= 100, got " << robustness_samples;
   else if (!(time_limit >= 0 && time_limit < 1e300))
-    out << "time_limit must be a number >= 0, got " << time_limit;
-  else if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
-    out << "planner.seed must be left unset or equal seed (" << seed << "): the plan uses one seed, got " << rank.seed;
-  else if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
-    out << "refine.seed must be left unset or equal seed (" << seed << "): the plan uses one seed, got " << refine.seed;
-  if (!out.str().empty()) return out.str();
-  if (std::string e = rank.Validate(candidates); !e.empty()) return "planner." + e;
-  if (std::string e = refine.Validate(); !e.empty()) return "refine." + e;
-  return "";
+    invalid("time_limit") << "must be a number >= 0, got " << time_limit;
+  if (field != nullptr) return {field, out.str()};
+  if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
+    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the plan uses one seed, got " +
+                        std::to_string(rank.seed), "planner"};
+  if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
+    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the plan uses one seed, got " +
+                        std::to_string(refine.seed), "refine"};
+  if (FieldError e = rank.Validate(candidates)) return e.In("planner");
+  return refine.Validate().In("refine");
 }
 
 PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::vector<Candidate>& candidates,
                 const PlanOptions& options, const ExecutionContext& context) {
   if (candidates.empty()) throw InputError("no feasible candidate grasp to plan with");
-  if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty())
-    throw InputError(error);
-  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
+  if (const FieldError error = options.Validate(static_cast<int>(candidates.size())))
+    throw InputError(error.In("plan"));
+  if (const FieldError error = context.Validate()) throw InputError(error);
   const ExecutionContext quiet{context.threads, nullptr, context.cancel};  // the stages this reports itself
   const auto started = Clock::now();
   PlanResult result;
@@ -191,8 +197,8 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
     try {
       result.refinement = Refine(scene, uncertainty, result.recommended.candidate, candidates, refine_options, context);
     } catch (const InputError& e) {
-      throw InputError("refine." + std::string(e.what()) + " (refining the recommendation " +
-                       result.recommended.candidate.id + ")");
+      throw InputError(e.field(), e.what() + std::string(" (refining the recommendation ") +
+                                      result.recommended.candidate.id + ")");
     }
     result.refinement_ran = true;
     result.refined.candidate = result.refinement.best;

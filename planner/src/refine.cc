@@ -80,29 +80,34 @@ bool IsRefineAlgorithm(const std::string& name) {
   return std::any_of(kAlgorithms.begin(), kAlgorithms.end(), [&](const AlgorithmName& a) { return name == a.name; });
 }
 
-std::string RefineOptions::Validate() const {
+FieldError RefineOptions::Validate() const {
   std::ostringstream out;
   const auto bad_range = [](const std::optional<Range>& r) {
+  const char* field = nullptr;
+  const auto invalid = [&](const char* name) -> std::ostream& {
+    field = name;
+    return out;
+  };
     return r && !(std::isfinite(r->low) && std::isfinite(r->high) && r->low <= r->high);
   };
   if (!IsRefineAlgorithm(algorithm))
-    out << "algorithm must be one of " << RefineAlgorithmNames() << " (NLopt's derivative-free algorithms), got "
-        << algorithm;
+    invalid("algorithm") << "must be one of " << RefineAlgorithmNames() << " (NLopt's derivative-free algorithms), got "
+                         << algorithm;
   else if (max_evaluations < 1)
-    out << "max_evaluations must be an integer >= 1, got " << max_evaluations;
+    invalid("max_evaluations") << "must be an integer >= 1, got " << max_evaluations;
   else if (samples < 1)
-    out << "samples must be an integer >= 1, got " << samples;
+    invalid("samples") << "must be an integer >= 1, got " << samples;
   else if (!(xtol > 0 && xtol < 1))
-    out << "xtol must be in (0, 1), got " << xtol;
+    invalid("xtol") << "must be in (0, 1), got " << xtol;
   else if (!(std::isfinite(time_limit) && time_limit >= 0))
-    out << "time_limit must be a number >= 0, got " << time_limit;
+    invalid("time_limit") << "must be a number >= 0, got " << time_limit;
   else if (bad_range(angle_deg_bounds))
-    out << "angle_deg_bounds must be [low, high] with low <= high";
+    invalid("angle_deg_bounds") << "must be [low, high] with low <= high";
   else if (bad_range(lateral_bounds))
-    out << "lateral_bounds must be [low, high] with low <= high";
+    invalid("lateral_bounds") << "must be [low, high] with low <= high";
   else if (bad_range(clearance_bounds))
-    out << "clearance_bounds must be [low, high] with low <= high";
-  return out.str();
+    invalid("clearance_bounds") << "must be [low, high] with low <= high";
+  return field == nullptr ? FieldError{} : FieldError{field, out.str()};
 }
 
 PlacementBounds NeighbourBounds(const Part& part, const Gripper& gripper, const Candidate& start,
@@ -130,7 +135,7 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
   const auto name = std::find_if(kAlgorithms.begin(), kAlgorithms.end(),
                                  [&](const AlgorithmName& a) { return algorithm == a.name; });
   if (name == kAlgorithms.end())
-    throw InputError("algorithm must be one of " + RefineAlgorithmNames() + ", got " + algorithm);
+    throw InputError(FieldError{"algorithm", "must be one of " + RefineAlgorithmNames() + ", got " + algorithm});
   // The objective must not throw through NLopt's C code: keep the exception, stop, rethrow.
   // The time limit is checked here, not by NLopt's maxtime: the root's clock decides for every process,
   // so that under MPI all of them stop after the same evaluation (processes.h).
@@ -211,8 +216,8 @@ double RefineObjective::operator()(const Candidate& grasp) const {
 RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Candidate& start,
                     const std::vector<Candidate>& candidates, const RefineOptions& options,
                     const ExecutionContext& context) {
-  if (const std::string error = options.Validate(); !error.empty()) throw InputError(error);
-  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
+  if (const FieldError error = options.Validate()) throw InputError(error.In("refine"));
+  if (const FieldError error = context.Validate()) throw InputError(error);
   const auto started = std::chrono::steady_clock::now();
   const Part& part = scene.part();
   RefineResult result;
@@ -241,9 +246,9 @@ RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Ca
     const double x = result.start_placement.*parameter.field;
     if (!parameter.range.Contains(x)) {
       std::ostringstream out;
-      out << parameter.name << "_bounds [" << parameter.range.low << ", " << parameter.range.high
-          << "] must contain the start's " << parameter.name << " " << x;
-      throw InputError(out.str());
+      out << "[" << parameter.range.low << ", " << parameter.range.high << "] must contain the start's "
+          << parameter.name << " " << x;
+      throw InputError(FieldError{std::string(parameter.name) + "_bounds", out.str(), "refine"});
     }
     if (parameter.range.width() > 0) moving.push_back(parameter);  // a point range fixes it
   }

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "pushgrasp/candidates/candidate.h"
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
 
@@ -60,8 +61,8 @@ struct CandidateOptions {
   double position_tolerance = 1e-3;   // ... and centers and openings within this [part diameters]
   double symmetry_tolerance = 1e-3;   // a symmetry maps each vertex within this of one [part diameters]
 
-  // Empty if valid, else a message that starts with the field's name and gives the valid range.
-  std::string Validate() const;
+  // The first invalid field and its valid range; empty if valid.
+  FieldError Validate() const;
   // The clearance for `part` [length].
   double ClearanceFor(const Part& part) const;
 };

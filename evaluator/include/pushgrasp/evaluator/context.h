@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "pushgrasp/evaluator/error.h"
+
 namespace pushgrasp {
 
 // Thrown by a long call whose ExecutionContext::cancel read true; its partial results are discarded.
@@ -29,11 +31,11 @@ struct ExecutionContext {
   // ~0.1 s of work; once it reads true the call stops and throws Cancelled.
   const std::atomic<bool>* cancel = nullptr;
 
-  // Empty if valid, else a message naming the field and its valid range.
-  std::string Validate() const {
+  // The invalid field and its valid range; empty if valid.
+  FieldError Validate() const {
     if (threads < 0 || threads > kMaxThreads)
-      return "threads must be an integer from 1 to " + std::to_string(kMaxThreads) + " (or 0 for all cores), got " +
-             std::to_string(threads);
+      return {"threads", "must be an integer from 1 to " + std::to_string(kMaxThreads) + " (or 0 for all cores), got " +
+                             std::to_string(threads)};
     return {};
   }
   // Whether the caller asked to stop (cheap: call it as often as every sample).

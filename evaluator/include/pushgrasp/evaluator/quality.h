@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pushgrasp/evaluator/context.h"
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/grasp_measures.h"
 #include "pushgrasp/evaluator/outcome.h"
 #include "pushgrasp/evaluator/sampling.h"
@@ -70,8 +71,8 @@ struct QualityOptions {
   // of a fixed number of records (memory stays flat in the sample count).
   std::function<void(const SampleRecord&)> sample_sink;
 
-  // Empty if valid, else a message naming the field and its valid range.
-  std::string Validate() const;
+  // The first invalid field and its valid range; empty if valid.
+  FieldError Validate() const;
 };
 
 // Running sums of one evaluation. Integer counts; the floating sums are bit-identical only if tallies

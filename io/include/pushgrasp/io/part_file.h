@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/geometry.h"
 
 namespace pushgrasp {
@@ -21,7 +22,7 @@ struct PartFileOptions {
   double chord_tolerance = 0;  // largest distance of a flattened curve from the true one, in the
                                // scenario's unit; 0 for kDefaultChordFraction of the drawing's size
   std::string file_units;      // unit of the file's coordinates (see kFileUnits), "" for the file's own
-  std::string Validate() const;  // "" if valid, else a message starting with the field's name
+  FieldError Validate() const;  // the first invalid field and its valid range; empty if valid
 };
 
 // The units a file's coordinates may be in, for PartFileOptions::file_units.

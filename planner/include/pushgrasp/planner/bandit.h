@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "pushgrasp/evaluator/context.h"
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/arms.h"
 
 namespace pushgrasp {
@@ -100,9 +101,9 @@ struct PlannerOptions {
   // Optional: called after every batch, from the calling thread, on the root process only.
   std::function<void(const BatchRecord&)> trace;
 
-  // Empty if valid, else a message that starts with the field's name and gives the valid range.
-  // `arms` > 0 also checks the budget against the number of arms.
-  std::string Validate(int arms = 0) const;
+  // The first invalid field and its valid range; empty if valid. `arms` > 0 also checks the budget
+  // against the number of arms.
+  FieldError Validate(int arms = 0) const;
 };
 
 // Whether the (ε, δ) certificate is a stopping rule: `certify`, or a policy that always stops on it.

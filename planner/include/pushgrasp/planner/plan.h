@@ -58,7 +58,9 @@ struct PlanOptions {
   // rest of it; the validation is not limited (its cost is fixed: (top + 1) · validation_samples).
   double time_limit = 0;
 
-  std::string Validate(int candidates = 0) const;  // empty if valid, else "field: ..." with the range
+  // The first invalid field and its valid range, empty if valid; a field of `rank` or `refine` has
+  // the section "planner" or "refine".
+  FieldError Validate(int candidates = 0) const;
 };
 
 struct ValidatedGrasp {

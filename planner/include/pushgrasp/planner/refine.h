@@ -30,6 +30,7 @@
 
 #include "pushgrasp/candidates/candidate.h"
 #include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/scenario.h"
@@ -63,8 +64,8 @@ struct RefineOptions {
   // Optional: every sample of every evaluation (QualityOptions::sample_sink).
   std::function<void(const SampleRecord&)> sample_sink;
 
-  // Empty if valid, else a message that starts with the field's name and gives the valid range.
-  std::string Validate() const;
+  // The first invalid field and its valid range; empty if valid.
+  FieldError Validate() const;
 };
 
 // The bounds of the start's placement that the neighbouring candidates set: the angle between the
