@@ -3,13 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <regex>
+#include <set>
 #include <string>
 
+#include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/io/config.h"
+#include "pushgrasp/planner/plan.h"
+#include "pushgrasp/planner/simulator_arms.h"
 #include "test_parts.h"
 
 namespace pushgrasp {
@@ -63,6 +70,107 @@ TEST(LibraryChecks, EvaluateQualityRefusesBadGraspsOptionsAndContext) {
   EXPECT_EQ(field({{NAN, 0}, 0, 80}, {}), "grasp.center");
   EXPECT_EQ(field({kSquare.centroid, INFINITY, 80}, {}), "grasp.angle_deg");
   EXPECT_EQ(field(good, {}, {1, 0.05, 1}, {.threads = -1}), "threads");
+}
+
+// The options of the planning calls: each refused at its config key, checked before any simulation.
+TEST(LibraryChecks, PlanningCallsNameTheConfigKey) {
+  const Scene scene(kSquare, Gripper{});
+  const Uncertainty u{1, 0.05, 1};
+  CandidateOptions step;
+  step.angle_step_deg = 0;
+  EXPECT_EQ(FieldOf([&] { GenerateCandidates(kSquare, Gripper{}, step); }), "candidates.angle_step_deg");
+  const std::vector<Candidate> candidates = GenerateCandidates(kSquare, Gripper{}, {}).candidates;
+  ASSERT_GE(candidates.size(), 2u);
+  std::vector<Grasp> grasps;
+  for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
+  const SimulatorArms arms(scene, grasps, u, Sampler::kRandom, 1);
+  PlannerOptions rank;
+  rank.delta = 1;
+  EXPECT_EQ(FieldOf([&] { Rank(arms, rank); }), "planner.delta");
+  rank = {};
+  rank.policy = Policy::kUcb1;  // one pull per arm at least
+  rank.budget = 1;
+  EXPECT_EQ(FieldOf([&] { Rank(arms, rank); }), "planner.budget");
+  EXPECT_EQ(FieldOf([&] { Rank(arms, {}, {.threads = -1}); }), "threads");
+
+  const auto plan_field = [&](PlanOptions options) {
+    return FieldOf([&] { Plan(scene, u, candidates, options, {.threads = 1}); });
+  };
+  PlanOptions plan;
+  plan.top = 0;
+  EXPECT_EQ(plan_field(plan), "plan.top");
+  plan = {};
+  plan.rank.batch = 0;  // nested options keep their own section
+  EXPECT_EQ(plan_field(plan), "planner.batch");
+  plan = {};
+  plan.refine.xtol = 2;
+  EXPECT_EQ(plan_field(plan), "refine.xtol");
+  plan = {};
+  plan.seed = 7;
+  plan.rank.seed = 8;
+  EXPECT_EQ(plan_field(plan), "planner.seed");
+}
+
+// The typed error: its field apart from its text, and the text the messages print.
+TEST(LibraryChecks, FieldErrorKeepsTheFieldApart) {
+  EXPECT_FALSE(FieldError{});
+  EXPECT_EQ(FieldError{}.message(), "");
+  const FieldError e{"budget", "must be >= 1, got 0"};
+  EXPECT_TRUE(e);
+  EXPECT_EQ(e.message(), "budget must be >= 1, got 0");
+  EXPECT_EQ(e.In("planner").key(), "planner.budget");
+  EXPECT_EQ(e.In("planner").message(), "planner.budget must be >= 1, got 0");
+  EXPECT_EQ(e.In("planner").In("plan").key(), "planner.budget");  // the innermost section stays
+  const InputError thrown(e.In("planner"));
+  EXPECT_EQ(thrown.field(), "planner.budget");
+  EXPECT_STREQ(thrown.what(), "planner.budget must be >= 1, got 0");
+}
+
+// The keys configs/README.md's tables document: the backquoted keys of each row's first cell, from
+// "## Keys" to the next "## " heading.
+std::set<std::string> DocumentedKeys() {
+  std::ifstream in(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/README.md");
+  EXPECT_TRUE(in) << "configs/README.md";
+  std::set<std::string> keys;
+  bool in_keys = false;
+  const std::regex quoted("`([^`]+)`");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("## ", 0) == 0) in_keys = line == "## Keys";
+    if (!in_keys || line.rfind("| `", 0) != 0) continue;
+    const std::string first_cell = line.substr(1, line.find('|', 1) - 1);
+    for (auto m = std::sregex_iterator(first_cell.begin(), first_cell.end(), quoted); m != std::sregex_iterator(); ++m)
+      keys.insert((*m)[1]);
+  }
+  return keys;
+}
+
+TEST(LibraryChecks, EveryKeyTheReaderKnowsIsDocumentedAndNoOther) {
+  const std::vector<std::string> known = ScenarioKeys();
+  const std::set<std::string> reader(known.begin(), known.end()), documented = DocumentedKeys();
+  EXPECT_EQ(reader.size(), known.size()) << "a key listed twice";
+  EXPECT_GT(documented.size(), 60u);
+  for (const std::string& key : reader) EXPECT_TRUE(documented.count(key)) << key << " is not in configs/README.md";
+  for (const std::string& key : documented) EXPECT_TRUE(reader.count(key)) << key << " is documented but not read";
+}
+
+// Every listed key is read: a value no key takes (a map) given to it is refused, at that key.
+TEST(LibraryChecks, TheReaderReadsEveryKeyItLists) {
+  const std::string scenario = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";
+  for (const std::string& key : ScenarioKeys()) {
+    // --set takes section.field; a key one level deeper goes in as a map.
+    const std::size_t second_dot = key.find('.', key.find('.') + 1);
+    const std::string set = second_dot == std::string::npos
+                                ? key + "={bad: 1}"
+                                : key.substr(0, second_dot) + "={" + key.substr(second_dot + 1) + ": {bad: 1}}";
+    try {
+      LoadScenario(scenario, {set});
+      ADD_FAILURE() << "--set " << set << " was accepted";
+    } catch (const InputError& e) {
+      // After "--set KEY=VALUE: ", which names the key anyway.
+      const std::string what = e.what();
+      EXPECT_NE(what.find(": " + key + ": ", set.size()), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace

@@ -29,6 +29,14 @@ constexpr double kDegree = std::numbers::pi / 180;
 
 using Keys = std::vector<std::string>;
 
+// The keys of an options struct's section, from its own list (VisitConfigKeys).
+template <typename Options>
+Keys ConfigKeysOf() {
+  Keys keys;
+  VisitConfigKeys(Options{}, [&keys](const char* key, const auto&) { keys.push_back(key); });
+  return keys;
+}
+
 // The known keys of each section: unknown keys are errors with a suggestion of the nearest.
 const Keys kTopKeys = {"units",      "part",       "gripper",    "grasp",   "uncertainty", "evaluation",
                        "simulation", "candidates", "planner",    "refine",  "plan"};
@@ -48,14 +56,10 @@ const Keys kEvaluationKeys = {"samples", "seed"};
 const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
                               "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction",
                               "stick_margin", "window_scale"};
-const Keys kCandidatesKeys = {"angle_step_deg", "offsets", "clearance", "lateral_margin"};
-const Keys kPlannerKeys = {"policy", "budget",         "time_limit",     "certify",        "epsilon",
-                           "delta",  "batch",          "prune_interval", "prune_fraction", "recommend",
-                           "neighbour_weight", "twin_weight"};
-const Keys kRefineKeys = {"algorithm", "max_evaluations", "samples", "xtol", "time_limit", "angle",
-                          "lateral",   "clearance",       "angle_deg_bounds", "lateral_bounds", "clearance_bounds"};
-const Keys kPlanKeys = {"refine", "validation_samples", "top", "time_limit",
-                        "tie_break", "robustness_factor", "robustness_samples"};
+const Keys kCandidatesKeys = ConfigKeysOf<CandidateOptions>();
+const Keys kPlannerKeys = ConfigKeysOf<PlannerOptions>();
+const Keys kRefineKeys = ConfigKeysOf<RefineOptions>();
+const Keys kPlanKeys = ConfigKeysOf<PlanOptions>();
 
 const Keys* SectionKeys(const std::string& section) {
   if (section == "part") return &kPartKeys;
@@ -820,6 +824,25 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
         scenario.places[dotted] = source.Where(key.first, dotted);
       }
   return scenario;
+}
+
+std::vector<std::string> ScenarioKeys() {
+  const std::vector<std::pair<std::string, const Keys*>> variation = {
+      {"uncertainty.friction", &kFrictionKeys},
+      {"uncertainty.shape_tolerance", &kShapeToleranceKeys},
+      {"uncertainty.com_offset", &kComOffsetKeys}};
+  std::vector<std::string> keys;
+  for (const std::string& section : kTopKeys) {
+    const Keys* fields = SectionKeys(section);
+    if (fields == nullptr) keys.push_back(section);
+    for (const std::string& field : fields != nullptr ? *fields : Keys{}) {
+      const std::string dotted = section + "." + field;
+      const auto map = std::find_if(variation.begin(), variation.end(), [&](const auto& v) { return v.first == dotted; });
+      if (map == variation.end()) keys.push_back(dotted);
+      for (const std::string& sub : map != variation.end() ? *map->second : Keys{}) keys.push_back(dotted + "." + sub);
+    }
+  }
+  return keys;
 }
 
 SensorsFile LoadSensors(const std::string& path) {

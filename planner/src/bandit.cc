@@ -83,19 +83,8 @@ double Score(const BanditState& s, const Selector& selector, int k, bool lower_b
 std::uint64_t JobFingerprint(int arms, const PlannerOptions& o) {
   using processes::Fingerprint;
   std::uint64_t h = Fingerprint(processes::kFingerprintStart, arms);
-  h = Fingerprint(h, o.policy);
-  h = Fingerprint(h, o.budget);
-  h = Fingerprint(h, o.time_limit);
-  h = Fingerprint(h, o.certify);
-  h = Fingerprint(h, o.epsilon);
-  h = Fingerprint(h, o.delta);
-  h = Fingerprint(h, o.batch);
-  h = Fingerprint(h, o.prune_interval);
-  h = Fingerprint(h, o.prune_fraction);
-  h = Fingerprint(h, o.recommend_lower_bound);
-  h = Fingerprint(h, o.neighbour_weight);
-  h = Fingerprint(h, o.twin_weight);
-  return Fingerprint(h, o.seed);
+  VisitConfigKeys(o, [&h](const char*, const auto& field) { h = Fingerprint(h, field); });
+  return Fingerprint(h, o.seed);  // evaluation.seed's, not a planner key
 }
 
 }  // namespace

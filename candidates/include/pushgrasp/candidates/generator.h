@@ -67,6 +67,16 @@ struct CandidateOptions {
   double ClearanceFor(const Part& part) const;
 };
 
+// Calls visit(key, field) for every field a scenario's `candidates:` section sets, by its key; the
+// YAML reader's known keys are derived from it (a test holds configs/README.md to them).
+template <typename Visit>
+void VisitConfigKeys(const CandidateOptions& o, Visit&& visit) {
+  visit("angle_step_deg", o.angle_step_deg);
+  visit("offsets", o.offsets);
+  visit("clearance", o.clearance);
+  visit("lateral_margin", o.lateral_margin);
+}
+
 enum class FilterReason { kTooWide, kJawLandsOnPart, kMissed, kDuplicate };
 inline constexpr std::array<FilterReason, 4> kAllFilterReasons = {
     FilterReason::kTooWide, FilterReason::kJawLandsOnPart, FilterReason::kMissed, FilterReason::kDuplicate};

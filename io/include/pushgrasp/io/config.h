@@ -57,6 +57,10 @@ struct Scenario {
 // required. configs/README.md documents every key.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// Every key a scenario file may set, dotted ("units", "gripper.friction", "uncertainty.friction.range"),
+// section by section: what LoadScenario and --set accept, and what configs/README.md documents.
+std::vector<std::string> ScenarioKeys();
+
 // One named sensing option of a `tradeoff --sensors` file (docs/tradeoff.md).
 struct SensorOption {
   std::string name;

@@ -106,6 +106,25 @@ struct PlannerOptions {
   FieldError Validate(int arms = 0) const;
 };
 
+// Calls visit(key, field) for every field a scenario's `planner:` section sets, by its key, in one
+// fixed order: the YAML reader's known keys and the job fingerprint are derived from this list, and a
+// test holds configs/README.md to the reader's keys.
+template <typename Visit>
+void VisitConfigKeys(const PlannerOptions& o, Visit&& visit) {
+  visit("policy", o.policy);
+  visit("budget", o.budget);
+  visit("time_limit", o.time_limit);
+  visit("certify", o.certify);
+  visit("epsilon", o.epsilon);
+  visit("delta", o.delta);
+  visit("batch", o.batch);
+  visit("prune_interval", o.prune_interval);
+  visit("prune_fraction", o.prune_fraction);
+  visit("recommend", o.recommend_lower_bound);  // lower_bound (true) or mean
+  visit("neighbour_weight", o.neighbour_weight);
+  visit("twin_weight", o.twin_weight);
+}
+
 // Whether the (ε, δ) certificate is a stopping rule: `certify`, or a policy that always stops on it.
 bool StopsOnCertificate(const PlannerOptions& options);
 

@@ -63,6 +63,19 @@ struct PlanOptions {
   FieldError Validate(int candidates = 0) const;
 };
 
+// Calls visit(key, field) for every field a scenario's `plan:` section sets, by its key (as
+// VisitConfigKeys(PlannerOptions) does); `rank` and `refine` come from their own sections.
+template <typename Visit>
+void VisitConfigKeys(const PlanOptions& o, Visit&& visit) {
+  visit("refine", o.refine_enabled);
+  visit("validation_samples", o.validation_samples);
+  visit("top", o.top);
+  visit("time_limit", o.time_limit);
+  visit("tie_break", o.tie_break);
+  visit("robustness_factor", o.robustness_factor);
+  visit("robustness_samples", o.robustness_samples);
+}
+
 struct ValidatedGrasp {
   Candidate candidate;
   QualityResult validation;  // on the validation stream

@@ -68,6 +68,23 @@ struct RefineOptions {
   FieldError Validate() const;
 };
 
+// Calls visit(key, field) for every field a scenario's `refine:` section sets, by its key (as
+// VisitConfigKeys(PlannerOptions) does).
+template <typename Visit>
+void VisitConfigKeys(const RefineOptions& o, Visit&& visit) {
+  visit("algorithm", o.algorithm);
+  visit("max_evaluations", o.max_evaluations);
+  visit("samples", o.samples);
+  visit("xtol", o.xtol);
+  visit("time_limit", o.time_limit);
+  visit("angle", o.angle);
+  visit("lateral", o.lateral);
+  visit("clearance", o.clearance);
+  visit("angle_deg_bounds", o.angle_deg_bounds);
+  visit("lateral_bounds", o.lateral_bounds);
+  visit("clearance_bounds", o.clearance_bounds);
+}
+
 // The bounds of the start's placement that the neighbouring candidates set: the angle between the
 // nearest other candidate angles below and above (on the circle), the lateral offset between the
 // nearest offsets of candidates at the start's angle, the clearance from half the start's to the most
