@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "pushgrasp/evaluator/sampling.h"
+#include "pushgrasp/evaluator/streams.h"
 #include "pushgrasp/planner/posterior.h"
 
 namespace pushgrasp {
@@ -189,9 +190,6 @@ class Thompson : public Selector {
       : seed_(seed), top_two_(top_two), neighbours_(std::move(neighbours)), neighbour_weight_(neighbour_weight) {}
 
   void Select(const BanditState& s, int n, tbb::task_arena& arena, std::vector<int>* picks) override {
-    constexpr std::uint64_t kStream = 0x5453;      // "TS": apart from the pose-error streams
-    constexpr std::uint64_t kCoinStream = 0x5443;  // "TC"
-    constexpr std::uint64_t kOwnStream = 0x544f;   // "TO"
     constexpr double kOwnDrawShare = 0.2;  // benchmarked: at 0.1 that triangle still had a seed unsolved; 0.5 slows
     constexpr int kRedraws = 64;  // challenger draws before settling for the first draw's runner-up
     const int arms = s.size();
@@ -215,7 +213,7 @@ class Thompson : public Selector {
     const Order borrowed_order = order_of(borrowed), own_order = borrows ? order_of(own) : Order{};
     // The argmax of draw `redraw` for pull i, skipping arm `skip`. Redraw r > 0 has its own stream.
     const auto argmax = [&](int i, int redraw, int skip) {
-      const bool own_draw = borrows && CounterUniform(seed_, kOwnStream, static_cast<std::uint64_t>(s.batch),
+      const bool own_draw = borrows && CounterUniform(seed_, kThompsonOwnStream, static_cast<std::uint64_t>(s.batch),
                                                       static_cast<std::uint64_t>(i)) < kOwnDrawShare;
       const std::vector<BetaPosterior>& posterior = own_draw ? own : borrowed;
       const Order& order = own_draw ? own_order : borrowed_order;
@@ -226,7 +224,7 @@ class Thompson : public Selector {
         if (k == skip) continue;
         const std::uint64_t dimension = (static_cast<std::uint64_t>(i) * arms + k) * 2048;
         const double draw = DrawBeta(posterior[k].alpha, posterior[k].beta, seed_,
-                                     kStream + (static_cast<std::uint64_t>(redraw) << 16),
+                                     kThompsonStream + (static_cast<std::uint64_t>(redraw) << 16),
                                      static_cast<std::uint64_t>(s.batch), dimension);
         if (draw > best_draw || (draw == best_draw && k < best)) best = k, best_draw = draw;
       }
@@ -239,7 +237,7 @@ class Thompson : public Selector {
           const int leader = argmax(i, 0, -1);
           chosen[i] = leader;
           if (!top_two_ || arms == 1 ||
-              CounterUniform(seed_, kCoinStream, static_cast<std::uint64_t>(s.batch), static_cast<std::uint64_t>(i)) < 0.5)
+              CounterUniform(seed_, kThompsonCoinStream, static_cast<std::uint64_t>(s.batch), static_cast<std::uint64_t>(i)) < 0.5)
             continue;
           int challenger = leader;
           for (int r = 1; r <= kRedraws && challenger == leader; ++r) challenger = argmax(i, r, -1);

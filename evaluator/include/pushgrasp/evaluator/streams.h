@@ -1,6 +1,7 @@
 // Random-stream ids: the purpose of a sample set, the `stream` of CounterUniform(seed, stream, index,
 // dimension). The same (seed, stream) gives every grasp the same pose error at sample i (common random
-// numbers); another stream gives a fresh, independent set. Every pose-error stream is listed here.
+// numbers); another stream gives a fresh, independent set. Every stream id of the project is listed
+// here, so that no two purposes share one by accident.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +14,13 @@ inline constexpr std::uint64_t kRefinementStream = 2;  // the refiner's fixed se
 // The quality `tradeoff` reports for a level's winner and the fixed grasp: the validation stream chose
 // the winner, and through the shared normals it also informed the neighbouring levels' choices.
 inline constexpr std::uint64_t kReportStream = 3;
-// The bandit's own keyed draws (Thompson draws, coins) use ids far from these: 0x5453, 0x5443 and
-// 0x544f (planner/src/policies.cc).
+
+// The bandit's own keyed draws (planner/src/policies.cc), far from the pose-error streams and from
+// each other. Redraw r of a Thompson pick uses kThompsonStream + r·2^16 (0 <= r <= 64).
+inline constexpr std::uint64_t kThompsonStream = 0x5453;      // "TS": the Beta draws of a pick
+inline constexpr std::uint64_t kThompsonCoinStream = 0x5443;  // "TC": top_two's coin, leader or challenger
+inline constexpr std::uint64_t kThompsonOwnStream = 0x544f;   // "TO": which draws of neighbour_thompson use the arm's own posterior
+// BernoulliArms' pulls (planner/src/arms.cc, the tests' and benchmarks' stand-in for simulated arms).
+inline constexpr std::uint64_t kBernoulliArmsStream = 0x4241;  // "BA"
 
 }  // namespace pushgrasp
