@@ -11,6 +11,7 @@ target_compile_definitions(pushgrasp_tests PRIVATE
   PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PUSHGRASP_BINARY="$<TARGET_FILE:pushgrasp>"
   $<$<BOOL:${PUSHGRASP_WITH_MPI}>:PUSHGRASP_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
+target_include_directories(pushgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # the modules' internal headers
 add_dependencies(pushgrasp_tests pushgrasp)
 include(GoogleTest)
 gtest_discover_tests(pushgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -24,6 +24,7 @@
 #include "pushgrasp/candidates/symmetry.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/pregrasp.h"
+#include "candidates/src/angle_rules.h"  // internal: each rule on its own
 #include "cli_runner.h"
 #include "test_parts.h"
 

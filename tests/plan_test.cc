@@ -17,6 +17,8 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/refine.h"
+#include "planner/src/box_maximizer.h"  // internal: MaximizeInBox
+#include "planner/src/ties.h"           // internal: the tie rule
 
 namespace pushgrasp {
 namespace {

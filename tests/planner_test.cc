@@ -31,6 +31,7 @@
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/posterior.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "planner/src/ties.h"  // internal: Certified, TiedArms
 
 #include "cli_runner.h"
 

@@ -2,6 +2,8 @@
 // (generator.h describes them).
 #include "pushgrasp/candidates/generator.h"
 
+#include "angle_rules.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -71,13 +73,13 @@ struct Proposal {
 FieldError CandidateOptions::Validate() const {
   const auto finite_at_least = [](double v, double lo) { return std::isfinite(v) && v >= lo; };
   std::ostringstream out;
-  if (!std::isfinite(angle_step_deg) || angle_step_deg < kMinStepDeg || angle_step_deg > 360)
-    invalid("angle_step_deg") << "must be a finite number in [" << kMinStepDeg << ", 360], got " << angle_step_deg;
   const char* field = nullptr;
   const auto invalid = [&](const char* name) -> std::ostream& {
     field = name;
     return out;
   };
+  if (!std::isfinite(angle_step_deg) || angle_step_deg < kMinStepDeg || angle_step_deg > 360)
+    invalid("angle_step_deg") << "must be a finite number in [" << kMinStepDeg << ", 360], got " << angle_step_deg;
   else if (offsets < 1 || offsets > kMaxOffsets)
     invalid("offsets") << "must be an integer in [1, " << kMaxOffsets << "], got " << offsets;
   else if (clearance && !finite_at_least(*clearance, 0))

@@ -15,6 +15,7 @@
 #include <numeric>
 
 #include "policies.h"
+#include "ties.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/posterior.h"

@@ -9,6 +9,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "ties.h"
 
 namespace pushgrasp {
 namespace {
@@ -128,12 +129,12 @@ RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
 
 FieldError PlanOptions::Validate(int candidates) const {
   std::ostringstream out;
-  if (validation_samples < kMinValidationSamples)
   const char* field = nullptr;
   const auto invalid = [&](const char* name) -> std::ostream& {
     field = name;
     return out;
   };
+  if (validation_samples < kMinValidationSamples)
     invalid("validation_samples") << "must be an integer >= " << kMinValidationSamples << ", got " << validation_samples;
   else if (top < 1)
     invalid("top") << "must be an integer >= 1, got " << top;

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "box_maximizer.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 
@@ -82,12 +83,12 @@ bool IsRefineAlgorithm(const std::string& name) {
 
 FieldError RefineOptions::Validate() const {
   std::ostringstream out;
-  const auto bad_range = [](const std::optional<Range>& r) {
   const char* field = nullptr;
   const auto invalid = [&](const char* name) -> std::ostream& {
     field = name;
     return out;
   };
+  const auto bad_range = [](const std::optional<Range>& r) {
     return r && !(std::isfinite(r->low) && std::isfinite(r->high) && r->low <= r->high);
   };
   if (!IsRefineAlgorithm(algorithm))

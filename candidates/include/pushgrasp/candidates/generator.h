@@ -115,9 +115,4 @@ Candidate PlaceGrasp(const Part& part, const Gripper& gripper, const GraspPlacem
 // The placement of `candidate` (its opening may be below the width: the clearance is then negative).
 GraspPlacement PlacementOf(const Part& part, const Candidate& candidate);
 
-// The rules' angles for `part` [deg, in [0, 360)], sorted, each listed once.
-std::vector<double> HullEdgeAnglesDeg(const Part& part);
-std::vector<double> DiameterMinAnglesDeg(const Part& part);
-std::vector<double> GridAnglesDeg(double step_deg);
-
 }  // namespace pushgrasp

@@ -161,8 +161,4 @@ struct RankSummary {
 // read true on any process.
 RankSummary Rank(const Arms& arms, const PlannerOptions& options, const ExecutionContext& context = {});
 
-// Whether the certificate holds for these counts (the rule above), with h = `leader`.
-bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,
-               double epsilon, double delta);
-
 }  // namespace pushgrasp

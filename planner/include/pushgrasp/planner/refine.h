@@ -127,20 +127,6 @@ class RefineObjective {
   ExecutionContext context_;
 };
 
-// One NLopt maximisation over a box (the wrapper Refine uses): starts at `start`, steps first by
-// `initial_step`, stops at `xtol` (absolute, per coordinate), `max_evaluations` or `time_limit` [s].
-struct BoxProblem {
-  std::vector<double> start, low, high, initial_step, xtol;
-  int max_evaluations = 100;
-  double time_limit = 0;  // 0: none
-  std::uint64_t seed = 1;  // NLopt's own random numbers (CRS2, PRAXIS)
-};
-// Maximises `f` with `algorithm` (one of RefineAlgorithmNames()); returns NLopt's stop reason
-// ("xtol_reached", "maxeval_reached", ...). Rethrows whatever `f` throws; throws std::runtime_error
-// naming the algorithm and NLopt's message if NLopt fails (e.g. invalid bounds).
-std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& problem,
-                          const std::function<double(const std::vector<double>&)>& f);
-
 // Refines `start` (one of `candidates` or not; they only set the bounds). Throws InputError for
 // invalid options or bounds that exclude the start, std::runtime_error if NLopt fails, Cancelled once
 // context.cancel reads true. context.progress gets ("refine", evaluations so far, max_evaluations)

@@ -1,0 +1,37 @@
+// The plan's tie rule and the bandit's certificate, apart from the public API (plan.h, bandit.h) so that
+// the tests can check them on counts and grasps of their own.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/plan.h"
+
+namespace pushgrasp {
+
+// The secondary score's keys, in the order `rule` compares them: "robustness", "epsilon", "com_offset".
+std::vector<std::string_view> TieBreakKeys(TieBreak rule);
+// Indices of the grasps whose validation interval overlaps that of the best (the highest validated
+// quality, the first listed on equal quality), the best first.
+std::vector<int> TiedWithBest(const std::vector<ValidatedGrasp>& grasps);
+struct TieBreakChoice {
+  int chosen = 0;          // index into the grasps
+  std::string decided_by;  // the key that singled it out; "quality" if every key was equal
+};
+// The tied grasp with the best secondary score: the keys of `rule` compared in order (higher
+// robustness and ε, lower offset), each narrowing the field to the grasps that share its best value;
+// the first listed of those left. `tied` as TiedWithBest gives it, rule not kNone.
+TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::vector<int>& tied, TieBreak rule);
+
+// The ranking's recommendation under the same rule (the `rank` command, docs/rank.md). Tied with the
+// recommended arm are the arms among the ranking's first `most` whose 95% posterior interval overlaps
+// its interval (arms never pulled excluded); the recommended arm first.
+std::vector<int> TiedArms(const RankSummary& ranking, int most);
+// Whether the certificate holds for these counts (bandit.h), with h = `leader`.
+bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,
+               double epsilon, double delta);
+
+}  // namespace pushgrasp
