@@ -7,12 +7,12 @@
 
 namespace pushgrasp {
 
-// Thrown for input the user can fix. `what()` is the full message, ready to print; it names the file,
-// line and field when they are known, and what would be valid. field() is the one field to blame, as
-// the config file spells its key ("gripper.friction", "simulation.step_scale", "grasp.opening"), so
-// that a caller can point at it without reading the message.
 // What an options struct's Validate() refuses: its first invalid field and what that field must be,
-// apart, so that a caller points at the field (a YAML key, a flag) without reading the message.
+// apart from each other, so that a caller points at the field (a YAML key, a flag) without reading
+// the message; empty if everything is valid. InputError, below, carries the field as field(),
+// spelled as the config file spells its key ("gripper.friction", "simulation.step_scale",
+// "grasp.opening"), for the same reason; its what() is the full message, ready to print, naming the
+// file, line and field when they are known, and what would be valid.
 struct FieldError {
   FieldError() = default;  // valid
   FieldError(std::string field, std::string problem, std::string section = {})
@@ -37,7 +37,7 @@ struct FieldError {
     return e;
   }
 };
-
+// Thrown for input the user can fix.
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
