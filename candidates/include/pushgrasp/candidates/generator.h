@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "pushgrasp/candidates/candidate.h"
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
 
@@ -60,11 +61,21 @@ struct CandidateOptions {
   double position_tolerance = 1e-3;   // ... and centers and openings within this [part diameters]
   double symmetry_tolerance = 1e-3;   // a symmetry maps each vertex within this of one [part diameters]
 
-  // Empty if valid, else a message that starts with the field's name and gives the valid range.
-  std::string Validate() const;
+  // The first invalid field and its valid range; empty if valid.
+  FieldError Validate() const;
   // The clearance for `part` [length].
   double ClearanceFor(const Part& part) const;
 };
+
+// Calls visit(key, field) for every field a scenario's `candidates:` section sets, by its key; the
+// YAML reader's known keys are derived from it (a test holds configs/README.md to them).
+template <typename Visit>
+void VisitConfigKeys(const CandidateOptions& o, Visit&& visit) {
+  visit("angle_step_deg", o.angle_step_deg);
+  visit("offsets", o.offsets);
+  visit("clearance", o.clearance);
+  visit("lateral_margin", o.lateral_margin);
+}
 
 enum class FilterReason { kTooWide, kJawLandsOnPart, kMissed, kDuplicate };
 inline constexpr std::array<FilterReason, 4> kAllFilterReasons = {
@@ -103,10 +114,5 @@ struct GraspPlacement {
 Candidate PlaceGrasp(const Part& part, const Gripper& gripper, const GraspPlacement& placement);
 // The placement of `candidate` (its opening may be below the width: the clearance is then negative).
 GraspPlacement PlacementOf(const Part& part, const Candidate& candidate);
-
-// The rules' angles for `part` [deg, in [0, 360)], sorted, each listed once.
-std::vector<double> HullEdgeAnglesDeg(const Part& part);
-std::vector<double> DiameterMinAnglesDeg(const Part& part);
-std::vector<double> GridAnglesDeg(double step_deg);
 
 }  // namespace pushgrasp

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "pushgrasp/evaluator/context.h"
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/arms.h"
 
 namespace pushgrasp {
@@ -100,10 +101,29 @@ struct PlannerOptions {
   // Optional: called after every batch, from the calling thread, on the root process only.
   std::function<void(const BatchRecord&)> trace;
 
-  // Empty if valid, else a message that starts with the field's name and gives the valid range.
-  // `arms` > 0 also checks the budget against the number of arms.
-  std::string Validate(int arms = 0) const;
+  // The first invalid field and its valid range; empty if valid. `arms` > 0 also checks the budget
+  // against the number of arms.
+  FieldError Validate(int arms = 0) const;
 };
+
+// Calls visit(key, field) for every field a scenario's `planner:` section sets, by its key, in one
+// fixed order: the YAML reader's known keys and the job fingerprint are derived from this list, and a
+// test holds configs/README.md to the reader's keys.
+template <typename Visit>
+void VisitConfigKeys(const PlannerOptions& o, Visit&& visit) {
+  visit("policy", o.policy);
+  visit("budget", o.budget);
+  visit("time_limit", o.time_limit);
+  visit("certify", o.certify);
+  visit("epsilon", o.epsilon);
+  visit("delta", o.delta);
+  visit("batch", o.batch);
+  visit("prune_interval", o.prune_interval);
+  visit("prune_fraction", o.prune_fraction);
+  visit("recommend", o.recommend_lower_bound);  // lower_bound (true) or mean
+  visit("neighbour_weight", o.neighbour_weight);
+  visit("twin_weight", o.twin_weight);
+}
 
 // Whether the (ε, δ) certificate is a stopping rule: `certify`, or a policy that always stops on it.
 bool StopsOnCertificate(const PlannerOptions& options);
@@ -140,9 +160,5 @@ struct RankSummary {
 // budget) after every batch on the root; Cancelled is thrown after the batch in which context.cancel
 // read true on any process.
 RankSummary Rank(const Arms& arms, const PlannerOptions& options, const ExecutionContext& context = {});
-
-// Whether the certificate holds for these counts (the rule above), with h = `leader`.
-bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,
-               double epsilon, double delta);
 
 }  // namespace pushgrasp

@@ -30,6 +30,7 @@
 
 #include "pushgrasp/candidates/candidate.h"
 #include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/scenario.h"
@@ -63,9 +64,26 @@ struct RefineOptions {
   // Optional: every sample of every evaluation (QualityOptions::sample_sink).
   std::function<void(const SampleRecord&)> sample_sink;
 
-  // Empty if valid, else a message that starts with the field's name and gives the valid range.
-  std::string Validate() const;
+  // The first invalid field and its valid range; empty if valid.
+  FieldError Validate() const;
 };
+
+// Calls visit(key, field) for every field a scenario's `refine:` section sets, by its key (as
+// VisitConfigKeys(PlannerOptions) does).
+template <typename Visit>
+void VisitConfigKeys(const RefineOptions& o, Visit&& visit) {
+  visit("algorithm", o.algorithm);
+  visit("max_evaluations", o.max_evaluations);
+  visit("samples", o.samples);
+  visit("xtol", o.xtol);
+  visit("time_limit", o.time_limit);
+  visit("angle", o.angle);
+  visit("lateral", o.lateral);
+  visit("clearance", o.clearance);
+  visit("angle_deg_bounds", o.angle_deg_bounds);
+  visit("lateral_bounds", o.lateral_bounds);
+  visit("clearance_bounds", o.clearance_bounds);
+}
 
 // The bounds of the start's placement that the neighbouring candidates set: the angle between the
 // nearest other candidate angles below and above (on the circle), the lateral offset between the
@@ -108,20 +126,6 @@ class RefineObjective {
   bool epsilon_tie_break_;
   ExecutionContext context_;
 };
-
-// One NLopt maximisation over a box (the wrapper Refine uses): starts at `start`, steps first by
-// `initial_step`, stops at `xtol` (absolute, per coordinate), `max_evaluations` or `time_limit` [s].
-struct BoxProblem {
-  std::vector<double> start, low, high, initial_step, xtol;
-  int max_evaluations = 100;
-  double time_limit = 0;  // 0: none
-  std::uint64_t seed = 1;  // NLopt's own random numbers (CRS2, PRAXIS)
-};
-// Maximises `f` with `algorithm` (one of RefineAlgorithmNames()); returns NLopt's stop reason
-// ("xtol_reached", "maxeval_reached", ...). Rethrows whatever `f` throws; throws std::runtime_error
-// naming the algorithm and NLopt's message if NLopt fails (e.g. invalid bounds).
-std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& problem,
-                          const std::function<double(const std::vector<double>&)>& f);
 
 // Refines `start` (one of `candidates` or not; they only set the bounds). Throws InputError for
 // invalid options or bounds that exclude the start, std::runtime_error if NLopt fails, Cancelled once
