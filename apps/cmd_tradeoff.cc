@@ -116,11 +116,9 @@ int RunTradeoff(const TradeoffArgs& args) {
   options.seed = args.Given("--seed") ? ParseIntegerFlag<std::uint64_t>("--seed", args.seed, 0) : scenario.evaluation.seed;
   std::string source;
   const std::vector<Candidate> candidates = LoadCandidates(args, scenario, &source);
-  if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty()) {
-    if (error.rfind("planner.budget", 0) == 0) throw InputError("--budget " + std::to_string(budget) + ": " + error);
-    const bool nested = error.rfind("planner.", 0) == 0 || error.rfind("refine.", 0) == 0;
-    const std::string key = (nested ? "" : "plan.") + error.substr(0, error.find(' '));
-    throw InputError(scenario.Where(key) + ": " + (nested ? "" : "plan.") + error);
+  if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("plan")) {
+    if (error.key() == "planner.budget") throw InputError("--budget " + std::to_string(budget) + ": " + error.message());
+    throw InputError(error.key(), scenario.Where(error.key()) + ": " + error.message());
   }
   const std::optional<Candidate> given_fixed =
       args.Given("--grasp") ? std::optional(FixedGrasp("--grasp", args.grasp, scenario, candidates)) : std::nullopt;

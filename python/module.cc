@@ -445,8 +445,7 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
     options.policy = *p;
   }
   if (budget) options.budget = *budget;
-  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty())
-    throw InputError("planner." + e);
+  if (const FieldError e = options.Validate(static_cast<int>(candidates.size())).In("planner")) throw InputError(e);
   // The tie rule of plan, as `rank` applies it (docs/rank.md).
   PlanOptions tie = scenario.plan;
   tie.seed = options.seed;
@@ -473,10 +472,7 @@ py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::i
   options.seed = seed.value_or(scenario.evaluation.seed);
   if (budget) options.rank.budget = *budget;
   if (time_limit) options.time_limit = *time_limit;
-  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty()) {
-    const bool nested = e.rfind("planner.", 0) == 0 || e.rfind("refine.", 0) == 0;
-    throw InputError((nested ? "" : "plan.") + e);
-  }
+  if (const FieldError e = options.Validate(static_cast<int>(candidates.size())).In("plan")) throw InputError(e);
   const PlanResult result = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
     const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
     return Plan(scene, scenario.uncertainty, candidates, options, context);
@@ -565,7 +561,7 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
   if (validation_samples) options.validation_samples = *validation_samples;
   options.seed = seed.value_or(scenario.evaluation.seed);
   // Its messages name the argument (validation_samples) or the scenario's key (planner.budget, ...).
-  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty()) throw InputError(e);
+  if (const FieldError e = options.Validate(static_cast<int>(candidates.size()))) throw InputError(e);
   const std::optional<Candidate> fixed =
       grasp ? std::optional(FixedGrasp("grasp", *grasp, scenario, candidates)) : std::nullopt;
   if (!targets.empty()) RequireScalable("target_axis", scenario, *axis);

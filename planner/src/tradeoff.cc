@@ -40,19 +40,19 @@ double SquaredDistance(const std::vector<double>& a, const std::vector<double>& 
 
 }  // namespace
 
-std::string TradeoffOptions::Validate(int candidates) const {
-  std::ostringstream out;
+FieldError TradeoffOptions::Validate(int candidates) const {
   if (validation_samples < kMinTradeoffValidationSamples)
-    out << "validation_samples must be an integer >= " << kMinTradeoffValidationSamples << ", got "
-        << validation_samples;
-  else if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
-    out << "planner.seed must be left unset or equal seed (" << seed << "): the tradeoff uses one seed, got " << rank.seed;
-  else if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
-    out << "refine.seed must be left unset or equal seed (" << seed << "): the tradeoff uses one seed, got " << refine.seed;
-  if (!out.str().empty()) return out.str();
-  if (std::string e = rank.Validate(candidates); !e.empty()) return "planner." + e;
-  if (std::string e = refine.Validate(); !e.empty()) return "refine." + e;
-  return "";
+    return {"validation_samples", "must be an integer >= " + std::to_string(kMinTradeoffValidationSamples) +
+                                      ", got " + std::to_string(validation_samples)};
+  if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
+    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the tradeoff uses one seed, got " +
+                        std::to_string(rank.seed), "planner"};
+  if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
+    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the tradeoff uses one seed, got " +
+                        std::to_string(refine.seed), "refine"};
+  if (FieldError e = rank.Validate(candidates)) return e.In("planner");
+  if (FieldError e = refine.Validate()) return e.In("refine");
+  return {};
 }
 
 LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
@@ -127,9 +127,8 @@ TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>&
                            const TradeoffOptions& options, const ExecutionContext& context) {
   if (levels.empty()) throw InputError("no accuracy level to plan for");
   if (candidates.empty()) throw InputError("no feasible candidate grasp to plan with");
-  if (const std::string error = options.Validate(static_cast<int>(candidates.size())); !error.empty())
-    throw InputError(error);
-  if (const std::string error = context.Validate(); !error.empty()) throw InputError(error);
+  if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("plan")) throw InputError(error);
+  if (const FieldError error = context.Validate()) throw InputError(error);
   for (const AccuracyLevel& l : levels)
     if (const std::string error = ValidateUncertainty(l.uncertainty); !error.empty())
       throw InputError("level " + l.name + ": " + error);

@@ -46,7 +46,7 @@ struct TradeoffOptions {
   std::int64_t validation_samples = 1000;  // fresh pose errors per contender per level, >= 100
   std::uint64_t seed = 1;                  // of every stream and the policy
 
-  std::string Validate(int candidates = 0) const;  // empty if valid, else "field: ..." with the range
+  FieldError Validate(int candidates = 0) const;  // the field (with its section if nested) and the range
 };
 
 // The result at one level.
