@@ -167,10 +167,9 @@ TEST(ReliabilityDecomposition, ScalesToTenThousandVertices) {
   ExpectTiles(circle, ConvexDecomposition(circle));
 }
 
-TEST(ReliabilityDecomposition, NearDuplicateVerticesLeaveNoDegeneratePiece) {
-  // Found by fuzz_polygon: 200 vertices, two of them ulps apart; the approximate partition gave a
-  // piece of negative area. The file holds a mode byte, then (x, y) doubles.
-  std::ifstream in(std::string(PUSHGRASP_SOURCE_DIR) + "/fuzz/corpus/polygon/near_duplicate_vertices", std::ios::binary);
+// A fuzz_polygon input in raw mode from fuzz/corpus/polygon/: a mode byte, then (x, y) doubles.
+Polygon RawPolygonFromCorpus(const std::string& name) {
+  std::ifstream in(std::string(PUSHGRASP_SOURCE_DIR) + "/fuzz/corpus/polygon/" + name, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
   Polygon outline;
   for (size_t i = 1; i + 16 <= bytes.size(); i += 16) {
@@ -179,10 +178,39 @@ TEST(ReliabilityDecomposition, NearDuplicateVerticesLeaveNoDegeneratePiece) {
     std::memcpy(&y, bytes.data() + i + 8, 8);
     outline.emplace_back(x, y);
   }
+  return outline;
+}
+
+TEST(ReliabilityDecomposition, NearDuplicateVerticesLeaveNoDegeneratePiece) {
+  // Found by fuzz_polygon: 200 vertices, two of them ulps apart; the approximate partition gave a
+  // piece of negative area.
+  const Polygon outline = RawPolygonFromCorpus("near_duplicate_vertices");
   ASSERT_EQ(outline.size(), 200u);
   const Part part = MakePart("fuzzed", outline);
   for (const Polygon& piece : part.pieces) EXPECT_GT(SignedArea(piece), 0);
   ExpectTiles(part.outline, part.pieces);
+}
+
+TEST(ReliabilityDecomposition, PartsTooSmallForTheirCrossProductsAreRefused) {
+  // Found by fuzz_polygon: outlines 1e-156 and 1e-19 across, whose cross products underflow to zero
+  // or subnormals; they passed the zero-area test and the optimal partition, given an outline it
+  // could not partition, popped an empty list (ASan: bad-free; a crash in Release too).
+  for (const char* name : {"tiny_coordinates", "tiny_coordinates_2"}) {
+    const Polygon outline = RawPolygonFromCorpus(name);
+    ASSERT_GE(outline.size(), 4u) << name;
+    EXPECT_NE(InputErrorOf([&] { MakePart("fuzzed", outline); }).find("diameter"), std::string::npos) << name;
+  }
+  // The limit, 1e-15 in any unit: a square just above it is a part of the right area, just below refused.
+  const Polygon square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  auto scaled = [&](double s) {
+    Polygon p;
+    for (const Vec2& v : square) p.push_back(s * v);
+    return p;
+  };
+  const Part small = MakePart("small", scaled(1e-15));
+  EXPECT_NEAR(small.area, 1e-30, 1e-42);
+  ExpectTiles(small.outline, small.pieces);
+  EXPECT_NE(InputErrorOf([&] { MakePart("tiny", scaled(1e-16)); }).find("must be at least 1e-15"), std::string::npos);
 }
 
 TEST(ReliabilityDecomposition, SmallOutlinesKeepTheOptimalPartition) {

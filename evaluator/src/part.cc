@@ -14,6 +14,10 @@ namespace {
 // Largest coordinate magnitude of a vertex (any unit): areas and moments multiply coordinates up to
 // three times, and stay far from overflow.
 constexpr double kMaxCoordinate = 1e15;
+// Smallest diameter (any unit): keeps the products of lengths in the zero-area, orientation and
+// convexity tests far from underflow (a part 1e-156 across made them zero or subnormal, and the
+// decomposition crashed on an outline it could not partition).
+constexpr double kMinDiameter = 1e-15;
 
 // Checks one simple polygon and returns it counter-clockwise.
 Polygon ValidatePolygon(Polygon polygon) {
@@ -40,6 +44,11 @@ Polygon ValidatePolygon(Polygon polygon) {
     throw InputError(msg.str());
   }
   const double scale = Diameter(polygon);
+  if (!(scale >= kMinDiameter)) {
+    std::ostringstream msg;
+    msg << "the polygon is too small: its diameter " << scale << " must be at least " << kMinDiameter;
+    throw InputError(msg.str());
+  }
   // All vertices on one line: say so, rather than name the overlapping edges that follow from it.
   double widest = 0;
   for (const Vec2& p : polygon) widest = std::max(widest, std::abs(Cross(polygon[1] - polygon[0], p - polygon[0])));
