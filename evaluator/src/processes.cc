@@ -25,6 +25,7 @@ int process_index = 0, process_count = 1;
 #if PUSHGRASP_WITH_MPI
 bool mpi_started = false;  // by ProcessGroup
 bool mpi_adopted = false;  // started by the program, joined by ProcessGroup: the program finalizes it
+MPI_Comm communicator = MPI_COMM_WORLD;  // the group's; the program's own if it gave one
 
 // What the launchers set: Open MPI's mpirun, PMIx (Open MPI; Slurm's srun --mpi=pmix) and PMI (MPICH;
 // srun --mpi=pmi2). Without one MPI_Init would start a singleton, which costs ~1 s here and gains nothing.
@@ -65,10 +66,24 @@ ProcessGroup::ProcessGroup([[maybe_unused]] int* argc, [[maybe_unused]] char*** 
 #endif
 }
 
+ProcessGroup::ProcessGroup([[maybe_unused]] int mpi_fortran_communicator) {
+#if PUSHGRASP_WITH_MPI
+  if (mpi_started) return;
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) throw std::logic_error("ProcessGroup(communicator): the program must initialise MPI first");
+  communicator = MPI_Comm_f2c(mpi_fortran_communicator);
+  MPI_Comm_rank(communicator, &process_index);
+  MPI_Comm_size(communicator, &process_count);
+  mpi_started = mpi_adopted = true;
+#endif
+}
+
 ProcessGroup::~ProcessGroup() {
 #if PUSHGRASP_WITH_MPI
   if (mpi_started && !mpi_adopted) MPI_Finalize();
   mpi_started = mpi_adopted = false;
+  communicator = MPI_COMM_WORLD;
   process_index = 0;
   process_count = 1;
 #endif
@@ -83,7 +98,7 @@ void Abort(int exit_code) {
   std::fflush(stdout);
   std::fflush(stderr);
 #if PUSHGRASP_WITH_MPI
-  if (mpi_started && process_count > 1) MPI_Abort(MPI_COMM_WORLD, exit_code);
+  if (mpi_started && process_count > 1) MPI_Abort(communicator, exit_code);
   if (mpi_started) MPI_Finalize();  // one process: a plain exit, no abort banner
 #endif
   std::exit(exit_code);
@@ -92,7 +107,7 @@ void Abort(int exit_code) {
 void AllGatherBytes(const void* mine, std::size_t bytes, void* all) {
 #if PUSHGRASP_WITH_MPI
   if (process_count > 1) {
-    MPI_Allgather(mine, MpiCount(bytes), MPI_BYTE, all, MpiCount(bytes), MPI_BYTE, MPI_COMM_WORLD);
+    MPI_Allgather(mine, MpiCount(bytes), MPI_BYTE, all, MpiCount(bytes), MPI_BYTE, communicator);
     return;
   }
 #endif
@@ -102,7 +117,7 @@ void AllGatherBytes(const void* mine, std::size_t bytes, void* all) {
 void GatherBytesToRoot(const void* mine, std::size_t bytes, void* all) {
 #if PUSHGRASP_WITH_MPI
   if (process_count > 1) {
-    MPI_Gather(mine, MpiCount(bytes), MPI_BYTE, all, MpiCount(bytes), MPI_BYTE, 0, MPI_COMM_WORLD);
+    MPI_Gather(mine, MpiCount(bytes), MPI_BYTE, all, MpiCount(bytes), MPI_BYTE, 0, communicator);
     return;
   }
 #endif
@@ -111,7 +126,7 @@ void GatherBytesToRoot(const void* mine, std::size_t bytes, void* all) {
 
 void BroadcastBytesFromRoot([[maybe_unused]] void* data, [[maybe_unused]] std::size_t bytes) {
 #if PUSHGRASP_WITH_MPI
-  if (process_count > 1) MPI_Bcast(data, MpiCount(bytes), MPI_BYTE, 0, MPI_COMM_WORLD);
+  if (process_count > 1) MPI_Bcast(data, MpiCount(bytes), MPI_BYTE, 0, communicator);
 #endif
 }
 

@@ -25,6 +25,10 @@ namespace pushgrasp {
 class ProcessGroup {
  public:
   ProcessGroup(int* argc, char*** argv);
+  // The work shared over the program's own communicator instead of MPI_COMM_WORLD (a sub-group of its
+  // processes, say), given as its Fortran handle, MPI_Comm_c2f(comm), so that this header needs no
+  // MPI. MPI must already be initialised by the program, which finalizes it. Without MPI support one process.
+  explicit ProcessGroup(int mpi_fortran_communicator);
   ~ProcessGroup();
   ProcessGroup(const ProcessGroup&) = delete;
   ProcessGroup& operator=(const ProcessGroup&) = delete;
