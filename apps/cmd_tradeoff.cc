@@ -53,7 +53,7 @@ ScaleAxis ParseAxis(const std::string& text) {
 
 std::vector<Candidate> LoadCandidates(const TradeoffArgs& args, const Scenario& scenario, std::string* source) {
   if (!args.candidates.empty()) {
-    std::vector<Candidate> candidates = ReadCandidatesCsv(args.candidates);
+    std::vector<Candidate> candidates = ReadCandidatesCsv(args.candidates, scenario.gripper.max_opening);
     if (candidates.empty()) throw InputError("--candidates " + args.candidates + ": no candidates in the file");
     *source = args.candidates;
     return candidates;

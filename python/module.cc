@@ -564,8 +564,9 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
   options.refine_enabled = refine;
   if (validation_samples) options.validation_samples = *validation_samples;
   options.seed = seed.value_or(scenario.evaluation.seed);
-  // Its messages name the argument (validation_samples) or the scenario's key (planner.budget, ...).
-  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty()) throw InputError(e);
+  // Its messages name the argument (validation_samples) or the scenario's key (planner.*, refine.*).
+  if (const std::string e = options.Validate(static_cast<int>(candidates.size())); !e.empty())
+    throw InputError((e.rfind("planner.budget", 0) == 0 ? "budget " + std::to_string(options.rank.budget) + ": " : "") + e);
   const std::optional<Candidate> fixed =
       grasp ? std::optional(FixedGrasp("grasp", *grasp, scenario, candidates)) : std::nullopt;
   if (!targets.empty()) RequireScalable("target_axis", scenario, *axis);

@@ -254,6 +254,7 @@ TEST(TradeoffCli, BadInputsExit2NamingTheFlagOrTheFileLineKey) {
   std::ofstream(dir / "typo.yaml") << "pick_time_s: 3\nsensors:\n  - name: a\n    position_std: 2\n"
                                       "    orientation_std_deg: 2\n    sensing_tme_s: 1\n";
   std::ofstream(dir / "empty.yaml") << "sensors: []\n";
+  std::ofstream(dir / "wide.csv") << "id,center_x,center_y,angle_deg,opening,source\nc001,50,20,90,250,grid\n";
   const std::string config = kConfigs + "rectangle.yaml", out = (dir / "out").string();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--positions", ""}, "--positions"},
@@ -266,6 +267,7 @@ TEST(TradeoffCli, BadInputsExit2NamingTheFlagOrTheFileLineKey) {
       {{"--sensors", (dir / "empty.yaml").string()}, "empty.yaml:1: sensors: must be a non-empty list"},
       {{"--sensors", (dir / "missing.yaml").string()}, "--sensors"},
       {{"--grasp", "nosuch"}, "--grasp nosuch"},
+      {{"--candidates", (dir / "wide.csv").string()}, "column 'opening': must be <= gripper.max_opening (200)"},
       {{"--budget", "0"}, "--budget"},
       {{"--validation-samples", "10"}, "--validation-samples"},
   };

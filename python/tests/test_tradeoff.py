@@ -1,13 +1,12 @@
 """tradeoff: Python equals the CLI's tradeoff.json for the same seed (grid with a target; sensors file)."""
 import json
 import os
+import subprocess
 
 import pushgrasp
 import pytest
 
-from conftest import SCENARIOS, SOURCE, CLI
-
-import subprocess
+from conftest import CLI, SCENARIOS, SOURCE
 
 
 def cli_tradeoff(tmp_path, *args):
@@ -60,6 +59,8 @@ def test_bad_tradeoff_input():
         pushgrasp.tradeoff(scenario, positions=[1], sensors="cameras.yaml")
     with pytest.raises(ValueError, match="grasp nope: no candidate"):
         pushgrasp.tradeoff(scenario, positions=[1], orientations_deg=[5], grasp="nope")
+    with pytest.raises(ValueError, match="budget 0: planner.budget"):
+        pushgrasp.tradeoff(scenario, positions=[1], orientations_deg=[5], budget=0)
     with pytest.raises(ValueError, match="validation_samples"):
         pushgrasp.tradeoff(scenario, positions=[1], orientations_deg=[5], validation_samples=10)
     with pytest.raises(ValueError, match="target_axis orientation: .*0 along it"):
