@@ -560,8 +560,11 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
   options.refine_enabled = refine;
   if (validation_samples) options.validation_samples = *validation_samples;
   options.seed = seed.value_or(scenario.evaluation.seed);
-  // Its messages name the argument (validation_samples) or the scenario's key (planner.budget, ...).
-  if (const FieldError e = options.Validate(static_cast<int>(candidates.size()))) throw InputError(e);
+  // Its messages name the argument (validation_samples) or the scenario's key (planner.*, refine.*).
+  if (const FieldError e = options.Validate(static_cast<int>(candidates.size()))) {
+    if (e.key() == "planner.budget") throw InputError("budget " + std::to_string(options.rank.budget) + ": " + e.message());
+    throw InputError(e);
+  }
   const std::optional<Candidate> fixed =
       grasp ? std::optional(FixedGrasp("grasp", *grasp, scenario, candidates)) : std::nullopt;
   if (!targets.empty()) RequireScalable("target_axis", scenario, *axis);
