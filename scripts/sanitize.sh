@@ -16,11 +16,12 @@ cmake --build build-asan -j "$(nproc)"
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# The planning-level tests (plan, refine, the bandit's statistics, tradeoff, mpirun) simulate tens of
-# thousands of push-grasps each and run 5-20x slower under the sanitizers, beyond CI's time budget: CI
-# leaves them out (the simulator, geometry, input and output tests that exercise the same code stay in).
+# The planning-level tests (plan, refine, tradeoff, mpirun) simulate tens of thousands of push-grasps
+# each and run 5-20x slower under the sanitizers, beyond CI's time budget: CI leaves them out (the
+# simulator, geometry, input and output tests that exercise the same code stay in). The bandit's own
+# tests (Planner*, on Bernoulli arms, no simulation) stay in: 2 minutes summed on a machine at load 15.
 # SANITIZE_ALL=1 runs every test.
-heavy='^(Mpi|Plan|Refine|Tradeoff)'
+heavy='^(Mpi|PlanTest\.|PlanCliTest\.|Refine|Tradeoff)'
 if [ "${SANITIZE_ALL:-0}" = 1 ]; then heavy='^$'; fi
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E "^Mpi\\.|$heavy"
 if [ "${SANITIZE_ALL:-0}" = 1 ]; then
