@@ -417,10 +417,10 @@ PlanReportInput HandMadeReport() {
   in.part = MakePart("rectangle", RectanglePolygon());
   in.uncertainty = {3, Rad(5), 0};
   in.seed = 7;
-  in.best = {"c001", {Vec2(50, 20), Rad(90), 80}, 0.93, 0.88, 0.96, 400};
+  in.best = {"c001", {Vec2(50, 20), Rad(90), 80}, 0.93, 0.88, 0.96, 400, {}};
   in.refined = true;
-  in.runner_ups = {{"c004", {Vec2(50, 25), Rad(90), 80}, 0.90, 0.84, 0.94, 300},
-                   {"c009", {Vec2(50, 20), 0, 140}, 0.41, 0.33, 0.50, 120}};
+  in.runner_ups = {{"c004", {Vec2(50, 25), Rad(90), 80}, 0.90, 0.84, 0.94, 300, {}},
+                   {"c009", {Vec2(50, 20), 0, 140}, 0.41, 0.33, 0.50, 120, {}}};
   for (int k = 0; k < 12; ++k)
     in.ranked.push_back({Id(k), {Vec2(20 + 5 * k, 20), Rad(90 + 4 * k), 80}, k / 11.0});
   in.ranked[1].id = "c001";
