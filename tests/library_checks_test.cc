@@ -17,6 +17,7 @@
 #include "pushgrasp/io/config.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "pushgrasp/planner/tradeoff.h"
 #include "test_parts.h"
 
 namespace pushgrasp {
@@ -109,6 +110,20 @@ TEST(LibraryChecks, PlanningCallsNameTheConfigKey) {
   plan.seed = 7;
   plan.rank.seed = 8;
   EXPECT_EQ(plan_field(plan), "planner.seed");
+
+  // The tradeoff's options: the same nested rules, its own field without a section.
+  TradeoffOptions tradeoff;
+  tradeoff.seed = 7;
+  tradeoff.refine.seed = 9;
+  EXPECT_EQ(tradeoff.Validate().key(), "refine.seed");
+  EXPECT_NE(tradeoff.Validate().problem.find("the tradeoff uses one seed, got 9"), std::string::npos);
+  tradeoff = {};
+  tradeoff.rank.delta = 1;
+  EXPECT_EQ(tradeoff.Validate().key(), "planner.delta");
+  tradeoff = {};
+  tradeoff.validation_samples = 1;
+  EXPECT_EQ(tradeoff.Validate().key(), "validation_samples");
+  EXPECT_FALSE(TradeoffOptions{}.Validate());
 }
 
 // The typed error: its field apart from its text, and the text the messages print.

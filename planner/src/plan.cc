@@ -9,6 +9,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "nested_options.h"
 #include "ties.h"
 
 namespace pushgrasp {
@@ -145,14 +146,7 @@ FieldError PlanOptions::Validate(int candidates) const {
   else if (!(time_limit >= 0 && time_limit < 1e300))
     invalid("time_limit") << "must be a number >= 0, got " << time_limit;
   if (field != nullptr) return {field, out.str()};
-  if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
-    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the plan uses one seed, got " +
-                        std::to_string(rank.seed), "planner"};
-  if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
-    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the plan uses one seed, got " +
-                        std::to_string(refine.seed), "refine"};
-  if (FieldError e = rank.Validate(candidates)) return e.In("planner");
-  return refine.Validate().In("refine");
+  return ValidateNested(seed, rank, refine, candidates, "the plan");
 }
 
 PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::vector<Candidate>& candidates,

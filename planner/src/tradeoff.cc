@@ -12,6 +12,7 @@
 
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "nested_options.h"
 
 namespace pushgrasp {
 namespace {
@@ -44,15 +45,7 @@ FieldError TradeoffOptions::Validate(int candidates) const {
   if (validation_samples < kMinTradeoffValidationSamples)
     return {"validation_samples", "must be an integer >= " + std::to_string(kMinTradeoffValidationSamples) +
                                       ", got " + std::to_string(validation_samples)};
-  if (rank.seed != PlannerOptions{}.seed && rank.seed != seed)
-    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the tradeoff uses one seed, got " +
-                        std::to_string(rank.seed), "planner"};
-  if (refine.seed != RefineOptions{}.seed && refine.seed != seed)
-    return {"seed", "must be left unset or equal seed (" + std::to_string(seed) + "): the tradeoff uses one seed, got " +
-                        std::to_string(refine.seed), "refine"};
-  if (FieldError e = rank.Validate(candidates)) return e.In("planner");
-  if (FieldError e = refine.Validate()) return e.In("refine");
-  return {};
+  return ValidateNested(seed, rank, refine, candidates, "the tradeoff");
 }
 
 LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
