@@ -517,6 +517,7 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
   // Near: within kNearJaw, plus twice the most any point of the part and a jaw moved in the last step
   // (the same again may come in the next).
   const double jaw_x[2] = {jaw1->GetPosition().x / scale, jaw2->GetPosition().x / scale};
+  const double jaw_y[2] = {jaw1->GetPosition().y / scale, jaw2->GetPosition().y / scale};
   const double motion = (offset - cull_offset).norm() + std::abs(theta - cull_theta) * part_reach +
                         std::max(std::abs(jaw_x[0] - cull_jaw_x[0]), std::abs(jaw_x[1] - cull_jaw_x[1]));
   cull_offset = offset;
@@ -528,8 +529,8 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
   // Lower bounds of the distance between the jaw boxes and a region of x in [x0, x1], y in [y0, y1].
   auto gap_to_jaws = [&](double x0, double x1, double y0, double y1) {
     double gap = std::numeric_limits<double>::infinity();
-    for (const b2Body* jaw : {jaw1, jaw2}) {
-      const double jx = jaw->GetPosition().x / scale, jy = jaw->GetPosition().y / scale;
+    for (int j = 0; j < 2; ++j) {
+      const double jx = jaw_x[j], jy = jaw_y[j];
       const double gx = std::max({0.0, x0 - (jx + jaw_half_x_user), (jx - jaw_half_x_user) - x1});
       const double gy = std::max({0.0, y0 - (jy + half_length), (jy - half_length) - y1});
       gap = std::min(gap, std::max(gx, gy));
