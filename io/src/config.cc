@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -827,19 +828,23 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 }
 
 std::vector<std::string> ScenarioKeys() {
-  const std::vector<std::pair<std::string, const Keys*>> variation = {
-      {"uncertainty.friction", &kFrictionKeys},
-      {"uncertainty.shape_tolerance", &kShapeToleranceKeys},
-      {"uncertainty.com_offset", &kComOffsetKeys}};
+  // Keys whose value is a map of its own keys: those are listed instead.
+  const std::map<std::string, const Keys*> maps = {{"uncertainty.friction", &kFrictionKeys},
+                                                   {"uncertainty.shape_tolerance", &kShapeToleranceKeys},
+                                                   {"uncertainty.com_offset", &kComOffsetKeys}};
   std::vector<std::string> keys;
   for (const std::string& section : kTopKeys) {
     const Keys* fields = SectionKeys(section);
-    if (fields == nullptr) keys.push_back(section);
-    for (const std::string& field : fields != nullptr ? *fields : Keys{}) {
+    if (fields == nullptr) {
+      keys.push_back(section);
+      continue;
+    }
+    for (const std::string& field : *fields) {
       const std::string dotted = section + "." + field;
-      const auto map = std::find_if(variation.begin(), variation.end(), [&](const auto& v) { return v.first == dotted; });
-      if (map == variation.end()) keys.push_back(dotted);
-      for (const std::string& sub : map != variation.end() ? *map->second : Keys{}) keys.push_back(dotted + "." + sub);
+      const auto map = maps.find(dotted);
+      if (map == maps.end()) keys.push_back(dotted);
+      else
+        for (const std::string& sub : *map->second) keys.push_back(dotted + "." + sub);
     }
   }
   return keys;
