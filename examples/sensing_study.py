@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""How accurate must sensing be for the bundled tape dispenser? For each sensor accuracy, the quality
-of the configured grasp and of the best candidate re-ranked at that accuracy, as one table (the study
-that took a shell loop over CLI runs and a script to tabulate their JSON). The re-ranked best is
-re-evaluated on fresh pose errors (another seed): the ranking's own estimate of its winner is biased up.
+"""How accurate must sensing be for the bundled tape dispenser? One `pushgrasp.tradeoff` call re-plans the
+best grasp at every accuracy level (a camera's position error: the same along and across the closing axis),
+prints it beside the grasp planned at the most accurate level (the cost of not re-planning), and answers the
+inverse question: the largest error, along the ray of the configured stds, at which the best grasp's
+validated lower bound still reaches 0.95. The CLI's `pushgrasp tradeoff` writes the same tradeoff.json.
 
     PYTHONPATH=build/python python3 examples/sensing_study.py [configs/default.yaml]
 """
@@ -11,21 +12,22 @@ import sys
 import pushgrasp
 
 config = sys.argv[1] if len(sys.argv) > 1 else "configs/default.yaml"
-base = pushgrasp.load_scenario(config)
-d = base.part.diameter
-candidates = pushgrasp.candidates(base)
+scenario = pushgrasp.load_scenario(config, overrides={"uncertainty.isotropic": True})
+d = scenario.part.diameter
+study = pushgrasp.tradeoff(scenario, positions=[round(f * d, 2) for f in (0.05, 0.1, 0.2, 0.4)],
+                           orientations_deg=[5, 15, 30], targets=[0.95], budget=1000, validation_samples=500)
 
-print(f"{base.part.name}: diameter {d:.1f} {base.units}, {candidates.kept} candidates")
-print(f"{'position_std':>12} {'orient_deg':>10} {'configured grasp':>24} {'re-ranked':>10} {'its quality (fresh)':>24}")
-for position_std in [0.05 * d, 0.1 * d, 0.2 * d, 0.4 * d]:
-    for orientation_std_deg in [5, 15, 30]:
-        scenario = pushgrasp.load_scenario(config, overrides={
-            "uncertainty.position_std": position_std, "uncertainty.orientation_std_deg": orientation_std_deg})
-        fixed = pushgrasp.evaluate(scenario, samples=500, keep_samples=False)
-        ranked = pushgrasp.rank(scenario, candidates=candidates, budget=3000)
-        best = next(c for c in candidates.candidates if c.id == ranked.recommended)
-        scenario.grasp = pushgrasp.Grasp(center=tuple(best.center), angle_deg=best.angle_deg, opening=best.opening)
-        fresh = pushgrasp.evaluate(scenario, samples=500, seed=base.seed + 1, keep_samples=False)
-        print(f"{position_std:12.2f} {orientation_std_deg:10.0f} "
-              f"{fixed.quality:8.3f} [{fixed.ci_low:.3f}, {fixed.ci_high:.3f}] {best.id:>10} "
-              f"{fresh.quality:8.3f} [{fresh.ci_low:.3f}, {fresh.ci_high:.3f}]")
+print(f"{study.part}: diameter {d:.1f} {study.units}, {study.candidates} candidates; "
+      f"fixed grasp {study.fixed.id} (the most accurate level's best)")
+print(f"{'position_std':>12} {'orient_deg':>10} {'best':>6} {'re-planned quality':>24} {'fixed grasp':>24}")
+for level in study.levels:
+    print(f"{level.position_std:12.2f} {level.orientation_std_deg:10.0f} {level.best.id:>6} "
+          f"{level.quality:8.3f} [{level.ci_low:.3f}, {level.ci_high:.3f}] "
+          f"{level.fixed.quality:8.3f} [{level.fixed.ci_low:.3f}, {level.fixed.ci_high:.3f}]")
+for target in study.targets:
+    if target.reachable:
+        print(f"quality >= {target.target} (lower bound) up to {target.position_std:.2f} {study.units} / "
+              f"{target.orientation_std_deg:.1f} deg with grasp {target.best.id}: "
+              f"{target.quality:.3f} [{target.ci_low:.3f}, {target.ci_high:.3f}]")
+    else:
+        print(f"quality >= {target.target} is not reached even at the smallest scale searched")
