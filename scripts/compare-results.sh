@@ -21,7 +21,7 @@ compare() {  # name, then the arguments
   "$old" "$@" --json | python3 -c "$strip" > "$work/old.json"
   "$new" "$@" --json | python3 -c "$strip" > "$work/new.json"
   if cmp -s "$work/old.json" "$work/new.json"; then echo "same: $name"; else
-    echo "DIFFERENT: $name"; diff "$work/old.json" "$work/new.json" | head -20; failures=$((failures + 1)); fi
+    echo "DIFFERENT: $name"; diff "$work/old.json" "$work/new.json" | head -20 || true; failures=$((failures + 1)); fi
 }
 for config in configs/*.yaml; do
   base="$(basename "$config" .yaml)"

@@ -56,10 +56,8 @@ std::vector<Wrench> EdgeWrenches(const std::vector<Contact>& contacts, double mu
 
 // Distance from the origin to the boundary of the points' convex hull, 0 unless the origin is strictly
 // inside. Every supporting plane through three of the points is a facet's plane; the hull has few
-// points (two per contact), so the cubic enumeration is cheap and has no degenerate cases to handle.
-// Returns as soon as the depth is known to be at most `enough_below` (then some value at most it): a
-// yes-or-no question needs no more.
-double OriginDepth(const std::vector<Wrench>& w, double enough_below = -1) {
+// points (two per contact), so the enumeration is cheap and has no degenerate cases to handle.
+double OriginDepth(const std::vector<Wrench>& w) {
   double scale = 0;
   for (const Wrench& p : w) scale = std::max(scale, p.norm());
   if (!(scale > 0)) return 0;
@@ -85,9 +83,39 @@ double OriginDepth(const std::vector<Wrench>& w, double enough_below = -1) {
         // A supporting plane with the hull on one side; its outward normal points away from the hull.
         if (below) depth = std::min(depth, offset), facet = true;
         if (above) depth = std::min(depth, -offset), facet = true;
-        if (facet && depth <= enough_below) return std::max(0.0, depth);
       }
   return facet ? std::max(0.0, depth) : 0.0;
+}
+
+// Whether the origin lies strictly inside the points' convex hull, i.e. they positively span R³: no
+// plane through the origin has every point on one side (within `tolerance`). Such a plane, if any,
+// can be turned about the origin until it holds two independent points, so the planes through the
+// origin and two of the points are the only ones to try: O(n³), where the depth above is O(n⁴) — the
+// bisection in FrictionNeeded asks this twenty times per contact set. Points all in one plane through
+// the origin (rank < 3) are caught by that plane.
+bool OriginStrictlyInside(const std::vector<Wrench>& w, double tolerance) {
+  double scale = 0;
+  for (const Wrench& p : w) scale = std::max(scale, p.norm());
+  if (!(scale > 0)) return false;
+  bool tried = false;
+  const std::size_t n = w.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      Wrench normal = w[i].cross(w[j]);
+      const double length = normal.norm();
+      if (!(length > 1e-12 * scale * scale)) continue;  // parallel
+      normal /= length;
+      tried = true;
+      bool below = true, above = true;
+      for (const Wrench& p : w) {
+        const double s = normal.dot(p);
+        below = below && s <= tolerance * scale;
+        above = above && s >= -tolerance * scale;
+        if (!below && !above) break;
+      }
+      if (below || above) return false;
+    }
+  return tried;
 }
 
 // The contacts as the force-closure test sees them, with their own centre and spread as reference and
@@ -106,10 +134,11 @@ struct SelfScaled {
     if (!(spread > 0)) spread = 1;
     extremes = Extremes(contacts, 1e-9 * spread);
   }
-  // Depths below this (unitless, of a hull whose points have norm ~1) are the boundary: not strictly inside.
-  static constexpr double kStrictDepth = 1e-10;
+  // Points this close to a plane through the origin (relative to the largest wrench) lie on it: the
+  // origin is then on the hull's boundary, not strictly inside.
+  static constexpr double kStrictTolerance = 1e-10;
   bool Closes(double mu) const {
-    return OriginDepth(EdgeWrenches(extremes, mu, center, spread), kStrictDepth) > kStrictDepth;
+    return OriginStrictlyInside(EdgeWrenches(extremes, mu, center, spread), kStrictTolerance);
   }
 };
 
