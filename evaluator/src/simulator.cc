@@ -237,6 +237,13 @@ struct Simulator::State {
   Vec2 cull_offset{0, 0};                  // the body's position and angle at the last check [user units]
   double cull_theta = 0;
   double cull_jaw_x[2] = {0, 0};           // the jaws' centres' x then [user units]
+  // The summed motion bounds of all checks so far [user units]: no gap changed by more since a piece's
+  // last check. Per piece, when it must be checked again: a piece without a fixture once
+  // odometer + near passes `due_free` (its gap then, plus the odometer then), one with a fixture once
+  // odometer − 2·near passes `due_fixture` (the odometer then, less its gap). Until then its check
+  // would decide as it did: the same fixtures at the same steps, bit-identical.
+  double odometer = 0;
+  std::vector<double> due_free, due_fixture;
   const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // holds the flat face (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
@@ -525,6 +532,9 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
   cull_jaw_x[0] = jaw_x[0];
   cull_jaw_x[1] = jaw_x[1];
   const double near = kNearJaw * kSimDiameter / scale + 2 * motion;
+  odometer += motion;
+  const double rounding = 1e-9 * kSimDiameter / scale;  // the sums' rounding, far above it
+  const double free_limit = odometer + near + rounding, fixture_limit = odometer - 2 * near + rounding;
   const double grown = kSkin / scale;  // a sliver's fixture reaches a skin beyond it
   // Lower bounds of the distance between the jaw boxes and a region of x in [x0, x1], y in [y0, y1].
   auto gap_to_jaws = [&](double x0, double x1, double y0, double y1) {
@@ -538,6 +548,7 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
     return gap;
   };
   for (std::size_t i = 0; i < piece_shapes.size(); ++i) {
+    if (due_free[i] > free_limit && due_fixture[i] > fixture_limit) continue;
     const Vec2 center = place(piece_bounds[i].center);
     const double r = piece_bounds[i].radius + grown;
     double gap = gap_to_jaws(center.x() - r, center.x() + r, center.y() - r, center.y() + r);
@@ -559,6 +570,10 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
       piece_fixtures[i] = nullptr;
       *any_destroyed = true;
     }
+    // A fixture's gap is its own extent's here (its circle is within 2·near, else it was just dropped).
+    const double never = std::numeric_limits<double>::infinity();
+    due_free[i] = piece_fixtures[i] == nullptr ? gap + odometer : never;
+    due_fixture[i] = piece_fixtures[i] == nullptr ? never : odometer - gap;
   }
 }
 
@@ -655,6 +670,9 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   cull_theta = start.theta;
   cull_jaw_x[0] = jaw1->GetPosition().x / scale;
   cull_jaw_x[1] = jaw2->GetPosition().x / scale;
+  odometer = 0;
+  due_free.assign(piece_shapes.size(), -std::numeric_limits<double>::infinity());  // check every piece first
+  due_fixture.assign(piece_shapes.size(), std::numeric_limits<double>::infinity());
   if (cull) {
     bool any_destroyed = false;
     UpdatePieceFixtures(&any_destroyed);
