@@ -396,7 +396,7 @@ TEST(FrictionNeeded, AgreesWithTheLongBisectionOnRandomContactSets) {
   std::mt19937_64 rng(18);
   std::uniform_real_distribution<double> u(-1, 1);
   std::uniform_int_distribution<int> count(2, 4);
-  int finite = 0;
+  int finite = 0, frictionless = 0;
   for (int i = 0; i < 300; ++i) {
     std::vector<Contact> c;
     if (i % 2 == 0) {
@@ -413,9 +413,12 @@ TEST(FrictionNeeded, AgreesWithTheLongBisectionOnRandomContactSets) {
     }
     ++finite;
     EXPECT_NEAR(needed, expected, 2 * kFrictionNeededTolerance * expected + 1e-9) << "i " << i;
-    EXPECT_TRUE(ForceClosure(c, needed * (1 + 1e-9))) << "i " << i;
+    // 0 means closing at kNoFrictionNeeded already (four contacts can close without friction).
+    EXPECT_TRUE(ForceClosure(c, std::max(needed, kNoFrictionNeeded) * (1 + 1e-9))) << "i " << i;
+    if (needed == 0) ++frictionless;
   }
   EXPECT_GT(finite, 100);
+  EXPECT_GT(frictionless, 0);  // the shortcut was exercised
 }
 
 }  // namespace

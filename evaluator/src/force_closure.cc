@@ -191,6 +191,7 @@ double FrictionNeeded(const std::vector<Contact>& contacts) {
   // or halving from 1, then bisect to kFrictionNeededTolerance.
   double lo = 0.5, hi = 1;
   if (scaled.Closes(hi)) {
+    if (scaled.Closes(kNoFrictionNeeded)) return 0;
     while (scaled.Closes(lo)) {
       hi = lo, lo *= 0.5;
       if (lo < 1e-12) return hi;

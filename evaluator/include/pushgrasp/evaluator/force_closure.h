@@ -30,8 +30,11 @@ double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, cons
 
 // The smallest μ at which the contacts are in force closure; +infinity if no friction coefficient would
 // do (e.g. all normals on one side). Exact (g / w) for flat parallel jaws, otherwise by bisection to a
-// relative accuracy kFrictionNeededTolerance (friction_margin is printed to 6 digits at most).
+// relative accuracy kFrictionNeededTolerance (friction_margin is printed to 6 digits at most). Contacts
+// that close at kNoFrictionNeeded need none: 0, as the closed form says of flat jaws whose intervals
+// overlap (the bisection would otherwise halve for forty steps towards a rounding-level value).
 inline constexpr double kFrictionNeededTolerance = 1e-6;
+inline constexpr double kNoFrictionNeeded = 1e-9;
 double FrictionNeeded(const std::vector<Contact>& contacts);
 
 // One contact between a jaw and the part: a point, or a segment where an edge lies flush on the jaw.
