@@ -149,6 +149,7 @@ nlohmann::ordered_json SweepJson(const Scenario& scenario, const QualityOptions&
   json["sampler"] = std::string(ToString(options.sampler));
   json["estimator"] = estimator;
   json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["friction_tolerance"] = simulation.friction_tolerance;
   json["positions"] = positions;
   json["orientations_deg"] = orientations;
   json["cells"] = nlohmann::ordered_json::array();
@@ -179,7 +180,8 @@ nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
           {"simulation", {{"accuracy", std::string(ToString(s.accuracy))}, {"step_scale", s.step_scale},
                           {"max_steps", s.max_steps}, {"settle_travel", s.settle_travel},
                           {"settle_rotation_deg", s.settle_rotation_deg}, {"settle_slide", s.settle_slide},
-                          {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction}}},
+                          {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction},
+                          {"friction_tolerance", s.friction_tolerance}}},
           {"planner", {{"policy", std::string(ToString(o.rank.policy))}, {"budget", o.rank.budget},
                        {"batch", o.rank.batch}, {"time_limit", o.rank.time_limit}}},
           {"refine", {{"enabled", o.refine_enabled}, {"algorithm", o.refine.algorithm},
@@ -234,6 +236,7 @@ nlohmann::ordered_json EvaluationJson(const QualityResult& r, const QualityOptio
   json["sampler"] = std::string(ToString(options.sampler));
   json["seed"] = options.seed;
   json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["friction_tolerance"] = simulation.friction_tolerance;
   json["uncertainty"] = {{"position_std", u.position_std},
                          {"orientation_std_deg", u.orientation_std / kDegree},
                          {"along_axis_std", u.AlongAxisStd()},

@@ -120,6 +120,10 @@ bool ForceClosure(const std::vector<Contact>& contacts, double mu) {
   return SelfScaled(contacts).Closes(mu);
 }
 
+bool HeldAtRest(const std::vector<Contact>& contacts, double mu, double friction_tolerance) {
+  return ForceClosure(contacts, mu * (1 + friction_tolerance));
+}
+
 double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
                            double torque_length) {
   if (!ForceClosure(contacts, mu)) return 0;

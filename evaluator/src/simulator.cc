@@ -52,6 +52,7 @@ std::pair<const char*, const char*> FirstInvalid(const SimulationOptions& o) {
   if (!positive(o.stall_fraction) || o.stall_fraction >= 1) return {"stall_fraction", "must be in (0, 1)"};
   if (!(o.stick_margin >= 0 && o.stick_margin < 1)) return {"stick_margin", "must be in [0, 1)"};
   if (!positive(o.window_scale)) return {"window_scale", "must be a finite number > 0"};
+  if (!(o.friction_tolerance >= 0 && o.friction_tolerance < 1)) return {"friction_tolerance", "must be in [0, 1)"};
   return {nullptr, ""};
 }
 
@@ -841,9 +842,9 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return finish(*ended);
   if (const std::optional<Outcome> ended = s.Close(reached_jaw2)) return finish(*ended);
 
-  // Phase 3: the wrench test over every final contact.
+  // Phase 3: the wrench test over every final contact, counting a limiting equilibrium as held.
   std::vector<Contact> contacts = s.ReadContacts();
-  const bool closure = ForceClosure(contacts, s.mu);
+  const bool closure = HeldAtRest(contacts, s.mu, scene_.options().friction_tolerance);
   if (detail) {
     detail->jaw_separation = s.Jaw2Surface() - s.Jaw1Surface();
     detail->contacts = std::move(contacts);

@@ -22,6 +22,13 @@ struct Contact {
 // fewer than two contacts. Independent of the reference point and the torque scale.
 bool ForceClosure(const std::vector<Contact>& contacts, double mu);
 
+// The success test of a part at rest under the squeeze: force closure at μ·(1 + friction_tolerance).
+// At rest with two contacts the contact forces lie along the segment between them, so rest puts that
+// segment inside or on both cones; on a cone's edge (a limiting equilibrium, where a slip decayed) a
+// disturbance slides the part further, to where it needs less friction: it is held. The tolerance lets
+// the strict test count such a grasp (0: the strict test).
+bool HeldAtRest(const std::vector<Contact>& contacts, double mu, double friction_tolerance);
+
 // Ferrari–Canny ε (L1 version): the radius of the largest origin-centred ball inside the convex hull
 // of the cone-edge wrenches, each edge with unit normal force (f = n ± μ·t), torque about `reference`
 // divided by `torque_length` so that ε is unitless. 0 when the contacts are not in force closure.

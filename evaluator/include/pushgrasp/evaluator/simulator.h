@@ -38,6 +38,8 @@ struct SimulationOptions {
   double stick_margin = 0.001;        // a contact slides if its friction is over (1 − this)·μ·normal and
                                       // it moves along the contact faster than this times jaw 2's speed
   double window_scale = 1.0;          // multiplies every window above and divides every tolerance
+  double friction_tolerance = 0.01;   // success: force closure at μ·(1 + this), so that a part resting
+                                      // in limiting equilibrium (a contact on its cone's edge) is held
 
   // Empty if valid, else a message naming the field and its valid range.
   std::string Validate() const;
