@@ -21,6 +21,7 @@ namespace pushgrasp {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AnyOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -302,6 +303,21 @@ TEST_F(ConfigFiles, SimulationOptionsAreValidated) {
   EXPECT_THAT(ErrorOf(path), StartsWith(path + ":23: simulation.stall_fraction: "));
   path = Write("c.yaml", std::string(kGood) + "simulation:\n  max_steps: 0\n");
   EXPECT_THAT(ErrorOf(path), StartsWith(path + ":22: simulation.max_steps: "));
+}
+
+// simulation.friction_tolerance: read, and refused outside [0, 1) at its line, in a file or a --set.
+TEST_F(ConfigFiles, FrictionToleranceIsReadAndBounded) {
+  const std::string good = Write("t.yaml", std::string(kGood) + "simulation:\n  friction_tolerance: 0\n");
+  EXPECT_EQ(LoadScenario(good).simulation.friction_tolerance, 0);
+  EXPECT_EQ(LoadScenario(Write("u.yaml", kGood)).simulation.friction_tolerance, SimulationOptions{}.friction_tolerance);
+  for (const char* bad : {"-0.01", "1", "1.5", ".nan", ".inf", "lots"}) {
+    const std::string path = Write("v.yaml", std::string(kGood) + "simulation:\n  friction_tolerance: " + bad + "\n");
+    const std::string error = ErrorOf(path);
+    EXPECT_THAT(error, StartsWith(path + ":22: simulation.friction_tolerance: ")) << bad;
+    EXPECT_THAT(error, AnyOf(HasSubstr("must be in [0, 1)"), HasSubstr("must be a finite number"))) << bad;
+    EXPECT_THAT(ErrorOf(good, {std::string("simulation.friction_tolerance=") + bad}),
+                StartsWith("--set simulation.friction_tolerance=" + std::string(bad) + ": simulation.friction_tolerance: ")) << bad;
+  }
 }
 
 // gripper.tip_radius: read, and rejected where the rounded tip would not fit the jaw.

@@ -1,7 +1,7 @@
 // Issue 13: each phase ends on mechanics, not on slowness. Pushes started next to a watershed end on
 // the theory edge, a squeeze that meets jaw 2 at a width maximum goes on to a minimum, a jaw's
 // rounded tip on a tilted edge gets that edge's geometry, material behind a jaw's back face
-// does not make the part `pushed_out`, and a part sliding on a tip stops on its friction cone's edge.
+// does not make the part `pushed_out`, and a part sliding on a tip stops on its friction cone's edge, held.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -214,6 +214,11 @@ TEST(Fidelity, SlidingOnATipStopsOnTheFrictionConesEdge) {
     EXPECT_TRUE(tip.tip) << "mu " << mu << ": jaw 1 should hold the part with its tip";
     const double off_normal = Deg(std::acos(std::clamp(tip.normal.dot((other.point - tip.point).normalized()), -1.0, 1.0)));
     EXPECT_NEAR(off_normal, Deg(std::atan(mu)), 0.1) << "mu " << mu << ": the tip's force should lie on its cone's edge";
+    // A limiting equilibrium: it needs μ to within the default tolerance, and is held.
+    const double needed = FrictionNeeded(result.contacts) / mu;
+    EXPECT_GT(needed, 0.99) << "mu " << mu;
+    EXPECT_LT(needed, 1 + SimulationOptions{}.friction_tolerance) << "mu " << mu;
+    EXPECT_EQ(result.outcome, Outcome::kForceClosure) << "mu " << mu << ": a limiting equilibrium is held";
     EXPECT_GT(std::abs(tilt), last_tilt + 5) << "mu " << mu << ": more friction, less sliding, more tilt";
     last_tilt = std::abs(tilt);
   }

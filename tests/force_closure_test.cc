@@ -298,6 +298,34 @@ TEST(ForceClosure, NeedsFrictionAndTwoContacts) {
   EXPECT_FALSE(ForceClosure({}, 1.0));
 }
 
+// Two contacts whose segment lies at atan(factor·μ) from contact 1's normal (a jaw tip) and along
+// contact 2's normal (a face), turned by `turn` in the plane.
+std::vector<Contact> TipAndFace(double mu, double factor, double turn) {
+  const Vec2 p1(3, -2), d = Rotate(Vec2(1, 0), turn);
+  return {{1, p1, Rotate(d, std::atan(factor * mu)), true}, {2, p1 + 40 * d, -d, false}};
+}
+
+TEST(HeldAtRest, CountsALimitingEquilibriumWithinTheToleranceOnly) {
+  for (double mu : {0.2, 0.5, 0.8}) {
+    for (double turn : {0.0, 0.7, -2.1}) {
+      // Exactly on the cone's edge: Nguyen's strict test fails, the tolerance holds it.
+      const std::vector<Contact> edge = TipAndFace(mu, 1, turn);
+      EXPECT_FALSE(HeldAtRest(edge, mu, 0)) << "mu " << mu << " turn " << turn;
+      EXPECT_EQ(HeldAtRest(edge, mu, 0), ForceClosure(edge, mu));
+      EXPECT_TRUE(HeldAtRest(edge, mu, 0.01)) << "mu " << mu << " turn " << turn;
+      // Its graded measures stay those of the true μ: no ε, no friction to spare.
+      EXPECT_EQ(FerrariCannyEpsilon(edge, mu, Vec2(0, 0), 10), 0);
+      EXPECT_NEAR(FrictionNeeded(edge) / mu, 1, 2 * kFrictionNeededTolerance);
+      // 5% more friction needed than there is: not held at 1%, held once the tolerance covers it.
+      const std::vector<Contact> outside = TipAndFace(mu, 1.05, turn);
+      EXPECT_FALSE(HeldAtRest(outside, mu, 0.01)) << "mu " << mu << " turn " << turn;
+      EXPECT_TRUE(HeldAtRest(outside, mu, 0.06)) << "mu " << mu << " turn " << turn;
+      // Just inside: force closure at any tolerance.
+      EXPECT_TRUE(HeldAtRest(TipAndFace(mu, 0.99, turn), mu, 0)) << "mu " << mu << " turn " << turn;
+    }
+  }
+}
+
 TEST(FerrariCannyEpsilon, AntipodalPointsByHand) {
   // Points (-1, 0) and (1, 0) with opposite normals, reference at the origin, torque length 1: the four
   // edge wrenches (1, ±μ, ∓μ) and (-1, ±μ, ±μ) form a tetrahedron whose faces all lie at μ/√(μ² + 2).
