@@ -101,6 +101,37 @@ def evaluate(binary, config, samples, sets, accuracy, tmp, tag):
     return json.loads(out), [r["outcome"] for r in rows]
 
 
+# friction_tolerance for the friction-needed run: below 1 (its valid range), far above any default.
+PROBE_TOLERANCE = 0.99
+# Upper ends of the bins of FrictionNeeded/μ − 1 over the samples that fail at tolerance 0.
+EXCESS_BINS = [0.001, 0.01, 0.1, PROBE_TOLERANCE]
+
+
+def friction_needed(binary, config, samples, sets, tmp, tag):
+    """FrictionNeeded/μ − 1 of every sample that is not force closure at friction_tolerance 0
+    (`inf`: more than PROBE_TOLERANCE, or no friction would do), from one run at PROBE_TOLERANCE:
+    there such a sample is held with friction_margin = 1 − FrictionNeeded/μ <= 0, or still fails."""
+    evaluate(binary, config, samples, sets + [f"simulation.friction_tolerance={PROBE_TOLERANCE}"], "default", tmp, tag)
+    with open(os.path.join(tmp, tag + ".csv")) as f:
+        rows = list(csv.DictReader(f))
+    excess = []
+    for r in rows:
+        if r["outcome"] == "no_force_closure":
+            excess.append(float("inf"))
+        elif r["outcome"] == "force_closure" and float(r["friction_margin"]) <= 0:
+            excess.append(-float(r["friction_margin"]))
+    return excess
+
+
+def bin_counts(excess):
+    """Counts of `excess` per EXCESS_BINS bin, the last one beyond PROBE_TOLERANCE."""
+    counts, low = [], -1.0
+    for high in EXCESS_BINS + [float("inf")]:
+        counts.append(sum(low < e <= high for e in excess))
+        low = high
+    return counts
+
+
 def success(outcomes):
     return [o == "force_closure" for o in outcomes]
 
@@ -139,11 +170,13 @@ def main():
                 q_base_ref = sum(success(base_o[:n_ref])) / n_ref
                 changed = sum(a != b for a, b in zip(base_o, w4_o))
                 lost = sum(a and not b for a, b in zip(success(lo_o), success(hi_o)))
+                excess = friction_needed(args.binary, config, args.samples, unc, tmp, tag + "_fn")
                 row = {
                     "scenario": name, "cell": cell, "quality": base["quality"], "w4_quality": w4["quality"],
                     "w4_changed": changed, "ref_quality": ref["quality"], "default_quality_on_ref": q_base_ref,
                     "ref_agree": agree, "n_ref": n_ref, "q_mu005": lo["quality"], "q_mu05": hi["quality"],
-                    "lost_mu": lost, "not_settled": base_o.count("not_settled"),
+                    "lost_mu": lost, "not_settled": base_o.count("not_settled"), "excess_bins": bin_counts(excess),
+                    "excess_between": sorted(e for e in excess if EXCESS_BINS[0] < e <= EXCESS_BINS[2]),
                 }
                 if args.before:
                     b, _ = evaluate(args.before, config, args.samples, unc, "default", tmp, tag + "_b")
@@ -183,6 +216,18 @@ def main():
               f"{max(worst_ref_q):.3f}; window_scale 4 changes {totals['w4_changed']}/{totals['n']} outcomes "
               f"({100 * totals['w4_changed'] / totals['n']:.2f}%); raising μ from 0.05 to 0.5 changes quality by "
               f"{min(worst_mu):+.3f} at worst."]
+    bins = ["≤ 1.001", "1.001–1.01", "1.01–1.1", f"1.1–{1 + PROBE_TOLERANCE:g}", f"> {1 + PROBE_TOLERANCE:g} or none"]
+    lines += ["", f"Samples that are not force closure at `friction_tolerance` 0, by the friction they need "
+              f"(FrictionNeeded/μ, from one more run at friction_tolerance {PROBE_TOLERANCE}: there each is held "
+              "with friction_margin = 1 − FrictionNeeded/μ, or still fails):", "",
+              "| scenario | cell | " + " | ".join(bins) + " |", "|---|---|" + "---|" * len(bins)]
+    for r in rows:
+        lines.append(f"| {r['scenario']} | {r['cell']} | " + " | ".join(map(str, r["excess_bins"])) + " |")
+    totals_bins = [sum(r["excess_bins"][k] for r in rows) for k in range(len(bins))]
+    between = sorted(e for r in rows for e in r["excess_between"])
+    lines += ["", "All cells: " + ", ".join(f"{b}: {n}" for b, n in zip(bins, totals_bins)) +
+              ". FrictionNeeded/μ of those between 1.001 and 1.1: " +
+              (", ".join(f"{1 + e:.4f}" for e in between) or "none") + "."]
     if cost:
         lines.append(f"Per-sample cost against the older binary (evaluate's own seconds, one paired run per "
                      f"cell): median {statistics.median(cost):.2f}×, range {min(cost):.2f}–{max(cost):.2f}×.")
