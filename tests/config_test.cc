@@ -315,8 +315,8 @@ TEST_F(ConfigFiles, FrictionToleranceIsReadAndBounded) {
     const std::string error = ErrorOf(path);
     EXPECT_THAT(error, StartsWith(path + ":22: simulation.friction_tolerance: ")) << bad;
     EXPECT_THAT(error, AnyOf(HasSubstr("must be in [0, 1)"), HasSubstr("must be a finite number"))) << bad;
-    EXPECT_THAT(ErrorOf(good, {std::string("simulation.friction_tolerance=") + bad}),
-                StartsWith("--set simulation.friction_tolerance=" + std::string(bad) + ": simulation.friction_tolerance: ")) << bad;
+    const std::string set = std::string("simulation.friction_tolerance=") + bad;
+    EXPECT_THAT(ErrorOf(good, {set}), StartsWith("--set " + set + ": simulation.friction_tolerance: ")) << bad;
   }
 }
 

@@ -84,24 +84,25 @@ TEST(Variation, NominalBodyAndZeroStdsAreBitIdentical) {
   }
 }
 
-// More friction makes a grasp hold more often (g < μ·w): with μ drawn from [0.3, 0.6] on shared pose
-// samples the quality lies strictly between the qualities at fixed 0.3 and 0.6. The bundled triangle
-// grasped at 15°, where friction matters (the bundled grasps hold at either end).
+// With μ drawn from [0.1, 0.3] on shared pose samples the quality lies strictly between the qualities
+// at fixed 0.1 and 0.3. The bundled triangle grasped at 15°, where friction matters: with less of it
+// the push slides the part out past a tip more often. (Between 0.3 and 0.6 it does not: the part slides
+// into a limiting equilibrium that either μ holds.)
 TEST(Variation, FrictionRangeLiesBetweenItsEnds) {
   Scenario sc = LoadScenario(PUSHGRASP_SOURCE_DIR "/configs/triangle.yaml", {"grasp.angle_deg=15"});
   Gripper low = sc.gripper, high = sc.gripper;
-  low.friction = 0.3;
-  high.friction = 0.6;
+  low.friction = 0.1;
+  high.friction = 0.3;
   Uncertainty range = sc.uncertainty;
   range.friction_uniform = true;
-  range.friction_low = 0.3;
-  range.friction_high = 0.6;
+  range.friction_low = 0.1;
+  range.friction_high = 0.3;
   QualityOptions o = Options(128);
   o.seed = sc.evaluation.seed;
   const double q_low = EvaluateQuality(Scene(sc.part, low), sc.grasp, sc.uncertainty, o, {.threads = 2}).mean;
   const double q_high = EvaluateQuality(Scene(sc.part, high), sc.grasp, sc.uncertainty, o, {.threads = 2}).mean;
   const double q_range = EvaluateQuality(Scene(sc.part, low), sc.grasp, range, o, {.threads = 2}).mean;
-  std::printf("[ friction ] quality at 0.3 %.4f, U[0.3, 0.6] %.4f, at 0.6 %.4f\n", q_low, q_range, q_high);
+  std::printf("[ friction ] quality at 0.1 %.4f, U[0.1, 0.3] %.4f, at 0.3 %.4f\n", q_low, q_range, q_high);
   ASSERT_LT(q_low + 0.02, q_high) << "the grasp must depend on friction for the test to say anything";
   EXPECT_LT(q_low, q_range);
   EXPECT_LT(q_range, q_high);
