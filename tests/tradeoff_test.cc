@@ -160,9 +160,10 @@ TEST(TradeoffThroughput, ExpectedTimePerPick) {
   EXPECT_NEAR(total / picks, ExpectedTimePerPick(q, sensing, pick, retry), 0.01);
 }
 
-// Per level: the reported quality is the validation of the printed grasp at that level, bit for bit
-// (a fresh evaluation on the validation stream), the fixed grasp's too, and the best is at least the
-// fixed; the same for 1 and 2 threads.
+// Per level: the best's reported quality is a fresh evaluation of the printed grasp on the report
+// stream, bit for bit; the fixed grasp's is the same when it is the best, else exactly the evaluation
+// it lost with on the validation stream (reused, not re-simulated); the best is at least the fixed on
+// the validation samples; the same for 1 and 2 threads.
 TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
   const Scenario scenario = LoadScenario(kConfigs + "rectangle.yaml", {"candidates.angle_step_deg=45"});
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
@@ -184,24 +185,33 @@ TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
   validation.stream = kValidationStream;
   report.stream = kReportStream;  // the reported qualities come from samples that chose nothing
   ASSERT_EQ(one.levels.size(), 4u);
+  int fixed_lost = 0;
   for (std::size_t k = 0; k < 4; ++k) {
     const LevelResult& l = one.levels[k];
     const Uncertainty& u = levels[k].uncertainty;
-    EXPECT_EQ(l.quality.successes, EvaluateQuality(scene, l.best.ToGrasp(), u, report).successes) << k;
-    EXPECT_EQ(l.fixed.successes, EvaluateQuality(scene, one.fixed.ToGrasp(), u, report).successes) << k;
+    const QualityResult best_report = EvaluateQuality(scene, l.best.ToGrasp(), u, report);
+    EXPECT_EQ(l.quality.successes, best_report.successes) << k;
+    EXPECT_EQ(l.quality.outcome_counts, best_report.outcome_counts) << k;
+    const QualityResult fixed_validation = EvaluateQuality(scene, one.fixed.ToGrasp(), u, validation);
+    const QualityResult& fixed_expected = l.best == one.fixed ? best_report : fixed_validation;
+    fixed_lost += !(l.best == one.fixed);
+    EXPECT_EQ(l.fixed.samples, fixed_expected.samples) << k;
+    EXPECT_EQ(l.fixed.outcome_counts, fixed_expected.outcome_counts) << k;
+    EXPECT_EQ(l.fixed.ci_low, fixed_expected.ci_low) << k;
     // The winner was chosen on the validation samples: there it has at least the fixed grasp's successes.
-    EXPECT_GE(EvaluateQuality(scene, l.best.ToGrasp(), u, validation).successes,
-              EvaluateQuality(scene, one.fixed.ToGrasp(), u, validation).successes) << k;
+    EXPECT_GE(EvaluateQuality(scene, l.best.ToGrasp(), u, validation).successes, fixed_validation.successes) << k;
     EXPECT_EQ(l.best, two.levels[k].best);
     EXPECT_EQ(l.quality.successes, two.levels[k].quality.successes);
+    EXPECT_EQ(l.fixed.successes, two.levels[k].fixed.successes);
   }
+  EXPECT_GT(fixed_lost, 0);  // the reuse was exercised
   // The fixed grasp is the most accurate level's best (level 0: 5 mm, 5°).
   EXPECT_EQ(one.fixed, one.levels[0].best);
   EXPECT_THROW(RunTradeoff(scene, {}, candidates, std::nullopt, options), InputError);
 }
 
 // The winner is the contender with the most successes on the validation samples, the earliest of
-// ranking, fixed, neighbour on a tie.
+// ranking, fixed, neighbour on a tie; the fixed grasp is reported as PlanLevel says.
 TEST(TradeoffLevels, TheWinnerIsTheFullValidationsChoice) {
   const Scenario scenario = LoadScenario(kConfigs + "rectangle.yaml", {"candidates.angle_step_deg=45"});
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
@@ -228,7 +238,9 @@ TEST(TradeoffLevels, TheWinnerIsTheFullValidationsChoice) {
     for (const std::size_t f : {std::size_t{0}, candidates.size() - 1}) {
       const Candidate& fixed = candidates[f];
       const Candidate& neighbour = candidates[1];
-      const LevelResult r = PlanLevel(scene, level, candidates, fixed, neighbour, options, {.threads = 2});
+      const bool fixed_chosen_on_validation = f > 0;  // both ways of reporting a fixed grasp that loses
+      const LevelResult r =
+          PlanLevel(scene, level, candidates, fixed, neighbour, options, {.threads = 2}, fixed_chosen_on_validation);
       const std::vector<const Candidate*> order = {&ranked, &fixed, &neighbour};
       std::size_t expected = 0;
       std::int64_t most = -1;
@@ -237,6 +249,13 @@ TEST(TradeoffLevels, TheWinnerIsTheFullValidationsChoice) {
         if (s > most) most = s, expected = i;
       }
       EXPECT_EQ(r.best, *order[expected]) << "std " << p << " fixed " << fixed.id << ": chosen from " << r.chosen_from;
+      // The fixed grasp's report: the best's if it won; if it lost, the validation it lost with, or a
+      // fresh report-stream evaluation when its validation samples had chosen it.
+      QualityOptions report = validation;
+      report.stream = kReportStream;
+      const QualityOptions& fixed_stream = r.best == fixed || fixed_chosen_on_validation ? report : validation;
+      EXPECT_EQ(r.fixed.outcome_counts, EvaluateQuality(scene, fixed.ToGrasp(), level.uncertainty, fixed_stream).outcome_counts)
+          << "std " << p << " fixed " << fixed.id;
       ++checked;
     }
   }

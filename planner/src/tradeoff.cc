@@ -50,7 +50,8 @@ FieldError TradeoffOptions::Validate(int candidates) const {
 
 LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
                       const std::optional<Candidate>& fixed, const std::optional<Candidate>& incumbent,
-                      const TradeoffOptions& options, const ExecutionContext& context) {
+                      const TradeoffOptions& options, const ExecutionContext& context,
+                      bool fixed_chosen_on_validation) {
   if (const std::string error = ValidateUncertainty(level.uncertainty); !error.empty())
     throw InputError("level " + level.name + ": " + error);
   const ExecutionContext quiet{context.threads, nullptr, context.cancel};
@@ -108,6 +109,12 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   result.samples += result.quality.samples;
   if (!fixed || *fixed == result.best) {
     result.fixed = result.quality;
+  } else if (!fixed_chosen_on_validation) {
+    // The fixed grasp lost here, so it was validated: those samples chose nothing about which grasp is
+    // fixed, and it is reported whether it wins or not, so they are its fresh estimate (docs/tradeoff.md).
+    const auto is_fixed = [](const auto& c) { return c.second == "fixed"; };
+    result.fixed = qualities[static_cast<std::size_t>(
+        std::find_if(contenders.begin(), contenders.end(), is_fixed) - contenders.begin())];
   } else {
     result.fixed = EvaluateQuality(scene, fixed->ToGrasp(), level.uncertainty, report, quiet);
     result.samples += result.fixed.samples;
@@ -151,7 +158,10 @@ TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>&
     }
     // Without a given fixed grasp, the first (most accurate) level's best becomes it.
     const std::optional<Candidate> fixed_here = fixed ? fixed : n == 0 ? std::nullopt : std::optional(result.fixed);
-    LevelResult level = PlanLevel(scene, levels[k], candidates, fixed_here, incumbent, options, context);
+    // The first level's pick is chosen on validation samples only when the refinement gave a second contender.
+    const bool fixed_chosen_on_validation = !fixed && options.refine_enabled;
+    LevelResult level =
+        PlanLevel(scene, levels[k], candidates, fixed_here, incumbent, options, context, fixed_chosen_on_validation);
     if (n == 0) result.fixed = fixed ? *fixed : level.best;
     result.samples += level.samples;
     result.levels[k] = std::move(level);

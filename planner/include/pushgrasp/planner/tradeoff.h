@@ -7,13 +7,14 @@
 // deviates i (PoseSampler): levels differ by their stds, not by chance, and the inverse query's
 // bisection moves along one fixed table of normals.
 //
-// Honest numbers, as in plan.h: the ranking selects on its own samples; every reported quality comes
-// from the validation stream. The contenders validated at a level are the ranking's recommendation,
-// the fixed grasp (evaluated there anyway) and the best grasp of the nearest level already solved (the
-// warm start); the one with the most successes wins, ties to that order. That is a selection on the
-// validation samples, and with common random numbers a grasp handed on by the warm start was chosen on
-// nearly the same samples at the levels before: bench/RESULTS.md measured claims up to about 0.05
-// above fresh `evaluate` runs at mid-range qualities. Ranking evidence is not carried between levels:
+// Honest numbers: the ranking selects on its own samples. The contenders validated at a level are the
+// ranking's recommendation, the fixed grasp and the best grasp of the nearest level already solved
+// (the warm start); the one with the most successes wins, ties to that order. That is a selection on
+// the validation samples, and with common random numbers a grasp handed on by the warm start was
+// chosen on nearly the same samples at the levels before (reported on them, claims ran up to 0.05
+// high), so the winner is reported on a third stream, kReportStream. The fixed grasp is not chosen at
+// the level: when it loses, its validation is its reported quality (docs/tradeoff.md says what that
+// conditioning costs). Ranking evidence is not carried between levels:
 // a pull's outcome belongs to its level's stds, and pooling them would bias every level towards its
 // neighbours.
 #pragma once
@@ -54,7 +55,7 @@ struct LevelResult {
   AccuracyLevel level;
   Candidate best;            // the re-planned best grasp
   QualityResult quality;     // its quality on fresh samples (kReportStream) that took no part in choosing it
-  QualityResult fixed;       // the fixed grasp on the same fresh samples
+  QualityResult fixed;       // the fixed grasp: the best's report if it won, else its validation (PlanLevel)
   std::string chosen_from;   // "ranking", "refined", "fixed" or "neighbour": which contender won
   std::int64_t samples = 0;  // simulations at this level (ranking, refinement, validation)
 };
@@ -67,12 +68,15 @@ struct TradeoffResult {
 };
 
 // Plans at one level: rank `candidates` at level.uncertainty, optionally refine, validate the
-// contenders (the recommendation, `fixed` and `incumbent` if given) and keep the best. Without
-// `fixed`, LevelResult::fixed is the best's validation. Runs on context.threads threads, reports no
-// progress, throws Cancelled once context.cancel reads true.
+// contenders (the recommendation, `fixed` and `incumbent` if given) and keep the best, reported on
+// kReportStream. Without `fixed`, or when it wins, LevelResult::fixed is the best's report; when it
+// loses, its validation (the samples it lost on, which played no part in making it the fixed grasp),
+// unless `fixed_chosen_on_validation` says they did: then its own kReportStream evaluation. Runs on
+// context.threads threads, reports no progress, throws Cancelled once context.cancel reads true.
 LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std::vector<Candidate>& candidates,
                       const std::optional<Candidate>& fixed, const std::optional<Candidate>& incumbent,
-                      const TradeoffOptions& options, const ExecutionContext& context = {});
+                      const TradeoffOptions& options, const ExecutionContext& context = {},
+                      bool fixed_chosen_on_validation = false);
 
 // Plans at every level in order; each warm-starts from the nearest level already solved (stds
 // normalised by their largest value over the levels). `fixed` empty: the best grasp of the most
