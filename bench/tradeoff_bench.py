@@ -24,10 +24,11 @@ END = "<!-- tradeoff-bench:end -->"
 FRESH_SEED = 1001  # not the tradeoff's seed: fresh pose errors
 FRESH_SAMPLES = 4000
 # What the one recorded run showed (kept with the table; rewrite it if a rerun says otherwise).
-NOTE = (" The qualities are reported on fresh samples that took part in no choice (`kReportStream`). Before"
-        " that, reported on the validation samples that chose the winner, 21 of 24 claims sat above the fresh"
-        " estimate and 3 missed it by 0.03-0.05: through the common random numbers, a grasp handed on by the"
-        " warm start had been selected on nearly the same samples at the levels before.")
+NOTE = (" The best grasp's qualities are reported on fresh samples that took part in no choice (`kReportStream`)."
+        " Before that, reported on the validation samples that chose the winner, 21 of 24 claims sat above the"
+        " fresh estimate and 3 missed it by 0.03-0.05: through the common random numbers, a grasp handed on by"
+        " the warm start had been selected on nearly the same samples at the levels before. The fixed grasp's,"
+        " where it is not the best, are the validation samples it lost with (docs/tradeoff.md).")
 
 
 def run(args):
@@ -47,8 +48,7 @@ def tradeoff(binary, config, out, extra):
         return json.load(f), wall, cpu
 
 
-def fresh(binary, config, level):
-    b = level["best"]
+def fresh(binary, config, level, b):
     out, _, _ = run([binary, "evaluate", os.path.join(ROOT, "configs", config), "--json", "--samples",
                      str(FRESH_SAMPLES), "--seed", str(FRESH_SEED),
                      "--set", f"grasp.center=[{b['center'][0]!r}, {b['center'][1]!r}]",
@@ -58,13 +58,18 @@ def fresh(binary, config, level):
     return json.loads(out)
 
 
+def inside(claim, f):
+    return claim["ci_low"] <= f["quality"] <= claim["ci_high"]
+
+
 def check(binary, config, result, every):
+    """(level, fresh of the best, fresh of the fixed grasp) at every `every`-th level."""
     rows = []
     for k in range(0, len(result["levels"]), every):
         level = result["levels"][k]
-        f = fresh(binary, config, level)
-        inside = level["ci_low"] <= f["quality"] <= level["ci_high"]
-        rows.append((level, f, inside))
+        f = fresh(binary, config, level, level["best"])
+        fixed = f if level["best"]["id"] == result["fixed"]["id"] else fresh(binary, config, level, result["fixed"])
+        rows.append((level, f, fixed))
     return rows
 
 
@@ -109,22 +114,25 @@ def main():
     lines.append(f"Claims against a fresh `evaluate` of the printed grasp at its level ({FRESH_SAMPLES} samples, "
                  f"seed {FRESH_SEED}): is the fresh estimate inside the claimed 95% interval?")
     lines.append("")
-    lines.append("| part | level | position std | orientation std [deg] | grasp | claimed [95%] | fresh | inside |")
-    lines.append("|---|---|---|---|---|---|---|---|")
-    inside = 0
+    lines.append("| part | level | position std | orientation std [deg] | grasp | claimed [95%] | fresh | inside "
+                 "| fixed grasp's claim [95%] | fresh | inside |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    all_rows = default_rows + held_rows
     for part, rows in (("tape dispenser", default_rows), ("L-shape (held out)", held_rows)):
-        for level, f, ok in rows:
-            inside += ok
+        for level, f, fixed in rows:
+            c = level["fixed"]
             lines.append(f"| {part} | {level['name']} | {level['position_std']:.4g} | "
                          f"{level['orientation_std_deg']:.4g} | {level['best']['id']} | {level['quality']:.4f} "
                          f"[{level['ci_low']:.4f}, {level['ci_high']:.4f}] | {f['quality']:.4f} | "
-                         f"{'yes' if ok else 'no'} |")
-    total = len(default_rows) + len(held_rows)
+                         f"{'yes' if inside(level, f) else 'no'} | {c['quality']:.4f} [{c['ci_low']:.4f}, "
+                         f"{c['ci_high']:.4f}] | {fixed['quality']:.4f} | {'yes' if inside(c, fixed) else 'no'} |")
+    total = len(all_rows)
     lines.append("")
-    lines.append(f"{inside} of {total} fresh estimates lie inside the claimed intervals (95% intervals: about "
-                 f"{0.05 * total:.1f} of {total} would miss by chance); "
-                 f"{sum(level['quality'] > f['quality'] for rows in (default_rows, held_rows) for level, f, _ in rows)}"
-                 f" of {total} claims lie above the fresh estimate." + NOTE)
+    lines.append(f"Best grasp: {sum(inside(l, f) for l, f, _ in all_rows)} of {total} fresh estimates lie inside the "
+                 f"claimed intervals (95% intervals: about {0.05 * total:.1f} of {total} would miss by chance); "
+                 f"{sum(l['quality'] > f['quality'] for l, f, _ in all_rows)} of {total} claims lie above the fresh "
+                 f"estimate. Fixed grasp: {sum(inside(l['fixed'], x) for l, _, x in all_rows)} of {total} inside, "
+                 f"{sum(l['fixed']['quality'] > x['quality'] for l, _, x in all_rows)} above." + NOTE)
     lines.append(END)
     replace_section(args.out, BEGIN, END, "\n".join(lines))
     print("\n".join(lines))

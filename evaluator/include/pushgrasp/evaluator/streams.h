@@ -11,8 +11,8 @@ namespace pushgrasp {
 inline constexpr std::uint64_t kEvaluationStream = 0;  // evaluate, rank, sweep: shared by every grasp compared
 inline constexpr std::uint64_t kValidationStream = 1;  // the plan's fresh samples; tradeoff's choice among contenders
 inline constexpr std::uint64_t kRefinementStream = 2;  // the refiner's fixed set of pose errors
-// The quality `tradeoff` reports for a level's winner and the fixed grasp: the validation stream chose
-// the winner, and through the shared normals it also informed the neighbouring levels' choices.
+// The quality `tradeoff` reports for a level's winner: the validation stream chose the winner, and
+// through the shared normals it also informed the neighbouring levels' choices.
 inline constexpr std::uint64_t kReportStream = 3;
 
 // The bandit's own keyed draws (planner/src/policies.cc), far from the pose-error streams and from
