@@ -46,7 +46,7 @@ fs::path TempDir(const std::string& name) {
 TEST(TradeoffSharedNormals, ALevelsErrorsAreExactlyTheScaledTable) {
   const Uncertainty unit{1, kDegree, 1};
   PoseSampler table(unit, Sampler::kRandom, 7, kValidationStream);
-  for (const Uncertainty level : {Uncertainty{8.35, 5 * kDegree, 0}, Uncertainty{40, 60 * kDegree, 3},
+  for (const Uncertainty& level : {Uncertainty{8.35, 5 * kDegree, 0}, Uncertainty{40, 60 * kDegree, 3},
                                   Uncertainty{2.5, 0, 2.5, true}}) {
     PoseSampler sampler(level, Sampler::kRandom, 7, kValidationStream);
     for (std::uint64_t i = 0; i < 200; ++i) {
