@@ -25,6 +25,9 @@ option(PUSHGRASP_BUILD_EXAMPLES "Build the examples (examples/)" ${PROJECT_IS_TO
 option(PUSHGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(PUSHGRASP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")  # Eigen's headers without UBSan's checks: see the file
+    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/ubsan_ignorelist.txt)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 # libFuzzer harnesses in fuzz/ (clang only); the libraries get coverage instrumentation.
