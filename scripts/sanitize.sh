@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # The sanitizer job: builds with clang, AddressSanitizer + UndefinedBehaviorSanitizer and the libFuzzer
-# harnesses into build-asan/, runs the test suite there (in CI without the planning-level tests; see
-# below), then each harness for FUZZ_SECONDS
+# harnesses into build-asan/, runs the whole test suite there, then each harness for FUZZ_SECONDS
 # (default 15) on its corpus in fuzz/corpus/<harness>/. Any sanitizer report or fuzzer crash fails it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,21 +13,18 @@ cmake --build build-asan -j "$(nproc)"
 # fontconfig (through cairo's text) and Open MPI keep their caches and runtime until exit on purpose:
 # LeakSanitizer reports them. fuzz/lsan.supp suppresses exactly those libraries; every other leak fails.
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
+# quarantine_size_mb=32 (ASan's default is 256): a freed block stays poisoned until 32 MB more have
+# been freed, so a use after free is still caught within a simulation and for the ~300 simulations
+# after it (each allocates and frees ~0.1 MB, mostly Box2D's world); only a use of memory freed longer
+# ago goes unnoticed. The default cycles the simulations through 256 MB of fresh pages: 1.7x the CPU
+# time and 400 MB per test process (measurements in fuzz/README.md).
+asan="abort_on_error=0:quarantine_size_mb=32"
+export ASAN_OPTIONS="detect_leaks=1:$asan"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# The planning-level tests (plan, refine, tradeoff, mpirun) simulate tens of thousands of push-grasps
-# each and run 5-20x slower under the sanitizers, beyond CI's time budget: CI leaves them out (the
-# simulator, geometry, input and output tests that exercise the same code stay in). The bandit's own
-# tests (Planner*, on Bernoulli arms, no simulation) stay in: 2 minutes summed on a machine at load 15.
-# SANITIZE_ALL=1 runs every test.
-heavy='^(Mpi|PlanTest\.|PlanCliTest\.|Refine|Tradeoff)'
-if [ "${SANITIZE_ALL:-0}" = 1 ]; then heavy='^$'; fi
-ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E "^Mpi\\.|$heavy"
-if [ "${SANITIZE_ALL:-0}" = 1 ]; then
-  # Open MPI's plugins are dlopen'ed and closed again, so their exit-time leaks have no module name
-  # that a suppression could match: the mpirun tests run with leak detection off (addresses checked).
-  ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi\.'
-fi
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^Mpi\.'
+# Open MPI's plugins are dlopen'ed and closed again, so their exit-time leaks have no module name
+# that a suppression could match: the mpirun tests run with leak detection off (addresses checked).
+ASAN_OPTIONS="detect_leaks=0:$asan" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi\.'
 
 
 for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate; do
