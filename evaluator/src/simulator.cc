@@ -235,7 +235,7 @@ struct Simulator::State {
   b2Body* ground = nullptr;  // anchors jaw 2's joint
   std::vector<b2Fixture*> piece_fixtures;  // per piece, its fixture or (culled, far from the jaws) none
   bool cull = false;                       // only pieces near a jaw are fixtures (kAllFixturesUpTo)
-  Vec2 cull_offset{0, 0};                  // the body's position and angle at the last check [user units]
+  Vec2 cull_offset{0, 0};                  // the body's position and angle the step before [user units]
   double cull_theta = 0;
   double cull_jaw_x[2] = {0, 0};           // the jaws' centres' x then [user units]
   // The summed motion bounds of all checks so far [user units]: no gap changed by more since a piece's
@@ -671,10 +671,10 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   cull_theta = start.theta;
   cull_jaw_x[0] = jaw1->GetPosition().x / scale;
   cull_jaw_x[1] = jaw2->GetPosition().x / scale;
-  odometer = 0;
-  due_free.assign(piece_shapes.size(), -std::numeric_limits<double>::infinity());  // check every piece first
-  due_fixture.assign(piece_shapes.size(), std::numeric_limits<double>::infinity());
   if (cull) {
+    odometer = 0;
+    due_free.assign(piece_shapes.size(), -std::numeric_limits<double>::infinity());  // check every piece first
+    due_fixture.assign(piece_shapes.size(), std::numeric_limits<double>::infinity());
     bool any_destroyed = false;
     UpdatePieceFixtures(&any_destroyed);
   } else {
