@@ -8,7 +8,8 @@
 // Box2D's tolerances are absolute, so the scene is simulated in a frame scaled to a fixed part
 // diameter, with every fixture shrunk by Box2D's polygon skin: skin surfaces are the real surfaces.
 // A jaw is a rectangle whose two face-side corners are rounded by the gripper's tip radius (circle
-// fixtures), so that a contact on a tip gets the normal of the actual geometry.
+// fixtures), so that a contact on a tip gets the normal of the actual geometry; the rest of it is one
+// convex fixture (Box2D's cost per step grows with the fixtures that move).
 //
 // Each phase ends on mechanics (docs/physics.md): the push when the part rests stably on jaw 1 or
 // meets jaw 2, the close when every contact sticks and nothing moves, or when no part material is left
@@ -219,8 +220,7 @@ struct Simulator::State {
   bool varied_body = false;
   double mu = 0;           // this run's jaw-part friction
   // Jaw fixtures in the jaw's frame; [0] is jaw 1 (face at +x), [1] jaw 2 (face at −x).
-  b2PolygonShape jaw_body[2];    // back face to flat face, between the tips' centres
-  b2PolygonShape jaw_end[2][2];  // behind each tip, out to the jaw's end
+  b2PolygonShape jaw_body[2];   // the jaw but its tips: back face, ends, flat face, cut inside the tips
   b2CircleShape jaw_tip[2][2];  // the rounded tips
   double tip_radius = 0;        // as modelled [user units]
   double step = 0;              // jaw travel per step [sim units]
@@ -245,7 +245,7 @@ struct Simulator::State {
   // would decide as it did: the same fixtures at the same steps, bit-identical.
   double odometer = 0;
   std::vector<double> due_free, due_fixture;
-  const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // holds the flat face (fixtures copy their shapes)
+  const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // jaw_body's (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
   double half_length = 0, half_opening = 0;  // user units
@@ -314,27 +314,39 @@ struct Simulator::State {
   // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
   void FaceInterval(int j, double* lo, double* hi) const;
   bool RestsStablyOnJaw1() const;
-  // A contact of jaw `j`'s body on its flat face (not its back face): its normal points forward.
+  // A contact of jaw `j`'s body fixture on its flat face: the normal (jaw into part) points forward,
+  // within 45° (an end face's is across, the back face's backward; the cuts inside the tips touch only
+  // where they meet the face or an end, within a skin).
   bool OnFace(int j, b2Contact* contact, const b2WorldManifold& wm) const {
     const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
-    return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) > 0;
+    return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) > std::abs(wm.normal.y);
   }
+  // A contact of jaw `j`'s body fixture on one of its ends (beside a tip): the normal is across.
+  static bool OnEnd(const b2WorldManifold& wm) { return std::abs(wm.normal.y) >= std::abs(wm.normal.x); }
   bool FrictionlessEquilibrium() const;
 };
 
 namespace {
 
 // Jaw shapes for a jaw of `thickness` x `length` (sim units) whose face is at `side`·thickness/2:
-// a body holding the flat face between the tips (the one fixture near most parts, as cheap as a plain
-// box), a box behind each tip out to the jaw's end, and the tips' circles.
+// the tips' circles, and a hexagon for the rest: the rectangle, a skin inside its sides, with each
+// tip's corner cut off from a skin short of where the arc meets the flat face to a skin short of where
+// it meets the end. With its skin the hexagon then reaches the face and the end exactly where the arc
+// does and lies strictly inside the circle between (radius >= 3 skins): a contact on the rounded tip
+// is the circle's alone, with the normal of the arc.
 void MakeJawShapes(double thickness, double length, double radius, double side, b2PolygonShape* body,
-                   b2PolygonShape ends[2], b2CircleShape tips[2]) {
+                   b2CircleShape tips[2]) {
   const double hx = 0.5 * thickness, hy = 0.5 * length;
-  body->SetAsBox(static_cast<float>(hx - kSkin), static_cast<float>(hy - radius - kSkin));
+  b2Vec2 hexagon[6];
   for (int k = 0; k < 2; ++k) {
     const double sign = k == 0 ? -1 : 1;
-    ends[k].SetAsBox(static_cast<float>(0.5 * (thickness - radius) - kSkin), static_cast<float>(0.5 * radius - kSkin),
-                     b2Vec2(static_cast<float>(-side * 0.5 * radius), static_cast<float>(sign * (hy - 0.5 * radius))), 0);
+    hexagon[3 * k] = ToB2(Vec2(-side * (hx - kSkin), sign * (hy - kSkin)));                // back corner
+    hexagon[3 * k + 1] = ToB2(Vec2(side * (hx - radius - kSkin), sign * (hy - kSkin)));   // on the end
+    hexagon[3 * k + 2] = ToB2(Vec2(side * (hx - kSkin), sign * (hy - radius - kSkin)));   // on the face
+  }
+  body->Set(hexagon, 6);  // Set orders the vertices (their hull)
+  for (int k = 0; k < 2; ++k) {
+    const double sign = k == 0 ? -1 : 1;
     tips[k].m_radius = static_cast<float>(radius);
     tips[k].m_p.Set(static_cast<float>(side * (hx - radius)), static_cast<float>(sign * (hy - radius)));
   }
@@ -401,7 +413,7 @@ Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_uniqu
   const double t = g.jaw_thickness * s.scale, l = g.jaw_length * s.scale;
   const double radius = std::clamp(g.tip_radius * s.scale, 3 * kSkin, std::max(3 * kSkin, std::min(t, 0.5 * l) - 3 * kSkin));
   s.tip_radius = radius / s.scale;
-  for (int j = 0; j < 2; ++j) MakeJawShapes(t, l, radius, j == 0 ? 1 : -1, &s.jaw_body[j], s.jaw_end[j], s.jaw_tip[j]);
+  for (int j = 0; j < 2; ++j) MakeJawShapes(t, l, radius, j == 0 ? 1 : -1, &s.jaw_body[j], s.jaw_tip[j]);
   const SimulationOptions& o = scene.options();
   s.reference = o.accuracy == Accuracy::kReference;
   const double step = s.reference ? kReferenceStep : kDefaultStep;
@@ -639,8 +651,6 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
     f.shape = &jaw_body[j];
     body_fixture[j] = jaw->CreateFixture(&f);
     for (int k = 0; k < 2; ++k) {
-      f.shape = &jaw_end[j][k];
-      jaw->CreateFixture(&f);
       f.shape = &jaw_tip[j][k];
       jaw->CreateFixture(&f);
     }
@@ -801,10 +811,11 @@ std::vector<Contact> Simulator::State::ReadContacts() const {
       const b2Shape* shape = fixture->GetShape();
       const Vec2 normal = (FromB2(wm.normal) * (jaw_is_a ? 1.0 : -1.0)).normalized();
       // On the jaw's end, not its flat face or back: the rounded tip or the end face behind it.
-      const bool tip = fixture != body_fixture[j];
+      const bool on_face = fixture == body_fixture[j] && OnFace(j, e->contact, wm);
+      const bool tip = fixture != body_fixture[j] || OnEnd(wm);
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
         Vec2 p = FromB2(wm.points[k]) / scale;
-        if (fixture == body_fixture[j] && OnFace(j, e->contact, wm)) {
+        if (on_face) {
           p = Vec2(surface[j], std::clamp(p.y(), -face_half_length, face_half_length));
         } else if (shape->GetType() == b2Shape::e_circle) {
           const auto* circle = static_cast<const b2CircleShape*>(shape);
