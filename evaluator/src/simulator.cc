@@ -199,6 +199,40 @@ class SlipListener : public b2ContactListener {
   int count_ = 0;
 };
 
+// Whether a grasp that is static by the stall window, but not held, still creeps towards its friction
+// cones' edges. Slowness is not rest: a part pinched on a tip can turn a hundredth of a degree per
+// window, below every stall tolerance, while the friction it needs falls steadily towards μ. So the
+// friction needed (over μ) is looked at once per stall window while the grasp stays static. The part
+// creeps on while that need falls and, extrapolating the fall's geometric decay (the ratio of the last
+// two falls: a decaying creep loses a fixed part of its rate per window of travel), would still fall
+// to the held bound. It is at rest when the need no longer falls (by more than kResolution over a
+// window) or its decay would stop it short of the bound: a part whose friction needed no longer falls
+// is in equilibrium, held or not.
+class CreepWatch {
+ public:
+  void Clear() { looks_ = 0; }
+  // The need at a look one stall window after the last (or the first look); true while it creeps on
+  // towards `held_below`, the need at which the part is held.
+  bool CreepsOn(double need, double held_below) {
+    const double fall = looks_ > 0 ? need_ - need : std::numeric_limits<double>::infinity();
+    const double last_fall = fall_;
+    need_ = need;
+    fall_ = fall;
+    if (++looks_ == 1) return std::isfinite(need);  // no friction would do: nothing to creep towards
+    if (!(fall > kResolution)) return false;
+    if (looks_ == 2) return true;  // one fall: its decay is known at the next look
+    const double ratio = fall / last_fall;
+    return ratio >= 1 || need - fall * ratio / (1 - ratio) < held_below;
+  }
+
+ private:
+  // Ten times FrictionNeeded's accuracy: a smaller fall over a window is the bisection's and the
+  // solver's rounding, not motion.
+  static constexpr double kResolution = 10 * kFrictionNeededTolerance;
+  int looks_ = 0;
+  double need_ = 0, fall_ = 0;  // at the last look, and the fall over the window before it
+};
+
 }  // namespace
 
 struct Simulator::State {
@@ -248,6 +282,7 @@ struct Simulator::State {
   const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // holds the flat face (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
+  CreepWatch creep;                    // the close's: a static grasp that is not held yet
   double half_length = 0, half_opening = 0;  // user units
   int steps = 0;
   const char* phase = "push";
@@ -744,7 +779,8 @@ std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
 
 // Phase 2: jaw 2, force-limited, advances until the grasp is static: over the stall window both
 // jaws touch the part, every contact sticks (frictionless: the part is in equilibrium), jaw 2 has
-// stopped and the part neither turns nor slides.
+// stopped and the part neither turns nor slides. A static grasp that is not held yet is followed
+// while it still creeps towards its cones' edges (CreepWatch).
 std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
   const SimulationOptions& o = scene->options();
   const double stall_window = o.stall_travel * window_scale * kSimDiameter;
@@ -761,8 +797,10 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
   StartJaw2Motor();
   stall.Clear();
   slide.Clear();
+  creep.Clear();
   const bool frictionless = !(mu > 0);
-  double commanded = 0, static_since = 0;
+  const double held_below = 1 + o.friction_tolerance;  // HeldAtRest's bound on FrictionNeeded / μ
+  double commanded = 0, static_since = 0, looked_at = 0;
   for (;;) {
     if (steps >= o.max_steps) { Record("close"); return Outcome::kNotSettled; }
     slips.Clear();
@@ -774,10 +812,17 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
     if (!held) static_since = commanded;
     stall.Add(commanded, jaw2->GetPosition().x, part->GetAngle());
     slide.Add(commanded, part->GetPosition().y, 0);
-    if (commanded - static_since >= stall_window && stall.Still(stall_window, max_jaw_motion, max_rotation) &&
-        slide.Still(stall_window, max_slide, 1)) {
-      break;
+    if (!(commanded - static_since >= stall_window && stall.Still(stall_window, max_jaw_motion, max_rotation) &&
+          slide.Still(stall_window, max_slide, 1))) {
+      creep.Clear();  // it moves: a creep is followed over consecutive static windows only
+      continue;
     }
+    if (frictionless) break;
+    if (commanded - looked_at < stall_window) continue;  // static since the last look, less than a window ago
+    const std::vector<Contact> contacts = ReadContacts();
+    if (HeldAtRest(contacts, mu, o.friction_tolerance)) break;
+    if (!creep.CreepsOn(FrictionNeeded(contacts) / mu, held_below)) break;
+    looked_at = commanded;
   }
   Record("close");
   return std::nullopt;
