@@ -200,37 +200,34 @@ class SlipListener : public b2ContactListener {
 };
 
 // Whether a grasp that is static by the stall window, but not held, still creeps towards its friction
-// cones' edges. Slowness is not rest: a part pinched on a tip can turn a hundredth of a degree per
-// window, below every stall tolerance, while the friction it needs falls steadily towards μ. So the
-// friction needed (over μ) is looked at once per stall window while the grasp stays static. The part
-// creeps on while that need falls and, extrapolating the fall's geometric decay (the ratio of the last
-// two falls: a decaying creep loses a fixed part of its rate per window of travel), would still fall
-// to the held bound. It is at rest when the need no longer falls (by more than kResolution over a
-// window) or its decay would stop it short of the bound: a part whose friction needed no longer falls
-// is in equilibrium, held or not.
+// cones' edges. Slowness is not rest: a part pinched on a jaw tip can turn a hundredth of a degree per
+// window, below every stall tolerance, while the friction it needs falls steadily towards μ (with two
+// contacts, rest puts the segment between them inside or on both cones, so a need above μ is a slip
+// that has not ended). So the friction needed (over μ) is looked at once per stall window while the
+// grasp stays static, and the part creeps on while that need still falls: by more than kResolution
+// over the window, and fast enough to reach the held bound within kHorizon of commanded travel at its
+// current rate. A part whose need no longer falls is at rest, held or not.
 class CreepWatch {
  public:
   void Clear() { looks_ = 0; }
-  // The need at a look one stall window after the last (or the first look); true while it creeps on
-  // towards `held_below`, the need at which the part is held.
-  bool CreepsOn(double need, double held_below) {
-    const double fall = looks_ > 0 ? need_ - need : std::numeric_limits<double>::infinity();
-    const double last_fall = fall_;
+  // The need at a look `window` of commanded travel [diameters] after the last one (or the first
+  // look); true while the part creeps on towards `held_below`, the need at which it is held.
+  bool CreepsOn(double need, double held_below, double window) {
+    const double fall = need_ - need;
     need_ = need;
-    fall_ = fall;
-    if (++looks_ == 1) return std::isfinite(need);  // no friction would do: nothing to creep towards
-    if (!(fall > kResolution)) return false;
-    if (looks_ == 2) return true;  // one fall: its decay is known at the next look
-    const double ratio = fall / last_fall;
-    return ratio >= 1 || need - fall * ratio / (1 - ratio) < held_below;
+    if (looks_++ == 0) return std::isfinite(need);  // no friction would do: nothing to creep towards
+    return fall > kResolution && need - held_below < fall / window * kHorizon;
   }
 
  private:
-  // Ten times FrictionNeeded's accuracy: a smaller fall over a window is the bisection's and the
-  // solver's rounding, not motion.
+  // Ten times FrictionNeeded's accuracy: a smaller fall over a window is rounding, not motion.
   static constexpr double kResolution = 10 * kFrictionNeededTolerance;
+  // The most commanded travel a creep may still need at its current rate [diameters]; a need falling
+  // slower is taken as still. Not tuned: an eighth of the 80 diameters the default step budget allows
+  // (20,000 steps of 0.004), so that following a creep stays well inside it.
+  static constexpr double kHorizon = 10;
   int looks_ = 0;
-  double need_ = 0, fall_ = 0;  // at the last look, and the fall over the window before it
+  double need_ = 0;  // at the last look
 };
 
 }  // namespace
@@ -821,7 +818,7 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
     if (commanded - looked_at < stall_window) continue;  // static since the last look, less than a window ago
     const std::vector<Contact> contacts = ReadContacts();
     if (HeldAtRest(contacts, mu, o.friction_tolerance)) break;
-    if (!creep.CreepsOn(FrictionNeeded(contacts) / mu, held_below)) break;
+    if (!creep.CreepsOn(FrictionNeeded(contacts) / mu, held_below, stall_window / kSimDiameter)) break;
     looked_at = commanded;
   }
   Record("close");
