@@ -1,7 +1,9 @@
 // Issue 13: each phase ends on mechanics, not on slowness. Pushes started next to a watershed end on
 // the theory edge, a squeeze that meets jaw 2 at a width maximum goes on to a minimum, a jaw's
 // rounded tip on a tilted edge gets that edge's geometry, material behind a jaw's back face
-// does not make the part `pushed_out`, and a part sliding on a tip stops on its friction cone's edge, held.
+// does not make the part `pushed_out`, a part sliding on a tip stops on its friction cone's edge, held,
+// a tip pinch that still creeps when the close first stalls is followed to that edge, and a part at
+// rest without closure ends `no_force_closure`.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/io/config.h"
 #include "test_parts.h"
 
 namespace pushgrasp {
@@ -222,6 +225,67 @@ TEST(Fidelity, SlidingOnATipStopsOnTheFrictionConesEdge) {
     EXPECT_GT(std::abs(tilt), last_tilt + 5) << "mu " << mu << ": more friction, less sliding, more tilt";
     last_tilt = std::abs(tilt);
   }
+}
+
+// Slowness is not rest (docs/physics.md, "When each phase ends"). Two samples whose close used to end
+// at the first stall, still creeping, and so changed with window_scale: a kite (invented for
+// bench/fidelity_bench.py) pinched tip against tip near the jaws' end, whose friction needed was still
+// falling from 1.03·μ, and the bundled tape dispenser on three contacts that needed 1.05·μ. With two
+// contacts, rest puts the segment between them inside or on both cones: the creep must be followed
+// until the tip's force lies on its cone's edge, at the default windows as at 4x longer ones.
+TEST(Fidelity, ATipPinchThatStillCreepsIsFollowedToItsConesEdge) {
+  const Polygon kite = {{0, 0}, {70, -20}, {110, 10}, {60, 45}};
+  Gripper g;
+  g.jaw_length = 60;
+  g.jaw_thickness = 10;
+  g.max_opening = 200;
+  g.friction = 0.5;
+  Grasp grasp;
+  grasp.center = OwnCentroid(kite);
+  grasp.angle = Rad(30);
+  grasp.opening = 160;
+  const Scenario tape = LoadScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml");
+  double theta[2] = {0, 0};
+  for (const double window_scale : {1.0, 4.0}) {
+    SimulationOptions options;
+    options.window_scale = window_scale;
+    SimulationResult result;
+    Simulator(Scene(MakePart("kite", kite), g, options)).Run(grasp, PoseError{0, -44.987, Rad(-41.461)}, &result);
+    ASSERT_EQ(result.outcome, Outcome::kForceClosure) << "kite, window_scale " << window_scale;
+    ASSERT_EQ(result.contacts.size(), 2u) << "window_scale " << window_scale;
+    EXPECT_TRUE(result.contacts[0].tip && result.contacts[1].tip) << "pinched tip against tip";
+    const double needed = FrictionNeeded(result.contacts) / g.friction;
+    EXPECT_GT(needed, 1 - options.friction_tolerance) << "window_scale " << window_scale << ": on the cone's edge";
+    EXPECT_LT(needed, 1 + options.friction_tolerance) << "window_scale " << window_scale;
+    theta[window_scale > 1] = result.phases.back().part_pose.theta;
+
+    SimulationResult tape_result;
+    Simulator(Scene(tape.part, tape.gripper, options))
+        .Run(tape.grasp, PoseError{0, -41.525, Rad(21.924)}, &tape_result);
+    EXPECT_EQ(tape_result.outcome, Outcome::kForceClosure) << "tape dispenser, window_scale " << window_scale;
+    EXPECT_LT(FrictionNeeded(tape_result.contacts), tape.gripper.friction * (1 + options.friction_tolerance))
+        << "window_scale " << window_scale;
+  }
+  EXPECT_LT(Deg(std::abs(AngleDiff(theta[0], theta[1]))), 0.2) << "the same rest at either window";
+}
+
+// A part at rest that the cone test fails still ends `no_force_closure`, as soon as its friction
+// needed stops falling, not `not_settled`: the bundled L-shape squeezed with nearly frictionless jaws
+// (μ = 1e-6) descends the width function to its minimum, its 100 mm length flush between the faces
+// (theory: frictionless jaws stop only there), and rests. Its contacts' normals then differ by the
+// solver's residual tilt, a few hundredths of a degree, which needs far more friction than μ.
+TEST(Fidelity, APartAtRestWithoutClosureEndsNoForceClosure) {
+  const Scenario l_shape = LoadScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/l_shape.yaml");
+  Gripper g = l_shape.gripper;
+  g.friction = 1e-6;
+  const Scene scene(l_shape.part, g);
+  SimulationResult result;
+  Simulator(scene).Run(l_shape.grasp, PoseError{0, 14.117, Rad(8.489)}, &result);
+  ASSERT_EQ(result.outcome, Outcome::kNoForceClosure) << ToString(result.outcome);
+  EXPECT_LT(result.steps, 1000) << "the close should end soon after it stalls";
+  EXPECT_LT(Deg(std::abs(std::remainder(result.phases.back().part_pose.theta, kPi))), 0.1) << "flush";
+  EXPECT_NEAR(result.jaw_separation, 100, 0.005 * l_shape.part.diameter) << "at the width minimum";
+  EXPECT_GT(FrictionNeeded(result.contacts), g.friction * (1 + SimulationOptions{}.friction_tolerance));
 }
 
 }  // namespace
