@@ -175,7 +175,8 @@ def main():
                     "scenario": name, "cell": cell, "quality": base["quality"], "w4_quality": w4["quality"],
                     "w4_changed": changed, "ref_quality": ref["quality"], "default_quality_on_ref": q_base_ref,
                     "ref_agree": agree, "n_ref": n_ref, "q_mu005": lo["quality"], "q_mu05": hi["quality"],
-                    "lost_mu": lost, "not_settled": base_o.count("not_settled"), "excess_bins": bin_counts(excess),
+                    "lost_mu": lost, "not_settled": base_o.count("not_settled"), "ref_not_settled": ref_o.count("not_settled"),
+                    "excess_bins": bin_counts(excess),
                     "excess_between": sorted(e for e in excess if EXCESS_BINS[0] < e <= EXCESS_BINS[2]),
                 }
                 if args.before:
@@ -199,14 +200,14 @@ def main():
              "common samples. Narrow: 0.055·d, 5°; wide: 0.3·d, 30°. Held-out parts (below the line) were "
              "invented for this benchmark; no setting was chosen on them.", "",
              "| scenario | cell | quality | reference (on its samples: default) | agree with reference | "
-             "window_scale 4: quality, outcomes changed | μ 0.05 → 0.5 | lost FC as μ rises | not_settled |"
+             "window_scale 4: quality, outcomes changed | μ 0.05 → 0.5 | lost FC as μ rises | not_settled (reference) |"
              + (" cost vs before |" if args.before else ""),
              "|---|---|---|---|---|---|---|---|---|" + ("---|" if args.before else "")]
     for r in rows:
         line = (f"| {r['scenario']} | {r['cell']} | {r['quality']:.3f} | {r['ref_quality']:.3f} "
                 f"({r['default_quality_on_ref']:.3f}) | {r['ref_agree']}/{r['n_ref']} | {r['w4_quality']:.3f}, "
                 f"{r['w4_changed']}/{args.samples} | {r['q_mu005']:.3f} → {r['q_mu05']:.3f} | {r['lost_mu']} | "
-                f"{r['not_settled']} |")
+                f"{r['not_settled']} ({r['ref_not_settled']}) |")
         if args.before:
             line += f" {r['cost_ratio']:.2f}× |"
         lines.append(line)
@@ -215,7 +216,8 @@ def main():
               f"({100 * totals['agree'] / totals['nref']:.1f}%), largest |quality difference| "
               f"{max(worst_ref_q):.3f}; window_scale 4 changes {totals['w4_changed']}/{totals['n']} outcomes "
               f"({100 * totals['w4_changed'] / totals['n']:.2f}%); raising μ from 0.05 to 0.5 changes quality by "
-              f"{min(worst_mu):+.3f} at worst."]
+              f"{min(worst_mu):+.3f} at worst; not_settled: {sum(r['not_settled'] for r in rows)}/{totals['n']} "
+              f"(reference {sum(r['ref_not_settled'] for r in rows)}/{totals['nref']})."]
     bins = ["≤ 1.001", "1.001–1.01", "1.01–1.1", f"1.1–{1 + PROBE_TOLERANCE:g}", f"> {1 + PROBE_TOLERANCE:g} or none"]
     lines += ["", f"Samples that are not force closure at `friction_tolerance` 0, by the friction they need "
               f"(FrictionNeeded/μ, from one more run at friction_tolerance {PROBE_TOLERANCE}: there each is held "
