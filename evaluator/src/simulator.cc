@@ -223,8 +223,8 @@ class CreepWatch {
   // Ten times FrictionNeeded's accuracy: a smaller fall over a window is rounding, not motion.
   static constexpr double kResolution = 10 * kFrictionNeededTolerance;
   // The most commanded travel a creep may still need at its current rate [diameters]; a need falling
-  // slower is taken as still. Not tuned: an eighth of the 80 diameters the default step budget allows
-  // (20,000 steps of 0.004), so that following a creep stays well inside it.
+  // slower is taken as still. Set from the budget, not fitted: an eighth of the 80 diameters the
+  // default's 20,000 steps of 0.004 allow, so that following a creep stays well inside them.
   static constexpr double kHorizon = 10;
   int looks_ = 0;
   double need_ = 0;  // at the last look
