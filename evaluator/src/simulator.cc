@@ -205,7 +205,7 @@ class SlipListener : public b2ContactListener {
 // contacts, rest puts the segment between them inside or on both cones, so a need above μ is a slip
 // that has not ended). So the friction needed (over μ) is looked at once per stall window while the
 // grasp stays static, and the part creeps on while that need still falls: by more than kResolution
-// over the window, and fast enough to reach the held bound within kHorizon of commanded travel at its
+// of itself over the window, and fast enough to reach the held bound within kHorizon of commanded travel at its
 // current rate. A part whose need no longer falls is at rest, held or not.
 class CreepWatch {
  public:
@@ -216,11 +216,11 @@ class CreepWatch {
     const double fall = need_ - need;
     need_ = need;
     if (looks_++ == 0) return std::isfinite(need);  // no friction would do: nothing to creep towards
-    return fall > kResolution && need - held_below < fall / window * kHorizon;
+    return fall > kResolution * need && need - held_below < fall / window * kHorizon;
   }
 
  private:
-  // Ten times FrictionNeeded's accuracy: a smaller fall over a window is rounding, not motion.
+  // Ten times FrictionNeeded's relative accuracy: a smaller fall over a window is rounding, not motion.
   static constexpr double kResolution = 10 * kFrictionNeededTolerance;
   // The most commanded travel a creep may still need at its current rate [diameters]; a need falling
   // slower is taken as still. Set from the budget, not fitted: an eighth of the 80 diameters the
