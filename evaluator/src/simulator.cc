@@ -200,6 +200,37 @@ class SlipListener : public b2ContactListener {
   int count_ = 0;
 };
 
+// Whether a grasp that is static by the stall window, but not held, still creeps towards its friction
+// cones' edges. Slowness is not rest: a part pinched on a jaw tip can turn a hundredth of a degree per
+// window, below every stall tolerance, while the friction it needs falls steadily towards μ (with two
+// contacts, rest puts the segment between them inside or on both cones, so a need above μ is a slip
+// that has not ended). So the friction needed (over μ) is looked at once per stall window while the
+// grasp stays static, and the part creeps on while that need still falls: by more than kResolution
+// of itself over the window, and fast enough to reach the held bound within kHorizon of commanded travel at its
+// current rate. A part whose need no longer falls is at rest, held or not.
+class CreepWatch {
+ public:
+  void Clear() { looks_ = 0; }
+  // The need at a look `window` of commanded travel [diameters] after the last one (or the first
+  // look); true while the part creeps on towards `held_below`, the need at which it is held.
+  bool CreepsOn(double need, double held_below, double window) {
+    const double fall = need_ - need;
+    need_ = need;
+    if (looks_++ == 0) return std::isfinite(need);  // no friction would do: nothing to creep towards
+    return fall > kResolution * need && need - held_below < fall / window * kHorizon;
+  }
+
+ private:
+  // Ten times FrictionNeeded's relative accuracy: a smaller fall over a window is rounding, not motion.
+  static constexpr double kResolution = 10 * kFrictionNeededTolerance;
+  // The most commanded travel a creep may still need at its current rate [diameters]; a need falling
+  // slower is taken as still. Set from the budget, not fitted: an eighth of the 80 diameters the
+  // default's 20,000 steps of 0.004 allow, so that following a creep stays well inside them.
+  static constexpr double kHorizon = 10;
+  int looks_ = 0;
+  double need_ = 0;  // at the last look
+};
+
 }  // namespace
 
 struct Simulator::State {
@@ -248,6 +279,7 @@ struct Simulator::State {
   const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // jaw_body's (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
+  CreepWatch creep;                    // the close's: a static grasp that is not held yet
   double half_length = 0, half_opening = 0;  // user units
   int steps = 0;
   const char* phase = "push";
@@ -754,7 +786,8 @@ std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
 
 // Phase 2: jaw 2, force-limited, advances until the grasp is static: over the stall window both
 // jaws touch the part, every contact sticks (frictionless: the part is in equilibrium), jaw 2 has
-// stopped and the part neither turns nor slides.
+// stopped and the part neither turns nor slides. A static grasp that is not held yet is followed
+// while it still creeps towards its cones' edges (CreepWatch).
 std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
   const SimulationOptions& o = scene->options();
   const double stall_window = o.stall_travel * window_scale * kSimDiameter;
@@ -771,8 +804,10 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
   StartJaw2Motor();
   stall.Clear();
   slide.Clear();
+  creep.Clear();
   const bool frictionless = !(mu > 0);
-  double commanded = 0, static_since = 0;
+  const double held_below = 1 + o.friction_tolerance;  // HeldAtRest's bound on FrictionNeeded / μ
+  double commanded = 0, static_since = 0, looked_at = 0;
   for (;;) {
     if (steps >= o.max_steps) { Record("close"); return Outcome::kNotSettled; }
     slips.Clear();
@@ -784,10 +819,17 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
     if (!held) static_since = commanded;
     stall.Add(commanded, jaw2->GetPosition().x, part->GetAngle());
     slide.Add(commanded, part->GetPosition().y, 0);
-    if (commanded - static_since >= stall_window && stall.Still(stall_window, max_jaw_motion, max_rotation) &&
-        slide.Still(stall_window, max_slide, 1)) {
-      break;
+    if (!(commanded - static_since >= stall_window && stall.Still(stall_window, max_jaw_motion, max_rotation) &&
+          slide.Still(stall_window, max_slide, 1))) {
+      creep.Clear();  // it moves: a creep is followed over consecutive static windows only
+      continue;
     }
+    if (frictionless) break;
+    if (commanded - looked_at < stall_window) continue;  // static since the last look, less than a window ago
+    const std::vector<Contact> contacts = ReadContacts();
+    if (HeldAtRest(contacts, mu, o.friction_tolerance)) break;
+    if (!creep.CreepsOn(FrictionNeeded(contacts) / mu, held_below, stall_window / kSimDiameter)) break;
+    looked_at = commanded;
   }
   Record("close");
   return std::nullopt;
