@@ -282,6 +282,7 @@ struct Simulator::State {
   CreepWatch creep;                    // the close's: a static grasp that is not held yet
   double half_length = 0, half_opening = 0;  // user units
   int steps = 0;
+  int step_budget = 0;  // max_steps in default steps' travel: the reference's are shorter, so more of them
   const char* phase = "push";
   SimulationResult* detail = nullptr;
   bool record_steps = false;  // into detail->step_records
@@ -451,6 +452,8 @@ Simulator::Simulator(const Scene& scene) : scene_(scene), state_(std::make_uniqu
   const double step = s.reference ? kReferenceStep : kDefaultStep;
   s.step = step * o.step_scale * kSimDiameter;
   s.window_scale = o.window_scale * (s.reference ? kReferenceWindowScale : 1.0);
+  const double per_default_step = s.reference ? std::round(kDefaultStep / kReferenceStep) : 1.0;  // 16 for the reference
+  s.step_budget = static_cast<int>(std::min<double>(o.max_steps * per_default_step, std::numeric_limits<int>::max()));
 }
 
 Simulator::~Simulator() = default;
@@ -757,7 +760,7 @@ std::optional<Outcome> Simulator::State::Push(bool* reached_jaw2) {
   double travel = 0;
   *reached_jaw2 = false;
   for (;;) {
-    if (steps >= o.max_steps) { Record("push"); return Outcome::kNotSettled; }
+    if (steps >= step_budget) { Record("push"); return Outcome::kNotSettled; }
     // Within a step of jaw 2, advance only to contact: a kinematic jaw 1 would otherwise squeeze the
     // part into jaw 2 by up to a step, and the close phase would spend many steps undoing it.
     double advance = step;
@@ -809,7 +812,7 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
   const double held_below = 1 + o.friction_tolerance;  // HeldAtRest's bound on FrictionNeeded / μ
   double commanded = 0, static_since = 0, looked_at = 0;
   for (;;) {
-    if (steps >= o.max_steps) { Record("close"); return Outcome::kNotSettled; }
+    if (steps >= step_budget) { Record("close"); return Outcome::kNotSettled; }
     slips.Clear();
     StepWorld();
     commanded += step;

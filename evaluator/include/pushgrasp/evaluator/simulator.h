@@ -27,7 +27,8 @@ std::string_view ToString(Accuracy accuracy);
 struct SimulationOptions {
   Accuracy accuracy = Accuracy::kDefault;
   double step_scale = 1.0;      // multiplies every step length (0.5 halves the step)
-  int max_steps = 20000;        // step budget for one push-grasp; past it the outcome is not_settled
+  int max_steps = 20000;        // step budget for one push-grasp, in default steps (the reference gets
+                                // as many of its 16x shorter ones as give the same travel); past it: not_settled
   double settle_travel = 0.05;        // push settled: resting stably on jaw 1 over this much jaw travel [diameters] ...
   double settle_rotation_deg = 0.05;  // ... while the part turned less than this [deg] ...
   double settle_slide = 0.0005;       // ... and slid along the jaw less than this [diameters]
