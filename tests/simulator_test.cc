@@ -303,6 +303,37 @@ TEST(Simulator, FrictionlessNeverSucceeds) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The step budget is jaw travel: max_steps default steps, or 16 times as many of the reference's 16
+// times shorter steps. A run that needs more ends not_settled exactly at its budget; one that needs
+// fewer is unchanged by a larger budget.
+TEST(Simulator, TheReferenceGetsTheDefaultsTravelAsItsStepBudget) {
+  const Polygon square = {{0, 0}, {40, 0}, {40, 40}, {0, 40}};
+  const Part part = MakePart("square", square);
+  const Gripper g = LongJawGripper(OwnDiameter(square), 0.5);
+  const Grasp grasp = CentredGrasp(part, 0, 3.0);
+  const PoseError error{0, 0, Rad(20)};  // the push turns the square by 20° before it rests
+  for (const Accuracy accuracy : {Accuracy::kDefault, Accuracy::kReference}) {
+    SimulationOptions unlimited;
+    unlimited.accuracy = accuracy;
+    SimulationResult full;
+    Simulator(Scene(part, g, unlimited)).Run(grasp, error, &full);
+    ASSERT_EQ(full.outcome, Outcome::kForceClosure) << ToString(accuracy);
+    const int per_default_step = accuracy == Accuracy::kReference ? 16 : 1;
+    SimulationOptions short_budget = unlimited;
+    short_budget.max_steps = full.steps / per_default_step / 2;  // half the travel it needs
+    SimulationResult cut;
+    Simulator(Scene(part, g, short_budget)).Run(grasp, error, &cut);
+    EXPECT_EQ(cut.outcome, Outcome::kNotSettled) << ToString(accuracy);
+    EXPECT_EQ(cut.steps, short_budget.max_steps * per_default_step) << ToString(accuracy);
+    SimulationOptions enough = unlimited;
+    enough.max_steps = full.steps / per_default_step + 1;  // just the travel it needs
+    SimulationResult same;
+    Simulator(Scene(part, g, enough)).Run(grasp, error, &same);
+    EXPECT_EQ(same.outcome, Outcome::kForceClosure) << ToString(accuracy);
+    EXPECT_EQ(same.steps, full.steps) << ToString(accuracy);
+  }
+}
+
 // After closing, the jaws are exactly the part's width apart: Box2D's skin and the scaling do not
 // leak into the reported geometry.
 
