@@ -848,10 +848,22 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
     return outcome;
   };
 
-  // Pre-grasp checks on the exact geometry.
+  // Pre-grasp checks on the exact geometry, of the pieces that can change their answer. A piece whose
+  // bounding circle lies beyond the jaws' boxes in x or y is separated from them and from the gap
+  // between them along one of the boxes' own edges (coordinates compared exactly); one whose circle
+  // lies inside the gap overlaps only the gap, so one such piece answers for all.
+  const double half_opening = 0.5 * grasp.opening, half_length = 0.5 * g.jaw_length;
   std::vector<Polygon> placed;
-  placed.reserve(s.pieces_local.size());
-  for (const Polygon& piece : s.pieces_local) placed.push_back(Transformed(piece, start.theta, centroid_start));
+  bool inside_placed = false;
+  for (std::size_t k = 0; k < s.pieces_local.size(); ++k) {
+    const Vec2 center = Rotate(s.piece_bounds[k].center, start.theta) + centroid_start;
+    const double r = s.piece_bounds[k].radius, x = std::abs(center.x()), y = std::abs(center.y());
+    if (x - r >= half_opening + g.jaw_thickness || y - r >= half_length) continue;
+    const bool inside = x + r < half_opening && y + r < half_length;
+    if (inside && inside_placed) continue;
+    inside_placed = inside_placed || inside;
+    placed.push_back(Transformed(s.pieces_local[k], start.theta, centroid_start));
+  }
   s.steps = 0;
   if (const std::optional<Outcome> decided = PreGraspOutcome(placed, g, grasp.opening)) return finish(*decided);
 
