@@ -93,8 +93,10 @@ constexpr double kReferenceWindowScale = 4;
 // jaw's box plus twice the most the part and the jaws moved in the step before, and stops being one
 // beyond twice that: a jaw moves 0.004 diameters a step, so no piece reaches a jaw unseen. Parts of
 // up to kAllFixturesUpTo pieces keep every fixture (the contact order, and so every result, as before).
+// kNearJaw is the slack for a step moving more than the one before; 0.005 (a step and a quarter)
+// instead of 0.02 kept every outcome and made fewer fixtures (bench/RESULTS.md, chosen on WavyOutline).
 constexpr std::size_t kAllFixturesUpTo = 16;
-constexpr double kNearJaw = 0.02;
+constexpr double kNearJaw = 0.005;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 Vec2 FromB2(const b2Vec2& v) { return {v.x, v.y}; }
