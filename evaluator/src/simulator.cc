@@ -693,10 +693,11 @@ void Simulator::State::StartJaw2Motor() {
   jaw2->SetTransform(jaw2->GetPosition(), 0);
   if (cull) {
     // Skipping jaw 2's free travel placed it, and that placement will not come again in the next step:
-    // the culling's motion bound leaves it out, and every piece is checked again instead.
-    cull_jaw_x[1] = jaw2->GetPosition().x / scale;
-    std::fill(due_free.begin(), due_free.end(), -std::numeric_limits<double>::infinity());
-    std::fill(due_fixture.begin(), due_fixture.end(), -std::numeric_limits<double>::infinity());
+    // the culling's motion bound leaves it out; the odometer counts it, so the pieces it brought
+    // near are checked.
+    const double placed_x = jaw2->GetPosition().x / scale;
+    odometer += std::abs(placed_x - cull_jaw_x[1]);
+    cull_jaw_x[1] = placed_x;
   }
   b2MassData jaw_mass{1.0f, b2Vec2(0, 0), 0.0f};
   jaw2->SetMassData(&jaw_mass);
