@@ -313,6 +313,7 @@ struct Simulator::State {
   // Whether any part material is between the jaws now (BetweenNow() not empty, found sooner).
   bool MaterialBetweenNow();
   std::size_t last_between = 0;  // the piece MaterialBetweenNow found last: where it looks first (a hint only)
+  mutable std::size_t extreme_pieces[2] = {0, 0};  // the pieces Between found at the extent's ends (a hint only)
   // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
   void FaceInterval(int j, double* lo, double* hi) const;
   bool RestsStablyOnJaw1() const;
@@ -420,19 +421,30 @@ namespace {
 // the x-range of its vertices inside the strip and of the points where its edges cross the strip's
 // borders. Pieces within a slop of the box are not in it. Allocates nothing: it runs every step. A
 // piece whose bounding circle is outside the box, or within the extent found so far, cannot change it
-// and is skipped (the same result, without walking its vertices). With `first_found`, only whether
-// the box holds material: the pieces are tried from *first_found on, the first in the box ends the
-// search (its extent is returned, not empty) and is remembered there for the next call.
+// and is skipped (the same result, without walking its vertices). With `extremes`, the pieces that
+// held the smallest and the largest x the call before (a hint only) are tried first, so that the skip
+// spares most others, and are updated. With `first_found`, only whether the box holds material: the
+// pieces are tried from *first_found on, the first in the box ends the search (its extent is
+// returned, not empty) and is remembered there for the next call.
 StripExtent ExtentBetween(const std::vector<Polygon>& pieces, const std::vector<Bound>& bounds, double angle,
                           const Vec2& offset, double half_length, double face1, double face2, double slop,
-                          std::size_t* first_found = nullptr) {
+                          std::size_t* first_found = nullptr, std::size_t* extremes = nullptr) {
   StripExtent e;
   if (face2 - face1 <= 2 * slop) return e;  // the jaws have met
   const double c = std::cos(angle), sn = std::sin(angle);
   auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
   const size_t start = first_found != nullptr && *first_found < pieces.size() ? *first_found : 0;
-  for (size_t visited = 0; visited < pieces.size(); ++visited) {
-    const size_t k = (start + visited) % pieces.size();
+  const size_t leads = extremes != nullptr ? 2 : 0;
+  size_t min_piece = 0, max_piece = 0;
+  for (size_t visited = 0; visited < leads + pieces.size(); ++visited) {
+    size_t k = 0;
+    if (visited < leads) {
+      k = extremes[visited];
+      if (k >= pieces.size() || (visited == 1 && k == extremes[0])) continue;
+    } else {
+      k = (start + visited - leads) % pieces.size();
+      if (leads > 0 && (k == extremes[0] || k == extremes[1])) continue;  // tried first
+    }
     const Vec2 center = place(bounds[k].center);
     const double r = bounds[k].radius;
     if (std::abs(center.y()) - r > half_length || center.x() - r >= face2 || center.x() + r <= face1) continue;
@@ -454,12 +466,18 @@ StripExtent ExtentBetween(const std::vector<Polygon>& pieces, const std::vector<
       a = b;
     }
     if (p.empty() || p.min_x >= face2 - slop || p.max_x <= face1 + slop) continue;
+    if (p.min_x < e.min_x) min_piece = k;
+    if (p.max_x > e.max_x) max_piece = k;
     e.min_x = std::min(e.min_x, p.min_x);
     e.max_x = std::max(e.max_x, p.max_x);
     if (first_found != nullptr) {
       *first_found = k;
       return e;
     }
+  }
+  if (extremes != nullptr && !e.empty()) {
+    extremes[0] = min_piece;
+    extremes[1] = max_piece;
   }
   return e;
 }
@@ -480,7 +498,7 @@ bool Simulator::State::MaterialBetweenNow() {
 
 StripExtent Simulator::State::Between(double face1, double face2) const {
   return ExtentBetween(pieces_local, piece_bounds, part->GetAngle(), FromB2(part->GetPosition()) / scale, half_length,
-                       face1, face2, b2_linearSlop / scale);
+                       face1, face2, b2_linearSlop / scale, nullptr, extreme_pieces);
 }
 
 void Simulator::State::FaceInterval(int j, double* lo, double* hi) const {
@@ -617,7 +635,7 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   steps = 0;
   // Jaws start at contact (default) or at the pre-grasp opening (reference).
   const StripExtent extent = ExtentBetween(pieces_local, piece_bounds, start.theta, centroid_start, half_length,
-                                           -half_opening, half_opening, 0);
+                                           -half_opening, half_opening, 0, nullptr, extreme_pieces);
   const double jaw1_start = reference ? -half_opening : std::max(-half_opening, extent.min_x + contact_overlap());
 
   // A fresh world for every run: Box2D's contact order depends on its broad-phase history, so reusing
