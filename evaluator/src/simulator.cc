@@ -19,6 +19,7 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -240,13 +241,14 @@ struct Simulator::State {
   Vec2 cull_offset{0, 0};                  // the body's position and angle the step before [user units]
   double cull_theta = 0;
   double cull_jaw_x[2] = {0, 0};           // the jaws' centres' x then [user units]
-  // The summed motion bounds of all checks so far [user units]: no gap changed by more since a piece's
-  // last check. Per piece, when it must be checked again: a piece without a fixture once
-  // odometer + near passes `due_free` (its gap then, plus the odometer then), one with a fixture once
-  // odometer − 2·near passes `due_fixture` (the odometer then, less its gap). Until then its check
-  // would decide as it did: the same fixtures at the same steps, bit-identical.
-  double odometer = 0;
-  std::vector<double> due_free, due_fixture;
+  // Per jaw, the summed bounds of the part's motion relative to it over all checks so far [user
+  // units]: no gap to that jaw changed by more since a piece's last check. Per piece and jaw, when it
+  // must be checked again: a piece without a fixture once odometer + near passes `due_free` for
+  // either jaw (its gap then, plus the odometer then), one with a fixture once odometer − 2·near
+  // passes `due_fixture` for both (the odometer then, less its gap). Until then its check would
+  // decide as it did: the same fixtures at the same steps.
+  double odometer[2] = {0, 0};
+  std::vector<std::array<double, 2>> due_free, due_fixture;
   const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // holds the flat face (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
@@ -542,38 +544,43 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
   const double theta = part->GetAngle(), c = std::cos(theta), sn = std::sin(theta);
   const Vec2 offset = FromB2(part->GetPosition()) / scale;
   auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
-  // Near: within kNearJaw, plus twice the most any point of the part and a jaw moved in the last step
-  // (the same again may come in the next).
+  // Per jaw, near: within kNearJaw, plus twice the most any point of the part moved relative to that
+  // jaw in the last step (the same again may come in the next): a jaw pushing the part moves with it.
   const double jaw_x[2] = {jaw1->GetPosition().x / scale, jaw2->GetPosition().x / scale};
   const double jaw_y[2] = {jaw1->GetPosition().y / scale, jaw2->GetPosition().y / scale};
-  const double motion = (offset - cull_offset).norm() + std::abs(theta - cull_theta) * part_reach +
-                        std::max(std::abs(jaw_x[0] - cull_jaw_x[0]), std::abs(jaw_x[1] - cull_jaw_x[1]));
+  const double turn = std::abs(theta - cull_theta) * part_reach;
+  const double rounding = 1e-9 * kSimDiameter / scale;  // the sums' rounding, far above it
+  double near[2], free_limit[2], fixture_limit[2];
+  for (int j = 0; j < 2; ++j) {
+    const double motion = (offset - cull_offset - Vec2(jaw_x[j] - cull_jaw_x[j], 0)).norm() + turn;
+    near[j] = kNearJaw * kSimDiameter / scale + 2 * motion;
+    odometer[j] += motion;
+    free_limit[j] = odometer[j] + near[j] + rounding;
+    fixture_limit[j] = odometer[j] - 2 * near[j] + rounding;
+    cull_jaw_x[j] = jaw_x[j];
+  }
   cull_offset = offset;
   cull_theta = theta;
-  cull_jaw_x[0] = jaw_x[0];
-  cull_jaw_x[1] = jaw_x[1];
-  const double near = kNearJaw * kSimDiameter / scale + 2 * motion;
-  odometer += motion;
-  const double rounding = 1e-9 * kSimDiameter / scale;  // the sums' rounding, far above it
-  const double free_limit = odometer + near + rounding, fixture_limit = odometer - 2 * near + rounding;
   const double grown = kSkin / scale;  // a sliver's fixture reaches a skin beyond it
-  // Lower bounds of the distance between the jaw boxes and a region of x in [x0, x1], y in [y0, y1].
-  auto gap_to_jaws = [&](double x0, double x1, double y0, double y1) {
-    double gap = std::numeric_limits<double>::infinity();
+  // Lower bounds of the distances between each jaw box and a region of x in [x0, x1], y in [y0, y1].
+  auto gaps_to_jaws = [&](double x0, double x1, double y0, double y1, double gap[2]) {
     for (int j = 0; j < 2; ++j) {
       const double jx = jaw_x[j], jy = jaw_y[j];
       const double gx = std::max({0.0, x0 - (jx + jaw_half_x_user), (jx - jaw_half_x_user) - x1});
       const double gy = std::max({0.0, y0 - (jy + half_length), (jy - half_length) - y1});
-      gap = std::min(gap, std::max(gx, gy));
+      gap[j] = std::max(gx, gy);
     }
-    return gap;
   };
   for (std::size_t i = 0; i < piece_shapes.size(); ++i) {
-    if (due_free[i] > free_limit && due_fixture[i] > fixture_limit) continue;
+    const bool fixture = piece_fixtures[i] != nullptr;
+    const bool due = fixture ? due_fixture[i][0] <= fixture_limit[0] && due_fixture[i][1] <= fixture_limit[1]
+                             : due_free[i][0] <= free_limit[0] || due_free[i][1] <= free_limit[1];
+    if (!due) continue;
     const Vec2 center = place(piece_bounds[i].center);
     const double r = piece_bounds[i].radius + grown;
-    double gap = gap_to_jaws(center.x() - r, center.x() + r, center.y() - r, center.y() + r);
-    if (gap <= 2 * near) {  // the circle is not far: the piece's own extent decides
+    double gap[2];
+    gaps_to_jaws(center.x() - r, center.x() + r, center.y() - r, center.y() + r, gap);
+    if (gap[0] <= 2 * near[0] || gap[1] <= 2 * near[1]) {  // the circle is not far: the piece's own extent decides
       double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
       for (const Vec2& local : pieces_local[i]) {
         const Vec2 p = place(local);
@@ -582,19 +589,21 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
         y0 = std::min(y0, p.y());
         y1 = std::max(y1, p.y());
       }
-      gap = gap_to_jaws(x0 - grown, x1 + grown, y0 - grown, y1 + grown);
+      gaps_to_jaws(x0 - grown, x1 + grown, y0 - grown, y1 + grown, gap);
     }
-    if (piece_fixtures[i] == nullptr && gap < near) {
+    if (!fixture && (gap[0] < near[0] || gap[1] < near[1])) {
       piece_fixtures[i] = AddPieceFixture(i);
-    } else if (piece_fixtures[i] != nullptr && gap > 2 * near) {
+    } else if (fixture && gap[0] > 2 * near[0] && gap[1] > 2 * near[1]) {
       part->DestroyFixture(piece_fixtures[i]);
       piece_fixtures[i] = nullptr;
       *any_destroyed = true;
     }
-    // A fixture's gap is its own extent's here (its circle is within 2·near, else it was just dropped).
-    const double never = std::numeric_limits<double>::infinity();
-    due_free[i] = piece_fixtures[i] == nullptr ? gap + odometer : never;
-    due_fixture[i] = piece_fixtures[i] == nullptr ? never : odometer - gap;
+    // A fixture's gaps are its own extent's here (its circle is within 2·near of a jaw, else it was
+    // just dropped).
+    for (int j = 0; j < 2; ++j) {
+      due_free[i][j] = gap[j] + odometer[j];
+      due_fixture[i][j] = odometer[j] - gap[j];
+    }
   }
 }
 
@@ -692,9 +701,10 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   cull_jaw_x[0] = jaw1->GetPosition().x / scale;
   cull_jaw_x[1] = jaw2->GetPosition().x / scale;
   if (cull) {
-    odometer = 0;
-    due_free.assign(piece_shapes.size(), -std::numeric_limits<double>::infinity());  // check every piece first
-    due_fixture.assign(piece_shapes.size(), std::numeric_limits<double>::infinity());
+    odometer[0] = odometer[1] = 0;
+    const double never = std::numeric_limits<double>::infinity();
+    due_free.assign(piece_shapes.size(), {-never, -never});  // check every piece first
+    due_fixture.assign(piece_shapes.size(), {never, never});
     bool any_destroyed = false;
     UpdatePieceFixtures(&any_destroyed);
   } else {
@@ -714,7 +724,7 @@ void Simulator::State::StartJaw2Motor() {
     // the culling's motion bound leaves it out; the odometer counts it, so the pieces it brought
     // near are checked.
     const double placed_x = jaw2->GetPosition().x / scale;
-    odometer += std::abs(placed_x - cull_jaw_x[1]);
+    odometer[1] += std::abs(placed_x - cull_jaw_x[1]);
     cull_jaw_x[1] = placed_x;
   }
   b2MassData jaw_mass{1.0f, b2Vec2(0, 0), 0.0f};
