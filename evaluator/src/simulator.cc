@@ -91,9 +91,10 @@ constexpr double kReferenceWindowScale = 4;
 // A part of more pieces keeps as Box2D fixtures only the pieces near a jaw: every step Box2D moves
 // every fixture's box and re-queries its broad phase, which at hundreds of pieces is most of the
 // step. Before every step, a piece becomes a fixture when it comes within kNearJaw diameters of a
-// jaw's box plus twice the most the part and the jaws moved in the step before, and stops being one
-// beyond twice that: a jaw moves 0.004 diameters a step, so no piece reaches a jaw unseen. Parts of
-// up to kAllFixturesUpTo pieces keep every fixture (the contact order, and so every result, as before).
+// jaw's box plus twice the most the part moved relative to that jaw in the step before, and stops
+// being one beyond twice that from both: a jaw moves 0.004 diameters a step, so no piece reaches a
+// jaw unseen. Parts of up to kAllFixturesUpTo pieces keep every fixture (the contact order, and so
+// every result, as before).
 // kNearJaw is the slack for a step moving more than the one before; 0.005 (a step and a quarter)
 // instead of 0.02 kept every outcome and made fewer fixtures (bench/RESULTS.md, chosen on WavyOutline).
 constexpr std::size_t kAllFixturesUpTo = 16;
