@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "pushgrasp/evaluator/outcome.h"
 #include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/pregrasp.h"
 #include "pushgrasp/evaluator/scenario.h"
 #include "test_parts.h"
 
@@ -403,6 +405,41 @@ TEST(Simulator, ManyPiecePartIsHeldLikeItsPlainShape) {
     EXPECT_NEAR(theta - 90 * std::round(theta / 90), 0, 0.5);
   }
   EXPECT_GE(held, 6);
+}
+
+// The simulator's pre-grasp checks skip the pieces that cannot change their answer (simulator.cc):
+// on a part of many pieces, at poses where a jaw lands on it, where it is missed and where neither,
+// they decide as PreGraspOutcome does over every piece.
+TEST(Simulator, ManyPiecePreGraspChecksMatchTheWholePart) {
+  const Part part = MakePart("serrated", SerratedSquare(12, 0.6));
+  ASSERT_GT(part.pieces.size(), 30u) << "the test needs a part of many pieces";
+  const Gripper g = StandardGripper();
+  const Scene scene(part, g);
+  Simulator sim(scene);
+  int landed = 0, missed = 0, neither = 0;
+  for (const double opening : {38.0, 70.0})
+    for (const double dx : {-15.0, 0.0, 15.0})
+      for (const double dy : {-60.0, -45.0, 0.0, 45.0})
+        for (const double turn : {0.0, 25.0}) {
+          const Grasp grasp = MakeGrasp(part.centroid, 0, opening);
+          const PoseError error{dx, dy, Rad(turn)};
+          const std::optional<Outcome> expected = PreGraspOutcome(part, g, grasp, error);
+          const Outcome got = sim.Run(grasp, error);
+          SCOPED_TRACE("opening " + std::to_string(opening) + ", error (" + std::to_string(dx) + ", " +
+                       std::to_string(dy) + ", " + std::to_string(turn) + "°)");
+          if (expected) {
+            EXPECT_EQ(got, *expected);
+          } else {
+            EXPECT_NE(got, Outcome::kJawLandsOnPart);
+            EXPECT_NE(got, Outcome::kMissed);
+          }
+          landed += expected == Outcome::kJawLandsOnPart;
+          missed += expected == Outcome::kMissed;
+          neither += !expected.has_value();
+        }
+  EXPECT_GT(landed, 0);
+  EXPECT_GT(missed, 0);
+  EXPECT_GT(neither, 0);
 }
 
 // ---------------------------------------------------------------------------------------------
