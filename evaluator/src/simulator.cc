@@ -20,6 +20,7 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -91,11 +92,14 @@ constexpr double kReferenceWindowScale = 4;
 // A part of more pieces keeps as Box2D fixtures only the pieces near a jaw: every step Box2D moves
 // every fixture's box and re-queries its broad phase, which at hundreds of pieces is most of the
 // step. Before every step, a piece becomes a fixture when it comes within kNearJaw diameters of a
-// jaw's box plus twice the most the part and the jaws moved in the step before, and stops being one
-// beyond twice that: a jaw moves 0.004 diameters a step, so no piece reaches a jaw unseen. Parts of
-// up to kAllFixturesUpTo pieces keep every fixture (the contact order, and so every result, as before).
+// jaw's box plus twice the most the part moved relative to that jaw in the step before, and stops
+// being one beyond twice that from both: a jaw moves 0.004 diameters a step, so no piece reaches a
+// jaw unseen. Parts of up to kAllFixturesUpTo pieces keep every fixture (the contact order, and so
+// every result, as before).
+// kNearJaw is the slack for a step moving more than the one before; 0.005 (a step and a quarter)
+// instead of 0.02 kept every outcome and made fewer fixtures (bench/RESULTS.md, chosen on WavyOutline).
 constexpr std::size_t kAllFixturesUpTo = 16;
-constexpr double kNearJaw = 0.02;
+constexpr double kNearJaw = 0.005;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 Vec2 FromB2(const b2Vec2& v) { return {v.x, v.y}; }
@@ -269,13 +273,14 @@ struct Simulator::State {
   Vec2 cull_offset{0, 0};                  // the body's position and angle the step before [user units]
   double cull_theta = 0;
   double cull_jaw_x[2] = {0, 0};           // the jaws' centres' x then [user units]
-  // The summed motion bounds of all checks so far [user units]: no gap changed by more since a piece's
-  // last check. Per piece, when it must be checked again: a piece without a fixture once
-  // odometer + near passes `due_free` (its gap then, plus the odometer then), one with a fixture once
-  // odometer − 2·near passes `due_fixture` (the odometer then, less its gap). Until then its check
-  // would decide as it did: the same fixtures at the same steps, bit-identical.
-  double odometer = 0;
-  std::vector<double> due_free, due_fixture;
+  // Per jaw, the summed bounds of the part's motion relative to it over all checks so far [user
+  // units]: no gap to that jaw changed by more since a piece's last check. Per piece and jaw, when it
+  // must be checked again: a piece without a fixture once odometer + near passes `due_free` for
+  // either jaw (its gap then, plus the odometer then), one with a fixture once odometer − 2·near
+  // passes `due_fixture` for both (the odometer then, less its gap). Until then its check would
+  // decide as it did: the same fixtures at the same steps.
+  double odometer[2] = {0, 0};
+  std::vector<std::array<double, 2>> due_free, due_fixture;
   const b2Fixture* body_fixture[2] = {nullptr, nullptr};  // jaw_body's (fixtures copy their shapes)
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
@@ -344,6 +349,7 @@ struct Simulator::State {
   // Whether any part material is between the jaws now (BetweenNow() not empty, found sooner).
   bool MaterialBetweenNow();
   std::size_t last_between = 0;  // the piece MaterialBetweenNow found last: where it looks first (a hint only)
+  mutable std::size_t extreme_pieces[2] = {0, 0};  // the pieces Between found at the extent's ends (a hint only)
   // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
   void FaceInterval(int j, double* lo, double* hi) const;
   bool RestsStablyOnJaw1() const;
@@ -465,19 +471,30 @@ namespace {
 // the x-range of its vertices inside the strip and of the points where its edges cross the strip's
 // borders. Pieces within a slop of the box are not in it. Allocates nothing: it runs every step. A
 // piece whose bounding circle is outside the box, or within the extent found so far, cannot change it
-// and is skipped (the same result, without walking its vertices). With `first_found`, only whether
-// the box holds material: the pieces are tried from *first_found on, the first in the box ends the
-// search (its extent is returned, not empty) and is remembered there for the next call.
+// and is skipped (the same result, without walking its vertices). With `extremes`, the pieces that
+// held the smallest and the largest x the call before (a hint only) are tried first, so that the skip
+// spares most others, and are updated. With `first_found`, only whether the box holds material: the
+// pieces are tried from *first_found on, the first in the box ends the search (its extent is
+// returned, not empty) and is remembered there for the next call.
 StripExtent ExtentBetween(const std::vector<Polygon>& pieces, const std::vector<Bound>& bounds, double angle,
                           const Vec2& offset, double half_length, double face1, double face2, double slop,
-                          std::size_t* first_found = nullptr) {
+                          std::size_t* first_found = nullptr, std::size_t* extremes = nullptr) {
   StripExtent e;
   if (face2 - face1 <= 2 * slop) return e;  // the jaws have met
   const double c = std::cos(angle), sn = std::sin(angle);
   auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
   const size_t start = first_found != nullptr && *first_found < pieces.size() ? *first_found : 0;
-  for (size_t visited = 0; visited < pieces.size(); ++visited) {
-    const size_t k = (start + visited) % pieces.size();
+  const size_t leads = extremes != nullptr ? 2 : 0;
+  size_t min_piece = 0, max_piece = 0;
+  for (size_t visited = 0; visited < leads + pieces.size(); ++visited) {
+    size_t k = 0;
+    if (visited < leads) {
+      k = extremes[visited];
+      if (k >= pieces.size() || (visited == 1 && k == extremes[0])) continue;
+    } else {
+      k = (start + visited - leads) % pieces.size();
+      if (leads > 0 && (k == extremes[0] || k == extremes[1])) continue;  // tried first
+    }
     const Vec2 center = place(bounds[k].center);
     const double r = bounds[k].radius;
     if (std::abs(center.y()) - r > half_length || center.x() - r >= face2 || center.x() + r <= face1) continue;
@@ -499,12 +516,18 @@ StripExtent ExtentBetween(const std::vector<Polygon>& pieces, const std::vector<
       a = b;
     }
     if (p.empty() || p.min_x >= face2 - slop || p.max_x <= face1 + slop) continue;
+    if (p.min_x < e.min_x) min_piece = k;
+    if (p.max_x > e.max_x) max_piece = k;
     e.min_x = std::min(e.min_x, p.min_x);
     e.max_x = std::max(e.max_x, p.max_x);
     if (first_found != nullptr) {
       *first_found = k;
       return e;
     }
+  }
+  if (extremes != nullptr && !e.empty()) {
+    extremes[0] = min_piece;
+    extremes[1] = max_piece;
   }
   return e;
 }
@@ -525,7 +548,7 @@ bool Simulator::State::MaterialBetweenNow() {
 
 StripExtent Simulator::State::Between(double face1, double face2) const {
   return ExtentBetween(pieces_local, piece_bounds, part->GetAngle(), FromB2(part->GetPosition()) / scale, half_length,
-                       face1, face2, b2_linearSlop / scale);
+                       face1, face2, b2_linearSlop / scale, nullptr, extreme_pieces);
 }
 
 void Simulator::State::FaceInterval(int j, double* lo, double* hi) const {
@@ -569,38 +592,43 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
   const double theta = part->GetAngle(), c = std::cos(theta), sn = std::sin(theta);
   const Vec2 offset = FromB2(part->GetPosition()) / scale;
   auto place = [&](const Vec2& p) { return Vec2(c * p.x() - sn * p.y() + offset.x(), sn * p.x() + c * p.y() + offset.y()); };
-  // Near: within kNearJaw, plus twice the most any point of the part and a jaw moved in the last step
-  // (the same again may come in the next).
+  // Per jaw, near: within kNearJaw, plus twice the most any point of the part moved relative to that
+  // jaw in the last step (the same again may come in the next): a jaw pushing the part moves with it.
   const double jaw_x[2] = {jaw1->GetPosition().x / scale, jaw2->GetPosition().x / scale};
   const double jaw_y[2] = {jaw1->GetPosition().y / scale, jaw2->GetPosition().y / scale};
-  const double motion = (offset - cull_offset).norm() + std::abs(theta - cull_theta) * part_reach +
-                        std::max(std::abs(jaw_x[0] - cull_jaw_x[0]), std::abs(jaw_x[1] - cull_jaw_x[1]));
+  const double turn = std::abs(theta - cull_theta) * part_reach;
+  const double rounding = 1e-9 * kSimDiameter / scale;  // the sums' rounding, far above it
+  double near[2], free_limit[2], fixture_limit[2];
+  for (int j = 0; j < 2; ++j) {
+    const double motion = (offset - cull_offset - Vec2(jaw_x[j] - cull_jaw_x[j], 0)).norm() + turn;
+    near[j] = kNearJaw * kSimDiameter / scale + 2 * motion;
+    odometer[j] += motion;
+    free_limit[j] = odometer[j] + near[j] + rounding;
+    fixture_limit[j] = odometer[j] - 2 * near[j] + rounding;
+    cull_jaw_x[j] = jaw_x[j];
+  }
   cull_offset = offset;
   cull_theta = theta;
-  cull_jaw_x[0] = jaw_x[0];
-  cull_jaw_x[1] = jaw_x[1];
-  const double near = kNearJaw * kSimDiameter / scale + 2 * motion;
-  odometer += motion;
-  const double rounding = 1e-9 * kSimDiameter / scale;  // the sums' rounding, far above it
-  const double free_limit = odometer + near + rounding, fixture_limit = odometer - 2 * near + rounding;
   const double grown = kSkin / scale;  // a sliver's fixture reaches a skin beyond it
-  // Lower bounds of the distance between the jaw boxes and a region of x in [x0, x1], y in [y0, y1].
-  auto gap_to_jaws = [&](double x0, double x1, double y0, double y1) {
-    double gap = std::numeric_limits<double>::infinity();
+  // Lower bounds of the distances between each jaw box and a region of x in [x0, x1], y in [y0, y1].
+  auto gaps_to_jaws = [&](double x0, double x1, double y0, double y1, double gap[2]) {
     for (int j = 0; j < 2; ++j) {
       const double jx = jaw_x[j], jy = jaw_y[j];
       const double gx = std::max({0.0, x0 - (jx + jaw_half_x_user), (jx - jaw_half_x_user) - x1});
       const double gy = std::max({0.0, y0 - (jy + half_length), (jy - half_length) - y1});
-      gap = std::min(gap, std::max(gx, gy));
+      gap[j] = std::max(gx, gy);
     }
-    return gap;
   };
   for (std::size_t i = 0; i < piece_shapes.size(); ++i) {
-    if (due_free[i] > free_limit && due_fixture[i] > fixture_limit) continue;
+    const bool fixture = piece_fixtures[i] != nullptr;
+    const bool due = fixture ? due_fixture[i][0] <= fixture_limit[0] && due_fixture[i][1] <= fixture_limit[1]
+                             : due_free[i][0] <= free_limit[0] || due_free[i][1] <= free_limit[1];
+    if (!due) continue;
     const Vec2 center = place(piece_bounds[i].center);
     const double r = piece_bounds[i].radius + grown;
-    double gap = gap_to_jaws(center.x() - r, center.x() + r, center.y() - r, center.y() + r);
-    if (gap <= 2 * near) {  // the circle is not far: the piece's own extent decides
+    double gap[2];
+    gaps_to_jaws(center.x() - r, center.x() + r, center.y() - r, center.y() + r, gap);
+    if (gap[0] <= 2 * near[0] || gap[1] <= 2 * near[1]) {  // the circle is not far: the piece's own extent decides
       double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
       for (const Vec2& local : pieces_local[i]) {
         const Vec2 p = place(local);
@@ -609,19 +637,21 @@ void Simulator::State::UpdatePieceFixtures(bool* any_destroyed) {
         y0 = std::min(y0, p.y());
         y1 = std::max(y1, p.y());
       }
-      gap = gap_to_jaws(x0 - grown, x1 + grown, y0 - grown, y1 + grown);
+      gaps_to_jaws(x0 - grown, x1 + grown, y0 - grown, y1 + grown, gap);
     }
-    if (piece_fixtures[i] == nullptr && gap < near) {
+    if (!fixture && (gap[0] < near[0] || gap[1] < near[1])) {
       piece_fixtures[i] = AddPieceFixture(i);
-    } else if (piece_fixtures[i] != nullptr && gap > 2 * near) {
+    } else if (fixture && gap[0] > 2 * near[0] && gap[1] > 2 * near[1]) {
       part->DestroyFixture(piece_fixtures[i]);
       piece_fixtures[i] = nullptr;
       *any_destroyed = true;
     }
-    // A fixture's gap is its own extent's here (its circle is within 2·near, else it was just dropped).
-    const double never = std::numeric_limits<double>::infinity();
-    due_free[i] = piece_fixtures[i] == nullptr ? gap + odometer : never;
-    due_fixture[i] = piece_fixtures[i] == nullptr ? never : odometer - gap;
+    // A fixture's gaps are its own extent's here (its circle is within 2·near of a jaw, else it was
+    // just dropped).
+    for (int j = 0; j < 2; ++j) {
+      due_free[i][j] = gap[j] + odometer[j];
+      due_fixture[i][j] = odometer[j] - gap[j];
+    }
   }
 }
 
@@ -662,7 +692,7 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   steps = 0;
   // Jaws start at contact (default) or at the pre-grasp opening (reference).
   const StripExtent extent = ExtentBetween(pieces_local, piece_bounds, start.theta, centroid_start, half_length,
-                                           -half_opening, half_opening, 0);
+                                           -half_opening, half_opening, 0, nullptr, extreme_pieces);
   const double jaw1_start = reference ? -half_opening : std::max(-half_opening, extent.min_x + contact_overlap());
 
   // A fresh world for every run: Box2D's contact order depends on its broad-phase history, so reusing
@@ -717,9 +747,10 @@ void Simulator::State::SetUpWorld(const Grasp& grasp, const Pose2& start, const 
   cull_jaw_x[0] = jaw1->GetPosition().x / scale;
   cull_jaw_x[1] = jaw2->GetPosition().x / scale;
   if (cull) {
-    odometer = 0;
-    due_free.assign(piece_shapes.size(), -std::numeric_limits<double>::infinity());  // check every piece first
-    due_fixture.assign(piece_shapes.size(), std::numeric_limits<double>::infinity());
+    odometer[0] = odometer[1] = 0;
+    const double never = std::numeric_limits<double>::infinity();
+    due_free.assign(piece_shapes.size(), {-never, -never});  // check every piece first
+    due_fixture.assign(piece_shapes.size(), {never, never});
     bool any_destroyed = false;
     UpdatePieceFixtures(&any_destroyed);
   } else {
@@ -734,6 +765,14 @@ void Simulator::State::StartJaw2Motor() {
   jaw2->SetType(b2_dynamicBody);
   // SetType drops jaw 2's contacts without telling the world to look for new ones; a move does.
   jaw2->SetTransform(jaw2->GetPosition(), 0);
+  if (cull) {
+    // Skipping jaw 2's free travel placed it, and that placement will not come again in the next step:
+    // the culling's motion bound leaves it out; the odometer counts it, so the pieces it brought
+    // near are checked.
+    const double placed_x = jaw2->GetPosition().x / scale;
+    odometer[1] += std::abs(placed_x - cull_jaw_x[1]);
+    cull_jaw_x[1] = placed_x;
+  }
   b2MassData jaw_mass{1.0f, b2Vec2(0, 0), 0.0f};
   jaw2->SetMassData(&jaw_mass);
   const float speed = static_cast<float>(step);  // dt = 1: travel per step
@@ -904,10 +943,22 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
     return outcome;
   };
 
-  // Pre-grasp checks on the exact geometry.
+  // Pre-grasp checks on the exact geometry, of the pieces that can change their answer. A piece whose
+  // bounding circle lies beyond the jaws' boxes in x or y is separated from them and from the gap
+  // between them along one of the boxes' own edges (coordinates compared exactly); one whose circle
+  // lies inside the gap overlaps only the gap, so one such piece answers for all.
+  const double half_opening = 0.5 * grasp.opening, half_length = 0.5 * g.jaw_length;
   std::vector<Polygon> placed;
-  placed.reserve(s.pieces_local.size());
-  for (const Polygon& piece : s.pieces_local) placed.push_back(Transformed(piece, start.theta, centroid_start));
+  bool inside_placed = false;
+  for (std::size_t k = 0; k < s.pieces_local.size(); ++k) {
+    const Vec2 center = Rotate(s.piece_bounds[k].center, start.theta) + centroid_start;
+    const double r = s.piece_bounds[k].radius, x = std::abs(center.x()), y = std::abs(center.y());
+    if (x - r >= half_opening + g.jaw_thickness || y - r >= half_length) continue;
+    const bool inside = x + r < half_opening && y + r < half_length;
+    if (inside && inside_placed) continue;
+    inside_placed = inside_placed || inside;
+    placed.push_back(Transformed(s.pieces_local[k], start.theta, centroid_start));
+  }
   s.steps = 0;
   if (const std::optional<Outcome> decided = PreGraspOutcome(placed, g, grasp.opening)) return finish(*decided);
 
