@@ -285,6 +285,8 @@ struct Simulator::State {
   SlipListener slips;
   TravelWindow history, stall, slide;  // the settle and stall tests' look-back windows
   CreepWatch creep;                    // the close's: a static grasp that is not held yet
+  std::vector<Contact> final_contacts;  // the close's last read-out, at the grasp's end: the verdict's input
+  bool held_at_rest = false;            // HeldAtRest of final_contacts
   double half_length = 0, half_opening = 0;  // user units
   int steps = 0;
   int step_budget = 0;  // max_steps in default steps' travel: the reference's are shorter, so more of them
@@ -868,10 +870,15 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
     }
     if (frictionless) break;
     if (commanded - looked_at < stall_window) continue;  // static since the last look, less than a window ago
-    const std::vector<Contact> contacts = ReadContacts();
-    if (HeldAtRest(contacts, mu, o.friction_tolerance)) break;
-    if (!creep.CreepsOn(FrictionNeeded(contacts) / mu, held_below, stall_window / kSimDiameter)) break;
+    final_contacts = ReadContacts();
+    held_at_rest = HeldAtRest(final_contacts, mu, o.friction_tolerance);
+    if (held_at_rest || !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_below, stall_window / kSimDiameter))
+      break;
     looked_at = commanded;
+  }
+  if (frictionless) {
+    final_contacts = ReadContacts();
+    held_at_rest = HeldAtRest(final_contacts, mu, o.friction_tolerance);
   }
   Record("close");
   return std::nullopt;
@@ -967,14 +974,13 @@ Outcome Simulator::Run(const Grasp& grasp, const PoseError& error, SimulationRes
   if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return finish(*ended);
   if (const std::optional<Outcome> ended = s.Close(reached_jaw2)) return finish(*ended);
 
-  // Phase 3: the wrench test over every final contact, counting a limiting equilibrium as held.
-  std::vector<Contact> contacts = s.ReadContacts();
-  const bool closure = HeldAtRest(contacts, s.mu, scene_.options().friction_tolerance);
+  // Phase 3: the wrench test over every final contact, counting a limiting equilibrium as held (the
+  // close ended on it).
   if (detail) {
     detail->jaw_separation = s.Jaw2Surface() - s.Jaw1Surface();
-    detail->contacts = std::move(contacts);
+    detail->contacts = std::move(s.final_contacts);
   }
-  return finish(closure ? Outcome::kForceClosure : Outcome::kNoForceClosure);
+  return finish(s.held_at_rest ? Outcome::kForceClosure : Outcome::kNoForceClosure);
 }
 
 }  // namespace pushgrasp
