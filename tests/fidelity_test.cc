@@ -108,12 +108,7 @@ TEST(Fidelity, ATipContactOnATiltedEdgeGetsTheEdgesGeometry) {
   const Part part = MakePart("trapezoid", trapezoid);
   const Vec2 edge_normal = Vec2(60, 30).normalized();  // outward normal of the sloping edge
   for (const double step_scale : {1.0, 0.5}) {
-    Gripper g;
-    g.jaw_length = 60;
-    g.jaw_thickness = 10;
-    g.max_opening = 200;
-    g.friction = 0.8;
-    g.tip_radius = 1;
+    const Gripper g = StandardGripper(0.8);
     SimulationOptions options;
     options.step_scale = step_scale;
     const Scene scene(part, g, options);
@@ -153,11 +148,7 @@ TEST(Fidelity, ATipContactOnATiltedEdgeGetsTheEdgesGeometry) {
 TEST(Fidelity, MaterialBehindJaw1IsNotPushedOut) {
   const Polygon cup = {{0, 0}, {70, 0}, {70, 80}, {55, 80}, {55, 15}, {15, 15}, {15, 80}, {0, 80}};
   const Polygon cut = {{15, 0}, {70, 0}, {70, 80}, {55, 80}, {55, 15}, {15, 15}};
-  Gripper g;
-  g.jaw_length = 60;
-  g.jaw_thickness = 10;
-  g.max_opening = 200;
-  g.friction = 0.5;
+  const Gripper g = StandardGripper(0.5);
   Grasp grasp;
   grasp.center = Vec2(62.5, 55);  // the jaws reach from y = 25 to y = 85
   grasp.angle = 0;
@@ -196,11 +187,7 @@ TEST(Fidelity, SlidingOnATipStopsOnTheFrictionConesEdge) {
   const PoseError error{0, -44.69, Rad(17.76)};
   double last_tilt = 0;
   for (const double mu : {0.2, 0.5, 0.6}) {
-    Gripper g;
-    g.jaw_length = 60;
-    g.jaw_thickness = 10;
-    g.max_opening = 200;
-    g.friction = mu;
+    const Gripper g = StandardGripper(mu);
     const Scene scene(part, g);
     SimulationResult result;
     Simulator(scene).Run(grasp, error, &result);
@@ -235,11 +222,7 @@ TEST(Fidelity, SlidingOnATipStopsOnTheFrictionConesEdge) {
 // until the tip's force lies on its cone's edge, at the default windows as at 4x longer ones.
 TEST(Fidelity, ATipPinchThatStillCreepsIsFollowedToItsConesEdge) {
   const Polygon kite = {{0, 0}, {70, -20}, {110, 10}, {60, 45}};
-  Gripper g;
-  g.jaw_length = 60;
-  g.jaw_thickness = 10;
-  g.max_opening = 200;
-  g.friction = 0.5;
+  const Gripper g = StandardGripper(0.5);
   Grasp grasp;
   grasp.center = OwnCentroid(kite);
   grasp.angle = Rad(30);

@@ -23,15 +23,6 @@ namespace {
 
 using namespace pushgrasp::testing;
 
-Gripper StandardGripper(double friction = 0.5) {
-  Gripper g;
-  g.jaw_length = 60;
-  g.jaw_thickness = 10;
-  g.max_opening = 200;
-  g.friction = friction;
-  return g;
-}
-
 Grasp MakeGrasp(Vec2 center, double angle, double opening) {
   Grasp g;
   g.center = center;

@@ -304,6 +304,16 @@ inline Gripper LongJawGripper(double diameter, double friction) {
   return g;
 }
 
+// The bundled scenarios' gripper: jaws 60 long and 10 thick, opening up to 200, tips of the default radius.
+inline Gripper StandardGripper(double friction = 0.5) {
+  Gripper g;
+  g.jaw_length = 60;
+  g.jaw_thickness = 10;
+  g.max_opening = 200;
+  g.friction = friction;
+  return g;
+}
+
 // Grasp through the centroid along the part's x axis, jaws 6 diameters apart.
 inline Grasp CentredGrasp(const Part& part, double angle = 0, double opening_diameters = 6) {
   Grasp g;
