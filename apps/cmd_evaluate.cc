@@ -84,6 +84,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
 
   const Scene scene(scenario.part, scenario.gripper, simulation);
+  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
   const QualityResult result = EvaluateQuality(scene, scenario.grasp, u, options, context);
   if (csv) csv->Close();  // flush before reporting
   QualityResult robust;  // the same stream's pose errors, scaled: common random numbers
@@ -102,6 +103,7 @@ int RunEvaluate(const EvaluateArgs& args) {
     nlohmann::ordered_json json = EvaluationJson(result, options, simulation, u);
     if (args.robustness_factor > 0)
       json["robustness"] = RobustnessJson(args.robustness_factor, robust);
+    AddCollisionOutline(scene, &json);
     std::cout << json.dump() << "\n";
     return kExitOk;
   }

@@ -260,6 +260,7 @@ int RunPlan(const PlanArgs& args) {
       progress(stage, done, total);
     };
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
   PlanResult result;
   try {
     result = Plan(scene, scenario.uncertainty, candidates, options, context);
@@ -270,8 +271,9 @@ int RunPlan(const PlanArgs& args) {
   progress.Finish();
   if (!WritesOutput()) return kExitOk;
 
-  const nlohmann::ordered_json json =
+  nlohmann::ordered_json json =
       PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, CommandLine(args), PUSHGRASP_VERSION);
+  AddCollisionOutline(scene, &json);
   if (!out.empty()) {  // plan.json and report.html replaced together
     OutputSet outputs({scenario.path, scenario.part_file, args.candidates});
     outputs.Open("--out", (out / "plan.json").string()) << json.dump(2) << "\n";

@@ -222,6 +222,7 @@ int RunRank(const RankArgs& args) {
   std::vector<Grasp> grasps;
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
   // Pose errors from evaluation stream of the seed: `evaluate` with the same seed sees the same ones.
   const SimulatorArms arms(scene, grasps, scenario.uncertainty, Sampler::kRandom, options.seed);
   // Checked before the ranking, written after it.
@@ -239,7 +240,9 @@ int RunRank(const RankArgs& args) {
   outputs.Commit();
 
   if (args.json) {
-    std::cout << RankJson(summary, options, candidates, choice, tie).dump() << "\n";
+    nlohmann::ordered_json json = RankJson(summary, options, candidates, choice, tie);
+    AddCollisionOutline(scene, &json);
+    std::cout << json.dump() << "\n";
   } else {
     PrintTable(scenario, summary, options, candidates, source, args.top, choice);
     if (!args.trace.empty()) std::printf("wrote        %s\n", args.trace.c_str());

@@ -47,8 +47,9 @@ Vec2 ParseComOffset(const std::string& text) {
   return {values[0], values[1]};
 }
 
-// The run's variation from the flags; nothing if none is given.
-PartVariation VariationFromArgs(const SimulateArgs& args, const Scenario& scenario) {
+// The run's variation from the flags; nothing if none is given. `part` is the scene's (its pieces
+// may be a simplified outline's).
+PartVariation VariationFromArgs(const SimulateArgs& args, const Scenario& scenario, const Part& part) {
   PartVariation v;
   if (args.friction) v.friction = *args.friction;
   if (!args.shape_sample && args.com_offset.empty()) return v;
@@ -59,11 +60,11 @@ PartVariation VariationFromArgs(const SimulateArgs& args, const Scenario& scenar
     Uncertainty shape_only;
     shape_only.shape_std = scenario.uncertainty.shape_std;
     shape_only.shape_bound = scenario.uncertainty.shape_bound;
-    const VariationSampler sampler(scenario.part, scenario.gripper.friction, shape_only,
+    const VariationSampler sampler(part, scenario.gripper.friction, shape_only,
                                    args.seed.value_or(scenario.evaluation.seed), kEvaluationStream);
     v.outline = sampler.Draw(*args.shape_sample).outline;
   }
-  SetBody(scenario.part, PartitionIndices(scenario.part), &v);
+  SetBody(part, PartitionIndices(part), &v);
   return v;
 }
 
@@ -92,15 +93,19 @@ int RunSimulate(const SimulateArgs& args) {
   const PoseError error = args.pose_error.empty() ? PoseError{} : ParsePoseError(args.pose_error);
   const Scenario scenario = args.scenario.Load();
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
   Simulator simulator(scene);
   SimulationResult result;
-  const PartVariation variation = VariationFromArgs(args, scenario);
+  const PartVariation variation = VariationFromArgs(args, scenario, scene.part());
   simulator.Run(scenario.grasp, error, &result, &variation);
   if (!WritesOutput()) return kExitOk;  // under mpirun every process ran the same simulation
-  if (args.json)
-    std::cout << SimulationJson(result).dump() << "\n";
-  else
+  if (args.json) {
+    nlohmann::ordered_json json = SimulationJson(result);
+    AddCollisionOutline(scene, &json);
+    std::cout << json.dump() << "\n";
+  } else {
     PrintSummary(scenario, error, result);
+  }
   return kExitOk;
 }
 

@@ -174,6 +174,7 @@ int RunSweep(const SweepArgs& args) {
   ProgressLine progress("sweep");
   const ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
   const Scene scene(scenario.part, scenario.gripper, simulation);
+  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
   const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options, context);
   progress.Finish();
   if (!WritesOutput()) return kExitOk;  // the root writes the result every process has
@@ -194,8 +195,9 @@ int RunSweep(const SweepArgs& args) {
 
   const std::string units = scenario.units, estimator(ToString(options.estimator));
   const Grasp& g = scenario.grasp;
-  const nlohmann::ordered_json json =
+  nlohmann::ordered_json json =
       SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid, beyond);
+  AddCollisionOutline(scene, &json);
   outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
 
   Heatmap map;

@@ -141,6 +141,7 @@ int RunTradeoff(const TradeoffArgs& args) {
   }
 
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
   ProgressLine progress("tradeoff", "levels");
   ExecutionContext with_progress = context;
   with_progress.progress = progress.Callback();
@@ -182,7 +183,8 @@ int RunTradeoff(const TradeoffArgs& args) {
   const std::vector<std::size_t> by_time = LevelsByTimePerPick(setup, result);
 
   // tradeoff.json
-  const nlohmann::ordered_json json = TradeoffJson(scenario, options, setup, result, inverses);
+  nlohmann::ordered_json json = TradeoffJson(scenario, options, setup, result, inverses);
+  AddCollisionOutline(scene, &json);
   outputs.Open("--out", (out / "tradeoff.json").string()) << json.dump(2) << "\n";
 
   // Pictures.

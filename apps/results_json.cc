@@ -181,7 +181,8 @@ nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
                           {"max_steps", s.max_steps}, {"settle_travel", s.settle_travel},
                           {"settle_rotation_deg", s.settle_rotation_deg}, {"settle_slide", s.settle_slide},
                           {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction},
-                          {"friction_tolerance", s.friction_tolerance}}},
+                          {"friction_tolerance", s.friction_tolerance},
+                          {"collision_tolerance", s.collision_tolerance}}},
           {"planner", {{"policy", std::string(ToString(o.rank.policy))}, {"budget", o.rank.budget},
                        {"batch", o.rank.batch}, {"time_limit", o.rank.time_limit}}},
           {"refine", {{"enabled", o.refine_enabled}, {"algorithm", o.refine.algorithm},
@@ -191,6 +192,25 @@ nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
                     {"tie_break", std::string(ToString(o.tie_break))}, {"robustness_factor", o.robustness_factor},
                     {"robustness_samples", o.robustness_samples}}},
           {"seed", o.seed}};
+}
+
+void AddCollisionOutline(const Scene& scene, nlohmann::ordered_json* json) {
+  const double tolerance = scene.options().collision_tolerance;
+  if (!(tolerance > 0)) return;
+  (*json)["collision_outline"] = {{"tolerance", tolerance},
+                                  {"vertices", scene.collision_outline().size()},
+                                  {"outline_vertices", scene.part().outline.size()},
+                                  {"pieces", scene.part().pieces.size()},
+                                  {"max_deviation", scene.collision_deviation()}};
+}
+
+std::string CollisionOutlineNote(const Scene& scene, const std::string& units) {
+  const double tolerance = scene.options().collision_tolerance;
+  if (!(tolerance > 0)) return "";
+  return Printf("pushgrasp: the jaws touch the outline simplified within %g diameters (%g %s): %zu of its %zu "
+                "vertices, %zu convex pieces, at most %.3g %s from the outline\n",
+                tolerance, tolerance * scene.part().diameter, units.c_str(), scene.collision_outline().size(),
+                scene.part().outline.size(), scene.part().pieces.size(), scene.collision_deviation(), units.c_str());
 }
 
 nlohmann::ordered_json SimulationJson(const SimulationResult& result) {

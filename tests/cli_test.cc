@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -175,6 +176,33 @@ TEST(Cli, SimulateMissesWhenThePartIsFarOff) {
   ExpectSimulateJson(j);
   EXPECT_EQ(j["outcome"], "missed");
   EXPECT_FALSE(j["success"].get<bool>());
+}
+
+// With simulation.collision_tolerance the JSON says what the jaws touched, and stderr says so once;
+// without it neither does.
+TEST_F(CliFiles, ASimplifiedCollisionOutlineIsReported) {
+  std::string vertices = "[";  // a 64-gon of radius 50: its chords of two edges lie 0.24 inside it
+  for (int k = 0; k < 64; ++k) {
+    const double a = 2 * 3.14159265358979 * k / 64;
+    vertices += (k ? ", [" : "[") + std::to_string(50 * std::cos(a)) + ", " + std::to_string(50 * std::sin(a)) + "]";
+  }
+  const std::string config = Scenario(vertices + "]");
+  const CliRun off = Pushgrasp({"evaluate", config, "--samples", "20", "--json"});
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_FALSE(nlohmann::json::parse(off.out).contains("collision_outline"));
+  EXPECT_EQ(off.err, "");
+  const CliRun on = Pushgrasp({"evaluate", config, "--samples", "20", "--json", "--set", "simulation.collision_tolerance=0.003"});
+  ASSERT_EQ(on.exit_code, 0) << on.err;
+  const nlohmann::json j = nlohmann::json::parse(on.out);
+  ASSERT_TRUE(j.contains("collision_outline")) << on.out;
+  const nlohmann::json& c = j["collision_outline"];
+  EXPECT_EQ(c["tolerance"], 0.003);
+  EXPECT_EQ(c["outline_vertices"], 64);
+  EXPECT_EQ(c["vertices"], 32);  // 0.3: every second vertex goes (a chord of four edges lies 0.96 inside)
+  EXPECT_GT(c["max_deviation"].get<double>(), 0.2);
+  EXPECT_LE(c["max_deviation"].get<double>(), 0.3);
+  EXPECT_THAT(on.err, StartsWith("pushgrasp: the jaws touch the outline simplified within 0.003 diameters (0.3 mm): 32 of its 64"));
+  EXPECT_EQ(std::count(on.err.begin(), on.err.end(), '\n'), 1) << on.err;
 }
 
 TEST(Cli, SetMayComeBeforeConfig) {

@@ -320,6 +320,21 @@ TEST_F(ConfigFiles, FrictionToleranceIsReadAndBounded) {
   }
 }
 
+// simulation.collision_tolerance: read, and refused outside [0, 0.01] at its line, in a file or a --set.
+TEST_F(ConfigFiles, CollisionToleranceIsReadAndBounded) {
+  const std::string good = Write("t.yaml", std::string(kGood) + "simulation:\n  collision_tolerance: 0.0002\n");
+  EXPECT_EQ(LoadScenario(good).simulation.collision_tolerance, 0.0002);
+  EXPECT_EQ(LoadScenario(Write("u.yaml", kGood)).simulation.collision_tolerance, 0);
+  for (const char* bad : {"-0.001", "0.02", ".nan", "fine"}) {
+    const std::string path = Write("v.yaml", std::string(kGood) + "simulation:\n  collision_tolerance: " + bad + "\n");
+    const std::string error = ErrorOf(path);
+    EXPECT_THAT(error, StartsWith(path + ":22: simulation.collision_tolerance: ")) << bad;
+    EXPECT_THAT(error, AnyOf(HasSubstr("must be in [0, 0.01]"), HasSubstr("must be a finite number"))) << bad;
+    const std::string set = std::string("simulation.collision_tolerance=") + bad;
+    EXPECT_THAT(ErrorOf(good, {set}), StartsWith("--set " + set + ": simulation.collision_tolerance: ")) << bad;
+  }
+}
+
 // gripper.tip_radius: read, and rejected where the rounded tip would not fit the jaw.
 TEST_F(ConfigFiles, TipRadiusIsReadAndBounded) {
   EXPECT_EQ(LoadScenario(Write("d.yaml", WithLine(9, "  friction: 0.5\n  tip_radius: 2"))).gripper.tip_radius, 2);

@@ -307,6 +307,59 @@ Polygon ClipToSlab(const Polygon& convex, const Vec2& axis, double lo, double hi
   return clip(clip(convex, axis, hi), -axis, -lo);
 }
 
+namespace {
+double SegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+}  // namespace
+
+Polygon SimplifyOutline(const Polygon& outline, double tolerance, double* deviation) {
+  const size_t n = outline.size();
+  if (deviation != nullptr) *deviation = 0;
+  if (!(tolerance > 0) || n <= 3) return outline;
+  // Two anchors, vertex 0 and the vertex farthest from it, split the closed outline into two chains;
+  // each chain keeps its vertex farthest from the chord while that is beyond the tolerance.
+  size_t far = 1;
+  for (size_t i = 2; i < n; ++i)
+    if ((outline[i] - outline[0]).squaredNorm() > (outline[far] - outline[0]).squaredNorm()) far = i;
+  std::vector<bool> keep(n, false);
+  keep[0] = keep[far] = true;
+  // Ranges (first, last) of indices along the outline, last possibly n (vertex 0 again).
+  std::vector<std::pair<size_t, size_t>> ranges{{0, far}, {far, n}};
+  double largest = 0;  // the largest distance of a dropped vertex
+  while (!ranges.empty()) {
+    const auto [first, last] = ranges.back();
+    ranges.pop_back();
+    const Vec2& a = outline[first];
+    const Vec2& b = outline[last % n];
+    size_t worst = first;
+    double worst_distance = -1;
+    for (size_t i = first + 1; i < last; ++i) {
+      const double d = SegmentDistance(outline[i], a, b);
+      if (d > worst_distance) {
+        worst = i;
+        worst_distance = d;
+      }
+    }
+    if (worst == first) continue;  // adjacent: nothing between
+    if (worst_distance > tolerance) {
+      keep[worst] = true;
+      ranges.push_back({first, worst});
+      ranges.push_back({worst, last});
+    } else {
+      largest = std::max(largest, worst_distance);
+    }
+  }
+  Polygon out;
+  for (size_t i = 0; i < n; ++i)
+    if (keep[i]) out.push_back(outline[i]);
+  if (deviation != nullptr) *deviation = largest;
+  return out;
+}
+
 Polygon ShrinkConvex(const Polygon& convex, double distance) {
   const size_t n = convex.size();
   // Each edge's line moved inward; consecutive lines intersect at the new vertices.

@@ -92,7 +92,7 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
   const SimulationOptions& s = scene.options();
   for (double v : {g.jaw_length, g.jaw_thickness, g.max_opening, g.friction, g.tip_radius, s.step_scale,
                    s.settle_travel, s.settle_rotation_deg, s.settle_slide, s.stall_travel, s.stall_fraction,
-                   s.stick_margin, s.window_scale, s.friction_tolerance})
+                   s.stick_margin, s.window_scale, s.friction_tolerance, s.collision_tolerance})
     h = Fingerprint(h, v);
   h = Fingerprint(Fingerprint(h, s.accuracy), s.max_steps);
   for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);

@@ -26,9 +26,11 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 
+#include "pushgrasp/evaluator/decomposition.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/force_closure.h"
 #include "pushgrasp/evaluator/pregrasp.h"
@@ -41,6 +43,9 @@ std::string_view ToString(Accuracy accuracy) {
 }
 
 namespace {
+
+// A coarser collision outline would no longer be the part's (0.01·d is 8 times Box2D's skin here).
+constexpr double kMaxCollisionTolerance = 0.01;
 
 // The first invalid field of `o` and what it must be; {nullptr, ""} if valid.
 std::pair<const char*, const char*> FirstInvalid(const SimulationOptions& o) {
@@ -55,6 +60,8 @@ std::pair<const char*, const char*> FirstInvalid(const SimulationOptions& o) {
   if (!(o.stick_margin >= 0 && o.stick_margin < 1)) return {"stick_margin", "must be in [0, 1)"};
   if (!positive(o.window_scale)) return {"window_scale", "must be a finite number > 0"};
   if (!(o.friction_tolerance >= 0 && o.friction_tolerance < 1)) return {"friction_tolerance", "must be in [0, 1)"};
+  if (!(o.collision_tolerance >= 0 && o.collision_tolerance <= kMaxCollisionTolerance))
+    return {"collision_tolerance", "must be in [0, 0.01] (diameters)"};
   return {nullptr, ""};
 }
 
@@ -72,10 +79,26 @@ std::string SimulationOptions::InvalidField() const {
 
 Scene::Scene(Part part, Gripper gripper, SimulationOptions options)
     : part_(std::move(part)), gripper_(gripper), options_(options) {
-  ValidateForSimulation(part_, gripper_);  // Box2D aborts on what it cannot simulate: refuse it first
-  CheckGripper(gripper_);
   if (const std::string error = options_.Validate(); !error.empty())
     throw InputError("simulation." + options_.InvalidField(), "simulation." + error);
+  collision_outline_ = part_.outline;
+  if (options_.collision_tolerance > 0) {
+    const double tolerance = options_.collision_tolerance * part_.diameter;
+    Polygon simplified = SimplifyOutline(part_.outline, tolerance, &collision_deviation_);
+    std::optional<std::pair<int, int>> crossing;
+    if (simplified.size() < 3 || (crossing = FindSelfIntersection(simplified))) {
+      std::ostringstream msg;
+      msg << "simulation.collision_tolerance: " << options_.collision_tolerance << " diameters (" << tolerance
+          << " in the part's units) is too coarse for this outline: simplified, it "
+          << (crossing ? "crosses itself" : "keeps fewer than 3 vertices")
+          << " (a feature thinner than twice the tolerance); use a smaller tolerance, or 0";
+      throw InputError("simulation.collision_tolerance", msg.str());
+    }
+    part_.pieces = ConvexDecomposition(simplified);
+    collision_outline_ = std::move(simplified);
+  }
+  ValidateForSimulation(part_, gripper_);  // Box2D aborts on what it cannot simulate: refuse it first
+  CheckGripper(gripper_);
 }
 
 namespace {

@@ -56,7 +56,7 @@ const Keys kComOffsetKeys = {"std"};
 const Keys kEvaluationKeys = {"samples", "seed"};
 const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
                               "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction",
-                              "stick_margin", "window_scale",        "friction_tolerance"};
+                              "stick_margin", "window_scale",        "friction_tolerance", "collision_tolerance"};
 const Keys kCandidatesKeys = ConfigKeysOf<CandidateOptions>();
 const Keys kPlannerKeys = ConfigKeysOf<PlannerOptions>();
 const Keys kRefineKeys = ConfigKeysOf<RefineOptions>();
@@ -507,6 +507,7 @@ SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
   ReadNumber(source, get("stick_margin"), Bound::kAny, &options.stick_margin);
   ReadNumber(source, get("window_scale"), Bound::kAny, &options.window_scale);
   ReadNumber(source, get("friction_tolerance"), Bound::kAny, &options.friction_tolerance);
+  ReadNumber(source, get("collision_tolerance"), Bound::kAny, &options.collision_tolerance);
 
   // The ranges belong to the simulator; report its message at the key it names, if given here.
   if (const std::string error = options.Validate(); !error.empty()) {

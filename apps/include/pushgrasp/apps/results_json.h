@@ -23,6 +23,13 @@ namespace pushgrasp {
 // The graded measures of a quality result, the same in `evaluate`, `rank` and `plan`.
 nlohmann::ordered_json MeasuresJson(const QualityResult& result);
 
+// With simulation.collision_tolerance > 0, every command's JSON says what the jaws touched: adds
+// `collision_outline` (tolerance [diameters], vertices of the simplified and of the real outline,
+// convex pieces, the largest distance between them [part units]); without it adds nothing.
+void AddCollisionOutline(const Scene& scene, nlohmann::ordered_json* json);
+// ... and the commands say so on stderr, once (empty text when off).
+std::string CollisionOutlineNote(const Scene& scene, const std::string& units);
+
 // `simulate --json`.
 nlohmann::ordered_json SimulationJson(const SimulationResult& result);
 

@@ -62,6 +62,13 @@ Polygon ClipToSlab(const Polygon& convex, const Vec2& axis, double lo, double hi
 // polygon if it vanishes.
 Polygon ShrinkConvex(const Polygon& convex, double distance);
 
+// The outline with fewer vertices (Douglas–Peucker, on the closed outline): a subset of its vertices,
+// in order, such that every dropped vertex lies within `tolerance` of the edge that replaces it, so
+// the two outlines are within `tolerance` of each other. `deviation`, if given, gets the largest such
+// distance; `tolerance` <= 0 keeps all. Where the outline has a feature thinner than 2·`tolerance`
+// the result may cross itself, or keep fewer than 3 vertices: check it.
+Polygon SimplifyOutline(const Polygon& outline, double tolerance, double* deviation = nullptr);
+
 // True if the two convex polygons overlap with a depth of more than `tolerance` (separating axes).
 bool ConvexOverlap(const Polygon& a, const Polygon& b, double tolerance);
 

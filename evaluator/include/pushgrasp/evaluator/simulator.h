@@ -41,6 +41,8 @@ struct SimulationOptions {
   double window_scale = 1.0;          // multiplies every window above and divides every tolerance
   double friction_tolerance = 0.01;   // success: force closure at μ·(1 + this), so that a part resting
                                       // in limiting equilibrium (a contact on its cone's edge) is held
+  double collision_tolerance = 0;     // > 0: the jaws touch the outline simplified within this
+                                      // [diameters] (fewer convex pieces); 0: the outline itself
 
   // Empty if valid, else a message naming the field and its valid range.
   std::string Validate() const;
@@ -71,12 +73,20 @@ class Scene {
   // Throws InputError with the field (CheckGripper's, "simulation.step_scale", ...) for a gripper or
   // options no simulation can take, and ValidateForSimulation's for what Box2D cannot resolve.
   Scene(Part part, Gripper gripper, SimulationOptions options = {});
+  // The part as simulated: with options.collision_tolerance > 0 its pieces are the simplified
+  // outline's (the outline, hull and mass properties stay the part's own).
   const Part& part() const { return part_; }
   const Gripper& gripper() const { return gripper_; }
   const SimulationOptions& options() const { return options_; }
+  // What the jaws touch: the outline, or its simplification (SimplifyOutline) within
+  // collision_tolerance, and how far that lies from the outline at most [part units].
+  const Polygon& collision_outline() const { return collision_outline_; }
+  double collision_deviation() const { return collision_deviation_; }
 
  private:
   Part part_;
+  Polygon collision_outline_;
+  double collision_deviation_ = 0;
   Gripper gripper_;
   SimulationOptions options_;
 };
