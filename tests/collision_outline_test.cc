@@ -13,6 +13,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/geometry.h"
 #include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/simulation_limits.h"
 #include "pushgrasp/evaluator/simulator.h"
 #include "test_parts.h"
 
@@ -91,6 +92,31 @@ TEST(SimplifyOutline, ACircleKeepsChordsWithinTheTolerance) {
     EXPECT_GE(static_cast<double>(simplified.size()), fewest);
     EXPECT_LE(static_cast<double>(simplified.size()), std::min(720.0, 2 * fewest + 2));
   }
+}
+
+// Box2D's polygon skin in the simulation's units (b2_polygonRadius: two linear slops of 0.005).
+constexpr double kSkin = 0.01;
+
+// A piece is shrunk by the skin where Box2D takes what is left, else kept whole (grown by the skin):
+// a simplified outline's long thin pieces shrink to slivers with edges Box2D would weld.
+TEST(SimulatorShape, ShrinksBySkinWhereBox2dTakesTheCore) {
+  bool grown = true;
+  const Polygon square = SimulatorShape(Polygon{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, &grown);
+  EXPECT_FALSE(grown);
+  ASSERT_EQ(square.size(), 4u);
+  for (const Vec2& v : square) {
+    EXPECT_NEAR(std::min(v.x(), 1 - v.x()), kSkin, 1e-8);  // the skin is a float
+    EXPECT_NEAR(std::min(v.y(), 1 - v.y()), kSkin, 1e-8);
+  }
+  // 2.4 skins thick at its base: the shrunk core is a sliver 0.002 tall, whose base Box2D would weld.
+  const Polygon thin{{0, 0}, {4, 0}, {4, 2.4 * kSkin}};
+  ASSERT_FALSE(ShrinkConvex(thin, kSkin).empty()) << "the test needs a core that exists";
+  EXPECT_EQ(SimulatorShape(thin, &grown), thin);
+  EXPECT_TRUE(grown);
+  // Thinner than two skins: nothing is left to shrink to.
+  const Polygon thinner{{0, 0}, {4, 0}, {4, 1.5 * kSkin}};
+  EXPECT_EQ(SimulatorShape(thinner, &grown), thinner);
+  EXPECT_TRUE(grown);
 }
 
 Scene SceneWithTolerance(const Part& part, double tolerance) {

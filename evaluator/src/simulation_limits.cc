@@ -21,22 +21,20 @@ constexpr double kMinPieceArea = 1e-6;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 
-// The vertices the simulator hands b2PolygonShape::Set for `local` (a piece about the centroid, in
-// sim units): shrunk by the skin if it can be, near-duplicates dropped, a slop triangle if too small.
-std::vector<b2Vec2> SimulatorVertices(const Polygon& local) {
-  Polygon core = ShrinkConvex(local, b2_polygonRadius);
-  if (core.empty()) core = local;
+// `polygon`'s vertices with near-duplicates (within a slop) dropped, as the simulator hands them to
+// b2PolygonShape::Set; empty if fewer than 3 are left.
+std::vector<b2Vec2> DistinctVertices(const Polygon& polygon) {
   std::vector<b2Vec2> verts;
   auto from = [](const b2Vec2& v) { return Vec2(v.x, v.y); };
-  for (const Vec2& p : core)
+  for (const Vec2& p : polygon)
     if (verts.empty() || (from(verts.back()) - p).norm() > b2_linearSlop) verts.push_back(ToB2(p));
   if (verts.size() > 3 && (from(verts.front()) - from(verts.back())).norm() <= b2_linearSlop) verts.pop_back();
-  if (verts.size() < 3) return {};  // the simulator's slop triangle: always valid
+  if (verts.size() < 3) return {};
   return verts;
 }
 
 // True if Box2D's Set accepts the vertices: at least 3 left after welding at half a slop, and a hull
-// with no short edge and a clear area.
+// with no short edge and a clear area. Empty stands for the simulator's slop triangle: always valid.
 bool Box2dAccepts(const std::vector<b2Vec2>& vertices) {
   if (vertices.empty()) return true;
   if (vertices.size() > static_cast<size_t>(b2_maxPolygonVertices)) return false;
@@ -52,6 +50,23 @@ bool Box2dAccepts(const std::vector<b2Vec2>& vertices) {
   for (size_t i = 0; i < hull.size(); ++i)
     if ((hull[(i + 1) % hull.size()] - hull[i]).norm() < kMinPieceEdge) return false;
   return true;
+}
+
+}  // namespace
+
+Polygon SimulatorShape(const Polygon& local, bool* grown) {
+  Polygon core = ShrinkConvex(local, b2_polygonRadius);
+  const std::vector<b2Vec2> verts = DistinctVertices(core);
+  *grown = verts.empty() || !Box2dAccepts(verts);
+  return *grown ? local : core;
+}
+
+namespace {
+
+// The vertices the simulator hands b2PolygonShape::Set for `local`; empty: its slop triangle.
+std::vector<b2Vec2> SimulatorVertices(const Polygon& local) {
+  bool grown = false;
+  return DistinctVertices(SimulatorShape(local, &grown));
 }
 
 std::string Number(double value) {

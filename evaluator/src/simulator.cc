@@ -441,11 +441,11 @@ void Simulator::State::SetBody(const std::vector<Polygon>& pieces, const Polygon
     s.piece_bounds.push_back({center, radius + 1e-9 * kSimDiameter / s.scale});
     s.part_reach = std::max(s.part_reach, center.norm() + s.piece_bounds.back().radius);
     for (Vec2& p : local) p *= s.scale;
-    // A sliver thinner than two skins cannot be shrunk; it keeps its outline (and so gains a skin's
-    // thickness) rather than leave a hole a jaw could pass through.
-    Polygon core = ShrinkConvex(local, kSkin);
-    s.piece_excess.push_back(core.empty() ? kSkin / s.scale : 0.0);
-    if (core.empty()) core = local;
+    // A sliver that cannot be shrunk for Box2D keeps its outline (and so gains a skin's thickness)
+    // rather than leave a hole a jaw could pass through.
+    bool grown = false;
+    const Polygon core = SimulatorShape(local, &grown);
+    s.piece_excess.push_back(grown ? kSkin / s.scale : 0.0);
     // Box2D welds vertices closer than half a slop and needs 3 left; drop near-duplicates first.
     std::vector<b2Vec2> verts;
     for (const Vec2& p : core)

@@ -3,6 +3,7 @@
 // reachable from input.
 #pragma once
 
+#include "pushgrasp/evaluator/geometry.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
 
@@ -21,5 +22,11 @@ inline constexpr double kMaxJawThicknessInDiameters = 100;  // the jaw's body ce
 // a jaw or opening outside the sizes above, or a convex piece of the part too small or thin for
 // Box2D's polygon (its vertices weld at half a linear slop, and it needs a non-degenerate hull).
 void ValidateForSimulation(const Part& part, const Gripper& gripper);
+
+// The polygon the simulator gives Box2D for the convex piece `local` (sim units): shrunk by Box2D's
+// skin, so that the skin's surface is the real one, unless the shrunk piece is one Box2D would not
+// take (nothing left, fewer than 3 distinct vertices, a hull edge or area too small); then the piece
+// itself, which gains a skin's thickness (*grown).
+Polygon SimulatorShape(const Polygon& local, bool* grown);
 
 }  // namespace pushgrasp
