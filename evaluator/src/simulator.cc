@@ -89,16 +89,17 @@ constexpr double kDefaultStep = 0.004;
 constexpr double kReferenceStep = 0.00025;
 // The reference's windows are this much longer and its tolerances this much stricter.
 constexpr double kReferenceWindowScale = 4;
-// A part of more pieces keeps as Box2D fixtures only the pieces near a jaw: every step Box2D moves
-// every fixture's box and re-queries its broad phase, which at hundreds of pieces is most of the
-// step. Before every step, a piece becomes a fixture when it comes within kNearJaw diameters of a
-// jaw's box plus twice the most the part moved relative to that jaw in the step before, and stops
-// being one beyond twice that from both: a jaw moves 0.004 diameters a step, so no piece reaches a
-// jaw unseen. Parts of up to kAllFixturesUpTo pieces keep every fixture (the contact order, and so
-// every result, as before).
+// A part of more than kAllFixturesUpTo pieces keeps as Box2D fixtures only the pieces near a jaw:
+// every step Box2D moves every fixture's box, re-queries its broad phase and collides every pair
+// whose boxes touch, which at hundreds of pieces is most of the step and from three pieces on costs
+// more than the checks that drop them. Before every step, a piece becomes a fixture when it comes
+// within kNearJaw diameters of a jaw's box plus twice the most the part moved relative to that jaw
+// in the step before, and stops being one beyond twice that from both: a jaw moves 0.004 diameters
+// a step, so no piece reaches a jaw unseen. A part of one or two pieces keeps them all: there the
+// checks cost more than the fixtures they drop (measured on the bundled parts, bench/RESULTS.md).
 // kNearJaw is the slack for a step moving more than the one before; 0.005 (a step and a quarter)
 // instead of 0.02 kept every outcome and made fewer fixtures (bench/RESULTS.md, chosen on WavyOutline).
-constexpr std::size_t kAllFixturesUpTo = 16;
+constexpr std::size_t kAllFixturesUpTo = 2;
 constexpr double kNearJaw = 0.005;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
@@ -269,7 +270,7 @@ struct Simulator::State {
   b2Body* part = nullptr;
   b2Body* ground = nullptr;  // anchors jaw 2's joint
   std::vector<b2Fixture*> piece_fixtures;  // per piece, its fixture or (culled, far from the jaws) none
-  bool cull = false;                       // only pieces near a jaw are fixtures (kAllFixturesUpTo)
+  bool cull = false;                       // only pieces near a jaw are fixtures: fewer boxes and pairs (kAllFixturesUpTo)
   Vec2 cull_offset{0, 0};                  // the body's position and angle the step before [user units]
   double cull_theta = 0;
   double cull_jaw_x[2] = {0, 0};           // the jaws' centres' x then [user units]
