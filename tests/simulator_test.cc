@@ -429,6 +429,74 @@ TEST(Simulator, ManyPiecePartIsHeldLikeItsPlainShape) {
   EXPECT_GE(held, 6);
 }
 
+// Parts of more than two pieces keep as Box2D fixtures only the pieces near a jaw, parts of one or
+// two every piece (simulator.cc). An L with a small notch in an inner edge, which no flat jaw
+// touches (culled: more than two pieces), is pushed and closed as the plain L (two pieces, every
+// fixture), from starts all round, among them starts where a vertex comes to rest on jaw 1 whose
+// every piece began far from it and had to be made a fixture as it swung in.
+TEST(Simulator, SmallCulledPartIsHeldAsWithEveryFixture) {
+  const Polygon plain = LShapePolygon();
+  Polygon notched = plain;  // a V-notch 1 deep in the inner edge (25, 25)–(25, 70)
+  notched.insert(notched.begin() + 4, {Vec2(25, 45), Vec2(24, 47), Vec2(25, 49)});
+  const Part culled = MakePart("notched_l", notched), whole = MakePart("l_shape", plain);
+  ASSERT_GT(culled.pieces.size(), 2u) << "the notched L must be culled";
+  ASSERT_LE(whole.pieces.size(), 2u) << "the plain L must keep every fixture";
+  const double d = OwnDiameter(plain);
+  const Gripper g = LongJawGripper(d, 0.5);
+  const Scene culled_scene(culled, g), whole_scene(whole, g);
+  Simulator culled_sim(culled_scene), whole_sim(whole_scene);
+  const Vec2 c = OwnCentroid(plain);
+  const CircleFunction r = [&](double psi) { return OwnRadius(plain, c, psi); };
+  const std::vector<double> maxima = LocalMaxima(r);
+  int compared = 0, swung_in = 0;
+  for (int k = 0; k < 36; ++k) {
+    const double theta0 = Rad(10.0 * k + 3.7);
+    double min_arm = 0;
+    TheoryPushTheta(plain, c, theta0, &min_arm);
+    // Starts near a maximum of the radius function, or whose descent passes a tiny torque arm, may
+    // go either way (see PushFunction): a notch 1 deep may tip them.
+    if (DistanceToNearest(PushPsi(theta0), maxima) < Rad(5) || min_arm < 0.0025 * d) continue;
+    SimulationResult a, b;
+    culled_sim.Run(CentredGrasp(culled, 0, 3), PoseError{0, 0, theta0}, &a);
+    whole_sim.Run(CentredGrasp(whole, 0, 3), PoseError{0, 0, theta0}, &b);
+    SCOPED_TRACE("start " + std::to_string(Deg(theta0)) + "°: culled " + Summary(a) + "; every fixture " + Summary(b));
+    ++compared;
+    ASSERT_EQ(a.outcome, b.outcome);
+    ASSERT_EQ(a.phases.size(), b.phases.size());
+    for (size_t p = 0; p < a.phases.size(); ++p)
+      EXPECT_NEAR(Deg(AngleDiff(a.phases[p].part_pose.theta, b.phases[p].part_pose.theta)), 0, 0.5) << a.phases[p].name;
+    EXPECT_NEAR(a.jaw_separation, b.jaw_separation, 0.005 * d);
+    if (a.phases.empty()) continue;
+    // Did a vertex end the push on jaw 1 whose every piece started over 0.05·d (ten times the
+    // culling's slack) from jaw 1, which starts touching the part?
+    const PhaseRecord& push = a.phases[0];
+    const Polygon placed = InGripperFrame(notched, push.part_pose);
+    auto start_x = [&](const Vec2& v) { return std::cos(theta0) * v.x() - std::sin(theta0) * v.y(); };
+    double part_x0 = 1e300;
+    for (const Vec2& v : notched) part_x0 = std::min(part_x0, start_x(v));
+    bool far_vertex_on_jaw = false;
+    for (size_t i = 0; i < notched.size(); ++i) {
+      if (placed[i].x() - push.jaw1_x > 0.005 * d) continue;
+      bool all_far = true, held = false;
+      for (const Polygon& piece : culled.pieces) {
+        bool holds = false;
+        double piece_x0 = 1e300;
+        for (const Vec2& v : piece) {
+          holds = holds || (v - notched[i]).norm() < 1e-9;
+          piece_x0 = std::min(piece_x0, start_x(v));
+        }
+        held = held || holds;
+        if (holds && piece_x0 - part_x0 <= 0.05 * d) all_far = false;
+      }
+      far_vertex_on_jaw = far_vertex_on_jaw || (held && all_far);
+    }
+    swung_in += far_vertex_on_jaw;
+  }
+  std::printf("[ culled L ] %d starts compared, %d rested on a vertex whose pieces began far from jaw 1\n", compared, swung_in);
+  EXPECT_GE(compared, 20);
+  EXPECT_GE(swung_in, 3);
+}
+
 // The simulator's pre-grasp checks skip the pieces that cannot change their answer (simulator.cc):
 // on a part of many pieces, at poses where a jaw lands on it, where it is missed and where neither,
 // they decide as PreGraspOutcome does over every piece.
