@@ -263,6 +263,13 @@ PoseError ToPoseError(const std::vector<double>& e) {
   return {e[0], e[1], e[2] * kDegree};
 }
 
+// With simulation.collision_tolerance the result says what the jaws touched, as the CLI's JSON does.
+nlohmann::ordered_json WithCollisionOutline(nlohmann::ordered_json json, const Scenario& scenario,
+                                            const SimulationOptions& simulation) {
+  if (simulation.collision_tolerance > 0) AddCollisionOutline(Scene(scenario.part, scenario.gripper, simulation), &json);
+  return json;
+}
+
 py::dict Simulate(Scenario scenario, const std::vector<double>& pose_error) {
   CheckScenario(scenario);
   const PoseError error = ToPoseError(pose_error);
@@ -273,7 +280,7 @@ py::dict Simulate(Scenario scenario, const std::vector<double>& pose_error) {
     Simulator simulator(scene);
     simulator.Run(scenario.grasp, error, &result);
   }
-  return ToPython(SimulationJson(result));
+  return ToPython(WithCollisionOutline(SimulationJson(result), scenario, scenario.simulation));
 }
 
 std::int64_t SamplesOr(const std::optional<std::int64_t>& samples, std::int64_t fallback, const char* field) {
@@ -350,6 +357,7 @@ py::dict Evaluate(Scenario scenario, std::optional<std::int64_t> samples, std::o
   });
   nlohmann::ordered_json json = EvaluationJson(result, options, simulation, scenario.uncertainty);
   if (robustness_factor) json["robustness"] = RobustnessJson(*robustness_factor, robust);
+  json = WithCollisionOutline(std::move(json), scenario, simulation);
   py::dict out;
   out["json"] = ToPython(json);
   if (keep_samples) {
@@ -458,7 +466,7 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
     RankChoice chosen = ChooseFromRanking(scene, scenario.uncertainty, candidates, ranked, tie, context);
     return std::pair{std::move(ranked), std::move(chosen)};
   });
-  return ToPython(RankJson(summary, options, candidates, choice, tie));
+  return ToPython(WithCollisionOutline(RankJson(summary, options, candidates, choice, tie), scenario, scenario.simulation));
 }
 
 py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::int64_t> budget,
@@ -477,8 +485,9 @@ py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::i
     const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
     return Plan(scene, scenario.uncertainty, candidates, options, context);
   });
-  return ToPython(PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source,
-                           "python: pushgrasp.plan", PUSHGRASP_VERSION));
+  return ToPython(WithCollisionOutline(PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source,
+                                                "python: pushgrasp.plan", PUSHGRASP_VERSION),
+                                       scenario, scenario.simulation));
 }
 
 // A sweep axis: None (the default), a list of numbers, or "a:b:n" as the CLI's flag takes it.
@@ -529,7 +538,8 @@ py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py:
   for (std::size_t k = 0; k < grid.cells.size(); ++k)
     cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k],
                      uncertainties[k]});
-  return ToPython(SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid));
+  return ToPython(WithCollisionOutline(
+      SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid), scenario, simulation));
 }
 
 // `tradeoff`: the best grasp re-planned per accuracy level (a grid, or the named sensors of a file),
@@ -581,7 +591,7 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
       inverse.push_back(PlanForTarget(scene, scenario.uncertainty, target, *axis, candidates, options, context));
     return std::pair{std::move(levels_result), std::move(inverse)};
   });
-  return ToPython(TradeoffJson(scenario, options, setup, result, answers));
+  return ToPython(WithCollisionOutline(TradeoffJson(scenario, options, setup, result, answers), scenario, scenario.simulation));
 }
 
 // `render`: the push-grasp picture (as `pushgrasp render` draws it) to `path`; the files written.

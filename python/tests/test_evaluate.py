@@ -17,6 +17,20 @@ def test_evaluate_equals_cli(scenario_path):
     assert int(result.success.sum()) == expected["successes"]
 
 
+def test_a_simplified_collision_outline_is_reported_as_by_the_cli(tmp_path):
+    # A 64-gon of radius 50: at 0.003 diameters (0.3) every second vertex goes.
+    path = tmp_path / "polygon.yaml"
+    vertices = [[50 * math.cos(2 * math.pi * k / 64), 50 * math.sin(2 * math.pi * k / 64)] for k in range(64)]
+    path.write_text("units: mm\npart:\n  vertices: %s\ngrasp:\n  angle_deg: 0\n" % vertices)
+    expected = cli_json("evaluate", str(path), "--json", "--samples", "30", "--set", "simulation.collision_tolerance=0.003")
+    scenario = pushgrasp.load_scenario(str(path), overrides={"simulation.collision_tolerance": 0.003})
+    result = pushgrasp.evaluate(scenario, samples=30)
+    assert without_timing(result.to_dict()) == without_timing(expected)
+    assert result.collision_outline.to_dict() == expected["collision_outline"]
+    assert result.collision_outline.vertices == 32 and result.collision_outline.outline_vertices == 64
+    assert "collision_outline" not in pushgrasp.evaluate(pushgrasp.load_scenario(str(path)), samples=30).to_dict()
+
+
 def test_per_sample_arrays_equal_samples_out(tmp_path):
     path = SCENARIOS[0]
     rows_file = tmp_path / "samples.csv"
