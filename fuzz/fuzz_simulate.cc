@@ -44,13 +44,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     gripper.friction = 2 * bytes.Unit();
     SimulationOptions options;
     options.max_steps = 4000;  // bounded runs: the fuzzer looks for crashes, not for outcomes
-    const Scene scene(part, gripper, options);
-    Simulator simulator(scene);
     Grasp grasp;
     grasp.center = part.centroid + d * Vec2(bytes.Unit() - 0.5, bytes.Unit() - 0.5);
     grasp.angle = 2 * std::numbers::pi * bytes.Unit();
     grasp.opening = gripper.max_opening * (0.01 + 0.99 * bytes.Unit());
     const PoseError error{d * (bytes.Unit() - 0.5), d * (bytes.Unit() - 0.5), std::numbers::pi * (bytes.Unit() - 0.5)};
+    // Half the inputs with a simplified collision outline, up to the largest tolerance allowed.
+    const double tolerance_byte = bytes.Unit();
+    options.collision_tolerance = tolerance_byte > 0.5 ? 0.01 * (2 * tolerance_byte - 1) : 0.0;
+    const Scene scene(part, gripper, options);
+    Simulator simulator(scene);
     simulator.Run(grasp, error);
   } catch (const InputError&) {
   }
