@@ -52,17 +52,6 @@ bool Box2dAccepts(const std::vector<b2Vec2>& vertices) {
   return true;
 }
 
-}  // namespace
-
-Polygon SimulatorShape(const Polygon& local, bool* grown) {
-  Polygon core = ShrinkConvex(local, b2_polygonRadius);
-  const std::vector<b2Vec2> verts = DistinctVertices(core);
-  *grown = verts.empty() || !Box2dAccepts(verts);
-  return *grown ? local : core;
-}
-
-namespace {
-
 // The vertices the simulator hands b2PolygonShape::Set for `local`; empty: its slop triangle.
 std::vector<b2Vec2> SimulatorVertices(const Polygon& local) {
   bool grown = false;
@@ -76,6 +65,13 @@ std::string Number(double value) {
 }
 
 }  // namespace
+
+Polygon SimulatorShape(const Polygon& local, bool* grown) {
+  Polygon core = ShrinkConvex(local, b2_polygonRadius);
+  const std::vector<b2Vec2> verts = DistinctVertices(core);
+  *grown = verts.empty() || !Box2dAccepts(verts);
+  return *grown ? local : core;
+}
 
 void ValidateForSimulation(const Part& part, const Gripper& gripper) {
   const double d = part.diameter;
