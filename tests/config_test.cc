@@ -333,6 +333,14 @@ TEST_F(ConfigFiles, CollisionToleranceIsReadAndBounded) {
     const std::string set = std::string("simulation.collision_tolerance=") + bad;
     EXPECT_THAT(ErrorOf(good, {set}), StartsWith("--set " + set + ": simulation.collision_tolerance: ")) << bad;
   }
+  // A tolerance under which the outline would cross itself is refused at its line too: a 600 x 100
+  // block whose slot has a wall bulging 4 and a bump 12 that comes 2 short of it.
+  const std::string slotted = Write("w.yaml", WithLine(4, "  vertices: [[0, 0], [600, 0], [600, 100], [60, 100], [64, 50], "
+                                                          "[60, 5], [50, 5], [50, 45], [62, 50], [50, 55], [50, 100], [0, 100]]") +
+                                                 "simulation:\n  collision_tolerance: 0.009\n");
+  EXPECT_THAT(ErrorOf(slotted), StartsWith(slotted + ":22: simulation.collision_tolerance: 0.009 diameters"));
+  EXPECT_THAT(ErrorOf(slotted), HasSubstr("too coarse for this outline: simplified, it crosses itself"));
+  EXPECT_EQ(LoadScenario(slotted, {"simulation.collision_tolerance=0.0001"}).simulation.collision_tolerance, 0.0001);
 }
 
 // gripper.tip_radius: read, and rejected where the rounded tip would not fit the jaw.

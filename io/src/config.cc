@@ -19,6 +19,7 @@
 
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/simulation_limits.h"
+#include "pushgrasp/evaluator/simulator.h"
 #include "pushgrasp/evaluator/text.h"
 #include "pushgrasp/evaluator/variation.h"
 #include "pushgrasp/io/part_file.h"
@@ -816,6 +817,15 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ReadInteger(source, get(evaluation, "seed"), std::uint64_t{0}, &scenario.evaluation.seed);
 
   scenario.simulation = ReadSimulation(source, root);
+  if (scenario.simulation.collision_tolerance > 0) {
+    try {  // the simplified outline must be one the simulation can take: said at the key
+      const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+    } catch (const InputError& e) {
+      const std::string key = "simulation.collision_tolerance", what = e.what();
+      const Entry entry = Get(Get(root, "", "simulation").value, "simulation", "collision_tolerance");
+      source.Fail(entry, what.rfind(key + ": ", 0) == 0 ? what.substr(key.size() + 2) : "simplified, " + what);
+    }
+  }
   scenario.candidates = ReadCandidates(source, root);
   scenario.planner = ReadPlanner(source, root);
   scenario.refine = ReadRefine(source, root);
