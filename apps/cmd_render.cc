@@ -11,6 +11,7 @@
 #include "output_files.h"
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/scene_pictures.h"
+#include "pushgrasp/apps/results_json.h"  // CollisionOutlineNote
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/push_grasp_runs.h"
 #include "quality_args.h"
@@ -45,6 +46,7 @@ int RunRender(const RenderArgs& args) {
   const PushGraspRunsRequest request{samples, scenario.evaluation.seed, error,
                                      args.Given("--pose-error") ? "pose error" : "nominal pose", args.animate};
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
   const PushGraspPicture picture =
       RenderPicture(scenario.units, scenario.part, scenario.gripper, scenario.grasp, scenario.uncertainty, request,
                     SimulatePushGraspRuns(scene, scenario.grasp, scenario.uncertainty, request));
