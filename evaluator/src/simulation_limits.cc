@@ -21,16 +21,22 @@ constexpr double kMinPieceArea = 1e-6;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 
-// `polygon`'s vertices with near-duplicates (within a slop) dropped, as the simulator hands them to
-// b2PolygonShape::Set; empty if fewer than 3 are left.
-std::vector<b2Vec2> DistinctVertices(const Polygon& polygon) {
-  std::vector<b2Vec2> verts;
-  auto from = [](const b2Vec2& v) { return Vec2(v.x, v.y); };
+// `polygon`'s vertices without near-duplicates (within a slop of the last kept one, as the floats
+// Box2D gets); empty if fewer than 3 are left.
+Polygon DistinctVertices(const Polygon& polygon) {
+  auto as_float = [](const Vec2& v) { return Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())); };
+  Polygon kept;
   for (const Vec2& p : polygon)
-    if (verts.empty() || (from(verts.back()) - p).norm() > b2_linearSlop) verts.push_back(ToB2(p));
-  if (verts.size() > 3 && (from(verts.front()) - from(verts.back())).norm() <= b2_linearSlop) verts.pop_back();
-  if (verts.size() < 3) return {};
-  return verts;
+    if (kept.empty() || (as_float(kept.back()) - p).norm() > b2_linearSlop) kept.push_back(p);
+  if (kept.size() > 3 && (as_float(kept.front()) - as_float(kept.back())).norm() <= b2_linearSlop) kept.pop_back();
+  if (kept.size() < 3) return {};
+  return kept;
+}
+
+std::vector<b2Vec2> ToB2(const Polygon& polygon) {
+  std::vector<b2Vec2> out;
+  for (const Vec2& p : polygon) out.push_back(ToB2(p));
+  return out;
 }
 
 // True if Box2D's Set accepts the vertices: at least 3 left after welding at half a slop, and a hull
@@ -55,7 +61,7 @@ bool Box2dAccepts(const std::vector<b2Vec2>& vertices) {
 // The vertices the simulator hands b2PolygonShape::Set for `local`; empty: its slop triangle.
 std::vector<b2Vec2> SimulatorVertices(const Polygon& local) {
   bool grown = false;
-  return DistinctVertices(SimulatorShape(local, &grown));
+  return ToB2(SimulatorShape(local, &grown));
 }
 
 std::string Number(double value) {
@@ -67,10 +73,9 @@ std::string Number(double value) {
 }  // namespace
 
 Polygon SimulatorShape(const Polygon& local, bool* grown) {
-  Polygon core = ShrinkConvex(local, b2_polygonRadius);
-  const std::vector<b2Vec2> verts = DistinctVertices(core);
-  *grown = verts.empty() || !Box2dAccepts(verts);
-  return *grown ? local : core;
+  Polygon core = DistinctVertices(ShrinkConvex(local, b2_polygonRadius));
+  *grown = core.empty() || !Box2dAccepts(ToB2(core));
+  return *grown ? DistinctVertices(local) : core;
 }
 
 void ValidateForSimulation(const Part& part, const Gripper& gripper) {

@@ -445,17 +445,12 @@ void Simulator::State::SetBody(const std::vector<Polygon>& pieces, const Polygon
     // A sliver that cannot be shrunk for Box2D keeps its outline (and so gains a skin's thickness)
     // rather than leave a hole a jaw could pass through.
     bool grown = false;
-    const Polygon core = SimulatorShape(local, &grown);
-    s.piece_excess.push_back(grown ? kSkin / s.scale : 0.0);
-    // Box2D welds vertices closer than half a slop and needs 3 left; drop near-duplicates first.
     std::vector<b2Vec2> verts;
-    for (const Vec2& p : core)
-      if (verts.empty() || (FromB2(verts.back()) - p).norm() > b2_linearSlop) verts.push_back(ToB2(p));
-    if (verts.size() > 3 && (FromB2(verts.front()) - FromB2(verts.back())).norm() <= b2_linearSlop) verts.pop_back();
-    if (verts.size() < 3) {
+    for (const Vec2& p : SimulatorShape(local, &grown)) verts.push_back(ToB2(p));
+    s.piece_excess.push_back(grown ? kSkin / s.scale : 0.0);
+    if (verts.empty()) {
       // Too small for Box2D even unshrunk: a triangle around its centroid with edges of a slop.
       const Vec2 c = Centroid(local);
-      verts.clear();
       for (int k = 0; k < 3; ++k) verts.push_back(ToB2(c + b2_linearSlop * Direction(2 * std::numbers::pi * k / 3)));
     }
     b2PolygonShape shape;
@@ -892,17 +887,15 @@ std::optional<Outcome> Simulator::State::Close(bool reached_jaw2) {
       creep.Clear();  // it moves: a creep is followed over consecutive static windows only
       continue;
     }
-    if (frictionless) break;
-    if (commanded - looked_at < stall_window) continue;  // static since the last look, less than a window ago
+    // Static since the last look, less than a window ago: nothing new to look at (frictionless jaws
+    // end at the first static window; they have no cone to creep towards).
+    if (!frictionless && commanded - looked_at < stall_window) continue;
     final_contacts = ReadContacts();
     held_at_rest = HeldAtRest(final_contacts, mu, o.friction_tolerance);
-    if (held_at_rest || !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_below, stall_window / kSimDiameter))
+    if (frictionless || held_at_rest ||
+        !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_below, stall_window / kSimDiameter))
       break;
     looked_at = commanded;
-  }
-  if (frictionless) {
-    final_contacts = ReadContacts();
-    held_at_rest = HeldAtRest(final_contacts, mu, o.friction_tolerance);
   }
   Record("close");
   return std::nullopt;

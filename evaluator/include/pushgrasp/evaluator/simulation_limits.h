@@ -23,10 +23,11 @@ inline constexpr double kMaxJawThicknessInDiameters = 100;  // the jaw's body ce
 // Box2D's polygon (its vertices weld at half a linear slop, and it needs a non-degenerate hull).
 void ValidateForSimulation(const Part& part, const Gripper& gripper);
 
-// The polygon the simulator gives Box2D for the convex piece `local` (sim units): shrunk by Box2D's
+// The vertices the simulator gives Box2D for the convex piece `local` (sim units): shrunk by Box2D's
 // skin, so that the skin's surface is the real one, unless the shrunk piece is one Box2D would not
 // take (nothing left, fewer than 3 distinct vertices, a hull edge or area too small); then the piece
-// itself, which gains a skin's thickness (*grown).
+// itself, which gains a skin's thickness (*grown). Near-duplicates (within a linear slop) are dropped;
+// empty if fewer than 3 are left (the simulator then uses a triangle of a slop's size).
 Polygon SimulatorShape(const Polygon& local, bool* grown);
 
 }  // namespace pushgrasp
