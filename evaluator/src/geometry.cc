@@ -307,14 +307,12 @@ Polygon ClipToSlab(const Polygon& convex, const Vec2& axis, double lo, double hi
   return clip(clip(convex, axis, hi), -axis, -lo);
 }
 
-namespace {
 double SegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double length2 = ab.squaredNorm();
   const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
-}  // namespace
 
 Polygon SimplifyOutline(const Polygon& outline, double tolerance, double* deviation) {
   const size_t n = outline.size();

@@ -27,12 +27,6 @@ bool IsSimpleCcw(const Polygon& polygon) {
   return SignedArea(polygon) > 0 && !FindDuplicateVertices(polygon) && !FindSelfIntersection(polygon);
 }
 
-double SegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + t * ab - p).norm();
-}
-
 }  // namespace
 
 std::vector<std::vector<int>> PartitionIndices(const Part& nominal) {

@@ -45,6 +45,8 @@ std::optional<std::pair<int, int>> FindDuplicateVertices(const Polygon& polygon)
 double Support(const Polygon& polygon, const Vec2& direction);
 // Extent of the polygon along `direction` (unit): its width between two parallel lines normal to it.
 double Width(const Polygon& polygon, const Vec2& direction);
+// Distance from `p` to the segment from `a` to `b` (to `a` if they coincide).
+double SegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b);
 // Largest distance between two vertices.
 double Diameter(const Polygon& polygon);
 
