@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@ class ConfigFiles : public testing::TempDirTest {
     ADD_FAILURE() << path << " loaded without error";
     return "";
   }
+  void ExpectRefusedAtItsLine(const std::string& key, const std::string& good, std::initializer_list<const char*> bad,
+                              const std::string& rule);
 };
 
 // A valid scenario; the bad-input cases below each change one line of it.
@@ -305,19 +308,26 @@ TEST_F(ConfigFiles, SimulationOptionsAreValidated) {
   EXPECT_THAT(ErrorOf(path), StartsWith(path + ":22: simulation.max_steps: "));
 }
 
+// Each of `bad`, given for simulation.`key` (on line 22) in a file or a --set, is refused at its line
+// with the key and `rule` (or that it must be a finite number).
+void ConfigFiles::ExpectRefusedAtItsLine(const std::string& key, const std::string& good,
+                                         std::initializer_list<const char*> bad, const std::string& rule) {
+  for (const char* value : bad) {
+    const std::string path = Write("v.yaml", std::string(kGood) + "simulation:\n  " + key + ": " + value + "\n");
+    const std::string error = ErrorOf(path);
+    EXPECT_THAT(error, StartsWith(path + ":22: simulation." + key + ": ")) << value;
+    EXPECT_THAT(error, AnyOf(HasSubstr(rule), HasSubstr("must be a finite number"))) << value;
+    const std::string set = "simulation." + key + "=" + value;
+    EXPECT_THAT(ErrorOf(good, {set}), StartsWith("--set " + set + ": simulation." + key + ": ")) << value;
+  }
+}
+
 // simulation.friction_tolerance: read, and refused outside [0, 1) at its line, in a file or a --set.
 TEST_F(ConfigFiles, FrictionToleranceIsReadAndBounded) {
   const std::string good = Write("t.yaml", std::string(kGood) + "simulation:\n  friction_tolerance: 0\n");
   EXPECT_EQ(LoadScenario(good).simulation.friction_tolerance, 0);
   EXPECT_EQ(LoadScenario(Write("u.yaml", kGood)).simulation.friction_tolerance, SimulationOptions{}.friction_tolerance);
-  for (const char* bad : {"-0.01", "1", "1.5", ".nan", ".inf", "lots"}) {
-    const std::string path = Write("v.yaml", std::string(kGood) + "simulation:\n  friction_tolerance: " + bad + "\n");
-    const std::string error = ErrorOf(path);
-    EXPECT_THAT(error, StartsWith(path + ":22: simulation.friction_tolerance: ")) << bad;
-    EXPECT_THAT(error, AnyOf(HasSubstr("must be in [0, 1)"), HasSubstr("must be a finite number"))) << bad;
-    const std::string set = std::string("simulation.friction_tolerance=") + bad;
-    EXPECT_THAT(ErrorOf(good, {set}), StartsWith("--set " + set + ": simulation.friction_tolerance: ")) << bad;
-  }
+  ExpectRefusedAtItsLine("friction_tolerance", good, {"-0.01", "1", "1.5", ".nan", ".inf", "lots"}, "must be in [0, 1)");
 }
 
 // simulation.collision_tolerance: read, and refused outside [0, 0.01] at its line, in a file or a --set.
@@ -325,14 +335,7 @@ TEST_F(ConfigFiles, CollisionToleranceIsReadAndBounded) {
   const std::string good = Write("t.yaml", std::string(kGood) + "simulation:\n  collision_tolerance: 0.0002\n");
   EXPECT_EQ(LoadScenario(good).simulation.collision_tolerance, 0.0002);
   EXPECT_EQ(LoadScenario(Write("u.yaml", kGood)).simulation.collision_tolerance, 0);
-  for (const char* bad : {"-0.001", "0.02", ".nan", "fine"}) {
-    const std::string path = Write("v.yaml", std::string(kGood) + "simulation:\n  collision_tolerance: " + bad + "\n");
-    const std::string error = ErrorOf(path);
-    EXPECT_THAT(error, StartsWith(path + ":22: simulation.collision_tolerance: ")) << bad;
-    EXPECT_THAT(error, AnyOf(HasSubstr("must be in [0, 0.01]"), HasSubstr("must be a finite number"))) << bad;
-    const std::string set = std::string("simulation.collision_tolerance=") + bad;
-    EXPECT_THAT(ErrorOf(good, {set}), StartsWith("--set " + set + ": simulation.collision_tolerance: ")) << bad;
-  }
+  ExpectRefusedAtItsLine("collision_tolerance", good, {"-0.001", "0.02", ".nan", "fine"}, "must be in [0, 0.01]");
   // A tolerance under which the outline would cross itself is refused at its line too: a 600 x 100
   // block whose slot has a wall bulging 4 and a bump 12 that comes 2 short of it.
   const std::string slotted = Write("w.yaml", WithLine(4, "  vertices: [[0, 0], [600, 0], [600, 100], [60, 100], [64, 50], "
