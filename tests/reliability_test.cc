@@ -257,8 +257,9 @@ TEST(ReliabilitySimulation, PartsTooThinForBox2dAreRefusedNamingTheVertices) {
     const std::string error = InputErrorOf([&] { Scene scene(part, RoomyGripper()); });
     EXPECT_NE(error.find("part.vertices"), std::string::npos) << error;
   }
-  // A sliver Box2D can still take (1/1000 of its length thick) is simulated: an outcome, no abort.
-  const Part sliver = MakePart("sliver", {{0, 0}, {100, 0}, {50, 0.1}});
+  // A sliver just as thick as the simulation takes (kMinPartWidthInDiameters) is simulated: an
+  // outcome, no abort.
+  const Part sliver = MakePart("sliver", {{0, 0}, {100, 0}, {50, 0.21}});
   const Scene scene(sliver, RoomyGripper());
   Simulator simulator(scene);
   Grasp grasp;
@@ -310,8 +311,9 @@ TEST(ReliabilitySimulation, HugeAnglesReduceToOneTurn) {
 
 TEST(ReliabilitySimulation, ThinPartJawSeparationIsTheRealThickness) {
   // A piece thinner than two Box2D skins cannot be shrunk by one and keeps its outline: the simulator
-  // takes that skin off the jaws' reported positions (a 0.1 mm needle read 0.35 mm before).
-  const Part needle = MakePart("needle", {{0, 0}, {60, 0}, {60, 0.1}, {0, 0.1}});
+  // takes that skin off the jaws' reported positions (a 0.1 mm needle read 0.35 mm before; 0.13 mm is
+  // still thinner than two skins, 0.15 mm here, and as thick as the simulation takes, 0.002 diameters).
+  const Part needle = MakePart("needle", {{0, 0}, {60, 0}, {60, 0.13}, {0, 0.13}});
   const Scene scene(needle, RoomyGripper());
   Simulator simulator(scene);
   Grasp grasp;
@@ -320,7 +322,32 @@ TEST(ReliabilitySimulation, ThinPartJawSeparationIsTheRealThickness) {
   grasp.opening = 20;
   SimulationResult result;
   simulator.Run(grasp, {}, &result);
-  EXPECT_NEAR(result.jaw_separation, 0.1, 0.01);
+  EXPECT_NEAR(result.jaw_separation, 0.13, 0.01);
+}
+
+TEST(ReliabilitySimulation, PartThinnerThanTheSimulationResolvesIsRefusedNotPushedOut) {
+  // 100 x 0.05 mm: a jaw step is 8 times its thickness, and the jaw passed into it (pushed_out after
+  // one step). Refused, naming its width and the least the simulation takes (0.2 here).
+  const Part needle = MakePart("needle", {{0, 0}, {100, 0}, {100, 0.05}, {0, 0.05}});
+  const std::string message = InputErrorOf([&] { Scene scene(needle, RoomyGripper()); });
+  EXPECT_NE(message.find("part.vertices: the part is only 0.05 wide"), std::string::npos) << message;
+  EXPECT_NE(message.find("at least 0.2 wide (0.002 diameters)"), std::string::npos) << message;
+  // Turned, the same needle is refused the same (the width is the hull's least, not along an axis).
+  Polygon turned;
+  for (const Vec2& p : needle.outline) turned.push_back(Rotate(p, 0.3));
+  EXPECT_NE(InputErrorOf([&] { Scene scene(MakePart("turned", turned), RoomyGripper()); }).find("0.05 wide"),
+            std::string::npos);
+  // Just over the least width it takes, the needle closed across its thickness is held at that thickness.
+  const Part thin = MakePart("thin", {{0, 0}, {100, 0}, {100, 0.21}, {0, 0.21}});
+  const Scene scene(thin, RoomyGripper());
+  Simulator simulator(scene);
+  Grasp grasp;
+  grasp.center = thin.centroid;
+  grasp.angle = kPi / 2;
+  grasp.opening = 20;
+  SimulationResult result;
+  EXPECT_EQ(simulator.Run(grasp, {}, &result), Outcome::kForceClosure);
+  EXPECT_NEAR(result.jaw_separation, 0.21, 0.01);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
@@ -90,6 +91,21 @@ void ValidateForSimulation(const Part& part, const Gripper& gripper) {
   check("gripper.jaw_length", gripper.jaw_length, kMinJawSizeInDiameters, kMaxGripperSizeInDiameters);
   check("gripper.jaw_thickness", gripper.jaw_thickness, kMinJawSizeInDiameters, kMaxJawThicknessInDiameters);
   check("gripper.max_opening", gripper.max_opening, 0, kMaxGripperSizeInDiameters);
+
+  // The least width of a convex outline is across one of its edges.
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < part.hull.size(); ++i) {
+    const Vec2 edge = part.hull[(i + 1) % part.hull.size()] - part.hull[i];
+    if (edge.norm() > 0) thinnest = std::min(thinnest, Width(part.hull, Vec2(-edge.y(), edge.x()).normalized()));
+  }
+  if (thinnest < kMinPartWidthInDiameters * d) {
+    throw InputError("part.vertices", "part.vertices: the part is only " + Number(thinnest) + " wide at its thinnest (" +
+                                          Number(thinnest / d) + " of its diameter " + Number(d) +
+                                          "); the simulation resolves parts at least " +
+                                          Number(kMinPartWidthInDiameters * d) + " wide (" +
+                                          Number(kMinPartWidthInDiameters) + " diameters), as its jaw steps and "
+                                          "contact slop are fractions of the diameter: thicken the part");
+  }
 
   const double scale = kSimDiameter / d;
   for (size_t k = 0; k < part.pieces.size(); ++k) {

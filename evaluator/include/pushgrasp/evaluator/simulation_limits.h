@@ -16,10 +16,17 @@ namespace pushgrasp {
 inline constexpr double kMinJawSizeInDiameters = 1.0 / 200;
 inline constexpr double kMaxGripperSizeInDiameters = 1000;  // jaw length, opening
 inline constexpr double kMaxJawThicknessInDiameters = 100;  // the jaw's body centre is this far off its face
+// The part's least width (its hull's, over every direction), in diameters: a thinner part is a small
+// fraction of a jaw step (0.004 diameters) and near Box2D's contact slop (0.000625), so a jaw pushing
+// across it passes into it (a 100 x 0.05 mm needle ended pushed_out after one step; at 0.0011 and a
+// jaw longer than the part, pushed_out at zero error). Measured on needles 100 long, jaws 60–200: from
+// 0.002 every start at zero error closes at the needle's width, and at 10 mm / 10° and 30 mm / 30° the
+// default accuracy is within 3 of 100 samples of the reference.
+inline constexpr double kMinPartWidthInDiameters = 0.002;
 
 // Throws InputError naming the key (gripper.jaw_length, gripper.jaw_thickness, gripper.max_opening,
 // part.vertices) and the limit in the part's unit if the scene is outside what Box2D can simulate:
-// a jaw or opening outside the sizes above, or a convex piece of the part too small or thin for
+// a jaw or opening outside the sizes above, a part thinner than kMinPartWidthInDiameters, or a convex piece of the part too small or thin for
 // Box2D's polygon (its vertices weld at half a linear slop, and it needs a non-degenerate hull).
 void ValidateForSimulation(const Part& part, const Gripper& gripper);
 
