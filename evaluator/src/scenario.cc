@@ -27,9 +27,12 @@ void CheckGripper(const Gripper& g) {
   Require(Positive(g.jaw_thickness), "gripper.jaw_thickness", "be a finite number > 0", g.jaw_thickness);
   Require(Positive(g.max_opening), "gripper.max_opening", "be a finite number > 0", g.max_opening);
   Require(std::isfinite(g.friction) && g.friction >= 0, "gripper.friction", "be a finite number >= 0", g.friction);
+  // Gripper's default tip radius (1) does not follow its jaws: say the bounds, which may be far from 1.
+  std::ostringstream tip_rule;
+  tip_rule << "be >= 0, less than gripper.jaw_thickness (" << g.jaw_thickness << ") and at most half gripper.jaw_length ("
+           << 0.5 * g.jaw_length << ")";
   Require(g.tip_radius >= 0 && g.tip_radius < g.jaw_thickness && g.tip_radius <= 0.5 * g.jaw_length,
-          "gripper.tip_radius", "be >= 0, less than gripper.jaw_thickness and at most half gripper.jaw_length",
-          g.tip_radius);
+          "gripper.tip_radius", tip_rule.str().c_str(), g.tip_radius);
 }
 
 void CheckGrasp(const Grasp& grasp, const Gripper& gripper) {

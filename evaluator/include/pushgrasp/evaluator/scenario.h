@@ -16,6 +16,10 @@ struct Gripper {
   double tip_radius = 1;      // radius of the rounded edge where a jaw's face meets its tip end
 };
 
+// A scenario file's gripper.tip_radius when it gives none: it follows the jaws' size, so that a scaled
+// scenario stays valid (1 for the usual 10 mm jaws, as Gripper's default).
+inline double DefaultTipRadius(double jaw_thickness) { return jaw_thickness / 10; }
+
 // A pre-grasp pose in the part frame (docs/design.md, "Frames and conventions").
 struct Grasp {
   Vec2 center{0, 0};   // gripper origin, in the part frame
