@@ -28,22 +28,32 @@ using Action = std::function<int()>;
 // returns kExitOk before printing or writing its results if not.
 inline bool WritesOutput() { return processes::IsRoot(); }
 
-// The arguments every subcommand takes: the scenario file and its --set overrides.
+// Whether a command needs the scenario's grasp section, or finds the grasp itself.
+enum class GraspSection { kRequired, kOptional };
+
+// The arguments every subcommand takes: the scenario file (or a part with --gripper) and its --set
+// overrides.
 struct ScenarioArgs {
   std::string config;
   std::vector<std::string> sets;
+  std::string gripper;  // --gripper FILE: CONFIG is a part, this its gripper (the one-step form)
+  ScenarioRequest request;
 
   // Loads the scenario and prints its notes and warnings on stderr (once, from the root process).
   Scenario Load() const {
-    Scenario scenario = LoadScenario(config, sets);
+    ScenarioRequest with_gripper = request;
+    with_gripper.gripper_file = gripper;
+    Scenario scenario = LoadScenario(config, sets, with_gripper);
     if (processes::IsRoot())
       for (const std::string& note : scenario.notes) std::cerr << "pushgrasp: " << note << "\n";
     return scenario;
   }
 };
 
-inline void AddScenarioArgs(CLI::App* command, ScenarioArgs* args) {
-  command->add_option("CONFIG", args->config, "scenario YAML file (see configs/README.md)")
+inline void AddScenarioArgs(CLI::App* command, ScenarioArgs* args, GraspSection grasp = GraspSection::kRequired) {
+  args->request.grasp_required = grasp == GraspSection::kRequired;
+  args->request.command = command->get_name();
+  command->add_option("CONFIG", args->config, "scenario YAML file (see configs/README.md), or a part with --gripper")
       ->required();
   command
       ->add_option("--set", args->sets,
@@ -51,6 +61,11 @@ inline void AddScenarioArgs(CLI::App* command, ScenarioArgs* args) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false)  // one value per --set, so CONFIG may follow it
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  command
+      ->add_option("--gripper", args->gripper,
+                   "CONFIG is a part (DXF, SVG or part YAML) and FILE its gripper (jaw_length, jaw_thickness, "
+                   "max_opening, friction, units): the scenario with default uncertainty")
+      ->type_name("FILE");
 }
 
 // "DX,DY,DTHETA_DEG" (the --pose-error of simulate and render) → PoseError, dtheta in radians.

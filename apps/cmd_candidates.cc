@@ -106,7 +106,7 @@ int RunCandidates(const CandidatesArgs& args) {
 void AddCandidatesCommand(CLI::App& app, Action* action) {
   auto args = std::make_shared<CandidatesArgs>();
   CLI::App* command = app.add_subcommand("candidates", "list the candidate pre-grasp poses of the part");
-  AddScenarioArgs(command, &args->scenario);
+  AddScenarioArgs(command, &args->scenario, GraspSection::kOptional);  // it finds the grasp
   command->add_option("--angle-step-deg", args->angle_step_deg,
                       "grid step of closing-axis angles [deg], in [0.01, 360] (default: candidates.angle_step_deg, 15)")
       ->type_name("A");

@@ -297,7 +297,7 @@ void AddPlanCommand(CLI::App& app, Action* action) {
   CLI::App* command = app.add_subcommand(
       "plan", "find the best grasp: candidates, bandit ranking, NLopt refinement, validation on fresh samples");
   args->command = command;
-  AddScenarioArgs(command, &args->scenario);
+  AddScenarioArgs(command, &args->scenario, GraspSection::kOptional);  // it finds the grasp
   command->add_option("--out", args->out, "write DIR/plan.json and DIR/report.html (the directory is created)")->type_name("DIR");
   command->add_flag("--json", args->json, "print the plan as one JSON object instead of a summary");
   command->add_option("--budget", args->budget, "samples for the ranking, >= 1 (default: planner.budget, 20000)")

@@ -17,6 +17,7 @@
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/line_chart.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/text.h"
 
 namespace pushgrasp {
 namespace {
@@ -70,9 +71,13 @@ LineChart ReadConvergence(const std::string& path) {
       const std::string& text = fields[index[c]];
       const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), values[c - 2]);
       if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(values[c - 2]))
-        throw InputError(where + kColumns[c] + ": '" + text + "' is not a finite number");
+        throw InputError(where + kColumns[c] + ": '" + Excerpt(text) + "' is not a finite number");
     }
     if (!(values[0] > 0)) throw InputError(where + "samples: must be > 0 (a log axis), got " + fields[index[2]]);
+    // Quartiles: the band goes from q1 to q3 and holds the median.
+    if (!(values[2] <= values[1] && values[1] <= values[3]))
+      throw InputError(where + "regret_q1, regret_median, regret_q3: must be in order (q1 <= median <= q3), got " +
+                       fields[index[4]] + ", " + fields[index[3]] + ", " + fields[index[5]]);
     const std::string& scenario = fields[index[0]];
     const std::string& policy = fields[index[1]];
     if (std::find(scenarios.begin(), scenarios.end(), scenario) == scenarios.end()) scenarios.push_back(scenario);

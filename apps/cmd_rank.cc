@@ -258,7 +258,7 @@ void AddRankCommand(CLI::App& app, Action* action) {
   CLI::App* command =
       app.add_subcommand("rank", "rank the candidate grasps by adaptive sampling (a multi-armed bandit)");
   args->command = command;
-  AddScenarioArgs(command, &args->scenario);
+  AddScenarioArgs(command, &args->scenario, GraspSection::kOptional);  // it finds the grasp
   command->add_option("--candidates", args->candidates,
                       "rank the candidates of this CSV file (docs/candidates.md) instead of generating them")
       ->type_name("FILE.csv");

@@ -16,6 +16,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/evaluator/text.h"
 #include "pushgrasp/evaluator/variation.h"
 
 namespace pushgrasp {
@@ -25,7 +26,7 @@ constexpr double kDegree = std::numbers::pi / 180;
 
 struct SimulateArgs {
   ScenarioArgs scenario;
-  std::string pose_error;  // "DX,DY,DTHETA_DEG"
+  std::optional<std::string> pose_error;  // "DX,DY,DTHETA_DEG"; given empty, it is refused
   bool json = false;
   // Beyond the pose, to replay an `evaluate --samples-out` row (docs/uncertainty.md).
   std::optional<double> friction;  // the jaws' μ
@@ -90,7 +91,7 @@ void PrintSummary(const Scenario& scenario, const PoseError& error, const Simula
 }
 
 int RunSimulate(const SimulateArgs& args) {
-  const PoseError error = args.pose_error.empty() ? PoseError{} : ParsePoseError(args.pose_error);
+  const PoseError error = args.pose_error ? ParsePoseError(*args.pose_error) : PoseError{};
   const Scenario scenario = args.scenario.Load();
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
@@ -117,7 +118,7 @@ PoseError ParsePoseError(const std::string& text) {
   for (int i = 0; i < 3; ++i) {
     const std::size_t comma = i < 2 ? text.find(',', begin) : text.size();
     const auto fail = [&] {
-      throw InputError("--pose-error " + text +
+      throw InputError("--pose-error " + (text.empty() ? std::string("\"\"") : Excerpt(text)) +
                        ": expected three finite comma-separated numbers DX,DY,DTHETA_DEG, e.g. 0,5,-10");
     };
     if (comma == std::string::npos) fail();

@@ -106,6 +106,9 @@ int RunTradeoff(const TradeoffArgs& args) {
   const ExecutionContext context{.threads = ThreadsFlag(args)};
 
   const Scenario scenario = args.scenario.Load();
+  if (args.Given("--grasp") && args.grasp == "config" && !scenario.grasp_given)
+    throw InputError("--grasp config: " + scenario.path + " has no grasp section to fix; add one (grasp: {} grasps " +
+                     "across the centroid) or give a candidate id");
   const SensorsFile sensors = args.Given("--sensors") ? LoadSensors(args.sensors) : SensorsFile{};
   const double d = scenario.part.diameter;
   const std::vector<double> positions =
@@ -358,7 +361,7 @@ void AddTradeoffCommand(CLI::App& app, Action* action) {
       "tradeoff", "how accurate must sensing be: the best grasp re-planned per accuracy level, the fixed grasp, "
                   "the inverse query and the time per pick");
   args->command = command;
-  AddScenarioArgs(command, &args->scenario);
+  AddScenarioArgs(command, &args->scenario, GraspSection::kOptional);  // it finds the grasp
   command->add_option("--out", args->out, "directory for tradeoff.csv, tradeoff.json, the pictures and tradeoff.html")
       ->type_name("DIR")
       ->required();

@@ -170,6 +170,7 @@ nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
   const Gripper& g = sc.gripper;
   const SimulationOptions& s = sc.simulation;
   return {{"units", sc.units},
+          {"accept_unusual_sizes", sc.accept_unusual_sizes},
           {"part", {{"name", sc.part.name}, {"outline", outline}, {"centroid", {sc.part.centroid.x(), sc.part.centroid.y()}},
                     {"mean_radius", sc.part.mean_radius}, {"diameter", sc.part.diameter}}},
           {"gripper", {{"jaw_length", g.jaw_length}, {"jaw_thickness", g.jaw_thickness},

@@ -213,29 +213,23 @@ TEST(PartYaml, RepeatedClosingVertexAndHolesInYaml) {
             std::string::npos);
 }
 
-TEST(PartYaml, UnitMixUpsWarn) {
+TEST(PartYaml, UnitMixUpsAreErrorsUnlessAccepted) {
   // The scenario switched to metres with the gripper left in mm: the 150 mm part is 0.15 m across
-  // against a 200 m opening. At 1300 part diameters that is beyond what the simulation resolves, so it
-  // is refused, and the refusal names the likely mix-up.
-  try {
-    LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "units=m"});
-    ADD_FAILURE() << "a 200 m opening for a 0.15 m part was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("gripper.max_opening"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("warning: the part is 0.15"), std::string::npos) << e.what();
-  }
-  // Within the simulation's range (a 20 m opening, 130 diameters), it is a warning.
+  // against a 200 m opening. Refused, blaming the gripper (tests/scenario_input_test.cc has the rest).
+  const std::string metres = ErrorOf([] { LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "units=m"}); });
+  EXPECT_NE(metres.find("gripper.max_opening: the part is 0.15"), std::string::npos) << metres;
+  // Accepted, a 20 m opening (130 diameters) is within the simulation's range: a note.
   const Scenario tiny = LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "units=m",
-                                                       "gripper.max_opening=20", "grasp.opening=0.18"});
+                                                       "gripper.max_opening=20", "grasp.opening=0.18",
+                                                       "accept_unusual_sizes=true"});
   ASSERT_FALSE(tiny.notes.empty());
-  EXPECT_NE(tiny.notes.back().find("warning: the part is 0.15"), std::string::npos) << tiny.notes.back();
+  EXPECT_NE(tiny.notes.back().find("note: accept_unusual_sizes: the part is 0.15"), std::string::npos) << tiny.notes.back();
   // Read in inches: wider than the 200 mm opening in every direction.
-  // The 10 mm jaws are then thinner than the simulation resolves (1/200 of 3.9 m): refused, naming the mix-up.
   const std::string huge = ErrorOf([] {
     LoadScenario(DefaultConfig(), {"part.file=" + Fixture("tape_dispenser.dxf"), "part.file_units=in"});
   });
   EXPECT_NE(huge.find("wider than gripper.max_opening"), std::string::npos) << huge;
-  EXPECT_NE(huge.find("drawn in mm read as in"), std::string::npos) << huge;
+  EXPECT_NE(huge.find("in mm read as in"), std::string::npos) << huge;
   const Scenario fine = LoadScenario(DefaultConfig(), {});
   EXPECT_TRUE(fine.notes.empty());
 }

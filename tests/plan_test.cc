@@ -456,7 +456,9 @@ TEST(PlanCliTest, BadSettingsAreUsageErrors) {
       {{"--budget", "0"}, "--budget 0: must be an integer from 1 to 1000000000000"},
       {{"--time-limit", "-1"}, "--time-limit -1: must be a number of seconds >= 0"},
       {{"--set", "planner.policy=uniform", "--budget", "10"}, "--budget 10: must be"},
-      {{"--set", "gripper.max_opening=30", "--set", "grasp.opening=20"}, "no feasible candidate grasp"},
+      {{"--set", "gripper.max_opening=30", "--set", "grasp.opening=20", "--set", "accept_unusual_sizes=true"},
+       "no feasible candidate grasp"},
+      {{"--set", "gripper.max_opening=30", "--set", "grasp.opening=20"}, "accept_unusual_sizes: true"},
   };
   for (const auto& c : cases) {
     const testing::CliRun run = Pushgrasp(Concat({"plan", config}, c.args));

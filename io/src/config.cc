@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -40,8 +41,8 @@ Keys ConfigKeysOf() {
 }
 
 // The known keys of each section: unknown keys are errors with a suggestion of the nearest.
-const Keys kTopKeys = {"units",      "part",       "gripper",    "grasp",   "uncertainty", "evaluation",
-                       "simulation", "candidates", "planner",    "refine",  "plan"};
+const Keys kTopKeys = {"units",      "accept_unusual_sizes", "part",    "gripper", "grasp", "uncertainty",
+                       "evaluation", "simulation",           "candidates", "planner", "refine", "plan"};
 const Keys kPartKeys = {"name", "vertices", "holes", "file", "layer", "element_id", "chord_tolerance", "file_units"};
 const Keys kPartFileKeys = {"name", "vertices", "holes"};
 // Only with a DXF or SVG part.file.
@@ -74,7 +75,7 @@ const Keys* SectionKeys(const std::string& section) {
   if (section == "planner") return &kPlannerKeys;
   if (section == "refine") return &kRefineKeys;
   if (section == "plan") return &kPlanKeys;
-  return nullptr;  // "units" is a leaf
+  return nullptr;  // "units" and "accept_unusual_sizes" are leaves
 }
 
 std::size_t EditDistance(const std::string& a, const std::string& b) {
@@ -103,31 +104,11 @@ std::string Join(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;
 }
 
-// User text as a message shows it: at most 60 bytes, control and non-UTF-8 bytes as \xNN, so that a
-// binary file given as a scenario yields one readable line.
-std::string Printable(const std::string& text) {
-  constexpr std::size_t kShown = 60;
-  const std::string head = text.substr(0, kShown);
-  std::string out;
-  const bool utf8 = IsUtf8(head);
-  for (const char c : head) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte < 0x20 || byte == 0x7F || (byte >= 0x80 && !utf8)) {
-      const char* digits = "0123456789abcdef";
-      out += std::string("\\x") + digits[byte >> 4] + digits[byte & 0xF];
-    } else {
-      out += c;
-    }
-  }
-  if (text.size() > kShown) out += "... (" + std::to_string(text.size()) + " bytes)";
-  return out;
-}
-
 // How a node looks in a message: its text if it is a scalar, else its kind.
 std::string Describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
-      return node.Tag() == "!" ? "the string \"" + Printable(node.Scalar()) + "\"" : Printable(node.Scalar());
+      return node.Tag() == "!" ? "the string \"" + Excerpt(node.Scalar()) + "\"" : Excerpt(node.Scalar());
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Map: return "a map";
     default: return "nothing";
@@ -159,6 +140,9 @@ struct Entry {
   bool present() const { return value.IsDefined(); }
 };
 
+// A --set KEY=VALUE as messages quote it: long enough for a list of vertices, one line.
+constexpr std::size_t kSetExcerptBytes = 200;
+
 // Where nodes come from: one file, plus the --set overrides that replaced parts of its tree.
 class Source {
  public:
@@ -166,18 +150,24 @@ class Source {
 
   const std::string& file() const { return file_; }
 
+  // Records that the nodes under `dotted` come from another file (the one-step form's --gripper).
+  void FromFile(const std::string& dotted, const std::string& file) { files_.emplace_back(dotted, file); }
+
   // Records that `dotted` (and everything under it) now comes from `--set text`.
   void Override(const std::string& dotted, const std::string& text) {
     std::erase_if(overrides_, [&](const auto& o) { return Covers(dotted, o.first); });
-    overrides_.emplace_back(dotted, "--set " + text);
+    overrides_.emplace_back(dotted, "--set " + Excerpt(text, kSetExcerptBytes));
   }
 
   // "file:line", or "--set KEY=VALUE" if an override put the node there.
   std::string Where(const YAML::Node& node, const std::string& dotted) const {
     for (const auto& [key, text] : overrides_)
       if (Covers(key, dotted)) return text;
+    std::string file = file_;
+    for (const auto& [key, other] : files_)
+      if (Covers(key, dotted)) file = other;
     const int line = node.IsDefined() ? node.Mark().line : -1;
-    return line < 0 ? file_ : file_ + ":" + std::to_string(line + 1);
+    return line < 0 ? file : file + ":" + std::to_string(line + 1);
   }
 
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& dotted,
@@ -197,6 +187,7 @@ class Source {
 
   std::string file_;
   std::vector<std::pair<std::string, std::string>> overrides_;  // (dotted key, "--set K=V")
+  std::vector<std::pair<std::string, std::string>> files_;      // (dotted key, the file it came from)
 };
 
 // Checks that `map` (the section `prefix`, "" for the top level) is a map with only `known` keys,
@@ -207,7 +198,7 @@ void CheckSection(const Source& source, const YAML::Node& key, const YAML::Node&
   if (!map.IsMap()) {
     if (prefix.empty())
       throw InputError(source.Where(map, prefix) + ": expected a map of keys (" + known[0] + ", " +
-                       known[1] + ", ...), got " + Describe(map));
+                       known[1] + ", ...), got " + (map.IsScalar() ? "text that is not one" : Describe(map)));
     source.Fail(key, prefix, "must be a map of keys, got " + Describe(map));
   }
   std::set<std::string> seen;
@@ -349,9 +340,9 @@ void ReadVariation(const Source& source, const Entry& friction, const Entry& sha
 // Largest scenario or part file read: a 100,000-vertex outline takes ~3 MB.
 constexpr std::size_t kMaxFileBytes = 64 << 20;
 
-// Reads a whole file and parses it; malformed YAML is reported at its line. `missing` is the whole
-// message if the file cannot be read. Only a regular file is opened (a FIFO would block the open).
-YAML::Node ParseFile(const std::string& path, const std::string& missing) {
+// Reads a whole file; `missing` is the whole message if it cannot be read. Only a regular file is
+// opened (a FIFO would block the open).
+std::string ReadText(const std::string& path, const std::string& missing) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) throw InputError(missing);
   std::ifstream in(path, std::ios::binary);
@@ -366,11 +357,31 @@ YAML::Node ParseFile(const std::string& path, const std::string& missing) {
   if (in.bad()) throw InputError(path + ": cannot read the file");
   // A file that says it has bytes but yields none (/proc/self/mem, an unreadable device) is unreadable.
   if (text.empty() && std::filesystem::file_size(path, error) > 0) throw InputError(path + ": cannot read the file");
+  return text;
+}
+
+// The one YAML document of `text`; `where` (the file, or "--set K=V" for a value) prefixes the
+// messages. Malformed YAML in a file is reported at its line; a second document (after `---`) is
+// refused rather than ignored.
+YAML::Node ParseYaml(const std::string& text, const std::string& where, bool file) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+    throw InputError(where + (file ? ":" + std::to_string(e.mark.line + 1) : "") + ": malformed YAML" +
+                     (file ? "" : " value") + ": " + Excerpt(e.msg));
   }
+  if (documents.size() > 1) {
+    const int line = documents[1].Mark().line;
+    throw InputError(where + (file && line >= 0 ? ":" + std::to_string(line + 1) : "") + ": " +
+                     std::to_string(documents.size()) + " YAML documents (separated by ---); give one" +
+                     (file ? " document in a file" : " value"));
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
+YAML::Node ParseFile(const std::string& path, const std::string& missing) {
+  return ParseYaml(ReadText(path, missing), path, true);
 }
 
 // A list of [x, y] pairs; a last vertex repeating the first is dropped with a note.
@@ -426,8 +437,10 @@ Part ReadCadPart(const Source& source, const Entry& section, const Entry& file, 
     std::vector<Polygon> holes(read.loops.begin() + 1, read.loops.end());
     return MakePart(name, std::move(read.loops.front()), std::move(holes));
   } catch (const InputError& e) {
-    const std::string what = e.what();
-    throw InputError(at + (what.rfind(path, 0) == 0 ? what : path + ": " + what));
+    const std::string what = e.what(), named = what.rfind(path, 0) == 0 ? what : path + ": " + what;
+    // In the one-step form the drawing is CONFIG itself: no part.file to point at.
+    const bool itself = std::filesystem::path(path) == std::filesystem::path(source.file()).lexically_normal();
+    throw InputError(itself ? named : at + named);
   }
 }
 
@@ -630,49 +643,88 @@ PlanOptions ReadPlan(const Source& source, const YAML::Node& root) {
   return options;
 }
 
-// The nearest usual unit mix-up to a part `factor` times too small (or, below 1, too large).
-std::string LikelyMixUp(double factor) {
+// Sizes usual for a part (its diameter) and for a parallel-jaw gripper (its max_opening), in metres:
+// only to tell which of the two is in the wrong unit when they do not go together.
+constexpr double kUsualPart[2] = {1e-3, 1}, kUsualOpening[2] = {2e-3, 1};
+
+// The unit mix-up that makes a size `factor` times too large (below 1: too small), asked of `what`,
+// if the factor is within 2 of a usual one (10: cm, 25.4: in, 1000: m against mm); else "".
+std::string UnitHint(double factor, const std::string& what) {
   const std::pair<double, const char*> mixups[] = {{10, "cm"}, {25.4, "in"}, {1000, "m"}};
   const double f = factor >= 1 ? factor : 1 / factor;
   const auto* best = &mixups[0];
   for (const auto& m : mixups)
     if (std::abs(std::log(f / m.first)) < std::abs(std::log(f / best->first))) best = &m;
+  if (std::abs(std::log(f / best->first)) > std::log(2.0)) return "";
+  return factor >= 1 ? what + " in mm read as " + best->second + "?" : what + " in " + best->second + " read as mm?";
+}
+
+// " (KEY is not given: that is its default, V ...)" for a gripper key the scenario leaves out, else "".
+std::string DefaultNote(const Entry& entry, double value, const std::string& units) {
+  if (entry.present()) return "";
   std::ostringstream text;
-  text << "about " << f << " times too " << (factor >= 1 ? "small" : "large") << ": a part drawn in "
-       << (factor >= 1 ? best->second : "mm") << " read as " << (factor >= 1 ? "mm" : best->second)
-       << "? (check units, part.file_units, or the CAD file's unit)";
+  text << " (" << entry.dotted << " is not given: that is its default, " << value << " " << units << "; set it in the "
+       << "gripper section or with --set " << entry.dotted << "=VALUE)";
   return text.str();
 }
 
-// Warnings, not errors: a part implausibly small or large for the gripper, in the stated unit.
-void CheckUnitSanity(const Scenario& scenario, std::vector<std::string>* notes) {
+// A part and a gripper that cannot go together in the stated unit: the part less than 1/100 of the
+// opening across, or wider than the opening in every direction. An error unless accept_unusual_sizes
+// is true (then a note); it blames the part or the gripper by comparing each with usual sizes, and
+// names a unit mix-up only if the sizes' ratio is near one.
+void CheckSizes(const Source& source, const Entry& part_section, const Entry& gripper_section, const Entry& max_opening,
+                const Scenario& scenario, std::vector<std::string>* notes) {
   const Part& part = scenario.part;
-  const Gripper& g = scenario.gripper;
-  std::ostringstream text;
-  if (part.diameter < g.max_opening / 100) {
-    text << "warning: the part is " << part.diameter << " " << scenario.units << " across, tiny against gripper.max_opening "
-         << g.max_opening << " " << scenario.units << ", " << LikelyMixUp(g.max_opening / 2 / part.diameter);
-    notes->push_back(text.str());
-    return;
-  }
+  const double d = part.diameter, opening = scenario.gripper.max_opening;
   double narrowest = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0, n = part.hull.size(); i < n; ++i) {
     const Vec2 edge = part.hull[(i + 1) % n] - part.hull[i];
     narrowest = std::min(narrowest, Width(part.hull, Vec2(-edge.y(), edge.x()).normalized()));
   }
-  if (narrowest > g.max_opening) {
-    text << "warning: the part is wider than gripper.max_opening (" << g.max_opening << " " << scenario.units
-         << ") in every direction (narrowest " << narrowest << "): no grasp can close on it; "
-         << LikelyMixUp(g.max_opening / 2 / part.diameter);
-    notes->push_back(text.str());
+  const bool tiny = d < opening / 100, wide = narrowest > opening;
+  if (!tiny && !wide) return;
+  const double metre = scenario.units == "m" ? 1 : 1000;
+  const auto usual = [&](double size, const double* range) { return size / metre >= range[0] && size / metre <= range[1]; };
+  const bool part_usual = usual(d, kUsualPart), gripper_usual = usual(opening, kUsualOpening);
+  const bool blame_part = !part_usual && gripper_usual, blame_gripper = part_usual && !gripper_usual;
+  // How far from the usual fit the part is: an opening of about twice its diameter (for a tiny part),
+  // a narrowest width of about half the opening (for a wide one).
+  const double factor = 2 * (tiny ? d : narrowest) / opening;
+  const std::string& u = scenario.units;
+  const auto ratio = [](double r) { return r >= 10 ? std::to_string(std::llround(r)) : (std::ostringstream() << std::setprecision(3) << r).str(); };
+  std::ostringstream text;
+  if (tiny)
+    text << "the part is " << d << " " << u << " across, " << ratio(opening / d) << " times less than "
+         << "gripper.max_opening (" << opening << " " << u << ")";
+  else
+    text << "the part is wider than gripper.max_opening (" << opening << " " << u << ") in every direction: its "
+         << "narrowest width, " << narrowest << " " << u << ", is " << ratio(narrowest / opening)
+         << " times the opening, so no grasp can close on it";
+  text << DefaultNote(max_opening, opening, u);
+  std::string hint;
+  if (blame_part) hint = UnitHint(factor, "is the part");
+  else if (blame_gripper) hint = UnitHint(1 / factor, "are the gripper's sizes");
+  else if (const std::string h = UnitHint(factor, "is the part"); !h.empty()) hint = h + " (or the gripper the other way)";
+  text << (hint.empty() ? "." : "; " + hint);
+  text << " Check units, part.file_units or the drawing's unit; if these sizes are right, set "
+       << "accept_unusual_sizes: true (or --set accept_unusual_sizes=true)";
+  if (scenario.accept_unusual_sizes) {
+    notes->push_back("note: accept_unusual_sizes: " + text.str().substr(0, text.str().find(" Check units")));
+    return;
   }
+  if (blame_part) {  // at the key that gave the part
+    const Entry vertices = Get(part_section.value, "part", "vertices");
+    source.Fail(vertices.present() ? vertices : Get(part_section.value, "part", "file"), text.str());
+  }
+  if (blame_gripper) source.Fail(max_opening.present() ? max_opening.key : gripper_section.key, max_opening.dotted, text.str());
+  throw InputError(source.file() + ": " + text.str());
 }
 
 // Applies one "dotted.key=value" override to the tree, checking the key against the known keys.
 void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
   const std::size_t equals = text.find('=');
   if (equals == std::string::npos || equals == 0)
-    throw InputError("--set " + text +
+    throw InputError("--set " + Excerpt(text, kSetExcerptBytes) +
                      ": expected KEY=VALUE with a dotted key, e.g. --set gripper.friction=0.3");
   const std::string key = text.substr(0, equals);
   const std::string value_text = text.substr(equals + 1);
@@ -680,7 +732,9 @@ void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
   const std::size_t dot = key.find('.');
   const std::string section = key.substr(0, dot);
   const std::string field = dot == std::string::npos ? "" : key.substr(dot + 1);
-  const auto fail = [&](const std::string& what) { throw InputError("--set " + text + ": " + what); };
+  const auto fail = [&](const std::string& what) {
+    throw InputError("--set " + Excerpt(text, kSetExcerptBytes) + ": " + what);
+  };
   if (std::find(kTopKeys.begin(), kTopKeys.end(), section) == kTopKeys.end())
     fail(UnknownKeyMessage(key, section, kTopKeys));
   const Keys* fields = SectionKeys(section);
@@ -690,12 +744,7 @@ void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
       fail(UnknownKeyMessage(key, field, *fields));
   }
 
-  YAML::Node value;
-  try {
-    value = YAML::Load(value_text);
-  } catch (const YAML::ParserException& e) {
-    fail("malformed YAML value: " + e.msg);
-  }
+  YAML::Node value = ParseYaml(value_text, "--set " + Excerpt(text, kSetExcerptBytes), false);
 
   if (field.empty()) {
     root[section] = value;
@@ -720,19 +769,108 @@ void ApplyOverride(YAML::Node& root, const std::string& text, Source& source) {
   source.Override(key, text);
 }
 
+// A DXF or SVG by its first bytes, for saying what a file given as a scenario is; else nullptr.
+const char* DrawingKind(std::string_view text) {
+  const std::size_t start = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
+  if (start == std::string_view::npos) return nullptr;
+  text.remove_prefix(start);
+  if (text.substr(0, 1) == "<") return "an SVG or other XML file";
+  if (text.substr(0, 1) == "0" && text.substr(1, 20).find("SECTION") != std::string_view::npos) return "a DXF drawing";
+  return nullptr;
+}
+
+// A part file (part YAML: name, vertices, holes), not a scenario.
+bool IsPartYaml(const YAML::Node& root) {
+  if (!root.IsMap() || !Get(root, "", "vertices").present()) return false;
+  for (const auto& item : root)
+    if (!item.first.IsScalar() ||
+        std::find(kPartFileKeys.begin(), kPartFileKeys.end(), item.first.Scalar()) == kPartFileKeys.end())
+      return false;
+  return true;
+}
+
+// True if some top-level key of `root` (a map) is a scenario's, or a misspelling of one: only then is
+// the file taken for a scenario and its keys quoted in messages.
+bool LooksLikeScenario(const YAML::Node& root) {
+  for (const auto& item : root) {
+    if (!item.first.IsScalar()) continue;
+    for (const std::string& key : kTopKeys)
+      if (EditDistance(item.first.Scalar().substr(0, 40), key) <= 2) return true;
+  }
+  return false;
+}
+
+// How to use a part or a drawing given where a scenario belongs.
+std::string OneStepHint(const std::string& path) {
+  return "plan it with `pushgrasp plan " + path + " --gripper GRIPPER.yaml` (GRIPPER.yaml: jaw_length, " +
+         "jaw_thickness, max_opening, friction and optionally units; default uncertainty), or name it as part.file " +
+         "in a scenario (configs/README.md)";
+}
+
+// The tree of the one-step form: CONFIG is a part (a DXF or SVG drawing, or a part YAML file) and
+// --gripper a YAML map of the gripper's keys (and optionally `units`); the rest takes its defaults.
+YAML::Node OneStepTree(const std::string& path, const std::string& gripper_file, Source* source) {
+  if (!IsCadFile(path) && !IsPartYaml(ParseFile(path, path + ": cannot open file")))
+    throw InputError("--gripper " + gripper_file + ": goes with a part as CONFIG (a DXF or SVG drawing, or a part " +
+                     "file with vertices); " + path + " is not one. A scenario has its own gripper section (or " +
+                     "--set gripper.KEY=VALUE)");
+  YAML::Node gripper = ParseFile(gripper_file, "--gripper " + gripper_file + ": cannot open file");
+  const Source gripper_source(gripper_file);
+  Keys known = kGripperKeys;
+  known.push_back("units");
+  if (!gripper.IsMap())
+    throw InputError(gripper_file + ": expected a map of the gripper's keys (jaw_length, jaw_thickness, max_opening, " +
+                     "friction, tip_radius) and optionally units");
+  CheckSection(gripper_source, gripper, gripper, "", known);
+  YAML::Node root(YAML::NodeType::Map);
+  if (const Entry units = Get(gripper, "", "units"); units.present()) {
+    root["units"] = units.value;
+    gripper.remove(std::string("units"));
+  }
+  root["part"]["file"] = std::filesystem::path(path).filename().string();
+  root["gripper"] = gripper;
+  source->FromFile("units", gripper_file);
+  source->FromFile("gripper", gripper_file);
+  return root;
+}
+
+// The scenario file's tree; a file that is no scenario is said to be what it is, unquoted.
+YAML::Node ScenarioTree(const std::string& path, const Source& source) {
+  const std::string text = ReadText(path, path + ": cannot open file");
+  if (IsCadFile(path))
+    throw InputError(path + ": a DXF or SVG drawing, not a scenario (a YAML file); " + OneStepHint(path));
+  if (const char* kind = DrawingKind(text))
+    throw InputError(path + ": " + kind + ", not a scenario (a YAML file); a drawing's name must end in .dxf or " +
+                     ".svg; " + OneStepHint(path));
+  YAML::Node root = ParseYaml(text, path, true);
+  if (root.IsNull()) return YAML::Node(YAML::NodeType::Map);  // an empty file: part will be missing
+  if (IsPartYaml(root)) throw InputError(path + ": a part file (name, vertices, holes), not a scenario; " + OneStepHint(path));
+  const std::string expected = ":1: expected a map of keys (units, part, gripper, grasp, ...; configs/README.md), got ";
+  if (root.IsScalar()) throw InputError(path + expected + "text that is not a scenario");
+  if (!root.IsMap()) throw InputError(path + expected + Describe(root));
+  if (!LooksLikeScenario(root))
+    throw InputError(path + expected + "a map none of whose keys is a scenario's: not a scenario");
+  CheckSection(source, root, root, "", kTopKeys);
+  return root;
+}
+
 }  // namespace
 
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides,
+                      const ScenarioRequest& request) {
   // The path goes into JSON output, which holds only UTF-8.
-  if (!IsUtf8(path)) throw InputError(Printable(path) + ": the scenario's path is not UTF-8; rename the file");
+  if (!IsUtf8(path)) throw InputError(Excerpt(path) + ": the scenario's path is not UTF-8; rename the file");
   Source source(path);
-  YAML::Node root = ParseFile(path, path + ": cannot open file");
-  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: part will be missing
-  CheckSection(source, root, root, "", kTopKeys);
+  YAML::Node root = request.gripper_file.empty() ? ScenarioTree(path, source)
+                                                 : OneStepTree(path, request.gripper_file, &source);
   for (const std::string& text : overrides) ApplyOverride(root, text, source);
 
   Scenario scenario;
   scenario.path = path;
+  if (!request.gripper_file.empty() && !Get(root, "", "uncertainty").present())
+    scenario.notes.push_back("note: no pose uncertainty (uncertainty.* are 0): a grasp that holds at the nominal pose "
+                             "scores 1; give it with --set uncertainty.position_std=S --set "
+                             "uncertainty.orientation_std_deg=A");
   const auto section = [&](const std::string& name) {
     const Entry entry = Get(root, "", name);
     if (entry.present()) CheckSection(source, entry.key, entry.value, name, *SectionKeys(name));
@@ -745,41 +883,64 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     if (scenario.units != "mm" && scenario.units != "m")
       source.Fail(units, "must be mm or m, got " + Describe(units.value));
   }
+  ReadBool(source, Get(root, "", "accept_unusual_sizes"), &scenario.accept_unusual_sizes);
 
   scenario.part = ReadPartSection(source, root, scenario.units, &scenario.notes, &scenario.part_file);
+  // The sections' shapes before what their values say together.
+  const Entry grasp = section("grasp");
+  scenario.grasp_given = grasp.present();
+  if (!grasp.present() && request.grasp_required)
+    throw InputError(source.Where(root, "grasp") + ": grasp: missing; " +
+                     (request.command.empty() ? "this" : request.command) +
+                     " needs the grasp: add a grasp section with center: [x, y], angle_deg and opening (each may be " +
+                     "left out: `grasp: {}` grasps across the centroid at 0 degrees, fully open), e.g. --set " +
+                     "'grasp={angle_deg: 0}'; or let `pushgrasp plan` find the best grasp");
 
   const Entry gripper = section("gripper");
   Gripper& g = scenario.gripper;
+  if (scenario.units == "m") {  // the defaults are a gripper's sizes in mm, in either unit
+    g.jaw_length /= 1000;
+    g.jaw_thickness /= 1000;
+    g.max_opening /= 1000;
+  }
   ReadNumber(source, get(gripper, "jaw_length"), Bound::kPositive, &g.jaw_length);
   ReadNumber(source, get(gripper, "jaw_thickness"), Bound::kPositive, &g.jaw_thickness);
   ReadNumber(source, get(gripper, "max_opening"), Bound::kPositive, &g.max_opening);
   ReadNumber(source, get(gripper, "friction"), Bound::kNonNegative, &g.friction);
-  g.tip_radius = scenario.units == "m" ? 0.001 : 1.0;  // 1 mm in either unit
+  g.tip_radius = DefaultTipRadius(g.jaw_thickness);
   if (const Entry tip = get(gripper, "tip_radius"); tip.present()) {
     ReadNumber(source, tip, Bound::kNonNegative, &g.tip_radius);
     if (g.tip_radius >= g.jaw_thickness || g.tip_radius > 0.5 * g.jaw_length)
       source.Fail(tip, "must be less than gripper.jaw_thickness and at most half gripper.jaw_length, got " +
                            Describe(tip.value));
+  } else if (g.tip_radius > 0.5 * g.jaw_length) {
+    std::ostringstream what;
+    what << "not given, so it is its default, a tenth of gripper.jaw_thickness (" << g.tip_radius
+         << "), which is more than half gripper.jaw_length (" << g.jaw_length << "): set gripper.tip_radius to at most "
+         << 0.5 * g.jaw_length << " in the gripper section or with --set gripper.tip_radius=VALUE";
+    source.Fail(gripper.key, "gripper.tip_radius", what.str());
   }
   const std::size_t notes_before = scenario.notes.size();
-  CheckUnitSanity(scenario, &scenario.notes);
+  CheckSizes(source, Get(root, "", "part"), gripper, get(gripper, "max_opening"), scenario, &scenario.notes);
   try {  // what Box2D can simulate, reported at the key if this file gives it
     ValidateForSimulation(scenario.part, g);
   } catch (const InputError& e) {
     std::string what = e.what();
     const std::string& key = e.field();
-    // A size out of range is most often a unit mix-up: say which.
+    // A size out of range after accept_unusual_sizes: say what was accepted.
     if (scenario.notes.size() > notes_before) what += " (" + scenario.notes.back() + ")";
-    const Entry entry = key.rfind("gripper.", 0) == 0 ? get(gripper, key.substr(8).c_str())
-                                                          : Entry{YAML::Node(), YAML::Node(YAML::NodeType::Undefined), key};
+    const bool gripper_key = key.rfind("gripper.", 0) == 0;
+    const Entry entry = gripper_key ? get(gripper, key.substr(8).c_str())
+                                    : Entry{YAML::Node(), YAML::Node(YAML::NodeType::Undefined), key};
     if (entry.present()) source.Fail(entry, what.substr(key.size() + 2));
+    if (gripper_key) {  // a default the file never set: say so, and how to set it
+      const double value = key == "gripper.jaw_length" ? g.jaw_length : key == "gripper.jaw_thickness" ? g.jaw_thickness
+                           : key == "gripper.max_opening" ? g.max_opening : g.tip_radius;
+      source.Fail(gripper.key, key, what.substr(key.size() + 2) + DefaultNote(entry, value, scenario.units));
+    }
     throw InputError(source.file() + ": " + what);
   }
 
-  const Entry grasp = section("grasp");
-  if (!grasp.present())
-    throw InputError(source.Where(root, "grasp") +
-                     ": grasp: missing; add a grasp section (center, angle_deg, opening)");
   Grasp& grasp_out = scenario.grasp;
   grasp_out.center = scenario.part.centroid;  // default: grasp across the centroid
   if (const Entry center = get(grasp, "center"); center.present())

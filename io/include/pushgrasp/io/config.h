@@ -29,9 +29,13 @@ struct Scenario {
   std::string path;         // the file it came from
   std::string part_file;    // part.file resolved against it; empty for inline vertices
   std::string units = "mm";  // "mm" or "m"
+  // The part and the gripper go together although their sizes look like a unit mix-up (the part less
+  // than 1/100 of gripper.max_opening across, or wider than it in every direction).
+  bool accept_unusual_sizes = false;
   Part part;
   Gripper gripper;
   Grasp grasp;
+  bool grasp_given = true;  // false: no grasp section (ScenarioRequest::grasp_required), `grasp` is grasp: {}
   Uncertainty uncertainty;
   EvaluationSettings evaluation;
   SimulationOptions simulation;  // optional `simulation:` section
@@ -50,12 +54,26 @@ struct Scenario {
   }
 };
 
+// What a command needs of its scenario.
+struct ScenarioRequest {
+  bool grasp_required = true;  // false for the commands that find the grasp (plan, rank, candidates, tradeoff)
+  std::string command;         // named in the message of a missing grasp, e.g. "evaluate"
+  // The one-step form: `path` is a part (a DXF or SVG drawing, or a part YAML file) and this a YAML map
+  // of the gripper's keys and optionally `units`; every other key takes its default.
+  std::string gripper_file;
+};
+
 // Loads `path`, applies `overrides` ("dotted.key=value", in order, each validated exactly like the
 // file), and validates the result. Throws InputError whose message names the file, the line and the
-// key, and what would be valid. Omitted keys take the structs' defaults, except that grasp.center
-// defaults to the part's centroid and grasp.opening to gripper.max_opening; `part` and `grasp` are
-// required. configs/README.md documents every key.
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// key, and what would be valid; a file that is not a scenario is said to be what it is (a drawing, a
+// part file, not YAML) without quoting it. Omitted keys take the structs' defaults, except that the
+// gripper's lengths are the same millimetres in a file in metres, gripper.tip_radius defaults to a
+// tenth of gripper.jaw_thickness, grasp.center to the part's centroid and grasp.opening to
+// gripper.max_opening; `part` is required, and `grasp` unless `request` says otherwise. A part and a
+// gripper whose sizes look like a unit mix-up are refused unless accept_unusual_sizes is true.
+// configs/README.md documents every key.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {},
+                      const ScenarioRequest& request = {});
 
 // Every key a scenario file may set, dotted ("units", "gripper.friction", "uncertainty.friction.range"),
 // section by section: what LoadScenario and --set accept, and what configs/README.md documents.
