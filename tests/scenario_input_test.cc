@@ -145,6 +145,17 @@ TEST_F(ScenarioInput, TheDefaultTipRadiusFollowsTheJaws) {
   }
 }
 
+TEST_F(ScenarioInput, GripperDefaultsAreTheSameMillimetresInAFileInMetres) {
+  const std::string path = Write("m.yaml", "units: m\npart:\n  vertices: [[0, 0], [0.1, 0], [0.1, 0.05], [0, 0.05]]\n"
+                                           "grasp: {}\n");
+  const Scenario s = LoadScenario(path);
+  EXPECT_EQ(s.gripper.jaw_length, 0.06);
+  EXPECT_EQ(s.gripper.jaw_thickness, 0.01);
+  EXPECT_EQ(s.gripper.max_opening, 0.2);
+  EXPECT_EQ(s.gripper.tip_radius, 0.001);
+  EXPECT_TRUE(s.notes.empty());
+}
+
 TEST_F(ScenarioInput, AGripperDefaultRefusedSaysItIsTheDefault) {
   // 10 mm jaws against a 0.04 mm part: thicker than 100 part diameters, and the file never set them.
   const std::string path = Write("thin.yaml", "part:\n  vertices: [[0, 0], [0.04, 0], [0, 0.03]]\n"
