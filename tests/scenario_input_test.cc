@@ -100,7 +100,7 @@ TEST_F(ScenarioInput, AFileThatIsNoScenarioIsNotQuoted) {
       {"passwd", "root:x:0:0:SECRETNAME:/root:/bin/bash\n"},
       {"map.yaml", "password: SECRET\nuser: admin\n"},
       {"list.yaml", "- SECRET\n- 2\n"},
-      {"binary.yaml", std::string("\x01\x02SECRET\x03\n", 10)},
+      {"binary.yaml", std::string("\x01\0SECRET\x03\n", 10)},
   };
   for (const auto& [name, text] : files) {
     const std::string what = ErrorOf(Write(name, text));
@@ -110,6 +110,7 @@ TEST_F(ScenarioInput, AFileThatIsNoScenarioIsNotQuoted) {
   }
   EXPECT_THAT(ErrorOf(Path("passwd")), HasSubstr(":1: expected a map of keys (units, part, gripper, grasp, ..."));
   EXPECT_THAT(ErrorOf(Path("map.yaml")), HasSubstr("a map none of whose keys is a scenario's: not a scenario"));
+  EXPECT_EQ(ErrorOf(Path("binary.yaml")), Path("binary.yaml") + ": a binary file, not a scenario (a YAML text file)");
   // A scenario with a misspelt key still gets the suggestion, its key quoted.
   const std::string typo = Write("typo.yaml", "part:\n  vertices: [[0, 0], [50, 0], [0, 40]]\ngrsp: {}\n");
   EXPECT_EQ(ErrorOf(typo), typo + ":3: unknown key 'grsp'; did you mean 'grasp'?");

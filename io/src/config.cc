@@ -842,6 +842,7 @@ YAML::Node ScenarioTree(const std::string& path, const Source& source) {
   if (const char* kind = DrawingKind(text))
     throw InputError(path + ": " + kind + ", not a scenario (a YAML file); a drawing's name must end in .dxf or " +
                      ".svg; " + OneStepHint(path));
+  if (text.find('\0') != std::string::npos) throw InputError(path + ": a binary file, not a scenario (a YAML text file)");
   YAML::Node root = ParseYaml(text, path, true);
   if (root.IsNull()) return YAML::Node(YAML::NodeType::Map);  // an empty file: part will be missing
   if (IsPartYaml(root)) throw InputError(path + ": a part file (name, vertices, holes), not a scenario; " + OneStepHint(path));
