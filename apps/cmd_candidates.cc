@@ -85,11 +85,12 @@ void PrintTable(const Scenario& scenario, const CandidateOptions& options, const
 int RunCandidates(const CandidatesArgs& args) {
   const Scenario scenario = args.scenario.Load();
   const CandidateOptions options = MakeOptions(args, scenario);
+  OutputSet outputs({scenario.path, scenario.part_file});
+  std::ostream* csv = args.out.empty() || !WritesOutput() ? nullptr : &outputs.Open("--out", args.out);  // before the work
   const CandidateSet set = GenerateCandidates(scenario.part, scenario.gripper, options);
   if (!WritesOutput()) return kExitOk;  // under mpirun every process computed the same set
-  if (!args.out.empty()) {
-    OutputSet outputs({scenario.path, scenario.part_file});
-    WriteCandidatesCsv(outputs.Open("--out", args.out), set.candidates);
+  if (csv != nullptr) {
+    WriteCandidatesCsv(*csv, set.candidates);
     outputs.Commit();
   }
   if (args.json) {

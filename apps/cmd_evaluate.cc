@@ -34,9 +34,10 @@ struct EvaluateArgs {
 // runs the very same pose.
 class SampleCsv {
  public:
-  SampleCsv(const std::string& path, double nominal_friction)
-      : nominal_friction_(nominal_friction), file_(std::fopen(path.c_str(), "w")) {
-    if (file_ == nullptr) throw InputError("--samples-out " + path + ": cannot open the file for writing");
+  // Writes to `temporary` (OutputSet::Add), named `path` in messages.
+  SampleCsv(const std::string& path, const std::string& temporary, double nominal_friction)
+      : path_(path), nominal_friction_(nominal_friction), file_(std::fopen(temporary.c_str(), "w")) {
+    if (file_ == nullptr) throw InputError("--samples-out " + path + ": cannot open the file for writing: " + std::strerror(errno));
     std::string header = "index,dx,dy,dtheta_deg,outcome,weight";
     for (Measure m : kAllMeasures) header += "," + std::string(ToString(m));
     header += ",friction,com_offset_x,com_offset_y,shape_draws";  // drawn beyond the pose
@@ -50,7 +51,7 @@ class SampleCsv {
     const bool failed = std::ferror(file_) != 0;
     const bool closed = std::fclose(file_) == 0;
     file_ = nullptr;
-    if (failed || !closed) throw std::runtime_error("--samples-out: cannot write the file: " + std::string(std::strerror(errno)));
+    if (failed || !closed) throw WriteError("--samples-out " + path_ + ": cannot write the file: " + std::strerror(errno));
   }
   void operator()(const SampleRecord& r) {
     std::fprintf(file_, "%llu,%.17g,%.17g,%.17g,%s,%.17g", static_cast<unsigned long long>(r.index),
@@ -62,6 +63,7 @@ class SampleCsv {
   }
 
  private:
+  std::string path_;
   double nominal_friction_;  // the gripper's μ, for samples that do not draw one
   std::FILE* file_;
 };
@@ -77,7 +79,8 @@ int RunEvaluate(const EvaluateArgs& args) {
   OutputSet outputs({scenario.path, scenario.part_file});
   std::unique_ptr<SampleCsv> csv;
   if (!args.samples_out.empty() && WritesOutput()) {
-    csv = std::make_unique<SampleCsv>(outputs.Add("--samples-out", args.samples_out), scenario.gripper.friction);
+    csv = std::make_unique<SampleCsv>(args.samples_out, outputs.Add("--samples-out", args.samples_out),
+                                      scenario.gripper.friction);
     options.sample_sink = [&csv](const SampleRecord& r) { (*csv)(r); };
   }
   ProgressLine progress("evaluate");

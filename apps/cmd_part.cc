@@ -4,12 +4,12 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "cli.h"
+#include "output_files.h"
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/scene_pictures.h"
 #include "pushgrasp/evaluator/error.h"
@@ -37,9 +37,7 @@ std::string VertexList(const Polygon& polygon) {
   return text + "]";
 }
 
-void WritePartYaml(const std::string& path, const Part& part, const PartArgs& args) {
-  std::ofstream out(path);
-  if (!out) throw InputError("--out " + path + ": cannot write the file");
+void WritePartYaml(std::ostream& out, const Part& part, const PartArgs& args) {
   out << "# Read from " << args.file << " by pushgrasp part; lengths in " << args.units
       << " (the scenario's units must match).\n";
   out << "name: " << part.name << "\n";
@@ -48,7 +46,6 @@ void WritePartYaml(const std::string& path, const Part& part, const PartArgs& ar
     out << "holes:\n";
     for (const Polygon& hole : part.holes) out << "  - " << VertexList(hole) << "\n";
   }
-  if (!out) throw InputError("--out " + path + ": cannot write the file");
 }
 
 int RunPart(const PartArgs& args) {
@@ -57,6 +54,10 @@ int RunPart(const PartArgs& args) {
   if (!args.picture.empty()) RequireImageFormat("--picture", args.picture);
   if (const FieldError error = args.options.Validate())
     throw InputError((error.field == "chord_tolerance" ? "--chord-tolerance: " : "--file-units: ") + error.message());
+  // Checked before the reading: never the drawing itself, and writable.
+  OutputSet outputs({args.file});
+  std::ostream* yaml = args.out.empty() || !WritesOutput() ? nullptr : &outputs.Open("--out", args.out);
+  const std::string picture = args.picture.empty() || !WritesOutput() ? "" : outputs.Add("--picture", args.picture);
   PartFile read = ReadPartFile(args.file, args.options, args.units);
   std::vector<Polygon> holes(read.loops.begin() + 1, read.loops.end());
   const std::string name = args.name.empty() ? std::filesystem::path(args.file).stem().string() : args.name;
@@ -80,18 +81,17 @@ int RunPart(const PartArgs& args) {
   std::printf("centroid:      (%.6g, %.6g) %s\n", part.centroid.x(), part.centroid.y(), u);
   std::printf("diameter:      %.6g %s\n", part.diameter, u);
   std::printf("mean radius:   %.6g %s\n", part.mean_radius, u);
-  if (!args.out.empty()) {
-    WritePartYaml(args.out, part, args);
-    std::printf("wrote %s\n", args.out.c_str());
-  }
-  if (!args.picture.empty()) {
+  if (yaml != nullptr) WritePartYaml(*yaml, part, args);
+  if (!picture.empty()) {
     char subtitle[256];
     std::snprintf(subtitle, sizeof subtitle, "%zu loop(s), %zu outline vertices; area %.6g %s², diameter %.6g %s",
                   read.loops.size(), part.outline.size(), part.area, u, part.diameter, u);
     WritePartPicture(part, args.units, part.name + ": read from " + std::filesystem::path(args.file).filename().string(),
-                     subtitle, args.picture);
-    std::printf("wrote %s\n", args.picture.c_str());
+                     subtitle, picture);
   }
+  outputs.Commit();
+  if (yaml != nullptr) std::printf("wrote %s\n", args.out.c_str());
+  if (!picture.empty()) std::printf("wrote %s\n", args.picture.c_str());
   return kExitOk;
 }
 

@@ -245,12 +245,9 @@ int RunPlan(const PlanArgs& args) {
   }
   PlanOptions options = MakePlanOptions(args, scenario, static_cast<int>(candidates.size()));
   std::filesystem::path out;
-  if (!args.out.empty() && WritesOutput()) {
+  if (!args.out.empty() && WritesOutput()) {  // before the work, so that a bad --out fails at once
     out = args.out;
-    std::error_code error;
-    std::filesystem::create_directories(out, error);
-    if (error || !std::filesystem::is_directory(out))
-      throw InputError("--out " + args.out + ": cannot create the directory" + (error ? ": " + error.message() : ""));
+    PrepareOutputDirectory("--out", args.out);
   }
 
   StageProgress progress;

@@ -172,8 +172,9 @@ void PrintTable(const Scenario& scenario, const RankSummary& summary, const Plan
 // The --trace rows: `batch,samples,recommended,recommended_mean`, one per batch.
 class TraceCsv {
  public:
-  explicit TraceCsv(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
-    if (file_ == nullptr) throw InputError("--trace " + path + ": cannot open the file for writing");
+  // Writes to `temporary` (OutputSet::Add), named `path` in messages.
+  TraceCsv(const std::string& path, const std::string& temporary) : path_(path), file_(std::fopen(temporary.c_str(), "w")) {
+    if (file_ == nullptr) throw InputError("--trace " + path + ": cannot open the file for writing: " + std::strerror(errno));
     std::fputs("batch,samples,recommended,recommended_mean\n", file_);
   }
   ~TraceCsv() {
@@ -184,7 +185,7 @@ class TraceCsv {
     const bool failed = std::ferror(file_) != 0;
     const bool closed = std::fclose(file_) == 0;
     file_ = nullptr;
-    if (failed || !closed) throw std::runtime_error("--trace: cannot write the file: " + std::string(std::strerror(errno)));
+    if (failed || !closed) throw WriteError("--trace " + path_ + ": cannot write the file: " + std::strerror(errno));
   }
   void Write(const BatchRecord& r, const std::string& id) {
     std::fprintf(file_, "%lld,%lld,%s,%.17g\n", static_cast<long long>(r.batch), static_cast<long long>(r.samples),
@@ -192,6 +193,7 @@ class TraceCsv {
   }
 
  private:
+  std::string path_;
   std::FILE* file_;
 };
 
@@ -213,7 +215,7 @@ int RunRank(const RankArgs& args) {
   OutputSet outputs({scenario.path, scenario.part_file, args.candidates});
   std::unique_ptr<TraceCsv> trace;
   if (!args.trace.empty() && WritesOutput()) {
-    trace = std::make_unique<TraceCsv>(outputs.Add("--trace", args.trace));
+    trace = std::make_unique<TraceCsv>(args.trace, outputs.Add("--trace", args.trace));
     options.trace = [&](const BatchRecord& r) { trace->Write(r, candidates[r.recommended].id); };
   }
   ProgressLine progress("rank");

@@ -41,6 +41,8 @@ int RunRender(const RenderArgs& args) {
   const PoseError error = args.Given("--pose-error") ? ParsePoseError(args.pose_error) : PoseError{};
   const Scenario scenario = args.scenario.Load();
   if (!WritesOutput()) return kExitOk;  // under mpirun one picture, by the root
+  OutputSet outputs({scenario.path, scenario.part_file});  // every frame replaced together
+  const std::string picture_file = args.animate ? "" : outputs.Add("--out", args.out);  // checked before the work
 
   // The evaluation stream of the config's seed: `evaluate --samples-out` lists the same pose errors.
   const PushGraspRunsRequest request{samples, scenario.evaluation.seed, error,
@@ -54,11 +56,10 @@ int RunRender(const RenderArgs& args) {
 
   // Drawn first, so that nothing is printed when the file cannot be written.
   std::vector<std::string> files = {args.out};
-  OutputSet outputs({scenario.path, scenario.part_file});  // every frame replaced together
   if (args.animate)
     files = WritePushGraspAnimation(picture, args.out, 60, [&](const std::string& name) { return outputs.Add("--out", name); });
   else
-    WritePushGraspPicture(picture, outputs.Add("--out", args.out));
+    WritePushGraspPicture(picture, picture_file);
   outputs.Commit();
   for (const PushGraspRun& run : picture.runs)
     std::printf("%-12s dx %.6g, dy %.6g %s, dtheta %.6g deg: %s\n", run.label.c_str(), run.error.dx, run.error.dy, u,

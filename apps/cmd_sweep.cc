@@ -153,12 +153,7 @@ int RunSweep(const SweepArgs& args) {
                    static_cast<long long>(options.samples), best.low, static_cast<long long>(SamplesToResolve(t)));
   const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
 
-  if (WritesOutput()) {  // before the work, so that a bad --out fails at once
-    std::error_code error;
-    fs::create_directories(args.out, error);
-    if (error || !fs::is_directory(args.out))
-      throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
-  }
+  if (WritesOutput()) PrepareOutputDirectory("--out", args.out);  // before the work, so that a bad --out fails at once
 
   // Cells position-major, variants fastest: row k of sweep.csv is (positions[k / (m·a)],
   // orientations[(k / a) % m], variants[k % a]), m orientations and a variants (along-axis std,

@@ -133,12 +133,7 @@ int RunTradeoff(const TradeoffArgs& args) {
   if (!targets.empty()) RequireScalable("--target-axis", scenario, axis);
 
   fs::path out(args.out);
-  if (WritesOutput()) {  // before the work, so that a bad --out fails at once
-    std::error_code error;
-    fs::create_directories(out, error);
-    if (error || !fs::is_directory(out))
-      throw InputError("--out " + args.out + ": cannot create the directory (" + error.message() + ")");
-  }
+  if (WritesOutput()) PrepareOutputDirectory("--out", args.out);  // before the work, so that a bad --out fails at once
 
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
