@@ -505,10 +505,10 @@ TEST_F(ReliabilityCli, OutputEqualToAnInputIsRefused) {
 TEST_F(ReliabilityCli, LostStdoutIsAnError) {
   CliRun run = RunCommand(PushgraspCommand({"simulate", Config(), "--json"}) + " >/dev/full");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("cannot write to standard output"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("cannot write the result to standard output"), std::string::npos) << run.err;
   run = RunCommand(PushgraspCommand({"simulate", Config(), "--json"}) + " >&-");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("cannot write to standard output"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("cannot write the result to standard output"), std::string::npos) << run.err;
 }
 
 TEST_F(ReliabilityCli, OutputsAreReplacedWholeAndLeaveNoTemporaries) {
