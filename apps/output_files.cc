@@ -119,6 +119,19 @@ bool CopyBytes(const std::string& from, int to) {
   return ok;
 }
 
+// A descriptor to write into the device, FIFO or descriptor link `path`. This process's stdout itself
+// (--out /dev/stdout) is written at its offset, after what was printed so far, as a shell would.
+int OpenToWriteInto(const std::string& path) {
+  struct stat target {}, out {};
+  if (stat(path.c_str(), &target) == 0 && fstat(STDOUT_FILENO, &out) == 0 && target.st_dev == out.st_dev &&
+      target.st_ino == out.st_ino) {
+    std::cout.flush();
+    std::fflush(stdout);
+    return dup(STDOUT_FILENO);
+  }
+  return open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);  // a FIFO waits for its reader
+}
+
 }  // namespace
 
 OutputSet::OutputSet(std::vector<std::string> inputs) {
@@ -225,7 +238,7 @@ void OutputSet::Commit() {
   // Devices and pipes first: they can still fail (a full device, a reader gone) before anything is replaced.
   for (File& file : files_) {
     if (!file.copy_into) continue;
-    const int fd = open(file.destination.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);  // a FIFO waits for its reader
+    const int fd = OpenToWriteInto(file.destination);
     const bool copied = fd >= 0 && CopyBytes(file.temporary, fd);
     const int reason = errno;
     if (fd >= 0 && close(fd) != 0 && copied) throw WriteError("cannot write " + file.target + ": " + std::strerror(errno));
