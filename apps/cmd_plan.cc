@@ -244,10 +244,14 @@ int RunPlan(const PlanArgs& args) {
     source = args.candidates;
   }
   PlanOptions options = MakePlanOptions(args, scenario, static_cast<int>(candidates.size()));
-  std::filesystem::path out;
+  std::filesystem::path out, report_dir;
+  OutputSet outputs({scenario.path, scenario.part_file, args.candidates});  // plan.json and report.html replaced together
+  std::ostream* plan_json = nullptr;
   if (!args.out.empty() && WritesOutput()) {  // before the work, so that a bad --out fails at once
     out = args.out;
     PrepareOutputDirectory("--out", args.out);
+    plan_json = &outputs.Open("--out", (out / "plan.json").string());
+    report_dir = outputs.AddDirectory("--out", out, {"report.html"});
   }
 
   StageProgress progress;
@@ -271,10 +275,9 @@ int RunPlan(const PlanArgs& args) {
   nlohmann::ordered_json json =
       PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, CommandLine(args), PUSHGRASP_VERSION);
   AddCollisionOutline(scene, &json);
-  if (!out.empty()) {  // plan.json and report.html replaced together
-    OutputSet outputs({scenario.path, scenario.part_file, args.candidates});
-    outputs.Open("--out", (out / "plan.json").string()) << json.dump(2) << "\n";
-    WriteReport(outputs.AddDirectory("--out", out, {"report.html"}), args, scenario, options, result, candidates);
+  if (!out.empty()) {
+    *plan_json << json.dump(2) << "\n";
+    WriteReport(report_dir, args, scenario, options, result, candidates);
     outputs.Commit();
   }
   if (args.json) {

@@ -6,10 +6,13 @@
 // a regular file; a full disk is a file-size limit (ulimit -f); /dev/null and /dev/full are copies of
 // their nodes in the test's directory, so that a regression cannot replace the machine's.
 #include <gtest/gtest.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -112,14 +115,35 @@ TEST_F(OutputSafety, ALinkIsWrittenThroughAndStays) {
   EXPECT_EQ(Temporaries(), 0);
 }
 
-TEST_F(OutputSafety, AReadOnlyTargetIsRefused) {
+TEST_F(OutputSafety, AReadOnlyFileOrASocketIsRefused) {
   const std::string target = Write("samples.csv", "keep\n");
-  fs::permissions(target, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);  // 0444
-  const CliRun run = Run({"evaluate", Config(), "--samples", "20", "--samples-out", target});
+  fs::permissions(target, fs::perms(0444));
+  CliRun run = Run({"evaluate", Config(), "--samples", "20", "--samples-out", target});
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("--samples-out " + target + ": is read-only"), std::string::npos) << run.err;
   EXPECT_EQ(Read(target), "keep\n");
   EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, fs::perms(0444));
+  // One of a plan's files, refused before the plan is made (a budget that would take hours).
+  fs::create_directories(Path("plan"));
+  const std::string report = Write("plan/report.html", "old report\n");
+  fs::permissions(report, fs::perms(0444));
+  run = RunCommand("timeout 120 " + PushgraspCommand({"plan", Config(), "--budget", "100000000", "--out", Path("plan")}));
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("--out " + report + ": is read-only"), std::string::npos) << run.err;
+  EXPECT_EQ(Read(report), "old report\n");
+  // A socket.
+  const std::string socket_path = Path("socket.csv");
+  const int listener = socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  ASSERT_LT(socket_path.size(), sizeof address.sun_path);
+  std::copy(socket_path.begin(), socket_path.end(), address.sun_path);
+  ASSERT_EQ(bind(listener, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  run = Run({"evaluate", Config(), "--samples", "20", "--samples-out", socket_path});
+  close(listener);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("--samples-out " + socket_path + ": is a block device or a socket"), std::string::npos) << run.err;
+  EXPECT_TRUE(fs::is_socket(socket_path));
   EXPECT_EQ(Temporaries(), 0);
 }
 
