@@ -163,6 +163,7 @@ OutputSet::File OutputSet::Check(const std::string& flag, const std::string& pat
   }
   if (S_ISCHR(info.st_mode) || S_ISFIFO(info.st_mode) || (S_ISREG(info.st_mode) && through_proc)) {
     file.copy_into = true;  // a device, pipe or descriptor: written into like a shell's `>`, never replaced
+    if (access(path.c_str(), W_OK) != 0) throw InputError(what + ": cannot write there: " + std::strerror(errno));
     return file;
   }
   file.destination = followed.string();
