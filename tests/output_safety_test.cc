@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -191,6 +192,18 @@ TEST_F(OutputSafety, SignalsEndWith128PlusTheSignalAndOneLine) {
   }
   EXPECT_FALSE(fs::exists(Path("plan/plan.json")));
   EXPECT_EQ(Temporaries(), 0);
+}
+
+// On a terminal (script(1) gives one) the interrupt line replaces the progress line, not below it.
+TEST_F(OutputSafety, OnATerminalTheInterruptLineClearsTheProgressLine) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1) to make a terminal";
+  std::string inner = PushgraspCommand({"plan", Config(), "--budget", "100000000"});
+  inner.append(" & pid=$!; sleep 1.5; kill -INT $pid; wait $pid");
+  const CliRun run = RunCommand("timeout 60 script -qec " + Quote(inner) + " /dev/null");
+  const std::size_t at = run.out.find("\r\033[Kpushgrasp: error: interrupted;");
+  ASSERT_TRUE(at != std::string::npos && at > 0) << run.out;
+  EXPECT_EQ(run.out.substr(at - 1, 1), ")") << run.out;  // the end of "plan: rank: N/M samples (P%)"
+  EXPECT_EQ(run.out.find("\npushgrasp: error: interrupted"), std::string::npos) << run.out;
 }
 
 TEST_F(OutputSafety, AFullStdoutIsAnErrorAlsoForHelpAndVersion) {
