@@ -85,7 +85,7 @@ void PrintTable(const Scenario& scenario, const CandidateOptions& options, const
 int RunCandidates(const CandidatesArgs& args) {
   const Scenario scenario = args.scenario.Load();
   const CandidateOptions options = MakeOptions(args, scenario);
-  OutputSet outputs({scenario.path, scenario.part_file});
+  OutputSet outputs(scenario.InputFiles());
   std::ostream* csv = args.out.empty() || !WritesOutput() ? nullptr : &outputs.Open("--out", args.out);  // before the work
   const CandidateSet set = GenerateCandidates(scenario.part, scenario.gripper, options);
   if (!WritesOutput()) return kExitOk;  // under mpirun every process computed the same set

@@ -76,7 +76,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   options.measures = true;
   const Uncertainty& u = scenario.uncertainty;
 
-  OutputSet outputs({scenario.path, scenario.part_file});
+  OutputSet outputs(scenario.InputFiles());
   std::unique_ptr<SampleCsv> csv;
   if (!args.samples_out.empty() && WritesOutput()) {
     csv = std::make_unique<SampleCsv>(args.samples_out, outputs.Add("--samples-out", args.samples_out),

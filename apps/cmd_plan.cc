@@ -245,7 +245,7 @@ int RunPlan(const PlanArgs& args) {
   }
   PlanOptions options = MakePlanOptions(args, scenario, static_cast<int>(candidates.size()));
   std::filesystem::path out, report_dir;
-  OutputSet outputs({scenario.path, scenario.part_file, args.candidates});  // plan.json and report.html replaced together
+  OutputSet outputs(scenario.InputFiles({args.candidates}));  // plan.json and report.html replaced together
   std::ostream* plan_json = nullptr;
   if (!args.out.empty() && WritesOutput()) {  // before the work, so that a bad --out fails at once
     out = args.out;

@@ -212,7 +212,7 @@ int RunRank(const RankArgs& args) {
   if (candidates.empty()) throw InputError("no candidates to rank (" + source + ")");
   PlannerOptions options = MakePlannerOptions(args, scenario, static_cast<int>(candidates.size()));
 
-  OutputSet outputs({scenario.path, scenario.part_file, args.candidates});
+  OutputSet outputs(scenario.InputFiles({args.candidates}));
   std::unique_ptr<TraceCsv> trace;
   if (!args.trace.empty() && WritesOutput()) {
     trace = std::make_unique<TraceCsv>(args.trace, outputs.Add("--trace", args.trace));

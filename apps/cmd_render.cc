@@ -41,7 +41,7 @@ int RunRender(const RenderArgs& args) {
   const PoseError error = args.Given("--pose-error") ? ParsePoseError(args.pose_error) : PoseError{};
   const Scenario scenario = args.scenario.Load();
   if (!WritesOutput()) return kExitOk;  // under mpirun one picture, by the root
-  OutputSet outputs({scenario.path, scenario.part_file});  // every frame replaced together
+  OutputSet outputs(scenario.InputFiles());  // every frame replaced together
   const std::string picture_file = args.animate ? "" : outputs.Add("--out", args.out);  // checked before the work
 
   // The evaluation stream of the config's seed: `evaluate --samples-out` lists the same pose errors.

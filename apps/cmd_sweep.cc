@@ -185,7 +185,7 @@ int RunSweep(const SweepArgs& args) {
   }
 
   const fs::path out(args.out);
-  OutputSet outputs({scenario.path, scenario.part_file});  // every file replaced together
+  OutputSet outputs(scenario.InputFiles());  // every file replaced together
   WriteCsv(outputs.Open("--out", (out / "sweep.csv").string()), cells, beyond);
 
   const std::string units = scenario.units, estimator(ToString(options.estimator));

@@ -154,7 +154,7 @@ int RunTradeoff(const TradeoffArgs& args) {
 
   const auto time_per_pick = [&](const LevelResult& l, const QualityResult& q) { return TimePerPick(setup, l, q); };
 
-  OutputSet outputs({scenario.path, scenario.part_file, args.sensors, args.candidates});  // replaced together
+  OutputSet outputs(scenario.InputFiles({args.sensors, args.candidates}));  // replaced together
   // tradeoff.csv
   {
     std::ostream& csv = outputs.Open("--out", (out / "tradeoff.csv").string());

@@ -174,6 +174,13 @@ TEST_F(OutputSafety, AnOutputThatIsAnInputIsRefusedAlsoThroughALink) {
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("is an input of this run"), std::string::npos) << run.err;
   EXPECT_EQ(Read(part), "vertices: [[0, 0], [50, 0], [50, 30], [0, 30]]\n");
+  // The one-step form's gripper file is an input too.
+  const std::string gripper_text = "jaw_length: 60\njaw_thickness: 10\nmax_opening: 200\n";
+  const std::string gripper = Write("gripper.yaml", gripper_text);
+  const CliRun one_step = Run({"evaluate", part, "--gripper", gripper, "--samples", "10", "--samples-out", gripper});
+  EXPECT_EQ(one_step.exit_code, 2) << one_step.err;
+  EXPECT_NE(one_step.err.find("--samples-out " + gripper + ": is an input of this run"), std::string::npos) << one_step.err;
+  EXPECT_EQ(Read(gripper), gripper_text);
   // The part command still writes where it may.
   EXPECT_EQ(Run({"part", dxf, "--out", Path("out.yaml"), "--picture", Path("out.svg")}).exit_code, 0);
   EXPECT_NE(Read(Path("out.yaml")).find("vertices: [["), std::string::npos);

@@ -868,6 +868,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 
   Scenario scenario;
   scenario.path = path;
+  scenario.gripper_file = request.gripper_file;
   if (!request.gripper_file.empty() && !Get(root, "", "uncertainty").present())
     scenario.notes.push_back("note: no pose uncertainty (uncertainty.* are 0): a grasp that holds at the nominal pose "
                              "scores 1; give it with --set uncertainty.position_std=S --set "

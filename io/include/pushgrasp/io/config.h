@@ -28,6 +28,7 @@ struct EvaluationSettings {
 struct Scenario {
   std::string path;         // the file it came from
   std::string part_file;    // part.file resolved against it; empty for inline vertices
+  std::string gripper_file;  // --gripper's file (path is then a part); empty otherwise
   std::string units = "mm";  // "mm" or "m"
   // The part and the gripper go together although their sizes look like a unit mix-up (the part less
   // than 1/100 of gripper.max_opening across, or wider than it in every direction).
@@ -35,6 +36,11 @@ struct Scenario {
   Part part;
   Gripper gripper;
   Grasp grasp;
+  // Every file the scenario was read from, then `more`: what no output of the run may replace.
+  std::vector<std::string> InputFiles(std::vector<std::string> more = {}) const {
+    more.insert(more.begin(), {path, part_file, gripper_file});
+    return more;
+  }
   bool grasp_given = true;  // false: no grasp section (ScenarioRequest::grasp_required), `grasp` is grasp: {}
   Uncertainty uncertainty;
   EvaluationSettings evaluation;
