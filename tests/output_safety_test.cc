@@ -177,7 +177,7 @@ TEST_F(OutputSafety, AnOutputThatIsAnInputIsRefusedAlsoThroughALink) {
   // The one-step form's gripper file is an input too.
   const std::string gripper_text = "jaw_length: 60\njaw_thickness: 10\nmax_opening: 200\n";
   const std::string gripper = Write("gripper.yaml", gripper_text);
-  const CliRun one_step = Run({"evaluate", part, "--gripper", gripper, "--samples", "10", "--samples-out", gripper});
+  const CliRun one_step = Run({"evaluate", part, "--gripper", gripper, "--set", "grasp={angle_deg: 0}", "--samples", "10", "--samples-out", gripper});
   EXPECT_EQ(one_step.exit_code, 2) << one_step.err;
   EXPECT_NE(one_step.err.find("--samples-out " + gripper + ": is an input of this run"), std::string::npos) << one_step.err;
   EXPECT_EQ(Read(gripper), gripper_text);
