@@ -23,6 +23,10 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDegree = kPi / 180;
 constexpr double kMinStepDeg = 0.01;  // at most 36,000 grid angles
 constexpr int kMaxOffsets = 10000;
+// Grid angles × offsets: each proposal is screened (about 10 µs) and a kept one printed, so the
+// finest step with the most offsets (360 million) would take an hour and tens of GB; a million take
+// about 10 s.
+constexpr int kMaxGridProposals = 1000000;
 
 // Into [0, 360).
 double NormalizeDeg(double deg) {
@@ -82,6 +86,12 @@ FieldError CandidateOptions::Validate() const {
     invalid("angle_step_deg") << "must be a finite number in [" << kMinStepDeg << ", 360], got " << angle_step_deg;
   else if (offsets < 1 || offsets > kMaxOffsets)
     invalid("offsets") << "must be an integer in [1, " << kMaxOffsets << "], got " << offsets;
+  else if (const auto angles = static_cast<int>(GridAnglesDeg(angle_step_deg).size());
+           static_cast<std::int64_t>(angles) * offsets > kMaxGridProposals)
+    invalid("offsets") << "with angle_step_deg " << angle_step_deg << " (" << angles << " grid angles) must be at most "
+                       << kMaxGridProposals / angles << ": the grid proposes angles x offsets grasps, at most "
+                       << kMaxGridProposals << "; got " << offsets << " (" << static_cast<std::int64_t>(angles) * offsets
+                       << " grasps); raise angle_step_deg or lower offsets";
   else if (clearance && !finite_at_least(*clearance, 0))
     invalid("clearance") << "must be a finite number >= 0, got " << *clearance;
   else if (!finite_at_least(clearance_diameters, 0))

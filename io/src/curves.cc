@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "pushgrasp/evaluator/error.h"
 
@@ -102,33 +104,99 @@ void Flatten(const Curve& c, double tolerance, Polygon* out) {
   out->push_back(c.end);
 }
 
-namespace {
+std::string Excerpt(std::string_view text, std::size_t max_chars) {
+  std::string out(text.substr(0, max_chars));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+  return text.size() > max_chars ? out + "..." : out;
+}
 
-std::string Point(const Vec2& p) {
+std::string FileCoordinates::Point(const Vec2& p) const {
   std::ostringstream s;
-  s << "(" << p.x() << ", " << p.y() << ")";
+  s << "(" << p.x() / from_file << ", " << p.y() / from_file << ")";
   return s.str();
 }
 
-// Joins the open chains end to end; each result is closed or throws.
-std::vector<Chain> JoinOpenChains(const std::string& path, std::vector<Chain> open, double join_tolerance) {
+std::string FileCoordinates::Length(double length) const {
+  std::ostringstream s;
+  s << length / from_file;
+  return s.str();
+}
+
+namespace {
+
+// The ends of the open chains, in a grid of cells as wide as the join tolerance: an end within the
+// tolerance of a point lies in the point's cell or a neighbour. Each cell keeps its ends ordered by
+// chain, so the first chain (in file order) that fits is found as a scan over all chains would.
+class EndGrid {
+ public:
+  EndGrid(const std::vector<Chain>& open, double cell) : open_(open), cell_(cell) {
+    for (std::size_t k = 0; k < open.size(); ++k) {
+      cells_[Key(open[k].curves.front().start)].insert(2 * k);
+      cells_[Key(open[k].curves.back().end)].insert(2 * k + 1);
+    }
+  }
+  void Remove(std::size_t k) {
+    cells_[Key(open_[k].curves.front().start)].erase(2 * k);
+    cells_[Key(open_[k].curves.back().end)].erase(2 * k + 1);
+  }
+  // The first remaining chain with an end within `tolerance` of `p`, as 2·chain + (1 if it is the
+  // chain's last end); its start wins over its end. Nothing: SIZE_MAX.
+  std::size_t Find(const Vec2& p, double tolerance) const {
+    std::size_t best = SIZE_MAX;
+    const auto [x, y] = Key(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto found = cells_.find({x + dx, y + dy});
+        if (found == cells_.end()) continue;
+        for (std::size_t end : found->second) {
+          if (end >= best) break;
+          const Chain& chain = open_[end / 2];
+          const Vec2& q = end % 2 ? chain.curves.back().end : chain.curves.front().start;
+          if ((q - p).norm() <= tolerance) {
+            best = end;
+            break;
+          }
+        }
+      }
+    return best;
+  }
+
+ private:
+  using Cell = std::pair<std::int64_t, std::int64_t>;
+  struct CellHash {
+    std::size_t operator()(const Cell& c) const {
+      return std::hash<std::uint64_t>()(static_cast<std::uint64_t>(c.first) * 73856093u ^
+                                        static_cast<std::uint64_t>(c.second) * 19349663u);
+    }
+  };
+  Cell Key(const Vec2& p) const {
+    // Clamped: far-off cells may share a key, which costs time, never a wrong join.
+    const auto index = [&](double v) { return static_cast<std::int64_t>(std::clamp(std::floor(v / cell_), -1e18, 1e18)); };
+    return {index(p.x()), index(p.y())};
+  }
+  const std::vector<Chain>& open_;
+  double cell_;
+  std::unordered_map<Cell, std::set<std::size_t>, CellHash> cells_;
+};
+
+// Joins the open chains end to end; each result is closed or throws. Of the chains that fit an end,
+// the first in file order is taken (its start before its end).
+std::vector<Chain> JoinOpenChains(const std::string& path, std::vector<Chain> open, double join_tolerance,
+                                  const FileCoordinates& quote) {
   std::vector<Chain> loops;
   std::vector<bool> used(open.size(), false);
+  EndGrid grid(open, join_tolerance);
   for (size_t first = 0; first < open.size(); ++first) {
     if (used[first]) continue;
     used[first] = true;
+    grid.Remove(first);
     Chain loop = std::move(open[first]);
     const Vec2 start = loop.curves.front().start;
     while ((loop.curves.back().end - start).norm() > join_tolerance) {
       const Vec2 end = loop.curves.back().end;
-      size_t next = open.size();
-      bool reverse = false;
-      for (size_t k = 0; k < open.size() && next == open.size(); ++k) {
-        if (used[k]) continue;
-        if ((open[k].curves.front().start - end).norm() <= join_tolerance) next = k;
-        else if ((open[k].curves.back().end - end).norm() <= join_tolerance) next = k, reverse = true;
-      }
-      if (next == open.size()) {
+      const std::size_t found = grid.Find(end, join_tolerance);
+      if (found == SIZE_MAX) {
         // Name the gap: this end, and the nearest end of anything else that is not part of this chain.
         double nearest = (start - end).norm();
         Vec2 other = start;
@@ -140,12 +208,16 @@ std::vector<Chain> JoinOpenChains(const std::string& path, std::vector<Chain> op
         }
         std::ostringstream msg;
         msg << path << ": open outline: the chain of " << loop.curves.size() << " segment(s) starting with "
-            << loop.origin << " at " << Point(start) << " ends at " << Point(end)
-            << " with nothing there; the nearest end is " << Point(other) << ", a gap of " << nearest
-            << " (ends join within " << join_tolerance << "); close the outline in CAD";
+            << loop.origin << " at " << quote.Point(start) << " ends at " << quote.Point(end)
+            << " with nothing there; the nearest end is " << quote.Point(other) << ", a gap of " << quote.Length(nearest)
+            << " (ends join within " << quote.Length(join_tolerance) << "; in the file's unit: " << quote.unit
+            << "); close the outline in CAD";
         throw InputError(msg.str());
       }
+      const std::size_t next = found / 2;
+      const bool reverse = found % 2 == 1;
       used[next] = true;
+      grid.Remove(next);
       Chain& piece = open[next];
       if (reverse) {
         std::reverse(piece.curves.begin(), piece.curves.end());
@@ -164,7 +236,7 @@ std::vector<Chain> JoinOpenChains(const std::string& path, std::vector<Chain> op
 }  // namespace
 
 std::vector<Polygon> AssembleLoops(const std::string& path, std::vector<Chain> chains, double tolerance,
-                                   double join_tolerance, PartFile* report) {
+                                   double join_tolerance, const FileCoordinates& quote, PartFile* report) {
   std::vector<Chain> closed, open;
   for (Chain& chain : chains) {
     if (chain.curves.empty()) continue;
@@ -172,7 +244,7 @@ std::vector<Polygon> AssembleLoops(const std::string& path, std::vector<Chain> c
     const bool ends_meet = (chain.curves.back().end - chain.curves.front().start).norm() <= join_tolerance;
     (chain.closed || ends_meet ? closed : open).push_back(std::move(chain));
   }
-  for (Chain& loop : JoinOpenChains(path, std::move(open), join_tolerance)) closed.push_back(std::move(loop));
+  for (Chain& loop : JoinOpenChains(path, std::move(open), join_tolerance, quote)) closed.push_back(std::move(loop));
 
   std::vector<Polygon> loops;
   for (const Chain& chain : closed) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pushgrasp/evaluator/geometry.h"
@@ -50,6 +51,19 @@ struct Drawing {
   std::vector<std::string> notes;
 };
 
+// At most `max_chars` of `text` for a message, anything unprintable as '?', "..." where it was cut.
+// (Local until the evaluator's excerpt helper lands; then one of the two goes.)
+std::string Excerpt(std::string_view text, std::size_t max_chars = 80);
+
+// How messages quote coordinates: in the file's own unit, the values the user finds in CAD, from
+// coordinates already converted to the scenario's unit.
+struct FileCoordinates {
+  double from_file = 1;    // scenario units per file unit (what the reader multiplied by)
+  std::string unit = "mm";  // the file's unit
+  std::string Point(const Vec2& p) const;  // "(x, y)" in the file's values
+  std::string Length(double length) const;
+};
+
 // The file's bytes; throws InputError "<path>: cannot open file".
 std::string ReadWholeFile(const std::string& path);
 
@@ -62,8 +76,9 @@ void Flatten(const Curve& curve, double tolerance, Polygon* out);
 
 // The closed loops of `chains` (already in the scenario's unit): closed chains as they are, open ones
 // joined end to end where ends are within `join_tolerance`, every curve flattened. Throws InputError
-// "<path>: ..." for a chain that does not close, naming its gap.
+// "<path>: ..." for a chain that does not close, naming its gap in the file's coordinates. Time and
+// memory linear in the number of chains (ends are found through a grid of join_tolerance cells).
 std::vector<Polygon> AssembleLoops(const std::string& path, std::vector<Chain> chains, double tolerance,
-                                   double join_tolerance, PartFile* report);
+                                   double join_tolerance, const FileCoordinates& quote, PartFile* report);
 
 }  // namespace pushgrasp::io

@@ -4,8 +4,11 @@
 #include <dxflib/dl_creationadapter.h>
 #include <dxflib/dl_dxf.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <map>
 #include <numbers>
 #include <set>
@@ -17,49 +20,148 @@
 namespace pushgrasp::io {
 namespace {
 
-std::string Trim(const std::string& s) {
+std::string_view Trim(std::string_view s) {
   const size_t b = s.find_first_not_of(" \t\r");
   const size_t e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+  return b == std::string_view::npos ? std::string_view() : s.substr(b, e - b + 1);
 }
 
-// At most 40 characters of `text`, anything unprintable as '?', for a message.
-std::string Printable(const std::string& text) {
-  std::string out = text.substr(0, 40);
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-  return out;
+// dxflib reads each line into a buffer of DL_DXF_MAXLINE (1024) bytes with its terminating zero; a
+// longer line leaves its stream failed but not at its end, and it reads on forever.
+constexpr size_t kMaxLineLength = 1023;
+
+// Group codes whose values are real numbers, and integers (the DXF reference's ranges dxflib reads).
+bool RealCode(int code) { return (code >= 10 && code <= 59) || (code >= 110 && code <= 149) || (code >= 210 && code <= 239); }
+bool IntegerCode(int code) { return (code >= 60 && code <= 99) || (code >= 170 && code <= 179) || (code >= 270 && code <= 289); }
+
+// One entity of the first pass: its type, its first line, and the groups the checks need.
+struct EntityGroups {
+  std::string type;
+  int line = 0;
+  bool in_entities = false;  // in the ENTITIES section (drawn), not in a BLOCK
+  std::string layer = "0";
+  std::map<int, double> values;  // the last value of each numeric code
+  std::map<int, int> lines;      // ... and its line
+  int vertices = 0;              // LWPOLYLINE: its 10 groups
+};
+
+// The checks of one entity, for what dxflib would misread, allocate from, or silently draw wrong.
+void CheckEntity(const std::string& path, const EntityGroups& e, const std::string& layer, size_t file_lines) {
+  const auto at = [&](int code) { return path + ":" + std::to_string(e.lines.count(code) ? e.lines.at(code) : e.line) + ": "; };
+  const auto value = [&](int code, double fallback) { return e.values.count(code) ? e.values.at(code) : fallback; };
+  const std::string what = e.type + " on layer '" + e.layer + "'";
+  // dxflib allocates these counts before reading what they count (a count beyond the file would be
+  // gigabytes); an LWPOLYLINE whose count is off also loses vertices.
+  if (e.type == "LWPOLYLINE" && e.values.count(90) && value(90, 0) != e.vertices)
+    throw InputError(at(90) + what + ": group code 90 says " + Excerpt(std::to_string(static_cast<long long>(value(90, 0)))) +
+                     " vertices, the entity has " + std::to_string(e.vertices) + "; the file is damaged");
+  const std::vector<int> counts = e.type == "SPLINE" ? std::vector<int>{72, 73, 74}
+                                  : e.type == "LEADER" ? std::vector<int>{76}
+                                                       : std::vector<int>{};
+  for (int code : counts)
+    if (value(code, 0) > static_cast<double>(file_lines))
+      throw InputError(at(code) + what + ": group code " + std::to_string(code) + " counts " +
+                       Excerpt(std::to_string(static_cast<long long>(value(code, 0)))) +
+                       " items, more than the file's " + std::to_string(file_lines) + " lines hold; the file is damaged");
+  if (!e.in_entities || (!layer.empty() && e.layer != layer)) return;  // not drawn
+  // Geometry that would be drawn wrong rather than refused later.
+  std::ostringstream msg;
+  if ((e.type == "CIRCLE" || e.type == "ARC") && !(value(40, 0) > 0)) {
+    msg << at(40) << what << ": the radius (group code 40) must be > 0, got " << value(40, 0);
+    throw InputError(msg.str());
+  }
+  if (e.type == "ELLIPSE" && !(value(40, 1) > 0 && value(40, 1) <= 1)) {
+    msg << at(40) << what << ": the axis ratio (group code 40) must be in (0, 1], got " << value(40, 1);
+    throw InputError(msg.str());
+  }
+  if (e.type == "ELLIPSE" && value(11, 0) == 0 && value(21, 0) == 0) {
+    msg << at(11) << what << ": the major axis (group codes 11, 21) is zero";
+    throw InputError(msg.str());
+  }
+  // Drawn in a plane other than XY: its extrusion direction (210, 220, 230) is not along ±z.
+  const double x = value(210, 0), y = value(220, 0), z = value(230, 1);
+  const bool in_ocs = e.type == "ARC" || e.type == "CIRCLE" || e.type == "ELLIPSE" || e.type == "LWPOLYLINE" ||
+                      e.type == "POLYLINE";
+  if (in_ocs && (z == 0 || std::abs(x) > 1e-6 * std::abs(z) || std::abs(y) > 1e-6 * std::abs(z))) {
+    msg << at(230) << what << ": extrusion direction (" << x << ", " << y << ", " << z
+        << ") is not along z: pushgrasp reads drawings in the XY plane, extrusion (0, 0, 1) or (0, 0, -1)";
+    throw InputError(msg.str());
+  }
 }
 
-// The first pass: a text DXF is pairs of lines, an integer group code and its value; codes 10–59 carry
-// real numbers and 60–99 integers; the file ends with "0 EOF".
-void CheckStructure(const std::string& path, const std::string& text) {
+// The first pass: a text DXF is pairs of lines, an integer group code and its value; real-valued codes
+// carry finite numbers and integer ones integers; the file ends with "0 EOF". Lines are at most
+// kMaxLineLength long, and the entities pass CheckEntity.
+void CheckStructure(const std::string& path, const std::string& text, const std::string& layer) {
   if (text.rfind("AutoCAD Binary DXF", 0) == 0)
     throw InputError(path + ": a binary DXF; save it from CAD as ASCII (text) DXF");
-  std::istringstream in(text);
-  std::string code_line, value_line;
+  const size_t file_lines = static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+  size_t pos = 0;
   int line = 0;
-  bool eof = false;
-  while (std::getline(in, code_line)) {
+  const auto next_line = [&](std::string_view* out) {
+    if (pos >= text.size()) return false;
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    *out = std::string_view(text).substr(pos, end - pos);
+    pos = end + 1;
     ++line;
-    const std::string code_text = Trim(code_line);
-    if (code_text.empty() && in.peek() == std::char_traits<char>::eof()) break;  // a trailing blank line
+    if (out->size() > kMaxLineLength)
+      throw InputError(path + ":" + std::to_string(line) + ": a line of " + std::to_string(out->size()) +
+                       " characters, longer than a DXF line may be (" + std::to_string(kMaxLineLength) + ")" +
+                       (out->find('\r') != std::string_view::npos ? "; are its lines ended by CR alone?" : "") +
+                       ": '" + Excerpt(*out) + "'");
+    return true;
+  };
+  std::string_view code_line, value_line;
+  bool eof = false;
+  std::string section;
+  std::optional<EntityGroups> entity;
+  bool section_name_next = false;
+  while (next_line(&code_line)) {
+    const std::string_view code_text = Trim(code_line);
+    if (code_text.empty() && pos >= text.size()) break;  // a trailing blank line
     int code = 0;
     const auto [end, error] = std::from_chars(code_text.data(), code_text.data() + code_text.size(), code);
     if (error != std::errc() || end != code_text.data() + code_text.size())
       throw InputError(path + ":" + std::to_string(line) + ": expected a DXF group code (an integer), got '" +
-                       Printable(code_text) + "'; is this an ASCII DXF file?");
-    if (!std::getline(in, value_line)) break;
-    ++line;
-    const std::string value = Trim(value_line);
-    if (code >= 10 && code <= 99) {
-      double number = 0;
+                       Excerpt(code_text) + "'; is this an ASCII DXF file?");
+    if (!next_line(&value_line)) break;
+    const std::string_view value = Trim(value_line);
+    double number = 0;
+    if (RealCode(code)) {
       const auto [vend, verror] = std::from_chars(value.data(), value.data() + value.size(), number);
       if (verror != std::errc() || vend != value.data() + value.size() || !std::isfinite(number))
         throw InputError(path + ":" + std::to_string(line) + ": group code " + std::to_string(code) +
-                         " needs a finite number, got '" + Printable(value) + "'");
+                         " needs a finite number, got '" + Excerpt(value) + "'");
+    } else if (IntegerCode(code)) {
+      const std::string_view digits = value.starts_with('+') ? value.substr(1) : value;
+      long long integer = 0;
+      const auto [vend, verror] = std::from_chars(digits.data(), digits.data() + digits.size(), integer);
+      if (verror != std::errc() || vend != digits.data() + digits.size() || integer < INT32_MIN || integer > INT32_MAX)
+        throw InputError(path + ":" + std::to_string(line) + ": group code " + std::to_string(code) +
+                         " needs an integer from -2147483648 to 2147483647, got '" + Excerpt(value) + "'");
+      number = static_cast<double>(integer);
     }
-    if (code == 0 && value == "EOF") eof = true;
+    if (code == 0) {
+      if (entity) CheckEntity(path, *entity, layer, file_lines);
+      entity.reset();
+      if (value == "EOF") eof = true;
+      if (value == "ENDSEC") section.clear();
+      section_name_next = value == "SECTION";
+      if (section == "ENTITIES" || section == "BLOCKS") {
+        entity.emplace();
+        entity->type = value;
+        entity->line = line - 1;
+        entity->in_entities = section == "ENTITIES";
+      }
+    } else if (code == 2 && section_name_next) {
+      section = value;
+      section_name_next = false;
+    } else if (entity) {
+      if (code == 8) entity->layer = value;
+      if (RealCode(code) || IntegerCode(code)) entity->values[code] = number, entity->lines[code] = line;
+      if (code == 10) ++entity->vertices;
+    }
   }
   if (!eof)
     throw InputError(path + ":" + std::to_string(line) + ": the DXF ends without '0 EOF': truncated, or not a DXF file");
@@ -244,7 +346,7 @@ class Collector : public DL_CreationAdapter {
 
 Drawing ReadDxf(const std::string& path, const PartFileOptions& options) {
   const std::string text = ReadWholeFile(path);
-  CheckStructure(path, text);
+  CheckStructure(path, text, options.layer);
 
   Collector collector(options);
   DL_Dxf dxf;

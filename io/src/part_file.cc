@@ -30,30 +30,40 @@ double UnitInMm(const std::string& unit) {
   return 0;
 }
 
-// The diagonal of a box around everything drawn (Bézier control points and whole ellipses included).
-double DrawingSize(const std::vector<io::Chain>& chains) {
-  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  const auto grow = [&](const Vec2& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); };
-  for (const io::Chain& chain : chains) {
-    for (const io::Curve& c : chain.curves) {
-      grow(c.start);
-      grow(c.end);
-      if (c.kind == io::Curve::Kind::kQuadratic || c.kind == io::Curve::Kind::kCubic) grow(c.c1);
-      if (c.kind == io::Curve::Kind::kCubic) grow(c.c2);
-      if (c.kind == io::Curve::Kind::kArc) {
-        const Vec2 extent(std::hypot(c.u.x(), c.v.x()), std::hypot(c.u.y(), c.v.y()));
-        grow(c.center + extent);
-        grow(c.center - extent);
-      }
-    }
-  }
-  return (hi - lo).norm();
-}
-
 std::string Format(double value) {
   std::ostringstream text;
   text << value;
   return text.str();
+}
+
+// The box around everything drawn (Bézier control points and whole ellipses included). Throws for a
+// coordinate that is not finite or beyond kMaxCoordinate, which squared distances could not hold.
+constexpr double kMaxCoordinate = 1e15;   // [the scenario's unit]: 1e12 m
+constexpr double kMinDrawingSize = 1e-15;  // the smallest part MakePart takes
+std::pair<Vec2, Vec2> DrawingBox(const std::string& path, const std::vector<io::Chain>& chains,
+                                 const io::FileCoordinates& quote, const std::string& units) {
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  const auto grow = [&](const Vec2& p, const std::string& origin) {
+    if (!(std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate))
+      throw InputError(path + ": " + origin + " reaches " + quote.Point(p) + " (in the file's unit: " + quote.unit +
+                       "); coordinates must be finite and at most " + Format(kMaxCoordinate) + " " + units +
+                       " from the origin; is the unit right (part.file_units)?");
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  };
+  for (const io::Chain& chain : chains) {
+    for (const io::Curve& c : chain.curves) {
+      grow(c.start, chain.origin);
+      grow(c.end, chain.origin);
+      if (c.kind == io::Curve::Kind::kQuadratic || c.kind == io::Curve::Kind::kCubic) grow(c.c1, chain.origin);
+      if (c.kind == io::Curve::Kind::kCubic) grow(c.c2, chain.origin);
+      if (c.kind == io::Curve::Kind::kArc) {
+        const Vec2 extent(std::hypot(c.u.x(), c.v.x()), std::hypot(c.u.y(), c.v.y()));
+        grow(c.center + extent, chain.origin);
+        grow(c.center - extent, chain.origin);
+      }
+    }
+  }
+  return {lo, hi};
 }
 
 }  // namespace
@@ -96,19 +106,24 @@ PartFile ReadPartFile(const std::string& path, const PartFileOptions& options, c
     map.m *= scale;
     for (io::Chain& chain : drawing.chains) io::Transform(map, &chain);
   }
+  const io::FileCoordinates quote{scale, result.file_units};
 
   const std::string where = options.layer.empty() && options.element_id.empty() ? ""
                             : !options.layer.empty() ? " on layer '" + options.layer + "'"
                                                      : " in the element with id '" + options.element_id + "'";
-  const double size = DrawingSize(drawing.chains);
-  if (!(size > 0) || !std::isfinite(size))
+  const auto [lo, hi] = DrawingBox(path, drawing.chains, quote, units);
+  if (!(hi.x() >= lo.x()) || hi == lo)
     throw InputError(path + ": no closed loop: nothing drawn" + where + " (lines, arcs, polylines, shapes)");
+  if ((hi - lo).maxCoeff() < kMinDrawingSize)
+    throw InputError(path + ": the drawing is only " + Format((hi - lo).maxCoeff()) + " " + units + " across" + where +
+                     ", below " + Format(kMinDrawingSize) + " " + units + "; is the unit right (part.file_units)?");
+  const double size = (hi - lo).norm();
   result.chord_tolerance = options.chord_tolerance > 0 ? options.chord_tolerance : kDefaultChordFraction * size;
   if (result.chord_tolerance < 1e-7 * size)  // more vertices than anything could use
     throw InputError(path + ": chord_tolerance " + Format(result.chord_tolerance) + " is below 1e-7 of the drawing's size (" +
                      Format(size) + " " + units + ")");
   std::vector<Polygon> loops =
-      io::AssembleLoops(path, std::move(drawing.chains), result.chord_tolerance, kJoinFraction * size, &result);
+      io::AssembleLoops(path, std::move(drawing.chains), result.chord_tolerance, kJoinFraction * size, quote, &result);
   std::erase_if(loops, [](const Polygon& loop) { return loop.size() < 3; });  // strokes that went back on themselves
   if (loops.empty()) throw InputError(path + ": no closed loop" + where + ": the lines drawn enclose no area");
 
@@ -120,11 +135,11 @@ PartFile ReadPartFile(const std::string& path, const PartFileOptions& options, c
     const Polygon& loop = loops[k];
     if (const auto crossing = FindSelfIntersection(loop)) {
       const auto [i, j] = *crossing;
-      const auto point = [](const Vec2& p) { return "(" + Format(p.x()) + ", " + Format(p.y()) + ")"; };
       const size_t n = loop.size();
       throw InputError(path + ": " + (k == 0 ? std::string("the outline") : "hole " + std::to_string(k - 1)) +
-                       " crosses itself: the segment " + point(loop[i]) + " to " + point(loop[(i + 1) % n]) +
-                       " meets " + point(loop[j]) + " to " + point(loop[(j + 1) % n]) + " (in " + units + ")");
+                       " crosses itself: the segment " + quote.Point(loop[i]) + " to " + quote.Point(loop[(i + 1) % n]) +
+                       " meets " + quote.Point(loop[j]) + " to " + quote.Point(loop[(j + 1) % n]) + " (in the file's unit: " +
+                       quote.unit + ")");
     }
   }
   result.loops = std::move(loops);

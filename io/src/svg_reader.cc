@@ -7,6 +7,8 @@
 #include <svgpp/policy/xml/libxml2.hpp>
 #include <svgpp/svgpp.hpp>
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -155,21 +157,76 @@ std::string Attribute(xmlNodePtr node, const char* name) {
   return text;
 }
 
-// A length like "100mm" or "4in" in millimetres; nullopt without an absolute unit (CSS px count: 96 to
-// the inch).
-std::optional<double> LengthInMm(const std::string& text) {
-  std::istringstream in(text);
+std::string Where(const std::string& path, xmlNodePtr node) { return path + ":" + std::to_string(xmlGetLineNo(node)) + ": "; }
+
+// The root's width or height in millimetres; nullopt if it has none or a relative one ("100%", "em",
+// "ex"), which gives no size. Throws for a length that is not positive or has an unknown unit.
+std::optional<double> LengthInMm(const std::string& path, xmlNodePtr root, const char* name) {
+  const std::string text = Attribute(root, name);
+  size_t b = text.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return std::nullopt;
+  const size_t e = text.find_last_not_of(" \t\r\n");
+  if (text[b] == '+') ++b;  // from_chars takes no plus sign
   double number = 0;
-  if (!(in >> number)) return std::nullopt;
-  std::string unit;
-  in >> unit;
+  const auto [end, error] = std::from_chars(text.data() + b, text.data() + e + 1, number);
+  std::string unit(end, text.data() + e + 1);
+  unit.erase(0, unit.find_first_not_of(" \t"));
+  const std::string quoted = std::string("the root <svg>'s ") + name + "=\"" + Excerpt(text) + "\"";
+  if (error != std::errc() || !std::isfinite(number) || number <= 0)
+    throw InputError(Where(path, root) + quoted + ": must be a positive length like 100mm");
   if (unit == "mm") return number;
   if (unit == "cm") return number * 10;
   if (unit == "in") return number * 25.4;
   if (unit == "pt") return number * 25.4 / 72;
   if (unit == "pc") return number * 25.4 / 6;
   if (unit == "px" || unit.empty()) return number * 25.4 / 96;
-  return std::nullopt;  // "%", "em": relative
+  if (unit == "%" || unit == "em" || unit == "ex") return std::nullopt;
+  throw InputError(Where(path, root) + quoted + ": unknown unit '" + Excerpt(unit) +
+                   "'; use mm, cm, in, pt, pc or px (or none: px)");
+}
+
+// The root's viewBox (min-x, min-y, width, height); nullopt if it has none. Throws for one that is not
+// four finite numbers with a positive width and height.
+std::optional<std::array<double, 4>> ViewBox(const std::string& path, xmlNodePtr root) {
+  const std::string text = Attribute(root, "viewBox");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) return std::nullopt;
+  std::array<double, 4> box{};
+  const char* p = text.data();
+  const char* const end = text.data() + text.size();
+  const auto separator = [](char c) { return c == ' ' || c == ',' || c == '\t' || c == '\r' || c == '\n'; };
+  size_t count = 0;
+  bool valid = true;
+  while (valid) {
+    while (p < end && separator(*p)) ++p;
+    if (p == end) break;
+    double number = 0;
+    const auto [next, error] = std::from_chars(p, end, number);
+    valid = error == std::errc() && std::isfinite(number) && count < 4;
+    if (valid) box[count++] = number;
+    p = next;
+  }
+  if (!valid || count != 4 || !(box[2] > 0) || !(box[3] > 0))
+    throw InputError(Where(path, root) + "the root <svg>'s viewBox=\"" + Excerpt(text) +
+                     "\": must be four finite numbers, min-x min-y width height, with width and height > 0");
+  return box;
+}
+
+// pushgrasp does not read a nested <svg> (its own viewport and viewBox would place what it draws):
+// refuses one among what is drawn (inside the root and its groups).
+void RefuseNestedSvg(const std::string& path, xmlNodePtr root) {
+  std::vector<xmlNodePtr> open = {root};
+  while (!open.empty()) {
+    xmlNodePtr node = open.back();
+    open.pop_back();
+    for (xmlNodePtr child = node->children; child != nullptr; child = child->next) {
+      if (child->type != XML_ELEMENT_NODE) continue;
+      const std::string name(reinterpret_cast<const char*>(child->name));
+      if (name == "svg")
+        throw InputError(Where(path, child) + "a nested <svg> element: pushgrasp does not read nested svg; move its " +
+                         "content into a <g> (with a transform for its placement)");
+      if (name == "g") open.push_back(child);
+    }
+  }
 }
 
 }  // namespace
@@ -185,31 +242,33 @@ Drawing ReadSvg(const std::string& path, const PartFileOptions& options) {
     const xmlError* error = xmlGetLastError();
     std::string message = error && error->message ? error->message : "unreadable";
     while (!message.empty() && message.back() == '\n') message.pop_back();
+    message = Excerpt(message);
     throw InputError(path + ":" + std::to_string(error ? error->line : 0) + ": malformed XML: " + message);
   }
   xmlNodePtr root = xmlDocGetRootElement(doc.get());
   if (root == nullptr || std::string(reinterpret_cast<const char*>(root->name)) != "svg")
     throw InputError(path + ": not an SVG file: the root element is not <svg>");
 
+  RefuseNestedSvg(path, root);
+
   // The unit: the root's width and height span its viewBox; without them a user unit is a CSS px.
   Drawing drawing;
   double sx = 25.4 / 96, sy = 25.4 / 96;
   Vec2 origin(0, 0);
-  const std::optional<double> width = LengthInMm(Attribute(root, "width"));
-  const std::optional<double> height = LengthInMm(Attribute(root, "height"));
-  std::istringstream view_box(Attribute(root, "viewBox"));
-  double vx = 0, vy = 0, vw = 0, vh = 0;
-  const bool has_view_box = static_cast<bool>(view_box >> vx) && view_box.ignore(1, ',') && view_box >> vy &&
-                            view_box.ignore(1, ',') && view_box >> vw && view_box.ignore(1, ',') && view_box >> vh &&
-                            vw > 0 && vh > 0;
+  const std::optional<double> width = LengthInMm(path, root, "width");
+  const std::optional<double> height = LengthInMm(path, root, "height");
+  const std::optional<std::array<double, 4>> view_box = ViewBox(path, root);
   drawing.units_from = "CSS px (96 per inch): the root <svg> has no width and height with a viewBox";
-  if (has_view_box) {
-    origin = Vec2(vx, vy);
-    if (width && height) {
-      sx = *width / vw, sy = *height / vh;
-      drawing.units_from = "the root <svg>'s width=\"" + Attribute(root, "width") + "\" and height=\"" +
-                           Attribute(root, "height") + "\" over its viewBox";
-    }
+  if (view_box) origin = Vec2((*view_box)[0], (*view_box)[1]);
+  if (view_box && width && height) {
+    sx = *width / (*view_box)[2], sy = *height / (*view_box)[3];
+    drawing.units_from = "the root <svg>'s width=\"" + Attribute(root, "width") + "\" and height=\"" +
+                         Attribute(root, "height") + "\" over its viewBox";
+  } else if (options.file_units.empty()) {
+    drawing.notes.push_back(
+        "warning: the root <svg> states no size (width and height in mm, cm, in, pt, pc or px, with a viewBox), "
+        "so one user unit is taken as a CSS px, 1/96 in = 0.2646 mm; if the drawing is in another unit, say so "
+        "with part.file_units (--file-units), e.g. mm");
   }
   drawing.file_units = "mm";  // the mapping above goes to millimetres
   if (!options.file_units.empty()) sx = sy = 1;  // the caller scales: one user unit is one file unit
@@ -224,7 +283,7 @@ Drawing ReadSvg(const std::string& path, const PartFileOptions& options) {
                               svgpp::basic_shapes_policy<svgpp::policy::basic_shapes::all_to_path>>::load_document(root,
                                                                                                                   collector);
   } catch (const std::exception& e) {
-    throw InputError(path + ": invalid SVG: " + e.what());
+    throw InputError(path + ": invalid SVG: " + Excerpt(e.what()));
   }
   collector.on_exit_element();  // the root
   if (!options.element_id.empty() && !collector.ids.count(options.element_id)) {
