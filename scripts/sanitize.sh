@@ -27,7 +27,7 @@ ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^Mpi\.'
 ASAN_OPTIONS="detect_leaks=0:$asan" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi\.'
 
 
-for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate; do
+for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate fuzz_dxf fuzz_svg fuzz_part; do
   corpus="fuzz/corpus/${harness#fuzz_}"
   work="$(mktemp -d)"  # new inputs go here; the repository's corpus stays as it is
   echo "sanitize: fuzzing $harness for ${fuzz_seconds}s" >&2
