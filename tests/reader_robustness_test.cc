@@ -198,6 +198,14 @@ TEST(ReaderRobustness, QuotedInputIsAShortPrintableExcerpt) {
   EXPECT_THAT(code_error, HasSubstr("expected a DXF group code (an integer), got '1" + std::string(3, '?') + "'"));
 }
 
+TEST(ReaderRobustness, SvgAttributeBeyondLibxmlsLimitSaysSo) {
+  // libxml2 reports only "Couldn't find end of Start Tag"; the message adds the limit.
+  std::string points = "0,0 1,0 1,1";
+  points.resize(10000010, ' ');
+  const TempFile file("long_points.svg", Svg("width=\"1mm\" height=\"1mm\" viewBox=\"0 0 1 1\"", "<polygon points=\"" + points + "\"/>"));
+  EXPECT_THAT(ReadError(file), HasSubstr("may be at most 10000000 characters long: split it"));
+}
+
 // A comb of `teeth` teeth 2 wide and 2·teeth tall on a base 10 tall, a vertex per unit up and down
 // each tooth (bench/reader_bench.py draws the same): 4·teeth² + 4·teeth + 2 vertices.
 Polygon Comb(int teeth) {

@@ -2,6 +2,7 @@
 // line, with their transforms; the root's width, height and viewBox give the unit. y is flipped, so
 // that the part looks as it does on screen with y up.
 #include <libxml/parser.h>
+#include <libxml/parserInternals.h>  // XML_MAX_TEXT_LENGTH
 #include <libxml/tree.h>  // before svgpp's libxml2 policy, which uses its types
 
 #include <svgpp/policy/xml/libxml2.hpp>
@@ -243,7 +244,13 @@ Drawing ReadSvg(const std::string& path, const PartFileOptions& options) {
     std::string message = error && error->message ? error->message : "unreadable";
     while (!message.empty() && message.back() == '\n') message.pop_back();
     message = Excerpt(message);
-    throw InputError(path + ":" + std::to_string(error ? error->line : 0) + ": malformed XML: " + message);
+    // libxml2 without XML_PARSE_HUGE (which would also lift its guards on entity expansion) takes at
+    // most XML_MAX_TEXT_LENGTH characters in one attribute, and then reports only a tag left open.
+    const std::string limit = text.size() > XML_MAX_TEXT_LENGTH
+                                  ? "; an attribute (a path's d, a polygon's points) may be at most " +
+                                        std::to_string(XML_MAX_TEXT_LENGTH) + " characters long: split it"
+                                  : "";
+    throw InputError(path + ":" + std::to_string(error ? error->line : 0) + ": malformed XML: " + message + limit);
   }
   xmlNodePtr root = xmlDocGetRootElement(doc.get());
   if (root == nullptr || std::string(reinterpret_cast<const char*>(root->name)) != "svg")
