@@ -250,7 +250,7 @@ TEST(ReaderRobustness, TwoHundredThousandVerticesReadExactlyFromEachKindOfFile) 
 }
 
 TEST(CandidateGridLimit, AtMostAMillionGridProposals) {
-  // 36,000 angles x 10,000 offsets gave no answer in 120 s (about 10 µs a proposal: an hour).
+  // 36,000 angles x 10,000 offsets gave no answer in 120 s (about 6 µs a proposal: over half an hour).
   CandidateOptions options;
   options.angle_step_deg = 0.01;
   options.offsets = 10000;

@@ -23,9 +23,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDegree = kPi / 180;
 constexpr double kMinStepDeg = 0.01;  // at most 36,000 grid angles
 constexpr int kMaxOffsets = 10000;
-// Grid angles × offsets: each proposal is screened (about 10 µs) and a kept one printed, so the
-// finest step with the most offsets (360 million) would take an hour and tens of GB; a million take
-// about 10 s.
+// Grid angles × offsets: each proposal is screened and a kept one printed (about 6 µs in all), so
+// the finest step with the most offsets (360 million) would take over half an hour and tens of GB; a
+// million take about 6 s.
 constexpr int kMaxGridProposals = 1000000;
 
 // Into [0, 360).
