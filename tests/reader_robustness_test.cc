@@ -195,7 +195,7 @@ TEST(ReaderRobustness, QuotedInputIsAShortPrintableExcerpt) {
   EXPECT_LT(error.size(), bad.path().size() + 150) << error;
   const TempFile binary("binary.dxf", Dxf(std::string("1\x01\x02\xff") + "\n"));
   const std::string code_error = ReadError(binary);
-  EXPECT_THAT(code_error, HasSubstr("expected a DXF group code (an integer), got '1" + std::string(3, '?') + "'"));
+  EXPECT_THAT(code_error, HasSubstr("expected a DXF group code (an integer), got '1\\x01\\x02\\xff'"));
 }
 
 TEST(ReaderRobustness, SvgAttributeBeyondLibxmlsLimitSaysSo) {

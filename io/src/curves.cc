@@ -104,13 +104,6 @@ void Flatten(const Curve& c, double tolerance, Polygon* out) {
   out->push_back(c.end);
 }
 
-std::string Excerpt(std::string_view text, std::size_t max_chars) {
-  std::string out(text.substr(0, max_chars));
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-  return text.size() > max_chars ? out + "..." : out;
-}
-
 std::string FileCoordinates::Point(const Vec2& p) const {
   std::ostringstream s;
   s << "(" << p.x() / from_file << ", " << p.y() / from_file << ")";

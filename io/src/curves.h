@@ -51,9 +51,6 @@ struct Drawing {
   std::vector<std::string> notes;
 };
 
-// At most `max_chars` of `text` for a message, anything unprintable as '?', "..." where it was cut.
-// (Local until the evaluator's excerpt helper lands; then one of the two goes.)
-std::string Excerpt(std::string_view text, std::size_t max_chars = 80);
 
 // How messages quote coordinates: in the file's own unit, the values the user finds in CAD, from
 // coordinates already converted to the scenario's unit.
