@@ -42,6 +42,11 @@ if(PUSHGRASP_BUILD_TESTS)
     set_tests_properties(Python.${test} PROPERTIES
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PUSHGRASP_CLI=$<TARGET_FILE:pushgrasp>;PUSHGRASP_SOURCE=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # A bare python3 first on the PATH: configuring falls back to /usr/bin/python3 (configure only).
+  add_test(NAME Python.interpreter_fallback
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/interpreter_fallback.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/interpreter_fallback)
+  set_tests_properties(Python.interpreter_fallback PROPERTIES TIMEOUT 600)
   # `cmake --install` into a scratch prefix: the package lands in PUSHGRASP_PYTHON_INSTALL_DIR and imports.
   set(prefix ${CMAKE_CURRENT_BINARY_DIR}/install_test)
   add_test(NAME Python.install
