@@ -10,17 +10,25 @@
 
 namespace pushgrasp {
 
-// Per measure over the successful samples: mean, q05, median, q95 (null if NaN); measures with no
-// value left out.
+namespace {
+
+// mean, q05, median, q95 (null if NaN); beyond kExactMeasureSamples successes also what the quantiles
+// come from: `quantiles_from` of the measure's `values` (docs/plan.md, "Graded measures").
+nlohmann::ordered_json SummaryJson(const MeasureSummary& s) {
+  const auto number = [](double v) { return std::isnan(v) ? nlohmann::ordered_json() : nlohmann::ordered_json(v); };
+  nlohmann::ordered_json json = {{"mean", number(s.mean)}, {"q05", number(s.q05)}, {"median", number(s.median)},
+                                 {"q95", number(s.q95)}};
+  if (s.Subsampled()) json["quantiles_from"] = s.quantiles_from, json["values"] = s.count;
+  return json;
+}
+
+}  // namespace
+
+// Per measure over the successful samples; measures with no value left out.
 nlohmann::ordered_json MeasuresJson(const QualityResult& q) {
   nlohmann::ordered_json json = nlohmann::ordered_json::object();
-  const auto number = [](double v) { return std::isnan(v) ? nlohmann::ordered_json() : nlohmann::ordered_json(v); };
-  for (Measure m : kAllMeasures) {
-    const MeasureSummary& s = q.measure(m);
-    if (s.count > 0)
-      json[std::string(ToString(m))] = {{"mean", number(s.mean)}, {"q05", number(s.q05)},
-                                        {"median", number(s.median)}, {"q95", number(s.q95)}};
-  }
+  for (Measure m : kAllMeasures)
+    if (const MeasureSummary& s = q.measure(m); s.count > 0) json[std::string(ToString(m))] = SummaryJson(s);
   return json;
 }
 
@@ -65,8 +73,7 @@ nlohmann::ordered_json RobotJson(const ValidatedGrasp& g) {
   const QualityResult& q = g.validation;
   const auto summary = [&](Measure m) {
     const MeasureSummary& s = q.measure(m);
-    if (s.count == 0) return nlohmann::ordered_json();
-    return nlohmann::ordered_json{{"mean", s.mean}, {"q05", s.q05}, {"median", s.median}, {"q95", s.q95}};
+    return s.count == 0 ? nlohmann::ordered_json() : SummaryJson(s);
   };
   return {{"frame", "part"},
           {"center", {c.center.x(), c.center.y()}},

@@ -269,8 +269,8 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
 
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
   std::vector<QualityTally> cell_tallies(cells.size());
-  // Per cell and measure, the successful samples' values (summarised at the end, order-independently).
-  std::vector<std::array<std::vector<double>, kMeasureCount>> cell_measures(cells.size());
+  // Per cell, the successful samples' measures (bounded: MeasureAccumulator), fed in sample order.
+  std::vector<MeasureAccumulator> cell_measures(cells.size(), MeasureAccumulator(options.seed, options.stream));
   std::int64_t done_before_pass = 0;  // by every process
   const std::thread::id caller = std::this_thread::get_id();  // the only thread that reports progress
   const bool report = context.progress && root;
@@ -349,11 +349,11 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
       const std::int64_t block = pass + b;
       const std::int64_t at = deal.owner[b] * deal.most + deal.slot[b];  // in the gathered arrays
       cell_tallies[block / blocks_per_cell].Merge(tallies[at]);
-      if (options.measures)
+      if (options.measures) {
+        const std::int64_t first = (block % blocks_per_cell) * kBlockSize;
         for (std::int64_t i = 0; i < block_size(block); ++i)
-          for (int m = 0; m < kMeasureCount; ++m)
-            if (const double value = measures[at * kBlockSize + i][m]; !std::isnan(value))
-              cell_measures[block / blocks_per_cell][m].push_back(value);
+          cell_measures[block / blocks_per_cell].Add(static_cast<std::uint64_t>(first + i), measures[at * kBlockSize + i]);
+      }
       if (keep_records && root)
         for (std::int64_t i = 0; i < block_size(block); ++i) options.sample_sink(records[at * kBlockSize + i]);
     }
@@ -364,8 +364,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   QualityGridResult result;
   for (std::size_t c = 0; c < cells.size(); ++c) {
     result.cells.push_back(Summarize(cell_tallies[c], options.estimator));
-    for (int m = 0; m < kMeasureCount; ++m)
-      result.cells.back().measures[m] = SummarizeMeasure(std::move(cell_measures[c][m]));
+    if (options.measures) result.cells.back().measures = cell_measures[c].Summarize();
   }
   result.samples = total_samples;
   result.threads = arena.max_concurrency();

@@ -57,14 +57,49 @@ MeasureValues MeasureGrasp(const Part& part, const Gripper& gripper, const Grasp
 
 // Mean and order statistics of one measure over the successful samples of a grasp; NaN if none.
 struct MeasureSummary {
-  std::int64_t count = 0;
+  std::int64_t count = 0;  // the values (successful samples with this measure); the mean is over all
   double mean = std::numeric_limits<double>::quiet_NaN();
+  // The quantiles are order statistics of `quantiles_from` values: all `count` of them, or beyond
+  // kExactMeasureSamples a uniform subsample of that many (MeasureAccumulator).
+  std::int64_t quantiles_from = 0;
   double q05 = std::numeric_limits<double>::quiet_NaN();     // the ⌈0.05·n⌉-th smallest
   double median = std::numeric_limits<double>::quiet_NaN();  // the ⌈0.5·n⌉-th smallest
   double q95 = std::numeric_limits<double>::quiet_NaN();     // the ⌈0.95·n⌉-th smallest
+  bool Subsampled() const { return quantiles_from < count; }
 };
 // Sorts `values` (NaNs dropped) and sums in sorted order: the result depends on the multiset only,
 // never on the order the samples were evaluated in.
 MeasureSummary SummarizeMeasure(std::vector<double> values);
+
+// Up to this many successful samples the summaries are exact (SummarizeMeasure of every value).
+inline constexpr std::int64_t kExactMeasureSamples = std::int64_t{1} << 16;
+
+// The successful samples' measures of one grasp, kept for their summaries in bounded memory: every
+// sample up to `keep` (kExactMeasureSamples) of them, so that the summaries are exact; beyond that
+// the `keep` samples whose index hashes smallest under (seed, stream), a bottom-k sketch. The hash
+// does not depend on the outcome, so they are a uniform subsample of the successes, and the same
+// set whatever order the samples arrive in and however threads and processes split them. The
+// quantiles' rank error is then about ±1.96·√(p(1−p)/keep) at 95% (docs/plan.md, "Graded measures");
+// the mean stays over every value. Memory: keep × 96 bytes at most (6.3 MB).
+class MeasureAccumulator {
+ public:
+  MeasureAccumulator(std::uint64_t seed, std::uint64_t stream, std::int64_t keep = kExactMeasureSamples);
+  // Sample `index`'s values (NaN: no value). In index order: beyond `keep` the means are sums in it.
+  void Add(std::uint64_t index, const MeasureValues& values);
+  std::array<MeasureSummary, kMeasureCount> Summarize() const;
+
+ private:
+  struct Kept {
+    std::uint64_t key;  // the index's hash: distinct for distinct indices
+    MeasureValues values;
+  };
+  std::uint64_t salt_;
+  std::size_t keep_;
+  std::vector<Kept> kept_;  // a max-heap by key once `keep_` are held
+  bool dropped_ = false;    // a sample was left out: the quantiles come from a subsample
+  // Every value's count and compensated (Neumaier) sum, for the means beyond `keep_`.
+  std::array<std::int64_t, kMeasureCount> counts_{};
+  std::array<double, kMeasureCount> sums_{}, compensations_{};
+};
 
 }  // namespace pushgrasp

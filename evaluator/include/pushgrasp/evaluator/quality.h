@@ -64,7 +64,7 @@ struct QualityOptions {
   Sampler sampler = Sampler::kRandom;
   Estimator estimator = Estimator::kMean;  // which estimate `quality` reports
   // Also the graded measures of every successful sample (grasp_measures.h), summarised per grasp in
-  // QualityResult::measures. Keeps one MeasureValues per successful sample until the end.
+  // QualityResult::measures. Keeps at most kExactMeasureSamples of them per grasp (MeasureAccumulator).
   bool measures = false;
   // Optional: every sample, in (cell, index) order, called from one thread at a time, on the root
   // process only (processes.h; the root's sink decides whether records are gathered). Costs a buffer
