@@ -9,9 +9,12 @@
 #include <random>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "pushgrasp/evaluator/grasp_measures.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/io/config.h"
+#include "cli_runner.h"
 
 namespace pushgrasp {
 namespace {
@@ -134,6 +137,31 @@ TEST(QualityMeasures, BeyondTheExactSizeTheSameSubsampleAtAnyThreadCount) {
     EXPECT_LE(one.measure(m).median, one.measure(m).q95) << name;
   }
 }
+
+#ifdef PUSHGRASP_MPIEXEC
+TEST(QualityMeasures, BeyondTheExactSizeTheSameSubsampleAtAnyProcessCount) {
+  // The CLI's JSON of 66,000 samples at 1 process and under mpirun -np 2: the same, bit for bit, with
+  // the subsample stated per measure.
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  const std::vector<std::string> args = {"evaluate", std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml",
+                                         "--samples", "66000", "--seed", "5", "--threads", "1", "--json"};
+  const auto json = [](const testing::CliRun& run) {
+    nlohmann::json j = nlohmann::json::parse(run.out);
+    for (const char* key : {"threads", "processes", "seconds", "samples_per_second"}) j.erase(key);
+    return j;
+  };
+  const testing::CliRun one = testing::RunCommand(testing::PushgraspCommand(args, ""));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const testing::CliRun two = testing::RunCommand(testing::PushgraspCommand(
+      args, "timeout 300 " + testing::Quote(PUSHGRASP_MPIEXEC) + " --oversubscribe -np 2 "));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(json(one), json(two));
+  const nlohmann::json epsilon = json(one)["measures"]["epsilon"];
+  EXPECT_EQ(epsilon["quantiles_from"], kExactMeasureSamples);
+  EXPECT_EQ(epsilon["values"], json(one)["outcomes"]["force_closure"]);
+}
+#endif
 
 }  // namespace
 }  // namespace pushgrasp
