@@ -11,6 +11,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -18,6 +19,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>  // sysconf: the machine's memory
 
 #include "grid_args.h"  // the sweep's default grid (apps/)
 #include "pushgrasp/io/config.h"
@@ -254,6 +257,37 @@ Scenario LoadScenarioPy(const std::string& path, const py::object& overrides) {
   }
 }
 
+// ---- Arguments the library cannot check: memory and output paths ----
+
+// What keep_samples holds per sample: the C++ rows (pose error, weight, outcome name, measures) and
+// the NumPy arrays made from them.
+constexpr std::int64_t kKeptSampleBytes = 3 * 8 + 8 + 32 + kMeasureCount * 8 + 3 * 8 + 8 + 64 + kMeasureCount * 8;
+
+// keep_samples' arrays must fit in this machine's memory, else a bare MemoryError (or the system's
+// out-of-memory killer) is all the caller would see.
+void CheckKeptSamples(std::int64_t samples) {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return;
+  const std::int64_t memory = static_cast<std::int64_t>(pages) * page, most = memory / kKeptSampleBytes;
+  if (samples > most)
+    throw InputError("samples " + std::to_string(samples) + ": with keep_samples=True at most " + std::to_string(most) +
+                     ", whose per-sample arrays (" + std::to_string(kKeptSampleBytes) + " bytes a sample) fill this machine's " +
+                     std::to_string(memory >> 20) + " MiB of memory; pass keep_samples=False (the summary's memory does "
+                     "not grow with the samples) or fewer samples");
+}
+
+// An output that is one of the scenario's files (through a symlink or another name too) is refused,
+// as the CLI refuses it: writing it would destroy the input.
+void RefuseInputAsOutput(const std::string& field, const std::string& path, const Scenario& scenario) {
+  namespace fs = std::filesystem;
+  for (const std::string& input : {scenario.path, scenario.part_file}) {
+    std::error_code error;
+    if (input.empty() || !fs::exists(input, error)) continue;
+    if (fs::equivalent(path, input, error))  // follows symlinks; false if `path` does not exist
+      throw InputError(field + " " + path + ": is an input of this scenario (" + input + "); choose another output path");
+  }
+}
+
 // ---- The commands ----
 // Each takes its scenario by value: the worker reads a copy that no Python thread can change meanwhile.
 
@@ -333,6 +367,7 @@ py::dict Evaluate(Scenario scenario, std::optional<std::int64_t> samples, std::o
   std::vector<std::string> outcomes;
   std::vector<MeasureValues> measures;
   if (keep_samples) {
+    CheckKeptSamples(options.samples);
     const auto n = static_cast<std::size_t>(options.samples);
     errors.reserve(3 * n), weights.reserve(n), outcomes.reserve(n), measures.reserve(n);
     options.sample_sink = [&](const SampleRecord& r) {
@@ -601,6 +636,7 @@ std::vector<std::string> RenderPy(Scenario scenario, const std::string& path,
                                   const std::optional<std::vector<double>>& pose_error, int samples, bool animate) {
   CheckScenario(scenario);
   RequireImageFormat("path", path);
+  RefuseInputAsOutput("path", path, scenario);
   if (samples > 0 && (pose_error || animate))
     throw InputError("samples: give samples or pose_error/animate, not both (samples draws the pose errors)");
   const PushGraspRunsRequest request{samples, scenario.evaluation.seed,

@@ -18,8 +18,14 @@ ValueError naming the field.
 from __future__ import annotations
 
 import copy
+import functools
+import inspect
+import numbers
 import os
 import tempfile
+import types
+import typing
+from collections import abc as collections_abc
 from typing import Any, Callable, Optional, Sequence
 
 import numpy  # noqa: F401  (imported here, once, rather than by the first evaluate)
@@ -29,7 +35,7 @@ from ._pushgrasp import Grasp, Gripper, Part, Scenario, Uncertainty
 
 __version__ = _pushgrasp.__version__
 __all__ = [
-    "Grasp", "Gripper", "Part", "Scenario", "Uncertainty", "Result", "EvaluateResult",
+    "Grasp", "Gripper", "Part", "Scenario", "Uncertainty", "Result", "EvaluateResult", "ArgumentTypeError",
     "load_scenario", "simulate", "evaluate", "candidates", "rank", "plan", "sweep", "tradeoff", "render",
 ]
 
@@ -96,17 +102,90 @@ class EvaluateResult(Result):
         self.success = None if self.sample_outcomes is None else self.sample_outcomes == "force_closure"
 
 
+# ---- Argument types: named in the error, not pybind11's list of overloads ----
+
+_TYPE_NAMES = {int: "an int", float: "a number", str: "a str", bool: "a bool", dict: "a dict", os.PathLike: "a path",
+               Scenario: "a pushgrasp.Scenario"}
+
+
+def _matches(value: Any, hint: Any) -> bool:
+    """Whether ``value`` can be passed as ``hint`` (the annotations of the calls below)."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if hint is Any:
+        return True
+    if origin in (typing.Union, types.UnionType):
+        return any(_matches(value, a) for a in args)
+    if hint is type(None):
+        return value is None
+    if hint is bool:
+        return isinstance(value, (bool, numpy.bool_))
+    if hint is int:  # numpy integers too, but not bool (samples=True is a mistake)
+        return isinstance(value, numbers.Integral) and not isinstance(value, (bool, numpy.bool_))
+    if hint is float:
+        return isinstance(value, numbers.Real) and not isinstance(value, (bool, numpy.bool_))
+    if origin is collections_abc.Callable:
+        return callable(value)
+    if origin is collections_abc.Sequence:
+        return (not isinstance(value, (str, bytes)) and isinstance(value, (collections_abc.Sequence, numpy.ndarray))
+                and all(_matches(v, args[0]) for v in value))
+    return isinstance(value, hint)
+
+
+def _describe(hint: Any) -> str:
+    """"an int", "a number or None", "a sequence of numbers", ..."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_describe(a) for a in args)
+    if hint is type(None):
+        return "None"
+    if origin is collections_abc.Callable:
+        return "a callable"
+    if origin is collections_abc.Sequence:
+        return "a sequence of " + _describe(args[0]).split(" ", 1)[1] + "s"
+    return _TYPE_NAMES.get(hint, getattr(hint, "__name__", str(hint)))
+
+
+class ArgumentTypeError(TypeError, ValueError):
+    """An argument of the wrong type. A TypeError, and a ValueError as all bad input is."""
+
+
+def _checked(function):
+    """Raises ArgumentTypeError naming the argument, e.g. ``samples: expected an int or None, got str``,
+    for an argument of the wrong type or an int out of 64 bits (the compiled module would list its
+    overloads instead)."""
+    signature = inspect.signature(function)
+    hints = typing.get_type_hints(function)
+
+    @functools.wraps(function)
+    def call(*args, **kwargs):
+        bound = signature.bind(*args, **kwargs)  # a missing or unknown argument: Python's own TypeError
+        for name, value in bound.arguments.items():
+            hint = hints.get(name, Any)
+            if not _matches(value, hint):
+                raise ArgumentTypeError(f"{name}: expected {_describe(hint)}, got {type(value).__name__}")
+            if isinstance(value, numbers.Integral) and not isinstance(value, (bool, numpy.bool_)):
+                low, high = (0, 2**64 - 1) if name == "seed" else (-2**63, 2**63 - 1)
+                if not low <= int(value) <= high:
+                    raise ArgumentTypeError(f"{name}: expected an int from {low} to {high}, got {int(value)}")
+        return function(*args, **kwargs)
+
+    return call
+
+
+@_checked
 def load_scenario(path: str | os.PathLike, overrides: Optional[dict] = None) -> Scenario:
     """Loads a scenario file (configs/README.md); ``overrides`` are `--set` keys, e.g.
     ``{"gripper.friction": 0.3, "grasp.angle_deg": 30}``, validated exactly like the file."""
     return _pushgrasp.load_scenario(os.fspath(path), overrides)
 
 
+@_checked
 def simulate(scenario: Scenario, pose_error: Sequence[float] = (0.0, 0.0, 0.0)) -> Result:
     """One push-grasp at the nominal pose plus ``pose_error`` = (dx, dy, dtheta_deg): `simulate --json`."""
     return Result(_pushgrasp.simulate(scenario, list(pose_error)))
 
 
+@_checked
 def evaluate(scenario: Scenario, samples: Optional[int] = None, seed: Optional[int] = None, threads: int = 0,
              estimator: str = "mean", sampler: str = "random", accuracy: Optional[str] = None,
              robustness_factor: Optional[float] = None, keep_samples: bool = True,
@@ -118,6 +197,7 @@ def evaluate(scenario: Scenario, samples: Optional[int] = None, seed: Optional[i
     return EvaluateResult(out.pop("json"), out)
 
 
+@_checked
 def candidates(scenario: Scenario, angle_step_deg: Optional[float] = None, offsets: Optional[int] = None,
                clearance: Optional[float] = None) -> Result:
     """The candidate pre-grasp poses: `candidates --json`; ``.candidates`` can be passed to rank and plan."""
@@ -134,6 +214,7 @@ def _candidate_list(given: Any) -> Any:
     return given
 
 
+@_checked
 def rank(scenario: Scenario, candidates: Any = None, policy: Optional[str] = None, budget: Optional[int] = None,
          seed: Optional[int] = None, threads: int = 0, progress: Progress = None) -> Result:
     """Ranks the candidates by the bandit: `rank --json`. ``candidates``: None (generated from the
@@ -141,12 +222,14 @@ def rank(scenario: Scenario, candidates: Any = None, policy: Optional[str] = Non
     return Result(_pushgrasp.rank(scenario, _candidate_list(candidates), policy, budget, seed, threads, progress))
 
 
+@_checked
 def plan(scenario: Scenario, candidates: Any = None, budget: Optional[int] = None, time_limit: Optional[float] = None,
          seed: Optional[int] = None, threads: int = 0, progress: Progress = None) -> Result:
     """The best grasp with an honest quality: plan.json (`plan --json`). ``candidates`` as for rank."""
     return Result(_pushgrasp.plan(scenario, _candidate_list(candidates), budget, time_limit, seed, threads, progress))
 
 
+@_checked
 def sweep(scenario: Scenario, positions: Any = None, orientations_deg: Any = None, along_axis: Any = None,
           targets: Sequence[float] = (), samples: Optional[int] = None, seed: Optional[int] = None, threads: int = 0,
           estimator: str = "mean", sampler: str = "random", accuracy: Optional[str] = None,
@@ -158,6 +241,7 @@ def sweep(scenario: Scenario, positions: Any = None, orientations_deg: Any = Non
                                    threads, estimator, sampler, accuracy, progress))
 
 
+@_checked
 def tradeoff(scenario: Scenario, positions: Any = None, orientations_deg: Any = None,
              sensors: str | os.PathLike | None = None, targets: Sequence[float] = (), target_axis: str = "ray",
              grasp: Optional[str] = None, candidates: Any = None, refine: bool = False, budget: Optional[int] = None,
@@ -176,6 +260,7 @@ def tradeoff(scenario: Scenario, positions: Any = None, orientations_deg: Any = 
                                       threads, progress))
 
 
+@_checked
 def render(scenario: Scenario, path: str | os.PathLike | None = None, pose_error: Optional[Sequence[float]] = None,
            samples: int = 0, animate: bool = False) -> bytes | list[str]:
     """Draws the push-grasp as `pushgrasp render` does: pre-grasp, after the push, after the close.

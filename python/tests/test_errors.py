@@ -1,5 +1,6 @@
 """Bad input raises ValueError naming the field; nothing crashes the interpreter."""
 import math
+import os
 
 import numpy as np
 import pushgrasp
@@ -85,3 +86,58 @@ def test_an_exception_in_the_progress_callback_stops_the_call():
 
     with pytest.raises(RuntimeError, match="stop here"):
         pushgrasp.evaluate(pushgrasp.load_scenario(SCENARIOS[0]), samples=100000, progress=fail)
+
+
+def type_error(message, call, *args, **kwargs):
+    """An argument of the wrong type: ArgumentTypeError (a TypeError and a ValueError) naming it."""
+    with pytest.raises(TypeError) as error:
+        call(*args, **kwargs)
+    assert str(error.value) == message
+    assert isinstance(error.value, ValueError) and isinstance(error.value, pushgrasp.ArgumentTypeError)
+
+
+def test_wrong_argument_types_are_named():
+    scenario = pushgrasp.load_scenario(SCENARIOS[0])
+    type_error("samples: expected an int or None, got str", pushgrasp.evaluate, scenario, samples="x")
+    type_error("samples: expected an int or None, got float", pushgrasp.evaluate, scenario, samples=10.0)
+    type_error("samples: expected an int or None, got bool", pushgrasp.evaluate, scenario, samples=True)
+    type_error("threads: expected an int, got str", pushgrasp.evaluate, scenario, samples=10, threads="2")
+    type_error("keep_samples: expected a bool, got str", pushgrasp.evaluate, scenario, samples=10, keep_samples="no")
+    type_error("progress: expected a callable or None, got int", pushgrasp.evaluate, scenario, samples=10, progress=3)
+    type_error("scenario: expected a pushgrasp.Scenario, got str", pushgrasp.evaluate, SCENARIOS[0])
+    type_error("seed: expected an int from 0 to 18446744073709551615, got -1", pushgrasp.evaluate, scenario, seed=-1)
+    type_error("samples: expected an int from -9223372036854775808 to 9223372036854775807, got 100000000000000000000",
+               pushgrasp.evaluate, scenario, samples=10**20)
+    type_error("pose_error: expected a sequence of numbers, got str", pushgrasp.simulate, scenario, "0,0,0")
+    type_error("pose_error: expected a sequence of numbers, got list", pushgrasp.simulate, scenario, [0, "a", 0])
+    type_error("budget: expected an int or None, got str", pushgrasp.rank, scenario, budget="5")
+    type_error("time_limit: expected a number or None, got str", pushgrasp.plan, scenario, time_limit="1")
+    type_error("path: expected a str or a path or None, got int", pushgrasp.render, scenario, path=3)
+    type_error("overrides: expected a dict or None, got list", pushgrasp.load_scenario, SCENARIOS[0], overrides=[])
+    # What is right still passes: NumPy numbers, a NumPy pose error, a path object.
+    assert pushgrasp.evaluate(scenario, samples=np.int64(5), seed=np.uint64(3), threads=1).samples == 5
+    assert pushgrasp.simulate(scenario, np.array([0.0, 1.0, 2.0])).outcome
+
+
+def test_samples_kept_beyond_memory_say_the_limit_and_why():
+    scenario = pushgrasp.load_scenario(SCENARIOS[0])
+    message = raises("samples 1000000000000: with keep_samples=True at most", pushgrasp.evaluate, scenario,
+                     samples=10**12)
+    assert "bytes a sample" in message and "MiB of memory" in message and "keep_samples=False" in message
+
+
+def test_render_refuses_to_overwrite_its_scenario(tmp_path):
+    """Through a symlink or by its own name, the scenario's file (and its part file) is never written."""
+    source = [p for p in SCENARIOS if p.endswith("default.yaml")][0]
+    (tmp_path / "parts").mkdir()
+    scenario_file, part_file = tmp_path / "s.yaml", tmp_path / "parts" / "tape_dispenser.yaml"
+    scenario_file.write_text(open(source).read())
+    part_file.write_text(open(os.path.join(os.path.dirname(source), "parts", "tape_dispenser.yaml")).read())
+    scenario = pushgrasp.load_scenario(scenario_file)
+    before = scenario_file.read_bytes(), part_file.read_bytes()
+    for name, target in [("scenario.svg", scenario_file), ("part.svg", part_file)]:
+        link = tmp_path / name
+        link.symlink_to(target)
+        raises(f"path {link}: is an input of this scenario", pushgrasp.render, scenario, link)
+    assert (scenario_file.read_bytes(), part_file.read_bytes()) == before
+    assert pushgrasp.render(scenario, tmp_path / "fine.svg") == [str(tmp_path / "fine.svg")]
