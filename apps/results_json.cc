@@ -149,6 +149,10 @@ nlohmann::ordered_json SweepJson(const Scenario& scenario, const QualityOptions&
   json["sampler"] = std::string(ToString(options.sampler));
   json["estimator"] = estimator;
   json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["engine"] = std::string(ToString(EngineInUse(simulation)));
+  std::int64_t fallbacks = 0;
+  for (const SweepCell& c : cells) fallbacks += c.result.fallbacks;
+  json["fallbacks"] = fallbacks;
   json["friction_tolerance"] = simulation.friction_tolerance;
   json["positions"] = positions;
   json["orientations_deg"] = orientations;
@@ -177,7 +181,8 @@ nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
           {"uncertainty", {{"position_std", sc.uncertainty.position_std},
                            {"orientation_std_deg", sc.uncertainty.orientation_std / kDegree},
                            {"along_axis_std", sc.uncertainty.along_axis_std}}},
-          {"simulation", {{"accuracy", std::string(ToString(s.accuracy))}, {"step_scale", s.step_scale},
+          {"simulation", {{"accuracy", std::string(ToString(s.accuracy))},
+                          {"engine", std::string(ToString(EngineInUse(s)))}, {"step_scale", s.step_scale},
                           {"max_steps", s.max_steps}, {"settle_travel", s.settle_travel},
                           {"settle_rotation_deg", s.settle_rotation_deg}, {"settle_slide", s.settle_slide},
                           {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction},
@@ -236,6 +241,8 @@ nlohmann::ordered_json SimulationJson(const SimulationResult& result) {
   }
   json["jaw_separation"] = result.jaw_separation;
   json["steps"] = result.steps;
+  json["engine"] = std::string(ToString(result.engine));
+  json["fallbacks"] = result.fell_back ? 1 : 0;
   return json;
 }
 
@@ -256,6 +263,8 @@ nlohmann::ordered_json EvaluationJson(const QualityResult& r, const QualityOptio
   json["sampler"] = std::string(ToString(options.sampler));
   json["seed"] = options.seed;
   json["accuracy"] = std::string(ToString(simulation.accuracy));
+  json["engine"] = std::string(ToString(EngineInUse(simulation)));
+  json["fallbacks"] = r.fallbacks;
   json["friction_tolerance"] = simulation.friction_tolerance;
   json["uncertainty"] = {{"position_std", u.position_std},
                          {"orientation_std_deg", u.orientation_std / kDegree},

@@ -7,6 +7,9 @@ pushgrasp_add_module(evaluator
   src/scenario.cc
   src/pregrasp.cc
   src/simulator.cc
+  src/box2d_engine.cc
+  src/event_push.cc
+  src/event_engine.cc
   src/simulation_limits.cc
   src/text.cc
   src/sampling.cc

@@ -306,8 +306,14 @@ QualityOptions MakeQualityOptions(const Scenario& scenario, const std::optional<
   return options;
 }
 
-SimulationOptions WithAccuracy(const Scenario& scenario, const std::optional<std::string>& accuracy) {
+SimulationOptions WithAccuracy(const Scenario& scenario, const std::optional<std::string>& accuracy,
+                               const std::optional<std::string>& engine) {
   SimulationOptions options = scenario.simulation;
+  if (engine) {
+    const std::optional<Engine> e = EngineFromString(*engine);
+    if (!e) throw InputError("engine " + *engine + ": must be box2d or events");
+    options.engine = *e;
+  }
   if (!accuracy) return options;
   for (Accuracy a : {Accuracy::kDefault, Accuracy::kReference})
     if (ToString(a) == *accuracy) {
@@ -320,12 +326,13 @@ SimulationOptions WithAccuracy(const Scenario& scenario, const std::optional<std
 // `evaluate`: the JSON, plus every sample as arrays when `keep_samples`.
 py::dict Evaluate(Scenario scenario, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
                   int threads, const std::string& estimator, const std::string& sampler,
-                  std::optional<std::string> accuracy, std::optional<double> robustness_factor, bool keep_samples,
+                  std::optional<std::string> accuracy, std::optional<std::string> engine,
+                  std::optional<double> robustness_factor, bool keep_samples,
                   const py::object& progress) {
   CheckScenario(scenario);
   QualityOptions options = MakeQualityOptions(scenario, samples, seed, estimator, sampler);
   options.measures = true;
-  const SimulationOptions simulation = WithAccuracy(scenario, accuracy);
+  const SimulationOptions simulation = WithAccuracy(scenario, accuracy, engine);
   if (robustness_factor && !(*robustness_factor >= 1 && *robustness_factor <= 100))
     throw InputError("robustness_factor: must be from 1 to 100, got " + std::to_string(*robustness_factor));
   // Per sample, filled by the sink (one thread at a time, in index order).
@@ -510,7 +517,7 @@ std::vector<double> GridAxis(const py::object& given, const std::string& field, 
 py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py::object& orientations_given,
                  const py::object& along_given, const std::vector<double>& targets, std::optional<std::int64_t> samples,
                  std::optional<std::uint64_t> seed, int threads, const std::string& estimator, const std::string& sampler,
-                 std::optional<std::string> accuracy, const py::object& progress) {
+                 std::optional<std::string> accuracy, std::optional<std::string> engine, const py::object& progress) {
   CheckScenario(scenario);
   const double d = scenario.part.diameter;
   const std::vector<double> positions =
@@ -523,7 +530,7 @@ py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py:
   for (double t : targets)
     if (!(t > 0 && t < 1)) throw InputError("targets: every target must be in (0, 1), got " + std::to_string(t));
   QualityOptions options = MakeQualityOptions(scenario, samples.value_or(100), seed, estimator, sampler);
-  const SimulationOptions simulation = WithAccuracy(scenario, accuracy);
+  const SimulationOptions simulation = WithAccuracy(scenario, accuracy, engine);
   // Position-major, along-axis fastest, as sweep.csv.
   std::vector<Uncertainty> uncertainties;
   for (double p : positions)
@@ -732,7 +739,7 @@ PYBIND11_MODULE(_pushgrasp, m) {
   m.def("check_scenario", &CheckScenario, py::arg("scenario"));
   m.def("simulate", &Simulate, py::arg("scenario"), py::arg("pose_error"));
   m.def("evaluate", &Evaluate, py::arg("scenario"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
-        py::arg("estimator"), py::arg("sampler"), py::arg("accuracy"), py::arg("robustness_factor"),
+        py::arg("estimator"), py::arg("sampler"), py::arg("accuracy"), py::arg("engine"), py::arg("robustness_factor"),
         py::arg("keep_samples"), py::arg("progress"));
   m.def("candidates", &Candidates, py::arg("scenario"), py::arg("angle_step_deg"), py::arg("offsets"),
         py::arg("clearance"));
@@ -740,7 +747,7 @@ PYBIND11_MODULE(_pushgrasp, m) {
         py::arg("seed"), py::arg("threads"), py::arg("progress"));
   m.def("sweep", &SweepPy, py::arg("scenario"), py::arg("positions"), py::arg("orientations_deg"),
         py::arg("along_axis"), py::arg("targets"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
-        py::arg("estimator"), py::arg("sampler"), py::arg("accuracy"), py::arg("progress"));
+        py::arg("estimator"), py::arg("sampler"), py::arg("accuracy"), py::arg("engine"), py::arg("progress"));
   m.def("render", &RenderPy, py::arg("scenario"), py::arg("path"), py::arg("pose_error"), py::arg("samples"),
         py::arg("animate"));
   m.def("tradeoff", &TradeoffPy, py::arg("scenario"), py::arg("positions"), py::arg("orientations_deg"),

@@ -42,7 +42,7 @@ TEST(Fidelity, PushesStartedNextToAWatershedEndOnTheTheoryEdge) {
     const Polygon& outline = vertices;  // clang 14 cannot capture a structured binding
     const CircleFunction r = [&](double psi) { return OwnRadius(outline, c, psi); };
     for (const double mu : {0.0, 0.5}) {
-      const Scene scene(part, LongJawGripper(d, mu));
+      const Scene scene(part, LongJawGripper(d, mu), TestSimulationOptions());
       Simulator sim(scene);
       for (const double maximum : LocalMaxima(r)) {
         for (const double side : {-1.0, 1.0}) {
@@ -80,7 +80,7 @@ TEST(Fidelity, ASqueezeThatMeetsJaw2AtAWidthMaximumDoesNotStallThere) {
   const Part part = MakePart("rectangle", rect);
   const double d = OwnDiameter(rect);
   Gripper g = LongJawGripper(d, 0.0);
-  const Scene scene(part, g);
+  const Scene scene(part, g, TestSimulationOptions());
   Simulator sim(scene);
   const double diagonal = std::atan2(40, 100);
   for (const double side : {-1.0, 1.0}) {
@@ -109,7 +109,7 @@ TEST(Fidelity, ATipContactOnATiltedEdgeGetsTheEdgesGeometry) {
   const Vec2 edge_normal = Vec2(60, 30).normalized();  // outward normal of the sloping edge
   for (const double step_scale : {1.0, 0.5}) {
     const Gripper g = StandardGripper(0.8);
-    SimulationOptions options;
+    SimulationOptions options = TestSimulationOptions();
     options.step_scale = step_scale;
     const Scene scene(part, g, options);
     Grasp grasp;
@@ -156,7 +156,7 @@ TEST(Fidelity, MaterialBehindJaw1IsNotPushedOut) {
   SimulationResult results[2];
   for (int k = 0; k < 2; ++k) {
     const Part part = MakePart(k == 0 ? "cup" : "cut", k == 0 ? cup : cut);
-    const Scene scene(part, g);
+    const Scene scene(part, g, TestSimulationOptions());
     Simulator sim(scene);
     for (const double dtheta : {0.0, Rad(2), Rad(-2)}) {
       SimulationResult r;
@@ -188,7 +188,7 @@ TEST(Fidelity, SlidingOnATipStopsOnTheFrictionConesEdge) {
   double last_tilt = 0;
   for (const double mu : {0.2, 0.5, 0.6}) {
     const Gripper g = StandardGripper(mu);
-    const Scene scene(part, g);
+    const Scene scene(part, g, TestSimulationOptions());
     SimulationResult result;
     Simulator(scene).Run(grasp, error, &result);
     ASSERT_EQ(result.phases.size(), 2u) << "mu " << mu << ": " << ToString(result.outcome);
@@ -230,7 +230,7 @@ TEST(Fidelity, ATipPinchThatStillCreepsIsFollowedToItsConesEdge) {
   const Scenario tape = LoadScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml");
   double theta[2] = {0, 0};
   for (const double window_scale : {1.0, 4.0}) {
-    SimulationOptions options;
+    SimulationOptions options = TestSimulationOptions();
     options.window_scale = window_scale;
     SimulationResult result;
     Simulator(Scene(MakePart("kite", kite), g, options)).Run(grasp, PoseError{0, -44.987, Rad(-41.461)}, &result);
@@ -261,7 +261,7 @@ TEST(Fidelity, APartAtRestWithoutClosureEndsNoForceClosure) {
   const Scenario l_shape = LoadScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/l_shape.yaml");
   Gripper g = l_shape.gripper;
   g.friction = 1e-6;
-  const Scene scene(l_shape.part, g);
+  const Scene scene(l_shape.part, g, TestSimulationOptions());
   SimulationResult result;
   Simulator(scene).Run(l_shape.grasp, PoseError{0, 14.117, Rad(8.489)}, &result);
   ASSERT_EQ(result.outcome, Outcome::kNoForceClosure) << ToString(result.outcome);

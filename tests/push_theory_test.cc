@@ -70,7 +70,7 @@ TEST_P(PushFunction, EndsAtTheRadiusFunctionsLocalMinimum) {
     const Part part = MakePart(name, vertices);
     const Vec2 c = OwnCentroid(vertices);
     const double d = OwnDiameter(vertices);
-    const Scene scene(part, LongJawGripper(d, mu));
+    const Scene scene(part, LongJawGripper(d, mu), TestSimulationOptions());
     Simulator sim(scene);
     const Grasp grasp = CentredGrasp(part, 0, kPushOpening);
     const Polygon& outline = vertices;  // clang 14 cannot capture a structured binding
@@ -163,7 +163,7 @@ TEST(SqueezeFunction, FrictionlessEndsAtTheWidthFunctionsLocalMinimum) {
   for (const auto& [name, vertices] : AllTestPolygons()) {
     const Part part = MakePart(name, vertices);
     const double d = OwnDiameter(vertices);
-    const Scene scene(part, LongJawGripper(d, 0.0));
+    const Scene scene(part, LongJawGripper(d, 0.0), TestSimulationOptions());
     Simulator sim(scene);
     const Grasp grasp = CentredGrasp(part, 0, kPushOpening);
     const Polygon& outline = vertices;  // clang 14 cannot capture a structured binding

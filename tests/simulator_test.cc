@@ -146,7 +146,7 @@ class OutcomeScenes : public ::testing::Test {
 };
 
 TEST_F(OutcomeScenes, JawLandsOnPart) {
-  const Scene scene(rect_, StandardGripper());
+  const Scene scene(rect_, StandardGripper(), TestSimulationOptions());
   // Closing along the 100 long side with the jaws 80 apart: both jaws come down on the part.
   SimulationResult r = RunOnce(scene, MakeGrasp(c_, 0, 80), {});
   EXPECT_EQ(r.outcome, Outcome::kJawLandsOnPart) << Summary(r);
@@ -162,7 +162,7 @@ TEST_F(OutcomeScenes, JawLandsOnPart) {
 }
 
 TEST_F(OutcomeScenes, Missed) {
-  const Scene scene(rect_, StandardGripper());
+  const Scene scene(rect_, StandardGripper(), TestSimulationOptions());
   // Grasp centre 150 above the centroid, jaws 60 long: the part is nowhere between them.
   SimulationResult r = RunOnce(scene, MakeGrasp(c_ + Vec2(0, 150), 0, 180), {});
   EXPECT_EQ(r.outcome, Outcome::kMissed) << Summary(r);
@@ -181,7 +181,7 @@ TEST_F(OutcomeScenes, PushedOutPastShortJaws) {
   Gripper g = StandardGripper(0.0);
   g.jaw_length = 20;
   g.max_opening = 220;
-  const Scene scene(rect_, g);
+  const Scene scene(rect_, g, TestSimulationOptions());
   SimulationResult r = RunOnce(scene, MakeGrasp(Vec2(50, 45), 0, 200), {});
   EXPECT_EQ(r.outcome, Outcome::kPushedOut) << Summary(r);
   // Mirror image: the bottom 5 of the edge, the part slides up and out.
@@ -190,21 +190,21 @@ TEST_F(OutcomeScenes, PushedOutPastShortJaws) {
 }
 
 TEST_F(OutcomeScenes, NotSettledUnderATinyStepBudget) {
-  SimulationOptions options;
+  SimulationOptions options = TestSimulationOptions();
   options.max_steps = 3;
   const Scene scene(rect_, StandardGripper(), options);
   SimulationResult r = RunOnce(scene, MakeGrasp(c_, kPi / 2, 150), PoseError{0, 3, Rad(12)});
   EXPECT_EQ(r.outcome, Outcome::kNotSettled) << Summary(r);
   EXPECT_LE(r.steps, 3) << Summary(r);
   // With the ordinary budget the same grasp settles.
-  const Scene normal(rect_, StandardGripper());
+  const Scene normal(rect_, StandardGripper(), TestSimulationOptions());
   r = RunOnce(normal, MakeGrasp(c_, kPi / 2, 150), PoseError{0, 3, Rad(12)});
   EXPECT_NE(r.outcome, Outcome::kNotSettled) << Summary(r);
   EXPECT_GT(r.steps, 3) << Summary(r);
 }
 
 TEST_F(OutcomeScenes, ForceClosureAcrossTheShortWidth) {
-  const Scene scene(rect_, StandardGripper(0.5));
+  const Scene scene(rect_, StandardGripper(0.5), TestSimulationOptions());
   SimulationResult r = RunOnce(scene, MakeGrasp(c_, kPi / 2, 60), {});
   ASSERT_EQ(r.outcome, Outcome::kForceClosure) << Summary(r);
   ASSERT_EQ(r.phases.size(), 2u);
@@ -234,7 +234,7 @@ TEST_F(OutcomeScenes, ForceClosureAcrossTheShortWidth) {
 }
 
 TEST_F(OutcomeScenes, NoForceClosureWithFrictionlessJaws) {
-  const Scene scene(rect_, StandardGripper(0.0));
+  const Scene scene(rect_, StandardGripper(0.0), TestSimulationOptions());
   SimulationResult r = RunOnce(scene, MakeGrasp(c_, kPi / 2, 60), {});
   EXPECT_EQ(r.outcome, Outcome::kNoForceClosure) << Summary(r);
   EXPECT_NEAR(r.jaw_separation, 40, 0.005 * rect_.diameter) << Summary(r);
@@ -246,7 +246,7 @@ TEST_F(OutcomeScenes, NoForceClosureWithFrictionlessJaws) {
   r = RunOnce(scene, MakeGrasp(c_, std::atan2(40, 100) + Rad(1), 180), {});
   EXPECT_EQ(r.outcome, Outcome::kNoForceClosure) << Summary(r);
   const Part tri = MakePart("triangle", TrianglePolygon());
-  const Scene tscene(tri, StandardGripper(0.0));
+  const Scene tscene(tri, StandardGripper(0.0), TestSimulationOptions());
   r = RunOnce(tscene, MakeGrasp(tri.centroid, 0.4, 150), {});
   EXPECT_EQ(r.outcome, Outcome::kNoForceClosure) << Summary(r);
 }
@@ -255,7 +255,7 @@ TEST_F(OutcomeScenes, CentredRectangleWithFrictionSucceeds) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> dy(-10, 10), dth(-Rad(15), Rad(15));
   for (double mu : {0.1, 0.3, 0.5, 1.0}) {
-    const Scene scene(rect_, StandardGripper(mu));
+    const Scene scene(rect_, StandardGripper(mu), TestSimulationOptions());
     Simulator sim(scene);
     for (int i = 0; i < 12; ++i) {
       const PoseError e = i == 0 ? PoseError{} : PoseError{0, dy(rng), dth(rng)};
@@ -280,7 +280,7 @@ TEST(Simulator, FrictionlessNeverSucceeds) {
     g.jaw_thickness = 0.1 * d;
     g.max_opening = 2.5 * d;  // jaws 2 diameters apart never land on the part
     g.friction = 0;
-    const Scene scene(part, g);
+    const Scene scene(part, g, TestSimulationOptions());
     Simulator sim(scene);
     int held = 0;
     const int n = 30;
@@ -306,7 +306,7 @@ TEST(Simulator, TheReferenceGetsTheDefaultsTravelAsItsStepBudget) {
   const Grasp grasp = CentredGrasp(part, 0, 3.0);
   const PoseError error{0, 0, Rad(20)};  // the push turns the square by 20° before it rests
   for (const Accuracy accuracy : {Accuracy::kDefault, Accuracy::kReference}) {
-    SimulationOptions unlimited;
+    SimulationOptions unlimited = TestSimulationOptions();
     unlimited.accuracy = accuracy;
     SimulationResult full;
     Simulator(Scene(part, g, unlimited)).Run(grasp, error, &full);
@@ -338,7 +338,7 @@ TEST(Simulator, JawSeparationIsTheWidthAlongTheClosingAxis) {
     const double d = OwnDiameter(vertices);
     for (double opening : {1.3, 3.0}) {
       Gripper g = LongJawGripper(d, 0.5);
-      const Scene scene(part, g);
+      const Scene scene(part, g, TestSimulationOptions());
       Simulator sim(scene);
       for (int k = 0; k < 12; ++k) {
         const double theta0 = Rad(30.0 * k + 11);
@@ -409,7 +409,7 @@ TEST(Simulator, ManyPiecePartIsHeldLikeItsPlainShape) {
   const Part part = MakePart("serrated", serrated), square = MakePart("square", Polygon{{0, 0}, {40, 0}, {40, 40}, {0, 40}});
   ASSERT_GT(part.pieces.size(), 30u) << "the test needs a part of many pieces";
   const Gripper g = StandardGripper();
-  const Scene scene(part, g), square_scene(square, g);
+  const Scene scene(part, g, TestSimulationOptions()), square_scene(square, g, TestSimulationOptions());
   Simulator sim(scene), square_sim(square_scene);
   int held = 0;
   for (int k = 0; k < 8; ++k) {
@@ -443,7 +443,7 @@ TEST(Simulator, SmallCulledPartIsHeldAsWithEveryFixture) {
   ASSERT_LE(whole.pieces.size(), 2u) << "the plain L must keep every fixture";
   const double d = OwnDiameter(plain);
   const Gripper g = LongJawGripper(d, 0.5);
-  const Scene culled_scene(culled, g), whole_scene(whole, g);
+  const Scene culled_scene(culled, g, TestSimulationOptions()), whole_scene(whole, g, TestSimulationOptions());
   Simulator culled_sim(culled_scene), whole_sim(whole_scene);
   const Vec2 c = OwnCentroid(plain);
   const CircleFunction r = [&](double psi) { return OwnRadius(plain, c, psi); };
@@ -504,7 +504,7 @@ TEST(Simulator, ManyPiecePreGraspChecksMatchTheWholePart) {
   const Part part = MakePart("serrated", SerratedSquare(12, 0.6));
   ASSERT_GT(part.pieces.size(), 30u) << "the test needs a part of many pieces";
   const Gripper g = StandardGripper();
-  const Scene scene(part, g);
+  const Scene scene(part, g, TestSimulationOptions());
   Simulator sim(scene);
   int landed = 0, missed = 0, neither = 0;
   for (const double opening : {38.0, 70.0})
@@ -550,7 +550,7 @@ bool SameResult(const SimulationResult& a, const SimulationResult& b) {
 
 TEST(Simulator, DeterministicAndIndependentOfEarlierRunsAndThreads) {
   const Part part = MakePart("tape_dispenser", TapeDispenserPolygon());
-  const Scene scene(part, StandardGripper());
+  const Scene scene(part, StandardGripper(), TestSimulationOptions());
   const Grasp grasp = MakeGrasp(Vec2(75, 30), 0, 180);
   std::mt19937_64 rng(99);
   std::normal_distribution<double> n(0, 1);
@@ -627,7 +627,7 @@ TEST(Simulator, RigidMotionOfPartAndGraspChangesNoOutcome) {
   for (const ScenarioSpec& spec : InvarianceScenarios()) {
     const Part part = MakePart(spec.name, spec.vertices);
     const Part moved = MakePart(spec.name + "_moved", Transformed(spec.vertices, alpha, offset));
-    const Scene scene(part, spec.gripper), moved_scene(moved, spec.gripper);
+    const Scene scene(part, spec.gripper, TestSimulationOptions()), moved_scene(moved, spec.gripper, TestSimulationOptions());
     Simulator sim(scene), moved_sim(moved_scene);
     Grasp moved_grasp = spec.grasp;
     moved_grasp.center = Rotate(spec.grasp.center, alpha) + offset;
@@ -681,7 +681,7 @@ TEST(Simulator, MirroredPartGivesMirroredOutcomes) {
     for (const Vec2& v : spec.vertices) mirrored.push_back(Vec2(v.x(), -v.y()));  // clockwise now
     const Part part = MakePart(spec.name, spec.vertices);
     const Part mpart = MakePart(spec.name + "_mirrored", mirrored);
-    const Scene scene(part, spec.gripper), mscene(mpart, spec.gripper);
+    const Scene scene(part, spec.gripper, TestSimulationOptions()), mscene(mpart, spec.gripper, TestSimulationOptions());
     Simulator sim(scene), msim(mscene);
     Grasp mgrasp = spec.grasp;
     mgrasp.center = Vec2(spec.grasp.center.x(), -spec.grasp.center.y());
@@ -726,7 +726,7 @@ TEST(Simulator, HalvingTheStepChangesAtMostOnePercentOfOutcomes) {
   std::vector<ScenarioSpec> specs = InvarianceScenarios();
   for (const ScenarioSpec& spec : specs) {
     const Part part = MakePart(spec.name, spec.vertices);
-    SimulationOptions coarse, fine;
+    SimulationOptions coarse = TestSimulationOptions(), fine = TestSimulationOptions();
     coarse.step_scale = 1.0;
     fine.step_scale = 0.5;
     const Scene cs(part, spec.gripper, coarse), fs(part, spec.gripper, fine);

@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,19 @@ namespace pushgrasp::testing {
 inline constexpr double kPi = std::numbers::pi;
 inline double Deg(double rad) { return rad * 180.0 / kPi; }
 inline double Rad(double deg) { return deg * kPi / 180.0; }
+
+// The simulation options of the physics tests (push_theory, fidelity, simulator): the engine is
+// Box2D's unless PUSHGRASP_TEST_ENGINE=events, so that one suite holds both engines to the same
+// theory (docs/physics.md, "Engines"). An unknown name fails loudly rather than test Box2D twice.
+inline SimulationOptions TestSimulationOptions() {
+  SimulationOptions options;
+  if (const char* name = std::getenv("PUSHGRASP_TEST_ENGINE"); name != nullptr && *name != '\0') {
+    const std::optional<Engine> engine = EngineFromString(name);
+    if (!engine) throw std::invalid_argument(std::string("PUSHGRASP_TEST_ENGINE: not an engine: ") + name);
+    options.engine = *engine;
+  }
+  return options;
+}
 
 // Signed difference a − b of two angles, wrapped into (−π, π].
 inline double AngleDiff(double a, double b) { return std::remainder(a - b, 2 * kPi); }

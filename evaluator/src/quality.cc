@@ -95,6 +95,7 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
                    s.stick_margin, s.window_scale, s.friction_tolerance, s.collision_tolerance})
     h = Fingerprint(h, v);
   h = Fingerprint(Fingerprint(h, s.accuracy), s.max_steps);
+  h = Fingerprint(h, s.engine);
   for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);
   for (const Uncertainty& u : cells)
     for (double v : {u.position_std, u.orientation_std, u.AlongAxisStd(), u.friction_uniform ? 1.0 : 0.0,
@@ -170,6 +171,7 @@ void QualityTally::Merge(const QualityTally& other) {
   weight_sq_sum += other.weight_sq_sum;
   weighted_successes += other.weighted_successes;
   variation.Merge(other.variation);
+  fallbacks += other.fallbacks;
 }
 
 std::int64_t QualityTally::samples() const {
@@ -183,6 +185,7 @@ QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
   r.estimator = estimator;
   r.outcome_counts = tally.counts;
   r.variation = tally.variation;
+  r.fallbacks = tally.fallbacks;
   r.samples = tally.samples();
   r.successes = tally.successes();
   if (r.samples == 0) return r;
@@ -316,6 +319,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
             worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr, &variation);
         tally.Add(outcome, sample.weight);
         tally.variation.Add(variation);
+        if (worker->simulator.FellBack()) ++tally.fallbacks;
         const MeasureValues measures = options.measures ? MeasureVaried(scene, grasp, detail, variation) : kNoMeasures;
         if (options.measures) my_measures[slot * kBlockSize + i] = measures;
         if (keep_records)

@@ -55,7 +55,7 @@ const Keys kFrictionKeys = {"range", "std"};
 const Keys kShapeToleranceKeys = {"std", "bound"};
 const Keys kComOffsetKeys = {"std"};
 const Keys kEvaluationKeys = {"samples", "seed"};
-const Keys kSimulationKeys = {"accuracy",     "step_scale",          "max_steps",    "settle_travel",
+const Keys kSimulationKeys = {"accuracy",     "engine",       "step_scale",          "max_steps",    "settle_travel",
                               "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction",
                               "stick_margin", "window_scale",        "friction_tolerance", "collision_tolerance"};
 const Keys kCandidatesKeys = ConfigKeysOf<CandidateOptions>();
@@ -497,6 +497,13 @@ SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
       source.Fail(accuracy, "must be " + std::string(ToString(Accuracy::kDefault)) + " or " +
                                 std::string(ToString(Accuracy::kReference)) + ", got " +
                                 Describe(accuracy.value));
+  }
+  if (const Entry engine = get("engine"); engine.present()) {
+    const std::optional<Engine> e = EngineFromString(engine.value.IsScalar() ? engine.value.Scalar() : "");
+    if (!e)
+      source.Fail(engine, "must be " + std::string(ToString(Engine::kBox2d)) + " or " +
+                              std::string(ToString(Engine::kEvents)) + ", got " + Describe(engine.value));
+    options.engine = *e;
   }
   ReadNumber(source, get("step_scale"), Bound::kAny, &options.step_scale);
   ReadInteger(source, get("max_steps"), 1, &options.max_steps);

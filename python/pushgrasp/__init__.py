@@ -109,11 +109,11 @@ def simulate(scenario: Scenario, pose_error: Sequence[float] = (0.0, 0.0, 0.0)) 
 
 def evaluate(scenario: Scenario, samples: Optional[int] = None, seed: Optional[int] = None, threads: int = 0,
              estimator: str = "mean", sampler: str = "random", accuracy: Optional[str] = None,
-             robustness_factor: Optional[float] = None, keep_samples: bool = True,
+             engine: Optional[str] = None, robustness_factor: Optional[float] = None, keep_samples: bool = True,
              progress: Progress = None) -> EvaluateResult:
     """The grasp's Monte Carlo quality: `evaluate --json` (samples and seed default to the scenario's;
     threads 0 = every core). Same seed, same result at any thread count."""
-    out = _pushgrasp.evaluate(scenario, samples, seed, threads, estimator, sampler, accuracy, robustness_factor,
+    out = _pushgrasp.evaluate(scenario, samples, seed, threads, estimator, sampler, accuracy, engine, robustness_factor,
                               keep_samples, progress)
     return EvaluateResult(out.pop("json"), out)
 
@@ -150,12 +150,12 @@ def plan(scenario: Scenario, candidates: Any = None, budget: Optional[int] = Non
 def sweep(scenario: Scenario, positions: Any = None, orientations_deg: Any = None, along_axis: Any = None,
           targets: Sequence[float] = (), samples: Optional[int] = None, seed: Optional[int] = None, threads: int = 0,
           estimator: str = "mean", sampler: str = "random", accuracy: Optional[str] = None,
-          progress: Progress = None) -> Result:
+          engine: Optional[str] = None, progress: Progress = None) -> Result:
     """Quality over a grid of position x orientation stds: sweep.json. Axes: a list of numbers or
     "a:b:n" (default the paper's 10 x 10); ``samples`` per cell (default 100); ``cells`` position-major,
     along-axis fastest."""
     return Result(_pushgrasp.sweep(scenario, positions, orientations_deg, along_axis, list(targets), samples, seed,
-                                   threads, estimator, sampler, accuracy, progress))
+                                   threads, estimator, sampler, accuracy, engine, progress))
 
 
 def tradeoff(scenario: Scenario, positions: Any = None, orientations_deg: Any = None,

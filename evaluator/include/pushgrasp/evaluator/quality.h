@@ -83,6 +83,7 @@ struct QualityTally {
   double weight_sq_sum = 0;       // Σ (p(δi)/p(0))², for the effective sample size
   double weighted_successes = 0;  // Σ p(δi)/p(0)·s_i
   VariationCounts variation;      // what the shape draws cost
+  std::int64_t fallbacks = 0;     // samples the event engine handed to Box2D (Simulator::FellBack)
 
   void Add(Outcome outcome, double weight);
   void Merge(const QualityTally& other);
@@ -104,6 +105,7 @@ struct QualityResult {
   double effective_samples = 0;  // Kish's (Σw)² / Σw² of the pdf weights
   std::array<std::int64_t, kAllOutcomes.size()> outcome_counts{};  // indexed by Outcome
   VariationCounts variation;  // shape redraws, rejections and fresh decompositions over the samples
+  std::int64_t fallbacks = 0;  // samples the event engine handed to Box2D from the start
   // Over the successful samples, indexed by Measure; count 0 unless QualityOptions::measures.
   std::array<MeasureSummary, kMeasureCount> measures{};
   std::int64_t samples = 0;

@@ -1,8 +1,11 @@
-// Quasi-static push-grasp simulation (Box2D behind this interface) and its result.
+// Quasi-static push-grasp simulation (an engine behind this interface: Box2D, or the event engine) and
+// its result.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pushgrasp/evaluator/force_closure.h"
@@ -20,12 +23,22 @@ enum class Accuracy {
 };
 std::string_view ToString(Accuracy accuracy);
 
+// What simulates the push-grasp (docs/physics.md, "Engines"). The reference accuracy is always Box2D.
+enum class Engine {
+  kBox2d,   // Box2D steps the whole push-grasp
+  kEvents,  // the push in closed form between events, the close in Box2D; a sample the push cannot
+            // solve exactly runs on Box2D from the start (a fallback, counted)
+};
+std::string_view ToString(Engine engine);  // "box2d", "events"
+std::optional<Engine> EngineFromString(std::string_view name);
+
 // Numerical settings. Lengths are fractions of the part's diameter so that they mean the same for
 // every part and unit; every settle or stall test is over a window of jaw travel, never per step.
 // They only confirm what mechanics decides: the push ends when the part rests stably on jaw 1 (an
 // edge on the face, the centroid strictly between the contacts), the close when every contact sticks.
 struct SimulationOptions {
   Accuracy accuracy = Accuracy::kDefault;
+  Engine engine = Engine::kBox2d;
   double step_scale = 1.0;      // multiplies every step length (0.5 halves the step)
   int max_steps = 20000;        // step budget for one push-grasp, in default steps (the reference gets
                                 // as many of its 16x shorter ones as give the same travel); past it: not_settled
@@ -50,6 +63,11 @@ struct SimulationOptions {
   std::string InvalidField() const;
 };
 
+// The engine that runs: `engine`, except that the reference accuracy is always Box2D's.
+inline Engine EngineInUse(const SimulationOptions& options) {
+  return options.accuracy == Accuracy::kReference ? Engine::kBox2d : options.engine;
+}
+
 struct PhaseRecord {
   std::string name;  // "push" or "close"
   Pose2 part_pose;   // at the end of the phase, in the gripper frame
@@ -62,7 +80,9 @@ struct SimulationResult {
   std::vector<PhaseRecord> phases;  // the phases that ran, in order
   std::vector<Contact> contacts;    // final contacts (tip: on a jaw's rounded tip, else on a flat face)
   double jaw_separation = 0;        // distance between the jaw faces at the end
-  int steps = 0;                    // simulation steps taken
+  int steps = 0;                    // simulation steps taken (Box2D's)
+  Engine engine = Engine::kBox2d;   // the engine that ran it
+  bool fell_back = false;           // engine events: the sample ran on Box2D from the start
   std::vector<PhaseRecord> step_records;  // if Run's record_steps: after every step, named by its phase
 };
 
@@ -91,6 +111,8 @@ class Scene {
   SimulationOptions options_;
 };
 
+class SimulationEngine;
+
 // Per-thread mutable simulation state. Not thread-safe; cheap to keep and reuse across samples.
 class Simulator {
  public:
@@ -106,11 +128,12 @@ class Simulator {
   // for animations; off, the stepping loop does no extra work.
   Outcome Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail = nullptr,
               const PartVariation* variation = nullptr, bool record_steps = false);
+  // Whether the last Run's sample was handed to Box2D from the start (engine events only).
+  bool FellBack() const;
 
  private:
-  struct State;
   const Scene& scene_;
-  std::unique_ptr<State> state_;
+  std::unique_ptr<SimulationEngine> engine_;
 };
 
 }  // namespace pushgrasp

@@ -1,0 +1,48 @@
+// The event engine (issue 29, stage 1): the push solved in closed form (event_push.h), the close
+// stepped in Box2D from where the push left the part. A sample whose push the solver does not
+// handle exactly runs on Box2D from the start, and is counted (FellBack).
+#include "box2d_engine.h"
+#include "event_push.h"
+#include "simulation_engine.h"
+
+namespace pushgrasp {
+namespace {
+
+class EventEngine final : public SimulationEngine {
+ public:
+  explicit EventEngine(const Scene& scene) : box2d_(scene) {}
+
+  Outcome Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail, const PartVariation* variation,
+              bool record_steps) override {
+    fell_back_ = false;
+    PushProblem problem;
+    if (const std::optional<Outcome> decided = box2d_.Begin(grasp, error, variation, &problem)) {
+      if (detail) {
+        *detail = SimulationResult{};
+        detail->outcome = *decided;
+        detail->engine = Engine::kEvents;
+      }
+      return *decided;
+    }
+    const PushEnd push = AnalyticPush(problem);
+    fell_back_ = push.kind == PushEnd::Kind::kFallback;
+    const Outcome outcome = fell_back_ ? box2d_.Run(grasp, error, detail, variation, record_steps)
+                                       : box2d_.CloseFrom(grasp, push, detail, record_steps);
+    if (detail) {
+      detail->engine = Engine::kEvents;
+      detail->fell_back = fell_back_;
+    }
+    return outcome;
+  }
+  bool FellBack() const override { return fell_back_; }
+
+ private:
+  Box2dEngine box2d_;
+  bool fell_back_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<SimulationEngine> MakeEventEngine(const Scene& scene) { return std::make_unique<EventEngine>(scene); }
+
+}  // namespace pushgrasp

@@ -1,0 +1,60 @@
+// The push in closed form (issue 29, stage 1): while only jaw 1 touches the part, the quasi-static
+// push is a sequence of vertex pivots, each sticking or sliding, between events found by bracketed
+// root-finding (docs/physics.md, "The event engine's push"). Gripper frame, user units; the part's
+// pose is its centre of mass (the limit surface's centre in this model) and its angle.
+#pragma once
+
+#include <string>
+
+#include "pushgrasp/evaluator/geometry.h"
+
+namespace pushgrasp {
+
+struct PushProblem {
+  Polygon hull;             // the contact hull: cores of the part's convex pieces about the centre of
+                            // mass, part frame (counter-clockwise)
+  double skin = 0;          // every core point is a disc of this radius (Box2D's polygon skin)
+  double mean_radius = 0;   // ρ̄ about the centre of mass: rotational inertia m·ρ̄²
+  double mu = 0;            // jaw friction
+  Vec2 center{0, 0};        // the centre of mass at the start
+  double theta = 0;         // the part's angle at the start
+  double jaw1_face = 0;     // jaw 1's face at the start (at or short of the part)
+  double jaw2_face = 0;     // jaw 2's face (it stands still during the push)
+  double half_length = 0;   // the jaws' half length
+  double tip_radius = 0;    // the jaws' rounded tips
+  double max_travel = 0;    // the step budget's travel; a longer push is handed to Box2D
+  double jaw2_reach = 0;    // hand over once the part comes this close to jaw 2 (Box2D's look-ahead)
+  double diameter = 1;      // the part's: the scale of every tolerance
+};
+
+struct PushEnd {
+  // kHandOver: Box2D pushes on from this exact state, to its own end test: the part rests on an
+  // edge with its centre's foot inside (Box2D's settle window), or jaw 2 is within Box2D's look-ahead
+  // (its approach to contact). kFallback: Box2D runs the sample from the start.
+  enum class Kind { kHandOver, kFallback };
+  Kind kind = Kind::kFallback;
+  std::string reason;       // kFallback: what the solver does not handle exactly
+  Vec2 center{0, 0};        // the centre of mass at the end
+  double theta = 0;
+  double jaw1_face = 0;
+  double travel = 0;        // jaw 1's travel from first contact
+  int segments = 0;         // closed-form segments solved
+};
+
+PushEnd AnalyticPush(const PushProblem& problem);
+
+// The closed forms, for the tests. A pivot on the core point w = a·(cos φ, sin φ) from the centre of
+// mass, touching jaw 1's face (normal +x, moving at +x) through a skin κ: the contact's offset from
+// the centre is r = w − (κ, 0).
+struct Pivot {
+  double a = 0, kappa = 0, rho = 0, mu = 0;
+  // Friction the sticking contact needs: |r_x·r_y| / (ρ̄² + r_x²) (it sticks while that is ≤ μ).
+  double FrictionNeeded(double phi) const;
+  // dφ/ds: sticking −r_y/(ρ̄² + |r|²); sliding (sigma = ±1, friction σμ·f_n along +y)
+  // T/(ρ̄² − a·sin φ·T), T = σμ·r_x − r_y.
+  double Rate(double phi, bool sticking, double sigma) const;
+  // Jaw travel from φ0 to φ, in closed form (the integral of 1/Rate).
+  double Travel(double phi0, double phi, bool sticking, double sigma) const;
+};
+
+}  // namespace pushgrasp

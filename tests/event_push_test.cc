@@ -1,0 +1,318 @@
+// The event engine's push (issue 29, stage 1) against theory: the pivot's closed forms against a fine
+// numerical integration of the limit-surface ODE solved here from first principles, the push function
+// (Goldberg), the stick/slip boundary, invariance, and the engine against Box2D on common starts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "evaluator/src/event_push.h"
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "test_parts.h"
+
+namespace pushgrasp {
+namespace {
+
+using namespace pushgrasp::testing;
+
+// The quasi-static twist of a part pushed at one contact, solved from the limit surface alone: the
+// twist is λ·(f, τ/ρ²) (uniform pressure, about the centre), the force f = (fx, fy) at the contact
+// offset r from the centre. Sticking: the material point at r moves with the jaw, (1, 0). Sliding
+// with friction σμ·fx: the contact keeps the jaw's x speed. Returns (vx, vy, ω) per unit travel.
+struct Twist {
+  double vx, vy, omega;
+};
+Twist OwnTwist(const Vec2& r, double rho, bool sticking, double sigma, double mu) {
+  const double rho2 = rho * rho;
+  // Point velocity of the twist from force f: v + ω·(−r_y, r_x), v = f, ω = (r × f)/ρ².
+  auto point_velocity = [&](double fx, double fy) {
+    const double omega = (r.x() * fy - r.y() * fx) / rho2;
+    return Vec2(fx - omega * r.y(), fy + omega * r.x());
+  };
+  if (sticking) {
+    // Linear in f: solve point_velocity(f) = (1, 0) by its 2×2 matrix.
+    const Vec2 ex = point_velocity(1, 0), ey = point_velocity(0, 1);
+    const double det = ex.x() * ey.y() - ey.x() * ex.y();
+    const double fx = ey.y() / det, fy = -ex.y() / det;
+    return {fx, fy, (r.x() * fy - r.y() * fx) / rho2};
+  }
+  const Vec2 u = point_velocity(1, sigma * mu);
+  const double lambda = 1 / u.x();
+  return {lambda, lambda * sigma * mu, lambda * (r.x() * sigma * mu - r.y()) / rho2};
+}
+double OwnRate(const Vec2& r, double rho, bool sticking, double sigma, double mu) {
+  return OwnTwist(r, rho, sticking, sigma, mu).omega;
+}
+
+// φ after jaw travel `s` from φ0, by RK4 on dφ/ds with `steps` steps (the skin κ offsets the contact
+// from the core point: r = a·(cos φ, sin φ) − (κ, 0)).
+double IntegratePhi(double a, double kappa, double rho, double mu, bool sticking, double sigma, double phi0,
+                    double s, int steps) {
+  auto f = [&](double phi) {
+    return OwnRate(Vec2(a * std::cos(phi) - kappa, a * std::sin(phi)), rho, sticking, sigma, mu);
+  };
+  double phi = phi0;
+  const double h = s / steps;
+  for (int i = 0; i < steps; ++i) {
+    const double k1 = f(phi), k2 = f(phi + 0.5 * h * k1), k3 = f(phi + 0.5 * h * k2), k4 = f(phi + h * k3);
+    phi += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return phi;
+}
+
+// The sticking pivot's closed form travel equals the ODE's, with and without skin, on both sides.
+TEST(EventPush, StickingPivotTravelMatchesTheLimitSurfaceOde) {
+  for (const double kappa : {0.0, 0.14}) {
+    for (const double phi0 : {Rad(170), Rad(-175), Rad(150), Rad(-120)}) {
+      const Pivot pv{40, kappa, 30, 0.5};
+      EXPECT_NEAR(pv.Rate(phi0, true, 0),
+                  OwnRate(Vec2(40 * std::cos(phi0) - kappa, 40 * std::sin(phi0)), 30, true, 0, 0.5), 1e-15);
+      const double s = 15;
+      const double phi = IntegratePhi(40, kappa, 30, 0.5, true, 0, phi0, s, 20000);
+      EXPECT_NEAR(pv.Travel(phi0, phi, true, 0), s, 1e-9) << "kappa " << kappa << " phi0 " << Deg(phi0);
+      // κ = 0: tan(φ/2) = tan(φ0/2)·e^(−k·s), k = a/(ρ² + a²).
+      if (kappa == 0) {
+        const double k = 40.0 / (30.0 * 30.0 + 40.0 * 40.0);
+        EXPECT_NEAR(std::tan(phi / 2), std::tan(phi0 / 2) * std::exp(-k * s), 1e-9 * std::abs(std::tan(phi / 2)));
+      }
+    }
+  }
+}
+
+// The sliding pivot's closed form travel equals the ODE's, for both friction directions, across
+// ψ = π (where the closed form switches to its 1/t branch) and with the skin.
+TEST(EventPush, SlidingPivotTravelMatchesTheLimitSurfaceOde) {
+  for (const double kappa : {0.0, 0.14}) {
+    for (const double sigma : {-1.0, 1.0}) {
+      for (const double phi0 : {Rad(100), Rad(-100), Rad(175), Rad(-178), Rad(135)}) {
+        const double mu = 0.3, a = 50, rho = 25;
+        const Pivot pv{a, kappa, rho, mu};
+        const double s = 4;
+        const double phi = IntegratePhi(a, kappa, rho, mu, false, sigma, phi0, s, 20000);
+        if (!std::isfinite(phi) || rho * rho - a * std::sin(phi) * (sigma * mu * (a * std::cos(phi) - kappa) - a * std::sin(phi)) <= 0)
+          continue;
+        EXPECT_NEAR(pv.Rate(phi0, false, sigma),
+                    OwnRate(Vec2(a * std::cos(phi0) - kappa, a * std::sin(phi0)), rho, false, sigma, mu), 1e-15);
+        EXPECT_NEAR(pv.Travel(phi0, phi, false, sigma), s, 1e-9)
+            << "kappa " << kappa << " sigma " << sigma << " phi0 " << Deg(phi0) << " phi " << Deg(phi);
+      }
+    }
+  }
+}
+
+// Stick/slip: the sticking contact needs |r_x·r_y|/(ρ² + r_x²), the ratio of the sticking force's
+// components (solved here from the limit surface); where that equals μ both modes move alike, and
+// the sliding solution's slip opposes its friction exactly where sticking would need more than μ.
+TEST(EventPush, StickSlipBoundaryIsWhereTheStickingForceLeavesTheCone) {
+  const double a = 45, rho = 28, kappa = 0.1;
+  for (const double mu : {0.1, 0.3, 0.6}) {  // all below the most any angle needs here (0.68)
+    const Pivot pv{a, kappa, rho, mu};
+    int crossings = 0;
+    for (double deg = 91; deg < 269; deg += 0.25) {
+      const double phi = Rad(deg);
+      const Vec2 r(a * std::cos(phi) - kappa, a * std::sin(phi));
+      // The sticking force's direction, from the point-velocity map (independent of FrictionNeeded).
+      const double rho2 = rho * rho;
+      const double m11 = 1 + r.y() * r.y() / rho2, m12 = -r.x() * r.y() / rho2, m22 = 1 + r.x() * r.x() / rho2;
+      const double det = m11 * m22 - m12 * m12;
+      const double fx = m22 / det, fy = -m12 / det;
+      EXPECT_NEAR(pv.FrictionNeeded(phi), std::abs(fy / fx), 1e-12);
+      // Sliding with friction σμ along sign(fy): its slip velocity along the jaw has the sign of
+      // −σ (friction opposing slip: consistent) exactly when sticking needs more than μ.
+      const double sigma = fy >= 0 ? 1 : -1;
+      const double omega = pv.Rate(phi, false, sigma);
+      const double lambda = 1 + r.y() * omega;  // the core point keeps the jaw's x speed
+      const double slip = lambda * sigma * mu + omega * r.x();
+      if (std::abs(pv.FrictionNeeded(phi) - mu) > 1e-6) {
+        EXPECT_EQ(slip * sigma < 0, pv.FrictionNeeded(phi) > mu) << "mu " << mu << " at " << deg << "°";
+      }
+      const double next = pv.FrictionNeeded(Rad(deg + 0.25));
+      if ((pv.FrictionNeeded(phi) - mu) * (next - mu) < 0) {
+        ++crossings;
+        // Bisect the boundary and compare the two modes' rates there.
+        double lo = phi, hi = Rad(deg + 0.25);
+        for (int k = 0; k < 80; ++k) {
+          const double mid = 0.5 * (lo + hi);
+          ((pv.FrictionNeeded(mid) - mu) * (pv.FrictionNeeded(lo) - mu) > 0 ? lo : hi) = mid;
+        }
+        EXPECT_NEAR(pv.Rate(lo, true, 0), pv.Rate(lo, false, sigma), 1e-9 * std::abs(pv.Rate(lo, true, 0)));
+      }
+    }
+    EXPECT_GT(crossings, 0) << "mu " << mu;
+  }
+}
+
+// A push problem with jaws that cannot lose the part and no jaw 2 in reach.
+PushProblem OpenProblem(const Polygon& outline, double mu, double theta, double skin = 0) {
+  const Vec2 c = OwnCentroid(outline);
+  const double d = OwnDiameter(outline);
+  PushProblem pb;
+  for (const Vec2& v : OwnHull(outline)) pb.hull.push_back(v - c);
+  pb.skin = skin;
+  pb.mean_radius = NumericMeanRadius(outline, c, 100);
+  pb.mu = mu;
+  pb.center = Vec2(0, 0);
+  pb.theta = theta;
+  pb.jaw1_face = -10 * d;
+  pb.jaw2_face = 10 * d;
+  pb.half_length = 4 * d;
+  pb.tip_radius = 1;
+  pb.max_travel = 80 * d;
+  pb.diameter = d;
+  return pb;
+}
+
+// Goldberg's push function: the push ends on the local minimum of the radius function reached by
+// descending from the start, an edge flush on the face, the centre's foot strictly inside it; for
+// every friction.
+TEST(EventPush, EndsOnTheRadiusFunctionsLocalMinimumFlushWithTheCentreInside) {
+  for (const NamedPolygon& np : AllTestPolygons()) {
+    const Vec2 c = OwnCentroid(np.vertices);
+    const double d = OwnDiameter(np.vertices);
+    const CircleFunction r = [&](double psi) { return OwnRadius(np.vertices, c, psi); };
+    const std::vector<double> maxima = LocalMaxima(r);
+    for (const double mu : {0.0, 0.3, 1.0}) {
+      int checked = 0;
+      for (int k = 0; k < 72; ++k) {
+        const double theta0 = Rad(5.0 * k + 1.3);
+        if (DistanceToNearest(PushPsi(theta0), maxima) < Rad(0.5)) continue;  // on a watershed
+        const PushProblem pb = OpenProblem(np.vertices, mu, theta0);
+        const PushEnd end = AnalyticPush(pb);
+        if (end.kind == PushEnd::Kind::kFallback) continue;  // counted below
+        ++checked;
+        ASSERT_EQ(end.kind, PushEnd::Kind::kHandOver) << np.name;
+        EXPECT_LT(Deg(std::abs(AngleDiff(end.theta, TheoryPushTheta(np.vertices, c, theta0)))), 0.01)
+            << np.name << " mu " << mu << " from " << Deg(theta0) << "°";
+        // Flush: two hull vertices on the face, and the centre's foot strictly between them.
+        std::vector<double> on_face;
+        for (const Vec2& v : pb.hull) {
+          const Vec2 p = Rotate(v, end.theta) + end.center;
+          if (p.x() - end.jaw1_face < 1e-7 * d) on_face.push_back(p.y());
+        }
+        ASSERT_EQ(on_face.size(), 2u) << np.name << " from " << Deg(theta0) << "°";
+        EXPECT_GT(end.center.y(), std::min(on_face[0], on_face[1]));
+        EXPECT_LT(end.center.y(), std::max(on_face[0], on_face[1]));
+      }
+      EXPECT_GT(checked, 50) << np.name << " mu " << mu << ": too many fallbacks";
+    }
+  }
+}
+
+// A whole push's closed-form end against a fine numerical integration of the same quasi-static
+// model (a forward-Euler walk of the twist on the lowest vertex, re-chosen every step).
+TEST(EventPush, WholePushMatchesANumericalIntegration) {
+  for (const double mu : {0.0, 0.2, 0.6}) {
+    for (const double theta0 : {Rad(10), Rad(-37), Rad(101)}) {
+      const PushProblem pb = OpenProblem(TrianglePolygon(), mu, theta0, 0.1);
+      const PushEnd end = AnalyticPush(pb);
+      ASSERT_NE(end.kind, PushEnd::Kind::kFallback) << end.reason;
+      // Numerical: forward Euler in jaw travel; the contact is the lowest core point, the mode
+      // the one the limit surface allows; at a flush edge it stops if the centre's foot is inside.
+      Vec2 c = pb.center;
+      double theta = pb.theta;
+      const double h = 1e-4, flush = 1e-3;
+      const int n = static_cast<int>(pb.hull.size());
+      for (int step = 0; step < 4000000; ++step) {
+        int low = 0;
+        for (int i = 1; i < n; ++i)
+          if ((Rotate(pb.hull[i], theta) + c).x() < (Rotate(pb.hull[low], theta) + c).x()) low = i;
+        int second = -1;
+        for (int i = 0; i < n; ++i)
+          if (i != low && (Rotate(pb.hull[i], theta) + c).x() - (Rotate(pb.hull[low], theta) + c).x() < flush) second = i;
+        if (second >= 0) {
+          const double y1 = (Rotate(pb.hull[low], theta) + c).y(), y2 = (Rotate(pb.hull[second], theta) + c).y();
+          if (c.y() > std::min(y1, y2) && c.y() < std::max(y1, y2)) break;
+          if (std::abs(c.y() - y2) < std::abs(c.y() - y1)) low = second;
+        }
+        const Vec2 r = Rotate(pb.hull[low], theta) - Vec2(pb.skin, 0);
+        const double need = std::abs(r.x() * r.y()) / (pb.mean_radius * pb.mean_radius + r.x() * r.x());
+        const Twist t = OwnTwist(r, pb.mean_radius, need <= mu, r.x() * r.y() >= 0 ? 1 : -1, mu);
+        c += h * Vec2(t.vx, t.vy);
+        theta += h * t.omega;
+      }
+      EXPECT_LT(Deg(std::abs(AngleDiff(theta, end.theta))), 0.02) << "mu " << mu << " from " << Deg(theta0);
+      EXPECT_NEAR(c.y(), end.center.y(), 0.02) << "mu " << mu << " from " << Deg(theta0);
+    }
+  }
+}
+
+// Moving and turning the part and the grasp together changes nothing: the same outcome, the same
+// pushes solved (or handed to Box2D), the same final contacts relative to the jaws, on the event engine
+// (to Box2D's single precision).
+TEST(EventPush, InvariantUnderMovingPartAndGraspTogether) {
+  SimulationOptions options;
+  options.engine = Engine::kEvents;
+  const Polygon tape = TapeDispenserPolygon();
+  const double turn = Rad(33), shift_x = 120, shift_y = -45;
+  Polygon moved;
+  for (const Vec2& v : tape) moved.push_back(Rotate(v, turn) + Vec2(shift_x, shift_y));
+  const Part part = MakePart("tape", tape), moved_part = MakePart("moved", moved);
+  const Scene scene(part, StandardGripper(), options), moved_scene(moved_part, StandardGripper(), options);
+  Simulator sim(scene), moved_sim(moved_scene);
+  Grasp grasp;
+  grasp.center = Vec2(75, 30);  // the default scenario's grasp
+  grasp.angle = 0;
+  grasp.opening = 180;
+  Grasp moved_grasp = grasp;
+  moved_grasp.center = Rotate(grasp.center, turn) + Vec2(shift_x, shift_y);
+  moved_grasp.angle = grasp.angle + turn;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  int analytic = 0;
+  for (int k = 0; k < 40; ++k) {
+    const PoseError error{0, 10 * normal(rng), Rad(10) * normal(rng)};
+    SimulationResult a, b;
+    sim.Run(grasp, error, &a);
+    moved_sim.Run(moved_grasp, error, &b);
+    EXPECT_EQ(a.outcome, b.outcome) << k;
+    EXPECT_EQ(sim.FellBack(), moved_sim.FellBack()) << k;
+    analytic += sim.FellBack() ? 0 : 1;
+    ASSERT_EQ(a.phases.size(), b.phases.size());
+    for (std::size_t p = 0; p < a.phases.size(); ++p) {
+      EXPECT_NEAR(AngleDiff(a.phases[p].part_pose.theta, b.phases[p].part_pose.theta + turn), 0, 1e-4) << k;
+      EXPECT_NEAR(a.phases[p].jaw1_x, b.phases[p].jaw1_x, 1e-3) << k;
+      EXPECT_NEAR(a.phases[p].jaw2_x, b.phases[p].jaw2_x, 1e-3) << k;
+    }
+    EXPECT_NEAR(a.jaw_separation, b.jaw_separation, 1e-3) << k;
+  }
+  EXPECT_GT(analytic, 20);
+}
+
+// The event engine against Box2D on common starts of the tape dispenser: the same outcomes but for
+// a few near a watershed, and the push's final angle within Box2D's own resolution.
+TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
+  SimulationOptions events;
+  events.engine = Engine::kEvents;
+  const Part part = MakePart("tape", TapeDispenserPolygon());
+  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
+  Simulator box2d(box2d_scene), engine(events_scene);
+  Grasp grasp;
+  grasp.center = part.centroid;
+  grasp.angle = 0;
+  grasp.opening = 170;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  int same = 0, analytic = 0, n = 200;
+  std::vector<double> push_differences;
+  for (int k = 0; k < n; ++k) {
+    const PoseError error{0, 8 * normal(rng), Rad(5) * normal(rng)};
+    SimulationResult a, b;
+    box2d.Run(grasp, error, &a);
+    engine.Run(grasp, error, &b);
+    same += a.outcome == b.outcome;
+    if (engine.FellBack()) continue;
+    ++analytic;
+    if (!a.phases.empty() && !b.phases.empty())
+      push_differences.push_back(Deg(std::abs(AngleDiff(a.phases[0].part_pose.theta, b.phases[0].part_pose.theta))));
+  }
+  ASSERT_GT(analytic, n / 2);
+  std::sort(push_differences.begin(), push_differences.end());
+  EXPECT_GE(same, n - 3);
+  EXPECT_LT(push_differences[push_differences.size() / 2], 0.05);
+}
+
+}  // namespace
+}  // namespace pushgrasp
