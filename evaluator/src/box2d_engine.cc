@@ -968,10 +968,11 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
   if (detail) *detail = SimulationResult{};
   s.detail = detail;
   s.record_steps = detail != nullptr && record_steps;
-  s.steps = 0;
   // The part where the push left it, jaw 1 touching it as at a Box2D start (a slop's half inside).
   const Pose2 pose{0, 0, push.theta};
   s.SetUpWorld(grasp, pose, push.center, push.jaw1_face + s.contact_overlap());
+  // The budget is jaw travel: the analytic push's counts as the steps it replaced.
+  s.steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
   bool reached_jaw2 = false;
   if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return s.Finish(*ended);
   return s.CloseAndJudge(reached_jaw2);

@@ -80,7 +80,8 @@ struct SimulationResult {
   std::vector<PhaseRecord> phases;  // the phases that ran, in order
   std::vector<Contact> contacts;    // final contacts (tip: on a jaw's rounded tip, else on a flat face)
   double jaw_separation = 0;        // distance between the jaw faces at the end
-  int steps = 0;                    // simulation steps taken (Box2D's)
+  int steps = 0;                    // simulation steps taken (engine events: the analytic push's travel
+                                    // counts as the steps it replaced, so that max_steps stays travel)
   Engine engine = Engine::kBox2d;   // the engine that ran it
   bool fell_back = false;           // engine events: the sample ran on Box2D from the start
   std::vector<PhaseRecord> step_records;  // if Run's record_steps: after every step, named by its phase

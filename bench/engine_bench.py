@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""The event engine against Box2D (issue 29, stage 1): on the bundled scenarios and on held-out parts
+(bench/fidelity_bench.py's, invented there; nothing was tuned on them), at narrow (0.055·d, 5°) and
+wide (0.3·d, 30°) uncertainty, on common samples: outcome agreement of `simulation.engine=events`
+with `box2d` and of both with `--accuracy reference`, the final turn's difference events − box2d where
+both succeed, the fallback rate; instructions per sample (callgrind, 1 thread) of both engines in one
+run; and that engine=events gives the same results at 1 and 2 threads. Writes its section of
+bench/RESULTS.md.
+
+    nice python3 bench/engine_bench.py --binary build/bin/pushgrasp --samples 300 --reference-samples 100
+"""
+import argparse
+import csv
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+
+from fidelity_bench import scenarios
+from results_md import cpu_model, replace_section
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+BEGIN = "<!-- engine-bench:begin (written by bench/engine_bench.py) -->"
+END = "<!-- engine-bench:end -->"
+CELLS = {"narrow": (0.055, 5), "wide": (0.3, 30)}
+
+
+def evaluate(binary, config, samples, sets, tmp, tag, accuracy="default", threads=2):
+    """One `evaluate` run: its JSON and its --samples-out rows in index order."""
+    csv_path = os.path.join(tmp, tag + ".csv")
+    args = [binary, "evaluate", config, "--samples", str(samples), "--threads", str(threads), "--json",
+            "--accuracy", accuracy, "--samples-out", csv_path]
+    for s in sets:
+        args += ["--set", s]
+    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
+    with open(csv_path) as f:
+        rows = sorted(csv.DictReader(f), key=lambda r: int(r["index"]))
+    return json.loads(out), rows
+
+
+def quantile(values, q):
+    if not values:
+        return float("nan")
+    values = sorted(values)
+    return values[min(len(values) - 1, int(q * len(values)))]
+
+
+def instructions(binary, config, samples, sets):
+    """Instructions per sample under callgrind at 1 thread: (I(samples) − I(1)) / (samples − 1)."""
+    def run(n):
+        args = ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", binary, "evaluate", config,
+                "--samples", str(n), "--threads", "1", "--json"]
+        for s in sets:
+            args += ["--set", s]
+        err = subprocess.run(args, check=True, capture_output=True, text=True).stderr
+        return int(re.search(r"Collected : (\d+)", err).group(1))
+    return (run(samples) - run(1)) / (samples - 1)
+
+
+def stripped(result):
+    return {k: v for k, v in result.items() if k not in ("seconds", "samples_per_second", "threads")}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--binary", default=os.path.join(ROOT, "build", "bin", "pushgrasp"))
+    parser.add_argument("--samples", type=int, default=300)
+    parser.add_argument("--reference-samples", type=int, default=100)
+    parser.add_argument("--callgrind-samples", type=int, default=300)
+    parser.add_argument("--out", default=os.path.join(HERE, "RESULTS.md"))
+    args = parser.parse_args()
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, config, d in scenarios(tmp):
+            for cell, (pos, ori) in CELLS.items():
+                unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
+                tag = f"{name}_{cell}"
+                box, box_rows = evaluate(args.binary, config, args.samples, unc, tmp, tag + "_b")
+                ev, ev_rows = evaluate(args.binary, config, args.samples, unc + ["simulation.engine=events"], tmp,
+                                       tag + "_e")
+                n_ref = args.reference_samples
+                _, ref_rows = evaluate(args.binary, config, n_ref, unc, tmp, tag + "_r", accuracy="reference")
+                same = sum(a["outcome"] == b["outcome"] for a, b in zip(box_rows, ev_rows))
+                success = lambda r: r["outcome"] == "force_closure"
+                ref_box = sum(success(a) == success(r) for a, r in zip(box_rows[:n_ref], ref_rows))
+                ref_ev = sum(success(a) == success(r) for a, r in zip(ev_rows[:n_ref], ref_rows))
+                # Final turn where both succeed; a fallback sample is Box2D's run, bit for bit (difference 0).
+                diffs = [abs(float(a["final_turn_deg"]) - float(b["final_turn_deg"]))
+                         for a, b in zip(box_rows, ev_rows) if a["final_turn_deg"] and b["final_turn_deg"]]
+                solved = [x for x in diffs if x > 0]
+                row = {"scenario": name, "cell": cell, "samples": args.samples, "same": same,
+                       "fallbacks": ev["fallbacks"], "n_ref": n_ref, "ref_box2d": ref_box, "ref_events": ref_ev,
+                       "quality_box2d": box["quality"], "quality_events": ev["quality"],
+                       "turn_median": statistics.median(solved) if solved else 0.0,
+                       "turn_p99": quantile(solved, 0.99), "turn_over_0_1": sum(x > 0.1 for x in solved),
+                       "turn_solved": len(solved)}
+                rows.append(row)
+                print(json.dumps(row), file=sys.stderr)
+        default = os.path.join(ROOT, "configs", "default.yaml")
+        d_default = next(d for name, _, d in scenarios(tmp) if name == "default")
+        wide = [f"uncertainty.position_std={CELLS['wide'][0] * d_default:.6g}",
+                f"uncertainty.orientation_std_deg={CELLS['wide'][1]}"]
+        cost = {}
+        for cell, unc in (("config", []), ("wide", wide)):
+            cost[cell] = {e: instructions(args.binary, default, args.callgrind_samples, unc + [f"simulation.engine={e}"])
+                          for e in ("box2d", "events")}
+            print(json.dumps({cell: cost[cell]}), file=sys.stderr)
+        threads_same = True
+        for unc in ([], wide):
+            sets = unc + ["simulation.engine=events"]
+            one = evaluate(args.binary, default, 2000, sets, tmp, "t1", threads=1)[0]
+            two = evaluate(args.binary, default, 2000, sets, tmp, "t2", threads=2)[0]
+            threads_same = threads_same and stripped(one) == stripped(two)
+
+    total = sum(r["samples"] for r in rows)
+    same = sum(r["same"] for r in rows)
+    fallbacks = sum(r["fallbacks"] for r in rows)
+    n_ref = sum(r["n_ref"] for r in rows)
+    lines = [BEGIN, "## Event engine, stage 1: the analytic push (issue 29)", "",
+             f"`nice python3 bench/engine_bench.py --samples {args.samples} --reference-samples "
+             f"{args.reference_samples} --callgrind-samples {args.callgrind_samples}` on {cpu_model()}. "
+             "`simulation.engine=events` solves the push in closed form (docs/physics.md, \"Engines\") and hands "
+             "Box2D the rest of the push (its settle window, or its approach to jaw 2) and the close; a sample it "
+             "cannot solve exactly runs on Box2D from the start (a fallback). Same seed (1), common samples; "
+             "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts (bench/fidelity_bench.py's, below the line) "
+             "were not used to choose anything. Final turn: |events − box2d| in degrees over the samples both "
+             "engines succeed on and the events engine solved (a fallback is Box2D's run bit for bit).", "",
+             "| scenario | cell | same outcome | fallbacks | reference agrees: box2d | events | quality box2d | events "
+             "| turn median [°] | turn p99 [°] | turn > 0.1° |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    bundled = {"default", "gear", "l_shape", "rectangle", "square", "triangle"}
+    for i, r in enumerate(rows):
+        if i > 0 and rows[i - 1]["scenario"] in bundled and r["scenario"] not in bundled:
+            lines.append("| | | | | | | | | | | |")
+        lines.append(f"| {r['scenario']} | {r['cell']} | {r['same']}/{r['samples']} | {r['fallbacks']} | "
+                     f"{r['ref_box2d']}/{r['n_ref']} | {r['ref_events']}/{r['n_ref']} | {r['quality_box2d']:.3f} | "
+                     f"{r['quality_events']:.3f} | {r['turn_median']:.4f} | {r['turn_p99']:.3f} | "
+                     f"{r['turn_over_0_1']}/{r['turn_solved']} |")
+    lines += ["",
+              f"Overall: the same outcome on {same} of {total} samples ({100 * same / total:.2f}%); "
+              f"fallbacks {fallbacks} of {total} ({100 * fallbacks / total:.1f}%); agreement with the reference "
+              f"{sum(r['ref_box2d'] for r in rows)}/{n_ref} (box2d) and {sum(r['ref_events'] for r in rows)}/{n_ref} "
+              "(events).", "",
+              f"Instructions per sample (callgrind, 1 thread, {args.callgrind_samples} samples of configs/default.yaml, "
+              "both engines in one run):", "",
+              "| uncertainty | box2d | events | ratio |", "|---|---|---|---|"]
+    for cell, c in cost.items():
+        label = "the config's (10 mm, 10°)" if cell == "config" else "0.3·d / 30°"
+        lines.append(f"| {label} | {c['box2d'] / 1e3:.0f} k | {c['events'] / 1e3:.0f} k | {c['box2d'] / c['events']:.2f}× |")
+    lines += ["", "engine=events at 1 and 2 threads (2,000 samples of configs/default.yaml, at its uncertainty and "
+              f"at 0.3·d / 30°): {'bit-identical' if threads_same else 'DIFFERENT'} JSON (timing and thread count aside).",
+              END]
+    replace_section(args.out, BEGIN, END, "\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
