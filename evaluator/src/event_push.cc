@@ -12,7 +12,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <optional>
 
 namespace pushgrasp {
 namespace {
@@ -97,33 +96,19 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto placed = [&](int i, const Vec2& center, double angle) -> Vec2 { return Rotate(hull[i], angle) + center; };
 
   // Jaw 2's clearance: its face less the farthest core point (plus skin) of the hull clipped to the
-  // strip it spans; `exact` if that point is a vertex facing its flat face (a real contact there).
-  struct Clearance {
-    double gap = std::numeric_limits<double>::infinity();
-    bool exact = true;
-  };
-  auto jaw2_clearance = [&](const Vec2& center, double angle) {
-    Clearance cl;
+  // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
+  auto jaw2_gap = [&](const Vec2& center, double angle) {
     double best = -std::numeric_limits<double>::infinity();
     Vec2 prev = placed(n - 1, center, angle);
     for (int i = 0; i < n; ++i) {
       const Vec2 v = placed(i, center, angle);
-      if (std::abs(v.y()) <= strip && v.x() > best) {
-        best = v.x();
-        cl.exact = std::abs(v.y()) <= flat;
-      }
+      if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
       for (const double border : {-strip, strip})
-        if ((prev.y() - border) * (v.y() - border) < 0) {
-          const double x = prev.x() + (v.x() - prev.x()) * (border - prev.y()) / (v.y() - prev.y());
-          if (x > best) {
-            best = x;
-            cl.exact = false;
-          }
-        }
+        if ((prev.y() - border) * (v.y() - border) < 0)
+          best = std::max(best, prev.x() + (v.x() - prev.x()) * (border - prev.y()) / (v.y() - prev.y()));
       prev = v;
     }
-    if (std::isfinite(best)) cl.gap = pb.jaw2_face - (best + kappa);
-    return cl;
+    return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();
   };
 
   // First contact: the hull's lowest x.
@@ -132,7 +117,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     if (placed(i, c, theta).x() < placed(pivot, c, theta).x()) pivot = i;
   face = placed(pivot, c, theta).x() - kappa;
   if (face < pb.jaw1_face) return fallback("the part reaches behind jaw 1's face at the start");
-  if (jaw2_clearance(c, theta).gap <= pb.jaw2_reach) return fallback("the part starts within reach of jaw 2");
+  if (jaw2_gap(c, theta) <= pb.jaw2_reach) return fallback("the part starts within reach of jaw 2");
   int lifted = -1;  // a vertex just lifted off the face by the pivot (not its next flush)
 
   for (int segment = 0; segment < kMaxSegments; ++segment) {
@@ -249,7 +234,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         case kTip: return std::abs(at(phi).qy) > flat;
         case kJaw2: {
           const State st = at(phi);
-          return jaw2_clearance(st.c, st.theta).gap <= pb.jaw2_reach;
+          return jaw2_gap(st.c, st.theta) <= pb.jaw2_reach;
         }
         case kBudget: return at(phi).travel > pb.max_travel;
         case kJam: return jammed(phi);
