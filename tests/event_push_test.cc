@@ -92,8 +92,8 @@ TEST(EventPush, SlidingPivotTravelMatchesTheLimitSurfaceOde) {
         const Pivot pv{a, kappa, rho, mu};
         const double s = 4;
         const double phi = IntegratePhi(a, kappa, rho, mu, false, sigma, phi0, s, 20000);
-        if (!std::isfinite(phi) || rho * rho - a * std::sin(phi) * (sigma * mu * (a * std::cos(phi) - kappa) - a * std::sin(phi)) <= 0)
-          continue;
+        const double t = sigma * mu * (a * std::cos(phi) - kappa) - a * std::sin(phi);
+        if (!std::isfinite(phi) || rho * rho - a * std::sin(phi) * t <= 0) continue;  // jammed on the way
         EXPECT_NEAR(pv.Rate(phi0, false, sigma),
                     OwnRate(Vec2(a * std::cos(phi0) - kappa, a * std::sin(phi0)), rho, false, sigma, mu), 1e-15);
         EXPECT_NEAR(pv.Travel(phi0, phi, false, sigma), s, 1e-9)
@@ -221,7 +221,7 @@ TEST(EventPush, WholePushMatchesANumericalIntegration) {
           if ((Rotate(pb.hull[i], theta) + c).x() < (Rotate(pb.hull[low], theta) + c).x()) low = i;
         int second = -1;
         for (int i = 0; i < n; ++i)
-          if (i != low && (Rotate(pb.hull[i], theta) + c).x() - (Rotate(pb.hull[low], theta) + c).x() < flush) second = i;
+          if (i != low && (Rotate(pb.hull[i], theta) - Rotate(pb.hull[low], theta)).x() < flush) second = i;
         if (second >= 0) {
           const double y1 = (Rotate(pb.hull[low], theta) + c).y(), y2 = (Rotate(pb.hull[second], theta) + c).y();
           if (c.y() > std::min(y1, y2) && c.y() < std::max(y1, y2)) break;

@@ -627,7 +627,8 @@ TEST(Simulator, RigidMotionOfPartAndGraspChangesNoOutcome) {
   for (const ScenarioSpec& spec : InvarianceScenarios()) {
     const Part part = MakePart(spec.name, spec.vertices);
     const Part moved = MakePart(spec.name + "_moved", Transformed(spec.vertices, alpha, offset));
-    const Scene scene(part, spec.gripper, TestSimulationOptions()), moved_scene(moved, spec.gripper, TestSimulationOptions());
+    const Scene scene(part, spec.gripper, TestSimulationOptions());
+    const Scene moved_scene(moved, spec.gripper, TestSimulationOptions());
     Simulator sim(scene), moved_sim(moved_scene);
     Grasp moved_grasp = spec.grasp;
     moved_grasp.center = Rotate(spec.grasp.center, alpha) + offset;
@@ -681,7 +682,8 @@ TEST(Simulator, MirroredPartGivesMirroredOutcomes) {
     for (const Vec2& v : spec.vertices) mirrored.push_back(Vec2(v.x(), -v.y()));  // clockwise now
     const Part part = MakePart(spec.name, spec.vertices);
     const Part mpart = MakePart(spec.name + "_mirrored", mirrored);
-    const Scene scene(part, spec.gripper, TestSimulationOptions()), mscene(mpart, spec.gripper, TestSimulationOptions());
+    const Scene scene(part, spec.gripper, TestSimulationOptions());
+    const Scene mscene(mpart, spec.gripper, TestSimulationOptions());
     Simulator sim(scene), msim(mscene);
     Grasp mgrasp = spec.grasp;
     mgrasp.center = Vec2(spec.grasp.center.x(), -spec.grasp.center.y());

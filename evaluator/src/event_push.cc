@@ -197,7 +197,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     } else {
       const double q = sigma * mu * kappa, p = pv.a * std::sqrt(1 + mu * mu), beta = std::atan(sigma * mu);
       const double psi1 = std::asin(-q / p), psi0 = phi0 - beta;  // T = 0
-      asymptote = phi0 + std::min(std::abs(StepTo(psi0, psi1, dir, 2 * kPi)), std::abs(StepTo(psi0, kPi - psi1, dir, 2 * kPi))) * dir;
+      asymptote = phi0 + dir * std::min(std::abs(StepTo(psi0, psi1, dir, 2 * kPi)),
+                                        std::abs(StepTo(psi0, kPi - psi1, dir, 2 * kPi)));
     }
     const bool reaches_flush = dir * (phi_end - asymptote) < 0;
     const double phi_limit = reaches_flush ? phi_end : asymptote - dir * 1e-9;
