@@ -8,20 +8,31 @@ cd "$(dirname "$0")/.."
 old="$1" new="$2"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-# The JSON without what differs between identical runs.
-strip='import json, sys
-def clean(v):
-    if isinstance(v, dict):
-        return {k: clean(x) for k, x in v.items() if k not in ("seconds", "samples_per_second", "threads", "processes")}
-    return [clean(x) for x in v] if isinstance(v, list) else v
-print(json.dumps(clean(json.load(sys.stdin)), indent=1, sort_keys=True))'
+# Compares two JSON files without what differs between identical runs. Keys only the new binary
+# writes are added record fields, not changed results: they are listed, not counted.
+same='import json, sys
+skip = ("seconds", "samples_per_second", "threads", "processes")
+added = []
+def clean(old, new, path):
+    if isinstance(old, dict) and isinstance(new, dict):
+        added.extend(path + k for k in new if k not in old and k not in skip)
+        return ({k: clean(v, new.get(k), path + k + ".")[0] for k, v in old.items() if k not in skip},
+                {k: clean(old[k], v, path + k + ".")[1] for k, v in new.items() if k in old and k not in skip})
+    if isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
+        pairs = [clean(a, b, path) for a, b in zip(old, new)]
+        return [a for a, _ in pairs], [b for _, b in pairs]
+    return old, new
+a, b = clean(json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), "")
+if added: print("  added keys: " + ", ".join(sorted(set(added))))
+sys.exit(0 if a == b else 1)'
 failures=0
 compare() {  # name, then the arguments
   local name="$1"; shift
-  "$old" "$@" --json | python3 -c "$strip" > "$work/old.json"
-  "$new" "$@" --json | python3 -c "$strip" > "$work/new.json"
-  if cmp -s "$work/old.json" "$work/new.json"; then echo "same: $name"; else
-    echo "DIFFERENT: $name"; diff "$work/old.json" "$work/new.json" | head -20 || true; failures=$((failures + 1)); fi
+  "$old" "$@" --json > "$work/old.json"
+  "$new" "$@" --json > "$work/new.json"
+  if python3 -c "$same" "$work/old.json" "$work/new.json"; then echo "same: $name"; else
+    echo "DIFFERENT: $name"; diff <(python3 -m json.tool "$work/old.json") <(python3 -m json.tool "$work/new.json") | head -20 || true
+    failures=$((failures + 1)); fi
 }
 for config in configs/*.yaml; do
   base="$(basename "$config" .yaml)"
@@ -32,9 +43,9 @@ done
 compare "plan default" plan configs/default.yaml --budget 1500 --threads 2 --set refine.max_evaluations=8 --set refine.samples=200
 # tradeoff writes its JSON to --out.
 tradeoff=(tradeoff configs/default.yaml --positions 5,20 --orientations-deg 5 --budget 400 --validation-samples 200 --threads 2)
-"$old" "${tradeoff[@]}" --out "$work/old" > /dev/null && python3 -c "$strip" < "$work/old/tradeoff.json" > "$work/old.json"
-"$new" "${tradeoff[@]}" --out "$work/new" > /dev/null && python3 -c "$strip" < "$work/new/tradeoff.json" > "$work/new.json"
-if cmp -s "$work/old.json" "$work/new.json"; then echo "same: tradeoff default"; else
+"$old" "${tradeoff[@]}" --out "$work/old" > /dev/null
+"$new" "${tradeoff[@]}" --out "$work/new" > /dev/null
+if python3 -c "$same" "$work/old/tradeoff.json" "$work/new/tradeoff.json"; then echo "same: tradeoff default"; else
   echo "DIFFERENT: tradeoff default"; failures=$((failures + 1)); fi
 echo "$failures difference(s)"
 [ "$failures" = 0 ]

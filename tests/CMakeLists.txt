@@ -15,6 +15,11 @@ target_include_directories(pushgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # the
 add_dependencies(pushgrasp_tests pushgrasp)
 include(GoogleTest)
 gtest_discover_tests(pushgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The physics tests once more on the event engine (test_parts.h's TestSimulationOptions): both engines
+# are held to the same theory.
+add_test(NAME physics_on_events_engine COMMAND pushgrasp_tests
+  --gtest_filter=PushFunction.*:PushTheory.*:SqueezeFunction.*:Fidelity.*:Outcome.*:OutcomeScenes.*:Simulator.*)
+set_tests_properties(physics_on_events_engine PROPERTIES TIMEOUT 900 ENVIRONMENT PUSHGRASP_TEST_ENGINE=events)
 
 # The installed package, used as a user's project would (tests/cmake_export/); not in the sanitizer
 # build, whose libraries need its compiler flags to link.

@@ -255,7 +255,8 @@ TEST_F(OutputSafety, WriteErrorsNameTheUsersPathNotTheTemporary) {
   EXPECT_EQ(Temporaries(), 0);
 }
 
-// Each run would take hours if it did its work first; refused at once, it ends well within the limit.
+// Each run would take hours (candidates: seconds) if it did its work first; refused at once, it ends
+// well within the limit.
 TEST_F(OutputSafety, UnwritablePlacesAreRefusedBeforeTheWork) {
   const std::string file = Write("file", "a regular file\n");
   const std::string huge = "1000000000000";
@@ -267,7 +268,8 @@ TEST_F(OutputSafety, UnwritablePlacesAreRefusedBeforeTheWork) {
       {"evaluate", Config(), "--samples", huge, "--samples-out", "/proc/samples.csv"},
       {"rank", Config(), "--budget", "100000000", "--trace", "/proc/trace.csv"},
       {"rank", Config(), "--budget", "100000000", "--picture", file + "/rank.svg"},
-      {"candidates", Config(), "--angle-step-deg", "0.01", "--offsets", "10000", "--out", "/proc/candidates.csv"},
+      // The largest grid candidates takes (36,000 x 27 proposals): seconds, not hours.
+      {"candidates", Config(), "--angle-step-deg", "0.01", "--offsets", "27", "--out", "/proc/candidates.csv"},
       {"render", Config(), "--samples", "64", "--out", "/sys/picture.svg"},
       {"part", Drawing("filleted_plate_in.dxf"), "--out", "/proc/part.yaml"},
   };
