@@ -133,6 +133,23 @@ TEST(ConvexDecomposition, ThousandVertexWavyOutlineIsTiled) {
   EXPECT_LT(pieces.size(), p.size() / 2);
 }
 
+// From kGreenePartitionFrom vertices: Greene's approximate partition (Hertel–Mehlhorn's took 4.3 s on
+// a 50,000-vertex wavy circle), tiled as exactly, and still a partition rather than a triangulation.
+TEST(ConvexDecomposition, FiftyThousandVertexWavyOutlineIsTiledByGreenesPartition) {
+  Polygon p;  // 50 waves on a disc of radius 40, rounded to 1e-6 as a drawing's coordinates are
+  const int n = 50000;
+  for (int i = 0; i < n; ++i) {
+    const double phi = 2 * kPi * i / n;
+    const Vec2 q = Direction(phi) * (40 + 2 * std::sin(50 * phi));
+    p.emplace_back(std::round(q.x() * 1e6) / 1e6, std::round(q.y() * 1e6) / 1e6);
+  }
+  ASSERT_GE(p.size(), kGreenePartitionFrom);
+  std::mt19937_64 rng(5);
+  const auto pieces = ConvexDecomposition(p);
+  ExpectTiling(p, pieces, 8, rng);
+  EXPECT_LT(pieces.size(), p.size() * 6 / 10);
+}
+
 // Found by fuzzing: four vertices on the line y = 0, where the optimal partition drew the diagonal
 // (-128, 0)-(1, 0) through the vertex (-127, 0) and returned a reflex piece.
 TEST(ConvexDecomposition, DiagonalThroughACollinearVertexIsNotTaken) {

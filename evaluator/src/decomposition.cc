@@ -1,7 +1,8 @@
 // Convex decomposition through CGAL's convex partitions: they only add diagonals between existing
 // vertices, so the pieces tile the polygon exactly. Up to kOptimalPartitionLimit vertices the optimal
 // partition (Greene's dynamic programme, fewest pieces, but ~O(n⁴) time); above it Hertel–Mehlhorn's
-// approximation (at most 4× the fewest pieces, O(n log n)).
+// approximation (at most 4× the fewest pieces), and from kGreenePartitionFrom vertices Greene's
+// approximation (the same bound, O(n log n)).
 #include "pushgrasp/evaluator/decomposition.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -96,6 +97,8 @@ std::vector<Polygon> ConvexDecomposition(const Polygon& polygon, int max_vertice
     if (!std::all_of(partition.begin(), partition.end(), [](const CgalPolygon& part) { return part.is_convex(); }))
       partition.clear();
   }
+  if (partition.empty() && clean.size() >= kGreenePartitionFrom)
+    CGAL::greene_approx_convex_partition_2(input.vertices_begin(), input.vertices_end(), std::back_inserter(partition), Traits());
   if (partition.empty())
     CGAL::approx_convex_partition_2(input.vertices_begin(), input.vertices_end(), std::back_inserter(partition), Traits());
   for (const CgalPolygon& part : partition) {
