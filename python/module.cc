@@ -18,6 +18,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <unistd.h>  // sysconf: the machine's memory
@@ -280,12 +281,52 @@ void CheckKeptSamples(std::int64_t samples) {
 // as the CLI refuses it: writing it would destroy the input.
 void RefuseInputAsOutput(const std::string& field, const std::string& path, const Scenario& scenario) {
   namespace fs = std::filesystem;
-  for (const std::string& input : {scenario.path, scenario.part_file}) {
+  for (const std::string& input : scenario.InputFiles()) {
     std::error_code error;
     if (input.empty() || !fs::exists(input, error)) continue;
     if (fs::equivalent(path, input, error))  // follows symlinks; false if `path` does not exist
       throw InputError(field + " " + path + ": is an input of this scenario (" + input + "); choose another output path");
   }
+}
+
+// ---- The classes' fields and constructor arguments, checked by name ----
+
+// pybind11's own error for a value of the wrong type lists the overloads and names no field.
+template <typename T>
+std::string Expected() {
+  if constexpr (std::is_same_v<T, bool>) return "a bool";
+  else if constexpr (std::is_same_v<T, double>) return "a number";
+  else if constexpr (std::is_same_v<T, std::int64_t>) return "an int";
+  else if constexpr (std::is_same_v<T, std::uint64_t>) return "an int from 0 to 18446744073709551615";
+  else if constexpr (std::is_same_v<T, std::string>) return "a str";
+  else if constexpr (std::is_same_v<T, std::pair<double, double>>) return "a pair of numbers (x, y)";
+  else return "a pushgrasp." + py::str(py::type::of<T>().attr("__name__")).cast<std::string>();  // a class of the module
+}
+
+// `value` as a T, or pushgrasp.ArgumentTypeError naming `name` ("Gripper.friction: expected a number,
+// got str"), as the package's calls name their arguments.
+template <typename T>
+T Argument(const py::handle& value, const std::string& name) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    const std::string got = py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>();
+    const py::object error_type = py::module_::import("pushgrasp").attr("ArgumentTypeError");
+    PyErr_SetString(error_type.ptr(), (name + ": expected " + Expected<T>() + ", got " + got).c_str());
+    throw py::error_already_set();
+  }
+}
+
+// A read-write attribute whose setter names the field when given the wrong type.
+template <typename C, typename T>
+void Field(py::class_<C>& cls, const char* name, T C::*member) {
+  const std::string qualified = cls.attr("__name__").template cast<std::string>() + "." + name;
+  // As def_readwrite: the getter gives the member itself, so `scenario.gripper.friction = 0.3` changes
+  // the scenario.
+  cls.def_property(
+      name, [member](const C& o) -> const T& { return o.*member; },
+      [member, qualified](C& o, const py::object& value) { o.*member = Argument<T>(value, qualified); },
+      py::return_value_policy::reference_internal);
 }
 
 // ---- The commands ----
@@ -677,17 +718,23 @@ PYBIND11_MODULE(_pushgrasp, m) {
     }
   });
 
-  py::class_<Gripper>(m, "Gripper", "A parallel-jaw gripper; lengths in the scenario's unit.")
-      .def(py::init([](double jaw_length, double jaw_thickness, double max_opening, double friction, double tip_radius) {
-             return Gripper{jaw_length, jaw_thickness, max_opening, friction, tip_radius};
+  py::class_<Gripper> gripper(m, "Gripper", "A parallel-jaw gripper; lengths in the scenario's unit.");
+  gripper
+      .def(py::init([](const py::object& jaw_length, const py::object& jaw_thickness, const py::object& max_opening,
+                       const py::object& friction, const py::object& tip_radius) {
+             const double thickness = Argument<double>(jaw_thickness, "Gripper.jaw_thickness");
+             return Gripper{Argument<double>(jaw_length, "Gripper.jaw_length"), thickness,
+                            Argument<double>(max_opening, "Gripper.max_opening"), Argument<double>(friction, "Gripper.friction"),
+                            tip_radius.is_none() ? DefaultTipRadius(thickness) : Argument<double>(tip_radius, "Gripper.tip_radius")};
            }),
            py::kw_only(), py::arg("jaw_length") = 60.0, py::arg("jaw_thickness") = 10.0, py::arg("max_opening") = 200.0,
-           py::arg("friction") = 0.5, py::arg("tip_radius") = 1.0)
-      .def_readwrite("jaw_length", &Gripper::jaw_length)
-      .def_readwrite("jaw_thickness", &Gripper::jaw_thickness)
-      .def_readwrite("max_opening", &Gripper::max_opening)
-      .def_readwrite("friction", &Gripper::friction)
-      .def_readwrite("tip_radius", &Gripper::tip_radius)
+           py::arg("friction") = 0.5, py::arg("tip_radius") = py::none(),
+           "tip_radius: the jaws' rounded tips; None: a tenth of jaw_thickness, as a scenario file's default.");
+  for (const auto& [name, member] : {std::pair{"jaw_length", &Gripper::jaw_length}, std::pair{"jaw_thickness", &Gripper::jaw_thickness},
+                                     std::pair{"max_opening", &Gripper::max_opening}, std::pair{"friction", &Gripper::friction},
+                                     std::pair{"tip_radius", &Gripper::tip_radius}})
+    Field(gripper, name, member);
+  gripper
       .def("__repr__", [](const Gripper& g) {
         return "Gripper(jaw_length=" + py::repr(py::float_(g.jaw_length)).cast<std::string>() +
                ", jaw_thickness=" + py::repr(py::float_(g.jaw_thickness)).cast<std::string>() +
@@ -696,17 +743,25 @@ PYBIND11_MODULE(_pushgrasp, m) {
                ", tip_radius=" + py::repr(py::float_(g.tip_radius)).cast<std::string>() + ")";
       });
 
-  py::class_<Grasp>(m, "Grasp", "A pre-grasp pose in the part frame: center, closing-axis angle [deg], opening.")
-      .def(py::init([](std::pair<double, double> center, double angle_deg, double opening) {
-             return Grasp{Vec2(center.first, center.second), angle_deg * kDegree, opening};
+  py::class_<Grasp> grasp(m, "Grasp", "A pre-grasp pose in the part frame: center, closing-axis angle [deg], opening.");
+  grasp
+      .def(py::init([](const py::object& center, const py::object& angle_deg, const py::object& opening) {
+             const auto c = Argument<std::pair<double, double>>(center, "Grasp.center");
+             return Grasp{Vec2(c.first, c.second), Argument<double>(angle_deg, "Grasp.angle_deg") * kDegree,
+                          Argument<double>(opening, "Grasp.opening")};
            }),
            py::kw_only(), py::arg("center"), py::arg("angle_deg") = 0.0, py::arg("opening"))
       .def_property(
           "center", [](const Grasp& g) { return std::pair{g.center.x(), g.center.y()}; },
-          [](Grasp& g, std::pair<double, double> c) { g.center = Vec2(c.first, c.second); })
+          [](Grasp& g, const py::object& value) {
+            const auto c = Argument<std::pair<double, double>>(value, "Grasp.center");
+            g.center = Vec2(c.first, c.second);
+          })
       .def_property(
-          "angle_deg", [](const Grasp& g) { return g.angle / kDegree; }, [](Grasp& g, double a) { g.angle = a * kDegree; })
-      .def_readwrite("opening", &Grasp::opening)
+          "angle_deg", [](const Grasp& g) { return g.angle / kDegree; },
+          [](Grasp& g, const py::object& value) { g.angle = Argument<double>(value, "Grasp.angle_deg") * kDegree; });
+  Field(grasp, "opening", &Grasp::opening);
+  grasp
       .def("__repr__", [](const Grasp& g) {
         return "Grasp(center=(" + py::repr(py::float_(g.center.x())).cast<std::string>() + ", " +
                py::repr(py::float_(g.center.y())).cast<std::string>() +
@@ -714,19 +769,26 @@ PYBIND11_MODULE(_pushgrasp, m) {
                ", opening=" + py::repr(py::float_(g.opening)).cast<std::string>() + ")";
       });
 
-  py::class_<Uncertainty>(m, "Uncertainty",
-                          "Gaussian pose uncertainty: stds across and along the closing axis, and of orientation [deg].")
-      .def(py::init([](double position_std, double orientation_std_deg, double along_axis_std, bool isotropic) {
-             return Uncertainty{position_std, orientation_std_deg * kDegree, along_axis_std, isotropic};
+  py::class_<Uncertainty> uncertainty(
+      m, "Uncertainty", "Gaussian pose uncertainty: stds across and along the closing axis, and of orientation [deg].");
+  uncertainty
+      .def(py::init([](const py::object& position_std, const py::object& orientation_std_deg, const py::object& along_axis_std,
+                       const py::object& isotropic) {
+             return Uncertainty{Argument<double>(position_std, "Uncertainty.position_std"),
+                                Argument<double>(orientation_std_deg, "Uncertainty.orientation_std_deg") * kDegree,
+                                Argument<double>(along_axis_std, "Uncertainty.along_axis_std"),
+                                Argument<bool>(isotropic, "Uncertainty.isotropic")};
            }),
            py::kw_only(), py::arg("position_std") = 0.0, py::arg("orientation_std_deg") = 0.0,
            py::arg("along_axis_std") = 0.0, py::arg("isotropic") = false)
-      .def_readwrite("position_std", &Uncertainty::position_std)
       .def_property(
           "orientation_std_deg", [](const Uncertainty& u) { return u.orientation_std / kDegree; },
-          [](Uncertainty& u, double d) { u.orientation_std = d * kDegree; })
-      .def_readwrite("along_axis_std", &Uncertainty::along_axis_std)
-      .def_readwrite("isotropic", &Uncertainty::isotropic);
+          [](Uncertainty& u, const py::object& value) {
+            u.orientation_std = Argument<double>(value, "Uncertainty.orientation_std_deg") * kDegree;
+          });
+  Field(uncertainty, "position_std", &Uncertainty::position_std);
+  Field(uncertainty, "along_axis_std", &Uncertainty::along_axis_std);
+  Field(uncertainty, "isotropic", &Uncertainty::isotropic);
 
   py::class_<Part>(m, "Part", "A flat polygonal part, validated (simple, non-zero area); vertices in the scenario's unit.")
       .def(py::init(&MakePythonPart), py::arg("vertices"), py::kw_only(), py::arg("name") = "part",
@@ -745,13 +807,18 @@ PYBIND11_MODULE(_pushgrasp, m) {
       .def_readonly("mean_radius", &Part::mean_radius)
       .def_readonly("diameter", &Part::diameter);
 
-  py::class_<Scenario>(m, "Scenario", "A part, a gripper, a grasp and the pose uncertainty (a scenario file's content).")
-      .def(py::init([](const Part& part, const Grasp& grasp, const Gripper& gripper, const Uncertainty& uncertainty,
-                       const std::string& units, std::int64_t samples, std::uint64_t seed) {
+  py::class_<Scenario> scenario(m, "Scenario", "A part, a gripper, a grasp and the pose uncertainty (a scenario file's content).");
+  scenario
+      .def(py::init([](const py::object& part, const py::object& grasp, const py::object& gripper, const py::object& uncertainty,
+                       const py::object& units, const py::object& samples, const py::object& seed) {
              Scenario s;
              s.path = "(python)";
-             s.part = part, s.grasp = grasp, s.gripper = gripper, s.uncertainty = uncertainty, s.units = units;
-             s.evaluation.samples = samples, s.evaluation.seed = seed;
+             s.part = Argument<Part>(part, "Scenario.part"), s.grasp = Argument<Grasp>(grasp, "Scenario.grasp");
+             s.gripper = Argument<Gripper>(gripper, "Scenario.gripper");
+             s.uncertainty = Argument<Uncertainty>(uncertainty, "Scenario.uncertainty");
+             s.units = Argument<std::string>(units, "Scenario.units");
+             s.evaluation.samples = Argument<std::int64_t>(samples, "Scenario.samples");
+             s.evaluation.seed = Argument<std::uint64_t>(seed, "Scenario.seed");
              CheckScenario(s);
              return s;
            }),
@@ -759,17 +826,18 @@ PYBIND11_MODULE(_pushgrasp, m) {
            py::arg("uncertainty") = Uncertainty{}, py::arg("units") = "mm", py::arg("samples") = 100,
            py::arg("seed") = 1)
       .def_readonly("path", &Scenario::path)
-      .def_readwrite("units", &Scenario::units)
-      .def_readwrite("part", &Scenario::part)
-      .def_readwrite("gripper", &Scenario::gripper)
-      .def_readwrite("grasp", &Scenario::grasp)
-      .def_readwrite("uncertainty", &Scenario::uncertainty)
       .def_property(
           "samples", [](const Scenario& s) { return s.evaluation.samples; },
-          [](Scenario& s, std::int64_t n) { s.evaluation.samples = n; })
+          [](Scenario& s, const py::object& n) { s.evaluation.samples = Argument<std::int64_t>(n, "Scenario.samples"); })
       .def_property(
-          "seed", [](const Scenario& s) { return s.evaluation.seed; }, [](Scenario& s, std::uint64_t n) { s.evaluation.seed = n; })
+          "seed", [](const Scenario& s) { return s.evaluation.seed; },
+          [](Scenario& s, const py::object& n) { s.evaluation.seed = Argument<std::uint64_t>(n, "Scenario.seed"); })
       .def_readonly("notes", &Scenario::notes);
+  Field(scenario, "units", &Scenario::units);
+  Field(scenario, "part", &Scenario::part);
+  Field(scenario, "gripper", &Scenario::gripper);
+  Field(scenario, "grasp", &Scenario::grasp);
+  Field(scenario, "uncertainty", &Scenario::uncertainty);
 
   m.def("load_scenario", &LoadScenarioPy, py::arg("path"), py::arg("overrides") = py::none());
   m.def("check_scenario", &CheckScenario, py::arg("scenario"));

@@ -13,7 +13,7 @@ class Gripper:
     friction: float
     tip_radius: float
     def __init__(self, *, jaw_length: float = 60.0, jaw_thickness: float = 10.0, max_opening: float = 200.0,
-                 friction: float = 0.5, tip_radius: float = 1.0) -> None: ...
+                 friction: float = 0.5, tip_radius: Optional[float] = None) -> None: ...
 
 class Grasp:
     center: tuple[float, float]

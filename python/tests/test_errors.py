@@ -114,6 +114,21 @@ def test_wrong_argument_types_are_named():
     type_error("time_limit: expected a number or None, got str", pushgrasp.plan, scenario, time_limit="1")
     type_error("path: expected a str or a path or None, got int", pushgrasp.render, scenario, path=3)
     type_error("overrides: expected a dict or None, got list", pushgrasp.load_scenario, SCENARIOS[0], overrides=[])
+    # The classes' constructors and attributes name the field too.
+    type_error("Gripper.friction: expected a number, got str", pushgrasp.Gripper, friction="x")
+    type_error("Grasp.center: expected a pair of numbers (x, y), got str", pushgrasp.Grasp, center="ab", opening=10)
+    type_error("Uncertainty.isotropic: expected a bool, got str", pushgrasp.Uncertainty, isotropic="no")
+    type_error("Scenario.part: expected a pushgrasp.Part, got int", pushgrasp.Scenario, part=3, grasp=scenario.grasp)
+    type_error("Gripper.friction: expected a number, got str", setattr, scenario.gripper, "friction", "x")
+    type_error("Scenario.samples: expected an int, got str", setattr, scenario, "samples", "x")
+    type_error("Scenario.gripper: expected a pushgrasp.Gripper, got int", setattr, scenario, "gripper", 3)
+    type_error("Grasp.angle_deg: expected a number, got NoneType", setattr, scenario.grasp, "angle_deg", None)
+    # Attributes of a scenario's parts still change the scenario itself.
+    scenario.gripper.friction = 0.25
+    assert scenario.gripper.friction == 0.25
+    # The default tip radius follows the jaws, as in a scenario file.
+    assert pushgrasp.Gripper(jaw_thickness=0.01).tip_radius == pytest.approx(0.001)
+    assert pushgrasp.Gripper().tip_radius == 1.0
     # What is right still passes: NumPy numbers, a NumPy pose error, a path object.
     assert pushgrasp.evaluate(scenario, samples=np.int64(5), seed=np.uint64(3), threads=1).samples == 5
     assert pushgrasp.simulate(scenario, np.array([0.0, 1.0, 2.0])).outcome
