@@ -10,7 +10,6 @@ bench/RESULTS.md.
     nice python3 bench/engine_bench.py --binary build/bin/pushgrasp --samples 300 --reference-samples 100
 """
 import argparse
-import csv
 import json
 import os
 import re
@@ -19,7 +18,7 @@ import subprocess
 import sys
 import tempfile
 
-from fidelity_bench import scenarios
+from fidelity_bench import evaluate_rows, scenarios
 from results_md import cpu_model, replace_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -31,15 +30,7 @@ CELLS = {"narrow": (0.055, 5), "wide": (0.3, 30)}
 
 def evaluate(binary, config, samples, sets, tmp, tag, accuracy="default", threads=2):
     """One `evaluate` run: its JSON and its --samples-out rows in index order."""
-    csv_path = os.path.join(tmp, tag + ".csv")
-    args = [binary, "evaluate", config, "--samples", str(samples), "--threads", str(threads), "--json",
-            "--accuracy", accuracy, "--samples-out", csv_path]
-    for s in sets:
-        args += ["--set", s]
-    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
-    with open(csv_path) as f:
-        rows = sorted(csv.DictReader(f), key=lambda r: int(r["index"]))
-    return json.loads(out), rows
+    return evaluate_rows(binary, config, samples, sets, accuracy, tmp, tag, threads)
 
 
 def quantile(values, q):

@@ -88,17 +88,23 @@ def write_config(tmp, name, vertices, center, angle, opening, extra=""):
     return path
 
 
-def evaluate(binary, config, samples, sets, accuracy, tmp, tag):
-    """One `evaluate` run: its JSON and the per-sample success list."""
+def evaluate_rows(binary, config, samples, sets, accuracy, tmp, tag, threads=2):
+    """One `evaluate` run: its JSON and its --samples-out rows in index order."""
     csv_path = os.path.join(tmp, tag + ".csv")
-    args = [binary, "evaluate", config, "--samples", str(samples), "--threads", "2", "--json",
+    args = [binary, "evaluate", config, "--samples", str(samples), "--threads", str(threads), "--json",
             "--accuracy", accuracy, "--samples-out", csv_path]
     for s in sets:
         args += ["--set", s]
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     with open(csv_path) as f:
         rows = sorted(csv.DictReader(f), key=lambda r: int(r["index"]))
-    return json.loads(out), [r["outcome"] for r in rows]
+    return json.loads(out), rows
+
+
+def evaluate(binary, config, samples, sets, accuracy, tmp, tag):
+    """One `evaluate` run: its JSON and the per-sample outcome list."""
+    result, rows = evaluate_rows(binary, config, samples, sets, accuracy, tmp, tag)
+    return result, [r["outcome"] for r in rows]
 
 
 # friction_tolerance for the friction-needed run: below 1 (its valid range), far above any default.

@@ -82,6 +82,16 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     end.reason = why;
     return end;
   };
+  // Box2D pushes on from this exact state (docs/physics.md, "Engines").
+  auto hand_over = [&](const Vec2& center, double theta, double face, double travel, int segments) {
+    end.kind = PushEnd::Kind::kHandOver;
+    end.center = center;
+    end.theta = theta;
+    end.jaw1_face = face;
+    end.travel = travel;
+    end.segments = segments;
+    return end;
+  };
   const Polygon& hull = pb.hull;
   const int n = static_cast<int>(hull.size());
   const double d = pb.diameter, kappa = pb.skin, mu = pb.mu;
@@ -141,13 +151,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       if (c.y() > lo + kFootBand * d && c.y() < hi - kFootBand * d) {
         // Mason's stable push: the part rests on the edge, and is pushed on with it (Box2D's settle
         // window, which also gives its solver the contacts' history).
-        end.kind = PushEnd::Kind::kHandOver;
-        end.center = c;
-        end.theta = theta;
-        end.jaw1_face = face;
-        end.travel = travel;
-        end.segments = segment + 1;
-        return end;
+        return hand_over(c, theta, face, travel, segment + 1);
       }
       if (c.y() >= lo - kFootBand * d && c.y() <= hi + kFootBand * d)
         return fallback("a flush edge on a watershed");
@@ -276,13 +280,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       case kMode: lifted = -1; break;
       case kTip: return fallback("a contact slides to jaw 1's tip");
       case kJaw2:  // Box2D makes the contact (with any feature of jaw 2)
-        end.kind = PushEnd::Kind::kHandOver;
-        end.center = c;
-        end.theta = theta;
-        end.jaw1_face = face;
-        end.travel = travel;
-        end.segments = segment + 1;
-        return end;
+        return hand_over(c, theta, face, travel, segment + 1);
       case kBudget: return fallback("the push outlasts the step budget");
       case kJam: return fallback("a sliding contact that jams");
     }
