@@ -75,6 +75,19 @@ Gripper RoomyGripper() {
   return g;
 }
 
+// One push-grasp of `part` by RoomyGripper, closing along y through its centroid from `opening`.
+SimulationResult CloseAlongY(const Part& part, double opening) {
+  const Scene scene(part, RoomyGripper());
+  Simulator simulator(scene);
+  Grasp grasp;
+  grasp.center = part.centroid;
+  grasp.angle = kPi / 2;
+  grasp.opening = opening;
+  SimulationResult result;
+  simulator.Run(grasp, {}, &result);
+  return result;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Polygon checks: near-linear, same verdicts.
 
@@ -259,16 +272,7 @@ TEST(ReliabilitySimulation, PartsTooThinForBox2dAreRefusedNamingTheVertices) {
   }
   // A sliver just as thick as the simulation takes (kMinPartWidthInDiameters) is simulated: an
   // outcome, no abort.
-  const Part sliver = MakePart("sliver", {{0, 0}, {100, 0}, {50, 0.21}});
-  const Scene scene(sliver, RoomyGripper());
-  Simulator simulator(scene);
-  Grasp grasp;
-  grasp.center = sliver.centroid;
-  grasp.angle = kPi / 2;
-  grasp.opening = 50;
-  SimulationResult result;
-  simulator.Run(grasp, {}, &result);
-  EXPECT_GT(result.steps, 0);
+  EXPECT_GT(CloseAlongY(MakePart("sliver", {{0, 0}, {100, 0}, {50, 0.21}}), 50).steps, 0);
 }
 
 TEST(ReliabilitySimulation, ManyVertexCirclesAreSimulatedOrRefused) {
@@ -314,15 +318,7 @@ TEST(ReliabilitySimulation, ThinPartJawSeparationIsTheRealThickness) {
   // takes that skin off the jaws' reported positions (a 0.1 mm needle read 0.35 mm before; 0.13 mm is
   // still thinner than two skins, 0.15 mm here, and as thick as the simulation takes, 0.002 diameters).
   const Part needle = MakePart("needle", {{0, 0}, {60, 0}, {60, 0.13}, {0, 0.13}});
-  const Scene scene(needle, RoomyGripper());
-  Simulator simulator(scene);
-  Grasp grasp;
-  grasp.center = needle.centroid;
-  grasp.angle = kPi / 2;  // closing across the 0.1 mm
-  grasp.opening = 20;
-  SimulationResult result;
-  simulator.Run(grasp, {}, &result);
-  EXPECT_NEAR(result.jaw_separation, 0.13, 0.01);
+  EXPECT_NEAR(CloseAlongY(needle, 20).jaw_separation, 0.13, 0.01);  // closing across the 0.13 mm
 }
 
 TEST(ReliabilitySimulation, PartThinnerThanTheSimulationResolvesIsRefusedNotPushedOut) {
@@ -338,16 +334,9 @@ TEST(ReliabilitySimulation, PartThinnerThanTheSimulationResolvesIsRefusedNotPush
   EXPECT_NE(InputErrorOf([&] { Scene scene(MakePart("turned", turned), RoomyGripper()); }).find("0.05 wide"),
             std::string::npos);
   // Just over the least width it takes, the needle closed across its thickness is held at that thickness.
-  const Part thin = MakePart("thin", {{0, 0}, {100, 0}, {100, 0.21}, {0, 0.21}});
-  const Scene scene(thin, RoomyGripper());
-  Simulator simulator(scene);
-  Grasp grasp;
-  grasp.center = thin.centroid;
-  grasp.angle = kPi / 2;
-  grasp.opening = 20;
-  SimulationResult result;
-  EXPECT_EQ(simulator.Run(grasp, {}, &result), Outcome::kForceClosure);
-  EXPECT_NEAR(result.jaw_separation, 0.21, 0.01);
+  const SimulationResult thin = CloseAlongY(MakePart("thin", {{0, 0}, {100, 0}, {100, 0.21}, {0, 0.21}}), 20);
+  EXPECT_EQ(thin.outcome, Outcome::kForceClosure);
+  EXPECT_NEAR(thin.jaw_separation, 0.21, 0.01);
 }
 
 // ---------------------------------------------------------------------------------------------
