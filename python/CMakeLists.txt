@@ -39,16 +39,17 @@ if(PUSHGRASP_BUILD_TESTS)
   foreach(test simulate evaluate planning tradeoff render errors interrupt)
     add_test(NAME Python.${test}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${test}.py)
-    set_tests_properties(Python.${test} PROPERTIES
+    set_tests_properties(Python.${test} PROPERTIES LABELS slow
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PUSHGRASP_CLI=$<TARGET_FILE:pushgrasp>;PUSHGRASP_SOURCE=${PROJECT_SOURCE_DIR}")
   endforeach()
   # A bare python3 first on the PATH: configuring falls back to /usr/bin/python3 (configure only).
   add_test(NAME Python.interpreter_fallback
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/interpreter_fallback.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/interpreter_fallback)
-  set_tests_properties(Python.interpreter_fallback PROPERTIES TIMEOUT 600)
+  set_tests_properties(Python.interpreter_fallback PROPERTIES TIMEOUT 600 LABELS slow)
   # `cmake --install` into a scratch prefix: the package lands in PUSHGRASP_PYTHON_INSTALL_DIR and imports.
   set(prefix ${CMAKE_CURRENT_BINARY_DIR}/install_test)
   add_test(NAME Python.install
            COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --prefix '${prefix}' >/dev/null && cd / && PYTHONPATH='${prefix}/${PUSHGRASP_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c 'import pushgrasp, sys; assert pushgrasp.__file__.startswith(sys.argv[1]), pushgrasp.__file__; s = pushgrasp.Scenario(part=pushgrasp.Part([[0, 0], [30, 0], [30, 30], [0, 30]]), grasp=pushgrasp.Grasp(center=(15, 15), opening=80)); assert pushgrasp.simulate(s).success' '${prefix}'")
+  set_tests_properties(Python.install PROPERTIES LABELS slow)
 endif()

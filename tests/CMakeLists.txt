@@ -14,19 +14,27 @@ target_compile_definitions(pushgrasp_tests PRIVATE
 target_include_directories(pushgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # the modules' internal headers
 add_dependencies(pushgrasp_tests pushgrasp)
 include(GoogleTest)
-gtest_discover_tests(pushgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Two tiers, as ctest labels: `slow` for the end-to-end tests (they run the pushgrasp binary, MPI, a
+# browser), the statistical ones (many simulations to bound an error rate) and the CMake export;
+# `fast` for the unit and theory tests (`ctest --test-dir build -L fast`). The README's test command
+# runs both.
+set(PUSHGRASP_SLOW_TESTS "*Cli*.*:*Files.*:Mpi.*:OutputSafety.*:PartCommand.*:ScenarioInput.*:PlannerLucb.*:PlannerTopTwo.*:PlannerPolicy.*:PlanTest.*:QualityMeasures.*:AccuracyAgreement.*:Fidelity.*")
+gtest_discover_tests(pushgrasp_tests TEST_FILTER "-${PUSHGRASP_SLOW_TESTS}" DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS fast)
+gtest_discover_tests(pushgrasp_tests TEST_FILTER "${PUSHGRASP_SLOW_TESTS}" TEST_LIST pushgrasp_slow_tests
+  DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
 # The physics tests once more on the event engine (test_parts.h's TestSimulationOptions): both engines
 # are held to the same theory.
 add_test(NAME physics_on_events_engine COMMAND pushgrasp_tests
   --gtest_filter=PushFunction.*:PushTheory.*:SqueezeFunction.*:Fidelity.*:Outcome.*:OutcomeScenes.*:Simulator.*)
-set_tests_properties(physics_on_events_engine PROPERTIES TIMEOUT 900 ENVIRONMENT PUSHGRASP_TEST_ENGINE=events)
+set_tests_properties(physics_on_events_engine PROPERTIES TIMEOUT 900 ENVIRONMENT PUSHGRASP_TEST_ENGINE=events LABELS slow)
 
 # The installed package, used as a user's project would (tests/cmake_export/); not in the sanitizer
 # build, whose libraries need its compiler flags to link.
 if(NOT PUSHGRASP_SANITIZE AND NOT PUSHGRASP_FUZZ)
   add_test(NAME cmake_export COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_export -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.cmake)
-  set_tests_properties(cmake_export PROPERTIES TIMEOUT 600)
+  set_tests_properties(cmake_export PROPERTIES TIMEOUT 600 LABELS slow)
 endif()
 # The library inside a program that initialised MPI itself (mpi_embed.cc), under mpirun -np 2.
 if(PUSHGRASP_WITH_MPI)
@@ -34,9 +42,10 @@ if(PUSHGRASP_WITH_MPI)
   target_link_libraries(pushgrasp_mpi_embed PRIVATE pushgrasp::evaluator MPI::MPI_CXX)
   add_test(NAME Mpi.EmbeddedProgram
     COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:pushgrasp_mpi_embed>)
-  set_tests_properties(Mpi.EmbeddedProgram PROPERTIES TIMEOUT 120
+  set_tests_properties(Mpi.EmbeddedProgram PROPERTIES TIMEOUT 120 LABELS slow
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()
 if(PUSHGRASP_BUILD_EXAMPLES)
   add_test(NAME example_evaluate_grasp COMMAND evaluate_grasp)
+  set_tests_properties(example_evaluate_grasp PROPERTIES LABELS fast)
 endif()
