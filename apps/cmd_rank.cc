@@ -242,7 +242,7 @@ int RunRank(const RankArgs& args) {
   outputs.Commit();
 
   if (args.json) {
-    nlohmann::ordered_json json = RankJson(summary, options, candidates, choice, tie);
+    nlohmann::ordered_json json = RankJson(summary, options, candidates, choice, tie, scenario.simulation);
     AddCollisionOutline(scene, &json);
     std::cout << json.dump() << "\n";
   } else {

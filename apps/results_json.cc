@@ -328,7 +328,7 @@ nlohmann::ordered_json CandidatesJson(const Scenario& scenario, const CandidateO
 
 nlohmann::ordered_json RankJson(const RankSummary& summary, const PlannerOptions& options,
                                 const std::vector<Candidate>& candidates, const RankChoice& choice,
-                                const PlanOptions& tie) {
+                                const PlanOptions& tie, const SimulationOptions& simulation) {
   const auto chosen_arm = [&] { return choice.grasps[choice.chosen].rank.arm; };
   nlohmann::ordered_json json;
   json["policy"] = std::string(ToString(options.policy));
@@ -349,6 +349,10 @@ nlohmann::ordered_json RankJson(const RankSummary& summary, const PlannerOptions
   json["batches"] = summary.batches;
   json["stop_reason"] = std::string(ToString(summary.stop_reason));
   json["certified"] = summary.certified;
+  std::int64_t choice_fallbacks = 0;  // the choice's samples handed to Box2D
+  for (const ValidatedGrasp& g : choice.grasps) choice_fallbacks += g.validation.fallbacks + g.robustness.fallbacks;
+  json["engine"] = std::string(ToString(EngineInUse(simulation)));
+  json["fallbacks"] = summary.fallbacks + choice_fallbacks;  // over every sample: the ranking's and the choice's
   // The measured arms (the recommendation and those tied with it) on the ranking's first errors.
   const auto measured = [&](int arm) {
     return std::find_if(choice.grasps.begin(), choice.grasps.end(),
@@ -361,7 +365,8 @@ nlohmann::ordered_json RankJson(const RankSummary& summary, const PlannerOptions
                     {"tied", tied},
                     {"decided_by", choice.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(choice.decided_by)},
                     {"robustness_factor", tie.robustness_factor},
-                    {"samples", choice.samples}};
+                    {"samples", choice.samples},
+                    {"fallbacks", choice_fallbacks}};
   json["measures"] = MeasuresJson(measured(chosen_arm())->validation);
   json["ranking"] = nlohmann::ordered_json::array();
   for (const ArmSummary& a : summary.ranking) {
@@ -434,14 +439,18 @@ nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& opt
     row["rank_mean"] = r.top[i].rank.mean;
     json["top"].push_back(row);
   }
-  nlohmann::ordered_json samples, seconds;
+  nlohmann::ordered_json samples, fallbacks, seconds;
   for (const StageRecord& s : r.stages) {
     samples[s.name] = s.samples;
+    fallbacks[s.name] = s.fallbacks;
     seconds[s.name] = s.seconds;
   }
   samples["total"] = r.samples;
+  fallbacks["total"] = r.fallbacks;
   seconds["total"] = r.seconds;
   json["samples"] = samples;
+  json["engine"] = std::string(ToString(EngineInUse(scenario.simulation)));
+  json["fallbacks"] = fallbacks;
   json["effective"] = EffectiveJson(scenario, options);
   // Timing last: the keys that differ between otherwise identical runs.
   json["processes"] = r.ranking.processes;
@@ -549,6 +558,7 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
       row["fixed_time_per_pick_s"] = TimePerPick(setup, l, l.fixed);
     }
     row["samples_simulated"] = l.samples;
+    row["fallbacks"] = l.fallbacks;
     json["levels"].push_back(row);
   }
   if (throughput) {
@@ -575,10 +585,15 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
       row["best"] = LevelGraspJson(t.at->best);
       row.update(LevelQualityJson(t.at->quality));
     }
+    row["fallbacks"] = t.fallbacks;
     row["seconds"] = t.seconds;
     json["targets"].push_back(row);
   }
   json["samples"] = result.samples;
+  json["engine"] = std::string(ToString(EngineInUse(scenario.simulation)));
+  std::int64_t fallbacks = result.fallbacks;  // the levels' and the targets' queries'
+  for (const TargetAnswer& t : targets) fallbacks += t.fallbacks;
+  json["fallbacks"] = fallbacks;
   json["seconds"] = result.seconds;  // timing last: differs between otherwise identical runs
   return json;
 }

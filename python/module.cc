@@ -549,7 +549,7 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
     RankChoice chosen = ChooseFromRanking(scene, scenario.uncertainty, candidates, ranked, tie, context);
     return std::pair{std::move(ranked), std::move(chosen)};
   });
-  return ToPython(WithCollisionOutline(RankJson(summary, options, candidates, choice, tie), scenario, scenario.simulation));
+  return ToPython(WithCollisionOutline(RankJson(summary, options, candidates, choice, tie, scenario.simulation), scenario, scenario.simulation));
 }
 
 py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::int64_t> budget,

@@ -174,6 +174,7 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options, const Executio
   const bool root = processes::IsRoot();
 
   RankSummary summary;
+  const std::int64_t fallbacks_before = arms.Fallbacks();  // arms may have been ranked before
   summary.policy = options.policy;
   summary.threads = context.threads > 0 ? context.threads : tbb::info::default_concurrency();
   summary.processes = process_count;
@@ -269,6 +270,8 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options, const Executio
 
   summary.samples = s.samples;
   summary.batches = s.batch;
+  for (const std::int64_t f : processes::AllGather(std::vector<std::int64_t>{arms.Fallbacks() - fallbacks_before}))
+    summary.fallbacks += f;  // every process's share of the pulls
   summary.certified = s.samples > 0 && Certified(s.pulls, s.successes, Recommend(s), options.epsilon, options.delta);
   for (int k = 0; k < count; ++k) {
     const BetaPosterior p = BetaPosterior::From(static_cast<double>(s.successes[k]), static_cast<double>(s.pulls[k]));

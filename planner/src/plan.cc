@@ -169,7 +169,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
   const SimulatorArms arms(scene, grasps, uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
   result.ranking = Rank(arms, rank, context);
-  result.stages.push_back({"rank", result.ranking.samples, result.ranking.seconds});
+  result.stages.push_back({"rank", result.ranking.samples, result.ranking.fallbacks, result.ranking.seconds});
 
   const auto rank_summary = [&](int arm) {
     return *std::find_if(result.ranking.ranking.begin(), result.ranking.ranking.end(),
@@ -197,7 +197,8 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
     }
     result.refinement_ran = true;
     result.refined.candidate = result.refinement.best;
-    result.stages.push_back({"refine", result.refinement.samples, result.refinement.seconds});
+    result.stages.push_back(
+        {"refine", result.refinement.samples, result.refinement.fallbacks, result.refinement.seconds});
   }
 
   // Validate on fresh pose errors: the top of the ranking (the recommendation first), then the refined.
@@ -209,10 +210,11 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   validation.measures = true;  // the tie-break and the grasp in robot terms use them
   const int top = std::min<int>(options.top, static_cast<int>(result.ranking.ranking.size()));
   const std::int64_t total = (top + (refine ? 1 : 0)) * options.validation_samples;
-  std::int64_t done = 0;
+  std::int64_t done = 0, fallbacks = 0;
   const auto validate = [&](const Candidate& c) {
     QualityResult q = EvaluateQuality(scene, c.ToGrasp(), uncertainty, validation, quiet);
     done += q.samples;
+    fallbacks += q.fallbacks;
     if (context.progress) context.progress("validate", done, total);
     return q;
   };
@@ -251,6 +253,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
       for (int i : tied) {
         field[i].robustness = EvaluateQuality(scene, field[i].candidate.ToGrasp(), wider, robustness, quiet);
         done += field[i].robustness.samples;
+        fallbacks += field[i].robustness.fallbacks;
       }
       const TieBreakChoice choice = BreakTie(field, tied, options.tie_break);
       chosen = choice.chosen;
@@ -263,9 +266,9 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
     result.best = field[chosen];
     result.best_is_refined = refined_listed && chosen == static_cast<int>(field.size()) - 1;
   }
-  result.stages.push_back({"validate", done, SecondsSince(validate_started)});
+  result.stages.push_back({"validate", done, fallbacks, SecondsSince(validate_started)});
 
-  for (const StageRecord& s : result.stages) result.samples += s.samples;
+  for (const StageRecord& s : result.stages) result.samples += s.samples, result.fallbacks += s.fallbacks;
   result.seconds = SecondsSince(started);
   return result;
 }

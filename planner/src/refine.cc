@@ -209,6 +209,7 @@ RefineObjective::RefineObjective(const Scene& scene, const Uncertainty& uncertai
 
 double RefineObjective::operator()(const Candidate& grasp) const {
   const QualityResult q = EvaluateQuality(scene_, grasp.ToGrasp(), uncertainty_, quality_, context_);
+  fallbacks_ += q.fallbacks;
   const double epsilon = q.measure(Measure::kEpsilon).mean;
   if (!epsilon_tie_break_ || q.successes == 0 || !(epsilon > 0)) return q.mean;
   return q.mean + epsilon / (1 + epsilon) / static_cast<double>(q.samples);  // below one success's worth
@@ -271,6 +272,7 @@ RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Ca
   if (context.progress) context.progress("refine", 1, options.max_evaluations);
   if (moving.empty() || options.max_evaluations == 1) {
     result.stop = moving.empty() ? "nothing_to_move" : "maxeval_reached";
+    result.fallbacks = objective.fallbacks();
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
   }
@@ -299,6 +301,7 @@ RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Ca
     if (context.progress) context.progress("refine", result.evaluations, options.max_evaluations);
     return value;
   });
+  result.fallbacks = objective.fallbacks();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }

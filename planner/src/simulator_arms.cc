@@ -14,6 +14,7 @@ struct SimulatorArms::Impl {
     Simulator simulator;
     PoseSampler sampler;
     VariationSampler variations;
+    std::int64_t fallbacks = 0;  // this thread's pulls that ran on Box2D from the start
   };
   const Scene& scene;
   std::vector<Grasp> grasps;
@@ -66,7 +67,17 @@ bool SimulatorArms::Pull(int arm, std::int64_t pull) const {
   Impl::Worker& worker = impl_->Local();
   const PoseSample sample = worker.sampler.Draw(static_cast<std::uint64_t>(pull));
   const PartVariation variation = worker.variations.Draw(static_cast<std::uint64_t>(pull));
-  return worker.simulator.Run(impl_->grasps[arm], sample.error, nullptr, &variation) == Outcome::kForceClosure;
+  const bool success =
+      worker.simulator.Run(impl_->grasps[arm], sample.error, nullptr, &variation) == Outcome::kForceClosure;
+  if (worker.simulator.FellBack()) ++worker.fallbacks;
+  return success;
+}
+
+std::int64_t SimulatorArms::Fallbacks() const {
+  std::int64_t sum = 0;
+  for (const std::unique_ptr<Impl::Worker>& worker : impl_->workers)
+    if (worker) sum += worker->fallbacks;
+  return sum;
 }
 
 }  // namespace pushgrasp

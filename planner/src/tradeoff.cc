@@ -65,6 +65,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   const SimulatorArms arms(scene, grasps, level.uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
   const RankSummary ranking = Rank(arms, rank, quiet);
   result.samples += ranking.samples;
+  result.fallbacks += ranking.fallbacks;
 
   // Contenders in tie order: recommendation (or its refinement), fixed, neighbour's best.
   std::vector<std::pair<Candidate, std::string>> contenders = {{candidates[ranking.recommended], "ranking"}};
@@ -73,6 +74,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
     refine.seed = options.seed;
     const RefineResult refined = Refine(scene, level.uncertainty, contenders[0].first, candidates, refine, quiet);
     result.samples += refined.samples;
+    result.fallbacks += refined.fallbacks;
     if (!(refined.best == contenders[0].first)) contenders.push_back({refined.best, "refined"});
   }
   if (fixed) contenders.push_back({*fixed, "fixed"});
@@ -95,6 +97,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
     }
     qualities.push_back(EvaluateQuality(scene, contenders[i].first.ToGrasp(), level.uncertainty, validation, quiet));
     result.samples += qualities.back().samples;
+    result.fallbacks += qualities.back().fallbacks;
   }
   std::size_t winner = 0;
   for (std::size_t i = 1; i < qualities.size(); ++i)
@@ -107,6 +110,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   report.stream = kReportStream;
   result.quality = EvaluateQuality(scene, result.best.ToGrasp(), level.uncertainty, report, quiet);
   result.samples += result.quality.samples;
+  result.fallbacks += result.quality.fallbacks;
   if (!fixed || *fixed == result.best) {
     result.fixed = result.quality;
   } else if (!fixed_chosen_on_validation) {
@@ -118,6 +122,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   } else {
     result.fixed = EvaluateQuality(scene, fixed->ToGrasp(), level.uncertainty, report, quiet);
     result.samples += result.fixed.samples;
+    result.fallbacks += result.fixed.fallbacks;
   }
   return result;
 }
@@ -164,6 +169,7 @@ TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>&
         PlanLevel(scene, levels[k], candidates, fixed_here, incumbent, options, context, fixed_chosen_on_validation);
     if (n == 0) result.fixed = fixed ? *fixed : level.best;
     result.samples += level.samples;
+    result.fallbacks += level.fallbacks;
     result.levels[k] = std::move(level);
     solved[k] = true;
     if (context.progress) context.progress("tradeoff", static_cast<std::int64_t>(n + 1), static_cast<std::int64_t>(order.size()));
@@ -231,18 +237,21 @@ TargetAnswer PlanForTarget(const Scene& scene, const Uncertainty& base, double t
   const auto started = Clock::now();
   std::map<double, LevelResult> plans;
   std::optional<Candidate> last;
+  std::int64_t fallbacks = 0;
   const auto passes = [&](double s) {
     char name[64];
     std::snprintf(name, sizeof name, "scale %g", s);
     const AccuracyLevel level{name, ScaleUncertainty(base, s, axis), 0};
     LevelResult r = PlanLevel(scene, level, candidates, std::nullopt, last, options, context);
     last = r.best;
+    fallbacks += r.fallbacks;
     const bool ok = r.quality.ci_low >= target;
     plans.emplace(s, std::move(r));
     return ok;
   };
-  TargetAnswer result{target, LargestPassingScale(passes, ScaleQuery{}), std::nullopt, 0};
+  TargetAnswer result{target, LargestPassingScale(passes, ScaleQuery{}), std::nullopt, 0, 0};
   if (result.answer.reachable) result.at = plans.at(result.answer.scale);
+  result.fallbacks = fallbacks;
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return result;
 }

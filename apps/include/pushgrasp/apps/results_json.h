@@ -43,10 +43,11 @@ nlohmann::ordered_json RobustnessJson(double factor, const QualityResult& robust
 nlohmann::ordered_json CandidatesJson(const Scenario& scenario, const CandidateOptions& options,
                                       const CandidateSet& set);
 
-// `rank --json`: the ranking, and the choice the tie rule made from it (ChooseFromRanking with `tie`).
+// `rank --json`: the ranking, and the choice the tie rule made from it (ChooseFromRanking with `tie`),
+// both run with `simulation`.
 nlohmann::ordered_json RankJson(const RankSummary& summary, const PlannerOptions& options,
                                 const std::vector<Candidate>& candidates, const RankChoice& choice,
-                                const PlanOptions& tie);
+                                const PlanOptions& tie, const SimulationOptions& simulation);
 
 // One cell of a sweep: its stds, its quality and its whole uncertainty (for the axes beyond the pose).
 struct SweepCell {

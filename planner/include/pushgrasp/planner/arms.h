@@ -24,6 +24,9 @@ class Arms {
   // pushes; its quality is often close. `neighbour_thompson` counts arms near the twin as neighbours too,
   // weighted by PlannerOptions::twin_weight.
   virtual std::vector<double> TwinCoordinates(int /*arm*/) const { return {}; }
+  // Pulls on this process so far that the event engine handed to Box2D (SimulationResult::fell_back);
+  // 0 for arms that simulate nothing. A sum over the pulls run, so the same at any thread count.
+  virtual std::int64_t Fallbacks() const { return 0; }
 };
 
 // Synthetic Bernoulli arms with known success probabilities. Pull j of arm k succeeds iff

@@ -145,6 +145,7 @@ struct RankSummary {
   int recommended = -1;             // arm index, ranking[0].arm
   bool certified = false;           // the certificate held at the end (checked even if not a stop rule)
   std::int64_t samples = 0;         // pulls in all
+  std::int64_t fallbacks = 0;       // of them, those the event engine handed to Box2D (Arms::Fallbacks)
   std::int64_t batches = 0;
   int threads = 0;                  // per process
   int processes = 1;                // that shared each batch's pulls (processes.h)

@@ -103,6 +103,7 @@ RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
 struct StageRecord {
   std::string name;  // "rank", "refine", "validate"
   std::int64_t samples = 0;
+  std::int64_t fallbacks = 0;  // of the samples, those the event engine handed to Box2D
   double seconds = 0;
 };
 
@@ -120,6 +121,7 @@ struct PlanResult {
   std::vector<ValidatedGrasp> top;  // the ranking's first `top` candidates, in ranking order
   std::vector<StageRecord> stages;  // in order
   std::int64_t samples = 0;         // over all stages
+  std::int64_t fallbacks = 0;       // over all stages
   double seconds = 0;
 };
 

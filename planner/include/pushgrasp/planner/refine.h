@@ -107,6 +107,7 @@ struct RefineResult {
   int evaluations = 0;
   std::string stop;                  // NLopt's reason, e.g. "xtol_reached", "maxeval_reached"
   std::int64_t samples = 0;          // simulations run
+  std::int64_t fallbacks = 0;        // of them, those the event engine handed to Box2D
   double seconds = 0;
 };
 
@@ -118,6 +119,7 @@ class RefineObjective {
   RefineObjective(const Scene& scene, const Uncertainty& uncertainty, const RefineOptions& options,
                   const ExecutionContext& context = {});
   double operator()(const Candidate& grasp) const;
+  std::int64_t fallbacks() const { return fallbacks_; }  // over every evaluation so far
 
  private:
   const Scene& scene_;
@@ -125,6 +127,7 @@ class RefineObjective {
   QualityOptions quality_;
   bool epsilon_tie_break_;
   ExecutionContext context_;
+  mutable std::int64_t fallbacks_ = 0;  // a tally, not state: the value stays a function of the grasp
 };
 
 // Refines `start` (one of `candidates` or not; they only set the bounds). Throws InputError for

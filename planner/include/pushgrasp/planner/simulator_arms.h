@@ -25,6 +25,7 @@ class SimulatorArms : public Arms {
   bool Pull(int arm, std::int64_t pull) const override;
   std::vector<double> Coordinates(int arm) const override;      // GraspCoordinates of the grasp
   std::vector<double> TwinCoordinates(int arm) const override;  // of the grasp turned by 180°
+  std::int64_t Fallbacks() const override;                      // summed over the worker threads
 
  private:
   struct Impl;

@@ -58,12 +58,14 @@ struct LevelResult {
   QualityResult fixed;       // the fixed grasp: the best's report if it won, else its validation (PlanLevel)
   std::string chosen_from;   // "ranking", "refined", "fixed" or "neighbour": which contender won
   std::int64_t samples = 0;  // simulations at this level (ranking, refinement, validation)
+  std::int64_t fallbacks = 0;  // of them, those the event engine handed to Box2D
 };
 
 struct TradeoffResult {
   std::vector<LevelResult> levels;  // in the order given
   Candidate fixed;                  // the grasp evaluated at every level
   std::int64_t samples = 0;
+  std::int64_t fallbacks = 0;       // over the levels
   double seconds = 0;
 };
 
@@ -119,6 +121,7 @@ struct TargetAnswer {
   double target = 0;
   ScaleAnswer answer;
   std::optional<LevelResult> at;  // the plan at answer.scale, if reachable
+  std::int64_t fallbacks = 0;     // samples the event engine handed to Box2D, over every plan the query ran
   double seconds = 0;             // wall time of the query
 };
 // Throws Cancelled once context.cancel reads true; reports no progress.
