@@ -49,6 +49,21 @@ def test_plan_equals_cli():
         assert result.best.samples >= 2000
 
 
+def test_rank_and_plan_report_the_event_engines_fallbacks_as_the_cli():
+    # The rectangle's flush starts make the event engine fall back on most samples.
+    path = [p for p in SCENARIOS if p.endswith("rectangle.yaml")][0]
+    sets = {"simulation.engine": "events", **SMALL_PLAN}
+    scenario = pushgrasp.load_scenario(path, overrides=sets)
+    flags = [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]
+    ranked = pushgrasp.rank(scenario, budget=200)
+    assert without_timing(ranked.to_dict()) == without_timing(cli_json("rank", path, "--json", "--budget", "200", *flags))
+    assert ranked.engine == "events" and ranked.fallbacks > ranked.choice.fallbacks > 0
+    planned = pushgrasp.plan(scenario, budget=200)
+    expected = cli_json("plan", path, "--json", "--budget", "200", *flags)
+    assert planned.to_dict()["fallbacks"] == expected["fallbacks"]
+    assert planned.engine == "events" and planned.fallbacks["total"] > 0
+
+
 def test_sweep_equals_cli(tmp_path):
     path = [p for p in SCENARIOS if p.endswith("rectangle.yaml")][0]
     expected = cli_json("sweep", path, "--out", str(tmp_path), "--json", "--positions", "2,8", "--orientations-deg",
