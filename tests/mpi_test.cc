@@ -144,6 +144,19 @@ TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
   }
 }
 
+// The event engine's fallbacks are counted on every process's share of the pulls and summed.
+TEST_F(Mpi, RankCountsEveryProcesssFallbacks) {
+  const std::vector<std::string> args = {"rank", std::string(PUSHGRASP_SOURCE_DIR) + "/configs/rectangle.yaml",
+                                         "--budget", "200", "--threads", "1", "--json", "--set",
+                                         "simulation.engine=events", "--set", "plan.robustness_samples=100"};
+  const CliRun one = Pushgrasp(args);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_GT(nlohmann::json::parse(one.out)["fallbacks"].get<long long>(), 0);
+  const CliRun two = Pushgrasp(args, 2);
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(WithoutTiming(two.out), WithoutTiming(one.out));
+}
+
 TEST_F(Mpi, RankTimeLimitStopsEveryProcessTogether) {
   // Each process's own clock would stop it at its own batch and leave the others waiting.
   const CliRun run = Pushgrasp(
