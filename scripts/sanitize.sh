@@ -21,10 +21,10 @@ export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 asan="abort_on_error=0:quarantine_size_mb=32"
 export ASAN_OPTIONS="detect_leaks=1:$asan"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^Mpi\.'
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^Mpi'
 # Open MPI's plugins are dlopen'ed and closed again, so their exit-time leaks have no module name
 # that a suppression could match: the mpirun tests run with leak detection off (addresses checked).
-ASAN_OPTIONS="detect_leaks=0:$asan" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi\.'
+ASAN_OPTIONS="detect_leaks=0:$asan" ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -R '^Mpi'
 
 
 for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate fuzz_dxf fuzz_svg fuzz_part; do

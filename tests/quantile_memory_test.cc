@@ -139,9 +139,9 @@ TEST(QualityMeasures, BeyondTheExactSizeTheSameSubsampleAtAnyThreadCount) {
 }
 
 #ifdef PUSHGRASP_MPIEXEC
-// In the Mpi suite: the sanitizer job runs mpirun tests (Mpi.*) with leak detection off, as Open MPI
+// An Mpi* suite: the sanitizer job runs the mpirun tests (^Mpi) with leak detection off, as Open MPI
 // leaks at exit.
-TEST(Mpi, QualitySubsampleBeyondTheExactSizeIsTheSameAtAnyProcessCount) {
+TEST(MpiQuality, BeyondTheExactSizeTheSameSubsampleAtAnyProcessCount) {
   // The CLI's JSON of 66,000 samples at 1 process and under mpirun -np 2: the same, bit for bit, with
   // the subsample stated per measure.
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
