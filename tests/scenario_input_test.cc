@@ -62,9 +62,14 @@ TEST_F(ScenarioInput, AnEmptyPoseErrorIsRefused) {
 
 TEST_F(ScenarioInput, ASecondYamlDocumentIsRefused) {
   EXPECT_THAT(ErrorOf(kDefault, {"gripper.friction=1\n---\n2"}),
-              StartsWith("--set gripper.friction=1\\x0a---\\x0a2: 2 YAML documents (separated by ---); give one value"));
+              StartsWith("--set gripper.friction=1\\x0a---\\x0a2: more than one YAML document (separated by ---); give one value"));
   const std::string two = Write("two.yaml", "part:\n  vertices: [[0, 0], [50, 0], [0, 40]]\ngrasp: {}\n---\nunits: m\n");
-  EXPECT_THAT(ErrorOf(two), StartsWith(two + ":5: 2 YAML documents"));  // where the second one starts
+  EXPECT_THAT(ErrorOf(two), StartsWith(two + ":5: more than one YAML document"));  // where the second one starts
+  // An empty document after the first is no second one.
+  const std::string trailing = Write("trailing.yaml", "part:\n  vertices: [[0, 0], [50, 0], [0, 40]]\ngrasp: {}\n---\n");
+  EXPECT_EQ(LoadScenario(trailing).part.outline.size(), 3u);
+  // Found by fuzzing: yaml-cpp's LoadAll never returns on ",0p" (an endless run of empty documents).
+  EXPECT_THAT(ErrorOf(Write("endless.yaml", ",0p")), HasSubstr("part: missing"));
 }
 
 TEST_F(ScenarioInput, ConvergenceQuartilesOutOfOrderAreRefused) {

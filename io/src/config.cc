@@ -3,6 +3,8 @@
 #include "pushgrasp/io/config.h"
 
 #include <yaml-cpp/yaml.h>
+#include <yaml-cpp/parser.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <charconv>
@@ -360,24 +362,66 @@ std::string ReadText(const std::string& path, const std::string& missing) {
   return text;
 }
 
+// Counts the YAML documents that have content, up to two, and where the second starts. yaml-cpp 0.7
+// reports an endless run of empty documents after some malformed text (",0p": YAML::LoadAll never
+// returns), so a document whose root is null does not count and the walk is bounded.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  int documents = 0;
+  YAML::Mark second;  // the second document's first content
+
+  void OnDocumentStart(const YAML::Mark&) override { counted_ = false; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override {
+    if (depth_ > 0) Content(mark);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Content(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { Content(mark); }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Content(mark);
+    ++depth_;
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Content(mark);
+    ++depth_;
+  }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  void Content(const YAML::Mark& mark) {
+    if (counted_) return;
+    counted_ = true;
+    if (++documents == 2) second = mark;
+  }
+  bool counted_ = false;
+  int depth_ = 0;
+};
+
 // The one YAML document of `text`; `where` (the file, or "--set K=V" for a value) prefixes the
 // messages. Malformed YAML in a file is reported at its line; a second document (after `---`) is
 // refused rather than ignored.
 YAML::Node ParseYaml(const std::string& text, const std::string& where, bool file) {
-  std::vector<YAML::Node> documents;
+  constexpr int kMostDocumentsWalked = 1000;  // empty ones; the walk stops at the second with content
+  YAML::Node document;
+  DocumentCounter counter;
   try {
-    documents = YAML::LoadAll(text);
+    document = YAML::Load(text);
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    for (int walked = 0; walked < kMostDocumentsWalked && counter.documents < 2 && parser.HandleNextDocument(counter);
+         ++walked) {
+    }
   } catch (const YAML::ParserException& e) {
     throw InputError(where + (file ? ":" + std::to_string(e.mark.line + 1) : "") + ": malformed YAML" +
                      (file ? "" : " value") + ": " + Excerpt(e.msg));
   }
-  if (documents.size() > 1) {
-    const int line = documents[1].Mark().line;
-    throw InputError(where + (file && line >= 0 ? ":" + std::to_string(line + 1) : "") + ": " +
-                     std::to_string(documents.size()) + " YAML documents (separated by ---); give one" +
-                     (file ? " document in a file" : " value"));
+  if (counter.documents > 1) {
+    const int line = counter.second.line;
+    throw InputError(where + (file && line >= 0 ? ":" + std::to_string(line + 1) : "") +
+                     ": more than one YAML document (separated by ---); give one" + (file ? " document in a file" : " value"));
   }
-  return documents.empty() ? YAML::Node() : documents.front();
+  return document;
 }
 
 YAML::Node ParseFile(const std::string& path, const std::string& missing) {
