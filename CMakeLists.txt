@@ -132,6 +132,8 @@ add_subdirectory(candidates)
 add_subdirectory(planner)
 add_subdirectory(drawing)
 add_subdirectory(io)
+add_subdirectory(scenario)
+add_subdirectory(records)
 add_subdirectory(apps)
 
 # The package: every module and pushgrasp::pushgrasp (all of them), found with find_package(pushgrasp).
@@ -139,7 +141,7 @@ add_library(pushgrasp_umbrella INTERFACE)
 add_library(pushgrasp::pushgrasp ALIAS pushgrasp_umbrella)
 set_target_properties(pushgrasp_umbrella PROPERTIES EXPORT_NAME pushgrasp)
 target_link_libraries(pushgrasp_umbrella INTERFACE pushgrasp::evaluator pushgrasp::candidates pushgrasp::planner
-  pushgrasp::drawing pushgrasp::io)
+  pushgrasp::drawing pushgrasp::io pushgrasp::scenario pushgrasp::records)
 install(TARGETS pushgrasp_umbrella EXPORT pushgraspTargets)
 set(PUSHGRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pushgrasp)
 install(EXPORT pushgraspTargets NAMESPACE pushgrasp:: DESTINATION ${PUSHGRASP_CMAKE_DIR})

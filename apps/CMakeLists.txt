@@ -1,9 +1,3 @@
-# The commands' JSON, shared by the CLI and the Python module (python/).
-add_library(pushgrasp_results_json results_json.cc)
-target_include_directories(pushgrasp_results_json PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pushgrasp_results_json PUBLIC pushgrasp::io pushgrasp::candidates pushgrasp::planner
-  nlohmann_json::nlohmann_json)
-
 # The CLI is a thin layer over the libraries. One cmd_<name>.cc per subcommand; each registers itself in main.cc (see cli.h).
 add_executable(pushgrasp main.cc
   output_files.cc
@@ -18,7 +12,7 @@ add_executable(pushgrasp main.cc
   cmd_plot_convergence.cc
   cmd_part.cc
 )
-target_link_libraries(pushgrasp PRIVATE pushgrasp_results_json pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
+target_link_libraries(pushgrasp PRIVATE pushgrasp::records pushgrasp::scenario pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
 install(TARGETS pushgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/processes.h"
 
 namespace pushgrasp {

@@ -11,7 +11,7 @@
 
 #include "cli.h"
 #include "output_files.h"
-#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/records/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "cli.h"
-#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/records/results_json.h"
 #include "output_files.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "cli.h"
-#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/records/results_json.h"
 #include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"

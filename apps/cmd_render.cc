@@ -11,7 +11,7 @@
 #include "output_files.h"
 #include "pushgrasp/drawing/image_format.h"
 #include "pushgrasp/drawing/scene_pictures.h"
-#include "pushgrasp/apps/results_json.h"  // CollisionOutlineNote
+#include "pushgrasp/records/results_json.h"  // CollisionOutlineNote
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/push_grasp_runs.h"
 #include "quality_args.h"

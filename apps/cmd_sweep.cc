@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "cli.h"
-#include "grid_args.h"
+#include "pushgrasp/records/grid_args.h"
 #include "output_files.h"
-#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/records/results_json.h"
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"

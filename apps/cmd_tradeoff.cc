@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "cli.h"
-#include "grid_args.h"
+#include "pushgrasp/records/grid_args.h"
 #include "output_files.h"
-#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/records/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/heatmap.h"

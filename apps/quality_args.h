@@ -20,7 +20,7 @@
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulator.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 
 namespace pushgrasp {
 

@@ -1,16 +1,16 @@
 add_executable(pushgrasp_bench simulate_benchmark.cc)
-target_link_libraries(pushgrasp_bench PRIVATE pushgrasp::io benchmark::benchmark)
+target_link_libraries(pushgrasp_bench PRIVATE pushgrasp::scenario benchmark::benchmark)
 target_compile_definitions(pushgrasp_bench PRIVATE PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Per-sample cost under shape tolerance against the nominal part (issue 21; docs/uncertainty.md).
 add_executable(variation_benchmark variation_benchmark.cc)
-target_link_libraries(variation_benchmark PRIVATE pushgrasp::io benchmark::benchmark)
+target_link_libraries(variation_benchmark PRIVATE pushgrasp::scenario benchmark::benchmark)
 target_compile_definitions(variation_benchmark PRIVATE PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Sample efficiency of the planner's policies (issue 5); bench/rank_bench.py runs it and updates its
 # section of bench/RESULTS.md.
 add_executable(rank_benchmark rank_benchmark.cc)
-target_link_libraries(rank_benchmark PRIVATE pushgrasp::io pushgrasp::planner TBB::tbb)
+target_link_libraries(rank_benchmark PRIVATE pushgrasp::scenario pushgrasp::planner TBB::tbb)
 add_custom_target(bench_rank
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/rank_bench.py --program $<TARGET_FILE:rank_benchmark>
   DEPENDS rank_benchmark

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/planner/bandit.h"
 #include "pushgrasp/planner/simulator_arms.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/simulator.h"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/decomposition.h"
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/simulator.h"

@@ -4,11 +4,11 @@ foreach(name fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate fuzz_d
   add_executable(${name} ${name}.cc)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
-target_link_libraries(fuzz_scenario PRIVATE pushgrasp::io)
+target_link_libraries(fuzz_scenario PRIVATE pushgrasp::scenario)
 target_link_libraries(fuzz_polygon PRIVATE pushgrasp::evaluator)
 target_link_libraries(fuzz_candidates_csv PRIVATE pushgrasp::candidates)
 target_link_libraries(fuzz_simulate PRIVATE pushgrasp::evaluator)
 # The part-file harnesses share part_file_harness.h.
 foreach(name fuzz_dxf fuzz_svg fuzz_part)
-  target_link_libraries(${name} PRIVATE pushgrasp::io)
+  target_link_libraries(${name} PRIVATE pushgrasp::scenario)
 endforeach()

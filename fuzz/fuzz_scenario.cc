@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -5,13 +5,12 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 REQUIRED CONFIG)
 
 # Every pushgrasp library the module links, in one place (a renamed target is a one-line change).
-set(PUSHGRASP_PYTHON_LIBRARIES pushgrasp_results_json pushgrasp::io pushgrasp::candidates pushgrasp::planner
+set(PUSHGRASP_PYTHON_LIBRARIES pushgrasp::records pushgrasp::scenario pushgrasp::io pushgrasp::candidates pushgrasp::planner
     pushgrasp::drawing)
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/pushgrasp)
 pybind11_add_module(_pushgrasp module.cc)
 target_link_libraries(_pushgrasp PRIVATE ${PUSHGRASP_PYTHON_LIBRARIES})
-target_include_directories(_pushgrasp PRIVATE ${PROJECT_SOURCE_DIR}/apps)  # grid_args.h: the sweep's grid
 target_compile_definitions(_pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
 set_target_properties(_pushgrasp PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 

@@ -1,5 +1,5 @@
 // The compiled part of the `pushgrasp` Python package (docs/python.md): the scenario's structs and the
-// commands' library calls, with the CLI's JSON (apps/results_json.h) as every result. Each long call
+// commands' library calls, with the CLI's JSON (pushgrasp/records/results_json.h) as every result. Each long call
 // runs on a worker thread with the GIL released while the Python thread waits in short slices,
 // checking for Ctrl-C and reporting progress; InputError becomes ValueError.
 #include <pybind11/numpy.h>
@@ -23,9 +23,9 @@
 
 #include <unistd.h>  // sysconf: the machine's memory
 
-#include "grid_args.h"  // the sweep's default grid (apps/)
-#include "pushgrasp/io/config.h"
-#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/records/grid_args.h"  // the sweep's default grid
+#include "pushgrasp/scenario/config.h"
+#include "pushgrasp/records/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/image_format.h"

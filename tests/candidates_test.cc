@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/candidates/symmetry.h"

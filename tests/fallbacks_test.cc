@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pushgrasp/candidates/candidate_csv.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 
 #include "cli_runner.h"
 #include "temp_dir_test.h"

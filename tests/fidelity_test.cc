@@ -14,7 +14,7 @@
 
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/simulator.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "test_parts.h"
 
 namespace pushgrasp {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/quality.h"
 
 namespace pushgrasp {

@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "cli_runner.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/io/part_file.h"

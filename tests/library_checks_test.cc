@@ -14,7 +14,7 @@
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulator.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
 #include "pushgrasp/planner/tradeoff.h"

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cli_runner.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/plan.h"

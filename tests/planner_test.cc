@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"

@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/sampling.h"

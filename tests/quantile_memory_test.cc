@@ -13,7 +13,7 @@
 
 #include "pushgrasp/evaluator/grasp_measures.h"
 #include "pushgrasp/evaluator/quality.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "cli_runner.h"
 
 namespace pushgrasp {

@@ -16,7 +16,7 @@
 
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/io/part_file.h"
 
 namespace pushgrasp {

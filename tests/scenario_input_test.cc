@@ -14,7 +14,7 @@
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulator.h"
 #include "pushgrasp/evaluator/text.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "temp_dir_test.h"
 
 namespace pushgrasp {

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 
 #include "cli_runner.h"
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cli_runner.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/variation.h"

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "pushgrasp/evaluator/quality.h"
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 #include "pushgrasp/candidates/candidate.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/quality.h"

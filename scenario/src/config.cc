@@ -1,6 +1,6 @@
 // Loads a scenario YAML file into the libraries' plain structs: `--set` overrides, type and range
 // checks, and error messages that name the file, the line and the key. Only this file knows YAML.
-#include "pushgrasp/io/config.h"
+#include "pushgrasp/scenario/config.h"
 
 #include <yaml-cpp/yaml.h>
 #include <yaml-cpp/parser.h>

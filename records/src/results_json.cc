@@ -1,11 +1,11 @@
 // The commands' JSON, shared by the CLI (apps/cmd_*.cc) and the Python module (python/).
-#include "pushgrasp/apps/results_json.h"
+#include "pushgrasp/records/results_json.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "grid_args.h"  // Printf
+#include "pushgrasp/records/grid_args.h"  // Printf
 #include "pushgrasp/evaluator/error.h"
 
 namespace pushgrasp {
