@@ -29,6 +29,17 @@ add_test(NAME physics_on_events_engine COMMAND pushgrasp_tests
   --gtest_filter=PushFunction.*:PushTheory.*:SqueezeFunction.*:Fidelity.*:Outcome.*:OutcomeScenes.*:Simulator.*)
 set_tests_properties(physics_on_events_engine PROPERTIES TIMEOUT 900 ENVIRONMENT PUSHGRASP_TEST_ENGINE=events LABELS slow)
 
+# The include order (docs/design.md, "Pipeline and modules"): a module includes only those below it,
+# no two files include each other; and the checker catches each break on trees of its own.
+find_program(PUSHGRASP_PYTHON3 python3)
+if(PUSHGRASP_PYTHON3)
+  add_test(NAME layering COMMAND ${PUSHGRASP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME layering_self_test COMMAND ${PUSHGRASP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py --self-test)
+  set_tests_properties(layering layering_self_test PROPERTIES LABELS fast)
+else()
+  message(STATUS "No python3: the layering test (scripts/check-layers.py) is not added")
+endif()
+
 # The installed package, used as a user's project would (tests/cmake_export/); not in the sanitizer
 # build, whose libraries need its compiler flags to link.
 if(NOT PUSHGRASP_SANITIZE AND NOT PUSHGRASP_FUZZ)

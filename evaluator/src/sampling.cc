@@ -9,8 +9,6 @@
 #include <limits>
 #include <numbers>
 
-#include "pushgrasp/evaluator/variation.h"
-
 namespace pushgrasp {
 namespace {
 
@@ -69,14 +67,6 @@ double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t in
 }
 
 double NormalQuantile(double u) { return -std::numbers::sqrt2 * boost::math::erfc_inv(2 * u); }
-
-std::string ValidateUncertainty(const Uncertainty& u) {
-  const auto bad = [](double v) { return !std::isfinite(v) || v < 0; };
-  if (bad(u.position_std)) return "position_std must be a finite number >= 0";
-  if (bad(u.orientation_std)) return "orientation_std must be a finite number >= 0";
-  if (bad(u.along_axis_std)) return "along_axis_std must be a finite number >= 0";
-  return ValidateVariation(u);
-}
 
 // The Sobol engine over the active components, where it stands, and the seed's shifts.
 struct PoseSampler::Sobol {

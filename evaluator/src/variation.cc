@@ -108,6 +108,14 @@ std::string ValidateVariation(const Uncertainty& u) {
   return {};
 }
 
+std::string ValidateUncertainty(const Uncertainty& u) {
+  const auto bad = [](double v) { return !std::isfinite(v) || v < 0; };
+  if (bad(u.position_std)) return "position_std must be a finite number >= 0";
+  if (bad(u.orientation_std)) return "orientation_std must be a finite number >= 0";
+  if (bad(u.along_axis_std)) return "along_axis_std must be a finite number >= 0";
+  return ValidateVariation(u);
+}
+
 void VariationCounts::Add(const PartVariation& v) {
   shape_redraws += std::max(0, v.shape_draws - 1);
   shape_rejected += v.shape_rejected;

@@ -229,7 +229,7 @@ std::vector<Chain> JoinOpenChains(const std::string& path, std::vector<Chain> op
 }  // namespace
 
 std::vector<Polygon> AssembleLoops(const std::string& path, std::vector<Chain> chains, double tolerance,
-                                   double join_tolerance, const FileCoordinates& quote, PartFile* report) {
+                                   double join_tolerance, const FileCoordinates& quote, Flattened* report) {
   std::vector<Chain> closed, open;
   for (Chain& chain : chains) {
     if (chain.curves.empty()) continue;

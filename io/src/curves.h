@@ -7,7 +7,10 @@
 #include <vector>
 
 #include "pushgrasp/evaluator/geometry.h"
-#include "pushgrasp/io/part_file.h"
+
+namespace pushgrasp {
+struct PartFileOptions;  // part_file.h: the readers take it, the curves need none of it
+}
 
 namespace pushgrasp::io {
 
@@ -71,11 +74,18 @@ Drawing ReadSvg(const std::string& path, const PartFileOptions& options);
 // from the curve.
 void Flatten(const Curve& curve, double tolerance, Polygon* out);
 
+// What AssembleLoops flattened, for the part file's report (PartFile's fields of the same names).
+struct Flattened {
+  int curves = 0;          // curves (not lines) flattened
+  int curve_vertices = 0;  // vertices they gave
+  std::vector<std::string> notes;
+};
+
 // The closed loops of `chains` (already in the scenario's unit): closed chains as they are, open ones
 // joined end to end where ends are within `join_tolerance`, every curve flattened. Throws InputError
 // "<path>: ..." for a chain that does not close, naming its gap in the file's coordinates. Time and
 // memory linear in the number of chains (ends are found through a grid of join_tolerance cells).
 std::vector<Polygon> AssembleLoops(const std::string& path, std::vector<Chain> chains, double tolerance,
-                                   double join_tolerance, const FileCoordinates& quote, PartFile* report);
+                                   double join_tolerance, const FileCoordinates& quote, Flattened* report);
 
 }  // namespace pushgrasp::io

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "curves.h"
+#include "pushgrasp/io/part_file.h"
 #include "pushgrasp/evaluator/text.h"
 #include "pushgrasp/evaluator/error.h"
 

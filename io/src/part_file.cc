@@ -122,8 +122,12 @@ PartFile ReadPartFile(const std::string& path, const PartFileOptions& options, c
   if (result.chord_tolerance < 1e-7 * size)  // more vertices than anything could use
     throw InputError(path + ": chord_tolerance " + Format(result.chord_tolerance) + " is below 1e-7 of the drawing's size (" +
                      Format(size) + " " + units + ")");
+  io::Flattened flattened;
   std::vector<Polygon> loops =
-      io::AssembleLoops(path, std::move(drawing.chains), result.chord_tolerance, kJoinFraction * size, quote, &result);
+      io::AssembleLoops(path, std::move(drawing.chains), result.chord_tolerance, kJoinFraction * size, quote, &flattened);
+  result.curves = flattened.curves;
+  result.curve_vertices = flattened.curve_vertices;
+  result.notes.insert(result.notes.end(), flattened.notes.begin(), flattened.notes.end());
   std::erase_if(loops, [](const Polygon& loop) { return loop.size() < 3; });  // strokes that went back on themselves
   if (loops.empty()) throw InputError(path + ": no closed loop" + where + ": the lines drawn enclose no area");
 

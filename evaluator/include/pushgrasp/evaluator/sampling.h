@@ -28,9 +28,6 @@ double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t in
 // The standard normal quantile Φ⁻¹(u) for u in (0, 1) (Boost.Math's inverse erfc).
 double NormalQuantile(double u);
 
-// Empty if every std is finite and >= 0, else a message naming the field.
-std::string ValidateUncertainty(const Uncertainty& uncertainty);
-
 // One drawn pose error.
 struct PoseSample {
   PoseError error;

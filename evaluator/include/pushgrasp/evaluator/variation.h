@@ -84,5 +84,9 @@ double ThinnestFeature(const Polygon& outline);
 // Empty if the fields beyond the pose are valid (finite, >= 0, low <= high, one friction distribution,
 // one shape distribution), else a message naming the field.
 std::string ValidateVariation(const Uncertainty& uncertainty);
+// Empty if the whole uncertainty is valid: every pose std finite and >= 0, then ValidateVariation;
+// else a message naming the field. (Here, not in sampling.h: variation draws from sampling's
+// streams, so sampling must not depend back on it.)
+std::string ValidateUncertainty(const Uncertainty& uncertainty);
 
 }  // namespace pushgrasp
