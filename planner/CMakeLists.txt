@@ -5,6 +5,7 @@ pushgrasp_add_module(planner
   src/posterior.cc
   src/arms.cc
   src/simulator_arms.cc
+  src/stop_condition.cc
   src/policies.cc
   src/bandit.cc
   src/refine.cc

@@ -31,7 +31,8 @@
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/posterior.h"
 #include "pushgrasp/planner/simulator_arms.h"
-#include "planner/src/ties.h"  // internal: Certified, TiedArms
+#include "planner/src/policies.h"  // internal: Certified
+#include "planner/src/ties.h"  // internal: TiedArms
 
 #include "cli_runner.h"
 

@@ -15,7 +15,6 @@
 #include <numeric>
 
 #include "policies.h"
-#include "ties.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/posterior.h"
@@ -116,17 +115,6 @@ bool StopsOnCertificate(const PlannerOptions& options) {
   return options.certify || options.policy == Policy::kLucb || options.policy == Policy::kTopTwo;
 }
 
-std::string_view ToString(StopReason reason) {
-  switch (reason) {
-    case StopReason::kNotRun: return "not_run";
-    case StopReason::kBudget: return "budget";
-    case StopReason::kTimeLimit: return "time_limit";
-    case StopReason::kCertified: return "certified";
-    case StopReason::kSingleArm: return "single_arm";
-  }
-  return "unknown";
-}
-
 FieldError PlannerOptions::Validate(int arms) const {
   if (ToString(policy) == "unknown") return {"policy", "must be one of " + PolicyNames()};
   if (budget < 1) return {"budget", "must be >= 1, got " + std::to_string(budget)};
@@ -160,6 +148,25 @@ bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::in
     if (k != leader && !(low > bound(k, true) - epsilon)) return false;
   return true;
 }
+
+namespace {
+
+std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, const Arms& arms) {
+  switch (options.policy) {
+    case Policy::kUniform:
+    case Policy::kPruning: return MakeRoundRobin();
+    case Policy::kUcb1: return MakeUcb1();
+    case Policy::kBayesUcb: return MakeBayesUcb();
+    case Policy::kThompson: return MakeThompson(options.seed, false, arms.size());
+    case Policy::kLucb: return MakeLucb(options.delta);
+    case Policy::kTopTwo: return MakeThompson(options.seed, true, arms.size());
+    case Policy::kNeighbourThompson:
+      return MakeNeighbourThompson(options.seed, arms, options.twin_weight, options.neighbour_weight);
+  }
+  return nullptr;
+}
+
+}  // namespace
 
 RankSummary Rank(const Arms& arms, const PlannerOptions& options, const ExecutionContext& context) {
   const int count = arms.size();
@@ -196,22 +203,19 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options, const Executio
   std::vector<std::int64_t> pull_index;
   std::vector<char> rewards;
 
+  // Checked before every batch, in this order; the interrupt after every batch, gathered with its rewards.
+  const StopCondition stop =
+      (certify ? StopCondition::Certificate([&] {
+        return s.samples > 0 && Certified(s.pulls, s.successes, Recommend(s), options.epsilon, options.delta);
+      })
+               : StopCondition()) ||
+      StopCondition::Samples(&s.samples, options.budget) || StopCondition::Time({options.time_limit, start}) ||
+      (pruning ? StopCondition(StopReason::kSingleArm, [&] { return active == 1; }) : StopCondition());
+  const StopCondition interrupt = StopCondition::Interrupt(context);
+
   for (;;) {
-    if (certify && s.samples > 0 && Certified(s.pulls, s.successes, Recommend(s), options.epsilon, options.delta)) {
-      summary.stop_reason = StopReason::kCertified;
-      break;
-    }
-    if (s.samples >= options.budget) {
-      summary.stop_reason = StopReason::kBudget;
-      break;
-    }
-    // The root's clock decides for all: processes that stopped at different batches would deadlock.
-    if (options.time_limit > 0 && processes::BroadcastFromRoot<char>(elapsed() >= options.time_limit)) {
-      summary.stop_reason = StopReason::kTimeLimit;
-      break;
-    }
-    if (pruning && active == 1) {
-      summary.stop_reason = StopReason::kSingleArm;
+    if (const std::optional<StopReason> reason = stop.Check()) {
+      summary.stop_reason = *reason;
       break;
     }
     std::int64_t n = std::min<std::int64_t>(options.batch, options.budget - s.samples);
@@ -239,7 +243,7 @@ RankSummary Rank(const Arms& arms, const PlannerOptions& options, const Executio
         }
       });
     });
-    my_rewards[share] = context.Cancelling() ? 1 : 0;
+    my_rewards[share] = interrupt.Check() ? 1 : 0;
     const std::vector<char> gathered = processes::AllGather(my_rewards);
     for (int p = 0; p < process_count; ++p)
       if (gathered[p * (share + 1) + share]) throw Cancelled();

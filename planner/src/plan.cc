@@ -9,6 +9,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "pushgrasp/planner/stop_condition.h"
 #include "nested_options.h"
 #include "ties.h"
 
@@ -162,9 +163,8 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   // Rank.
   PlannerOptions rank = options.rank;
   rank.seed = options.seed;
-  if (options.time_limit > 0)
-    rank.time_limit = rank.time_limit > 0 ? std::min(rank.time_limit, kRankShareOfTimeLimit * options.time_limit)
-                                          : kRankShareOfTimeLimit * options.time_limit;
+  const TimeLimit time_limit{options.time_limit, started};
+  rank.time_limit = time_limit.ForStage(rank.time_limit, kRankShareOfTimeLimit);
   std::vector<Grasp> grasps;
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
   const SimulatorArms arms(scene, grasps, uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
@@ -179,16 +179,13 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   result.recommended.rank = rank_summary(result.ranking.recommended);
 
   // Refine the recommendation.
-  // The root's clock decides for every process (processes.h).
-  const double remaining =
-      processes::BroadcastFromRoot(options.time_limit > 0 ? options.time_limit - SecondsSince(started) : 0.0);
-  const bool refine = options.refine_enabled && (options.time_limit == 0 || remaining > 0);
+  const TimeLimit remaining{time_limit.Left()};  // what the ranking left
+  const bool refine = options.refine_enabled && (time_limit.none() || !remaining.none());
   if (refine) {
     RefineOptions refine_options = options.refine;
     refine_options.seed = options.seed;
     refine_options.epsilon_tie_break = options.tie_break != TieBreak::kNone;
-    if (options.time_limit > 0)
-      refine_options.time_limit = refine_options.time_limit > 0 ? std::min(refine_options.time_limit, remaining) : remaining;
+    refine_options.time_limit = remaining.ForStage(refine_options.time_limit);
     try {
       result.refinement = Refine(scene, uncertainty, result.recommended.candidate, candidates, refine_options, context);
     } catch (const InputError& e) {

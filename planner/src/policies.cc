@@ -274,21 +274,17 @@ class Thompson : public Selector {
 
 }  // namespace
 
-std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, const Arms& arms) {
-  const std::vector<std::vector<Neighbour>> alone(arms.size());
-  switch (options.policy) {
-    case Policy::kUniform:
-    case Policy::kPruning: return std::make_unique<RoundRobin>();
-    case Policy::kUcb1: return std::make_unique<Ucb1>();
-    case Policy::kBayesUcb: return std::make_unique<BayesUcb>();
-    case Policy::kThompson: return std::make_unique<Thompson>(options.seed, false, alone, 0);
-    case Policy::kLucb: return std::make_unique<Lucb>(options.delta);
-    case Policy::kTopTwo: return std::make_unique<Thompson>(options.seed, true, alone, 0);
-    case Policy::kNeighbourThompson:
-      return std::make_unique<Thompson>(options.seed, false, FindNeighbours(arms, options.twin_weight),
-                                        options.neighbour_weight);
-  }
-  return nullptr;
+std::unique_ptr<Selector> MakeRoundRobin() { return std::make_unique<RoundRobin>(); }
+std::unique_ptr<Selector> MakeUcb1() { return std::make_unique<Ucb1>(); }
+std::unique_ptr<Selector> MakeBayesUcb() { return std::make_unique<BayesUcb>(); }
+std::unique_ptr<Selector> MakeLucb(double delta) { return std::make_unique<Lucb>(delta); }
+
+std::unique_ptr<Selector> MakeThompson(std::uint64_t seed, bool top_two, int arms) {
+  return std::make_unique<Thompson>(seed, top_two, std::vector<std::vector<Neighbour>>(arms), 0);
+}
+std::unique_ptr<Selector> MakeNeighbourThompson(std::uint64_t seed, const Arms& arms, double twin_weight,
+                                                double neighbour_weight) {
+  return std::make_unique<Thompson>(seed, false, FindNeighbours(arms, twin_weight), neighbour_weight);
 }
 
 }  // namespace pushgrasp

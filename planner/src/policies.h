@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/arms.h"
 #include "pushgrasp/planner/posterior.h"
 
 namespace pushgrasp {
@@ -27,6 +27,9 @@ struct BanditState {
 
 // The per-arm exploration level β(n) = log(K·π²·n²/(3δ)) of the certificate (bandit.h).
 double CertificateLevel(int arms, double pulls, double delta);
+// Whether the certificate holds for these counts (bandit.h), with h = `leader`.
+bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,
+               double epsilon, double delta);
 
 class Selector {
  public:
@@ -40,6 +43,16 @@ class Selector {
   virtual void Dependents(int k, std::vector<int>* arms) const { arms->push_back(k); }
 };
 
-std::unique_ptr<Selector> MakeSelector(const PlannerOptions& options, const Arms& arms);
+// The policies (bandit.h's Policy says which one Rank makes; the policies do not know its options).
+std::unique_ptr<Selector> MakeRoundRobin();  // uniform and pruning
+std::unique_ptr<Selector> MakeUcb1();
+std::unique_ptr<Selector> MakeBayesUcb();
+std::unique_ptr<Selector> MakeLucb(double delta);
+// Thompson sampling over `arms` arms; `top_two`: top-two Thompson.
+std::unique_ptr<Selector> MakeThompson(std::uint64_t seed, bool top_two, int arms);
+// Thompson sampling whose arms borrow up to `neighbour_weight` pulls' worth of evidence from their
+// neighbours among `arms` (twins counted by `twin_weight`).
+std::unique_ptr<Selector> MakeNeighbourThompson(std::uint64_t seed, const Arms& arms, double twin_weight,
+                                                double neighbour_weight);
 
 }  // namespace pushgrasp

@@ -14,7 +14,7 @@
 
 #include "box_maximizer.h"
 #include "pushgrasp/evaluator/error.h"
-#include "pushgrasp/evaluator/processes.h"
+#include "pushgrasp/planner/stop_condition.h"
 
 namespace pushgrasp {
 namespace {
@@ -144,11 +144,10 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
     const std::function<double(const std::vector<double>&)>* f;
     std::exception_ptr error;
     nlopt::opt* opt;
-    double time_limit;
-    std::chrono::steady_clock::time_point started;
+    StopCondition out_of_time_if;
     bool out_of_time = false;
   };
-  Context context{&f, nullptr, nullptr, problem.time_limit, std::chrono::steady_clock::now()};
+  Context context{&f, nullptr, nullptr, StopCondition::Time({problem.time_limit})};
   std::string stop;
   try {
     nlopt::opt opt(name->algorithm, static_cast<unsigned>(problem.start.size()));
@@ -163,13 +162,10 @@ std::string MaximizeInBox(const std::string& algorithm, const BoxProblem& proble
         [](const std::vector<double>& x, std::vector<double>& /*gradient*/, void* data) {
           auto* c = static_cast<Context*>(data);
           try {
-            if (c->time_limit > 0) {
-              const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - c->started).count();
-              c->out_of_time = processes::BroadcastFromRoot<char>(elapsed >= c->time_limit) != 0;
-              if (c->out_of_time) {
-                c->opt->force_stop();
-                return -HUGE_VAL;
-              }
+            c->out_of_time = c->out_of_time_if.Check().has_value();
+            if (c->out_of_time) {
+              c->opt->force_stop();
+              return -HUGE_VAL;
             }
             return (*c->f)(x);
           } catch (...) {

@@ -1,5 +1,5 @@
-// The plan's tie rule and the bandit's certificate, apart from the public API (plan.h, bandit.h) so that
-// the tests can check them on counts and grasps of their own.
+// The plan's tie rule, apart from the public API (plan.h, bandit.h) so that the tests can check it on
+// counts and grasps of their own.
 #pragma once
 
 #include <cstdint>
@@ -30,8 +30,5 @@ TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::ve
 // recommended arm are the arms among the ranking's first `most` whose 95% posterior interval overlaps
 // its interval (arms never pulled excluded); the recommended arm first.
 std::vector<int> TiedArms(const RankSummary& ranking, int most);
-// Whether the certificate holds for these counts (bandit.h), with h = `leader`.
-bool Certified(const std::vector<std::int64_t>& pulls, const std::vector<std::int64_t>& successes, int leader,
-               double epsilon, double delta);
 
 }  // namespace pushgrasp

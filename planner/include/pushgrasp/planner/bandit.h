@@ -35,6 +35,7 @@
 #include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/arms.h"
+#include "pushgrasp/planner/stop_condition.h"  // StopReason
 
 namespace pushgrasp {
 
@@ -59,15 +60,6 @@ std::optional<Policy> PolicyFromString(std::string_view name);
 std::string PolicyNames();  // "uniform, pruning, ucb1, bayes_ucb, thompson, lucb, top_two, neighbour_thompson"
 // Whether the policy needs every arm pulled once (so a budget below the number of arms is an error).
 bool NeedsPullPerArm(Policy policy);
-
-enum class StopReason {
-  kNotRun,      // "not_run": Rank has not been called
-  kBudget,      // "budget": `budget` pulls spent
-  kTimeLimit,   // "time_limit": `time_limit` seconds passed
-  kCertified,   // "certified": the (ε, δ) certificate holds
-  kSingleArm,   // "single_arm": pruning left one arm, nothing more to decide
-};
-std::string_view ToString(StopReason reason);
 
 // One line of the trace: the state after a batch.
 struct BatchRecord {
