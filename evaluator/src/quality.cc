@@ -56,6 +56,22 @@ struct Worker {
   int cell = -1;  // whose uncertainty the sampler holds
 };
 
+// The samples of every cell cut into fixed blocks of kBlockSize, cell-major: block b is cell
+// b / blocks_per_cell's samples from First(b) on.
+struct BlockLayout {
+  BlockLayout(std::int64_t samples, std::size_t cells)
+      : samples(samples),
+        blocks_per_cell(samples / kBlockSize + (samples % kBlockSize != 0)),  // no n + 63: n may be near the maximum
+        blocks(blocks_per_cell * static_cast<std::int64_t>(cells)) {}
+  int Cell(std::int64_t block) const { return static_cast<int>(block / blocks_per_cell); }
+  std::int64_t First(std::int64_t block) const { return (block % blocks_per_cell) * kBlockSize; }
+  std::int64_t Size(std::int64_t block) const { return std::min(kBlockSize, samples - First(block)); }
+
+  std::int64_t samples;  // per cell
+  std::int64_t blocks_per_cell;
+  std::int64_t blocks;  // in all
+};
+
 // Which process evaluates which block of a pass. Dealt in block order, each block to the process with
 // the fewest samples so far (ties to the lower index): a plain round robin would give one process
 // every cell's short last block. Depends only on the sizes and the process count, so every process
@@ -66,20 +82,56 @@ struct BlockDeal {
   std::int64_t most = 0;                          // the longest share
 };
 
-BlockDeal DealBlocks(std::int64_t pass, std::int64_t pass_blocks, const auto& block_size) {
+BlockDeal DealBlocks(std::int64_t pass, std::int64_t pass_blocks, const BlockLayout& layout) {
   const int count = processes::Count();
   BlockDeal deal;
   deal.blocks.resize(count);
   std::vector<std::int64_t> load(count, 0);
   for (std::int64_t b = 0; b < pass_blocks; ++b) {
     const int p = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
-    load[p] += block_size(pass + b);
+    load[p] += layout.Size(pass + b);
     deal.owner.push_back(p);
     deal.slot.push_back(static_cast<std::int64_t>(deal.blocks[p].size()));
     deal.blocks[p].push_back(pass + b);
     deal.most = std::max(deal.most, static_cast<std::int64_t>(deal.blocks[p].size()));
   }
   return deal;
+}
+
+// The worker threads of one call: `threads` (0: every core) in an arena of their own.
+struct ThreadArena {
+  explicit ThreadArena(int requested)
+      : threads(requested > 0 ? requested : tbb::info::default_concurrency()),
+        // An arena wider than the machine is capped by the global limit unless it is raised.
+        wider(threads > tbb::info::default_concurrency()
+                  ? std::optional<tbb::global_control>(std::in_place, tbb::global_control::max_allowed_parallelism,
+                                                       threads)
+                  : std::nullopt),
+        arena(threads) {}
+  int threads;
+  std::optional<tbb::global_control> wider;
+  tbb::task_arena arena;
+};
+
+// One process's share of a pass: its blocks' results in its deal's order, padded to the longest share
+// so that every process sends the same size.
+struct PassShare {
+  std::vector<QualityTally> tallies;
+  std::vector<SampleRecord> records;   // kBlockSize per block, if kept
+  std::vector<MeasureValues> measures;  // kBlockSize per block, if measured
+  bool cancelled = false;
+};
+
+// Every process's share of the pass, gathered (the records to the root only). Throws Cancelled on every
+// process if any was cancelled, so that all stop at the same pass and no collective is left waiting.
+PassShare GatherPass(const PassShare& mine, bool keep_records, bool measures) {
+  const std::vector<char> stops = processes::AllGather(std::vector<char>{mine.cancelled ? char{1} : char{0}});
+  if (std::find(stops.begin(), stops.end(), 1) != stops.end()) throw Cancelled();
+  PassShare all;
+  all.tallies = processes::AllGather(mine.tallies);
+  if (keep_records) all.records = processes::GatherToRoot(mine.records);
+  if (measures) all.measures = processes::AllGather(mine.measures);
+  return all;
 }
 
 // What every process must agree on (threads aside: each process may use its own).
@@ -123,6 +175,50 @@ MeasureValues MeasureVaried(const Scene& scene, const Grasp& grasp, const Simula
   Gripper gripper = scene.gripper();
   if (variation.VariesFriction()) gripper.friction = variation.friction;
   return MeasureGrasp(part, gripper, grasp, detail);
+}
+
+// Throws InputError for options, a context, a grasp or an uncertainty EvaluateQualityGrid cannot take,
+// and (under MPI) if the processes were not given the same job.
+void CheckGridJob(const Scene& scene, const Grasp& grasp, const std::vector<Uncertainty>& cells,
+                  const QualityOptions& options, const ExecutionContext& context) {
+  if (const FieldError error = options.Validate()) throw InputError(error.In("evaluation"));
+  if (const FieldError error = context.Validate()) throw InputError(error);
+  CheckGrasp(grasp, scene.gripper());
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
+      throw InputError("uncertainty " + std::to_string(c) + ": " + error);
+  if (!cells.empty() && options.samples > kMaxSamples / static_cast<std::int64_t>(cells.size()))
+    throw InputError("samples " + std::to_string(options.samples) + " in each of " + std::to_string(cells.size()) +
+                     " cells: at most " + std::to_string(kMaxSamples) + " samples in all");
+  processes::CheckSameJob(JobFingerprint(scene, grasp, cells, options), "evaluate");
+}
+
+// Samples first .. first + count − 1 of `cell` on `worker` (its samplers set to the cell): their tally,
+// and, where given, each sample's record and measures. False if the context was cancelled meanwhile
+// (the outputs are then incomplete).
+bool SampleBlock(const Scene& scene, const Grasp& grasp, const QualityOptions& options,
+                 const ExecutionContext& context, int cell, std::int64_t first, std::int64_t count, Worker* worker,
+                 QualityTally* tally_out, SampleRecord* records, MeasureValues* measures_out) {
+  QualityTally tally;
+  SimulationResult detail;
+  for (std::int64_t i = 0; i < count; ++i) {
+    if (context.Cancelling()) return false;
+    const std::uint64_t index = static_cast<std::uint64_t>(first + i);
+    const PoseSample sample = worker->sampler.Draw(index);
+    const PartVariation variation = worker->variations.Draw(index);
+    const Outcome outcome =
+        worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr, &variation);
+    tally.Add(outcome, sample.weight);
+    tally.variation.Add(variation);
+    if (worker->simulator.FellBack()) ++tally.fallbacks;
+    const MeasureValues measures = options.measures ? MeasureVaried(scene, grasp, detail, variation) : kNoMeasures;
+    if (measures_out) measures_out[i] = measures;
+    if (records)
+      records[i] = {cell,           index, sample, variation.friction, variation.com_offset.x(), variation.com_offset.y(),
+                    variation.shape_draws, outcome, measures};
+  }
+  *tally_out = tally;
+  return true;
 }
 
 }  // namespace
@@ -239,36 +335,14 @@ QualityResult EvaluateQuality(const Scene& scene, const Grasp& grasp, const Unce
 QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
                                       const std::vector<Uncertainty>& cells, const QualityOptions& options,
                                       const ExecutionContext& context) {
-  if (const FieldError error = options.Validate()) throw InputError(error.In("evaluation"));
-  if (const FieldError error = context.Validate()) throw InputError(error);
-  CheckGrasp(grasp, scene.gripper());
-  for (std::size_t c = 0; c < cells.size(); ++c)
-    if (const std::string error = ValidateUncertainty(cells[c]); !error.empty())
-      throw InputError("uncertainty " + std::to_string(c) + ": " + error);
-  if (!cells.empty() && options.samples > kMaxSamples / static_cast<std::int64_t>(cells.size()))
-    throw InputError("samples " + std::to_string(options.samples) + " in each of " + std::to_string(cells.size()) +
-                     " cells: at most " + std::to_string(kMaxSamples) + " samples in all");
-  processes::CheckSameJob(JobFingerprint(scene, grasp, cells, options), "evaluate");
+  CheckGridJob(scene, grasp, cells, options, context);
   const auto start = std::chrono::steady_clock::now();
-
-  const int threads = context.threads > 0 ? context.threads : tbb::info::default_concurrency();
-  // An arena wider than the machine is capped by the global limit unless it is raised.
-  std::optional<tbb::global_control> wider;
-  if (threads > tbb::info::default_concurrency())
-    wider.emplace(tbb::global_control::max_allowed_parallelism, threads);
-  tbb::task_arena arena(threads);
-
-  const std::int64_t n = options.samples;
-  const std::int64_t blocks_per_cell = n / kBlockSize + (n % kBlockSize != 0);  // no n + 63: n may be near the maximum
-  const std::int64_t total_blocks = blocks_per_cell * static_cast<std::int64_t>(cells.size());
-  const std::int64_t total_samples = n * static_cast<std::int64_t>(cells.size());
-  const auto block_size = [&](std::int64_t block) {
-    return std::min(kBlockSize, n - (block % blocks_per_cell) * kBlockSize);
-  };
+  ThreadArena workers_arena(context.threads);
+  const BlockLayout layout(options.samples, cells.size());
+  const std::int64_t total_samples = options.samples * static_cast<std::int64_t>(cells.size());
   // The root's sink decides: only the root receives the records.
   const bool keep_records = processes::BroadcastFromRoot<char>(options.sample_sink ? 1 : 0) != 0;
   const bool root = processes::IsRoot();
-  const int process = processes::Index();
 
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
   std::vector<QualityTally> cell_tallies(cells.size());
@@ -278,26 +352,24 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   const std::thread::id caller = std::this_thread::get_id();  // the only thread that reports progress
   const bool report = context.progress && root;
 
-  for (std::int64_t pass = 0; pass < total_blocks; pass += kPassBlocks) {
-    const std::int64_t pass_blocks = std::min(kPassBlocks, total_blocks - pass);
-    const BlockDeal deal = DealBlocks(pass, pass_blocks, block_size);
-    const std::vector<std::int64_t>& mine = deal.blocks[process];
+  for (std::int64_t pass = 0; pass < layout.blocks; pass += kPassBlocks) {
+    const std::int64_t pass_blocks = std::min(kPassBlocks, layout.blocks - pass);
+    const BlockDeal deal = DealBlocks(pass, pass_blocks, layout);
+    const std::vector<std::int64_t>& mine = deal.blocks[processes::Index()];
     std::int64_t my_samples = 0;
-    for (std::int64_t block : mine) my_samples += block_size(block);
+    for (std::int64_t block : mine) my_samples += layout.Size(block);
     std::int64_t pass_samples = 0;
-    for (std::int64_t b = 0; b < pass_blocks; ++b) pass_samples += block_size(pass + b);
+    for (std::int64_t b = 0; b < pass_blocks; ++b) pass_samples += layout.Size(pass + b);
 
-    // This process's blocks, padded to the longest share so that every process sends the same size.
-    std::vector<QualityTally> my_tallies(deal.most);
-    std::vector<SampleRecord> my_records(keep_records ? deal.most * kBlockSize : 0);
-    std::vector<MeasureValues> my_measures(options.measures ? deal.most * kBlockSize : 0, kNoMeasures);
+    PassShare share;
+    share.tallies.resize(deal.most);
+    share.records.resize(keep_records ? deal.most * kBlockSize : 0);
+    share.measures.assign(options.measures ? deal.most * kBlockSize : 0, kNoMeasures);
     std::atomic<std::int64_t> my_done{0};
     std::atomic<bool> cancelled{false};
     const auto run_block = [&](std::int64_t slot) {
       const std::int64_t block = mine[slot];
-      const int cell = static_cast<int>(block / blocks_per_cell);
-      const std::int64_t first = (block % blocks_per_cell) * kBlockSize;
-      const std::int64_t count = block_size(block);
+      const int cell = layout.Cell(block);
       std::unique_ptr<Worker>& worker = workers.local();
       if (!worker) worker = std::make_unique<Worker>(scene, cells[cell], options);
       if (worker->cell != cell) {
@@ -305,34 +377,18 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
         worker->variations.SetUncertainty(cells[cell]);
         worker->cell = cell;
       }
-      QualityTally tally;
-      SimulationResult detail;
-      for (std::int64_t i = 0; i < count; ++i) {
-        if (context.Cancelling()) {
-          cancelled = true;
-          return;
-        }
-        const std::uint64_t index = static_cast<std::uint64_t>(first + i);
-        const PoseSample sample = worker->sampler.Draw(index);
-        const PartVariation variation = worker->variations.Draw(index);
-        const Outcome outcome =
-            worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr, &variation);
-        tally.Add(outcome, sample.weight);
-        tally.variation.Add(variation);
-        if (worker->simulator.FellBack()) ++tally.fallbacks;
-        const MeasureValues measures = options.measures ? MeasureVaried(scene, grasp, detail, variation) : kNoMeasures;
-        if (options.measures) my_measures[slot * kBlockSize + i] = measures;
-        if (keep_records)
-          my_records[slot * kBlockSize + i] = {cell,          index, sample, variation.friction, variation.com_offset.x(),
-                                               variation.com_offset.y(), variation.shape_draws, outcome, measures};
+      if (!SampleBlock(scene, grasp, options, context, cell, layout.First(block), layout.Size(block), worker.get(),
+                       &share.tallies[slot], keep_records ? &share.records[slot * kBlockSize] : nullptr,
+                       options.measures ? &share.measures[slot * kBlockSize] : nullptr)) {
+        cancelled = true;
+        return;
       }
-      my_tallies[slot] = tally;
-      const std::int64_t now = my_done.fetch_add(count) + count;
+      const std::int64_t now = my_done.fetch_add(layout.Size(block)) + layout.Size(block);
       // The root sees only its own share: scale it to the pass (exact with one process).
       if (report && std::this_thread::get_id() == caller)
         context.progress("evaluate", done_before_pass + now * pass_samples / my_samples, total_samples);
     };
-    arena.execute([&] {
+    workers_arena.arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range<std::int64_t>(0, static_cast<std::int64_t>(mine.size()), 1),
           [&](const tbb::blocked_range<std::int64_t>& range) {
@@ -340,26 +396,19 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
           },
           tbb::simple_partitioner());
     });
-    // Every process stops at the same pass if any was cancelled (no collective left waiting).
-    const std::vector<char> stops = processes::AllGather(std::vector<char>{cancelled ? char{1} : char{0}});
-    if (std::find(stops.begin(), stops.end(), 1) != stops.end()) throw Cancelled();
-    const std::vector<QualityTally> tallies = processes::AllGather(my_tallies);
-    const std::vector<SampleRecord> records =
-        keep_records ? processes::GatherToRoot(my_records) : std::vector<SampleRecord>{};
-    const std::vector<MeasureValues> measures =
-        options.measures ? processes::AllGather(my_measures) : std::vector<MeasureValues>{};
+    share.cancelled = cancelled;
+    const PassShare all = GatherPass(share, keep_records, options.measures);
     // In block order: the same floating-point sums whatever process and thread ran which block.
     for (std::int64_t b = 0; b < pass_blocks; ++b) {
       const std::int64_t block = pass + b;
       const std::int64_t at = deal.owner[b] * deal.most + deal.slot[b];  // in the gathered arrays
-      cell_tallies[block / blocks_per_cell].Merge(tallies[at]);
-      if (options.measures) {
-        const std::int64_t first = (block % blocks_per_cell) * kBlockSize;
-        for (std::int64_t i = 0; i < block_size(block); ++i)
-          cell_measures[block / blocks_per_cell].Add(static_cast<std::uint64_t>(first + i), measures[at * kBlockSize + i]);
-      }
+      cell_tallies[layout.Cell(block)].Merge(all.tallies[at]);
+      if (options.measures)
+        for (std::int64_t i = 0; i < layout.Size(block); ++i)
+          cell_measures[layout.Cell(block)].Add(static_cast<std::uint64_t>(layout.First(block) + i),
+                                                all.measures[at * kBlockSize + i]);
       if (keep_records && root)
-        for (std::int64_t i = 0; i < block_size(block); ++i) options.sample_sink(records[at * kBlockSize + i]);
+        for (std::int64_t i = 0; i < layout.Size(block); ++i) options.sample_sink(all.records[at * kBlockSize + i]);
     }
     done_before_pass += pass_samples;
     if (report) context.progress("evaluate", done_before_pass, total_samples);
@@ -371,7 +420,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
     if (options.measures) result.cells.back().measures = cell_measures[c].Summarize();
   }
   result.samples = total_samples;
-  result.threads = arena.max_concurrency();
+  result.threads = workers_arena.arena.max_concurrency();
   result.processes = processes::Count();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.samples_per_second = result.seconds > 0 ? static_cast<double>(total_samples) / result.seconds : 0;
