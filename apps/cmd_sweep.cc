@@ -22,6 +22,7 @@
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/evaluator/sweep_grid.h"
 #include "quality_args.h"
 
 namespace pushgrasp {
@@ -92,109 +93,83 @@ void WriteCsv(std::ostream& csv, const std::vector<Cell>& cells, BeyondPose beyo
   }
 }
 
-int RunSweep(const SweepArgs& args) {
-  CheckQualityArgs(args.quality);
+// The grid's axes and the heatmaps' settings, from the flags and the scenario.
+struct SweepSetup {
+  std::vector<double> targets, positions, orientations, along;
+  std::pair<double, double> range{0, 1};  // of the colour scale
+  SweepAxes axes;                         // beyond the pose, as the flags give them
+  std::vector<Uncertainty> variants;      // of the scenario's uncertainty, one heatmap each
+  BeyondPose beyond;                      // what sweep.csv and sweep.json list beyond the pose
+  bool beyond_axes = false;               // an axis beyond the pose was given (the heatmaps' names)
+};
+
+// The axes the flags give, checked before the scenario is read.
+SweepSetup MakeSweepSetup(const SweepArgs& args) {
   const auto given = [&](const char* flag) { return args.quality.Given(flag); };
-  const std::vector<double> targets = given("--target") ? ParseTargets(args.targets) : std::vector<double>{};
-  const auto [range_lo, range_hi] = given("--range") ? ParseRange(args.range) : std::pair{0.0, 1.0};
-  const std::vector<double> given_along = given("--along-axis") ? ParseGrid("--along-axis", args.along) : std::vector<double>{};
-  const std::vector<double> given_positions =
-      args.positions_given ? ParseGrid("--positions", args.positions) : std::vector<double>{};
-  const std::vector<double> orientations =
-      args.orientations_given ? ParseGrid("--orientations-deg", args.orientations)
-                              : Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps);
-  const Scenario scenario = args.scenario.Load();
+  SweepSetup setup;
+  if (given("--target")) setup.targets = ParseTargets(args.targets);
+  if (given("--range")) setup.range = ParseRange(args.range);
+  if (given("--along-axis")) setup.along = ParseGrid("--along-axis", args.along);
+  if (args.positions_given) setup.positions = ParseGrid("--positions", args.positions);
+  setup.orientations = args.orientations_given ? ParseGrid("--orientations-deg", args.orientations)
+                                               : Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps);
+  return setup;
+}
+
+// The axes after the scenario is read: the defaults that depend on it, the variants and their checks.
+void CompleteSweepSetup(const SweepArgs& args, const Scenario& scenario, SweepSetup* setup) {
+  const auto given = [&](const char* flag) { return args.quality.Given(flag); };
+  const Uncertainty& base = scenario.uncertainty;
   const double d = scenario.part.diameter;
-  const std::vector<double> positions =
-      args.positions_given ? given_positions
-                           : Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps);
-  if (given("--along-axis") && scenario.uncertainty.isotropic)
+  if (!args.positions_given) setup->positions = Linspace(kPaperPositionLow * d, kPaperPositionHigh * d, kPaperSteps);
+  if (given("--along-axis") && base.isotropic)
     throw InputError("--along-axis: " + scenario.path + " says uncertainty.isotropic: true (the along-axis std is the "
                      "position std); drop one of them");
-  const std::vector<double> along = given("--along-axis") ? given_along : std::vector{scenario.uncertainty.along_axis_std};
-  // The axes beyond the pose: each value a variant of the config's uncertainty.
-  std::vector<Uncertainty> variants;
-  const std::vector<double> tolerances = given("--shape-tolerance") ? ParseGrid("--shape-tolerance", args.tolerances)
-                                                                    : std::vector{ShapeTolerance(scenario.uncertainty)};
-  const std::vector<std::pair<double, double>> frictions =
-      given("--friction-range") ? ParseFrictionRanges(args.friction_ranges)
-                                : std::vector{std::pair{scenario.uncertainty.friction_low, scenario.uncertainty.friction_high}};
-  if (along.size() * tolerances.size() * frictions.size() > static_cast<std::size_t>(kMaxGridValues))
+  if (!given("--along-axis")) setup->along = {base.along_axis_std};
+  SweepAxes& axes = setup->axes;
+  axes.along_axis_stds = setup->along;
+  if (given("--shape-tolerance")) axes.shape_tolerances = ParseGrid("--shape-tolerance", args.tolerances);
+  if (given("--friction-range")) axes.friction_ranges = ParseFrictionRanges(args.friction_ranges);
+  const std::size_t tolerances = std::max<std::size_t>(1, axes.shape_tolerances.size());
+  const std::size_t frictions = std::max<std::size_t>(1, axes.friction_ranges.size());
+  if (setup->along.size() * tolerances * frictions > static_cast<std::size_t>(kMaxGridValues))
     throw InputError("--along-axis x --shape-tolerance x --friction-range: at most " + std::to_string(kMaxGridValues) +
                      " combinations (one heatmap each)");
-  const double thinnest = given("--shape-tolerance") ? ThinnestFeature(scenario.part.outline) : 0;
-  for (double x : along)
-    for (double t : tolerances)
-      for (const auto& [lo, hi] : frictions) {
-        Uncertainty u = scenario.uncertainty;
-        u.along_axis_std = x;
-        if (given("--shape-tolerance")) {
-          if (t > 0.5 * thinnest)
-            throw InputError(Printf("--shape-tolerance: %g is more than half the part's thinnest feature (%g); a "
-                                    "larger tolerance folds the outline",
-                                    t, thinnest));
-          (scenario.uncertainty.shape_bound > 0 ? u.shape_bound : u.shape_std) = t;
-        }
-        if (given("--friction-range")) {
-          u.friction_uniform = true, u.friction_std = 0;
-          u.friction_low = lo, u.friction_high = hi;
-        }
-        variants.push_back(u);
-      }
-  const BeyondPose beyond{given("--shape-tolerance") || scenario.uncertainty.VariesShape(),
-                          given("--friction-range") || scenario.uncertainty.friction_uniform, tolerances, frictions};
-  QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
+  if (given("--shape-tolerance")) {
+    const double thinnest = ThinnestFeature(scenario.part.outline);
+    for (double t : axes.shape_tolerances)
+      if (t > 0.5 * thinnest)
+        throw InputError(Printf("--shape-tolerance: %g is more than half the part's thinnest feature (%g); a "
+                                "larger tolerance folds the outline",
+                                t, thinnest));
+  }
+  setup->variants = SweepVariants(base, axes);
+  setup->beyond = {given("--shape-tolerance") || base.VariesShape(), given("--friction-range") || base.friction_uniform,
+                   axes.shape_tolerances.empty() ? std::vector{ShapeTolerance(base)} : axes.shape_tolerances,
+                   axes.friction_ranges.empty() ? std::vector{std::pair{base.friction_low, base.friction_high}}
+                                                : axes.friction_ranges};
+  setup->beyond_axes = given("--shape-tolerance") || given("--friction-range");
+}
+
+void WarnUnresolvableTargets(const std::vector<double>& targets, std::int64_t samples) {
   for (double t : targets)  // all successes must be able to clear the target
-    if (const Interval best = WilsonInterval(options.samples, options.samples); best.low < t)
+    if (const Interval best = WilsonInterval(samples, samples); best.low < t)
       std::fprintf(stderr,
                    "sweep: warning: %lld samples per cell cannot resolve the target %g: even %lld/%lld successes has "
                    "a 95%% lower bound of %.3f; use --samples %lld or more\n",
-                   static_cast<long long>(options.samples), t, static_cast<long long>(options.samples),
-                   static_cast<long long>(options.samples), best.low, static_cast<long long>(SamplesToResolve(t)));
-  const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
+                   static_cast<long long>(samples), t, static_cast<long long>(samples), static_cast<long long>(samples),
+                   best.low, static_cast<long long>(SamplesToResolve(t)));
+}
 
-  if (WritesOutput()) PrepareOutputDirectory("--out", args.out);  // before the work, so that a bad --out fails at once
-
-  // Cells position-major, variants fastest: row k of sweep.csv is (positions[k / (m·a)],
-  // orientations[(k / a) % m], variants[k % a]), m orientations and a variants (along-axis std,
-  // then shape tolerance, then friction range, the last fastest).
-  std::vector<Uncertainty> uncertainties;
-  for (double p : positions)
-    for (double o : orientations)
-      for (Uncertainty u : variants) {
-        u.position_std = p;
-        u.orientation_std = o * kDegree;
-        uncertainties.push_back(u);
-      }
-  ProgressLine progress("sweep");
-  const ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
-  const Scene scene(scenario.part, scenario.gripper, simulation);
-  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
-  const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options, context);
-  progress.Finish();
-  if (!WritesOutput()) return kExitOk;  // the root writes the result every process has
-
-  std::vector<Cell> cells;
-  std::size_t lo = 0, hi = 0;
-  const std::size_t m = orientations.size(), a = variants.size();
-  for (std::size_t k = 0; k < grid.cells.size(); ++k) {
-    cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k],
-                     uncertainties[k]});
-    if (grid.cells[k].quality < grid.cells[lo].quality) lo = k;
-    if (grid.cells[k].quality > grid.cells[hi].quality) hi = k;
-  }
-
-  const fs::path out(args.out);
-  OutputSet outputs(scenario.InputFiles());  // every file replaced together
-  WriteCsv(outputs.Open("--out", (out / "sweep.csv").string()), cells, beyond);
-
-  const std::string units = scenario.units, estimator(ToString(options.estimator));
+// One heatmap per variant: sweep.svg/png for the first, sweep_along<i>.svg/png for the others
+// (sweep_<i> when the axes beyond the pose are swept).
+void WriteHeatmaps(const Scenario& scenario, const SweepSetup& setup, const QualityOptions& options,
+                   const SimulationOptions& simulation, const std::vector<Cell>& cells, const fs::path& out,
+                   OutputSet* outputs) {
+  const std::string& units = scenario.units;
+  const std::string estimator(ToString(options.estimator));
   const Grasp& g = scenario.grasp;
-  nlohmann::ordered_json json =
-      SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid, beyond);
-  AddCollisionOutline(scene, &json);
-  outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
-
+  const double d = scenario.part.diameter;
   Heatmap map;
   map.title = scenario.part.name + ": push-grasp quality under pose uncertainty";
   map.subtitle = Printf(
@@ -210,52 +185,60 @@ int RunSweep(const SweepArgs& args) {
              units.c_str(), d, units.c_str());
   map.y_label = "orientation std [deg]";
   map.scale_label = "quality (" + estimator + ")";
-  map.columns = static_cast<int>(positions.size());
-  map.rows = static_cast<int>(orientations.size());
-  for (double p : positions) map.x_ticks.push_back(Printf("%.3g\n%.3gd", p, p / d));
-  for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
+  map.columns = static_cast<int>(setup.positions.size());
+  map.rows = static_cast<int>(setup.orientations.size());
+  for (double p : setup.positions) map.x_ticks.push_back(Printf("%.3g\n%.3gd", p, p / d));
+  for (double o : setup.orientations) map.y_ticks.push_back(Printf("%.3g", o));
   map.annotate = map.columns <= 20 && map.rows <= 30;
-  map.lo = range_lo;
-  map.hi = range_hi;
-  map.digits = DigitsFor(targets);
-  map.contours = targets;
-  // One map per variant: sweep.svg/png for the first, sweep_along<i>.svg/png for the others
-  // (sweep_<i> when the axes beyond the pose are swept).
-  const bool beyond_axes = given("--shape-tolerance") || given("--friction-range");
+  map.lo = setup.range.first;
+  map.hi = setup.range.second;
+  map.digits = DigitsFor(setup.targets);
+  map.contours = setup.targets;
   const std::string base_subtitle = map.subtitle;
+  const std::size_t a = setup.variants.size();
   for (std::size_t i = 0; i < a; ++i) {
     map.values.clear();
     for (std::size_t k = i; k < cells.size(); k += a) map.values.push_back(cells[k].result.quality);
     map.subtitle = base_subtitle;
-    const Uncertainty& v = variants[i];
+    const Uncertainty& v = setup.variants[i];
     if (!scenario.uncertainty.isotropic && v.along_axis_std > 0)
       map.subtitle += Printf(", along-axis std %g %s", v.along_axis_std, units.c_str());
     if (v.VariesShape())
       map.subtitle += Printf(", shape tolerance %s %g %s", v.shape_std > 0 ? "std" : "bound", ShapeTolerance(v), units.c_str());
     if (v.friction_uniform) map.subtitle += Printf(", friction in [%g, %g]", v.friction_low, v.friction_high);
-    const std::string stem = i == 0 ? "sweep" : Printf(beyond_axes ? "sweep_%zu" : "sweep_along%zu", i);
-    WriteHeatmap(map, outputs.Add("--out", (out / (stem + ".svg")).string()));
-    WriteHeatmap(map, outputs.Add("--out", (out / (stem + ".png")).string()));
+    const std::string stem = i == 0 ? "sweep" : Printf(setup.beyond_axes ? "sweep_%zu" : "sweep_along%zu", i);
+    WriteHeatmap(map, outputs->Add("--out", (out / (stem + ".svg")).string()));
+    WriteHeatmap(map, outputs->Add("--out", (out / (stem + ".png")).string()));
   }
-  outputs.Commit();
+}
 
-  if (args.quality.json) {
-    std::cout << json.dump() << "\n";
-    return kExitOk;
+void PrintSummary(const Scenario& scenario, const SweepSetup& setup, const QualityOptions& options,
+                  const SimulationOptions& simulation, const std::vector<Cell>& cells, const QualityGridResult& grid,
+                  const fs::path& out) {
+  const std::string& units = scenario.units;
+  const double d = scenario.part.diameter;
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (cells[k].result.quality < cells[lo].result.quality) lo = k;
+    if (cells[k].result.quality > cells[hi].result.quality) hi = k;
   }
   const auto describe = [&](const char* what, const Cell& c) {
     std::printf("%s  quality %.3f [%.3f, %.3f] at position_std %.4g %s (%.3g d), orientation_std %.3g deg\n",
                 what, c.result.quality, c.result.ci_low, c.result.ci_high, c.position_std, units.c_str(),
                 c.position_std / d, c.orientation_std_deg);
   };
+  const std::size_t a = setup.variants.size();
   std::printf(
       "sweep %s: %zu position stds x %zu orientation stds x %zu along-axis stds%s, %lld samples each (%s, %s "
       "sampler, seed %llu, %s accuracy)\n",
-      scenario.path.c_str(), positions.size(), orientations.size(), along.size(),
-      beyond_axes ? Printf(" x %zu shape tolerances x %zu friction ranges", tolerances.size(), frictions.size()).c_str() : "",
-      static_cast<long long>(options.samples),
-      estimator.c_str(), std::string(ToString(options.sampler)).c_str(),
-      static_cast<unsigned long long>(options.seed), std::string(ToString(simulation.accuracy)).c_str());
+      scenario.path.c_str(), setup.positions.size(), setup.orientations.size(), setup.along.size(),
+      setup.beyond_axes
+          ? Printf(" x %zu shape tolerances x %zu friction ranges", setup.beyond.shape_tolerances.size(),
+                   setup.beyond.friction_ranges.size()).c_str()
+          : "",
+      static_cast<long long>(options.samples), std::string(ToString(options.estimator)).c_str(),
+      std::string(ToString(options.sampler)).c_str(), static_cast<unsigned long long>(options.seed),
+      std::string(ToString(simulation.accuracy)).c_str());
   describe("max", cells[hi]);
   describe("min", cells[lo]);
   std::printf("time  %.3f s for %lld samples on %s%d threads (%.0f samples/s)\n", grid.seconds,
@@ -263,7 +246,47 @@ int RunSweep(const SweepArgs& args) {
               grid.processes > 1 ? Printf("%d processes x ", grid.processes).c_str() : "", grid.threads,
               grid.samples_per_second);
   std::printf("wrote %s, sweep.json, sweep.svg, sweep.png%s\n", (out / "sweep.csv").string().c_str(),
-              a > 1 ? Printf(beyond_axes ? ", sweep_1..%zu.svg/.png" : ", sweep_along1..%zu.svg/.png", a - 1).c_str() : "");
+              a > 1 ? Printf(setup.beyond_axes ? ", sweep_1..%zu.svg/.png" : ", sweep_along1..%zu.svg/.png", a - 1).c_str()
+                    : "");
+}
+
+int RunSweep(const SweepArgs& args) {
+  CheckQualityArgs(args.quality);
+  SweepSetup setup = MakeSweepSetup(args);  // the flags first: a bad one is reported before the file is read
+  const Scenario scenario = args.scenario.Load();
+  CompleteSweepSetup(args, scenario, &setup);
+  const QualityOptions options = MakeQualityOptions(args.quality, scenario, kPaperSamples);
+  WarnUnresolvableTargets(setup.targets, options.samples);
+  const SimulationOptions simulation = MakeSimulationOptions(args.quality, scenario);
+  if (WritesOutput()) PrepareOutputDirectory("--out", args.out);  // before the work, so that a bad --out fails at once
+
+  const std::vector<Uncertainty> uncertainties = SweepUncertainties(setup.positions, setup.orientations, setup.variants);
+  ProgressLine progress("sweep");
+  const ExecutionContext context{.threads = ThreadsFlag(args.quality), .progress = progress.Callback()};
+  const Scene scene(scenario.part, scenario.gripper, simulation);
+  if (WritesOutput()) std::fputs(CollisionOutlineNote(scene, scenario.units).c_str(), stderr);
+  const QualityGridResult grid = EvaluateQualityGrid(scene, scenario.grasp, uncertainties, options, context);
+  progress.Finish();
+  if (!WritesOutput()) return kExitOk;  // the root writes the result every process has
+
+  std::vector<Cell> cells;  // in the order of sweep.csv (SweepUncertainties)
+  const std::size_t m = setup.orientations.size(), a = setup.variants.size();
+  for (std::size_t k = 0; k < grid.cells.size(); ++k)
+    cells.push_back({setup.positions[k / (m * a)], setup.orientations[(k / a) % m], uncertainties[k].AlongAxisStd(),
+                     grid.cells[k], uncertainties[k]});
+  const fs::path out(args.out);
+  OutputSet outputs(scenario.InputFiles());  // every file replaced together
+  WriteCsv(outputs.Open("--out", (out / "sweep.csv").string()), cells, setup.beyond);
+  nlohmann::ordered_json json = SweepJson(scenario, options, simulation, setup.positions, setup.orientations,
+                                          setup.along, setup.targets, cells, grid, setup.beyond);
+  AddCollisionOutline(scene, &json);
+  outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
+  WriteHeatmaps(scenario, setup, options, simulation, cells, out, &outputs);
+  outputs.Commit();
+  if (args.quality.json)
+    std::cout << json.dump() << "\n";
+  else
+    PrintSummary(scenario, setup, options, simulation, cells, grid, out);
   return kExitOk;
 }
 

@@ -16,6 +16,7 @@ pushgrasp_add_module(evaluator
   src/variation.cc
   src/grasp_measures.cc
   src/quality.cc
+  src/sweep_grid.cc
   src/push_grasp_runs.cc
   src/processes.cc
 )
