@@ -68,6 +68,46 @@ class SampleCsv {
   std::FILE* file_;
 };
 
+// The text report: the scenario, what was sampled, the quality and its measures, the robustness.
+void PrintReport(const Scenario& scenario, const QualityOptions& options, const SimulationOptions& simulation,
+                 const QualityResult& result, double robustness_factor, const QualityResult& robust,
+                 const std::string& samples_out) {
+  const Uncertainty& u = scenario.uncertainty;
+  const char* units = scenario.units.c_str();
+  std::printf("scenario     %s (part %s; grasp center (%g, %g) %s, angle %g deg, opening %g %s)\n",
+              scenario.path.c_str(), scenario.part.name.c_str(), scenario.grasp.center.x(),
+              scenario.grasp.center.y(), units, scenario.grasp.angle / kDegree, scenario.grasp.opening,
+              units);
+  std::printf("uncertainty  position_std %g %s, orientation_std %g deg, along_axis_std %g %s\n",
+              u.position_std, units, u.orientation_std / kDegree, u.AlongAxisStd(), units);
+  if (u.friction_uniform) std::printf("friction     uniform in [%g, %g]\n", u.friction_low, u.friction_high);
+  if (u.friction_std > 0)
+    std::printf("friction     normal, mean %g, std %g, truncated at 0\n", scenario.gripper.friction, u.friction_std);
+  if (u.VariesShape())
+    std::printf("shape        per-vertex %s %g %s: %lld redraws, %lld rejected, %lld decomposed anew\n",
+                u.shape_std > 0 ? "std" : "bound", u.shape_std > 0 ? u.shape_std : u.shape_bound, units,
+                static_cast<long long>(result.variation.shape_redraws),
+                static_cast<long long>(result.variation.shape_rejected),
+                static_cast<long long>(result.variation.repartitioned));
+  if (u.com_offset_std > 0) std::printf("com offset   std %g %s per axis\n", u.com_offset_std, units);
+  std::printf("sampling     %lld samples, %s sampler, seed %llu, accuracy %s\n",
+              static_cast<long long>(result.samples), std::string(ToString(options.sampler)).c_str(),
+              static_cast<unsigned long long>(options.seed),
+              std::string(ToString(simulation.accuracy)).c_str());
+  std::fputs(result.FullReport().c_str(), stdout);
+  for (Measure m : kAllMeasures) {
+    const MeasureSummary& s = result.measure(m);
+    if (s.count > 0)
+      std::printf("%-20s mean %.6g, q05 %.6g, median %.6g, q95 %.6g\n", std::string(ToString(m)).c_str(), s.mean,
+                  s.q05, s.median, s.q95);
+  }
+  if (robustness_factor > 0)
+    std::printf("robustness   %.4f [%.4f, %.4f] at %gx the uncertainty (%lld/%lld)\n", robust.mean, robust.ci_low,
+                robust.ci_high, robustness_factor, static_cast<long long>(robust.successes),
+                static_cast<long long>(robust.samples));
+  if (!samples_out.empty()) std::printf("wrote        %s\n", samples_out.c_str());
+}
+
 int RunEvaluate(const EvaluateArgs& args) {
   CheckQualityArgs(args.quality);
   const Scenario scenario = args.scenario.Load();
@@ -110,39 +150,7 @@ int RunEvaluate(const EvaluateArgs& args) {
     std::cout << json.dump() << "\n";
     return kExitOk;
   }
-  const char* units = scenario.units.c_str();
-  std::printf("scenario     %s (part %s; grasp center (%g, %g) %s, angle %g deg, opening %g %s)\n",
-              scenario.path.c_str(), scenario.part.name.c_str(), scenario.grasp.center.x(),
-              scenario.grasp.center.y(), units, scenario.grasp.angle / kDegree, scenario.grasp.opening,
-              units);
-  std::printf("uncertainty  position_std %g %s, orientation_std %g deg, along_axis_std %g %s\n",
-              u.position_std, units, u.orientation_std / kDegree, u.AlongAxisStd(), units);
-  if (u.friction_uniform) std::printf("friction     uniform in [%g, %g]\n", u.friction_low, u.friction_high);
-  if (u.friction_std > 0)
-    std::printf("friction     normal, mean %g, std %g, truncated at 0\n", scenario.gripper.friction, u.friction_std);
-  if (u.VariesShape())
-    std::printf("shape        per-vertex %s %g %s: %lld redraws, %lld rejected, %lld decomposed anew\n",
-                u.shape_std > 0 ? "std" : "bound", u.shape_std > 0 ? u.shape_std : u.shape_bound, units,
-                static_cast<long long>(result.variation.shape_redraws),
-                static_cast<long long>(result.variation.shape_rejected),
-                static_cast<long long>(result.variation.repartitioned));
-  if (u.com_offset_std > 0) std::printf("com offset   std %g %s per axis\n", u.com_offset_std, units);
-  std::printf("sampling     %lld samples, %s sampler, seed %llu, accuracy %s\n",
-              static_cast<long long>(result.samples), std::string(ToString(options.sampler)).c_str(),
-              static_cast<unsigned long long>(options.seed),
-              std::string(ToString(simulation.accuracy)).c_str());
-  std::fputs(result.FullReport().c_str(), stdout);
-  for (Measure m : kAllMeasures) {
-    const MeasureSummary& s = result.measure(m);
-    if (s.count > 0)
-      std::printf("%-20s mean %.6g, q05 %.6g, median %.6g, q95 %.6g\n", std::string(ToString(m)).c_str(), s.mean,
-                  s.q05, s.median, s.q95);
-  }
-  if (args.robustness_factor > 0)
-    std::printf("robustness   %.4f [%.4f, %.4f] at %gx the uncertainty (%lld/%lld)\n", robust.mean, robust.ci_low,
-                robust.ci_high, args.robustness_factor, static_cast<long long>(robust.successes),
-                static_cast<long long>(robust.samples));
-  if (!args.samples_out.empty()) std::printf("wrote        %s\n", args.samples_out.c_str());
+  PrintReport(scenario, options, simulation, result, args.robustness_factor, robust, args.samples_out);
   return kExitOk;
 }
 
