@@ -197,19 +197,26 @@ class TraceCsv {
   std::FILE* file_;
 };
 
+// The candidates of --candidates, else generated from the config's candidates section; `source` says
+// which. Throws InputError if there are none.
+std::vector<Candidate> LoadCandidates(const RankArgs& args, const Scenario& scenario, std::string* source) {
+  std::vector<Candidate> candidates;
+  if (args.candidates.empty()) {
+    candidates = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+    *source = "the config's candidates settings";
+  } else {
+    candidates = ReadCandidatesCsv(args.candidates, scenario.gripper.max_opening);
+    *source = args.candidates;
+  }
+  if (candidates.empty()) throw InputError("no candidates to rank (" + *source + ")");
+  return candidates;
+}
+
 int RunRank(const RankArgs& args) {
   CheckRankArgs(args);
   const Scenario scenario = args.scenario.Load();
-  std::vector<Candidate> candidates;
   std::string source;
-  if (args.candidates.empty()) {
-    candidates = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
-    source = "the config's candidates settings";
-  } else {
-    candidates = ReadCandidatesCsv(args.candidates, scenario.gripper.max_opening);
-    source = args.candidates;
-  }
-  if (candidates.empty()) throw InputError("no candidates to rank (" + source + ")");
+  const std::vector<Candidate> candidates = LoadCandidates(args, scenario, &source);
   PlannerOptions options = MakePlannerOptions(args, scenario, static_cast<int>(candidates.size()));
 
   OutputSet outputs(scenario.InputFiles({args.candidates}));

@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "pushgrasp/evaluator/error.h"
-#include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/simulator_arms.h"
 #include "pushgrasp/planner/stop_condition.h"
 #include "nested_options.h"
