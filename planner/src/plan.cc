@@ -9,6 +9,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "pushgrasp/planner/tradeoff.h"
 #include "nested_options.h"
 #include "ties.h"
 
@@ -23,16 +24,23 @@ constexpr double kRankShareOfTimeLimit = 0.6;
 // A key's value, larger is better: NaN (not measured) is worst.
 double Score(const ValidatedGrasp& g, std::string_view key) {
   double v = NAN;
+  if (key == "breaking_scale") v = g.breaking.measured() ? g.breaking.scale : NAN;
   if (key == "robustness") v = g.robustness.mean;
   if (key == "epsilon") v = g.validation.measure(Measure::kEpsilon).q05;
   if (key == "com_offset") v = -g.validation.measure(Measure::kComOffsetDiameters).mean;
   return std::isnan(v) ? -INFINITY : v;
 }
 
+// The breaking scale's search: from twice the uncertainty (a tied grasp passes at 1× nearly by
+// definition, so a round there would tell nothing) up by doubling or down by halving, then bisected
+// to 5%.
+constexpr ScaleQuery kBreakingSearch{2, 1.0 / 1024, 1024, 0.05};
+
 }  // namespace
 
 std::string_view ToString(TieBreak rule) {
   switch (rule) {
+    case TieBreak::kBreakingScale: return "breaking_scale";
     case TieBreak::kRobustness: return "robustness";
     case TieBreak::kEpsilon: return "epsilon";
     case TieBreak::kComOffset: return "com_offset";
@@ -42,12 +50,14 @@ std::string_view ToString(TieBreak rule) {
 }
 
 std::optional<TieBreak> TieBreakFromString(std::string_view name) {
-  for (TieBreak r : {TieBreak::kRobustness, TieBreak::kEpsilon, TieBreak::kComOffset, TieBreak::kNone})
+  for (TieBreak r : {TieBreak::kBreakingScale, TieBreak::kRobustness, TieBreak::kEpsilon, TieBreak::kComOffset,
+                     TieBreak::kNone})
     if (ToString(r) == name) return r;
   return std::nullopt;
 }
 
 std::vector<std::string_view> TieBreakKeys(TieBreak rule) {
+  if (rule == TieBreak::kBreakingScale) return {"breaking_scale", "com_offset", "epsilon"};
   std::vector<std::string_view> keys = {"robustness", "epsilon", "com_offset"};
   if (rule == TieBreak::kNone) return {};
   const auto first = std::find(keys.begin(), keys.end(), ToString(rule));
@@ -79,6 +89,31 @@ TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::ve
   return {field.front(), "quality"};
 }
 
+std::vector<BreakingScale> BreakingScales(int grasps, const std::function<QualityResult(int, double)>& evaluate,
+                                          double target) {
+  std::vector<BreakingScale> found(grasps);
+  double best = 0;  // the largest breaking scale found so far
+  for (int k = 0; k < grasps; ++k) {
+    BreakingScale& b = found[k];
+    b.scale = 0;
+    b.failing = INFINITY;
+    LargestPassingScale(
+        [&](double s) {
+          if (b.failing <= best) return false;  // it cannot win any more: the rest of its search is free
+          const QualityResult q = evaluate(k, s);
+          ++b.evaluations;
+          b.samples += q.samples;
+          b.fallbacks += q.fallbacks;
+          const bool passes = q.ci_low >= target;
+          (passes ? b.scale : b.failing) = s;
+          return passes;
+        },
+        kBreakingSearch);
+    best = std::max(best, b.scale);
+  }
+  return found;
+}
+
 std::vector<int> TiedArms(const RankSummary& ranking, int most) {
   const auto recommended = std::find_if(ranking.ranking.begin(), ranking.ranking.end(),
                                         [&](const ArmSummary& a) { return a.arm == ranking.recommended; });
@@ -98,6 +133,7 @@ RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
   const ExecutionContext quiet{context.threads, nullptr, context.cancel};
   std::vector<int> arms = TiedArms(ranking, options.top);
   if (options.tie_break == TieBreak::kNone && !arms.empty()) arms = {arms.front()};
+  const TieBreak rule = options.tie_break == TieBreak::kBreakingScale ? TieBreak::kRobustness : options.tie_break;
   RankChoice choice;
   const std::int64_t measures = 1 + 2 * (static_cast<std::int64_t>(arms.size()) - 1);  // tied: also robustness
   choice.samples = std::clamp<std::int64_t>(ranking.samples / measures, 100, options.robustness_samples);
@@ -121,7 +157,7 @@ RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
   if (choice.grasps.size() > 1) {
     std::vector<int> all(choice.grasps.size());
     for (int i = 0; i < static_cast<int>(all.size()); ++i) all[i] = i;
-    const TieBreakChoice broken = BreakTie(choice.grasps, all, options.tie_break);
+    const TieBreakChoice broken = BreakTie(choice.grasps, all, rule);
     choice.chosen = broken.chosen;
     choice.decided_by = broken.decided_by;
   }
@@ -145,6 +181,13 @@ FieldError PlanOptions::Validate(int candidates) const {
     invalid("robustness_samples") << "must be an integer >= 100, got " << robustness_samples;
   else if (!(time_limit >= 0 && time_limit < 1e300))
     invalid("time_limit") << "must be a number >= 0, got " << time_limit;
+  else if (breaking_samples < 100)
+    invalid("breaking_samples") << "must be an integer >= 100, got " << breaking_samples;
+  else if (const double reachable = WilsonInterval(static_cast<double>(breaking_samples), static_cast<double>(breaking_samples)).low;
+           !(target > 0 && target <= reachable))
+    invalid("target") << "must be a number in (0, " << reachable << "]: the 95% lower bound of "
+                      << breaking_samples << " successes out of plan.breaking_samples = " << breaking_samples
+                      << " is " << reachable << ", got " << target;
   if (field != nullptr) return {field, out.str()};
   return ValidateNested(seed, rank, refine, candidates, "the plan");
 }
@@ -220,7 +263,7 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
   };
   for (int i = 0; i < top; ++i) {
     const ArmSummary& a = result.ranking.ranking[i];
-    result.top.push_back({candidates[a.arm], validate(candidates[a.arm]), a, {}});
+    result.top.push_back({candidates[a.arm], validate(candidates[a.arm]), a, {}, {}});
   }
   const auto listed = std::find_if(result.top.begin(), result.top.end(), [&](const ValidatedGrasp& g) {
     return g.rank.arm == result.ranking.recommended;
@@ -245,7 +288,23 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
     if (refined_listed) field.push_back(result.refined);
     const std::vector<int> tied = TiedWithBest(field);
     int chosen = tied.front();
-    if (tied.size() > 1) {
+    if (tied.size() > 1 && options.tie_break == TieBreak::kBreakingScale) {
+      QualityOptions breaking = validation;
+      breaking.samples = options.breaking_samples;
+      breaking.measures = false;
+      const std::vector<BreakingScale> scales = BreakingScales(
+          static_cast<int>(tied.size()),
+          [&](int k, double scale) {
+            return EvaluateQuality(scene, field[tied[k]].candidate.ToGrasp(), ScaledUncertainty(uncertainty, scale),
+                                   breaking, quiet);
+          },
+          options.target);
+      for (std::size_t k = 0; k < tied.size(); ++k) {
+        field[tied[k]].breaking = scales[k];
+        done += scales[k].samples;
+        fallbacks += scales[k].fallbacks;
+      }
+    } else if (tied.size() > 1) {
       QualityOptions robustness = validation;
       robustness.samples = std::min(options.robustness_samples, options.validation_samples);
       robustness.measures = false;
@@ -255,12 +314,18 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
         done += field[i].robustness.samples;
         fallbacks += field[i].robustness.fallbacks;
       }
+    }
+    if (tied.size() > 1) {
       const TieBreakChoice choice = BreakTie(field, tied, options.tie_break);
       chosen = choice.chosen;
       result.decided_by = choice.decided_by;
-      for (ValidatedGrasp& g : result.top)  // keep the robustness with the listed grasps
-        for (int i : tied)
-          if (g.candidate == field[i].candidate) g.robustness = field[i].robustness;
+      // The secondary scores stay with the reported grasps (robustness, as before, with the listed only).
+      for (int i : tied) {
+        for (ValidatedGrasp& g : result.top)
+          if (g.candidate == field[i].candidate) g.robustness = field[i].robustness, g.breaking = field[i].breaking;
+        for (ValidatedGrasp* g : {&result.recommended, &result.refined})
+          if (g->candidate == field[i].candidate) g->breaking = field[i].breaking;
+      }
     }
     for (int i : tied) result.tied.push_back(field[i].candidate.id);
     result.best = field[chosen];

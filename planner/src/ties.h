@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,7 +13,8 @@
 
 namespace pushgrasp {
 
-// The secondary score's keys, in the order `rule` compares them: "robustness", "epsilon", "com_offset".
+// The secondary score's keys, in the order `rule` compares them: "breaking_scale", "robustness",
+// "epsilon", "com_offset".
 std::vector<std::string_view> TieBreakKeys(TieBreak rule);
 // Indices of the grasps whose validation interval overlaps that of the best (the highest validated
 // quality, the first listed on equal quality), the best first.
@@ -22,9 +24,17 @@ struct TieBreakChoice {
   std::string decided_by;  // the key that singled it out; "quality" if every key was equal
 };
 // The tied grasp with the best secondary score: the keys of `rule` compared in order (higher
-// robustness and ε, lower offset), each narrowing the field to the grasps that share its best value;
-// the first listed of those left. `tied` as TiedWithBest gives it, rule not kNone.
+// breaking scale, robustness and ε, lower offset; not measured counts as worst), each narrowing the
+// field to the grasps that share its best value; the first listed of those left. `tied` as TiedWithBest gives it, rule not kNone.
 TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::vector<int>& tied, TieBreak rule);
+
+// The breaking scales (plan.h) of grasps 0 … grasps−1, searched one after another: evaluate(k, s)
+// gives grasp k's quality at s × the uncertainty, and s passes if its 95% lower bound reaches
+// `target`. A grasp whose failing scale is no more than the largest breaking scale found so far can
+// no longer win (nor tie); its search stops there. So the grasps with the largest breaking scale, and
+// it, do not depend on the order; the others' brackets do.
+std::vector<BreakingScale> BreakingScales(int grasps, const std::function<QualityResult(int, double)>& evaluate,
+                                          double target);
 
 // The ranking's recommendation under the same rule (the `rank` command, docs/rank.md). Tied with the
 // recommended arm are the arms among the ranking's first `most` whose 95% posterior interval overlaps

@@ -12,11 +12,16 @@
 //
 // Ties (docs/plan.md, "Tie-breaks"). Success probability alone cannot rank grasps that all succeed.
 // Among the validated grasps, those whose 95% interval overlaps the best's are tied with it; unless
-// tie_break is kNone, a secondary score picks among them: the success rate at robustness_factor times
-// the uncertainty (on the first robustness_samples pose errors of the validation stream, scaled), the
-// 5% quantile of Ferrari–Canny ε, and the mean centre-of-mass offset, in the order tie_break says.
+// tie_break is kNone, a secondary score picks among them. The default, kBreakingScale: the grasp's
+// breaking scale (the largest multiple of the uncertainty at which its 95% lower bound on the first
+// breaking_samples pose errors of the validation stream, scaled, still reaches `target`; a bisection
+// as tradeoff's inverse query makes, LargestPassingScale), then the mean centre-of-mass offset, then
+// the 5% quantile of Ferrari–Canny ε. The other rules: the success rate at robustness_factor times the
+// uncertainty (on the first robustness_samples pose errors, scaled), ε's quantile and the offset, in
+// the order tie_break says.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -36,7 +41,8 @@ inline constexpr std::int64_t kMinValidationSamples = 2000;
 
 // Which secondary score decides first among tied grasps; the others follow in the default order.
 enum class TieBreak {
-  kRobustness,  // robustness, then epsilon, then com_offset (default)
+  kBreakingScale,  // breaking_scale, then com_offset, then epsilon (default)
+  kRobustness,  // robustness, then epsilon, then com_offset
   kEpsilon,     // epsilon, then robustness, then com_offset
   kComOffset,   // com_offset, then robustness, then epsilon
   kNone,        // no tie-break: the recommendation, or the refined grasp if strictly better
@@ -50,7 +56,11 @@ struct PlanOptions {
   bool refine_enabled = true;
   std::int64_t validation_samples = 2000;  // fresh pose errors per validated grasp, >= kMinValidationSamples
   int top = 10;                            // ranked candidates validated and reported, >= 1
-  TieBreak tie_break = TieBreak::kRobustness;  // how grasps tied on quality are told apart
+  TieBreak tie_break = TieBreak::kBreakingScale;  // how grasps tied on quality are told apart
+  // breaking_scale: the quality a tied grasp's 95% lower bound must still reach at its breaking scale,
+  // in (0, 1), and no more than breaking_samples successes out of breaking_samples can show.
+  double target = 0.98;
+  std::int64_t breaking_samples = 500;  // breaking_scale: pose errors per scale tried, >= 100
   double robustness_factor = 1.5;              // robustness: quality at this multiple of the uncertainty, >= 1
   std::int64_t robustness_samples = 1000;      // of the validation stream, for tied grasps only, >= 100
   std::uint64_t seed = 1;                  // of every stream and the policy
@@ -76,12 +86,25 @@ void VisitConfigKeys(const PlanOptions& o, Visit&& visit) {
   visit("robustness_samples", o.robustness_samples);
 }
 
+// What bounds a tied grasp's breaking scale (tie_break kBreakingScale): its lower bound reaches the
+// target at `scale` and not at `failing` (the uncertainty times each). A grasp that can no longer
+// win is not resolved further, so its bracket may be wider than the tolerance.
+struct BreakingScale {
+  double scale = NAN;    // the largest passing scale found; 0 if none down to 1/1024
+  double failing = NAN;  // the smallest failing scale found; infinity if none up to 1024
+  int evaluations = 0;   // scales evaluated (each on breaking_samples pose errors)
+  std::int64_t samples = 0;
+  std::int64_t fallbacks = 0;  // of the samples, those the event engine handed to Box2D
+  bool measured() const { return evaluations > 0; }
+};
+
 struct ValidatedGrasp {
   Candidate candidate;
   QualityResult validation;  // on the validation stream
   ArmSummary rank;           // its ranking statistics (pulls 0 for the refined grasp)
   // At robustness_factor × the uncertainty; samples 0 unless it was tied and a tie-break ran.
   QualityResult robustness;
+  BreakingScale breaking;  // not measured unless it was tied and the rule is kBreakingScale
 };
 
 struct RankChoice {
@@ -93,7 +116,8 @@ struct RankChoice {
   std::int64_t samples = 0;  // per grasp and measure
 };
 // Measures the recommended arm and, unless tie_break is kNone, the arms tied with it (TiedArms with
-// most = options.top), with robustness for the tied; BreakTie picks among them. The samples per grasp
+// most = options.top), with robustness for the tied; BreakTie picks among them. kBreakingScale acts as
+// kRobustness here: a bisection per tied arm would cost more than the ranking. The samples per grasp
 // and measure, ranking.samples / (1 + 2·tied) within [100, robustness_samples], keep the cost about
 // that of the ranking. A collective under MPI, like EvaluateQuality.
 RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
