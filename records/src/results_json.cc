@@ -46,6 +46,14 @@ nlohmann::ordered_json GraspJson(const Candidate& c) {
   return {{"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
 }
 
+// A tied grasp's breaking scale (plan.h): `failing` null if it never failed up to the search's top.
+nlohmann::ordered_json BreakingScaleJson(const BreakingScale& b) {
+  return {{"scale", b.scale},
+          {"failing_scale", std::isinf(b.failing) ? nlohmann::ordered_json() : nlohmann::ordered_json(b.failing)},
+          {"evaluations", b.evaluations},
+          {"samples", b.samples}};
+}
+
 nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
   nlohmann::ordered_json json = {{"id", g.candidate.id},
                                  {"grasp", GraspJson(g.candidate)},
@@ -59,6 +67,7 @@ nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
     json["robustness"] = {{"quality", g.robustness.mean},     {"ci_low", g.robustness.ci_low},
                           {"ci_high", g.robustness.ci_high}, {"successes", g.robustness.successes},
                           {"samples", g.robustness.samples}};
+  if (g.breaking.measured()) json["breaking_scale"] = BreakingScaleJson(g.breaking);
   return json;
 }
 
@@ -87,7 +96,8 @@ nlohmann::ordered_json RobotJson(const ValidatedGrasp& g) {
           {"final_part_pose_in_gripper",
            {{"centroid_x", summary(Measure::kFinalX)}, {"centroid_y", summary(Measure::kFinalY)},
             {"turn_deg", summary(Measure::kFinalThetaDeg)}}},
-          {"final_jaw_separation", summary(Measure::kJawSeparation)}};
+          {"final_jaw_separation", summary(Measure::kJawSeparation)},
+          {"com_offset_from_grip_line", summary(Measure::kComOffset)}};
 }
 
 // The scenario as it ran: every setting after the file and its --set overrides.
@@ -406,6 +416,27 @@ nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& opt
                     {"tied", r.tied},
                     {"decided_by", r.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.decided_by)},
                     {"robustness_factor", options.robustness_factor}};
+  if (options.tie_break == TieBreak::kBreakingScale) {
+    json["choice"]["target"] = options.target;
+    json["choice"]["breaking_samples"] = options.breaking_samples;
+    // Each tied grasp's breaking scale, in the order of `tied` (empty if nothing tied).
+    nlohmann::ordered_json scales = nlohmann::ordered_json::array();
+    const auto add = [&](const ValidatedGrasp& g) {
+      if (!g.breaking.measured()) return;
+      for (const auto& s : scales)
+        if (s["id"] == g.candidate.id) return;
+      nlohmann::ordered_json row = {{"id", g.candidate.id}};
+      row.update(BreakingScaleJson(g.breaking));
+      scales.push_back(row);
+    };
+    for (const std::string& id : r.tied) {
+      for (const ValidatedGrasp* g : {&r.best, &r.recommended, &r.refined})
+        if (g->candidate.id == id) add(*g);
+      for (const ValidatedGrasp& g : r.top)
+        if (g.candidate.id == id) add(g);
+    }
+    json["choice"]["breaking_scales"] = scales;
+  }
   nlohmann::ordered_json recommended = ValidatedJson(r.recommended);
   recommended["rank_mean"] = r.recommended.rank.mean;
   recommended["pulls"] = r.recommended.rank.pulls;
