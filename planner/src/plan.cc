@@ -127,13 +127,15 @@ std::vector<int> TiedArms(const RankSummary& ranking, int most) {
   return tied;
 }
 
+TieBreak RankingTieBreak(TieBreak rule) { return rule == TieBreak::kBreakingScale ? TieBreak::kRobustness : rule; }
+
 RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
                              const std::vector<Candidate>& candidates, const RankSummary& ranking,
                              const PlanOptions& options, const ExecutionContext& context) {
   const ExecutionContext quiet{context.threads, nullptr, context.cancel};
   std::vector<int> arms = TiedArms(ranking, options.top);
   if (options.tie_break == TieBreak::kNone && !arms.empty()) arms = {arms.front()};
-  const TieBreak rule = options.tie_break == TieBreak::kBreakingScale ? TieBreak::kRobustness : options.tie_break;
+  const TieBreak rule = RankingTieBreak(options.tie_break);
   RankChoice choice;
   const std::int64_t measures = 1 + 2 * (static_cast<std::int64_t>(arms.size()) - 1);  // tied: also robustness
   choice.samples = std::clamp<std::int64_t>(ranking.samples / measures, 100, options.robustness_samples);

@@ -370,7 +370,7 @@ nlohmann::ordered_json RankJson(const RankSummary& summary, const PlannerOptions
   };
   std::vector<std::string> tied;
   for (const ValidatedGrasp& g : choice.grasps) tied.push_back(g.candidate.id);
-  json["choice"] = {{"tie_break", std::string(ToString(tie.tie_break))},
+  json["choice"] = {{"tie_break", std::string(ToString(RankingTieBreak(tie.tie_break)))},  // the rule applied
                     {"bandit_recommended", candidates[summary.recommended].id},
                     {"tied", tied},
                     {"decided_by", choice.decided_by.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(choice.decided_by)},

@@ -120,6 +120,8 @@ struct RankChoice {
 // kRobustness here: a bisection per tied arm would cost more than the ranking. The samples per grasp
 // and measure, ranking.samples / (1 + 2·tied) within [100, robustness_samples], keep the cost about
 // that of the ranking. A collective under MPI, like EvaluateQuality.
+// The rule ChooseFromRanking applies for `rule`: kBreakingScale acts as kRobustness, the others as given.
+TieBreak RankingTieBreak(TieBreak rule);
 RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
                              const std::vector<Candidate>& candidates, const RankSummary& ranking,
                              const PlanOptions& options, const ExecutionContext& context = {});
