@@ -16,6 +16,7 @@
 #include <string>
 
 #include "cli.h"
+#include "pushgrasp/records/grid_args.h"  // Printf
 #include "pushgrasp/records/results_json.h"
 #include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
@@ -87,27 +88,38 @@ std::string CommandLine(const PlanArgs& args) {
   return line;
 }
 
+// "2.52 (fails at 2.64)": a tied grasp's breaking scale and the failing scale that brackets it.
+std::string BreakingText(const BreakingScale& b) {
+  char text[64];
+  if (std::isinf(b.failing)) std::snprintf(text, sizeof text, "%.3g (never failed)", b.scale);
+  else std::snprintf(text, sizeof text, "%.3g (fails at %.3g)", b.scale, b.failing);
+  return text;
+}
+
 void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanResult& r, int candidates,
                const std::string& source) {
   const char* units = scenario.units.c_str();
+  const double d = scenario.part.diameter;
   const auto quality = [](const QualityResult& q) {
-    char text[96];
-    std::snprintf(text, sizeof text, "%.4f [%.4f, %.4f] (%lld/%lld)", q.mean, q.ci_low, q.ci_high,
-                  static_cast<long long>(q.successes), static_cast<long long>(q.samples));
-    return std::string(text);
+    return QualityText(q.mean, q.samples) + " [" + QualityText(q.ci_low, q.samples) + ", " +
+           QualityText(q.ci_high, q.samples) + "] (" + std::to_string(q.successes) + "/" + std::to_string(q.samples) + ")";
   };
   std::printf("scenario     %s (part %s, %d candidates from %s)\n", scenario.path.c_str(), scenario.part.name.c_str(),
               candidates, source.c_str());
   const Candidate& best = r.best.candidate;
   std::printf("best grasp   %s: center (%.6g, %.6g) %s, angle %.6g deg, opening %.6g %s\n", best.id.c_str(),
-              best.center.x(), best.center.y(), units, best.angle_deg, best.opening, units);
+              ZeroIfNegligible(best.center.x(), d), ZeroIfNegligible(best.center.y(), d), units,
+              ZeroIfNegligible(best.angle_deg, 360), best.opening, units);
   std::printf("quality      %s on fresh pose errors, 95%% interval\n", quality(r.best.validation).c_str());
   if (!r.decided_by.empty()) {
     std::printf("choice       tie-break: %zu grasps tied on quality with %s; decided by %s", r.tied.size(),
                 r.tied.front().c_str(), r.decided_by.c_str());
-    if (r.best.robustness.samples > 0)
-      std::printf(" (%s holds %.4f at %gx the uncertainty)", best.id.c_str(), r.best.robustness.mean,
-                  options.robustness_factor);
+    if (r.best.breaking.measured())
+      std::printf(" (%s's 95%% lower bound reaches %g up to %.3gx the uncertainty)", best.id.c_str(), options.target,
+                  r.best.breaking.scale);
+    else if (r.best.robustness.samples > 0)
+      std::printf(" (%s holds %s at %gx the uncertainty)", best.id.c_str(),
+                  QualityText(r.best.robustness.mean, r.best.robustness.samples).c_str(), options.robustness_factor);
     std::printf("\n");
   } else if (options.tie_break != TieBreak::kNone) {
     std::printf("choice       no tie: the highest validated quality\n");
@@ -124,14 +136,26 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
   }
   std::printf("ranking      policy %s, stopped by %s%s\n", std::string(ToString(options.rank.policy)).c_str(),
               std::string(ToString(r.ranking.stop_reason)).c_str(), r.ranking.certified && StopsOnCertificate(options.rank) ? ", certified" : "");
-  std::printf("%4s %-7s %9s %12s %12s %9s %8s %8s %8s %7s\n", "rank", "id", "angle_deg", "center_x", "center_y",
-              "opening", "quality", "ci_low", "ci_high", "pulls");
+  const bool breaking = options.tie_break == TieBreak::kBreakingScale && r.tied.size() > 1;
+  std::printf("%4s %-7s %9s %12s %12s %9s %8s %8s %8s %7s%s\n", "rank", "id", "angle_deg", "center_x", "center_y",
+              "opening", "quality", "ci_low", "ci_high", "pulls", breaking ? "  breaking_scale" : "");
   for (std::size_t i = 0; i < r.top.size(); ++i) {
     const ValidatedGrasp& g = r.top[i];
-    std::printf("%4zu %-7s %9.3f %12.6g %12.6g %9.6g %8.4f %8.4f %8.4f %7lld\n", i + 1, g.candidate.id.c_str(),
-                g.candidate.angle_deg, g.candidate.center.x(), g.candidate.center.y(), g.candidate.opening,
-                g.validation.mean, g.validation.ci_low, g.validation.ci_high, static_cast<long long>(g.rank.pulls));
+    const QualityResult& q = g.validation;
+    std::printf("%4zu %-7s %9.3f %12.6g %12.6g %9.6g %8s %8s %8s %7lld", i + 1, g.candidate.id.c_str(),
+                ZeroIfNegligible(g.candidate.angle_deg, 360), ZeroIfNegligible(g.candidate.center.x(), d),
+                ZeroIfNegligible(g.candidate.center.y(), d), g.candidate.opening, QualityText(q.mean, q.samples).c_str(),
+                QualityText(q.ci_low, q.samples).c_str(), QualityText(q.ci_high, q.samples).c_str(),
+                static_cast<long long>(g.rank.pulls));
+    if (breaking && g.breaking.measured()) std::printf("  %s", BreakingText(g.breaking).c_str());
+    std::printf("\n");
   }
+  if (breaking)  // the tied grasps the table does not list
+    for (const ValidatedGrasp* g : {&r.recommended, &r.refined})
+      if (g->breaking.measured() && std::none_of(r.top.begin(), r.top.end(), [&](const ValidatedGrasp& t) {
+            return t.candidate == g->candidate;
+          }))
+        std::printf("     %-7s breaking_scale %s\n", g->candidate.id.c_str(), BreakingText(g->breaking).c_str());
   std::printf("samples     ");
   for (const StageRecord& s : r.stages) std::printf(" %s %lld,", s.name.c_str(), static_cast<long long>(s.samples));
   std::printf(" total %lld\n", static_cast<long long>(r.samples));
@@ -145,9 +169,15 @@ ReportGrasp ToReportGrasp(const ValidatedGrasp& g, const PlanResult& r) {
   ReportGrasp report{g.candidate.id, g.candidate.ToGrasp(), g.validation.mean, g.validation.ci_low,
                      g.validation.ci_high, g.validation.samples, ""};
   if (std::find(r.tied.begin(), r.tied.end(), g.candidate.id) != r.tied.end() && r.tied.size() > 1) {
-    char text[96];
-    std::snprintf(text, sizeof text, "tied; robustness %.4f, epsilon q05 %.3f", g.robustness.mean,
-                  g.validation.measure(Measure::kEpsilon).q05);
+    char text[160];
+    if (g.breaking.measured())
+      std::snprintf(text, sizeof text, "tied; breaking scale %s, com offset %.3g d, epsilon q05 %.3f",
+                    BreakingText(g.breaking).c_str(), g.validation.measure(Measure::kComOffsetDiameters).mean,
+                    g.validation.measure(Measure::kEpsilon).q05);
+    else
+      std::snprintf(text, sizeof text, "tied; robustness %s, epsilon q05 %.3f",
+                    QualityText(g.robustness.mean, g.robustness.samples).c_str(),
+                    g.validation.measure(Measure::kEpsilon).q05);
     report.tie = text;
   }
   return report;
@@ -178,6 +208,11 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
   input.uncertainty = scenario.uncertainty;
   input.seed = options.seed;
   input.best = ToReportGrasp(r.best, r);
+  const QualityResult& v = r.best.validation;
+  input.robot = {v.measure(Measure::kPushStroke),    v.measure(Measure::kFinalX),
+                 v.measure(Measure::kFinalY),        v.measure(Measure::kFinalThetaDeg),
+                 v.measure(Measure::kJawSeparation), v.measure(Measure::kComOffset),
+                 scenario.part.diameter};  // lift quality: not evaluated yet (no mass properties)
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   input.nominal = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, {}).front();
   PushGraspRunsRequest strip;
@@ -185,9 +220,13 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
   strip.seed = options.seed;
   input.outcomes = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, strip);
   input.refined = r.best_is_refined;
-  if (!r.decided_by.empty())
+  if (!r.decided_by.empty()) {
     input.choice = "tie-break among " + std::to_string(r.tied.size()) + " grasps tied on quality, decided by " +
                    r.decided_by;
+    if (r.best.breaking.measured())
+      input.choice += " (the largest multiple of the uncertainty at which a grasp's 95% lower bound still reaches " +
+                      Printf("%g", options.target) + ": " + BreakingText(r.best.breaking) + " for " + r.best.candidate.id + ")";
+  }
   for (const ValidatedGrasp& g : r.top)
     if (!(g.candidate == r.best.candidate)) input.runner_ups.push_back(ToReportGrasp(g, r));
   std::stable_sort(input.runner_ups.begin(), input.runner_ups.end(),

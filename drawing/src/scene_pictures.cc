@@ -622,10 +622,19 @@ Figure GraspMapFigure(const GraspMap& map) {
     if (map.best >= 0) {
       const MappedGrasp& best = map.grasps[static_cast<std::size_t>(map.best)];
       cairo_set_source_rgb(cr, 0, 0, 0);
-      Text(cr, Format("outlined, with a dot at its center: the best grasp, %s (%s %.3f)%s", best.id.c_str(),
-                      map.value_label.c_str(), best.value,
-                      jaws.empty() ? "" : "; its jaws at the pre-grasp pose, jaw 1 pushing along the arrow"),
-           x.page_lo, layout.height - 12, 10.5);
+      const std::string value = map.best_value_text.empty() ? Format("%.3f", best.value) : map.best_value_text;
+      const std::string what = Format("outlined, with a dot at its center: the best grasp, %s (%s %s)", best.id.c_str(),
+                                      map.value_label.c_str(), value.c_str());
+      const std::string jaw_text = "its jaws at the pre-grasp pose, jaw 1 pushing along the arrow";
+      // On one line if it fits the page, else broken after the best grasp (it was cut at the edge).
+      if (jaws.empty()) {
+        Text(cr, what, x.page_lo, layout.height - 12, 10.5);
+      } else if (TextWidth(cr, what + "; " + jaw_text, 10.5) <= layout.width - x.page_lo - 12) {
+        Text(cr, what + "; " + jaw_text, x.page_lo, layout.height - 12, 10.5);
+      } else {
+        Text(cr, what + ";", x.page_lo, layout.height - 26, 10.5);
+        Text(cr, jaw_text, x.page_lo, layout.height - 12, 10.5);
+      }
     }
     const std::string u = " [" + map.units + "]";
     Axes(cr, x, y, Ticks(x.lo, x.hi, 6), Ticks(y.lo, y.hi, 6), "x in the part frame" + u, "y in the part frame" + u);

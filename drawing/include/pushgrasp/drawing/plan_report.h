@@ -2,17 +2,42 @@
 // resource) with the best grasp, its runner-ups, the grasp map, an outcome strip and the settings.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "pushgrasp/drawing/scene_pictures.h"
+#include "pushgrasp/evaluator/grasp_measures.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
 #include "pushgrasp/evaluator/push_grasp_runs.h"
 
 namespace pushgrasp {
+
+// A quality (or an interval's bound) estimated from `samples` pose errors, with the digits that count
+// supports (one more digit per factor 10, at least two: 1999/2000 is 0.9995, 97/100 is 0.97) and more
+// if needed so that only exactly 1 reads as 1.000… and only exactly 0 as 0.000…
+std::string QualityText(double quality, std::int64_t samples);
+
+// `value` or 0 if it is a rounding residue next to `scale` (|value| <= 1e-9·scale): a coordinate on
+// an axis through the origin prints as 0, not -2.816e-15.
+inline double ZeroIfNegligible(double value, double scale) { return std::abs(value) <= 1e-9 * scale ? 0 : value; }
+
+// The grasp as the robot programmer needs it (plan.json's best.robot; docs/plan.md, "Executing the
+// plan"), over the best grasp's successful validation samples.
+struct ReportRobot {
+  MeasureSummary push_stroke;                     // jaw 1's travel
+  MeasureSummary final_x, final_y, final_turn_deg;  // the part's final pose in the gripper frame
+  MeasureSummary jaw_separation;                  // at the end
+  MeasureSummary com_offset;                      // the centroid's distance from the grip line
+  double diameter = 1;                            // the part's, for the offset in diameters
+  // The lift helper's: the share of samples that also hold when lifted; NaN: not evaluated (the
+  // scenario gives no mass properties).
+  double lift_quality = NAN;
+  std::int64_t lift_samples = 0;
+};
 
 // A grasp with its estimated quality.
 struct ReportGrasp {
@@ -32,6 +57,7 @@ struct PlanReportInput {
   Uncertainty uncertainty;       // the pose uncertainty planned for
   std::uint64_t seed = 1;        // the outcome strip shows samples 0 … K−1 of this seed's evaluation stream
   ReportGrasp best;
+  ReportRobot robot;             // the best grasp in robot terms
   // The best grasp's push-grasps (SimulatePushGraspRuns): at the nominal pose, and the outcome strip on
   // samples 0 … K−1 of `seed` (K >= 1, successes first).
   PushGraspRun nominal;

@@ -75,6 +75,7 @@ struct GraspMap {
   Part part;
   std::vector<MappedGrasp> grasps;
   int best = -1;               // index into grasps of the one highlighted, -1 for none
+  std::string best_value_text;  // the best's value as the caption writes it; empty: to 3 decimals
   bool label_grasps = false;   // write each grasp's id near the end of its line, labels apart
   // Draw the best grasp's gripper in the part frame: both jaws (rounded tips) at the pre-grasp pose
   // and an arrow for the push direction (jaw 1 advances along the closing axis).
