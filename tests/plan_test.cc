@@ -14,9 +14,11 @@
 #include "cli_runner.h"
 #include "pushgrasp/scenario/config.h"
 #include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/drawing/plan_report.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/refine.h"
+#include "pushgrasp/planner/tradeoff.h"
 #include "planner/src/box_maximizer.h"  // internal: MaximizeInBox
 #include "planner/src/ties.h"           // internal: the tie rule
 
@@ -374,11 +376,128 @@ TEST(TieBreak, KeysInOrderEachNarrowingTheField) {
   EXPECT_FALSE(TieBreakFromString("luck").has_value());
 }
 
+// A tied grasp with a breaking scale (and the other secondary scores as Synthetic takes them).
+ValidatedGrasp Breaking(const std::string& id, double scale, double com_offset, double epsilon_q05) {
+  ValidatedGrasp g = Synthetic(id, 1, 0.998, 1, NAN, epsilon_q05, com_offset);
+  g.breaking.scale = scale;
+  g.breaking.failing = scale * 1.04;
+  g.breaking.evaluations = 6;
+  return g;
+}
+
+TEST(TieBreak, BreakingScaleFirstThenComOffsetThenEpsilon) {
+  EXPECT_EQ(PlanOptions{}.tie_break, TieBreak::kBreakingScale);  // the default
+  EXPECT_EQ(TieBreakFromString("breaking_scale"), TieBreak::kBreakingScale);
+  EXPECT_EQ(TieBreakKeys(TieBreak::kBreakingScale),
+            (std::vector<std::string_view>{"breaking_scale", "com_offset", "epsilon"}));
+  // a breaks least far out; b, c and d share the largest scale; c and d the smallest offset; d the higher ε.
+  std::vector<ValidatedGrasp> g = {Breaking("a", 2.0, 0.00, 0.50), Breaking("b", 2.5, 0.20, 0.40),
+                                   Breaking("c", 2.5, 0.05, 0.10), Breaking("d", 2.5, 0.05, 0.20)};
+  TieBreakChoice c = BreakTie(g, {0, 1, 2, 3}, TieBreak::kBreakingScale);
+  EXPECT_EQ(c.chosen, 3);
+  EXPECT_EQ(c.decided_by, "epsilon");
+  c = BreakTie(g, {0, 1, 2}, TieBreak::kBreakingScale);
+  EXPECT_EQ(c.chosen, 2);
+  EXPECT_EQ(c.decided_by, "com_offset");
+  g[0].breaking.scale = 2.6;  // now a breaks furthest out, whatever its other scores
+  c = BreakTie(g, {0, 1, 2, 3}, TieBreak::kBreakingScale);
+  EXPECT_EQ(c.chosen, 0);
+  EXPECT_EQ(c.decided_by, "breaking_scale");
+  g[0].breaking = {};  // not measured: worst
+  EXPECT_EQ(BreakTie(g, {0, 1}, TieBreak::kBreakingScale).chosen, 1);
+  // The ranking's choice keeps the robustness rule (its tie step costs about what the ranking did).
+  EXPECT_EQ(RankingTieBreak(TieBreak::kBreakingScale), TieBreak::kRobustness);
+  EXPECT_EQ(RankingTieBreak(TieBreak::kEpsilon), TieBreak::kEpsilon);
+}
+
+// A quality that is `high` below `edge` × the uncertainty and `low` beyond: the lower bound passes
+// the target exactly below the edge.
+QualityResult Step(double scale, double edge) {
+  QualityResult q;
+  q.samples = 500;
+  q.ci_low = scale < edge ? 0.99 : 0.90;
+  return q;
+}
+
+TEST(TieBreak, BreakingScalesBisectToTheEdgeAndStopGraspsThatCannotWin) {
+  const std::vector<double> edges = {2.6, 1.7, 3.1, 3.1, 40.0};
+  std::vector<std::pair<int, double>> asked;
+  const std::vector<BreakingScale> b = BreakingScales(
+      5, [&](int k, double s) { return asked.emplace_back(k, s), Step(s, edges[k]); }, 0.98);
+  ASSERT_EQ(b.size(), 5u);
+  // Grasp 0 is searched in full: its bracket holds its edge within 5%, as LargestPassingScale finds it.
+  const ScaleAnswer alone = LargestPassingScale([](double s) { return s < 2.6; }, ScaleQuery{2, 1.0 / 1024, 1024, 0.05});
+  EXPECT_EQ(b[0].scale, alone.scale);
+  EXPECT_EQ(b[0].failing, alone.failing);
+  EXPECT_LT(b[0].scale, 2.6);
+  EXPECT_GE(b[0].failing, 2.6);
+  EXPECT_LE(b[0].failing / b[0].scale, 1.05);
+  EXPECT_EQ(b[0].samples, 500 * b[0].evaluations);
+  // Grasp 1 fails at 2, already below grasp 0's 2.6: one evaluation, then no more.
+  EXPECT_EQ(b[1].evaluations, 1);
+  EXPECT_EQ(b[1].scale, 0);
+  EXPECT_EQ(b[1].failing, 2);
+  // Grasps 2 and 3 share their edge: the same search, the same scale, a tie the next keys decide.
+  EXPECT_LT(b[2].scale, 3.1);
+  EXPECT_GE(b[2].failing, 3.1);
+  EXPECT_EQ(b[2].scale, b[3].scale);
+  EXPECT_EQ(b[2].evaluations, b[3].evaluations);
+  // Grasp 4 breaks far out, found by doubling, then bisected.
+  EXPECT_LT(b[4].scale, 40);
+  EXPECT_GE(b[4].failing, 40);
+  EXPECT_LE(b[4].failing / b[4].scale, 1.05);
+  int evaluations = 0;
+  for (const BreakingScale& x : b) evaluations += x.evaluations;
+  EXPECT_EQ(evaluations, static_cast<int>(asked.size()));
+  // The largest breaking scale does not depend on the order the grasps are searched in; the losers'
+  // brackets do (searched after grasp 4, grasp 3 stops once it fails at 4).
+  const std::vector<BreakingScale> reversed = BreakingScales(
+      5, [&](int k, double s) { return Step(s, edges[4 - k]); }, 0.98);
+  EXPECT_EQ(reversed[0].scale, b[4].scale);
+  EXPECT_EQ(reversed[0].failing, b[4].failing);
+  EXPECT_EQ(reversed[1].scale, 2);
+  EXPECT_EQ(reversed[1].failing, 4);
+  // Never failing up to 1024: the failing scale stays infinite.
+  const std::vector<BreakingScale> always = BreakingScales(1, [](int, double s) { return Step(s, 1e9); }, 0.98);
+  EXPECT_EQ(always[0].scale, 1024);
+  EXPECT_TRUE(std::isinf(always[0].failing));
+}
+
+TEST(TieBreak, TheTargetMustBeReachableByTheSamplesPerScale) {
+  PlanOptions o;
+  EXPECT_FALSE(o.Validate());
+  o.target = 0.995;  // 500/500 successes show at most 0.9924
+  FieldError e = o.Validate();
+  EXPECT_EQ(e.field, "target");
+  EXPECT_THAT(e.problem, HasSubstr("plan.breaking_samples = 500"));
+  o.breaking_samples = 2000;  // 2000/2000: 0.9981
+  EXPECT_FALSE(o.Validate());
+  o.target = 0;
+  EXPECT_EQ(o.Validate().field, "target");
+  o.target = 0.98;
+  o.breaking_samples = 99;
+  EXPECT_EQ(o.Validate().field, "breaking_samples");
+}
+
+TEST(PlanReport, QualitiesWithTheDigitsTheirSamplesSupportNeverRoundedToOne) {
+  EXPECT_EQ(QualityText(1999.0 / 2000, 2000), "0.9995");
+  EXPECT_EQ(QualityText(1.0, 2000), "1.0000");
+  EXPECT_EQ(QualityText(0.93, 400), "0.930");
+  EXPECT_EQ(QualityText(0.97, 100), "0.97");
+  EXPECT_EQ(QualityText(999.0 / 1000, 1000), "0.999");
+  EXPECT_EQ(QualityText(99999.0 / 100000, 100000), "0.99999");
+  EXPECT_EQ(QualityText(0.99997, 1000), "0.99997");  // an interval's bound: not 1.000
+  EXPECT_EQ(QualityText(0.0003, 1000), "0.0003");     // nor 0.000
+  EXPECT_EQ(QualityText(0.0, 1000), "0.000");
+  EXPECT_EQ(ZeroIfNegligible(-2.816e-15, 150), 0.0);
+  EXPECT_EQ(ZeroIfNegligible(0.01, 150), 0.01);
+}
+
 TEST(PlanCliTest, SelfDescribingPlanWithTheChoiceAndTheGraspInRobotTerms) {
   const nlohmann::json j =
       PlanJson(Concat({kConfigs + "rectangle.yaml", "--set", "gripper.friction=0.6"}, kQuick));
   EXPECT_EQ(j["effective"]["gripper"]["friction"], 0.6);  // after --set, not the file's
-  EXPECT_EQ(j["effective"]["plan"]["tie_break"], "robustness");
+  EXPECT_EQ(j["effective"]["plan"]["tie_break"], "breaking_scale");
   EXPECT_EQ(j["effective"]["planner"]["budget"], 3000);
   EXPECT_EQ(j["effective"]["part"]["outline"].size(), 4u);
   EXPECT_TRUE(j.contains("version"));
@@ -387,9 +506,22 @@ TEST(PlanCliTest, SelfDescribingPlanWithTheChoiceAndTheGraspInRobotTerms) {
   ASSERT_GE(tied.size(), 1u);
   if (tied.size() > 1) {
     EXPECT_TRUE(j["choice"]["decided_by"].is_string());
-    EXPECT_TRUE(j["best"].contains("robustness"));
+    EXPECT_TRUE(j["best"].contains("breaking_scale"));
+    // Every tied grasp's breaking scale, in the order of `tied`, bracketed; none above the pick's.
+    const nlohmann::json& scales = j["choice"]["breaking_scales"];
+    ASSERT_EQ(scales.size(), tied.size());
+    for (std::size_t k = 0; k < tied.size(); ++k) {
+      EXPECT_EQ(scales[k]["id"], tied[k]);
+      if (scales[k]["failing_scale"].is_number()) {
+        EXPECT_LT(scales[k]["scale"].get<double>(), scales[k]["failing_scale"].get<double>());
+      }
+      EXPECT_LE(scales[k]["scale"].get<double>(), j["best"]["breaking_scale"]["scale"].get<double>());
+      EXPECT_EQ(scales[k]["samples"].get<long long>(), scales[k]["evaluations"].get<long long>() * 500);
+    }
   }
   const nlohmann::json& robot = j["best"]["robot"];
+  EXPECT_NEAR(robot["com_offset_from_grip_line"]["mean"].get<double>(),
+              j["best"]["measures"]["com_offset"]["mean"].get<double>(), 1e-12);
   const double opening = j["best"]["grasp"]["opening"];
   const double a = j["best"]["grasp"]["angle_deg"].get<double>() * std::acos(-1.0) / 180;
   EXPECT_NEAR(robot["jaw2_face_start"][0].get<double>() - robot["jaw1_face_start"][0].get<double>(),

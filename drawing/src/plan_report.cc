@@ -131,11 +131,12 @@ std::string QualityText(double quality, std::int64_t samples) {
   if (std::isnan(quality)) return "—";
   int digits = 2;
   if (samples > 1) digits = std::max(digits, static_cast<int>(std::ceil(std::log10(static_cast<double>(samples)) - 1e-9)));
-  std::string text = Format("%.*f", digits, quality);
-  const std::string one = Format("%.*f", digits, 1.0), zero = Format("%.*f", digits, 0.0);
-  while (digits < 17 && ((quality < 1 && text == one) || (quality > 0 && text == zero)))
-    text = Format("%.*f", ++digits, quality);
-  return text;
+  for (;; ++digits) {
+    const std::string text = Format("%.*f", digits, quality);
+    const bool misleading = (quality < 1 && text == Format("%.*f", digits, 1.0)) ||
+                            (quality > 0 && text == Format("%.*f", digits, 0.0));
+    if (!misleading || digits >= 17) return text;
+  }
 }
 
 std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const PlanReportInput& in) {
