@@ -25,7 +25,8 @@ struct TieBreakChoice {
 };
 // The tied grasp with the best secondary score: the keys of `rule` compared in order (higher
 // breaking scale, robustness and ε, lower offset; not measured counts as worst), each narrowing the
-// field to the grasps that share its best value; the first listed of those left. `tied` as TiedWithBest gives it, rule not kNone.
+// field to the grasps that share its best value; the first listed of those left. `tied` as
+// TiedWithBest gives it, rule not kNone.
 TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::vector<int>& tied, TieBreak rule);
 
 // The breaking scales (plan.h) of grasps 0 … grasps−1, searched one after another: evaluate(k, s)

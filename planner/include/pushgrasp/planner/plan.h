@@ -115,13 +115,13 @@ struct RankChoice {
   std::string decided_by;  // empty unless a tie-break ran (more than one grasp, tie_break not kNone)
   std::int64_t samples = 0;  // per grasp and measure
 };
+// The rule ChooseFromRanking applies for `rule`: kBreakingScale acts as kRobustness, the others as given.
+TieBreak RankingTieBreak(TieBreak rule);
 // Measures the recommended arm and, unless tie_break is kNone, the arms tied with it (TiedArms with
 // most = options.top), with robustness for the tied; BreakTie picks among them. kBreakingScale acts as
 // kRobustness here: a bisection per tied arm would cost more than the ranking. The samples per grasp
 // and measure, ranking.samples / (1 + 2·tied) within [100, robustness_samples], keep the cost about
 // that of the ranking. A collective under MPI, like EvaluateQuality.
-// The rule ChooseFromRanking applies for `rule`: kBreakingScale acts as kRobustness, the others as given.
-TieBreak RankingTieBreak(TieBreak rule);
 RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
                              const std::vector<Candidate>& candidates, const RankSummary& ranking,
                              const PlanOptions& options, const ExecutionContext& context = {});
