@@ -41,6 +41,7 @@ class SampleCsv {
     std::string header = "index,dx,dy,dtheta_deg,outcome,weight";
     for (Measure m : kAllMeasures) header += "," + std::string(ToString(m));
     header += ",friction,com_offset_x,com_offset_y,shape_draws";  // drawn beyond the pose
+    header += ",tip_pinch,lift_held";  // lift.h: 1 or 0; lift_held empty unless checked
     std::fputs((header + "\n").c_str(), file_);
   }
   ~SampleCsv() {
@@ -58,8 +59,10 @@ class SampleCsv {
                  r.sample.error.dx, r.sample.error.dy, r.sample.dtheta_deg,
                  std::string(ToString(r.outcome)).c_str(), r.sample.weight);
     for (double v : r.measures) std::isnan(v) ? std::fputs(",", file_) : std::fprintf(file_, ",%.17g", v);
-    std::fprintf(file_, ",%.17g,%.17g,%.17g,%d\n", std::isnan(r.friction) ? nominal_friction_ : r.friction,
-                 r.com_offset_x, r.com_offset_y, r.shape_draws);
+    std::fprintf(file_, ",%.17g,%.17g,%.17g,%d,%d,", std::isnan(r.friction) ? nominal_friction_ : r.friction,
+                 r.com_offset_x, r.com_offset_y, r.shape_draws, r.tip_pinch ? 1 : 0);
+    if (r.lift_held >= 0) std::fprintf(file_, "%d", r.lift_held);
+    std::fputs("\n", file_);
   }
 
  private:

@@ -15,6 +15,7 @@ pushgrasp_add_module(evaluator
   src/sampling.cc
   src/variation.cc
   src/grasp_measures.cc
+  src/lift.cc
   src/quality.cc
   src/push_grasp_runs.cc
   src/processes.cc

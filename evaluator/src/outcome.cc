@@ -21,4 +21,12 @@ std::optional<Outcome> OutcomeFromString(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view ToString(Success success) { return success == Success::kLift ? "lift" : "force_closure"; }
+
+std::optional<Success> SuccessFromString(std::string_view name) {
+  for (Success s : {Success::kForceClosure, Success::kLift})
+    if (ToString(s) == name) return s;
+  return std::nullopt;
+}
+
 }  // namespace pushgrasp

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/lift.h"
 #include "pushgrasp/evaluator/processes.h"
 
 namespace pushgrasp {
@@ -96,6 +97,9 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
     h = Fingerprint(h, v);
   h = Fingerprint(Fingerprint(h, s.accuracy), s.max_steps);
   h = Fingerprint(h, s.engine);
+  const MassProperties& m = scene.part().mass_properties;
+  for (double v : {g.grip_force, m.thickness, m.density, m.mass, m.metres_per_unit}) h = Fingerprint(h, v);
+  h = Fingerprint(h, s.success.has_value() ? static_cast<int>(*s.success) + 1 : 0);
   for (double v : {grasp.center.x(), grasp.center.y(), grasp.angle, grasp.opening}) h = Fingerprint(h, v);
   for (const Uncertainty& u : cells)
     for (double v : {u.position_std, u.orientation_std, u.AlongAxisStd(), u.friction_uniform ? 1.0 : 0.0,
@@ -172,6 +176,8 @@ void QualityTally::Merge(const QualityTally& other) {
   weighted_successes += other.weighted_successes;
   variation.Merge(other.variation);
   fallbacks += other.fallbacks;
+  tip_pinches += other.tip_pinches;
+  lift_held += other.lift_held;
 }
 
 std::int64_t QualityTally::samples() const {
@@ -180,15 +186,24 @@ std::int64_t QualityTally::samples() const {
   return n;
 }
 
-QualityResult Summarize(const QualityTally& tally, Estimator estimator) {
+QualityResult Summarize(const QualityTally& tally, Estimator estimator, bool lift_known) {
   QualityResult r;
   r.estimator = estimator;
   r.outcome_counts = tally.counts;
   r.variation = tally.variation;
   r.fallbacks = tally.fallbacks;
+  r.tip_pinches = tally.tip_pinches;
   r.samples = tally.samples();
   r.successes = tally.successes();
+  r.lift_known = lift_known;
+  if (lift_known) r.lift_successes = tally.lift_held;
   if (r.samples == 0) return r;
+  if (lift_known) {
+    const Interval lift = WilsonInterval(static_cast<double>(r.lift_successes), static_cast<double>(r.samples));
+    r.lift_quality = static_cast<double>(r.lift_successes) / static_cast<double>(r.samples);
+    r.lift_ci_low = lift.low;
+    r.lift_ci_high = lift.high;
+  }
   const double n = static_cast<double>(r.samples);
   r.mean = static_cast<double>(r.successes) / n;
   r.pdf_weighted = tally.weighted_successes / tally.weight_sum;
@@ -211,6 +226,11 @@ std::string QualityResult::FullReport() const {
   text += "outcomes    ";
   for (Outcome o : kAllOutcomes)
     text += Format(" %s %lld", std::string(ToString(o)).c_str(), static_cast<long long>(count(o)));
+  text += Format("\ntip pinches  %lld  (force closure on a jaw tip, centre of mass outside the jaws)",
+                 static_cast<long long>(tip_pinches));
+  if (lift_known)
+    text += Format("\nlift         %.4f  (%lld held when lifted; 95%% interval [%.4f, %.4f])", lift_quality,
+                   static_cast<long long>(lift_successes), lift_ci_low, lift_ci_high);
   text +=
       Format("\ntime         %.3f s on %s (%.0f samples/s)\n", seconds, Workers(processes, threads).c_str(),
              samples_per_second);
@@ -315,16 +335,19 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
         const std::uint64_t index = static_cast<std::uint64_t>(first + i);
         const PoseSample sample = worker->sampler.Draw(index);
         const PartVariation variation = worker->variations.Draw(index);
-        const Outcome outcome =
-            worker->simulator.Run(grasp, sample.error, options.measures ? &detail : nullptr, &variation);
+        const Outcome outcome = worker->simulator.Run(grasp, sample.error, &detail, &variation);
+        const SampleLift lift = CheckSample(scene, detail, variation);
         tally.Add(outcome, sample.weight);
+        tally.tip_pinches += lift.tip_pinch;
+        tally.lift_held += lift.held.value_or(false);
         tally.variation.Add(variation);
         if (worker->simulator.FellBack()) ++tally.fallbacks;
         const MeasureValues measures = options.measures ? MeasureVaried(scene, grasp, detail, variation) : kNoMeasures;
         if (options.measures) my_measures[slot * kBlockSize + i] = measures;
         if (keep_records)
           my_records[slot * kBlockSize + i] = {cell,          index, sample, variation.friction, variation.com_offset.x(),
-                                               variation.com_offset.y(), variation.shape_draws, outcome, measures};
+                                               variation.com_offset.y(), variation.shape_draws, outcome, measures,
+                                               lift.tip_pinch, lift.held ? int{*lift.held} : -1};
       }
       my_tallies[slot] = tally;
       const std::int64_t now = my_done.fetch_add(count) + count;
@@ -367,7 +390,8 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
 
   QualityGridResult result;
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    result.cells.push_back(Summarize(cell_tallies[c], options.estimator));
+    result.cells.push_back(Summarize(cell_tallies[c], options.estimator, LiftKnown(scene.part())));
+    result.cells.back().success = SuccessIn(scene);
     if (options.measures) result.cells.back().measures = cell_measures[c].Summarize();
   }
   result.samples = total_samples;

@@ -33,6 +33,8 @@ void CheckGripper(const Gripper& g) {
            << 0.5 * g.jaw_length << ")";
   Require(g.tip_radius >= 0 && g.tip_radius < g.jaw_thickness && g.tip_radius <= 0.5 * g.jaw_length,
           "gripper.tip_radius", tip_rule.str().c_str(), g.tip_radius);
+  Require(std::isfinite(g.grip_force) && g.grip_force >= 0, "gripper.grip_force",
+          "be a finite number >= 0 [N] (0: not given)", g.grip_force);
 }
 
 void CheckGrasp(const Grasp& grasp, const Gripper& gripper) {

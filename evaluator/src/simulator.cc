@@ -11,6 +11,7 @@
 
 #include "pushgrasp/evaluator/decomposition.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/lift.h"
 #include "pushgrasp/evaluator/simulation_limits.h"
 #include "simulation_engine.h"
 
@@ -85,6 +86,7 @@ Scene::Scene(Part part, Gripper gripper, SimulationOptions options)
   }
   ValidateForSimulation(part_, gripper_);  // Box2D aborts on what it cannot simulate: refuse it first
   CheckGripper(gripper_);
+  if (const FieldError error = ValidateLift(part_, gripper_, options_)) throw InputError(error);
 }
 
 Simulator::Simulator(const Scene& scene)

@@ -23,7 +23,7 @@ constexpr double kRankShareOfTimeLimit = 0.6;
 // A key's value, larger is better: NaN (not measured) is worst.
 double Score(const ValidatedGrasp& g, std::string_view key) {
   double v = NAN;
-  if (key == "robustness") v = g.robustness.mean;
+  if (key == "robustness") v = g.robustness.chosen_rate();
   if (key == "epsilon") v = g.validation.measure(Measure::kEpsilon).q05;
   if (key == "com_offset") v = -g.validation.measure(Measure::kComOffsetDiameters).mean;
   return std::isnan(v) ? -INFINITY : v;
@@ -58,12 +58,12 @@ std::vector<std::string_view> TieBreakKeys(TieBreak rule) {
 std::vector<int> TiedWithBest(const std::vector<ValidatedGrasp>& grasps) {
   int best = 0;
   for (int i = 1; i < static_cast<int>(grasps.size()); ++i)
-    if (grasps[i].validation.mean > grasps[best].validation.mean) best = i;
+    if (grasps[i].validation.chosen_rate() > grasps[best].validation.chosen_rate()) best = i;
   std::vector<int> tied = {best};
-  const QualityResult& b = grasps[best].validation;
+  const Interval b = grasps[best].validation.chosen_interval();
   for (int i = 0; i < static_cast<int>(grasps.size()); ++i) {
-    const QualityResult& q = grasps[i].validation;
-    if (i != best && q.ci_high >= b.ci_low && q.ci_low <= b.ci_high) tied.push_back(i);
+    const Interval q = grasps[i].validation.chosen_interval();
+    if (i != best && q.high >= b.low && q.low <= b.high) tied.push_back(i);
   }
   return tied;
 }
@@ -233,7 +233,8 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
     result.refined.validation = result.refinement.best == result.recommended.candidate
                                     ? result.recommended.validation
                                     : validate(result.refined.candidate);
-    result.refined_won = result.refined.validation.successes > result.recommended.validation.successes;
+    result.refined_won =
+        result.refined.validation.chosen_successes() > result.recommended.validation.chosen_successes();
     if (result.refined_won) result.best = result.refined;
   }
   result.best_is_refined = result.refined_won;

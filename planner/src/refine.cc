@@ -211,8 +211,8 @@ double RefineObjective::operator()(const Candidate& grasp) const {
   const QualityResult q = EvaluateQuality(scene_, grasp.ToGrasp(), uncertainty_, quality_, context_);
   fallbacks_ += q.fallbacks;
   const double epsilon = q.measure(Measure::kEpsilon).mean;
-  if (!epsilon_tie_break_ || q.successes == 0 || !(epsilon > 0)) return q.mean;
-  return q.mean + epsilon / (1 + epsilon) / static_cast<double>(q.samples);  // below one success's worth
+  if (!epsilon_tie_break_ || q.chosen_successes() == 0 || !(epsilon > 0)) return q.chosen_rate();
+  return q.chosen_rate() + epsilon / (1 + epsilon) / static_cast<double>(q.samples);  // below one success's worth
 }
 
 RefineResult Refine(const Scene& scene, const Uncertainty& uncertainty, const Candidate& start,

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "pushgrasp/evaluator/lift.h"
+
 namespace pushgrasp {
 
 struct SimulatorArms::Impl {
@@ -15,12 +17,14 @@ struct SimulatorArms::Impl {
     PoseSampler sampler;
     VariationSampler variations;
     std::int64_t fallbacks = 0;  // this thread's pulls that ran on Box2D from the start
+    SimulationResult detail;     // the last pull's, for the lift check
   };
   const Scene& scene;
   std::vector<Grasp> grasps;
   Uncertainty uncertainty;
   Sampler sampler;
   std::uint64_t seed, stream;
+  Success success;  // what a pull rewards (SuccessIn)
   // unique_ptr: a Simulator can be neither copied nor moved.
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
 
@@ -35,7 +39,7 @@ struct SimulatorArms::Impl {
 
 SimulatorArms::SimulatorArms(const Scene& scene, std::vector<Grasp> grasps, const Uncertainty& uncertainty,
                              Sampler sampler, std::uint64_t seed, std::uint64_t stream)
-    : impl_(new Impl{scene, std::move(grasps), uncertainty, sampler, seed, stream, {}}) {}
+    : impl_(new Impl{scene, std::move(grasps), uncertainty, sampler, seed, stream, SuccessIn(scene), {}}) {}
 
 SimulatorArms::~SimulatorArms() = default;
 
@@ -67,10 +71,11 @@ bool SimulatorArms::Pull(int arm, std::int64_t pull) const {
   Impl::Worker& worker = impl_->Local();
   const PoseSample sample = worker.sampler.Draw(static_cast<std::uint64_t>(pull));
   const PartVariation variation = worker.variations.Draw(static_cast<std::uint64_t>(pull));
-  const bool success =
-      worker.simulator.Run(impl_->grasps[arm], sample.error, nullptr, &variation) == Outcome::kForceClosure;
+  const bool lift = impl_->success == Success::kLift;  // only the lift needs the final contacts
+  const Outcome outcome = worker.simulator.Run(impl_->grasps[arm], sample.error, lift ? &worker.detail : nullptr, &variation);
   if (worker.simulator.FellBack()) ++worker.fallbacks;
-  return success;
+  if (!lift) return outcome == Outcome::kForceClosure;
+  return CheckSample(impl_->scene, worker.detail, variation).Counts(Success::kLift);
 }
 
 std::int64_t SimulatorArms::Fallbacks() const {

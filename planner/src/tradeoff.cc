@@ -101,7 +101,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   }
   std::size_t winner = 0;
   for (std::size_t i = 1; i < qualities.size(); ++i)
-    if (qualities[i].successes > qualities[winner].successes) winner = i;
+    if (qualities[i].chosen_successes() > qualities[winner].chosen_successes()) winner = i;
   result.best = contenders[winner].first;
   result.chosen_from = contenders[winner].second;
   // Reported on samples that chose nothing: the validation samples picked the winner here and, being the
@@ -245,7 +245,7 @@ TargetAnswer PlanForTarget(const Scene& scene, const Uncertainty& base, double t
     LevelResult r = PlanLevel(scene, level, candidates, std::nullopt, last, options, context);
     last = r.best;
     fallbacks += r.fallbacks;
-    const bool ok = r.quality.ci_low >= target;
+    const bool ok = r.quality.chosen_interval().low >= target;
     plans.emplace(s, std::move(r));
     return ok;
   };

@@ -42,6 +42,19 @@ nlohmann::ordered_json OutcomesJson(const QualityResult& r) {
   return outcomes;
 }
 
+// Beside a quality (lift.h): `tip_pinches`, the force_closure samples pinched on a jaw tip with the
+// centre of mass outside the jaws, so that a user sees them without mass properties (beside the
+// outcomes, which partition the samples, not among them); with mass properties also the share of
+// samples held when lifted.
+void AddLift(const QualityResult& q, nlohmann::ordered_json* json) {
+  (*json)["tip_pinches"] = q.tip_pinches;
+  if (!q.lift_known) return;
+  (*json)["lift_quality"] = q.lift_quality;
+  (*json)["lift_ci_low"] = q.lift_ci_low;
+  (*json)["lift_ci_high"] = q.lift_ci_high;
+  (*json)["lift_successes"] = q.lift_successes;
+}
+
 nlohmann::ordered_json GraspJson(const Candidate& c) {
   return {{"center", {c.center.x(), c.center.y()}}, {"angle_deg", c.angle_deg}, {"opening", c.opening}};
 }
@@ -55,10 +68,13 @@ nlohmann::ordered_json ValidatedJson(const ValidatedGrasp& g) {
                                  {"successes", g.validation.successes},
                                  {"samples", g.validation.samples},
                                  {"measures", MeasuresJson(g.validation)}};
-  if (g.robustness.samples > 0)
+  AddLift(g.validation, &json);
+  if (g.robustness.samples > 0) {
     json["robustness"] = {{"quality", g.robustness.mean},     {"ci_low", g.robustness.ci_low},
                           {"ci_high", g.robustness.ci_high}, {"successes", g.robustness.successes},
                           {"samples", g.robustness.samples}};
+    AddLift(g.robustness, &json["robustness"]);
+  }
   return json;
 }
 
@@ -102,12 +118,12 @@ nlohmann::ordered_json CellJson(const SweepCell& cell, double diameter, bool out
                                  {"mean", cell.result.mean},
                                  {"pdf_weighted", cell.result.pdf_weighted},
                                  {"samples", cell.result.samples}};
+  if (cell.result.lift_known) AddLift(cell.result, &json);
   if (beyond.shape) json["shape_tolerance"] = ShapeTolerance(cell.uncertainty);
   if (beyond.friction) json["friction_range"] = {cell.uncertainty.friction_low, cell.uncertainty.friction_high};
   if (outcomes) {
-    nlohmann::ordered_json counts;
-    for (Outcome o : kAllOutcomes) counts[std::string(ToString(o))] = cell.result.count(o);
-    json["outcomes"] = counts;
+    json["outcomes"] = OutcomesJson(cell.result);
+    json["tip_pinches"] = cell.result.tip_pinches;
   }
   return json;
 }
@@ -117,8 +133,10 @@ nlohmann::ordered_json LevelGraspJson(const Candidate& c) {
 }
 
 nlohmann::ordered_json LevelQualityJson(const QualityResult& q) {
-  return {{"quality", q.mean}, {"ci_low", q.ci_low}, {"ci_high", q.ci_high}, {"successes", q.successes},
-          {"samples", q.samples}};
+  nlohmann::ordered_json json = {{"quality", q.mean}, {"ci_low", q.ci_low}, {"ci_high", q.ci_high},
+                                 {"successes", q.successes}, {"samples", q.samples}};
+  AddLift(q, &json);
+  return json;
 }
 
 }  // namespace
@@ -265,6 +283,8 @@ nlohmann::ordered_json EvaluationJson(const QualityResult& r, const QualityOptio
   json["effective_samples"] = r.effective_samples;
   json["samples"] = r.samples;
   json["successes"] = r.successes;
+  AddLift(r, &json);
+  if (r.lift_known) json["success"] = std::string(ToString(simulation.success.value_or(Success::kLift)));
   json["outcomes"] = OutcomesJson(r);
   json["measures"] = MeasuresJson(r);  // over the successful samples
   json["estimator"] = std::string(ToString(options.estimator));
@@ -297,8 +317,11 @@ nlohmann::ordered_json EvaluationJson(const QualityResult& r, const QualityOptio
 }
 
 nlohmann::ordered_json RobustnessJson(double factor, const QualityResult& robust) {
-  return {{"factor", factor},          {"quality", robust.mean},         {"ci_low", robust.ci_low},
-          {"ci_high", robust.ci_high}, {"successes", robust.successes}, {"samples", robust.samples}};
+  nlohmann::ordered_json json = {{"factor", factor},          {"quality", robust.mean},
+                                 {"ci_low", robust.ci_low},   {"ci_high", robust.ci_high},
+                                 {"successes", robust.successes}, {"samples", robust.samples}};
+  AddLift(robust, &json);
+  return json;
 }
 
 nlohmann::ordered_json CandidatesJson(const Scenario& scenario, const CandidateOptions& options, const CandidateSet& set) {
@@ -375,6 +398,7 @@ nlohmann::ordered_json RankJson(const RankSummary& summary, const PlannerOptions
     if (a.pruned_at >= 0) row["pruned_at"] = a.pruned_at;
     if (const auto g = measured(a.arm); g != choice.grasps.end()) {
       row["measures"] = MeasuresJson(g->validation);
+      AddLift(g->validation, &row);
       if (g->robustness.samples > 0) row["robustness"] = g->robustness.mean;
     }
     json["ranking"].push_back(row);

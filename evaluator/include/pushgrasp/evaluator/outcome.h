@@ -23,4 +23,13 @@ inline constexpr std::array<Outcome, 6> kAllOutcomes = {
 std::string_view ToString(Outcome outcome);
 std::optional<Outcome> OutcomeFromString(std::string_view name);
 
+// What a sample must achieve to count as a success where one criterion is maximised (`rank`, `plan`,
+// `tradeoff`; evaluation.success). Every quality result reports both when the lift is known (lift.h).
+enum class Success {
+  kForceClosure,  // the paper's: held in force closure in the plane
+  kLift,          // also held when lifted (needs the part's mass properties and the grip force)
+};
+std::string_view ToString(Success success);  // "force_closure", "lift"
+std::optional<Success> SuccessFromString(std::string_view name);
+
 }  // namespace pushgrasp

@@ -8,6 +8,19 @@
 
 namespace pushgrasp {
 
+// Optional mass properties of the extruded part, for the lift check (lift.h, docs/physics.md "The
+// lift"). Not given (thickness 0) by default: the plane's force closure is then the only success test.
+struct MassProperties {
+  double thickness = 0;  // part.thickness: the extrusion's depth [the scenario's unit]; 0: not given
+  double density = 0;    // part.density [kg/m³]; 0: not given (then `mass`)
+  double mass = 0;       // part.mass [kg]; 0: not given (then density × area × thickness)
+  // The scenario's length unit in metres (mm: 0.001, m: 1): turns area × thickness into m³ for
+  // `density`. Nothing else depends on the unit: weight is mass × g in newtons, moments are newtons
+  // times lengths in the scenario's unit on both sides of every comparison.
+  double metres_per_unit = 0.001;
+  bool Given() const { return thickness > 0 && (density > 0 || mass > 0); }
+};
+
 struct Part {
   std::string name;
   Polygon outline;              // counter-clockwise, in the part frame (the user's coordinates)
@@ -18,6 +31,7 @@ struct Part {
   double area = 0;              // of the outline minus the holes
   double mean_radius = 0;  // ρ̄ = (1/A)∫|r − c| dA over the outline minus the holes, sets the limit surface
   double diameter = 0;     // largest vertex-to-vertex distance
+  MassProperties mass_properties;  // optional (lift.h); MakePart leaves them not given
 };
 
 // Validates the outline and the holes and builds the part. Clockwise polygons are reversed. Throws

@@ -51,6 +51,8 @@ struct SampleRecord {
   int shape_draws = 0;
   Outcome outcome = Outcome::kNotSettled;
   MeasureValues measures = kNoMeasures;  // if QualityOptions::measures and the sample succeeded
+  bool tip_pinch = false;  // force closure pinched on a jaw tip with the centre of mass outside (lift.h)
+  int lift_held = -1;      // force closure with the lift known: 1 held when lifted, 0 not; else -1
 };
 
 // The most samples (their one documented range, in the CLI and the YAML alike): a trillion samples is
@@ -84,6 +86,8 @@ struct QualityTally {
   double weighted_successes = 0;  // Σ p(δi)/p(0)·s_i
   VariationCounts variation;      // what the shape draws cost
   std::int64_t fallbacks = 0;     // samples the event engine handed to Box2D (Simulator::FellBack)
+  std::int64_t tip_pinches = 0;   // force-closure samples that are tip pinches (lift.h)
+  std::int64_t lift_held = 0;     // force-closure samples held when lifted (lift known only)
 
   void Add(Outcome outcome, double weight);
   void Merge(const QualityTally& other);
@@ -106,6 +110,23 @@ struct QualityResult {
   std::array<std::int64_t, kAllOutcomes.size()> outcome_counts{};  // indexed by Outcome
   VariationCounts variation;  // shape redraws, rejections and fresh decompositions over the samples
   std::int64_t fallbacks = 0;  // samples the event engine handed to Box2D from the start
+  // Force-closure samples pinched on a jaw tip with the centre of mass outside the jaws (lift.h): in
+  // the plane held, lifted they swing out. Counted whether or not the lift is known.
+  std::int64_t tip_pinches = 0;
+  // The lift (lift.h), when the part has mass properties; else lift_known is false and the rest NaN.
+  bool lift_known = false;
+  std::int64_t lift_successes = 0;      // force closure and held when lifted
+  double lift_quality = kNotEvaluated;  // lift_successes / samples
+  double lift_ci_low = kNotEvaluated;   // its Wilson 95% interval
+  double lift_ci_high = kNotEvaluated;
+  // What rank, plan and tradeoff maximise for this scene (SuccessIn, lift.h), and its success count,
+  // rate and interval: force closure's (successes, mean, ci_low, ci_high) or the lift's.
+  Success success = Success::kForceClosure;
+  std::int64_t chosen_successes() const { return success == Success::kLift ? lift_successes : successes; }
+  double chosen_rate() const { return success == Success::kLift ? lift_quality : mean; }
+  Interval chosen_interval() const {
+    return success == Success::kLift ? Interval{lift_ci_low, lift_ci_high} : Interval{ci_low, ci_high};
+  }
   // Over the successful samples, indexed by Measure; count 0 unless QualityOptions::measures.
   std::array<MeasureSummary, kMeasureCount> measures{};
   std::int64_t samples = 0;
@@ -120,8 +141,8 @@ struct QualityResult {
   std::string FullReport() const;  // a few lines: estimates, interval, every outcome, timing
 };
 
-// The estimates from a tally (timing fields left 0).
-QualityResult Summarize(const QualityTally& tally, Estimator estimator);
+// The estimates from a tally (timing fields left 0); the lift's too if `lift_known`.
+QualityResult Summarize(const QualityTally& tally, Estimator estimator, bool lift_known = false);
 
 // The quality of `grasp` under `uncertainty`: options.samples push-grasps, sample i with the pose error
 // of (options.seed, options.stream, i), on context.threads threads. Throws InputError if the options,

@@ -14,6 +14,11 @@ struct Gripper {
   double max_opening = 200;   // largest distance between the jaw faces
   double friction = 0.5;      // jaw-part Coulomb coefficient μ ≥ 0
   double tip_radius = 1;      // radius of the rounded edge where a jaw's face meets its tip end
+  // gripper.grip_force: the squeeze the jaws hold the part with at the end [N]; 0: not given. Only the
+  // lift check uses it (lift.h: the normal force on each jaw). The planar simulation does not: its
+  // quasi-static verdict does not depend on the squeeze's size, and jaw 2's force limit there is a
+  // numerical setting (docs/physics.md, "The lift").
+  double grip_force = 0;
 };
 
 // A scenario file's gripper.tip_radius when it gives none: it follows the jaws' size, so that a scaled

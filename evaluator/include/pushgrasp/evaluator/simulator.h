@@ -56,6 +56,9 @@ struct SimulationOptions {
                                       // in limiting equilibrium (a contact on its cone's edge) is held
   double collision_tolerance = 0;     // > 0: the jaws touch the outline simplified within this
                                       // [diameters] (fewer convex pieces); 0: the outline itself
+  // evaluation.success: what rank, plan and tradeoff maximise (SuccessIn, lift.h). Empty: the lift
+  // when the part has mass properties, else force closure. The simulation itself never reads it.
+  std::optional<Success> success = std::nullopt;
 
   // Empty if valid, else a message naming the field and its valid range.
   std::string Validate() const;

@@ -1,6 +1,7 @@
 // Arms backed by the quasi-static simulator: arm k is candidate grasp k, pull j runs the push-grasp
 // with pose error j of one (seed, stream) — the same error j for every arm (common random numbers,
-// docs/design.md) — and rewards force closure.
+// docs/design.md) — and rewards a success under SuccessIn(scene) (lift.h): force closure, or with
+// the lift chosen force closure that also holds when lifted.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +16,7 @@
 namespace pushgrasp {
 
 // Pull(k, j) equals sample j of EvaluateQuality(scene, grasps[k], uncertainty, {seed, stream, sampler})
-// being a success. Keeps one Simulator and one PoseSampler per worker thread. `scene` must outlive it.
+// being a success (SampleRecord: force closure, or with the lift chosen lift_held 1). Keeps one Simulator and one PoseSampler per worker thread. `scene` must outlive it.
 class SimulatorArms : public Arms {
  public:
   SimulatorArms(const Scene& scene, std::vector<Grasp> grasps, const Uncertainty& uncertainty,
