@@ -41,3 +41,7 @@ add_custom_target(bench_tradeoff
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tradeoff_bench.py --binary $<TARGET_FILE:pushgrasp>
   DEPENDS pushgrasp
   USES_TERMINAL)
+
+# Quality against lift quality on bundled and invented parts (issue 30; bench/RESULTS.md, "The lift").
+add_executable(lift_table lift_table.cc)
+target_link_libraries(lift_table PRIVATE pushgrasp::scenario)
