@@ -102,6 +102,7 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
   std::printf("best grasp   %s: center (%.6g, %.6g) %s, angle %.6g deg, opening %.6g %s\n", best.id.c_str(),
               best.center.x(), best.center.y(), units, best.angle_deg, best.opening, units);
   std::printf("quality      %s on fresh pose errors, 95%% interval\n", quality(r.best.validation).c_str());
+  if (const std::string lift = r.best.validation.LiftReport(); !lift.empty()) std::printf("lift         %s\n", lift.c_str());
   if (!r.decided_by.empty()) {
     std::printf("choice       tie-break: %zu grasps tied on quality with %s; decided by %s", r.tied.size(),
                 r.tied.front().c_str(), r.decided_by.c_str());
@@ -185,6 +186,7 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
   strip.seed = options.seed;
   input.outcomes = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, strip);
   input.refined = r.best_is_refined;
+  input.lift = r.best.validation.LiftReport();
   if (!r.decided_by.empty())
     input.choice = "tie-break among " + std::to_string(r.tied.size()) + " grasps tied on quality, decided by " +
                    r.decided_by;

@@ -123,6 +123,8 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
   html << "<h2>Best grasp: " << Escape(in.best.id) << "</h2>\n"
        << "<p class=\"quality\">quality <b>" << Format("%.3f", in.best.quality) << "</b>, 95% interval "
        << Format("[%.3f, %.3f]", in.best.ci_low, in.best.ci_high) << " from " << in.best.samples << " samples</p>\n"
+       // The lift (docs/physics.md, "The lift"): a line of its own.
+       << (in.lift.empty() ? "" : "<p class=\"lift\">" + Escape(in.lift) + "</p>\n")
        << "<p>" << Escape(GraspText(in.best.grasp, in.units)) << "; "
        << (in.refined ? "refined by the optimiser (quality re-estimated on fresh samples)"
                       : "a candidate as generated (not refined)")

@@ -237,6 +237,19 @@ std::string QualityResult::FullReport() const {
   return text;
 }
 
+std::string QualityResult::LiftReport() const {
+  if (lift_known)
+    return Format("lift quality %.4f, 95%% interval [%.4f, %.4f]: held in force closure and when lifted (%lld of "
+                  "%lld samples; %lld tip pinches)",
+                  lift_quality, lift_ci_low, lift_ci_high, static_cast<long long>(lift_successes),
+                  static_cast<long long>(samples), static_cast<long long>(tip_pinches));
+  if (tip_pinches == 0) return "";
+  return Format("%lld of the %lld samples in force closure are tip pinches: held on a jaw tip with the centre of "
+                "mass outside the jaws, they swing out when lifted (part.thickness with part.density or "
+                "part.mass, and gripper.grip_force, check the lift)",
+                static_cast<long long>(tip_pinches), static_cast<long long>(successes));
+}
+
 Uncertainty ScaledUncertainty(const Uncertainty& u, double factor) {
   Uncertainty scaled = u;  // the pose's stds only; friction, shape and centre of mass as they are
   scaled.position_std *= factor;

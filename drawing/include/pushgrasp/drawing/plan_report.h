@@ -32,6 +32,7 @@ struct PlanReportInput {
   Uncertainty uncertainty;       // the pose uncertainty planned for
   std::uint64_t seed = 1;        // the outcome strip shows samples 0 … K−1 of this seed's evaluation stream
   ReportGrasp best;
+  std::string lift;  // the best grasp's line on the lift (QualityResult::LiftReport); empty: none
   // The best grasp's push-grasps (SimulatePushGraspRuns): at the nominal pose, and the outcome strip on
   // samples 0 … K−1 of `seed` (K >= 1, successes first).
   PushGraspRun nominal;

@@ -139,6 +139,9 @@ struct QualityResult {
   std::int64_t count(Outcome outcome) const { return outcome_counts[static_cast<int>(outcome)]; }
   const MeasureSummary& measure(Measure m) const { return measures[static_cast<int>(m)]; }
   std::string FullReport() const;  // a few lines: estimates, interval, every outcome, timing
+  // One line on the lift (lift.h) for reports: the lift quality and its interval when known, else the
+  // tip pinches if there are any; empty otherwise.
+  std::string LiftReport() const;
 };
 
 // The estimates from a tally (timing fields left 0); the lift's too if `lift_known`.
