@@ -11,6 +11,7 @@
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/lift.h"
 #include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
 #include "tests/test_parts.h"
 
@@ -330,6 +331,32 @@ TEST(LiftQuality, NotKnownWithoutMassPropertiesAndArmsRewardTheChosenSuccess) {
   for (std::int64_t j = 0; j < q.samples; ++j) lift_pulls += lift_arms.Pull(0, j), planar_pulls += planar_arms.Pull(0, j);
   EXPECT_EQ(lift_pulls, q.lift_successes);
   EXPECT_EQ(planar_pulls, q.successes);
+}
+
+TEST(LiftQuality, PlanMaximisesTheLiftWhenTheMassIsKnown) {
+  // Two grasps of the 0.157 kg plate held with 2 N, both always force closure under a small error: 25
+  // off centre (dropped when lifted) and centred (held). On force closure they tie; on the lift, the
+  // default with mass properties, the centred one wins without a tie-break.
+  Candidate off{"off", {75, 20}, 90, 80};
+  Candidate centred{"centred", {50, 20}, 90, 80};
+  Uncertainty u;
+  u.position_std = 1;
+  u.orientation_std = Rad(1);
+  PlanOptions options;
+  options.refine_enabled = false;
+  options.rank.budget = 200;
+  options.top = 2;
+  options.tie_break = TieBreak::kNone;
+  const double mass = 7850 * 100 * 40 * 5 * 1e-9;
+  const PlanResult lift = Plan(RectangleScene(mass, 2), u, {off, centred}, options, {2});
+  EXPECT_EQ(lift.best.candidate.id, "centred");
+  EXPECT_EQ(lift.best.validation.lift_quality, 1);
+  EXPECT_EQ(lift.best.validation.success, Success::kLift);
+  for (const ValidatedGrasp& g : lift.top) {
+    if (g.candidate.id != "off") continue;
+    EXPECT_EQ(g.validation.mean, 1);                // force closure as often as the centred grasp ...
+    EXPECT_LT(g.validation.lift_quality, 0.1);      // ... held only where the error centres it
+  }
 }
 
 }  // namespace
