@@ -111,6 +111,7 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
               ZeroIfNegligible(best.center.x(), d), ZeroIfNegligible(best.center.y(), d), units,
               ZeroIfNegligible(best.angle_deg, 360), best.opening, units);
   std::printf("quality      %s on fresh pose errors, 95%% interval\n", quality(r.best.validation).c_str());
+  if (const std::string lift = r.best.validation.LiftReport(); !lift.empty()) std::printf("lift         %s\n", lift.c_str());
   if (!r.decided_by.empty()) {
     std::printf("choice       tie-break: %zu grasps tied on quality with %s; decided by %s", r.tied.size(),
                 r.tied.front().c_str(), r.decided_by.c_str());
@@ -212,7 +213,11 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
   input.robot = {v.measure(Measure::kPushStroke),    v.measure(Measure::kFinalX),
                  v.measure(Measure::kFinalY),        v.measure(Measure::kFinalThetaDeg),
                  v.measure(Measure::kJawSeparation), v.measure(Measure::kComOffset),
-                 scenario.part.diameter};  // lift quality: not evaluated yet (no mass properties)
+                 scenario.part.diameter};
+  if (v.lift_known) {
+    input.robot.lift_quality = v.lift_quality;
+    input.robot.lift_samples = v.samples;
+  }
   const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
   input.nominal = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, {}).front();
   PushGraspRunsRequest strip;
@@ -220,6 +225,7 @@ void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const S
   strip.seed = options.seed;
   input.outcomes = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, strip);
   input.refined = r.best_is_refined;
+  input.lift = r.best.validation.LiftReport();
   if (!r.decided_by.empty()) {
     input.choice = "tie-break among " + std::to_string(r.tied.size()) + " grasps tied on quality, decided by " +
                    r.decided_by;

@@ -199,6 +199,8 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
        << "<p class=\"quality\">quality <b>" << QualityText(in.best.quality, in.best.samples) << "</b>, 95% interval ["
        << QualityText(in.best.ci_low, in.best.samples) << ", " << QualityText(in.best.ci_high, in.best.samples)
        << "] from " << in.best.samples << " samples</p>\n"
+       // The lift (docs/physics.md, "The lift"): a line of its own.
+       << (in.lift.empty() ? "" : "<p class=\"lift\">" + Escape(in.lift) + "</p>\n")
        << "<p>" << Escape(GraspText(in.best.grasp, in.units, in.part.diameter)) << "; "
        << (in.refined ? "refined by the optimiser (quality re-estimated on fresh samples)"
                       : "a candidate as generated (not refined)")

@@ -58,6 +58,7 @@ struct PlanReportInput {
   std::uint64_t seed = 1;        // the outcome strip shows samples 0 … K−1 of this seed's evaluation stream
   ReportGrasp best;
   ReportRobot robot;             // the best grasp in robot terms
+  std::string lift;  // the best grasp's line on the lift (QualityResult::LiftReport); empty: none
   // The best grasp's push-grasps (SimulatePushGraspRuns): at the nominal pose, and the outcome strip on
   // samples 0 … K−1 of `seed` (K >= 1, successes first).
   PushGraspRun nominal;
