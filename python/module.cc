@@ -167,41 +167,19 @@ auto RunCancellable(const py::object& progress, int threads, Work work) -> declt
 
 // ---- Scenarios built in Python ----
 
-void Require(bool ok, const std::string& field, const std::string& valid, double value) {
-  if (!ok) {
-    std::ostringstream text;
-    text << field << ": must be " << valid << ", got " << value;
-    throw InputError(text.str());
-  }
-}
-
-// What the YAML reader checks of a file's values, for a scenario put together in Python.
+// What the YAML reader checks of a file's values, for a scenario put together in Python: the same
+// library checks (each key's declared range and the rules between keys), in the reader's words.
 void CheckScenario(const Scenario& s) {
-  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
-  const Gripper& g = s.gripper;
+  const auto check = [](const FieldError& error) {
+    if (error) throw InputError(error.key(), error.key() + ": " + error.problem);
+  };
   if (s.units != "mm" && s.units != "m") throw InputError("units: must be mm or m, got '" + s.units + "'");
   if (s.part.outline.size() < 3) throw InputError("part: missing; give part=pushgrasp.Part(vertices)");
-  Require(positive(g.jaw_length), "gripper.jaw_length", "a finite number > 0", g.jaw_length);
-  Require(positive(g.jaw_thickness), "gripper.jaw_thickness", "a finite number > 0", g.jaw_thickness);
-  Require(positive(g.max_opening), "gripper.max_opening", "a finite number > 0", g.max_opening);
-  Require(non_negative(g.friction), "gripper.friction", "a finite number >= 0", g.friction);
-  Require(non_negative(g.tip_radius) && g.tip_radius < g.jaw_thickness && g.tip_radius <= 0.5 * g.jaw_length,
-          "gripper.tip_radius", "less than gripper.jaw_thickness and at most half gripper.jaw_length", g.tip_radius);
-  ValidateForSimulation(s.part, g);
-  Require(std::isfinite(s.grasp.center.x()) && std::isfinite(s.grasp.center.y()), "grasp.center", "finite",
-          std::isfinite(s.grasp.center.x()) ? s.grasp.center.y() : s.grasp.center.x());
-  Require(std::isfinite(s.grasp.angle), "grasp.angle_deg", "a finite number", s.grasp.angle / kDegree);
-  Require(positive(s.grasp.opening) && s.grasp.opening <= g.max_opening, "grasp.opening",
-          "a finite number > 0 and <= gripper.max_opening", s.grasp.opening);
-  const Uncertainty& u = s.uncertainty;
-  Require(non_negative(u.position_std), "uncertainty.position_std", "a finite number >= 0", u.position_std);
-  Require(non_negative(u.orientation_std), "uncertainty.orientation_std_deg", "a finite number >= 0",
-          u.orientation_std / kDegree);
-  Require(non_negative(u.along_axis_std), "uncertainty.along_axis_std", "a finite number >= 0", u.along_axis_std);
-  Require(!(u.isotropic && u.along_axis_std > 0), "uncertainty.along_axis_std", "0 with isotropic: true",
-          u.along_axis_std);
-  if (const std::string e = s.simulation.Validate(); !e.empty()) throw InputError("simulation." + e);
+  check(GripperError(s.gripper));
+  ValidateForSimulation(s.part, s.gripper);
+  check(GraspError(s.grasp, s.gripper));
+  check(UncertaintyError(s.uncertainty));
+  check(s.simulation.Validate().In("simulation"));
 }
 
 Polygon ToPolygon(const py::handle& vertices, const std::string& field) {
@@ -327,6 +305,46 @@ void Field(py::class_<C>& cls, const char* name, T C::*member) {
       name, [member](const C& o) -> const T& { return o.*member; },
       [member, qualified](C& o, const py::object& value) { o.*member = Argument<T>(value, qualified); },
       py::return_value_policy::reference_internal);
+}
+
+// Calls f(field) for the field of `o` whose declared key (fields.h) is `key`, if its value is a V.
+template <typename V, typename C, typename F>
+void WithDeclaredField(C& o, std::string_view key, F&& f) {
+  VisitConfigKeys(o, [&](const FieldSpec& spec, auto&& field) {
+    if constexpr (std::is_same_v<typename FieldValue<std::remove_cvref_t<decltype(field)>>::type, V>)
+      if (spec.key == key) f(field);
+  });
+}
+
+// A read-write attribute for every number and bool key the class's struct declares (its
+// VisitConfigKeys), by the key's name; a key in a sub-map (uncertainty's friction.range) is none.
+template <typename C>
+void DeclaredFields(py::class_<C>& cls) {
+  const C probe{};
+  VisitConfigKeys(probe, [&cls](const FieldSpec& spec, const auto& field) {
+    using V = typename FieldValue<std::remove_cvref_t<decltype(field)>>::type;
+    if constexpr (std::is_same_v<V, double> || std::is_same_v<V, bool>) {
+      if (spec.key.find('.') != std::string_view::npos) return;
+      const std::string key(spec.key), qualified = cls.attr("__name__").template cast<std::string>() + "." + key;
+      cls.def_property(
+          key.c_str(),
+          [key](const C& o) {
+            V value{};
+            WithDeclaredField<V>(o, key, [&value](const auto& f) {
+              if constexpr (kIsAccessor<std::remove_cvref_t<decltype(f)>>) value = f.get();
+              else value = f;
+            });
+            return value;
+          },
+          [key, qualified](C& o, const py::object& given) {
+            const V value = Argument<V>(given, qualified);
+            WithDeclaredField<V>(o, key, [&value](auto&& f) {
+              if constexpr (kIsAccessor<std::remove_cvref_t<decltype(f)>>) f.set(value);
+              else f = value;
+            });
+          });
+    }
+  });
 }
 
 // ---- The commands ----
@@ -468,7 +486,7 @@ CandidateOptions MakeCandidateOptions(const Scenario& scenario, std::optional<do
   if (angle_step_deg) options.angle_step_deg = *angle_step_deg;
   if (offsets) options.offsets = *offsets;
   if (clearance) options.clearance = *clearance;
-  if (const std::string e = options.Validate(); !e.empty()) throw InputError("candidates." + e);
+  if (const FieldError e = options.Validate().In("candidates")) throw InputError(e);
   return options;
 }
 
@@ -730,10 +748,7 @@ PYBIND11_MODULE(_pushgrasp, m) {
            py::kw_only(), py::arg("jaw_length") = 60.0, py::arg("jaw_thickness") = 10.0, py::arg("max_opening") = 200.0,
            py::arg("friction") = 0.5, py::arg("tip_radius") = py::none(),
            "tip_radius: the jaws' rounded tips; None: a tenth of jaw_thickness, as a scenario file's default.");
-  for (const auto& [name, member] : {std::pair{"jaw_length", &Gripper::jaw_length}, std::pair{"jaw_thickness", &Gripper::jaw_thickness},
-                                     std::pair{"max_opening", &Gripper::max_opening}, std::pair{"friction", &Gripper::friction},
-                                     std::pair{"tip_radius", &Gripper::tip_radius}})
-    Field(gripper, name, member);
+  DeclaredFields(gripper);
   gripper
       .def("__repr__", [](const Gripper& g) {
         return "Gripper(jaw_length=" + py::repr(py::float_(g.jaw_length)).cast<std::string>() +
@@ -756,11 +771,8 @@ PYBIND11_MODULE(_pushgrasp, m) {
           [](Grasp& g, const py::object& value) {
             const auto c = Argument<std::pair<double, double>>(value, "Grasp.center");
             g.center = Vec2(c.first, c.second);
-          })
-      .def_property(
-          "angle_deg", [](const Grasp& g) { return g.angle / kDegree; },
-          [](Grasp& g, const py::object& value) { g.angle = Argument<double>(value, "Grasp.angle_deg") * kDegree; });
-  Field(grasp, "opening", &Grasp::opening);
+          });
+  DeclaredFields(grasp);  // angle_deg, opening
   grasp
       .def("__repr__", [](const Grasp& g) {
         return "Grasp(center=(" + py::repr(py::float_(g.center.x())).cast<std::string>() + ", " +
@@ -780,15 +792,8 @@ PYBIND11_MODULE(_pushgrasp, m) {
                                 Argument<bool>(isotropic, "Uncertainty.isotropic")};
            }),
            py::kw_only(), py::arg("position_std") = 0.0, py::arg("orientation_std_deg") = 0.0,
-           py::arg("along_axis_std") = 0.0, py::arg("isotropic") = false)
-      .def_property(
-          "orientation_std_deg", [](const Uncertainty& u) { return u.orientation_std / kDegree; },
-          [](Uncertainty& u, const py::object& value) {
-            u.orientation_std = Argument<double>(value, "Uncertainty.orientation_std_deg") * kDegree;
-          });
-  Field(uncertainty, "position_std", &Uncertainty::position_std);
-  Field(uncertainty, "along_axis_std", &Uncertainty::along_axis_std);
-  Field(uncertainty, "isotropic", &Uncertainty::isotropic);
+           py::arg("along_axis_std") = 0.0, py::arg("isotropic") = false);
+  DeclaredFields(uncertainty);  // position_std, orientation_std_deg, along_axis_std, isotropic
 
   py::class_<Part>(m, "Part", "A flat polygonal part, validated (simple, non-zero area); vertices in the scenario's unit.")
       .def(py::init(&MakePythonPart), py::arg("vertices"), py::kw_only(), py::arg("name") = "part",

@@ -98,23 +98,20 @@ TEST(Outcome, NamesRoundTrip) {
   EXPECT_FALSE(OutcomeFromString("").has_value());
 }
 
-TEST(SimulationOptions, ValidateNamesTheField) {
-  EXPECT_EQ(SimulationOptions{}.Validate(), "");
-  SimulationOptions o;
-  o.step_scale = 0;
-  EXPECT_NE(o.Validate().find("step_scale"), std::string::npos) << o.Validate();
-  o = {};
-  o.max_steps = 0;
-  EXPECT_NE(o.Validate().find("max_steps"), std::string::npos) << o.Validate();
-  o = {};
-  o.settle_travel = -1;
-  EXPECT_NE(o.Validate().find("settle_travel"), std::string::npos) << o.Validate();
-  o = {};
-  o.stick_margin = 1;
-  EXPECT_NE(o.Validate().find("stick_margin"), std::string::npos) << o.Validate();
-  o = {};
-  o.window_scale = 0;
-  EXPECT_NE(o.Validate().find("window_scale"), std::string::npos) << o.Validate();
+TEST(SimulationOptions, ValidateNamesTheFieldAndItsDeclaredRange) {
+  EXPECT_FALSE(SimulationOptions{}.Validate());
+  const auto error = [](auto change) {
+    SimulationOptions o;
+    change(o);
+    return o.Validate();
+  };
+  EXPECT_EQ(error([](auto& o) { o.step_scale = 0; }).message(), "step_scale must be a finite number > 0, got 0");
+  EXPECT_EQ(error([](auto& o) { o.max_steps = 0; }).field, "max_steps");
+  EXPECT_EQ(error([](auto& o) { o.settle_travel = -1; }).field, "settle_travel");
+  EXPECT_EQ(error([](auto& o) { o.stick_margin = 1; }).message(), "stick_margin must be a finite number in [0, 1), got 1");
+  EXPECT_EQ(error([](auto& o) { o.window_scale = 0; }).field, "window_scale");
+  EXPECT_EQ(error([](auto& o) { o.collision_tolerance = 0.02; }).message(),
+            "collision_tolerance must be a finite number in [0, 0.01], got 0.02");
 }
 
 TEST(PartPose, NominalAndErrorFollowTheConventions) {

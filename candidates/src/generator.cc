@@ -82,22 +82,16 @@ FieldError CandidateOptions::Validate() const {
     field = name;
     return out;
   };
-  if (!std::isfinite(angle_step_deg) || angle_step_deg < kMinStepDeg || angle_step_deg > 360)
-    invalid("angle_step_deg") << "must be a finite number in [" << kMinStepDeg << ", 360], got " << angle_step_deg;
-  else if (offsets < 1 || offsets > kMaxOffsets)
-    invalid("offsets") << "must be an integer in [1, " << kMaxOffsets << "], got " << offsets;
-  else if (const auto angles = static_cast<int>(GridAnglesDeg(angle_step_deg).size());
+  static_assert(kMinStepDeg == 0.01 && kMaxOffsets == 10000, "the ranges VisitConfigKeys(CandidateOptions) declares");
+  if (const FieldError error = CheckDeclaredRanges(*this)) return error;
+  if (const auto angles = static_cast<int>(GridAnglesDeg(angle_step_deg).size());
            static_cast<std::int64_t>(angles) * offsets > kMaxGridProposals)
     invalid("offsets") << "with angle_step_deg " << angle_step_deg << " (" << angles << " grid angles) must be at most "
                        << kMaxGridProposals / angles << ": the grid proposes angles x offsets grasps, at most "
                        << kMaxGridProposals << "; got " << offsets << " (" << static_cast<std::int64_t>(angles) * offsets
                        << " grasps); raise angle_step_deg or lower offsets";
-  else if (clearance && !finite_at_least(*clearance, 0))
-    invalid("clearance") << "must be a finite number >= 0, got " << *clearance;
   else if (!finite_at_least(clearance_diameters, 0))
     invalid("clearance_diameters") << "must be a finite number >= 0, got " << clearance_diameters;
-  else if (!finite_at_least(lateral_margin, 0))
-    invalid("lateral_margin") << "must be a finite number >= 0, got " << lateral_margin;
   else if (!finite_at_least(angle_tolerance_deg, 0))
     invalid("angle_tolerance_deg") << "must be a finite number >= 0, got " << angle_tolerance_deg;
   else if (!finite_at_least(position_tolerance, 0))

@@ -28,45 +28,11 @@ std::optional<Engine> EngineFromString(std::string_view name) {
   return std::nullopt;
 }
 
-namespace {
-
-// A coarser collision outline would no longer be the part's (0.01·d is 8 times Box2D's skin here).
-constexpr double kMaxCollisionTolerance = 0.01;
-
-// The first invalid field of `o` and what it must be; {nullptr, ""} if valid.
-std::pair<const char*, const char*> FirstInvalid(const SimulationOptions& o) {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(o.step_scale)) return {"step_scale", "must be a finite number > 0"};
-  if (o.max_steps < 1) return {"max_steps", "must be at least 1"};
-  if (!positive(o.settle_travel)) return {"settle_travel", "must be a finite number > 0"};
-  if (!positive(o.settle_rotation_deg)) return {"settle_rotation_deg", "must be a finite number > 0"};
-  if (!positive(o.settle_slide)) return {"settle_slide", "must be a finite number > 0"};
-  if (!positive(o.stall_travel)) return {"stall_travel", "must be a finite number > 0"};
-  if (!positive(o.stall_fraction) || o.stall_fraction >= 1) return {"stall_fraction", "must be in (0, 1)"};
-  if (!(o.stick_margin >= 0 && o.stick_margin < 1)) return {"stick_margin", "must be in [0, 1)"};
-  if (!positive(o.window_scale)) return {"window_scale", "must be a finite number > 0"};
-  if (!(o.friction_tolerance >= 0 && o.friction_tolerance < 1)) return {"friction_tolerance", "must be in [0, 1)"};
-  if (!(o.collision_tolerance >= 0 && o.collision_tolerance <= kMaxCollisionTolerance))
-    return {"collision_tolerance", "must be in [0, 0.01] (diameters)"};
-  return {nullptr, ""};
-}
-
-}  // namespace
-
-std::string SimulationOptions::Validate() const {
-  const auto [field, rule] = FirstInvalid(*this);
-  return field == nullptr ? std::string() : std::string(field) + " " + rule;
-}
-
-std::string SimulationOptions::InvalidField() const {
-  const char* field = FirstInvalid(*this).first;
-  return field == nullptr ? std::string() : field;
-}
+FieldError SimulationOptions::Validate() const { return CheckDeclaredRanges(*this); }
 
 Scene::Scene(Part part, Gripper gripper, SimulationOptions options)
     : part_(std::move(part)), gripper_(gripper), options_(options) {
-  if (const std::string error = options_.Validate(); !error.empty())
-    throw InputError("simulation." + options_.InvalidField(), "simulation." + error);
+  if (const FieldError error = options_.Validate()) throw InputError(error.In("simulation"));
   collision_outline_ = part_.outline;
   if (options_.collision_tolerance > 0) {
     const double tolerance = options_.collision_tolerance * part_.diameter;

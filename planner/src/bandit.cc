@@ -84,7 +84,7 @@ double Score(const BanditState& s, const Selector& selector, int k, bool lower_b
 std::uint64_t JobFingerprint(int arms, const PlannerOptions& o) {
   using processes::Fingerprint;
   std::uint64_t h = Fingerprint(processes::kFingerprintStart, arms);
-  VisitConfigKeys(o, [&h](const char*, const auto& field) { h = Fingerprint(h, field); });
+  VisitConfigKeys(o, [&h](const FieldSpec&, const auto& field) { h = Fingerprint(h, field); });
   return Fingerprint(h, o.seed);  // evaluation.seed's, not a planner key
 }
 
@@ -128,20 +128,10 @@ std::string_view ToString(StopReason reason) {
 }
 
 FieldError PlannerOptions::Validate(int arms) const {
-  if (ToString(policy) == "unknown") return {"policy", "must be one of " + PolicyNames()};
-  if (budget < 1) return {"budget", "must be >= 1, got " + std::to_string(budget)};
+  if (const FieldError error = CheckDeclaredRanges(*this)) return error;
   if (arms > 0 && NeedsPullPerArm(policy) && budget < arms)
     return {"budget", "must be >= the number of arms (" + std::to_string(arms) + ") for policy " +
                           std::string(ToString(policy)) + ", got " + std::to_string(budget)};
-  if (!(time_limit >= 0) || !std::isfinite(time_limit)) return {"time_limit", "must be a finite number >= 0, got " + Number(time_limit)};
-  if (!(epsilon >= 0) || !std::isfinite(epsilon)) return {"epsilon", "must be a finite number >= 0, got " + Number(epsilon)};
-  if (!(delta > 0 && delta < 1)) return {"delta", "must be in (0, 1), got " + Number(delta)};
-  if (batch < 1) return {"batch", "must be >= 1, got " + std::to_string(batch)};
-  if (prune_interval < 1) return {"prune_interval", "must be >= 1, got " + std::to_string(prune_interval)};
-  if (!(prune_fraction > 0 && prune_fraction < 1)) return {"prune_fraction", "must be in (0, 1), got " + Number(prune_fraction)};
-  if (!(neighbour_weight >= 0) || !std::isfinite(neighbour_weight))
-    return {"neighbour_weight", "must be a finite number >= 0, got " + Number(neighbour_weight)};
-  if (!(twin_weight >= 0 && twin_weight <= 1)) return {"twin_weight", "must be in [0, 1], got " + Number(twin_weight)};
   return {};
 }
 

@@ -129,23 +129,9 @@ RankChoice ChooseFromRanking(const Scene& scene, const Uncertainty& uncertainty,
 }
 
 FieldError PlanOptions::Validate(int candidates) const {
-  std::ostringstream out;
-  const char* field = nullptr;
-  const auto invalid = [&](const char* name) -> std::ostream& {
-    field = name;
-    return out;
-  };
-  if (validation_samples < kMinValidationSamples)
-    invalid("validation_samples") << "must be an integer >= " << kMinValidationSamples << ", got " << validation_samples;
-  else if (top < 1)
-    invalid("top") << "must be an integer >= 1, got " << top;
-  else if (!(robustness_factor >= 1 && robustness_factor <= 100))
-    invalid("robustness_factor") << "must be a number in [1, 100], got " << robustness_factor;
-  else if (robustness_samples < 100)
-    invalid("robustness_samples") << "must be an integer >= 100, got " << robustness_samples;
-  else if (!(time_limit >= 0 && time_limit < 1e300))
-    invalid("time_limit") << "must be a number >= 0, got " << time_limit;
-  if (field != nullptr) return {field, out.str()};
+  static_assert(kMinValidationSamples == 2000, "the range VisitConfigKeys(PlanOptions) declares");
+  if (const FieldError error = CheckDeclaredRanges(*this)) return error;
+  if (time_limit >= 1e300) return {"time_limit", "must be a finite number >= 0 below 1e300, got " + std::to_string(time_limit)};
   return ValidateNested(seed, rank, refine, candidates, "the plan");
 }
 

@@ -77,39 +77,17 @@ std::string RefineAlgorithmNames() {
   return names;
 }
 
+std::vector<std::string> RefineAlgorithms() {
+  std::vector<std::string> names;
+  for (const AlgorithmName& a : kAlgorithms) names.emplace_back(a.name);
+  return names;
+}
+
 bool IsRefineAlgorithm(const std::string& name) {
   return std::any_of(kAlgorithms.begin(), kAlgorithms.end(), [&](const AlgorithmName& a) { return name == a.name; });
 }
 
-FieldError RefineOptions::Validate() const {
-  std::ostringstream out;
-  const char* field = nullptr;
-  const auto invalid = [&](const char* name) -> std::ostream& {
-    field = name;
-    return out;
-  };
-  const auto bad_range = [](const std::optional<Range>& r) {
-    return r && !(std::isfinite(r->low) && std::isfinite(r->high) && r->low <= r->high);
-  };
-  if (!IsRefineAlgorithm(algorithm))
-    invalid("algorithm") << "must be one of " << RefineAlgorithmNames() << " (NLopt's derivative-free algorithms), got "
-                         << algorithm;
-  else if (max_evaluations < 1)
-    invalid("max_evaluations") << "must be an integer >= 1, got " << max_evaluations;
-  else if (samples < 1)
-    invalid("samples") << "must be an integer >= 1, got " << samples;
-  else if (!(xtol > 0 && xtol < 1))
-    invalid("xtol") << "must be in (0, 1), got " << xtol;
-  else if (!(std::isfinite(time_limit) && time_limit >= 0))
-    invalid("time_limit") << "must be a number >= 0, got " << time_limit;
-  else if (bad_range(angle_deg_bounds))
-    invalid("angle_deg_bounds") << "must be [low, high] with low <= high";
-  else if (bad_range(lateral_bounds))
-    invalid("lateral_bounds") << "must be [low, high] with low <= high";
-  else if (bad_range(clearance_bounds))
-    invalid("clearance_bounds") << "must be [low, high] with low <= high";
-  return field == nullptr ? FieldError{} : FieldError{field, out.str()};
-}
+FieldError RefineOptions::Validate() const { return CheckDeclaredRanges(*this); }
 
 PlacementBounds NeighbourBounds(const Part& part, const Gripper& gripper, const Candidate& start,
                                 const std::vector<Candidate>& candidates) {

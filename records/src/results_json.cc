@@ -175,36 +175,81 @@ nlohmann::ordered_json SweepJson(const Scenario& scenario, const QualityOptions&
   return json;
 }
 
-nlohmann::ordered_json EffectiveJson(const Scenario& sc, const PlanOptions& o) {
-  nlohmann::ordered_json outline = nlohmann::ordered_json::array();
-  for (const Vec2& v : sc.part.outline) outline.push_back({v.x(), v.y()});
-  const Gripper& g = sc.gripper;
-  const SimulationOptions& s = sc.simulation;
-  return {{"units", sc.units},
-          {"accept_unusual_sizes", sc.accept_unusual_sizes},
-          {"part", {{"name", sc.part.name}, {"outline", outline}, {"centroid", {sc.part.centroid.x(), sc.part.centroid.y()}},
-                    {"mean_radius", sc.part.mean_radius}, {"diameter", sc.part.diameter}}},
-          {"gripper", {{"jaw_length", g.jaw_length}, {"jaw_thickness", g.jaw_thickness},
-                       {"max_opening", g.max_opening}, {"friction", g.friction}}},
-          {"uncertainty", {{"position_std", sc.uncertainty.position_std},
-                           {"orientation_std_deg", sc.uncertainty.orientation_std / kDegree},
-                           {"along_axis_std", sc.uncertainty.along_axis_std}}},
-          {"simulation", {{"accuracy", std::string(ToString(s.accuracy))},
-                          {"engine", std::string(ToString(EngineInUse(s)))}, {"step_scale", s.step_scale},
-                          {"max_steps", s.max_steps}, {"settle_travel", s.settle_travel},
-                          {"settle_rotation_deg", s.settle_rotation_deg}, {"settle_slide", s.settle_slide},
-                          {"stall_travel", s.stall_travel}, {"stall_fraction", s.stall_fraction},
-                          {"friction_tolerance", s.friction_tolerance},
-                          {"collision_tolerance", s.collision_tolerance}}},
-          {"planner", {{"policy", std::string(ToString(o.rank.policy))}, {"budget", o.rank.budget},
-                       {"batch", o.rank.batch}, {"time_limit", o.rank.time_limit}}},
-          {"refine", {{"enabled", o.refine_enabled}, {"algorithm", o.refine.algorithm},
-                      {"max_evaluations", o.refine.max_evaluations}, {"samples", o.refine.samples},
-                      {"xtol", o.refine.xtol}}},
-          {"plan", {{"validation_samples", o.validation_samples}, {"top", o.top}, {"time_limit", o.time_limit},
-                    {"tie_break", std::string(ToString(o.tie_break))}, {"robustness_factor", o.robustness_factor},
-                    {"robustness_samples", o.robustness_samples}}},
-          {"seed", o.seed}};
+namespace {
+
+nlohmann::ordered_json PointJson(const Vec2& p) { return {p.x(), p.y()}; }
+nlohmann::ordered_json PolygonJson(const Polygon& polygon) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Vec2& v : polygon) list.push_back(PointJson(v));
+  return list;
+}
+
+// A declared key's value as its scenario file writes it (evaluator/fields.h): a choice by its name,
+// an unset optional as null, a range as [low, high].
+template <typename T>
+nlohmann::ordered_json FieldJson(const FieldSpec& spec, const T& field) {
+  if constexpr (kIsAccessor<T>) {
+    return FieldJson(spec, field.get());
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (spec.kind == FieldKind::kChoice) return spec.choices()[field ? 0 : 1];  // true is the first name
+    return field;
+  } else if constexpr (std::is_enum_v<T>) {
+    return std::string(ToString(field));
+  } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+    return field ? nlohmann::ordered_json(*field) : nlohmann::ordered_json(nullptr);
+  } else if constexpr (std::is_same_v<T, std::optional<Range>>) {
+    return field ? nlohmann::ordered_json({field->low, field->high}) : nlohmann::ordered_json(nullptr);
+  } else if constexpr (std::is_same_v<T, Vec2>) {
+    return PointJson(field);
+  } else {
+    return field;
+  }
+}
+
+// Every declared key of `options` into `json`, "friction.range" as `friction: {range: ...}`.
+template <typename Options>
+void AddFields(const Options& options, nlohmann::ordered_json* json) {
+  VisitConfigKeys(options, [json](const FieldSpec& spec, const auto& field) {
+    if (spec.record == FieldRecord::kInputOnly) return;
+    const std::string key(spec.key);
+    const std::size_t dot = key.find('.');
+    if (dot == std::string::npos) (*json)[key] = FieldJson(spec, field);
+    else (*json)[key.substr(0, dot)][key.substr(dot + 1)] = FieldJson(spec, field);
+  });
+}
+
+}  // namespace
+
+nlohmann::ordered_json EffectiveJson(const Scenario& sc) {
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  AddFields(sc, &json);
+  const Part& part = sc.part;
+  nlohmann::ordered_json holes = nlohmann::ordered_json::array();
+  for (const Polygon& hole : part.holes) holes.push_back(PolygonJson(hole));
+  // The part as its vertices and holes (a drawing's too, flattened); the rest derived (PartKeys()).
+  json["part"] = {{"name", part.name},          {"vertices", PolygonJson(part.outline)}, {"holes", holes},
+                  {"outline", PolygonJson(part.outline)}, {"centroid", PointJson(part.centroid)},
+                  {"mean_radius", part.mean_radius}, {"diameter", part.diameter}};
+  VisitSections(sc, [&](const char* name, const auto& options) {
+    if (std::string_view(name) == "grasp" && !sc.grasp_given) return;  // a plan's scenario has none
+    AddFields(options, &json[name]);
+  });
+  // What ran: the reference accuracy is always Box2D's (EngineInUse), as plan.json always said.
+  json["simulation"]["engine"] = std::string(ToString(EngineInUse(sc.simulation)));
+  json["refine"]["enabled"] = sc.plan.refine_enabled;  // derived: plan.refine
+  json["seed"] = sc.evaluation.seed;                   // derived: evaluation.seed
+  return json;
+}
+
+nlohmann::ordered_json EffectiveJson(const Scenario& scenario, const PlanOptions& o) {
+  Scenario ran = scenario;  // with the plan's own options, after its flags
+  ran.planner = o.rank;
+  ran.refine = o.refine;
+  ran.plan = o;
+  ran.plan.rank = {};
+  ran.plan.refine = {};
+  ran.evaluation.seed = o.seed;
+  return EffectiveJson(ran);
 }
 
 void AddCollisionOutline(const Scene& scene, nlohmann::ordered_json* json) {

@@ -34,49 +34,62 @@ constexpr double kDegree = std::numbers::pi / 180;
 
 using Keys = std::vector<std::string>;
 
-// The keys of an options struct's section, from its own list (VisitConfigKeys).
+// The keys of a section as its map holds them, from its declaration: "friction.range" is the key
+// `friction` (a map of its own keys).
 template <typename Options>
-Keys ConfigKeysOf() {
+Keys SectionKeysOf() {
   Keys keys;
-  VisitConfigKeys(Options{}, [&keys](const char* key, const auto&) { keys.push_back(key); });
+  const Options options{};
+  VisitConfigKeys(options, [&keys](const FieldSpec& spec, const auto&) {
+    const std::string name(spec.key.substr(0, spec.key.find('.')));
+    if (std::find(keys.begin(), keys.end(), name) == keys.end()) keys.push_back(name);
+  });
   return keys;
 }
 
-// The known keys of each section: unknown keys are errors with a suggestion of the nearest.
-const Keys kTopKeys = {"units",      "accept_unusual_sizes", "part",    "gripper", "grasp", "uncertainty",
-                       "evaluation", "simulation",           "candidates", "planner", "refine", "plan"};
-const Keys kPartKeys = {"name", "vertices", "holes", "file", "layer", "element_id", "chord_tolerance", "file_units"};
-const Keys kPartFileKeys = {"name", "vertices", "holes"};
+// The keys of `Options`' sub-map `map` ("friction" of uncertainty: range, std).
+template <typename Options>
+Keys SubKeysOf(const std::string& map) {
+  Keys keys;
+  const Options options{};
+  VisitConfigKeys(options, [&](const FieldSpec& spec, const auto&) {
+    if (spec.key.substr(0, spec.key.find('.')) == map && spec.key.find('.') != std::string_view::npos)
+      keys.emplace_back(spec.key.substr(map.size() + 1));
+  });
+  return keys;
+}
+
+// Every section's name and known keys, in the file's order; unknown keys are errors with a
+// suggestion of the nearest.
+const std::vector<std::pair<std::string, Keys>>& Sections() {
+  static const std::vector<std::pair<std::string, Keys>> sections = [] {
+    std::vector<std::pair<std::string, Keys>> list;
+    Keys part;
+    for (const FieldSpec& spec : PartKeys())
+      if (spec.record != FieldRecord::kDerived) part.emplace_back(spec.key);
+    list.emplace_back("part", part);
+    const Scenario scenario;
+    VisitSections(scenario, [&](const char* name, const auto& options) {
+      list.emplace_back(name, SectionKeysOf<std::remove_cvref_t<decltype(options)>>());
+    });
+    return list;
+  }();
+  return sections;
+}
+
+const Keys kTopKeys = [] {
+  Keys keys = SectionKeysOf<Scenario>();  // units, accept_unusual_sizes
+  for (const auto& [name, fields] : Sections()) keys.push_back(name);
+  return keys;
+}();
+const Keys kPartFileKeys = {"name", "vertices", "holes"};  // a part file's own keys
 // Only with a DXF or SVG part.file.
 const Keys kCadKeys = {"layer", "element_id", "chord_tolerance", "file_units"};
-const Keys kGripperKeys = {"jaw_length", "jaw_thickness", "max_opening", "friction", "tip_radius"};
-const Keys kGraspKeys = {"center", "angle_deg", "opening"};
-const Keys kUncertaintyKeys = {"position_std", "orientation_std_deg", "along_axis_std", "isotropic",
-                               "friction",     "shape_tolerance",     "com_offset"};
-// Beyond the pose: each a map of its distribution's parameters (docs/uncertainty.md).
-const Keys kFrictionKeys = {"range", "std"};
-const Keys kShapeToleranceKeys = {"std", "bound"};
-const Keys kComOffsetKeys = {"std"};
-const Keys kEvaluationKeys = {"samples", "seed"};
-const Keys kSimulationKeys = {"accuracy",     "engine",       "step_scale",          "max_steps",    "settle_travel",
-                              "settle_slide", "settle_rotation_deg", "stall_travel", "stall_fraction",
-                              "stick_margin", "window_scale",        "friction_tolerance", "collision_tolerance"};
-const Keys kCandidatesKeys = ConfigKeysOf<CandidateOptions>();
-const Keys kPlannerKeys = ConfigKeysOf<PlannerOptions>();
-const Keys kRefineKeys = ConfigKeysOf<RefineOptions>();
-const Keys kPlanKeys = ConfigKeysOf<PlanOptions>();
+const Keys kGripperKeys = SectionKeysOf<Gripper>();
 
 const Keys* SectionKeys(const std::string& section) {
-  if (section == "part") return &kPartKeys;
-  if (section == "gripper") return &kGripperKeys;
-  if (section == "grasp") return &kGraspKeys;
-  if (section == "uncertainty") return &kUncertaintyKeys;
-  if (section == "evaluation") return &kEvaluationKeys;
-  if (section == "simulation") return &kSimulationKeys;
-  if (section == "candidates") return &kCandidatesKeys;
-  if (section == "planner") return &kPlannerKeys;
-  if (section == "refine") return &kRefineKeys;
-  if (section == "plan") return &kPlanKeys;
+  for (const auto& [name, fields] : Sections())
+    if (name == section) return &fields;
   return nullptr;  // "units" and "accept_unusual_sizes" are leaves
 }
 
@@ -300,45 +313,6 @@ void ReadRange(const Source& source, const Entry& entry, std::optional<Range>* o
   *out = Range{low, high};
 }
 
-// uncertainty.friction, .shape_tolerance and .com_offset (each optional, a map).
-void ReadVariation(const Source& source, const Entry& friction, const Entry& shape, const Entry& com,
-                   const Part& part, Uncertainty* u) {
-  const auto get = [&](const Entry& map, const Keys& keys, const char* name) {
-    if (map.present()) CheckSection(source, map.key, map.value, map.dotted, keys);
-    return Get(map.value, map.dotted, name);
-  };
-  std::optional<Range> range;
-  const Entry range_entry = get(friction, kFrictionKeys, "range");
-  ReadRange(source, range_entry, &range);
-  if (range) {
-    if (range->low < 0) source.Fail(range_entry, "must be [low, high] with 0 <= low <= high");
-    u->friction_uniform = true;
-    u->friction_low = range->low;
-    u->friction_high = range->high;
-  }
-  const Entry friction_std = get(friction, kFrictionKeys, "std");
-  ReadNumber(source, friction_std, Bound::kNonNegative, &u->friction_std);
-  if (range && friction_std.present())
-    source.Fail(friction_std, "give uncertainty.friction.range (uniform) or .std (normal), not both");
-
-  const Entry shape_std = get(shape, kShapeToleranceKeys, "std"), bound = get(shape, kShapeToleranceKeys, "bound");
-  ReadNumber(source, shape_std, Bound::kNonNegative, &u->shape_std);
-  ReadNumber(source, bound, Bound::kNonNegative, &u->shape_bound);
-  if (shape_std.present() && bound.present())
-    source.Fail(bound, "give uncertainty.shape_tolerance.std (Gaussian) or .bound (within a disc), not both");
-  if (u->VariesShape()) {
-    const Entry& given = shape_std.present() ? shape_std : bound;
-    const double tolerance = u->shape_std > 0 ? u->shape_std : u->shape_bound, thinnest = ThinnestFeature(part.outline);
-    if (tolerance > 0.5 * thinnest) {
-      std::ostringstream valid;
-      valid << "must be at most half the part's thinnest feature (" << thinnest << ", so <= " << 0.5 * thinnest
-            << "), got " << tolerance << "; a larger tolerance folds the outline";
-      source.Fail(given, valid.str());
-    }
-  }
-  ReadNumber(source, get(com, kComOffsetKeys, "std"), Bound::kNonNegative, &u->com_offset_std);
-}
-
 // Largest scenario or part file read: a 100,000-vertex outline takes ~3 MB.
 constexpr std::size_t kMaxFileBytes = 64 << 20;
 
@@ -495,7 +469,7 @@ Part ReadPartSection(const Source& source, const YAML::Node& root, const std::st
   const Entry section = Get(root, "", "part");
   if (!section.present())
     throw InputError(source.Where(root, "part") + ": part: missing; give part.vertices or part.file");
-  CheckSection(source, section.key, section.value, "part", kPartKeys);
+  CheckSection(source, section.key, section.value, "part", *SectionKeys("part"));
   const Entry name = Get(section.value, "part", "name");
   const Entry vertices = Get(section.value, "part", "vertices");
   const Entry file = Get(section.value, "part", "file");
@@ -535,162 +509,114 @@ Part ReadPartSection(const Source& source, const YAML::Node& root, const std::st
   return ReadPart(part_source, part_vertices, Get(part_root, "", "holes"), part_name_text, notes);
 }
 
-SimulationOptions ReadSimulation(const Source& source, const YAML::Node& root) {
-  SimulationOptions options;
-  const Entry section = Get(root, "", "simulation");
-  if (!section.present()) return options;
-  CheckSection(source, section.key, section.value, "simulation", kSimulationKeys);
-  const auto get = [&](const std::string& name) { return Get(section.value, "simulation", name); };
-  if (const Entry accuracy = get("accuracy"); accuracy.present()) {
-    const std::string text = accuracy.value.IsScalar() ? accuracy.value.Scalar() : "";
-    bool found = false;
-    for (const Accuracy a : {Accuracy::kDefault, Accuracy::kReference}) {
-      if (text == ToString(a)) {
-        options.accuracy = a;
-        found = true;
-      }
-    }
-    if (!found)
-      source.Fail(accuracy, "must be " + std::string(ToString(Accuracy::kDefault)) + " or " +
-                                std::string(ToString(Accuracy::kReference)) + ", got " +
-                                Describe(accuracy.value));
-  }
-  if (const Entry engine = get("engine"); engine.present()) {
-    const std::optional<Engine> e = EngineFromString(engine.value.IsScalar() ? engine.value.Scalar() : "");
-    if (!e)
-      source.Fail(engine, "must be " + std::string(ToString(Engine::kBox2d)) + " or " +
-                              std::string(ToString(Engine::kEvents)) + ", got " + Describe(engine.value));
-    options.engine = *e;
-  }
-  ReadNumber(source, get("step_scale"), Bound::kAny, &options.step_scale);
-  ReadInteger(source, get("max_steps"), 1, &options.max_steps);
-  ReadNumber(source, get("settle_travel"), Bound::kAny, &options.settle_travel);
-  ReadNumber(source, get("settle_rotation_deg"), Bound::kAny, &options.settle_rotation_deg);
-  ReadNumber(source, get("settle_slide"), Bound::kAny, &options.settle_slide);
-  ReadNumber(source, get("stall_travel"), Bound::kAny, &options.stall_travel);
-  ReadNumber(source, get("stall_fraction"), Bound::kAny, &options.stall_fraction);
-  ReadNumber(source, get("stick_margin"), Bound::kAny, &options.stick_margin);
-  ReadNumber(source, get("window_scale"), Bound::kAny, &options.window_scale);
-  ReadNumber(source, get("friction_tolerance"), Bound::kAny, &options.friction_tolerance);
-  ReadNumber(source, get("collision_tolerance"), Bound::kAny, &options.collision_tolerance);
+// The entry of a declared key under `section`, "friction.range" inside the map `friction`.
+Entry GetKey(const Entry& section, std::string_view key) {
+  const std::size_t dot = key.find('.');
+  if (dot == std::string_view::npos) return Get(section.value, section.dotted, std::string(key));
+  const Entry map = Get(section.value, section.dotted, std::string(key.substr(0, dot)));
+  return Get(map.value, map.dotted, std::string(key.substr(dot + 1)));
+}
 
-  // The ranges belong to the simulator; report its message at the key it names, if given here.
-  if (const std::string error = options.Validate(); !error.empty()) {
-    const Entry blamed = get(options.InvalidField());
-    source.Fail(blamed.present() ? blamed : section, blamed.present() ? error + ", got " + Describe(blamed.value) : error);
-  }
-  return options;
+// One declared key's value into its field, checked against its declaration (evaluator/fields.h):
+// the messages say what the declaration allows.
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, double* out) {
+  const std::optional<double> number = ParseDouble(entry.value);
+  if (!number || !InDeclaredRange(spec, *number))
+    source.Fail(entry, "must be " + AllowedText<double>(spec) + ", got " + Describe(entry.value));
+  *out = *number;
+}
+
+template <typename Int>
+  requires(std::is_integral_v<Int> && !std::is_same_v<Int, bool>)
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, Int* out) {
+  const Int min = std::isfinite(spec.min) ? static_cast<Int>(spec.min) : std::numeric_limits<Int>::min();
+  const Int max = std::isfinite(spec.max) ? static_cast<Int>(spec.max) : std::numeric_limits<Int>::max();
+  ReadInteger(source, entry, min, out, max);
+}
+
+// The index of a choice's name, or a message naming the allowed ones.
+std::size_t ReadChoice(const Source& source, const Entry& entry, const FieldSpec& spec) {
+  const std::vector<std::string> names = spec.choices();
+  const std::string text = entry.value.IsScalar() ? entry.value.Scalar() : "";
+  const auto found = std::find(names.begin(), names.end(), text);
+  if (found == names.end()) source.Fail(entry, "must be " + ChoicesText(spec) + ", got " + Describe(entry.value));
+  return static_cast<std::size_t>(found - names.begin());
+}
+
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, bool* out) {
+  if (spec.kind == FieldKind::kChoice) *out = ReadChoice(source, entry, spec) == 0;  // true is the first name
+  else ReadBool(source, entry, out);
+}
+
+template <typename Enum>
+  requires std::is_enum_v<Enum>
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, Enum* out) {
+  *out = static_cast<Enum>(ReadChoice(source, entry, spec));  // choices are in the enum's order (EnumNames)
+}
+
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, std::string* out) {
+  *out = ReadString(source, entry);
+  if (spec.choices != nullptr) ReadChoice(source, entry, spec);
+}
+
+// An optional value: null (`clearance: ~`, as a record writes an unset one) leaves it unset.
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, std::optional<double>* out) {
+  if (entry.value.IsNull()) return out->reset();
+  double value = 0;
+  ReadField(source, entry, spec, &value);
+  *out = value;
+}
+
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, std::optional<Range>* out) {
+  if (entry.value.IsNull()) return out->reset();
+  ReadRange(source, entry, out);
+  if ((*out)->low < spec.min) source.Fail(entry, RangeRuleText(spec));
+}
+
+void ReadField(const Source& source, const Entry& entry, const FieldSpec&, Vec2* out) {
+  *out = ReadPoint(source, entry.key, entry.value, entry.dotted);
+}
+
+template <typename Value, typename Get, typename Set>
+void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, Accessor<Value, Get, Set>* out) {
+  Value value = out->get();
+  ReadField(source, entry, spec, &value);
+  out->set(value);
+}
+
+// Reads every declared key of `options` that `section` gives (a map CheckSection has checked),
+// checking each sub-map (uncertainty.friction) first; keys not given keep the struct's value.
+template <typename Options>
+void ReadFields(const Source& source, const Entry& section, Options* options) {
+  if (!section.present()) return;
+  std::set<std::string> maps_checked;
+  VisitConfigKeys(*options, [&](const FieldSpec& spec, auto&& field) {
+    if (const std::size_t dot = spec.key.find('.'); dot != std::string_view::npos) {
+      const std::string map(spec.key.substr(0, dot));
+      const Entry sub = Get(section.value, section.dotted, map);
+      if (sub.present() && maps_checked.insert(map).second)
+        CheckSection(source, sub.key, sub.value, sub.dotted, SubKeysOf<Options>(map));
+    }
+    const Entry entry = GetKey(section, spec.key);
+    if (entry.present()) ReadField(source, entry, spec, &field);
+  });
 }
 
 // Reports what an options struct's Validate() refuses at the field's key in `section` if the file
 // gives it, else at the section.
 void FailIfInvalid(const Source& source, const Entry& section, const FieldError& error) {
   if (!error) return;
-  const Entry blamed = Get(section.value, section.dotted, error.field);
+  const Entry blamed = GetKey(section, error.field);
   if (blamed.present()) source.Fail(blamed, error.problem);
   source.Fail(section, error.message());
 }
 
-// The optional `candidates:` section: settings of the candidate generator.
-CandidateOptions ReadCandidates(const Source& source, const YAML::Node& root) {
-  CandidateOptions options;
-  const Entry section = Get(root, "", "candidates");
-  if (!section.present()) return options;
-  CheckSection(source, section.key, section.value, "candidates", kCandidatesKeys);
-  const auto get = [&](const std::string& name) { return Get(section.value, "candidates", name); };
-  ReadNumber(source, get("angle_step_deg"), Bound::kPositive, &options.angle_step_deg);
-  ReadInteger(source, get("offsets"), 1, &options.offsets, 10000);  // the generator's kMaxOffsets
-  if (const Entry clearance = get("clearance"); clearance.present()) {
-    double value = 0;
-    ReadNumber(source, clearance, Bound::kNonNegative, &value);
-    options.clearance = value;
-  }
-  ReadNumber(source, get("lateral_margin"), Bound::kNonNegative, &options.lateral_margin);
-  // The remaining ranges (e.g. the step's upper bound) belong to the generator.
+// An options section: its keys by their declaration, then what its Validate() says of them together.
+template <typename Options>
+Options ReadOptions(const Source& source, const Entry& section) {
+  Options options;
+  ReadFields(source, section, &options);
   FailIfInvalid(source, section, options.Validate());
-  return options;
-}
-
-// The optional `planner:` section: settings of `pushgrasp rank` (the seed is evaluation.seed).
-PlannerOptions ReadPlanner(const Source& source, const YAML::Node& root) {
-  PlannerOptions options;
-  const Entry section = Get(root, "", "planner");
-  if (!section.present()) return options;
-  CheckSection(source, section.key, section.value, "planner", kPlannerKeys);
-  const auto get = [&](const std::string& name) { return Get(section.value, "planner", name); };
-  if (const Entry policy = get("policy"); policy.present()) {
-    const auto parsed = PolicyFromString(policy.value.IsScalar() ? policy.value.Scalar() : "");
-    if (!parsed) source.Fail(policy, "must be one of " + PolicyNames() + ", got " + Describe(policy.value));
-    options.policy = *parsed;
-  }
-  if (const Entry recommend = get("recommend"); recommend.present()) {
-    const std::string text = recommend.value.IsScalar() ? recommend.value.Scalar() : "";
-    if (text != "lower_bound" && text != "mean")
-      source.Fail(recommend, "must be lower_bound or mean, got " + Describe(recommend.value));
-    options.recommend_lower_bound = text == "lower_bound";
-  }
-  ReadInteger(source, get("budget"), std::int64_t{1}, &options.budget, kMaxSamples);
-  ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
-  ReadBool(source, get("certify"), &options.certify);
-  ReadNumber(source, get("epsilon"), Bound::kNonNegative, &options.epsilon);
-  ReadNumber(source, get("delta"), Bound::kPositive, &options.delta);
-  ReadInteger(source, get("batch"), 1, &options.batch);
-  ReadInteger(source, get("prune_interval"), std::int64_t{1}, &options.prune_interval);
-  ReadNumber(source, get("prune_fraction"), Bound::kPositive, &options.prune_fraction);
-  ReadNumber(source, get("neighbour_weight"), Bound::kNonNegative, &options.neighbour_weight);
-  ReadNumber(source, get("twin_weight"), Bound::kNonNegative, &options.twin_weight);
-  // The remaining ranges (delta < 1, prune_fraction < 1, twin_weight <= 1) belong to the planner.
-  FailIfInvalid(source, section, options.Validate());
-  return options;
-}
-
-// The optional `refine:` section: the NLopt refinement of `pushgrasp plan` (refine.h).
-RefineOptions ReadRefine(const Source& source, const YAML::Node& root) {
-  RefineOptions options;
-  const Entry section = Get(root, "", "refine");
-  if (!section.present()) return options;
-  CheckSection(source, section.key, section.value, "refine", kRefineKeys);
-  const auto get = [&](const std::string& name) { return Get(section.value, "refine", name); };
-  if (const Entry algorithm = get("algorithm"); algorithm.present()) {
-    options.algorithm = algorithm.value.IsScalar() ? algorithm.value.Scalar() : "";
-    if (!IsRefineAlgorithm(options.algorithm))
-      source.Fail(algorithm, "must be one of " + RefineAlgorithmNames() + " (NLopt's derivative-free algorithms), got " +
-                                 Describe(algorithm.value));
-  }
-  ReadInteger(source, get("max_evaluations"), 1, &options.max_evaluations);
-  ReadInteger(source, get("samples"), std::int64_t{1}, &options.samples, kMaxSamples);
-  ReadNumber(source, get("xtol"), Bound::kPositive, &options.xtol);
-  ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
-  ReadBool(source, get("angle"), &options.angle);
-  ReadBool(source, get("lateral"), &options.lateral);
-  ReadBool(source, get("clearance"), &options.clearance);
-  ReadRange(source, get("angle_deg_bounds"), &options.angle_deg_bounds);
-  ReadRange(source, get("lateral_bounds"), &options.lateral_bounds);
-  ReadRange(source, get("clearance_bounds"), &options.clearance_bounds);
-  FailIfInvalid(source, section, options.Validate());  // xtol < 1
-  return options;
-}
-
-// The optional `plan:` section: the stages of `pushgrasp plan` (plan.h); rank and refine settings come
-// from their own sections.
-PlanOptions ReadPlan(const Source& source, const YAML::Node& root) {
-  PlanOptions options;
-  const Entry section = Get(root, "", "plan");
-  if (!section.present()) return options;
-  CheckSection(source, section.key, section.value, "plan", kPlanKeys);
-  const auto get = [&](const std::string& name) { return Get(section.value, "plan", name); };
-  ReadBool(source, get("refine"), &options.refine_enabled);
-  ReadInteger(source, get("validation_samples"), kMinValidationSamples, &options.validation_samples, kMaxSamples);
-  ReadInteger(source, get("top"), 1, &options.top);
-  ReadNumber(source, get("time_limit"), Bound::kNonNegative, &options.time_limit);
-  if (const Entry rule = get("tie_break"); rule.present()) {
-    const auto parsed = TieBreakFromString(rule.value.IsScalar() ? rule.value.Scalar() : "");
-    if (!parsed) source.Fail(rule, "must be robustness, epsilon, com_offset or none, got " + Describe(rule.value));
-    options.tie_break = *parsed;
-  }
-  ReadNumber(source, get("robustness_factor"), Bound::kPositive, &options.robustness_factor);
-  ReadInteger(source, get("robustness_samples"), std::int64_t{1}, &options.robustness_samples);
-  FailIfInvalid(source, section, options.Validate());  // validation_samples >= 2000
   return options;
 }
 
@@ -906,17 +832,10 @@ YAML::Node ScenarioTree(const std::string& path, const Source& source) {
   return root;
 }
 
-}  // namespace
-
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides,
+// The scenario of a tree (a file's after its overrides, or a record's): every section read by its
+// declaration, then the rules between keys and sections.
+Scenario ReadScenario(const YAML::Node& root, const Source& source, const std::string& path,
                       const ScenarioRequest& request) {
-  // The path goes into JSON output, which holds only UTF-8.
-  if (!IsUtf8(path)) throw InputError(Excerpt(path) + ": the scenario's path is not UTF-8; rename the file");
-  Source source(path);
-  YAML::Node root = request.gripper_file.empty() ? ScenarioTree(path, source)
-                                                 : OneStepTree(path, request.gripper_file, &source);
-  for (const std::string& text : overrides) ApplyOverride(root, text, source);
-
   Scenario scenario;
   scenario.path = path;
   scenario.gripper_file = request.gripper_file;
@@ -931,12 +850,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   };
   const auto get = [&](const Entry& s, const char* name) { return Get(s.value, s.dotted, name); };
 
-  if (const Entry units = Get(root, "", "units"); units.present()) {
-    scenario.units = ReadString(source, units);
-    if (scenario.units != "mm" && scenario.units != "m")
-      source.Fail(units, "must be mm or m, got " + Describe(units.value));
-  }
-  ReadBool(source, Get(root, "", "accept_unusual_sizes"), &scenario.accept_unusual_sizes);
+  ReadFields(source, Entry{root, root, ""}, &scenario);  // units, accept_unusual_sizes
 
   scenario.part = ReadPartSection(source, root, scenario.units, &scenario.notes, &scenario.part_file);
   // The sections' shapes before what their values say together.
@@ -956,17 +870,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     g.jaw_thickness /= 1000;
     g.max_opening /= 1000;
   }
-  ReadNumber(source, get(gripper, "jaw_length"), Bound::kPositive, &g.jaw_length);
-  ReadNumber(source, get(gripper, "jaw_thickness"), Bound::kPositive, &g.jaw_thickness);
-  ReadNumber(source, get(gripper, "max_opening"), Bound::kPositive, &g.max_opening);
-  ReadNumber(source, get(gripper, "friction"), Bound::kNonNegative, &g.friction);
-  g.tip_radius = DefaultTipRadius(g.jaw_thickness);
+  ReadFields(source, gripper, &g);
   if (const Entry tip = get(gripper, "tip_radius"); tip.present()) {
-    ReadNumber(source, tip, Bound::kNonNegative, &g.tip_radius);
     if (g.tip_radius >= g.jaw_thickness || g.tip_radius > 0.5 * g.jaw_length)
       source.Fail(tip, "must be less than gripper.jaw_thickness and at most half gripper.jaw_length, got " +
                            Describe(tip.value));
-  } else if (g.tip_radius > 0.5 * g.jaw_length) {
+  } else if (g.tip_radius = DefaultTipRadius(g.jaw_thickness); g.tip_radius > 0.5 * g.jaw_length) {
     std::ostringstream what;
     what << "not given, so it is its default, a tenth of gripper.jaw_thickness (" << g.tip_radius
          << "), which is more than half gripper.jaw_length (" << g.jaw_length << "): set gripper.tip_radius to at most "
@@ -1015,22 +924,21 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 
   const Entry uncertainty = section("uncertainty");
   Uncertainty& u = scenario.uncertainty;
-  ReadNumber(source, get(uncertainty, "position_std"), Bound::kNonNegative, &u.position_std);
-  double orientation_std_deg = u.orientation_std / kDegree;
-  ReadNumber(source, get(uncertainty, "orientation_std_deg"), Bound::kNonNegative, &orientation_std_deg);
-  u.orientation_std = orientation_std_deg * kDegree;
-  ReadNumber(source, get(uncertainty, "along_axis_std"), Bound::kNonNegative, &u.along_axis_std);
-  ReadBool(source, get(uncertainty, "isotropic"), &u.isotropic);
-  if (const Entry along = get(uncertainty, "along_axis_std"); u.isotropic && u.along_axis_std > 0)
-    source.Fail(along, "must be 0 or absent with isotropic: true (the along-axis std is then position_std)");
-  ReadVariation(source, get(uncertainty, "friction"), get(uncertainty, "shape_tolerance"),
-                get(uncertainty, "com_offset"), scenario.part, &u);
+  ReadFields(source, uncertainty, &u);
+  FailIfInvalid(source, uncertainty, UncertaintyError(u));
+  if (u.VariesShape()) {  // a rule between the uncertainty and the part
+    const Entry given = GetKey(uncertainty, u.shape_std > 0 ? "shape_tolerance.std" : "shape_tolerance.bound");
+    const double tolerance = u.shape_std > 0 ? u.shape_std : u.shape_bound, thinnest = ThinnestFeature(scenario.part.outline);
+    if (tolerance > 0.5 * thinnest) {
+      std::ostringstream valid;
+      valid << "must be at most half the part's thinnest feature (" << thinnest << ", so <= " << 0.5 * thinnest
+            << "), got " << tolerance << "; a larger tolerance folds the outline";
+      source.Fail(given, valid.str());
+    }
+  }
 
-  const Entry evaluation = section("evaluation");
-  ReadInteger(source, get(evaluation, "samples"), std::int64_t{1}, &scenario.evaluation.samples, kMaxSamples);
-  ReadInteger(source, get(evaluation, "seed"), std::uint64_t{0}, &scenario.evaluation.seed);
-
-  scenario.simulation = ReadSimulation(source, root);
+  ReadFields(source, section("evaluation"), &scenario.evaluation);
+  scenario.simulation = ReadOptions<SimulationOptions>(source, section("simulation"));
   if (scenario.simulation.collision_tolerance > 0) {
     try {  // the simplified outline must be one the simulation can take: said at the key
       const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
@@ -1040,10 +948,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       source.Fail(entry, what.rfind(key + ": ", 0) == 0 ? what.substr(key.size() + 2) : "simplified, " + what);
     }
   }
-  scenario.candidates = ReadCandidates(source, root);
-  scenario.planner = ReadPlanner(source, root);
-  scenario.refine = ReadRefine(source, root);
-  scenario.plan = ReadPlan(source, root);
+  scenario.candidates = ReadOptions<CandidateOptions>(source, section("candidates"));
+  scenario.planner = ReadOptions<PlannerOptions>(source, section("planner"));
+  scenario.refine = ReadOptions<RefineOptions>(source, section("refine"));
+  scenario.plan = ReadOptions<PlanOptions>(source, section("plan"));
   for (const char* name : {"planner", "refine", "plan"})
     if (const Entry entry = Get(root, "", name); entry.present() && entry.value.IsMap())
       for (const auto& key : entry.value) {
@@ -1053,27 +961,129 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   return scenario;
 }
 
-std::vector<std::string> ScenarioKeys() {
-  // Keys whose value is a map of its own keys: those are listed instead.
-  const std::map<std::string, const Keys*> maps = {{"uncertainty.friction", &kFrictionKeys},
-                                                   {"uncertainty.shape_tolerance", &kShapeToleranceKeys},
-                                                   {"uncertainty.com_offset", &kComOffsetKeys}};
-  std::vector<std::string> keys;
-  for (const std::string& section : kTopKeys) {
-    const Keys* fields = SectionKeys(section);
-    if (fields == nullptr) {
-      keys.push_back(section);
-      continue;
-    }
-    for (const std::string& field : *fields) {
-      const std::string dotted = section + "." + field;
-      const auto map = maps.find(dotted);
-      if (map == maps.end()) keys.push_back(dotted);
-      else
-        for (const std::string& sub : *map->second) keys.push_back(dotted + "." + sub);
-    }
-  }
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides,
+                      const ScenarioRequest& request) {
+  // The path goes into JSON output, which holds only UTF-8.
+  if (!IsUtf8(path)) throw InputError(Excerpt(path) + ": the scenario's path is not UTF-8; rename the file");
+  Source source(path);
+  YAML::Node root = request.gripper_file.empty() ? ScenarioTree(path, source)
+                                                 : OneStepTree(path, request.gripper_file, &source);
+  for (const std::string& text : overrides) ApplyOverride(root, text, source);
+  return ReadScenario(root, source, path, request);
+}
+
+std::vector<std::string> DerivedRecordKeys() {
+  std::vector<std::string> keys = {"seed", "refine.enabled"};
+  for (const FieldSpec& spec : PartKeys())
+    if (spec.record == FieldRecord::kDerived) keys.push_back("part." + std::string(spec.key));
   return keys;
+}
+
+Scenario ScenarioFromRecord(const std::string& text, const std::string& where) {
+  YAML::Node root = ParseYaml(text, where, true);
+  if (!root.IsMap()) throw InputError(where + ": expected a map of the scenario's keys (a record's `effective`)");
+  for (const std::string& key : DerivedRecordKeys()) {
+    const std::size_t dot = key.find('.');
+    if (dot == std::string::npos) root.remove(key);
+    else if (YAML::Node section = root[key.substr(0, dot)]; section.IsMap()) section.remove(key.substr(dot + 1));
+  }
+  const Source source(where);
+  CheckSection(source, root, root, "", kTopKeys);
+  ScenarioRequest request;
+  request.grasp_required = false;
+  return ReadScenario(root, source, where, request);
+}
+
+std::vector<std::string> ScenarioKeys() {
+  std::vector<std::string> keys;
+  const Scenario scenario;
+  const auto add = [&keys](const std::string& section) {
+    return [&keys, section](const FieldSpec& spec, const auto&) { keys.push_back(Join(section, std::string(spec.key))); };
+  };
+  VisitConfigKeys(scenario, add(""));
+  for (const FieldSpec& spec : PartKeys())
+    if (spec.record != FieldRecord::kDerived) keys.push_back("part." + std::string(spec.key));
+  VisitSections(scenario, [&](const char* name, const auto& options) { VisitConfigKeys(options, add(name)); });
+  return keys;
+}
+
+namespace {
+
+// A default as the key table states it: a choice by its name, an unset optional as "unset".
+template <typename T>
+std::string DefaultText(const FieldSpec& spec, const T& field) {
+  if constexpr (kIsAccessor<T>) {
+    return DefaultText(spec, field.get());
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (spec.kind == FieldKind::kChoice) return "`" + spec.choices()[field ? 0 : 1] + "`";
+    return field ? "`true`" : "`false`";
+  } else if constexpr (std::is_enum_v<T>) {
+    return "`" + std::string(ToString(field)) + "`";
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return "`" + field + "`";
+  } else if constexpr (std::is_same_v<T, std::optional<double>> || std::is_same_v<T, std::optional<Range>>) {
+    return field ? "set" : "unset";
+  } else if constexpr (std::is_same_v<T, Vec2>) {
+    return "—";
+  } else if constexpr (std::is_integral_v<T>) {
+    return std::to_string(field);
+  } else {
+    return FieldNumberText(field);
+  }
+}
+
+// What the table says is valid: the declared range, the choices.
+template <typename T>
+std::string ValidText(const FieldSpec& spec) {
+  switch (spec.kind) {
+    case FieldKind::kChoice: return ChoicesText(spec);
+    case FieldKind::kBool: return "`true` or `false`";
+    case FieldKind::kText: return "UTF-8 text";
+    case FieldKind::kRange: return "[low, high], " + RangeRuleText(spec).substr(std::string("must be [low, high] with ").size());
+    case FieldKind::kPoint: return "[x, y], finite";
+    case FieldKind::kPolygon: return "a list of [x, y]";
+    case FieldKind::kPolygons: return "a list of vertex lists";
+    case FieldKind::kInteger:
+      if constexpr (std::is_integral_v<T>) return AllowedText<T>(spec);
+      return AllowedText<std::int64_t>(spec);
+    case FieldKind::kNumber: return AllowedText<double>(spec);
+  }
+  return "";
+}
+
+std::string Row(const std::string& key, const FieldSpec& spec, const std::string& default_text, const std::string& valid) {
+  return "| `" + key + "` | " + std::string(spec.doc) + " | " + (spec.unit.empty() ? "—" : std::string(spec.unit)) +
+         " | " + default_text + " | " + valid + " |\n";
+}
+
+}  // namespace
+
+std::string ScenarioKeyTable() {
+  const std::string header = "| key | meaning | unit | default | valid |\n|---|---|---|---|---|\n";
+  std::string table = header;
+  const Scenario scenario;
+  const auto rows = [&table](const std::string& section) {
+    return [&table, section](const FieldSpec& spec, const auto& field) {
+      using T = std::remove_cvref_t<decltype(field)>;
+      // The grasp's center and opening default to the part's centroid and the gripper's opening (doc).
+      const bool follows = section == "grasp" && spec.key != "angle_deg";
+      table += Row(Join(section, std::string(spec.key)), spec, follows ? "—" : DefaultText(spec, field),
+                   ValidText<typename FieldValue<T>::type>(spec));
+    };
+  };
+  VisitConfigKeys(scenario, rows(""));
+  table += "\n" + header;
+  for (const FieldSpec& spec : PartKeys()) {
+    const std::string record = spec.record == FieldRecord::kDerived ? " (recorded only)" : "";
+    table += Row("part." + std::string(spec.key), spec, "—", ValidText<double>(spec) + record);
+  }
+  VisitSections(scenario, [&](const char* name, const auto& options) {
+    table += "\n" + header;
+    VisitConfigKeys(options, rows(name));
+  });
+  return table;
 }
 
 SensorsFile LoadSensors(const std::string& path) {

@@ -42,6 +42,7 @@
 
 #include "pushgrasp/candidates/candidate.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/fields.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/scenario.h"
 
@@ -67,14 +68,20 @@ struct CandidateOptions {
   double ClearanceFor(const Part& part) const;
 };
 
-// Calls visit(key, field) for every field a scenario's `candidates:` section sets, by its key; the
-// YAML reader's known keys are derived from it (a test holds configs/README.md to them).
-template <typename Visit>
-void VisitConfigKeys(const CandidateOptions& o, Visit&& visit) {
-  visit("angle_step_deg", o.angle_step_deg);
-  visit("offsets", o.offsets);
-  visit("clearance", o.clearance);
-  visit("lateral_margin", o.lateral_margin);
+// The `candidates:` section's keys (fields.h); the other fields are the library's only.
+template <typename O, typename Visit>
+  requires ConfigOf<O, CandidateOptions>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "angle_step_deg", .unit = "deg", .min = 0.01, .max = 360, .doc = "step of the grid of closing-axis angles"},
+        o.angle_step_deg);
+  visit(FieldSpec{.key = "offsets", .kind = FieldKind::kInteger, .min = 1, .max = 10000,
+                  .doc = "lateral jaw positions per angle across the part's extent"},
+        o.offsets);
+  visit(FieldSpec{.key = "clearance", .unit = "length", .min = 0,
+                  .doc = "added to the part's width for the opening; unset (null): 0.2 part diameters"},
+        o.clearance);
+  visit(FieldSpec{.key = "lateral_margin", .unit = "length", .min = 0, .doc = "widens the span of offsets past the extent on each side"},
+        o.lateral_margin);
 }
 
 enum class FilterReason { kTooWide, kJawLandsOnPart, kMissed, kDuplicate };

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/fields.h"
 #include "pushgrasp/evaluator/geometry.h"
 
 namespace pushgrasp {
@@ -27,10 +29,43 @@ struct Grasp {
   double opening = 0;  // distance between the jaw faces before closing
 };
 
-// Throw InputError with the field ("gripper.friction", "grasp.opening") for values no simulation can
-// take: a jaw_length, jaw_thickness or max_opening not finite and > 0, a friction not finite and >= 0,
-// a tip_radius not in [0, jaw_thickness) or above half the jaw_length; a grasp with a non-finite
-// center or angle, or an opening not in (0, max_opening].
+// The `gripper:` section's keys (fields.h). Their ranges are the declared ones; cross-field rules
+// (the tip radius against the jaws) are GripperError's.
+template <typename O, typename Visit>
+  requires ConfigOf<O, Gripper>
+void VisitConfigKeys(O& g, Visit&& visit) {
+  visit(FieldSpec{.key = "jaw_length", .unit = "length", .min = 0, .min_open = true, .doc = "length of the jaw face"}, g.jaw_length);
+  visit(FieldSpec{.key = "jaw_thickness", .unit = "length", .min = 0, .min_open = true, .doc = "thickness of a jaw along the closing axis"},
+        g.jaw_thickness);
+  visit(FieldSpec{.key = "max_opening", .unit = "length", .min = 0, .min_open = true, .doc = "largest distance between the jaw faces"},
+        g.max_opening);
+  visit(FieldSpec{.key = "friction", .min = 0, .doc = "jaw-part Coulomb friction coefficient"}, g.friction);
+  visit(FieldSpec{.key = "tip_radius", .unit = "length", .min = 0,
+                  .doc = "radius of the rounded jaw tips; default a tenth of jaw_thickness, < jaw_thickness, <= jaw_length/2"},
+        g.tip_radius);
+}
+
+// The `grasp:` section's keys: the grasp is read by hand (its defaults are the part's centroid and
+// the gripper's opening, and the opening's range is the gripper's), but declared here.
+template <typename O, typename Visit>
+  requires ConfigOf<O, Grasp>
+void VisitConfigKeys(O& g, Visit&& visit) {
+  visit(FieldSpec{.key = "center", .kind = FieldKind::kPoint, .unit = "length", .doc = "gripper origin in the part frame; default the centroid"},
+        g.center);
+  visit(FieldSpec{.key = "angle_deg", .unit = "deg", .doc = "direction of the closing axis in the part frame"},
+        MakeAccessor<double>([&g] { return DegreesOf(g.angle); }, [&g](auto deg) { g.angle = deg * kDegreeInRadians; }));
+  visit(FieldSpec{.key = "opening", .unit = "length", .min = 0, .min_open = true,
+                  .doc = "distance between the jaw faces before closing, <= gripper.max_opening; default max_opening"},
+        g.opening);
+}
+
+// What a gripper or a grasp no simulation can take: the first field outside its declared range
+// (gripper.jaw_length, ... finite and > 0, friction >= 0, tip_radius >= 0), a tip_radius not below
+// jaw_thickness or above half the jaw_length; a grasp with a non-finite center or angle, or an opening
+// not in (0, max_opening]. The section is "gripper" or "grasp"; empty if valid.
+FieldError GripperError(const Gripper& gripper);
+FieldError GraspError(const Grasp& grasp, const Gripper& gripper);
+// Throw InputError(GripperError / GraspError) if there is one.
 void CheckGripper(const Gripper& gripper);
 void CheckGrasp(const Grasp& grasp, const Gripper& gripper);
 
@@ -68,6 +103,46 @@ struct Uncertainty {
   bool VariesFriction() const { return friction_uniform || friction_std > 0; }
   bool VariesBody() const { return VariesShape() || com_offset_std > 0; }
 };
+
+// The `uncertainty:` section's keys; friction, shape_tolerance and com_offset are maps of their own
+// keys (docs/uncertainty.md).
+template <typename O, typename Visit>
+  requires ConfigOf<O, Uncertainty>
+void VisitConfigKeys(O& u, Visit&& visit) {
+  visit(FieldSpec{.key = "position_std", .unit = "length", .min = 0, .doc = "std of the position error across the closing axis"},
+        u.position_std);
+  visit(FieldSpec{.key = "orientation_std_deg", .unit = "deg", .min = 0, .doc = "std of the orientation error"},
+        MakeAccessor<double>([&u] { return DegreesOf(u.orientation_std); },
+                             [&u](auto deg) { u.orientation_std = deg * kDegreeInRadians; }));
+  visit(FieldSpec{.key = "along_axis_std", .unit = "length", .min = 0,
+                  .doc = "std of the position error along the closing axis; 0 with isotropic"},
+        u.along_axis_std);
+  visit(FieldSpec{.key = "isotropic", .kind = FieldKind::kBool, .doc = "the along-axis std is position_std (a camera's error)"},
+        u.isotropic);
+  visit(FieldSpec{.key = "friction.range", .kind = FieldKind::kRange, .min = 0,
+                  .doc = "mu uniform in [low, high] per sample instead of gripper.friction; not with friction.std"},
+        MakeAccessor<std::optional<Range>>(
+            [&u] { return u.friction_uniform ? std::optional<Range>(Range{u.friction_low, u.friction_high}) : std::nullopt; },
+            [&u](auto range) {
+              u.friction_uniform = range.has_value();
+              u.friction_low = range ? range->low : 0;
+              u.friction_high = range ? range->high : 0;
+            }));
+  visit(FieldSpec{.key = "friction.std", .min = 0, .doc = "mu normal about gripper.friction with this std, truncated at 0"},
+        u.friction_std);
+  visit(FieldSpec{.key = "shape_tolerance.std", .unit = "length", .min = 0,
+                  .doc = "each vertex moved by a Gaussian of this std per coordinate; not with .bound"},
+        u.shape_std);
+  visit(FieldSpec{.key = "shape_tolerance.bound", .unit = "length", .min = 0, .doc = "each vertex moved uniformly within a disc of this radius"},
+        u.shape_bound);
+  visit(FieldSpec{.key = "com_offset.std", .unit = "length", .min = 0, .doc = "centre of mass off the centroid, this std per coordinate"},
+        u.com_offset_std);
+}
+
+// The first field of `u` outside its declared range, then the rules between fields (isotropic with
+// an along-axis std, both friction distributions, both shape tolerances, a range low > high); the
+// section is "uncertainty"; empty if valid.
+FieldError UncertaintyError(const Uncertainty& u);
 
 // The part's pose in the gripper frame for `grasp` with `error` applied about the centroid.
 Pose2 PartPose(const Vec2& centroid, const Grasp& grasp, const PoseError& error);

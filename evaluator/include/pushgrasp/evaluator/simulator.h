@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/fields.h"
 #include "pushgrasp/evaluator/force_closure.h"
 #include "pushgrasp/evaluator/outcome.h"
 #include "pushgrasp/evaluator/part.h"
@@ -57,11 +59,51 @@ struct SimulationOptions {
   double collision_tolerance = 0;     // > 0: the jaws touch the outline simplified within this
                                       // [diameters] (fewer convex pieces); 0: the outline itself
 
-  // Empty if valid, else a message naming the field and its valid range.
-  std::string Validate() const;
-  // The field that Validate() blames ("step_scale"), empty if valid.
-  std::string InvalidField() const;
+  // The first field outside its declared range (VisitConfigKeys below), empty if valid.
+  FieldError Validate() const;
 };
+
+// The `simulation:` section's keys, in one fixed order (fields.h).
+template <typename O, typename Visit>
+  requires ConfigOf<O, SimulationOptions>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "accuracy", .kind = FieldKind::kChoice, .doc = "reference: the converged setting (Box2D, 16x shorter steps)",
+                  .choices = EnumNames<Accuracy, 2>},
+        o.accuracy);
+  visit(FieldSpec{.key = "engine", .kind = FieldKind::kChoice,
+                  .doc = "what simulates the push-grasp (docs/physics.md, Engines); recorded as the engine that ran",
+                  .choices = EnumNames<Engine, 2>},
+        o.engine);
+  visit(FieldSpec{.key = "step_scale", .min = 0, .min_open = true, .doc = "multiplies every step length"}, o.step_scale);
+  visit(FieldSpec{.key = "max_steps", .kind = FieldKind::kInteger, .unit = "steps", .min = 1,
+                  .doc = "step budget of one push-grasp, in default steps; past it: not_settled"},
+        o.max_steps);
+  visit(FieldSpec{.key = "settle_travel", .unit = "diameters", .min = 0, .min_open = true,
+                  .doc = "push settled: resting stably on jaw 1 over this much jaw travel"},
+        o.settle_travel);
+  visit(FieldSpec{.key = "settle_slide", .unit = "diameters", .min = 0, .min_open = true,
+                  .doc = "... while sliding along the jaw less than this"},
+        o.settle_slide);
+  visit(FieldSpec{.key = "settle_rotation_deg", .unit = "deg", .min = 0, .min_open = true, .doc = "... and turning less than this"},
+        o.settle_rotation_deg);
+  visit(FieldSpec{.key = "stall_travel", .unit = "diameters", .min = 0, .min_open = true,
+                  .doc = "close static: every contact sticks over this much commanded travel"},
+        o.stall_travel);
+  visit(FieldSpec{.key = "stall_fraction", .min = 0, .max = 1, .min_open = true, .max_open = true,
+                  .doc = "... while jaw 2 moves under this fraction of it"},
+        o.stall_fraction);
+  visit(FieldSpec{.key = "stick_margin", .min = 0, .max = 1, .max_open = true,
+                  .doc = "a contact slides if its friction is over (1 - this) mu normal"},
+        o.stick_margin);
+  visit(FieldSpec{.key = "window_scale", .min = 0, .min_open = true, .doc = "multiplies every window and divides every tolerance"},
+        o.window_scale);
+  visit(FieldSpec{.key = "friction_tolerance", .min = 0, .max = 1, .max_open = true,
+                  .doc = "success: force closure at mu (1 + this)"},
+        o.friction_tolerance);
+  visit(FieldSpec{.key = "collision_tolerance", .unit = "diameters", .min = 0, .max = 0.01,
+                  .doc = "> 0: the jaws touch the outline simplified within this; 0: the outline itself"},
+        o.collision_tolerance);
+}
 
 // The engine that runs: `engine`, except that the reference accuracy is always Box2D's.
 inline Engine EngineInUse(const SimulationOptions& options) {

@@ -34,6 +34,7 @@
 
 #include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/fields.h"
 #include "pushgrasp/planner/arms.h"
 
 namespace pushgrasp {
@@ -106,23 +107,40 @@ struct PlannerOptions {
   FieldError Validate(int arms = 0) const;
 };
 
-// Calls visit(key, field) for every field a scenario's `planner:` section sets, by its key, in one
-// fixed order: the YAML reader's known keys and the job fingerprint are derived from this list, and a
-// test holds configs/README.md to the reader's keys.
-template <typename Visit>
-void VisitConfigKeys(const PlannerOptions& o, Visit&& visit) {
-  visit("policy", o.policy);
-  visit("budget", o.budget);
-  visit("time_limit", o.time_limit);
-  visit("certify", o.certify);
-  visit("epsilon", o.epsilon);
-  visit("delta", o.delta);
-  visit("batch", o.batch);
-  visit("prune_interval", o.prune_interval);
-  visit("prune_fraction", o.prune_fraction);
-  visit("recommend", o.recommend_lower_bound);  // lower_bound (true) or mean
-  visit("neighbour_weight", o.neighbour_weight);
-  visit("twin_weight", o.twin_weight);
+// The `planner:` section's keys, in one fixed order (fields.h): the YAML reader, the records and the
+// job fingerprint come from this list.
+template <typename O, typename Visit>
+  requires ConfigOf<O, PlannerOptions>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "policy", .kind = FieldKind::kChoice, .doc = "which candidate gets the next samples (docs/planner.md)",
+                  .choices = EnumNames<Policy, 8>},
+        o.policy);
+  visit(FieldSpec{.key = "budget", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .max = 1e12,
+                  .doc = "most samples in all (>= the candidates for policies that pull every arm)"},
+        o.budget);
+  visit(FieldSpec{.key = "time_limit", .unit = "s", .min = 0, .doc = "wall-clock limit, checked between batches; 0: none"}, o.time_limit);
+  visit(FieldSpec{.key = "certify", .kind = FieldKind::kBool, .doc = "also stop on the (epsilon, delta) certificate"}, o.certify);
+  visit(FieldSpec{.key = "epsilon", .min = 0, .doc = "certificate: within this of the best"}, o.epsilon);
+  visit(FieldSpec{.key = "delta", .min = 0, .max = 1, .min_open = true, .max_open = true,
+                  .doc = "certificate: wrong with probability at most this"},
+        o.delta);
+  visit(FieldSpec{.key = "batch", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .doc = "samples per batch; fixes the results"},
+        o.batch);
+  visit(FieldSpec{.key = "prune_interval", .kind = FieldKind::kInteger, .unit = "samples", .min = 1,
+                  .doc = "pruning: drop candidates every this many samples"},
+        o.prune_interval);
+  visit(FieldSpec{.key = "prune_fraction", .min = 0, .max = 1, .min_open = true, .max_open = true,
+                  .doc = "pruning: the fraction of survivors dropped"},
+        o.prune_fraction);
+  visit(FieldSpec{.key = "recommend", .kind = FieldKind::kChoice,
+                  .doc = "recommend by the posterior's 2.5% quantile (lower_bound) or its mean",
+                  .choices = [] { return std::vector<std::string>{"lower_bound", "mean"}; }},
+        o.recommend_lower_bound);  // a bool choice: true is the first name
+  visit(FieldSpec{.key = "neighbour_weight", .unit = "samples", .min = 0,
+                  .doc = "neighbour_thompson: most evidence borrowed from neighbours"},
+        o.neighbour_weight);
+  visit(FieldSpec{.key = "twin_weight", .min = 0, .max = 1, .doc = "neighbour_thompson: how much a twin counts as a neighbour"},
+        o.twin_weight);
 }
 
 // Whether the (ε, δ) certificate is a stopping rule: `certify`, or a policy that always stops on it.

@@ -63,17 +63,26 @@ struct PlanOptions {
   FieldError Validate(int candidates = 0) const;
 };
 
-// Calls visit(key, field) for every field a scenario's `plan:` section sets, by its key (as
-// VisitConfigKeys(PlannerOptions) does); `rank` and `refine` come from their own sections.
-template <typename Visit>
-void VisitConfigKeys(const PlanOptions& o, Visit&& visit) {
-  visit("refine", o.refine_enabled);
-  visit("validation_samples", o.validation_samples);
-  visit("top", o.top);
-  visit("time_limit", o.time_limit);
-  visit("tie_break", o.tie_break);
-  visit("robustness_factor", o.robustness_factor);
-  visit("robustness_samples", o.robustness_samples);
+// The `plan:` section's keys (fields.h); `rank` and `refine` come from their own sections.
+template <typename O, typename Visit>
+  requires ConfigOf<O, PlanOptions>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "refine", .kind = FieldKind::kBool, .doc = "run the NLopt refinement of the recommendation"}, o.refine_enabled);
+  visit(FieldSpec{.key = "validation_samples", .kind = FieldKind::kInteger, .unit = "samples", .min = 2000, .max = 1e12,
+                  .doc = "fresh pose errors per validated grasp"},
+        o.validation_samples);
+  visit(FieldSpec{.key = "top", .kind = FieldKind::kInteger, .min = 1, .doc = "ranked candidates validated and reported"}, o.top);
+  visit(FieldSpec{.key = "time_limit", .unit = "s", .min = 0,
+                  .doc = "wall-clock limit of the search (60% ranking, the rest refinement); 0: none"},
+        o.time_limit);
+  visit(FieldSpec{.key = "tie_break", .kind = FieldKind::kChoice, .doc = "which secondary score decides first among tied grasps",
+                  .choices = EnumNames<TieBreak, 4>},
+        o.tie_break);
+  visit(FieldSpec{.key = "robustness_factor", .min = 1, .max = 100, .doc = "robustness: quality at this multiple of the uncertainty"},
+        o.robustness_factor);
+  visit(FieldSpec{.key = "robustness_samples", .kind = FieldKind::kInteger, .unit = "samples", .min = 100,
+                  .doc = "robustness: samples of the validation stream, for tied grasps only"},
+        o.robustness_samples);
 }
 
 struct ValidatedGrasp {

@@ -31,6 +31,7 @@
 #include "pushgrasp/candidates/candidate.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/fields.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/sampling.h"
 #include "pushgrasp/evaluator/scenario.h"
@@ -38,14 +39,9 @@
 
 namespace pushgrasp {
 
-struct Range {
-  double low = 0, high = 0;
-  double width() const { return high - low; }
-  bool Contains(double x) const { return low <= x && x <= high; }
-};
-
 // NLopt's derivative-free algorithms pushgrasp accepts, by NLopt's own names.
 std::string RefineAlgorithmNames();  // "LN_SBPLX, LN_NELDERMEAD, ..."
+std::vector<std::string> RefineAlgorithms();  // the same as a list
 bool IsRefineAlgorithm(const std::string& name);
 
 struct RefineOptions {
@@ -68,21 +64,35 @@ struct RefineOptions {
   FieldError Validate() const;
 };
 
-// Calls visit(key, field) for every field a scenario's `refine:` section sets, by its key (as
-// VisitConfigKeys(PlannerOptions) does).
-template <typename Visit>
-void VisitConfigKeys(const RefineOptions& o, Visit&& visit) {
-  visit("algorithm", o.algorithm);
-  visit("max_evaluations", o.max_evaluations);
-  visit("samples", o.samples);
-  visit("xtol", o.xtol);
-  visit("time_limit", o.time_limit);
-  visit("angle", o.angle);
-  visit("lateral", o.lateral);
-  visit("clearance", o.clearance);
-  visit("angle_deg_bounds", o.angle_deg_bounds);
-  visit("lateral_bounds", o.lateral_bounds);
-  visit("clearance_bounds", o.clearance_bounds);
+// The `refine:` section's keys (fields.h).
+template <typename O, typename Visit>
+  requires ConfigOf<O, RefineOptions>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "algorithm", .kind = FieldKind::kChoice, .doc = "NLopt's derivative-free algorithm (docs/plan.md compares them)",
+                  .choices = RefineAlgorithms},
+        o.algorithm);
+  visit(FieldSpec{.key = "max_evaluations", .kind = FieldKind::kInteger, .min = 1,
+                  .doc = "objective evaluations, the start counting as one"},
+        o.max_evaluations);
+  visit(FieldSpec{.key = "samples", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .max = 1e12,
+                  .doc = "pose errors per evaluation"},
+        o.samples);
+  visit(FieldSpec{.key = "xtol", .min = 0, .max = 1, .min_open = true, .max_open = true,
+                  .doc = "stop when a step moves every parameter by less than this fraction of its bound's width"},
+        o.xtol);
+  visit(FieldSpec{.key = "time_limit", .unit = "s", .min = 0, .doc = "wall-clock limit; 0: none"}, o.time_limit);
+  visit(FieldSpec{.key = "angle", .kind = FieldKind::kBool, .doc = "the closing-axis angle moves"}, o.angle);
+  visit(FieldSpec{.key = "lateral", .kind = FieldKind::kBool, .doc = "the lateral offset moves"}, o.lateral);
+  visit(FieldSpec{.key = "clearance", .kind = FieldKind::kBool, .doc = "the opening's clearance moves"}, o.clearance);
+  visit(FieldSpec{.key = "angle_deg_bounds", .kind = FieldKind::kRange, .unit = "deg",
+                  .doc = "absolute bounds of the angle; unset (null): from the neighbouring candidates"},
+        o.angle_deg_bounds);
+  visit(FieldSpec{.key = "lateral_bounds", .kind = FieldKind::kRange, .unit = "length",
+                  .doc = "absolute bounds of the lateral offset; unset: from the neighbours"},
+        o.lateral_bounds);
+  visit(FieldSpec{.key = "clearance_bounds", .kind = FieldKind::kRange, .unit = "length",
+                  .doc = "absolute bounds of the clearance; unset: from the neighbours"},
+        o.clearance_bounds);
 }
 
 // The bounds of the start's placement that the neighbouring candidates set: the angle between the

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/fields.h"
 #include "pushgrasp/evaluator/part.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/scenario.h"
@@ -22,6 +23,16 @@ struct EvaluationSettings {
   std::int64_t samples = 100;  // Monte Carlo samples per grasp, 1..kMaxSamples
   std::uint64_t seed = 1;  // seed of the pose-error streams
 };
+
+// The `evaluation:` section's keys (evaluator/fields.h).
+template <typename O, typename Visit>
+  requires ConfigOf<O, EvaluationSettings>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "samples", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .max = 1e12,
+                  .doc = "Monte Carlo samples per grasp (per cell of a sweep)"},
+        o.samples);
+  visit(FieldSpec{.key = "seed", .kind = FieldKind::kInteger, .min = 0, .doc = "seed of every random stream"}, o.seed);
+}
 
 // Everything a scenario file says, converted to the libraries' plain structs: lengths stay in the
 // file's unit, angles become radians.
@@ -60,6 +71,62 @@ struct Scenario {
   }
 };
 
+// The top level's own keys (the rest are sections, VisitSections).
+template <typename O, typename Visit>
+  requires ConfigOf<O, Scenario>
+void VisitConfigKeys(O& s, Visit&& visit) {
+  visit(FieldSpec{.key = "units", .kind = FieldKind::kChoice, .doc = "the unit of every length in the scenario and its results",
+                  .choices = [] { return std::vector<std::string>{"mm", "m"}; }},
+        s.units);
+  visit(FieldSpec{.key = "accept_unusual_sizes", .kind = FieldKind::kBool,
+                  .doc = "a part and a gripper whose sizes look like a unit mix-up go together"},
+        s.accept_unusual_sizes);
+}
+
+// The sections made of one options struct each, in the file's order after `part`: visit(name, struct).
+template <typename S, typename Visit>
+  requires ConfigOf<S, Scenario>
+void VisitSections(S& s, Visit&& visit) {
+  visit("gripper", s.gripper);
+  visit("grasp", s.grasp);
+  visit("uncertainty", s.uncertainty);
+  visit("evaluation", s.evaluation);
+  visit("simulation", s.simulation);
+  visit("candidates", s.candidates);
+  visit("planner", s.planner);
+  visit("refine", s.refine);
+  visit("plan", s.plan);
+}
+
+// The `part:` section's keys. The part is read by hand (inline vertices, or a part file, or a DXF or
+// SVG drawing with the CAD keys) and recorded as its vertices and holes; the derived keys are
+// recorded only, for the reader of a record.
+inline const std::vector<FieldSpec>& PartKeys() {
+  using enum FieldKind;
+  static const std::vector<FieldSpec> keys = {
+      {.key = "name", .kind = kText, .doc = "the part's name; default the file's stem, or \"part\""},
+      {.key = "vertices", .kind = kPolygon, .unit = "length", .doc = "the outline, a list of [x, y] (either order); or file"},
+      {.key = "holes", .kind = kPolygons, .unit = "length", .doc = "with vertices: a list of vertex lists inside the outline"},
+      {.key = "file", .kind = kText, .doc = "a part file (YAML) or a DXF or SVG drawing, relative to the scenario",
+       .record = FieldRecord::kInputOnly},
+      {.key = "layer", .kind = kText, .doc = "DXF/SVG: only this layer's outlines", .record = FieldRecord::kInputOnly},
+      {.key = "element_id", .kind = kText, .doc = "DXF/SVG: only this element", .record = FieldRecord::kInputOnly},
+      {.key = "chord_tolerance", .unit = "length", .min = 0, .doc = "DXF/SVG: curves flattened within this; 0: the default",
+       .record = FieldRecord::kInputOnly},
+      {.key = "file_units", .kind = kText, .doc = "DXF/SVG: the drawing's unit when it states none", .record = FieldRecord::kInputOnly},
+      {.key = "outline", .kind = kPolygon, .unit = "length", .doc = "the outline as read, counter-clockwise", .record = FieldRecord::kDerived},
+      {.key = "centroid", .kind = kPoint, .unit = "length", .doc = "the area centroid", .record = FieldRecord::kDerived},
+      {.key = "mean_radius", .unit = "length", .doc = "the mean distance from the centroid", .record = FieldRecord::kDerived},
+      {.key = "diameter", .unit = "length", .doc = "the largest vertex-to-vertex distance", .record = FieldRecord::kDerived},
+  };
+  return keys;
+}
+
+// The keys a record holds besides the scenario's, each a copy of another (the plan's seed is
+// evaluation.seed, refine.enabled is plan.refine) or derived from them (part.centroid, ...): what
+// ScenarioFromRecord ignores.
+std::vector<std::string> DerivedRecordKeys();
+
 // What a command needs of its scenario.
 struct ScenarioRequest {
   bool grasp_required = true;  // false for the commands that find the grasp (plan, rank, candidates, tradeoff)
@@ -92,6 +159,11 @@ Scenario ScenarioFromRecord(const std::string& text, const std::string& where);
 // Every key a scenario file may set, dotted ("units", "gripper.friction", "uncertainty.friction.range"),
 // section by section: what LoadScenario and --set accept, and what configs/README.md documents.
 std::vector<std::string> ScenarioKeys();
+
+// configs/README.md's key reference, generated from the declarations: one markdown table per section
+// (key, meaning, unit, default, valid). A test holds the file to it; regenerate with
+// `PUSHGRASP_UPDATE_KEY_TABLE=1 build/bin/pushgrasp_tests --gtest_filter=ScenarioRecord.KeyReference*`.
+std::string ScenarioKeyTable();
 
 // One named sensing option of a `tradeoff --sensors` file (docs/tradeoff.md).
 struct SensorOption {
