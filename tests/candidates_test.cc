@@ -513,7 +513,7 @@ TEST_F(CandidatesFiles, ConfigSectionIsRead) {
     LoadScenario(bad);
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), StartsWith(bad + ":5: candidates.angle_step_deg: must be a finite number > 0"));
+    EXPECT_THAT(e.what(), StartsWith(bad + ":5: candidates.angle_step_deg: must be a finite number in [0.01, 360], got 0"));
   }
 }
 
@@ -526,7 +526,7 @@ TEST(CandidatesCli, BadSettingsExitTwoNamingTheFlag) {
       {{"--angle-step-deg", "nan"}, "--angle-step-deg nan: must be a finite number"},
       {{"--angle-step-deg", "inf"}, "--angle-step-deg inf: must be a finite number"},
       {{"--angle-step-deg", "abc"}, "--angle-step-deg abc: must be a finite number"},
-      {{"--offsets", "0"}, "--offsets 0: must be an integer in [1, 10000]"},
+      {{"--offsets", "0"}, "--offsets 0: must be an integer from 1 to 10000"},
       {{"--offsets", "-3"}, "--offsets -3: must be an integer"},
       {{"--offsets", "2.5"}, "--offsets 2.5: must be an integer"},
       {{"--clearance", "-1"}, "--clearance -1: must be a finite number >= 0"},

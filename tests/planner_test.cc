@@ -687,7 +687,7 @@ TEST(RankCli, BadSettingsExitTwoNamingTheFlag) {
       {{"--set", "planner.recommend=best"}, "planner.recommend"},
       {{"--neighbour-weight", "-1"}, "--neighbour-weight -1"},
       {{"--set", "planner.neighbour_weight=-1"}, "planner.neighbour_weight"},
-      {{"--twin-weight", "1.5"}, "--twin-weight 1.5: must be in [0, 1]"},
+      {{"--twin-weight", "1.5"}, "--twin-weight 1.5: must be a finite number in [0, 1]"},
       {{"--set", "planner.twin_weight=2"}, "planner.twin_weight"},
   };
   for (const auto& c : cases) {

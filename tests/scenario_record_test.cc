@@ -167,16 +167,15 @@ TEST(ScenarioRecord, ReadsBackDefaultsAMetreFileAndADrawing) {
   ExpectRoundTrip(LoadScenario(kDefault));
   ExpectRoundTrip(LoadScenario(kDefault, {"uncertainty.friction={std: 0.1}", "uncertainty.shape_tolerance={std: 0.02}",
                                           "uncertainty.isotropic=true", "simulation.accuracy=reference"}));
-  ExpectRoundTrip(LoadScenario(kSource + "/configs/l_shape.yaml", {"units=m", "gripper.jaw_length=0.06",
-                                                                   "gripper.jaw_thickness=0.01", "gripper.max_opening=0.2",
+  ExpectRoundTrip(LoadScenario(kSource + "/configs/l_shape.yaml", {"units=m", "gripper.jaw_length=60",
+                                                                   "gripper.jaw_thickness=10", "gripper.max_opening=200",
                                                                    "accept_unusual_sizes=true"}));
-  ScenarioRequest no_grasp;
-  no_grasp.grasp_required = false;
   const Scenario dxf = LoadScenario(kDefault, {"part.file=" + kDxf, "grasp={angle_deg: 12.3}"});
   EXPECT_GT(dxf.part.outline.size(), 10u);
   ExpectRoundTrip(dxf);
-  Scenario plan_scenario = dxf;  // as plan reads one without a grasp
+  Scenario plan_scenario = dxf;  // as plan reads one without a grasp: the grasp's defaults
   plan_scenario.grasp_given = false;
+  plan_scenario.grasp = {dxf.part.centroid, 0, dxf.gripper.max_opening};
   ExpectRoundTrip(plan_scenario);
 }
 
