@@ -133,7 +133,7 @@ TEST(CollisionOutline, OutOfRangeTolerancesAreRefusedByName) {
       ADD_FAILURE() << bad << " was accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(e.field(), "simulation.collision_tolerance") << bad;
-      EXPECT_THAT(e.what(), HasSubstr("must be in [0, 0.01]")) << bad;
+      EXPECT_THAT(e.what(), HasSubstr("must be a finite number in [0, 0.01]")) << bad;
     }
   }
 }

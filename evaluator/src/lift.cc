@@ -9,14 +9,6 @@
 namespace pushgrasp {
 namespace {
 
-std::string Got(const char* rule, double value) {
-  std::ostringstream out;
-  out << rule << ", got " << value;
-  return out.str();
-}
-
-bool NonNegative(double v) { return std::isfinite(v) && v >= 0; }
-
 }  // namespace
 
 double PartMass(const Part& part) {
@@ -24,28 +16,6 @@ double PartMass(const Part& part) {
   if (!m.Given()) return 0;
   if (m.mass > 0) return m.mass;
   return m.density * part.area * m.thickness * std::pow(m.metres_per_unit, 3);
-}
-
-FieldError ValidateLift(const Part& part, const Gripper& gripper, const SimulationOptions& options) {
-  const MassProperties& m = part.mass_properties;
-  if (!NonNegative(m.thickness))
-    return {"part.thickness", Got("must be a finite number >= 0 (the extrusion's depth in the scenario's unit; 0: not given)", m.thickness)};
-  if (!NonNegative(m.density))
-    return {"part.density", Got("must be a finite number >= 0 [kg/m³] (0: not given)", m.density)};
-  if (!NonNegative(m.mass)) return {"part.mass", Got("must be a finite number >= 0 [kg] (0: not given)", m.mass)};
-  if (!(std::isfinite(m.metres_per_unit) && m.metres_per_unit > 0))
-    return {"units", Got("must give a length unit of a finite number > 0 metres", m.metres_per_unit)};
-  if (m.density > 0 && m.mass > 0) return {"part.mass", "must not be given with part.density: give one of them"};
-  if (m.thickness > 0 && !m.Given())
-    return {"part.thickness", "needs part.density [kg/m³] or part.mass [kg] for the lift check"};
-  if (m.thickness == 0 && (m.density > 0 || m.mass > 0))
-    return {"part.thickness", "must be > 0 (the extrusion's depth) with part.density or part.mass"};
-  if (m.Given() && !(gripper.grip_force > 0))
-    return {"gripper.grip_force",
-            Got("must be > 0 [N] with the part's mass properties (the lift check's squeeze)", gripper.grip_force)};
-  if (options.success == Success::kLift && !m.Given())
-    return {"evaluation.success", "lift needs part.thickness with part.density or part.mass, and gripper.grip_force"};
-  return {};
 }
 
 Success SuccessIn(const Scene& scene) {

@@ -36,12 +36,6 @@ inline constexpr double kGravity = 9.80665;  // standard gravity [m/s²]: weight
 // The part's mass [kg]: mass_properties.mass, else density × area × thickness (in m³); 0 if not given.
 double PartMass(const Part& part);
 
-// Empty if the scene's lift inputs can be used: the mass properties each finite and >= 0, not both a
-// density and a mass, a thickness with one of them (or neither), a grip force > 0 with them, and
-// success kLift only with them; else the key to blame (part.thickness, part.density, part.mass,
-// gripper.grip_force, evaluation.success) and what it must be. Scene's constructor throws it.
-FieldError ValidateLift(const Part& part, const Gripper& gripper, const SimulationOptions& options);
-
 // The lift is checked: the part has mass properties (and so the gripper a grip force).
 inline bool LiftKnown(const Part& part) { return part.mass_properties.Given(); }
 // What rank, plan and tradeoff maximise for this scene: its options' success, else the lift when the

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "pushgrasp/evaluator/fields.h"
 #include "pushgrasp/evaluator/geometry.h"
 
 namespace pushgrasp {
@@ -20,6 +21,17 @@ struct MassProperties {
   double metres_per_unit = 0.001;
   bool Given() const { return thickness > 0 && (density > 0 || mass > 0); }
 };
+
+// The `part:` section's mass keys (fields.h); the rules between them are ValidateLift's (simulator.h).
+template <typename O, typename Visit>
+  requires ConfigOf<O, MassProperties>
+void VisitConfigKeys(O& m, Visit&& visit) {
+  visit(FieldSpec{.key = "thickness", .unit = "length", .min = 0, .doc = "the extrusion's depth, for the lift check; 0: not given"},
+        m.thickness);
+  visit(FieldSpec{.key = "density", .unit = "kg/m³", .min = 0, .doc = "the part's density (mass = density × area × thickness); 0: not given"},
+        m.density);
+  visit(FieldSpec{.key = "mass", .unit = "kg", .min = 0, .doc = "the part's mass, instead of its density; 0: not given"}, m.mass);
+}
 
 struct Part {
   std::string name;
