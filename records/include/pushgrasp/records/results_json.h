@@ -70,7 +70,12 @@ nlohmann::ordered_json SweepJson(const Scenario& scenario, const QualityOptions&
                                  const std::vector<double>& targets, const std::vector<SweepCell>& cells,
                                  const QualityGridResult& grid, const SweepBeyondPose& beyond = {});
 
-// The scenario as a plan ran it: every setting after the file and its overrides (plan.json's `effective`).
+// The complete effective scenario: every declared key's value after the file and its overrides, in
+// the file's own key names and units, the part as its vertices and holes (also a drawing's), plus the
+// derived keys (part.outline, part.centroid, ..., seed) that ScenarioFromRecord ignores. Read back by
+// ScenarioFromRecord it gives the same Scenario.
+nlohmann::ordered_json EffectiveJson(const Scenario& scenario);
+// plan.json's `effective`: the above with the plan's own options (after --budget, --seed, ...).
 nlohmann::ordered_json EffectiveJson(const Scenario& scenario, const PlanOptions& options);
 
 // plan.json: `candidates` is how many were planned over, `source` where they came from.

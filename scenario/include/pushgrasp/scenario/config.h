@@ -81,6 +81,14 @@ struct ScenarioRequest {
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {},
                       const ScenarioRequest& request = {});
 
+// The scenario a record states: `text` is a JSON (or YAML) map of the scenario's keys as
+// EffectiveJson (records/results_json.h) writes it, e.g. plan.json's `effective`. The keys it marks
+// derived (part.outline, part.centroid, part.mean_radius, part.diameter, refine.enabled, seed) are
+// ignored; any other key must be a scenario key, else InputError naming it. `where` names the record
+// in messages ("plan.json: effective"). The result equals, field for field, the Scenario the record
+// was made from (its path is `where`, and it has no part or gripper file).
+Scenario ScenarioFromRecord(const std::string& text, const std::string& where);
+
 // Every key a scenario file may set, dotted ("units", "gripper.friction", "uncertainty.friction.range"),
 // section by section: what LoadScenario and --set accept, and what configs/README.md documents.
 std::vector<std::string> ScenarioKeys();
