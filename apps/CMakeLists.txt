@@ -11,6 +11,7 @@ add_executable(pushgrasp main.cc
   cmd_render.cc
   cmd_plot_convergence.cc
   cmd_part.cc
+  cmd_replay.cc
 )
 target_link_libraries(pushgrasp PRIVATE pushgrasp::records pushgrasp::scenario pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -11,6 +11,11 @@
 
 #include "pushgrasp/scenario/config.h"
 #include "pushgrasp/evaluator/processes.h"
+#include "pushgrasp/records/record.h"
+
+#ifndef PUSHGRASP_VERSION
+#define PUSHGRASP_VERSION "unknown"
+#endif
 
 namespace pushgrasp {
 
@@ -28,6 +33,27 @@ using Action = std::function<int()>;
 // returns kExitOk before printing or writing its results if not.
 inline bool WritesOutput() { return processes::IsRoot(); }
 
+// This run's command line (main sets it) and, under `pushgrasp replay`, the record being replayed:
+// then every command takes its scenario from the record (ScenarioArgs::Load) and records the
+// recorded command line.
+struct RunContext {
+  std::vector<std::string> argv;
+  const ReadRecord* replaying = nullptr;
+};
+inline RunContext& CurrentRun() {
+  static RunContext run;
+  return run;
+}
+
+// The `record` of a command's JSON (pushgrasp/records/record.h): this run's command line, `seed` and
+// the engine in use; `inputs` the files its flags named besides the scenario ({flag, path}).
+inline nlohmann::ordered_json Record(const Scenario& scenario, std::uint64_t seed, const SimulationOptions& simulation,
+                                     std::vector<std::pair<std::string, std::string>> inputs = {}) {
+  const std::vector<std::string>& argv = CurrentRun().argv;
+  return RecordJson({kCliTool, PUSHGRASP_VERSION, argv.size() > 1 ? argv[1] : "", argv, std::move(inputs)}, scenario,
+                    seed, simulation);
+}
+
 // Whether a command needs the scenario's grasp section, or finds the grasp itself.
 enum class GraspSection { kRequired, kOptional };
 
@@ -39,11 +65,13 @@ struct ScenarioArgs {
   std::string gripper;  // --gripper FILE: CONFIG is a part, this its gripper (the one-step form)
   ScenarioRequest request;
 
-  // Loads the scenario and prints its notes and warnings on stderr (once, from the root process).
+  // Loads the scenario (replaying: the record's, with the --set overrides already applied) and prints
+  // its notes and warnings on stderr (once, from the root process).
   Scenario Load() const {
     ScenarioRequest with_gripper = request;
     with_gripper.gripper_file = gripper;
-    Scenario scenario = LoadScenario(config, sets, with_gripper);
+    const ReadRecord* replaying = CurrentRun().replaying;
+    Scenario scenario = replaying != nullptr ? replaying->scenario : LoadScenario(config, sets, with_gripper);
     if (processes::IsRoot())
       for (const std::string& note : scenario.notes) std::cerr << "pushgrasp: " << note << "\n";
     return scenario;
@@ -84,5 +112,7 @@ void AddPlanCommand(CLI::App& app, Action* action);
 void AddRenderCommand(CLI::App& app, Action* action);
 void AddPlotConvergenceCommand(CLI::App& app, Action* action);
 void AddPartCommand(CLI::App& app, Action* action);
+// `replay` runs a record's command line again through `run` (main's parse and run).
+void AddReplayCommand(CLI::App& app, Action* action, std::function<int(const std::vector<std::string>&)> run);
 
 }  // namespace pushgrasp

@@ -94,7 +94,9 @@ int RunCandidates(const CandidatesArgs& args) {
     outputs.Commit();
   }
   if (args.json) {
-    std::cout << CandidatesJson(scenario, options, set).dump() << "\n";
+    nlohmann::ordered_json json = CandidatesJson(scenario, options, set);
+    json["record"] = Record(scenario, scenario.evaluation.seed, scenario.simulation);
+    std::cout << json.dump() << "\n";
   } else {
     PrintTable(scenario, options, set);
     if (!args.out.empty()) std::printf("wrote       %s\n", args.out.c_str());

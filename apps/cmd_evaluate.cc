@@ -107,6 +107,7 @@ int RunEvaluate(const EvaluateArgs& args) {
     if (args.robustness_factor > 0)
       json["robustness"] = RobustnessJson(args.robustness_factor, robust);
     AddCollisionOutline(scene, &json);
+    json["record"] = Record(scenario, options.seed, simulation);
     std::cout << json.dump() << "\n";
     return kExitOk;
   }

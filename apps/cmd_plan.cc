@@ -27,10 +27,6 @@
 #include "pushgrasp/planner/plan.h"
 #include "quality_args.h"
 
-#ifndef PUSHGRASP_VERSION
-#define PUSHGRASP_VERSION "unknown"
-#endif
-
 namespace pushgrasp {
 namespace {
 
@@ -272,9 +268,13 @@ int RunPlan(const PlanArgs& args) {
   progress.Finish();
   if (!WritesOutput()) return kExitOk;
 
+  const ReadRecord* replaying = CurrentRun().replaying;  // its command line is the recorded one, not replay's
+  const std::string command_line =
+      replaying != nullptr ? replaying->result.value("command_line", CommandLine(args)) : CommandLine(args);
   nlohmann::ordered_json json =
-      PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, CommandLine(args), PUSHGRASP_VERSION);
+      PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, command_line, PUSHGRASP_VERSION);
   AddCollisionOutline(scene, &json);
+  json["record"] = Record(scenario, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
   if (!out.empty()) {
     *plan_json << json.dump(2) << "\n";
     WriteReport(report_dir, args, scenario, options, result, candidates);

@@ -244,6 +244,7 @@ int RunRank(const RankArgs& args) {
   if (args.json) {
     nlohmann::ordered_json json = RankJson(summary, options, candidates, choice, tie, scenario.simulation);
     AddCollisionOutline(scene, &json);
+    json["record"] = Record(scenario, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
     std::cout << json.dump() << "\n";
   } else {
     PrintTable(scenario, summary, options, candidates, source, args.top, choice);

@@ -103,6 +103,7 @@ int RunSimulate(const SimulateArgs& args) {
   if (args.json) {
     nlohmann::ordered_json json = SimulationJson(result);
     AddCollisionOutline(scene, &json);
+    json["record"] = Record(scenario, args.seed.value_or(scenario.evaluation.seed), scenario.simulation);
     std::cout << json.dump() << "\n";
   } else {
     PrintSummary(scenario, error, result);

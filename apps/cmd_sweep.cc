@@ -193,6 +193,7 @@ int RunSweep(const SweepArgs& args) {
   nlohmann::ordered_json json =
       SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid, beyond);
   AddCollisionOutline(scene, &json);
+  json["record"] = Record(scenario, options.seed, simulation);
   outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
 
   Heatmap map;

@@ -183,6 +183,8 @@ int RunTradeoff(const TradeoffArgs& args) {
   // tradeoff.json
   nlohmann::ordered_json json = TradeoffJson(scenario, options, setup, result, inverses);
   AddCollisionOutline(scene, &json);
+  json["record"] = Record(scenario, options.seed, scenario.simulation,
+                          {{"--candidates", args.candidates}, {"--sensors", args.sensors}});
   outputs.Open("--out", (out / "tradeoff.json").string()) << json.dump(2) << "\n";
 
   // Pictures.

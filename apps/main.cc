@@ -74,8 +74,19 @@ std::string FlagSuggestions(const CLI::App& app) {
   return suggestions;
 }
 
+int RunCommandLine(int argc, char** argv);
+
+// The same for a command line given as words (`replay`'s).
+int RunWords(const std::vector<std::string>& words) {
+  std::vector<char*> argv;
+  for (const std::string& word : words) argv.push_back(const_cast<char*>(word.c_str()));
+  argv.push_back(nullptr);
+  return RunCommandLine(static_cast<int>(words.size()), argv.data());
+}
+
 int RunCommandLine(int argc, char** argv) {
   using namespace pushgrasp;
+  if (CurrentRun().replaying == nullptr) CurrentRun().argv.assign(argv, argv + argc);  // for the records
   CLI::App app{"pushgrasp: the best push-grasp of a flat part for a parallel-jaw gripper under pose "
                "uncertainty"};
   app.name("pushgrasp");
@@ -93,6 +104,7 @@ int RunCommandLine(int argc, char** argv) {
   AddRenderCommand(app, &action);
   AddPlotConvergenceCommand(app, &action);
   AddPartCommand(app, &action);
+  AddReplayCommand(app, &action, RunWords);
 
   // CLI11 would call an unknown command an unexpected argument: name it, the closest one and the
   // commands there are.

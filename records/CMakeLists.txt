@@ -1,6 +1,8 @@
 # The commands' JSON records, shared by the CLI and the Python module (python/).
 pushgrasp_add_module(records
   src/results_json.cc
+  src/record.cc
+  src/effective_stopgap.cc  # STOPGAP: delete when merging the "keys" branch
 )
 target_link_libraries(pushgrasp_records PUBLIC pushgrasp::scenario pushgrasp::candidates pushgrasp::planner
   nlohmann_json::nlohmann_json)
