@@ -21,6 +21,7 @@ const std::vector<std::string> kOutputFlags = {"--out", "--samples-out", "--trac
 // Which commands take replay's --out and --json.
 const std::vector<std::string> kTakeOut = {"sweep", "plan", "tradeoff", "candidates"};
 const std::vector<std::string> kTakeJson = {"evaluate", "sweep", "rank", "plan", "candidates", "simulate"};
+const std::vector<std::string> kTakeThreads = {"evaluate", "sweep", "rank", "plan", "tradeoff"};
 
 struct ReplayArgs {
   std::string record, out, threads;
@@ -73,6 +74,8 @@ int RunReplay(const ReplayArgs& args, const std::function<int(const std::vector<
     throw InputError("--out: " + command + " writes no output directory or file; replay it with --json or without");
   if (args.json && !Contains(kTakeJson, command))
     throw InputError("--json: " + command + " has no --json; replay it with --out DIR");
+  if (args.Given("--threads") && !Contains(kTakeThreads, command))
+    throw InputError("--threads: " + command + " runs on one thread; replay it without --threads");
   std::vector<std::string> argv = Without(record.run.argv, kOutputFlags, true);
   if (args.Given("--threads")) {
     argv = Without(argv, {"--threads"}, false);

@@ -25,6 +25,7 @@
 
 #include "pushgrasp/records/grid_args.h"  // the sweep's default grid
 #include "pushgrasp/scenario/config.h"
+#include "pushgrasp/records/record.h"
 #include "pushgrasp/records/results_json.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
@@ -345,6 +346,15 @@ nlohmann::ordered_json WithCollisionOutline(nlohmann::ordered_json json, const S
   return json;
 }
 
+// Every result carries its record (pushgrasp/records/record.h) as the CLI's JSON does; a call has no
+// command line (argv is empty), `command` names the function.
+nlohmann::ordered_json WithRecord(nlohmann::ordered_json json, const char* command, const Scenario& scenario,
+                                  std::uint64_t seed, const SimulationOptions& simulation,
+                                  std::vector<std::pair<std::string, std::string>> inputs = {}) {
+  json["record"] = RecordJson({kPythonTool, PUSHGRASP_VERSION, command, {}, std::move(inputs)}, scenario, seed, simulation);
+  return json;
+}
+
 py::dict Simulate(Scenario scenario, const std::vector<double>& pose_error) {
   CheckScenario(scenario);
   const PoseError error = ToPoseError(pose_error);
@@ -355,7 +365,8 @@ py::dict Simulate(Scenario scenario, const std::vector<double>& pose_error) {
     Simulator simulator(scene);
     simulator.Run(scenario.grasp, error, &result);
   }
-  return ToPython(WithCollisionOutline(SimulationJson(result), scenario, scenario.simulation));
+  return ToPython(WithRecord(WithCollisionOutline(SimulationJson(result), scenario, scenario.simulation), "simulate",
+                             scenario, scenario.evaluation.seed, scenario.simulation));
 }
 
 std::int64_t SamplesOr(const std::optional<std::int64_t>& samples, std::int64_t fallback, const char* field) {
@@ -440,7 +451,8 @@ py::dict Evaluate(Scenario scenario, std::optional<std::int64_t> samples, std::o
   });
   nlohmann::ordered_json json = EvaluationJson(result, options, simulation, scenario.uncertainty);
   if (robustness_factor) json["robustness"] = RobustnessJson(*robustness_factor, robust);
-  json = WithCollisionOutline(std::move(json), scenario, simulation);
+  json = WithRecord(WithCollisionOutline(std::move(json), scenario, simulation), "evaluate", scenario, options.seed,
+                    simulation);
   py::dict out;
   out["json"] = ToPython(json);
   if (keep_samples) {
@@ -481,7 +493,8 @@ py::dict Candidates(Scenario scenario, std::optional<double> angle_step_deg, std
     py::gil_scoped_release release;
     set = GenerateCandidates(scenario.part, scenario.gripper, options);
   }
-  return ToPython(CandidatesJson(scenario, options, set));
+  return ToPython(WithRecord(CandidatesJson(scenario, options, set), "candidates", scenario, scenario.evaluation.seed,
+                             scenario.simulation));
 }
 
 // The candidates of a call: None generates them from the scenario, a str is a CSV file, else a list of
@@ -549,7 +562,9 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
     RankChoice chosen = ChooseFromRanking(scene, scenario.uncertainty, candidates, ranked, tie, context);
     return std::pair{std::move(ranked), std::move(chosen)};
   });
-  return ToPython(WithCollisionOutline(RankJson(summary, options, candidates, choice, tie, scenario.simulation), scenario, scenario.simulation));
+  return ToPython(WithRecord(
+      WithCollisionOutline(RankJson(summary, options, candidates, choice, tie, scenario.simulation), scenario, scenario.simulation),
+      "rank", scenario, options.seed, scenario.simulation));
 }
 
 py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::int64_t> budget,
@@ -568,9 +583,10 @@ py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::i
     const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
     return Plan(scene, scenario.uncertainty, candidates, options, context);
   });
-  return ToPython(WithCollisionOutline(PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source,
-                                                "python: pushgrasp.plan", PUSHGRASP_VERSION),
-                                       scenario, scenario.simulation));
+  return ToPython(WithRecord(WithCollisionOutline(PlanJson(scenario, options, result, static_cast<int>(candidates.size()),
+                                                           source, "python: pushgrasp.plan", PUSHGRASP_VERSION),
+                                                  scenario, scenario.simulation),
+                             "plan", scenario, options.seed, scenario.simulation));
 }
 
 // A sweep axis: None (the default), a list of numbers, or "a:b:n" as the CLI's flag takes it.
@@ -621,8 +637,10 @@ py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py:
   for (std::size_t k = 0; k < grid.cells.size(); ++k)
     cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k],
                      uncertainties[k]});
-  return ToPython(WithCollisionOutline(
-      SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid), scenario, simulation));
+  return ToPython(WithRecord(
+      WithCollisionOutline(SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid),
+                           scenario, simulation),
+      "sweep", scenario, options.seed, simulation));
 }
 
 // `tradeoff`: the best grasp re-planned per accuracy level (a grid, or the named sensors of a file),
@@ -674,7 +692,9 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
       inverse.push_back(PlanForTarget(scene, scenario.uncertainty, target, *axis, candidates, options, context));
     return std::pair{std::move(levels_result), std::move(inverse)};
   });
-  return ToPython(WithCollisionOutline(TradeoffJson(scenario, options, setup, result, answers), scenario, scenario.simulation));
+  return ToPython(WithRecord(
+      WithCollisionOutline(TradeoffJson(scenario, options, setup, result, answers), scenario, scenario.simulation),
+      "tradeoff", scenario, options.seed, scenario.simulation, {{"sensors", setup.sensors}}));
 }
 
 // `render`: the push-grasp picture (as `pushgrasp render` draws it) to `path`; the files written.
