@@ -35,7 +35,7 @@ endforeach()
 
 if(PUSHGRASP_BUILD_TESTS)
   # One ctest per test file, so that `ctest -j` runs them side by side.
-  foreach(test simulate evaluate planning tradeoff render errors interrupt)
+  foreach(test simulate evaluate planning tradeoff render errors interrupt records)
     add_test(NAME Python.${test}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${test}.py)
     set_tests_properties(Python.${test} PROPERTIES LABELS slow

@@ -10,8 +10,9 @@ SOURCE = os.environ.get("PUSHGRASP_SOURCE", os.path.join(os.path.dirname(__file_
 CLI = os.environ.get("PUSHGRASP_CLI", os.path.join(SOURCE, "build", "bin", "pushgrasp"))
 # Every bundled scenario (configs/*.yaml; experiments/ holds a sweep setup and a sensors file).
 SCENARIOS = sorted(glob.glob(os.path.join(SOURCE, "configs", "*.yaml")))
-# Keys that differ between two otherwise identical runs.
-TIMING = {"seconds", "samples_per_second"}
+# Keys that differ between two otherwise identical runs; and `record`, which says who made the result
+# (the CLI's command line, or the Python call: test_records.py compares the rest of it).
+TIMING = {"seconds", "samples_per_second", "record"}
 
 
 def cli_json(*args):

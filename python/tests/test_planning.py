@@ -9,7 +9,7 @@ from conftest import SCENARIOS, cli_json, without_timing
 def test_candidates_equal_cli(scenario_path):
     expected = cli_json("candidates", scenario_path, "--json")
     result = pushgrasp.candidates(pushgrasp.load_scenario(scenario_path))
-    assert result.to_dict() == expected
+    assert without_timing(result.to_dict()) == without_timing(expected)
     assert result.kept == len(result.candidates)
 
 
@@ -43,7 +43,7 @@ def test_plan_equals_cli():
         expected = cli_json("plan", path, "--json", "--budget", "300", "--seed", "4", "--threads", "2", *sets)
         result = pushgrasp.plan(pushgrasp.load_scenario(path, overrides=SMALL_PLAN), budget=300, seed=4, threads=2)
         got, want = result.to_dict(), expected
-        for key in ("seconds", "command_line"):
+        for key in ("seconds", "command_line", "record"):
             got.pop(key), want.pop(key)
         assert got == want, os.path.basename(path)
         assert result.best.samples >= 2000

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pushgrasp
 
-from conftest import SCENARIOS, cli_json
+from conftest import SCENARIOS, cli_json, without_timing
 
 
 def test_at_least_the_six_bundled_scenarios():
@@ -15,7 +15,7 @@ def test_simulate_equals_cli(scenario_path):
     for error in [(0, 0, 0), (1.5, -2.0, 7.0)]:
         expected = cli_json("simulate", scenario_path, "--json", "--pose-error", ",".join(map(str, error)))
         result = pushgrasp.simulate(pushgrasp.load_scenario(scenario_path), error)
-        assert result.to_dict() == expected
+        assert without_timing(result.to_dict()) == without_timing(expected)
         assert result.outcome == expected["outcome"]
         assert result.phases[0].name == "push"
 
@@ -26,7 +26,7 @@ def test_overrides_equal_cli_sets():
                         "--pose-error", "0,3,5")
     scenario = pushgrasp.load_scenario(path, overrides={"gripper.friction": 0.1, "grasp.angle_deg": 30})
     assert scenario.gripper.friction == 0.1 and math.isclose(scenario.grasp.angle_deg, 30)
-    assert pushgrasp.simulate(scenario, (0, 3, 5)).to_dict() == expected
+    assert without_timing(pushgrasp.simulate(scenario, (0, 3, 5)).to_dict()) == without_timing(expected)
 
 
 def test_scenario_built_in_python_equals_its_file():
@@ -37,7 +37,7 @@ def test_scenario_built_in_python_equals_its_file():
                                units=loaded.units)
     assert math.isclose(part.area, loaded.part.area) and part.centroid == loaded.part.centroid
     for error in [(0, 0, 0), (0, 4, 20)]:
-        assert pushgrasp.simulate(built, error).to_dict() == pushgrasp.simulate(loaded, error).to_dict()
+        assert without_timing(pushgrasp.simulate(built, error).to_dict()) == without_timing(pushgrasp.simulate(loaded, error).to_dict())
 
 
 def test_squeeze_of_a_square_lands_flat():

@@ -16,8 +16,8 @@ def cli_tradeoff(tmp_path, *args):
 
 
 def without_seconds(data):
-    """tradeoff.json without its wall times (top level and per target)."""
-    data = {k: v for k, v in data.items() if k != "seconds"}
+    """tradeoff.json without its wall times (top level and per target) and its record (who made it)."""
+    data = {k: v for k, v in data.items() if k not in ("seconds", "record")}
     data["targets"] = [{k: v for k, v in t.items() if k != "seconds"} for t in data["targets"]]
     return data
 
