@@ -36,9 +36,10 @@ nlohmann::json RunJson(const std::vector<std::string>& args) {
   return run.exit_code == 0 ? nlohmann::json::parse(run.out) : nlohmann::json::object();
 }
 
-// What may differ between runs at different thread counts: the timing and the command line.
+// What may differ between runs at different thread counts: the timing and the command line (also the
+// record's argv).
 nlohmann::json WithoutTiming(nlohmann::json j) {
-  for (const char* key : {"threads", "seconds", "command_line"}) j.erase(key);
+  for (const char* key : {"threads", "seconds", "command_line", "record"}) j.erase(key);
   if (j.contains("targets"))
     for (nlohmann::json& t : j["targets"]) t.erase("seconds");
   return j;

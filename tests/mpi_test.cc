@@ -45,10 +45,11 @@ std::string ReadFile(const fs::path& path) {
   return text.str();
 }
 
-// The JSON without the keys that differ between identical runs (timing, threads, processes).
+// The JSON without the keys that differ between identical runs (timing, threads, processes) and the
+// record, whose argv names the thread count and output paths.
 nlohmann::json WithoutTiming(const std::string& text) {
   nlohmann::json json = nlohmann::json::parse(text);
-  for (const char* key : {"threads", "processes", "seconds", "samples_per_second"}) json.erase(key);
+  for (const char* key : {"threads", "processes", "seconds", "samples_per_second", "record"}) json.erase(key);
   return json;
 }
 
@@ -179,6 +180,7 @@ TEST_F(Mpi, PlanMatchesOneProcessWithItsFiles) {
     j.erase("threads");
     j.erase("processes");
     j.erase("command_line");  // names the --out directory, which differs
+    j.erase("record");        // so does its argv
     return j;
   };
   for (int processes : {2, 3}) {
@@ -205,6 +207,7 @@ TEST_F(Mpi, TradeoffMatchesOneProcessWithItsFiles) {
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const auto without_seconds = [](nlohmann::json j) {
     j.erase("seconds");
+    j.erase("record");  // its argv names the --out directory, which differs
     for (nlohmann::json& t : j["targets"]) t.erase("seconds");
     return j;
   };

@@ -415,6 +415,7 @@ TEST(PlanCliTest, ASeedGivesTheSamePlanAtOneAndTwoThreads) {
     j->erase("seconds");
     j->erase("threads");
     j->erase("command_line");
+    j->erase("record");  // its argv names the thread count
   }
   EXPECT_EQ(one, two);
 }

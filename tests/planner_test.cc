@@ -557,7 +557,7 @@ TEST(RankCli, JsonIsIdenticalAcrossThreadCounts) {
     auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
     EXPECT_EQ(ja["threads"], 1);
     EXPECT_EQ(jb["threads"], 2);
-    for (auto* j : {&ja, &jb}) j->erase("threads"), j->erase("seconds");
+    for (auto* j : {&ja, &jb}) j->erase("threads"), j->erase("seconds"), j->erase("record");  // its argv: --threads
     EXPECT_EQ(ja, jb) << policy;
     EXPECT_EQ(ja["policy"], policy);
     EXPECT_EQ(ja["ranking"][0]["id"], ja["choice"]["bandit_recommended"]);
