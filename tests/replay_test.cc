@@ -258,6 +258,26 @@ TEST_F(ReplayCli, WarnsOfARecordedTimeLimitStop) {
   EXPECT_NE(run.err.find("stopped on its time limit (stop_reason time_limit)"), std::string::npos) << run.err;
 }
 
+// Outputs follow every command's rules: the record is an input, never replaced.
+TEST_F(ReplayCli, NeverReplacesTheRecord) {
+  const std::vector<std::string> plan = {"plan", kDefault, "--budget", "100", "--set", "refine.max_evaluations=2",
+                                         "--set", "refine.samples=20", "--set", "plan.tie_break=none",
+                                         "--set", "plan.top=1", "--set", "candidates.angle_step_deg=45",
+                                         "--set", "candidates.offsets=2", "--out", Path("d")};
+  ASSERT_EQ(Pushgrasp(plan).exit_code, 0);
+  const std::string before = [&] {
+    std::stringstream text;
+    text << std::ifstream(Path("d/plan.json")).rdbuf();
+    return text.str();
+  }();
+  const CliRun run = Pushgrasp({"replay", Path("d/plan.json"), "--out", Path("d")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(Path("d/plan.json")), std::string::npos) << run.err;
+  std::stringstream after;
+  after << std::ifstream(Path("d/plan.json")).rdbuf();
+  EXPECT_EQ(after.str(), before);
+}
+
 TEST_F(ReplayCli, ReplayFlagsTheCommandDoesNotTakeAreRefused) {
   const std::string record = Write("record.json", EvaluateRecord().dump());
   CliRun run = Pushgrasp({"replay", record, "--out", Path("x")});

@@ -143,7 +143,7 @@ TEST(EvaluateCli, JsonBitIdenticalForOneAndTwoThreads) {
     nlohmann::json two = JsonOf(Pushgrasp(Concat(args, {"--threads", "2"})));
     EXPECT_EQ(one["threads"], 1);
     EXPECT_EQ(two["threads"], 2);
-    for (const char* timing : {"threads", "seconds", "samples_per_second"}) {
+    for (const char* timing : {"threads", "seconds", "samples_per_second", "record"}) {  // record.argv: --threads
       one.erase(timing);
       two.erase(timing);
     }
@@ -293,7 +293,7 @@ TEST(SweepCli, SameResultsForOneAndTwoThreads) {
       "10,40", "--samples", "70",    "--json"};
   nlohmann::json one = JsonOf(Pushgrasp(Concat(args, {"--threads", "1"})));
   nlohmann::json two = JsonOf(Pushgrasp(Concat(args, {"--threads", "2"})));
-  for (const char* timing : {"threads", "seconds", "samples_per_second"}) {
+  for (const char* timing : {"threads", "seconds", "samples_per_second", "record"}) {  // record.argv: --threads
     one.erase(timing);
     two.erase(timing);
   }

@@ -2,7 +2,9 @@
 #include "pushgrasp/records/record.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -59,7 +61,7 @@ nlohmann::ordered_json RecordJson(const RunRecord& run, const Scenario& scenario
 
 ReadRecord ReadRecordFile(const std::string& path, const std::string& version) {
   std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open the record");
+  if (!file) throw InputError(path + ": cannot open the record: " + std::strerror(errno));
   std::stringstream text;
   text << file.rdbuf();
   ReadRecord read;
@@ -126,6 +128,7 @@ ReadRecord ReadRecordFile(const std::string& path, const std::string& version) {
     throw InputError("record.effective", where + ".effective: missing or not the scenario's map");
   read.scenario = ScenarioFromRecord(record["effective"].dump(), where + ".effective");
   read.scenario.path = string("scenario");
+  read.scenario.part_file = path;  // the part was read from the record: an input no output may replace
   return read;
 }
 

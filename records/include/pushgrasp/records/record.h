@@ -36,7 +36,7 @@ nlohmann::ordered_json RecordJson(const RunRecord& run, const Scenario& scenario
 // A record read back for replay: what made it, its scenario, and the whole result it is part of.
 struct ReadRecord {
   RunRecord run;
-  Scenario scenario;     // from `effective`, with the recorded path
+  Scenario scenario;     // from `effective`, with the recorded path; its part_file is the record's path
   nlohmann::json result;  // the JSON the record came in
 };
 // Reads `path` (a command's JSON output). Throws InputError naming the file and the key if it is not
