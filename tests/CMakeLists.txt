@@ -4,7 +4,7 @@ if(NOT PUSHGRASP_WITH_MPI)  # the mpirun tests
   list(FILTER PUSHGRASP_TEST_SOURCES EXCLUDE REGEX "/mpi_test\\.cc$")
 endif()
 add_executable(pushgrasp_tests ${PUSHGRASP_TEST_SOURCES})
-target_link_libraries(pushgrasp_tests PRIVATE pushgrasp::scenario pushgrasp::candidates pushgrasp::planner pushgrasp::drawing GTest::gtest_main GTest::gmock
+target_link_libraries(pushgrasp_tests PRIVATE pushgrasp::records pushgrasp::scenario pushgrasp::candidates pushgrasp::planner pushgrasp::drawing GTest::gtest_main GTest::gmock
   nlohmann_json::nlohmann_json
   PkgConfig::CAIRO)  # drawing_test.cc reads PNGs back
 target_compile_definitions(pushgrasp_tests PRIVATE
