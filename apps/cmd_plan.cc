@@ -269,8 +269,9 @@ int RunPlan(const PlanArgs& args) {
   if (!WritesOutput()) return kExitOk;
 
   const ReadRecord* replaying = CurrentRun().replaying;  // its command line is the recorded one, not replay's
-  const std::string command_line =
-      replaying != nullptr ? replaying->result.value("command_line", CommandLine(args)) : CommandLine(args);
+  const bool recorded = replaying != nullptr && replaying->result.contains("command_line") &&
+                        replaying->result["command_line"].is_string();
+  const std::string command_line = recorded ? replaying->result["command_line"].get<std::string>() : CommandLine(args);
   nlohmann::ordered_json json =
       PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, command_line, PUSHGRASP_VERSION);
   AddCollisionOutline(scene, &json);
