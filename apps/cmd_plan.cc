@@ -28,10 +28,6 @@
 #include "pushgrasp/planner/plan.h"
 #include "quality_args.h"
 
-#ifndef PUSHGRASP_VERSION
-#define PUSHGRASP_VERSION "unknown"
-#endif
-
 namespace pushgrasp {
 namespace {
 
@@ -317,9 +313,14 @@ int RunPlan(const PlanArgs& args) {
   progress.Finish();
   if (!WritesOutput()) return kExitOk;
 
+  const ReadRecord* replaying = CurrentRun().replaying;  // its command line is the recorded one, not replay's
+  const bool recorded = replaying != nullptr && replaying->result.contains("command_line") &&
+                        replaying->result["command_line"].is_string();
+  const std::string command_line = recorded ? replaying->result["command_line"].get<std::string>() : CommandLine(args);
   nlohmann::ordered_json json =
-      PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, CommandLine(args), PUSHGRASP_VERSION);
+      PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, command_line, PUSHGRASP_VERSION);
   AddCollisionOutline(scene, &json);
+  json["record"] = Record(scenario, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
   if (!out.empty()) {
     *plan_json << json.dump(2) << "\n";
     WriteReport(report_dir, args, scenario, options, result, candidates);

@@ -280,6 +280,7 @@ int RunSweep(const SweepArgs& args) {
   nlohmann::ordered_json json = SweepJson(scenario, options, simulation, setup.positions, setup.orientations,
                                           setup.along, setup.targets, cells, grid, setup.beyond);
   AddCollisionOutline(scene, &json);
+  json["record"] = Record(scenario, options.seed, simulation);
   outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
   WriteHeatmaps(scenario, setup, options, simulation, cells, out, &outputs);
   outputs.Commit();
