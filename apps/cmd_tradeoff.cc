@@ -27,6 +27,7 @@
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/heatmap.h"
 #include "pushgrasp/drawing/line_chart.h"
+#include "pushgrasp/drawing/tradeoff_report.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/tradeoff.h"
 #include "quality_args.h"
@@ -66,24 +67,39 @@ std::vector<Candidate> LoadCandidates(const TradeoffArgs& args, const Scenario& 
   return set.candidates;
 }
 
-std::string Base64(const std::string& bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t v = 0;
-    for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0);
-    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63] : '=';
+// The numbers the report draws, per level (drawing/tradeoff_report.h).
+TradeoffReportInput ReportInput(const Scenario& scenario, const TradeoffSetup& setup, const TradeoffResult& result,
+                                const std::string& settings, const std::vector<double>& targets) {
+  TradeoffReportInput in;
+  in.title = scenario.path;
+  in.part_name = scenario.part.name;
+  in.units = scenario.units;
+  in.diameter = scenario.part.diameter;
+  in.settings = settings;
+  in.fixed_id = result.fixed.id;
+  in.fixed_from = setup.fixed_given ? "given by --grasp" : "the most accurate level's best";
+  in.positions = setup.positions;
+  in.orientations_deg = setup.orientations_deg;
+  in.table_order = LevelsByTimePerPick(setup, result);
+  in.contours = targets;
+  in.digits = DigitsFor(targets);
+  for (const LevelResult& l : result.levels) {
+    const Uncertainty& u = l.level.uncertainty;
+    in.levels.push_back({l.level.name, u.position_std, u.orientation_std / kDegree, u.AlongAxisStd(), l.best.id,
+                         l.found_at, l.quality.mean, l.quality.ci_low, l.quality.ci_high, l.fixed.mean,
+                         l.fixed.ci_low, l.fixed.ci_high,
+                         setup.Grid() ? std::numeric_limits<double>::quiet_NaN() : TimePerPick(setup, l, l.quality)});
   }
-  return out;
-}
-
-std::string PngImage(const fs::path& path, const std::string& alt) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return "<p><img alt=\"" + alt + "\" style=\"max-width:100%\" src=\"data:image/png;base64," + Base64(bytes.str()) +
-         "\"></p>\n";
+  for (const TargetAnswer& inv : result.targets)
+    in.targets.push_back(
+        inv.at ? Printf("Target %g: reached up to scale %.4g of the configured uncertainty along %s (position std %.4g "
+                        "%s, orientation std %.4g deg): grasp %s, quality %.4f [%.4f, %.4f].",
+                        inv.target, inv.answer.scale, std::string(ToString(setup.target_axis)).c_str(),
+                        inv.at->level.uncertainty.position_std, scenario.units.c_str(),
+                        inv.at->level.uncertainty.orientation_std / kDegree, inv.at->best.id.c_str(),
+                        inv.at->quality.mean, inv.at->quality.ci_low, inv.at->quality.ci_high)
+               : Printf("Target %g: not reached at any scale searched.", inv.target));
+  return in;
 }
 
 int RunTradeoff(const TradeoffArgs& args) {
@@ -130,9 +146,9 @@ int RunTradeoff(const TradeoffArgs& args) {
   const std::vector<AccuracyLevel> levels =
       grid ? GridLevels(scenario.uncertainty, positions, orientations) : SensorLevels(scenario.uncertainty, sensors);
   TradeoffSetup setup{static_cast<int>(candidates.size()), source, args.sensors, {}, {}, sensors.pick_time_s,
-                      sensors.retry_time_s, given_fixed.has_value(), axis};
+                      sensors.retry_time_s, given_fixed.has_value(), axis, options.rank.epsilon, options.rank.delta,
+                      budget};
   if (grid) setup.positions = positions, setup.orientations_deg = orientations;
-  const bool throughput = !grid;
   if (!targets.empty()) RequireScalable("--target-axis", scenario, axis);
 
   fs::path out(args.out);
@@ -143,205 +159,44 @@ int RunTradeoff(const TradeoffArgs& args) {
   ProgressLine progress("tradeoff", "levels");
   ExecutionContext with_progress = context;
   with_progress.progress = progress.Callback();
-  const TradeoffResult result = pushgrasp::RunTradeoff(scene, levels, candidates, given_fixed, options, with_progress);
+  const TradeoffResult result = pushgrasp::RunTradeoff(scene, levels, candidates, given_fixed, options, with_progress,
+                                                       TargetQueries{targets, axis, scenario.uncertainty});
   progress.Finish();
-
-  // The inverse queries: re-plan at scaled copies of the configured uncertainty.
-  std::vector<TargetAnswer> inverses;
-  for (double target : targets)
-    inverses.push_back(PlanForTarget(scene, scenario.uncertainty, target, axis, candidates, options, context));
   if (!WritesOutput()) return kExitOk;
 
-  const auto time_per_pick = [&](const LevelResult& l, const QualityResult& q) { return TimePerPick(setup, l, q); };
-
   OutputSet outputs(scenario.InputFiles({args.sensors, args.candidates}));  // replaced together
-  // tradeoff.csv
-  {
-    std::ostream& csv = outputs.Open("--out", (out / "tradeoff.csv").string());
-    csv << "level,name,position_std,orientation_std_deg,along_axis_std,best_id,best_center_x,best_center_y,"
-           "best_angle_deg,best_opening,quality,ci_low,ci_high,successes,samples,chosen_from,fixed_id,"
-           "fixed_quality,fixed_ci_low,fixed_ci_high,sensing_time_s,time_per_pick_s,fixed_time_per_pick_s\n";
-    for (std::size_t k = 0; k < result.levels.size(); ++k) {
-      const LevelResult& l = result.levels[k];
-      const Uncertainty& u = l.level.uncertainty;
-      const Candidate& b = l.best;
-      csv << k << ',' << l.level.name << ',' << Number(u.position_std) << ',' << Number(u.orientation_std / kDegree)
-          << ',' << Number(u.AlongAxisStd()) << ',' << b.id << ',' << Number(b.center.x()) << ','
-          << Number(b.center.y()) << ',' << Number(b.angle_deg) << ',' << Number(b.opening) << ','
-          << Number(l.quality.mean) << ',' << Number(l.quality.ci_low) << ',' << Number(l.quality.ci_high) << ','
-          << l.quality.successes << ',' << l.quality.samples << ',' << l.chosen_from << ',' << result.fixed.id << ','
-          << Number(l.fixed.mean) << ',' << Number(l.fixed.ci_low) << ',' << Number(l.fixed.ci_high) << ','
-          << Number(l.level.sensing_time_s) << ','
-          << (throughput ? Number(time_per_pick(l, l.quality)) : "") << ','
-          << (throughput ? Number(time_per_pick(l, l.fixed)) : "") << '\n';
-    }
-  }
-
-  // The sensors ranked by time per successful pick (ties: the given order).
-  const std::vector<std::size_t> by_time = LevelsByTimePerPick(setup, result);
-
-  // tradeoff.json
-  nlohmann::ordered_json json = TradeoffJson(scenario, options, setup, result, inverses);
+  WriteTradeoffCsv(outputs.Open("--out", (out / "tradeoff.csv").string()), setup, result);
+  nlohmann::ordered_json json = TradeoffJson(scenario, options, setup, result);
   AddCollisionOutline(scene, &json);
   outputs.Open("--out", (out / "tradeoff.json").string()) << json.dump(2) << "\n";
 
-  // Pictures.
-  const std::string units = scenario.units;
-  const std::string settings = Printf("%zu candidates, ranking %lld pulls per level, %lld validation samples, seed %llu%s",
-                                      candidates.size(), static_cast<long long>(budget),
-                                      static_cast<long long>(options.validation_samples),
-                                      static_cast<unsigned long long>(options.seed),
-                                      scenario.uncertainty.isotropic ? ", isotropic position error" : "");
-  const auto series = [&](const std::string& name, const std::vector<std::size_t>& ks, auto x, bool fixed) {
-    LineSeries s;
-    s.name = name;
-    for (std::size_t k : ks) {
-      const QualityResult& q = fixed ? result.levels[k].fixed : result.levels[k].quality;
-      s.x.push_back(x(result.levels[k]));
-      s.y.push_back(q.mean);
-      s.low.push_back(q.ci_low);
-      s.high.push_back(q.ci_high);
-    }
-    return s;
-  };
-  const auto position_of = [](const LevelResult& l) { return l.level.uncertainty.position_std; };
-  const auto orientation_of = [](const LevelResult& l) { return l.level.uncertainty.orientation_std / kDegree; };
-  LineChart frontier;
-  frontier.title = scenario.part.name + ": quality per sensing accuracy, re-planned vs fixed grasp";
-  frontier.subtitle = settings + "; bands: 95% intervals";
-  const std::string fixed_name = "fixed grasp " + result.fixed.id;
-  if (grid) {
-    const std::size_t m = orientations.size();
-    std::vector<std::size_t> row, column;
-    for (std::size_t i = 0; i < positions.size(); ++i) row.push_back(i * m);
-    for (std::size_t j = 0; j < m; ++j) column.push_back(j);
-    ChartPanel a{Printf("orientation std %g deg", orientations[0]), "position std [" + units + "]", "quality", false, false, {}};
-    a.series = {series("re-planned best", row, position_of, false), series(fixed_name, row, position_of, true)};
-    ChartPanel b{Printf("position std %.4g %s", positions[0], units.c_str()), "orientation std [deg]", "quality", false, false, {}};
-    b.series = {series("re-planned best", column, orientation_of, false), series(fixed_name, column, orientation_of, true)};
-    frontier.panels = {a, b};
-  } else {
-    std::vector<std::size_t> ks(result.levels.size());
-    for (std::size_t k = 0; k < ks.size(); ++k) ks[k] = k;
-    std::stable_sort(ks.begin(), ks.end(), [&](std::size_t x, std::size_t y) {
-      return position_of(result.levels[x]) < position_of(result.levels[y]);
-    });
-    ChartPanel a{"sensors, by position std", "position std [" + units + "]", "quality", false, false, {}};
-    a.series = {series("re-planned best", ks, position_of, false), series(fixed_name, ks, position_of, true)};
-    frontier.panels = {a};
-  }
+  const std::string settings =
+      Printf("%zu candidates, ranking until certified within %g (delta %g), at most %lld pulls per level, %lld "
+             "validation samples, seed %llu%s",
+             candidates.size(), options.rank.epsilon, options.rank.delta, static_cast<long long>(budget),
+             static_cast<long long>(options.validation_samples), static_cast<unsigned long long>(options.seed),
+             scenario.uncertainty.isotropic ? ", isotropic position error" : "");
+  const TradeoffReportInput report = ReportInput(scenario, setup, result, settings, targets);
   std::vector<std::string> written = {"tradeoff.csv", "tradeoff.json"};
-  std::map<std::string, std::string> staged;  // picture name → its temporary, read back by tradeoff.html
-  const auto picture = [&](const std::string& name) {
-    return staged[name] = outputs.Add("--out", (out / name).string());
+  std::map<std::string, std::string> pngs;  // picture → its temporary, read back by tradeoff.html
+  const auto picture = [&](const std::string& name, const std::string& ext) {
+    const std::string path = outputs.Add("--out", (out / ("tradeoff_" + name + ext)).string());
+    if (ext == ".png") pngs[name] = path;
+    return path;
   };
-  for (const char* ext : {".svg", ".png"}) WriteLineChart(frontier, picture("tradeoff_frontier" + std::string(ext)));
+  for (const char* ext : {".svg", ".png"}) WriteLineChart(TradeoffFrontier(report), picture("frontier", ext));
   written.push_back("tradeoff_frontier.svg/.png");
-
-  std::map<std::string, int> winner_index;  // grasp id → category, by first appearance
   if (grid) {
-    Heatmap map;
-    map.title = scenario.part.name + ": quality of the re-planned best grasp";
-    map.subtitle = settings;
-    map.x_label = Printf("position std across the closing axis [%s]  (second line: in part diameters, d = %.4g %s)",
-                         units.c_str(), d, units.c_str());
-    map.y_label = "orientation std [deg]";
-    map.scale_label = "validated quality (success rate)";
-    map.columns = static_cast<int>(positions.size());
-    map.rows = static_cast<int>(orientations.size());
-    for (double p : positions) map.x_ticks.push_back(Printf("%.3g\n%.3gd", p, p / d));
-    for (double o : orientations) map.y_ticks.push_back(Printf("%.3g", o));
-    for (const LevelResult& l : result.levels) map.values.push_back(l.quality.mean);
-    map.annotate = map.columns <= 20 && map.rows <= 30;
-    map.digits = DigitsFor(targets);
-    map.contours = targets;
-    for (const char* ext : {".svg", ".png"}) WriteHeatmap(map, picture("tradeoff_heatmap" + std::string(ext)));
+    for (const char* ext : {".svg", ".png"}) WriteHeatmap(TradeoffQualityMap(report), picture("heatmap", ext));
+    for (const char* ext : {".svg", ".png"}) WriteHeatmap(TradeoffWinnerMap(report), picture("winners", ext));
     written.push_back("tradeoff_heatmap.svg/.png");
-
-    Heatmap winners = map;
-    winners.title = scenario.part.name + ": which grasp wins where";
-    winners.scale_label = "";
-    winners.contours.clear();
-    for (const LevelResult& l : result.levels) {
-      winner_index.emplace(l.best.id, static_cast<int>(winner_index.size()));
-      winners.categories.push_back(winner_index.at(l.best.id));
-      winners.labels.push_back(l.best.id);
-    }
-    for (const char* ext : {".svg", ".png"}) WriteHeatmap(winners, picture("tradeoff_winners" + std::string(ext)));
     written.push_back("tradeoff_winners.svg/.png");
   }
-
-  // tradeoff.html: the pictures and the numbers, self-contained.
-  {
-    std::ostream& html = outputs.Open("--out", (out / "tradeoff.html").string());
-    html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>tradeoff " << scenario.path
-         << "</title></head>\n<body style=\"font-family:sans-serif;max-width:1100px\">\n<h1>Sensing accuracy trade-off: "
-         << scenario.part.name << "</h1>\n<p>" << scenario.path << "; " << settings << ". Fixed grasp " << result.fixed.id
-         << " (" << (given_fixed ? "given by --grasp" : "the most accurate level's best") << ").</p>\n";
-    for (const TargetAnswer& inv : inverses) {
-      html << "<p><b>Target " << inv.target << "</b>: ";
-      if (inv.at)
-        html << Printf("reached up to scale %.4g of the configured uncertainty along %s (position std %.4g %s, "
-                       "orientation std %.4g deg): grasp %s, quality %.4f [%.4f, %.4f].",
-                       inv.answer.scale, args.target_axis.c_str(), inv.at->level.uncertainty.position_std, units.c_str(),
-                       inv.at->level.uncertainty.orientation_std / kDegree, inv.at->best.id.c_str(), inv.at->quality.mean,
-                       inv.at->quality.ci_low, inv.at->quality.ci_high);
-      else
-        html << "not reached at any scale searched.";
-      html << "</p>\n";
-    }
-    html << "<h2>Frontier</h2>\n" << PngImage(staged.at("tradeoff_frontier.png"), "frontier");
-    if (grid)
-      html << "<h2>Best quality</h2>\n" << PngImage(staged.at("tradeoff_heatmap.png"), "heatmap")
-           << "<h2>Which grasp wins where</h2>\n" << PngImage(staged.at("tradeoff_winners.png"), "winners");
-    html << "<h2>Levels</h2>\n<table border=\"1\" cellpadding=\"3\" style=\"border-collapse:collapse\">\n<tr><th>level"
-            "</th><th>position std</th><th>orientation std [deg]</th><th>best</th><th>quality [95%]</th><th>fixed "
-         << result.fixed.id << "</th>" << (throughput ? "<th>time per pick [s]</th>" : "") << "</tr>\n";
-    for (std::size_t k : by_time) {
-      const LevelResult& l = result.levels[k];
-      html << "<tr><td>" << l.level.name << "</td><td>" << Printf("%.4g", l.level.uncertainty.position_std) << "</td><td>"
-           << Printf("%.4g", l.level.uncertainty.orientation_std / kDegree) << "</td><td>" << l.best.id << "</td><td>"
-           << Printf("%.4f [%.4f, %.4f]", l.quality.mean, l.quality.ci_low, l.quality.ci_high) << "</td><td>"
-           << Printf("%.4f [%.4f, %.4f]", l.fixed.mean, l.fixed.ci_low, l.fixed.ci_high) << "</td>"
-           << (throughput ? "<td>" + Printf("%.4g", time_per_pick(l, l.quality)) + "</td>" : "") << "</tr>\n";
-    }
-    html << "</table>\n</body></html>\n";
-    written.push_back("tradeoff.html");
-  }
-
+  WriteTradeoffReport(outputs.Open("--out", (out / "tradeoff.html").string()), report, pngs);
+  written.push_back("tradeoff.html");
   outputs.Commit();
 
-  // The summary.
-  std::printf("tradeoff %s: %zu levels (%s), %zu candidates, fixed grasp %s\n", scenario.path.c_str(),
-              result.levels.size(), grid ? "grid" : args.sensors.c_str(), candidates.size(), result.fixed.id.c_str());
-  std::printf("%-16s %10s %8s %-7s %24s %24s%s\n", "level", "pos_std", "ori_deg", "best", "quality [95%]",
-              "fixed [95%]", throughput ? "  time/pick s" : "");
-  for (std::size_t k : by_time) {
-    const LevelResult& l = result.levels[k];
-    std::printf("%-16s %10.4g %8.4g %-7s %8.4f [%.4f, %.4f] %8.4f [%.4f, %.4f]", l.level.name.c_str(),
-                l.level.uncertainty.position_std, l.level.uncertainty.orientation_std / kDegree, l.best.id.c_str(),
-                l.quality.mean, l.quality.ci_low, l.quality.ci_high, l.fixed.mean, l.fixed.ci_low, l.fixed.ci_high);
-    if (throughput) std::printf("  %11.4g", time_per_pick(l, l.quality));
-    std::printf("\n");
-  }
-  for (const TargetAnswer& inv : inverses) {
-    if (!inv.at) {
-      std::printf("target %g: not reached at any scale down to %g of the configured uncertainty (%d plans)\n",
-                  inv.target, ScaleQuery{}.smallest, inv.answer.evaluations);
-      continue;
-    }
-    const Uncertainty& u = inv.at->level.uncertainty;
-    const Candidate& b = inv.at->best;
-    std::printf("target %g: largest scale %.4g along %s (fails at %s): position std %.4g %s, orientation std %.4g deg, "
-                "along-axis std %.4g %s; grasp %s center (%.6g, %.6g) angle %.6g deg opening %.6g, quality %.4f "
-                "[%.4f, %.4f] (%d plans, %.1f s)\n",
-                inv.target, inv.answer.scale, args.target_axis.c_str(),
-                std::isinf(inv.answer.failing) ? "no scale searched" : Printf("%.4g", inv.answer.failing).c_str(),
-                u.position_std, units.c_str(), u.orientation_std / kDegree, u.AlongAxisStd(), units.c_str(),
-                b.id.c_str(), b.center.x(), b.center.y(), b.angle_deg, b.opening, inv.at->quality.mean,
-                inv.at->quality.ci_low, inv.at->quality.ci_high, inv.answer.evaluations, inv.seconds);
-  }
-  std::printf("time  %.2f s for the levels, %lld samples\n", result.seconds, static_cast<long long>(result.samples));
+  std::fputs(TradeoffSummary(scenario, setup, result).c_str(), stdout);
   std::printf("wrote %s:", out.string().c_str());
   for (const std::string& w : written) std::printf(" %s", w.c_str());
   std::printf("\n");
@@ -367,7 +222,7 @@ void AddTradeoffCommand(CLI::App& app, Action* action) {
       ->type_name("LIST|a:b:n");
   command->add_option("--sensors", args->sensors,
                       "named sensing options instead of a grid (docs/tradeoff.md): name, position_std, "
-                      "orientation_std_deg, along_axis_std, sensing_time_s; pick_time_s, retry_time_s")
+                      "orientation_std_deg, along_axis_std (each required), sensing_time_s; pick_time_s, retry_time_s")
       ->type_name("FILE.yaml");
   command->add_option("--target", args->targets,
                       "inverse query: the largest scale of the configured uncertainty at which the best grasp's "
@@ -384,7 +239,10 @@ void AddTradeoffCommand(CLI::App& app, Action* action) {
   command->add_option("--candidates", args->candidates, "plan over the candidates of this CSV file instead of generating them")
       ->type_name("FILE.csv");
   command->add_flag("--refine", args->refine, "run the NLopt refinement at every level (slower)");
-  command->add_option("--budget", args->budget, "ranking pulls per level, >= 1 (default: 1000)")->type_name("N");
+  command->add_option("--budget", args->budget,
+                      "the most ranking pulls per level, >= 1; each level ranks until certified within "
+                      "planner.epsilon (default: 4000)")
+      ->type_name("N");
   command->add_option("--validation-samples", args->validation_samples,
                       "fresh pose errors per validated grasp per level, >= 100 (default: 1000)")
       ->type_name("N");

@@ -7,5 +7,6 @@ pushgrasp_add_module(drawing
   src/line_chart.cc
   src/scene_pictures.cc
   src/plan_report.cc
+  src/tradeoff_report.cc
 )
 target_link_libraries(pushgrasp_drawing PUBLIC pushgrasp::evaluator PRIVATE PkgConfig::CAIRO)

@@ -662,19 +662,17 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
       grasp ? std::optional(FixedGrasp("grasp", *grasp, scenario, candidates)) : std::nullopt;
   if (!targets.empty()) RequireScalable("target_axis", scenario, *axis);
   TradeoffSetup setup{static_cast<int>(candidates.size()), source, sensors_file.value_or(""), {}, {},
-                      sensors.pick_time_s, sensors.retry_time_s, fixed.has_value(), *axis};
+                      sensors.pick_time_s, sensors.retry_time_s, fixed.has_value(), *axis,
+                      options.rank.epsilon, options.rank.delta, options.rank.budget};
   if (setup.Grid()) setup.positions = positions, setup.orientations_deg = orientations;
   const std::vector<AccuracyLevel> levels = setup.Grid() ? GridLevels(scenario.uncertainty, positions, orientations)
                                                          : SensorLevels(scenario.uncertainty, sensors);
-  const auto [result, answers] = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
+  const TradeoffResult result = RunCancellable(progress, threads, [&](const ExecutionContext& context) {
     const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
-    TradeoffResult levels_result = RunTradeoff(scene, levels, candidates, fixed, options, context);
-    std::vector<TargetAnswer> inverse;
-    for (double target : targets)
-      inverse.push_back(PlanForTarget(scene, scenario.uncertainty, target, *axis, candidates, options, context));
-    return std::pair{std::move(levels_result), std::move(inverse)};
+    return RunTradeoff(scene, levels, candidates, fixed, options, context,
+                       TargetQueries{targets, *axis, scenario.uncertainty});
   });
-  return ToPython(WithCollisionOutline(TradeoffJson(scenario, options, setup, result, answers), scenario, scenario.simulation));
+  return ToPython(WithCollisionOutline(TradeoffJson(scenario, options, setup, result), scenario, scenario.simulation));
 }
 
 // `render`: the push-grasp picture (as `pushgrasp render` draws it) to `path`; the files written.

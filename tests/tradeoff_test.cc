@@ -7,11 +7,14 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,6 +26,7 @@
 #include "pushgrasp/planner/bandit.h"
 #include "pushgrasp/planner/simulator_arms.h"
 #include "pushgrasp/planner/tradeoff.h"
+#include "pushgrasp/drawing/tradeoff_report.h"
 
 namespace pushgrasp {
 namespace {
@@ -193,7 +197,10 @@ TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
     EXPECT_EQ(l.quality.successes, best_report.successes) << k;
     EXPECT_EQ(l.quality.outcome_counts, best_report.outcome_counts) << k;
     const QualityResult fixed_validation = EvaluateQuality(scene, one.fixed.ToGrasp(), u, validation);
-    const QualityResult& fixed_expected = l.best == one.fixed ? best_report : fixed_validation;
+    // Level 0 chose the fixed grasp and reported it on the report stream; a grasp found elsewhere may
+    // have beaten it there since (CrossValidate), which leaves that report.
+    const QualityResult& fixed_expected =
+        l.best == one.fixed || k == 0 ? EvaluateQuality(scene, one.fixed.ToGrasp(), u, report) : fixed_validation;
     fixed_lost += !(l.best == one.fixed);
     EXPECT_EQ(l.fixed.samples, fixed_expected.samples) << k;
     EXPECT_EQ(l.fixed.outcome_counts, fixed_expected.outcome_counts) << k;
@@ -205,8 +212,10 @@ TEST(TradeoffLevels, QualitiesAreValidationsOfThePrintedGrasps) {
     EXPECT_EQ(l.fixed.successes, two.levels[k].fixed.successes);
   }
   EXPECT_GT(fixed_lost, 0);  // the reuse was exercised
-  // The fixed grasp is the most accurate level's best (level 0: 5 mm, 5°).
-  EXPECT_EQ(one.fixed, one.levels[0].best);
+  // The fixed grasp is the most accurate level's own winner (level 0: 5 mm, 5°), unless a grasp found
+  // elsewhere beat it there.
+  EXPECT_TRUE(one.fixed == one.levels[0].best || one.levels[0].chosen_from == "study");
+  EXPECT_EQ(one.fixed_found_at, "l");
   EXPECT_THROW(RunTradeoff(scene, {}, candidates, std::nullopt, options), InputError);
 }
 
@@ -279,7 +288,8 @@ TEST(TradeoffCli, SmallGridWithTarget) {
   EXPECT_EQ(header,
             "level,name,position_std,orientation_std_deg,along_axis_std,best_id,best_center_x,best_center_y,"
             "best_angle_deg,best_opening,quality,ci_low,ci_high,successes,samples,chosen_from,fixed_id,"
-            "fixed_quality,fixed_ci_low,fixed_ci_high,sensing_time_s,time_per_pick_s,fixed_time_per_pick_s");
+            "fixed_quality,fixed_ci_low,fixed_ci_high,sensing_time_s,time_per_pick_s,fixed_time_per_pick_s,"
+            "found_at,ranking_samples,certified");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 4);
@@ -298,8 +308,9 @@ TEST(TradeoffCli, SmallGridWithTarget) {
 TEST(TradeoffCli, SensorsRankedByTimePerPick) {
   const fs::path dir = TempDir("sensors");
   std::ofstream(dir / "sensors.yaml") << "pick_time_s: 3\nretry_time_s: 2\nsensors:\n"
-                                         "  - {name: sharp, position_std: 2, orientation_std_deg: 2, sensing_time_s: 4}\n"
-                                         "  - {name: blurry, position_std: 60, orientation_std_deg: 40, sensing_time_s: 0.1}\n";
+                                         "  - {name: sharp, position_std: 2, orientation_std_deg: 2, along_axis_std: 2, sensing_time_s: 4}\n"
+                                         "  - {name: blurry, position_std: 60, orientation_std_deg: 40, along_axis_std: 60, "
+                                         "sensing_time_s: 0.1}\n";
   const auto run = Pushgrasp({"tradeoff", kConfigs + "rectangle.yaml", "--out", (dir / "out").string(), "--sensors",
                               (dir / "sensors.yaml").string(), "--budget", "200", "--validation-samples", "300",
                               "--set", "candidates.angle_step_deg=45"});
@@ -318,6 +329,8 @@ TEST(TradeoffCli, BadInputsExit2NamingTheFlagOrTheFileLineKey) {
   const fs::path dir = TempDir("bad");
   std::ofstream(dir / "typo.yaml") << "pick_time_s: 3\nsensors:\n  - name: a\n    position_std: 2\n"
                                       "    orientation_std_deg: 2\n    sensing_tme_s: 1\n";
+  std::ofstream(dir / "no_along.yaml") << "pick_time_s: 3\nsensors:\n  - name: a\n    position_std: 2\n"
+                                          "    orientation_std_deg: 2\n";
   std::ofstream(dir / "empty.yaml") << "sensors: []\n";
   std::ofstream(dir / "wide.csv") << "id,center_x,center_y,angle_deg,opening,source\nc001,50,20,90,250,grid\n";
   const std::string config = kConfigs + "rectangle.yaml", out = (dir / "out").string();
@@ -330,6 +343,7 @@ TEST(TradeoffCli, BadInputsExit2NamingTheFlagOrTheFileLineKey) {
       {{"--target-axis", "diagonal"}, "--target-axis"},
       {{"--sensors", (dir / "typo.yaml").string()}, "typo.yaml:6: unknown key 'sensors[0].sensing_tme_s'"},
       {{"--sensors", (dir / "empty.yaml").string()}, "empty.yaml:1: sensors: must be a non-empty list"},
+      {{"--sensors", (dir / "no_along.yaml").string()}, "no_along.yaml:3: sensors[0].along_axis_std: missing"},
       {{"--sensors", (dir / "missing.yaml").string()}, "--sensors"},
       {{"--grasp", "nosuch"}, "--grasp nosuch"},
       {{"--candidates", (dir / "wide.csv").string()}, "column 'opening': must be <= gripper.max_opening (200)"},
@@ -343,6 +357,220 @@ TEST(TradeoffCli, BadInputsExit2NamingTheFlagOrTheFileLineKey) {
     EXPECT_EQ(run.exit_code, 2) << flags[0] << ": " << run.err;
     EXPECT_THAT(run.err, HasSubstr(message)) << flags[0];
   }
+}
+
+// A part invented for these tests (no bundled scenario has it): a stepped plate, 60 × 35 mm with a
+// 20 × 15 mm step cut from one corner.
+std::string SteppedPlateScenario(const fs::path& dir) {
+  const fs::path path = dir / "stepped_plate.yaml";
+  std::ofstream(path) << "units: mm\npart:\n  name: stepped_plate\n"
+                         "  vertices: [[0, 0], [60, 0], [60, 20], [40, 20], [40, 35], [0, 35]]\n"
+                         "gripper: {jaw_length: 60, jaw_thickness: 10, max_opening: 150, friction: 0.5}\n"
+                         "grasp: {angle_deg: 0}\n"
+                         "uncertainty: {position_std: 4, orientation_std_deg: 5, along_axis_std: 0}\n"
+                         "candidates: {angle_step_deg: 45}\n"
+                         "evaluation: {samples: 100, seed: 1}\n";
+  return path.string();
+}
+
+struct Study {
+  std::string name;
+  Scenario scenario;
+  std::vector<AccuracyLevel> levels;
+};
+
+// A grid and a sensors study on a bundled part and on the invented one.
+std::vector<Study> Studies(const fs::path& dir) {
+  std::vector<Study> studies;
+  for (const std::string& config : {kConfigs + "rectangle.yaml", SteppedPlateScenario(dir)}) {
+    const Scenario scenario = LoadScenario(config, {"candidates.angle_step_deg=45"});
+    Study grid{config + " grid", scenario, {}};
+    for (double p : {3.0, 12.0, 30.0})
+      for (double o : {5.0, 15.0})
+        grid.levels.push_back({"p" + std::to_string(p) + "_o" + std::to_string(o), Uncertainty{p, o * kDegree, 0}, 0});
+    Study sensors{config + " sensors", scenario, {}};
+    sensors.levels = {{"sharp", Uncertainty{2, 2 * kDegree, 2}, 1.5}, {"mid", Uncertainty{8, 6 * kDegree, 8}, 0.8},
+                      {"blurry", Uncertainty{25, 20 * kDegree, 25}, 0.2}};
+    studies.push_back(grid);
+    studies.push_back(sensors);
+  }
+  return studies;
+}
+
+TradeoffOptions SmallStudyOptions() {
+  TradeoffOptions options;
+  options.rank.budget = 300;
+  options.validation_samples = 300;
+  options.seed = 3;
+  return options;
+}
+
+// The study's choice at every level is exact on the validation samples: every grasp the study chose
+// anywhere (levels' winners, the fixed grasp, the inverse query's grasp) was validated there, none has
+// more successes than the reported best, a grasp stopped early had already failed as often as the
+// best (it could not have won), every count is EvaluateQuality's on the same samples, and no validated
+// grasp's interval lies above the reported best's (reported on fresh samples).
+TEST(TradeoffCrossValidation, NoLevelsBestIsBeatenByAGraspTheStudyValidated) {
+  const fs::path dir = TempDir("cross");
+  const TradeoffOptions options = SmallStudyOptions();
+  QualityOptions validation;
+  validation.seed = options.seed;
+  validation.stream = kValidationStream;
+  int replaced = 0, stopped = 0;
+  for (const Study& study : Studies(dir)) {
+    const Scene scene(study.scenario.part, study.scenario.gripper, study.scenario.simulation);
+    const std::vector<Candidate> candidates =
+        GenerateCandidates(study.scenario.part, study.scenario.gripper, study.scenario.candidates).candidates;
+    const TargetQueries queries{{0.9}, ScaleAxis::kRay, Uncertainty{4, 4 * kDegree, 0}};
+    const TradeoffResult result = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 2}, queries);
+    std::vector<Candidate> chosen = {result.fixed};
+    for (const LevelResult& l : result.levels) chosen.push_back(l.best);
+    for (const TargetAnswer& t : result.targets)
+      if (t.at) chosen.push_back(t.at->best);
+    replaced += result.cross.replaced;
+    for (const LevelResult& l : result.levels) {
+      const auto best = std::find_if(l.validated.begin(), l.validated.end(), [&](const LevelValidation& v) {
+        return v.grasp == l.best && v.samples == options.validation_samples;
+      });
+      ASSERT_NE(best, l.validated.end()) << study.name << " " << l.level.name;
+      for (const Candidate& c : chosen)
+        EXPECT_TRUE(std::any_of(l.validated.begin(), l.validated.end(), [&](const LevelValidation& v) { return v.grasp == c; }))
+            << study.name << " " << l.level.name << ": " << c.id << " not validated";
+      for (const LevelValidation& v : l.validated) {
+        EXPECT_LE(v.successes, best->successes) << study.name << " " << l.level.name << ": " << v.grasp.id;
+        if (v.samples < options.validation_samples) {
+          ++stopped;
+          EXPECT_GE(v.samples - v.successes, options.validation_samples - best->successes) << v.grasp.id;
+        }
+        if (v.samples > 0) {
+          validation.samples = v.samples;  // the first v.samples of the stream
+          EXPECT_EQ(EvaluateQuality(scene, v.grasp.ToGrasp(), l.level.uncertainty, validation).successes, v.successes)
+              << study.name << " " << l.level.name << ": " << v.grasp.id;
+        }
+        // Nor beyond the intervals on fresh samples: its interval reaches the reported best's.
+        if (v.samples == options.validation_samples) {
+          EXPECT_LE(WilsonInterval(static_cast<double>(v.successes), static_cast<double>(v.samples)).low,
+                    l.quality.ci_high)
+              << study.name << " " << l.level.name << ": " << v.grasp.id << " above the reported best " << l.best.id;
+        }
+      }
+      if (l.chosen_from == "study") {
+        EXPECT_NE(l.found_at, l.level.name);
+      }
+    }
+  }
+  EXPECT_GT(stopped, 0);  // the early stop was exercised
+  std::printf("levels whose own winner a grasp found elsewhere beat: %d\n", replaced);
+}
+
+// More accurate sensing (every std at most the other level's) never reports a lower best beyond the
+// two intervals, and the less accurate level's winner was validated at the more accurate level.
+TEST(TradeoffCrossValidation, MoreAccurateSensingNeverReportsALowerBest) {
+  const fs::path dir = TempDir("monotone");
+  const TradeoffOptions options = SmallStudyOptions();
+  int pairs = 0;
+  for (const Study& study : Studies(dir)) {
+    const Scene scene(study.scenario.part, study.scenario.gripper, study.scenario.simulation);
+    const std::vector<Candidate> candidates =
+        GenerateCandidates(study.scenario.part, study.scenario.gripper, study.scenario.candidates).candidates;
+    const TradeoffResult result = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 2});
+    for (const LevelResult& a : result.levels)
+      for (const LevelResult& b : result.levels) {
+        const Uncertainty &ua = a.level.uncertainty, &ub = b.level.uncertainty;
+        if (&a == &b || ua.position_std > ub.position_std || ua.orientation_std > ub.orientation_std ||
+            ua.AlongAxisStd() > ub.AlongAxisStd())
+          continue;  // a is not more accurate than b
+        ++pairs;
+        EXPECT_TRUE(std::any_of(a.validated.begin(), a.validated.end(),
+                                [&](const LevelValidation& v) { return v.grasp == b.best; }))
+            << study.name << ": " << b.best.id << " of " << b.level.name << " not validated at " << a.level.name;
+        EXPECT_GE(a.quality.ci_high, b.quality.ci_low)
+            << study.name << ": " << a.level.name << " reports " << a.quality.mean << ", less accurate "
+            << b.level.name << " " << b.quality.mean;
+      }
+  }
+  EXPECT_GE(pairs, 20);
+}
+
+// The same seed gives the same study at 1 and 2 threads, the cross-validation's early stops included.
+TEST(TradeoffCrossValidation, IdenticalAtAnyThreadCount) {
+  const fs::path dir = TempDir("threads");
+  const Study study = Studies(dir)[2];  // the invented part's grid
+  const Scene scene(study.scenario.part, study.scenario.gripper, study.scenario.simulation);
+  const std::vector<Candidate> candidates =
+      GenerateCandidates(study.scenario.part, study.scenario.gripper, study.scenario.candidates).candidates;
+  const TradeoffOptions options = SmallStudyOptions();
+  const TradeoffResult one = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 1});
+  const TradeoffResult two = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 2});
+  ASSERT_EQ(one.levels.size(), two.levels.size());
+  EXPECT_EQ(one.samples, two.samples);
+  for (std::size_t k = 0; k < one.levels.size(); ++k) {
+    EXPECT_EQ(one.levels[k].best, two.levels[k].best);
+    EXPECT_EQ(one.levels[k].found_at, two.levels[k].found_at);
+    EXPECT_EQ(one.levels[k].quality.successes, two.levels[k].quality.successes);
+    ASSERT_EQ(one.levels[k].validated.size(), two.levels[k].validated.size());
+    for (std::size_t i = 0; i < one.levels[k].validated.size(); ++i) {
+      EXPECT_EQ(one.levels[k].validated[i].successes, two.levels[k].validated[i].successes);
+      EXPECT_EQ(one.levels[k].validated[i].samples, two.levels[k].validated[i].samples);
+    }
+  }
+}
+
+// The ranking's budget follows the certificate: at a level where a few candidates are far ahead it
+// stops certified well before the cap; with a cap of its pulls it stops there, uncertified.
+TEST(TradeoffRankingBudget, StopsWhenCertifiedWithACap) {
+  const Scenario scenario = LoadScenario(kConfigs + "rectangle.yaml", {"candidates.angle_step_deg=45"});
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  const std::vector<Candidate> candidates =
+      GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+  TradeoffOptions options;
+  options.rank.budget = 20000;
+  options.rank.epsilon = 0.05;
+  options.validation_samples = 100;
+  const AccuracyLevel level{"sharp", Uncertainty{1, 1 * kDegree, 0}, 0};
+  const LevelResult certified = PlanLevel(scene, level, candidates, std::nullopt, std::nullopt, options, {.threads = 2});
+  EXPECT_TRUE(certified.certified);
+  EXPECT_LT(certified.ranking_samples, options.rank.budget);
+  options.rank.budget = certified.ranking_samples / 2;
+  const LevelResult capped = PlanLevel(scene, level, candidates, std::nullopt, std::nullopt, options, {.threads = 2});
+  EXPECT_FALSE(capped.certified);
+  EXPECT_EQ(capped.ranking_samples, options.rank.budget);
+}
+
+// The report of a sensors study: the recommendation names the sensor with the shortest time per pick,
+// its time and quality; the frontier names every sensor with its along-axis std beside a zoom on
+// qualities above 0.95; the page holds the sentence and the along-axis column.
+TEST(TradeoffReport, RecommendsTheSensorWithTheShortestTimePerPick) {
+  TradeoffReportInput in;
+  in.title = "cameras.yaml";
+  in.part_name = "part";
+  in.fixed_id = "c206";
+  in.levels = {{"camera_a", 5, 4, 5, "c206", "camera_a", 0.998, 0.993, 0.999, 0.998, 0.993, 0.999, 5.52},
+               {"camera_b", 10, 8, 10, "c043", "camera_b", 0.918, 0.899, 0.933, 0.854, 0.83, 0.87, 5.17}};
+  in.table_order = {1, 0};
+  const std::string sentence = TradeoffRecommendation(in);
+  EXPECT_THAT(sentence, HasSubstr("Choose camera_b"));
+  EXPECT_THAT(sentence, HasSubstr("5.17 s"));
+  EXPECT_THAT(sentence, HasSubstr("0.9180"));
+  EXPECT_THAT(sentence, HasSubstr("next: camera_a, 5.52 s"));
+  const LineChart frontier = TradeoffFrontier(in);
+  ASSERT_EQ(frontier.panels.size(), 2u);
+  EXPECT_EQ(frontier.panels[1].y_min, 0.95);
+  EXPECT_THAT(frontier.panels[0].series[0].labels, ::testing::ElementsAre("camera_a (along 5)", "camera_b (along 10)"));
+  const fs::path dir = TempDir("report");
+  const std::string png = (dir / "frontier.png").string();
+  WriteLineChart(frontier, png);
+  std::ostringstream html;
+  WriteTradeoffReport(html, in, {{"frontier", png}});
+  EXPECT_THAT(html.str(), HasSubstr(sentence));
+  EXPECT_THAT(html.str(), HasSubstr("<th>along-axis std</th>"));
+  EXPECT_THAT(html.str(), HasSubstr("data:image/png;base64,"));
+  LineChart bad = frontier;
+  bad.panels[1].y_max = 0.9;  // below y_min
+  EXPECT_THROW(WriteLineChart(bad, png), InputError);
+  bad = frontier;
+  bad.panels[0].series[0].labels.pop_back();
+  EXPECT_THROW(WriteLineChart(bad, png), InputError);
 }
 
 }  // namespace

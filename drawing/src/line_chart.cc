@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include "canvas.h"
 #include "pushgrasp/evaluator/error.h"
@@ -16,6 +17,7 @@ constexpr double kLegendWidth = 150;
 
 // The data range of one axis over every point and band of a panel, padded on linear axes.
 std::pair<double, double> Range(const ChartPanel& panel, bool for_x) {
+  if (!for_x && std::isfinite(panel.y_min) && std::isfinite(panel.y_max)) return {panel.y_min, panel.y_max};
   const bool log = for_x ? panel.log_x : panel.log_y;
   double lo = 1e300, hi = -1e300;
   for (const LineSeries& s : panel.series) {
@@ -44,6 +46,7 @@ void Check(const LineChart& chart) {
       if (s.y.size() != s.x.size()) fail("x and y differ in length");
       if ((!s.low.empty() && s.low.size() != s.x.size()) || (!s.high.empty() && s.high.size() != s.x.size()))
         fail("a band needs one low and one high value per point");
+      if (!s.labels.empty() && s.labels.size() != s.x.size()) fail("labels need one per point");
       for (std::size_t i = 0; i < s.x.size(); ++i) {
         if ((panel.log_x && !(s.x[i] > 0)) || (panel.log_y && !(s.y[i] > 0)))
           fail("a logarithmic axis needs values > 0");
@@ -51,6 +54,9 @@ void Check(const LineChart& chart) {
       }
     }
     if (!any) throw InputError("line chart '" + panel.title + "': no finite point to draw");
+    if ((std::isfinite(panel.y_min) || std::isfinite(panel.y_max)) &&
+        (panel.log_y || !(panel.y_min < panel.y_max)))
+      throw InputError("line chart '" + panel.title + "': a fixed y range needs a linear axis and y_min < y_max");
   }
 }
 
@@ -106,6 +112,14 @@ void WriteLineChart(const LineChart& chart, const std::string& path) {
         SetColour(cr, colour);
         cairo_set_line_width(cr, 2);
         cairo_stroke(cr);
+        for (std::size_t i = 0; i < s.labels.size(); ++i) {  // the named points
+          if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+          SetColour(cr, colour);
+          cairo_arc(cr, x(s.x[i]), y(s.y[i]), 4.5, 0, 2 * std::numbers::pi);
+          cairo_fill(cr);
+          cairo_set_source_rgb(cr, 0, 0, 0);
+          Text(cr, s.labels[i], x(s.x[i]) + 7, y(s.y[i]) - 7, 10.5);
+        }
       }
       cairo_restore(cr);
       Axes(cr, x, y, Ticks(x.lo, x.hi, 6, panel.log_x), Ticks(y.lo, y.hi, 6, panel.log_y), panel.x_label,

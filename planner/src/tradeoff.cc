@@ -10,6 +10,9 @@
 #include <map>
 #include <sstream>
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/planner/simulator_arms.h"
 #include "nested_options.h"
@@ -58,14 +61,21 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
   LevelResult result;
   result.level = level;
 
+  result.found_at = level.name;
+
   PlannerOptions rank = options.rank;
   rank.seed = options.seed;
+  // The budget follows the precision asked: stop once the pick is certified within rank.epsilon of the
+  // best (with probability 1 - rank.delta); rank.budget is the cap.
+  rank.certify = true;
   std::vector<Grasp> grasps;
   for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
   const SimulatorArms arms(scene, grasps, level.uncertainty, Sampler::kRandom, options.seed, kEvaluationStream);
   const RankSummary ranking = Rank(arms, rank, quiet);
   result.samples += ranking.samples;
   result.fallbacks += ranking.fallbacks;
+  result.ranking_samples = ranking.samples;
+  result.certified = ranking.certified;
 
   // Contenders in tie order: recommendation (or its refinement), fixed, neighbour's best.
   std::vector<std::pair<Candidate, std::string>> contenders = {{candidates[ranking.recommended], "ranking"}};
@@ -98,6 +108,7 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
     qualities.push_back(EvaluateQuality(scene, contenders[i].first.ToGrasp(), level.uncertainty, validation, quiet));
     result.samples += qualities.back().samples;
     result.fallbacks += qualities.back().fallbacks;
+    result.validated.push_back({contenders[i].first, qualities.back().successes, qualities.back().samples});
   }
   std::size_t winner = 0;
   for (std::size_t i = 1; i < qualities.size(); ++i)
@@ -129,7 +140,8 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
 
 TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>& levels,
                            const std::vector<Candidate>& candidates, const std::optional<Candidate>& fixed,
-                           const TradeoffOptions& options, const ExecutionContext& context) {
+                           const TradeoffOptions& options, const ExecutionContext& context,
+                           const TargetQueries& queries) {
   if (levels.empty()) throw InputError("no accuracy level to plan for");
   if (candidates.empty()) throw InputError("no feasible candidate grasp to plan with");
   if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("plan")) throw InputError(error);
@@ -167,7 +179,10 @@ TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>&
     const bool fixed_chosen_on_validation = !fixed && options.refine_enabled;
     LevelResult level =
         PlanLevel(scene, levels[k], candidates, fixed_here, incumbent, options, context, fixed_chosen_on_validation);
-    if (n == 0) result.fixed = fixed ? *fixed : level.best;
+    if (n == 0) {
+      result.fixed = fixed ? *fixed : level.best;
+      result.fixed_found_at = fixed ? "--grasp" : level.level.name;
+    }
     result.samples += level.samples;
     result.fallbacks += level.fallbacks;
     result.levels[k] = std::move(level);
@@ -175,7 +190,107 @@ TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>&
     if (context.progress) context.progress("tradeoff", static_cast<std::int64_t>(n + 1), static_cast<std::int64_t>(order.size()));
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  for (double target : queries.targets)
+    result.targets.push_back(PlanForTarget(scene, queries.base, target, queries.axis, candidates, options, context));
+  CrossValidate(scene, options, context, &result);
   return result;
+}
+
+namespace {
+
+// Pulls of one grasp on the validation stream run in chunks of this many: the stop is checked between
+// chunks, so where a grasp stops does not depend on the thread count.
+constexpr std::int64_t kRaceChunk = 50;
+
+// The grasp's successes on the first validation samples of `level`, stopped (between chunks) once its
+// failures reach `leader_failures`: from then on it cannot end with more successes than the leader.
+LevelValidation Race(const Scene& scene, const Candidate& grasp, const Uncertainty& uncertainty,
+                    std::int64_t leader_failures, const TradeoffOptions& options, const ExecutionContext& context,
+                    tbb::task_arena& arena, std::int64_t* fallbacks) {
+  const SimulatorArms arms(scene, {grasp.ToGrasp()}, uncertainty, Sampler::kRandom, options.seed, kValidationStream);
+  const std::int64_t n = options.validation_samples;
+  LevelValidation v{grasp, 0, 0};
+  std::vector<char> success(static_cast<std::size_t>(kRaceChunk));
+  while (v.samples < n && v.samples - v.successes < leader_failures) {
+    if (context.cancel && context.cancel->load()) throw Cancelled();
+    const std::int64_t first = v.samples, count = std::min(kRaceChunk, n - first);
+    arena.execute([&] {
+      tbb::parallel_for(std::int64_t{0}, count, [&](std::int64_t i) {
+        success[static_cast<std::size_t>(i)] = arms.Pull(0, first + i) ? 1 : 0;
+      });
+    });
+    for (std::int64_t i = 0; i < count; ++i) v.successes += success[static_cast<std::size_t>(i)];
+    v.samples += count;
+  }
+  *fallbacks += arms.Fallbacks();
+  return v;
+}
+
+}  // namespace
+
+void CrossValidate(const Scene& scene, const TradeoffOptions& options, const ExecutionContext& context,
+                   TradeoffResult* result) {
+  const auto started = Clock::now();
+  const ExecutionContext quiet{context.threads, nullptr, context.cancel};
+  // The study's grasps in its order, each with where it was chosen first.
+  std::vector<std::pair<Candidate, std::string>> study;
+  const auto add = [&](const Candidate& c, const std::string& where) {
+    if (std::none_of(study.begin(), study.end(), [&](const auto& s) { return s.first == c; }))
+      study.push_back({c, where});
+  };
+  add(result->fixed, result->fixed_found_at);
+  for (const LevelResult& l : result->levels) add(l.best, l.found_at);
+  for (const TargetAnswer& t : result->targets) {
+    char where[64];
+    std::snprintf(where, sizeof where, "target %g", t.target);
+    if (t.at) add(t.at->best, where);
+  }
+  CrossValidationSummary& summary = result->cross;
+  summary.grasps = static_cast<int>(study.size());
+  tbb::task_arena arena(context.threads > 0 ? context.threads : tbb::info::default_concurrency());
+  const std::int64_t n = options.validation_samples;
+  for (LevelResult& l : result->levels) {
+    const auto full = [&](const Candidate& c) {
+      return std::find_if(l.validated.begin(), l.validated.end(),
+                          [&](const LevelValidation& v) { return v.grasp == c && v.samples == n; });
+    };
+    std::int64_t samples = 0, fallbacks = 0;
+    if (full(l.best) == l.validated.end()) {  // it won alone, unvalidated
+      l.validated.push_back(Race(scene, l.best, l.level.uncertainty, n + 1, options, quiet, arena, &fallbacks));
+      samples += n;
+    }
+    LevelValidation leader = *full(l.best);
+    std::string leader_found_at;  // empty: the level's own winner
+    for (const auto& [grasp, where] : study) {
+      if (full(grasp) != l.validated.end()) continue;  // validated here already
+      l.validated.push_back(Race(scene, grasp, l.level.uncertainty, n - leader.successes, options, quiet, arena, &fallbacks));
+      const LevelValidation& v = l.validated.back();
+      samples += v.samples;
+      if (v.samples == n && v.successes > leader.successes) leader = v, leader_found_at = where;
+    }
+    if (!leader_found_at.empty()) {
+      // A grasp found elsewhere beats the level's own: reported on fresh samples, as PlanLevel reports.
+      ++summary.replaced;
+      l.best = leader.grasp;
+      l.chosen_from = "study";
+      l.found_at = leader_found_at;
+      QualityOptions report;
+      report.samples = n;
+      report.seed = options.seed;
+      report.stream = kReportStream;
+      l.quality = EvaluateQuality(scene, l.best.ToGrasp(), l.level.uncertainty, report, quiet);
+      samples += l.quality.samples;
+      fallbacks += l.quality.fallbacks;
+      if (l.best == result->fixed) l.fixed = l.quality;
+    }
+    l.samples += samples;
+    l.fallbacks += fallbacks;
+    summary.samples += samples;
+    summary.fallbacks += fallbacks;
+  }
+  result->samples += summary.samples;
+  result->fallbacks += summary.fallbacks;
+  summary.seconds = std::chrono::duration<double>(Clock::now() - started).count();
 }
 
 Uncertainty ScaleUncertainty(const Uncertainty& base, double scale, ScaleAxis axis) {

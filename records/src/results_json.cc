@@ -520,8 +520,8 @@ std::vector<std::size_t> LevelsByTimePerPick(const TradeoffSetup& setup, const T
 }
 
 nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOptions& options,
-                                    const TradeoffSetup& setup, const TradeoffResult& result,
-                                    const std::vector<TargetAnswer>& targets) {
+                                    const TradeoffSetup& setup, const TradeoffResult& result) {
+  const std::vector<TargetAnswer>& targets = result.targets;
   const bool throughput = !setup.Grid();
   nlohmann::ordered_json json;
   json["scenario"] = scenario.path;
@@ -531,7 +531,9 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
   json["seed"] = options.seed;
   json["candidates"] = setup.candidates;
   json["candidates_from"] = setup.candidates_from;
-  json["budget_per_level"] = options.rank.budget;
+  json["budget_per_level"] = options.rank.budget;  // the cap: each level ranks until certified
+  json["ranking"] = {{"stop", "certified"}, {"epsilon", options.rank.epsilon}, {"delta", options.rank.delta},
+                     {"cap", options.rank.budget}};
   json["validation_samples"] = options.validation_samples;
   json["refine"] = options.refine_enabled;
   json["isotropic"] = scenario.uncertainty.isotropic;
@@ -542,6 +544,7 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
   }
   json["fixed"] = LevelGraspJson(result.fixed);
   json["fixed"]["from"] = setup.fixed_given ? "--grasp" : "the most accurate level's best";
+  json["fixed"]["found_at"] = result.fixed_found_at;
   json["levels"] = nlohmann::ordered_json::array();
   for (const LevelResult& l : result.levels) {
     nlohmann::ordered_json row = {{"name", l.level.name},
@@ -557,6 +560,12 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
       row["time_per_pick_s"] = TimePerPick(setup, l, l.quality);
       row["fixed_time_per_pick_s"] = TimePerPick(setup, l, l.fixed);
     }
+    row["found_at"] = l.found_at;
+    row["ranking_samples"] = l.ranking_samples;
+    row["certified"] = l.certified;
+    row["validated"] = nlohmann::ordered_json::array();  // every grasp of the study, on the validation samples
+    for (const LevelValidation& v : l.validated)
+      row["validated"].push_back({{"id", v.grasp.id}, {"successes", v.successes}, {"samples", v.samples}});
     row["samples_simulated"] = l.samples;
     row["fallbacks"] = l.fallbacks;
     json["levels"].push_back(row);
@@ -589,6 +598,10 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
     row["seconds"] = t.seconds;
     json["targets"].push_back(row);
   }
+  json["cross_validation"] = {{"grasps", result.cross.grasps},
+                              {"levels_replaced", result.cross.replaced},
+                              {"samples", result.cross.samples},
+                              {"seconds", result.cross.seconds}};
   json["samples"] = result.samples;
   json["engine"] = std::string(ToString(EngineInUse(scenario.simulation)));
   std::int64_t fallbacks = result.fallbacks;  // the levels' and the targets' queries'
@@ -596,6 +609,76 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
   json["fallbacks"] = fallbacks;
   json["seconds"] = result.seconds;  // timing last: differs between otherwise identical runs
   return json;
+}
+
+void WriteTradeoffCsv(std::ostream& csv, const TradeoffSetup& setup, const TradeoffResult& result) {
+  const bool throughput = !setup.Grid();
+  csv << "level,name,position_std,orientation_std_deg,along_axis_std,best_id,best_center_x,best_center_y,"
+         "best_angle_deg,best_opening,quality,ci_low,ci_high,successes,samples,chosen_from,fixed_id,"
+         "fixed_quality,fixed_ci_low,fixed_ci_high,sensing_time_s,time_per_pick_s,fixed_time_per_pick_s,"
+         "found_at,ranking_samples,certified\n";
+  for (std::size_t k = 0; k < result.levels.size(); ++k) {
+    const LevelResult& l = result.levels[k];
+    const Uncertainty& u = l.level.uncertainty;
+    const Candidate& b = l.best;
+    csv << k << ',' << l.level.name << ',' << Number(u.position_std) << ',' << Number(u.orientation_std / kDegree)
+        << ',' << Number(u.AlongAxisStd()) << ',' << b.id << ',' << Number(b.center.x()) << ',' << Number(b.center.y())
+        << ',' << Number(b.angle_deg) << ',' << Number(b.opening) << ',' << Number(l.quality.mean) << ','
+        << Number(l.quality.ci_low) << ',' << Number(l.quality.ci_high) << ',' << l.quality.successes << ','
+        << l.quality.samples << ',' << l.chosen_from << ',' << result.fixed.id << ',' << Number(l.fixed.mean) << ','
+        << Number(l.fixed.ci_low) << ',' << Number(l.fixed.ci_high) << ',' << Number(l.level.sensing_time_s) << ','
+        << (throughput ? Number(TimePerPick(setup, l, l.quality)) : "") << ','
+        << (throughput ? Number(TimePerPick(setup, l, l.fixed)) : "") << ',' << l.found_at << ','
+        << l.ranking_samples << ',' << (l.certified ? "true" : "false") << '\n';
+  }
+}
+
+std::string TradeoffSummary(const Scenario& scenario, const TradeoffSetup& setup, const TradeoffResult& result) {
+  const bool throughput = !setup.Grid();
+  const std::string& units = scenario.units;
+  std::string text = Printf("tradeoff %s: %zu levels (%s), %d candidates, fixed grasp %s\n", scenario.path.c_str(),
+                            result.levels.size(), setup.Grid() ? "grid" : setup.sensors.c_str(), setup.candidates,
+                            result.fixed.id.c_str());
+  text += Printf("%-16s %10s %8s %9s %-7s %-16s %24s %24s%s\n", "level", "pos_std", "ori_deg", "along_std", "best",
+                 "found at", "quality [95%]", "fixed [95%]", throughput ? "  time/pick s" : "");
+  for (std::size_t k : LevelsByTimePerPick(setup, result)) {
+    const LevelResult& l = result.levels[k];
+    const Uncertainty& u = l.level.uncertainty;
+    text += Printf("%-16s %10.4g %8.4g %9.4g %-7s %-16s %8.4f [%.4f, %.4f] %8.4f [%.4f, %.4f]", l.level.name.c_str(),
+                   u.position_std, u.orientation_std / kDegree, u.AlongAxisStd(), l.best.id.c_str(),
+                   l.found_at.c_str(), l.quality.mean, l.quality.ci_low, l.quality.ci_high, l.fixed.mean,
+                   l.fixed.ci_low, l.fixed.ci_high);
+    if (throughput) text += Printf("  %11.4g", TimePerPick(setup, l, l.quality));
+    text += "\n";
+  }
+  for (const TargetAnswer& inv : result.targets) {
+    if (!inv.at) {
+      text += Printf("target %g: not reached at any scale down to %g of the configured uncertainty (%d plans)\n",
+                     inv.target, ScaleQuery{}.smallest, inv.answer.evaluations);
+      continue;
+    }
+    const Uncertainty& u = inv.at->level.uncertainty;
+    const Candidate& b = inv.at->best;
+    text += Printf("target %g: largest scale %.4g along %s (fails at %s): position std %.4g %s, orientation std %.4g "
+                   "deg, along-axis std %.4g %s; grasp %s center (%.6g, %.6g) angle %.6g deg opening %.6g, quality "
+                   "%.4f [%.4f, %.4f] (%d plans, %.1f s)\n",
+                   inv.target, inv.answer.scale, std::string(ToString(setup.target_axis)).c_str(),
+                   std::isinf(inv.answer.failing) ? "no scale searched" : Printf("%.4g", inv.answer.failing).c_str(),
+                   u.position_std, units.c_str(), u.orientation_std / kDegree, u.AlongAxisStd(), units.c_str(),
+                   b.id.c_str(), b.center.x(), b.center.y(), b.angle_deg, b.opening, inv.at->quality.mean,
+                   inv.at->quality.ci_low, inv.at->quality.ci_high, inv.answer.evaluations, inv.seconds);
+  }
+  std::int64_t ranking = 0;
+  int certified = 0;
+  for (const LevelResult& l : result.levels) ranking += l.ranking_samples, certified += l.certified;
+  text += Printf("ranking: %d of %zu levels certified within %g (delta %g) before the cap of %lld pulls; %lld pulls\n",
+                 certified, result.levels.size(), setup.epsilon, setup.delta, static_cast<long long>(setup.cap),
+                 static_cast<long long>(ranking));
+  text += Printf("cross-validation: %d grasps at every level, %d levels' own winners beaten, %lld samples, %.2f s\n",
+                 result.cross.grasps, result.cross.replaced, static_cast<long long>(result.cross.samples),
+                 result.cross.seconds);
+  text += Printf("time  %.2f s for the levels, %lld samples\n", result.seconds, static_cast<long long>(result.samples));
+  return text;
 }
 
 }  // namespace pushgrasp

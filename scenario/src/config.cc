@@ -1100,6 +1100,11 @@ SensorsFile LoadSensors(const std::string& path) {
     SensorOption sensor;
     for (const char* required : {"name", "position_std", "orientation_std_deg"})
       if (!get(required).present()) source.Fail(item, prefix + "." + required, "missing");
+    // No silent default: the scenario's along-axis error rarely fits another sensor (docs/tradeoff.md).
+    if (!get("along_axis_std").present())
+      source.Fail(item, prefix + ".along_axis_std",
+                  "missing: give the sensor's position std along the closing axis, in the scenario's unit "
+                  "(a camera's is its position_std; 0: none)");
     sensor.name = ReadString(source, get("name"));
     if (sensor.name.empty() || sensor.name.find_first_of(",\"\n") != std::string::npos || !names.insert(sensor.name).second)
       source.Fail(get("name"), "must be a non-empty name without commas or quotes, used by no other sensor, got '" +

@@ -2,6 +2,7 @@
 // quartiles around a median), linear or logarithmic axes, and one legend for all.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@ struct LineSeries {
   std::string name;  // the legend's entry; equal names in different panels share a colour
   std::vector<double> x, y;
   std::vector<double> low, high;  // a band around the line: empty, or one value per point
+  // Empty, or one per point: each point gets a marker and its label beside it (e.g. a sensor's name).
+  std::vector<std::string> labels;
 };
 
 struct ChartPanel {
@@ -18,6 +21,9 @@ struct ChartPanel {
   std::string x_label, y_label;  // with their units
   bool log_x = false, log_y = false;  // a log axis needs values > 0
   std::vector<LineSeries> series;
+  // A fixed y range (linear axes, y_min < y_max), e.g. a zoom on qualities above 0.95; the lines are
+  // clipped to it. NaN: from the data, from 0.
+  double y_min = std::numeric_limits<double>::quiet_NaN(), y_max = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LineChart {

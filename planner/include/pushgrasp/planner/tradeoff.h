@@ -17,6 +17,13 @@
 // conditioning costs). Ranking evidence is not carried between levels:
 // a pull's outcome belongs to its level's stds, and pooling them would bias every level towards its
 // neighbours.
+//
+// Consistent by construction: after the levels (and the inverse queries) are solved, every grasp the
+// study chose anywhere — each level's winner, the fixed grasp, each inverse query's grasp — is
+// validated at every level on the same validation samples (CrossValidate), and each level reports the
+// grasp with the most successes there, saying where it was found. A contender stops as soon as its
+// failures reach the leader's (it can no longer have more successes), so the exact choice costs few
+// samples where the leader is good and the contender is not.
 #pragma once
 
 #include <cstdint>
@@ -41,7 +48,9 @@ struct AccuracyLevel {
 };
 
 struct TradeoffOptions {
-  PlannerOptions rank;            // the ranking at every level; its seed must be left at 1 or equal `seed`
+  // The ranking at every level; its seed must be left at 1 or equal `seed`. `tradeoff` ranks until the
+  // (epsilon, delta) certificate holds (rank.certify), with rank.budget pulls as the cap.
+  PlannerOptions rank;
   RefineOptions refine;           // its seed too
   bool refine_enabled = false;    // run the NLopt stage per level on the recommendation
   std::int64_t validation_samples = 1000;  // fresh pose errors per contender per level, >= 100
@@ -50,23 +59,63 @@ struct TradeoffOptions {
   FieldError Validate(int candidates = 0) const;  // the field (with its section if nested) and the range
 };
 
+// A grasp's successes on the first `samples` validation samples of a level (kValidationStream).
+struct LevelValidation {
+  Candidate grasp;
+  std::int64_t successes = 0;
+  std::int64_t samples = 0;  // < the validation samples: stopped once it could no longer win
+};
+
 // The result at one level.
 struct LevelResult {
   AccuracyLevel level;
-  Candidate best;            // the re-planned best grasp
+  Candidate best;            // the best grasp the study knows here (after CrossValidate)
   QualityResult quality;     // its quality on fresh samples (kReportStream) that took no part in choosing it
   QualityResult fixed;       // the fixed grasp: the best's report if it won, else its validation (PlanLevel)
-  std::string chosen_from;   // "ranking", "refined", "fixed" or "neighbour": which contender won
+  // "ranking", "refined", "fixed" or "neighbour": which of the level's own contenders won; "study": a
+  // grasp found elsewhere (found_at) beat them in CrossValidate.
+  std::string chosen_from;
+  std::string found_at;      // where `best` was chosen: a level's name, "--grasp" or "target <q>"
+  std::vector<LevelValidation> validated;  // every grasp validated here, in the order validated
+  std::int64_t ranking_samples = 0;  // of `samples`, the ranking's pulls (its budget follows the certificate)
+  bool certified = false;    // the ranking's (epsilon, delta) certificate held when it stopped
   std::int64_t samples = 0;  // simulations at this level (ranking, refinement, validation)
   std::int64_t fallbacks = 0;  // of them, those the event engine handed to Box2D
+};
+
+// The inverse query's answer (PlanForTarget, below).
+struct ScaleAnswer {
+  bool reachable = false;  // passes(s) held at some s searched
+  double scale = 0;        // the largest passing scale found (0 if none)
+  double failing = 0;      // the failing scale that brackets it (infinity if none failed)
+  int evaluations = 0;
+};
+struct TargetAnswer {
+  double target = 0;
+  ScaleAnswer answer;
+  std::optional<LevelResult> at;  // the plan at answer.scale, if reachable
+  std::int64_t fallbacks = 0;     // samples the event engine handed to Box2D, over every plan the query ran
+  double seconds = 0;             // wall time of the query
+};
+
+// What CrossValidate cost and changed.
+struct CrossValidationSummary {
+  int grasps = 0;            // distinct grasps the study chose (levels' winners, fixed, targets')
+  int replaced = 0;          // levels whose own winner was beaten by a grasp found elsewhere
+  std::int64_t samples = 0;  // simulations (validation and the new winners' reports)
+  std::int64_t fallbacks = 0;
+  double seconds = 0;
 };
 
 struct TradeoffResult {
   std::vector<LevelResult> levels;  // in the order given
   Candidate fixed;                  // the grasp evaluated at every level
-  std::int64_t samples = 0;
-  std::int64_t fallbacks = 0;       // over the levels
-  double seconds = 0;
+  std::string fixed_found_at;       // the most accurate level's name, or "--grasp"
+  std::vector<TargetAnswer> targets;  // the inverse queries, in the order asked
+  CrossValidationSummary cross;
+  std::int64_t samples = 0;         // over the levels, the cross-validation included (not the targets)
+  std::int64_t fallbacks = 0;       // over the levels, the cross-validation included
+  double seconds = 0;               // the levels' plans
 };
 
 // Plans at one level: rank `candidates` at level.uncertainty, optionally refine, validate the
@@ -80,17 +129,34 @@ LevelResult PlanLevel(const Scene& scene, const AccuracyLevel& level, const std:
                       const TradeoffOptions& options, const ExecutionContext& context = {},
                       bool fixed_chosen_on_validation = false);
 
+// The inverse queries of a study: each target's largest scale of `base` along `axis` (PlanForTarget).
+enum class ScaleAxis { kRay, kPosition, kOrientation };  // "ray" scales every std together
+struct TargetQueries {
+  std::vector<double> targets;  // in (0, 1); empty: none
+  ScaleAxis axis = ScaleAxis::kRay;
+  Uncertainty base;             // the configured uncertainty
+};
+
 // Plans at every level in order; each warm-starts from the nearest level already solved (stds
 // normalised by their largest value over the levels). `fixed` empty: the best grasp of the most
-// accurate level (the smallest sum of normalised stds, planned first). Throws InputError for no
-// levels, no candidates, invalid options or an invalid uncertainty, Cancelled once context.cancel
-// reads true. context.progress gets ("tradeoff", levels done, levels in all) on the calling thread.
+// accurate level (the smallest sum of normalised stds, planned first). Then answers `queries` and
+// cross-validates (CrossValidate). Throws InputError for no levels, no candidates, invalid options or
+// an invalid uncertainty, Cancelled once context.cancel reads true. context.progress gets ("tradeoff",
+// levels done, levels in all) on the calling thread.
 TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>& levels,
                            const std::vector<Candidate>& candidates, const std::optional<Candidate>& fixed,
-                           const TradeoffOptions& options, const ExecutionContext& context = {});
+                           const TradeoffOptions& options, const ExecutionContext& context = {},
+                           const TargetQueries& queries = {});
+
+// Validates every grasp the study chose (the levels' winners, result->fixed, the targets' grasps) at
+// every level on the first validation samples and makes each level's best the one with the most
+// successes (ties: the level's own winner, then the study's order: fixed, levels in order, targets).
+// A grasp stops at a level once its failures reach the leader's; a new winner is reported on
+// kReportStream, as PlanLevel's are. Deterministic at any thread count (pulls in fixed chunks).
+void CrossValidate(const Scene& scene, const TradeoffOptions& options, const ExecutionContext& context,
+                   TradeoffResult* result);
 
 // The uncertainty `base` scaled by `scale` along the chosen axes (the others as in `base`).
-enum class ScaleAxis { kRay, kPosition, kOrientation };  // "ray" scales every std together
 Uncertainty ScaleUncertainty(const Uncertainty& base, double scale, ScaleAxis axis);
 
 // The inverse query: the largest scale s at which passes(s) holds, for a predicate that holds at
@@ -103,12 +169,6 @@ struct ScaleQuery {
   double largest = 1024;             // above it: reached everywhere searched
   double relative_tolerance = 0.02;  // > 0
 };
-struct ScaleAnswer {
-  bool reachable = false;  // passes(s) held at some s searched
-  double scale = 0;        // the largest passing scale found (0 if none)
-  double failing = 0;      // the failing scale that brackets it (infinity if none failed)
-  int evaluations = 0;
-};
 ScaleAnswer LargestPassingScale(const std::function<bool(double)>& passes, const ScaleQuery& query);
 
 // The axis names of `tradeoff --target-axis`: "ray", "position", "orientation".
@@ -117,13 +177,6 @@ std::optional<ScaleAxis> ScaleAxisFromString(std::string_view name);
 
 // The inverse query for one target, answered by re-planning (PlanLevel, warm-started from the last
 // plan) at scaled copies of `base`: passes(s) is "the best grasp's validated lower bound >= target".
-struct TargetAnswer {
-  double target = 0;
-  ScaleAnswer answer;
-  std::optional<LevelResult> at;  // the plan at answer.scale, if reachable
-  std::int64_t fallbacks = 0;     // samples the event engine handed to Box2D, over every plan the query ran
-  double seconds = 0;             // wall time of the query
-};
 // Throws Cancelled once context.cancel reads true; reports no progress.
 TargetAnswer PlanForTarget(const Scene& scene, const Uncertainty& base, double target, ScaleAxis axis,
                            const std::vector<Candidate>& candidates, const TradeoffOptions& options,

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -78,8 +79,9 @@ nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& opt
                                 int candidates, const std::string& source, const std::string& command_line,
                                 const std::string& version);
 
-// `tradeoff`'s ranking pulls per level unless asked otherwise (benchmarked: bench/RESULTS.md).
-inline constexpr std::int64_t kTradeoffBudget = 1000;
+// `tradeoff`'s cap on the ranking pulls per level unless asked otherwise: each level ranks until the
+// (epsilon, delta) certificate holds, at most this many pulls (benchmarked: bench/RESULTS.md).
+inline constexpr std::int64_t kTradeoffBudget = 4000;
 
 // How a tradeoff was asked: what tradeoff.json states beside the result.
 struct TradeoffSetup {
@@ -90,6 +92,8 @@ struct TradeoffSetup {
   double pick_time_s = 0, retry_time_s = 0;         // the sensors file's, for the time per pick
   bool fixed_given = false;          // the fixed grasp was asked for (--grasp), not the most accurate level's best
   ScaleAxis target_axis = ScaleAxis::kRay;  // of the inverse queries
+  double epsilon = 0, delta = 0;     // the ranking's certificate (planner.epsilon, planner.delta)
+  std::int64_t cap = 0;              // the ranking's most pulls per level
   bool Grid() const { return sensors.empty(); }
 };
 // The levels of a grid, position-major (level k = positions[k / m], orientations[k % m]), named
@@ -110,7 +114,11 @@ double TimePerPick(const TradeoffSetup& setup, const LevelResult& level, const Q
 std::vector<std::size_t> LevelsByTimePerPick(const TradeoffSetup& setup, const TradeoffResult& result);
 // tradeoff.json: the setup, `levels` in the order given, `targets` the inverse queries.
 nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOptions& options,
-                                    const TradeoffSetup& setup, const TradeoffResult& result,
-                                    const std::vector<TargetAnswer>& targets);
+                                    const TradeoffSetup& setup, const TradeoffResult& result);
+// tradeoff.csv: one row per level in the order given.
+void WriteTradeoffCsv(std::ostream& csv, const TradeoffSetup& setup, const TradeoffResult& result);
+// The terminal's summary: the table (sensors by time per pick), the inverse queries, the ranking's
+// certificates, the cross-validation and the time.
+std::string TradeoffSummary(const Scenario& scenario, const TradeoffSetup& setup, const TradeoffResult& result);
 
 }  // namespace pushgrasp

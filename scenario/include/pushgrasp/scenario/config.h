@@ -90,7 +90,7 @@ struct SensorOption {
   std::string name;
   double position_std = 0;                // across the closing axis, in the scenario's unit
   double orientation_std_deg = 0;
-  std::optional<double> along_axis_std;   // absent: as the scenario's uncertainty says
+  std::optional<double> along_axis_std;   // always given: LoadSensors refuses a sensor without it
   double sensing_time_s = 0;              // time to sense once [s]
 };
 struct SensorsFile {
