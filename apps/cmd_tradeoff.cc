@@ -241,7 +241,7 @@ void AddTradeoffCommand(CLI::App& app, Action* action) {
   command->add_flag("--refine", args->refine, "run the NLopt refinement at every level (slower)");
   command->add_option("--budget", args->budget,
                       "the most ranking pulls per level, >= 1; each level ranks until certified within "
-                      "planner.epsilon (default: 4000)")
+                      "planner.epsilon (default: 2000)")
       ->type_name("N");
   command->add_option("--validation-samples", args->validation_samples,
                       "fresh pose errors per validated grasp per level, >= 100 (default: 1000)")

@@ -405,24 +405,45 @@ TradeoffOptions SmallStudyOptions() {
   return options;
 }
 
+struct SolvedStudy {
+  Study study;
+  std::vector<Candidate> candidates;
+  TradeoffResult result;
+};
+
+// The studies solved once (with an inverse query, so that its grasp joins the cross-validation) and
+// shared by the tests below.
+const std::vector<SolvedStudy>& SolvedStudies() {
+  static const std::vector<SolvedStudy> solved = [] {
+    std::vector<SolvedStudy> all;
+    for (const Study& study : Studies(TempDir("studies"))) {
+      const Scene scene(study.scenario.part, study.scenario.gripper, study.scenario.simulation);
+      std::vector<Candidate> candidates =
+          GenerateCandidates(study.scenario.part, study.scenario.gripper, study.scenario.candidates).candidates;
+      const TargetQueries queries{{0.9}, ScaleAxis::kRay, Uncertainty{4, 4 * kDegree, 0}};
+      TradeoffResult result =
+          RunTradeoff(scene, study.levels, candidates, std::nullopt, SmallStudyOptions(), {.threads = 2}, queries);
+      all.push_back({study, std::move(candidates), std::move(result)});
+    }
+    return all;
+  }();
+  return solved;
+}
+
 // The study's choice at every level is exact on the validation samples: every grasp the study chose
 // anywhere (levels' winners, the fixed grasp, the inverse query's grasp) was validated there, none has
 // more successes than the reported best, a grasp stopped early had already failed as often as the
-// best (it could not have won), every count is EvaluateQuality's on the same samples, and no validated
+// best (it could not have won) or its z = 4 upper bound lay below the best's rate, every count is EvaluateQuality's on the same samples, and no validated
 // grasp's interval lies above the reported best's (reported on fresh samples).
 TEST(TradeoffCrossValidation, NoLevelsBestIsBeatenByAGraspTheStudyValidated) {
-  const fs::path dir = TempDir("cross");
   const TradeoffOptions options = SmallStudyOptions();
   QualityOptions validation;
   validation.seed = options.seed;
   validation.stream = kValidationStream;
   int replaced = 0, stopped = 0;
-  for (const Study& study : Studies(dir)) {
+  for (const auto& [study, candidates, result] : SolvedStudies()) {
     const Scene scene(study.scenario.part, study.scenario.gripper, study.scenario.simulation);
-    const std::vector<Candidate> candidates =
-        GenerateCandidates(study.scenario.part, study.scenario.gripper, study.scenario.candidates).candidates;
-    const TargetQueries queries{{0.9}, ScaleAxis::kRay, Uncertainty{4, 4 * kDegree, 0}};
-    const TradeoffResult result = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 2}, queries);
+    ASSERT_EQ(result.targets.size(), 1u);
     std::vector<Candidate> chosen = {result.fixed};
     for (const LevelResult& l : result.levels) chosen.push_back(l.best);
     for (const TargetAnswer& t : result.targets)
@@ -440,7 +461,11 @@ TEST(TradeoffCrossValidation, NoLevelsBestIsBeatenByAGraspTheStudyValidated) {
         EXPECT_LE(v.successes, best->successes) << study.name << " " << l.level.name << ": " << v.grasp.id;
         if (v.samples < options.validation_samples) {
           ++stopped;
-          EXPECT_GE(v.samples - v.successes, options.validation_samples - best->successes) << v.grasp.id;
+          const bool cannot_win = v.samples - v.successes >= options.validation_samples - best->successes;
+          const bool bound_below =
+              v.samples > 0 && WilsonInterval(static_cast<double>(v.successes), static_cast<double>(v.samples), 4).high <
+                                   static_cast<double>(best->successes) / static_cast<double>(options.validation_samples);
+          EXPECT_TRUE(cannot_win || bound_below) << v.grasp.id;
         }
         if (v.samples > 0) {
           validation.samples = v.samples;  // the first v.samples of the stream
@@ -466,14 +491,8 @@ TEST(TradeoffCrossValidation, NoLevelsBestIsBeatenByAGraspTheStudyValidated) {
 // More accurate sensing (every std at most the other level's) never reports a lower best beyond the
 // two intervals, and the less accurate level's winner was validated at the more accurate level.
 TEST(TradeoffCrossValidation, MoreAccurateSensingNeverReportsALowerBest) {
-  const fs::path dir = TempDir("monotone");
-  const TradeoffOptions options = SmallStudyOptions();
   int pairs = 0;
-  for (const Study& study : Studies(dir)) {
-    const Scene scene(study.scenario.part, study.scenario.gripper, study.scenario.simulation);
-    const std::vector<Candidate> candidates =
-        GenerateCandidates(study.scenario.part, study.scenario.gripper, study.scenario.candidates).candidates;
-    const TradeoffResult result = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 2});
+  for (const auto& [study, candidates, result] : SolvedStudies()) {
     for (const LevelResult& a : result.levels)
       for (const LevelResult& b : result.levels) {
         const Uncertainty &ua = a.level.uncertainty, &ub = b.level.uncertainty;
@@ -494,14 +513,11 @@ TEST(TradeoffCrossValidation, MoreAccurateSensingNeverReportsALowerBest) {
 
 // The same seed gives the same study at 1 and 2 threads, the cross-validation's early stops included.
 TEST(TradeoffCrossValidation, IdenticalAtAnyThreadCount) {
-  const fs::path dir = TempDir("threads");
-  const Study study = Studies(dir)[2];  // the invented part's grid
+  const auto& [study, candidates, two] = SolvedStudies()[2];  // the invented part's grid, at 2 threads
   const Scene scene(study.scenario.part, study.scenario.gripper, study.scenario.simulation);
-  const std::vector<Candidate> candidates =
-      GenerateCandidates(study.scenario.part, study.scenario.gripper, study.scenario.candidates).candidates;
-  const TradeoffOptions options = SmallStudyOptions();
-  const TradeoffResult one = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 1});
-  const TradeoffResult two = RunTradeoff(scene, study.levels, candidates, std::nullopt, options, {.threads = 2});
+  const TargetQueries queries{{0.9}, ScaleAxis::kRay, Uncertainty{4, 4 * kDegree, 0}};
+  const TradeoffResult one =
+      RunTradeoff(scene, study.levels, candidates, std::nullopt, SmallStudyOptions(), {.threads = 1}, queries);
   ASSERT_EQ(one.levels.size(), two.levels.size());
   EXPECT_EQ(one.samples, two.samples);
   for (std::size_t k = 0; k < one.levels.size(); ++k) {

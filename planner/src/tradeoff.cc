@@ -200,19 +200,30 @@ namespace {
 
 // Pulls of one grasp on the validation stream run in chunks of this many: the stop is checked between
 // chunks, so where a grasp stops does not depend on the thread count.
-constexpr std::int64_t kRaceChunk = 50;
+constexpr std::int64_t kRaceChunk = 32;
+// A contender also stops once its Wilson upper bound at this z (a one-sided error of 3e-5 per check)
+// is below the leader's success rate: at a level of quality 0.5 the exact rule alone ran most
+// contenders to ~700 of 1000 samples, which made the cross-validation cost more than the ranking.
+constexpr double kRaceZ = 4;
 
-// The grasp's successes on the first validation samples of `level`, stopped (between chunks) once its
-// failures reach `leader_failures`: from then on it cannot end with more successes than the leader.
+// The grasp's successes on the first validation samples at `uncertainty`, stopped between chunks once
+// it can no longer end with more successes than the leader's `leader_successes` (its failures reach the
+// leader's), or almost surely will not (the bound above).
 LevelValidation Race(const Scene& scene, const Candidate& grasp, const Uncertainty& uncertainty,
-                    std::int64_t leader_failures, const TradeoffOptions& options, const ExecutionContext& context,
-                    tbb::task_arena& arena, std::int64_t* fallbacks) {
+                     std::int64_t leader_successes, const TradeoffOptions& options, const ExecutionContext& context,
+                     tbb::task_arena& arena, std::int64_t* fallbacks) {
   const SimulatorArms arms(scene, {grasp.ToGrasp()}, uncertainty, Sampler::kRandom, options.seed, kValidationStream);
   const std::int64_t n = options.validation_samples;
+  const double leader_rate = static_cast<double>(leader_successes) / static_cast<double>(n);
+  const auto hopeless = [&](const LevelValidation& v) {
+    if (v.samples - v.successes >= n - leader_successes) return true;
+    return v.samples > 0 && WilsonInterval(static_cast<double>(v.successes), static_cast<double>(v.samples), kRaceZ).high <
+                                leader_rate;
+  };
   LevelValidation v{grasp, 0, 0};
   std::vector<char> success(static_cast<std::size_t>(kRaceChunk));
-  while (v.samples < n && v.samples - v.successes < leader_failures) {
-    if (context.cancel && context.cancel->load()) throw Cancelled();
+  while (v.samples < n && !hopeless(v)) {
+    if (context.Cancelling()) throw Cancelled();
     const std::int64_t first = v.samples, count = std::min(kRaceChunk, n - first);
     arena.execute([&] {
       tbb::parallel_for(std::int64_t{0}, count, [&](std::int64_t i) {
@@ -256,14 +267,14 @@ void CrossValidate(const Scene& scene, const TradeoffOptions& options, const Exe
     };
     std::int64_t samples = 0, fallbacks = 0;
     if (full(l.best) == l.validated.end()) {  // it won alone, unvalidated
-      l.validated.push_back(Race(scene, l.best, l.level.uncertainty, n + 1, options, quiet, arena, &fallbacks));
+      l.validated.push_back(Race(scene, l.best, l.level.uncertainty, -1, options, quiet, arena, &fallbacks));
       samples += n;
     }
     LevelValidation leader = *full(l.best);
     std::string leader_found_at;  // empty: the level's own winner
     for (const auto& [grasp, where] : study) {
       if (full(grasp) != l.validated.end()) continue;  // validated here already
-      l.validated.push_back(Race(scene, grasp, l.level.uncertainty, n - leader.successes, options, quiet, arena, &fallbacks));
+      l.validated.push_back(Race(scene, grasp, l.level.uncertainty, leader.successes, options, quiet, arena, &fallbacks));
       const LevelValidation& v = l.validated.back();
       samples += v.samples;
       if (v.samples == n && v.successes > leader.successes) leader = v, leader_found_at = where;

@@ -22,8 +22,9 @@
 // study chose anywhere — each level's winner, the fixed grasp, each inverse query's grasp — is
 // validated at every level on the same validation samples (CrossValidate), and each level reports the
 // grasp with the most successes there, saying where it was found. A contender stops as soon as its
-// failures reach the leader's (it can no longer have more successes), so the exact choice costs few
-// samples where the leader is good and the contender is not.
+// failures reach the leader's (it can no longer have more successes) or its Wilson upper bound at z = 4
+// falls below the leader's success rate (it almost surely will not), so the choice costs few samples
+// where a contender is clearly worse.
 #pragma once
 
 #include <cstdint>
@@ -63,7 +64,7 @@ struct TradeoffOptions {
 struct LevelValidation {
   Candidate grasp;
   std::int64_t successes = 0;
-  std::int64_t samples = 0;  // < the validation samples: stopped once it could no longer win
+  std::int64_t samples = 0;  // < the validation samples: stopped once it could (almost surely) no longer win
 };
 
 // The result at one level.
@@ -151,7 +152,8 @@ TradeoffResult RunTradeoff(const Scene& scene, const std::vector<AccuracyLevel>&
 // Validates every grasp the study chose (the levels' winners, result->fixed, the targets' grasps) at
 // every level on the first validation samples and makes each level's best the one with the most
 // successes (ties: the level's own winner, then the study's order: fixed, levels in order, targets).
-// A grasp stops at a level once its failures reach the leader's; a new winner is reported on
+// A grasp stops at a level once its failures reach the leader's, or its Wilson upper bound at z = 4 is
+// below the leader's success rate; a new winner is reported on
 // kReportStream, as PlanLevel's are. Deterministic at any thread count (pulls in fixed chunks).
 void CrossValidate(const Scene& scene, const TradeoffOptions& options, const ExecutionContext& context,
                    TradeoffResult* result);

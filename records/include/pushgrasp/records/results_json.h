@@ -81,7 +81,7 @@ nlohmann::ordered_json PlanJson(const Scenario& scenario, const PlanOptions& opt
 
 // `tradeoff`'s cap on the ranking pulls per level unless asked otherwise: each level ranks until the
 // (epsilon, delta) certificate holds, at most this many pulls (benchmarked: bench/RESULTS.md).
-inline constexpr std::int64_t kTradeoffBudget = 4000;
+inline constexpr std::int64_t kTradeoffBudget = 2000;
 
 // How a tradeoff was asked: what tradeoff.json states beside the result.
 struct TradeoffSetup {
