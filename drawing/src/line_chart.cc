@@ -118,7 +118,9 @@ void WriteLineChart(const LineChart& chart, const std::string& path) {
           cairo_arc(cr, x(s.x[i]), y(s.y[i]), 4.5, 0, 2 * std::numbers::pi);
           cairo_fill(cr);
           cairo_set_source_rgb(cr, 0, 0, 0);
-          Text(cr, s.labels[i], x(s.x[i]) + 7, y(s.y[i]) - 7, 10.5);
+          const bool right_half = x(s.x[i]) > left + kPanelWidth / 2;  // keep the label inside the panel
+          Text(cr, s.labels[i], x(s.x[i]) + (right_half ? -7 : 7), y(s.y[i]) - 7, 10.5,
+               right_half ? Align::kRight : Align::kLeft);
         }
       }
       cairo_restore(cr);

@@ -33,7 +33,7 @@ std::string Interval(double q, double low, double high) { return Format("%.4f [%
 // The re-planned best and the fixed grasp over the levels `ks`, at x(level); sensors' points named.
 std::vector<LineSeries> FrontierSeries(const TradeoffReportInput& in, const std::vector<std::size_t>& ks,
                                        double TradeoffReportLevel::*x) {
-  LineSeries best{"best grasp the study knows", {}, {}, {}, {}, {}};
+  LineSeries best{"best grasp", {}, {}, {}, {}, {}};
   LineSeries fixed{"fixed grasp " + in.fixed_id, {}, {}, {}, {}, {}};
   for (std::size_t k : ks) {
     const TradeoffReportLevel& l = in.levels[k];
