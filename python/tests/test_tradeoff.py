@@ -16,9 +16,8 @@ def cli_tradeoff(tmp_path, *args):
 
 
 def without_seconds(data):
-    """tradeoff.json without its wall times (top level, cross-validation and per target)."""
+    """tradeoff.json without its wall times (top level and per target)."""
     data = {k: v for k, v in data.items() if k != "seconds"}
-    data["cross_validation"] = {k: v for k, v in data["cross_validation"].items() if k != "seconds"}
     data["targets"] = [{k: v for k, v in t.items() if k != "seconds"} for t in data["targets"]]
     return data
 

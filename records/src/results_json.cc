@@ -600,14 +600,14 @@ nlohmann::ordered_json TradeoffJson(const Scenario& scenario, const TradeoffOpti
   }
   json["cross_validation"] = {{"grasps", result.cross.grasps},
                               {"levels_replaced", result.cross.replaced},
-                              {"samples", result.cross.samples},
-                              {"seconds", result.cross.seconds}};
+                              {"samples", result.cross.samples}};  // its time is in `seconds`
   json["samples"] = result.samples;
   json["engine"] = std::string(ToString(EngineInUse(scenario.simulation)));
   std::int64_t fallbacks = result.fallbacks;  // the levels' and the targets' queries'
   for (const TargetAnswer& t : targets) fallbacks += t.fallbacks;
   json["fallbacks"] = fallbacks;
-  json["seconds"] = result.seconds;  // timing last: differs between otherwise identical runs
+  // Timing last: differs between otherwise identical runs. The levels' plans and the cross-validation.
+  json["seconds"] = result.seconds + result.cross.seconds;
   return json;
 }
 
