@@ -11,8 +11,10 @@ add_executable(pushgrasp main.cc
   cmd_render.cc
   cmd_plot_convergence.cc
   cmd_part.cc
+  cmd_serve.cc
 )
-target_link_libraries(pushgrasp PRIVATE pushgrasp::records pushgrasp::scenario pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
+add_subdirectory(serve)  # the workbench behind `pushgrasp serve` (docs/serve.md)
+target_link_libraries(pushgrasp PRIVATE pushgrasp_serve pushgrasp::records pushgrasp::scenario pushgrasp::io pushgrasp::candidates pushgrasp::planner pushgrasp::drawing
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_VERSION="${PROJECT_VERSION}")
 install(TARGETS pushgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

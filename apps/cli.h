@@ -84,5 +84,6 @@ void AddPlanCommand(CLI::App& app, Action* action);
 void AddRenderCommand(CLI::App& app, Action* action);
 void AddPlotConvergenceCommand(CLI::App& app, Action* action);
 void AddPartCommand(CLI::App& app, Action* action);
+void AddServeCommand(CLI::App& app, Action* action);
 
 }  // namespace pushgrasp

@@ -93,6 +93,7 @@ int RunCommandLine(int argc, char** argv) {
   AddRenderCommand(app, &action);
   AddPlotConvergenceCommand(app, &action);
   AddPartCommand(app, &action);
+  AddServeCommand(app, &action);
 
   // CLI11 would call an unknown command an unexpected argument: name it, the closest one and the
   // commands there are.

@@ -1,0 +1,833 @@
+// The workbench's sessions and jobs (workbench.h). Every long call runs on the session's one worker
+// thread with the library's ExecutionContext (threads, progress, cancel); the answers are the CLI's
+// JSON records, so the page shows what `--json` prints.
+#include "workbench.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <random>
+#include <set>
+#include <sstream>
+#include <system_error>
+#include <thread>
+#include <type_traits>
+#include <utility>
+
+#include "assets.h"
+#include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/evaluator/context.h"
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/planner/arms.h"
+#include "pushgrasp/planner/bandit.h"
+#include "pushgrasp/planner/plan.h"
+#include "pushgrasp/planner/simulator_arms.h"
+#include "pushgrasp/records/grid_args.h"
+#include "pushgrasp/records/results_json.h"
+
+#ifndef PUSHGRASP_VERSION
+#define PUSHGRASP_VERSION "unknown"
+#endif
+
+namespace pushgrasp::serve {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+Reply ErrorReply(int status, const std::string& message, const std::string& field) {
+  Json body = {{"error", message}};
+  if (!field.empty()) body["field"] = field;
+  return {status, body.dump(), "application/json", ""};
+}
+
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180;
+
+Reply JsonReply(const Json& json) { return {200, json.dump(), "application/json", ""}; }
+
+// ---- The settings form ----
+
+template <typename T>
+std::string FormatValue(const T& value) {
+  if constexpr (std::is_same_v<T, bool>) return value ? "true" : "false";
+  else if constexpr (std::is_integral_v<T>) return std::to_string(value);
+  else if constexpr (std::is_floating_point_v<T>) return Number(value);
+  else if constexpr (std::is_same_v<T, std::string>) return value;
+  else if constexpr (std::is_same_v<T, std::optional<double>>) return value ? Number(*value) : "";
+  else if constexpr (std::is_same_v<T, std::optional<Range>>)
+    return value ? "[" + Number(value->low) + ", " + Number(value->high) + "]" : "";
+  else return std::string(ToString(value));  // the enums: their config spelling
+}
+
+// Every value the scenario's structs hold, by dotted key.
+std::map<std::string, std::string> ScenarioValues(const Scenario& s) {
+  std::map<std::string, std::string> v;
+  const Gripper& g = s.gripper;
+  v["gripper.jaw_length"] = Number(g.jaw_length);
+  v["gripper.jaw_thickness"] = Number(g.jaw_thickness);
+  v["gripper.max_opening"] = Number(g.max_opening);
+  v["gripper.friction"] = Number(g.friction);
+  v["gripper.tip_radius"] = Number(g.tip_radius);
+  const Uncertainty& u = s.uncertainty;
+  v["uncertainty.position_std"] = Number(u.position_std);
+  v["uncertainty.orientation_std_deg"] = Number(u.orientation_std / kDegree);
+  v["uncertainty.along_axis_std"] = Number(u.along_axis_std);
+  v["uncertainty.isotropic"] = FormatValue(u.isotropic);
+  v["uncertainty.friction.range"] = u.friction_uniform ? "[" + Number(u.friction_low) + ", " + Number(u.friction_high) + "]" : "";
+  v["uncertainty.friction.std"] = u.friction_std > 0 ? Number(u.friction_std) : "";
+  v["uncertainty.shape_tolerance.std"] = u.shape_std > 0 ? Number(u.shape_std) : "";
+  v["uncertainty.shape_tolerance.bound"] = u.shape_bound > 0 ? Number(u.shape_bound) : "";
+  v["uncertainty.com_offset.std"] = u.com_offset_std > 0 ? Number(u.com_offset_std) : "";
+  v["evaluation.samples"] = FormatValue(s.evaluation.samples);
+  v["evaluation.seed"] = FormatValue(s.evaluation.seed);
+  const SimulationOptions& m = s.simulation;
+  v["simulation.accuracy"] = FormatValue(m.accuracy);
+  v["simulation.engine"] = FormatValue(m.engine);
+  v["simulation.step_scale"] = Number(m.step_scale);
+  v["simulation.max_steps"] = FormatValue(m.max_steps);
+  v["simulation.settle_travel"] = Number(m.settle_travel);
+  v["simulation.settle_slide"] = Number(m.settle_slide);
+  v["simulation.settle_rotation_deg"] = Number(m.settle_rotation_deg);
+  v["simulation.stall_travel"] = Number(m.stall_travel);
+  v["simulation.stall_fraction"] = Number(m.stall_fraction);
+  v["simulation.stick_margin"] = Number(m.stick_margin);
+  v["simulation.window_scale"] = Number(m.window_scale);
+  v["simulation.friction_tolerance"] = Number(m.friction_tolerance);
+  v["simulation.collision_tolerance"] = Number(m.collision_tolerance);
+  const auto section = [&v](const std::string& name) {
+    return [&v, name](const char* key, const auto& field) { v[name + "." + key] = FormatValue(field); };
+  };
+  VisitConfigKeys(s.candidates, section("candidates"));
+  VisitConfigKeys(s.planner, section("planner"));
+  VisitConfigKeys(s.refine, section("refine"));
+  VisitConfigKeys(s.plan, section("plan"));
+  v["planner.recommend"] = s.planner.recommend_lower_bound ? "lower_bound" : "mean";
+  return v;
+}
+
+}  // namespace
+
+std::vector<FormField> FormFields(const Scenario& scenario) {
+  const std::map<std::string, std::string> values = ScenarioValues(scenario);
+  std::vector<FormField> fields;
+  for (const std::string& key : ScenarioKeys()) {
+    const std::string section = key.substr(0, key.find('.'));
+    if (section == key || section == "part" || section == "grasp") continue;  // top-level keys, the part, the grasp
+    const auto it = values.find(key);
+    fields.push_back({key, section, it != values.end() ? it->second : ""});
+  }
+  return fields;
+}
+
+std::string ScenarioYaml(const Scenario& scenario, const std::vector<FormField>& fields) {
+  std::ostringstream out;
+  const auto point = [](const Vec2& p) { return "[" + Number(p.x()) + ", " + Number(p.y()) + "]"; };
+  const auto polygon = [&](const Polygon& polygon) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < polygon.size(); ++i) text += (i ? ", " : "") + point(polygon[i]);
+    return text + "]";
+  };
+  out << "# A scenario as edited in `pushgrasp serve`, its part inline (part " << Json(scenario.part.name).dump() << ").\n";
+  out << "units: " << scenario.units << "\n";
+  if (scenario.accept_unusual_sizes) out << "accept_unusual_sizes: true\n";
+  out << "part:\n  name: " << Json(scenario.part.name).dump() << "\n  vertices: " << polygon(scenario.part.outline) << "\n";
+  if (!scenario.part.holes.empty()) {
+    out << "  holes:\n";
+    for (const Polygon& hole : scenario.part.holes) out << "    - " << polygon(hole) << "\n";
+  }
+  std::string section, group;  // the section and the sub-map (uncertainty.friction) written last
+  for (const FormField& f : fields) {
+    if (f.value.empty()) continue;
+    if (f.section != section) {
+      out << f.section << ":\n";
+      section = f.section;
+      group.clear();
+    }
+    std::string key = f.key.substr(f.section.size() + 1);
+    if (const auto dot = key.find('.'); dot != std::string::npos) {
+      if (key.substr(0, dot) != group) out << "  " << key.substr(0, dot) << ":\n";
+      group = key.substr(0, dot);
+      out << "    " << key.substr(dot + 1) << ": " << f.value << "\n";
+    } else {
+      group.clear();
+      out << "  " << key << ": " << f.value << "\n";
+    }
+  }
+  return out.str();
+}
+
+namespace {
+
+// ---- Jobs ----
+
+// The ranking's arms with every pull counted per arm, so that the page can colour the candidates by
+// their estimates while Rank runs. Counting changes nothing the ranking sees.
+class CountingArms : public Arms {
+ public:
+  explicit CountingArms(std::unique_ptr<Arms> inner)
+      : inner_(std::move(inner)), pulls_(inner_->size()), successes_(inner_->size()) {}
+  int size() const override { return inner_->size(); }
+  bool Pull(int arm, std::int64_t pull) const override {
+    const bool success = inner_->Pull(arm, pull);
+    pulls_[arm].fetch_add(1, std::memory_order_relaxed);
+    if (success) successes_[arm].fetch_add(1, std::memory_order_relaxed);
+    return success;
+  }
+  std::vector<double> Coordinates(int arm) const override { return inner_->Coordinates(arm); }
+  std::vector<double> TwinCoordinates(int arm) const override { return inner_->TwinCoordinates(arm); }
+  std::int64_t Fallbacks() const override { return inner_->Fallbacks(); }
+  // [[pulls, successes], ...] in candidate order.
+  Json Counts() const {
+    Json counts = Json::array();
+    for (std::size_t k = 0; k < pulls_.size(); ++k)
+      counts.push_back({pulls_[k].load(std::memory_order_relaxed), successes_[k].load(std::memory_order_relaxed)});
+    return counts;
+  }
+
+ private:
+  std::unique_ptr<Arms> inner_;
+  mutable std::vector<std::atomic<std::int64_t>> pulls_, successes_;
+};
+
+struct JobState {
+  std::string kind;  // rank, evaluate, plan
+  std::atomic<bool> cancel{false};
+  std::thread thread;
+  std::mutex mutex;  // guards everything below
+  std::string state = "running";  // running, done, error, cancelled
+  std::string stage, error, field;
+  std::int64_t done = 0, total = 0;
+  Json partial, result;
+  std::shared_ptr<const CountingArms> arms;  // rank: the counts while it runs
+
+  bool Running() {
+    std::lock_guard lock(mutex);
+    return state == "running";
+  }
+  void Progress(std::string_view s, std::int64_t d, std::int64_t t) {
+    std::lock_guard lock(mutex);
+    stage = s;
+    done = d;
+    total = t;
+  }
+  Json Status() {
+    std::shared_ptr<const CountingArms> counting;
+    Json status;
+    {
+      std::lock_guard lock(mutex);
+      status = {{"kind", kind}, {"state", state}, {"stage", stage}, {"done", done}, {"total", total}};
+      if (!partial.is_null()) status["partial"] = partial;
+      if (!result.is_null()) status["result"] = result;
+      if (!error.empty()) status["error"] = error;
+      if (!field.empty()) status["field"] = field;
+      counting = arms;
+    }
+    if (counting) status["counts"] = counting->Counts();
+    return status;
+  }
+  void StopAndJoin() {
+    cancel = true;
+    if (thread.joinable()) thread.join();
+  }
+};
+
+std::string RandomId() {
+  std::random_device device;
+  std::ostringstream id;
+  for (int i = 0; i < 4; ++i) id << std::hex << device();
+  return id.str();
+}
+
+// A name an upload may have: a plain file name (no folder, no "..") ending in a part's or a scenario's
+// extension. Anything else is refused before a byte is written.
+std::string CheckUploadName(const std::string& name) {
+  static const std::set<std::string> extensions = {".dxf", ".svg", ".yaml", ".yml"};
+  const std::string why = "must be a plain file name (letters, digits, '.', '_', '-'; no folder) ending in .dxf, .svg, .yaml or .yml";
+  if (name.empty() || name.size() > 100 || name[0] == '.') return "file name '" + name + "': " + why;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-'))
+      return "file name '" + name + "': " + why;
+  std::string extension = fs::path(name).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (extensions.count(extension) == 0) return "file name '" + name + "': " + why;
+  return "";
+}
+
+bool IsDrawing(const std::string& name) {
+  std::string extension = fs::path(name).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  return extension == ".dxf" || extension == ".svg";
+}
+
+bool Inside(const fs::path& folder, const fs::path& path) {
+  const fs::path a = fs::weakly_canonical(folder), b = fs::weakly_canonical(path);
+  const auto mismatch = std::mismatch(a.begin(), a.end(), b.begin(), b.end());
+  return mismatch.first == a.end();
+}
+
+// The request's JSON body; an empty body is {}.
+Json ParseBody(const std::string& body) {
+  if (body.empty()) return Json::object();
+  try {
+    Json json = Json::parse(body);
+    if (!json.is_object()) throw InputError("request body: expected a JSON object, got " + std::string(json.type_name()));
+    return json;
+  } catch (const Json::parse_error& e) {
+    throw InputError(std::string("request body: malformed JSON: ") + e.what());
+  }
+}
+
+double NumberIn(const std::string& path, const Json& value) {
+  if (!value.is_number() || !std::isfinite(value.get<double>()))
+    throw InputError(path, path + ": must be a finite number, got " + value.dump());
+  return value.get<double>();
+}
+
+}  // namespace
+
+// ---- Sessions ----
+
+struct Workbench::Session {
+  std::string id;
+  fs::path dir;
+  std::chrono::steady_clock::time_point used = std::chrono::steady_clock::now();
+  std::mutex mutex;  // guards everything below; never held while waiting for a job
+  std::string base;          // the scenario's path (or the part's, with gripper_file)
+  std::string opened;        // what the page calls it
+  std::string gripper_file;  // the one-step form: base is a part, this its gripper
+  std::vector<std::pair<std::string, std::string>> overrides;  // the form's edits, key → value, in order
+  Scenario scenario;
+  std::vector<Candidate> candidates;
+  Json candidates_json;
+  std::vector<std::string> grasp_sets;  // the last grasp evaluated, as --set (the download's grasp section)
+  std::shared_ptr<JobState> plan;  // the last plan job: its result is plan.json
+  std::shared_ptr<JobState> job;
+
+  std::vector<std::string> Sets(const std::vector<std::pair<std::string, std::string>>& edits,
+                                const std::vector<std::string>& more = {}) const {
+    std::vector<std::string> sets;
+    for (const auto& [key, value] : edits) sets.push_back(key + "=" + value);
+    sets.insert(sets.end(), more.begin(), more.end());
+    return sets;
+  }
+  Scenario Load(const std::vector<std::pair<std::string, std::string>>& edits, const std::vector<std::string>& more = {}) const {
+    ScenarioRequest request;
+    request.grasp_required = false;
+    request.command = "serve";
+    request.gripper_file = gripper_file;
+    return LoadScenario(base, Sets(edits, more), request);
+  }
+  // Messages name files as the page knows them, not by the session's folder.
+  std::string Tidy(std::string message) const {
+    for (const std::string& folder : {(dir / "uploads").string() + "/", (dir / "bundled").string() + "/", dir.string() + "/"})
+      for (std::size_t at; (at = message.find(folder)) != std::string::npos;) message.erase(at, folder.size());
+    return message;
+  }
+  bool Busy() const { return job && job->Running(); }
+
+  // Makes `scenario` the session's, with its candidates.
+  void Adopt(Scenario loaded) {
+    scenario = std::move(loaded);
+    const CandidateSet set = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates);
+    candidates = set.candidates;
+    candidates_json = CandidatesJson(scenario, scenario.candidates, set);
+  }
+
+  Json State() const {
+    const Part& part = scenario.part;
+    Json polygon_list = Json::array();
+    for (const Polygon& hole : part.holes) {
+      Json h = Json::array();
+      for (const Vec2& p : hole) h.push_back({p.x(), p.y()});
+      polygon_list.push_back(h);
+    }
+    Json outline = Json::array();
+    for (const Vec2& p : part.outline) outline.push_back({p.x(), p.y()});
+    Json form = Json::array();
+    for (const FormField& f : FormFields(scenario)) {
+      const auto edit = std::find_if(overrides.begin(), overrides.end(), [&](const auto& o) { return o.first == f.key; });
+      form.push_back({{"key", f.key}, {"section", f.section}, {"value", edit != overrides.end() ? edit->second : f.value},
+                      {"edited", edit != overrides.end()}});
+    }
+    Json state = {{"session", id},
+                  {"opened", opened},
+                  {"units", scenario.units},
+                  {"part",
+                   {{"name", part.name}, {"outline", outline}, {"holes", polygon_list},
+                    {"centroid", {part.centroid.x(), part.centroid.y()}}, {"diameter", part.diameter}}},
+                  {"gripper",
+                   {{"jaw_length", scenario.gripper.jaw_length}, {"jaw_thickness", scenario.gripper.jaw_thickness},
+                    {"max_opening", scenario.gripper.max_opening}, {"tip_radius", scenario.gripper.tip_radius}}},
+                  {"form", form},
+                  {"candidates", candidates_json},
+                  {"notes", scenario.notes}};
+    if (scenario.grasp_given)
+      state["grasp"] = {{"center", {scenario.grasp.center.x(), scenario.grasp.center.y()}},
+                        {"angle_deg", scenario.grasp.angle / kDegree},
+                        {"opening", scenario.grasp.opening}};
+    Json bundled = Json::array();
+    for (const Asset& a : BundledConfigs())
+      if (a.name.find('/') == std::string_view::npos) bundled.push_back(a.name);
+    state["bundled"] = bundled;
+    return state;
+  }
+};
+
+Workbench::Workbench(WorkbenchOptions options) : options_(std::move(options)) {}
+
+Workbench::~Workbench() {
+  for (auto& [id, session] : sessions_) {
+    if (session->job) session->job->StopAndJoin();
+    std::error_code ignored;
+    fs::remove_all(session->dir, ignored);
+  }
+}
+
+std::shared_ptr<Workbench::Session> Workbench::Find(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  const auto it = sessions_.find(id);
+  if (it == sessions_.end()) return nullptr;
+  it->second->used = std::chrono::steady_clock::now();
+  return it->second;
+}
+
+namespace {
+
+// Runs `work` as the session's job; the caller holds the session's mutex and checked it is idle.
+// A job's thread takes no lock but its own JobState's, so the session's mutex may be held while joining it.
+void Launch(std::shared_ptr<JobState>& slot, const std::string& kind, std::function<Json(JobState&)> work) {
+  if (slot) slot->StopAndJoin();  // finished (or replaced): reap its thread
+  auto job = std::make_shared<JobState>();
+  job->kind = kind;
+  slot = job;
+  job->thread = std::thread([job, work = std::move(work)] {
+    std::string state = "done", error, field;
+    Json result;
+    try {
+      result = work(*job);
+    } catch (const Cancelled&) {
+      state = "cancelled";
+    } catch (const InputError& e) {
+      state = "error";
+      error = e.what();
+      field = e.field();
+    } catch (const std::exception& e) {
+      state = "error";
+      error = std::string("internal error: ") + e.what();
+    }
+    std::lock_guard lock(job->mutex);
+    job->state = state;
+    job->error = error;
+    job->field = field;
+    if (state == "done") job->result = std::move(result);
+  });
+}
+
+Reply BusyReply(const std::string& kind) {
+  return ErrorReply(409, "a " + kind + " job is running in this session; cancel it or wait for it (one job at a time)", "job");
+}
+
+}  // namespace
+
+#define PUSHGRASP_SESSION(name)                                                   \
+  const std::shared_ptr<Session> name = Find(session_id);                         \
+  if (!name) return ErrorReply(404, "unknown session '" + session_id + "'; reload the page", "session")
+
+Reply Workbench::NewSession() {
+  std::shared_ptr<Session> session = std::make_shared<Session>();
+  {
+    std::lock_guard lock(mutex_);
+    if (sessions_.size() >= options_.max_sessions) {  // drop the least recently used idle one
+      auto oldest = sessions_.end();
+      for (auto it = sessions_.begin(); it != sessions_.end(); ++it)
+        if (!it->second->Busy() && (oldest == sessions_.end() || it->second->used < oldest->second->used)) oldest = it;
+      if (oldest == sessions_.end())
+        return ErrorReply(503, "every one of the " + std::to_string(options_.max_sessions) + " sessions is running a job; try again later");
+      if (oldest->second->job) oldest->second->job->StopAndJoin();
+      std::error_code ignored;
+      fs::remove_all(oldest->second->dir, ignored);
+      sessions_.erase(oldest);
+    }
+    session->id = RandomId();
+    session->dir = options_.folder / ("session" + std::to_string(++next_));
+    fs::create_directories(session->dir / "uploads");
+    sessions_[session->id] = session;
+  }
+  std::lock_guard lock(session->mutex);
+  try {
+    if (!options_.config.empty()) {
+      session->base = options_.config;
+      session->opened = options_.config;
+      session->Adopt(session->Load({}));
+    } else {
+      // The bundled default, written into the session's folder with the part file it names.
+      for (const Asset& a : BundledConfigs()) {
+        const fs::path path = session->dir / "bundled" / std::string(a.name);
+        fs::create_directories(path.parent_path());
+        std::ofstream(path, std::ios::binary) << a.content;
+      }
+      session->base = (session->dir / "bundled" / "default.yaml").string();
+      session->opened = "default.yaml";
+      session->Adopt(session->Load({}));
+    }
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field());
+  }
+  return JsonReply(session->State());
+}
+
+Reply Workbench::State(const std::string& session_id) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  Json state = session->State();
+  if (session->job) state["job"] = session->job->Status();
+  return JsonReply(state);
+}
+
+namespace {
+
+// What opening a file replaces: the scenario, its edits and its results; a part drawing keeps the
+// gripper and the pose uncertainty of the scenario before it (the one-step form).
+struct Opening {
+  std::string base, opened, gripper_file;
+  std::vector<std::pair<std::string, std::string>> overrides;
+};
+
+}  // namespace
+
+Reply Workbench::OpenBundled(const std::string& session_id, const std::string& body) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  try {
+    const Json request = ParseBody(body);
+    if (!request.contains("bundled") || !request["bundled"].is_string())
+      throw InputError("bundled", "bundled: give the name of a bundled scenario, e.g. {\"bundled\": \"default.yaml\"}");
+    const std::string name = request["bundled"];
+    std::string names;
+    bool known = false;
+    for (const Asset& a : BundledConfigs())
+      if (a.name.find('/') == std::string_view::npos) {
+        names += (names.empty() ? "" : ", ") + std::string(a.name);
+        known = known || a.name == name;
+      }
+    if (!known) throw InputError("bundled", "bundled '" + name + "': not a bundled scenario; the bundled ones are " + names);
+    if (session->Busy()) return BusyReply(session->job->kind);
+    for (const Asset& a : BundledConfigs()) {
+      const fs::path path = session->dir / "bundled" / std::string(a.name);
+      fs::create_directories(path.parent_path());
+      std::ofstream(path, std::ios::binary) << a.content;
+    }
+    Session trial;
+    trial.dir = session->dir;
+    trial.base = (session->dir / "bundled" / name).string();
+    const Scenario loaded = trial.Load({});
+    session->base = trial.base;
+    session->opened = name;
+    session->gripper_file.clear();
+    session->overrides.clear();
+    session->grasp_sets.clear();
+    session->plan.reset();
+    session->job.reset();
+    session->Adopt(loaded);
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field().empty() ? "file" : e.field());
+  }
+  return JsonReply(session->State());
+}
+
+Reply Workbench::Upload(const std::string& session_id, const std::string& name, const std::string& content) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  if (const std::string problem = CheckUploadName(name); !problem.empty()) return ErrorReply(400, problem, "file");
+  if (session->Busy()) return BusyReply(session->job->kind);
+  const fs::path path = session->dir / "uploads" / name;
+  {
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    file << content;
+    if (!file) return ErrorReply(500, name + ": cannot store the upload in the session's folder", "file");
+  }
+  Session trial;  // the new scenario, tried before it replaces the session's
+  trial.dir = session->dir;
+  trial.base = path.string();
+  const auto as_part = [&] {
+    // The gripper of the scenario before, and its pose uncertainty, go with the part.
+    const Gripper& g = session->scenario.gripper;
+    trial.gripper_file = (session->dir / "gripper.yaml").string();
+    std::ofstream(trial.gripper_file) << "units: " << session->scenario.units << "\njaw_length: " << Number(g.jaw_length)
+                                      << "\njaw_thickness: " << Number(g.jaw_thickness) << "\nmax_opening: "
+                                      << Number(g.max_opening) << "\nfriction: " << Number(g.friction)
+                                      << "\ntip_radius: " << Number(g.tip_radius) << "\n";
+    const Uncertainty& u = session->scenario.uncertainty;
+    trial.overrides = {{"uncertainty.position_std", Number(u.position_std)},
+                       {"uncertainty.orientation_std_deg", Number(u.orientation_std / kDegree)},
+                       {"uncertainty.along_axis_std", Number(u.along_axis_std)}};
+    return trial.Load(trial.overrides);
+  };
+  try {
+    Scenario loaded;
+    if (IsDrawing(name)) {
+      loaded = as_part();
+    } else {
+      try {
+        loaded = trial.Load({});
+      } catch (const InputError& e) {
+        if (std::string(e.what()).find("a part file (name, vertices, holes)") == std::string::npos) throw;
+        loaded = as_part();
+      }
+      // A scenario from the page may only name files uploaded beside it.
+      if (!loaded.part_file.empty() && !Inside(session->dir / "uploads", loaded.part_file))
+        throw InputError("part.file", name + ": part.file " + loaded.part_file +
+                                          ": an uploaded scenario may only name a part uploaded to this session (upload it first)");
+    }
+    session->base = trial.base;
+    session->opened = name;
+    session->gripper_file = trial.gripper_file;
+    session->overrides = trial.overrides;
+    session->grasp_sets.clear();
+    session->plan.reset();
+    session->job.reset();
+    session->Adopt(loaded);
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), "file");
+  }
+  return JsonReply(session->State());
+}
+
+Reply Workbench::Set(const std::string& session_id, const std::string& body) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  std::string key;
+  try {
+    const Json request = ParseBody(body);
+    if (!request.contains("key") || !request["key"].is_string() || !request.contains("value") || !request["value"].is_string())
+      throw InputError("request body: expected {\"key\": \"gripper.friction\", \"value\": \"0.3\"} (both strings)");
+    key = request["key"];
+    const std::string value = request["value"];
+    const std::vector<FormField> fields = FormFields(session->scenario);
+    if (std::none_of(fields.begin(), fields.end(), [&](const FormField& f) { return f.key == key; }))
+      throw InputError(key, key + ": not a setting of the form (the part is opened as a file, the grasp picked on the map)");
+    if (value.find('\n') != std::string::npos) throw InputError(key, key + ": a value is one line");
+    if (session->Busy() && session->job->kind != "evaluate") return BusyReply(session->job->kind);
+    auto edits = session->overrides;
+    std::erase_if(edits, [&](const auto& e) { return e.first == key; });
+    if (!value.empty()) edits.emplace_back(key, value);  // empty: back to the file's value
+    Scenario loaded = session->Load(edits);
+    session->overrides = std::move(edits);
+    session->Adopt(std::move(loaded));
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field().empty() ? key : e.field());
+  }
+  return JsonReply(session->State());
+}
+
+Reply Workbench::StartRank(const std::string& session_id, const std::string& body) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  try {
+    ParseBody(body);
+    if (session->Busy()) return BusyReply(session->job->kind);
+    const Scenario scenario = session->scenario;
+    const std::vector<Candidate> candidates = session->candidates;
+    if (candidates.empty()) throw InputError("candidates", "no candidates to rank: every one proposed was filtered (see candidates.*)");
+    PlannerOptions options = scenario.planner;
+    options.seed = scenario.evaluation.seed;
+    if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("planner"))
+      throw InputError(error.key(), scenario.Where(error.key()) + ": " + error.message());
+    auto scene = std::make_shared<const Scene>(scenario.part, scenario.gripper, scenario.simulation);
+    std::vector<Grasp> grasps;
+    for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
+    auto arms = std::make_shared<const CountingArms>(
+        std::make_unique<SimulatorArms>(*scene, grasps, scenario.uncertainty, Sampler::kRandom, options.seed));
+    const int threads = options_.threads;
+    Launch(session->job, "rank", [=](JobState& job) {
+      {
+        std::lock_guard job_lock(job.mutex);
+        job.arms = arms;
+      }
+      const ExecutionContext context{.threads = threads,
+                                     .progress = [&job](std::string_view s, std::int64_t d, std::int64_t t) { job.Progress(s, d, t); },
+                                     .cancel = &job.cancel};
+      const RankSummary summary = Rank(*arms, options, context);
+      job.Progress("choice", 0, 1);
+      PlanOptions tie = scenario.plan;
+      tie.seed = options.seed;
+      const RankChoice choice = ChooseFromRanking(*scene, scenario.uncertainty, candidates, summary, tie, context);
+      Json json = RankJson(summary, options, candidates, choice, tie, scenario.simulation);
+      AddCollisionOutline(*scene, &json);
+      return json;
+    });
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field());
+  }
+  return JsonReply(session->job->Status());
+}
+
+Reply Workbench::StartEvaluate(const std::string& session_id, const std::string& body) {
+  PUSHGRASP_SESSION(session);
+  std::unique_lock lock(session->mutex);
+  try {
+    const Json request = ParseBody(body);
+    if (!request.contains("grasp") || !request["grasp"].is_object())
+      throw InputError("grasp", "grasp: give {\"center\": [x, y], \"angle_deg\": a, \"opening\": o}");
+    const Json& g = request["grasp"];
+    if (!g.contains("center") || !g["center"].is_array() || g["center"].size() != 2)
+      throw InputError("grasp.center", "grasp.center: must be [x, y]");
+    const double x = NumberIn("grasp.center", g["center"][0]);
+    const double y = NumberIn("grasp.center", g["center"][1]);
+    const double angle = NumberIn("grasp.angle_deg", g.value("angle_deg", Json()));
+    const double opening = NumberIn("grasp.opening", g.value("opening", Json()));
+    const bool replace = request.value("replace", false);
+    if (session->Busy()) {
+      if (!replace || session->job->kind != "evaluate") return BusyReply(session->job->kind);
+      std::shared_ptr<JobState> old = session->job;
+      old->cancel = true;  // the new grasp replaces it
+    }
+    // The grasp as `--set` would give it, so that `pushgrasp evaluate` with these sets is the same run.
+    const std::vector<std::string> grasp_sets = {"grasp.center=[" + Number(x) + ", " + Number(y) + "]",
+                                                 "grasp.angle_deg=" + Number(angle), "grasp.opening=" + Number(opening)};
+    const Scenario scenario = session->Load(session->overrides, grasp_sets);
+    auto scene = std::make_shared<const Scene>(scenario.part, scenario.gripper, scenario.simulation);
+    CheckGrasp(scenario.grasp, scenario.gripper);
+    session->grasp_sets = grasp_sets;
+    const int threads = options_.threads;
+    const Json grasp = {{"center", {x, y}}, {"angle_deg", angle}, {"opening", opening}};
+    Launch(session->job, "evaluate", [=](JobState& job) {
+      Json last;
+      for (std::size_t stage = 0; stage < std::size(kLiveStages); ++stage) {
+        QualityOptions options;
+        options.samples = kLiveStages[stage];
+        options.seed = scenario.evaluation.seed;
+        options.measures = true;
+        const std::string name = "evaluate " + std::to_string(stage + 1) + "/" + std::to_string(std::size(kLiveStages));
+        const ExecutionContext context{
+            .threads = threads,
+            .progress = [&job, &name](std::string_view, std::int64_t d, std::int64_t t) { job.Progress(name, d, t); },
+            .cancel = &job.cancel};
+        const QualityResult result = EvaluateQuality(*scene, scenario.grasp, scenario.uncertainty, options, context);
+        last = EvaluationJson(result, options, scenario.simulation, scenario.uncertainty);
+        AddCollisionOutline(*scene, &last);
+        last["grasp"] = grasp;
+        std::lock_guard job_lock(job.mutex);
+        job.partial = last;
+      }
+      return last;
+    });
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field().empty() ? "grasp" : e.field());
+  }
+  return JsonReply(session->job->Status());
+}
+
+Reply Workbench::StartPlan(const std::string& session_id, const std::string& body) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  try {
+    ParseBody(body);
+    if (session->Busy()) return BusyReply(session->job->kind);
+    const Scenario scenario = session->scenario;
+    const std::vector<Candidate> candidates = session->candidates;
+    if (candidates.empty()) throw InputError("candidates", "no feasible candidate grasp to plan over (see candidates.*)");
+    PlanOptions options = scenario.plan;  // as `pushgrasp plan` makes them
+    options.rank = scenario.planner;
+    options.refine = scenario.refine;
+    options.seed = scenario.evaluation.seed;
+    if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("plan"))
+      throw InputError(error.key(), scenario.Where(error.key()) + ": " + error.message());
+    auto scene = std::make_shared<const Scene>(scenario.part, scenario.gripper, scenario.simulation);
+    std::string command_line = "pushgrasp plan " + session->opened;
+    if (!session->gripper_file.empty()) command_line += " --gripper gripper.yaml";
+    for (const std::string& set : session->Sets(session->overrides)) command_line += " --set " + set;
+    const int threads = options_.threads;
+    Launch(
+        session->job, "plan",
+        [=](JobState& job) {
+          const ExecutionContext context{
+              .threads = threads,
+              .progress = [&job](std::string_view s, std::int64_t d, std::int64_t t) { job.Progress(s, d, t); },
+              .cancel = &job.cancel};
+          PlanResult result;
+          try {
+            result = Plan(*scene, scenario.uncertainty, candidates, options, context);
+          } catch (const InputError& e) {
+            throw InputError(e.field(), scenario.Where(e.field()) + ": " + e.what());
+          }
+          Json json = PlanJson(scenario, options, result, static_cast<int>(candidates.size()),
+                               "the config's candidates settings", command_line, PUSHGRASP_VERSION);
+          AddCollisionOutline(*scene, &json);
+          return json;
+        });
+    session->plan = session->job;
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field());
+  }
+  return JsonReply(session->job->Status());
+}
+
+Reply Workbench::Job(const std::string& session_id) {
+  PUSHGRASP_SESSION(session);
+  std::shared_ptr<JobState> job;
+  {
+    std::lock_guard lock(session->mutex);
+    job = session->job;
+  }
+  if (!job) return JsonReply({{"state", "none"}});
+  Json status = job->Status();
+  if (status.contains("error")) status["error"] = session->Tidy(status["error"]);
+  return JsonReply(status);
+}
+
+Reply Workbench::Cancel(const std::string& session_id) {
+  PUSHGRASP_SESSION(session);
+  std::shared_ptr<JobState> job;
+  {
+    std::lock_guard lock(session->mutex);
+    job = session->job;
+  }
+  if (!job) return JsonReply({{"state", "none"}});
+  job->cancel = true;
+  if (job->thread.joinable() && job->thread.get_id() != std::this_thread::get_id()) {
+    // Within a batch or a sample: the library stops within ~0.1 s of work.
+    std::lock_guard lock(session->mutex);
+    if (session->job == job) job->StopAndJoin();
+  }
+  return JsonReply(job->Status());
+}
+
+Reply Workbench::Download(const std::string& session_id, const std::string& name) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  if (name == "scenario.yaml") {
+    // The grasp as last evaluated (else the file's), then the form with the edits as typed.
+    std::vector<FormField> fields;
+    if (!session->grasp_sets.empty()) {
+      for (const std::string& set : session->grasp_sets)
+        fields.push_back({set.substr(0, set.find('=')), "grasp", set.substr(set.find('=') + 1)});
+    } else if (session->scenario.grasp_given) {
+      const Grasp& g = session->scenario.grasp;
+      fields = {{"grasp.center", "grasp", "[" + Number(g.center.x()) + ", " + Number(g.center.y()) + "]"},
+                {"grasp.angle_deg", "grasp", Number(g.angle / kDegree)},
+                {"grasp.opening", "grasp", Number(g.opening)}};
+    }
+    for (FormField f : FormFields(session->scenario)) {
+      for (const auto& [key, value] : session->overrides)
+        if (key == f.key) f.value = value;
+      fields.push_back(f);
+    }
+    return {200, ScenarioYaml(session->scenario, fields), "application/yaml", "scenario.yaml"};
+  }
+  if (name == "plan.json") {
+    const Json result = session->plan ? session->plan->Status().value("result", Json()) : Json();
+    if (result.is_null()) return ErrorReply(404, "plan.json: no finished plan in this session; run plan first", "plan");
+    return {200, result.dump(2) + "\n", "application/json", "plan.json"};
+  }
+  return ErrorReply(404, "download '" + name + "': there are scenario.yaml and plan.json", "download");
+}
+
+}  // namespace pushgrasp::serve
