@@ -1,0 +1,403 @@
+// The pushgrasp workbench page: talks to `pushgrasp serve`'s JSON API (docs/serve.md) and draws the
+// part, the candidates and the selected grasp as SVG. Plain modern JavaScript, no dependencies.
+
+const SVG = "http://www.w3.org/2000/svg";
+const $ = (selector) => document.querySelector(selector);
+const $$ = (selector) => [...document.querySelectorAll(selector)];
+
+const app = {
+  session: "",
+  state: null,     // the server's /api/state
+  counts: null,    // per candidate [pulls, successes] of the ranking
+  ranking: null,   // the finished ranking (rank --json)
+  selected: null,  // {id, center, angle_deg, opening}
+  plan: null,      // the finished plan (plan.json)
+  polling: false,
+};
+
+// ---- The API ----
+
+async function call(method, path, body, raw) {
+  const options = { method, headers: { "X-Pushgrasp-Session": app.session } };
+  if (method === "POST") {
+    options.body = raw !== undefined ? raw : JSON.stringify(body ?? {});
+    options.headers["Content-Type"] = raw !== undefined ? "application/octet-stream" : "application/json";
+  }
+  const response = await fetch(path, options);
+  let json;
+  try {
+    json = await response.json();
+  } catch {
+    json = { error: `HTTP ${response.status}` };
+  }
+  if (!response.ok) {
+    showError(json.field || "job", json.error || `HTTP ${response.status}`);
+    return null;
+  }
+  return json;
+}
+
+// The message next to the field it names (every element that shows that field's errors).
+function showError(field, message) {
+  const places = $$(`[data-error-for="${CSS.escape(field)}"]`);
+  (places.length ? places : $$('[data-error-for="job"]')).forEach((e) => (e.textContent = message));
+}
+function clearErrors(field) {
+  $$(field ? `[data-error-for="${CSS.escape(field)}"]` : "[data-error-for]").forEach((e) => (e.textContent = ""));
+}
+
+// ---- Opening and settings ----
+
+function adopt(state) {
+  if (!state) return;
+  const partChanged = !app.state || app.state.opened !== state.opened ||
+    JSON.stringify(app.state.candidates.candidates) !== JSON.stringify(state.candidates.candidates);
+  app.state = state;
+  if (partChanged) {
+    app.counts = null;
+    app.ranking = null;
+    app.selected = null;
+    app.plan = null;
+    showGrasp();
+    $("#download-plan").classList.add("disabled");
+    $("#plan-result").textContent = "";
+  }
+  $("#opened").textContent = `${state.opened} (part ${state.part.name}, ${state.candidates.candidates.length} candidates)`;
+  $("#download-scenario").href = `/api/download/scenario.yaml?session=${app.session}`;
+  $("#download-plan").href = `/api/download/plan.json?session=${app.session}`;
+  renderSettings();
+  renderSliders();
+  drawMap();
+}
+
+async function openUpload(file) {
+  clearErrors();
+  const content = await file.arrayBuffer();
+  adopt(await call("POST", `/api/open?name=${encodeURIComponent(file.name)}`, undefined, content));
+  if (app.state && app.state.opened === file.name) await startRank();
+}
+
+async function openBundled(name) {
+  clearErrors();
+  adopt(await call("POST", "/api/open", { bundled: name }));
+  if (app.state && app.state.opened === name) await startRank();
+}
+
+// Applies one setting; true if the server took it.
+async function set(key, value) {
+  clearErrors(key);
+  const state = await call("POST", "/api/set", { key, value });
+  if (!state) return false;
+  adopt(state);
+  return true;
+}
+
+function renderSettings() {
+  const table = $("#settings");
+  table.textContent = "";
+  let section = "";
+  for (const field of app.state.form) {
+    if (field.section !== section) {
+      section = field.section;
+      const header = table.insertRow();
+      const th = document.createElement("th");
+      th.colSpan = 2;
+      th.textContent = section;
+      header.appendChild(th);
+    }
+    const row = table.insertRow();
+    if (field.edited) row.classList.add("edited");
+    row.insertCell().textContent = field.key.slice(section.length + 1);
+    const cell = row.insertCell();
+    const input = document.createElement("input");
+    input.name = field.key;
+    input.value = field.value;
+    input.title = field.key;
+    input.addEventListener("change", async () => {
+      if (await set(field.key, input.value.trim())) reevaluate();
+    });
+    cell.appendChild(input);
+    const error = document.createElement("div");
+    error.className = "error";
+    error.dataset.errorFor = field.key;
+    cell.appendChild(error);
+  }
+}
+
+function formValue(key) {
+  const field = app.state.form.find((f) => f.key === key);
+  return field ? field.value : "";
+}
+
+function renderSliders() {
+  const position = $("#slider-position");
+  position.max = (app.state.part.diameter / 2).toPrecision(3);
+  position.step = (app.state.part.diameter / 400).toPrecision(2);
+  for (const slider of [position, $("#slider-orientation")]) {
+    slider.value = formValue(slider.dataset.key);
+    slider.parentElement.querySelector("output").textContent = `${formValue(slider.dataset.key)} ${slider === position ? app.state.units : ""}`;
+  }
+}
+
+// ---- The map ----
+
+// Viridis, by five stops.
+function colour(q) {
+  const stops = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+  const x = Math.min(Math.max(q, 0), 1) * (stops.length - 1);
+  const i = Math.min(Math.floor(x), stops.length - 2);
+  const t = x - i;
+  const c = stops[i].map((v, k) => Math.round(v + (stops[i + 1][k] - v) * t));
+  return `rgb(${c.join(",")})`;
+}
+
+// A candidate's estimate: the ranking's posterior mean (1 + s) / (2 + n), as rank --json reports it.
+function estimate(index) {
+  const count = app.counts && app.counts[index];
+  if (!count || count[0] === 0) return null;
+  return { pulls: count[0], successes: count[1], mean: (1 + count[1]) / (2 + count[0]) };
+}
+
+function axisEnds(c) {
+  const a = (c.angle_deg * Math.PI) / 180;
+  const dx = (Math.cos(a) * c.opening) / 2, dy = (Math.sin(a) * c.opening) / 2;
+  return [[c.center[0] - dx, c.center[1] - dy], [c.center[0] + dx, c.center[1] + dy]];
+}
+
+function element(name, attributes, parent) {
+  const e = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attributes)) e.setAttribute(k, v);
+  if (parent) parent.appendChild(e);
+  return e;
+}
+
+function drawMap() {
+  const svg = $("#map");
+  svg.textContent = "";
+  if (!app.state) return;
+  const { part, candidates } = app.state;
+  const points = [...part.outline];
+  for (const c of candidates.candidates) points.push(...axisEnds(c));
+  const xs = points.map((p) => p[0]), ys = points.map((p) => p[1]);
+  const pad = part.diameter * 0.08;
+  const [x0, x1, y0, y1] = [Math.min(...xs) - pad, Math.max(...xs) + pad, Math.min(...ys) - pad, Math.max(...ys) + pad];
+  svg.setAttribute("viewBox", `${x0} ${-y1} ${x1 - x0} ${y1 - y0}`);
+  const g = element("g", { transform: "scale(1,-1)" }, svg);  // the part frame, y up
+  const path = (polygon) => "M" + polygon.map((p) => p.join(",")).join("L") + "Z";
+  element("path", { d: path(part.outline), class: "part", "stroke-width": part.diameter / 300 }, g);
+  for (const hole of part.holes) element("path", { d: path(hole), class: "hole", "stroke-width": part.diameter / 300 }, g);
+  const width = part.diameter / 150;
+  candidates.candidates.forEach((c, index) => {
+    const [a, b] = axisEnds(c);
+    const e = estimate(index);
+    const line = element("line", {
+      x1: a[0], y1: a[1], x2: b[0], y2: b[1], class: "candidate", "data-id": c.id, "data-index": index,
+      stroke: e ? colour(e.mean) : "#b8b8b8", "stroke-width": width, "stroke-opacity": 0.75,
+    }, g);
+    if (app.selected && app.selected.id === c.id) line.classList.add("selected");
+    line.addEventListener("mousemove", (event) => showTooltip(event, c, index));
+    line.addEventListener("mouseleave", () => ($("#tooltip").hidden = true));
+    line.addEventListener("click", () => select(c));
+  });
+  if (app.plan) {
+    const best = app.plan.best;
+    const [a, b] = axisEnds({ center: best.center, angle_deg: best.angle_deg, opening: best.opening });
+    element("line", { x1: a[0], y1: a[1], x2: b[0], y2: b[1], class: "best", "stroke-width": width / 2 }, g);
+  }
+  // The outline once more on top, so that the grip lines do not hide it.
+  element("path", { d: path(part.outline), fill: "none", stroke: "#222", "stroke-width": part.diameter / 250 }, g);
+  if (app.selected) drawJaws(g, app.selected);
+  element("circle", { cx: part.centroid[0], cy: part.centroid[1], r: part.diameter / 150, fill: "#222" }, g);
+}
+
+// Both jaws at the pre-grasp pose, jaw 1 (the pushing one) at −opening/2 along the closing axis.
+function drawJaws(g, grasp) {
+  const { jaw_length: length, jaw_thickness: thickness } = app.state.gripper;
+  for (const side of [-1, 1]) {
+    const x = side * (grasp.opening / 2 + thickness / 2);
+    element("rect", {
+      x: x - thickness / 2, y: -length / 2, width: thickness, height: length, class: "jaw",
+      "stroke-width": app.state.part.diameter / 400,
+      transform: `translate(${grasp.center[0]},${grasp.center[1]}) rotate(${grasp.angle_deg})`,
+    }, g);
+  }
+}
+
+function showTooltip(event, c, index) {
+  const tip = $("#tooltip");
+  const e = estimate(index);
+  const units = app.state.units;
+  tip.textContent = `${c.id}: center (${c.center.map((v) => v.toFixed(2)).join(", ")}) ${units}\n` +
+    `angle ${c.angle_deg.toFixed(2)} deg, opening ${c.opening.toFixed(2)} ${units}\n` +
+    (e ? `estimate ${e.mean.toFixed(3)} (${e.successes}/${e.pulls} samples)` : "not sampled yet");
+  const box = $("#map-panel").getBoundingClientRect();
+  tip.style.left = `${event.clientX - box.left + 12}px`;
+  tip.style.top = `${event.clientY - box.top + 12}px`;
+  tip.hidden = false;
+}
+
+// ---- Jobs ----
+
+function progress(kind, status) {
+  const bar = $(`#${kind === "evaluate" ? "eval" : kind}-progress`);
+  const label = $(`#${kind === "evaluate" ? "eval" : kind}-state`);
+  bar.value = status.total > 0 ? status.done / status.total : 0;
+  label.textContent = status.state === "running" ? `${status.stage || "starting"} ${status.done}/${status.total}` : status.state;
+  label.dataset.state = status.state;
+  $(`.cancel[data-kind="${kind}"]`).hidden = status.state !== "running";
+}
+
+async function poll() {
+  if (app.polling) return;
+  app.polling = true;
+  try {
+    for (;;) {
+      const status = await call("GET", "/api/job");
+      if (!status || status.state === "none") break;
+      handle(status);
+      if (status.state !== "running") break;
+      await new Promise((resolve) => setTimeout(resolve, 150));
+    }
+  } finally {
+    app.polling = false;
+  }
+}
+
+function handle(status) {
+  progress(status.kind, status);
+  if (status.error) showError(status.field || "job", status.error);
+  if (status.kind === "rank") {
+    if (status.counts) app.counts = status.counts;
+    if (status.result) {
+      app.ranking = status.result;
+      const byId = new Map(status.result.ranking.map((r) => [r.id, r]));
+      app.counts = app.state.candidates.candidates.map((c) => {
+        const r = byId.get(c.id);
+        return r ? [r.pulls, r.successes] : [0, 0];
+      });
+      $("#rank-state").textContent = `done: recommended ${status.result.recommended}, ${status.result.samples} samples`;
+    }
+    drawMap();
+  } else if (status.kind === "evaluate") {
+    const q = status.result || status.partial;
+    if (q) showQuality(q, status.state);
+  } else if (status.kind === "plan" && status.result) {
+    app.plan = status.result;
+    showPlan(status.result);
+    drawMap();
+  }
+}
+
+async function start(kind, body) {
+  clearErrors("job");
+  const status = await call("POST", `/api/${kind}`, body);
+  if (status) {
+    handle(status);
+    await poll();
+  }
+}
+const startRank = () => start("rank");
+
+function select(c) {
+  app.selected = { id: c.id, center: c.center, angle_deg: c.angle_deg, opening: c.opening };
+  showGrasp();
+  drawMap();
+  reevaluate();
+}
+
+function reevaluate() {
+  if (!app.selected) return;
+  clearErrors("grasp");
+  const { center, angle_deg, opening } = app.selected;
+  $("#quality").textContent = "…";
+  start("evaluate", { grasp: { center, angle_deg, opening }, replace: true });
+}
+
+function showGrasp() {
+  const g = app.selected;
+  const info = $("#grasp-info");
+  if (!g) {
+    info.textContent = "none: click a candidate on the map";
+    $("#quality").textContent = "—";
+    $("#interval").textContent = "";
+    $("#outcomes").textContent = "";
+    return;
+  }
+  const units = app.state.units;
+  info.textContent = `${g.id}: center (${g.center.join(", ")}) ${units}, angle ${g.angle_deg} deg, opening ${g.opening} ${units}`;
+}
+
+function showQuality(q, state) {
+  const quality = $("#quality");
+  quality.textContent = q.quality.toFixed(4);
+  quality.dataset.quality = q.quality;
+  quality.dataset.samples = q.samples;
+  quality.dataset.final = state === "done" ? "yes" : "no";
+  quality.dataset.grasp = JSON.stringify(q.grasp);
+  $("#interval").textContent = `95% [${q.ci_low.toFixed(4)}, ${q.ci_high.toFixed(4)}] over ${q.samples} samples (seed ${q.seed})`;
+  $("#outcomes").textContent = Object.entries(q.outcomes).filter(([, n]) => n > 0).map(([name, n]) => `${name} ${n}`).join(", ");
+}
+
+function showPlan(p) {
+  const box = $("#plan-result");
+  box.textContent = "";
+  const b = p.best;
+  const units = app.state.units;
+  const head = document.createElement("p");
+  head.id = "plan-best";
+  head.dataset.quality = b.quality;
+  head.textContent = `best ${b.id}: quality ${b.quality.toFixed(4)} [${b.ci_low.toFixed(4)}, ${b.ci_high.toFixed(4)}]` +
+    ` on ${b.samples} fresh samples; center (${b.center.map((v) => v.toFixed(3)).join(", ")}) ${units},` +
+    ` angle ${b.angle_deg.toFixed(3)} deg, opening ${b.opening.toFixed(3)} ${units}`;
+  box.appendChild(head);
+  if (b.robot) {
+    const table = document.createElement("table");
+    table.id = "robot-terms";
+    const caption = table.createCaption();
+    caption.textContent = "in robot terms (docs/plan.md, \"Executing the plan\")";
+    const flatten = (object, prefix) => {
+      for (const [k, v] of Object.entries(object)) {
+        if (v && typeof v === "object" && !Array.isArray(v)) flatten(v, `${prefix}${k}.`);
+        else {
+          const row = table.insertRow();
+          row.insertCell().textContent = prefix + k;
+          row.insertCell().textContent = Array.isArray(v) ? v.map((x) => (typeof x === "number" ? +x.toFixed(4) : x)).join(", ")
+            : typeof v === "number" ? +v.toFixed(4) : String(v);
+        }
+      }
+    };
+    flatten(b.robot, "");
+    box.appendChild(table);
+  }
+  $("#download-plan").classList.remove("disabled");
+}
+
+// ---- Start ----
+
+async function main() {
+  const response = await fetch("/api/session", { method: "POST", body: "{}", headers: { "Content-Type": "application/json" } });
+  const state = await response.json();
+  if (!response.ok) {
+    showError(state.field || "session", state.error);
+    return;
+  }
+  app.session = state.session;
+  const bundled = $("#bundled");
+  for (const name of state.bundled) bundled.add(new Option(name, name));
+  adopt(state);
+  $("#file-input").addEventListener("change", (e) => e.target.files[0] && openUpload(e.target.files[0]));
+  bundled.addEventListener("change", () => bundled.value && openBundled(bundled.value));
+  $("#rank-button").addEventListener("click", startRank);
+  $("#plan-button").addEventListener("click", () => start("plan"));
+  for (const button of $$(".cancel")) button.addEventListener("click", () => call("POST", "/api/cancel", {}));
+  for (const slider of [$("#slider-position"), $("#slider-orientation")]) {
+    slider.addEventListener("input", () => (slider.parentElement.querySelector("output").textContent = slider.value));
+    slider.addEventListener("change", async () => {
+      if (await set(slider.dataset.key, slider.value)) reevaluate();
+    });
+  }
+  document.body.dataset.ready = "yes";
+  await startRank();
+}
+
+main();
