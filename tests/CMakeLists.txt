@@ -49,3 +49,4 @@ if(PUSHGRASP_BUILD_EXAMPLES)
   add_test(NAME example_evaluate_grasp COMMAND evaluate_grasp)
   set_tests_properties(example_evaluate_grasp PROPERTIES LABELS fast)
 endif()
+add_subdirectory(serve)  # pushgrasp serve: the server's tests and the real-browser test

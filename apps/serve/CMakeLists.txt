@@ -1,7 +1,7 @@
 # `pushgrasp serve`: the local web workbench (docs/serve.md). The server is a library of its own so
 # that tests/serve/ can run it in-process; the page's files (web/) and the bundled configs are
 # compiled into it, so the binary looks up no file at run time.
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # Debian's libcpp-httplib-dev
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # Debian's libcpp-httplib-dev
 
 file(GLOB PUSHGRASP_WEB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*)
 file(GLOB PUSHGRASP_BUNDLED_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/*.yaml ${PROJECT_SOURCE_DIR}/configs/parts/*.yaml)

@@ -40,17 +40,24 @@ namespace pushgrasp::serve {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
+namespace {
+// JSON text even of strings that are not UTF-8 (a message quoting a bad upload): those bytes become U+FFFD.
+std::string Dump(const Json& json, int indent = -1) {
+  return json.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+}  // namespace
+
 Reply ErrorReply(int status, const std::string& message, const std::string& field) {
   Json body = {{"error", message}};
   if (!field.empty()) body["field"] = field;
-  return {status, body.dump(), "application/json", ""};
+  return {status, Dump(body), "application/json", ""};
 }
 
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180;
 
-Reply JsonReply(const Json& json) { return {200, json.dump(), "application/json", ""}; }
+Reply JsonReply(const Json& json) { return {200, Dump(json), "application/json", ""}; }
 
 // ---- The settings form ----
 
@@ -134,10 +141,10 @@ std::string ScenarioYaml(const Scenario& scenario, const std::vector<FormField>&
     for (std::size_t i = 0; i < polygon.size(); ++i) text += (i ? ", " : "") + point(polygon[i]);
     return text + "]";
   };
-  out << "# A scenario as edited in `pushgrasp serve`, its part inline (part " << Json(scenario.part.name).dump() << ").\n";
+  out << "# A scenario as edited in `pushgrasp serve`, its part inline (part " << Dump(Json(scenario.part.name)) << ").\n";
   out << "units: " << scenario.units << "\n";
   if (scenario.accept_unusual_sizes) out << "accept_unusual_sizes: true\n";
-  out << "part:\n  name: " << Json(scenario.part.name).dump() << "\n  vertices: " << polygon(scenario.part.outline) << "\n";
+  out << "part:\n  name: " << Dump(Json(scenario.part.name)) << "\n  vertices: " << polygon(scenario.part.outline) << "\n";
   if (!scenario.part.holes.empty()) {
     out << "  holes:\n";
     for (const Polygon& hole : scenario.part.holes) out << "    - " << polygon(hole) << "\n";
@@ -825,7 +832,7 @@ Reply Workbench::Download(const std::string& session_id, const std::string& name
   if (name == "plan.json") {
     const Json result = session->plan ? session->plan->Status().value("result", Json()) : Json();
     if (result.is_null()) return ErrorReply(404, "plan.json: no finished plan in this session; run plan first", "plan");
-    return {200, result.dump(2) + "\n", "application/json", "plan.json"};
+    return {200, Dump(result, 2) + "\n", "application/json", "plan.json"};
   }
   return ErrorReply(404, "download '" + name + "': there are scenario.yaml and plan.json", "download");
 }

@@ -1,0 +1,354 @@
+// `pushgrasp serve`'s server, in-process on a free loopback port, driven over HTTP: bad requests get
+// clear errors and change nothing, nothing is written outside the session's temporary folder, the
+// server keeps serving through concurrent and broken clients, and the live evaluation and the
+// downloaded scenario give what the library gives.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/scenario/config.h"
+#include "server.h"
+#include "workbench.h"
+#include <httplib.h>  // last: its <resolv.h> breaks Eigen's headers included after it
+
+namespace pushgrasp::serve {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+const std::string kSource = PUSHGRASP_SOURCE_DIR;
+
+// A server on a free port with TMPDIR a fresh folder of the test's own, so that everything it
+// writes can be listed.
+class ServeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "serve_test_XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    tmp_ = pattern;
+    setenv("TMPDIR", tmp_.c_str(), 1);
+    ServerOptions options;
+    options.port = 0;
+    options.threads = 2;
+    server_ = std::make_unique<Server>(options);
+    runner_ = std::thread([this] { server_->Run(); });
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->Port());
+    client_->set_read_timeout(60);
+    for (int i = 0; i < 100 && !client_->Get("/"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  void TearDown() override {
+    client_.reset();
+    server_->Stop();
+    runner_.join();
+    const fs::path folder = server_->Folder();
+    server_.reset();
+    EXPECT_FALSE(fs::exists(folder)) << "the sessions' folder outlives the server";
+    EXPECT_TRUE(fs::is_empty(tmp_)) << "the server left something in TMPDIR";
+    fs::remove_all(tmp_);
+    unsetenv("TMPDIR");
+  }
+
+  // POST `body` (JSON unless a content type is given) in `session`; the reply as status and JSON.
+  std::pair<int, Json> Post(const std::string& path, const std::string& body, const std::string& session = "",
+                            const std::string& type = "application/json") {
+    httplib::Headers headers;
+    if (!session.empty()) headers.emplace("X-Pushgrasp-Session", session);
+    const auto res = client_->Post(path.c_str(), headers, body, type.c_str());
+    if (!res) return {-1, Json()};
+    return {res->status, Json::parse(res->body, nullptr, false)};
+  }
+  std::pair<int, std::string> Get(const std::string& path, const std::string& session) {
+    const auto res = client_->Get(path.c_str(), httplib::Headers{{"X-Pushgrasp-Session", session}});
+    if (!res) return {-1, ""};
+    return {res->status, res->body};
+  }
+  std::string NewSession() {
+    const auto [status, state] = Post("/api/session", "{}");
+    EXPECT_EQ(status, 200) << state.dump();
+    return state.value("session", "");
+  }
+  // Polls the session's job until it is no longer running.
+  Json Wait(const std::string& session) {
+    for (;;) {
+      const Json job = Json::parse(Get("/api/job", session).second);
+      if (job["state"] != "running") return job;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  // Every file under the test's TMPDIR outside the sessions' folder.
+  std::vector<std::string> StrayFiles() const {
+    std::vector<std::string> stray;
+    for (const auto& entry : fs::recursive_directory_iterator(tmp_)) {
+      const fs::path p = entry.path();
+      if (p != server_->Folder() && std::mismatch(server_->Folder().begin(), server_->Folder().end(), p.begin(), p.end()).first !=
+                                        server_->Folder().end())
+        stray.push_back(p.string());
+    }
+    return stray;
+  }
+  bool StillServing() {
+    const auto res = client_->Get("/");
+    return res && res->status == 200 && res->body.find("pushgrasp workbench") != std::string::npos;
+  }
+
+  fs::path tmp_;
+  std::unique_ptr<Server> server_;
+  std::thread runner_;
+  std::unique_ptr<httplib::Client> client_;
+};
+
+TEST_F(ServeTest, ServesThePageFromMemoryAndOpensTheBundledDefault) {
+  const auto page = client_->Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->get_header_value("Content-Type").find("text/html"), std::string::npos);
+  const auto script = client_->Get("/app.js");
+  ASSERT_TRUE(script);
+  EXPECT_NE(script->body.find("/api/session"), std::string::npos);
+  const auto [status, state] = Post("/api/session", "{}");
+  ASSERT_EQ(status, 200);
+  EXPECT_EQ(state["opened"], "default.yaml");
+  EXPECT_EQ(state["part"]["name"], "tape_dispenser");
+  EXPECT_GT(state["candidates"]["candidates"].size(), 100u);
+  bool friction = false;
+  for (const Json& f : state["form"]) friction = friction || (f["key"] == "gripper.friction" && f["value"] == "0.5");
+  EXPECT_TRUE(friction) << "the form gives gripper.friction its value";
+  const auto missing = client_->Get("/no/such/page");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_NE(Json::parse(missing->body)["error"].get<std::string>().find("no such page"), std::string::npos);
+}
+
+TEST_F(ServeTest, MalformedJsonIsAClearErrorAndChangesNothing) {
+  const std::string session = NewSession();
+  for (const std::string& body : {std::string("{\"key\": \"gripper.friction\", "), std::string("[1, 2]"), std::string("\xff\xfe")}) {
+    const auto [status, reply] = Post("/api/set", body, session);
+    EXPECT_EQ(status, 400) << body;
+    EXPECT_NE(reply["error"].get<std::string>().find("request body"), std::string::npos) << reply.dump();
+  }
+  const auto [status, reply] = Post("/api/evaluate", "{\"grasp\": {\"center\": [\"a\", 1], \"angle_deg\": 0, \"opening\": 180}}", session);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(reply["field"], "grasp.center");
+  EXPECT_EQ(Json::parse(Get("/api/job", session).second)["state"], "none") << "no job was started";
+  EXPECT_TRUE(StillServing());
+}
+
+TEST_F(ServeTest, ABadSettingGetsTheCliMessageNamingItsField) {
+  const std::string session = NewSession();
+  const auto [status, reply] = Post("/api/set", R"({"key": "gripper.friction", "value": "-1"})", session);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(reply["field"], "gripper.friction");
+  try {  // the very message of `pushgrasp ... --set gripper.friction=-1`
+    LoadScenario(kSource + "/configs/default.yaml", {"gripper.friction=-1"});
+    ADD_FAILURE() << "not refused";
+  } catch (const InputError& e) {
+    EXPECT_EQ(reply["error"], e.what());
+  }
+  const auto [unknown, why] = Post("/api/set", R"({"key": "part.file", "value": "/etc/passwd"})", session);
+  EXPECT_EQ(unknown, 400);
+  EXPECT_EQ(why["field"], "part.file");
+  // The refused values left the scenario as it was.
+  const Json state = Json::parse(Get("/api/state", session).second);
+  for (const Json& f : state["form"])
+    if (f["key"] == "gripper.friction") {
+      EXPECT_EQ(f["value"], "0.5");
+    }
+}
+
+TEST_F(ServeTest, AnOversizedUploadIsRefusedBeforeAnythingIsStored) {
+  const std::string session = NewSession();
+  const std::string big(kMaxUploadBytes + 1, 'x');
+  const auto [status, reply] = Post("/api/open?name=big.dxf", big, session, "application/octet-stream");
+  EXPECT_EQ(status, 413);
+  EXPECT_NE(reply.value("error", "").find("larger than the limit of 8 MiB"), std::string::npos) << reply.dump();
+  for (const auto& entry : fs::recursive_directory_iterator(server_->Folder()))
+    EXPECT_NE(entry.path().filename(), "big.dxf");
+  EXPECT_TRUE(StillServing());
+}
+
+TEST_F(ServeTest, PathTraversalInAnyFileParameterIsRefused) {
+  const std::string session = NewSession();
+  const std::string dxf = [] {
+    std::ifstream in(kSource + "/tests/fixtures/cad/tape_dispenser.dxf");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  for (const std::string name : {"../evil.dxf", "..%2F..%2Fevil.dxf", "%2Ftmp%2Fevil.dxf", "a%2Fb.dxf", ".hidden.dxf", "evil.sh"}) {
+    const auto [status, reply] = Post("/api/open?name=" + name, dxf, session, "application/octet-stream");
+    EXPECT_EQ(status, 400) << name;
+    EXPECT_EQ(reply["field"], "file") << name;
+    EXPECT_NE(reply["error"].get<std::string>().find("plain file name"), std::string::npos) << reply.dump();
+  }
+  // An uploaded scenario may not reach a part outside the session's folder.
+  const fs::path outside = tmp_ / "outside.yaml";
+  std::ofstream(outside) << "name: outside\nvertices: [[0, 0], [50, 0], [50, 30], [0, 30]]\n";
+  const auto [status, reply] = Post("/api/open?name=s.yaml",
+                                    "part:\n  file: ../../../outside.yaml\ngripper: {jaw_length: 60, jaw_thickness: 10, max_opening: 200, friction: 0.5}\n",
+                                    session, "application/octet-stream");
+  EXPECT_EQ(status, 400);
+  EXPECT_NE(reply["error"].get<std::string>().find("may only name a part uploaded to this session"), std::string::npos) << reply.dump();
+  fs::remove(outside);
+  const auto [bundled, why] = Post("/api/open", R"({"bundled": "../README.md"})", session);
+  EXPECT_EQ(bundled, 400);
+  EXPECT_NE(why["error"].get<std::string>().find("not a bundled scenario"), std::string::npos);
+  EXPECT_EQ(Get("/api/download/..%2F..%2Fetc%2Fpasswd", session).first, 404);
+  EXPECT_EQ(Get("/api/download/../../etc/passwd", session).first, 404);
+  EXPECT_TRUE(StrayFiles().empty()) << StrayFiles().front();
+  // A good upload of the same drawing opens it, with the gripper and uncertainty of the scenario before.
+  const auto [good, state] = Post("/api/open?name=tape.dxf", dxf, session, "application/octet-stream");
+  ASSERT_EQ(good, 200) << state.dump();
+  EXPECT_EQ(state["opened"], "tape.dxf");
+  EXPECT_TRUE(fs::exists(server_->Folder() / "session1" / "uploads" / "tape.dxf"));
+  EXPECT_TRUE(StrayFiles().empty());
+}
+
+TEST_F(ServeTest, ConcurrentRequestsAreAllAnswered) {
+  constexpr int kClients = 8;
+  std::vector<std::thread> clients;
+  std::vector<int> failures(kClients, 0);
+  std::vector<std::string> ids(kClients);
+  for (int c = 0; c < kClients; ++c)
+    clients.emplace_back([&, c] {
+      httplib::Client client("127.0.0.1", server_->Port());
+      client.set_read_timeout(60);
+      const auto session = client.Post("/api/session", "{}", "application/json");
+      if (!session || session->status != 200) {
+        ++failures[c];
+        return;
+      }
+      ids[c] = Json::parse(session->body)["session"];
+      const httplib::Headers headers = {{"X-Pushgrasp-Session", ids[c]}};
+      for (int i = 0; i < 5; ++i) {
+        const std::string body = R"({"key": "gripper.friction", "value": ")" + std::to_string(0.1 * (c + 1)) + "\"}";
+        const auto set = client.Post("/api/set", headers, body, "application/json");
+        const auto state = client.Get("/api/state", headers);
+        if (!set || set->status != 200 || !state || state->status != 200) ++failures[c];
+      }
+    });
+  for (std::thread& t : clients) t.join();
+  for (int c = 0; c < kClients; ++c) EXPECT_EQ(failures[c], 0) << "client " << c;
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::unique(ids.begin(), ids.end()), ids.end()) << "sessions are distinct";
+  EXPECT_TRUE(StillServing());
+}
+
+TEST_F(ServeTest, OneJobAtATimeAndCancellable) {
+  const std::string session = NewSession();
+  Post("/api/set", R"({"key": "planner.budget", "value": "100000000"})", session);
+  const auto [started, job] = Post("/api/rank", "{}", session);
+  ASSERT_EQ(started, 200) << job.dump();
+  const auto [busy, reply] = Post("/api/plan", "{}", session);
+  EXPECT_EQ(busy, 409);
+  EXPECT_EQ(reply["field"], "job");
+  const auto [cancelled, status] = Post("/api/cancel", "{}", session);
+  EXPECT_EQ(cancelled, 200);
+  EXPECT_EQ(Wait(session)["state"], "cancelled");
+}
+
+// Sends `bytes` of a request on a raw socket and closes it without reading the answer.
+void Abandon(int port, const std::string& bytes) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(send(fd, bytes.data(), bytes.size(), 0), static_cast<ssize_t>(bytes.size()));
+  close(fd);
+}
+
+TEST_F(ServeTest, AClientDisconnectingMidJobLeavesTheServerServing) {
+  const std::string session = NewSession();
+  Post("/api/set", R"({"key": "planner.budget", "value": "100000000"})", session);
+  // The job is the session's, not the connection's: the client that started it goes away.
+  Abandon(server_->Port(), "POST /api/rank HTTP/1.1\r\nHost: x\r\nX-Pushgrasp-Session: " + session +
+                               "\r\nContent-Type: application/json\r\nContent-Length: 2\r\n\r\n{}");
+  // A client that stops in the middle of an upload.
+  Abandon(server_->Port(), "POST /api/open?name=cut.dxf HTTP/1.1\r\nHost: x\r\nX-Pushgrasp-Session: " + session +
+                               "\r\nContent-Length: 100000\r\n\r\n0\nSECTION\n");
+  Abandon(server_->Port(), "GARBAGE\r\n\r\n");
+  for (int i = 0; i < 100 && Json::parse(Get("/api/job", session).second)["state"] != "running"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(Json::parse(Get("/api/job", session).second)["state"], "running");
+  EXPECT_TRUE(StillServing());
+  EXPECT_EQ(Get("/api/state", session).first, 200);
+  EXPECT_FALSE(fs::exists(server_->Folder() / "session1" / "uploads" / "cut.dxf"));
+  Post("/api/cancel", "{}", session);
+  EXPECT_EQ(Wait(session)["state"], "cancelled");
+  EXPECT_TRUE(StrayFiles().empty());
+}
+
+TEST_F(ServeTest, LiveEvaluationIsEvaluateQualityAndTheDownloadReproducesIt) {
+  const std::string session = NewSession();
+  ASSERT_EQ(Post("/api/set", R"({"key": "uncertainty.position_std", "value": "25"})", session).first, 200);
+  ASSERT_EQ(Post("/api/set", R"({"key": "uncertainty.orientation_std_deg", "value": "15"})", session).first, 200);
+  const auto [status, job] = Post("/api/evaluate", R"({"grasp": {"center": [75, 30], "angle_deg": 10, "opening": 180}})", session);
+  ASSERT_EQ(status, 200) << job.dump();
+  const Json done = Wait(session);
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  const Json& result = done["result"];
+  EXPECT_EQ(result["samples"], std::end(kLiveStages)[-1]);
+
+  // The library on the same scenario, grasp, seed and samples.
+  const Scenario scenario = LoadScenario(kSource + "/configs/default.yaml",
+                                         {"uncertainty.position_std=25", "uncertainty.orientation_std_deg=15",
+                                          "grasp.center=[75, 30]", "grasp.angle_deg=10", "grasp.opening=180"});
+  QualityOptions options;
+  options.samples = result["samples"];
+  options.seed = scenario.evaluation.seed;
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  const QualityResult expected = EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, options, {.threads = 2});
+  EXPECT_EQ(result["quality"].get<double>(), expected.quality);
+  EXPECT_EQ(result["ci_low"].get<double>(), expected.ci_low);
+  EXPECT_EQ(result["outcomes"]["force_closure"].get<std::int64_t>(), expected.successes);
+
+  // The downloaded scenario, loaded as a file, gives the very same evaluation.
+  const auto [got, yaml] = Get("/api/download/scenario.yaml", session);
+  ASSERT_EQ(got, 200);
+  const fs::path file = tmp_ / "downloaded.yaml";
+  std::ofstream(file) << yaml;
+  const Scenario downloaded = LoadScenario(file.string());
+  fs::remove(file);
+  const Scene scene2(downloaded.part, downloaded.gripper, downloaded.simulation);
+  const QualityResult again = EvaluateQuality(scene2, downloaded.grasp, downloaded.uncertainty, options, {.threads = 2});
+  EXPECT_EQ(again.quality, expected.quality) << yaml;
+  EXPECT_EQ(again.successes, expected.successes);
+  EXPECT_EQ(downloaded.uncertainty.position_std, 25);
+  EXPECT_EQ(Get("/api/download/plan.json", session).first, 404) << "no plan yet";
+}
+
+TEST(ServeHost, ANonLoopbackHostNeedsAllowRemote) {
+  EXPECT_TRUE(IsLoopback("127.0.0.1"));
+  EXPECT_TRUE(IsLoopback("127.1.2.3"));
+  EXPECT_TRUE(IsLoopback("::1"));
+  EXPECT_TRUE(IsLoopback("localhost"));
+  EXPECT_FALSE(IsLoopback("0.0.0.0"));
+  EXPECT_FALSE(IsLoopback("192.168.1.2"));
+  EXPECT_FALSE(IsLoopback("example.org"));
+  ServerOptions options;
+  options.host = "0.0.0.0";
+  options.port = 0;
+  try {
+    Server server(options);
+    ADD_FAILURE() << "0.0.0.0 accepted without allow_remote";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--allow-remote"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pushgrasp::serve
