@@ -200,8 +200,7 @@ function drawMap() {
     line.addEventListener("click", () => select(c));
   });
   if (app.plan) {
-    const best = app.plan.best;
-    const [a, b] = axisEnds({ center: best.center, angle_deg: best.angle_deg, opening: best.opening });
+    const [a, b] = axisEnds(app.plan.best.grasp);
     element("line", { x1: a[0], y1: a[1], x2: b[0], y2: b[1], class: "best", "stroke-width": width / 2 }, g);
   }
   // The outline once more on top, so that the grip lines do not hide it.
@@ -341,14 +340,14 @@ function showQuality(q, state) {
 function showPlan(p) {
   const box = $("#plan-result");
   box.textContent = "";
-  const b = p.best;
+  const b = p.best, g = p.best.grasp;
   const units = app.state.units;
   const head = document.createElement("p");
   head.id = "plan-best";
   head.dataset.quality = b.quality;
   head.textContent = `best ${b.id}: quality ${b.quality.toFixed(4)} [${b.ci_low.toFixed(4)}, ${b.ci_high.toFixed(4)}]` +
-    ` on ${b.samples} fresh samples; center (${b.center.map((v) => v.toFixed(3)).join(", ")}) ${units},` +
-    ` angle ${b.angle_deg.toFixed(3)} deg, opening ${b.opening.toFixed(3)} ${units}`;
+    ` on ${b.samples} fresh samples${b.refined ? " (refined)" : ""}; center (${g.center.map((v) => v.toFixed(3)).join(", ")}) ${units},` +
+    ` angle ${g.angle_deg.toFixed(3)} deg, opening ${g.opening.toFixed(3)} ${units}`;
   box.appendChild(head);
   if (b.robot) {
     const table = document.createElement("table");

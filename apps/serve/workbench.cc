@@ -525,7 +525,6 @@ Reply Workbench::OpenBundled(const std::string& session_id, const std::string& b
         known = known || a.name == name;
       }
     if (!known) throw InputError("bundled", "bundled '" + name + "': not a bundled scenario; the bundled ones are " + names);
-    if (session->Busy()) return BusyReply(session->job->kind);
     for (const Asset& a : BundledConfigs()) {
       const fs::path path = session->dir / "bundled" / std::string(a.name);
       fs::create_directories(path.parent_path());
@@ -535,6 +534,7 @@ Reply Workbench::OpenBundled(const std::string& session_id, const std::string& b
     trial.dir = session->dir;
     trial.base = (session->dir / "bundled" / name).string();
     const Scenario loaded = trial.Load({});
+    if (session->job) session->job->StopAndJoin();  // of the scenario before
     session->base = trial.base;
     session->opened = name;
     session->gripper_file.clear();
@@ -553,7 +553,6 @@ Reply Workbench::Upload(const std::string& session_id, const std::string& name, 
   PUSHGRASP_SESSION(session);
   std::lock_guard lock(session->mutex);
   if (const std::string problem = CheckUploadName(name); !problem.empty()) return ErrorReply(400, problem, "file");
-  if (session->Busy()) return BusyReply(session->job->kind);
   const fs::path path = session->dir / "uploads" / name;
   {
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
@@ -575,6 +574,9 @@ Reply Workbench::Upload(const std::string& session_id, const std::string& name, 
     trial.overrides = {{"uncertainty.position_std", Number(u.position_std)},
                        {"uncertainty.orientation_std_deg", Number(u.orientation_std / kDegree)},
                        {"uncertainty.along_axis_std", Number(u.along_axis_std)}};
+    for (const auto& edit : session->overrides)  // and the form's other edits
+      if (std::none_of(trial.overrides.begin(), trial.overrides.end(), [&](const auto& o) { return o.first == edit.first; }))
+        trial.overrides.push_back(edit);
     return trial.Load(trial.overrides);
   };
   try {
@@ -593,6 +595,7 @@ Reply Workbench::Upload(const std::string& session_id, const std::string& name, 
         throw InputError("part.file", name + ": part.file " + loaded.part_file +
                                           ": an uploaded scenario may only name a part uploaded to this session (upload it first)");
     }
+    if (session->job) session->job->StopAndJoin();  // of the scenario before
     session->base = trial.base;
     session->opened = name;
     session->gripper_file = trial.gripper_file;
@@ -621,11 +624,11 @@ Reply Workbench::Set(const std::string& session_id, const std::string& body) {
     if (std::none_of(fields.begin(), fields.end(), [&](const FormField& f) { return f.key == key; }))
       throw InputError(key, key + ": not a setting of the form (the part is opened as a file, the grasp picked on the map)");
     if (value.find('\n') != std::string::npos) throw InputError(key, key + ": a value is one line");
-    if (session->Busy() && session->job->kind != "evaluate") return BusyReply(session->job->kind);
     auto edits = session->overrides;
     std::erase_if(edits, [&](const auto& e) { return e.first == key; });
     if (!value.empty()) edits.emplace_back(key, value);  // empty: back to the file's value
     Scenario loaded = session->Load(edits);
+    if (session->job) session->job->StopAndJoin();  // its results would be of the settings before
     session->overrides = std::move(edits);
     session->Adopt(std::move(loaded));
   } catch (const InputError& e) {

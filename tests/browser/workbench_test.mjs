@@ -1,0 +1,150 @@
+// The real-browser test of `pushgrasp serve` (ctest Serve.Browser, label slow): headless Chromium
+// (/usr/bin/chromium) driven over the DevTools protocol by puppeteer-core. It starts the server on a
+// free loopback port, uploads a DXF drawing, waits for the candidate map, clicks a candidate and checks
+// the live quality against `pushgrasp evaluate` on the same grasp, seed and samples, moves a slider
+// and sees the quality change, runs plan and downloads plan.json, and submits a bad value and sees the
+// message next to its field. Screenshots go to --out (the build folder).
+//
+//   node tests/browser/workbench_test.mjs --pushgrasp build/bin/pushgrasp --source . --out build/browser
+import { execFileSync, spawn } from "node:child_process";
+import fs from "node:fs";
+import path from "node:path";
+import readline from "node:readline";
+import puppeteer from "puppeteer-core";
+
+const args = Object.fromEntries(process.argv.slice(2).reduce((pairs, a, i, all) => (a.startsWith("--") ? [...pairs, [a.slice(2), all[i + 1]]] : pairs), []));
+for (const required of ["pushgrasp", "source", "out"])
+  if (!args[required]) throw new Error(`usage: workbench_test.mjs --pushgrasp BIN --source DIR --out DIR (missing --${required})`);
+const out = path.resolve(args.out);
+fs.rmSync(out, { recursive: true, force: true });
+fs.mkdirSync(out, { recursive: true });
+const fixture = path.join(args.source, "tests/fixtures/cad/tape_dispenser.dxf");
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+  if (!ok) failures++;
+}
+
+// The server, on a port the system picks; its first line says which.
+const server = spawn(args.pushgrasp, ["serve", "--port", "0", "--threads", "2"], { stdio: ["ignore", "pipe", "inherit"] });
+const exited = new Promise((resolve) => server.on("exit", (code, signal) => resolve({ code, signal })));
+const url = await new Promise((resolve, reject) => {
+  readline.createInterface({ input: server.stdout }).once("line", (line) => {
+    const match = line.match(/http:\/\/127\.0\.0\.1:\d+\//);
+    match ? resolve(match[0]) : reject(new Error(`unexpected first line: ${line}`));
+  });
+  server.on("exit", () => reject(new Error("pushgrasp serve exited before it listened")));
+});
+console.log(`server at ${url}`);
+
+const browser = await puppeteer.launch({
+  executablePath: "/usr/bin/chromium",
+  headless: true,
+  args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+});
+try {
+  const page = await browser.newPage();
+  page.setDefaultTimeout(60000);
+  await page.setViewport({ width: 1400, height: 1000 });
+  page.on("pageerror", (e) => check(false, `no script error on the page (${e.message})`));
+  const cdp = await page.createCDPSession();
+  await cdp.send("Browser.setDownloadBehavior", { behavior: "allow", downloadPath: out });
+  const shot = (name) => page.screenshot({ path: path.join(out, `${name}.png`) });
+  const download = async (selector, name) => {
+    fs.rmSync(path.join(out, name), { force: true });
+    await page.click(selector);
+    for (let i = 0; i < 200 && !fs.existsSync(path.join(out, name)); i++) await new Promise((r) => setTimeout(r, 50));
+    check(fs.existsSync(path.join(out, name)), `${name} downloaded`);
+    return fs.existsSync(path.join(out, name)) ? fs.readFileSync(path.join(out, name), "utf8") : "";
+  };
+  const setField = async (key, value) => {
+    await page.$eval(`#settings input[name="${key}"]`, (input, v) => {
+      input.value = v;
+      input.dispatchEvent(new Event("change"));
+    }, value);
+  };
+
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=yes]");
+  // Small budgets keep the test short; each is checked by the server as --set would be.
+  for (const [key, value] of [["planner.budget", "1500"], ["refine.max_evaluations", "6"], ["refine.samples", "200"],
+    ["plan.robustness_samples", "200"]]) {
+    await setField(key, value);
+    await page.waitForFunction((k) => document.querySelector(`#settings tr.edited input[name="${k}"]`) ||
+      document.querySelector(`#settings [data-error-for="${k}"]`).textContent !== "", {}, key);
+    const refused = await page.$eval(`#settings [data-error-for="${key}"]`, (e) => e.textContent);
+    check(refused === "", `${key}=${value} is taken${refused ? ` (${refused})` : ""}`);
+  }
+
+  // Upload the drawing: the page opens it and ranks its candidates.
+  const input = await page.$("#file-input");
+  await input.uploadFile(fixture);
+  await page.waitForFunction(() => document.querySelector("#opened").textContent.startsWith("tape_dispenser.dxf"));
+  await page.waitForFunction(() => document.querySelector("#rank-state").textContent.startsWith("done"));
+  const coloured = await page.$$eval("line.candidate", (lines) => lines.filter((l) => l.getAttribute("stroke") !== "#b8b8b8").length);
+  const all = await page.$$eval("line.candidate", (lines) => lines.length);
+  check(all > 50 && coloured > 0, `the candidate map: ${all} grip lines, ${coloured} coloured by their estimates`);
+  await shot("1_candidates");
+
+  // Click the recommended candidate where it is drawn (whichever line is on top there is the one picked).
+  const recommended = await page.$eval("#rank-state", (e) => e.textContent.match(/recommended (\S+),/)[1]);
+  const box = await (await page.$(`line[data-id="${recommended}"]`)).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+  await page.waitForSelector("#quality[data-final=yes]");
+  const live = await page.$eval("#quality", (e) => ({ quality: +e.dataset.quality, samples: +e.dataset.samples, grasp: JSON.parse(e.dataset.grasp) }));
+  await shot("2_evaluated");
+
+  // `pushgrasp evaluate` on the same grasp, seed and samples: the drawing with the same gripper (the
+  // bundled default's, which the upload kept) and uncertainty, and the scenario the page downloads.
+  const gripper = path.join(out, "gripper.yaml");
+  fs.writeFileSync(gripper, "units: mm\njaw_length: 60\njaw_thickness: 10\nmax_opening: 200\nfriction: 0.5\ntip_radius: 1\n");
+  const grasp = [`grasp.center=[${live.grasp.center.join(", ")}]`, `grasp.angle_deg=${live.grasp.angle_deg}`, `grasp.opening=${live.grasp.opening}`];
+  const evaluate = (config, extra) => JSON.parse(execFileSync(args.pushgrasp,
+    ["evaluate", config, ...extra, "--samples", String(live.samples), "--json"], { encoding: "utf8" }));
+  const sets = (list) => list.flatMap((s) => ["--set", s]);
+  const cli = evaluate(fixture, ["--gripper", gripper, ...sets(["uncertainty.position_std=10", "uncertainty.orientation_std_deg=10", ...grasp])]);
+  check(cli.quality === live.quality, `the live quality ${live.quality} over ${live.samples} samples is pushgrasp evaluate's (${cli.quality})`);
+  const yaml = await download("#download-scenario", "scenario.yaml");
+  const again = evaluate(path.join(out, "scenario.yaml"), []);
+  check(again.quality === live.quality && yaml.includes("planner:"), `the downloaded scenario.yaml evaluates to the same ${again.quality}`);
+
+  // A slider re-evaluates the selected grasp under the new uncertainty.
+  await page.$eval("#quality", (e) => (e.dataset.final = "stale"));
+  await page.$eval("#slider-position", (slider) => {
+    slider.value = "45";
+    slider.dispatchEvent(new Event("change"));
+  });
+  await page.waitForSelector("#quality[data-final=yes]");
+  const wider = await page.$eval("#quality", (e) => +e.dataset.quality);
+  check(wider !== live.quality, `position std 45 mm changes the quality (${live.quality} → ${wider})`);
+  await shot("3_slider");
+
+  // Plan, with progress, its result and the robot terms, and plan.json.
+  await page.click("#plan-button");
+  await page.waitForSelector("#plan-best");
+  const planned = await page.$eval("#plan-best", (e) => +e.dataset.quality);
+  const robotRows = await page.$$eval("#robot-terms tr", (rows) => rows.length);
+  check(robotRows > 0, `the plan shows the grasp in robot terms (${robotRows} rows)`);
+  const plan = JSON.parse((await download("#download-plan", "plan.json")) || "{}");
+  check(plan.best && plan.best.quality === planned, `plan.json's best quality is the one shown (${planned})`);
+  await shot("4_plan");
+
+  // A bad value: the CLI's message, next to the field it names.
+  await setField("gripper.friction", "-1");
+  await page.waitForFunction(() => document.querySelector('#settings [data-error-for="gripper.friction"]').textContent !== "");
+  const message = await page.$eval('#settings [data-error-for="gripper.friction"]', (e) => e.textContent);
+  check(message.includes("gripper.friction") && message.includes("must be"), `the bad value's message is shown by its field: ${message}`);
+  await page.$eval('#settings input[name="gripper.friction"]', (e) => e.scrollIntoView());
+  await shot("5_bad_value");
+} catch (error) {
+  check(false, `the test ran through (${error.stack})`);
+} finally {
+  await browser.close();
+  server.kill("SIGTERM");
+  const { code } = await exited;
+  check(code === 0, `pushgrasp serve ends cleanly on SIGTERM (exit ${code})`);
+}
+console.log(failures === 0 ? "all passed" : `${failures} failed`);
+process.exit(failures === 0 ? 0 : 1);
