@@ -41,3 +41,9 @@ add_custom_target(bench_tradeoff
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tradeoff_bench.py --binary $<TARGET_FILE:pushgrasp>
   DEPENDS pushgrasp
   USES_TERMINAL)
+
+# Latency of `pushgrasp serve`'s live evaluation (500 samples); updates its section of bench/RESULTS.md.
+add_custom_target(bench_serve
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve_bench.py --binary $<TARGET_FILE:pushgrasp>
+  DEPENDS pushgrasp
+  USES_TERMINAL)

@@ -354,15 +354,19 @@ function showPlan(p) {
     table.id = "robot-terms";
     const caption = table.createCaption();
     caption.textContent = "in robot terms (docs/plan.md, \"Executing the plan\")";
+    const number = (x) => (typeof x === "number" ? String(+x.toFixed(4)) : String(x));
+    // A distribution {mean, q05, median, q95} as "median (q05 to q95)", one row.
     const flatten = (object, prefix) => {
       for (const [k, v] of Object.entries(object)) {
-        if (v && typeof v === "object" && !Array.isArray(v)) flatten(v, `${prefix}${k}.`);
-        else {
-          const row = table.insertRow();
-          row.insertCell().textContent = prefix + k;
-          row.insertCell().textContent = Array.isArray(v) ? v.map((x) => (typeof x === "number" ? +x.toFixed(4) : x)).join(", ")
-            : typeof v === "number" ? +v.toFixed(4) : String(v);
+        const distribution = v && typeof v === "object" && "median" in v;
+        if (v && typeof v === "object" && !Array.isArray(v) && !distribution) {
+          flatten(v, `${prefix}${k}.`);
+          continue;
         }
+        const row = table.insertRow();
+        row.insertCell().textContent = prefix + k;
+        row.insertCell().textContent = distribution ? `${number(v.median)} (${number(v.q05)} to ${number(v.q95)})`
+          : Array.isArray(v) ? v.map(number).join(", ") : number(v);
       }
     };
     flatten(b.robot, "");
