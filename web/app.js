@@ -323,7 +323,8 @@ function showGrasp() {
     return;
   }
   const units = app.state.units;
-  info.textContent = `${g.id}: center (${g.center.join(", ")}) ${units}, angle ${g.angle_deg} deg, opening ${g.opening} ${units}`;
+  const f = (v) => String(+v.toFixed(3));
+  info.textContent = `${g.id}: center (${g.center.map(f).join(", ")}) ${units}, angle ${f(g.angle_deg)} deg, opening ${f(g.opening)} ${units}`;
 }
 
 function showQuality(q, state) {
