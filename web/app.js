@@ -302,6 +302,84 @@ function select(c) {
   showGrasp();
   drawMap();
   reevaluate();
+  showRuns();
+}
+
+// ---- The push-grasp replayed, and the strip of sampled outcomes ----
+
+const graspOf = (g) => ({ center: g.center, angle_deg: g.angle_deg, opening: g.opening });
+
+// The nominal push-grasp animated, then the strip of samples 0…15 (each click replays one).
+async function showRuns() {
+  const grasp = app.selected;
+  const nominal = await call("POST", "/api/runs", { grasp: graspOf(grasp), error: { dx: 0, dy: 0, dtheta_deg: 0 } });
+  if (!nominal || app.selected !== grasp) return;
+  animate(nominal.runs[0], nominal.friction);
+  const strip = await call("POST", "/api/runs", { grasp: graspOf(grasp), samples: 16 });
+  if (!strip || app.selected !== grasp) return;
+  const box = $("#strip");
+  box.textContent = "";
+  for (const run of strip.runs) {
+    const chip = document.createElement("span");
+    chip.className = `chip ${run.success ? "success" : "failure"}`;
+    chip.textContent = run.label.replace("sample ", "");
+    chip.title = `${run.label}: ${run.outcome}; pose error dx ${run.error.dx.toFixed(2)}, dy ${run.error.dy.toFixed(2)}, dtheta ${run.error.dtheta_deg.toFixed(2)} deg`;
+    chip.addEventListener("click", async () => {
+      const replay = await call("POST", "/api/runs", { grasp: graspOf(grasp), error: run.error, label: run.label });
+      if (!replay) return;
+      $$("#strip .chip").forEach((c) => c.classList.remove("playing"));
+      chip.classList.add("playing");
+      animate(replay.runs[0], replay.friction);
+    });
+    box.appendChild(chip);
+  }
+}
+
+// One push-grasp in the gripper frame, frame by frame (at most 60 frames, the pre-grasp pose first),
+// ending on its contacts with their friction cones.
+function animate(run, friction) {
+  const svg = $("#replay");
+  const { part, gripper } = app.state;
+  const opening = app.selected.opening;
+  const c = part.centroid;
+  const frames = [{ phase: "pre-grasp", part_pose: run.start, jaw1_x: -opening / 2, jaw2_x: opening / 2 }];
+  const every = Math.max(1, Math.ceil(run.frames.length / 59));
+  run.frames.forEach((s, i) => (i % every === 0 || i === run.frames.length - 1) && frames.push(s));
+  const reach = opening / 2 + gripper.jaw_thickness + part.diameter * 0.1;
+  svg.setAttribute("viewBox", `${-reach} ${-reach * 0.6} ${2 * reach} ${1.2 * reach}`);
+  const width = part.diameter / 250;
+  const draw = (frame, last) => {
+    svg.textContent = "";
+    const g = element("g", { transform: "scale(1,-1)" }, svg);
+    const p = frame.part_pose, t = (p.theta_deg * Math.PI) / 180;
+    // p_gripper = R(θ)·p_part + (x, y)
+    const points = part.outline.map(([x, y]) => [Math.cos(t) * x - Math.sin(t) * y + p.x, Math.sin(t) * x + Math.cos(t) * y + p.y]);
+    element("path", { d: "M" + points.map((q) => q.join(",")).join("L") + "Z", class: "part", "stroke-width": width }, g);
+    const L = gripper.jaw_length, T = gripper.jaw_thickness;
+    element("rect", { x: frame.jaw1_x - T, y: -L / 2, width: T, height: L, class: "jaw", "stroke-width": width }, g);
+    element("rect", { x: frame.jaw2_x, y: -L / 2, width: T, height: L, class: "jaw", "stroke-width": width }, g);
+    if (last) {
+      const a = Math.atan(friction), r = part.diameter * 0.12;
+      for (const contact of run.contacts) {
+        const [px, py] = contact.point, [nx, ny] = contact.normal;
+        for (const s of [-1, 1]) {
+          const ex = Math.cos(s * a) * nx - Math.sin(s * a) * ny, ey = Math.sin(s * a) * nx + Math.cos(s * a) * ny;
+          element("line", { x1: px, y1: py, x2: px + r * ex, y2: py + r * ey, class: "cone", "stroke-width": width * 1.5 }, g);
+        }
+        element("circle", { cx: px, cy: py, r: width * 3, fill: "#e4572e" }, g);
+      }
+    }
+    $("#replay-caption").textContent = `${run.label}: ${frame.phase}${last ? ` → ${run.outcome}` : ""}` +
+      (last && run.contacts.length ? ` (${run.contacts.length} contacts, friction cones drawn)` : "");
+  };
+  clearInterval(app.animation);
+  let i = 0;
+  draw(frames[0], frames.length === 1);
+  app.animation = setInterval(() => {
+    i++;
+    draw(frames[i], i === frames.length - 1);
+    if (i === frames.length - 1) clearInterval(app.animation);
+  }, 60);
 }
 
 function reevaluate() {
@@ -320,6 +398,9 @@ function showGrasp() {
     $("#quality").textContent = "—";
     $("#interval").textContent = "";
     $("#outcomes").textContent = "";
+    $("#strip").textContent = "";
+    $("#replay").textContent = "";
+    $("#replay-caption").textContent = "";
     return;
   }
   const units = app.state.units;
@@ -397,7 +478,10 @@ async function main() {
   for (const slider of [$("#slider-position"), $("#slider-orientation")]) {
     slider.addEventListener("input", () => (slider.parentElement.querySelector("output").textContent = slider.value));
     slider.addEventListener("change", async () => {
-      if (await set(slider.dataset.key, slider.value)) reevaluate();
+      if (await set(slider.dataset.key, slider.value)) {
+        reevaluate();
+        if (app.selected) showRuns();
+      }
     });
   }
   document.body.dataset.ready = "yes";

@@ -22,6 +22,7 @@
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/push_grasp_runs.h"
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/simulator.h"
 #include "pushgrasp/planner/arms.h"
@@ -296,6 +297,24 @@ double NumberIn(const std::string& path, const Json& value) {
     throw InputError(path, path + ": must be a finite number, got " + value.dump());
   return value.get<double>();
 }
+
+// The request's grasp {"center": [x, y], "angle_deg": a, "opening": o} as `--set` would give it, so
+// that `pushgrasp evaluate` with these sets runs the very same grasp.
+std::vector<std::string> GraspSets(const Json& request) {
+  if (!request.contains("grasp") || !request["grasp"].is_object())
+    throw InputError("grasp", "grasp: give {\"center\": [x, y], \"angle_deg\": a, \"opening\": o}");
+  const Json& g = request["grasp"];
+  if (!g.contains("center") || !g["center"].is_array() || g["center"].size() != 2)
+    throw InputError("grasp.center", "grasp.center: must be [x, y]");
+  const double x = NumberIn("grasp.center", g["center"][0]);
+  const double y = NumberIn("grasp.center", g["center"][1]);
+  const double angle = NumberIn("grasp.angle_deg", g.value("angle_deg", Json()));
+  const double opening = NumberIn("grasp.opening", g.value("opening", Json()));
+  return {"grasp.center=[" + Number(x) + ", " + Number(y) + "]", "grasp.angle_deg=" + Number(angle),
+          "grasp.opening=" + Number(opening)};
+}
+
+Json PoseJson(const Pose2& pose) { return {{"x", pose.x}, {"y", pose.y}, {"theta_deg", pose.theta / kDegree}}; }
 
 }  // namespace
 
@@ -684,30 +703,19 @@ Reply Workbench::StartEvaluate(const std::string& session_id, const std::string&
   std::unique_lock lock(session->mutex);
   try {
     const Json request = ParseBody(body);
-    if (!request.contains("grasp") || !request["grasp"].is_object())
-      throw InputError("grasp", "grasp: give {\"center\": [x, y], \"angle_deg\": a, \"opening\": o}");
-    const Json& g = request["grasp"];
-    if (!g.contains("center") || !g["center"].is_array() || g["center"].size() != 2)
-      throw InputError("grasp.center", "grasp.center: must be [x, y]");
-    const double x = NumberIn("grasp.center", g["center"][0]);
-    const double y = NumberIn("grasp.center", g["center"][1]);
-    const double angle = NumberIn("grasp.angle_deg", g.value("angle_deg", Json()));
-    const double opening = NumberIn("grasp.opening", g.value("opening", Json()));
+    const std::vector<std::string> grasp_sets = GraspSets(request);
     const bool replace = request.value("replace", false);
+    // A grasp to evaluate replaces a running evaluation or ranking (asked for with `replace`), never a plan.
     if (session->Busy()) {
-      if (!replace || session->job->kind != "evaluate") return BusyReply(session->job->kind);
-      std::shared_ptr<JobState> old = session->job;
-      old->cancel = true;  // the new grasp replaces it
+      if (!replace || session->job->kind == "plan") return BusyReply(session->job->kind);
+      session->job->cancel = true;
     }
-    // The grasp as `--set` would give it, so that `pushgrasp evaluate` with these sets is the same run.
-    const std::vector<std::string> grasp_sets = {"grasp.center=[" + Number(x) + ", " + Number(y) + "]",
-                                                 "grasp.angle_deg=" + Number(angle), "grasp.opening=" + Number(opening)};
     const Scenario scenario = session->Load(session->overrides, grasp_sets);
     auto scene = std::make_shared<const Scene>(scenario.part, scenario.gripper, scenario.simulation);
     CheckGrasp(scenario.grasp, scenario.gripper);
     session->grasp_sets = grasp_sets;
     const int threads = options_.threads;
-    const Json grasp = {{"center", {x, y}}, {"angle_deg", angle}, {"opening", opening}};
+    const Json grasp = request["grasp"];
     Launch(session->job, "evaluate", [=](JobState& job) {
       Json last;
       for (std::size_t stage = 0; stage < std::size(kLiveStages); ++stage) {
@@ -778,6 +786,49 @@ Reply Workbench::StartPlan(const std::string& session_id, const std::string& bod
     return ErrorReply(400, session->Tidy(e.what()), e.field());
   }
   return JsonReply(session->job->Status());
+}
+
+Reply Workbench::Runs(const std::string& session_id, const std::string& body) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  try {
+    const Json request = ParseBody(body);
+    const Scenario scenario = session->Load(session->overrides, GraspSets(request));
+    const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+    CheckGrasp(scenario.grasp, scenario.gripper);
+    PushGraspRunsRequest runs;
+    runs.seed = scenario.evaluation.seed;
+    if (request.contains("error")) {
+      const Json& e = request["error"];
+      if (!e.is_object()) throw InputError("error", "error: give {\"dx\": .., \"dy\": .., \"dtheta_deg\": ..}");
+      runs.error = {NumberIn("error.dx", e.value("dx", Json())), NumberIn("error.dy", e.value("dy", Json())),
+                    NumberIn("error.dtheta_deg", e.value("dtheta_deg", Json())) * kDegree};
+      runs.label = request.value("label", "nominal pose");
+      runs.record_steps = true;
+    } else {
+      const Json samples = request.value("samples", Json(16));
+      if (!samples.is_number_integer() || samples.get<int>() < 1 || samples.get<int>() > kMaxPictureSamples)
+        throw InputError("samples", "samples: must be an integer from 1 to " + std::to_string(kMaxPictureSamples));
+      runs.samples = samples.get<int>();
+    }
+    Json answer = Json::array();
+    for (const PushGraspRun& run : SimulatePushGraspRuns(scene, scenario.grasp, scenario.uncertainty, runs)) {
+      Json json = SimulationJson(run.result);  // as `simulate --json`
+      json["label"] = run.label;
+      json["error"] = {{"dx", run.error.dx}, {"dy", run.error.dy}, {"dtheta_deg", run.error.dtheta / kDegree}};
+      if (runs.record_steps) {
+        json["start"] = PoseJson(PartPose(scenario.part.centroid, scenario.grasp, run.error));
+        Json steps = Json::array();
+        for (const PhaseRecord& step : run.result.step_records)
+          steps.push_back({{"phase", step.name}, {"part_pose", PoseJson(step.part_pose)}, {"jaw1_x", step.jaw1_x}, {"jaw2_x", step.jaw2_x}});
+        json["frames"] = steps;  // beside `steps`, the count simulate --json gives
+      }
+      answer.push_back(json);
+    }
+    return JsonReply({{"runs", answer}, {"friction", scenario.gripper.friction}});
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field().empty() ? "grasp" : e.field());
+  }
 }
 
 Reply Workbench::Job(const std::string& session_id) {

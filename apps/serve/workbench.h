@@ -72,8 +72,13 @@ class Workbench {
   Reply Upload(const std::string& session, const std::string& name, const std::string& content);
   Reply Set(const std::string& session, const std::string& body);       // {"key": K, "value": V}
   Reply StartRank(const std::string& session, const std::string& body);
-  Reply StartEvaluate(const std::string& session, const std::string& body);  // {"grasp": {...}, "replace": bool}
+  // {"grasp": {...}, "replace": bool}; `replace` cancels a running evaluation or ranking first.
+  Reply StartEvaluate(const std::string& session, const std::string& body);
   Reply StartPlan(const std::string& session, const std::string& body);
+  // The push-grasps to show of a grasp, simulated at once (a few runs, no job): {"grasp": {...},
+  // "samples": K} gives the outcome strip of samples 0…K−1, {"grasp": {...}, "error": {"dx", "dy",
+  // "dtheta_deg"}} one run with every step (`frames`), for the animation.
+  Reply Runs(const std::string& session, const std::string& body);
   Reply Job(const std::string& session);
   Reply Cancel(const std::string& session);
   Reply Download(const std::string& session, const std::string& name);  // scenario.yaml, plan.json

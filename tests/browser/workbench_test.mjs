@@ -93,6 +93,10 @@ try {
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
   await page.waitForSelector("#quality[data-final=yes]");
+  // The nominal push-grasp replayed to its outcome, and the strip of sampled outcomes.
+  await page.waitForFunction(() => document.querySelectorAll("#strip .chip").length === 16);
+  await page.waitForFunction(() => document.querySelector("#replay-caption").textContent.includes("→"));
+  check(await page.$$eval("#replay path.part", (p) => p.length === 1), "the push-grasp is replayed to its outcome");
   const live = await page.$eval("#quality", (e) => ({ quality: +e.dataset.quality, samples: +e.dataset.samples, grasp: JSON.parse(e.dataset.grasp) }));
   await shot("2_evaluated");
 

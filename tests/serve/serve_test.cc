@@ -331,6 +331,37 @@ TEST_F(ServeTest, LiveEvaluationIsEvaluateQualityAndTheDownloadReproducesIt) {
   EXPECT_EQ(Get("/api/download/plan.json", session).first, 404) << "no plan yet";
 }
 
+TEST_F(ServeTest, TheOutcomeStripIsTheEvaluationsFirstSamplesAndAReplayHasItsSteps) {
+  const std::string session = NewSession();
+  const std::string grasp = R"("grasp": {"center": [75, 30], "angle_deg": 0, "opening": 180})";
+  const auto [status, strip] = Post("/api/runs", "{" + grasp + R"(, "samples": 16})", session);
+  ASSERT_EQ(status, 200) << strip.dump();
+  ASSERT_EQ(strip["runs"].size(), 16u);
+  int shown = 0;
+  for (const Json& run : strip["runs"]) shown += run["success"].get<bool>();
+  const Scenario scenario = LoadScenario(kSource + "/configs/default.yaml");
+  QualityOptions options;
+  options.samples = 16;
+  options.seed = scenario.evaluation.seed;
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  EXPECT_EQ(shown, EvaluateQuality(scene, scenario.grasp, scenario.uncertainty, options, {.threads = 2}).successes)
+      << "the strip shows samples 0..15 of the evaluation's stream";
+
+  const auto [replayed, one] = Post("/api/runs", "{" + grasp + R"(, "error": {"dx": 0, "dy": 0, "dtheta_deg": 0}})", session);
+  ASSERT_EQ(replayed, 200) << one.dump();
+  const Json& run = one["runs"][0];
+  EXPECT_EQ(run["outcome"], "force_closure");
+  ASSERT_GT(run["frames"].size(), 2u);
+  EXPECT_EQ(run["frames"].back()["phase"], "close");
+  EXPECT_EQ(run["steps"].get<std::size_t>(), run["frames"].size()) << "a frame per simulation step";
+  EXPECT_EQ(one["friction"], 0.5);
+  for (const std::string bad : {"0", "65", "\"many\""}) {
+    const auto [refused, why] = Post("/api/runs", "{" + grasp + ", \"samples\": " + bad + "}", session);
+    EXPECT_EQ(refused, 400) << bad;
+    EXPECT_EQ(why["field"], "samples");
+  }
+}
+
 TEST(ServeHost, ANonLoopbackHostNeedsAllowRemote) {
   EXPECT_TRUE(IsLoopback("127.0.0.1"));
   EXPECT_TRUE(IsLoopback("127.1.2.3"));
