@@ -131,8 +131,10 @@ function formValue(key) {
 
 function renderSliders() {
   const position = $("#slider-position");
-  position.max = (app.state.part.diameter / 2).toPrecision(3);
-  position.step = (app.state.part.diameter / 400).toPrecision(2);
+  // Round steps (0.1 mm for a part of 150 mm), so that a slider's values read back as typed.
+  const step = 10 ** Math.floor(Math.log10(app.state.part.diameter / 200));
+  position.step = step;
+  position.max = Math.round(app.state.part.diameter / 2 / step) * step;
   for (const slider of [position, $("#slider-orientation")]) {
     slider.value = formValue(slider.dataset.key);
     slider.parentElement.querySelector("output").textContent = `${formValue(slider.dataset.key)} ${slider === position ? app.state.units : ""}`;
@@ -345,17 +347,23 @@ function animate(run, friction) {
   const frames = [{ phase: "pre-grasp", part_pose: run.start, jaw1_x: -opening / 2, jaw2_x: opening / 2 }];
   const every = Math.max(1, Math.ceil(run.frames.length / 59));
   run.frames.forEach((s, i) => (i % every === 0 || i === run.frames.length - 1) && frames.push(s));
-  const reach = opening / 2 + gripper.jaw_thickness + part.diameter * 0.1;
-  svg.setAttribute("viewBox", `${-reach} ${-reach * 0.6} ${2 * reach} ${1.2 * reach}`);
+  // p_gripper = R(θ)·p_part + (x, y)
+  const place = (p) => {
+    const t = (p.theta_deg * Math.PI) / 180;
+    return part.outline.map(([x, y]) => [Math.cos(t) * x - Math.sin(t) * y + p.x, Math.sin(t) * x + Math.cos(t) * y + p.y]);
+  };
+  // One view for every frame: the part wherever it goes, and both jaws.
+  const all = frames.flatMap((f) => place(f.part_pose));
+  const pad = part.diameter * 0.05, L = gripper.jaw_length, T = gripper.jaw_thickness;
+  const x0 = Math.min(-opening / 2 - T, ...all.map((q) => q[0])) - pad, x1 = Math.max(opening / 2 + T, ...all.map((q) => q[0])) + pad;
+  const y0 = Math.min(-L / 2, ...all.map((q) => q[1])) - pad, y1 = Math.max(L / 2, ...all.map((q) => q[1])) + pad;
+  svg.setAttribute("viewBox", `${x0} ${-y1} ${x1 - x0} ${y1 - y0}`);
   const width = part.diameter / 250;
   const draw = (frame, last) => {
     svg.textContent = "";
     const g = element("g", { transform: "scale(1,-1)" }, svg);
-    const p = frame.part_pose, t = (p.theta_deg * Math.PI) / 180;
-    // p_gripper = R(θ)·p_part + (x, y)
-    const points = part.outline.map(([x, y]) => [Math.cos(t) * x - Math.sin(t) * y + p.x, Math.sin(t) * x + Math.cos(t) * y + p.y]);
+    const points = place(frame.part_pose);
     element("path", { d: "M" + points.map((q) => q.join(",")).join("L") + "Z", class: "part", "stroke-width": width }, g);
-    const L = gripper.jaw_length, T = gripper.jaw_thickness;
     element("rect", { x: frame.jaw1_x - T, y: -L / 2, width: T, height: L, class: "jaw", "stroke-width": width }, g);
     element("rect", { x: frame.jaw2_x, y: -L / 2, width: T, height: L, class: "jaw", "stroke-width": width }, g);
     if (last) {

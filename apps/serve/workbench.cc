@@ -323,7 +323,7 @@ Json PoseJson(const Pose2& pose) { return {{"x", pose.x}, {"y", pose.y}, {"theta
 struct Workbench::Session {
   std::string id;
   fs::path dir;
-  std::chrono::steady_clock::time_point used = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point used = std::chrono::steady_clock::now();  // guarded by the workbench's mutex
   std::mutex mutex;  // guards everything below; never held while waiting for a job
   std::string base;          // the scenario's path (or the part's, with gripper_file)
   std::string opened;        // what the page calls it
@@ -472,11 +472,16 @@ Reply Workbench::NewSession() {
     std::lock_guard lock(mutex_);
     if (sessions_.size() >= options_.max_sessions) {  // drop the least recently used idle one
       auto oldest = sessions_.end();
-      for (auto it = sessions_.begin(); it != sessions_.end(); ++it)
+      for (auto it = sessions_.begin(); it != sessions_.end(); ++it) {
+        std::lock_guard session_lock(it->second->mutex);  // lock order: mutex_, then a session's
         if (!it->second->Busy() && (oldest == sessions_.end() || it->second->used < oldest->second->used)) oldest = it;
+      }
       if (oldest == sessions_.end())
         return ErrorReply(503, "every one of the " + std::to_string(options_.max_sessions) + " sessions is running a job; try again later");
-      if (oldest->second->job) oldest->second->job->StopAndJoin();
+      {
+        std::lock_guard session_lock(oldest->second->mutex);
+        if (oldest->second->job) oldest->second->job->StopAndJoin();
+      }
       std::error_code ignored;
       fs::remove_all(oldest->second->dir, ignored);
       sessions_.erase(oldest);
@@ -852,10 +857,9 @@ Reply Workbench::Cancel(const std::string& session_id) {
     job = session->job;
   }
   if (!job) return JsonReply({{"state", "none"}});
-  job->cancel = true;
-  if (job->thread.joinable() && job->thread.get_id() != std::this_thread::get_id()) {
-    // Within a batch or a sample: the library stops within ~0.1 s of work.
-    std::lock_guard lock(session->mutex);
+  job->cancel = true;  // the library stops within ~0.1 s of work (a batch, a sample)
+  {
+    std::lock_guard lock(session->mutex);  // a job's thread is joined under its session's mutex only
     if (session->job == job) job->StopAndJoin();
   }
   return JsonReply(job->Status());
