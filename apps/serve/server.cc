@@ -3,6 +3,7 @@
 #include "server.h"
 
 #include <arpa/inet.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -84,6 +85,12 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   s.workbench = std::make_unique<Workbench>(WorkbenchOptions{s.options.config, s.folder, s.options.threads});
   Workbench& w = *s.workbench;
   httplib::Server& http = s.http;
+  // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, which lets a second server take the same
+  // port and split the requests with the first instead of failing.
+  http.set_socket_options([](socket_t socket) {
+    const int yes = 1;
+    setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   http.set_payload_max_length(kMaxUploadBytes);
   http.set_read_timeout(10);  // a client that stops sending mid-request frees its worker
   http.set_keep_alive_max_count(100);

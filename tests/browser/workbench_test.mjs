@@ -10,7 +10,12 @@ import { execFileSync, spawn } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 import readline from "node:readline";
-import puppeteer from "puppeteer-core";
+
+// Installed by scripts/install-deps.sh (npm ci in tests/browser, pinned by its package-lock.json).
+const puppeteer = await import("puppeteer-core").then((m) => m.default, () => {
+  console.error("workbench_test.mjs: puppeteer-core is not installed; run scripts/install-deps.sh (npm ci in tests/browser)");
+  process.exit(1);
+});
 
 const args = Object.fromEntries(process.argv.slice(2).reduce((pairs, a, i, all) => (a.startsWith("--") ? [...pairs, [a.slice(2), all[i + 1]]] : pairs), []));
 for (const required of ["pushgrasp", "source", "out"])
@@ -122,7 +127,7 @@ try {
   });
   await page.waitForSelector("#quality[data-final=yes]");
   const wider = await page.$eval("#quality", (e) => +e.dataset.quality);
-  check(wider !== live.quality, `position std 45 mm changes the quality (${live.quality} → ${wider})`);
+  check(wider !== live.quality, `position std 45 ${"mm"} changes the quality (${live.quality} → ${wider})`);
   await shot("3_slider");
 
   // Plan, with progress, its result and the robot terms, and plan.json.

@@ -362,6 +362,18 @@ TEST_F(ServeTest, TheOutcomeStripIsTheEvaluationsFirstSamplesAndAReplayHasItsSte
   }
 }
 
+TEST_F(ServeTest, APortInUseIsAnInputErrorNamingIt) {
+  ServerOptions options;
+  options.port = server_->Port();
+  try {
+    Server second(options);
+    ADD_FAILURE() << "a second server took port " << options.port;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--port " + std::to_string(options.port)), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(StillServing());
+}
+
 TEST(ServeHost, ANonLoopbackHostNeedsAllowRemote) {
   EXPECT_TRUE(IsLoopback("127.0.0.1"));
   EXPECT_TRUE(IsLoopback("127.1.2.3"));
