@@ -207,13 +207,14 @@ function drawMap() {
   }
   // The outline once more on top, so that the grip lines do not hide it.
   element("path", { d: path(part.outline), fill: "none", stroke: "#222", "stroke-width": part.diameter / 250 }, g);
-  if (app.selected) drawJaws(g, app.selected);
+  if (app.selected) draggable(drawJaws(g, app.selected), g);
   element("circle", { cx: part.centroid[0], cy: part.centroid[1], r: part.diameter / 150, fill: "#222" }, g);
 }
 
 // Both jaws at the pre-grasp pose, jaw 1 (the pushing one) at −opening/2 along the closing axis.
-function drawJaws(g, grasp) {
+function drawJaws(parent, grasp) {
   const { jaw_length: length, jaw_thickness: thickness } = app.state.gripper;
+  const g = element("g", { class: "jaws" }, parent);
   for (const side of [-1, 1]) {
     const x = side * (grasp.opening / 2 + thickness / 2);
     element("rect", {
@@ -222,6 +223,37 @@ function drawJaws(g, grasp) {
       transform: `translate(${grasp.center[0]},${grasp.center[1]}) rotate(${grasp.angle_deg})`,
     }, g);
   }
+  return g;
+}
+
+// Dragging the jaws moves the grasp's center (angle and opening kept); on release the moved grasp
+// is evaluated like a candidate.
+function draggable(jaws, frame) {
+  const toPart = (event) => {
+    const point = new DOMPoint(event.clientX, event.clientY).matrixTransform(frame.getScreenCTM().inverse());
+    return [point.x, point.y];
+  };
+  jaws.addEventListener("pointerdown", (down) => {
+    down.preventDefault();
+    jaws.setPointerCapture(down.pointerId);
+    const start = toPart(down);
+    let delta = [0, 0];
+    const move = (event) => {
+      const at = toPart(event);
+      delta = [at[0] - start[0], at[1] - start[1]];
+      jaws.setAttribute("transform", `translate(${delta[0]},${delta[1]})`);
+    };
+    const up = () => {
+      jaws.removeEventListener("pointermove", move);
+      jaws.removeEventListener("pointerup", up);
+      if (Math.hypot(...delta) < app.state.part.diameter / 500) return;  // a click, not a drag
+      const g = app.selected;
+      const round = (v) => +v.toFixed(3);
+      select({ id: "dragged", center: [round(g.center[0] + delta[0]), round(g.center[1] + delta[1])], angle_deg: g.angle_deg, opening: g.opening });
+    };
+    jaws.addEventListener("pointermove", move);
+    jaws.addEventListener("pointerup", up);
+  });
 }
 
 function showTooltip(event, c, index) {

@@ -130,6 +130,19 @@ try {
   check(wider !== live.quality, `position std 45 ${"mm"} changes the quality (${live.quality} → ${wider})`);
   await shot("3_slider");
 
+  // Dragging the jaws moves the grasp, which is evaluated in turn.
+  await page.$eval("#quality", (e) => (e.dataset.final = "stale"));
+  const jaw = await (await page.$("#map .jaws rect")).boundingBox();
+  await page.mouse.move(jaw.x + jaw.width / 2, jaw.y + jaw.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(jaw.x + jaw.width / 2 + 15, jaw.y + jaw.height / 2 + 10, { steps: 5 });
+  await page.mouse.up();
+  await page.waitForSelector("#quality[data-final=yes]");
+  const dragged = await page.$eval("#quality", (e) => JSON.parse(e.dataset.grasp));
+  const info = await page.$eval("#grasp-info", (e) => e.textContent);
+  check(info.startsWith("dragged") && dragged.center[0] !== live.grasp.center[0] && dragged.angle_deg === live.grasp.angle_deg,
+    `dragging the jaws evaluates the moved grasp (center ${dragged.center.join(", ")})`);
+
   // Plan, with progress, its result and the robot terms, and plan.json.
   await page.click("#plan-button");
   await page.waitForSelector("#plan-best");
