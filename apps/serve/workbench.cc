@@ -522,17 +522,6 @@ Reply Workbench::State(const std::string& session_id) {
   return JsonReply(state);
 }
 
-namespace {
-
-// What opening a file replaces: the scenario, its edits and its results; a part drawing keeps the
-// gripper and the pose uncertainty of the scenario before it (the one-step form).
-struct Opening {
-  std::string base, opened, gripper_file;
-  std::vector<std::pair<std::string, std::string>> overrides;
-};
-
-}  // namespace
-
 Reply Workbench::OpenBundled(const std::string& session_id, const std::string& body) {
   PUSHGRASP_SESSION(session);
   std::lock_guard lock(session->mutex);
