@@ -114,5 +114,6 @@ void AddPlotConvergenceCommand(CLI::App& app, Action* action);
 void AddPartCommand(CLI::App& app, Action* action);
 // `replay` runs a record's command line again through `run` (main's parse and run).
 void AddReplayCommand(CLI::App& app, Action* action, std::function<int(const std::vector<std::string>&)> run);
+void AddServeCommand(CLI::App& app, Action* action);
 
 }  // namespace pushgrasp

@@ -105,6 +105,7 @@ int RunCommandLine(int argc, char** argv) {
   AddPlotConvergenceCommand(app, &action);
   AddPartCommand(app, &action);
   AddReplayCommand(app, &action, RunWords);
+  AddServeCommand(app, &action);
 
   // CLI11 would call an unknown command an unexpected argument: name it, the closest one and the
   // commands there are.

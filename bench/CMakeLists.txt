@@ -45,3 +45,8 @@ add_custom_target(bench_tradeoff
 # Quality against lift quality on bundled and invented parts (issue 30; bench/RESULTS.md, "The lift").
 add_executable(lift_table lift_table.cc)
 target_link_libraries(lift_table PRIVATE pushgrasp::scenario)
+# Latency of `pushgrasp serve`'s live evaluation (500 samples); updates its section of bench/RESULTS.md.
+add_custom_target(bench_serve
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve_bench.py --binary $<TARGET_FILE:pushgrasp>
+  DEPENDS pushgrasp
+  USES_TERMINAL)
