@@ -18,7 +18,7 @@ include(GoogleTest)
 # browser), the statistical ones (many simulations to bound an error rate) and the CMake export;
 # `fast` for the unit and theory tests (`ctest --test-dir build -L fast`). The README's test command
 # runs both.
-set(PUSHGRASP_SLOW_TESTS "*Cli*.*:*Files.*:Mpi*.*:OutputSafety.*:PartCommand.*:ScenarioInput.*:PlannerLucb.*:PlannerTopTwo.*:PlannerPolicy.*:PlanTest.*:QualityMeasures.*:AccuracyAgreement.*:Fidelity.*")
+set(PUSHGRASP_SLOW_TESTS "*Cli*.*:*Files.*:Mpi*.*:OutputSafety.*:PartCommand.*:ScenarioInput.*:PlannerLucb.*:PlannerTopTwo.*:PlannerPolicy.*:PlanTest.*:QualityMeasures.*:AccuracyAgreement.*:Fidelity.*:TradeoffCrossValidation.*")
 gtest_discover_tests(pushgrasp_tests TEST_FILTER "-${PUSHGRASP_SLOW_TESTS}" DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS fast)
 gtest_discover_tests(pushgrasp_tests TEST_FILTER "${PUSHGRASP_SLOW_TESTS}" TEST_LIST pushgrasp_slow_tests

@@ -2,6 +2,7 @@
 // friction of a uniform-pressure patch, the statics of the weight along the faces, the verdict on
 // centred face grasps and on tip pinches, monotonicity in the mass and the grip force, the same
 // answer in mm and in m, and the lift as the quality the ranking's arms reward.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "pushgrasp/scenario/config.h"
 #include "tests/test_parts.h"
 
 namespace pushgrasp {
@@ -357,6 +359,40 @@ TEST(LiftQuality, PlanMaximisesTheLiftWhenTheMassIsKnown) {
     EXPECT_EQ(g.validation.mean, 1);                // force closure as often as the centred grasp ...
     EXPECT_LT(g.validation.lift_quality, 0.1);      // ... held only where the error centres it
   }
+}
+
+// The lift's keys in a scenario: read as declared, the unit into the mass, the rules between them
+// reported at the key to blame.
+TEST(LiftKeys, ReadFromTheScenarioAndRefusedAtTheKeyToBlame) {
+  const std::string path = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";
+  const Scenario mm = LoadScenario(path, {"part.thickness=5", "part.density=2700", "gripper.grip_force=20"});
+  EXPECT_EQ(mm.part.mass_properties.thickness, 5);
+  EXPECT_EQ(mm.part.mass_properties.density, 2700);
+  EXPECT_EQ(mm.part.mass_properties.metres_per_unit, 0.001);
+  EXPECT_EQ(mm.gripper.grip_force, 20);
+  EXPECT_FALSE(mm.simulation.success.has_value());  // auto: the lift, since the mass is known
+  EXPECT_EQ(SuccessIn(Scene(mm.part, mm.gripper, mm.simulation)), Success::kLift);
+  const Scenario plane = LoadScenario(path, {"part.thickness=5", "part.mass=0.1", "gripper.grip_force=20",
+                                             "evaluation.success=force_closure"});
+  EXPECT_EQ(plane.simulation.success, Success::kForceClosure);
+  EXPECT_EQ(LoadScenario(path).simulation.success, std::nullopt);
+  const auto message = [&](const std::vector<std::string>& sets) {
+    try {
+      LoadScenario(path, sets);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(message({"part.thickness=5"}), ::testing::HasSubstr("part.thickness: needs part.density"));
+  EXPECT_THAT(message({"part.thickness=5", "part.density=2700"}), ::testing::HasSubstr("gripper.grip_force"));
+  EXPECT_THAT(message({"part.thickness=5", "part.density=2700", "part.mass=1", "gripper.grip_force=20"}),
+              ::testing::HasSubstr("part.mass: must not be given with part.density"));
+  EXPECT_THAT(message({"evaluation.success=lift"}), ::testing::HasSubstr("evaluation.success: lift needs"));
+  EXPECT_THAT(message({"evaluation.success=lifted"}),
+              ::testing::HasSubstr("evaluation.success: must be auto, force_closure or lift, got lifted"));
+  EXPECT_THAT(message({"part.density=-1"}), ::testing::HasSubstr("part.density: must be a finite number >= 0"));
+  EXPECT_THAT(message({"gripper.grip_force=-2"}), ::testing::HasSubstr("gripper.grip_force: must be a finite number >= 0"));
 }
 
 }  // namespace

@@ -85,11 +85,14 @@ void ExpectRoundTrip(const Scenario& original) {
 const std::vector<std::string> kEverySection = {
     "units=mm",
     "accept_unusual_sizes=true",
+    "part.thickness=4.5",
+    "part.density=2712.5",
     "gripper.jaw_length=55.5",
     "gripper.jaw_thickness=9.25",
     "gripper.max_opening=190.125",
     "gripper.friction=0.37",
     "gripper.tip_radius=0.7",
+    "gripper.grip_force=15.5",
     "grasp.center=[1.5, -2.25]",
     "grasp.angle_deg=29.7",
     "grasp.opening=150.3",
@@ -101,6 +104,7 @@ const std::vector<std::string> kEverySection = {
     "uncertainty.com_offset={std: 0.4}",
     "evaluation.samples=123",
     "evaluation.seed=987654321987",
+    "evaluation.success=force_closure",
     "simulation.accuracy=default",
     "simulation.engine=events",
     "simulation.step_scale=0.75",
@@ -148,6 +152,8 @@ const std::vector<std::string> kEverySection = {
     "plan.tie_break=epsilon",
     "plan.robustness_factor=2",
     "plan.robustness_samples=300",
+    "plan.target=0.95",
+    "plan.breaking_samples=600",
 };
 
 TEST(ScenarioRecord, ReadsBackTheSameScenarioWithEverySectionChanged) {

@@ -607,7 +607,8 @@ void RequireScalable(const std::string& field, const Scenario& scenario, ScaleAx
 }
 
 double TimePerPick(const TradeoffSetup& setup, const LevelResult& level, const QualityResult& q) {
-  return ExpectedTimePerPick(q.mean, level.level.sensing_time_s, setup.pick_time_s, setup.retry_time_s);
+  // The success the study maximises: with mass properties a pick must also survive the lift.
+  return ExpectedTimePerPick(q.chosen_rate(), level.level.sensing_time_s, setup.pick_time_s, setup.retry_time_s);
 }
 
 std::vector<std::size_t> LevelsByTimePerPick(const TradeoffSetup& setup, const TradeoffResult& result) {
