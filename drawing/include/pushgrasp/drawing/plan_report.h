@@ -33,7 +33,7 @@ struct ReportRobot {
   MeasureSummary jaw_separation;                  // at the end
   MeasureSummary com_offset;                      // the centroid's distance from the grip line
   double diameter = 1;                            // the part's, for the offset in diameters
-  // The lift helper's: the share of samples that also hold when lifted; NaN: not evaluated (the
+  // The share of samples that also hold when lifted (docs/physics.md, "The lift"); NaN: not evaluated (the
   // scenario gives no mass properties).
   double lift_quality = NAN;
   std::int64_t lift_samples = 0;
