@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -169,13 +170,15 @@ auto RunCancellable(const py::object& progress, int threads, Work work) -> declt
 // ---- Scenarios built in Python ----
 
 // What the YAML reader checks of a file's values, for a scenario put together in Python: the same
-// library checks (each key's declared range and the rules between keys), in the reader's words.
-void CheckScenario(const Scenario& s) {
+// library checks (each key's declared range and the rules between keys), in the reader's words; and
+// the part's mass properties in the scenario's unit, as the reader gives them.
+void CheckScenario(Scenario& s) {
   const auto check = [](const FieldError& error) {
     if (error) throw InputError(error.key(), error.key() + ": " + error.problem);
   };
   if (s.units != "mm" && s.units != "m") throw InputError("units: must be mm or m, got '" + s.units + "'");
   if (s.part.outline.size() < 3) throw InputError("part: missing; give part=pushgrasp.Part(vertices)");
+  s.part.mass_properties.metres_per_unit = s.units == "m" ? 1 : 0.001;
   check(GripperError(s.gripper));
   ValidateForSimulation(s.part, s.gripper);
   check(GraspError(s.grasp, s.gripper));
@@ -308,44 +311,155 @@ void Field(py::class_<C>& cls, const char* name, T C::*member) {
       py::return_value_policy::reference_internal);
 }
 
-// Calls f(field) for the field of `o` whose declared key (fields.h) is `key`, if its value is a V.
-template <typename V, typename C, typename F>
-void WithDeclaredField(C& o, std::string_view key, F&& f) {
-  VisitConfigKeys(o, [&](const FieldSpec& spec, auto&& field) {
-    if constexpr (std::is_same_v<typename FieldValue<std::remove_cvref_t<decltype(field)>>::type, V>)
-      if (spec.key == key) f(field);
+// A declared key's Python name, as a keyword and an attribute: "friction.range" is friction_range.
+std::string PythonName(std::string_view key) {
+  std::string name(key);
+  std::replace(name.begin(), name.end(), '.', '_');
+  return name;
+}
+
+// The value types a declared key has, as Python gives and takes them: a number, a bool, a pair
+// (x, y), a pair (low, high) or None.
+template <typename V>
+inline constexpr bool kPythonValue = std::is_same_v<V, double> || std::is_same_v<V, bool> || std::is_same_v<V, Vec2> ||
+                                     std::is_same_v<V, std::optional<Range>>;
+
+template <typename V>
+V FromPython(const py::handle& value, const std::string& qualified) {
+  if constexpr (std::is_same_v<V, Vec2>) {
+    const auto c = Argument<std::pair<double, double>>(value, qualified);
+    return Vec2(c.first, c.second);
+  } else if constexpr (std::is_same_v<V, std::optional<Range>>) {
+    if (value.is_none()) return std::nullopt;
+    const auto r = Argument<std::pair<double, double>>(value, qualified);
+    return Range{r.first, r.second};
+  } else {
+    return Argument<V>(value, qualified);
+  }
+}
+
+template <typename V>
+py::object ToPythonValue(const V& v) {
+  if constexpr (std::is_same_v<V, Vec2>) return py::make_tuple(v.x(), v.y());
+  else if constexpr (std::is_same_v<V, std::optional<Range>>) return v ? py::object(py::make_tuple(v->low, v->high)) : py::object(py::none());
+  else return py::cast(v);
+}
+
+template <typename F>
+auto ValueOf(const F& field) {
+  if constexpr (kIsAccessor<F>) return field.get();
+  else return field;
+}
+
+// Calls f(spec, value type tag, field) for every declared key of `s`; a key of a type Python has no
+// form for does not compile (a new kind of key needs one here).
+template <typename S, typename F>
+void VisitPythonKeys(S& s, F&& f) {
+  VisitConfigKeys(s, [&f](const FieldSpec& spec, auto&& field) {
+    using V = typename FieldValue<std::remove_cvref_t<decltype(field)>>::type;
+    static_assert(kPythonValue<V>, "a declared key with no Python form: add it to FromPython / ToPythonValue");
+    f(spec, V{}, field);
   });
 }
 
-// A read-write attribute for every number and bool key the class's struct declares (its
-// VisitConfigKeys), by the key's name; a key in a sub-map (uncertainty's friction.range) is none.
+template <typename S>
+py::object GetDeclared(const S& s, std::string_view key) {
+  py::object value;
+  VisitPythonKeys(s, [&](const FieldSpec& spec, auto, const auto& field) {
+    if (spec.key == key) value = ToPythonValue(ValueOf(field));
+  });
+  return value;
+}
+
+template <typename S>
+void SetDeclared(S& s, std::string_view key, const py::handle& given, const std::string& qualified) {
+  VisitPythonKeys(s, [&](const FieldSpec& spec, auto tag, auto&& field) {
+    using V = decltype(tag);
+    if (spec.key != key) return;
+    const V value = FromPython<V>(given, qualified);
+    if constexpr (kIsAccessor<std::remove_cvref_t<decltype(field)>>) field.set(value);
+    else field = value;
+  });
+}
+
+// `kwargs` set on `s` by its declared keys' Python names. A keyword that is none of them (nor one of
+// `also`, the constructor's own) is a TypeError naming it, the nearest name and every valid one; a
+// value of the wrong type an ArgumentTypeError ("Gripper.friction: expected a number, got str"); a
+// value outside its declared range a ValueError in the YAML reader's words ("gripper.friction: must
+// be a finite number >= 0, got -1"). Keys not given keep the struct's defaults.
+template <typename S>
+void SetKeywords(S* s, const py::dict& kwargs, const std::string& cls, const std::string& section,
+                 const std::vector<std::string>& also = {}) {
+  std::vector<std::string> names = also;
+  VisitPythonKeys(*s, [&names](const FieldSpec& spec, auto, const auto&) { names.push_back(PythonName(spec.key)); });
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key).cast<std::string>();
+    bool known = false;
+    VisitPythonKeys(*s, [&](const FieldSpec& spec, auto, const auto&) {
+      if (PythonName(spec.key) != name || known) return;
+      known = true;
+      SetDeclared(*s, spec.key, value, cls + "." + name);
+    });
+    if (known || std::find(also.begin(), also.end(), name) != also.end()) continue;
+    const py::list nearest = py::module_::import("difflib").attr("get_close_matches")(name, names, 1, 0.0);
+    std::string valid;
+    for (const std::string& n : names) valid += (valid.empty() ? "" : ", ") + n;
+    PyErr_SetString(PyExc_TypeError, (cls + "(): unknown keyword '" + name + "'; did you mean '" +
+                                      nearest[0].cast<std::string>() + "'? The keywords are " + valid)
+                                         .c_str());
+    throw py::error_already_set();
+  }
+  if (const FieldError error = CheckDeclaredRanges(*s))
+    throw InputError(section + "." + error.field, section + "." + error.field + ": " + error.problem);
+}
+
+// help(pushgrasp.Gripper): `summary`, then every declared key as a keyword with its unit, doc,
+// default and valid values, from the declarations.
+template <typename S>
+std::string KeywordHelp(const std::string& summary, const std::string& notes = "") {
+  std::string text = summary + "\n\nKeyword arguments, each also an attribute (the scenario file's keys, "
+                               "configs/README.md):\n";
+  const S defaults{};
+  VisitPythonKeys(defaults, [&text](const FieldSpec& spec, auto tag, const auto& field) {
+    using V = decltype(tag);
+    text += "  " + PythonName(spec.key) + (spec.unit.empty() ? "" : " [" + std::string(spec.unit) + "]") + ": " +
+            std::string(spec.doc) + "; default " + py::repr(ToPythonValue(ValueOf(field))).template cast<std::string>();
+    if constexpr (std::is_same_v<V, double>)
+      if (std::isfinite(spec.min) || std::isfinite(spec.max)) text += "; " + AllowedText<double>(spec);
+    if constexpr (std::is_same_v<V, std::optional<Range>>) text += "; (low, high) " + RangeRuleText(spec).substr(8);
+    text += "\n";
+  });
+  return text + notes;
+}
+
+// A read-write attribute for every declared key of the struct `project` gives of a C (the class's
+// own struct, or Part's mass properties), named by PythonName; set without range checks, as every
+// call checks the scenario again.
+template <typename C, typename Project>
+void DeclaredFields(py::class_<C>& cls, Project project) {
+  using S = std::remove_cvref_t<decltype(project(std::declval<C&>()))>;
+  const S probe{};
+  VisitPythonKeys(probe, [&](const FieldSpec& spec, auto, const auto&) {
+    const std::string key(spec.key), name = PythonName(key),
+        qualified = cls.attr("__name__").template cast<std::string>() + "." + name;
+    cls.def_property(
+        name.c_str(), [key, project](C& o) { return GetDeclared(project(o), key); },
+        [key, qualified, project](C& o, const py::object& given) { SetDeclared(project(o), key, given, qualified); });
+  });
+}
 template <typename C>
 void DeclaredFields(py::class_<C>& cls) {
-  const C probe{};
-  VisitConfigKeys(probe, [&cls](const FieldSpec& spec, const auto& field) {
-    using V = typename FieldValue<std::remove_cvref_t<decltype(field)>>::type;
-    if constexpr (std::is_same_v<V, double> || std::is_same_v<V, bool>) {
-      if (spec.key.find('.') != std::string_view::npos) return;
-      const std::string key(spec.key), qualified = cls.attr("__name__").template cast<std::string>() + "." + key;
-      cls.def_property(
-          key.c_str(),
-          [key](const C& o) {
-            V value{};
-            WithDeclaredField<V>(o, key, [&value](const auto& f) {
-              if constexpr (kIsAccessor<std::remove_cvref_t<decltype(f)>>) value = f.get();
-              else value = f;
-            });
-            return value;
-          },
-          [key, qualified](C& o, const py::object& given) {
-            const V value = Argument<V>(given, qualified);
-            WithDeclaredField<V>(o, key, [&value](auto&& f) {
-              if constexpr (kIsAccessor<std::remove_cvref_t<decltype(f)>>) f.set(value);
-              else f = value;
-            });
-          });
-    }
+  DeclaredFields(cls, [](C& o) -> C& { return o; });
+}
+
+// "Gripper(jaw_length=60.0, ...)": every declared key with its value, as a constructor call.
+template <typename S>
+std::string Repr(const S& s) {
+  std::string text;
+  VisitPythonKeys(s, [&text](const FieldSpec& spec, auto, const auto& field) {
+    text += (text.empty() ? "" : ", ") + PythonName(spec.key) + "=" + py::repr(ToPythonValue(ValueOf(field))).template cast<std::string>();
   });
+  return py::type::of<S>().attr("__name__").template cast<std::string>() + "(" + text + ")";
 }
 
 // ---- The commands ----
@@ -469,7 +583,11 @@ py::dict Evaluate(Scenario scenario, std::optional<std::int64_t> samples, std::o
   });
   nlohmann::ordered_json json = EvaluationJson(result, options, simulation, scenario.uncertainty);
   if (robustness_factor) json["robustness"] = RobustnessJson(*robustness_factor, robust);
-  json = WithRecord(WithCollisionOutline(std::move(json), scenario, simulation), "evaluate", scenario, options.seed,
+  Scenario as_run = scenario;  // the record's scenario is the one that ran, as the CLI's
+  as_run.evaluation.samples = options.samples;
+  as_run.evaluation.seed = options.seed;
+  as_run.simulation = simulation;
+  json = WithRecord(WithCollisionOutline(std::move(json), scenario, simulation), "evaluate", as_run, options.seed,
                     simulation);
   py::dict out;
   out["json"] = ToPython(json);
@@ -511,7 +629,9 @@ py::dict Candidates(Scenario scenario, std::optional<double> angle_step_deg, std
     py::gil_scoped_release release;
     set = GenerateCandidates(scenario.part, scenario.gripper, options);
   }
-  return ToPython(WithRecord(CandidatesJson(scenario, options, set), "candidates", scenario, scenario.evaluation.seed,
+  Scenario as_run = scenario;  // the record's scenario is the one that ran, as the CLI's
+  as_run.candidates = options;
+  return ToPython(WithRecord(CandidatesJson(scenario, options, set), "candidates", as_run, scenario.evaluation.seed,
                              scenario.simulation));
 }
 
@@ -580,9 +700,12 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
     RankChoice chosen = ChooseFromRanking(scene, scenario.uncertainty, candidates, ranked, tie, context);
     return std::pair{std::move(ranked), std::move(chosen)};
   });
+  Scenario as_run = scenario;  // the record's scenario is the one that ran, as the CLI's
+  as_run.planner = options;
+  as_run.evaluation.seed = options.seed;
   return ToPython(WithRecord(
       WithCollisionOutline(RankJson(summary, options, candidates, choice, tie, scenario.simulation), scenario, scenario.simulation),
-      "rank", scenario, options.seed, scenario.simulation));
+      "rank", as_run, options.seed, scenario.simulation));
 }
 
 py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::int64_t> budget,
@@ -601,10 +724,14 @@ py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::i
     const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
     return Plan(scene, scenario.uncertainty, candidates, options, context);
   });
+  Scenario as_run = scenario;  // the record's scenario is the one that ran, as the CLI's
+  as_run.planner.budget = options.rank.budget;
+  as_run.plan.time_limit = options.time_limit;
+  as_run.evaluation.seed = options.seed;
   return ToPython(WithRecord(WithCollisionOutline(PlanJson(scenario, options, result, static_cast<int>(candidates.size()),
                                                            source, "python: pushgrasp.plan", PUSHGRASP_VERSION),
                                                   scenario, scenario.simulation),
-                             "plan", scenario, options.seed, scenario.simulation));
+                             "plan", as_run, options.seed, scenario.simulation));
 }
 
 // A sweep axis: None (the default), a list of numbers, or "a:b:n" as the CLI's flag takes it.
@@ -655,10 +782,14 @@ py::dict SweepPy(Scenario scenario, const py::object& positions_given, const py:
   for (std::size_t k = 0; k < grid.cells.size(); ++k)
     cells.push_back({positions[k / (m * a)], orientations[(k / a) % m], uncertainties[k].AlongAxisStd(), grid.cells[k],
                      uncertainties[k]});
+  Scenario as_run = scenario;  // the record's scenario is the one that ran, as the CLI's
+  if (samples) as_run.evaluation.samples = options.samples;
+  as_run.evaluation.seed = options.seed;
+  as_run.simulation = simulation;
   return ToPython(WithRecord(
       WithCollisionOutline(SweepJson(scenario, options, simulation, positions, orientations, along, targets, cells, grid),
                            scenario, simulation),
-      "sweep", scenario, options.seed, simulation));
+      "sweep", as_run, options.seed, simulation));
 }
 
 // `tradeoff`: the best grasp re-planned per accuracy level (a grid, or the named sensors of a file),
@@ -708,9 +839,12 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
     return RunTradeoff(scene, levels, candidates, fixed, options, context,
                        TargetQueries{targets, *axis, scenario.uncertainty});
   });
+  Scenario as_run = scenario;  // the record's scenario is the one that ran, as the CLI's
+  if (budget) as_run.planner.budget = *budget;
+  as_run.evaluation.seed = options.seed;
   return ToPython(WithRecord(
       WithCollisionOutline(TradeoffJson(scenario, options, setup, result), scenario, scenario.simulation),
-      "tradeoff", scenario, options.seed, scenario.simulation, {{"sensors", setup.sensors}}));
+      "tradeoff", as_run, options.seed, scenario.simulation, {{"sensors", setup.sensors}}));
 }
 
 // `render`: the push-grasp picture (as `pushgrasp render` draws it) to `path`; the files written.
@@ -754,69 +888,67 @@ PYBIND11_MODULE(_pushgrasp, m) {
     }
   });
 
-  py::class_<Gripper> gripper(m, "Gripper", "A parallel-jaw gripper; lengths in the scenario's unit.");
-  gripper
-      .def(py::init([](const py::object& jaw_length, const py::object& jaw_thickness, const py::object& max_opening,
-                       const py::object& friction, const py::object& tip_radius) {
-             const double thickness = Argument<double>(jaw_thickness, "Gripper.jaw_thickness");
-             return Gripper{Argument<double>(jaw_length, "Gripper.jaw_length"), thickness,
-                            Argument<double>(max_opening, "Gripper.max_opening"), Argument<double>(friction, "Gripper.friction"),
-                            tip_radius.is_none() ? DefaultTipRadius(thickness) : Argument<double>(tip_radius, "Gripper.tip_radius")};
-           }),
-           py::kw_only(), py::arg("jaw_length") = 60.0, py::arg("jaw_thickness") = 10.0, py::arg("max_opening") = 200.0,
-           py::arg("friction") = 0.5, py::arg("tip_radius") = py::none(),
-           "tip_radius: the jaws' rounded tips; None: a tenth of jaw_thickness, as a scenario file's default.");
+  // Each class's keywords, attributes, help and repr come from its struct's key declarations
+  // (VisitConfigKeys): a key declared there is a keyword here by itself.
+  py::class_<Gripper> gripper(
+      m, "Gripper",
+      KeywordHelp<Gripper>("A parallel-jaw gripper; lengths in the scenario's unit. Gripper(**keywords), keywords only.",
+                           "tip_radius=None or not given: a tenth of jaw_thickness, as a scenario file's default.\n")
+          .c_str());
+  gripper.def(py::init([](const py::kwargs& kwargs) {
+    py::dict given(kwargs);
+    if (given.contains("tip_radius") && given["tip_radius"].is_none()) PyDict_DelItemString(given.ptr(), "tip_radius");
+    Gripper g;
+    g.tip_radius = DefaultTipRadius(kwargs.contains("jaw_thickness") ? Argument<double>(kwargs["jaw_thickness"], "Gripper.jaw_thickness")
+                                                                     : g.jaw_thickness);
+    SetKeywords(&g, given, "Gripper", "gripper");
+    return g;
+  }));
   DeclaredFields(gripper);
-  gripper
-      .def("__repr__", [](const Gripper& g) {
-        return "Gripper(jaw_length=" + py::repr(py::float_(g.jaw_length)).cast<std::string>() +
-               ", jaw_thickness=" + py::repr(py::float_(g.jaw_thickness)).cast<std::string>() +
-               ", max_opening=" + py::repr(py::float_(g.max_opening)).cast<std::string>() +
-               ", friction=" + py::repr(py::float_(g.friction)).cast<std::string>() +
-               ", tip_radius=" + py::repr(py::float_(g.tip_radius)).cast<std::string>() + ")";
-      });
+  gripper.def("__repr__", &Repr<Gripper>);
 
-  py::class_<Grasp> grasp(m, "Grasp", "A pre-grasp pose in the part frame: center, closing-axis angle [deg], opening.");
-  grasp
-      .def(py::init([](const py::object& center, const py::object& angle_deg, const py::object& opening) {
-             const auto c = Argument<std::pair<double, double>>(center, "Grasp.center");
-             return Grasp{Vec2(c.first, c.second), Argument<double>(angle_deg, "Grasp.angle_deg") * kDegree,
-                          Argument<double>(opening, "Grasp.opening")};
-           }),
-           py::kw_only(), py::arg("center"), py::arg("angle_deg") = 0.0, py::arg("opening"))
-      .def_property(
-          "center", [](const Grasp& g) { return std::pair{g.center.x(), g.center.y()}; },
-          [](Grasp& g, const py::object& value) {
-            const auto c = Argument<std::pair<double, double>>(value, "Grasp.center");
-            g.center = Vec2(c.first, c.second);
-          });
-  DeclaredFields(grasp);  // angle_deg, opening
-  grasp
-      .def("__repr__", [](const Grasp& g) {
-        return "Grasp(center=(" + py::repr(py::float_(g.center.x())).cast<std::string>() + ", " +
-               py::repr(py::float_(g.center.y())).cast<std::string>() +
-               "), angle_deg=" + py::repr(py::float_(g.angle / kDegree)).cast<std::string>() +
-               ", opening=" + py::repr(py::float_(g.opening)).cast<std::string>() + ")";
-      });
+  py::class_<Grasp> grasp(
+      m, "Grasp",
+      KeywordHelp<Grasp>("A pre-grasp pose in the part frame. Grasp(center=(x, y), opening=..., angle_deg=0), keywords only.")
+          .c_str());
+  grasp.def(py::init([](const py::kwargs& kwargs) {
+    for (const char* required : {"center", "opening"})
+      if (!kwargs.contains(required)) {
+        PyErr_SetString(PyExc_TypeError, (std::string("Grasp(): missing keyword '") + required + "'").c_str());
+        throw py::error_already_set();
+      }
+    Grasp g;
+    SetKeywords(&g, kwargs, "Grasp", "grasp");
+    return g;
+  }));
+  DeclaredFields(grasp);
+  grasp.def("__repr__", &Repr<Grasp>);
 
   py::class_<Uncertainty> uncertainty(
-      m, "Uncertainty", "Gaussian pose uncertainty: stds across and along the closing axis, and of orientation [deg].");
-  uncertainty
-      .def(py::init([](const py::object& position_std, const py::object& orientation_std_deg, const py::object& along_axis_std,
-                       const py::object& isotropic) {
-             return Uncertainty{Argument<double>(position_std, "Uncertainty.position_std"),
-                                Argument<double>(orientation_std_deg, "Uncertainty.orientation_std_deg") * kDegree,
-                                Argument<double>(along_axis_std, "Uncertainty.along_axis_std"),
-                                Argument<bool>(isotropic, "Uncertainty.isotropic")};
-           }),
-           py::kw_only(), py::arg("position_std") = 0.0, py::arg("orientation_std_deg") = 0.0,
-           py::arg("along_axis_std") = 0.0, py::arg("isotropic") = false);
-  DeclaredFields(uncertainty);  // position_std, orientation_std_deg, along_axis_std, isotropic
+      m, "Uncertainty",
+      KeywordHelp<Uncertainty>("The pose uncertainty and what else varies per sample (docs/uncertainty.md). "
+                               "Uncertainty(**keywords), keywords only.")
+          .c_str());
+  uncertainty.def(py::init([](const py::kwargs& kwargs) {
+    Uncertainty u;
+    SetKeywords(&u, kwargs, "Uncertainty", "uncertainty");
+    return u;
+  }));
+  DeclaredFields(uncertainty);
+  uncertainty.def("__repr__", &Repr<Uncertainty>);
 
-  py::class_<Part>(m, "Part", "A flat polygonal part, validated (simple, non-zero area); vertices in the scenario's unit.")
-      .def(py::init(&MakePythonPart), py::arg("vertices"), py::kw_only(), py::arg("name") = "part",
-           py::arg("holes") = py::none(),
-           "vertices: an (n, 2) array or a list of [x, y]; holes: a list of such polygons inside it.")
+  py::class_<Part> part(
+      m, "Part",
+      KeywordHelp<MassProperties>("A flat polygonal part, validated (simple, non-zero area); vertices in the scenario's unit. "
+                                  "Part(vertices, name='part', holes=None, **mass keywords): vertices an (n, 2) array or a "
+                                  "list of [x, y]; holes a list of such polygons inside it.")
+          .c_str());
+  part.def(py::init([](const py::object& vertices, const std::string& name, const py::object& holes, const py::kwargs& kwargs) {
+             Part p = MakePythonPart(vertices, name, holes);
+             SetKeywords(&p.mass_properties, kwargs, "Part", "part", {"name", "holes"});
+             return p;
+           }),
+           py::arg("vertices"), py::kw_only(), py::arg("name") = "part", py::arg("holes") = py::none())
       .def_readonly("name", &Part::name)
       .def_property_readonly("vertices",
                              [](const Part& p) {
@@ -829,6 +961,7 @@ PYBIND11_MODULE(_pushgrasp, m) {
       .def_readonly("area", &Part::area)
       .def_readonly("mean_radius", &Part::mean_radius)
       .def_readonly("diameter", &Part::diameter);
+  DeclaredFields(part, [](Part& p) -> MassProperties& { return p.mass_properties; });  // thickness, density, mass
 
   py::class_<Scenario> scenario(m, "Scenario", "A part, a gripper, a grasp and the pose uncertainty (a scenario file's content).");
   scenario

@@ -52,14 +52,14 @@ def test_missing_file():
 def test_bad_scenario_fields():
     part = pushgrasp.Part(SQUARE)
     grasp = pushgrasp.Grasp(center=(15, 15), opening=80)
-    raises("gripper.friction", pushgrasp.Scenario, part=part, grasp=grasp, gripper=pushgrasp.Gripper(friction=math.nan))
+    # Each value against its declared range when the class is made; the rules between keys by the scenario.
+    raises("gripper.friction", pushgrasp.Gripper, friction=math.nan)
     raises("grasp.opening", pushgrasp.Scenario, part=part, grasp=pushgrasp.Grasp(center=(15, 15), opening=500))
     raises("gripper.jaw_length", pushgrasp.Scenario, part=part, grasp=grasp, gripper=pushgrasp.Gripper(jaw_length=1e9))
-    raises("uncertainty.position_std", pushgrasp.Scenario, part=part, grasp=grasp,
-           uncertainty=pushgrasp.Uncertainty(position_std=-1))
+    raises("uncertainty.position_std", pushgrasp.Uncertainty, position_std=-1)
     # Changed after construction: checked again by every call.
     scenario = pushgrasp.Scenario(part=part, grasp=grasp)
-    scenario.gripper = pushgrasp.Gripper(jaw_thickness=0)
+    scenario.gripper.jaw_thickness = 0
     raises("gripper.jaw_thickness", pushgrasp.simulate, scenario)
 
 
@@ -156,3 +156,85 @@ def test_render_refuses_to_overwrite_its_scenario(tmp_path):
         raises(f"path {link}: is an input of this scenario", pushgrasp.render, scenario, link)
     assert (scenario_file.read_bytes(), part_file.read_bytes()) == before
     assert pushgrasp.render(scenario, tmp_path / "fine.svg") == [str(tmp_path / "fine.svg")]
+
+
+# ---- The classes' keywords come from the scenario keys' declarations ----
+
+def declared_keys(section):
+    """The keys configs/README.md's generated key reference lists for `section` (held to the declarations
+    by ScenarioRecord.KeyReference), as the Python names: friction.range is friction_range."""
+    with open(os.path.join(os.environ.get("PUSHGRASP_SOURCE", os.path.join(os.path.dirname(__file__), "..", "..")),
+                           "configs", "README.md")) as f:
+        text = f.read()
+    table = text[text.index("## Key reference"):]
+    keys = []
+    for line in table.splitlines():
+        if line.startswith("| `" + section + "."):
+            keys.append(line.split("`")[1][len(section) + 1:].replace(".", "_"))
+    return keys
+
+
+GRASP = dict(center=(15, 15), opening=80)
+CLASSES = {"gripper": (pushgrasp.Gripper, {}), "grasp": (pushgrasp.Grasp, GRASP),
+           "uncertainty": (pushgrasp.Uncertainty, {})}
+
+
+def test_every_declared_key_is_a_keyword_an_attribute_and_in_the_help():
+    for section, (cls, required) in CLASSES.items():
+        keys = declared_keys(section)
+        assert len(keys) >= 3, (section, keys)
+        default = cls(**required)
+        for key in keys:
+            assert key in cls.__doc__, (section, key)
+            value = getattr(default, key)
+            assert getattr(cls(**{**required, key: value}), key) == value, (section, key)
+            assert key + "=" in repr(default)
+    part_keys = [k for k in declared_keys("part") if k in ("thickness", "density", "mass")]
+    assert part_keys == ["thickness", "density", "mass"]
+    part = pushgrasp.Part(SQUARE, thickness=5, density=2700, mass=0.2)
+    assert (part.thickness, part.density, part.mass) == (5, 2700, 0.2)
+    for key in part_keys:
+        assert key in pushgrasp.Part.__doc__
+
+
+def test_grip_force_and_the_uncertainty_beyond_the_pose_round_trip():
+    gripper = pushgrasp.Gripper(grip_force=12.5)
+    assert gripper.grip_force == 12.5 and "grip_force=12.5" in repr(gripper)
+    gripper.grip_force = 3
+    assert gripper.grip_force == 3.0
+    u = pushgrasp.Uncertainty(friction_range=(0.3, 0.6), shape_tolerance_std=0.1, com_offset_std=0.5)
+    assert (u.friction_range, u.shape_tolerance_std, u.com_offset_std) == ((0.3, 0.6), 0.1, 0.5)
+    assert pushgrasp.Uncertainty().friction_range is None
+    # Into the record as the scenario file would say them.
+    scenario = pushgrasp.Scenario(part=pushgrasp.Part(SQUARE, thickness=5, density=2700), grasp=pushgrasp.Grasp(**GRASP),
+                                  gripper=pushgrasp.Gripper(grip_force=12.5), uncertainty=u)
+    effective = pushgrasp.simulate(scenario, (0, 0, 0)).to_dict()["record"]["effective"]
+    assert effective["gripper"]["grip_force"] == 12.5
+    assert effective["part"]["thickness"] == 5 and effective["part"]["density"] == 2700
+    assert effective["uncertainty"]["friction"]["range"] == [0.3, 0.6]
+
+
+def test_a_bad_keyword_value_has_the_yaml_readers_message():
+    with pytest.raises(ValueError) as from_file:
+        pushgrasp.load_scenario(SCENARIOS[0], overrides={"gripper.friction": -1})
+    message = raises("gripper.friction", pushgrasp.Gripper, friction=-1)
+    assert message == "gripper.friction: must be a finite number >= 0, got -1"
+    assert str(from_file.value).endswith(message), str(from_file.value)
+    assert raises("uncertainty.position_std", pushgrasp.Uncertainty, position_std=-1) == \
+        "uncertainty.position_std: must be a finite number >= 0, got -1"
+    assert raises("part.density", pushgrasp.Part, SQUARE, density=-2) == "part.density: must be a finite number >= 0, got -2"
+    raises("uncertainty.friction.range", pushgrasp.Uncertainty, friction_range=(0.5, 0.2))
+    raises("grasp.opening", pushgrasp.Grasp, center=(0, 0), opening=0)
+
+
+def test_an_unknown_keyword_is_named_with_the_nearest_and_every_valid_one():
+    with pytest.raises(TypeError) as error:
+        pushgrasp.Gripper(frction=0.3)
+    message = str(error.value)
+    assert "'frction'" in message and "did you mean 'friction'" in message
+    for key in declared_keys("gripper"):
+        assert key in message
+    with pytest.raises(TypeError, match="did you mean 'density'"):
+        pushgrasp.Part(SQUARE, densty=2700)
+    with pytest.raises(TypeError, match="missing keyword 'opening'"):
+        pushgrasp.Grasp(center=(0, 0))
