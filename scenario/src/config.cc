@@ -83,9 +83,12 @@ const Keys kTopKeys = [] {
   for (const auto& [name, fields] : Sections()) keys.push_back(name);
   return keys;
 }();
-const Keys kPartFileKeys = {"name", "vertices", "holes"};  // a part file's own keys
-// Only with a DXF or SVG part.file.
-const Keys kCadKeys = {"layer", "element_id", "chord_tolerance", "file_units"};
+const Keys kPartFileKeys = [] {
+  Keys keys;
+  for (const FieldSpec& spec : PartFileKeys()) keys.emplace_back(spec.key);
+  return keys;
+}();
+const Keys kCadKeys = SectionKeysOf<PartFileOptions>();  // only with a DXF or SVG part.file
 const Keys kGripperKeys = SectionKeysOf<Gripper>();
 
 const Keys* SectionKeys(const std::string& section) {
@@ -437,18 +440,13 @@ Part ReadPart(const Source& source, const Entry& vertices, const Entry& holes, c
   }
 }
 
+template <typename Options>
+Options ReadOptions(const Source& source, const Entry& section);
+
 // A DXF or SVG part.file: its loops in the scenario's unit, the first the outline.
 Part ReadCadPart(const Source& source, const Entry& section, const Entry& file, const std::string& path,
                  const std::string& name, const std::string& units, std::vector<std::string>* notes) {
-  const auto get = [&](const char* key) { return Get(section.value, "part", key); };
-  PartFileOptions options;
-  if (const Entry layer = get("layer"); layer.present()) options.layer = ReadString(source, layer);
-  if (const Entry id = get("element_id"); id.present()) options.element_id = ReadString(source, id);
-  ReadNumber(source, get("chord_tolerance"), Bound::kNonNegative, &options.chord_tolerance);
-  if (const Entry file_units = get("file_units"); file_units.present()) {
-    options.file_units = ReadString(source, file_units);
-    if (const FieldError error = options.Validate()) source.Fail(get(error.field.c_str()), error.problem);
-  }
+  const PartFileOptions options = ReadOptions<PartFileOptions>(source, section);
   const std::string at = source.Where(file.key, file.dotted) + ": part.file: ";
   try {
     PartFile read = ReadPartFile(path, options, units);
@@ -1034,7 +1032,7 @@ std::string DefaultText(const FieldSpec& spec, const T& field) {
   } else if constexpr (std::is_enum_v<T>) {
     return "`" + std::string(ToString(field)) + "`";
   } else if constexpr (std::is_same_v<T, std::string>) {
-    return "`" + field + "`";
+    return field.empty() ? "—" : "`" + field + "`";
   } else if constexpr (std::is_same_v<T, std::optional<double>> || std::is_same_v<T, std::optional<Range>>) {
     return field ? "set" : "unset";
   } else if constexpr (std::is_same_v<T, Vec2>) {
@@ -1099,16 +1097,30 @@ std::string ScenarioKeyTable() {
   return table;
 }
 
+std::string SensorsKeyTable() {
+  std::string table = "| key | meaning | unit | default | valid |\n|---|---|---|---|---|\n";
+  const auto rows = [&table](const std::string& prefix) {
+    return [&table, prefix](const FieldSpec& spec, const auto& field) {
+      using T = std::remove_cvref_t<decltype(field)>;
+      table += Row(prefix + std::string(spec.key), spec, DefaultText(spec, field), ValidText<typename FieldValue<T>::type>(spec));
+    };
+  };
+  const SensorsFile file;
+  VisitConfigKeys(file, rows(""));
+  const SensorOption sensor;
+  VisitConfigKeys(sensor, rows("sensors[]."));
+  return table;
+}
+
 SensorsFile LoadSensors(const std::string& path) {
-  static const Keys kSensorsTopKeys = {"sensors", "pick_time_s", "retry_time_s"};
-  static const Keys kSensorKeys = {"name", "position_std", "orientation_std_deg", "along_axis_std", "sensing_time_s"};
+  Keys top = SectionKeysOf<SensorsFile>();
+  top.insert(top.begin(), "sensors");
   const YAML::Node root = ParseFile(path, "--sensors " + path + ": cannot open the file");
   const Source source(path);
   if (!root.IsMap()) throw InputError(path + ": expected a map with sensors (a list), pick_time_s, retry_time_s");
-  CheckSection(source, root, root, "", kSensorsTopKeys);
+  CheckSection(source, root, root, "", top);
   SensorsFile file;
-  ReadNumber(source, Get(root, "", "pick_time_s"), Bound::kNonNegative, &file.pick_time_s);
-  ReadNumber(source, Get(root, "", "retry_time_s"), Bound::kNonNegative, &file.retry_time_s);
+  ReadFields(source, Entry{root, root, ""}, &file);
   const Entry list = Get(root, "", "sensors");
   if (!list.present()) throw InputError(path + ": sensors: missing; give a list of {name, position_std, orientation_std_deg}");
   if (!list.value.IsSequence() || list.value.size() == 0)
@@ -1117,29 +1129,27 @@ SensorsFile LoadSensors(const std::string& path) {
   for (std::size_t i = 0; i < list.value.size(); ++i) {
     const YAML::Node item = list.value[i];
     const std::string prefix = "sensors[" + std::to_string(i) + "]";
-    CheckSection(source, item, item, prefix, kSensorKeys);
+    CheckSection(source, item, item, prefix, SectionKeysOf<SensorOption>());
     if (!item.IsMap()) source.Fail(item, prefix, "must be a map {name, position_std, orientation_std_deg}");
     const auto get = [&](const char* name) { return Get(item, prefix, name); };
+    // Every key is required but sensing_time_s. No silent default for along_axis_std either: the
+    // scenario's along-axis error rarely fits another sensor (docs/tradeoff.md).
+    const std::string along_missing =
+        "missing: give the sensor's position std along the closing axis, in the scenario's unit "
+        "(a camera's is its position_std; 0: none)";
     SensorOption sensor;
-    for (const char* required : {"name", "position_std", "orientation_std_deg"})
-      if (!get(required).present()) source.Fail(item, prefix + "." + required, "missing");
-    // No silent default: the scenario's along-axis error rarely fits another sensor (docs/tradeoff.md).
-    if (!get("along_axis_std").present())
-      source.Fail(item, prefix + ".along_axis_std",
-                  "missing: give the sensor's position std along the closing axis, in the scenario's unit "
-                  "(a camera's is its position_std; 0: none)");
-    sensor.name = ReadString(source, get("name"));
+    VisitConfigKeys(sensor, [&](const FieldSpec& spec, const auto&) {
+      const std::string key(spec.key);
+      if (key != "sensing_time_s" && !get(key.c_str()).present())
+        source.Fail(item, prefix + "." + key, key == "along_axis_std" ? along_missing : "missing");
+    });
+    ReadFields(source, Entry{item, item, prefix}, &sensor);
+    if (!sensor.along_axis_std) source.Fail(get("along_axis_std"), along_missing);  // given as null
     if (sensor.name.empty() || sensor.name.find_first_of(",\"\n") != std::string::npos || !names.insert(sensor.name).second)
       source.Fail(get("name"), "must be a non-empty name without commas or quotes, used by no other sensor, got '" +
                                    sensor.name + "'");
-    ReadNumber(source, get("position_std"), Bound::kNonNegative, &sensor.position_std);
-    ReadNumber(source, get("orientation_std_deg"), Bound::kNonNegative, &sensor.orientation_std_deg);
-    if (const Entry along = get("along_axis_std"); along.present())
-      sensor.along_axis_std = ReadNumber(source, along.key, along.value, along.dotted, Bound::kNonNegative);
-    ReadNumber(source, get("sensing_time_s"), Bound::kNonNegative, &sensor.sensing_time_s);
     file.sensors.push_back(sensor);
   }
   return file;
 }
-
 }  // namespace pushgrasp

@@ -13,6 +13,7 @@
 #include "pushgrasp/evaluator/quality.h"
 #include "pushgrasp/evaluator/scenario.h"
 #include "pushgrasp/evaluator/simulator.h"
+#include "pushgrasp/io/part_file.h"
 #include "pushgrasp/planner/bandit.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/refine.h"
@@ -33,9 +34,9 @@ template <typename O, typename Visit>
   requires ConfigOf<O, EvaluationSettings>
 void VisitConfigKeys(O& o, Visit&& visit) {
   visit(FieldSpec{.key = "samples", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .max = 1e12,
-                  .doc = "Monte Carlo samples per grasp (per cell of a sweep)"},
+                  .doc = "Monte Carlo samples per grasp (per cell of a sweep); --samples overrides it"},
         o.samples);
-  visit(FieldSpec{.key = "seed", .kind = FieldKind::kInteger, .min = 0, .doc = "seed of every random stream"}, o.seed);
+  visit(FieldSpec{.key = "seed", .kind = FieldKind::kInteger, .min = 0, .doc = "seed of every random stream; --seed overrides it"}, o.seed);
   visit(FieldSpec{.key = "success", .kind = FieldKind::kChoice,
                   .doc = "what rank, plan and tradeoff maximise; auto: lift when the part has mass properties, else force_closure",
                   .choices = [] { return std::vector<std::string>{"auto", "force_closure", "lift"}; }},
@@ -87,7 +88,7 @@ void VisitConfigKeys(O& s, Visit&& visit) {
                   .choices = [] { return std::vector<std::string>{"mm", "m"}; }},
         s.units);
   visit(FieldSpec{.key = "accept_unusual_sizes", .kind = FieldKind::kBool,
-                  .doc = "a part and a gripper whose sizes look like a unit mix-up go together"},
+                  .doc = "a part and a gripper whose sizes look like a unit mix-up go together: run anyway, with a note"},
         s.accept_unusual_sizes);
 }
 
@@ -106,27 +107,55 @@ void VisitSections(S& s, Visit&& visit) {
   visit("plan", s.plan);
 }
 
-// The `part:` section's keys. The part is read by hand (inline vertices, or a part file, or a DXF or
-// SVG drawing with the CAD keys) and recorded as its vertices and holes; the derived keys are
-// recorded only, for the reader of a record.
-inline const std::vector<FieldSpec>& PartKeys() {
+// A part file's keys (part YAML), which a scenario's `part:` section also takes inline. The part is
+// read by hand (ReadPart: the outline and holes are validated together) and recorded as its
+// vertices and holes.
+inline const std::vector<FieldSpec>& PartFileKeys() {
   using enum FieldKind;
   static const std::vector<FieldSpec> keys = {
-      {.key = "name", .kind = kText, .doc = "the part's name; default the file's stem, or \"part\""},
-      {.key = "vertices", .kind = kPolygon, .unit = "length", .doc = "the outline, a list of [x, y] (either order); or file"},
-      {.key = "holes", .kind = kPolygons, .unit = "length", .doc = "with vertices: a list of vertex lists inside the outline"},
-      {.key = "file", .kind = kText, .doc = "a part file (YAML) or a DXF or SVG drawing, relative to the scenario",
-       .record = FieldRecord::kInputOnly},
-      {.key = "layer", .kind = kText, .doc = "DXF/SVG: only this layer's outlines", .record = FieldRecord::kInputOnly},
-      {.key = "element_id", .kind = kText, .doc = "DXF/SVG: only this element", .record = FieldRecord::kInputOnly},
-      {.key = "chord_tolerance", .unit = "length", .min = 0, .doc = "DXF/SVG: curves flattened within this; 0: the default",
-       .record = FieldRecord::kInputOnly},
-      {.key = "file_units", .kind = kText, .doc = "DXF/SVG: the drawing's unit when it states none", .record = FieldRecord::kInputOnly},
-      {.key = "outline", .kind = kPolygon, .unit = "length", .doc = "the outline as read, counter-clockwise", .record = FieldRecord::kDerived},
-      {.key = "centroid", .kind = kPoint, .unit = "length", .doc = "the area centroid", .record = FieldRecord::kDerived},
-      {.key = "mean_radius", .unit = "length", .doc = "the mean distance from the centroid", .record = FieldRecord::kDerived},
-      {.key = "diameter", .unit = "length", .doc = "the largest vertex-to-vertex distance", .record = FieldRecord::kDerived},
+      {.key = "name", .kind = kText, .doc = "the name used in reports; default the part file's name, else its stem, else \"part\""},
+      {.key = "vertices", .kind = kPolygon, .unit = "length", .doc = "the outline in the part frame, a simple polygon, either orientation, first vertex not repeated; or file"},
+      {.key = "holes", .kind = kPolygons, .unit = "length", .doc = "with vertices: holes inside the outline; they change the mass properties, not what the jaws touch"},
   };
+  return keys;
+}
+
+// The CAD keys of `part:`, only with a DXF or SVG part.file (io/part_file.h): read into
+// PartFileOptions, whose Validate() has the rules; their effect is recorded by part.vertices.
+template <typename O, typename Visit>
+  requires ConfigOf<O, PartFileOptions>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  using enum FieldKind;
+  visit(FieldSpec{.key = "layer", .kind = kText, .doc = "DXF only: read only this layer; default every layer", .record = FieldRecord::kInputOnly},
+        o.layer);
+  visit(FieldSpec{.key = "element_id", .kind = kText, .doc = "SVG only: read only the element with this id and what it contains", .record = FieldRecord::kInputOnly},
+        o.element_id);
+  visit(FieldSpec{.key = "chord_tolerance", .unit = "length", .min = 0, .doc = "DXF/SVG only: largest distance of a flattened curve from the true one; 0: 0.001 x the drawing's size",
+                  .record = FieldRecord::kInputOnly},
+        o.chord_tolerance);
+  visit(FieldSpec{.key = "file_units", .kind = kText, .doc = "DXF/SVG only: the unit of the file's coordinates (mm, cm, dm, m, in, ft, px, pt); default the file's own",
+                  .record = FieldRecord::kInputOnly},
+        o.file_units);
+}
+
+// The `part:` section's keys besides the mass properties: a part file's, `file`, the CAD keys, then
+// the derived keys a record holds for its reader (recorded only).
+inline const std::vector<FieldSpec>& PartKeys() {
+  using enum FieldKind;
+  static const std::vector<FieldSpec> keys = [] {
+    std::vector<FieldSpec> list = PartFileKeys();
+    list.push_back({.key = "file", .kind = kText, .doc = "a part file relative to the scenario: YAML (name, vertices, holes) or a DXF or SVG drawing (docs/cad.md)",
+                    .record = FieldRecord::kInputOnly});
+    const PartFileOptions cad;
+    VisitConfigKeys(cad, [&list](const FieldSpec& spec, const auto&) { list.push_back(spec); });
+    list.insert(list.end(), {
+        {.key = "outline", .kind = kPolygon, .unit = "length", .doc = "the outline as read, counter-clockwise", .record = FieldRecord::kDerived},
+        {.key = "centroid", .kind = kPoint, .unit = "length", .doc = "the area centroid", .record = FieldRecord::kDerived},
+        {.key = "mean_radius", .unit = "length", .doc = "the mean distance from the centroid", .record = FieldRecord::kDerived},
+        {.key = "diameter", .unit = "length", .doc = "the largest vertex-to-vertex distance", .record = FieldRecord::kDerived},
+    });
+    return list;
+  }();
   return keys;
 }
 
@@ -186,6 +215,35 @@ struct SensorsFile {
   double pick_time_s = 0;             // one pick attempt after sensing [s]
   double retry_time_s = 0;            // extra time a failed attempt costs [s]
 };
+
+// The keys of one entry of a sensors file's `sensors` list. Every one is required but
+// sensing_time_s; the names are unique (LoadSensors).
+template <typename O, typename Visit>
+  requires ConfigOf<O, SensorOption>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "name", .kind = FieldKind::kText, .doc = "required: the sensor's name in the results, unique, no commas or quotes"}, o.name);
+  visit(FieldSpec{.key = "position_std", .unit = "length", .min = 0, .doc = "required: std of its position error across the closing axis"},
+        o.position_std);
+  visit(FieldSpec{.key = "orientation_std_deg", .unit = "deg", .min = 0, .doc = "required: std of its orientation error"},
+        o.orientation_std_deg);
+  visit(FieldSpec{.key = "along_axis_std", .unit = "length", .min = 0,
+                  .doc = "required: std of its position error along the closing axis (a camera's: its position_std; 0: none)"},
+        o.along_axis_std);
+  visit(FieldSpec{.key = "sensing_time_s", .unit = "s", .min = 0, .doc = "time to sense once"}, o.sensing_time_s);
+}
+
+// A sensors file's own keys besides `sensors` (the list of SensorOption entries).
+template <typename O, typename Visit>
+  requires ConfigOf<O, SensorsFile>
+void VisitConfigKeys(O& o, Visit&& visit) {
+  visit(FieldSpec{.key = "pick_time_s", .unit = "s", .min = 0, .doc = "one pick attempt after sensing"}, o.pick_time_s);
+  visit(FieldSpec{.key = "retry_time_s", .unit = "s", .min = 0, .doc = "extra time a failed attempt costs"}, o.retry_time_s);
+}
+
+// configs/README.md's table of a sensors file's keys, generated from the declarations above (the
+// same test and regeneration as ScenarioKeyTable).
+std::string SensorsKeyTable();
+
 // Loads a sensors file; throws InputError naming the file, the line and the key.
 SensorsFile LoadSensors(const std::string& path);
 
