@@ -95,7 +95,9 @@ int RunCandidates(const CandidatesArgs& args) {
   }
   if (args.json) {
     nlohmann::ordered_json json = CandidatesJson(scenario, options, set);
-    json["record"] = Record(scenario, scenario.evaluation.seed, scenario.simulation);
+    Scenario as_run = scenario;  // the record's scenario is the one that ran: the flags folded in
+    as_run.candidates = options;
+    json["record"] = Record(as_run, scenario.evaluation.seed, scenario.simulation);
     std::cout << json.dump() << "\n";
   } else {
     PrintTable(scenario, options, set);

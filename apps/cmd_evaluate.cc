@@ -150,7 +150,11 @@ int RunEvaluate(const EvaluateArgs& args) {
     if (args.robustness_factor > 0)
       json["robustness"] = RobustnessJson(args.robustness_factor, robust);
     AddCollisionOutline(scene, &json);
-    json["record"] = Record(scenario, options.seed, simulation);
+    Scenario as_run = scenario;  // the record's scenario is the one that ran: the flags folded in
+    as_run.evaluation.samples = options.samples;
+    as_run.evaluation.seed = options.seed;
+    as_run.simulation = simulation;  // --accuracy
+    json["record"] = Record(as_run, options.seed, simulation);
     std::cout << json.dump() << "\n";
     return kExitOk;
   }

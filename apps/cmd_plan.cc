@@ -71,6 +71,15 @@ PlanOptions MakePlanOptions(const PlanArgs& args, const Scenario& scenario, int 
   return options;
 }
 
+// The record's scenario: the one that ran, MakePlanOptions' flags (--budget, --time-limit, --seed)
+// folded in.
+Scenario AsRun(Scenario scenario, const PlanOptions& options) {
+  scenario.planner.budget = options.rank.budget;
+  scenario.plan.time_limit = options.time_limit;
+  scenario.evaluation.seed = options.seed;
+  return scenario;
+}
+
 // The command line, rebuilt from what was parsed (the options given, in a fixed order).
 std::string CommandLine(const PlanArgs& args) {
   std::string line = "pushgrasp plan " + args.scenario.config;
@@ -320,7 +329,7 @@ int RunPlan(const PlanArgs& args) {
   nlohmann::ordered_json json =
       PlanJson(scenario, options, result, static_cast<int>(candidates.size()), source, command_line, PUSHGRASP_VERSION);
   AddCollisionOutline(scene, &json);
-  json["record"] = Record(scenario, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
+  json["record"] = Record(AsRun(scenario, options), options.seed, scenario.simulation, {{"--candidates", args.candidates}});
   if (!out.empty()) {
     *plan_json << json.dump(2) << "\n";
     WriteReport(report_dir, args, scenario, options, result, candidates);

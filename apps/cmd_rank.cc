@@ -251,7 +251,10 @@ int RunRank(const RankArgs& args) {
   if (args.json) {
     nlohmann::ordered_json json = RankJson(summary, options, candidates, choice, tie, scenario.simulation);
     AddCollisionOutline(scene, &json);
-    json["record"] = Record(scenario, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
+    Scenario as_run = scenario;  // the record's scenario is the one that ran: the flags folded in
+    as_run.planner = options;
+    as_run.evaluation.seed = options.seed;
+    json["record"] = Record(as_run, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
     std::cout << json.dump() << "\n";
   } else {
     PrintTable(scenario, summary, options, candidates, source, args.top, choice);

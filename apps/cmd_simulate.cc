@@ -103,7 +103,11 @@ int RunSimulate(const SimulateArgs& args) {
   if (args.json) {
     nlohmann::ordered_json json = SimulationJson(result);
     AddCollisionOutline(scene, &json);
-    json["record"] = Record(scenario, args.seed.value_or(scenario.evaluation.seed), scenario.simulation);
+    // The record's scenario is the one that ran: --seed folded in. --friction, --com-offset and
+    // --shape-sample are one run's variation, not scenario keys: argv keeps them.
+    Scenario as_run = scenario;
+    as_run.evaluation.seed = args.seed.value_or(scenario.evaluation.seed);
+    json["record"] = Record(as_run, as_run.evaluation.seed, scenario.simulation);
     std::cout << json.dump() << "\n";
   } else {
     PrintSummary(scenario, error, result);

@@ -280,7 +280,11 @@ int RunSweep(const SweepArgs& args) {
   nlohmann::ordered_json json = SweepJson(scenario, options, simulation, setup.positions, setup.orientations,
                                           setup.along, setup.targets, cells, grid, setup.beyond);
   AddCollisionOutline(scene, &json);
-  json["record"] = Record(scenario, options.seed, simulation);
+  Scenario as_run = scenario;  // the record's scenario is the one that ran: the flags folded in
+  if (args.quality.Given("--samples")) as_run.evaluation.samples = options.samples;  // else the sweep's own default
+  as_run.evaluation.seed = options.seed;
+  as_run.simulation = simulation;  // --accuracy
+  json["record"] = Record(as_run, options.seed, simulation);
   outputs.Open("--out", (out / "sweep.json").string()) << json.dump(2) << "\n";
   WriteHeatmaps(scenario, setup, options, simulation, cells, out, &outputs);
   outputs.Commit();

@@ -168,7 +168,10 @@ int RunTradeoff(const TradeoffArgs& args) {
   WriteTradeoffCsv(outputs.Open("--out", (out / "tradeoff.csv").string()), setup, result);
   nlohmann::ordered_json json = TradeoffJson(scenario, options, setup, result);
   AddCollisionOutline(scene, &json);
-  json["record"] = Record(scenario, options.seed, scenario.simulation,
+  Scenario as_run = scenario;  // the record's scenario is the one that ran: the flags folded in
+  if (args.Given("--budget")) as_run.planner.budget = budget;
+  as_run.evaluation.seed = options.seed;
+  json["record"] = Record(as_run, options.seed, scenario.simulation,
                           {{"--candidates", args.candidates}, {"--sensors", args.sensors}});
   outputs.Open("--out", (out / "tradeoff.json").string()) << json.dump(2) << "\n";
 

@@ -72,8 +72,9 @@ nlohmann::json WithoutTiming(nlohmann::json json) {
 
 class ReplayCli : public testing::TempDirTest {
  protected:
-  // Runs `args` (which print JSON), writes it as a record, replays it with --json and expects the same.
-  void ExpectReplayedJson(const std::vector<std::string>& args) {
+  // Runs `args` (which print JSON), writes it as a record, replays it with --json and expects the same
+  // (the original into `*json` if given).
+  void ExpectReplayedJson(const std::vector<std::string>& args, nlohmann::json* json = nullptr) {
     const CliRun original = Pushgrasp(Concat(args, {"--json"}));
     ASSERT_EQ(original.exit_code, 0) << original.err;
     const std::string record = Write("record.json", original.out);
@@ -84,10 +85,11 @@ class ReplayCli : public testing::TempDirTest {
     const nlohmann::json a = nlohmann::json::parse(original.out), b = nlohmann::json::parse(replayed.out);
     ASSERT_TRUE(a.contains("record"));
     EXPECT_EQ(WithoutTiming(a), WithoutTiming(b)) << "original:\n" << original.out << "\nreplayed:\n" << replayed.out;
+    if (json != nullptr) *json = a;
   }
   // Runs `args` with --out DIR (which write DIR/`file`), replays the file into another directory and
-  // expects the same file.
-  void ExpectReplayedFile(const std::vector<std::string>& args, const std::string& file) {
+  // expects the same file (the original into `*json` if given).
+  void ExpectReplayedFile(const std::vector<std::string>& args, const std::string& file, nlohmann::json* json = nullptr) {
     const CliRun original = Pushgrasp(Concat(args, {"--out", Path("first")}));
     ASSERT_EQ(original.exit_code, 0) << original.err;
     const CliRun replayed = Pushgrasp({"replay", Path("first/" + file), "--out", Path("again"), "--threads", "1"});
@@ -95,6 +97,7 @@ class ReplayCli : public testing::TempDirTest {
     const nlohmann::json a = ReadJson(Path("first/" + file)), b = ReadJson(Path("again/" + file));
     ASSERT_TRUE(a.contains("record"));
     EXPECT_EQ(WithoutTiming(a), WithoutTiming(b));
+    if (json != nullptr) *json = a;
   }
   // A record of evaluate on the default scenario, as JSON to edit.
   nlohmann::json EvaluateRecord() {
@@ -154,6 +157,51 @@ TEST_F(ReplayCli, TradeoffWithOverrides) {
 TEST_F(ReplayCli, CandidatesAndSimulate) {
   ExpectReplayedJson(Concat({"candidates", kDefault}, kOverrides));
   ExpectReplayedJson(Concat({"simulate", kDefault, "--pose-error", "1,2,3"}, kOverrides));
+}
+
+// `effective` is the scenario as it ran: each command's flags are folded in, and replay (which applies
+// the recorded flags once more) still gives the same result bit for bit.
+TEST_F(ReplayCli, EffectiveHoldsTheEvaluateFlags) {
+  nlohmann::json json;
+  ExpectReplayedJson({"evaluate", kDefault, "--samples", "40", "--seed", "3", "--threads", "2"}, &json);
+  EXPECT_EQ(json["record"]["effective"]["evaluation"]["samples"], 40);  // the file says 100
+  EXPECT_EQ(json["record"]["effective"]["evaluation"]["seed"], 3);
+}
+
+TEST_F(ReplayCli, EffectiveHoldsTheRankAndPlanBudgets) {
+  nlohmann::json json;
+  ExpectReplayedJson({"rank", kDefault, "--budget", "150", "--seed", "4", "--set", "plan.tie_break=none", "--threads", "2"},
+                     &json);
+  EXPECT_EQ(json["record"]["effective"]["planner"]["budget"], 150);
+  EXPECT_EQ(json["record"]["effective"]["evaluation"]["seed"], 4);
+  ExpectReplayedFile({"plan", kDefault, "--budget", "160", "--time-limit", "1000", "--set", "refine.max_evaluations=2",
+                      "--set", "refine.samples=20", "--set", "plan.tie_break=none", "--set", "plan.top=1",
+                      "--set", "candidates.offsets=2", "--threads", "2"},
+                     "plan.json", &json);
+  EXPECT_EQ(json["record"]["effective"]["planner"]["budget"], 160);
+  EXPECT_EQ(json["record"]["effective"]["plan"]["time_limit"], 1000);
+}
+
+TEST_F(ReplayCli, EffectiveHoldsTheSweepAndTradeoffFlags) {
+  nlohmann::json json;
+  ExpectReplayedFile({"sweep", kDefault, "--samples", "12", "--seed", "5", "--positions", "1,5", "--orientations-deg", "5",
+                      "--threads", "2"},
+                     "sweep.json", &json);
+  EXPECT_EQ(json["record"]["effective"]["evaluation"]["samples"], 12);
+  EXPECT_EQ(json["record"]["effective"]["evaluation"]["seed"], 5);
+  ExpectReplayedFile({"tradeoff", kDefault, "--positions", "2,8", "--orientations-deg", "5", "--budget", "100",
+                      "--validation-samples", "100", "--set", "candidates.offsets=2", "--threads", "2"},
+                     "tradeoff.json", &json);
+  EXPECT_EQ(json["record"]["effective"]["planner"]["budget"], 100);
+}
+
+TEST_F(ReplayCli, EffectiveHoldsTheCandidatesAndSimulateFlags) {
+  nlohmann::json json;
+  ExpectReplayedJson({"candidates", kDefault, "--offsets", "2", "--angle-step-deg", "45"}, &json);
+  EXPECT_EQ(json["record"]["effective"]["candidates"]["offsets"], 2);
+  EXPECT_EQ(json["record"]["effective"]["candidates"]["angle_step_deg"], 45);
+  ExpectReplayedJson({"simulate", kDefault, "--pose-error", "1,2,3", "--seed", "9"}, &json);
+  EXPECT_EQ(json["record"]["effective"]["evaluation"]["seed"], 9);
 }
 
 // The record holds the part's vertices: neither the scenario file nor its drawing is read again.
