@@ -141,22 +141,35 @@ TEST(LibraryChecks, FieldErrorKeepsTheFieldApart) {
   EXPECT_STREQ(thrown.what(), "planner.budget must be >= 1, got 0");
 }
 
-// The keys configs/README.md's tables document: the backquoted keys of each row's first cell, from
-// "## Keys" to the next "## " heading.
+// The keys configs/README.md documents: the first cell of each row of its generated key reference
+// (the only key table), without the keys a record holds for its reader only.
 std::set<std::string> DocumentedKeys() {
   std::ifstream in(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/README.md");
   EXPECT_TRUE(in) << "configs/README.md";
   std::set<std::string> keys;
-  bool in_keys = false;
-  const std::regex quoted("`([^`]+)`");
+  bool in_reference = false;
+  const std::regex row("^\\| `([^`]+)` \\|");
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("## ", 0) == 0) in_keys = line == "## Keys";
-    if (!in_keys || line.rfind("| `", 0) != 0) continue;
-    const std::string first_cell = line.substr(1, line.find('|', 1) - 1);
-    for (auto m = std::sregex_iterator(first_cell.begin(), first_cell.end(), quoted); m != std::sregex_iterator(); ++m)
-      keys.insert((*m)[1]);
+    if (line.rfind("<!-- key reference:", 0) == 0) in_reference = true;
+    if (line.rfind("<!-- end of the key reference", 0) == 0) in_reference = false;
+    std::smatch m;
+    if (in_reference && std::regex_search(line, m, row) && line.find("(recorded only)") == std::string::npos)
+      keys.insert(m[1]);
   }
   return keys;
+}
+
+// The hand-written sections ("## Keys" up to the key reference) explain in prose; a table of keys
+// there would be a second list to drift from the declarations.
+std::vector<std::string> HandTableRows() {
+  std::ifstream in(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/README.md");
+  std::vector<std::string> rows;
+  bool in_keys = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("## ", 0) == 0) in_keys = line == "## Keys";
+    if (in_keys && line.rfind("| `", 0) == 0) rows.push_back(line);
+  }
+  return rows;
 }
 
 TEST(LibraryChecks, EveryKeyTheReaderKnowsIsDocumentedAndNoOther) {
@@ -166,6 +179,7 @@ TEST(LibraryChecks, EveryKeyTheReaderKnowsIsDocumentedAndNoOther) {
   EXPECT_GT(documented.size(), 60u);
   for (const std::string& key : reader) EXPECT_TRUE(documented.count(key)) << key << " is not in configs/README.md";
   for (const std::string& key : documented) EXPECT_TRUE(reader.count(key)) << key << " is documented but not read";
+  EXPECT_EQ(HandTableRows(), std::vector<std::string>{}) << "a key table outside the generated key reference";
 }
 
 // Every listed key is read: a value no key takes (a map) given to it is refused, at that key.

@@ -245,19 +245,20 @@ TEST(ScenarioRecord, APlansRecordHoldsItsOwnOptions) {
 }
 
 // configs/README.md's key reference is the generated one (ScenarioKeyTable), between its markers.
-TEST(ScenarioRecord, KeyReferenceInConfigsReadmeIsTheDeclarations) {
+// configs/README.md's generated tables, each between its markers, are the declarations' (regenerated
+// with PUSHGRASP_UPDATE_KEY_TABLE=1).
+void ExpectGeneratedBlock(const std::string& name, const std::string& table) {
   const std::string path = kSource + "/configs/README.md";
   std::ifstream in(path);
   ASSERT_TRUE(in) << path;
   std::stringstream buffer;
   buffer << in.rdbuf();
   std::string text = buffer.str();
-  const std::string begin = "<!-- key reference: generated from the declarations, do not edit -->\n";
-  const std::string end = "<!-- end of the key reference -->";
+  const std::string begin = "<!-- " + name + ": generated from the declarations, do not edit -->\n";
+  const std::string end = "<!-- end of the " + name + " -->";
   const std::size_t from = text.find(begin), to = text.find(end);
   ASSERT_NE(from, std::string::npos) << "configs/README.md lacks the marker " << begin;
   ASSERT_NE(to, std::string::npos);
-  const std::string table = ScenarioKeyTable();
   if (std::getenv("PUSHGRASP_UPDATE_KEY_TABLE") != nullptr) {
     text.replace(from + begin.size(), to - from - begin.size(), table);
     std::ofstream(path) << text;
@@ -265,6 +266,14 @@ TEST(ScenarioRecord, KeyReferenceInConfigsReadmeIsTheDeclarations) {
   }
   EXPECT_EQ(text.substr(from + begin.size(), to - from - begin.size()), table)
       << "regenerate: PUSHGRASP_UPDATE_KEY_TABLE=1 build/bin/pushgrasp_tests --gtest_filter=ScenarioRecord.KeyReference*";
+}
+
+TEST(ScenarioRecord, KeyReferenceInConfigsReadmeIsTheDeclarations) {
+  ExpectGeneratedBlock("key reference", ScenarioKeyTable());
+}
+
+TEST(ScenarioRecord, KeyReferenceOfTheSensorsFileIsTheDeclarations) {
+  ExpectGeneratedBlock("sensors file's keys", SensorsKeyTable());
 }
 
 }  // namespace

@@ -72,13 +72,13 @@ struct CandidateOptions {
 template <typename O, typename Visit>
   requires ConfigOf<O, CandidateOptions>
 void VisitConfigKeys(O& o, Visit&& visit) {
-  visit(FieldSpec{.key = "angle_step_deg", .unit = "deg", .min = 0.01, .max = 360, .doc = "step of the grid of closing-axis angles"},
+  visit(FieldSpec{.key = "angle_step_deg", .unit = "deg", .min = 0.01, .max = 360, .doc = "step of the grid of closing-axis angles over [0, 360); --angle-step-deg overrides it"},
         o.angle_step_deg);
   visit(FieldSpec{.key = "offsets", .kind = FieldKind::kInteger, .min = 1, .max = 10000,
-                  .doc = "lateral jaw positions per angle across the part's extent"},
+                  .doc = "lateral jaw positions per angle across the part's extent; angles x offsets <= 1000000"},
         o.offsets);
   visit(FieldSpec{.key = "clearance", .unit = "length", .min = 0,
-                  .doc = "added to the part's width for the opening; unset (null): 0.2 part diameters"},
+                  .doc = "added to the part's width for the opening (capped at max_opening); unset (null): 0.2 part diameters"},
         o.clearance);
   visit(FieldSpec{.key = "lateral_margin", .unit = "length", .min = 0, .doc = "widens the span of offsets past the extent on each side"},
         o.lateral_margin);

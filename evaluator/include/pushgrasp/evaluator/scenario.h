@@ -39,17 +39,17 @@ struct Grasp {
 template <typename O, typename Visit>
   requires ConfigOf<O, Gripper>
 void VisitConfigKeys(O& g, Visit&& visit) {
-  visit(FieldSpec{.key = "jaw_length", .unit = "length", .min = 0, .min_open = true, .doc = "length of the jaw face"}, g.jaw_length);
-  visit(FieldSpec{.key = "jaw_thickness", .unit = "length", .min = 0, .min_open = true, .doc = "thickness of a jaw along the closing axis"},
+  visit(FieldSpec{.key = "jaw_length", .unit = "length", .min = 0, .min_open = true, .doc = "jaw length along the jaw face; from 1/200 to 1000 part diameters"}, g.jaw_length);
+  visit(FieldSpec{.key = "jaw_thickness", .unit = "length", .min = 0, .min_open = true, .doc = "thickness of a jaw along the closing axis; from 1/200 to 100 part diameters"},
         g.jaw_thickness);
-  visit(FieldSpec{.key = "max_opening", .unit = "length", .min = 0, .min_open = true, .doc = "largest distance between the jaw faces"},
+  visit(FieldSpec{.key = "max_opening", .unit = "length", .min = 0, .min_open = true, .doc = "largest distance between the jaw faces; at most 1000 part diameters"},
         g.max_opening);
-  visit(FieldSpec{.key = "friction", .min = 0, .doc = "jaw-part Coulomb friction coefficient"}, g.friction);
+  visit(FieldSpec{.key = "friction", .min = 0, .doc = "jaw-part Coulomb friction coefficient mu"}, g.friction);
   visit(FieldSpec{.key = "tip_radius", .unit = "length", .min = 0,
-                  .doc = "radius of the rounded jaw tips; default a tenth of jaw_thickness, < jaw_thickness, <= jaw_length/2"},
+                  .doc = "radius of the rounded edge where a jaw's face meets its tip; default a tenth of jaw_thickness; < jaw_thickness, <= jaw_length/2"},
         g.tip_radius);
   visit(FieldSpec{.key = "grip_force", .unit = "N", .min = 0,
-                  .doc = "the squeeze the closed jaws hold the part with, for the lift check only; 0: not given"},
+                  .doc = "the squeeze the closed jaws hold the part with, for the lift check only; 0: not given; > 0 with mass properties"},
         g.grip_force);
 }
 
@@ -117,15 +117,15 @@ struct Uncertainty {
 template <typename O, typename Visit>
   requires ConfigOf<O, Uncertainty>
 void VisitConfigKeys(O& u, Visit&& visit) {
-  visit(FieldSpec{.key = "position_std", .unit = "length", .min = 0, .doc = "std of the position error across the closing axis"},
+  visit(FieldSpec{.key = "position_std", .unit = "length", .min = 0, .doc = "dy: std of the position error across the closing axis"},
         u.position_std);
-  visit(FieldSpec{.key = "orientation_std_deg", .unit = "deg", .min = 0, .doc = "std of the orientation error"},
+  visit(FieldSpec{.key = "orientation_std_deg", .unit = "deg", .min = 0, .doc = "dtheta: std of the orientation error, about the centroid"},
         MakeAccessor<double>([&u] { return DegreesOf(u.orientation_std); },
                              [&u](auto deg) { u.orientation_std = deg * kDegreeInRadians; }));
   visit(FieldSpec{.key = "along_axis_std", .unit = "length", .min = 0,
-                  .doc = "std of the position error along the closing axis; 0 with isotropic"},
+                  .doc = "dx: std of the position error along the closing axis; 0 or absent with isotropic"},
         u.along_axis_std);
-  visit(FieldSpec{.key = "isotropic", .kind = FieldKind::kBool, .doc = "the along-axis std is position_std (a camera's error)"},
+  visit(FieldSpec{.key = "isotropic", .kind = FieldKind::kBool, .doc = "the position error is the same along and across the closing axis (a camera's): dx gets position_std"},
         u.isotropic);
   visit(FieldSpec{.key = "friction.range", .kind = FieldKind::kRange, .min = 0,
                   .doc = "mu uniform in [low, high] per sample instead of gripper.friction; not with friction.std"},
@@ -139,11 +139,11 @@ void VisitConfigKeys(O& u, Visit&& visit) {
   visit(FieldSpec{.key = "friction.std", .min = 0, .doc = "mu normal about gripper.friction with this std, truncated at 0"},
         u.friction_std);
   visit(FieldSpec{.key = "shape_tolerance.std", .unit = "length", .min = 0,
-                  .doc = "each vertex moved by a Gaussian of this std per coordinate; not with .bound"},
+                  .doc = "each vertex moved by a Gaussian of this std in x and y; at most half the thinnest feature; not with .bound"},
         u.shape_std);
-  visit(FieldSpec{.key = "shape_tolerance.bound", .unit = "length", .min = 0, .doc = "each vertex moved uniformly within a disc of this radius"},
+  visit(FieldSpec{.key = "shape_tolerance.bound", .unit = "length", .min = 0, .doc = "each vertex moved uniformly within a disc of this radius (a profile tolerance); at most half the thinnest feature"},
         u.shape_bound);
-  visit(FieldSpec{.key = "com_offset.std", .unit = "length", .min = 0, .doc = "centre of mass off the centroid, this std per coordinate"},
+  visit(FieldSpec{.key = "com_offset.std", .unit = "length", .min = 0, .doc = "centre of mass off the area centroid, a Gaussian of this std in x and y (part frame)"},
         u.com_offset_std);
 }
 

@@ -70,16 +70,16 @@ struct SimulationOptions {
 template <typename O, typename Visit>
   requires ConfigOf<O, SimulationOptions>
 void VisitConfigKeys(O& o, Visit&& visit) {
-  visit(FieldSpec{.key = "accuracy", .kind = FieldKind::kChoice, .doc = "reference: the converged setting (Box2D, 16x shorter steps)",
+  visit(FieldSpec{.key = "accuracy", .kind = FieldKind::kChoice, .doc = "default: jaws start at contact, steps of 0.004 diameters; reference: the converged setting (Box2D, 16x shorter steps)",
                   .choices = EnumNames<Accuracy, 2>},
         o.accuracy);
   visit(FieldSpec{.key = "engine", .kind = FieldKind::kChoice,
-                  .doc = "what simulates the push-grasp (docs/physics.md, Engines); recorded as the engine that ran",
+                  .doc = "box2d: Box2D throughout; events: the push in closed form between events (docs/physics.md, Engines)",
                   .choices = EnumNames<Engine, 2>},
         o.engine);
-  visit(FieldSpec{.key = "step_scale", .min = 0, .min_open = true, .doc = "multiplies every step length"}, o.step_scale);
+  visit(FieldSpec{.key = "step_scale", .min = 0, .min_open = true, .doc = "multiplies every step length (0.5 halves the step)"}, o.step_scale);
   visit(FieldSpec{.key = "max_steps", .kind = FieldKind::kInteger, .unit = "steps", .min = 1,
-                  .doc = "step budget of one push-grasp, in default steps; past it: not_settled"},
+                  .doc = "step budget of one push-grasp, in default steps (reference takes 16x as many); past it: not_settled"},
         o.max_steps);
   visit(FieldSpec{.key = "settle_travel", .unit = "diameters", .min = 0, .min_open = true,
                   .doc = "push settled: resting stably on jaw 1 over this much jaw travel"},

@@ -104,25 +104,25 @@ struct PlannerOptions {
 template <typename O, typename Visit>
   requires ConfigOf<O, PlannerOptions>
 void VisitConfigKeys(O& o, Visit&& visit) {
-  visit(FieldSpec{.key = "policy", .kind = FieldKind::kChoice, .doc = "which candidate gets the next samples (docs/planner.md)",
+  visit(FieldSpec{.key = "policy", .kind = FieldKind::kChoice, .doc = "which candidate gets the next samples (docs/rank.md); --policy overrides it",
                   .choices = EnumNames<Policy, 8>},
         o.policy);
   visit(FieldSpec{.key = "budget", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .max = 1e12,
-                  .doc = "most samples in all (>= the candidates for policies that pull every arm)"},
+                  .doc = "most samples in all (>= the candidates for policies that pull every arm); --budget overrides it"},
         o.budget);
   visit(FieldSpec{.key = "time_limit", .unit = "s", .min = 0, .doc = "wall-clock limit, checked between batches; 0: none"}, o.time_limit);
-  visit(FieldSpec{.key = "certify", .kind = FieldKind::kBool, .doc = "also stop on the (epsilon, delta) certificate"}, o.certify);
+  visit(FieldSpec{.key = "certify", .kind = FieldKind::kBool, .doc = "also stop on the (epsilon, delta) certificate; always on for lucb and top_two"}, o.certify);
   visit(FieldSpec{.key = "epsilon", .min = 0, .doc = "certificate: within this of the best"}, o.epsilon);
   visit(FieldSpec{.key = "delta", .min = 0, .max = 1, .min_open = true, .max_open = true,
                   .doc = "certificate: wrong with probability at most this"},
         o.delta);
-  visit(FieldSpec{.key = "batch", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .doc = "samples per batch; fixes the results"},
+  visit(FieldSpec{.key = "batch", .kind = FieldKind::kInteger, .unit = "samples", .min = 1, .doc = "samples per parallel batch; fixes the results, whatever the thread count"},
         o.batch);
   visit(FieldSpec{.key = "prune_interval", .kind = FieldKind::kInteger, .unit = "samples", .min = 1,
                   .doc = "pruning: drop candidates every this many samples"},
         o.prune_interval);
   visit(FieldSpec{.key = "prune_fraction", .min = 0, .max = 1, .min_open = true, .max_open = true,
-                  .doc = "pruning: the fraction of survivors dropped"},
+                  .doc = "pruning: the fraction of survivors dropped (at least one)"},
         o.prune_fraction);
   visit(FieldSpec{.key = "recommend", .kind = FieldKind::kChoice,
                   .doc = "recommend by the posterior's 2.5% quantile (lower_bound) or its mean",

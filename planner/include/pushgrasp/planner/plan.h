@@ -83,12 +83,12 @@ void VisitConfigKeys(O& o, Visit&& visit) {
         o.validation_samples);
   visit(FieldSpec{.key = "top", .kind = FieldKind::kInteger, .min = 1, .doc = "ranked candidates validated and reported"}, o.top);
   visit(FieldSpec{.key = "time_limit", .unit = "s", .min = 0,
-                  .doc = "wall-clock limit of the search (60% ranking, the rest refinement); 0: none"},
+                  .doc = "wall-clock limit of the search (60% ranking, the rest refinement; validation after it); 0: none"},
         o.time_limit);
-  visit(FieldSpec{.key = "tie_break", .kind = FieldKind::kChoice, .doc = "which secondary score decides first among tied grasps",
+  visit(FieldSpec{.key = "tie_break", .kind = FieldKind::kChoice, .doc = "which secondary score decides first among tied grasps (docs/plan.md, Tie-breaks); none: no tie-break",
                   .choices = EnumNames<TieBreak, 5>},
         o.tie_break);
-  visit(FieldSpec{.key = "robustness_factor", .min = 1, .max = 100, .doc = "robustness: quality at this multiple of the uncertainty"},
+  visit(FieldSpec{.key = "robustness_factor", .min = 1, .max = 100, .doc = "robustness: the success rate at this multiple of the uncertainty"},
         o.robustness_factor);
   visit(FieldSpec{.key = "robustness_samples", .kind = FieldKind::kInteger, .unit = "samples", .min = 100,
                   .doc = "robustness: samples of the validation stream, for tied grasps only"},

@@ -85,13 +85,13 @@ void VisitConfigKeys(O& o, Visit&& visit) {
   visit(FieldSpec{.key = "lateral", .kind = FieldKind::kBool, .doc = "the lateral offset moves"}, o.lateral);
   visit(FieldSpec{.key = "clearance", .kind = FieldKind::kBool, .doc = "the opening's clearance moves"}, o.clearance);
   visit(FieldSpec{.key = "angle_deg_bounds", .kind = FieldKind::kRange, .unit = "deg",
-                  .doc = "absolute bounds of the angle; unset (null): from the neighbouring candidates"},
+                  .doc = "absolute bounds of the angle, containing the start's; unset (null): from the neighbouring candidates"},
         o.angle_deg_bounds);
   visit(FieldSpec{.key = "lateral_bounds", .kind = FieldKind::kRange, .unit = "length",
-                  .doc = "absolute bounds of the lateral offset; unset: from the neighbours"},
+                  .doc = "absolute bounds of the lateral offset, containing the start's; unset: from the neighbours"},
         o.lateral_bounds);
   visit(FieldSpec{.key = "clearance_bounds", .kind = FieldKind::kRange, .unit = "length",
-                  .doc = "absolute bounds of the clearance; unset: from the neighbours"},
+                  .doc = "absolute bounds of the clearance, containing the start's; unset: from the neighbours"},
         o.clearance_bounds);
 }
 
