@@ -12,8 +12,10 @@ class Gripper:
     max_opening: float
     friction: float
     tip_radius: float
+    grip_force: float
+    # The keywords are the declared keys (python/tests/test_errors.py holds this stub to them).
     def __init__(self, *, jaw_length: float = 60.0, jaw_thickness: float = 10.0, max_opening: float = 200.0,
-                 friction: float = 0.5, tip_radius: Optional[float] = None) -> None: ...
+                 friction: float = 0.5, tip_radius: Optional[float] = None, grip_force: float = 0.0) -> None: ...
 
 class Grasp:
     center: tuple[float, float]
@@ -26,12 +28,23 @@ class Uncertainty:
     orientation_std_deg: float
     along_axis_std: float
     isotropic: bool
+    friction_range: Optional[tuple[float, float]]
+    friction_std: float
+    shape_tolerance_std: float
+    shape_tolerance_bound: float
+    com_offset_std: float
     def __init__(self, *, position_std: float = 0.0, orientation_std_deg: float = 0.0, along_axis_std: float = 0.0,
-                 isotropic: bool = False) -> None: ...
+                 isotropic: bool = False, friction_range: Optional[tuple[float, float]] = None,
+                 friction_std: float = 0.0, shape_tolerance_std: float = 0.0, shape_tolerance_bound: float = 0.0,
+                 com_offset_std: float = 0.0) -> None: ...
 
 class Part:
+    thickness: float
+    density: float
+    mass: float
     def __init__(self, vertices: npt.ArrayLike, *, name: str = "part",
-                 holes: Optional[Sequence[npt.ArrayLike]] = None) -> None: ...
+                 holes: Optional[Sequence[npt.ArrayLike]] = None, thickness: float = 0.0, density: float = 0.0,
+                 mass: float = 0.0) -> None: ...
     @property
     def name(self) -> str: ...
     @property

@@ -238,3 +238,19 @@ def test_an_unknown_keyword_is_named_with_the_nearest_and_every_valid_one():
         pushgrasp.Part(SQUARE, densty=2700)
     with pytest.raises(TypeError, match="missing keyword 'opening'"):
         pushgrasp.Grasp(center=(0, 0))
+
+
+def test_the_type_stub_lists_the_declared_keys():
+    # _pushgrasp.pyi is written by hand for type checkers: it must name exactly the declared keys.
+    import ast
+    with open(os.path.join(os.path.dirname(pushgrasp.__file__), "_pushgrasp.pyi")) as f:
+        tree = ast.parse(f.read())
+    stub = {node.name: node for node in tree.body if isinstance(node, ast.ClassDef)}
+    for section, cls in [("gripper", "Gripper"), ("grasp", "Grasp"), ("uncertainty", "Uncertainty"), ("part", "Part")]:
+        keys = declared_keys(section)
+        if section == "part":
+            keys = [k for k in keys if k in ("thickness", "density", "mass")]
+        attributes = [n.target.id for n in stub[cls].body if isinstance(n, ast.AnnAssign)]
+        init = next(n for n in stub[cls].body if isinstance(n, ast.FunctionDef) and n.name == "__init__")
+        keywords = [a.arg for a in init.args.kwonlyargs if a.arg not in ("name", "holes")]
+        assert attributes == keys and keywords == keys, (cls, attributes, keywords, keys)
