@@ -410,5 +410,56 @@ TEST_F(ConfigFiles, OverridesAreValidatedLikeTheFile) {
   EXPECT_THAT(ErrorOf(bad, {"gripper.jaw_length=50"}), StartsWith(bad + ":9: gripper.friction: "));
 }
 
+// A sensors file is read by its keys' declarations (SensorsFile, SensorOption): every key, each value
+// against its declared range, every missing required key named.
+TEST_F(ConfigFiles, SensorsFileIsReadByItsDeclarations) {
+  const auto error_of = [](const std::string& path) {
+    try {
+      LoadSensors(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << path << " loaded without error";
+    return std::string();
+  };
+  const std::string good = Write("sensors.yaml",
+                                 "pick_time_s: 3\nretry_time_s: 2\nsensors:\n  - name: cam\n    position_std: 1.5\n"
+                                 "    orientation_std_deg: 2\n    along_axis_std: 1.5\n    sensing_time_s: 0.25\n");
+  const SensorsFile file = LoadSensors(good);
+  EXPECT_EQ(file.pick_time_s, 3);
+  EXPECT_EQ(file.retry_time_s, 2);
+  ASSERT_EQ(file.sensors.size(), 1u);
+  EXPECT_EQ(file.sensors[0].name, "cam");
+  EXPECT_EQ(file.sensors[0].position_std, 1.5);
+  EXPECT_EQ(file.sensors[0].orientation_std_deg, 2);
+  EXPECT_EQ(file.sensors[0].along_axis_std, 1.5);
+  EXPECT_EQ(file.sensors[0].sensing_time_s, 0.25);
+  const std::string bad = Write("bad.yaml", "pick_time_s: -1\nsensors: [{name: a, position_std: 1, orientation_std_deg: 1, "
+                                            "along_axis_std: 0}]\n");
+  EXPECT_EQ(error_of(bad), bad + ":1: pick_time_s: must be a finite number >= 0, got -1");
+  const std::string negative = Write("negative.yaml", "sensors:\n  - {name: a, position_std: -2, orientation_std_deg: 1, "
+                                                      "along_axis_std: 0}\n");
+  EXPECT_EQ(error_of(negative), negative + ":2: sensors[0].position_std: must be a finite number >= 0, got -2");
+  const std::string no_name = Write("no_name.yaml", "sensors:\n  - {position_std: 1, orientation_std_deg: 1, along_axis_std: 0}\n");
+  EXPECT_EQ(error_of(no_name), no_name + ":2: sensors[0].name: missing");
+  const std::string null_along = Write("null.yaml", "sensors:\n  - {name: a, position_std: 1, orientation_std_deg: 1, "
+                                                    "along_axis_std: ~}\n");
+  EXPECT_THAT(error_of(null_along), HasSubstr("sensors[0].along_axis_std: missing: give the sensor's position std"));
+}
+
+// The CAD keys are read by PartFileOptions' declarations, and only with a drawing.
+TEST_F(ConfigFiles, CadKeysAreReadByTheirDeclarations) {
+  fs::copy_file(fs::path(PUSHGRASP_SOURCE_DIR) / "tests/fixtures/cad/tape_dispenser.dxf", Path("part.dxf"));
+  const std::string scenario = "part: {file: part.dxf, layer: outline, chord_tolerance: -1}\n"
+                               "gripper: {max_opening: 200}\ngrasp: {opening: 180}\n";
+  const std::string path = Write("cad.yaml", scenario);
+  EXPECT_EQ(ErrorOf(path), path + ":1: part.chord_tolerance: must be a finite number >= 0, got -1");
+  const std::string inline_part = Write("inline.yaml", "part: {vertices: [[0, 0], [10, 0], [0, 10]], layer: outline}\n"
+                                                       "grasp: {opening: 30}\n");
+  EXPECT_EQ(ErrorOf(inline_part), inline_part + ":1: part.layer: goes with a DXF or SVG part.file only");
+  EXPECT_NO_THROW(LoadScenario(Write("ok.yaml", "part: {file: part.dxf, layer: outline, chord_tolerance: 0.1}\n"
+                                                "grasp: {opening: 180}\n")));
+}
+
 }  // namespace
 }  // namespace pushgrasp

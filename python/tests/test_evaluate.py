@@ -88,13 +88,14 @@ def test_a_lift_evaluation_built_in_python_equals_the_clis(tmp_path):
     # the scenario file's keys give the CLI.
     path = tmp_path / "lift.yaml"
     path.write_text("units: mm\npart:\n  vertices: [[0, 0], [40, 0], [40, 30], [0, 30]]\n  thickness: 8\n  density: 2700\n"
-                    "gripper:\n  friction: 0.4\n  grip_force: 3\ngrasp:\n  center: [20, 15]\n  opening: 80\n"
+                    "gripper:\n  friction: 0.4\n  grip_force: 0.35\ngrasp:\n  center: [20, 4]\n  opening: 80\n"
                     "uncertainty:\n  position_std: 4\n  orientation_std_deg: 5\n")
     expected = cli_json("evaluate", str(path), "--json", "--samples", "200", "--seed", "5", "--threads", "2")
     scenario = pushgrasp.Scenario(part=pushgrasp.Part([[0, 0], [40, 0], [40, 30], [0, 30]], thickness=8, density=2700),
-                                  gripper=pushgrasp.Gripper(friction=0.4, grip_force=3),
-                                  grasp=pushgrasp.Grasp(center=(20, 15), opening=80),
+                                  gripper=pushgrasp.Gripper(friction=0.4, grip_force=0.35),
+                                  grasp=pushgrasp.Grasp(center=(20, 4), opening=80),
                                   uncertainty=pushgrasp.Uncertainty(position_std=4, orientation_std_deg=5))
     result = pushgrasp.evaluate(scenario, samples=200, seed=5, threads=2)
     assert without_timing(result.to_dict()) == without_timing(expected)
-    assert "lift" in expected and expected["lift"]["checked"] > 0, expected.keys()
+    # A squeeze that holds the lifted part in most samples but not all: the lift check decides.
+    assert 0 < expected["lift_successes"] < expected["successes"], expected
