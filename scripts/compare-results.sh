@@ -9,9 +9,10 @@ old="$1" new="$2"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 # Compares two JSON files without what differs between identical runs. Keys only the new binary
-# writes are added record fields, not changed results: they are listed, not counted.
+# writes are added record fields, not changed results: they are listed, not counted. A record's argv
+# is skipped: it holds each binary's own path and output folder.
 same='import json, sys
-skip = ("seconds", "samples_per_second", "threads", "processes")
+skip = ("seconds", "samples_per_second", "threads", "processes", "argv")
 added = []
 def clean(old, new, path):
     if isinstance(old, dict) and isinstance(new, dict):
