@@ -9,26 +9,13 @@
 #include <system_error>
 
 #include "figures.h"
+#include "html.h"
 #include "pushgrasp/evaluator/error.h"
 
 namespace pushgrasp {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180;
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string Image(const Figure& figure, const std::string& alt) {
   const std::string png = PagePng(figure.layout.width, figure.layout.height, figure.draw);
@@ -139,12 +126,8 @@ std::string QualityText(double quality, std::int64_t samples) {
   }
 }
 
-std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const PlanReportInput& in) {
+std::string PlanReportHtml(const PlanReportInput& in) {
   if (in.outcomes.empty()) throw InputError("plan report: outcomes must hold at least one push-grasp");
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error || !std::filesystem::is_directory(dir))
-    throw InputError(dir.string() + ": cannot create the directory (" + error.message() + ")");
 
   // The best grasp at its nominal pose.
   PushGraspPicture nominal;
@@ -185,14 +168,13 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
   for (const PushGraspRun& run : strip.runs) successes += run.result.outcome == Outcome::kForceClosure;
 
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-       << "<title>pushgrasp plan: " << Escape(in.part.name) << "</title>\n"
-       << "<style>\nbody{font-family:'DejaVu Sans',sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;"
-          "color:#222}\nimg{max-width:100%;height:auto;display:block;margin:1em 0;border:1px solid #ddd}\n"
-          "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right}"
-          "\nth{background:#f2f2f2}td:nth-child(2){text-align:left}\n.quality{font-size:1.4em}\n"
-          ".robot th{text-align:left;font-weight:normal}.robot td{text-align:left}\n"
-          "pre{background:#f6f6f6;padding:1em;overflow:auto}\n</style>\n</head>\n<body>\n";
+  html << PageHead("pushgrasp plan: " + in.part.name,
+                   "body{font-family:'DejaVu Sans',sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;"
+                   "color:#222}\nimg{max-width:100%;height:auto;display:block;margin:1em 0;border:1px solid #ddd}\n"
+                   "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right}"
+                   "\nth{background:#f2f2f2}td:nth-child(2){text-align:left}\n.quality{font-size:1.4em}\n"
+                   ".robot th{text-align:left;font-weight:normal}.robot td{text-align:left}\n"
+                   "pre{background:#f6f6f6;padding:1em;overflow:auto}\n");
   html << "<h1>Push-grasp plan: " << Escape(in.part.name) << "</h1>\n<p>" << Escape(in.title) << "</p>\n";
 
   html << "<h2>Best grasp: " << Escape(in.best.id) << "</h2>\n"
@@ -237,10 +219,18 @@ std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const Pl
                  in.units.c_str(), in.uncertainty.orientation_std / kDegree, in.uncertainty.AlongAxisStd(),
                  in.units.c_str())
        << "; seed " << in.seed << ".</p>\n<pre>" << Escape(in.settings) << "</pre>\n</body>\n</html>\n";
+  return html.str();
+}
 
+std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const PlanReportInput& in) {
+  const std::string html = PlanReportHtml(in);
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir))
+    throw InputError(dir.string() + ": cannot create the directory (" + error.message() + ")");
   const std::filesystem::path path = dir / "report.html";
   std::ofstream file(path);
-  file << html.str();
+  file << html;
   file.close();
   if (!file) throw InputError(path.string() + ": cannot write the report");
   return path;

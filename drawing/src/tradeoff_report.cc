@@ -8,25 +8,12 @@
 #include <sstream>
 
 #include "canvas.h"
+#include "html.h"
 
 namespace pushgrasp {
 namespace {
 
 constexpr double kZoomLow = 0.95;  // the zoom panels: where the differences between good levels lie
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string Interval(double q, double low, double high) { return Format("%.4f [%.4f, %.4f]", q, low, high); }
 
@@ -156,8 +143,8 @@ void WriteTradeoffReport(std::ostream& html, const TradeoffReportInput& in,
            "\"></p>\n";
   };
   const bool sensors = !in.Grid();
-  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>tradeoff " << Escape(in.title)
-       << "</title></head>\n<body style=\"font-family:sans-serif;max-width:1100px\">\n<h1>Sensing accuracy trade-off: "
+  html << PageHead("tradeoff " + in.title, "body{font-family:sans-serif;max-width:1100px}\n")
+       << "<h1>Sensing accuracy trade-off: "
        << Escape(in.part_name) << "</h1>\n<p><b>" << Escape(TradeoffRecommendation(in)) << "</b></p>\n<p>"
        << Escape(in.title) << "; " << Escape(in.settings) << ". Fixed grasp " << Escape(in.fixed_id) << " ("
        << Escape(in.fixed_from) << "). Every level reports the best grasp the study knows there: each level's own winner, "

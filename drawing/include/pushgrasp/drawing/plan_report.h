@@ -70,6 +70,8 @@ struct PlanReportInput {
   std::string settings;          // shown verbatim, e.g. the YAML of the settings used
 };
 
+// The page (report.html's bytes); simulates nothing. Throws InputError if the outcome strip is empty.
+std::string PlanReportHtml(const PlanReportInput& input);
 // Writes `dir`/report.html (creating `dir`) and returns its path; simulates nothing. Throws InputError
 // if the directory or the file cannot be written, or the outcome strip is empty.
 std::filesystem::path WritePlanReport(const std::filesystem::path& dir, const PlanReportInput& input);
