@@ -7,22 +7,19 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string>
 
 #include "cli.h"
-#include "pushgrasp/records/grid_args.h"  // Printf
+#include "pushgrasp/records/plan_report.h"
 #include "pushgrasp/records/results_json.h"
 #include "output_files.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
-#include "pushgrasp/drawing/plan_report.h"
-#include "pushgrasp/evaluator/push_grasp_runs.h"
+#include "pushgrasp/drawing/plan_report.h"  // QualityText, ZeroIfNegligible
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
 #include "pushgrasp/planner/plan.h"
@@ -82,14 +79,6 @@ std::string CommandLine(const PlanArgs& args) {
     if (args.Given(flag)) line += std::string(" ") + flag + " " + *value;
   if (args.json) line += " --json";
   return line;
-}
-
-// "2.52 (fails at 2.64)": a tied grasp's breaking scale and the failing scale that brackets it.
-std::string BreakingText(const BreakingScale& b) {
-  char text[64];
-  if (std::isinf(b.failing)) std::snprintf(text, sizeof text, "%.3g (never failed)", b.scale);
-  else std::snprintf(text, sizeof text, "%.3g (fails at %.3g)", b.scale, b.failing);
-  return text;
 }
 
 void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanResult& r, int candidates,
@@ -162,83 +151,6 @@ void PrintPlan(const Scenario& scenario, const PlanOptions& options, const PlanR
   else std::printf(" total %.2f s on %d threads\n", r.seconds, r.ranking.threads);
 }
 
-ReportGrasp ToReportGrasp(const ValidatedGrasp& g, const PlanResult& r) {
-  ReportGrasp report{g.candidate.id, g.candidate.ToGrasp(), g.validation.mean, g.validation.ci_low,
-                     g.validation.ci_high, g.validation.samples, ""};
-  if (std::find(r.tied.begin(), r.tied.end(), g.candidate.id) != r.tied.end() && r.tied.size() > 1) {
-    char text[160];
-    if (g.breaking.measured())
-      std::snprintf(text, sizeof text, "tied; breaking scale %s, com offset %.3g d, epsilon q05 %.3f",
-                    BreakingText(g.breaking).c_str(), g.validation.measure(Measure::kComOffsetDiameters).mean,
-                    g.validation.measure(Measure::kEpsilon).q05);
-    else
-      std::snprintf(text, sizeof text, "tied; robustness %s, epsilon q05 %.3f",
-                    QualityText(g.robustness.mean, g.robustness.samples).c_str(),
-                    g.validation.measure(Measure::kEpsilon).q05);
-    report.tie = text;
-  }
-  return report;
-}
-
-// The settings shown in the report: the file as written, the overrides, and the effective options.
-std::string SettingsText(const PlanArgs& args, const Scenario& scenario, const PlanOptions& options) {
-  std::ostringstream out;
-  out << "# " << scenario.path << "\n";
-  std::ifstream file(scenario.path);
-  out << file.rdbuf() << "\n";
-  for (const std::string& set : args.scenario.sets) out << "# --set " << set << "\n";
-  out << "# effective, after every --set:\n" << EffectiveJson(scenario, options).dump(2) << "\n";
-  out << "# effective: policy " << ToString(options.rank.policy) << ", budget " << options.rank.budget
-      << ", refine " << (options.refine_enabled ? options.refine.algorithm : "off") << " (" << options.refine.max_evaluations
-      << " evaluations of " << options.refine.samples << " samples), validation " << options.validation_samples
-      << " samples, seed " << options.seed << "\n";
-  return out.str();
-}
-
-void WriteReport(const std::filesystem::path& dir, const PlanArgs& args, const Scenario& scenario,
-                 const PlanOptions& options, const PlanResult& r, const std::vector<Candidate>& candidates) {
-  PlanReportInput input;
-  input.title = scenario.path;
-  input.units = scenario.units;
-  input.part = scenario.part;
-  input.gripper = scenario.gripper;
-  input.uncertainty = scenario.uncertainty;
-  input.seed = options.seed;
-  input.best = ToReportGrasp(r.best, r);
-  const QualityResult& v = r.best.validation;
-  input.robot = {v.measure(Measure::kPushStroke),    v.measure(Measure::kFinalX),
-                 v.measure(Measure::kFinalY),        v.measure(Measure::kFinalThetaDeg),
-                 v.measure(Measure::kJawSeparation), v.measure(Measure::kComOffset),
-                 scenario.part.diameter};
-  if (v.lift_known) {
-    input.robot.lift_quality = v.lift_quality;
-    input.robot.lift_samples = v.samples;
-  }
-  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
-  input.nominal = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, {}).front();
-  PushGraspRunsRequest strip;
-  strip.samples = 8;  // one row of columns
-  strip.seed = options.seed;
-  input.outcomes = SimulatePushGraspRuns(scene, input.best.grasp, scenario.uncertainty, strip);
-  input.refined = r.best_is_refined;
-  input.lift = r.best.validation.LiftReport();
-  if (!r.decided_by.empty()) {
-    input.choice = "tie-break among " + std::to_string(r.tied.size()) + " grasps tied on quality, decided by " +
-                   r.decided_by;
-    if (r.best.breaking.measured())
-      input.choice += " (the largest multiple of the uncertainty at which a grasp's 95% lower bound still reaches " +
-                      Printf("%g", options.target) + ": " + BreakingText(r.best.breaking) + " for " + r.best.candidate.id + ")";
-  }
-  for (const ValidatedGrasp& g : r.top)
-    if (!(g.candidate == r.best.candidate)) input.runner_ups.push_back(ToReportGrasp(g, r));
-  std::stable_sort(input.runner_ups.begin(), input.runner_ups.end(),
-                   [](const ReportGrasp& a, const ReportGrasp& b) { return a.quality > b.quality; });
-  for (const ArmSummary& a : r.ranking.ranking)
-    input.ranked.push_back({candidates[a.arm].id, candidates[a.arm].ToGrasp(), a.mean});
-  input.settings = SettingsText(args, scenario, options);
-  WritePlanReport(dir, input);
-}
-
 // A line per stage on stderr (only if it is a terminal), redrawn in place.
 class StageProgress {
  public:
@@ -285,14 +197,15 @@ int RunPlan(const PlanArgs& args) {
     source = args.candidates;
   }
   PlanOptions options = MakePlanOptions(args, scenario, static_cast<int>(candidates.size()));
-  std::filesystem::path out, report_dir;
+  std::filesystem::path out;
   OutputSet outputs(scenario.InputFiles({args.candidates}));  // plan.json and report.html replaced together
   std::ostream* plan_json = nullptr;
+  std::ostream* report_html = nullptr;
   if (!args.out.empty() && WritesOutput()) {  // before the work, so that a bad --out fails at once
     out = args.out;
     PrepareOutputDirectory("--out", args.out);
     plan_json = &outputs.Open("--out", (out / "plan.json").string());
-    report_dir = outputs.AddDirectory("--out", out, {"report.html"});
+    report_html = &outputs.Open("--out", (out / "report.html").string());
   }
 
   StageProgress progress;
@@ -323,7 +236,7 @@ int RunPlan(const PlanArgs& args) {
   json["record"] = Record(scenario, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
   if (!out.empty()) {
     *plan_json << json.dump(2) << "\n";
-    WriteReport(report_dir, args, scenario, options, result, candidates);
+    *report_html << PlanReport(scenario, options, result, candidates, command_line);
     outputs.Commit();
   }
   if (args.json) {

@@ -23,6 +23,7 @@
 #include "pushgrasp/records/grid_args.h"
 #include "output_files.h"
 #include "pushgrasp/records/results_json.h"
+#include "pushgrasp/records/tradeoff_report_input.h"
 #include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/drawing/heatmap.h"
@@ -36,7 +37,6 @@ namespace pushgrasp {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDegree = std::numbers::pi / 180;
 
 struct TradeoffArgs {
   ScenarioArgs scenario;
@@ -65,41 +65,6 @@ std::vector<Candidate> LoadCandidates(const TradeoffArgs& args, const Scenario& 
                      " proposed were filtered; check gripper.max_opening and the candidates section");
   *source = "the config's candidates settings";
   return set.candidates;
-}
-
-// The numbers the report draws, per level (drawing/tradeoff_report.h).
-TradeoffReportInput ReportInput(const Scenario& scenario, const TradeoffSetup& setup, const TradeoffResult& result,
-                                const std::string& settings, const std::vector<double>& targets) {
-  TradeoffReportInput in;
-  in.title = scenario.path;
-  in.part_name = scenario.part.name;
-  in.units = scenario.units;
-  in.diameter = scenario.part.diameter;
-  in.settings = settings;
-  in.fixed_id = result.fixed.id;
-  in.fixed_from = setup.fixed_given ? "given by --grasp" : "the most accurate level's best";
-  in.positions = setup.positions;
-  in.orientations_deg = setup.orientations_deg;
-  in.table_order = LevelsByTimePerPick(setup, result);
-  in.contours = targets;
-  in.digits = DigitsFor(targets);
-  for (const LevelResult& l : result.levels) {
-    const Uncertainty& u = l.level.uncertainty;
-    in.levels.push_back({l.level.name, u.position_std, u.orientation_std / kDegree, u.AlongAxisStd(), l.best.id,
-                         l.found_at, l.quality.mean, l.quality.ci_low, l.quality.ci_high, l.fixed.mean,
-                         l.fixed.ci_low, l.fixed.ci_high,
-                         setup.Grid() ? std::numeric_limits<double>::quiet_NaN() : TimePerPick(setup, l, l.quality)});
-  }
-  for (const TargetAnswer& inv : result.targets)
-    in.targets.push_back(
-        inv.at ? Printf("Target %g: reached up to scale %.4g of the configured uncertainty along %s (position std %.4g "
-                        "%s, orientation std %.4g deg): grasp %s, quality %.4f [%.4f, %.4f].",
-                        inv.target, inv.answer.scale, std::string(ToString(setup.target_axis)).c_str(),
-                        inv.at->level.uncertainty.position_std, scenario.units.c_str(),
-                        inv.at->level.uncertainty.orientation_std / kDegree, inv.at->best.id.c_str(),
-                        inv.at->quality.mean, inv.at->quality.ci_low, inv.at->quality.ci_high)
-               : Printf("Target %g: not reached at any scale searched.", inv.target));
-  return in;
 }
 
 int RunTradeoff(const TradeoffArgs& args) {
@@ -172,13 +137,7 @@ int RunTradeoff(const TradeoffArgs& args) {
                           {{"--candidates", args.candidates}, {"--sensors", args.sensors}});
   outputs.Open("--out", (out / "tradeoff.json").string()) << json.dump(2) << "\n";
 
-  const std::string settings =
-      Printf("%zu candidates, ranking until certified within %g (delta %g), at most %lld pulls per level, %lld "
-             "validation samples, seed %llu%s",
-             candidates.size(), options.rank.epsilon, options.rank.delta, static_cast<long long>(budget),
-             static_cast<long long>(options.validation_samples), static_cast<unsigned long long>(options.seed),
-             scenario.uncertainty.isotropic ? ", isotropic position error" : "");
-  const TradeoffReportInput report = ReportInput(scenario, setup, result, settings, targets);
+  const TradeoffReportInput report = TradeoffReportOf(scenario, options, setup, result, targets);
   std::vector<std::string> written = {"tradeoff.csv", "tradeoff.json"};
   std::map<std::string, std::string> pngs;  // picture → its temporary, read back by tradeoff.html
   const auto picture = [&](const std::string& name, const std::string& ext) {

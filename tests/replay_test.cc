@@ -137,6 +137,37 @@ TEST_F(ReplayCli, PlanJsonKeepsTheRecordedCommandLine) {
   ExpectReplayedJson(Concat({"plan", kDefault, "--budget", "200", "--seed", "3"}, kOverrides));
 }
 
+// report.html's settings come from what ran, not from the scenario file read again (issue 31): a
+// replay with the file changed, then with it gone, shows the original's.
+TEST_F(ReplayCli, PlanReportSettingsAreTheRecordsNotTheFile) {
+  std::filesystem::copy_file(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/parts/tape_dispenser.yaml", Path("part.yaml"));
+  const std::string scenario = Write("scenario.yaml",
+                                     "part: {file: part.yaml}\n"
+                                     "gripper: {jaw_length: 60, jaw_thickness: 10, max_opening: 200, friction: 0.5}\n"
+                                     "uncertainty: {position_std: 10, orientation_std_deg: 10}\n");
+  const std::vector<std::string> quick = {"--set", "plan.top=1", "--set", "plan.validation_samples=2000",
+                                          "--set", "plan.refine=false", "--set", "plan.tie_break=none"};
+  const CliRun original = Pushgrasp(Concat({"plan", scenario, "--budget", "200", "--out", Path("first")}, quick));
+  ASSERT_EQ(original.exit_code, 0) << original.err;
+  const auto settings = [&](const std::string& dir) {
+    std::ifstream file(Path(dir + "/report.html"));
+    const std::string html((std::istreambuf_iterator<char>(file)), {});
+    const std::size_t at = html.find("<h2>Settings</h2>");
+    return at == std::string::npos ? std::string("(no settings section)") : html.substr(at);
+  };
+  const std::string expected = settings("first");
+  EXPECT_NE(expected.find("--set plan.top=1"), std::string::npos) << expected;
+  EXPECT_NE(expected.find("&quot;friction&quot;: 0.5"), std::string::npos) << expected;
+  Write("scenario.yaml", "# changed after the run\npart: {file: part.yaml}\ngripper: {friction: 0.1}\n");
+  const CliRun changed = Pushgrasp({"replay", Path("first/plan.json"), "--out", Path("changed"), "--threads", "1"});
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  EXPECT_EQ(settings("changed"), expected);
+  std::filesystem::remove(scenario);
+  const CliRun gone = Pushgrasp({"replay", Path("first/plan.json"), "--out", Path("gone"), "--threads", "1"});
+  ASSERT_EQ(gone.exit_code, 0) << gone.err;
+  EXPECT_EQ(settings("gone"), expected);
+}
+
 TEST_F(ReplayCli, SweepWithOverrides) {
   ExpectReplayedFile(Concat({"sweep", kDefault, "--samples", "12", "--positions", "1,5", "--orientations-deg", "5",
                              "--threads", "2"},
