@@ -12,6 +12,7 @@ const app = {
   ranking: null,   // the finished ranking (rank --json)
   selected: null,  // {id, center, angle_deg, opening}
   plan: null,      // the finished plan (plan.json)
+  study: null,     // the finished sensing study (tradeoff.json)
   polling: false,
 };
 
@@ -59,12 +60,18 @@ function adopt(state) {
     app.selected = null;
     app.plan = null;
     showGrasp();
-    $("#download-plan").classList.add("disabled");
+    app.study = null;
+    for (const link of ["#download-plan", "#download-report", "#download-tradeoff-json", "#download-tradeoff-html"])
+      $(link).classList.add("disabled");
     $("#plan-result").textContent = "";
+    $("#tradeoff-recommendation").textContent = "";
+    $("#tradeoff-frontier").hidden = true;
   }
   $("#opened").textContent = `${state.opened} (part ${state.part.name}, ${state.candidates.candidates.length} candidates)`;
   $("#download-scenario").href = `/api/download/scenario.yaml?session=${app.session}`;
-  $("#download-plan").href = `/api/download/plan.json?session=${app.session}`;
+  for (const [link, name] of [["#download-plan", "plan.json"], ["#download-report", "report.html"],
+    ["#download-tradeoff-json", "tradeoff.json"], ["#download-tradeoff-html", "tradeoff.html"]])
+    $(link).href = `/api/download/${name}?session=${app.session}`;
   renderSettings();
   renderSliders();
   drawMap();
@@ -107,16 +114,47 @@ function renderSettings() {
     }
     const row = table.insertRow();
     if (field.edited) row.classList.add("edited");
+    row.title = `${field.key}: ${field.doc}`;  // the declaration's line
     row.insertCell().textContent = field.key.slice(section.length + 1);
     const cell = row.insertCell();
     const input = document.createElement("input");
     input.name = field.key;
+    // Numbers as number fields with the declared closed ends; the server checks every end anyway.
+    if (field.kind === "number" || field.kind === "integer") {
+      input.type = "number";
+      input.step = field.kind === "integer" ? "1" : "any";
+      if ("min" in field) input.min = field.min;
+      if ("max" in field) input.max = field.max;
+    }
     input.value = field.value;
-    input.title = field.key;
+    input.title = `${field.key}: ${field.doc}`;
     input.addEventListener("change", async () => {
-      if (await set(field.key, input.value.trim())) reevaluate();
+      if (field.section !== "part") {
+        if (await set(field.key, input.value.trim())) reevaluate();
+        return;
+      }
+      // The part's mass keys are valid only together: every one changed is sent at once.
+      const edits = app.state.form.filter((f) => f.section === "part")
+        .map((f) => ({ key: f.key, value: $(`#settings input[name="${CSS.escape(f.key)}"]`).value.trim(), was: f.value }))
+        .filter((e) => e.key === field.key || e.value !== e.was).map(({ key, value }) => ({ key, value }));
+      clearErrors();
+      const state = await call("POST", "/api/set", { edits });
+      if (state) {
+        adopt(state);
+        reevaluate();
+      }
     });
     cell.appendChild(input);
+    if (field.unit) {
+      const unit = document.createElement("span");
+      unit.className = "unit";
+      unit.textContent = field.unit;
+      cell.appendChild(unit);
+    }
+    const range = document.createElement("span");
+    range.className = "range";
+    range.textContent = field.range || (field.choices ? field.choices.join(" | ") : "");
+    cell.appendChild(range);
     const error = document.createElement("div");
     error.className = "error";
     error.dataset.errorFor = field.key;
@@ -272,6 +310,7 @@ function showTooltip(event, c, index) {
 // ---- Jobs ----
 
 function progress(kind, status) {
+  if (!kind) return;
   const bar = $(`#${kind === "evaluate" ? "eval" : kind}-progress`);
   const label = $(`#${kind === "evaluate" ? "eval" : kind}-state`);
   bar.value = status.total > 0 ? status.done / status.total : 0;
@@ -318,6 +357,9 @@ function handle(status) {
     app.plan = status.result;
     showPlan(status.result);
     drawMap();
+  } else if (status.kind === "tradeoff" && status.result) {
+    app.study = status.result;
+    showStudy(status);
   }
 }
 
@@ -495,6 +537,69 @@ function showPlan(p) {
     box.appendChild(table);
   }
   $("#download-plan").classList.remove("disabled");
+  $("#download-report").classList.remove("disabled");
+}
+
+// ---- The sensing study ----
+
+// A row of the sensors table: a sensor's keys as the sensors file names them (docs/tradeoff.md).
+const sensorKeys = ["name", "position_std", "orientation_std_deg", "along_axis_std", "sensing_time_s"];
+function addSensor(values) {
+  const body = $("#sensors tbody");
+  const row = body.insertRow();
+  for (const key of sensorKeys) {
+    const cell = row.insertCell();
+    const input = document.createElement("input");
+    input.dataset.key = key;
+    if (key !== "name") {
+      input.type = "number";
+      input.step = "any";
+      input.min = "0";
+    }
+    input.value = values[key] ?? "";
+    cell.appendChild(input);
+    const error = document.createElement("div");
+    error.className = "error";
+    cell.appendChild(error);
+  }
+  const remove = document.createElement("button");
+  remove.textContent = "×";
+  remove.title = "remove this sensor";
+  remove.addEventListener("click", () => {
+    row.remove();
+    numberSensors();
+  });
+  row.insertCell().appendChild(remove);
+  numberSensors();
+}
+// Each field's error place by the key the sensors file's messages name: sensors[i].position_std.
+function numberSensors() {
+  $$("#sensors tbody tr").forEach((row, i) => row.querySelectorAll("input").forEach((input) => {
+    input.parentElement.querySelector(".error").dataset.errorFor = `sensors[${i}].${input.dataset.key}`;
+  }));
+}
+// A typed value as the request gives it: a number if it reads as one, else the text (which the
+// server refuses with the sensors file's message).
+function typed(text) {
+  const t = text.trim();
+  return t !== "" && Number.isFinite(Number(t)) ? Number(t) : t;
+}
+async function startTradeoff() {
+  clearErrors();
+  const sensors = $$("#sensors tbody tr").map((row) =>
+    Object.fromEntries([...row.querySelectorAll("input")].map((input) => [input.dataset.key, typed(input.value)])));
+  const body = { sensors };
+  for (const input of $$(".study-options input")) body[input.name] = typed(input.value);
+  $("#tradeoff-recommendation").textContent = "";
+  await start("tradeoff", body);
+}
+function showStudy(status) {
+  $("#tradeoff-recommendation").textContent = status.recommendation;
+  const frontier = $("#tradeoff-frontier");
+  frontier.src = `/api/download/tradeoff_frontier.svg?session=${app.session}&t=${Date.now()}`;
+  frontier.hidden = false;
+  $("#download-tradeoff-json").classList.remove("disabled");
+  $("#download-tradeoff-html").classList.remove("disabled");
 }
 
 // ---- Start ----
@@ -514,6 +619,18 @@ async function main() {
   bundled.addEventListener("change", () => bundled.value && openBundled(bundled.value));
   $("#rank-button").addEventListener("click", startRank);
   $("#plan-button").addEventListener("click", () => start("plan"));
+  $("#tradeoff-button").addEventListener("click", startTradeoff);
+  $("#add-sensor").addEventListener("click", () => addSensor({}));
+  // Two sensors to start from: a camera, and a slower, more accurate probe (lengths as the part's).
+  const d = state.part.diameter;
+  const round = (v) => +v.toPrecision(2);
+  addSensor({ name: "camera", position_std: round(d / 15), orientation_std_deg: 5, along_axis_std: round(d / 15), sensing_time_s: 0.1 });
+  addSensor({ name: "probe", position_std: round(d / 60), orientation_std_deg: 1, along_axis_std: round(d / 60), sensing_time_s: 2 });
+  for (const tab of $$(".tab"))
+    tab.addEventListener("click", () => {
+      $$(".tab").forEach((t) => t.classList.toggle("active", t === tab));
+      $$(".tab-page").forEach((page) => (page.hidden = page.id !== tab.dataset.tab));
+    });
   for (const button of $$(".cancel")) button.addEventListener("click", () => call("POST", "/api/cancel", {}));
   for (const slider of [$("#slider-position"), $("#slider-orientation")]) {
     slider.addEventListener("input", () => (slider.parentElement.querySelector("output").textContent = slider.value));

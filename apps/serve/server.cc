@@ -115,6 +115,7 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   post("/api/rank", [](Workbench& w, const httplib::Request& req) { return w.StartRank(SessionOf(req), req.body); });
   post("/api/evaluate", [](Workbench& w, const httplib::Request& req) { return w.StartEvaluate(SessionOf(req), req.body); });
   post("/api/plan", [](Workbench& w, const httplib::Request& req) { return w.StartPlan(SessionOf(req), req.body); });
+  post("/api/tradeoff", [](Workbench& w, const httplib::Request& req) { return w.StartTradeoff(SessionOf(req), req.body); });
   post("/api/runs", [](Workbench& w, const httplib::Request& req) { return w.Runs(SessionOf(req), req.body); });
   post("/api/cancel", [](Workbench& w, const httplib::Request& req) { return w.Cancel(SessionOf(req)); });
   http.Get("/api/state", [&w](const httplib::Request& req, httplib::Response& res) { Send(res, w.State(SessionOf(req))); });

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -30,7 +32,12 @@
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
 #include "pushgrasp/records/grid_args.h"
+#include "pushgrasp/records/plan_report.h"
 #include "pushgrasp/records/results_json.h"
+#include "pushgrasp/records/tradeoff_report_input.h"
+#include "pushgrasp/drawing/line_chart.h"
+#include "pushgrasp/drawing/tradeoff_report.h"
+#include "pushgrasp/planner/tradeoff.h"
 
 #ifndef PUSHGRASP_VERSION
 #define PUSHGRASP_VERSION "unknown"
@@ -93,16 +100,63 @@ std::map<std::string, std::string> ScenarioValues(const Scenario& s) {
   return v;
 }
 
+// The valid values of a declared number: "[0, 1]", ">= 0", "< 90", "" if any.
+std::string RangeText(const FieldSpec& spec) {
+  const bool low = std::isfinite(spec.min), high = std::isfinite(spec.max);
+  if (low && high)
+    return std::string(spec.min_open ? "(" : "[") + Number(spec.min) + ", " + Number(spec.max) + (spec.max_open ? ")" : "]");
+  if (low) return std::string(spec.min_open ? "> " : ">= ") + Number(spec.min);
+  if (high) return std::string(spec.max_open ? "< " : "<= ") + Number(spec.max);
+  return "";
+}
+
+// Every declared key of the form (the sections' and the part's mass keys), by dotted key.
+std::map<std::string, FieldSpec> FormSpecs() {
+  std::map<std::string, FieldSpec> specs;
+  const Scenario scenario;
+  const auto add = [&specs](const std::string& section) {
+    return [&specs, section](const FieldSpec& spec, const auto&) { specs[section + "." + std::string(spec.key)] = spec; };
+  };
+  VisitConfigKeys(scenario.part.mass_properties, add("part"));
+  VisitSections(scenario, [&](const char* name, const auto& options) { VisitConfigKeys(options, add(name)); });
+  return specs;
+}
+
+std::string KindText(FieldKind kind) {
+  switch (kind) {
+    case FieldKind::kNumber: return "number";
+    case FieldKind::kInteger: return "integer";
+    case FieldKind::kBool: return "bool";
+    case FieldKind::kChoice: return "choice";
+    case FieldKind::kText: return "text";
+    default: return "list";
+  }
+}
+
 }  // namespace
 
 std::vector<FormField> FormFields(const Scenario& scenario) {
+  static const std::map<std::string, FieldSpec> specs = FormSpecs();
   const std::map<std::string, std::string> values = ScenarioValues(scenario);
   std::vector<FormField> fields;
   for (const std::string& key : ScenarioKeys()) {
     const std::string section = key.substr(0, key.find('.'));
-    if (section == key || section == "part" || section == "grasp") continue;  // top-level keys, the part, the grasp
+    if (section == key || section == "grasp") continue;  // top-level keys, the grasp (picked on the map)
+    const auto spec = specs.find(key);
+    if (spec == specs.end()) continue;  // the part's outline keys (the part is opened as a file)
+    const FieldSpec& s = spec->second;
     const auto it = values.find(key);
-    fields.push_back({key, section, it != values.end() ? it->second : ""});
+    FormField f{key, section, it != values.end() ? it->second : ""};
+    f.kind = KindText(s.kind);
+    f.unit = s.unit == "length" ? scenario.units : std::string(s.unit);
+    if (s.kind == FieldKind::kNumber || s.kind == FieldKind::kInteger) {
+      f.range = RangeText(s);
+      if (std::isfinite(s.min) && !s.min_open) f.min = s.min;
+      if (std::isfinite(s.max) && !s.max_open) f.max = s.max;
+    }
+    f.doc = s.doc;
+    if (s.choices != nullptr) f.choices = s.choices();
+    fields.push_back(f);
   }
   return fields;
 }
@@ -186,6 +240,8 @@ struct JobState {
   std::string stage, error, field;
   std::int64_t done = 0, total = 0;
   Json partial, result;
+  Json extra;  // beside `result` in the status once done (tradeoff: the recommendation)
+  std::map<std::string, Reply> downloads;  // the files a finished job offers (plan: report.html)
   std::shared_ptr<const CountingArms> arms;  // rank: the counts while it runs
 
   bool Running() {
@@ -206,6 +262,7 @@ struct JobState {
       status = {{"kind", kind}, {"state", state}, {"stage", stage}, {"done", done}, {"total", total}};
       if (!partial.is_null()) status["partial"] = partial;
       if (!result.is_null()) status["result"] = result;
+      if (extra.is_object()) status.update(extra);
       if (!error.empty()) status["error"] = error;
       if (!field.empty()) status["field"] = field;
       counting = arms;
@@ -216,6 +273,20 @@ struct JobState {
   void StopAndJoin() {
     cancel = true;
     if (thread.joinable()) thread.join();
+  }
+  // The job's context: `threads`, its progress and its cancel flag.
+  ExecutionContext Context(int threads) {
+    return {.threads = threads,
+            .progress = [this](std::string_view s, std::int64_t d, std::int64_t t) { Progress(s, d, t); },
+            .cancel = &cancel};
+  }
+  // A download of the finished job, or a 404 naming what to run first.
+  Reply Download(const std::string& name, const std::string& run) {
+    std::lock_guard lock(mutex);
+    const auto it = downloads.find(name);
+    if (state != "done" || it == downloads.end())
+      return ErrorReply(404, name + ": no finished " + kind + " in this session; " + run, kind);
+    return it->second;
   }
 };
 
@@ -306,8 +377,25 @@ struct Workbench::Session {
   std::vector<Candidate> candidates;
   Json candidates_json;
   std::vector<std::string> grasp_sets;  // the last grasp evaluated, as --set (the download's grasp section)
-  std::shared_ptr<JobState> plan;  // the last plan job: its result is plan.json
+  std::shared_ptr<JobState> plan;      // the last plan job: its result is plan.json
+  std::shared_ptr<JobState> tradeoff;  // the last sensing study: its result is tradeoff.json
   std::shared_ptr<JobState> job;
+
+  // What a job over the candidates (rank, plan, tradeoff) starts from, copied under the mutex: the
+  // scenario named as the page knows it (its JSON and report name no temporary folder), its
+  // candidates and its scene.
+  struct JobInputs {
+    Scenario scenario;
+    std::vector<Candidate> candidates;
+    std::shared_ptr<const Scene> scene;
+  };
+  JobInputs ForJob(const std::string& what) const {
+    if (candidates.empty())
+      throw InputError("candidates", "no feasible candidate grasp to " + what + ": every one proposed was filtered (see candidates.*)");
+    JobInputs in{scenario, candidates, std::make_shared<const Scene>(scenario.part, scenario.gripper, scenario.simulation)};
+    in.scenario.path = opened;
+    return in;
+  }
 
   std::vector<std::string> Sets(const std::vector<std::pair<std::string, std::string>>& edits,
                                 const std::vector<std::string>& more = {}) const {
@@ -352,8 +440,13 @@ struct Workbench::Session {
     Json form = Json::array();
     for (const FormField& f : FormFields(scenario)) {
       const auto edit = std::find_if(overrides.begin(), overrides.end(), [&](const auto& o) { return o.first == f.key; });
-      form.push_back({{"key", f.key}, {"section", f.section}, {"value", edit != overrides.end() ? edit->second : f.value},
-                      {"edited", edit != overrides.end()}});
+      Json field = {{"key", f.key}, {"section", f.section}, {"value", edit != overrides.end() ? edit->second : f.value},
+                    {"edited", edit != overrides.end()}, {"kind", f.kind}, {"unit", f.unit}, {"range", f.range},
+                    {"doc", f.doc}};
+      if (!std::isnan(f.min)) field["min"] = f.min;
+      if (!std::isnan(f.max)) field["max"] = f.max;
+      if (!f.choices.empty()) field["choices"] = f.choices;
+      form.push_back(field);
     }
     Json state = {{"session", id},
                   {"opened", opened},
@@ -427,6 +520,61 @@ void Launch(std::shared_ptr<JobState>& slot, const std::string& kind, std::funct
     job->field = field;
     if (state == "done") job->result = std::move(result);
   });
+}
+
+// The page's sensors list as a sensors file (docs/tradeoff.md), a key per line, so that LoadSensors
+// checks it as it checks `tradeoff --sensors FILE` and its message names the line. Numbers are written
+// as numbers, anything else as a JSON string (which YAML reads as one), so no value changes the file's
+// structure.
+std::string SensorsYaml(const Json& request) {
+  const auto value = [](const Json& v) { return v.is_number() ? Number(v.get<double>()) : Dump(v.is_string() ? v : Json(v.dump())); };
+  std::ostringstream out;
+  out << "# the sensing study's sensors, as edited in pushgrasp serve\n";
+  for (const char* key : {"pick_time_s", "retry_time_s"})
+    if (request.contains(key) && !(request[key].is_string() && request[key].get<std::string>().empty()))
+      out << key << ": " << value(request[key]) << "\n";
+  if (!request.contains("sensors")) return out.str();
+  if (!request["sensors"].is_array()) throw InputError("sensors", "sensors: give a list of {name, position_std, orientation_std_deg, along_axis_std, sensing_time_s}");
+  out << "sensors:" << (request["sensors"].empty() ? " []" : "") << "\n";
+  for (const Json& sensor : request["sensors"]) {
+    if (!sensor.is_object()) throw InputError("sensors", "sensors: each sensor is {name, position_std, ...}");
+    const char* dash = "  - ";
+    for (const auto& [key, v] : sensor.items()) {
+      if (v.is_string() && v.get<std::string>().empty()) continue;  // an empty field: not given
+      if (key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
+        throw InputError("sensors", "sensors: '" + key + "' is not a sensor's key");
+      out << dash << key << ": " << value(v) << "\n";
+      dash = "    ";
+    }
+    if (std::string(dash) != "    ") out << dash << "{}\n";
+  }
+  return out.str();
+}
+
+// The field a sensors file's message blames ("sensors.yaml:5: sensors[1].position_std: must be ..."):
+// the dotted key after the place, or "sensors".
+std::string SensorsField(const std::string& message) {
+  const std::size_t place = message.find(": ");
+  if (place == std::string::npos) return "sensors";
+  const std::size_t end = message.find(':', place + 2);
+  const std::string key = message.substr(place + 2, end == std::string::npos ? std::string::npos : end - place - 2);
+  const bool known = key.rfind("sensors", 0) == 0 || key == "pick_time_s" || key == "retry_time_s";
+  return known && key.find(' ') == std::string::npos ? key : "sensors";
+}
+
+// An integer the page gives for a flag of the command line (a number or its text; "" or absent:
+// `fallback`), checked with the flag's message.
+std::int64_t IntegerFlagIn(const Json& request, const std::string& key, const std::string& flag, std::int64_t fallback,
+                           std::int64_t min, std::int64_t max) {
+  if (!request.contains(key)) return fallback;
+  const Json& v = request[key];
+  const std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+  if (text.empty()) return fallback;
+  std::int64_t value = 0;
+  const auto [stop, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || stop != text.data() + text.size() || value < min || value > max)
+    throw InputError(key, flag + " " + text + ": must be an integer from " + std::to_string(min) + " to " + std::to_string(max));
+  return value;
 }
 
 Reply BusyReply(const std::string& kind) {
@@ -527,6 +675,7 @@ Reply Workbench::OpenBundled(const std::string& session_id, const std::string& b
     session->overrides.clear();
     session->grasp_sets.clear();
     session->plan.reset();
+    session->tradeoff.reset();
     session->job.reset();
     session->Adopt(loaded);
   } catch (const InputError& e) {
@@ -588,6 +737,7 @@ Reply Workbench::Upload(const std::string& session_id, const std::string& name, 
     session->overrides = trial.overrides;
     session->grasp_sets.clear();
     session->plan.reset();
+    session->tradeoff.reset();
     session->job.reset();
     session->Adopt(loaded);
   } catch (const InputError& e) {
@@ -602,17 +752,27 @@ Reply Workbench::Set(const std::string& session_id, const std::string& body) {
   std::string key;
   try {
     const Json request = ParseBody(body);
-    if (!request.contains("key") || !request["key"].is_string() || !request.contains("value") || !request["value"].is_string())
-      throw InputError("request body: expected {\"key\": \"gripper.friction\", \"value\": \"0.3\"} (both strings)");
-    key = request["key"];
-    const std::string value = request["value"];
+    // One setting, or several that are only valid together ({"edits": [...]}: part.thickness and part.mass).
+    const Json asked = request.contains("edits") ? request["edits"] : Json::array({request});
+    const auto usage = [] {
+      return InputError("request body: expected {\"key\": \"gripper.friction\", \"value\": \"0.3\"} (both strings), or "
+                        "{\"edits\": [such pairs]}");
+    };
+    if (!asked.is_array() || asked.empty()) throw usage();
     const std::vector<FormField> fields = FormFields(session->scenario);
-    if (std::none_of(fields.begin(), fields.end(), [&](const FormField& f) { return f.key == key; }))
-      throw InputError(key, key + ": not a setting of the form (the part is opened as a file, the grasp picked on the map)");
-    if (value.find('\n') != std::string::npos) throw InputError(key, key + ": a value is one line");
     auto edits = session->overrides;
-    std::erase_if(edits, [&](const auto& e) { return e.first == key; });
-    if (!value.empty()) edits.emplace_back(key, value);  // empty: back to the file's value
+    for (const Json& edit : asked) {
+      if (!edit.is_object() || !edit.contains("key") || !edit["key"].is_string() || !edit.contains("value") || !edit["value"].is_string())
+        throw usage();
+      const std::string value = edit["value"];
+      if (key.empty()) key = edit["key"];
+      const std::string named = edit["key"];
+      if (std::none_of(fields.begin(), fields.end(), [&](const FormField& f) { return f.key == named; }))
+        throw InputError(named, named + ": not a setting of the form (the part is opened as a file, the grasp picked on the map)");
+      if (value.find('\n') != std::string::npos) throw InputError(named, named + ": a value is one line");
+      std::erase_if(edits, [&](const auto& e) { return e.first == named; });
+      if (!value.empty()) edits.emplace_back(named, value);  // empty: back to the file's value
+    }
     Scenario loaded = session->Load(edits);
     if (session->job) session->job->StopAndJoin();  // its results would be of the settings before
     session->overrides = std::move(edits);
@@ -629,14 +789,11 @@ Reply Workbench::StartRank(const std::string& session_id, const std::string& bod
   try {
     ParseBody(body);
     if (session->Busy()) return BusyReply(session->job->kind);
-    const Scenario scenario = session->scenario;
-    const std::vector<Candidate> candidates = session->candidates;
-    if (candidates.empty()) throw InputError("candidates", "no candidates to rank: every one proposed was filtered (see candidates.*)");
+    const auto [scenario, candidates, scene] = session->ForJob("rank");
     PlannerOptions options = scenario.planner;
     options.seed = scenario.evaluation.seed;
     if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("planner"))
       throw InputError(error.key(), scenario.Where(error.key()) + ": " + error.message());
-    auto scene = std::make_shared<const Scene>(scenario.part, scenario.gripper, scenario.simulation);
     std::vector<Grasp> grasps;
     for (const Candidate& c : candidates) grasps.push_back(c.ToGrasp());
     auto arms = std::make_shared<const CountingArms>(
@@ -647,9 +804,7 @@ Reply Workbench::StartRank(const std::string& session_id, const std::string& bod
         std::lock_guard job_lock(job.mutex);
         job.arms = arms;
       }
-      const ExecutionContext context{.threads = threads,
-                                     .progress = [&job](std::string_view s, std::int64_t d, std::int64_t t) { job.Progress(s, d, t); },
-                                     .cancel = &job.cancel};
+      const ExecutionContext context = job.Context(threads);
       const RankSummary summary = Rank(*arms, options, context);
       job.Progress("choice", 0, 1);
       PlanOptions tie = scenario.plan;
@@ -672,9 +827,10 @@ Reply Workbench::StartEvaluate(const std::string& session_id, const std::string&
     const Json request = ParseBody(body);
     const std::vector<std::string> grasp_sets = GraspSets(request);
     const bool replace = request.value("replace", false);
-    // A grasp to evaluate replaces a running evaluation or ranking (asked for with `replace`), never a plan.
+    // A grasp to evaluate replaces a running evaluation or ranking (asked for with `replace`), never a
+    // plan or a sensing study: those take long and are started on purpose.
     if (session->Busy()) {
-      if (!replace || session->job->kind == "plan") return BusyReply(session->job->kind);
+      if (!replace || (session->job->kind != "evaluate" && session->job->kind != "rank")) return BusyReply(session->job->kind);
       session->job->cancel = true;
     }
     const Scenario scenario = session->Load(session->overrides, grasp_sets);
@@ -691,10 +847,8 @@ Reply Workbench::StartEvaluate(const std::string& session_id, const std::string&
         options.seed = scenario.evaluation.seed;
         options.measures = true;
         const std::string name = "evaluate " + std::to_string(stage + 1) + "/" + std::to_string(std::size(kLiveStages));
-        const ExecutionContext context{
-            .threads = threads,
-            .progress = [&job, &name](std::string_view, std::int64_t d, std::int64_t t) { job.Progress(name, d, t); },
-            .cancel = &job.cancel};
+        ExecutionContext context = job.Context(threads);
+        context.progress = [&job, &name](std::string_view, std::int64_t d, std::int64_t t) { job.Progress(name, d, t); };
         const QualityResult result = EvaluateQuality(*scene, scenario.grasp, scenario.uncertainty, options, context);
         last = EvaluationJson(result, options, scenario.simulation, scenario.uncertainty);
         AddCollisionOutline(*scene, &last);
@@ -716,16 +870,13 @@ Reply Workbench::StartPlan(const std::string& session_id, const std::string& bod
   try {
     ParseBody(body);
     if (session->Busy()) return BusyReply(session->job->kind);
-    const Scenario scenario = session->scenario;
-    const std::vector<Candidate> candidates = session->candidates;
-    if (candidates.empty()) throw InputError("candidates", "no feasible candidate grasp to plan over (see candidates.*)");
+    const auto [scenario, candidates, scene] = session->ForJob("plan over");
     PlanOptions options = scenario.plan;  // as `pushgrasp plan` makes them
     options.rank = scenario.planner;
     options.refine = scenario.refine;
     options.seed = scenario.evaluation.seed;
     if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("plan"))
       throw InputError(error.key(), scenario.Where(error.key()) + ": " + error.message());
-    auto scene = std::make_shared<const Scene>(scenario.part, scenario.gripper, scenario.simulation);
     std::string command_line = "pushgrasp plan " + session->opened;
     if (!session->gripper_file.empty()) command_line += " --gripper gripper.yaml";
     for (const std::string& set : session->Sets(session->overrides)) command_line += " --set " + set;
@@ -733,24 +884,86 @@ Reply Workbench::StartPlan(const std::string& session_id, const std::string& bod
     Launch(
         session->job, "plan",
         [=](JobState& job) {
-          const ExecutionContext context{
-              .threads = threads,
-              .progress = [&job](std::string_view s, std::int64_t d, std::int64_t t) { job.Progress(s, d, t); },
-              .cancel = &job.cancel};
           PlanResult result;
           try {
-            result = Plan(*scene, scenario.uncertainty, candidates, options, context);
+            result = Plan(*scene, scenario.uncertainty, candidates, options, job.Context(threads));
           } catch (const InputError& e) {
             throw InputError(e.field(), scenario.Where(e.field()) + ": " + e.what());
           }
           Json json = PlanJson(scenario, options, result, static_cast<int>(candidates.size()),
                                "the config's candidates settings", command_line, PUSHGRASP_VERSION);
           AddCollisionOutline(*scene, &json);
+          job.Progress("report", 0, 1);
+          Reply report{200, PlanReport(scenario, options, result, candidates, command_line), "text/html; charset=utf-8",
+                       "report.html"};
+          std::lock_guard job_lock(job.mutex);
+          job.downloads["report.html"] = std::move(report);
           return json;
         });
     session->plan = session->job;
   } catch (const InputError& e) {
     return ErrorReply(400, session->Tidy(e.what()), e.field());
+  }
+  return JsonReply(session->job->Status());
+}
+
+Reply Workbench::StartTradeoff(const std::string& session_id, const std::string& body) {
+  PUSHGRASP_SESSION(session);
+  std::lock_guard lock(session->mutex);
+  try {
+    const Json request = ParseBody(body);
+    if (session->Busy()) return BusyReply(session->job->kind);
+    const auto [scenario, candidates, scene] = session->ForJob("study");
+    const fs::path sensors_file = session->dir / "sensors.yaml";
+    std::ofstream(sensors_file) << SensorsYaml(request);
+    SensorsFile sensors;
+    try {
+      sensors = LoadSensors(sensors_file.string());
+    } catch (const InputError& e) {
+      throw InputError(SensorsField(session->Tidy(e.what())), e.what());
+    }
+    TradeoffOptions options;  // as `pushgrasp tradeoff --sensors` makes them
+    options.rank = scenario.planner;
+    options.rank.budget = IntegerFlagIn(request, "budget", "--budget", kTradeoffBudget, 1, std::numeric_limits<std::int64_t>::max());
+    options.validation_samples = IntegerFlagIn(request, "validation_samples", "--validation-samples", options.validation_samples,
+                                               100, std::numeric_limits<std::int64_t>::max());
+    options.refine = scenario.refine;
+    options.seed = scenario.evaluation.seed;
+    if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("plan")) {
+      if (error.key() == "planner.budget") throw InputError("budget", "--budget " + std::to_string(options.rank.budget) + ": " + error.message());
+      throw InputError(error.key(), scenario.Where(error.key()) + ": " + error.message());
+    }
+    const std::vector<AccuracyLevel> levels = SensorLevels(scenario.uncertainty, sensors);
+    const TradeoffSetup setup{static_cast<int>(candidates.size()), "the config's candidates settings", "sensors.yaml", {}, {},
+                              sensors.pick_time_s, sensors.retry_time_s, false, ScaleAxis::kRay, options.rank.epsilon,
+                              options.rank.delta, options.rank.budget};
+    const int threads = options_.threads;
+    const fs::path folder = session->dir / "tradeoff";
+    Launch(session->job, "tradeoff", [=](JobState& job) {
+      const TradeoffResult result = RunTradeoff(*scene, levels, candidates, std::nullopt, options, job.Context(threads),
+                                                TargetQueries{{}, ScaleAxis::kRay, scenario.uncertainty});
+      Json json = TradeoffJson(scenario, options, setup, result);
+      AddCollisionOutline(*scene, &json);
+      // The frontier and the report as `tradeoff --out` draws them, through files in the session's folder.
+      const TradeoffReportInput report = TradeoffReportOf(scenario, options, setup, result, {});
+      fs::create_directories(folder);
+      const fs::path svg = folder / "tradeoff_frontier.svg", png = folder / "tradeoff_frontier.png";
+      WriteLineChart(TradeoffFrontier(report), svg.string());
+      WriteLineChart(TradeoffFrontier(report), png.string());
+      std::ostringstream html;
+      WriteTradeoffReport(html, report, {{"frontier", png.string()}});
+      std::ifstream svg_file(svg);
+      const std::string svg_text((std::istreambuf_iterator<char>(svg_file)), {});
+      std::lock_guard job_lock(job.mutex);
+      job.extra = {{"recommendation", TradeoffRecommendation(report)}};
+      job.downloads["tradeoff.json"] = {200, Dump(json, 2) + "\n", "application/json", "tradeoff.json"};
+      job.downloads["tradeoff.html"] = {200, html.str(), "text/html; charset=utf-8", "tradeoff.html"};
+      job.downloads["tradeoff_frontier.svg"] = {200, svg_text, "image/svg+xml", ""};
+      return json;
+    });
+    session->tradeoff = session->job;
+  } catch (const InputError& e) {
+    return ErrorReply(400, session->Tidy(e.what()), e.field().empty() ? "sensors" : e.field());
   }
   return JsonReply(session->job->Status());
 }
@@ -854,7 +1067,17 @@ Reply Workbench::Download(const std::string& session_id, const std::string& name
     if (result.is_null()) return ErrorReply(404, "plan.json: no finished plan in this session; run plan first", "plan");
     return {200, Dump(result, 2) + "\n", "application/json", "plan.json"};
   }
-  return ErrorReply(404, "download '" + name + "': there are scenario.yaml and plan.json", "download");
+  if (name == "report.html") {
+    if (!session->plan) return ErrorReply(404, "report.html: no finished plan in this session; run plan first", "plan");
+    return session->plan->Download(name, "run plan first");
+  }
+  if (name == "tradeoff.json" || name == "tradeoff.html" || name == "tradeoff_frontier.svg") {
+    if (!session->tradeoff)
+      return ErrorReply(404, name + ": no finished sensing study in this session; run it first", "tradeoff");
+    return session->tradeoff->Download(name, "run the sensing study first");
+  }
+  return ErrorReply(404, "download '" + name + "': there are scenario.yaml, plan.json, report.html, tradeoff.json, "
+                     "tradeoff.html and tradeoff_frontier.svg", "download");
 }
 
 }  // namespace pushgrasp::serve

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -36,13 +37,19 @@ Reply ErrorReply(int status, const std::string& message, const std::string& fiel
 inline constexpr std::int64_t kLiveStages[] = {500, 2000, 8000};
 
 // One setting of the form: its key as the scenario file spells it, its section and its value as the
-// scenario gives it ("" for an unset optional).
+// scenario gives it ("" for an unset optional); then what its declaration (FieldSpec) says of it.
 struct FormField {
   std::string key, section, value;
+  std::string kind;   // number, integer, bool, choice or text (any other: a list, a map)
+  std::string unit;   // "mm" (the scenario's length unit), "deg", "s", "samples", ... or ""
+  std::string range;  // the valid values, e.g. "[0, 1]", ">= 0", "> 0"; "" if any
+  double min = NAN, max = NAN;  // the closed, finite ends of the range (HTML min and max); NaN: none
+  std::string doc;    // the declaration's one line
+  std::vector<std::string> choices;  // kind choice: the allowed names
 };
-// The settings form, key by key: every key of ScenarioKeys() but the part's, the grasp's and the
-// top-level ones, with its value in `scenario` (the structs' defaults where the file sets none). The
-// one place the form comes from, so that it can switch to the one declaration per key (issue 31).
+// The settings form, key by key: every key of ScenarioKeys() but the part's outline keys, the grasp's
+// and the top-level ones (the part's mass keys are in it), with its value in `scenario` (the structs'
+// defaults where the file sets none) and its unit, range and doc from the key's one declaration.
 std::vector<FormField> FormFields(const Scenario& scenario);
 
 // The scenario as a self-contained YAML file: its units, its part inline (vertices and holes) and
@@ -70,18 +77,25 @@ class Workbench {
   Reply State(const std::string& session);
   Reply OpenBundled(const std::string& session, const std::string& body);  // {"bundled": "gear.yaml"}
   Reply Upload(const std::string& session, const std::string& name, const std::string& content);
-  Reply Set(const std::string& session, const std::string& body);       // {"key": K, "value": V}
+  // {"key": K, "value": V}, or {"edits": [{"key": K, "value": V}, ...]} for keys valid only together.
+  Reply Set(const std::string& session, const std::string& body);
   Reply StartRank(const std::string& session, const std::string& body);
   // {"grasp": {...}, "replace": bool}; `replace` cancels a running evaluation or ranking first.
   Reply StartEvaluate(const std::string& session, const std::string& body);
   Reply StartPlan(const std::string& session, const std::string& body);
+  // The sensing study (`pushgrasp tradeoff --sensors`): {"sensors": [{"name", "position_std",
+  // "orientation_std_deg", "along_axis_std", "sensing_time_s"}, ...], "pick_time_s", "retry_time_s",
+  // "budget", "validation_samples"}, checked as the sensors file and the flags are.
+  Reply StartTradeoff(const std::string& session, const std::string& body);
   // The push-grasps to show of a grasp, simulated at once (a few runs, no job): {"grasp": {...},
   // "samples": K} gives the outcome strip of samples 0…K−1, {"grasp": {...}, "error": {"dx", "dy",
   // "dtheta_deg"}} one run with every step (`frames`), for the animation.
   Reply Runs(const std::string& session, const std::string& body);
   Reply Job(const std::string& session);
   Reply Cancel(const std::string& session);
-  Reply Download(const std::string& session, const std::string& name);  // scenario.yaml, plan.json
+  // scenario.yaml, plan.json, report.html (the last plan's), tradeoff.json, tradeoff.html and
+  // tradeoff_frontier.svg (the last sensing study's).
+  Reply Download(const std::string& session, const std::string& name);
 
   const std::filesystem::path& folder() const { return options_.folder; }
 

@@ -2,8 +2,11 @@
 # Chromium driven by puppeteer-core (tests/browser/, slow; needs `npm ci` there: scripts/install-deps.sh).
 add_executable(pushgrasp_serve_tests serve_test.cc)
 target_link_libraries(pushgrasp_serve_tests PRIVATE pushgrasp_serve GTest::gtest_main PkgConfig::HTTPLIB)
-target_compile_definitions(pushgrasp_serve_tests PRIVATE PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set(PUSHGRASP_SERVE_SLOW_TESTS "ServeTest.LiveEvaluation*")  # thousands of simulations
+# The CLI too: the served report is compared with `plan --out`'s.
+target_compile_definitions(pushgrasp_serve_tests PRIVATE PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
+add_dependencies(pushgrasp_serve_tests pushgrasp)
+set(PUSHGRASP_SERVE_SLOW_TESTS "ServeTest.LiveEvaluation*:ServeTest.TheReportDownload*:ServeTest.TheSensingStudy*")  # thousands of simulations
 gtest_discover_tests(pushgrasp_serve_tests TEST_FILTER "-${PUSHGRASP_SERVE_SLOW_TESTS}" DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 LABELS fast)
 gtest_discover_tests(pushgrasp_serve_tests TEST_FILTER "${PUSHGRASP_SERVE_SLOW_TESTS}" TEST_LIST pushgrasp_serve_slow_tests

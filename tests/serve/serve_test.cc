@@ -14,12 +14,17 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/quality.h"
+#include "pushgrasp/planner/tradeoff.h"
+#include "pushgrasp/records/results_json.h"
+#include "pushgrasp/records/tradeoff_report_input.h"
 #include "pushgrasp/scenario/config.h"
 #include "server.h"
 #include "workbench.h"
@@ -360,6 +365,124 @@ TEST_F(ServeTest, TheOutcomeStripIsTheEvaluationsFirstSamplesAndAReplayHasItsSte
     EXPECT_EQ(refused, 400) << bad;
     EXPECT_EQ(why["field"], "samples");
   }
+}
+
+TEST_F(ServeTest, TheFormGivesEachKeyItsUnitRangeAndDocFromItsDeclaration) {
+  const auto [status, state] = Post("/api/session", "{}");
+  ASSERT_EQ(status, 200);
+  std::map<std::string, Json> form;
+  for (const Json& f : state["form"]) form[f["key"]] = f;
+  ASSERT_TRUE(form.count("uncertainty.position_std"));
+  EXPECT_EQ(form["uncertainty.position_std"]["unit"], "mm") << "a length is in the scenario's unit";
+  EXPECT_EQ(form["uncertainty.position_std"]["range"], ">= 0");
+  EXPECT_EQ(form["uncertainty.position_std"]["min"], 0);
+  EXPECT_FALSE(form["uncertainty.position_std"].contains("max"));
+  EXPECT_EQ(form["uncertainty.position_std"]["doc"], "std of the position error across the closing axis");
+  EXPECT_EQ(form["planner.budget"]["kind"], "integer");
+  EXPECT_EQ(form["plan.validation_samples"]["unit"], "samples");
+  EXPECT_FALSE(form["plan.tie_break"]["choices"].empty());
+  for (const char* key : {"part.thickness", "part.density", "part.mass"}) EXPECT_TRUE(form.count(key)) << key;
+  EXPECT_FALSE(form.count("part.vertices")) << "the part's outline is opened as a file";
+  const std::string session = state["session"];
+  // The part's mass keys are valid only together: one alone is refused, both at once taken.
+  const auto [alone, why_alone] = Post("/api/set", R"({"key": "part.thickness", "value": "5"})", session);
+  EXPECT_EQ(alone, 400);
+  EXPECT_NE(why_alone["error"].get<std::string>().find("needs part.density"), std::string::npos) << why_alone.dump();
+  ASSERT_EQ(Post("/api/set", R"({"key": "gripper.grip_force", "value": "20"})", session).first, 200);
+  const auto [both, with_mass] = Post("/api/set", R"({"edits": [{"key": "part.thickness", "value": "5"}, {"key": "part.mass", "value": "0.2"}]})", session);
+  ASSERT_EQ(both, 200) << with_mass.dump();
+  const auto [refused, why] = Post("/api/set", R"({"key": "part.thickness", "value": "-5"})", session);
+  EXPECT_EQ(refused, 400);
+  EXPECT_EQ(why["field"], "part.thickness");
+  EXPECT_NE(why["error"].get<std::string>().find(">= 0"), std::string::npos) << "the declared range: " << why.dump();
+}
+
+// The workbench's report.html is `plan --out`'s for the same scenario, seed and budget: the same
+// bytes but where they name the scenario (the page calls it default.yaml) and the CLI's output flags.
+TEST_F(ServeTest, TheReportDownloadIsPlansReportHtml) {
+  const std::string session = NewSession();
+  const std::vector<std::string> sets = {"planner.budget=300", "plan.top=1", "plan.validation_samples=2000",
+                                         "plan.refine=false", "plan.tie_break=none"};
+  for (const std::string& set : sets) {
+    const Json body = {{"key", set.substr(0, set.find('='))}, {"value", set.substr(set.find('=') + 1)}};
+    ASSERT_EQ(Post("/api/set", body.dump(), session).first, 200) << set;
+  }
+  EXPECT_EQ(Get("/api/download/report.html", session).first, 404) << "no plan yet";
+  ASSERT_EQ(Post("/api/plan", "{}", session).first, 200);
+  ASSERT_EQ(Wait(session)["state"], "done");
+  const auto [got, served] = Get("/api/download/report.html", session);
+  ASSERT_EQ(got, 200);
+
+  const std::string config = kSource + "/configs/default.yaml";
+  const fs::path out = tmp_ / "cli";
+  std::string command = std::string(PUSHGRASP_CLI) + " plan " + config;
+  for (const std::string& set : sets) command += " --set " + set;
+  const std::string flags = " --out " + out.string() + " --threads 2";
+  ASSERT_EQ(std::system((command + flags + " > /dev/null 2>&1").c_str()), 0) << command;
+  std::ifstream file(out / "report.html");
+  std::string expected((std::istreambuf_iterator<char>(file)), {});
+  file.close();
+  fs::remove_all(out);
+  for (std::size_t at; (at = expected.find(flags)) != std::string::npos;) expected.erase(at, flags.size());
+  for (std::size_t at; (at = expected.find(config)) != std::string::npos;) expected.replace(at, config.size(), "default.yaml");
+  EXPECT_EQ(served.size(), expected.size());
+  EXPECT_TRUE(served == expected) << "the served report differs from plan --out's beyond the scenario's name";
+}
+
+// The sensing study is `tradeoff --sensors`'s library call: the same levels and recommendation; a
+// bad sensor gets the sensors file's message at the field it names.
+TEST_F(ServeTest, TheSensingStudyIsTradeoffsLibraryCall) {
+  const std::string session = NewSession();
+  const std::string sensors = R"("sensors": [
+      {"name": "camera", "position_std": 4, "orientation_std_deg": 3, "along_axis_std": 4, "sensing_time_s": 0.2},
+      {"name": "probe", "position_std": 1, "orientation_std_deg": 1, "along_axis_std": 1, "sensing_time_s": 2}])";
+  const auto [status, job] = Post("/api/tradeoff", "{" + sensors + R"(, "pick_time_s": 1.5, "retry_time_s": 1, "budget": "300", "validation_samples": 100})", session);
+  ASSERT_EQ(status, 200) << job.dump();
+  const Json done = Wait(session);
+  ASSERT_EQ(done["state"], "done") << done.dump();
+
+  Scenario scenario = LoadScenario(kSource + "/configs/default.yaml");
+  scenario.path = "default.yaml";
+  const std::vector<Candidate> candidates = GenerateCandidates(scenario.part, scenario.gripper, scenario.candidates).candidates;
+  TradeoffOptions options;
+  options.rank = scenario.planner;
+  options.rank.budget = 300;
+  options.validation_samples = 100;
+  options.refine = scenario.refine;
+  options.seed = scenario.evaluation.seed;
+  const SensorsFile file{{{"camera", 4, 3, 4, 0.2}, {"probe", 1, 1, 1, 2}}, 1.5, 1};
+  const TradeoffSetup setup{static_cast<int>(candidates.size()), "the config's candidates settings", "sensors.yaml", {}, {},
+                            1.5, 1, false, ScaleAxis::kRay, options.rank.epsilon, options.rank.delta, 300};
+  const Scene scene(scenario.part, scenario.gripper, scenario.simulation);
+  const TradeoffResult result = RunTradeoff(scene, SensorLevels(scenario.uncertainty, file), candidates, std::nullopt, options,
+                                            {.threads = 2}, TargetQueries{{}, ScaleAxis::kRay, scenario.uncertainty});
+  const Json expected = Json::parse(TradeoffJson(scenario, options, setup, result).dump());
+  EXPECT_EQ(done["result"]["levels"], expected["levels"]);
+  EXPECT_EQ(done["result"]["fixed"], expected["fixed"]);
+  const std::string recommendation = TradeoffRecommendation(TradeoffReportOf(scenario, options, setup, result, {}));
+  EXPECT_EQ(done["recommendation"], recommendation);
+  EXPECT_EQ(recommendation.rfind("Choose ", 0), 0u) << recommendation;
+
+  const auto [json_status, json] = Get("/api/download/tradeoff.json", session);
+  EXPECT_EQ(json_status, 200);
+  EXPECT_EQ(Json::parse(json)["levels"], expected["levels"]);
+  const auto [html_status, html] = Get("/api/download/tradeoff.html", session);
+  EXPECT_EQ(html_status, 200);
+  EXPECT_NE(html.find("<h2>Frontier</h2>"), std::string::npos);
+  const auto [svg_status, svg] = Get("/api/download/tradeoff_frontier.svg", session);
+  EXPECT_EQ(svg_status, 200);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+
+  const auto [refused, why] = Post("/api/tradeoff", "{" + std::string(R"("sensors": [{"name": "camera", "position_std": 4, "orientation_std_deg": 3, "along_axis_std": 4},
+      {"name": "probe", "position_std": -1, "orientation_std_deg": 1, "along_axis_std": 1}]})"), session);
+  EXPECT_EQ(refused, 400);
+  EXPECT_EQ(why["field"], "sensors[1].position_std") << why.dump();
+  EXPECT_EQ(why["error"].get<std::string>().rfind("sensors.yaml:", 0), 0u) << why.dump();
+  const auto [budget, too_small] = Post("/api/tradeoff", "{" + sensors + R"(, "budget": "0"})", session);
+  EXPECT_EQ(budget, 400);
+  EXPECT_EQ(too_small["field"], "budget");
+  EXPECT_EQ(too_small["error"], "--budget 0: must be an integer from 1 to 9223372036854775807");
+  EXPECT_TRUE(StrayFiles().empty());
 }
 
 TEST_F(ServeTest, APortInUseIsAnInputErrorNamingIt) {
