@@ -177,9 +177,11 @@ std::string ScenarioYaml(const Scenario& scenario, const std::vector<FormField>&
     out << "  holes:\n";
     for (const Polygon& hole : scenario.part.holes) out << "    - " << polygon(hole) << "\n";
   }
+  for (const FormField& f : fields)  // the part's mass keys, in its section
+    if (f.section == "part" && !f.value.empty()) out << "  " << f.key.substr(5) << ": " << f.value << "\n";
   std::string section, group;  // the section and the sub-map (uncertainty.friction) written last
   for (const FormField& f : fields) {
-    if (f.value.empty()) continue;
+    if (f.value.empty() || f.section == "part") continue;
     if (f.section != section) {
       out << f.section << ":\n";
       section = f.section;

@@ -2,8 +2,9 @@
 // (/usr/bin/chromium) driven over the DevTools protocol by puppeteer-core. It starts the server on a
 // free loopback port, uploads a DXF drawing, waits for the candidate map, clicks a candidate and checks
 // the live quality against `pushgrasp evaluate` on the same grasp, seed and samples, moves a slider
-// and sees the quality change, runs plan and downloads plan.json, and submits a bad value and sees the
-// message next to its field. Screenshots go to --out (the build folder).
+// and sees the quality change, runs plan and downloads plan.json and report.html, runs a sensing study
+// of two sensors and reads its recommendation, checks a field's unit and range, and submits bad values
+// and sees the messages next to their fields. Screenshots go to --out (the build folder).
 //
 //   node tests/browser/workbench_test.mjs --pushgrasp build/bin/pushgrasp --source . --out build/browser
 import { execFileSync, spawn } from "node:child_process";
@@ -82,6 +83,13 @@ try {
     check(refused === "", `${key}=${value} is taken${refused ? ` (${refused})` : ""}`);
   }
 
+  // The form shows each key's unit and declared range (from its one declaration).
+  const positionRow = await page.$eval('#settings input[name="uncertainty.position_std"]', (input) =>
+    ({ unit: input.parentElement.querySelector(".unit")?.textContent, range: input.parentElement.querySelector(".range").textContent,
+      min: input.min, title: input.title }));
+  check(positionRow.unit === "mm" && positionRow.range === ">= 0" && positionRow.min === "0" && positionRow.title.includes("across the closing axis"),
+    `uncertainty.position_std shows its unit ${positionRow.unit}, range ${positionRow.range} and doc`);
+
   // Upload the drawing: the page opens it and ranks its candidates.
   const input = await page.$("#file-input");
   await input.uploadFile(fixture);
@@ -151,13 +159,42 @@ try {
   check(robotRows > 0, `the plan shows the grasp in robot terms (${robotRows} rows)`);
   const plan = JSON.parse((await download("#download-plan", "plan.json")) || "{}");
   check(plan.best && plan.best.quality === planned, `plan.json's best quality is the one shown (${planned})`);
+  const report = await download("#download-report", "report.html");
+  check(report.includes("<h2>Settings</h2>") && report.includes("tape_dispenser.dxf"), "report.html downloaded after the plan");
   await shot("4_plan");
+
+  // The sensing study: two sensors (the page's defaults, edited), a small budget, the recommendation.
+  await page.click("#study-tab-button");
+  await page.$eval('#sensors tbody tr:nth-child(1) input[data-key="position_std"]', (e) => (e.value = "8"));
+  for (const [name, value] of [["budget", "600"], ["validation_samples", "100"]])
+    await page.$eval(`.study-options input[name="${name}"]`, (e, v) => (e.value = v), value);
+  await page.click("#tradeoff-button");
+  await page.waitForFunction(() => document.querySelector("#tradeoff-recommendation").textContent !== "");
+  const recommendation = await page.$eval("#tradeoff-recommendation", (e) => e.textContent);
+  check(/^Choose (camera|probe): its expected time per successful pick/.test(recommendation), `the study recommends: ${recommendation}`);
+  await page.waitForFunction(() => document.querySelector("#tradeoff-frontier").complete &&
+    document.querySelector("#tradeoff-frontier").naturalWidth > 0);
+  const study = JSON.parse((await download("#download-tradeoff-json", "tradeoff.json")) || "{}");
+  check(study.levels && study.levels.length === 2 && study.levels[0].position_std === 8, "tradeoff.json has the two sensors as edited");
+  await shot("6_study");
+  // A bad sensor: the sensors file's message beside its field.
+  await page.$eval('#sensors tbody tr:nth-child(2) input[data-key="orientation_std_deg"]', (e) => (e.value = "-2"));
+  await page.click("#tradeoff-button");
+  await page.waitForFunction(() => document.querySelector('[data-error-for="sensors[1].orientation_std_deg"]').textContent !== "");
+  const sensorMessage = await page.$eval('[data-error-for="sensors[1].orientation_std_deg"]', (e) => e.textContent);
+  check(sensorMessage.includes("sensors[1].orientation_std_deg") && sensorMessage.includes(">= 0"), `the bad sensor's message is by its field: ${sensorMessage}`);
+  await page.click('.tab[data-tab="grasp-tab"]');
 
   // A bad value: the CLI's message, next to the field it names.
   await setField("gripper.friction", "-1");
   await page.waitForFunction(() => document.querySelector('#settings [data-error-for="gripper.friction"]').textContent !== "");
   const message = await page.$eval('#settings [data-error-for="gripper.friction"]', (e) => e.textContent);
   check(message.includes("gripper.friction") && message.includes("must be"), `the bad value's message is shown by its field: ${message}`);
+  // An out-of-range value: the declared range in the message beside the field.
+  await setField("uncertainty.position_std", "-3");
+  await page.waitForFunction(() => document.querySelector('#settings [data-error-for="uncertainty.position_std"]').textContent !== "");
+  const range = await page.$eval('#settings [data-error-for="uncertainty.position_std"]', (e) => e.textContent);
+  check(range.includes(">= 0"), `the out-of-range value's message states the declared range: ${range}`);
   await page.$eval('#settings input[name="gripper.friction"]', (e) => e.scrollIntoView());
   await shot("5_bad_value");
 } catch (error) {

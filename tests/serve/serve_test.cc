@@ -391,6 +391,14 @@ TEST_F(ServeTest, TheFormGivesEachKeyItsUnitRangeAndDocFromItsDeclaration) {
   ASSERT_EQ(Post("/api/set", R"({"key": "gripper.grip_force", "value": "20"})", session).first, 200);
   const auto [both, with_mass] = Post("/api/set", R"({"edits": [{"key": "part.thickness", "value": "5"}, {"key": "part.mass", "value": "0.2"}]})", session);
   ASSERT_EQ(both, 200) << with_mass.dump();
+  const auto [got, yaml] = Get("/api/download/scenario.yaml", session);  // the mass keys in its part section
+  ASSERT_EQ(got, 200);
+  const fs::path file = tmp_ / "downloaded.yaml";
+  std::ofstream(file) << yaml;
+  const Scenario downloaded = LoadScenario(file.string(), {}, {.grasp_required = false});
+  fs::remove(file);
+  EXPECT_EQ(downloaded.part.mass_properties.thickness, 5) << yaml;
+  EXPECT_EQ(downloaded.part.mass_properties.mass, 0.2);
   const auto [refused, why] = Post("/api/set", R"({"key": "part.thickness", "value": "-5"})", session);
   EXPECT_EQ(refused, 400);
   EXPECT_EQ(why["field"], "part.thickness");
