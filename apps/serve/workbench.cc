@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
-#include <limits>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
@@ -22,6 +22,8 @@
 
 #include "assets.h"
 #include "pushgrasp/candidates/generator.h"
+#include "pushgrasp/drawing/line_chart.h"
+#include "pushgrasp/drawing/tradeoff_report.h"
 #include "pushgrasp/evaluator/context.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/push_grasp_runs.h"
@@ -31,13 +33,11 @@
 #include "pushgrasp/planner/bandit.h"
 #include "pushgrasp/planner/plan.h"
 #include "pushgrasp/planner/simulator_arms.h"
+#include "pushgrasp/planner/tradeoff.h"
 #include "pushgrasp/records/grid_args.h"
 #include "pushgrasp/records/plan_report.h"
 #include "pushgrasp/records/results_json.h"
 #include "pushgrasp/records/tradeoff_report_input.h"
-#include "pushgrasp/drawing/line_chart.h"
-#include "pushgrasp/drawing/tradeoff_report.h"
-#include "pushgrasp/planner/tradeoff.h"
 
 #ifndef PUSHGRASP_VERSION
 #define PUSHGRASP_VERSION "unknown"

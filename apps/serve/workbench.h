@@ -1,7 +1,7 @@
 // The workbench behind `pushgrasp serve` (docs/serve.md): sessions, each with its scenario, its
-// candidates and at most one long job (rank, live evaluation, plan) on a worker thread, answered as
-// JSON. It calls the library as the CLI does and answers with the CLI's JSON records
-// (pushgrasp/records/results_json.h); the HTTP transport is server.h's.
+// candidates and at most one long job (rank, live evaluation, plan, sensing study) on a worker
+// thread, answered as JSON. It calls the library as the CLI does and answers with the CLI's JSON
+// records (pushgrasp/records/results_json.h); the HTTP transport is server.h's.
 #pragma once
 
 #include <nlohmann/json.hpp>
