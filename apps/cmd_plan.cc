@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -197,15 +198,14 @@ int RunPlan(const PlanArgs& args) {
     source = args.candidates;
   }
   PlanOptions options = MakePlanOptions(args, scenario, static_cast<int>(candidates.size()));
-  std::filesystem::path out;
+  std::filesystem::path out, report_dir;
   OutputSet outputs(scenario.InputFiles({args.candidates}));  // plan.json and report.html replaced together
   std::ostream* plan_json = nullptr;
-  std::ostream* report_html = nullptr;
   if (!args.out.empty() && WritesOutput()) {  // before the work, so that a bad --out fails at once
     out = args.out;
     PrepareOutputDirectory("--out", args.out);
     plan_json = &outputs.Open("--out", (out / "plan.json").string());
-    report_html = &outputs.Open("--out", (out / "report.html").string());
+    report_dir = outputs.AddDirectory("--out", out, {"report.html"});
   }
 
   StageProgress progress;
@@ -236,7 +236,11 @@ int RunPlan(const PlanArgs& args) {
   json["record"] = Record(scenario, options.seed, scenario.simulation, {{"--candidates", args.candidates}});
   if (!out.empty()) {
     *plan_json << json.dump(2) << "\n";
-    *report_html << PlanReport(scenario, options, result, candidates, command_line);
+    const std::filesystem::path report = report_dir / "report.html";
+    std::ofstream file(report);
+    file << PlanReport(scenario, options, result, candidates, command_line);
+    file.close();
+    if (!file) throw InputError(report.string() + ": cannot write the report");
     outputs.Commit();
   }
   if (args.json) {

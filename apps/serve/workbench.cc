@@ -100,6 +100,15 @@ std::map<std::string, std::string> ScenarioValues(const Scenario& s) {
   return v;
 }
 
+// A setting by its key, section and value alone (the grasp's have no declaration in the form).
+FormField Setting(std::string key, std::string section, std::string value) {
+  FormField f;
+  f.key = std::move(key);
+  f.section = std::move(section);
+  f.value = std::move(value);
+  return f;
+}
+
 // The valid values of a declared number: "[0, 1]", ">= 0", "< 90", "" if any.
 std::string RangeText(const FieldSpec& spec) {
   const bool low = std::isfinite(spec.min), high = std::isfinite(spec.max);
@@ -146,7 +155,7 @@ std::vector<FormField> FormFields(const Scenario& scenario) {
     if (spec == specs.end()) continue;  // the part's outline keys (the part is opened as a file)
     const FieldSpec& s = spec->second;
     const auto it = values.find(key);
-    FormField f{key, section, it != values.end() ? it->second : ""};
+    FormField f = Setting(key, section, it != values.end() ? it->second : "");
     f.kind = KindText(s.kind);
     f.unit = s.unit == "length" ? scenario.units : std::string(s.unit);
     if (s.kind == FieldKind::kNumber || s.kind == FieldKind::kInteger) {
@@ -1050,12 +1059,12 @@ Reply Workbench::Download(const std::string& session_id, const std::string& name
     std::vector<FormField> fields;
     if (!session->grasp_sets.empty()) {
       for (const std::string& set : session->grasp_sets)
-        fields.push_back({set.substr(0, set.find('=')), "grasp", set.substr(set.find('=') + 1)});
+        fields.push_back(Setting(set.substr(0, set.find('=')), "grasp", set.substr(set.find('=') + 1)));
     } else if (session->scenario.grasp_given) {
       const Grasp& g = session->scenario.grasp;
-      fields = {{"grasp.center", "grasp", "[" + Number(g.center.x()) + ", " + Number(g.center.y()) + "]"},
-                {"grasp.angle_deg", "grasp", Number(g.angle / kDegree)},
-                {"grasp.opening", "grasp", Number(g.opening)}};
+      fields = {Setting("grasp.center", "grasp", "[" + Number(g.center.x()) + ", " + Number(g.center.y()) + "]"),
+                Setting("grasp.angle_deg", "grasp", Number(g.angle / kDegree)),
+                Setting("grasp.opening", "grasp", Number(g.opening))};
     }
     for (FormField f : FormFields(session->scenario)) {
       for (const auto& [key, value] : session->overrides)
