@@ -395,7 +395,9 @@ TEST_F(ServeTest, TheFormGivesEachKeyItsUnitRangeAndDocFromItsDeclaration) {
   ASSERT_EQ(got, 200);
   const fs::path file = tmp_ / "downloaded.yaml";
   std::ofstream(file) << yaml;
-  const Scenario downloaded = LoadScenario(file.string(), {}, {.grasp_required = false});
+  ScenarioRequest request;
+  request.grasp_required = false;
+  const Scenario downloaded = LoadScenario(file.string(), {}, request);
   fs::remove(file);
   EXPECT_EQ(downloaded.part.mass_properties.thickness, 5) << yaml;
   EXPECT_EQ(downloaded.part.mass_properties.mass, 0.2);
@@ -490,6 +492,12 @@ TEST_F(ServeTest, TheSensingStudyIsTradeoffsLibraryCall) {
   EXPECT_EQ(budget, 400);
   EXPECT_EQ(too_small["field"], "budget");
   EXPECT_EQ(too_small["error"], "--budget 0: must be an integer from 1 to 9223372036854775807");
+  // Cancellable like the other jobs.
+  ASSERT_EQ(Post("/api/tradeoff", "{" + sensors + R"(, "budget": 100000000, "validation_samples": 100000000})", session).first, 200);
+  EXPECT_EQ(Post("/api/evaluate", R"({"grasp": {"center": [75, 30], "angle_deg": 0, "opening": 180}, "replace": true})", session).first, 409)
+      << "a click replaces no sensing study";
+  EXPECT_EQ(Post("/api/cancel", "{}", session).first, 200);
+  EXPECT_EQ(Wait(session)["state"], "cancelled");
   EXPECT_TRUE(StrayFiles().empty());
 }
 
