@@ -58,6 +58,9 @@ constexpr double kReferenceWindowScale = 4;
 // instead of 0.02 kept every outcome and made fewer fixtures (bench/RESULTS.md, chosen on WavyOutline).
 constexpr std::size_t kAllFixturesUpTo = 2;
 constexpr double kNearJaw = 0.005;
+// Normals closer than this are one edge's: Box2D reports a flush edge's normal from either shape,
+// which differ by the edge's tilt within the contact tolerance (a few 0.01°) [rad].
+constexpr double kSameNormal = 0.5 * std::numbers::pi / 180;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 Vec2 FromB2(const b2Vec2& v) { return {v.x, v.y}; }
@@ -148,9 +151,6 @@ class SlipListener : public b2ContactListener {
 
  private:
   static constexpr int kMaxGroups = 16;
-  // Normals closer than this are one edge's: Box2D reports a flush edge's normal from either shape,
-  // which differ by the edge's tilt within the contact tolerance (a few 0.01°) [rad].
-  static constexpr double kSameNormal = 0.5 * std::numbers::pi / 180;
   struct Group {
     const b2Body* jaw;
     Vec2 first_normal;
@@ -325,8 +325,10 @@ struct Box2dEngine::State {
   bool MaterialBetweenNow();
   std::size_t last_between = 0;  // the piece MaterialBetweenNow found last: where it looks first (a hint only)
   mutable std::size_t extreme_pieces[2] = {0, 0};  // the pieces Between found at the extent's ends (a hint only)
-  // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
-  void FaceInterval(int j, double* lo, double* hi) const;
+  // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none. With
+  // `tip_crests`, also a tip's contacts whose normal is the face's: a flat edge on the arc's crest,
+  // where the arc meets the face line.
+  void FaceInterval(int j, double* lo, double* hi, bool tip_crests = false) const;
   bool RestsStablyOnJaw1() const;
   // A contact of jaw `j`'s body fixture on its flat face: the normal (jaw into part) points forward,
   // within 45° (an end face's is across, the back face's backward; the cuts inside the tips touch only
@@ -334,6 +336,11 @@ struct Box2dEngine::State {
   bool OnFace(int j, b2Contact* contact, const b2WorldManifold& wm) const {
     const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
     return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) > std::abs(wm.normal.y);
+  }
+  // A contact whose normal (jaw into part) is jaw `j`'s face normal, within kSameNormal.
+  bool OnCrest(int j, b2Contact* contact, const b2WorldManifold& wm) const {
+    const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
+    return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) >= std::cos(kSameNormal);
   }
   // A contact of jaw `j`'s body fixture on one of its ends (beside a tip): the normal is across.
   static bool OnEnd(const b2WorldManifold& wm) { return std::abs(wm.normal.y) >= std::abs(wm.normal.x); }
@@ -525,16 +532,17 @@ StripExtent Box2dEngine::State::Between(double face1, double face2) const {
                        face1, face2, b2_linearSlop / scale, nullptr, extreme_pieces);
 }
 
-void Box2dEngine::State::FaceInterval(int j, double* lo, double* hi) const {
+void Box2dEngine::State::FaceInterval(int j, double* lo, double* hi, bool tip_crests) const {
   *lo = std::numeric_limits<double>::infinity();
   *hi = -*lo;
   b2Body* jaw = j == 0 ? jaw1 : jaw2;
   for (b2ContactEdge* e = jaw->GetContactList(); e; e = e->next) {
     if (e->other != part || !e->contact->IsTouching()) continue;
-    if (e->contact->GetFixtureA() != body_fixture[j] && e->contact->GetFixtureB() != body_fixture[j]) continue;
+    const bool body = e->contact->GetFixtureA() == body_fixture[j] || e->contact->GetFixtureB() == body_fixture[j];
+    if (!body && !tip_crests) continue;
     b2WorldManifold wm;
     e->contact->GetWorldManifold(&wm);
-    if (!OnFace(j, e->contact, wm)) continue;
+    if (body ? !OnFace(j, e->contact, wm) : !OnCrest(j, e->contact, wm)) continue;
     for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
       *lo = std::min(*lo, static_cast<double>(wm.points[k].y) / scale);
       *hi = std::max(*hi, static_cast<double>(wm.points[k].y) / scale);
@@ -553,11 +561,13 @@ bool Box2dEngine::State::RestsStablyOnJaw1() const {
 
 // Frictionless jaws hold the part only where the squeeze forces are collinear and the width is at
 // a local minimum: the face intervals overlap, and a single point on one jaw lies strictly inside
-// the other's interval (vertex against vertex is a width maximum).
+// the other's interval (vertex against vertex is a width maximum). A flat edge resting on a tip's
+// crest pushes along the face normal there as on the face: it counts (a part flush on both jaws and
+// overhanging their ends rests on the crests alone).
 bool Box2dEngine::State::FrictionlessEquilibrium() const {
   double lo1, hi1, lo2, hi2;
-  FaceInterval(0, &lo1, &hi1);
-  FaceInterval(1, &lo2, &hi2);
+  FaceInterval(0, &lo1, &hi1, true);
+  FaceInterval(1, &lo2, &hi2, true);
   return lo1 < hi2 && lo2 < hi1;
 }
 

@@ -1,0 +1,67 @@
+// The close's corner cases of issue 29 (docs/physics.md, "When each phase ends", "The verdict"), each
+// from a start that reproduced it, held to the theory answer. They run on both engines
+// (PUSHGRASP_TEST_ENGINE, tests/CMakeLists.txt): the event engine hands its push's end to Box2D's close.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "pushgrasp/evaluator/force_closure.h"
+#include "pushgrasp/evaluator/grasp_measures.h"
+#include "pushgrasp/evaluator/outcome.h"
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/scenario.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "test_parts.h"
+
+namespace pushgrasp {
+namespace {
+
+using namespace pushgrasp::testing;
+
+std::string Describe(const SimulationResult& r) {
+  std::ostringstream os;
+  os << ToString(r.outcome) << " after " << r.steps << " steps";
+  for (const PhaseRecord& p : r.phases)
+    os << "; " << p.name << ": (" << p.part_pose.x << ", " << p.part_pose.y << ", " << Deg(p.part_pose.theta)
+       << "°) jaws " << p.jaw1_x << " " << p.jaw2_x;
+  for (const Contact& c : r.contacts)
+    os << "\n  jaw " << c.jaw << (c.tip ? " tip" : " face") << " at (" << c.point.x() << ", " << c.point.y()
+       << ") normal (" << c.normal.x() << ", " << c.normal.y() << ")";
+  return os.str();
+}
+
+// 1. A frictionless bar flush on both jaws, overhanging both of their ends.
+//
+// Theory. With μ = 0 every contact force lies along its normal. The bar's two long edges lie flush on
+// the parallel jaw faces, so every normal is ±x: the squeeze is in equilibrium when the two jaws' lines
+// of force can be collinear, i.e. their contact intervals along the faces overlap, and here each spans
+// the whole jaw (the bar overhangs both ends). So the close comes to rest: a width minimum, reached
+// long before the step budget. Rest is not force closure: forces all along x resist no force along
+// the faces (the bar slides out along them at the slightest push), whatever the squeeze. The theory
+// answer is no_force_closure, settled. Before the fix this start ended not_settled: the edge rested
+// on the jaws' tip circles, which the frictionless equilibrium test did not count as face contacts.
+TEST(CornerCases, FrictionlessBarFlushOnBothJawsEndsAtRestWithoutForceClosure) {
+  const Part bar = MakePart("thin_bar", {{0, 0}, {150, 0}, {150, 12}, {0, 12}});
+  Gripper g = StandardGripper(0.0);
+  g.tip_radius = 0;  // modelled as its least radius, three skins
+  const Scene scene(bar, g, TestSimulationOptions());
+  Grasp grasp;
+  grasp.center = bar.centroid;
+  grasp.angle = kPi / 2;
+  grasp.opening = 60;
+  // Found by evaluate at 15 mm / 20°, μ = 0 (sample 77 of seed 1): the push lays the bar flush on jaw 1.
+  const SimulationResult r = RunOnce(scene, grasp, PoseError{0, -14.768367251647591, Rad(-3.9301512851129683)});
+  EXPECT_EQ(r.outcome, Outcome::kNoForceClosure) << Describe(r);
+  EXPECT_LT(r.steps, scene.options().max_steps / 10) << Describe(r);
+  ASSERT_EQ(r.phases.size(), 2u) << Describe(r);
+  // At rest flush: the bar's edges along the faces, the jaws its thickness apart.
+  EXPECT_NEAR(std::abs(AngleDiff(r.phases[1].part_pose.theta, -kPi / 2)), 0, Rad(0.2)) << Describe(r);
+  EXPECT_NEAR(r.jaw_separation, 12, 0.005 * bar.diameter) << Describe(r);
+}
+
+
+}  // namespace
+}  // namespace pushgrasp
