@@ -63,5 +63,67 @@ TEST(CornerCases, FrictionlessBarFlushOnBothJawsEndsAtRestWithoutForceClosure) {
 }
 
 
+// The bundled default scenario (configs/default.yaml): the tape dispenser across its body.
+struct DefaultScenario {
+  Part part = MakePart("tape_dispenser", TapeDispenserPolygon());
+  Gripper gripper = StandardGripper(0.5);
+  Grasp grasp = [] {
+    Grasp g;
+    g.center = Vec2(75, 30);
+    g.angle = 0;
+    g.opening = 180;
+    return g;
+  }();
+};
+
+// 2. A creep that crosses the held bound is followed to the cone's edge.
+//
+// Theory. With two contacts the part at rest has its two contact forces equal, opposite and along the
+// segment between them, so rest puts that segment inside or on both cones: the friction the grasp
+// needs is at most μ, and a part whose need is still above μ is sliding. Coulomb sliding on a tip
+// turns the part to where it needs less friction, so the need falls towards μ and the slip stops when
+// it reaches μ (a limiting equilibrium) or the grasp is strictly inside the cones. Either way the part
+// comes to rest needing at most μ: friction_margin = 1 − FrictionNeeded/μ ≥ 0. The verdict's tolerance
+// (μ·1.01) is for the residual of that rest, not a place to stop: before the fix this start (the
+// default scenario at 0.3·d / 30°, sample 621 of seed 1: jaw 1's tip against jaw 2's tip) ended at the
+// first look past μ·1.01, still creeping, with margin −0.00998, 0.22° short of where
+// window_scale 16 comes to rest.
+TEST(CornerCases, ACreepPastTheHeldBoundIsFollowedToTheConesEdge) {
+  const DefaultScenario d;
+  const PoseError error{0, -39.800752395678195, Rad(22.987753198071232)};
+  const Scene scene(d.part, d.gripper, TestSimulationOptions());
+  SimulationResult r = RunOnce(scene, d.grasp, error);
+  ASSERT_EQ(r.outcome, Outcome::kForceClosure) << Describe(r);
+  const double margin = Get(MeasureGrasp(d.part, d.gripper, d.grasp, r), Measure::kFrictionMargin);
+  EXPECT_GE(margin, 0) << Describe(r);
+  // Where the converged close rests: 16× longer windows and 16× stricter tolerances.
+  SimulationOptions fine = TestSimulationOptions();
+  fine.window_scale = 16;
+  const SimulationResult converged = RunOnce(Scene(d.part, d.gripper, fine), d.grasp, error);
+  ASSERT_EQ(converged.outcome, Outcome::kForceClosure) << Describe(converged);
+  EXPECT_NEAR(Deg(AngleDiff(r.phases.back().part_pose.theta, converged.phases.back().part_pose.theta)), 0, 0.05)
+      << Describe(r) << "\nconverged: " << Describe(converged);
+}
+
+// Every success of the default scenario at 0.3·d / 30° has a friction margin ≥ 0 (theory as above).
+// Before the fix, 4 of these 1,000 samples (seed 1) had margins −0.0099 to −0.0100.
+TEST(CornerCases, EverySuccessHasANonNegativeFrictionMargin) {
+  const DefaultScenario d;
+  const Scene scene(d.part, d.gripper, TestSimulationOptions());
+  Simulator sim(scene);
+  std::mt19937_64 rng(29);
+  std::normal_distribution<double> dy(0, 0.3 * d.part.diameter), dtheta(0, Rad(30));
+  int successes = 0;
+  for (int i = 0; i < 300; ++i) {
+    const PoseError e{0, dy(rng), dtheta(rng)};
+    SimulationResult r;
+    if (sim.Run(d.grasp, e, &r) != Outcome::kForceClosure) continue;
+    ++successes;
+    const double margin = Get(MeasureGrasp(d.part, d.gripper, d.grasp, r), Measure::kFrictionMargin);
+    EXPECT_GE(margin, 0) << "error (0, " << e.dy << ", " << Deg(e.dtheta) << "°): " << Describe(r);
+  }
+  EXPECT_GT(successes, 100);
+}
+
 }  // namespace
 }  // namespace pushgrasp

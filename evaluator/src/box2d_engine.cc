@@ -857,8 +857,12 @@ std::optional<Outcome> Box2dEngine::State::Close(bool reached_jaw2) {
     if (!frictionless && commanded - looked_at < stall_window) continue;
     final_contacts = ReadContacts();
     held_at_rest = HeldAtRest(final_contacts, mu, o.friction_tolerance);
-    if (frictionless || held_at_rest ||
-        !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_below, stall_window / kSimDiameter))
+    // Held strictly (at μ itself), or the creep ends: at rest, or too slow to reach its next bound
+    // (held within the tolerance, μ·(1 + tolerance); held so, μ itself: the cone's edge it creeps
+    // towards, so that a success's friction margin is what rest gives, not where a look fell).
+    if (frictionless || (held_at_rest && ForceClosure(final_contacts, mu)) ||
+        !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_at_rest ? 1.0 : held_below,
+                        stall_window / kSimDiameter))
       break;
     looked_at = commanded;
   }
