@@ -125,5 +125,42 @@ TEST(CornerCases, EverySuccessHasANonNegativeFrictionMargin) {
   EXPECT_GT(successes, 100);
 }
 
+// 3. A part's edge on a jaw's rounded tip is a tip contact, whatever fixture Box2D reports it from.
+//
+// Theory (geometry). The jaw's flat face has one normal, the face's; a normal tilted from it belongs
+// to the rounded tip (radius r, centre c), at the arc's point c + r·n with that normal n. Box2D also
+// reports the corner of the jaw's body polygon where the face meets the cut inside the tip's circle
+// (touched through the solver's overlap) with the part edge's tilted normal, at the face's end
+// where the arc begins; before the fix that contact was labelled "face". This start (the default
+// scenario at 0.3·d / 30°, sample 57 of seed 1) rests jaw 1's lower tip on an edge tilted 16.4°.
+TEST(CornerCases, AnEdgeOnAJawTipIsATipContactOnTheArc) {
+  const DefaultScenario d;
+  const Scene scene(d.part, d.gripper, TestSimulationOptions());
+  const SimulationResult r = RunOnce(scene, d.grasp, PoseError{0, -21.965129060223674, Rad(-18.113534224253993)});
+  ASSERT_EQ(r.outcome, Outcome::kForceClosure) << Describe(r);
+  const double radius = d.gripper.tip_radius;  // 1 mm, above its least model (three skins)
+  const double face_end = 0.5 * d.gripper.jaw_length - radius;
+  const double tolerance = 0.005 * d.part.diameter;
+  int tilted = 0;
+  for (const Contact& c : r.contacts) {
+    const double face_x = c.jaw == 1 ? r.phases.back().jaw1_x : r.phases.back().jaw2_x;
+    const double inward = c.jaw == 1 ? 1.0 : -1.0;  // the face's normal's x, jaw into part
+    const double tilt = std::atan2(std::abs(c.normal.y()), inward * c.normal.x());
+    if (!c.tip) {
+      // On the flat face: on its line, within its length, with (to a flush edge's tilt) its normal.
+      EXPECT_LT(tilt, Rad(0.5)) << Describe(r);
+      EXPECT_NEAR(c.point.x(), face_x, tolerance) << Describe(r);
+      EXPECT_LE(std::abs(c.point.y()), face_end + 1e-9) << Describe(r);
+      continue;
+    }
+    if (tilt < Rad(0.5) || tilt > Rad(89.5)) continue;  // a tip's crest or its end face
+    ++tilted;
+    // On the tip's circle.
+    const Vec2 center(face_x - inward * radius, c.point.y() > 0 ? face_end : -face_end);
+    EXPECT_NEAR((c.point - center).norm(), radius, tolerance) << Describe(r);
+  }
+  EXPECT_GT(tilted, 0) << "the start no longer puts an edge on a tip: " << Describe(r);
+}
+
 }  // namespace
 }  // namespace pushgrasp

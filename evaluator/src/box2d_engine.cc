@@ -337,6 +337,14 @@ struct Box2dEngine::State {
     const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
     return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) > std::abs(wm.normal.y);
   }
+  // Whether a face contact of the body fixture at `p` with `normal` (jaw into part) lies where the
+  // flat face ends and the tip's arc begins (within two skins of it) with its normal tilted towards
+  // the jaw's end: there only the arc has such a normal (on the flat face a normal tilts by at most a
+  // flush edge's few 0.01°, and towards the face's middle only where the part would cut the face).
+  bool AtFaceEndOnTheArc(const Vec2& p, const Vec2& normal, double face_half_length) const {
+    return std::abs(p.y()) >= face_half_length - 2 * kSkin / scale && normal.y() * p.y() > 0 &&
+           std::abs(normal.y()) > std::sin(kSameNormal);
+  }
   // A contact whose normal (jaw into part) is jaw `j`'s face normal, within kSameNormal.
   bool OnCrest(int j, b2Contact* contact, const b2WorldManifold& wm) const {
     const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
@@ -892,6 +900,9 @@ std::vector<Contact> Box2dEngine::State::ReadContacts() const {
       const bool tip = fixture != body_fixture[j] || OnEnd(wm);
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
         Vec2 p = FromB2(wm.points[k]) / scale;
+        // The body's corner where the face meets the cut inside the tip's circle, touched through
+        // the solver's overlap by a part edge lying on the arc: a tip contact, where the arc begins.
+        const bool arc = on_face && AtFaceEndOnTheArc(p, normal, face_half_length);
         if (on_face) {
           p = Vec2(surface[j], std::clamp(p.y(), -face_half_length, face_half_length));
         } else if (shape->GetType() == b2Shape::e_circle) {
@@ -900,7 +911,7 @@ std::vector<Contact> Box2dEngine::State::ReadContacts() const {
           p = FromB2(jaw->GetWorldPoint(circle->m_p)) / scale +
               (tip_radius + wm.separations[k] / scale + Excess(e->contact)) * normal;
         }
-        contacts.push_back({j + 1, p, normal, tip});
+        contacts.push_back({j + 1, p, normal, tip || arc});
       }
     }
   }
