@@ -168,18 +168,19 @@ class SlipListener : public b2ContactListener {
 // contacts, rest puts the segment between them inside or on both cones, so a need above μ is a slip
 // that has not ended). So the friction needed (over μ) is looked at once per stall window while the
 // grasp stays static, and the part creeps on while that need still falls: by more than kResolution
-// of itself over the window, and fast enough to reach the held bound within kHorizon of commanded travel at its
-// current rate. A part whose need no longer falls is at rest, held or not.
+// of itself over the window, and fast enough to reach its next bound (the held bound, or μ once held
+// within the tolerance) within kHorizon of commanded travel at its current rate. A part whose need no
+// longer falls is at rest, held or not.
 class CreepWatch {
  public:
   void Clear() { looks_ = 0; }
   // The need at a look `window` of commanded travel [diameters] after the last one (or the first
-  // look); true while the part creeps on towards `held_below`, the need at which it is held.
-  bool CreepsOn(double need, double held_below, double window) {
+  // look); true while the part creeps on towards `bound`, the need it is heading for.
+  bool CreepsOn(double need, double bound, double window) {
     const double fall = need_ - need;
     need_ = need;
     if (looks_++ == 0) return std::isfinite(need);  // no friction would do: nothing to creep towards
-    return fall > kResolution * need && need - held_below < fall / window * kHorizon;
+    return fall > kResolution * need && need - bound < fall / window * kHorizon;
   }
 
  private:
@@ -340,7 +341,7 @@ struct Box2dEngine::State {
   // Whether a face contact of the body fixture at `p` with `normal` (jaw into part) lies where the
   // flat face ends and the tip's arc begins (within two skins of it) with its normal tilted towards
   // the jaw's end: there only the arc has such a normal (on the flat face a normal tilts by at most a
-  // flush edge's few 0.01°, and towards the face's middle only where the part would cut the face).
+  // flush edge's few 0.01°; tilted towards the face's middle at its end, the face would cut the part).
   bool AtFaceEndOnTheArc(const Vec2& p, const Vec2& normal, double face_half_length) const {
     return std::abs(p.y()) >= face_half_length - 2 * kSkin / scale && normal.y() * p.y() > 0 &&
            std::abs(normal.y()) > std::sin(kSameNormal);
@@ -865,9 +866,10 @@ std::optional<Outcome> Box2dEngine::State::Close(bool reached_jaw2) {
     if (!frictionless && commanded - looked_at < stall_window) continue;
     final_contacts = ReadContacts();
     held_at_rest = HeldAtRest(final_contacts, mu, o.friction_tolerance);
-    // Held strictly (at μ itself), or the creep ends: at rest, or too slow to reach its next bound
-    // (held within the tolerance, μ·(1 + tolerance); held so, μ itself: the cone's edge it creeps
-    // towards, so that a success's friction margin is what rest gives, not where a look fell).
+    // It ends held strictly (at μ itself), or when the creep ends: at rest, or too slow to reach its
+    // next bound, the held one, μ·(1 + tolerance), while not held, and μ itself once held within the
+    // tolerance: the cone's edge it creeps towards, so that a success's friction margin is its rest's,
+    // not where a look fell.
     if (frictionless || (held_at_rest && ForceClosure(final_contacts, mu)) ||
         !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_at_rest ? 1.0 : held_below,
                         stall_window / kSimDiameter))
