@@ -58,6 +58,9 @@ constexpr double kReferenceWindowScale = 4;
 // instead of 0.02 kept every outcome and made fewer fixtures (bench/RESULTS.md, chosen on WavyOutline).
 constexpr std::size_t kAllFixturesUpTo = 2;
 constexpr double kNearJaw = 0.005;
+// Normals closer than this are one edge's: Box2D reports a flush edge's normal from either shape,
+// which differ by the edge's tilt within the contact tolerance (a few 0.01°) [rad].
+constexpr double kSameNormal = 0.5 * std::numbers::pi / 180;
 
 b2Vec2 ToB2(const Vec2& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 Vec2 FromB2(const b2Vec2& v) { return {v.x, v.y}; }
@@ -148,9 +151,6 @@ class SlipListener : public b2ContactListener {
 
  private:
   static constexpr int kMaxGroups = 16;
-  // Normals closer than this are one edge's: Box2D reports a flush edge's normal from either shape,
-  // which differ by the edge's tilt within the contact tolerance (a few 0.01°) [rad].
-  static constexpr double kSameNormal = 0.5 * std::numbers::pi / 180;
   struct Group {
     const b2Body* jaw;
     Vec2 first_normal;
@@ -168,18 +168,19 @@ class SlipListener : public b2ContactListener {
 // contacts, rest puts the segment between them inside or on both cones, so a need above μ is a slip
 // that has not ended). So the friction needed (over μ) is looked at once per stall window while the
 // grasp stays static, and the part creeps on while that need still falls: by more than kResolution
-// of itself over the window, and fast enough to reach the held bound within kHorizon of commanded travel at its
-// current rate. A part whose need no longer falls is at rest, held or not.
+// of itself over the window, and fast enough to reach its next bound (the held bound, or μ once held
+// within the tolerance) within kHorizon of commanded travel at its current rate. A part whose need no
+// longer falls is at rest, held or not.
 class CreepWatch {
  public:
   void Clear() { looks_ = 0; }
   // The need at a look `window` of commanded travel [diameters] after the last one (or the first
-  // look); true while the part creeps on towards `held_below`, the need at which it is held.
-  bool CreepsOn(double need, double held_below, double window) {
+  // look); true while the part creeps on towards `bound`, the need it is heading for.
+  bool CreepsOn(double need, double bound, double window) {
     const double fall = need_ - need;
     need_ = need;
     if (looks_++ == 0) return std::isfinite(need);  // no friction would do: nothing to creep towards
-    return fall > kResolution * need && need - held_below < fall / window * kHorizon;
+    return fall > kResolution * need && need - bound < fall / window * kHorizon;
   }
 
  private:
@@ -325,8 +326,10 @@ struct Box2dEngine::State {
   bool MaterialBetweenNow();
   std::size_t last_between = 0;  // the piece MaterialBetweenNow found last: where it looks first (a hint only)
   mutable std::size_t extreme_pieces[2] = {0, 0};  // the pieces Between found at the extent's ends (a hint only)
-  // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none.
-  void FaceInterval(int j, double* lo, double* hi) const;
+  // Face contacts' extent along jaw `j`'s face [user units]; lo > hi if there are none. With
+  // `tip_crests`, also a tip's contacts whose normal is the face's: a flat edge on the arc's crest,
+  // where the arc meets the face line.
+  void FaceInterval(int j, double* lo, double* hi, bool tip_crests = false) const;
   bool RestsStablyOnJaw1() const;
   // A contact of jaw `j`'s body fixture on its flat face: the normal (jaw into part) points forward,
   // within 45° (an end face's is across, the back face's backward; the cuts inside the tips touch only
@@ -334,6 +337,19 @@ struct Box2dEngine::State {
   bool OnFace(int j, b2Contact* contact, const b2WorldManifold& wm) const {
     const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
     return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) > std::abs(wm.normal.y);
+  }
+  // Whether a face contact of the body fixture at `p` with `normal` (jaw into part) lies where the
+  // flat face ends and the tip's arc begins (within two skins of it) with its normal tilted towards
+  // the jaw's end: there only the arc has such a normal (on the flat face a normal tilts by at most a
+  // flush edge's few 0.01°; tilted towards the face's middle at its end, the face would cut the part).
+  bool AtFaceEndOnTheArc(const Vec2& p, const Vec2& normal, double face_half_length) const {
+    return std::abs(p.y()) >= face_half_length - 2 * kSkin / scale && normal.y() * p.y() > 0 &&
+           std::abs(normal.y()) > std::sin(kSameNormal);
+  }
+  // A contact whose normal (jaw into part) is jaw `j`'s face normal, within kSameNormal.
+  bool OnCrest(int j, b2Contact* contact, const b2WorldManifold& wm) const {
+    const double sign = contact->GetFixtureA()->GetBody() == (j == 0 ? jaw1 : jaw2) ? 1.0 : -1.0;
+    return sign * wm.normal.x * (j == 0 ? 1.0 : -1.0) >= std::cos(kSameNormal);
   }
   // A contact of jaw `j`'s body fixture on one of its ends (beside a tip): the normal is across.
   static bool OnEnd(const b2WorldManifold& wm) { return std::abs(wm.normal.y) >= std::abs(wm.normal.x); }
@@ -525,16 +541,17 @@ StripExtent Box2dEngine::State::Between(double face1, double face2) const {
                        face1, face2, b2_linearSlop / scale, nullptr, extreme_pieces);
 }
 
-void Box2dEngine::State::FaceInterval(int j, double* lo, double* hi) const {
+void Box2dEngine::State::FaceInterval(int j, double* lo, double* hi, bool tip_crests) const {
   *lo = std::numeric_limits<double>::infinity();
   *hi = -*lo;
   b2Body* jaw = j == 0 ? jaw1 : jaw2;
   for (b2ContactEdge* e = jaw->GetContactList(); e; e = e->next) {
     if (e->other != part || !e->contact->IsTouching()) continue;
-    if (e->contact->GetFixtureA() != body_fixture[j] && e->contact->GetFixtureB() != body_fixture[j]) continue;
+    const bool body = e->contact->GetFixtureA() == body_fixture[j] || e->contact->GetFixtureB() == body_fixture[j];
+    if (!body && !tip_crests) continue;
     b2WorldManifold wm;
     e->contact->GetWorldManifold(&wm);
-    if (!OnFace(j, e->contact, wm)) continue;
+    if (body ? !OnFace(j, e->contact, wm) : !OnCrest(j, e->contact, wm)) continue;
     for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
       *lo = std::min(*lo, static_cast<double>(wm.points[k].y) / scale);
       *hi = std::max(*hi, static_cast<double>(wm.points[k].y) / scale);
@@ -553,11 +570,13 @@ bool Box2dEngine::State::RestsStablyOnJaw1() const {
 
 // Frictionless jaws hold the part only where the squeeze forces are collinear and the width is at
 // a local minimum: the face intervals overlap, and a single point on one jaw lies strictly inside
-// the other's interval (vertex against vertex is a width maximum).
+// the other's interval (vertex against vertex is a width maximum). A flat edge resting on a tip's
+// crest pushes along the face normal there as on the face: it counts (a part flush on both jaws and
+// overhanging their ends rests on the crests alone).
 bool Box2dEngine::State::FrictionlessEquilibrium() const {
   double lo1, hi1, lo2, hi2;
-  FaceInterval(0, &lo1, &hi1);
-  FaceInterval(1, &lo2, &hi2);
+  FaceInterval(0, &lo1, &hi1, true);
+  FaceInterval(1, &lo2, &hi2, true);
   return lo1 < hi2 && lo2 < hi1;
 }
 
@@ -847,8 +866,13 @@ std::optional<Outcome> Box2dEngine::State::Close(bool reached_jaw2) {
     if (!frictionless && commanded - looked_at < stall_window) continue;
     final_contacts = ReadContacts();
     held_at_rest = HeldAtRest(final_contacts, mu, o.friction_tolerance);
-    if (frictionless || held_at_rest ||
-        !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_below, stall_window / kSimDiameter))
+    // It ends held strictly (at μ itself), or when the creep ends: at rest, or too slow to reach its
+    // next bound, the held one, μ·(1 + tolerance), while not held, and μ itself once held within the
+    // tolerance: the cone's edge it creeps towards, so that a success's friction margin is its rest's,
+    // not where a look fell.
+    if (frictionless || (held_at_rest && ForceClosure(final_contacts, mu)) ||
+        !creep.CreepsOn(FrictionNeeded(final_contacts) / mu, held_at_rest ? 1.0 : held_below,
+                        stall_window / kSimDiameter))
       break;
     looked_at = commanded;
   }
@@ -878,6 +902,9 @@ std::vector<Contact> Box2dEngine::State::ReadContacts() const {
       const bool tip = fixture != body_fixture[j] || OnEnd(wm);
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
         Vec2 p = FromB2(wm.points[k]) / scale;
+        // The body's corner where the face meets the cut inside the tip's circle, touched through
+        // the solver's overlap by a part edge lying on the arc: a tip contact, where the arc begins.
+        const bool arc = on_face && AtFaceEndOnTheArc(p, normal, face_half_length);
         if (on_face) {
           p = Vec2(surface[j], std::clamp(p.y(), -face_half_length, face_half_length));
         } else if (shape->GetType() == b2Shape::e_circle) {
@@ -886,7 +913,7 @@ std::vector<Contact> Box2dEngine::State::ReadContacts() const {
           p = FromB2(jaw->GetWorldPoint(circle->m_p)) / scale +
               (tip_radius + wm.separations[k] / scale + Excess(e->contact)) * normal;
         }
-        contacts.push_back({j + 1, p, normal, tip});
+        contacts.push_back({j + 1, p, normal, tip || arc});
       }
     }
   }
