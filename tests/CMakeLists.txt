@@ -26,7 +26,7 @@ gtest_discover_tests(pushgrasp_tests TEST_FILTER "${PUSHGRASP_SLOW_TESTS}" TEST_
 # The physics tests once more on the event engine (test_parts.h's TestSimulationOptions): both engines
 # are held to the same theory.
 add_test(NAME physics_on_events_engine COMMAND pushgrasp_tests
-  --gtest_filter=PushFunction.*:PushTheory.*:SqueezeFunction.*:Fidelity.*:Outcome.*:OutcomeScenes.*:Simulator.*:CornerCases.*)
+  --gtest_filter=*PushFunction.*:PushTheory.*:SqueezeFunction.*:Fidelity.*:Outcome.*:OutcomeScenes.*:Simulator.*:SimulatorShape.*:CornerCases.*)
 set_tests_properties(physics_on_events_engine PROPERTIES TIMEOUT 900 ENVIRONMENT PUSHGRASP_TEST_ENGINE=events LABELS slow)
 
 # The include order (docs/design.md, "Pipeline and modules"): a module includes only those below it,
