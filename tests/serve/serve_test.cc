@@ -377,7 +377,13 @@ TEST_F(ServeTest, TheFormGivesEachKeyItsUnitRangeAndDocFromItsDeclaration) {
   EXPECT_EQ(form["uncertainty.position_std"]["range"], ">= 0");
   EXPECT_EQ(form["uncertainty.position_std"]["min"], 0);
   EXPECT_FALSE(form["uncertainty.position_std"].contains("max"));
-  EXPECT_EQ(form["uncertainty.position_std"]["doc"], "std of the position error across the closing axis");
+  std::string declared_doc;  // the declaration's own line, not a copy of it
+  const Uncertainty defaults;
+  VisitConfigKeys(defaults, [&](const FieldSpec& spec, const auto&) {
+    if (spec.key == "position_std") declared_doc = spec.doc;
+  });
+  ASSERT_FALSE(declared_doc.empty());
+  EXPECT_EQ(form["uncertainty.position_std"]["doc"], declared_doc);
   EXPECT_EQ(form["planner.budget"]["kind"], "integer");
   EXPECT_EQ(form["plan.validation_samples"]["unit"], "samples");
   EXPECT_FALSE(form["plan.tie_break"]["choices"].empty());
