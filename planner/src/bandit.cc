@@ -33,11 +33,6 @@ constexpr std::array<std::pair<Policy, std::string_view>, 8> kPolicyNames = {
      {Policy::kTopTwo, "top_two"},
      {Policy::kNeighbourThompson, "neighbour_thompson"}}};
 
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
 
 // The recommendation rule of bandit.h, over the active arms.
 int Recommend(const BanditState& s) {

@@ -572,10 +572,6 @@ void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, 
   if ((*out)->low < spec.min) source.Fail(entry, RangeRuleText(spec));
 }
 
-void ReadField(const Source& source, const Entry& entry, const FieldSpec&, Vec2* out) {
-  *out = ReadPoint(source, entry.key, entry.value, entry.dotted);
-}
-
 template <typename Value, typename Get, typename Set>
 void ReadField(const Source& source, const Entry& entry, const FieldSpec& spec, Accessor<Value, Get, Set>* out) {
   Value value = out->get();
