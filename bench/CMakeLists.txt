@@ -50,3 +50,10 @@ add_custom_target(bench_serve
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve_bench.py --binary $<TARGET_FILE:pushgrasp>
   DEPENDS pushgrasp
   USES_TERMINAL)
+
+# The paper's Fig. 2: its three numbers fitted over every candidate, and its grid on both engines
+# (issue 29; docs/sweep.md); updates its section of bench/RESULTS.md.
+add_custom_target(bench_paper_fig2
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_fig2.py --binary $<TARGET_FILE:pushgrasp>
+  DEPENDS pushgrasp
+  USES_TERMINAL)

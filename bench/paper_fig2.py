@@ -1,24 +1,26 @@
 #!/usr/bin/env python3
-"""The paper's Fig. 2 (Kehoe et al. 2014) as a benchmark of both engines (issue 29). (a) Every candidate
-grasp of the default part (`pushgrasp candidates configs/default.yaml`) at the paper's three reported
-cells of its grid — 0.452 at 0.055·d / 5°, 0.550 at 0.172·d / 60°, 0.033 at 0.874·d / 41.7° — with the
-error only across the closing axis (the paper's model) and with the same error along it too
-(`uncertainty.isotropic: true`): per mode the candidate nearest to the three numbers (RMS over the
-cells) and the lowest quality any candidate reaches at 0.874·d. Each cell is one `pushgrasp rank
---policy uniform` run (every candidate gets the same samples, sample j the same pose error for all:
-the stream `evaluate` uses); the best fits are checked with `evaluate`. (b) The paper's grid
-(configs/experiments/paper_sweep.yaml, 10 × 10 cells, 100 samples each) for the best-fitting candidate
-under its mode, `sweep` on `simulation.engine=box2d` and `events` in one run: their agreement per cell
-and the wall time of each, median over alternating runs. Writes its section of bench/RESULTS.md.
+"""The paper's Fig. 2 (Kehoe et al. 2014) as a benchmark of both engines (issue 29).
+(a) Every candidate grasp of the default part (`pushgrasp candidates configs/default.yaml`) at the three
+cells the paper reports — 0.452 at 0.055·d / 5°, 0.550 at 0.172·d / 60°, 0.033 at 0.874·d / 41.7° —
+with the error only across the closing axis (the paper's model) and with the same error along it too
+(`uncertainty.isotropic: true`); one `evaluate` per candidate and cell, every candidate on the same
+pose errors. Per mode and estimator (the paper's pdf-weighted one and the success rate): the
+candidate nearest to the three numbers (RMS over the cells) and the lowest quality any candidate
+reaches at 0.874·d. (b) The paper's grid (configs/experiments/paper_sweep.yaml, 10 × 10 cells, 100
+samples each) for the best pdf-weighted fit under its mode, `sweep` on `simulation.engine=box2d` and on
+`events` in one run: their agreement per cell and the wall time of each, median over alternating runs.
+Writes its section of bench/RESULTS.md. It lowers its own priority (nice 10): the machine is shared.
 
-    nice python3 bench/paper_fig2.py --binary build/bin/pushgrasp     # or: cmake --build build --target bench_paper_fig2
+    python3 bench/paper_fig2.py --binary build/bin/pushgrasp     # or: cmake --build build --target bench_paper_fig2
 """
 import argparse
+import concurrent.futures
 import csv
 import datetime
 import json
 import math
 import os
+import resource
 import statistics
 import subprocess
 import tempfile
@@ -32,27 +34,19 @@ BEGIN = "<!-- paper-fig2:begin (written by bench/paper_fig2.py) -->"
 END = "<!-- paper-fig2:end -->"
 DEFAULT = os.path.join(ROOT, "configs", "default.yaml")
 PAPER_SWEEP = os.path.join(ROOT, "configs", "experiments", "paper_sweep.yaml")
-# The paper's reported cells as (index into the grid's position stds, index into its orientation stds,
-# the paper's quality). The grid is the paper's (10 linearly spaced values each); its 8th position std
-# is 0.8756·d, which the paper prints as 0.874·d, and its 7th orientation std is 41.67°.
-PAPER = [(0, 0, 0.452), (1, 9, 0.550), (7, 6, 0.033)]
+# The paper's reported cells as printed: (position std in d, orientation std in degrees, quality). On its
+# grid (10 values from 0.055·d to 1.11·d) the third is the 8th position std, 0.8756·d.
+PAPER = [(0.055, 5.0, 0.452), (0.172, 60.0, 0.550), (0.874, 41.7, 0.033)]
+ESTIMATORS = {"pdf_weighted": "pdf-weighted (the paper's)", "mean": "success rate (`mean`)"}
 MODES = {"axis-only": ["uncertainty.isotropic=false", "uncertainty.along_axis_std=0"],
          "isotropic": ["uncertainty.isotropic=true"]}
+AUDIT = "c211"  # the audit's isotropic fit (issue 29), shown beside this run's fits
+# Bins of |δy| (across the closing axis) in diameters, for the success rate of the samples not missed.
+BINS = [0, 0.2, 0.4, 0.6, math.inf]
 
 
 def run_json(args):
     return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
-
-
-def grid(binary):
-    """The default grid's position stds, orientation stds and d (one sample per cell, only to read them)."""
-    with tempfile.TemporaryDirectory() as tmp:
-        out = run_json([binary, "sweep", PAPER_SWEEP, "--out", tmp, "--samples", "1", "--json"])
-    return out["positions"], out["orientations_deg"], out["diameter"]
-
-
-def cell_sets(position, orientation):
-    return [f"uncertainty.position_std={position!r}", f"uncertainty.orientation_std_deg={orientation!r}"]
 
 
 def with_sets(args, sets):
@@ -61,23 +55,23 @@ def with_sets(args, sets):
     return args
 
 
-def rank_all(binary, candidates_csv, n_candidates, samples, seed, threads, sets):
-    """Successes per candidate id, every candidate on the same `samples` pose errors."""
-    out = run_json(with_sets([binary, "rank", DEFAULT, "--candidates", candidates_csv, "--policy", "uniform",
-                              "--budget", str(n_candidates * samples), "--seed", str(seed),
-                              "--threads", str(threads), "--json"], sets + ["plan.tie_break=none"]))
-    assert all(r["pulls"] == samples for r in out["ranking"]), "uniform did not give every candidate the same samples"
-    return {r["id"]: r["successes"] for r in out["ranking"]}
-
-
 def grasp_sets(c):
     return [f"grasp.center=[{c['center_x']},{c['center_y']}]", f"grasp.angle_deg={c['angle_deg']}",
             f"grasp.opening={c['opening']}"]
 
 
-def evaluate(binary, c, samples, seed, threads, sets):
-    return run_json(with_sets([binary, "evaluate", DEFAULT, "--samples", str(samples), "--seed", str(seed),
-                               "--threads", str(threads), "--json"], grasp_sets(c) + sets))
+def grid(binary):
+    """The paper's grid as `sweep` makes it: position stds, orientation stds, d (one sample a cell)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = run_json([binary, "sweep", PAPER_SWEEP, "--out", tmp, "--samples", "1", "--json"])
+    return out["positions"], out["orientations_deg"], out["diameter"]
+
+
+def evaluate(binary, c, samples, seed, sets, samples_out):
+    """One `evaluate` at one thread (the pool runs one per core): mean, pdf_weighted, outcomes."""
+    out = run_json(with_sets([binary, "evaluate", DEFAULT, "--samples", str(samples), "--seed", str(seed),
+                              "--threads", "1", "--samples-out", samples_out, "--json"], grasp_sets(c) + sets))
+    return {k: out[k] for k in ("mean", "pdf_weighted", "outcomes")}
 
 
 def sweep(binary, c, seed, threads, sets):
@@ -93,127 +87,157 @@ def rms(values):
     return math.sqrt(sum((v - p) ** 2 for v, (_, _, p) in zip(values, PAPER)) / len(PAPER))
 
 
+def cpu_seconds():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--binary", default=os.path.join(ROOT, "build", "bin", "pushgrasp"))
-    parser.add_argument("--samples", type=int, default=200, help="samples per candidate and cell in the fit")
+    parser.add_argument("--samples", type=int, default=1000, help="samples per candidate and cell in the fit")
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--threads", type=int, default=2, help="evaluate processes at a time; sweep's threads")
     parser.add_argument("--runs", type=int, default=3, help="sweeps per engine, alternating, for the timing")
     parser.add_argument("--results", default=os.path.join(HERE, "RESULTS.md"))
     args = parser.parse_args()
+    os.nice(10)
     started = time.perf_counter()
 
     positions, orientations, d = grid(args.binary)
-    cells = [(positions[i], orientations[j]) for i, j, _ in PAPER]
-    labels = [f"{positions[i] / d:.3f}·d / {orientations[j]:.1f}°" for i, j, _ in PAPER]
-    with tempfile.TemporaryDirectory() as tmp:
-        candidates_csv = os.path.join(tmp, "candidates.csv")
-        subprocess.run([args.binary, "candidates", DEFAULT, "--out", candidates_csv], check=True,
-                       capture_output=True)
-        with open(candidates_csv) as f:
-            candidates = {row["id"]: row for row in csv.DictReader(f)}
-        fit = {}
-        for mode, mode_sets in MODES.items():
-            per_cell = [rank_all(args.binary, candidates_csv, len(candidates), args.samples, args.seed,
-                                 args.threads, mode_sets + cell_sets(*cell)) for cell in cells]
-            rates = {cid: [s[cid] / args.samples for s in per_cell] for cid in candidates}
-            best = min(rates, key=lambda cid: (rms(rates[cid]), cid))
-            lowest = min(rates, key=lambda cid: (rates[cid][2], cid))
-            # The best fit and the lowest at 0.874·d again through `evaluate`: the same numbers (the same
-            # stream) plus the outcomes and the paper's pdf-weighted estimator.
-            check = {cid: [evaluate(args.binary, candidates[cid], args.samples, args.seed, args.threads,
-                                    mode_sets + cell_sets(*cell)) for cell in cells] for cid in {best, lowest}}
-            for cid, runs in check.items():
-                assert [r["outcomes"]["force_closure"] for r in runs] == [round(q * args.samples) for q in rates[cid]], \
-                    f"{cid}: evaluate and rank disagree"
-            fit[mode] = {"rates": rates, "best": best, "lowest": lowest, "check": check}
-            print(f"{mode}: best fit {best} RMS {rms(rates[best]):.3f} "
-                  f"({' / '.join(f'{q:.3f}' for q in rates[best])}); lowest at {labels[2]}: "
-                  f"{rates[lowest][2]:.3f} ({lowest})", flush=True)
+    labels = [f"{p}·d / {o:g}°" for p, o, _ in PAPER]
+    tmp_dir = tempfile.TemporaryDirectory()
+    tmp = tmp_dir.name
+    candidates_csv = os.path.join(tmp, "candidates.csv")
+    subprocess.run([args.binary, "candidates", DEFAULT, "--out", candidates_csv], check=True, capture_output=True)
+    with open(candidates_csv) as f:
+        candidates = {row["id"]: row for row in csv.DictReader(f)}
 
-    mode = min(fit, key=lambda m: rms(fit[m]["rates"][fit[m]["best"]]))
-    chosen = candidates[fit[mode]["best"]]
+    # (a) fit[mode][id] = one result per paper cell; the samples of the third cell stay in tmp.
+    samples_csv = lambda mode, cid, k: os.path.join(tmp, f"{mode}_{cid}_{k}.csv")
+    jobs = {}
+    with concurrent.futures.ThreadPoolExecutor(args.threads) as pool:
+        for mode, mode_sets in MODES.items():
+            for cid, c in candidates.items():
+                for k, (p, o, _) in enumerate(PAPER):
+                    sets = mode_sets + [f"uncertainty.position_std={p * d!r}", f"uncertainty.orientation_std_deg={o}"]
+                    jobs[mode, cid, k] = pool.submit(evaluate, args.binary, c, args.samples, args.seed, sets,
+                                                     samples_csv(mode, cid, k))
+    fit = {mode: {cid: [jobs[mode, cid, k].result() for k in range(len(PAPER))] for cid in candidates}
+           for mode in MODES}
+    fit_wall, fit_cpu = time.perf_counter() - started, cpu_seconds()
+    q = lambda mode, cid, est: [r[est] for r in fit[mode][cid]]
+    best = {(m, e): min(candidates, key=lambda cid: (rms(q(m, cid, e)), cid)) for m in MODES for e in ESTIMATORS}
+    lowest = {(m, e): min(candidates, key=lambda cid: (q(m, cid, e)[2], cid)) for m in MODES for e in ESTIMATORS}
+    for (m, e), cid in best.items():
+        print(f"{m}, {e}: best fit {cid} {' / '.join(f'{x:.3f}' for x in q(m, cid, e))} RMS "
+              f"{rms(q(m, cid, e)):.3f}; lowest at {labels[2]}: {q(m, lowest[m, e], e)[2]:.3f} ({lowest[m, e]})",
+              flush=True)
+
+    # (b) the paper's grid for the best pdf-weighted fit, on both engines.
+    mode = min(MODES, key=lambda m: rms(q(m, best[m, "pdf_weighted"], "pdf_weighted")))
+    chosen = candidates[best[mode, "pdf_weighted"]]
     engines = {"box2d": [], "events": []}
     for _ in range(args.runs):
         for engine in engines:
             engines[engine].append(sweep(args.binary, chosen, args.seed, args.threads,
                                          MODES[mode] + [f"simulation.engine={engine}"]))
-    box, events = engines["box2d"][0][0], engines["events"][0][0]
-    for engine, runs in engines.items():  # every run of an engine gives the same cells
+    for engine, runs in engines.items():
         assert all(r[0]["cells"] == runs[0][0]["cells"] for r in runs), f"{engine}: runs differ"
+    box, events = engines["box2d"][0][0], engines["events"][0][0]
     pairs = list(zip(box["cells"], events["cells"]))
-    diffs = [abs(b["quality"] - e["quality"]) for b, e in pairs]
-    # Samples whose outcome differs, at least: half the outcome counts' L1 distance per cell.
-    moved = [sum(abs(b["outcomes"][k] - e["outcomes"][k]) for k in b["outcomes"]) // 2 for b, e in pairs]
+    same = sum(b["outcomes"] == e["outcomes"] for b, e in pairs)
+    diffs = [abs(b["mean"] - e["mean"]) for b, e in pairs]
+    # Samples ending differently, at least: half the outcome counts' L1 distance per cell.
+    moved = sum(sum(abs(b["outcomes"][k] - e["outcomes"][k]) for k in b["outcomes"]) // 2 for b, e in pairs)
     total = sum(b["samples"] for b, _ in pairs)
     wall = {e: statistics.median(r[1] for r in runs) for e, runs in engines.items()}
     library = {e: statistics.median(r[0]["seconds"] for r in runs) for e, runs in engines.items()}
-    at = lambda out, i, j: out["cells"][i * len(orientations) + j]
-    print(f"grid for {chosen['id']} ({mode}): {sum(x == 0 for x in diffs)}/{len(pairs)} cells the same quality, "
-          f"max |Δ| {max(diffs):.3f}, at least {sum(moved)}/{total} samples differ; events fallbacks "
-          f"{events['fallbacks']}/{total}; wall median box2d {wall['box2d']:.2f} s, events {wall['events']:.2f} s "
-          f"({wall['box2d'] / wall['events']:.2f}×)")
+    ratio = wall["box2d"] / wall["events"]
+    # The grid's cells nearest to the paper's printed ones.
+    nearest = lambda values, v: min(range(len(values)), key=lambda i: abs(values[i] - v))
+    grid_cells = [nearest(positions, p * d) * len(orientations) + nearest(orientations, o) for p, o, _ in PAPER]
+    print(f"grid for {chosen['id']} ({mode}): {same}/{len(pairs)} cells with the same outcome counts, max |Δ| "
+          f"{max(diffs):.3f}, at least {moved}/{total} samples differ; events fallbacks {events['fallbacks']}/{total}; "
+          f"wall median box2d {wall['box2d']:.2f} s, events {wall['events']:.2f} s ({ratio:.2f}×)")
 
-    def row(mode_name, cid, kind):
-        r, runs = fit[mode_name]["rates"][cid], fit[mode_name]["check"][cid]
+    def pose(cid):
         c = candidates[cid]
-        pdf = " / ".join(f"{x['pdf_weighted']:.3f}" for x in runs)
-        return (f"| {mode_name} | {kind} | {cid} ({float(c['center_x']):.2f}, {float(c['center_y']):.2f}), "
-                f"{float(c['angle_deg']):.1f}°, opening {float(c['opening']):.1f} | "
-                + " | ".join(f"{q:.3f}" for q in r) + f" | {rms(r):.3f} | {pdf} |")
+        return (f"{cid} ({float(c['center_x']):.2f}, {float(c['center_y']):.2f}), {float(c['angle_deg']):.1f}°, "
+                f"opening {float(c['opening']):.1f}")
 
-    def caught(mode_name, cid):
-        """At 0.874·d: the share missed (the part not between the jaws) and the success rate of the rest."""
-        o = fit[mode_name]["check"][cid][2]["outcomes"]
-        rest = args.samples - o["missed"]
-        return f"{o['missed'] / args.samples:.2f} missed, {o['force_closure'] / rest:.2f} of the rest succeed"
+    def fit_table(est):
+        rows = {}  # (mode, id) -> what it is, in the order shown
+        for m in MODES:
+            for cid, kind in ((best[m, est], "best fit"), (lowest[m, est], f"lowest at {labels[2]}"),
+                              (AUDIT, "the audit's")):
+                rows.setdefault((m, cid), []).append(kind)
+        return [f"| {m} | {', '.join(kinds)} | {pose(cid)} | " + " | ".join(f"{x:.3f}" for x in q(m, cid, est))
+                + f" | {rms(q(m, cid, est)):.3f} |" for (m, cid), kinds in rows.items()]
 
+    def caught(m, cid):
+        """At the third cell: the share missed (the part not between the jaws), then per bin of |δy| the
+        success rate of the samples not missed, and how many they are."""
+        with open(samples_csv(m, cid, 2)) as f:
+            rows = list(csv.DictReader(f))
+        cells = [f"{sum(r['outcome'] == 'missed' for r in rows) / len(rows):.2f}"]
+        for lo, hi in zip(BINS, BINS[1:]):
+            kept = [r for r in rows if lo <= abs(float(r["dy"])) / d < hi and r["outcome"] != "missed"]
+            wins = sum(r["outcome"] == "force_closure" for r in kept)
+            cells.append(f"{wins / len(kept):.2f} ({len(kept)})" if kept else "–")
+        return f"| {m} | {cid} | " + " | ".join(cells) + " |"
+
+    header = f"| error | which | candidate | {labels[0]} | {labels[1]} | {labels[2]} | RMS |"
     lines = [
         BEGIN,
         "## The paper's Fig. 2: fitting its three numbers, and the grid on both engines",
         "",
-        f"`nice python3 bench/paper_fig2.py --samples {args.samples}` ({datetime.date.today()}, {cpu_model()}, "
-        f"{os.cpu_count()} cores, {args.threads} threads, seed {args.seed}, {time.perf_counter() - started:.0f} s "
-        f"in all, load average {os.getloadavg()[0]:.1f} at the end; docs/sweep.md, \"Fitting the paper's three "
-        f"numbers\"). All {len(candidates)} candidates of configs/default.yaml at the paper's three cells, "
-        f"{args.samples} common samples each (`rank --policy uniform`), success rate (`mean`); d = {d:.1f} mm. "
-        "RMS against the paper's 0.452 / 0.550 / 0.033; the last column is the paper's pdf-weighted "
-        "estimator on the same samples (`evaluate`).",
+        f"`python3 bench/paper_fig2.py --samples {args.samples}` ({datetime.date.today()}, {cpu_model()}, "
+        f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end; docs/sweep.md, \"Fitting "
+        f"the paper's three numbers\"). All {len(candidates)} candidates of configs/default.yaml (d = {d:.1f} mm) "
+        f"at the paper's three cells as it prints them, {args.samples} samples each, seed {args.seed} (every "
+        f"candidate on the same pose errors), default engine; the fit took {fit_wall:.0f} s ({fit_cpu:.0f} CPU s, "
+        f"{args.threads} `evaluate` processes at a time). RMS against the paper's 0.452 / 0.550 / 0.033.",
         "",
-        f"| error | | candidate | {labels[0]} | {labels[1]} | {labels[2]} | RMS | pdf-weighted |",
-        "|---|---|---|---|---|---|---|---|",
-        "| paper | | grasp A1 (drawn only) | 0.452 | 0.550 | 0.033 | | |",
     ]
-    for m in fit:
-        lines.append(row(m, fit[m]["best"], "best fit"))
-        lines.append(row(m, fit[m]["lowest"], f"lowest at {labels[2]}"))
+    for est, title in ESTIMATORS.items():
+        lines += [f"Estimator {title}:", "", header, "|---|---|---|---|---|---|---|",
+                  "| paper | | grasp A1 (drawn only) | 0.452 | 0.550 | 0.033 | |"] + fit_table(est) + [""]
+    bins = [f"{lo}–{hi}·d" if hi < math.inf else f"≥ {lo}·d" for lo, hi in zip(BINS, BINS[1:])]
+    shown = dict.fromkeys([(m, cid) for m in MODES for cid in (best[m, "pdf_weighted"], lowest[m, "pdf_weighted"], AUDIT)])
     lines += [
+        f"At {labels[2]}, the pdf-weighted fits: the share of samples missed (the part not between the jaws) "
+        "and the success rate of the rest by |δy| (across the closing axis), with how many samples that is:",
         "",
-        f"At {labels[2]}, axis-only: {caught('axis-only', fit['axis-only']['lowest'])} for the lowest candidate "
-        f"({fit['axis-only']['lowest']}); isotropic best fit ({fit['isotropic']['best']}): "
-        f"{caught('isotropic', fit['isotropic']['best'])}.",
+        "| error | candidate | missed | " + " | ".join(f"\\|δy\\| {b}" for b in bins) + " |",
+        "|---|---|---|" + "---|" * len(bins),
+    ] + [caught(m, cid) for m, cid in shown] + [
         "",
-        f"The paper's grid (configs/experiments/paper_sweep.yaml, 100 cells × 100 samples) for "
-        f"{chosen['id']} under the {mode} error, `sweep` with `--set simulation.engine=box2d` and `events`, "
-        f"{args.runs} runs each alternating (each engine's runs bit-identical):",
+        f"The paper's grid (configs/experiments/paper_sweep.yaml, 100 cells × 100 samples, seed {args.seed}) for "
+        f"{chosen['id']} under the {mode} error, `sweep --threads {args.threads}` with `--set "
+        f"simulation.engine=box2d` and `events`, runs alternating, {args.runs} per engine (each engine's runs "
+        "bit-identical):",
         "",
         "| | box2d | events |",
         "|---|---|---|",
         f"| wall time, median | {wall['box2d']:.2f} s | {wall['events']:.2f} s |",
         f"| library's `seconds`, median | {library['box2d']:.2f} s | {library['events']:.2f} s |",
-        f"| ratio box2d / events (wall) | | {wall['box2d'] / wall['events']:.2f}× |",
+        f"| ratio box2d / events (wall) | | {ratio:.2f}× |",
         f"| fallbacks | | {events['fallbacks']} of {total} |",
-        "| quality at the three cells | " + " / ".join(f"{at(box, i, j)['quality']:.2f}" for i, j, _ in PAPER) + " | "
-        + " / ".join(f"{at(events, i, j)['quality']:.2f}" for i, j, _ in PAPER) + " |",
-        f"| minimum, maximum cell | {box['min']['quality']:.2f}, {box['max']['quality']:.2f} | "
+        "| pdf-weighted at the grid's " + ", ".join(
+            f"{positions[i // len(orientations)] / d:.4f}·d / {orientations[i % len(orientations)]:.2f}°"
+            for i in grid_cells) + " | " + " / ".join(f"{box['cells'][i]['pdf_weighted']:.3f}" for i in grid_cells)
+        + " | " + " / ".join(f"{events['cells'][i]['pdf_weighted']:.3f}" for i in grid_cells) + " |",
+        f"| lowest, highest cell (`mean`) | {box['min']['quality']:.2f}, {box['max']['quality']:.2f} | "
         f"{events['min']['quality']:.2f}, {events['max']['quality']:.2f} |",
         "",
-        f"Agreement: {sum(x == 0 for x in diffs)} of {len(pairs)} cells the same quality, largest difference "
-        f"{max(diffs):.3f} (mean {statistics.mean(diffs):.4f}); at least {sum(moved)} of {total} samples end "
-        "differently (half the outcome counts' distance, per cell).",
+        f"Agreement: {same} of {len(pairs)} cells have the same outcome counts on both engines; the largest "
+        f"difference in a cell's success rate is {max(diffs):.3f} (mean {statistics.mean(diffs):.4f}); at least "
+        f"{moved} of {total} samples end differently (half the outcome counts' distance, per cell). Whole run: "
+        f"{time.perf_counter() - started:.0f} s.",
         END,
     ]
+    tmp_dir.cleanup()
     replace_section(args.results, BEGIN, END, "\n".join(lines))
 
 
