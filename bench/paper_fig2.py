@@ -37,7 +37,8 @@ PAPER_SWEEP = os.path.join(ROOT, "configs", "experiments", "paper_sweep.yaml")
 # The paper's reported cells as printed: (position std in d, orientation std in degrees, quality). On its
 # grid (10 values from 0.055·d to 1.11·d) the third is the 8th position std, 0.8756·d.
 PAPER = [(0.055, 5.0, 0.452), (0.172, 60.0, 0.550), (0.874, 41.7, 0.033)]
-ESTIMATORS = {"pdf_weighted": "pdf-weighted (the paper's)", "mean": "success rate (`mean`)"}
+ESTIMATORS = ("pdf_weighted", "mean")  # the paper's estimator and the success rate
+SHORT = {"pdf_weighted": "pdf-weighted", "mean": "success rate"}
 MODES = {"axis-only": ["uncertainty.isotropic=false", "uncertainty.along_axis_std=0"],
          "isotropic": ["uncertainty.isotropic=true"]}
 AUDIT = "c211"  # the audit's isotropic fit (issue 29), shown beside this run's fits
@@ -166,14 +167,17 @@ def main():
         return (f"{cid} ({float(c['center_x']):.2f}, {float(c['center_y']):.2f}), {float(c['angle_deg']):.1f}°, "
                 f"opening {float(c['opening']):.1f}")
 
-    def fit_table(est):
-        rows = {}  # (mode, id) -> what it is, in the order shown
-        for m in MODES:
-            for cid, kind in ((best[m, est], "best fit"), (lowest[m, est], f"lowest at {labels[2]}"),
-                              (AUDIT, "the audit's")):
-                rows.setdefault((m, cid), []).append(kind)
-        return [f"| {m} | {', '.join(kinds)} | {pose(cid)} | " + " | ".join(f"{x:.3f}" for x in q(m, cid, est))
-                + f" | {rms(q(m, cid, est)):.3f} |" for (m, cid), kinds in rows.items()]
+    rows = {}  # (mode, id) -> {what it is: [by which estimators]}, in the order shown
+    for m in MODES:
+        for kind, chosen_by in (("best fit", best), (f"lowest at {labels[2]}", lowest)):
+            for est in ESTIMATORS:
+                rows.setdefault((m, chosen_by[m, est]), {}).setdefault(kind, []).append(SHORT[est])
+        rows.setdefault((m, AUDIT), {})["the audit's fit"] = []
+    what = lambda kinds: "; ".join(k + (f" ({', '.join(e)})" if e else "") for k, e in kinds.items())
+    pair = lambda m, cid, f: f"{f(q(m, cid, 'pdf_weighted')):.3f} ({f(q(m, cid, 'mean')):.3f})"
+    fit_rows = [f"| {m} | {what(kinds)} | {pose(cid)} | "
+                + " | ".join(pair(m, cid, lambda v, k=k: v[k]) for k in range(len(PAPER))) + f" | {pair(m, cid, rms)} |"
+                for (m, cid), kinds in rows.items()]
 
     def caught(m, cid):
         """At the third cell: the share missed (the part not between the jaws), then per bin of |δy| the
@@ -187,7 +191,6 @@ def main():
             cells.append(f"{wins / len(kept):.2f} ({len(kept)})" if kept else "–")
         return f"| {m} | {cid} | " + " | ".join(cells) + " |"
 
-    header = f"| error | which | candidate | {labels[0]} | {labels[1]} | {labels[2]} | RMS |"
     lines = [
         BEGIN,
         "## The paper's Fig. 2: fitting its three numbers, and the grid on both engines",
@@ -197,12 +200,13 @@ def main():
         f"the paper's three numbers\"). All {len(candidates)} candidates of configs/default.yaml (d = {d:.1f} mm) "
         f"at the paper's three cells as it prints them, {args.samples} samples each, seed {args.seed} (every "
         f"candidate on the same pose errors), default engine; the fit took {fit_wall:.0f} s ({fit_cpu:.0f} CPU s, "
-        f"{args.threads} `evaluate` processes at a time). RMS against the paper's 0.452 / 0.550 / 0.033.",
+        f"{args.threads} `evaluate` processes at a time). Each entry: the pdf-weighted quality (the paper's "
+        "estimator), and in brackets the success rate (`mean`); RMS against the paper's 0.452 / 0.550 / 0.033.",
         "",
-    ]
-    for est, title in ESTIMATORS.items():
-        lines += [f"Estimator {title}:", "", header, "|---|---|---|---|---|---|---|",
-                  "| paper | | grasp A1 (drawn only) | 0.452 | 0.550 | 0.033 | |"] + fit_table(est) + [""]
+        f"| error | which | candidate | {labels[0]} | {labels[1]} | {labels[2]} | RMS |",
+        "|---|---|---|---|---|---|---|",
+        "| paper | | grasp A1 (drawn only) | 0.452 | 0.550 | 0.033 | |",
+    ] + fit_rows + [""]
     bins = [f"{lo}–{hi}·d" if hi < math.inf else f"≥ {lo}·d" for lo, hi in zip(BINS, BINS[1:])]
     shown = dict.fromkeys([(m, cid) for m in MODES for cid in (best[m, "pdf_weighted"], lowest[m, "pdf_weighted"], AUDIT)])
     lines += [
