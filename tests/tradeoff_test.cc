@@ -325,6 +325,41 @@ TEST(TradeoffCli, SensorsRankedByTimePerPick) {
   EXPECT_EQ(json["sensors_by_time_per_pick"][0], a <= b ? "sharp" : "blurry");
 }
 
+// With mass properties the study maximises the lift: the report quotes the lift's quality, the one
+// its time per pick counts, not the force-closure rate beside it.
+TEST(TradeoffCli, WithALiftTheReportQuotesTheLiftsQuality) {
+  const fs::path dir = TempDir("sensors_lift");
+  std::ofstream(dir / "sensors.yaml") << "pick_time_s: 3\nretry_time_s: 2\nsensors:\n"
+                                         "  - {name: sharp, position_std: 2, orientation_std_deg: 2, along_axis_std: 2, sensing_time_s: 4}\n";
+  const auto run = Pushgrasp({"tradeoff", kConfigs + "default.yaml", "--out", (dir / "out").string(), "--sensors",
+                              (dir / "sensors.yaml").string(), "--budget", "200", "--validation-samples", "300",
+                              "--set", "candidates.angle_step_deg=45", "--set", "part.thickness=5", "--set",
+                              "part.density=2700", "--set", "gripper.grip_force=5"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::ifstream file(dir / "out" / "tradeoff.json");
+  const nlohmann::json level = nlohmann::json::parse(file)["levels"][0];
+  ASSERT_TRUE(level.contains("lift_quality"));
+  ASSERT_NE(level["lift_quality"], level["quality"]) << "a grip force this low must drop some grasps";
+  std::ifstream html_file(dir / "out" / "tradeoff.html");
+  const std::string html((std::istreambuf_iterator<char>(html_file)), std::istreambuf_iterator<char>());
+  char lift[64];
+  std::snprintf(lift, sizeof lift, "at quality %.4f", level["lift_quality"].get<double>());
+  EXPECT_THAT(html, HasSubstr(lift));
+  EXPECT_THAT(html, HasSubstr("every quality is the lift's"));
+}
+
+// A study where nothing ever succeeds recommends no sensor (its times per pick are all infinite).
+TEST(TradeoffReport, NoSensorIsRecommendedWhenNoneGivesASuccessfulPick) {
+  TradeoffReportInput in;
+  const double never = std::numeric_limits<double>::infinity();
+  in.levels = {{"camera_a", 5, 4, 5, "c206", "camera_a", 0, 0, 0.01, 0, 0, 0.01, never},
+               {"camera_b", 10, 8, 10, "c043", "camera_b", 0, 0, 0.01, 0, 0, 0.01, never}};
+  in.table_order = {0, 1};
+  const std::string sentence = TradeoffRecommendation(in);
+  EXPECT_THAT(sentence, HasSubstr("No sensor gives a successful pick"));
+  EXPECT_THAT(sentence, ::testing::Not(HasSubstr("Choose")));
+}
+
 TEST(TradeoffCli, BadInputsExit2NamingTheFlagOrTheFileLineKey) {
   const fs::path dir = TempDir("bad");
   std::ofstream(dir / "typo.yaml") << "pick_time_s: 3\nsensors:\n  - name: a\n    position_std: 2\n"

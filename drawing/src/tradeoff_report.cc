@@ -109,6 +109,9 @@ std::string TradeoffRecommendation(const TradeoffReportInput& in) {
   if (in.levels.empty()) return "";
   if (!in.Grid()) {
     const TradeoffReportLevel& pick = in.levels[in.table_order.front()];
+    if (!std::isfinite(pick.time_per_pick_s))  // the shortest is infinite: no level ever succeeds
+      return "No sensor gives a successful pick: every level's quality is 0 with the best grasp the study found "
+             "(see the table); recommending one would be arbitrary.";
     std::string sentence = Format("Choose %s: its expected time per successful pick, %.3g s, is the shortest, at quality "
                                   "%s with grasp %s",
                                   pick.name.c_str(), pick.time_per_pick_s,

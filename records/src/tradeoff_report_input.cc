@@ -24,6 +24,8 @@ TradeoffReportInput TradeoffReportOf(const Scenario& scenario, const TradeoffOpt
                        setup.candidates, options.rank.epsilon, options.rank.delta, static_cast<long long>(setup.cap),
                        static_cast<long long>(options.validation_samples), static_cast<unsigned long long>(options.seed),
                        scenario.uncertainty.isotropic ? ", isotropic position error" : "");
+  if (!result.levels.empty() && result.levels.front().quality.success == Success::kLift)
+    in.settings += "; every quality is the lift's: held when lifted";
   in.fixed_id = result.fixed.id;
   in.fixed_from = setup.fixed_given ? "given by --grasp" : "the most accurate level's best";
   in.positions = setup.positions;
@@ -31,11 +33,14 @@ TradeoffReportInput TradeoffReportOf(const Scenario& scenario, const TradeoffOpt
   in.table_order = LevelsByTimePerPick(setup, result);
   in.contours = targets;
   in.digits = DigitsFor(targets);
+  // Every quality in the report is the success the study maximises (with mass properties, held in the
+  // lift), the one its time per pick counts.
   for (const LevelResult& l : result.levels) {
     const Uncertainty& u = l.level.uncertainty;
+    const Interval best = l.quality.chosen_interval(), fixed = l.fixed.chosen_interval();
     in.levels.push_back({l.level.name, u.position_std, u.orientation_std / kDegree, u.AlongAxisStd(), l.best.id,
-                         l.found_at, l.quality.mean, l.quality.ci_low, l.quality.ci_high, l.fixed.mean,
-                         l.fixed.ci_low, l.fixed.ci_high,
+                         l.found_at, l.quality.chosen_rate(), best.low, best.high, l.fixed.chosen_rate(), fixed.low,
+                         fixed.high,
                          setup.Grid() ? std::numeric_limits<double>::quiet_NaN() : TimePerPick(setup, l, l.quality)});
   }
   for (const TargetAnswer& inv : result.targets)
@@ -45,7 +50,8 @@ TradeoffReportInput TradeoffReportOf(const Scenario& scenario, const TradeoffOpt
                         inv.target, inv.answer.scale, std::string(ToString(setup.target_axis)).c_str(),
                         inv.at->level.uncertainty.position_std, scenario.units.c_str(),
                         inv.at->level.uncertainty.orientation_std / kDegree, inv.at->best.id.c_str(),
-                        inv.at->quality.mean, inv.at->quality.ci_low, inv.at->quality.ci_high)
+                        inv.at->quality.chosen_rate(), inv.at->quality.chosen_interval().low,
+                        inv.at->quality.chosen_interval().high)
                : Printf("Target %g: not reached at any scale searched.", inv.target));
   return in;
 }
