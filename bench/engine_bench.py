@@ -10,6 +10,8 @@ bench/RESULTS.md.
     nice python3 bench/engine_bench.py --binary build/bin/pushgrasp --samples 300 --reference-samples 100
 """
 import argparse
+import collections
+import csv
 import json
 import os
 import re
@@ -31,6 +33,27 @@ CELLS = {"narrow": (0.055, 5), "wide": (0.3, 30)}
 def evaluate(binary, config, samples, sets, tmp, tag, accuracy="default", threads=2):
     """One `evaluate` run: its JSON and its --samples-out rows in index order."""
     return evaluate_rows(binary, config, samples, sets, accuracy, tmp, tag, threads)
+
+
+def evaluate_events(binary, config, samples, sets, tmp, tag):
+    """engine=events: its JSON, its --samples-out rows in index order and its fallbacks' reasons
+    (PUSHGRASP_FALLBACK_REASONS=1 prints one stderr line per fallback)."""
+    csv_path = os.path.join(tmp, tag + ".csv")
+    args = [binary, "evaluate", config, "--samples", str(samples), "--threads", "2", "--json",
+            "--samples-out", csv_path]
+    for s in sets + ["simulation.engine=events"]:
+        args += ["--set", s]
+    run = subprocess.run(args, check=True, capture_output=True, text=True,
+                         env=dict(os.environ, PUSHGRASP_FALLBACK_REASONS="1"))
+    with open(csv_path) as f:
+        rows = sorted(csv.DictReader(f), key=lambda r: int(r["index"]))
+    reasons = collections.Counter(line.split(": ", 1)[1] for line in run.stderr.splitlines()
+                                  if line.startswith("pushgrasp fallback: "))
+    return json.loads(run.stdout), rows, reasons
+
+
+def reasons_text(reasons):
+    return "; ".join(f"{n} {why}" for why, n in reasons.most_common()) or "none"
 
 
 def quantile(values, q):
@@ -63,17 +86,32 @@ def main():
     parser.add_argument("--reference-samples", type=int, default=100)
     parser.add_argument("--callgrind-samples", type=int, default=300)
     parser.add_argument("--out", default=os.path.join(HERE, "RESULTS.md"))
+    parser.add_argument("--reasons-only", metavar="SCENARIOS",
+                        help="comma-separated scenario names: print their fallbacks' reasons per cell and stop")
     args = parser.parse_args()
 
+    if args.reasons_only:
+        with tempfile.TemporaryDirectory() as tmp:
+            chosen = args.reasons_only.split(",")
+            for name, config, d in scenarios(tmp):
+                if name not in chosen:
+                    continue
+                for cell, (pos, ori) in CELLS.items():
+                    unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
+                    ev, _, reasons = evaluate_events(args.binary, config, args.samples, unc, tmp, name + cell)
+                    print(f"{name} {cell}: {ev['fallbacks']}/{args.samples}: {reasons_text(reasons)}", flush=True)
+        return
+
     rows = []
+    all_reasons = collections.Counter()
     with tempfile.TemporaryDirectory() as tmp:
         for name, config, d in scenarios(tmp):
             for cell, (pos, ori) in CELLS.items():
                 unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
                 tag = f"{name}_{cell}"
                 box, box_rows = evaluate(args.binary, config, args.samples, unc, tmp, tag + "_b")
-                ev, ev_rows = evaluate(args.binary, config, args.samples, unc + ["simulation.engine=events"], tmp,
-                                       tag + "_e")
+                ev, ev_rows, reasons = evaluate_events(args.binary, config, args.samples, unc, tmp, tag + "_e")
+                all_reasons.update(reasons)
                 n_ref = args.reference_samples
                 _, ref_rows = evaluate(args.binary, config, n_ref, unc, tmp, tag + "_r", accuracy="reference")
                 same = sum(a["outcome"] == b["outcome"] for a, b in zip(box_rows, ev_rows))
@@ -89,7 +127,7 @@ def main():
                        "quality_box2d": box["quality"], "quality_events": ev["quality"],
                        "turn_median": statistics.median(solved) if solved else 0.0,
                        "turn_p99": quantile(solved, 0.99), "turn_over_0_1": sum(x > 0.1 for x in solved),
-                       "turn_solved": len(solved)}
+                       "turn_solved": len(solved), "reasons": reasons_text(reasons)}
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr)
         default = os.path.join(ROOT, "configs", "default.yaml")
@@ -137,6 +175,10 @@ def main():
               f"fallbacks {fallbacks} of {total} ({100 * fallbacks / total:.1f}%); agreement with the reference "
               f"{sum(r['ref_box2d'] for r in rows)}/{n_ref} (box2d) and {sum(r['ref_events'] for r in rows)}/{n_ref} "
               "(events).", "",
+              "Fallbacks by reason (PushEnd::reason; per cell, most frequent first):", "",
+              "| scenario | cell | fallbacks | reasons |", "|---|---|---|---|"]
+    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} |" for r in rows]
+    lines += ["", f"All cells: {reasons_text(all_reasons)}.", "",
               f"Instructions per sample (callgrind, 1 thread, {args.callgrind_samples} samples of configs/default.yaml, "
               "both engines in one run):", "",
               "| uncertainty | box2d | events | ratio |", "|---|---|---|---|"]

@@ -1,12 +1,22 @@
 // The event engine (issue 29, stage 1): the push solved in closed form (event_push.h), the close
 // stepped in Box2D from where the push left the part. A sample whose push the solver does not
 // handle exactly runs on Box2D from the start, and is counted (FellBack).
+#include <cstdio>
+#include <cstdlib>
+
 #include "box2d_engine.h"
 #include "event_push.h"
 #include "simulation_engine.h"
 
 namespace pushgrasp {
 namespace {
+
+// PUSHGRASP_FALLBACK_REASONS=1: every fallback's reason on stderr, one line each (bench/engine_bench.py
+// tallies them); a diagnostic, so it is read from the environment, not a scenario key.
+const bool kPrintReasons = [] {
+  const char* v = std::getenv("PUSHGRASP_FALLBACK_REASONS");
+  return v != nullptr && v[0] == '1';
+}();
 
 class EventEngine final : public SimulationEngine {
  public:
@@ -26,6 +36,7 @@ class EventEngine final : public SimulationEngine {
     }
     const PushEnd push = AnalyticPush(problem);
     fell_back_ = push.kind == PushEnd::Kind::kFallback;
+    if (fell_back_ && kPrintReasons) std::fprintf(stderr, "pushgrasp fallback: %s\n", push.reason.c_str());
     const Outcome outcome = fell_back_ ? box2d_.Run(grasp, error, detail, variation, record_steps)
                                        : box2d_.CloseFrom(grasp, push, detail, record_steps);
     if (detail) {

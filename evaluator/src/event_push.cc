@@ -18,14 +18,15 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 // Tolerances, in part diameters.
-constexpr double kTipMargin = 0.01;  // a contact this close to a jaw's rounded tip, or hull material
-                                     // this close to jaw 2's end beside its flat face: Box2D decides
+constexpr double kTipMargin = 0.01;  // hull material this close to jaw 2's end beside its flat face:
+                                     // Box2D decides
 constexpr double kFootBand = 0.0005;  // a flush edge whose centre of mass projects this close to an end
                                       // is on a watershed (Box2D's solver decides it there)
 constexpr double kOnFace = 1e-9;      // a second vertex this close to the face is on it (a flush edge)
 constexpr int kMaxSegments = 64;      // more pivots than any hull needs: something is cycling
 constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
+constexpr double kTipStep = 0.004;    // a tip contact's RK4 step in jaw travel (Box2D's default step)
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
 
@@ -45,6 +46,59 @@ double StepTo(double from, double to, int dir, double period) {
   double d = std::fmod(dir * (to - from), period);
   if (d <= 0) d += period;
   return dir * d;
+}
+
+// Jaw 1 as the part's core hull meets it (docs/physics.md, "Contacts on jaw 1's tips"): the core
+// segment of its flat face (x = F − κ, |y| ≤ face_end: the hull's core touches it at 2κ, both skins)
+// and its tips' circles (centres (F − R, ±(h − R)): touching at R + κ). Box2D's jaw hexagon less
+// these lies inside the circles.
+enum Piece { kFacePiece, kUpperTip, kLowerTip, kPieces };
+
+struct Touch {
+  double gap = 0;    // distance less the contact distance (0: touching, < 0: overlapping)
+  Vec2 core{0, 0};   // the part's core point nearest the piece
+  Vec2 jaw{0, 0};    // the piece's core point nearest the part
+  Vec2 normal{1, 0}; // jaw → part
+  int vertex = -1;   // the hull vertex at `core`, or -1 inside an edge
+};
+
+// The nearest point of segment ab to p, and whether it is an end (0: a, 1: b, -1: inside).
+Vec2 NearestOnSegment(const Vec2& p, const Vec2& a, const Vec2& b, int* end) {
+  const Vec2 e = b - a;
+  const double len2 = e.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+  *end = t == 0 ? 0 : t == 1 ? 1 : -1;
+  return a + t * e;
+}
+
+// The quasi-static twist per unit of jaw travel (v, ω) at one contact: surface point p, normal n
+// (jaw → part), offset r = p − c. Sticking: p moves with the jaw, (1, 0). Sliding (σ = ±1): the
+// force on the cone's edge n + σμ·t, t = n rotated +90°; p keeps the jaw's speed along n.
+struct Twist {
+  Vec2 v{0, 0};
+  double omega = 0;
+  bool ok = false;  // a compressive push with slip opposing friction (the mode holds)
+};
+Twist ContactTwist(const Vec2& r, const Vec2& n, double rho, double mu, int sigma) {
+  const double rho2 = rho * rho;
+  const Vec2 t(-n.y(), n.x());
+  Twist tw;
+  if (sigma == 0) {
+    tw.omega = -r.y() / (rho2 + r.squaredNorm());
+    tw.v = Vec2(1 + tw.omega * r.y(), -tw.omega * r.x());
+    const Vec2 f(rho2 + r.x() * r.x(), r.x() * r.y());  // the sticking force's direction
+    tw.ok = f.dot(n) > 0 && std::abs(f.dot(t)) <= mu * f.dot(n);
+    return tw;
+  }
+  const Vec2 f = n + sigma * mu * t;
+  const double w = Cross(r, f) / rho2;
+  const Vec2 u = f + w * Vec2(-r.y(), r.x());  // the contact point's velocity per unit force
+  const double lambda = n.x() / u.dot(n);
+  tw.v = lambda * f;
+  tw.omega = lambda * w;
+  const double slip = (lambda * u - Vec2(1, 0)).dot(t);
+  tw.ok = u.dot(n) > 0 && lambda > 0 && sigma * slip <= 0;
+  return tw;
 }
 
 }  // namespace
@@ -95,10 +149,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   const Polygon& hull = pb.hull;
   const int n = static_cast<int>(hull.size());
   const double d = pb.diameter, kappa = pb.skin, mu = pb.mu;
-  const double flat = pb.half_length - pb.tip_radius - kTipMargin * d;  // a contact's |y| stays under it
-  const double strip = pb.half_length + kTipMargin * d;                 // jaw 2 watched within |y| <= it
-  const double face_end = pb.half_length - pb.tip_radius - pb.skin;     // where the flat face's contacts end
-  if (n < 3 || !(pb.mean_radius > 0) || flat <= 0) return fallback("degenerate part or jaws");
+  const double rho = pb.mean_radius, tip_r = pb.tip_radius;
+  const double strip = pb.half_length + kTipMargin * d;          // jaw 2 watched within |y| <= it
+  const double face_end = pb.half_length - tip_r - kappa;        // the flat face's core segment: |y| <= it
+  const double tip_y = pb.half_length - tip_r;                   // the tips' centres, at x = F − R
+  if (n < 3 || !(rho > 0) || face_end <= 0) return fallback("degenerate part or jaws");
 
   // The state: the centre of mass, the angle, jaw 1's face, the travel since first contact.
   Vec2 c = pb.center;
@@ -121,17 +176,238 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();
   };
 
-  // First contact: the hull's lowest x.
-  int pivot = 0;
-  for (int i = 1; i < n; ++i)
-    if (placed(i, c, theta).x() < placed(pivot, c, theta).x()) pivot = i;
-  face = placed(pivot, c, theta).x() - kappa;
+  // How the hull's core meets one of jaw 1's pieces with jaw 1's face at F.
+  auto touch = [&](int piece, const Vec2& center, double angle, double F) {
+    Touch best;
+    best.gap = std::numeric_limits<double>::infinity();
+    auto consider = [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
+      const double gap = (core - jaw).norm() - reach;
+      if (gap < best.gap) {
+        best.gap = gap;
+        best.core = core;
+        best.jaw = jaw;
+        best.vertex = vertex;
+      }
+    };
+    if (piece == kFacePiece) {
+      const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
+      for (int i = 0; i < n; ++i) {
+        int e = -1;
+        const Vec2 v = placed(i, center, angle);
+        consider(v, NearestOnSegment(v, ka, kb, &e), 2 * kappa, i);
+      }
+      for (const Vec2& k : {ka, kb})
+        for (int i = 0; i < n; ++i) {
+          int e = -1;
+          const Vec2 q = NearestOnSegment(k, placed(i, center, angle), placed((i + 1) % n, center, angle), &e);
+          if (e < 0) consider(q, k, 2 * kappa, -1);  // an edge's ends are the vertices, above
+        }
+    } else {
+      const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+      bool inside = true;
+      for (int i = 0; i < n; ++i) {
+        int e = -1;
+        const Vec2 a = placed(i, center, angle), b = placed((i + 1) % n, center, angle);
+        inside = inside && Cross(b - a, tc - a) > 0;
+        consider(NearestOnSegment(tc, a, b, &e), tc, tip_r + kappa, e == 0 ? i : e == 1 ? (i + 1) % n : -1);
+      }
+      if (inside) best.gap = -best.gap - 2 * (tip_r + kappa);  // the circle's centre inside the hull
+    }
+    best.normal = (best.core - best.jaw).normalized();
+    return best;
+  };
+
+  // First contact: the least jaw travel at which a piece of jaw 1 meets a feature of the hull, each
+  // pair in closed form (a point moving along +x meets a vertex's disc or an edge's offset line).
+  double first = std::numeric_limits<double>::infinity();
+  {
+    // A point at height y moving along +x, `lead` ahead of jaw 1's face, first `reach` from the hull.
+    auto meet = [&](double y, double reach, double lead) {
+      for (int i = 0; i < n; ++i) {
+        const Vec2 a = placed(i, c, theta), b = placed((i + 1) % n, c, theta);
+        if (std::abs(a.y() - y) <= reach) first = std::min(first, a.x() - std::sqrt(reach * reach - (a.y() - y) * (a.y() - y)) - lead);
+        const Vec2 e = b - a, m = Vec2(e.y(), -e.x()).normalized();  // the outward normal (counter-clockwise)
+        if (m.x() >= 0) continue;
+        const double x = a.x() + (reach - (y - a.y()) * m.y()) / m.x();
+        const double t = (Vec2(x, y) - reach * m - a).dot(e) / e.squaredNorm();
+        if (t > 0 && t < 1) first = std::min(first, x - lead);
+      }
+    };
+    for (int i = 0; i < n; ++i) {
+      const Vec2 v = placed(i, c, theta);
+      if (std::abs(v.y()) <= face_end) first = std::min(first, v.x() - kappa);
+    }
+    for (const double sign : {-1.0, 1.0}) {
+      meet(sign * face_end, 2 * kappa, -kappa);  // the face's ends: core at F − κ
+      meet(sign * tip_y, tip_r + kappa, -tip_r);
+    }
+  }
+  if (!std::isfinite(first)) return fallback("the part beside jaw 1");
+  face = first;
   if (face < pb.jaw1_face) return fallback("the part reaches behind jaw 1's face at the start");
   if (jaw2_gap(c, theta) <= pb.jaw2_reach) return fallback("the part starts within reach of jaw 2");
   int lifted = -1;  // a vertex just lifted off the face by the pivot (not its next flush)
+  int pivot = -1;   // the vertex on jaw 1's flat face; -1: the contact is on a tip (or the face's end)
+  {
+    const Touch t = touch(kFacePiece, c, theta, face);
+    if (t.vertex >= 0 && std::abs(t.jaw.y()) < face_end && t.gap <= kOnFace * d) pivot = t.vertex;
+  }
+  if (pivot >= 0) face = placed(pivot, c, theta).x() - kappa;  // exactly
+
+  // A contact on a tip's circle or the face's end, integrated (docs/physics.md, "Contacts on jaw 1's
+  // tips"): until the contact is back on the flat face (pivot set, kFace) or an edge lies flush on
+  // its line (pivot one of its ends, kFlush), else `end` says why it stopped (kDone).
+  enum class TipExit { kFace, kFlush, kDone };
+  auto tip_push = [&](int& segment) {
+    Touch t[kPieces];
+    for (int p = 0; p < kPieces; ++p) t[p] = touch(p, c, theta, face);
+    // The touching piece; at a tie of the face's end and a tip (an edge flush past the face's end)
+    // the tip, which alone holds once the edge turns about it.
+    int active = kFacePiece;
+    for (const int p : {kUpperTip, kLowerTip})
+      if (t[p].gap <= t[active].gap + kOnFace * d) active = p;
+    bool initially[kPieces];  // the other pieces touching at the start: an event only if overlapped
+    for (int p = 0; p < kPieces; ++p) initially[p] = p != active && t[p].gap <= kOnFace * d;
+    // The mode the limit surface allows at a contact: 0 sticking, ±1 sliding with friction along ±t,
+    // 2 none (a jam).
+    auto mode_at = [&](const Touch& tc, const Vec2& center) {
+      const Vec2 r = tc.core - kappa * tc.normal - center;
+      if (ContactTwist(r, tc.normal, rho, mu, 0).ok) return 0;
+      const Vec2 f(rho * rho + r.x() * r.x(), r.x() * r.y());
+      const int sigma = f.dot(Vec2(-tc.normal.y(), tc.normal.x())) >= 0 ? 1 : -1;
+      if (ContactTwist(r, tc.normal, rho, mu, sigma).ok) return sigma;
+      if (ContactTwist(r, tc.normal, rho, mu, -sigma).ok) return -sigma;
+      return 2;
+    };
+    struct S {
+      Vec2 c{0, 0};
+      double theta = 0, face = 0, travel = 0;
+    };
+    int mode = mode_at(t[active], c);
+    auto rate = [&](const S& st, Vec2* v) {
+      const Touch tc = touch(active, st.c, st.theta, st.face);
+      const Twist tw = ContactTwist(tc.core - kappa * tc.normal - st.c, tc.normal, rho, mu, mode);
+      *v = tw.v;
+      return tw.omega;
+    };
+    // RK4 in jaw travel, then the contact made exact along its normal.
+    auto advance = [&](const S& s0, double h) {
+      Vec2 v1, v2, v3, v4;
+      const double w1 = rate(s0, &v1);
+      const double w2 = rate({s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h}, &v2);
+      const double w3 = rate({s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h}, &v3);
+      const double w4 = rate({s0.c + h * v3, s0.theta + h * w3, s0.face + h}, &v4);
+      S s1{s0.c + h / 6 * (v1 + 2 * v2 + 2 * v3 + v4), s0.theta + h / 6 * (w1 + 2 * w2 + 2 * w3 + w4), s0.face + h,
+           s0.travel + h};
+      const Touch tc = touch(active, s1.c, s1.theta, s1.face);
+      s1.c -= tc.gap * tc.normal;
+      return s1;
+    };
+    enum TipEvent { kNone, kModeChange, kOther, kBackOnFace, kOffTip, kReachJaw2, kOverBudget };
+    auto event_at = [&](const S& st) {
+      const Touch ta = touch(active, st.c, st.theta, st.face);
+      if (mode_at(ta, st.c) != mode) return kModeChange;
+      for (int p = 0; p < kPieces; ++p) {
+        if (p == active) continue;
+        const double g = touch(p, st.c, st.theta, st.face).gap;
+        if (initially[p] ? g < -kOnFace * d : g <= 0) return kOther;
+      }
+      if (active == kFacePiece) {
+        if (ta.vertex >= 0 && std::abs(ta.jaw.y()) < face_end) return kBackOnFace;
+      } else if (ta.normal.x() <= 0) {
+        return kOffTip;  // past the tip's quarter: jaw 1 no longer pushes there
+      }
+      if (jaw2_gap(st.c, st.theta) <= pb.jaw2_reach) return kReachJaw2;
+      if (st.travel > pb.max_travel) return kOverBudget;
+      return kNone;
+    };
+    if (mode == 2) {
+      fallback("a tip contact that jams");
+      return TipExit::kDone;
+    }
+    S st{c, theta, face, travel};
+    auto keep = [&] {
+      c = st.c;
+      theta = st.theta;
+      face = st.face;
+      travel = st.travel;
+    };
+    const double h = kTipStep * d;
+    for (;;) {
+      const S next = advance(st, h);
+      if (event_at(next) == kNone) {
+        st = next;
+        continue;
+      }
+      double lo = 0, hi = h;  // no event after lo, one after hi
+      for (int b = 0; b < kBisections; ++b) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid == lo || mid == hi) break;
+        (event_at(advance(st, mid)) != kNone ? hi : lo) = mid;
+      }
+      st = advance(st, hi);
+      keep();
+      if (!std::isfinite(travel) || !std::isfinite(c.x()) || !std::isfinite(c.y())) {
+        fallback("a singular segment");
+        return TipExit::kDone;
+      }
+      const Touch ta = touch(active, c, theta, face);
+      switch (event_at(st)) {
+        case kNone:
+        case kModeChange:
+          mode = mode_at(ta, c);
+          if (mode == 2) {
+            fallback("a tip contact that jams");
+            return TipExit::kDone;
+          }
+          if (++segment >= kMaxSegments) {
+            fallback("too many pivots");
+            return TipExit::kDone;
+          }
+          continue;
+        case kOther: {
+          // An edge flush on the face's line (within the face or past its end) ends it; another
+          // meeting of two pieces is the crease between the face's end and a tip, or both tips.
+          int on_line = 0, lowest = 0;
+          for (int i = 0; i < n; ++i) {
+            const Vec2 v = placed(i, c, theta);
+            if (v.x() - kappa - face < kOnFace * d) ++on_line;
+            if (v.x() < placed(lowest, c, theta).x()) lowest = i;
+          }
+          if (on_line >= 2) {
+            pivot = lowest;
+            face = placed(pivot, c, theta).x() - kappa;
+            return TipExit::kFlush;
+          }
+          fallback(active == kFacePiece || touch(kFacePiece, c, theta, face).gap <= 0
+                       ? "a contact on the crease of jaw 1's face and tip"
+                       : "a part on both of jaw 1's tips");
+          return TipExit::kDone;
+        }
+        case kBackOnFace:
+          pivot = ta.vertex;
+          return TipExit::kFace;
+        case kOffTip:
+          fallback("a contact slides off jaw 1's tip");
+          return TipExit::kDone;
+        case kReachJaw2:
+          hand_over(c, theta, face, travel, segment + 1);
+          return TipExit::kDone;
+        case kOverBudget:
+          fallback("the push outlasts the step budget");
+          return TipExit::kDone;
+      }
+    }
+  };
 
   for (int segment = 0; segment < kMaxSegments; ++segment) {
     end.segments = segment;
+    if (pivot < 0) {
+      const TipExit exit = tip_push(segment);
+      if (exit == TipExit::kDone) return end;
+      lifted = -1;
+      if (exit == TipExit::kFace) continue;
+    }
     // The vertices on the face: the pivot, and a second one if an edge is flush.
     int flush = -1;
     for (int i = 0; i < n; ++i)
@@ -140,14 +416,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         flush = i;
       }
     const double pivot_y = placed(pivot, c, theta).y();
-    if (std::abs(pivot_y) > flat) return fallback("a contact near jaw 1's tip");
     if (flush >= 0) {
       // An edge reaching past the flat face's end touches it up to there (and the tip's circle at
       // its top): the contacts span the edge clipped to the face, as Box2D's face contacts do.
       const double other_y = placed(flush, c, theta).y();
-      const bool overhangs = std::abs(other_y) > flat;
-      const double reach = overhangs ? std::copysign(std::min(std::abs(other_y), face_end), other_y) : other_y;
-      const double lo = std::min(pivot_y, reach), hi = std::max(pivot_y, reach);
+      const double reach_p = std::clamp(pivot_y, -face_end, face_end), reach_o = std::clamp(other_y, -face_end, face_end);
+      const double lo = std::min(reach_p, reach_o), hi = std::max(reach_p, reach_o);
       if (c.y() > lo + kFootBand * d && c.y() < hi - kFootBand * d) {
         // Mason's stable push: the part rests on the edge, and is pushed on with it (Box2D's settle
         // window, which also gives its solver the contacts' history).
@@ -157,9 +431,15 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         return fallback("a flush edge on a watershed");
       // The part tips onto the end nearer its centre of mass; the other end lifts.
       const bool other_nearer = std::abs(c.y() - other_y) < std::abs(c.y() - pivot_y);
-      if (other_nearer && overhangs) return fallback("a part tipping over jaw 1's tip");
+      if (std::abs(other_nearer ? other_y : pivot_y) > face_end) {  // over the tip: it turns on the tip
+        pivot = -1;
+        continue;
+      }
       lifted = other_nearer ? pivot : flush;
       if (other_nearer) pivot = flush;
+    } else if (std::abs(pivot_y) > face_end) {
+      pivot = -1;  // the vertex is past the flat face
+      continue;
     }
 
     // The pivot's angle φ and its mode.
@@ -236,7 +516,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     auto happened = [&](int event, double phi) {
       switch (event) {
         case kMode: return sticking ? pv.FrictionNeeded(phi) > mu : pv.FrictionNeeded(phi) <= mu;
-        case kTip: return std::abs(at(phi).qy) > flat;
+        case kTip: return std::abs(at(phi).qy) > face_end;
         case kJaw2: {
           const State st = at(phi);
           return jaw2_gap(st.c, st.theta) <= pb.jaw2_reach;
@@ -278,7 +558,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         lifted = -1;  // the neighbour is on the face (its edge vertical): the loop's flush test finds it
         break;
       case kMode: lifted = -1; break;
-      case kTip: return fallback("a contact slides to jaw 1's tip");
+      case kTip:  // on to the face's end: integrated from here
+        pivot = -1;
+        break;
       case kJaw2:  // Box2D makes the contact (with any feature of jaw 2)
         return hand_over(c, theta, face, travel, segment + 1);
       case kBudget: return fallback("the push outlasts the step budget");
