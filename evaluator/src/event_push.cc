@@ -26,6 +26,7 @@ constexpr double kOnFace = 1e-9;      // a second vertex this close to the face 
 constexpr int kMaxSegments = 64;      // more pivots than any hull needs: something is cycling
 constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
+constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
 constexpr double kTipStep = 0.004;    // a tip contact's RK4 step in jaw travel (Box2D's default step)
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
@@ -247,6 +248,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   if (face < pb.jaw1_face) return fallback("the part reaches behind jaw 1's face at the start");
   if (jaw2_gap(c, theta) <= pb.jaw2_reach) return fallback("the part starts within reach of jaw 2");
   int lifted = -1;  // a vertex just lifted off the face by the pivot (not its next flush)
+  bool far_end = false;  // a flush edge's turn about its end farther from the centre
   int pivot = -1;   // the vertex on jaw 1's flat face; -1: the contact is on a tip (or the face's end)
   {
     const Touch t = touch(kFacePiece, c, theta, face);
@@ -306,17 +308,16 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     enum TipEvent { kNone, kModeChange, kOther, kBackOnFace, kOffTip, kReachJaw2, kOverBudget };
     auto event_at = [&](const S& st) {
       const Touch ta = touch(active, st.c, st.theta, st.face);
+      // Past the tip's quarter jaw 1 no longer pushes there: the part is left beside it (the limit
+      // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
+      if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
       if (mode_at(ta, st.c) != mode) return kModeChange;
       for (int p = 0; p < kPieces; ++p) {
         if (p == active) continue;
         const double g = touch(p, st.c, st.theta, st.face).gap;
         if (initially[p] ? g < -kOnFace * d : g <= 0) return kOther;
       }
-      if (active == kFacePiece) {
-        if (ta.vertex >= 0 && std::abs(ta.jaw.y()) < face_end) return kBackOnFace;
-      } else if (ta.normal.x() <= 0) {
-        return kOffTip;  // past the tip's quarter: jaw 1 no longer pushes there
-      }
+      if (active == kFacePiece && ta.vertex >= 0 && std::abs(ta.jaw.y()) < face_end) return kBackOnFace;
       if (jaw2_gap(st.c, st.theta) <= pb.jaw2_reach) return kReachJaw2;
       if (st.travel > pb.max_travel) return kOverBudget;
       return kNone;
@@ -387,8 +388,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         case kBackOnFace:
           pivot = ta.vertex;
           return TipExit::kFace;
-        case kOffTip:
-          fallback("a contact slides off jaw 1's tip");
+        case kOffTip:  // the part is left beside jaw 1: Box2D pushes on (and decides where it goes)
+          hand_over(c, theta, face, travel, segment + 1);
           return TipExit::kDone;
         case kReachJaw2:
           hand_over(c, theta, face, travel, segment + 1);
@@ -429,10 +430,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       if (c.y() >= lo - kFootBand * d && c.y() <= hi + kFootBand * d)
         return fallback("a flush edge on a watershed");
-      // The part tips onto the end nearer its centre of mass; the other end lifts.
-      const bool other_nearer = std::abs(c.y() - other_y) < std::abs(c.y() - pivot_y);
+      // The part tips onto the end of the contacts nearer its centre of mass; the other end lifts.
+      // (The far end instead when the nearer one's turn would not lift the other: docs/physics.md.)
+      const bool other_nearer = (std::abs(c.y() - reach_o) < std::abs(c.y() - reach_p)) != far_end;
       if (std::abs(other_nearer ? other_y : pivot_y) > face_end) {  // over the tip: it turns on the tip
         pivot = -1;
+        far_end = false;
         continue;
       }
       lifted = other_nearer ? pivot : flush;
@@ -463,8 +466,15 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     if (dir == 0) return fallback("a pivot that does not turn");
     if (lifted >= 0) {  // the lifted end must rise off the face under this pivot's turn
       const Vec2 e = placed(lifted, c, theta) - placed(pivot, c, theta);
-      if (-e.y() * dir <= 0) return fallback("a flush edge whose ends do not part");
+      if (-e.y() * dir <= 0) {
+        if (far_end) return fallback("a flush edge whose ends do not part");
+        far_end = true;  // try the turn about the other end
+        std::swap(pivot, lifted);
+        --segment;
+        continue;
+      }
     }
+    far_end = false;
 
     // How far φ can go: the next neighbour flush, or the asymptote where the pivot stops turning.
     double phi_end = std::numeric_limits<double>::quiet_NaN();
