@@ -254,6 +254,7 @@ struct Box2dEngine::State {
   Pose2 start;                // this run's start (Begin): the part frame's pose, ...
   Vec2 centroid_start{0, 0};  // ... and the body's origin
   Polygon contact_hull;       // the hull of the pieces' Box2D cores about the body's origin [user units]
+  std::vector<Polygon> contact_pieces;  // those cores, each convex
 
   Outcome Finish(Outcome outcome) {
     if (detail) {
@@ -408,8 +409,12 @@ void Box2dEngine::State::SetBody(const std::vector<Polygon>& pieces, const Polyg
   }
   for (const Vec2& p : hull) s.hull_local.push_back(p - origin);
   Polygon cores;
-  for (const b2PolygonShape& shape : s.piece_shapes)
-    for (int k = 0; k < shape.m_count; ++k) cores.push_back(FromB2(shape.m_vertices[k]) / s.scale);
+  s.contact_pieces.clear();
+  for (const b2PolygonShape& shape : s.piece_shapes) {
+    s.contact_pieces.emplace_back();
+    for (int k = 0; k < shape.m_count; ++k) s.contact_pieces.back().push_back(FromB2(shape.m_vertices[k]) / s.scale);
+    cores.insert(cores.end(), s.contact_pieces.back().begin(), s.contact_pieces.back().end());
+  }
   s.contact_hull = ConvexHull(cores);
 }
 
@@ -934,6 +939,7 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
   if (const std::optional<Outcome> decided = PreGraspOutcome(placed, g, grasp.opening)) return decided;
   if (push) {
     push->hull = s.contact_hull;
+    push->pieces = s.contact_pieces;
     push->skin = kSkin / s.scale;
     push->mean_radius = s.mean_radius;
     push->mu = s.mu;

@@ -27,7 +27,8 @@ constexpr int kMaxSegments = 64;      // more pivots than any hull needs: someth
 constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
 constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
-constexpr double kTipStep = 0.004;    // a tip contact's RK4 step in jaw travel (Box2D's default step)
+constexpr double kTipStep = 0.004;
+constexpr double kApart = 1e-6;       // core points this far apart are two contacts    // a tip contact's RK4 step in jaw travel (Box2D's default step)
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
 
@@ -178,10 +179,65 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   };
 
   // How the hull's core meets one of jaw 1's pieces with jaw 1's face at F.
+  // What jaw 1's tips meet: the convex cores (the hull's for a part given without them); each core
+  // vertex's index on the hull, or -1.
+  const std::vector<Polygon> own_hull{hull};
+  const std::vector<Polygon>& cores = pb.pieces.empty() ? own_hull : pb.pieces;
+  std::vector<std::vector<int>> on_hull;
+  for (const Polygon& piece : cores) {
+    on_hull.emplace_back();
+    for (const Vec2& v : piece) {
+      int index = -1;
+      for (int i = 0; i < n; ++i)
+        if ((hull[i] - v).norm() <= 1e-12 * d) index = i;
+      on_hull.back().push_back(index);
+    }
+  }
+  // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, the
+  // distance at which they touch, the hull vertex at the core point or -1).
+  auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const auto& fn) {
+    for (std::size_t k = 0; k < cores.size(); ++k) {
+      const Polygon& poly = cores[k];
+      const int m = static_cast<int>(poly.size());
+      if (piece == kFacePiece) {
+        const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
+        for (int i = 0; i < m; ++i) {
+          int e = -1;
+          const Vec2 v = Rotate(poly[i], angle) + center;
+          fn(v, NearestOnSegment(v, ka, kb, &e), 2 * kappa, on_hull[k][i]);
+          const Vec2 w = Rotate(poly[(i + 1) % m], angle) + center;
+          for (const Vec2& end : {ka, kb}) {
+            const Vec2 q = NearestOnSegment(end, v, w, &e);
+            if (e < 0) fn(q, end, 2 * kappa, -1);  // an edge's ends are the vertices, above
+          }
+        }
+      } else {
+        const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+        bool inside = true;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < m; ++i) {
+          int e = -1;
+          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
+          inside = inside && Cross(b - a, tc - a) > 0;
+          nearest = std::min(nearest, (NearestOnSegment(tc, a, b, &e) - tc).norm());
+        }
+        for (int i = 0; i < m; ++i) {
+          int e = -1;
+          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
+          const Vec2 q = NearestOnSegment(tc, a, b, &e);
+          // The circle's centre inside a core: overlapping by its depth and more.
+          const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
+          fn(q, tc, reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
+        }
+      }
+    }
+  };
+  // How the cores meet one of jaw 1's pieces with jaw 1's face at F: the nearest pair, and the gap
+  // of the nearest pair elsewhere (a second contact where it reaches 0).
   auto touch = [&](int piece, const Vec2& center, double angle, double F) {
     Touch best;
     best.gap = std::numeric_limits<double>::infinity();
-    auto consider = [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
+    for_each_pair(piece, center, angle, F, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
       const double gap = (core - jaw).norm() - reach;
       if (gap < best.gap) {
         best.gap = gap;
@@ -189,55 +245,49 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         best.jaw = jaw;
         best.vertex = vertex;
       }
-    };
-    if (piece == kFacePiece) {
-      const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
-      for (int i = 0; i < n; ++i) {
-        int e = -1;
-        const Vec2 v = placed(i, center, angle);
-        consider(v, NearestOnSegment(v, ka, kb, &e), 2 * kappa, i);
-      }
-      for (const Vec2& k : {ka, kb})
-        for (int i = 0; i < n; ++i) {
-          int e = -1;
-          const Vec2 q = NearestOnSegment(k, placed(i, center, angle), placed((i + 1) % n, center, angle), &e);
-          if (e < 0) consider(q, k, 2 * kappa, -1);  // an edge's ends are the vertices, above
-        }
-    } else {
-      const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
-      bool inside = true;
-      for (int i = 0; i < n; ++i) {
-        int e = -1;
-        const Vec2 a = placed(i, center, angle), b = placed((i + 1) % n, center, angle);
-        inside = inside && Cross(b - a, tc - a) > 0;
-        consider(NearestOnSegment(tc, a, b, &e), tc, tip_r + kappa, e == 0 ? i : e == 1 ? (i + 1) % n : -1);
-      }
-      if (inside) best.gap = -best.gap - 2 * (tip_r + kappa);  // the circle's centre inside the hull
-    }
+    });
     best.normal = (best.core - best.jaw).normalized();
     return best;
   };
+  auto second_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& first) {
+    double gap = std::numeric_limits<double>::infinity();
+    for_each_pair(piece, center, angle, F, [&](const Vec2& core, const Vec2& jaw, double reach, int) {
+      if ((core - first.core).norm() > kApart * d) gap = std::min(gap, (core - jaw).norm() - reach);
+    });
+    return gap;
+  };
 
-  // First contact: the least jaw travel at which a piece of jaw 1 meets a feature of the hull, each
+  // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
+  // a contact the tips' model does not have.
+  auto beside_end = [&](const Vec2& center, double angle, double F) {
+    for (const Polygon& poly : cores)
+      for (const Vec2& v : poly) {
+        const Vec2 p = Rotate(v, angle) + center;
+        if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
+      }
+    return false;
+  };
+
+  // First contact: the least jaw travel at which a piece of jaw 1 meets a feature of the cores, each
   // pair in closed form (a point moving along +x meets a vertex's disc or an edge's offset line).
   double first = std::numeric_limits<double>::infinity();
-  {
-    // A point at height y moving along +x, `lead` ahead of jaw 1's face, first `reach` from the hull.
+  for (const Polygon& poly : cores) {
+    const int m = static_cast<int>(poly.size());
+    auto at = [&](int i) -> Vec2 { return Rotate(poly[i % m], theta) + c; };
+    // A point at height y moving along +x, `lead` ahead of jaw 1's face, first `reach` from the core.
     auto meet = [&](double y, double reach, double lead) {
-      for (int i = 0; i < n; ++i) {
-        const Vec2 a = placed(i, c, theta), b = placed((i + 1) % n, c, theta);
+      for (int i = 0; i < m; ++i) {
+        const Vec2 a = at(i), b = at(i + 1);
         if (std::abs(a.y() - y) <= reach) first = std::min(first, a.x() - std::sqrt(reach * reach - (a.y() - y) * (a.y() - y)) - lead);
-        const Vec2 e = b - a, m = Vec2(e.y(), -e.x()).normalized();  // the outward normal (counter-clockwise)
-        if (m.x() >= 0) continue;
-        const double x = a.x() + (reach - (y - a.y()) * m.y()) / m.x();
-        const double t = (Vec2(x, y) - reach * m - a).dot(e) / e.squaredNorm();
+        const Vec2 e = b - a, out = Vec2(e.y(), -e.x()).normalized();  // the outward normal (counter-clockwise)
+        if (out.x() >= 0) continue;
+        const double x = a.x() + (reach - (y - a.y()) * out.y()) / out.x();
+        const double t = (Vec2(x, y) - reach * out - a).dot(e) / e.squaredNorm();
         if (t > 0 && t < 1) first = std::min(first, x - lead);
       }
     };
-    for (int i = 0; i < n; ++i) {
-      const Vec2 v = placed(i, c, theta);
-      if (std::abs(v.y()) <= face_end) first = std::min(first, v.x() - kappa);
-    }
+    for (int i = 0; i < m; ++i)
+      if (std::abs(at(i).y()) <= face_end) first = std::min(first, at(i).x() - kappa);
     for (const double sign : {-1.0, 1.0}) {
       meet(sign * face_end, 2 * kappa, -kappa);  // the face's ends: core at F − κ
       meet(sign * tip_y, tip_r + kappa, -tip_r);
@@ -270,6 +320,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       if (t[p].gap <= t[active].gap + kOnFace * d) active = p;
     bool initially[kPieces];  // the other pieces touching at the start: an event only if overlapped
     for (int p = 0; p < kPieces; ++p) initially[p] = p != active && t[p].gap <= kOnFace * d;
+    const bool second_initially = second_gap(active, c, theta, face, t[active]) <= kOnFace * d;
     // The mode the limit surface allows at a contact: 0 sticking, ±1 sliding with friction along ±t,
     // 2 none (a jam).
     auto mode_at = [&](const Touch& tc, const Vec2& center) {
@@ -305,7 +356,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       s1.c -= tc.gap * tc.normal;
       return s1;
     };
-    enum TipEvent { kNone, kModeChange, kOther, kBackOnFace, kOffTip, kReachJaw2, kOverBudget };
+    enum TipEvent { kNone, kModeChange, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
     auto event_at = [&](const S& st) {
       const Touch ta = touch(active, st.c, st.theta, st.face);
       // Past the tip's quarter jaw 1 no longer pushes there: the part is left beside it (the limit
@@ -317,7 +368,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         const double g = touch(p, st.c, st.theta, st.face).gap;
         if (initially[p] ? g < -kOnFace * d : g <= 0) return kOther;
       }
+      const double g2 = second_gap(active, st.c, st.theta, st.face, ta);
+      if (second_initially ? g2 < -kOnFace * d : g2 <= 0) return kOther;
       if (active == kFacePiece && ta.vertex >= 0 && std::abs(ta.jaw.y()) < face_end) return kBackOnFace;
+      if (beside_end(st.c, st.theta, st.face)) return kBesideEnd;
       if (jaw2_gap(st.c, st.theta) <= pb.jaw2_reach) return kReachJaw2;
       if (st.travel > pb.max_travel) return kOverBudget;
       return kNone;
@@ -380,14 +434,21 @@ PushEnd AnalyticPush(const PushProblem& pb) {
             face = placed(pivot, c, theta).x() - kappa;
             return TipExit::kFlush;
           }
-          fallback(active == kFacePiece || touch(kFacePiece, c, theta, face).gap <= 0
-                       ? "a contact on the crease of jaw 1's face and tip"
-                       : "a part on both of jaw 1's tips");
+          const Touch now[3] = {touch(kFacePiece, c, theta, face), touch(kUpperTip, c, theta, face),
+                                touch(kLowerTip, c, theta, face)};
+          int touching = 0;
+          for (const Touch& tc : now) touching += tc.gap <= kOnFace * d;
+          fallback(touching < 2                   ? "two features of the part on one piece of jaw 1"
+                   : now[kFacePiece].gap <= kOnFace * d ? "a contact on the crease of jaw 1's face and tip"
+                                                        : "a part on both of jaw 1's tips");
           return TipExit::kDone;
         }
         case kBackOnFace:
           pivot = ta.vertex;
           return TipExit::kFace;
+        case kBesideEnd:
+          fallback("the part reaches beside jaw 1's end");
+          return TipExit::kDone;
         case kOffTip:  // the part is left beside jaw 1: Box2D pushes on (and decides where it goes)
           hand_over(c, theta, face, travel, segment + 1);
           return TipExit::kDone;
@@ -409,10 +470,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       lifted = -1;
       if (exit == TipExit::kFace) continue;
     }
-    // The vertices on the face: the pivot, and a second one if an edge is flush.
+    // The vertices on the face: the pivot, and a second one if an edge is flush. Hull behind the
+    // face's line lies beside jaw 1's end: then the tips and the end side are watched too.
     int flush = -1;
+    bool beside = false;
+    for (int i = 0; i < n; ++i) beside = beside || placed(i, c, theta).x() - kappa - face < -kOnFace * d;
     for (int i = 0; i < n; ++i)
-      if (i != pivot && placed(i, c, theta).x() - kappa - face < kOnFace * d) {
+      if (i != pivot && std::abs(placed(i, c, theta).x() - kappa - face) < kOnFace * d) {
         if (flush >= 0) return fallback("three vertices on jaw 1's face");
         flush = i;
       }
@@ -522,7 +586,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       return st;
     };
     // The events as predicates of φ, false at φ0.
-    enum Event { kMode, kTip, kJaw2, kBudget, kJam, kEvents };
+    enum Event { kMode, kTip, kJaw2, kBudget, kJam, kTipTouch, kBesideEnd, kEvents };
     auto happened = [&](int event, double phi) {
       switch (event) {
         case kMode: return sticking ? pv.FrictionNeeded(phi) > mu : pv.FrictionNeeded(phi) <= mu;
@@ -533,6 +597,16 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         }
         case kBudget: return at(phi).travel > pb.max_travel;
         case kJam: return jammed(phi);
+        case kTipTouch: {
+          if (!beside) return false;
+          const State st = at(phi);
+          return touch(kUpperTip, st.c, st.theta, st.face).gap <= 0 || touch(kLowerTip, st.c, st.theta, st.face).gap <= 0;
+        }
+        case kBesideEnd: {
+          if (!beside) return false;
+          const State st = at(phi);
+          return beside_end(st.c, st.theta, st.face);
+        }
       }
       return false;
     };
@@ -575,6 +649,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         return hand_over(c, theta, face, travel, segment + 1);
       case kBudget: return fallback("the push outlasts the step budget");
       case kJam: return fallback("a sliding contact that jams");
+      case kTipTouch: return fallback("the part meets jaw 1's tip beside its face contact");
+      case kBesideEnd: return fallback("the part reaches beside jaw 1's end");
     }
   }
   return fallback("too many pivots");

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "pushgrasp/evaluator/geometry.h"
 
@@ -13,6 +14,8 @@ namespace pushgrasp {
 struct PushProblem {
   Polygon hull;             // the contact hull: cores of the part's convex pieces about the centre of
                             // mass, part frame (counter-clockwise)
+  std::vector<Polygon> pieces;  // the cores themselves (convex, counter-clockwise): what jaw 1's tips
+                                // meet on a non-convex part; empty: the hull's
   double skin = 0;          // every core point is a disc of this radius (Box2D's polygon skin)
   double mean_radius = 0;   // ρ̄ about the centre of mass: rotational inertia m·ρ̄²
   double mu = 0;            // jaw friction
