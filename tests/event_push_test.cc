@@ -239,6 +239,129 @@ TEST(EventPush, WholePushMatchesANumericalIntegration) {
   }
 }
 
+
+// Jaw 1 as a contact sees it, solved here on its own: the flat face's core segment (x = F − κ,
+// |y| ≤ h − R − κ, touching a core point at 2κ) and the tips' circles (centres (F − R, ±(h − R)),
+// touching at R + κ). The nearest pair of a hull feature and a jaw feature: the contact's surface
+// point and its normal (jaw → part).
+struct OwnContact {
+  Vec2 point, normal;
+  double gap;  // distance less the touching distance
+};
+OwnContact OwnJawContact(const PushProblem& pb, const Vec2& c, double theta, double face) {
+  const double k = pb.skin, r = pb.tip_radius, e = pb.half_length - r - k;
+  double best = 1e300;
+  OwnContact out{};
+  auto offer = [&](const Vec2& core, const Vec2& jaw, double reach) {
+    const double gap = (core - jaw).norm() - reach;
+    if (gap < best) {
+      best = gap;
+      out.gap = gap;
+      out.normal = (core - jaw).normalized();
+      out.point = core - k * out.normal;
+    }
+  };
+  auto nearest = [](const Vec2& p, const Vec2& a, const Vec2& b) {
+    const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    return Vec2(a + t * (b - a));
+  };
+  const int n = static_cast<int>(pb.hull.size());
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = Rotate(pb.hull[i], theta) + c, b = Rotate(pb.hull[(i + 1) % n], theta) + c;
+    offer(a, Vec2(face - k, std::clamp(a.y(), -e, e)), 2 * k);
+    for (const double side : {-1.0, 1.0}) {
+      const Vec2 end(face - k, side * e), tip(face - r, side * (pb.half_length - r));
+      offer(nearest(end, a, b), end, 2 * k);
+      offer(nearest(tip, a, b), tip, r + k);
+    }
+  }
+  return out;
+}
+
+// The twist per unit of jaw travel at a contact with normal n (jaw → part), from the limit surface:
+// sticking if the force that makes the contact point move with the jaw lies in the friction cone
+// about n, else sliding on the cone's edge against the slip, the contact keeping the jaw's normal speed.
+Twist OwnContactTwist(const Vec2& r, const Vec2& n, double rho, double mu) {
+  const double rho2 = rho * rho;
+  auto point_velocity = [&](const Vec2& f) {
+    const double omega = (r.x() * f.y() - r.y() * f.x()) / rho2;
+    return Vec2(f.x() - omega * r.y(), f.y() + omega * r.x());
+  };
+  const Vec2 t(-n.y(), n.x());
+  const Vec2 ex = point_velocity(Vec2(1, 0)), ey = point_velocity(Vec2(0, 1));
+  const double det = ex.x() * ey.y() - ey.x() * ex.y();
+  const Vec2 f(ey.y() / det, -ex.y() / det);  // point_velocity(f) = (1, 0)
+  if (f.dot(n) > 0 && std::abs(f.dot(t)) <= mu * f.dot(n))
+    return {f.x(), f.y(), (r.x() * f.y() - r.y() * f.x()) / rho2};
+  const double sigma = f.dot(t) >= 0 ? 1 : -1;
+  const Vec2 g = n + sigma * mu * t;
+  const double lambda = n.x() / point_velocity(g).dot(n);
+  return {lambda * g.x(), lambda * g.y(), lambda * (r.x() * g.y() - r.y() * g.x()) / rho2};
+}
+
+// A problem whose first contact is on jaw 1's upper tip: a square turned so that one corner leads,
+// placed with that corner at `corner_y` (the tip's circle spans h − R < y < h).
+PushProblem TipProblem(double mu, double theta, double corner_y) {
+  const Polygon square{{-20, -20}, {20, -20}, {20, 20}, {-20, 20}};
+  PushProblem pb = OpenProblem(square, mu, theta, 0.14);
+  pb.half_length = 30;
+  pb.tip_radius = 5;
+  int lead = 0;
+  for (int i = 1; i < 4; ++i)
+    if (Rotate(pb.hull[i], theta).x() < Rotate(pb.hull[lead], theta).x()) lead = i;
+  pb.center = Vec2(0, corner_y - Rotate(pb.hull[lead], theta).y());
+  pb.jaw2_face = 80;  // within reach after some push: the push ends by handing over near jaw 2
+  pb.jaw2_reach = 0.5;
+  return pb;
+}
+
+// A push that starts on jaw 1's rounded tip (a corner on the circle, then the corner or an edge
+// rolling on it, possibly back onto the face) against an RK4 integration of the same quasi-static
+// model with a step 40 times finer, its contact found here from the geometry alone.
+TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
+  int checked = 0;
+  for (const double mu : {0.0, 0.2, 0.6}) {
+    for (const double theta0 : {Rad(20), Rad(35), Rad(-25)}) {
+      for (const double corner_y : {26.0, 28.5}) {
+        const PushProblem pb = TipProblem(mu, theta0, corner_y);
+        const PushEnd end = AnalyticPush(pb);
+        if (end.reason == "a contact on the crease of jaw 1's face and tip") continue;  // counted, not solved
+        ASSERT_EQ(end.kind, PushEnd::Kind::kHandOver) << end.reason << " mu " << mu << " from " << Deg(theta0);
+        ++checked;
+        // The first contact: jaw 1's face where the hull first meets it, by bisection.
+        double lo = pb.jaw1_face, hi = 0;
+        for (int b = 0; b < 200; ++b) {
+          const double mid = 0.5 * (lo + hi);
+          (OwnJawContact(pb, pb.center, pb.theta, mid).gap > 0 ? lo : hi) = mid;
+        }
+        Vec2 c = pb.center;
+        double theta = pb.theta, face = hi;
+        auto rate = [&](const Vec2& cc, double th, double f) {
+          const OwnContact k = OwnJawContact(pb, cc, th, f);
+          return OwnContactTwist(k.point - cc, k.normal, pb.mean_radius, mu);
+        };
+        // 400 steps per step of the solver's RK4: the difference shrinks as 1/steps (the fixed step runs
+        // through the mode and feature changes the solver stops at), to 2e-5° at 4000.
+        const int steps = static_cast<int>(std::ceil(end.travel / (0.004 * pb.diameter) * 400));
+        const double h = end.travel / steps;
+        for (int i = 0; i < steps; ++i) {
+          const Twist k1 = rate(c, theta, face);
+          const Twist k2 = rate(c + 0.5 * h * Vec2(k1.vx, k1.vy), theta + 0.5 * h * k1.omega, face + 0.5 * h);
+          const Twist k3 = rate(c + 0.5 * h * Vec2(k2.vx, k2.vy), theta + 0.5 * h * k2.omega, face + 0.5 * h);
+          const Twist k4 = rate(c + h * Vec2(k3.vx, k3.vy), theta + h * k3.omega, face + h);
+          c += h / 6 * Vec2(k1.vx + 2 * k2.vx + 2 * k3.vx + k4.vx, k1.vy + 2 * k2.vy + 2 * k3.vy + k4.vy);
+          theta += h / 6 * (k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega);
+          face += h;
+        }
+        EXPECT_NEAR(face, end.jaw1_face, 1e-9) << "mu " << mu << " from " << Deg(theta0);
+        EXPECT_LT(Deg(std::abs(AngleDiff(theta, end.theta))), 5e-4) << "mu " << mu << " from " << Deg(theta0) << " y " << corner_y;
+        EXPECT_LT((c - end.center).norm(), 2e-4) << "mu " << mu << " from " << Deg(theta0) << " y " << corner_y;
+      }
+    }
+  }
+  EXPECT_GE(checked, 14);
+}
+
 // Moving and turning the part and the grasp together changes nothing: the same outcome, the same
 // pushes solved (or handed to Box2D), the same final contacts relative to the jaws, on the event engine
 // (to Box2D's single precision).

@@ -356,13 +356,17 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       s1.c -= tc.gap * tc.normal;
       return s1;
     };
-    enum TipEvent { kNone, kModeChange, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
+    int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
+    int features = 0;
+    enum TipEvent { kNone, kModeChange, kFeature, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
     auto event_at = [&](const S& st) {
       const Touch ta = touch(active, st.c, st.theta, st.face);
       // Past the tip's quarter jaw 1 no longer pushes there: the part is left beside it (the limit
       // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
       if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
       if (mode_at(ta, st.c) != mode) return kModeChange;
+      // From a vertex onto an edge or back: the twist's derivative jumps, so a step ends there.
+      if (ta.vertex != feature) return kFeature;
       for (int p = 0; p < kPieces; ++p) {
         if (p == active) continue;
         const double g = touch(p, st.c, st.theta, st.face).gap;
@@ -416,6 +420,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
             return TipExit::kDone;
           }
           if (++segment >= kMaxSegments) {
+            fallback("too many pivots");
+            return TipExit::kDone;
+          }
+          continue;
+        case kFeature:
+          feature = ta.vertex;
+          if (++features > 4 * n + kMaxSegments) {
             fallback("too many pivots");
             return TipExit::kDone;
           }
