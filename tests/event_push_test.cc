@@ -437,5 +437,47 @@ TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
   EXPECT_LT(push_differences[push_differences.size() / 2], 0.05);
 }
 
+// The event engine against Box2D where the push meets jaw 1's rounded tips: a rectangle and a
+// triangle longer than the jaw, grasped across (their pushed edge overhangs the jaw, so the first
+// contact is a tip on the edge or a corner on a tip; stage 1 handed every one of these to Box2D).
+// The same outcomes but for a few, few fallbacks, the push's final angle within Box2D's resolution.
+TEST(EventPush, AgreesWithBox2dWhereThePushMeetsJaw1sTips) {
+  SimulationOptions events;
+  events.engine = Engine::kEvents;
+  const Polygon rectangle{{0, 0}, {120, 0}, {120, 40}, {0, 40}}, triangle{{0, 0}, {100, 0}, {50, 80}};
+  for (const auto& [outline, opening] : {std::pair{rectangle, 100.0}, std::pair{triangle, 120.0}}) {
+    const Part part = MakePart("long", outline);
+    const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
+    Simulator box2d(box2d_scene), engine(events_scene);
+    Grasp grasp;
+    grasp.center = part.centroid;
+    grasp.angle = Rad(90);
+    grasp.opening = opening;
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> normal;
+    int same = 0, fallbacks = 0;
+    const int n = 100;
+    std::vector<double> push_differences;
+    for (int k = 0; k < n; ++k) {
+      const PoseError error{0, 6 * normal(rng), Rad(5) * normal(rng)};
+      SimulationResult a, b;
+      box2d.Run(grasp, error, &a);
+      engine.Run(grasp, error, &b);
+      same += a.outcome == b.outcome;
+      if (engine.FellBack()) {
+        ++fallbacks;
+        continue;
+      }
+      if (!a.phases.empty() && !b.phases.empty())
+        push_differences.push_back(Deg(std::abs(AngleDiff(a.phases[0].part_pose.theta, b.phases[0].part_pose.theta))));
+    }
+    ASSERT_FALSE(push_differences.empty());
+    std::sort(push_differences.begin(), push_differences.end());
+    EXPECT_LE(fallbacks, n / 20) << part.name;
+    EXPECT_GE(same, n - 2) << outline.size();
+    EXPECT_LT(push_differences[push_differences.size() / 2], 0.05) << outline.size();
+  }
+}
+
 }  // namespace
 }  // namespace pushgrasp
