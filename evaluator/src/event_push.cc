@@ -28,7 +28,8 @@ constexpr int kBracketGrid = 64;      // the events are bracketed on this many s
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
 constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
 constexpr double kTipStep = 0.004;
-constexpr double kApart = 1e-6;       // core points this far apart are two contacts    // a tip contact's RK4 step in jaw travel (Box2D's default step)
+constexpr double kApart = 1e-6;
+constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) differently: a watershed       // core points this far apart are two contacts    // a tip contact's RK4 step in jaw travel (Box2D's default step)
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
 
@@ -101,6 +102,40 @@ Twist ContactTwist(const Vec2& r, const Vec2& n, double rho, double mu, int sigm
   const double slip = (lambda * u - Vec2(1, 0)).dot(t);
   tw.ok = u.dot(n) > 0 && lambda > 0 && sigma * slip <= 0;
   return tw;
+}
+
+// Whether two contacts on jaw 1 (surface points p, normals n, jaw → part) can push the part along
+// with the jaw, both sticking: forces in their friction cones (μ scaled by `scale`) whose sum is
+// along +x through the centre c (the twist of a pure translation with the jaw, on the limit surface).
+// A small linear program: the cones' edge rays with non-negative weights, (Σf_x, Σf_y, Στ) = (1, 0, 0);
+// feasible iff one of its basic solutions is.
+bool HeldByTwo(const Vec2 p[2], const Vec2 n[2], const Vec2& c, double mu) {
+  double columns[4][3];
+  for (int i = 0; i < 2; ++i)
+    for (int s = 0; s < 2; ++s) {
+      const Vec2 e = n[i] + (s == 0 ? mu : -mu) * Vec2(-n[i].y(), n[i].x());
+      double* col = columns[2 * i + s];
+      col[0] = e.x();
+      col[1] = e.y();
+      col[2] = Cross(p[i] - c, e);
+    }
+  auto det3 = [](const double* a, const double* b, const double* q) {
+    return a[0] * (b[1] * q[2] - b[2] * q[1]) - b[0] * (a[1] * q[2] - a[2] * q[1]) + q[0] * (a[1] * b[2] - a[2] * b[1]);
+  };
+  const double target[3] = {1, 0, 0};
+  for (int skip = 0; skip < 4; ++skip) {
+    const double* m[3];
+    for (int j = 0, k = 0; j < 4; ++j)
+      if (j != skip) m[k++] = columns[j];
+    double scale = 0;
+    for (const double* col : m) scale = std::max({scale, std::abs(col[0]), std::abs(col[1]), std::abs(col[2])});
+    const double det = det3(m[0], m[1], m[2]);
+    if (!(std::abs(det) > 1e-12 * scale * scale * scale)) continue;
+    // Cramer's rule: every weight non-negative.
+    if (det3(target, m[1], m[2]) / det >= 0 && det3(m[0], target, m[2]) / det >= 0 && det3(m[0], m[1], target) / det >= 0)
+      return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -249,12 +284,32 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     best.normal = (best.core - best.jaw).normalized();
     return best;
   };
-  auto second_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& first) {
-    double gap = std::numeric_limits<double>::infinity();
-    for_each_pair(piece, center, angle, F, [&](const Vec2& core, const Vec2& jaw, double reach, int) {
-      if ((core - first.core).norm() > kApart * d) gap = std::min(gap, (core - jaw).norm() - reach);
+  auto second_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& first) {
+    Touch best;
+    best.gap = std::numeric_limits<double>::infinity();
+    for_each_pair(piece, center, angle, F, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
+      const double gap = (core - jaw).norm() - reach;
+      if ((core - first.core).norm() > kApart * d && gap < best.gap) {
+        best.gap = gap;
+        best.core = core;
+        best.jaw = jaw;
+        best.vertex = vertex;
+      }
     });
-    return gap;
+    best.normal = (best.core - best.jaw).normalized();
+    return best;
+  };
+  auto second_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& first) {
+    return second_touch(piece, center, angle, F, first).gap;
+  };
+  // Two contacts on jaw 1 at once: if both can stick, the part is pushed along with the jaw and Box2D
+  // pushes on (its settle window, as on a stable edge); if neither friction 1% lower nor 1% higher
+  // decides it, a watershed; else a contact slides: both fall back.
+  auto two_contacts = [&](const Touch& a, const Touch& b, const char* sliding) {
+    const Vec2 p[2] = {a.core - kappa * a.normal, b.core - kappa * b.normal}, nn[2] = {a.normal, b.normal};
+    if (HeldByTwo(p, nn, c, mu * (1 - kHeldBand))) return hand_over(c, theta, face, travel, end.segments + 1);
+    if (HeldByTwo(p, nn, c, mu * (1 + kHeldBand))) return fallback("two contacts on jaw 1 at a stick/slip watershed");
+    return fallback(sliding);
   };
 
   // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
@@ -445,13 +500,21 @@ PushEnd AnalyticPush(const PushProblem& pb) {
             face = placed(pivot, c, theta).x() - kappa;
             return TipExit::kFlush;
           }
-          const Touch now[3] = {touch(kFacePiece, c, theta, face), touch(kUpperTip, c, theta, face),
-                                touch(kLowerTip, c, theta, face)};
-          int touching = 0;
-          for (const Touch& tc : now) touching += tc.gap <= kOnFace * d;
-          fallback(touching < 2                   ? "two features of the part on one piece of jaw 1"
-                   : now[kFacePiece].gap <= kOnFace * d ? "a contact on the crease of jaw 1's face and tip"
-                                                        : "a part on both of jaw 1's tips");
+          // The contacts now: every piece touching, and a second feature on the active one.
+          std::vector<Touch> contacts;
+          for (int p = 0; p < kPieces; ++p) {
+            const Touch tp = touch(p, c, theta, face);
+            if (tp.gap <= kOnFace * d) contacts.push_back(tp);
+          }
+          const Touch extra = second_touch(active, c, theta, face, ta);
+          if (extra.gap <= kOnFace * d) contacts.push_back(extra);
+          const char* why = contacts.size() != 2 ? "three contacts on jaw 1"
+                            : extra.gap <= kOnFace * d ? "two features of the part sliding on one piece of jaw 1"
+                            : touch(kFacePiece, c, theta, face).gap <= kOnFace * d
+                                ? "a contact sliding on the crease of jaw 1's face and tip"
+                                : "a part sliding on both of jaw 1's tips";
+          if (contacts.size() == 2) two_contacts(contacts[0], contacts[1], why);
+          else fallback(why);
           return TipExit::kDone;
         }
         case kBackOnFace:
@@ -660,7 +723,16 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         return hand_over(c, theta, face, travel, segment + 1);
       case kBudget: return fallback("the push outlasts the step budget");
       case kJam: return fallback("a sliding contact that jams");
-      case kTipTouch: return fallback("the part meets jaw 1's tip beside its face contact");
+      case kTipTouch: {
+        Touch on_face;
+        on_face.core = placed(pivot, c, theta);
+        on_face.normal = Vec2(1, 0);
+        for (const int p : {kUpperTip, kLowerTip}) {
+          const Touch tp = touch(p, c, theta, face);
+          if (tp.gap <= kOnFace * d) return two_contacts(on_face, tp, "a contact sliding on jaw 1's face and tip at once");
+        }
+        return fallback("the part meets jaw 1's tip beside its face contact");
+      }
       case kBesideEnd: return fallback("the part reaches beside jaw 1's end");
     }
   }
