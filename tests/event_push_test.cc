@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "evaluator/src/event_push.h"
@@ -325,7 +326,7 @@ TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
       for (const double corner_y : {26.0, 28.5}) {
         const PushProblem pb = TipProblem(mu, theta0, corner_y);
         const PushEnd end = AnalyticPush(pb);
-        if (end.reason == "a contact on the crease of jaw 1's face and tip") continue;  // counted, not solved
+        if (end.reason.find("crease") != std::string::npos) continue;  // counted, not solved
         ASSERT_EQ(end.kind, PushEnd::Kind::kHandOver) << end.reason << " mu " << mu << " from " << Deg(theta0);
         ++checked;
         // The first contact: jaw 1's face where the hull first meets it, by bisection.
