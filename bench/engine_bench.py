@@ -3,11 +3,12 @@
 (bench/fidelity_bench.py's, invented there; nothing was tuned on them), at narrow (0.055·d, 5°) and
 wide (0.3·d, 30°) uncertainty, on common samples: outcome agreement of `simulation.engine=events`
 with `box2d` and of both with `--accuracy reference`, the final turn's difference events − box2d where
-both succeed, the fallback rate; instructions per sample (callgrind, 1 thread) of both engines in one
+both succeed, the fallback rate and the fallbacks' reasons (PUSHGRASP_FALLBACK_REASONS=1); instructions per sample (callgrind, 1 thread) of both engines in one
 run; and that engine=events gives the same results at 1 and 2 threads. Writes its section of
 bench/RESULTS.md.
 
     nice python3 bench/engine_bench.py --binary build/bin/pushgrasp --samples 300 --reference-samples 100
+    nice python3 bench/engine_bench.py --samples 200 --reasons-only default,rectangle   # just the reasons
 """
 import argparse
 import collections
@@ -153,7 +154,8 @@ def main():
     lines = [BEGIN, "## Event engine, stage 1: the analytic push (issue 29)", "",
              f"`nice python3 bench/engine_bench.py --samples {args.samples} --reference-samples "
              f"{args.reference_samples} --callgrind-samples {args.callgrind_samples}` on {cpu_model()}. "
-             "`simulation.engine=events` solves the push in closed form (docs/physics.md, \"Engines\") and hands "
+             "`simulation.engine=events` solves the push while jaw 1 alone touches the part (in closed form on its "
+             "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
              "Box2D the rest of the push (its settle window, or its approach to jaw 2) and the close; a sample it "
              "cannot solve exactly runs on Box2D from the start (a fallback). Same seed (1), common samples; "
              "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts (bench/fidelity_bench.py's, below the line) "

@@ -27,9 +27,10 @@ constexpr int kMaxSegments = 64;      // more pivots than any hull needs: someth
 constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
 constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
-constexpr double kTipStep = 0.004;
-constexpr double kApart = 1e-6;
-constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) differently: a watershed       // core points this far apart are two contacts    // a tip contact's RK4 step in jaw travel (Box2D's default step)
+constexpr double kTipStep = 0.004;    // the tip contacts' RK4 step in jaw travel (Box2D's default step)
+constexpr double kApart = 1e-6;       // core points this far apart are two contacts
+constexpr int kTipBisections = 40;    // halvings of a tip step at an event: to 4e-15 of the diameter
+constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) differently: a watershed
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
 
@@ -230,10 +231,30 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   }
   // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, the
   // distance at which they touch, the hull vertex at the core point or -1).
-  auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const auto& fn) {
+  // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
+  // none of its pairs can come nearer.
+  std::vector<Vec2> bound_center;
+  std::vector<double> bound_radius;
+  for (const Polygon& poly : cores) {
+    Vec2 mid(0, 0);
+    for (const Vec2& v : poly) mid += v / static_cast<double>(poly.size());
+    double radius = 0;
+    for (const Vec2& v : poly) radius = std::max(radius, (v - mid).norm());
+    bound_center.push_back(mid);
+    bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
+  }
+  auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const double* cutoff, const auto& fn) {
     for (std::size_t k = 0; k < cores.size(); ++k) {
       const Polygon& poly = cores[k];
       const int m = static_cast<int>(poly.size());
+      {
+        const Vec2 mid = Rotate(bound_center[k], angle) + center;
+        int e = -1;
+        const double far = piece == kFacePiece
+                               ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
+                               : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
+        if (far - bound_radius[k] > *cutoff) continue;
+      }
       if (piece == kFacePiece) {
         const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
         for (int i = 0; i < m; ++i) {
@@ -272,7 +293,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto touch = [&](int piece, const Vec2& center, double angle, double F) {
     Touch best;
     best.gap = std::numeric_limits<double>::infinity();
-    for_each_pair(piece, center, angle, F, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
       const double gap = (core - jaw).norm() - reach;
       if (gap < best.gap) {
         best.gap = gap;
@@ -287,7 +308,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto second_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& first) {
     Touch best;
     best.gap = std::numeric_limits<double>::infinity();
-    for_each_pair(piece, center, angle, F, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
       const double gap = (core - jaw).norm() - reach;
       if ((core - first.core).norm() > kApart * d && gap < best.gap) {
         best.gap = gap;
@@ -454,7 +475,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         continue;
       }
       double lo = 0, hi = h;  // no event after lo, one after hi
-      for (int b = 0; b < kBisections; ++b) {
+      for (int b = 0; b < kTipBisections; ++b) {
         const double mid = 0.5 * (lo + hi);
         if (mid == lo || mid == hi) break;
         (event_at(advance(st, mid)) != kNone ? hi : lo) = mid;
