@@ -27,9 +27,11 @@ constexpr int kMaxSegments = 64;      // more pivots than any hull needs: someth
 constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
 constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
-constexpr double kTipStep = 0.004;    // the tip contacts' RK4 step in jaw travel (Box2D's default step)
+constexpr double kTipStep = 0.01;     // the tip contacts' RK4 step in jaw travel (2.5 of Box2D's)
 constexpr double kApart = 1e-6;       // core points this far apart are two contacts
-constexpr int kTipBisections = 40;    // halvings of a tip step at an event: to 4e-15 of the diameter
+constexpr int kTipBisections = 32;    // halvings of a tip step at an event: to 2e-12 of the diameter
+constexpr double kNear = 1e-6;        // an event's test of a contact looks no farther (bounding circles cull the rest)
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) differently: a watershed
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
@@ -290,9 +292,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   };
   // How the cores meet one of jaw 1's pieces with jaw 1's face at F: the nearest pair, and the gap
   // of the nearest pair elsewhere (a second contact where it reaches 0).
-  auto touch = [&](int piece, const Vec2& center, double angle, double F) {
+  // (`limit`: only pairs nearer than it are looked for; none: a gap of +∞.)
+  auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
     Touch best;
-    best.gap = std::numeric_limits<double>::infinity();
+    best.gap = limit;
     for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
       const double gap = (core - jaw).norm() - reach;
       if (gap < best.gap) {
@@ -305,9 +308,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     best.normal = (best.core - best.jaw).normalized();
     return best;
   };
-  auto second_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& first) {
+  auto second_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& first,
+                          double limit = kNoLimit) {
     Touch best;
-    best.gap = std::numeric_limits<double>::infinity();
+    best.gap = limit;
     for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
       const double gap = (core - jaw).norm() - reach;
       if ((core - first.core).norm() > kApart * d && gap < best.gap) {
@@ -320,8 +324,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     best.normal = (best.core - best.jaw).normalized();
     return best;
   };
-  auto second_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& first) {
-    return second_touch(piece, center, angle, F, first).gap;
+  auto second_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& first,
+                        double limit = kNoLimit) {
+    const Touch t = second_touch(piece, center, angle, F, first, limit);
+    return t.gap < limit ? t.gap : kNoLimit;
   };
   // Two contacts on jaw 1 at once: if both can stick, the part is pushed along with the jaw and Box2D
   // pushes on (its settle window, as on a stable edge); if neither friction 1% lower nor 1% higher
@@ -445,10 +451,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       if (ta.vertex != feature) return kFeature;
       for (int p = 0; p < kPieces; ++p) {
         if (p == active) continue;
-        const double g = touch(p, st.c, st.theta, st.face).gap;
+        const Touch tp = touch(p, st.c, st.theta, st.face, kNear * d);
+        const double g = tp.gap < kNear * d ? tp.gap : kNoLimit;
         if (initially[p] ? g < -kOnFace * d : g <= 0) return kOther;
       }
-      const double g2 = second_gap(active, st.c, st.theta, st.face, ta);
+      const double g2 = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
       if (second_initially ? g2 < -kOnFace * d : g2 <= 0) return kOther;
       if (active == kFacePiece && ta.vertex >= 0 && std::abs(ta.jaw.y()) < face_end) return kBackOnFace;
       if (beside_end(st.c, st.theta, st.face)) return kBesideEnd;
