@@ -318,7 +318,7 @@ PushProblem TipProblem(double mu, double theta, double corner_y) {
 
 // A push that starts on jaw 1's rounded tip (a corner on the circle, then the corner or an edge
 // rolling on it, possibly back onto the face) against an RK4 integration of the same quasi-static
-// model with a step 40 times finer, its contact found here from the geometry alone.
+// model with a far finer step, its contact found here from the geometry alone.
 TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
   int checked = 0;
   for (const double mu : {0.0, 0.2, 0.6}) {
@@ -341,8 +341,8 @@ TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
           const OwnContact k = OwnJawContact(pb, cc, th, f);
           return OwnContactTwist(k.point - cc, k.normal, pb.mean_radius, mu);
         };
-        // 400 steps per step of the solver's RK4: the difference shrinks as 1/steps (the fixed step runs
-        // through the mode and feature changes the solver stops at), to 2e-5° at 4000.
+        // 400 steps per 0.004·d (1,000 per step of the solver's RK4): the difference shrinks as
+        // 1/steps (the fixed step runs through the mode and feature changes the solver stops at).
         const int steps = static_cast<int>(std::ceil(end.travel / (0.004 * pb.diameter) * 400));
         const double h = end.travel / steps;
         for (int i = 0; i < steps; ++i) {
