@@ -77,7 +77,8 @@ def instructions(binary, config, samples, sets):
 
 
 def stripped(result):
-    return {k: v for k, v in result.items() if k not in ("seconds", "samples_per_second", "threads")}
+    """The result without timing, thread count and the record (whose argv holds --threads)."""
+    return {k: v for k, v in result.items() if k not in ("seconds", "samples_per_second", "threads", "record")}
 
 
 def main():
