@@ -381,6 +381,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   if (jaw2_gap(c, theta) <= pb.jaw2_reach) return fallback("the part starts within reach of jaw 2");
   int lifted = -1;  // a vertex just lifted off the face by the pivot (not its next flush)
   bool far_end = false;  // a flush edge's turn about its end farther from the centre
+  bool tip_refused = false;  // a flush edge's turn over the tip pressed its other end into the face
   int pivot = -1;   // the vertex on jaw 1's flat face; -1: the contact is on a tip (or the face's end)
   {
     const Touch t = touch(kFacePiece, c, theta, face);
@@ -457,7 +458,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       const double g2 = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
       if (second_initially ? g2 < -kOnFace * d : g2 <= 0) return kOther;
-      if (active == kFacePiece && ta.vertex >= 0 && std::abs(ta.jaw.y()) < face_end) return kBackOnFace;
+      // Back on the flat face's inside, by more than the face loop's own test needs (a band, so that
+      // the two never hand a contact at the face's end to and fro).
+      if (active == kFacePiece && ta.vertex >= 0 && std::abs(placed(ta.vertex, st.c, st.theta).y()) < face_end - kOnFace * d)
+        return kBackOnFace;
       if (beside_end(st.c, st.theta, st.face)) return kBesideEnd;
       if (jaw2_gap(st.c, st.theta) <= pb.jaw2_reach) return kReachJaw2;
       if (st.travel > pb.max_travel) return kOverBudget;
@@ -567,10 +571,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   for (int segment = 0; segment < kMaxSegments; ++segment) {
     end.segments = segment;
     if (pivot < 0) {
+      const double travel0 = travel;
       const TipExit exit = tip_push(segment);
       if (exit == TipExit::kDone) return end;
       lifted = -1;
       if (exit == TipExit::kFace) continue;
+      // Back flush at once: the turn over the tip would press the edge's other end into the face.
+      tip_refused = travel - travel0 <= kOnFace * d;
     }
     // The vertices on the face: the pivot, and a second one if an edge is flush. Hull behind the
     // face's line lies beside jaw 1's end: then the tips and the end side are watched too.
@@ -583,6 +590,16 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         flush = i;
       }
     const double pivot_y = placed(pivot, c, theta).y();
+    bool ghost = false;  // the flush hull edge spans a concavity over a tip: its far end touches nothing
+    if (flush >= 0 && std::abs(placed(flush, c, theta).y()) > face_end && std::abs(pivot_y) < face_end) {
+      const int tip = placed(flush, c, theta).y() > 0 ? kUpperTip : kLowerTip;
+      if (touch(tip, c, theta, face).gap > kOnFace * d && touch(kFacePiece, c, theta, face).vertex == pivot) {
+        ghost = true;
+        beside = true;  // the far end lies beside jaw 1's end: the tips and the end side are watched
+        lifted = flush;  // (not a neighbour to turn flush: it is on the line already)
+        flush = -1;
+      }
+    }
     if (flush >= 0) {
       // An edge reaching past the flat face's end touches it up to there (and the tip's circle at
       // its top): the contacts span the edge clipped to the face, as Box2D's face contacts do.
@@ -598,12 +615,14 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         return fallback("a flush edge on a watershed");
       // The part tips onto the end of the contacts nearer its centre of mass; the other end lifts.
       // (The far end instead when the nearer one's turn would not lift the other: docs/physics.md.)
-      const bool other_nearer = (std::abs(c.y() - reach_o) < std::abs(c.y() - reach_p)) != far_end;
+      const bool other_nearer = (std::abs(c.y() - reach_o) < std::abs(c.y() - reach_p)) != (far_end || tip_refused);
       if (std::abs(other_nearer ? other_y : pivot_y) > face_end) {  // over the tip: it turns on the tip
+        if (tip_refused) return fallback("a flush edge past the face's end that turns about neither end");
         pivot = -1;
         far_end = false;
         continue;
       }
+      tip_refused = false;
       lifted = other_nearer ? pivot : flush;
       if (other_nearer) pivot = flush;
     } else if (std::abs(pivot_y) > face_end) {
@@ -630,7 +649,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     if (jammed(phi0)) return fallback("a sliding contact that jams");
     const int dir = Sign(pv.Rate(phi0, sticking, sigma));
     if (dir == 0) return fallback("a pivot that does not turn");
-    if (lifted >= 0) {  // the lifted end must rise off the face under this pivot's turn
+    if (lifted >= 0 && !ghost) {  // the lifted end must rise off the face under this pivot's turn
       const Vec2 e = placed(lifted, c, theta) - placed(pivot, c, theta);
       if (-e.y() * dir <= 0) {
         if (far_end) return fallback("a flush edge whose ends do not part");
