@@ -20,8 +20,29 @@ namespace {
 using testing::CliRun;
 using testing::Pushgrasp;
 
-// The rectangle's flush starts make the event engine fall back on nearly every sample.
-const std::string kRectangle = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/rectangle.yaml";
+// A C-shaped part grasped on its upper arm, jaw 1 inside the mouth: the lower arm lies behind jaw 1's
+// face, so the event engine falls back on nearly every sample ("the part reaches behind jaw 1's face
+// at the start"; the rectangle this test used once is now solved on its tips).
+const char* const kBehindJaw1 = R"(units: mm
+part:
+  name: c_part
+  vertices: [[0, 0], [100, 0], [100, 25], [30, 25], [30, 75], [100, 75], [100, 100], [0, 100]]
+gripper:
+  jaw_length: 60
+  jaw_thickness: 10
+  max_opening: 200
+  friction: 0.5
+grasp:
+  center: [70, 87.5]
+  angle_deg: 90
+  opening: 50
+uncertainty:
+  position_std: 3
+  orientation_std_deg: 3
+evaluation:
+  samples: 100
+  seed: 1
+)";
 const std::vector<std::string> kEvents = {"--set", "simulation.engine=events"};
 const std::vector<std::string> kBox2d = {"--set", "simulation.engine=box2d"};
 
@@ -45,17 +66,24 @@ nlohmann::json WithoutTiming(nlohmann::json j) {
   return j;
 }
 
-class FallbacksCli : public testing::TempDirTest {};
+class FallbacksCli : public testing::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    scenario_ = Write("c_part.yaml", kBehindJaw1);
+  }
+  std::string scenario_;  // the C-shaped part's scenario file
+};
 
 // One arm, the scenario's own grasp: pull j is evaluate's sample j, and the tie rule's measurement of
 // the one arm is evaluate's first choice.samples samples.
 TEST_F(FallbacksCli, RankCountsTheRankingsAndTheChoicesSamplesAsEvaluateDoes) {
-  const Scenario scenario = LoadScenario(kRectangle);
+  const Scenario scenario = LoadScenario(scenario_);
   const Grasp& g = scenario.grasp;
   const std::string csv = Path("one.csv");
   WriteCandidatesCsv(csv, {Candidate{"config", g.center, 90, g.opening, CandidateSource::kUser}});
-  ASSERT_DOUBLE_EQ(g.angle, 90 * 3.14159265358979323846 / 180) << "the test assumes the rectangle's 90° grasp";
-  const std::vector<std::string> rank = {"rank", kRectangle, "--candidates", csv, "--budget", "300", "--json"};
+  ASSERT_DOUBLE_EQ(g.angle, 90 * 3.14159265358979323846 / 180) << "the test assumes the scenario's 90° grasp";
+  const std::vector<std::string> rank = {"rank", scenario_, "--candidates", csv, "--budget", "300", "--json"};
 
   const nlohmann::json one = RunJson(Concat(Concat(rank, kEvents), {"--threads", "1"}));
   const nlohmann::json two = RunJson(Concat(Concat(rank, kEvents), {"--threads", "2"}));
@@ -64,9 +92,9 @@ TEST_F(FallbacksCli, RankCountsTheRankingsAndTheChoicesSamplesAsEvaluateDoes) {
   ASSERT_EQ(one["samples"], 300);
   ASSERT_EQ(one["choice"]["samples"], 300);  // the ranking's pulls, clamped to [100, robustness_samples]
   const nlohmann::json evaluated =
-      RunJson(Concat({"evaluate", kRectangle, "--samples", "300", "--json"}, kEvents));
+      RunJson(Concat({"evaluate", scenario_, "--samples", "300", "--json"}, kEvents));
   const long long per_300 = evaluated["fallbacks"];
-  EXPECT_GT(per_300, 150) << "the rectangle falls back on most samples";
+  EXPECT_GT(per_300, 150) << "the part falls back on most samples";
   EXPECT_EQ(one["ranking"][0]["successes"], evaluated["successes"]) << "the same samples";
   EXPECT_EQ(one["choice"]["fallbacks"], per_300);
   EXPECT_EQ(one["fallbacks"], 2 * per_300) << "the ranking's 300 pulls and the choice's 300 samples";
@@ -76,14 +104,14 @@ TEST_F(FallbacksCli, RankCountsTheRankingsAndTheChoicesSamplesAsEvaluateDoes) {
   EXPECT_EQ(box2d["fallbacks"], 0);
   EXPECT_EQ(box2d["choice"]["fallbacks"], 0);
   // The reference accuracy runs Box2D whatever the engine.
-  const nlohmann::json reference = RunJson({"rank", kRectangle, "--candidates", csv, "--budget", "100", "--json", "--set",
+  const nlohmann::json reference = RunJson({"rank", scenario_, "--candidates", csv, "--budget", "100", "--json", "--set",
                                             "simulation.engine=events", "--set", "simulation.accuracy=reference"});
   EXPECT_EQ(reference["engine"], "box2d");
   EXPECT_EQ(reference["fallbacks"], 0);
 }
 
 TEST_F(FallbacksCli, PlanCountsEveryStage) {
-  const std::vector<std::string> plan = {"plan", kRectangle, "--json", "--budget", "1000", "--set",
+  const std::vector<std::string> plan = {"plan", scenario_, "--json", "--budget", "1000", "--set",
                                          "refine.max_evaluations=10", "--set", "refine.samples=200", "--set",
                                          "plan.top=2"};
   const nlohmann::json one = RunJson(Concat(Concat(plan, kEvents), {"--threads", "1"}));
@@ -108,7 +136,7 @@ TEST_F(FallbacksCli, PlanCountsEveryStage) {
 
 TEST_F(FallbacksCli, TradeoffCountsEveryLevelAndTarget) {
   const auto tradeoff = [&](const std::string& out, const std::vector<std::string>& more) {
-    const std::vector<std::string> args = {"tradeoff", kRectangle, "--out", Path(out), "--positions", "5,30",
+    const std::vector<std::string> args = {"tradeoff", scenario_, "--out", Path(out), "--positions", "5,30",
                                            "--orientations-deg", "5", "--budget", "150", "--validation-samples",
                                            "100", "--target", "0.9", "--set", "candidates.angle_step_deg=45",
                                            "--set", "plan.refine=false"};
