@@ -3,13 +3,16 @@
 (bench/fidelity_bench.py's, invented there; nothing was tuned on them), at narrow (0.055·d, 5°) and
 wide (0.3·d, 30°) uncertainty, on common samples: outcome agreement of `simulation.engine=events`
 with `box2d` and of both with `--accuracy reference`, the final turn's difference events − box2d where
-both succeed, the fallback rate; instructions per sample (callgrind, 1 thread) of both engines in one
+both succeed, the fallback rate and the fallbacks' reasons (PUSHGRASP_FALLBACK_REASONS=1); instructions per sample (callgrind, 1 thread) of both engines in one
 run; and that engine=events gives the same results at 1 and 2 threads. Writes its section of
 bench/RESULTS.md.
 
     nice python3 bench/engine_bench.py --binary build/bin/pushgrasp --samples 300 --reference-samples 100
+    nice python3 bench/engine_bench.py --samples 200 --reasons-only default,rectangle   # just the reasons
 """
 import argparse
+import collections
+import csv
 import json
 import os
 import re
@@ -33,6 +36,27 @@ def evaluate(binary, config, samples, sets, tmp, tag, accuracy="default", thread
     return evaluate_rows(binary, config, samples, sets, accuracy, tmp, tag, threads)
 
 
+def evaluate_events(binary, config, samples, sets, tmp, tag):
+    """engine=events: its JSON, its --samples-out rows in index order and its fallbacks' reasons
+    (PUSHGRASP_FALLBACK_REASONS=1 prints one stderr line per fallback)."""
+    csv_path = os.path.join(tmp, tag + ".csv")
+    args = [binary, "evaluate", config, "--samples", str(samples), "--threads", "2", "--json",
+            "--samples-out", csv_path]
+    for s in sets + ["simulation.engine=events"]:
+        args += ["--set", s]
+    run = subprocess.run(args, check=True, capture_output=True, text=True,
+                         env=dict(os.environ, PUSHGRASP_FALLBACK_REASONS="1"))
+    with open(csv_path) as f:
+        rows = sorted(csv.DictReader(f), key=lambda r: int(r["index"]))
+    reasons = collections.Counter(line.split(": ", 1)[1] for line in run.stderr.splitlines()
+                                  if line.startswith("pushgrasp fallback: "))
+    return json.loads(run.stdout), rows, reasons
+
+
+def reasons_text(reasons):
+    return "; ".join(f"{n} {why}" for why, n in reasons.most_common()) or "none"
+
+
 def quantile(values, q):
     if not values:
         return float("nan")
@@ -53,7 +77,8 @@ def instructions(binary, config, samples, sets):
 
 
 def stripped(result):
-    return {k: v for k, v in result.items() if k not in ("seconds", "samples_per_second", "threads")}
+    """The result without timing, thread count and the record (whose argv holds --threads)."""
+    return {k: v for k, v in result.items() if k not in ("seconds", "samples_per_second", "threads", "record")}
 
 
 def main():
@@ -63,17 +88,32 @@ def main():
     parser.add_argument("--reference-samples", type=int, default=100)
     parser.add_argument("--callgrind-samples", type=int, default=300)
     parser.add_argument("--out", default=os.path.join(HERE, "RESULTS.md"))
+    parser.add_argument("--reasons-only", metavar="SCENARIOS",
+                        help="comma-separated scenario names: print their fallbacks' reasons per cell and stop")
     args = parser.parse_args()
 
+    if args.reasons_only:
+        with tempfile.TemporaryDirectory() as tmp:
+            chosen = args.reasons_only.split(",")
+            for name, config, d in scenarios(tmp):
+                if name not in chosen:
+                    continue
+                for cell, (pos, ori) in CELLS.items():
+                    unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
+                    ev, _, reasons = evaluate_events(args.binary, config, args.samples, unc, tmp, name + cell)
+                    print(f"{name} {cell}: {ev['fallbacks']}/{args.samples}: {reasons_text(reasons)}", flush=True)
+        return
+
     rows = []
+    all_reasons = collections.Counter()
     with tempfile.TemporaryDirectory() as tmp:
         for name, config, d in scenarios(tmp):
             for cell, (pos, ori) in CELLS.items():
                 unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
                 tag = f"{name}_{cell}"
                 box, box_rows = evaluate(args.binary, config, args.samples, unc, tmp, tag + "_b")
-                ev, ev_rows = evaluate(args.binary, config, args.samples, unc + ["simulation.engine=events"], tmp,
-                                       tag + "_e")
+                ev, ev_rows, reasons = evaluate_events(args.binary, config, args.samples, unc, tmp, tag + "_e")
+                all_reasons.update(reasons)
                 n_ref = args.reference_samples
                 _, ref_rows = evaluate(args.binary, config, n_ref, unc, tmp, tag + "_r", accuracy="reference")
                 same = sum(a["outcome"] == b["outcome"] for a, b in zip(box_rows, ev_rows))
@@ -89,7 +129,7 @@ def main():
                        "quality_box2d": box["quality"], "quality_events": ev["quality"],
                        "turn_median": statistics.median(solved) if solved else 0.0,
                        "turn_p99": quantile(solved, 0.99), "turn_over_0_1": sum(x > 0.1 for x in solved),
-                       "turn_solved": len(solved)}
+                       "turn_solved": len(solved), "reasons": reasons_text(reasons)}
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr)
         default = os.path.join(ROOT, "configs", "default.yaml")
@@ -115,7 +155,8 @@ def main():
     lines = [BEGIN, "## Event engine, stage 1: the analytic push (issue 29)", "",
              f"`nice python3 bench/engine_bench.py --samples {args.samples} --reference-samples "
              f"{args.reference_samples} --callgrind-samples {args.callgrind_samples}` on {cpu_model()}. "
-             "`simulation.engine=events` solves the push in closed form (docs/physics.md, \"Engines\") and hands "
+             "`simulation.engine=events` solves the push while jaw 1 alone touches the part (in closed form on its "
+             "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
              "Box2D the rest of the push (its settle window, or its approach to jaw 2) and the close; a sample it "
              "cannot solve exactly runs on Box2D from the start (a fallback). Same seed (1), common samples; "
              "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts (bench/fidelity_bench.py's, below the line) "
@@ -137,6 +178,10 @@ def main():
               f"fallbacks {fallbacks} of {total} ({100 * fallbacks / total:.1f}%); agreement with the reference "
               f"{sum(r['ref_box2d'] for r in rows)}/{n_ref} (box2d) and {sum(r['ref_events'] for r in rows)}/{n_ref} "
               "(events).", "",
+              "Fallbacks by reason (PushEnd::reason; per cell, most frequent first):", "",
+              "| scenario | cell | fallbacks | reasons |", "|---|---|---|---|"]
+    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} |" for r in rows]
+    lines += ["", f"All cells: {reasons_text(all_reasons)}.", "",
               f"Instructions per sample (callgrind, 1 thread, {args.callgrind_samples} samples of configs/default.yaml, "
               "both engines in one run):", "",
               "| uncertainty | box2d | events | ratio |", "|---|---|---|---|"]

@@ -18,14 +18,21 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 // Tolerances, in part diameters.
-constexpr double kTipMargin = 0.01;  // a contact this close to a jaw's rounded tip, or hull material
-                                     // this close to jaw 2's end beside its flat face: Box2D decides
+constexpr double kTipMargin = 0.01;  // hull material this close to jaw 2's end beside its flat face:
+                                     // Box2D decides
 constexpr double kFootBand = 0.0005;  // a flush edge whose centre of mass projects this close to an end
                                       // is on a watershed (Box2D's solver decides it there)
 constexpr double kOnFace = 1e-9;      // a second vertex this close to the face is on it (a flush edge)
 constexpr int kMaxSegments = 64;      // more pivots than any hull needs: something is cycling
 constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
+constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
+constexpr double kTipStep = 0.01;     // the tip contacts' RK4 step in jaw travel (2.5 of Box2D's)
+constexpr double kApart = 1e-6;       // core points this far apart are two contacts
+constexpr int kTipBisections = 32;    // halvings of a tip step at an event: to 2e-12 of the diameter
+constexpr double kNear = 1e-6;        // an event's test of a contact looks no farther (bounding circles cull the rest)
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) differently: a watershed
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
 
@@ -45,6 +52,93 @@ double StepTo(double from, double to, int dir, double period) {
   double d = std::fmod(dir * (to - from), period);
   if (d <= 0) d += period;
   return dir * d;
+}
+
+// Jaw 1 as the part's core hull meets it (docs/physics.md, "Contacts on jaw 1's tips"): the core
+// segment of its flat face (x = F − κ, |y| ≤ face_end: the hull's core touches it at 2κ, both skins)
+// and its tips' circles (centres (F − R, ±(h − R)): touching at R + κ). Box2D's jaw hexagon less
+// these lies inside the circles.
+enum Piece { kFacePiece, kUpperTip, kLowerTip, kPieces };
+
+struct Touch {
+  double gap = 0;    // distance less the contact distance (0: touching, < 0: overlapping)
+  Vec2 core{0, 0};   // the part's core point nearest the piece
+  Vec2 jaw{0, 0};    // the piece's core point nearest the part
+  Vec2 normal{1, 0}; // jaw → part
+  int vertex = -1;   // the hull vertex at `core`, or -1 inside an edge
+};
+
+// The nearest point of segment ab to p, and whether it is an end (0: a, 1: b, -1: inside).
+Vec2 NearestOnSegment(const Vec2& p, const Vec2& a, const Vec2& b, int* end) {
+  const Vec2 e = b - a;
+  const double len2 = e.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+  *end = t == 0 ? 0 : t == 1 ? 1 : -1;
+  return a + t * e;
+}
+
+// The quasi-static twist per unit of jaw travel (v, ω) at one contact: surface point p, normal n
+// (jaw → part), offset r = p − c. Sticking: p moves with the jaw, (1, 0). Sliding (σ = ±1): the
+// force on the cone's edge n + σμ·t, t = n rotated +90°; p keeps the jaw's speed along n.
+struct Twist {
+  Vec2 v{0, 0};
+  double omega = 0;
+  bool ok = false;  // a compressive push with slip opposing friction (the mode holds)
+};
+Twist ContactTwist(const Vec2& r, const Vec2& n, double rho, double mu, int sigma) {
+  const double rho2 = rho * rho;
+  const Vec2 t(-n.y(), n.x());
+  Twist tw;
+  if (sigma == 0) {
+    tw.omega = -r.y() / (rho2 + r.squaredNorm());
+    tw.v = Vec2(1 + tw.omega * r.y(), -tw.omega * r.x());
+    const Vec2 f(rho2 + r.x() * r.x(), r.x() * r.y());  // the sticking force's direction
+    tw.ok = f.dot(n) > 0 && std::abs(f.dot(t)) <= mu * f.dot(n);
+    return tw;
+  }
+  const Vec2 f = n + sigma * mu * t;
+  const double w = Cross(r, f) / rho2;
+  const Vec2 u = f + w * Vec2(-r.y(), r.x());  // the contact point's velocity per unit force
+  const double lambda = n.x() / u.dot(n);
+  tw.v = lambda * f;
+  tw.omega = lambda * w;
+  const double slip = (lambda * u - Vec2(1, 0)).dot(t);
+  tw.ok = u.dot(n) > 0 && lambda > 0 && sigma * slip <= 0;
+  return tw;
+}
+
+// Whether two contacts on jaw 1 (surface points p, normals n, jaw → part) can push the part along
+// with the jaw, both sticking: forces in their friction cones (μ scaled by `scale`) whose sum is
+// along +x through the centre c (the twist of a pure translation with the jaw, on the limit surface).
+// A small linear program: the cones' edge rays with non-negative weights, (Σf_x, Σf_y, Στ) = (1, 0, 0);
+// feasible iff one of its basic solutions is.
+bool HeldByTwo(const Vec2 p[2], const Vec2 n[2], const Vec2& c, double mu) {
+  double columns[4][3];
+  for (int i = 0; i < 2; ++i)
+    for (int s = 0; s < 2; ++s) {
+      const Vec2 e = n[i] + (s == 0 ? mu : -mu) * Vec2(-n[i].y(), n[i].x());
+      double* col = columns[2 * i + s];
+      col[0] = e.x();
+      col[1] = e.y();
+      col[2] = Cross(p[i] - c, e);
+    }
+  auto det3 = [](const double* a, const double* b, const double* q) {
+    return a[0] * (b[1] * q[2] - b[2] * q[1]) - b[0] * (a[1] * q[2] - a[2] * q[1]) + q[0] * (a[1] * b[2] - a[2] * b[1]);
+  };
+  const double target[3] = {1, 0, 0};
+  for (int skip = 0; skip < 4; ++skip) {
+    const double* m[3];
+    for (int j = 0, k = 0; j < 4; ++j)
+      if (j != skip) m[k++] = columns[j];
+    double scale = 0;
+    for (const double* col : m) scale = std::max({scale, std::abs(col[0]), std::abs(col[1]), std::abs(col[2])});
+    const double det = det3(m[0], m[1], m[2]);
+    if (!(std::abs(det) > 1e-12 * scale * scale * scale)) continue;
+    // Cramer's rule: every weight non-negative.
+    if (det3(target, m[1], m[2]) / det >= 0 && det3(m[0], target, m[2]) / det >= 0 && det3(m[0], m[1], target) / det >= 0)
+      return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -95,10 +189,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   const Polygon& hull = pb.hull;
   const int n = static_cast<int>(hull.size());
   const double d = pb.diameter, kappa = pb.skin, mu = pb.mu;
-  const double flat = pb.half_length - pb.tip_radius - kTipMargin * d;  // a contact's |y| stays under it
-  const double strip = pb.half_length + kTipMargin * d;                 // jaw 2 watched within |y| <= it
-  const double face_end = pb.half_length - pb.tip_radius - pb.skin;     // where the flat face's contacts end
-  if (n < 3 || !(pb.mean_radius > 0) || flat <= 0) return fallback("degenerate part or jaws");
+  const double rho = pb.mean_radius, tip_r = pb.tip_radius;
+  const double strip = pb.half_length + kTipMargin * d;          // jaw 2 watched within |y| <= it
+  const double face_end = pb.half_length - tip_r - kappa;        // the flat face's core segment: |y| <= it
+  const double tip_y = pb.half_length - tip_r;                   // the tips' centres, at x = F − R
+  if (n < 3 || !(rho > 0) || face_end <= 0) return fallback("degenerate part or jaws");
 
   // The state: the centre of mass, the angle, jaw 1's face, the travel since first contact.
   Vec2 c = pb.center;
@@ -121,33 +216,396 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();
   };
 
-  // First contact: the hull's lowest x.
-  int pivot = 0;
-  for (int i = 1; i < n; ++i)
-    if (placed(i, c, theta).x() < placed(pivot, c, theta).x()) pivot = i;
-  face = placed(pivot, c, theta).x() - kappa;
+  // How the hull's core meets one of jaw 1's pieces with jaw 1's face at F.
+  // What jaw 1's tips meet: the convex cores (the hull's for a part given without them); each core
+  // vertex's index on the hull, or -1.
+  const std::vector<Polygon> own_hull{hull};
+  const std::vector<Polygon>& cores = pb.pieces.empty() ? own_hull : pb.pieces;
+  std::vector<std::vector<int>> on_hull;
+  for (const Polygon& piece : cores) {
+    on_hull.emplace_back();
+    for (const Vec2& v : piece) {
+      int index = -1;
+      for (int i = 0; i < n; ++i)
+        if ((hull[i] - v).norm() <= 1e-12 * d) index = i;
+      on_hull.back().push_back(index);
+    }
+  }
+  // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, the
+  // distance at which they touch, the hull vertex at the core point or -1).
+  // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
+  // none of its pairs can come nearer.
+  std::vector<Vec2> bound_center;
+  std::vector<double> bound_radius;
+  for (const Polygon& poly : cores) {
+    Vec2 mid(0, 0);
+    for (const Vec2& v : poly) mid += v / static_cast<double>(poly.size());
+    double radius = 0;
+    for (const Vec2& v : poly) radius = std::max(radius, (v - mid).norm());
+    bound_center.push_back(mid);
+    bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
+  }
+  auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const double* cutoff, const auto& fn) {
+    for (std::size_t k = 0; k < cores.size(); ++k) {
+      const Polygon& poly = cores[k];
+      const int m = static_cast<int>(poly.size());
+      {
+        const Vec2 mid = Rotate(bound_center[k], angle) + center;
+        int e = -1;
+        const double far = piece == kFacePiece
+                               ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
+                               : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
+        if (far - bound_radius[k] > *cutoff) continue;
+      }
+      if (piece == kFacePiece) {
+        const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
+        for (int i = 0; i < m; ++i) {
+          int e = -1;
+          const Vec2 v = Rotate(poly[i], angle) + center;
+          fn(v, NearestOnSegment(v, ka, kb, &e), 2 * kappa, on_hull[k][i]);
+          const Vec2 w = Rotate(poly[(i + 1) % m], angle) + center;
+          for (const Vec2& end : {ka, kb}) {
+            const Vec2 q = NearestOnSegment(end, v, w, &e);
+            if (e < 0) fn(q, end, 2 * kappa, -1);  // an edge's ends are the vertices, above
+          }
+        }
+      } else {
+        const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+        bool inside = true;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < m; ++i) {
+          int e = -1;
+          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
+          inside = inside && Cross(b - a, tc - a) > 0;
+          nearest = std::min(nearest, (NearestOnSegment(tc, a, b, &e) - tc).norm());
+        }
+        for (int i = 0; i < m; ++i) {
+          int e = -1;
+          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
+          const Vec2 q = NearestOnSegment(tc, a, b, &e);
+          // The circle's centre inside a core: overlapping by its depth and more.
+          const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
+          fn(q, tc, reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
+        }
+      }
+    }
+  };
+  // How the cores meet one of jaw 1's pieces with jaw 1's face at F: the nearest pair, and the gap
+  // of the nearest pair elsewhere (a second contact where it reaches 0).
+  // (`limit`: only pairs nearer than it are looked for; none: a gap of +∞.)
+  auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
+    Touch best;
+    best.gap = limit;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
+      const double gap = (core - jaw).norm() - reach;
+      if (gap < best.gap) {
+        best.gap = gap;
+        best.core = core;
+        best.jaw = jaw;
+        best.vertex = vertex;
+      }
+    });
+    best.normal = (best.core - best.jaw).normalized();
+    return best;
+  };
+  auto second_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& first,
+                          double limit = kNoLimit) {
+    Touch best;
+    best.gap = limit;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
+      const double gap = (core - jaw).norm() - reach;
+      if ((core - first.core).norm() > kApart * d && gap < best.gap) {
+        best.gap = gap;
+        best.core = core;
+        best.jaw = jaw;
+        best.vertex = vertex;
+      }
+    });
+    best.normal = (best.core - best.jaw).normalized();
+    return best;
+  };
+  auto second_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& first,
+                        double limit = kNoLimit) {
+    const Touch t = second_touch(piece, center, angle, F, first, limit);
+    return t.gap < limit ? t.gap : kNoLimit;
+  };
+  // Two contacts on jaw 1 at once: if both can stick, the part is pushed along with the jaw and Box2D
+  // pushes on (its settle window, as on a stable edge); if neither friction 1% lower nor 1% higher
+  // decides it, a watershed; else a contact slides: both fall back.
+  auto two_contacts = [&](const Touch& a, const Touch& b, const char* sliding) {
+    const Vec2 p[2] = {a.core - kappa * a.normal, b.core - kappa * b.normal}, nn[2] = {a.normal, b.normal};
+    if (HeldByTwo(p, nn, c, mu * (1 - kHeldBand))) return hand_over(c, theta, face, travel, end.segments + 1);
+    if (HeldByTwo(p, nn, c, mu * (1 + kHeldBand))) return fallback("two contacts on jaw 1 at a stick/slip watershed");
+    return fallback(sliding);
+  };
+
+  // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
+  // a contact the tips' model does not have.
+  auto beside_end = [&](const Vec2& center, double angle, double F) {
+    for (const Polygon& poly : cores)
+      for (const Vec2& v : poly) {
+        const Vec2 p = Rotate(v, angle) + center;
+        if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
+      }
+    return false;
+  };
+
+  // First contact: the least jaw travel at which a piece of jaw 1 meets a feature of the cores, each
+  // pair in closed form (a point moving along +x meets a vertex's disc or an edge's offset line).
+  double first = std::numeric_limits<double>::infinity();
+  for (const Polygon& poly : cores) {
+    const int m = static_cast<int>(poly.size());
+    auto at = [&](int i) -> Vec2 { return Rotate(poly[i % m], theta) + c; };
+    // A point at height y moving along +x, `lead` ahead of jaw 1's face, first `reach` from the core.
+    auto meet = [&](double y, double reach, double lead) {
+      for (int i = 0; i < m; ++i) {
+        const Vec2 a = at(i), b = at(i + 1);
+        if (std::abs(a.y() - y) <= reach) first = std::min(first, a.x() - std::sqrt(reach * reach - (a.y() - y) * (a.y() - y)) - lead);
+        const Vec2 e = b - a, out = Vec2(e.y(), -e.x()).normalized();  // the outward normal (counter-clockwise)
+        if (out.x() >= 0) continue;
+        const double x = a.x() + (reach - (y - a.y()) * out.y()) / out.x();
+        const double t = (Vec2(x, y) - reach * out - a).dot(e) / e.squaredNorm();
+        if (t > 0 && t < 1) first = std::min(first, x - lead);
+      }
+    };
+    for (int i = 0; i < m; ++i)
+      if (std::abs(at(i).y()) <= face_end) first = std::min(first, at(i).x() - kappa);
+    for (const double sign : {-1.0, 1.0}) {
+      meet(sign * face_end, 2 * kappa, -kappa);  // the face's ends: core at F − κ
+      meet(sign * tip_y, tip_r + kappa, -tip_r);
+    }
+  }
+  if (!std::isfinite(first)) return fallback("the part beside jaw 1");
+  face = first;
   if (face < pb.jaw1_face) return fallback("the part reaches behind jaw 1's face at the start");
   if (jaw2_gap(c, theta) <= pb.jaw2_reach) return fallback("the part starts within reach of jaw 2");
   int lifted = -1;  // a vertex just lifted off the face by the pivot (not its next flush)
+  bool far_end = false;  // a flush edge's turn about its end farther from the centre
+  bool tip_refused = false;  // a flush edge's turn over the tip pressed its other end into the face
+  int pivot = -1;   // the vertex on jaw 1's flat face; -1: the contact is on a tip (or the face's end)
+  {
+    const Touch t = touch(kFacePiece, c, theta, face);
+    if (t.vertex >= 0 && std::abs(t.jaw.y()) < face_end && t.gap <= kOnFace * d) pivot = t.vertex;
+  }
+  if (pivot >= 0) face = placed(pivot, c, theta).x() - kappa;  // exactly
+
+  // A contact on a tip's circle or the face's end, integrated (docs/physics.md, "Contacts on jaw 1's
+  // tips"): until the contact is back on the flat face (pivot set, kFace) or an edge lies flush on
+  // its line (pivot one of its ends, kFlush), else `end` says why it stopped (kDone).
+  enum class TipExit { kFace, kFlush, kDone };
+  auto tip_push = [&](int& segment) {
+    Touch t[kPieces];
+    for (int p = 0; p < kPieces; ++p) t[p] = touch(p, c, theta, face);
+    // The touching piece; at a tie of the face's end and a tip (an edge flush past the face's end)
+    // the tip, which alone holds once the edge turns about it.
+    int active = kFacePiece;
+    for (const int p : {kUpperTip, kLowerTip})
+      if (t[p].gap <= t[active].gap + kOnFace * d) active = p;
+    bool initially[kPieces];  // the other pieces touching at the start: an event only if overlapped
+    for (int p = 0; p < kPieces; ++p) initially[p] = p != active && t[p].gap <= kOnFace * d;
+    const bool second_initially = second_gap(active, c, theta, face, t[active]) <= kOnFace * d;
+    // The mode the limit surface allows at a contact: 0 sticking, ±1 sliding with friction along ±t,
+    // 2 none (a jam).
+    auto mode_at = [&](const Touch& tc, const Vec2& center) {
+      const Vec2 r = tc.core - kappa * tc.normal - center;
+      if (ContactTwist(r, tc.normal, rho, mu, 0).ok) return 0;
+      const Vec2 f(rho * rho + r.x() * r.x(), r.x() * r.y());
+      const int sigma = f.dot(Vec2(-tc.normal.y(), tc.normal.x())) >= 0 ? 1 : -1;
+      if (ContactTwist(r, tc.normal, rho, mu, sigma).ok) return sigma;
+      if (ContactTwist(r, tc.normal, rho, mu, -sigma).ok) return -sigma;
+      return 2;
+    };
+    struct S {
+      Vec2 c{0, 0};
+      double theta = 0, face = 0, travel = 0;
+    };
+    int mode = mode_at(t[active], c);
+    auto rate = [&](const S& st, Vec2* v) {
+      const Touch tc = touch(active, st.c, st.theta, st.face);
+      const Twist tw = ContactTwist(tc.core - kappa * tc.normal - st.c, tc.normal, rho, mu, mode);
+      *v = tw.v;
+      return tw.omega;
+    };
+    // RK4 in jaw travel, then the contact made exact along its normal.
+    auto advance = [&](const S& s0, double h) {
+      Vec2 v1, v2, v3, v4;
+      const double w1 = rate(s0, &v1);
+      const double w2 = rate({s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h}, &v2);
+      const double w3 = rate({s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h}, &v3);
+      const double w4 = rate({s0.c + h * v3, s0.theta + h * w3, s0.face + h}, &v4);
+      S s1{s0.c + h / 6 * (v1 + 2 * v2 + 2 * v3 + v4), s0.theta + h / 6 * (w1 + 2 * w2 + 2 * w3 + w4), s0.face + h,
+           s0.travel + h};
+      const Touch tc = touch(active, s1.c, s1.theta, s1.face);
+      s1.c -= tc.gap * tc.normal;
+      return s1;
+    };
+    int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
+    int features = 0;
+    enum TipEvent { kNone, kModeChange, kFeature, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
+    auto event_at = [&](const S& st) {
+      const Touch ta = touch(active, st.c, st.theta, st.face);
+      // Past the tip's quarter jaw 1 no longer pushes there: the part is left beside it (the limit
+      // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
+      if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
+      if (mode_at(ta, st.c) != mode) return kModeChange;
+      // From a vertex onto an edge or back: the twist's derivative jumps, so a step ends there.
+      if (ta.vertex != feature) return kFeature;
+      for (int p = 0; p < kPieces; ++p) {
+        if (p == active) continue;
+        const Touch tp = touch(p, st.c, st.theta, st.face, kNear * d);
+        const double g = tp.gap < kNear * d ? tp.gap : kNoLimit;
+        if (initially[p] ? g < -kOnFace * d : g <= 0) return kOther;
+      }
+      const double g2 = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
+      if (second_initially ? g2 < -kOnFace * d : g2 <= 0) return kOther;
+      // Back on the flat face's inside, by more than the face loop's own test needs (a band, so that
+      // the two never hand a contact at the face's end to and fro).
+      if (active == kFacePiece && ta.vertex >= 0 && std::abs(placed(ta.vertex, st.c, st.theta).y()) < face_end - kOnFace * d)
+        return kBackOnFace;
+      if (beside_end(st.c, st.theta, st.face)) return kBesideEnd;
+      if (jaw2_gap(st.c, st.theta) <= pb.jaw2_reach) return kReachJaw2;
+      if (st.travel > pb.max_travel) return kOverBudget;
+      return kNone;
+    };
+    if (mode == 2) {
+      fallback("a tip contact that jams");
+      return TipExit::kDone;
+    }
+    S st{c, theta, face, travel};
+    auto keep = [&] {
+      c = st.c;
+      theta = st.theta;
+      face = st.face;
+      travel = st.travel;
+    };
+    const double h = kTipStep * d;
+    for (;;) {
+      const S next = advance(st, h);
+      if (event_at(next) == kNone) {
+        st = next;
+        continue;
+      }
+      double lo = 0, hi = h;  // no event after lo, one after hi
+      for (int b = 0; b < kTipBisections; ++b) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid == lo || mid == hi) break;
+        (event_at(advance(st, mid)) != kNone ? hi : lo) = mid;
+      }
+      st = advance(st, hi);
+      keep();
+      if (!std::isfinite(travel) || !std::isfinite(c.x()) || !std::isfinite(c.y())) {
+        fallback("a singular segment");
+        return TipExit::kDone;
+      }
+      const Touch ta = touch(active, c, theta, face);
+      switch (event_at(st)) {
+        case kNone:
+        case kModeChange:
+          mode = mode_at(ta, c);
+          if (mode == 2) {
+            fallback("a tip contact that jams");
+            return TipExit::kDone;
+          }
+          if (++segment >= kMaxSegments) {
+            fallback("too many pivots");
+            return TipExit::kDone;
+          }
+          continue;
+        case kFeature:
+          feature = ta.vertex;
+          if (++features > 4 * n + kMaxSegments) {
+            fallback("too many pivots");
+            return TipExit::kDone;
+          }
+          continue;
+        case kOther: {
+          // An edge flush on the face's line (within the face or past its end) ends it; another
+          // meeting of two pieces is the crease between the face's end and a tip, or both tips.
+          int on_line = 0, lowest = 0;
+          for (int i = 0; i < n; ++i) {
+            const Vec2 v = placed(i, c, theta);
+            if (v.x() - kappa - face < kOnFace * d) ++on_line;
+            if (v.x() < placed(lowest, c, theta).x()) lowest = i;
+          }
+          if (on_line >= 2) {
+            pivot = lowest;
+            face = placed(pivot, c, theta).x() - kappa;
+            return TipExit::kFlush;
+          }
+          // The contacts now: every piece touching, and a second feature on the active one.
+          std::vector<Touch> contacts;
+          for (int p = 0; p < kPieces; ++p) {
+            const Touch tp = touch(p, c, theta, face);
+            if (tp.gap <= kOnFace * d) contacts.push_back(tp);
+          }
+          const Touch extra = second_touch(active, c, theta, face, ta);
+          if (extra.gap <= kOnFace * d) contacts.push_back(extra);
+          const char* why = contacts.size() != 2 ? "three contacts on jaw 1"
+                            : extra.gap <= kOnFace * d ? "two features of the part sliding on one piece of jaw 1"
+                            : touch(kFacePiece, c, theta, face).gap <= kOnFace * d
+                                ? "a contact sliding on the crease of jaw 1's face and tip"
+                                : "a part sliding on both of jaw 1's tips";
+          if (contacts.size() == 2) two_contacts(contacts[0], contacts[1], why);
+          else fallback(why);
+          return TipExit::kDone;
+        }
+        case kBackOnFace:
+          pivot = ta.vertex;
+          return TipExit::kFace;
+        case kBesideEnd:
+          fallback("the part reaches beside jaw 1's end");
+          return TipExit::kDone;
+        case kOffTip:  // the part is left beside jaw 1: Box2D pushes on (and decides where it goes)
+          hand_over(c, theta, face, travel, segment + 1);
+          return TipExit::kDone;
+        case kReachJaw2:
+          hand_over(c, theta, face, travel, segment + 1);
+          return TipExit::kDone;
+        case kOverBudget:
+          fallback("the push outlasts the step budget");
+          return TipExit::kDone;
+      }
+    }
+  };
 
   for (int segment = 0; segment < kMaxSegments; ++segment) {
     end.segments = segment;
-    // The vertices on the face: the pivot, and a second one if an edge is flush.
+    if (pivot < 0) {
+      const double travel0 = travel;
+      const TipExit exit = tip_push(segment);
+      if (exit == TipExit::kDone) return end;
+      lifted = -1;
+      if (exit == TipExit::kFace) continue;
+      // Back flush at once: the turn over the tip would press the edge's other end into the face.
+      tip_refused = travel - travel0 <= kOnFace * d;
+    }
+    // The vertices on the face: the pivot, and a second one if an edge is flush. Hull behind the
+    // face's line lies beside jaw 1's end: then the tips and the end side are watched too.
     int flush = -1;
+    bool beside = false;
+    for (int i = 0; i < n; ++i) beside = beside || placed(i, c, theta).x() - kappa - face < -kOnFace * d;
     for (int i = 0; i < n; ++i)
-      if (i != pivot && placed(i, c, theta).x() - kappa - face < kOnFace * d) {
+      if (i != pivot && std::abs(placed(i, c, theta).x() - kappa - face) < kOnFace * d) {
         if (flush >= 0) return fallback("three vertices on jaw 1's face");
         flush = i;
       }
     const double pivot_y = placed(pivot, c, theta).y();
-    if (std::abs(pivot_y) > flat) return fallback("a contact near jaw 1's tip");
+    bool ghost = false;  // the flush hull edge spans a concavity over a tip: its far end touches nothing
+    if (flush >= 0 && std::abs(placed(flush, c, theta).y()) > face_end && std::abs(pivot_y) < face_end) {
+      const int tip = placed(flush, c, theta).y() > 0 ? kUpperTip : kLowerTip;
+      if (touch(tip, c, theta, face).gap > kOnFace * d && touch(kFacePiece, c, theta, face).vertex == pivot) {
+        ghost = true;
+        beside = true;  // the far end lies beside jaw 1's end: the tips and the end side are watched
+        lifted = flush;  // (not a neighbour to turn flush: it is on the line already)
+        flush = -1;
+      }
+    }
     if (flush >= 0) {
       // An edge reaching past the flat face's end touches it up to there (and the tip's circle at
       // its top): the contacts span the edge clipped to the face, as Box2D's face contacts do.
       const double other_y = placed(flush, c, theta).y();
-      const bool overhangs = std::abs(other_y) > flat;
-      const double reach = overhangs ? std::copysign(std::min(std::abs(other_y), face_end), other_y) : other_y;
-      const double lo = std::min(pivot_y, reach), hi = std::max(pivot_y, reach);
+      const double reach_p = std::clamp(pivot_y, -face_end, face_end), reach_o = std::clamp(other_y, -face_end, face_end);
+      const double lo = std::min(reach_p, reach_o), hi = std::max(reach_p, reach_o);
       if (c.y() > lo + kFootBand * d && c.y() < hi - kFootBand * d) {
         // Mason's stable push: the part rests on the edge, and is pushed on with it (Box2D's settle
         // window, which also gives its solver the contacts' history).
@@ -155,11 +613,21 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       if (c.y() >= lo - kFootBand * d && c.y() <= hi + kFootBand * d)
         return fallback("a flush edge on a watershed");
-      // The part tips onto the end nearer its centre of mass; the other end lifts.
-      const bool other_nearer = std::abs(c.y() - other_y) < std::abs(c.y() - pivot_y);
-      if (other_nearer && overhangs) return fallback("a part tipping over jaw 1's tip");
+      // The part tips onto the end of the contacts nearer its centre of mass; the other end lifts.
+      // (The far end instead when the nearer one's turn would not lift the other: docs/physics.md.)
+      const bool other_nearer = (std::abs(c.y() - reach_o) < std::abs(c.y() - reach_p)) != (far_end || tip_refused);
+      if (std::abs(other_nearer ? other_y : pivot_y) > face_end) {  // over the tip: it turns on the tip
+        if (tip_refused) return fallback("a flush edge past the face's end that turns about neither end");
+        pivot = -1;
+        far_end = false;
+        continue;
+      }
+      tip_refused = false;
       lifted = other_nearer ? pivot : flush;
       if (other_nearer) pivot = flush;
+    } else if (std::abs(pivot_y) > face_end) {
+      pivot = -1;  // the vertex is past the flat face
+      continue;
     }
 
     // The pivot's angle φ and its mode.
@@ -181,10 +649,17 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     if (jammed(phi0)) return fallback("a sliding contact that jams");
     const int dir = Sign(pv.Rate(phi0, sticking, sigma));
     if (dir == 0) return fallback("a pivot that does not turn");
-    if (lifted >= 0) {  // the lifted end must rise off the face under this pivot's turn
+    if (lifted >= 0 && !ghost) {  // the lifted end must rise off the face under this pivot's turn
       const Vec2 e = placed(lifted, c, theta) - placed(pivot, c, theta);
-      if (-e.y() * dir <= 0) return fallback("a flush edge whose ends do not part");
+      if (-e.y() * dir <= 0) {
+        if (far_end) return fallback("a flush edge whose ends do not part");
+        far_end = true;  // try the turn about the other end
+        std::swap(pivot, lifted);
+        --segment;
+        continue;
+      }
     }
+    far_end = false;
 
     // How far φ can go: the next neighbour flush, or the asymptote where the pivot stops turning.
     double phi_end = std::numeric_limits<double>::quiet_NaN();
@@ -232,17 +707,27 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       return st;
     };
     // The events as predicates of φ, false at φ0.
-    enum Event { kMode, kTip, kJaw2, kBudget, kJam, kEvents };
+    enum Event { kMode, kTip, kJaw2, kBudget, kJam, kTipTouch, kBesideEnd, kEvents };
     auto happened = [&](int event, double phi) {
       switch (event) {
         case kMode: return sticking ? pv.FrictionNeeded(phi) > mu : pv.FrictionNeeded(phi) <= mu;
-        case kTip: return std::abs(at(phi).qy) > flat;
+        case kTip: return std::abs(at(phi).qy) > face_end;
         case kJaw2: {
           const State st = at(phi);
           return jaw2_gap(st.c, st.theta) <= pb.jaw2_reach;
         }
         case kBudget: return at(phi).travel > pb.max_travel;
         case kJam: return jammed(phi);
+        case kTipTouch: {
+          if (!beside) return false;
+          const State st = at(phi);
+          return touch(kUpperTip, st.c, st.theta, st.face).gap <= 0 || touch(kLowerTip, st.c, st.theta, st.face).gap <= 0;
+        }
+        case kBesideEnd: {
+          if (!beside) return false;
+          const State st = at(phi);
+          return beside_end(st.c, st.theta, st.face);
+        }
       }
       return false;
     };
@@ -278,11 +763,24 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         lifted = -1;  // the neighbour is on the face (its edge vertical): the loop's flush test finds it
         break;
       case kMode: lifted = -1; break;
-      case kTip: return fallback("a contact slides to jaw 1's tip");
+      case kTip:  // on to the face's end: integrated from here
+        pivot = -1;
+        break;
       case kJaw2:  // Box2D makes the contact (with any feature of jaw 2)
         return hand_over(c, theta, face, travel, segment + 1);
       case kBudget: return fallback("the push outlasts the step budget");
       case kJam: return fallback("a sliding contact that jams");
+      case kTipTouch: {
+        Touch on_face;
+        on_face.core = placed(pivot, c, theta);
+        on_face.normal = Vec2(1, 0);
+        for (const int p : {kUpperTip, kLowerTip}) {
+          const Touch tp = touch(p, c, theta, face);
+          if (tp.gap <= kOnFace * d) return two_contacts(on_face, tp, "a contact sliding on jaw 1's face and tip at once");
+        }
+        return fallback("the part meets jaw 1's tip beside its face contact");
+      }
+      case kBesideEnd: return fallback("the part reaches beside jaw 1's end");
     }
   }
   return fallback("too many pivots");
