@@ -253,14 +253,15 @@ TEST(Fidelity, ATipPinchThatStillCreepsIsFollowedToItsConesEdge) {
 }
 
 // A part at rest that the cone test fails still ends `no_force_closure`, as soon as its friction
-// needed stops falling, not `not_settled`: the bundled L-shape squeezed with nearly frictionless jaws
-// (μ = 1e-6) descends the width function to its minimum, its 100 mm length flush between the faces
-// (theory: frictionless jaws stop only there), and rests. Its contacts' normals then differ by the
-// solver's residual tilt, a few hundredths of a degree, which needs far more friction than μ.
+// needed stops falling, not `not_settled`: the bundled L-shape squeezed between frictionless jaws
+// descends the width function to its minimum, its 100 mm length flush between the faces (theory:
+// frictionless jaws stop only there), and rests. Theory's verdict: with μ = 0 every contact force is
+// along the closing axis, so nothing resists a push along the faces: no force closure, however
+// exactly flush the edges lie (with any μ > 0 a perfectly flush pair would hold).
 TEST(Fidelity, APartAtRestWithoutClosureEndsNoForceClosure) {
   const Scenario l_shape = LoadScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/configs/l_shape.yaml");
   Gripper g = l_shape.gripper;
-  g.friction = 1e-6;
+  g.friction = 0;
   const Scene scene(l_shape.part, g, TestSimulationOptions());
   SimulationResult result;
   Simulator(scene).Run(l_shape.grasp, PoseError{0, 14.117, Rad(8.489)}, &result);
@@ -268,7 +269,6 @@ TEST(Fidelity, APartAtRestWithoutClosureEndsNoForceClosure) {
   EXPECT_LT(result.steps, 1000) << "the close should end soon after it stalls";
   EXPECT_LT(Deg(std::abs(std::remainder(result.phases.back().part_pose.theta, kPi))), 0.1) << "flush";
   EXPECT_NEAR(result.jaw_separation, 100, 0.005 * l_shape.part.diameter) << "at the width minimum";
-  EXPECT_GT(FrictionNeeded(result.contacts), g.friction * (1 + SimulationOptions{}.friction_tolerance));
 }
 
 }  // namespace
