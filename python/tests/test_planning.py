@@ -50,7 +50,7 @@ def test_plan_equals_cli():
 
 
 def test_rank_and_plan_report_the_event_engines_fallbacks_as_the_cli():
-    # The rectangle's flush starts make the event engine fall back on most samples.
+    # The rectangle falls back on some samples (its starts near jaw 1's tips); the counts equal the CLI's.
     path = [p for p in SCENARIOS if p.endswith("rectangle.yaml")][0]
     sets = {"simulation.engine": "events", **SMALL_PLAN}
     scenario = pushgrasp.load_scenario(path, overrides=sets)
