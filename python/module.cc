@@ -392,8 +392,9 @@ void SetKeywords(S* s, const py::dict& kwargs, const std::string& cls, const std
                  const std::vector<std::string>& also = {}) {
   std::vector<std::string> names = also;
   VisitPythonKeys(*s, [&names](const FieldSpec& spec, auto, const auto&) { names.push_back(PythonName(spec.key)); });
-  for (const auto& [key, value] : kwargs) {
-    const std::string name = py::str(key).cast<std::string>();
+  for (const auto& item : kwargs) {  // not a structured binding: clang 14 cannot capture one below
+    const py::handle value = item.second;
+    const std::string name = py::str(item.first).cast<std::string>();
     bool known = false;
     VisitPythonKeys(*s, [&](const FieldSpec& spec, auto, const auto&) {
       if (PythonName(spec.key) != name || known) return;
@@ -678,7 +679,9 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
                 std::optional<std::int64_t> budget, std::optional<std::uint64_t> seed, int threads,
                 const py::object& progress) {
   CheckScenario(scenario);
-  const auto [candidates, source] = ChooseCandidates(scenario, given);
+  const auto chosen = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
+  const std::vector<Candidate>& candidates = chosen.first;
+  const std::string& source = chosen.second;
   PlannerOptions options = scenario.planner;
   options.seed = seed.value_or(scenario.evaluation.seed);
   if (policy) {
@@ -712,7 +715,9 @@ py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::i
                 std::optional<double> time_limit, std::optional<std::uint64_t> seed, int threads,
                 const py::object& progress) {
   CheckScenario(scenario);
-  const auto [candidates, source] = ChooseCandidates(scenario, given);
+  const auto chosen = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
+  const std::vector<Candidate>& candidates = chosen.first;
+  const std::string& source = chosen.second;
   PlanOptions options = scenario.plan;
   options.rank = scenario.planner;
   options.refine = scenario.refine;
@@ -812,7 +817,9 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
   const std::vector<double> orientations =
       GridAxis(orientations_given, "orientations_deg", Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps));
   const SensorsFile sensors = sensors_file ? LoadSensors(*sensors_file) : SensorsFile{};
-  const auto [candidates, source] = ChooseCandidates(scenario, given);
+  const auto chosen = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
+  const std::vector<Candidate>& candidates = chosen.first;
+  const std::string& source = chosen.second;
   TradeoffOptions options;
   options.rank = scenario.planner;
   options.rank.budget = budget.value_or(kTradeoffBudget);

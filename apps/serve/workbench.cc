@@ -800,7 +800,11 @@ Reply Workbench::StartRank(const std::string& session_id, const std::string& bod
   try {
     ParseBody(body);
     if (session->Busy()) return BusyReply(session->job->kind);
-    const auto [scenario, candidates, scene] = session->ForJob("rank");
+    // Named copies, not a structured binding: clang 14 cannot capture those in the job's lambda.
+    const auto inputs = session->ForJob("rank");
+    const Scenario& scenario = inputs.scenario;
+    const std::vector<Candidate>& candidates = inputs.candidates;
+    const std::shared_ptr<const Scene>& scene = inputs.scene;
     PlannerOptions options = scenario.planner;
     options.seed = scenario.evaluation.seed;
     if (const FieldError error = options.Validate(static_cast<int>(candidates.size())).In("planner"))
@@ -881,7 +885,11 @@ Reply Workbench::StartPlan(const std::string& session_id, const std::string& bod
   try {
     ParseBody(body);
     if (session->Busy()) return BusyReply(session->job->kind);
-    const auto [scenario, candidates, scene] = session->ForJob("plan over");
+    // Named copies, not a structured binding: clang 14 cannot capture those in the job's lambda.
+    const auto inputs = session->ForJob("plan over");
+    const Scenario& scenario = inputs.scenario;
+    const std::vector<Candidate>& candidates = inputs.candidates;
+    const std::shared_ptr<const Scene>& scene = inputs.scene;
     PlanOptions options = scenario.plan;  // as `pushgrasp plan` makes them
     options.rank = scenario.planner;
     options.refine = scenario.refine;
@@ -924,7 +932,11 @@ Reply Workbench::StartTradeoff(const std::string& session_id, const std::string&
   try {
     const Json request = ParseBody(body);
     if (session->Busy()) return BusyReply(session->job->kind);
-    const auto [scenario, candidates, scene] = session->ForJob("study");
+    // Named copies, not a structured binding: clang 14 cannot capture those in the job's lambda.
+    const auto inputs = session->ForJob("study");
+    const Scenario& scenario = inputs.scenario;
+    const std::vector<Candidate>& candidates = inputs.candidates;
+    const std::shared_ptr<const Scene>& scene = inputs.scene;
     const fs::path sensors_file = session->dir / "sensors.yaml";
     std::ofstream(sensors_file) << SensorsYaml(request);
     SensorsFile sensors;
