@@ -36,6 +36,14 @@ constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) diff
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
 
+// Rotate(·, angle) with the angle's cosine and sine taken once, for the many points of one pose
+// (the same arithmetic: the same bits).
+struct Turn {
+  explicit Turn(double angle) : c(std::cos(angle)), s(std::sin(angle)) {}
+  Vec2 operator()(const Vec2& p) const { return {c * p.x() - s * p.y(), s * p.x() + c * p.y()}; }
+  double c, s;
+};
+
 // ∫ dψ / (q + p·sin ψ) for p > |q| (no constant): with t = tan(ψ/2) and W = √(p² − q²),
 // (1/W)·ln|(t + q/(p + W)) / (q·t + p + W)|, written in 1/t where |t| > 1 so that ψ = π is finite.
 double SlidingIntegral(double psi, double q, double p) {
@@ -204,9 +212,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
   auto jaw2_gap = [&](const Vec2& center, double angle) {
     double best = -std::numeric_limits<double>::infinity();
-    Vec2 prev = placed(n - 1, center, angle);
+    const Turn turn(angle);
+    Vec2 prev = turn(hull[n - 1]) + center;
     for (int i = 0; i < n; ++i) {
-      const Vec2 v = placed(i, center, angle);
+      const Vec2 v = turn(hull[i]) + center;
       if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
       for (const double border : {-strip, strip})
         if ((prev.y() - border) * (v.y() - border) < 0)
@@ -245,25 +254,29 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     bound_center.push_back(mid);
     bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
   }
+  std::vector<Vec2> core_placed;  // one core's vertices at the pose in hand
   auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const double* cutoff, const auto& fn) {
+    const Turn turn(angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
       const Polygon& poly = cores[k];
       const int m = static_cast<int>(poly.size());
       {
-        const Vec2 mid = Rotate(bound_center[k], angle) + center;
+        const Vec2 mid = turn(bound_center[k]) + center;
         int e = -1;
         const double far = piece == kFacePiece
                                ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
                                : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
         if (far - bound_radius[k] > *cutoff) continue;
       }
+      core_placed.resize(m);
+      for (int i = 0; i < m; ++i) core_placed[i] = turn(poly[i]) + center;
       if (piece == kFacePiece) {
         const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
         for (int i = 0; i < m; ++i) {
           int e = -1;
-          const Vec2 v = Rotate(poly[i], angle) + center;
+          const Vec2 v = core_placed[i];
           fn(v, NearestOnSegment(v, ka, kb, &e), 2 * kappa, on_hull[k][i]);
-          const Vec2 w = Rotate(poly[(i + 1) % m], angle) + center;
+          const Vec2 w = core_placed[(i + 1) % m];
           for (const Vec2& end : {ka, kb}) {
             const Vec2 q = NearestOnSegment(end, v, w, &e);
             if (e < 0) fn(q, end, 2 * kappa, -1);  // an edge's ends are the vertices, above
@@ -275,13 +288,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         double nearest = std::numeric_limits<double>::infinity();
         for (int i = 0; i < m; ++i) {
           int e = -1;
-          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
+          const Vec2 &a = core_placed[i], &b = core_placed[(i + 1) % m];
           inside = inside && Cross(b - a, tc - a) > 0;
           nearest = std::min(nearest, (NearestOnSegment(tc, a, b, &e) - tc).norm());
         }
         for (int i = 0; i < m; ++i) {
           int e = -1;
-          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
+          const Vec2 &a = core_placed[i], &b = core_placed[(i + 1) % m];
           const Vec2 q = NearestOnSegment(tc, a, b, &e);
           // The circle's centre inside a core: overlapping by its depth and more.
           const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
@@ -342,9 +355,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
   // a contact the tips' model does not have.
   auto beside_end = [&](const Vec2& center, double angle, double F) {
+    const Turn turn(angle);
     for (const Polygon& poly : cores)
       for (const Vec2& v : poly) {
-        const Vec2 p = Rotate(v, angle) + center;
+        const Vec2 p = turn(v) + center;
         if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
       }
     return false;
@@ -689,7 +703,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       Vec2 c{0, 0};
       double theta = 0, face = 0, travel = 0, qy = 0;
     };
+    // The grid tests every event at one φ: the pose is solved once there.
+    double last_phi = std::numeric_limits<double>::quiet_NaN();
+    State last;
     auto at = [&](double phi) {
+      if (phi == last_phi) return last;
       State st;
       const double ds = pv.Travel(phi0, phi, sticking, sigma);
       st.face = face0 + ds;
@@ -704,6 +722,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         st.c = Vec2(cx, c0.y() + sigma * mu * (cx - c0.x()));
         st.qy = st.c.y() + w.y();
       }
+      last_phi = phi;
+      last = st;
       return st;
     };
     // The events as predicates of φ, false at φ0.
