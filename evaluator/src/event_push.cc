@@ -440,10 +440,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       *v = tw.v;
       return tw.omega;
     };
-    // RK4 in jaw travel, then the contact made exact along its normal.
-    auto advance = [&](const S& s0, double h) {
-      Vec2 v1, v2, v3, v4;
-      const double w1 = rate(s0, &v1);
+    // RK4 in jaw travel from s0 (whose rate is w1, v1), then the contact made exact along its normal.
+    auto advance = [&](const S& s0, double w1, const Vec2& v1, double h) {
+      Vec2 v2, v3, v4;
       const double w2 = rate({s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h}, &v2);
       const double w3 = rate({s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h}, &v3);
       const double w4 = rate({s0.c + h * v3, s0.theta + h * w3, s0.face + h}, &v4);
@@ -494,25 +493,36 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     };
     const double h = kTipStep * d;
     for (;;) {
-      const S next = advance(st, h);
-      if (event_at(next) == kNone) {
+      Vec2 v1;
+      const double w1 = rate(st, &v1);  // every trial step below starts from st
+      S next = advance(st, w1, v1, h);
+      TipEvent next_event = event_at(next);
+      if (next_event == kNone) {
         st = next;
         continue;
       }
-      double lo = 0, hi = h;  // no event after lo, one after hi
+      double lo = 0, hi = h;  // no event after lo, one after hi (the state `next`, its event `next_event`)
       for (int b = 0; b < kTipBisections; ++b) {
         const double mid = 0.5 * (lo + hi);
         if (mid == lo || mid == hi) break;
-        (event_at(advance(st, mid)) != kNone ? hi : lo) = mid;
+        const S trial = advance(st, w1, v1, mid);
+        const TipEvent trial_event = event_at(trial);
+        if (trial_event != kNone) {
+          hi = mid;
+          next = trial;
+          next_event = trial_event;
+        } else {
+          lo = mid;
+        }
       }
-      st = advance(st, hi);
+      st = next;
       keep();
       if (!std::isfinite(travel) || !std::isfinite(c.x()) || !std::isfinite(c.y())) {
         fallback("a singular segment");
         return TipExit::kDone;
       }
       const Touch ta = touch(active, c, theta, face);
-      switch (event_at(st)) {
+      switch (next_event) {
         case kNone:
         case kModeChange:
           mode = mode_at(ta, c);
