@@ -240,8 +240,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       on_hull.back().push_back(index);
     }
   }
-  // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, the
-  // distance at which they touch, the hull vertex at the core point or -1).
+  // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, their
+  // gap (distance less the distance at which they touch), the hull vertex at the core point or -1).
   // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
   // none of its pairs can come nearer.
   std::vector<Vec2> bound_center;
@@ -255,19 +255,27 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
   }
   std::vector<Vec2> core_placed;  // one core's vertices at the pose in hand
+  std::vector<Vec2> edge_nearest;  // a tip's: each of its edges' point nearest the circle's centre
+  std::vector<double> edge_distance;  // and how far that is
+  std::vector<int> edge_end;          // and whether it is an end (NearestOnSegment's)
+  // The cores are visited nearest bounding circle first, so that the cutoff (a caller's best gap so
+  // far) soon skips the rest.
+  std::vector<std::pair<double, int>> core_order(cores.size());  // (its circle's least gap, the core)
   auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const double* cutoff, const auto& fn) {
     const Turn turn(angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
+      const Vec2 mid = turn(bound_center[k]) + center;
+      int e = -1;
+      const double far = piece == kFacePiece
+                             ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
+                             : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
+      core_order[k] = {far - bound_radius[k], static_cast<int>(k)};
+    }
+    std::sort(core_order.begin(), core_order.end());
+    for (const auto& [least, k] : core_order) {
+      if (least > *cutoff) break;  // and so are the rest
       const Polygon& poly = cores[k];
       const int m = static_cast<int>(poly.size());
-      {
-        const Vec2 mid = turn(bound_center[k]) + center;
-        int e = -1;
-        const double far = piece == kFacePiece
-                               ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
-                               : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
-        if (far - bound_radius[k] > *cutoff) continue;
-      }
       core_placed.resize(m);
       for (int i = 0; i < m; ++i) core_placed[i] = turn(poly[i]) + center;
       if (piece == kFacePiece) {
@@ -275,30 +283,33 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         for (int i = 0; i < m; ++i) {
           int e = -1;
           const Vec2 v = core_placed[i];
-          fn(v, NearestOnSegment(v, ka, kb, &e), 2 * kappa, on_hull[k][i]);
+          const Vec2 on_face = NearestOnSegment(v, ka, kb, &e);
+          fn(v, on_face, (v - on_face).norm() - 2 * kappa, on_hull[k][i]);
           const Vec2 w = core_placed[(i + 1) % m];
           for (const Vec2& end : {ka, kb}) {
             const Vec2 q = NearestOnSegment(end, v, w, &e);
-            if (e < 0) fn(q, end, 2 * kappa, -1);  // an edge's ends are the vertices, above
+            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, -1);  // an edge's ends are the vertices, above
           }
         }
       } else {
         const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
         bool inside = true;
         double nearest = std::numeric_limits<double>::infinity();
+        edge_nearest.resize(m);
+        edge_distance.resize(m);
+        edge_end.resize(m);
         for (int i = 0; i < m; ++i) {
-          int e = -1;
           const Vec2 &a = core_placed[i], &b = core_placed[(i + 1) % m];
           inside = inside && Cross(b - a, tc - a) > 0;
-          nearest = std::min(nearest, (NearestOnSegment(tc, a, b, &e) - tc).norm());
+          edge_nearest[i] = NearestOnSegment(tc, a, b, &edge_end[i]);
+          edge_distance[i] = (edge_nearest[i] - tc).norm();
+          nearest = std::min(nearest, edge_distance[i]);
         }
+        // The circle's centre inside a core: overlapping by its depth and more.
+        const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
         for (int i = 0; i < m; ++i) {
-          int e = -1;
-          const Vec2 &a = core_placed[i], &b = core_placed[(i + 1) % m];
-          const Vec2 q = NearestOnSegment(tc, a, b, &e);
-          // The circle's centre inside a core: overlapping by its depth and more.
-          const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
-          fn(q, tc, reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
+          const int e = edge_end[i];
+          fn(edge_nearest[i], tc, edge_distance[i] - reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
         }
       }
     }
@@ -309,8 +320,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
     Touch best;
     best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
-      const double gap = (core - jaw).norm() - reach;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
       if (gap < best.gap) {
         best.gap = gap;
         best.core = core;
@@ -325,8 +335,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
                           double limit = kNoLimit) {
     Touch best;
     best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
-      const double gap = (core - jaw).norm() - reach;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
       if ((core - first.core).norm() > kApart * d && gap < best.gap) {
         best.gap = gap;
         best.core = core;
