@@ -443,8 +443,19 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       double theta = 0, face = 0, travel = 0;
     };
     int mode = mode_at(t[active], c);
+    // The active piece's touch, kept for the last pose asked: a step's event test and the next step's
+    // first slope ask at the same pose.
+    S touched_at{Vec2(kNoLimit, kNoLimit)};
+    Touch touched;
+    auto touch_active = [&](const S& st) {
+      if (!(st.c == touched_at.c && st.theta == touched_at.theta && st.face == touched_at.face)) {
+        touched = touch(active, st.c, st.theta, st.face);
+        touched_at = st;
+      }
+      return touched;
+    };
     auto rate = [&](const S& st, Vec2* v) {
-      const Touch tc = touch(active, st.c, st.theta, st.face);
+      const Touch tc = touch_active(st);
       const Twist tw = ContactTwist(tc.core - kappa * tc.normal - st.c, tc.normal, rho, mu, mode);
       *v = tw.v;
       return tw.omega;
@@ -465,7 +476,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     int features = 0;
     enum TipEvent { kNone, kModeChange, kFeature, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
     auto event_at = [&](const S& st) {
-      const Touch ta = touch(active, st.c, st.theta, st.face);
+      const Touch ta = touch_active(st);
       // Past the tip's quarter jaw 1 no longer pushes there: the part is left beside it (the limit
       // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
       if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
@@ -530,7 +541,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         fallback("a singular segment");
         return TipExit::kDone;
       }
-      const Touch ta = touch(active, c, theta, face);
+      const Touch ta = touch_active(st);
       switch (next_event) {
         case kNone:
         case kModeChange:
