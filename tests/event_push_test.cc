@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -200,6 +201,71 @@ TEST(EventPush, EndsOnTheRadiusFunctionsLocalMinimumFlushWithTheCentreInside) {
       EXPECT_GT(checked, 50) << np.name << " mu " << mu << ": too many fallbacks";
     }
   }
+}
+
+// Mason's stable push, which the event engine carries along instead of stepping Box2D's settle window
+// (Box2dEngine::CloseFrom): the analytic push marks an end stable exactly when an edge lies flush on
+// jaw 1 with the centre's foot strictly inside it; a push handed over short of that, near jaw 2, is
+// not marked.
+TEST(EventPush, MarksExactlyTheStableFlushEnds) {
+  int stable = 0, unsettled = 0;
+  for (const NamedPolygon& np : AllTestPolygons()) {
+    const double d = OwnDiameter(np.vertices);
+    for (const double mu : {0.0, 0.5}) {
+      for (int k = 0; k < 36; ++k) {
+        PushProblem pb = OpenProblem(np.vertices, mu, Rad(10.0 * k + 1.3));
+        pb.jaw2_face = 0.75 * d;  // near: some pushes reach it before they settle
+        pb.jaw2_reach = 0.01 * d;
+        const PushEnd end = AnalyticPush(pb);
+        if (end.kind == PushEnd::Kind::kFallback) continue;
+        std::vector<double> on_face;
+        for (const Vec2& v : pb.hull) {
+          const Vec2 p = Rotate(v, end.theta) + end.center;
+          if (p.x() - end.jaw1_face < 1e-7 * d) on_face.push_back(p.y());
+        }
+        const bool flush_inside = on_face.size() == 2 &&
+                                  end.center.y() > std::min(on_face[0], on_face[1]) &&
+                                  end.center.y() < std::max(on_face[0], on_face[1]);
+        EXPECT_EQ(end.stable_flush, flush_inside) << np.name << " mu " << mu << " from " << 10 * k + 1.3 << "°";
+        (end.stable_flush ? stable : unsettled) += 1;
+      }
+    }
+  }
+  EXPECT_GT(stable, 50);
+  EXPECT_GT(unsettled, 20);
+}
+
+// Carried, not stepped: on the event engine a square the push turns flush is handed to the close
+// exactly flush, as the stable push translates it (Mason), where Box2D's settle window leaves its
+// solver's residual tilt; and the close from there holds it as Box2D's does.
+TEST(EventPush, StablePushIsCarriedExactlyFlushIntoTheClose) {
+  const Polygon square = {{0, 0}, {40, 0}, {40, 40}, {0, 40}};
+  const Part part = MakePart("square", square);
+  const Gripper g = LongJawGripper(OwnDiameter(square), 0.5);
+  const Grasp grasp = CentredGrasp(part, 0, 3.0);
+  SimulationOptions events;
+  events.engine = Engine::kEvents;
+  const Scene events_scene(part, g, events), box2d_scene(part, g);
+  Simulator engine(events_scene), box2d(box2d_scene);
+  int checked = 0;
+  for (const double start : {-35.0, -20.0, -8.0, 12.0, 20.0, 33.0}) {
+    const PoseError error{0, 0, Rad(start)};
+    SimulationResult a, b;
+    engine.Run(grasp, error, &a);
+    ASSERT_FALSE(engine.FellBack()) << start;
+    box2d.Run(grasp, error, &b);
+    ASSERT_FALSE(a.phases.empty());
+    ASSERT_EQ(a.phases[0].name, "push");
+    const double tilt = std::remainder(a.phases[0].part_pose.theta, kPi / 2);  // 0: an edge flush on jaw 1
+    EXPECT_LT(Deg(std::abs(tilt)), 1e-5) << "from " << start << "°";
+    const double box2d_tilt = std::remainder(b.phases[0].part_pose.theta, kPi / 2);
+    std::printf("[ carried ] from %+.0f°: tilt at the close's start %.1e° (Box2D's settle window %.1e°)\n", start,
+                Deg(std::abs(tilt)), Deg(std::abs(box2d_tilt)));
+    EXPECT_EQ(a.outcome, b.outcome) << "from " << start << "°";
+    EXPECT_EQ(a.outcome, Outcome::kForceClosure) << "from " << start << "°";
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6);
 }
 
 // A whole push's closed-form end against a fine numerical integration of the same quasi-static

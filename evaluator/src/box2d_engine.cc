@@ -1006,6 +1006,23 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
   s.SetUpWorld(grasp, pose, push.center, push.jaw1_face + s.contact_overlap());
   // The budget is jaw travel: the analytic push's counts as the steps it replaced.
   s.steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
+  if (push.stable_flush && !s.reference) {
+    // Resting stably on jaw 1, the part is carried along unturned: Push's settle window would end
+    // after the steps below (its history spans the window from the first step's sample) with the
+    // part moved that far along +x, unless jaw 2 is within reach by then. So it starts the close
+    // there instead (docs/physics.md, "Engines").
+    const SimulationOptions& o = scene_.options();
+    const int window_steps = static_cast<int>(std::ceil(o.settle_travel * s.window_scale * kSimDiameter / s.step - 1e-9)) + 1;
+    const double carried = window_steps * s.step_user();
+    const double room = s.Jaw2Face() - s.BetweenNow().max_x;
+    if (room > carried + 3 * s.step_user() && s.steps + window_steps < s.step_budget) {
+      const int steps = s.steps + window_steps;
+      s.SetUpWorld(grasp, pose, push.center + Vec2(carried, 0), push.jaw1_face + carried + s.contact_overlap());
+      s.steps = steps;
+      s.Record("push");
+      return s.CloseAndJudge(false);
+    }
+  }
   bool reached_jaw2 = false;
   if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return s.Finish(*ended);
   return s.CloseAndJudge(reached_jaw2);

@@ -652,7 +652,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       const double lo = std::min(reach_p, reach_o), hi = std::max(reach_p, reach_o);
       if (c.y() > lo + kFootBand * d && c.y() < hi - kFootBand * d) {
         // Mason's stable push: the part rests on the edge, and is pushed on with it (Box2D's settle
-        // window, which also gives its solver the contacts' history).
+        // window, which CloseFrom skips where it cannot meet jaw 2).
+        end.stable_flush = true;
         return hand_over(c, theta, face, travel, segment + 1);
       }
       if (c.y() >= lo - kFootBand * d && c.y() <= hi + kFootBand * d)

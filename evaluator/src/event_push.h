@@ -41,6 +41,9 @@ struct PushEnd {
   double theta = 0;
   double jaw1_face = 0;
   double travel = 0;        // jaw 1's travel from first contact
+  // kHandOver on Mason's stable push (an edge flush on jaw 1's face, the centre of mass's foot
+  // strictly inside it): from here jaw 1 carries the part along unturned (Box2D's settle window).
+  bool stable_flush = false;
   int segments = 0;         // closed-form segments solved
 };
 
