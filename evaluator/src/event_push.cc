@@ -475,10 +475,19 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
     int features = 0;
     enum TipEvent { kNone, kModeChange, kFeature, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
-    auto event_at = [&](const S& st) {
+    // The events that end on a threshold, as functions of the state where event_at reached them
+    // (NaN where it did not): positive before the event, at most 0 from it on. A bracket of one of
+    // them is closed by regula falsi (below).
+    struct Measures {
+      double off_tip = std::numeric_limits<double>::quiet_NaN();  // kOffTip's
+      double jaw2 = std::numeric_limits<double>::quiet_NaN();     // kReachJaw2's
+    };
+    auto event_at = [&](const S& st, Measures* m) {
+      *m = Measures{};
       const Touch ta = touch_active(st);
       // Past the tip's quarter jaw 1 no longer pushes there: the part is left beside it (the limit
       // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
+      if (active != kFacePiece) m->off_tip = ta.normal.x() - kOffTipNormal;
       if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
       if (mode_at(ta, st.c) != mode) return kModeChange;
       // From a vertex onto an edge or back: the twist's derivative jumps, so a step ends there.
@@ -496,9 +505,14 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       if (active == kFacePiece && ta.vertex >= 0 && std::abs(placed(ta.vertex, st.c, st.theta).y()) < face_end - kOnFace * d)
         return kBackOnFace;
       if (beside_end(st.c, st.theta, st.face)) return kBesideEnd;
-      if (jaw2_gap(st.c, st.theta) <= pb.jaw2_reach) return kReachJaw2;
+      const double jaw2 = jaw2_gap(st.c, st.theta);
+      m->jaw2 = jaw2 - pb.jaw2_reach;
+      if (jaw2 <= pb.jaw2_reach) return kReachJaw2;
       if (st.travel > pb.max_travel) return kOverBudget;
       return kNone;
+    };
+    auto measure = [](TipEvent event, const Measures& m) {
+      return event == kOffTip ? m.off_tip : event == kReachJaw2 ? m.jaw2 : std::numeric_limits<double>::quiet_NaN();
     };
     if (mode == 2) {
       fallback("a tip contact that jams");
@@ -512,30 +526,59 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       travel = st.travel;
     };
     const double h = kTipStep * d;
+    const double resolution = std::ldexp(h, -kTipBisections);  // the bisection's bracket at its end
+    Measures st_measures;  // st's, where known
     for (;;) {
       Vec2 v1;
       const double w1 = rate(st, &v1);  // every trial step below starts from st
       S next = advance(st, w1, v1, h);
-      TipEvent next_event = event_at(next);
+      Measures m_hi, m_lo = st_measures;
+      TipEvent next_event = event_at(next, &m_hi);
       if (next_event == kNone) {
         st = next;
+        st_measures = m_hi;
         continue;
       }
-      double lo = 0, hi = h;  // no event after lo, one after hi (the state `next`, its event `next_event`)
-      for (int b = 0; b < kTipBisections; ++b) {
-        const double mid = 0.5 * (lo + hi);
+      // No event after lo, one after hi (the state `next`, its event `next_event`). Bisection, or
+      // where the event at hi is a threshold known at both ends, regula falsi with the Illinois
+      // weights (its function falls smoothly through 0: a few trials instead of 32 halvings), to the
+      // same bracket.
+      double lo = 0, hi = h, weight_lo = 1, weight_hi = 1;
+      int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
+      bool falsi = false;
+      for (int b = 0; falsi ? hi - lo > resolution && b < 4 * kTipBisections : b < kTipBisections; ++b) {
+        double mid = 0.5 * (lo + hi);
+        const double g_lo = measure(next_event, m_lo), g_hi = measure(next_event, m_hi);
+        if (g_lo > 0 && g_hi <= 0) {
+          const double x = lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi);
+          if (x > lo && x < hi) {
+            mid = x;
+            falsi = true;
+          }
+        }
         if (mid == lo || mid == hi) break;
         const S trial = advance(st, w1, v1, mid);
-        const TipEvent trial_event = event_at(trial);
+        Measures m_trial;
+        const TipEvent trial_event = event_at(trial, &m_trial);
         if (trial_event != kNone) {
+          if (trial_event != next_event) weight_lo = 1;
           hi = mid;
           next = trial;
           next_event = trial_event;
+          m_hi = m_trial;
+          weight_hi = 1;
+          if (moved == 1) weight_lo *= 0.5;
+          moved = 1;
         } else {
           lo = mid;
+          m_lo = m_trial;
+          weight_lo = 1;
+          if (moved == -1) weight_hi *= 0.5;
+          moved = -1;
         }
       }
       st = next;
+      st_measures = Measures{};  // an event's state: its measures are not all known
       keep();
       if (!std::isfinite(travel) || !std::isfinite(c.x()) || !std::isfinite(c.y())) {
         fallback("a singular segment");
