@@ -481,6 +481,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     struct Measures {
       double off_tip = std::numeric_limits<double>::quiet_NaN();  // kOffTip's
       double jaw2 = std::numeric_limits<double>::quiet_NaN();     // kReachJaw2's
+      double stick = std::numeric_limits<double>::quiet_NaN();    // kModeChange's from sticking: μ·f_n − |f_t|
     };
     auto event_at = [&](const S& st, Measures* m) {
       *m = Measures{};
@@ -489,6 +490,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
       if (active != kFacePiece) m->off_tip = ta.normal.x() - kOffTipNormal;
       if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
+      if (mode == 0) {  // the sticking force (mode_at's) leaving the cone
+        const Vec2 r = ta.core - kappa * ta.normal - st.c;
+        const Vec2 f(rho * rho + r.x() * r.x(), r.x() * r.y());
+        m->stick = mu * f.dot(ta.normal) - std::abs(f.dot(Vec2(-ta.normal.y(), ta.normal.x())));
+      }
       if (mode_at(ta, st.c) != mode) return kModeChange;
       // From a vertex onto an edge or back: the twist's derivative jumps, so a step ends there.
       if (ta.vertex != feature) return kFeature;
@@ -512,7 +518,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       return kNone;
     };
     auto measure = [](TipEvent event, const Measures& m) {
-      return event == kOffTip ? m.off_tip : event == kReachJaw2 ? m.jaw2 : std::numeric_limits<double>::quiet_NaN();
+      return event == kOffTip      ? m.off_tip
+             : event == kReachJaw2 ? m.jaw2
+             : event == kModeChange ? m.stick
+                                    : std::numeric_limits<double>::quiet_NaN();
     };
     if (mode == 2) {
       fallback("a tip contact that jams");
