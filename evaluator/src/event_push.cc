@@ -834,17 +834,60 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       return false;
     };
+    // The events that end on a threshold as levels of φ: the predicate is level > 0 (level ≥ 0 where
+    // it is ≤ or ≥: `reached_at_zero`), the same comparison rearranged; NaN for the others.
+    auto level = [&](int event, double phi) {
+      switch (event) {
+        case kMode: return sticking ? pv.FrictionNeeded(phi) - mu : mu - pv.FrictionNeeded(phi);
+        case kTip: return std::abs(at(phi).qy) - face_end;
+        case kJaw2: {
+          const State st = at(phi);
+          return pb.jaw2_reach - jaw2_gap(st.c, st.theta);
+        }
+        case kBudget: return at(phi).travel - pb.max_travel;
+      }
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+    auto reached_at_zero = [&](int event) { return event == kJaw2 || (event == kMode && !sticking); };
     double prev = phi0, hit = phi_limit;
     int event = -1;
     for (int k = 1; k <= kBracketGrid && event < 0; ++k) {
       const double phi = phi0 + (phi_limit - phi0) * k / kBracketGrid;
       for (int e = 0; e < kEvents; ++e) {
         if (!happened(e, phi)) continue;
-        double lo = prev, hi = phi;  // the predicate is false at lo, true at hi
-        for (int b = 0; b < kBisections; ++b) {
-          const double mid = 0.5 * (lo + hi);
+        // The predicate is false at lo, true at hi. Closed to the last bit of φ: by regula falsi
+        // with the Illinois weights where the event has a level (a bisection every fourth trial
+        // keeps the bracket halving), else by bisection; where the predicate turns once in the
+        // bracket both end on the same last bit.
+        double lo = prev, hi = phi;
+        double g_lo = level(e, lo), g_hi = level(e, hi), weight_lo = 1, weight_hi = 1;
+        const bool falsi = !std::isnan(g_hi);
+        int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
+        for (int b = 0; b < (falsi ? 4 * kBisections : kBisections); ++b) {
+          double mid = 0.5 * (lo + hi);
           if (mid == lo || mid == hi) break;
-          (happened(e, mid) ? hi : lo) = mid;
+          if (falsi && b % 4 != 3) {
+            const double x = lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi);
+            if ((x - lo) * (x - hi) < 0) mid = x;
+          }
+          if (!falsi) {
+            (happened(e, mid) ? hi : lo) = mid;
+            continue;
+          }
+          const double g = level(e, mid);
+          if (reached_at_zero(e) ? g >= 0 : g > 0) {
+            hi = mid;
+            g_hi = g;
+            weight_hi = 1;
+            if (moved == 1) weight_lo *= 0.5;
+            moved = 1;
+          } else {
+            lo = mid;
+            g_lo = g;
+            weight_lo = 1;
+            if (moved == -1) weight_hi *= 0.5;
+            moved = -1;
+          }
         }
         if (event < 0 || dir * (hi - hit) < 0) {
           event = e;
