@@ -36,6 +36,14 @@ constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) diff
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
 
+// Rotate(·, angle) with the angle's cosine and sine taken once, for the many points of one pose
+// (the same arithmetic: the same bits).
+struct Turn {
+  explicit Turn(double angle) : c(std::cos(angle)), s(std::sin(angle)) {}
+  Vec2 operator()(const Vec2& p) const { return {c * p.x() - s * p.y(), s * p.x() + c * p.y()}; }
+  double c, s;
+};
+
 // ∫ dψ / (q + p·sin ψ) for p > |q| (no constant): with t = tan(ψ/2) and W = √(p² − q²),
 // (1/W)·ln|(t + q/(p + W)) / (q·t + p + W)|, written in 1/t where |t| > 1 so that ψ = π is finite.
 double SlidingIntegral(double psi, double q, double p) {
@@ -204,9 +212,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
   auto jaw2_gap = [&](const Vec2& center, double angle) {
     double best = -std::numeric_limits<double>::infinity();
-    Vec2 prev = placed(n - 1, center, angle);
+    const Turn turn(angle);
+    Vec2 prev = turn(hull[n - 1]) + center;
     for (int i = 0; i < n; ++i) {
-      const Vec2 v = placed(i, center, angle);
+      const Vec2 v = turn(hull[i]) + center;
       if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
       for (const double border : {-strip, strip})
         if ((prev.y() - border) * (v.y() - border) < 0)
@@ -231,8 +240,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       on_hull.back().push_back(index);
     }
   }
-  // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, the
-  // distance at which they touch, the hull vertex at the core point or -1).
+  // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, their
+  // gap (distance less the distance at which they touch), the hull vertex at the core point or -1).
   // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
   // none of its pairs can come nearer.
   std::vector<Vec2> bound_center;
@@ -245,47 +254,62 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     bound_center.push_back(mid);
     bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
   }
+  std::vector<Vec2> core_placed;  // one core's vertices at the pose in hand
+  std::vector<Vec2> edge_nearest;  // a tip's: each of its edges' point nearest the circle's centre
+  std::vector<double> edge_distance;  // and how far that is
+  std::vector<int> edge_end;          // and whether it is an end (NearestOnSegment's)
+  // The cores are visited nearest bounding circle first, so that the cutoff (a caller's best gap so
+  // far) soon skips the rest.
+  std::vector<std::pair<double, int>> core_order(cores.size());  // (its circle's least gap, the core)
   auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const double* cutoff, const auto& fn) {
+    const Turn turn(angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
+      const Vec2 mid = turn(bound_center[k]) + center;
+      int e = -1;
+      const double far = piece == kFacePiece
+                             ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
+                             : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
+      core_order[k] = {far - bound_radius[k], static_cast<int>(k)};
+    }
+    std::sort(core_order.begin(), core_order.end());
+    for (const auto& [least, k] : core_order) {
+      if (least > *cutoff) break;  // and so are the rest
       const Polygon& poly = cores[k];
       const int m = static_cast<int>(poly.size());
-      {
-        const Vec2 mid = Rotate(bound_center[k], angle) + center;
-        int e = -1;
-        const double far = piece == kFacePiece
-                               ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
-                               : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
-        if (far - bound_radius[k] > *cutoff) continue;
-      }
+      core_placed.resize(m);
+      for (int i = 0; i < m; ++i) core_placed[i] = turn(poly[i]) + center;
       if (piece == kFacePiece) {
         const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
         for (int i = 0; i < m; ++i) {
           int e = -1;
-          const Vec2 v = Rotate(poly[i], angle) + center;
-          fn(v, NearestOnSegment(v, ka, kb, &e), 2 * kappa, on_hull[k][i]);
-          const Vec2 w = Rotate(poly[(i + 1) % m], angle) + center;
+          const Vec2 v = core_placed[i];
+          const Vec2 on_face = NearestOnSegment(v, ka, kb, &e);
+          fn(v, on_face, (v - on_face).norm() - 2 * kappa, on_hull[k][i]);
+          const Vec2 w = core_placed[(i + 1) % m];
           for (const Vec2& end : {ka, kb}) {
             const Vec2 q = NearestOnSegment(end, v, w, &e);
-            if (e < 0) fn(q, end, 2 * kappa, -1);  // an edge's ends are the vertices, above
+            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, -1);  // an edge's ends are the vertices, above
           }
         }
       } else {
         const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
         bool inside = true;
         double nearest = std::numeric_limits<double>::infinity();
+        edge_nearest.resize(m);
+        edge_distance.resize(m);
+        edge_end.resize(m);
         for (int i = 0; i < m; ++i) {
-          int e = -1;
-          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
+          const Vec2 &a = core_placed[i], &b = core_placed[(i + 1) % m];
           inside = inside && Cross(b - a, tc - a) > 0;
-          nearest = std::min(nearest, (NearestOnSegment(tc, a, b, &e) - tc).norm());
+          edge_nearest[i] = NearestOnSegment(tc, a, b, &edge_end[i]);
+          edge_distance[i] = (edge_nearest[i] - tc).norm();
+          nearest = std::min(nearest, edge_distance[i]);
         }
+        // The circle's centre inside a core: overlapping by its depth and more.
+        const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
         for (int i = 0; i < m; ++i) {
-          int e = -1;
-          const Vec2 a = Rotate(poly[i], angle) + center, b = Rotate(poly[(i + 1) % m], angle) + center;
-          const Vec2 q = NearestOnSegment(tc, a, b, &e);
-          // The circle's centre inside a core: overlapping by its depth and more.
-          const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
-          fn(q, tc, reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
+          const int e = edge_end[i];
+          fn(edge_nearest[i], tc, edge_distance[i] - reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
         }
       }
     }
@@ -296,8 +320,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
     Touch best;
     best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
-      const double gap = (core - jaw).norm() - reach;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
       if (gap < best.gap) {
         best.gap = gap;
         best.core = core;
@@ -312,8 +335,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
                           double limit = kNoLimit) {
     Touch best;
     best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double reach, int vertex) {
-      const double gap = (core - jaw).norm() - reach;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
       if ((core - first.core).norm() > kApart * d && gap < best.gap) {
         best.gap = gap;
         best.core = core;
@@ -342,9 +364,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
   // a contact the tips' model does not have.
   auto beside_end = [&](const Vec2& center, double angle, double F) {
+    const Turn turn(angle);
     for (const Polygon& poly : cores)
       for (const Vec2& v : poly) {
-        const Vec2 p = Rotate(v, angle) + center;
+        const Vec2 p = turn(v) + center;
         if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
       }
     return false;
@@ -420,16 +443,26 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       double theta = 0, face = 0, travel = 0;
     };
     int mode = mode_at(t[active], c);
+    // The active piece's touch, kept for the last pose asked: a step's event test and the next step's
+    // first slope ask at the same pose.
+    S touched_at{Vec2(kNoLimit, kNoLimit)};
+    Touch touched;
+    auto touch_active = [&](const S& st) {
+      if (!(st.c == touched_at.c && st.theta == touched_at.theta && st.face == touched_at.face)) {
+        touched = touch(active, st.c, st.theta, st.face);
+        touched_at = st;
+      }
+      return touched;
+    };
     auto rate = [&](const S& st, Vec2* v) {
-      const Touch tc = touch(active, st.c, st.theta, st.face);
+      const Touch tc = touch_active(st);
       const Twist tw = ContactTwist(tc.core - kappa * tc.normal - st.c, tc.normal, rho, mu, mode);
       *v = tw.v;
       return tw.omega;
     };
-    // RK4 in jaw travel, then the contact made exact along its normal.
-    auto advance = [&](const S& s0, double h) {
-      Vec2 v1, v2, v3, v4;
-      const double w1 = rate(s0, &v1);
+    // RK4 in jaw travel from s0 (whose rate is w1, v1), then the contact made exact along its normal.
+    auto advance = [&](const S& s0, double w1, const Vec2& v1, double h) {
+      Vec2 v2, v3, v4;
       const double w2 = rate({s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h}, &v2);
       const double w3 = rate({s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h}, &v3);
       const double w4 = rate({s0.c + h * v3, s0.theta + h * w3, s0.face + h}, &v4);
@@ -442,11 +475,26 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
     int features = 0;
     enum TipEvent { kNone, kModeChange, kFeature, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
-    auto event_at = [&](const S& st) {
-      const Touch ta = touch(active, st.c, st.theta, st.face);
+    // The events that end on a threshold, as functions of the state where event_at reached them
+    // (NaN where it did not): positive before the event, at most 0 from it on. A bracket of one of
+    // them is closed by regula falsi (below).
+    struct Measures {
+      double off_tip = std::numeric_limits<double>::quiet_NaN();  // kOffTip's
+      double jaw2 = std::numeric_limits<double>::quiet_NaN();     // kReachJaw2's
+      double stick = std::numeric_limits<double>::quiet_NaN();    // kModeChange's from sticking: μ·f_n − |f_t|
+    };
+    auto event_at = [&](const S& st, Measures* m) {
+      *m = Measures{};
+      const Touch ta = touch_active(st);
       // Past the tip's quarter jaw 1 no longer pushes there: the part is left beside it (the limit
       // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
+      if (active != kFacePiece) m->off_tip = ta.normal.x() - kOffTipNormal;
       if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
+      if (mode == 0) {  // the sticking force (mode_at's) leaving the cone
+        const Vec2 r = ta.core - kappa * ta.normal - st.c;
+        const Vec2 f(rho * rho + r.x() * r.x(), r.x() * r.y());
+        m->stick = mu * f.dot(ta.normal) - std::abs(f.dot(Vec2(-ta.normal.y(), ta.normal.x())));
+      }
       if (mode_at(ta, st.c) != mode) return kModeChange;
       // From a vertex onto an edge or back: the twist's derivative jumps, so a step ends there.
       if (ta.vertex != feature) return kFeature;
@@ -463,9 +511,17 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       if (active == kFacePiece && ta.vertex >= 0 && std::abs(placed(ta.vertex, st.c, st.theta).y()) < face_end - kOnFace * d)
         return kBackOnFace;
       if (beside_end(st.c, st.theta, st.face)) return kBesideEnd;
-      if (jaw2_gap(st.c, st.theta) <= pb.jaw2_reach) return kReachJaw2;
+      const double jaw2 = jaw2_gap(st.c, st.theta);
+      m->jaw2 = jaw2 - pb.jaw2_reach;
+      if (jaw2 <= pb.jaw2_reach) return kReachJaw2;
       if (st.travel > pb.max_travel) return kOverBudget;
       return kNone;
+    };
+    auto measure = [](TipEvent event, const Measures& m) {
+      return event == kOffTip      ? m.off_tip
+             : event == kReachJaw2 ? m.jaw2
+             : event == kModeChange ? m.stick
+                                    : std::numeric_limits<double>::quiet_NaN();
     };
     if (mode == 2) {
       fallback("a tip contact that jams");
@@ -479,26 +535,66 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       travel = st.travel;
     };
     const double h = kTipStep * d;
+    const double resolution = std::ldexp(h, -kTipBisections);  // the bisection's bracket at its end
+    Measures st_measures;  // st's, where known
     for (;;) {
-      const S next = advance(st, h);
-      if (event_at(next) == kNone) {
+      Vec2 v1;
+      const double w1 = rate(st, &v1);  // every trial step below starts from st
+      S next = advance(st, w1, v1, h);
+      Measures m_hi, m_lo = st_measures;
+      TipEvent next_event = event_at(next, &m_hi);
+      if (next_event == kNone) {
         st = next;
+        st_measures = m_hi;
         continue;
       }
-      double lo = 0, hi = h;  // no event after lo, one after hi
-      for (int b = 0; b < kTipBisections; ++b) {
-        const double mid = 0.5 * (lo + hi);
+      // No event after lo, one after hi (the state `next`, its event `next_event`). Bisection, or
+      // where the event at hi is a threshold known at both ends, regula falsi with the Illinois
+      // weights (its function falls smoothly through 0: a few trials instead of 32 halvings), to the
+      // same bracket.
+      double lo = 0, hi = h, weight_lo = 1, weight_hi = 1;
+      int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
+      bool falsi = false;
+      for (int b = 0; falsi ? hi - lo > resolution && b < 4 * kTipBisections : b < kTipBisections; ++b) {
+        double mid = 0.5 * (lo + hi);
+        const double g_lo = measure(next_event, m_lo), g_hi = measure(next_event, m_hi);
+        if (g_lo > 0 && g_hi <= 0) {
+          const double x = lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi);
+          if (x > lo && x < hi) {
+            mid = x;
+            falsi = true;
+          }
+        }
         if (mid == lo || mid == hi) break;
-        (event_at(advance(st, mid)) != kNone ? hi : lo) = mid;
+        const S trial = advance(st, w1, v1, mid);
+        Measures m_trial;
+        const TipEvent trial_event = event_at(trial, &m_trial);
+        if (trial_event != kNone) {
+          if (trial_event != next_event) weight_lo = 1;
+          hi = mid;
+          next = trial;
+          next_event = trial_event;
+          m_hi = m_trial;
+          weight_hi = 1;
+          if (moved == 1) weight_lo *= 0.5;
+          moved = 1;
+        } else {
+          lo = mid;
+          m_lo = m_trial;
+          weight_lo = 1;
+          if (moved == -1) weight_hi *= 0.5;
+          moved = -1;
+        }
       }
-      st = advance(st, hi);
+      st = next;
+      st_measures = Measures{};  // an event's state: its measures are not all known
       keep();
       if (!std::isfinite(travel) || !std::isfinite(c.x()) || !std::isfinite(c.y())) {
         fallback("a singular segment");
         return TipExit::kDone;
       }
-      const Touch ta = touch(active, c, theta, face);
-      switch (event_at(st)) {
+      const Touch ta = touch_active(st);
+      switch (next_event) {
         case kNone:
         case kModeChange:
           mode = mode_at(ta, c);
@@ -608,7 +704,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       const double lo = std::min(reach_p, reach_o), hi = std::max(reach_p, reach_o);
       if (c.y() > lo + kFootBand * d && c.y() < hi - kFootBand * d) {
         // Mason's stable push: the part rests on the edge, and is pushed on with it (Box2D's settle
-        // window, which also gives its solver the contacts' history).
+        // window, which CloseFrom skips where it cannot meet jaw 2).
+        end.stable_flush = true;
         return hand_over(c, theta, face, travel, segment + 1);
       }
       if (c.y() >= lo - kFootBand * d && c.y() <= hi + kFootBand * d)
@@ -689,7 +786,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       Vec2 c{0, 0};
       double theta = 0, face = 0, travel = 0, qy = 0;
     };
+    // The grid tests every event at one φ: the pose is solved once there.
+    double last_phi = std::numeric_limits<double>::quiet_NaN();
+    State last;
     auto at = [&](double phi) {
+      if (phi == last_phi) return last;
       State st;
       const double ds = pv.Travel(phi0, phi, sticking, sigma);
       st.face = face0 + ds;
@@ -704,6 +805,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         st.c = Vec2(cx, c0.y() + sigma * mu * (cx - c0.x()));
         st.qy = st.c.y() + w.y();
       }
+      last_phi = phi;
+      last = st;
       return st;
     };
     // The events as predicates of φ, false at φ0.
@@ -731,17 +834,60 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       return false;
     };
+    // The events that end on a threshold as levels of φ: the predicate is level > 0 (level ≥ 0 where
+    // it is ≤ or ≥: `reached_at_zero`), the same comparison rearranged; NaN for the others.
+    auto level = [&](int event, double phi) {
+      switch (event) {
+        case kMode: return sticking ? pv.FrictionNeeded(phi) - mu : mu - pv.FrictionNeeded(phi);
+        case kTip: return std::abs(at(phi).qy) - face_end;
+        case kJaw2: {
+          const State st = at(phi);
+          return pb.jaw2_reach - jaw2_gap(st.c, st.theta);
+        }
+        case kBudget: return at(phi).travel - pb.max_travel;
+      }
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+    auto reached_at_zero = [&](int event) { return event == kJaw2 || (event == kMode && !sticking); };
     double prev = phi0, hit = phi_limit;
     int event = -1;
     for (int k = 1; k <= kBracketGrid && event < 0; ++k) {
       const double phi = phi0 + (phi_limit - phi0) * k / kBracketGrid;
       for (int e = 0; e < kEvents; ++e) {
         if (!happened(e, phi)) continue;
-        double lo = prev, hi = phi;  // the predicate is false at lo, true at hi
-        for (int b = 0; b < kBisections; ++b) {
-          const double mid = 0.5 * (lo + hi);
+        // The predicate is false at lo, true at hi. Closed to the last bit of φ: by regula falsi
+        // with the Illinois weights where the event has a level (a bisection every fourth trial
+        // keeps the bracket halving), else by bisection; where the predicate turns once in the
+        // bracket both end on the same last bit.
+        double lo = prev, hi = phi;
+        double g_lo = level(e, lo), g_hi = level(e, hi), weight_lo = 1, weight_hi = 1;
+        const bool falsi = !std::isnan(g_hi);
+        int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
+        for (int b = 0; b < (falsi ? 4 * kBisections : kBisections); ++b) {
+          double mid = 0.5 * (lo + hi);
           if (mid == lo || mid == hi) break;
-          (happened(e, mid) ? hi : lo) = mid;
+          if (falsi && b % 4 != 3) {
+            const double x = lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi);
+            if ((x - lo) * (x - hi) < 0) mid = x;
+          }
+          if (!falsi) {
+            (happened(e, mid) ? hi : lo) = mid;
+            continue;
+          }
+          const double g = level(e, mid);
+          if (reached_at_zero(e) ? g >= 0 : g > 0) {
+            hi = mid;
+            g_hi = g;
+            weight_hi = 1;
+            if (moved == 1) weight_lo *= 0.5;
+            moved = 1;
+          } else {
+            lo = mid;
+            g_lo = g;
+            weight_lo = 1;
+            if (moved == -1) weight_hi *= 0.5;
+            moved = -1;
+          }
         }
         if (event < 0 || dir * (hi - hit) < 0) {
           event = e;
