@@ -679,9 +679,9 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
                 std::optional<std::int64_t> budget, std::optional<std::uint64_t> seed, int threads,
                 const py::object& progress) {
   CheckScenario(scenario);
-  const auto chosen = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
-  const std::vector<Candidate>& candidates = chosen.first;
-  const std::string& source = chosen.second;
+  const auto found = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
+  const std::vector<Candidate>& candidates = found.first;
+  const std::string& source = found.second;
   PlannerOptions options = scenario.planner;
   options.seed = seed.value_or(scenario.evaluation.seed);
   if (policy) {
@@ -715,9 +715,9 @@ py::dict PlanPy(Scenario scenario, const py::object& given, std::optional<std::i
                 std::optional<double> time_limit, std::optional<std::uint64_t> seed, int threads,
                 const py::object& progress) {
   CheckScenario(scenario);
-  const auto chosen = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
-  const std::vector<Candidate>& candidates = chosen.first;
-  const std::string& source = chosen.second;
+  const auto found = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
+  const std::vector<Candidate>& candidates = found.first;
+  const std::string& source = found.second;
   PlanOptions options = scenario.plan;
   options.rank = scenario.planner;
   options.refine = scenario.refine;
@@ -817,9 +817,9 @@ py::dict TradeoffPy(Scenario scenario, const py::object& positions_given, const 
   const std::vector<double> orientations =
       GridAxis(orientations_given, "orientations_deg", Linspace(kPaperOrientationLow, kPaperOrientationHigh, kPaperSteps));
   const SensorsFile sensors = sensors_file ? LoadSensors(*sensors_file) : SensorsFile{};
-  const auto chosen = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
-  const std::vector<Candidate>& candidates = chosen.first;
-  const std::string& source = chosen.second;
+  const auto found = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
+  const std::vector<Candidate>& candidates = found.first;
+  const std::string& source = found.second;
   TradeoffOptions options;
   options.rank = scenario.planner;
   options.rank.budget = budget.value_or(kTradeoffBudget);
