@@ -681,7 +681,6 @@ py::dict RankPy(Scenario scenario, const py::object& given, std::optional<std::s
   CheckScenario(scenario);
   const auto found = ChooseCandidates(scenario, given);  // named, not bound: lambdas below capture them
   const std::vector<Candidate>& candidates = found.first;
-  const std::string& source = found.second;
   PlannerOptions options = scenario.planner;
   options.seed = seed.value_or(scenario.evaluation.seed);
   if (policy) {
