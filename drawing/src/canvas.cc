@@ -41,9 +41,23 @@ void CheckStatus(cairo_status_t status, const std::string& path) {
     throw InputError("cannot write " + path + ": " + cairo_status_to_string(status));
 }
 
+// A context with the same text rendering on every surface and at any point of a process: cairo
+// otherwise takes hinting from the surface and from glyphs cached by earlier drawings (a report
+// drawn after a tradeoff's SVG came out different in the last bits of its pixels).
+cairo_t* CreateContext(cairo_surface_t* surface) {
+  cairo_t* cr = cairo_create(surface);
+  cairo_font_options_t* options = cairo_font_options_create();
+  cairo_font_options_set_hint_style(options, CAIRO_HINT_STYLE_NONE);
+  cairo_font_options_set_hint_metrics(options, CAIRO_HINT_METRICS_OFF);
+  cairo_font_options_set_antialias(options, CAIRO_ANTIALIAS_GRAY);
+  cairo_set_font_options(cr, options);
+  cairo_font_options_destroy(options);
+  return cr;
+}
+
 // Draws on a vector surface, finishes it (the file is written then) and checks it.
 void DrawVector(cairo_surface_t* surface, const std::string& path, const std::function<void(cairo_t*)>& draw) {
-  cairo_t* cr = cairo_create(surface);
+  cairo_t* cr = CreateContext(surface);
   draw(cr);
   cairo_destroy(cr);
   cairo_surface_finish(surface);
@@ -55,7 +69,7 @@ void DrawVector(cairo_surface_t* surface, const std::string& path, const std::fu
 cairo_surface_t* DrawImage(double width, double height, const DrawPage& draw) {
   cairo_surface_t* surface = cairo_image_surface_create(
       CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(width * kPngScale)), static_cast<int>(std::ceil(height * kPngScale)));
-  cairo_t* cr = cairo_create(surface);
+  cairo_t* cr = CreateContext(surface);
   cairo_scale(cr, kPngScale, kPngScale);
   draw(cr);
   cairo_destroy(cr);

@@ -416,6 +416,11 @@ TEST_F(ServeTest, TheFormGivesEachKeyItsUnitRangeAndDocFromItsDeclaration) {
 // The workbench's report.html is `plan --out`'s for the same scenario, seed and budget: the same
 // bytes but where they name the scenario (the page calls it default.yaml) and the CLI's output flags.
 TEST_F(ServeTest, TheReportDownloadIsPlansReportHtml) {
+  {  // a study drawn first, in another session: the report's pictures must not depend on it
+    const std::string study = NewSession();
+    ASSERT_EQ(Post("/api/tradeoff", R"({"sensors": [{"name": "fine", "position_std": 2, "orientation_std_deg": 2, "along_axis_std": 2, "sensing_time_s": 0.8}], "budget": "300", "validation_samples": 100})", study).first, 200);
+    ASSERT_EQ(Wait(study)["state"], "done");
+  }
   const std::string session = NewSession();
   const std::vector<std::string> sets = {"planner.budget=300", "plan.top=1", "plan.validation_samples=2000",
                                          "plan.refine=false", "plan.tie_break=none"};
