@@ -317,35 +317,26 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // How the cores meet one of jaw 1's pieces with jaw 1's face at F: the nearest pair, and the gap
   // of the nearest pair elsewhere (a second contact where it reaches 0).
   // (`limit`: only pairs nearer than it are looked for; none: a gap of +∞.)
+  auto nearest = [&](int piece, const Vec2& center, double angle, double F, double limit, const Vec2* apart_from) {
+    Touch best;
+    best.gap = limit;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
+      if (gap < best.gap && (apart_from == nullptr || (core - *apart_from).norm() > kApart * d)) {
+        best.gap = gap;
+        best.core = core;
+        best.jaw = jaw;
+        best.vertex = vertex;
+      }
+    });
+    best.normal = (best.core - best.jaw).normalized();
+    return best;
+  };
   auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
-    Touch best;
-    best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
-      if (gap < best.gap) {
-        best.gap = gap;
-        best.core = core;
-        best.jaw = jaw;
-        best.vertex = vertex;
-      }
-    });
-    best.normal = (best.core - best.jaw).normalized();
-    return best;
+    return nearest(piece, center, angle, F, limit, nullptr);
   };
+  // The nearest pair away from `first`'s core: a second contact.
   auto second_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& first,
-                          double limit = kNoLimit) {
-    Touch best;
-    best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
-      if ((core - first.core).norm() > kApart * d && gap < best.gap) {
-        best.gap = gap;
-        best.core = core;
-        best.jaw = jaw;
-        best.vertex = vertex;
-      }
-    });
-    best.normal = (best.core - best.jaw).normalized();
-    return best;
-  };
+                          double limit = kNoLimit) { return nearest(piece, center, angle, F, limit, &first.core); };
   auto second_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& first,
                         double limit = kNoLimit) {
     const Touch t = second_touch(piece, center, angle, F, first, limit);
