@@ -41,6 +41,9 @@ constexpr double kSimDiameter = 8.0;  // part diameter in Box2D units: Box2D wan
 constexpr double kSkin = b2_polygonRadius;
 constexpr int kVelocityIterations = 8;  // Box2D's defaults: more did not change outcomes
 constexpr int kPositionIterations = 3;
+// The event engine's close ends once its contacts hold the part in force closure at this share of μ
+// (Close): a margin against the cones' edges that no creep or solver transient crosses.
+constexpr double kRestFrictionShare = 0.5;
 // Jaw travel per step, in part diameters, before step_scale.
 constexpr double kDefaultStep = 0.004;
 constexpr double kReferenceStep = 0.00025;
@@ -246,6 +249,7 @@ struct Box2dEngine::State {
   CreepWatch creep;                    // the close's: a static grasp that is not held yet
   std::vector<Contact> final_contacts;  // the close's last read-out, at the grasp's end: the verdict's input
   bool held_at_rest = false;            // HeldAtRest of final_contacts
+  bool analytic_rest = false;           // the event engine's close: it ends at rest by the model (Close)
   double half_length = 0, half_opening = 0;  // user units
   int steps = 0;
   int step_budget = 0;  // max_steps in default steps' travel: the reference's are shorter, so more of them
@@ -312,7 +316,9 @@ struct Box2dEngine::State {
   std::optional<Outcome> Push(bool* reached_jaw2);
   std::optional<Outcome> Close(bool reached_jaw2);
   void StartJaw2Motor();
-  std::vector<Contact> ReadContacts() const;
+  // Every touching point; with `bearing_only`, those the jaw overlaps (Box2D counts a point as
+  // touching up to its skins' distance apart; the squeeze presses the ones that bear into the jaw).
+  std::vector<Contact> ReadContacts(bool bearing_only = false) const;
 
   void StepWorld();
   void UpdatePieceFixtures(bool* any_destroyed);
@@ -859,6 +865,16 @@ std::optional<Outcome> Box2dEngine::State::Close(bool reached_jaw2) {
     const bool held = Touching(part, jaw1) && Touching(part, jaw2) &&
                       (frictionless ? FrictionlessEquilibrium() : !slips.Slipped());
     if (!held) static_since = commanded;
+    if (held && analytic_rest && !frictionless) {
+      // The event engine's static test (stage 2, docs/physics.md "Engines"): the contacts that bear
+      // the squeeze, in force closure already at kRestFrictionShare of μ, stick under it, so the part
+      // is at rest by the model; the stall window need not prove it.
+      if (ForceClosure(ReadContacts(true), kRestFrictionShare * mu)) {
+        final_contacts = ReadContacts();
+        held_at_rest = true;
+        break;
+      }
+    }
     stall.Add(commanded, jaw2->GetPosition().x, part->GetAngle());
     slide.Add(commanded, part->GetPosition().y, 0);
     if (!(commanded - static_since >= stall_window && stall.Still(stall_window, max_jaw_motion, max_rotation) &&
@@ -888,7 +904,7 @@ std::optional<Outcome> Box2dEngine::State::Close(bool reached_jaw2) {
 // Every touching point between a jaw and the part, in the gripper frame. Points on a jaw's flat
 // face lie on its surface line; points on a tip lie on its circle; each normal is Box2D's, from the
 // actual geometry of the two shapes.
-std::vector<Contact> Box2dEngine::State::ReadContacts() const {
+std::vector<Contact> Box2dEngine::State::ReadContacts(bool bearing_only) const {
   std::vector<Contact> contacts;
   const double surface[2] = {Jaw1Surface(), Jaw2Surface()};
   const double face_half_length = half_length - tip_radius;
@@ -906,6 +922,7 @@ std::vector<Contact> Box2dEngine::State::ReadContacts() const {
       const bool on_face = fixture == body_fixture[j] && OnFace(j, e->contact, wm);
       const bool tip = fixture != body_fixture[j] || OnEnd(wm);
       for (int k = 0; k < e->contact->GetManifold()->pointCount; ++k) {
+        if (bearing_only && !(wm.separations[k] < 0)) continue;
         Vec2 p = FromB2(wm.points[k]) / scale;
         // The body's corner where the face meets the cut inside the tip's circle, touched through
         // the solver's overlap by a part edge lying on the arc: a tip contact, where the arc begins.
@@ -990,6 +1007,7 @@ Outcome Box2dEngine::Run(const Grasp& grasp, const PoseError& error, SimulationR
   s.detail = detail;
   s.record_steps = detail != nullptr && record_steps;
   if (const std::optional<Outcome> decided = Begin(grasp, error, variation, nullptr)) return s.Finish(*decided);
+  s.analytic_rest = false;
   s.SetUpWorld(grasp, s.start, s.centroid_start);
   bool reached_jaw2 = false;
   if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return s.Finish(*ended);
@@ -1003,6 +1021,7 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
   s.record_steps = detail != nullptr && record_steps;
   // The part where the push left it, jaw 1 touching it as at a Box2D start (a slop's half inside).
   const Pose2 pose{0, 0, push.theta};
+  s.analytic_rest = !s.reference;
   s.SetUpWorld(grasp, pose, push.center, push.jaw1_face + s.contact_overlap());
   // The budget is jaw travel: the analytic push's counts as the steps it replaced.
   s.steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
