@@ -30,7 +30,7 @@ BothEngines RunBoth(const Polygon& outline) {
   const Part part = MakePart("part", outline);
   SimulationOptions events;
   events.engine = Engine::kEvents;
-  const Scene box2d_scene(part, StandardGripper(), TestSimulationOptions()), events_scene(part, StandardGripper(), events);
+  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
   const Grasp grasp = CentredGrasp(part, 0, 3);
   BothEngines both;
   both.box2d = RunOnce(box2d_scene, grasp, PoseError{0, 0, 0});

@@ -995,7 +995,9 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
     push->tip_radius = s.tip_radius;
     push->max_travel = s.step_budget * s.step / s.scale;
     push->diameter = part.diameter;
-    push->jaw2_reach = 2 * s.step_user();  // Push's look-ahead to contact
+    // Box2D pushes the last half step to jaw 2 (its approach to contact, one step): its close starts
+    // from its own contact history (docs/physics.md, "Engines").
+    push->jaw2_reach = 0.5 * s.step_user();
   }
   return std::nullopt;
 }
