@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The event engine against Box2D (issue 29, stage 1): on the bundled scenarios and on held-out parts
+"""The event engine against Box2D (issue 29, stages 1 and 2): on the bundled scenarios and on held-out parts
 (bench/fidelity_bench.py's, invented there; nothing was tuned on them), at narrow (0.055·d, 5°) and
 wide (0.3·d, 30°) uncertainty, on common samples: outcome agreement of `simulation.engine=events`
 with `box2d` and of both with `--accuracy reference`, the final turn's difference events − box2d where
@@ -51,6 +51,15 @@ def evaluate_events(binary, config, samples, sets, tmp, tag):
     reasons = collections.Counter(line.split(": ", 1)[1] for line in run.stderr.splitlines()
                                   if line.startswith("pushgrasp fallback: "))
     return json.loads(run.stdout), rows, reasons
+
+
+def replay_fine(binary, config, row, sets, engine):
+    """One sample (its pose error) again with every window 16× the default's: its outcome."""
+    args = [binary, "simulate", config, "--pose-error", f"{row['dx']},{row['dy']},{row['dtheta_deg']}", "--json",
+            "--set", "simulation.window_scale=16", "--set", f"simulation.engine={engine}"]
+    for s in sets:
+        args += ["--set", s]
+    return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)["outcome"]
 
 
 def reasons_text(reasons):
@@ -105,6 +114,8 @@ def main():
         return
 
     rows = []
+    disagreements = []  # (scenario, cell, index, box2d, events, reference or "", box2d ×16, events ×16)
+    pooled_ref_turn = {"box2d": [], "events": []}  # every cell's |turn − reference's|
     all_reasons = collections.Counter()
     with tempfile.TemporaryDirectory() as tmp:
         for name, config, d in scenarios(tmp):
@@ -124,14 +135,29 @@ def main():
                 diffs = [abs(float(a["final_turn_deg"]) - float(b["final_turn_deg"]))
                          for a, b in zip(box_rows, ev_rows) if a["final_turn_deg"] and b["final_turn_deg"]]
                 solved = [x for x in diffs if x > 0]
+                # Against the reference: each engine's final turn where it and the reference succeed.
+                def to_ref(rows_):
+                    return [abs(float(a["final_turn_deg"]) - float(r["final_turn_deg"]))
+                            for a, r in zip(rows_[:n_ref], ref_rows) if a["final_turn_deg"] and r["final_turn_deg"]]
+                ref_turn = {e: to_ref(rs) for e, rs in (("box2d", box_rows), ("events", ev_rows))}
+                for e, v in ref_turn.items():
+                    pooled_ref_turn[e] += v
                 row = {"scenario": name, "cell": cell, "samples": args.samples, "same": same,
                        "fallbacks": ev["fallbacks"], "n_ref": n_ref, "ref_box2d": ref_box, "ref_events": ref_ev,
                        "quality_box2d": box["quality"], "quality_events": ev["quality"],
                        "turn_median": statistics.median(solved) if solved else 0.0,
                        "turn_p99": quantile(solved, 0.99), "turn_over_0_1": sum(x > 0.1 for x in solved),
-                       "turn_solved": len(solved), "reasons": reasons_text(reasons)}
+                       "turn_solved": len(solved), "reasons": reasons_text(reasons),
+                       "ref_turn": {e: (statistics.median(v) if v else float("nan"), quantile(v, 0.99))
+                                    for e, v in ref_turn.items()}}
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr)
+                for k, (a, b) in enumerate(zip(box_rows, ev_rows)):
+                    if a["outcome"] != b["outcome"]:
+                        disagreements.append((name, cell, k, a["outcome"], b["outcome"],
+                                              ref_rows[k]["outcome"] if k < n_ref else "",
+                                              replay_fine(args.binary, config, a, unc, "box2d"),
+                                              replay_fine(args.binary, config, a, unc, "events")))
         default = os.path.join(ROOT, "configs", "default.yaml")
         d_default = next(d for name, _, d in scenarios(tmp) if name == "default")
         wide = [f"uncertainty.position_std={CELLS['wide'][0] * d_default:.6g}",
@@ -152,37 +178,48 @@ def main():
     same = sum(r["same"] for r in rows)
     fallbacks = sum(r["fallbacks"] for r in rows)
     n_ref = sum(r["n_ref"] for r in rows)
-    lines = [BEGIN, "## Event engine, stage 1: the analytic push (issue 29)", "",
+    lines = [BEGIN, "## Event engine, stages 1 and 2: the analytic push, the close's static test (issue 29)", "",
              f"`nice python3 bench/engine_bench.py --samples {args.samples} --reference-samples "
              f"{args.reference_samples} --callgrind-samples {args.callgrind_samples}` on {cpu_model()}. "
              "`simulation.engine=events` solves the push while jaw 1 alone touches the part (in closed form on its "
              "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
-             "Box2D the rest of the push (its approach to jaw 2; a push ending stably flush is carried through the "
-             "settle window in closed form) and the close; a sample it "
+             "Box2D the rest of the push (its last half step to jaw 2; a push ending stably flush is carried through "
+             "the settle window in closed form) and the close, which ends once the contacts bearing the squeeze are "
+             "in force closure at μ/2 (stage 2); a sample it "
              "cannot solve exactly runs on Box2D from the start (a fallback). Same seed (1), common samples; "
-             "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts (bench/fidelity_bench.py's, below the line) "
-             "were not used to choose anything. Final turn: |events − box2d| in degrees over the samples both "
+             "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts below the line (bench/fidelity_bench.py's; "
+             "what was chosen on which parts: bench/RESULTS.md below the table). Final turn: |events − box2d| in degrees over the samples both "
              "engines succeed on and the events engine solved (a fallback is Box2D's run bit for bit).", "",
              "| scenario | cell | same outcome | fallbacks | reference agrees: box2d | events | quality box2d | events "
-             "| turn median [°] | turn p99 [°] | turn > 0.1° |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| turn median [°] | turn p99 [°] | turn > 0.1° | turn − reference's, median / p99 [°]: box2d | events |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     bundled = {"default", "gear", "l_shape", "rectangle", "square", "triangle"}
     for i, r in enumerate(rows):
         if i > 0 and rows[i - 1]["scenario"] in bundled and r["scenario"] not in bundled:
-            lines.append("| | | | | | | | | | | |")
+            lines.append("| | | | | | | | | | | | | |")
         lines.append(f"| {r['scenario']} | {r['cell']} | {r['same']}/{r['samples']} | {r['fallbacks']} | "
                      f"{r['ref_box2d']}/{r['n_ref']} | {r['ref_events']}/{r['n_ref']} | {r['quality_box2d']:.3f} | "
                      f"{r['quality_events']:.3f} | {r['turn_median']:.4f} | {r['turn_p99']:.3f} | "
-                     f"{r['turn_over_0_1']}/{r['turn_solved']} |")
+                     f"{r['turn_over_0_1']}/{r['turn_solved']} | "
+                     + " | ".join(f"{r['ref_turn'][e][0]:.3f} / {r['ref_turn'][e][1]:.2f}" for e in ("box2d", "events"))
+                     + " |")
     lines += ["",
               f"Overall: the same outcome on {same} of {total} samples ({100 * same / total:.2f}%); "
               f"fallbacks {fallbacks} of {total} ({100 * fallbacks / total:.1f}%); agreement with the reference "
               f"{sum(r['ref_box2d'] for r in rows)}/{n_ref} (box2d) and {sum(r['ref_events'] for r in rows)}/{n_ref} "
-              "(events).", "",
+              "(events); final turn against the reference's over all cells, median / p99: "
+              + "; ".join(f"{e} {statistics.median(v):.3f}° / {quantile(v, 0.99):.2f}°" for e, v in pooled_ref_turn.items())
+              + ".", "",
               "Fallbacks by reason (PushEnd::reason; per cell, most frequent first):", "",
               "| scenario | cell | fallbacks | reasons |", "|---|---|---|---|"]
     lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} |" for r in rows]
     lines += ["", f"All cells: {reasons_text(all_reasons)}.", "",
+              "Every sample where the engines disagree, replayed with `simulation.window_scale=16` on both (the "
+              "reference's outcome where the sample is among its first ones):", "",
+              "| scenario | cell | sample | box2d | events | reference | box2d ×16 | events ×16 |",
+              "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {' | '.join(str(x) for x in d)} |" for d in disagreements] or ["| none | | | | | | | |"]
+    lines += ["",
               f"Instructions per sample (callgrind, 1 thread, {args.callgrind_samples} samples of configs/default.yaml, "
               "both engines in one run):", "",
               "| uncertainty | box2d | events | ratio |", "|---|---|---|---|"]
