@@ -206,25 +206,6 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // The state: the centre of mass, the angle, jaw 1's face, the travel since first contact.
   Vec2 c = pb.center;
   double theta = pb.theta, face = 0, travel = 0;
-  auto placed = [&](int i, const Vec2& center, double angle) -> Vec2 { return Rotate(hull[i], angle) + center; };
-
-  // Jaw 2's clearance: its face less the farthest core point (plus skin) of the hull clipped to the
-  // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
-  auto jaw2_gap = [&](const Vec2& center, double angle) {
-    double best = -std::numeric_limits<double>::infinity();
-    const Turn turn(angle);
-    Vec2 prev = turn(hull[n - 1]) + center;
-    for (int i = 0; i < n; ++i) {
-      const Vec2 v = turn(hull[i]) + center;
-      if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
-      for (const double border : {-strip, strip})
-        if ((prev.y() - border) * (v.y() - border) < 0)
-          best = std::max(best, prev.x() + (v.x() - prev.x()) * (border - prev.y()) / (v.y() - prev.y()));
-      prev = v;
-    }
-    return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();
-  };
-
   // How the hull's core meets one of jaw 1's pieces with jaw 1's face at F.
   // What jaw 1's tips meet: the convex cores (the hull's for a part given without them); each core
   // vertex's index on the hull, or -1.
@@ -241,7 +222,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     }
   }
   // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, their
-  // gap (distance less the distance at which they touch), the hull vertex at the core point or -1).
+  // gap (distance less the distance at which they touch), the core, the core's vertex at the core
+  // point or -1).
   // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
   // none of its pairs can come nearer.
   std::vector<Vec2> bound_center;
@@ -254,62 +236,123 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     bound_center.push_back(mid);
     bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
   }
-  std::vector<Vec2> core_placed;  // one core's vertices at the pose in hand
-  std::vector<Vec2> edge_nearest;  // a tip's: each of its edges' point nearest the circle's centre
-  std::vector<double> edge_distance;  // and how far that is
-  std::vector<int> edge_end;          // and whether it is an end (NearestOnSegment's)
+  double part_radius = 0;  // a circle about the centre of mass holding every core's (margin: rounding)
+  for (std::size_t k = 0; k < cores.size(); ++k) part_radius = std::max(part_radius, bound_center[k].norm() + bound_radius[k]);
+  part_radius = part_radius * (1 + 1e-12) + 1e-9 * d;
+  // The part placed at one pose, the last one asked (a step's searches, its end-side test and jaw 2's
+  // clearance share it): the angle's cosine and sine, the cores' bounding centres, and each core's
+  // vertices once a search visits it.
+  struct Placed {
+    Vec2 center{std::numeric_limits<double>::quiet_NaN(), 0};
+    double angle = std::numeric_limits<double>::quiet_NaN();
+    Turn turn{0};
+    std::vector<Vec2> mids;
+    std::vector<std::vector<Vec2>> cores;
+    std::vector<char> core_done;
+  } placed_at;
+  placed_at.mids.resize(cores.size());
+  placed_at.cores.resize(cores.size());
+  placed_at.core_done.resize(cores.size());
+  auto place = [&](const Vec2& center, double angle) -> Placed& {
+    if (!(center == placed_at.center && angle == placed_at.angle)) {
+      placed_at.center = center;
+      placed_at.angle = angle;
+      placed_at.turn = Turn(angle);
+      for (std::size_t k = 0; k < cores.size(); ++k) placed_at.mids[k] = placed_at.turn(bound_center[k]) + center;
+      std::fill(placed_at.core_done.begin(), placed_at.core_done.end(), 0);
+    }
+    return placed_at;
+  };
+  auto placed_core = [&](Placed& at, std::size_t k) -> const std::vector<Vec2>& {
+    std::vector<Vec2>& out = at.cores[k];
+    if (!at.core_done[k]) {
+      out.resize(cores[k].size());
+      for (std::size_t i = 0; i < out.size(); ++i) out[i] = at.turn(cores[k][i]) + at.center;
+      at.core_done[k] = 1;
+    }
+    return out;
+  };
+  auto placed = [&](int i, const Vec2& center, double angle) -> Vec2 { return place(center, angle).turn(hull[i]) + center; };
+
+  // Jaw 2's clearance: its face less the farthest core point (plus skin) of the hull clipped to the
+  // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
+  auto jaw2_gap = [&](const Vec2& center, double angle) {
+    double best = -std::numeric_limits<double>::infinity();
+    const Turn& turn = place(center, angle).turn;
+    Vec2 prev = turn(hull[n - 1]) + center;
+    for (int i = 0; i < n; ++i) {
+      const Vec2 v = turn(hull[i]) + center;
+      if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
+      for (const double border : {-strip, strip})
+        if ((prev.y() - border) * (v.y() - border) < 0)
+          best = std::max(best, prev.x() + (v.x() - prev.x()) * (border - prev.y()) / (v.y() - prev.y()));
+      prev = v;
+    }
+    return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();
+  };
+
   // The cores are visited nearest bounding circle first, so that the cutoff (a caller's best gap so
   // far) soon skips the rest.
   std::vector<std::pair<double, int>> core_order(cores.size());  // (its circle's least gap, the core)
   auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const double* cutoff, const auto& fn) {
-    const Turn turn(angle);
+    // The part's own bounding circle (about its centre of mass) first: a piece far from it meets no core.
+    int e = -1;
+    const double part_far = piece == kFacePiece
+                                ? (center - NearestOnSegment(center, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
+                                : (center - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
+    if (part_far - part_radius > *cutoff) return;
+    Placed& at = place(center, angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
-      const Vec2 mid = turn(bound_center[k]) + center;
+      const Vec2 mid = at.mids[k];
       int e = -1;
       const double far = piece == kFacePiece
                              ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
                              : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
       core_order[k] = {far - bound_radius[k], static_cast<int>(k)};
     }
-    std::sort(core_order.begin(), core_order.end());
-    for (const auto& [least, k] : core_order) {
+    // In the order of a sort, taking each next nearest in turn: most searches visit one or two.
+    for (std::size_t visited = 0; visited < core_order.size(); ++visited) {
+      auto next = std::min_element(core_order.begin() + visited, core_order.end());
+      std::iter_swap(core_order.begin() + visited, next);
+      const auto [least, k] = core_order[visited];
       if (least > *cutoff) break;  // and so are the rest
-      const Polygon& poly = cores[k];
-      const int m = static_cast<int>(poly.size());
-      core_placed.resize(m);
-      for (int i = 0; i < m; ++i) core_placed[i] = turn(poly[i]) + center;
+      const std::vector<Vec2>& core_placed = placed_core(at, k);
+      const int m = static_cast<int>(core_placed.size());
       if (piece == kFacePiece) {
         const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
         for (int i = 0; i < m; ++i) {
           int e = -1;
           const Vec2 v = core_placed[i];
           const Vec2 on_face = NearestOnSegment(v, ka, kb, &e);
-          fn(v, on_face, (v - on_face).norm() - 2 * kappa, on_hull[k][i]);
+          fn(v, on_face, (v - on_face).norm() - 2 * kappa, k, i);
           const Vec2 w = core_placed[(i + 1) % m];
           for (const Vec2& end : {ka, kb}) {
             const Vec2 q = NearestOnSegment(end, v, w, &e);
-            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, -1);  // an edge's ends are the vertices, above
+            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, k, -1);  // an edge's ends are the vertices, above
           }
         }
       } else {
         const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
         bool inside = true;
-        double nearest = std::numeric_limits<double>::infinity();
-        edge_nearest.resize(m);
-        edge_distance.resize(m);
-        edge_end.resize(m);
-        for (int i = 0; i < m; ++i) {
+        for (int i = 0; i < m && inside; ++i) {
           const Vec2 &a = core_placed[i], &b = core_placed[(i + 1) % m];
-          inside = inside && Cross(b - a, tc - a) > 0;
-          edge_nearest[i] = NearestOnSegment(tc, a, b, &edge_end[i]);
-          edge_distance[i] = (edge_nearest[i] - tc).norm();
-          nearest = std::min(nearest, edge_distance[i]);
+          inside = Cross(b - a, tc - a) > 0;
         }
         // The circle's centre inside a core: overlapping by its depth and more.
-        const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
+        double reach = tip_r + kappa;
+        if (inside) {
+          double nearest = std::numeric_limits<double>::infinity();
+          for (int i = 0; i < m; ++i) {
+            int e = -1;
+            nearest = std::min(nearest, (NearestOnSegment(tc, core_placed[i], core_placed[(i + 1) % m], &e) - tc).norm());
+          }
+          reach += 2 * nearest;
+        }
         for (int i = 0; i < m; ++i) {
-          const int e = edge_end[i];
-          fn(edge_nearest[i], tc, edge_distance[i] - reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
+          int e = -1;
+          const int j = (i + 1) % m;
+          const Vec2 q = NearestOnSegment(tc, core_placed[i], core_placed[j], &e);
+          fn(q, tc, (q - tc).norm() - reach, k, e == 0 ? i : e == 1 ? j : -1);
         }
       }
     }
@@ -320,12 +363,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto nearest = [&](int piece, const Vec2& center, double angle, double F, double limit, const Vec2* apart_from) {
     Touch best;
     best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int k, int i) {
       if (gap < best.gap && (apart_from == nullptr || (core - *apart_from).norm() > kApart * d)) {
         best.gap = gap;
         best.core = core;
         best.jaw = jaw;
-        best.vertex = vertex;
+        best.vertex = i < 0 ? -1 : on_hull[k][i];
       }
     });
     best.normal = (best.core - best.jaw).normalized();
@@ -354,22 +397,24 @@ PushEnd AnalyticPush(const PushProblem& pb) {
 
   // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
   // a contact the tips' model does not have.
+  // (A core whose bounding circle lies wholly in front of that line is skipped.)
   auto beside_end = [&](const Vec2& center, double angle, double F) {
-    const Turn turn(angle);
-    for (const Polygon& poly : cores)
-      for (const Vec2& v : poly) {
-        const Vec2 p = turn(v) + center;
+    Placed& at = place(center, angle);
+    for (std::size_t k = 0; k < cores.size(); ++k) {
+      if (at.mids[k].x() - bound_radius[k] > F - tip_r + 1e-9 * d) continue;
+      for (const Vec2& p : placed_core(at, k))
         if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
-      }
+    }
     return false;
   };
 
   // First contact: the least jaw travel at which a piece of jaw 1 meets a feature of the cores, each
   // pair in closed form (a point moving along +x meets a vertex's disc or an edge's offset line).
   double first = std::numeric_limits<double>::infinity();
+  const Turn turn0(theta);
   for (const Polygon& poly : cores) {
     const int m = static_cast<int>(poly.size());
-    auto at = [&](int i) -> Vec2 { return Rotate(poly[i % m], theta) + c; };
+    auto at = [&](int i) -> Vec2 { return turn0(poly[i % m]) + c; };
     // A point at height y moving along +x, `lead` ahead of jaw 1's face, first `reach` from the core.
     auto meet = [&](double y, double reach, double lead) {
       for (int i = 0; i < m; ++i) {
