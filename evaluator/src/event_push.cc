@@ -151,10 +151,46 @@ bool HeldByTwo(const Vec2 p[2], const Vec2 n[2], const Vec2& c, double mu) {
 
 }  // namespace
 
-double Pivot::FrictionNeeded(double phi) const {
-  const double rx = a * std::cos(phi) - kappa, ry = a * std::sin(phi);
-  return std::abs(rx * ry) / (rho * rho + rx * rx);
+namespace {
+
+// Pivot::FrictionNeeded from φ's cosine and sine (the grid takes them once per φ).
+double NeedAt(const Pivot& pv, double cos_phi, double sin_phi) {
+  const double rx = pv.a * cos_phi - pv.kappa, ry = pv.a * sin_phi;
+  return std::abs(rx * ry) / (pv.rho * pv.rho + rx * rx);
 }
+
+// Pivot::Travel from one φ0 to many φ: the φ0 terms once.
+struct TravelFrom {
+  TravelFrom(const Pivot& pv, double phi0, bool sticking, double sigma) : pv(pv), sticking(sticking) {
+    if (sticking) {
+      b = pv.rho * pv.rho + pv.a * pv.a + pv.kappa * pv.kappa;
+      log_tan0 = std::log(std::abs(std::tan(0.5 * phi0)));
+      log_sin0 = std::log(std::abs(std::sin(phi0)));
+    } else {
+      // ds/dφ = ρ̄²/T − a·sin φ, T = σμ(a·cos φ − κ) − a·sin φ = −(q + p·sin(φ − β)),
+      // q = σμκ, p = a·√(1 + μ²), β = atan(σμ).
+      q = sigma * pv.mu * pv.kappa;
+      p = pv.a * std::sqrt(1 + pv.mu * pv.mu);
+      beta = std::atan(sigma * pv.mu);
+      integral0 = SlidingIntegral(phi0 - beta, q, p);
+      cos0 = std::cos(phi0);
+    }
+  }
+  double operator()(double phi, double cos_phi, double sin_phi) const {
+    // ds/dφ = −(ρ̄² + a² + κ² − 2aκ·cos φ) / (a·sin φ)
+    if (sticking)
+      return -b / pv.a * (std::log(std::abs(std::tan(0.5 * phi))) - log_tan0) +
+             2 * pv.kappa * (std::log(std::abs(sin_phi)) - log_sin0);
+    return -pv.rho * pv.rho * (SlidingIntegral(phi - beta, q, p) - integral0) + pv.a * (cos_phi - cos0);
+  }
+  const Pivot& pv;
+  bool sticking;
+  double b = 0, log_tan0 = 0, log_sin0 = 0, q = 0, p = 0, beta = 0, integral0 = 0, cos0 = 0;
+};
+
+}  // namespace
+
+double Pivot::FrictionNeeded(double phi) const { return NeedAt(*this, std::cos(phi), std::sin(phi)); }
 
 double Pivot::Rate(double phi, bool sticking, double sigma) const {
   const double rx = a * std::cos(phi) - kappa, ry = a * std::sin(phi);
@@ -164,17 +200,7 @@ double Pivot::Rate(double phi, bool sticking, double sigma) const {
 }
 
 double Pivot::Travel(double phi0, double phi, bool sticking, double sigma) const {
-  if (sticking) {
-    // ds/dφ = −(ρ̄² + a² + κ² − 2aκ·cos φ) / (a·sin φ)
-    const double b = rho * rho + a * a + kappa * kappa;
-    return -b / a * (std::log(std::abs(std::tan(0.5 * phi))) - std::log(std::abs(std::tan(0.5 * phi0)))) +
-           2 * kappa * (std::log(std::abs(std::sin(phi))) - std::log(std::abs(std::sin(phi0))));
-  }
-  // ds/dφ = ρ̄²/T − a·sin φ, T = σμ(a·cos φ − κ) − a·sin φ = −(q + p·sin(φ − β)),
-  // q = σμκ, p = a·√(1 + μ²), β = atan(σμ).
-  const double q = sigma * mu * kappa, p = a * std::sqrt(1 + mu * mu), beta = std::atan(sigma * mu);
-  return -rho * rho * (SlidingIntegral(phi - beta, q, p) - SlidingIntegral(phi0 - beta, q, p)) +
-         a * (std::cos(phi) - std::cos(phi0));
+  return TravelFrom(*this, phi0, sticking, sigma)(phi, std::cos(phi), std::sin(phi));
 }
 
 PushEnd AnalyticPush(const PushProblem& pb) {
@@ -236,6 +262,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     bound_center.push_back(mid);
     bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
   }
+  double hull_radius = 0;  // a circle about the centre of mass holding the hull (margin: rounding)
+  for (const Vec2& v : hull) hull_radius = std::max(hull_radius, v.norm());
+  hull_radius = hull_radius * (1 + 1e-12) + 1e-9 * d;
   double part_radius = 0;  // a circle about the centre of mass holding every core's (margin: rounding)
   for (std::size_t k = 0; k < cores.size(); ++k) part_radius = std::max(part_radius, bound_center[k].norm() + bound_radius[k]);
   part_radius = part_radius * (1 + 1e-12) + 1e-9 * d;
@@ -774,12 +803,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     const bool sticking = pv.FrictionNeeded(probe) <= mu;
     const double rx = pv.a * std::cos(probe) - kappa, ry = pv.a * std::sin(probe);
     const double sigma = sticking ? 0.0 : Sign(rx * ry);
-    auto jammed = [&](double phi) {  // a sliding pivot whose limit surface gives no compressive push
+    // A sliding pivot whose limit surface gives no compressive push (φ's cosine and sine).
+    auto jammed_at = [&](double cos_phi, double sin_phi) {
       if (sticking) return false;
-      const double sy = pv.a * std::sin(phi), t = sigma * mu * (pv.a * std::cos(phi) - kappa) - sy;
+      const double sy = pv.a * sin_phi, t = sigma * mu * (pv.a * cos_phi - kappa) - sy;
       return pb.mean_radius * pb.mean_radius - sy * t <= 0;
     };
-    if (jammed(phi0)) return fallback("a sliding contact that jams");
+    if (jammed_at(std::cos(phi0), std::sin(phi0))) return fallback("a sliding contact that jams");
     const int dir = Sign(pv.Rate(phi0, sticking, sigma));
     if (dir == 0) return fallback("a pivot that does not turn");
     if (lifted >= 0 && !ghost) {  // the lifted end must rise off the face under this pivot's turn
@@ -822,17 +852,27 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       Vec2 c{0, 0};
       double theta = 0, face = 0, travel = 0, qy = 0;
     };
-    // The grid tests every event at one φ: the pose is solved once there.
+    // The grid tests every event at one φ: its cosine and sine are taken once there, the pose solved
+    // once where an event needs it.
+    struct Trig {
+      double phi = std::numeric_limits<double>::quiet_NaN(), cos = 0, sin = 0;
+    } trig;
+    auto trig_at = [&](double phi) -> const Trig& {
+      if (phi != trig.phi) trig = {phi, std::cos(phi), std::sin(phi)};
+      return trig;
+    };
+    const TravelFrom travel_to(pv, phi0, sticking, sigma);
     double last_phi = std::numeric_limits<double>::quiet_NaN();
     State last;
     auto at = [&](double phi) {
       if (phi == last_phi) return last;
       State st;
-      const double ds = pv.Travel(phi0, phi, sticking, sigma);
+      const Trig& tr = trig_at(phi);
+      const double ds = travel_to(phi, tr.cos, tr.sin);
       st.face = face0 + ds;
       st.travel = travel0 + ds;
       st.theta = theta0 + (phi - phi0);
-      const Vec2 w = pv.a * Direction(phi);
+      const Vec2 w(pv.a * tr.cos, pv.a * tr.sin);
       if (sticking) {  // the contact's material point moves with the jaw: the core rolls on its skin
         st.qy = qy0 + kappa * (phi - phi0);
         st.c = Vec2(st.face + kappa - w.x(), st.qy - w.y());
@@ -847,16 +887,30 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     };
     // The events as predicates of φ, false at φ0.
     enum Event { kMode, kTip, kJaw2, kBudget, kJam, kTipTouch, kBesideEnd, kEvents };
+    // Sticking, the travel grows with φ all the way to phi_limit (ds/dφ keeps its sign before the
+    // asymptote), so the segment's end bounds it: where that rules out the step budget and jaw 2
+    // (the hull within its circle about the centre), the grid need not solve the pose.
+    const double travel_bound = sticking ? travel_to(phi_limit, std::cos(phi_limit), std::sin(phi_limit)) + 1e-9 * d : kNoLimit;
     auto happened = [&](int event, double phi) {
       switch (event) {
-        case kMode: return sticking ? pv.FrictionNeeded(phi) > mu : pv.FrictionNeeded(phi) <= mu;
-        case kTip: return std::abs(at(phi).qy) > face_end;
+        case kMode: {
+          const Trig& tr = trig_at(phi);
+          return sticking ? NeedAt(pv, tr.cos, tr.sin) > mu : NeedAt(pv, tr.cos, tr.sin) <= mu;
+        }
+        case kTip: return std::abs(sticking ? qy0 + kappa * (phi - phi0) : at(phi).qy) > face_end;
         case kJaw2: {
+          if (travel_bound < kNoLimit &&
+              pb.jaw2_face - (face0 + travel_bound + kappa - pv.a * trig_at(phi).cos + hull_radius + kappa) > pb.jaw2_reach)
+            return false;
           const State st = at(phi);
+          if (pb.jaw2_face - (st.c.x() + hull_radius + kappa) > pb.jaw2_reach) return false;
           return jaw2_gap(st.c, st.theta) <= pb.jaw2_reach;
         }
-        case kBudget: return at(phi).travel > pb.max_travel;
-        case kJam: return jammed(phi);
+        case kBudget: return travel0 + travel_bound <= pb.max_travel ? false : at(phi).travel > pb.max_travel;
+        case kJam: {
+          const Trig& tr = trig_at(phi);
+          return jammed_at(tr.cos, tr.sin);
+        }
         case kTipTouch: {
           if (!beside) return false;
           const State st = at(phi);
@@ -874,7 +928,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     // it is ≤ or ≥: `reached_at_zero`), the same comparison rearranged; NaN for the others.
     auto level = [&](int event, double phi) {
       switch (event) {
-        case kMode: return sticking ? pv.FrictionNeeded(phi) - mu : mu - pv.FrictionNeeded(phi);
+        case kMode: {
+          const Trig& tr = trig_at(phi);
+          return sticking ? NeedAt(pv, tr.cos, tr.sin) - mu : mu - NeedAt(pv, tr.cos, tr.sin);
+        }
         case kTip: return std::abs(at(phi).qy) - face_end;
         case kJaw2: {
           const State st = at(phi);
