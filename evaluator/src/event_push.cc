@@ -74,6 +74,8 @@ struct Touch {
   Vec2 jaw{0, 0};    // the piece's core point nearest the part
   Vec2 normal{1, 0}; // jaw → part
   int vertex = -1;   // the hull vertex at `core`, or -1 inside an edge
+  // The pair: its core, and the core's vertex (-1: inside the edge) and edge.
+  int core_index = -1, core_vertex = -1, core_edge = -1;
 };
 
 // The nearest point of segment ab to p, and whether it is an end (0: a, 1: b, -1: inside).
@@ -249,7 +251,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   }
   // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, their
   // gap (distance less the distance at which they touch), the core, the core's vertex at the core
-  // point or -1).
+  // point or -1, the core's edge it lies on).
   // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
   // none of its pairs can come nearer.
   std::vector<Vec2> bound_center;
@@ -353,11 +355,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           int e = -1;
           const Vec2 v = core_placed[i];
           const Vec2 on_face = NearestOnSegment(v, ka, kb, &e);
-          fn(v, on_face, (v - on_face).norm() - 2 * kappa, k, i);
+          fn(v, on_face, (v - on_face).norm() - 2 * kappa, k, i, i);
           const Vec2 w = core_placed[(i + 1) % m];
           for (const Vec2& end : {ka, kb}) {
             const Vec2 q = NearestOnSegment(end, v, w, &e);
-            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, k, -1);  // an edge's ends are the vertices, above
+            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, k, -1, i);  // an edge's ends are the vertices, above
           }
         }
       } else {
@@ -381,7 +383,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           int e = -1;
           const int j = (i + 1) % m;
           const Vec2 q = NearestOnSegment(tc, core_placed[i], core_placed[j], &e);
-          fn(q, tc, (q - tc).norm() - reach, k, e == 0 ? i : e == 1 ? j : -1);
+          fn(q, tc, (q - tc).norm() - reach, k, e == 0 ? i : e == 1 ? j : -1, i);
         }
       }
     }
@@ -392,16 +394,61 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto nearest = [&](int piece, const Vec2& center, double angle, double F, double limit, const Vec2* apart_from) {
     Touch best;
     best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int k, int i) {
+    int best_k = -1, best_i = -1, best_edge = -1;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int k, int i, int edge) {
       if (gap < best.gap && (apart_from == nullptr || (core - *apart_from).norm() > kApart * d)) {
         best.gap = gap;
         best.core = core;
         best.jaw = jaw;
         best.vertex = i < 0 ? -1 : on_hull[k][i];
+        best_k = k;
+        best_i = i;
+        best_edge = edge;
       }
     });
+    best.core_index = best_k;
+    best.core_vertex = best_i;
+    best.core_edge = best_edge;
     best.normal = (best.core - best.jaw).normalized();
     return best;
+  };
+  // One pair's gap (a Touch's core feature and jaw piece) at another pose, as for_each_pair has it
+  // (but for a tip's centre inside the core).
+  auto pair_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
+    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
+    const int m = static_cast<int>(poly.size());
+    const Vec2 &a = poly[pair.core_edge], &b = poly[(pair.core_edge + 1) % m];
+    int e = -1;
+    if (piece == kFacePiece) {
+      const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
+      if (pair.core_vertex >= 0) {
+        const Vec2& v = poly[pair.core_vertex];
+        return (v - NearestOnSegment(v, ka, kb, &e)).norm() - 2 * kappa;
+      }
+      return std::min((NearestOnSegment(ka, a, b, &e) - ka).norm(), (NearestOnSegment(kb, a, b, &e) - kb).norm()) - 2 * kappa;
+    }
+    const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+    const Vec2 q = pair.core_vertex >= 0 ? poly[pair.core_vertex] : NearestOnSegment(tc, a, b, &e);
+    return (q - tc).norm() - (tip_r + kappa);
+  };
+  // How far one pair's core feature is from handing the contact to another feature of its core, at
+  // another pose (negative: past it): at a vertex, the jaw point's projection onto either edge's line
+  // short of entering it; inside an edge, the distance to its nearer end.
+  auto pair_slack = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
+    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
+    const int m = static_cast<int>(poly.size());
+    int e = -1;
+    if (pair.core_vertex >= 0) {
+      const Vec2 &u = poly[(pair.core_vertex + m - 1) % m], &v = poly[pair.core_vertex], &w = poly[(pair.core_vertex + 1) % m];
+      const Vec2 jaw = piece == kFacePiece ? NearestOnSegment(v, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)
+                                           : Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+      return std::min(-(jaw - v).dot(w - v) / (w - v).norm(), (jaw - v).dot(v - u) / (v - u).norm());
+    }
+    const Vec2 &a = poly[pair.core_edge], &b = poly[(pair.core_edge + 1) % m];
+    const Vec2 jaw = piece == kFacePiece ? Vec2(F - kappa, pair.jaw.y() > 0 ? face_end : -face_end)
+                                         : Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+    const double len = (b - a).norm(), t = (jaw - a).dot(b - a) / (len * len);
+    return std::min(t, 1 - t) * len;
   };
   auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
     return nearest(piece, center, angle, F, limit, nullptr);
@@ -547,6 +594,20 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       double off_tip = std::numeric_limits<double>::quiet_NaN();  // kOffTip's
       double jaw2 = std::numeric_limits<double>::quiet_NaN();     // kReachJaw2's
       double stick = std::numeric_limits<double>::quiet_NaN();    // kModeChange's from sticking: μ·f_n − |f_t|
+      double feature = std::numeric_limits<double>::quiet_NaN();  // kFeature's: the contact's slack, − once moved
+      double other = std::numeric_limits<double>::quiet_NaN();    // kOther's: the watched gap (below)
+      int other_piece = -1;  // kOther's piece, kPieces: a second feature on the active one
+    };
+    // While a kOther bracket is closed, the gap of the pair that met (with the piece, kPieces: a
+    // second feature on the active piece) is measured at every trial, as kOther's function.
+    int watch = -1;
+    Touch watched;
+    // While a kFeature bracket is closed, the slack of the contact at its start, as its function.
+    bool feature_watched = false;
+    Touch feature_pair;
+    auto watched_level = [&](const S& at_state) {
+      const double g = pair_gap(watch < kPieces ? watch : active, at_state.c, at_state.theta, at_state.face, watched);
+      return (watch < kPieces ? initially[watch] : second_initially) ? g + kOnFace * d : g;
     };
     auto event_at = [&](const S& st, Measures* m) {
       *m = Measures{};
@@ -562,15 +623,23 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       if (mode_at(ta, st.c) != mode) return kModeChange;
       // From a vertex onto an edge or back: the twist's derivative jumps, so a step ends there.
+      if (feature_watched) m->feature = pair_slack(active, st.c, st.theta, st.face, feature_pair);
       if (ta.vertex != feature) return kFeature;
+      if (watch >= 0) m->other = watched_level(st);
       for (int p = 0; p < kPieces; ++p) {
         if (p == active) continue;
         const Touch tp = touch(p, st.c, st.theta, st.face, kNear * d);
         const double g = tp.gap < kNear * d ? tp.gap : kNoLimit;
-        if (initially[p] ? g < -kOnFace * d : g <= 0) return kOther;
+        if (initially[p] ? g < -kOnFace * d : g <= 0) {
+          m->other_piece = p;
+          return kOther;
+        }
       }
       const double g2 = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
-      if (second_initially ? g2 < -kOnFace * d : g2 <= 0) return kOther;
+      if (second_initially ? g2 < -kOnFace * d : g2 <= 0) {
+        m->other_piece = kPieces;
+        return kOther;
+      }
       // Back on the flat face's inside, by more than the face loop's own test needs (a band, so that
       // the two never hand a contact at the face's end to and fro).
       if (active == kFacePiece && ta.vertex >= 0 && std::abs(placed(ta.vertex, st.c, st.theta).y()) < face_end - kOnFace * d)
@@ -583,9 +652,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       return kNone;
     };
     auto measure = [](TipEvent event, const Measures& m) {
-      return event == kOffTip      ? m.off_tip
-             : event == kReachJaw2 ? m.jaw2
+      return event == kOffTip       ? m.off_tip
+             : event == kReachJaw2  ? m.jaw2
              : event == kModeChange ? m.stick
+             : event == kFeature    ? m.feature
+             : event == kOther      ? m.other
                                     : std::numeric_limits<double>::quiet_NaN();
     };
     if (mode == 2) {
@@ -620,11 +691,37 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       double lo = 0, hi = h, weight_lo = 1, weight_hi = 1;
       int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
       bool falsi = false;
+      // kFeature's and kOther's functions, watched from here on: at the bracket's ends now, then at
+      // every trial (event_at).
+      S s_lo = st;
+      auto watch_event = [&] {
+        feature_watched = next_event == kFeature;
+        if (feature_watched) {  // the contact at the step's start: its slack
+          feature_pair = touch(active, st.c, st.theta, st.face);
+          m_lo.feature = pair_slack(active, s_lo.c, s_lo.theta, s_lo.face, feature_pair);
+          m_hi.feature = pair_slack(active, next.c, next.theta, next.face, feature_pair);
+        }
+        watch = next_event == kOther ? m_hi.other_piece : -1;
+        if (watch >= 0) {  // the pair that met: its gap
+          if (watch < kPieces) {
+            watched = touch(watch, next.c, next.theta, next.face);
+          } else {
+            const Touch ta = touch(active, next.c, next.theta, next.face);
+            watched = second_touch(active, next.c, next.theta, next.face, ta);
+          }
+          m_lo.other = watched_level(s_lo);
+          m_hi.other = watched_level(next);
+        }
+      };
+      watch_event();
       for (int b = 0; falsi ? hi - lo > resolution && b < 4 * kTipBisections : b < kTipBisections; ++b) {
         double mid = 0.5 * (lo + hi);
         const double g_lo = measure(next_event, m_lo), g_hi = measure(next_event, m_hi);
         if (g_lo > 0 && g_hi <= 0) {
-          const double x = lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi);
+          // Kept half the resolution inside the bracket: once one end sits on the root, the next
+          // trial lands beyond it and closes the bracket.
+          const double x = std::clamp(lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi),
+                                      lo + 0.5 * resolution, hi - 0.5 * resolution);
           if (x > lo && x < hi) {
             mid = x;
             falsi = true;
@@ -635,22 +732,27 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         Measures m_trial;
         const TipEvent trial_event = event_at(trial, &m_trial);
         if (trial_event != kNone) {
+          const bool other_event = trial_event != next_event || (trial_event == kOther && m_trial.other_piece != watch);
           if (trial_event != next_event) weight_lo = 1;
           hi = mid;
           next = trial;
           next_event = trial_event;
           m_hi = m_trial;
+          if (other_event) watch_event();
           weight_hi = 1;
           if (moved == 1) weight_lo *= 0.5;
           moved = 1;
         } else {
           lo = mid;
+          s_lo = trial;
           m_lo = m_trial;
           weight_lo = 1;
           if (moved == -1) weight_hi *= 0.5;
           moved = -1;
         }
       }
+      watch = -1;
+      feature_watched = false;
       st = next;
       st_measures = Measures{};  // an event's state: its measures are not all known
       keep();
