@@ -450,6 +450,37 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     const double len = (b - a).norm(), t = (jaw - a).dot(b - a) / (len * len);
     return std::min(t, 1 - t) * len;
   };
+  // One pair at another pose, as for_each_pair has it (NaN gap where a tip's centre lies inside the
+  // core: the search decides there): its edge's point nearest the jaw point (a vertex pair is its
+  // core's edge that the search found it on), and the feature that is now.
+  auto pair_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
+    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
+    const int m = static_cast<int>(poly.size());
+    const int i = pair.core_edge, j = (i + 1) % m;
+    Touch t = pair;
+    int e = -1;
+    if (piece == kFacePiece) {
+      const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
+      if (pair.core_vertex >= 0) {
+        t.core = poly[pair.core_vertex];
+        t.jaw = NearestOnSegment(t.core, ka, kb, &e);
+      } else {
+        t.jaw = pair.jaw.y() > 0 ? kb : ka;
+        t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
+        if (e >= 0) t.gap = std::numeric_limits<double>::quiet_NaN();  // onto a vertex: the search's pair
+      }
+      if (!std::isnan(t.gap)) t.gap = (t.core - t.jaw).norm() - 2 * kappa;
+    } else {
+      t.jaw = Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+      t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
+      t.core_vertex = e == 0 ? i : e == 1 ? j : -1;
+      t.gap = Cross(poly[j] - poly[i], t.jaw - poly[i]) > 0 ? std::numeric_limits<double>::quiet_NaN()
+                                                             : (t.core - t.jaw).norm() - (tip_r + kappa);
+    }
+    t.vertex = t.core_vertex < 0 ? -1 : on_hull[pair.core_index][t.core_vertex];
+    t.normal = (t.core - t.jaw).normalized();
+    return t;
+  };
   auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
     return nearest(piece, center, angle, F, limit, nullptr);
   };
@@ -566,21 +597,56 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       return touched;
     };
-    auto rate = [&](const S& st, Vec2* v) {
-      const Touch tc = touch_active(st);
+    // second_gap(active, …, kNear·d) at a state, kept for the last state asked (a step's event test
+    // and the next step's start ask at the same state).
+    S second_at{Vec2(kNoLimit, kNoLimit)};
+    double second_there = kNoLimit;
+    auto second_near = [&](const S& st, const Touch& ta) {
+      if (!(st.c == second_at.c && st.theta == second_at.theta && st.face == second_at.face)) {
+        second_there = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
+        second_at = st;
+      }
+      return second_there;
+    };
+    auto slope = [&](const Touch& tc, const S& st, Vec2* v) {
       const Twist tw = ContactTwist(tc.core - kappa * tc.normal - st.c, tc.normal, rho, mu, mode);
       *v = tw.v;
       return tw.omega;
     };
+    auto rate = [&](const S& st, Vec2* v) { return slope(touch_active(st), st, v); };
+    // Within a step the contact is the step's first one (`pair`, at s0) unless a second feature of
+    // the part is within kNear·d of the piece there (`alone` false: then each slope searches): a step
+    // whose end finds another feature is an event, cut where it changes (below). Where the pair
+    // cannot say (a tip's centre inside its edge's line), the search.
+    auto pair_at = [&](const Touch& pair, bool alone, const S& st) {
+      if (!alone) return touch(active, st.c, st.theta, st.face);
+      const Touch t = pair_touch(active, st.c, st.theta, st.face, pair);
+      return std::isnan(t.gap) ? touch(active, st.c, st.theta, st.face) : t;
+    };
     // RK4 in jaw travel from s0 (whose rate is w1, v1), then the contact made exact along its normal.
-    auto advance = [&](const S& s0, double w1, const Vec2& v1, double h) {
+    auto rk4 = [&](const S& s0, const Touch& pair, bool alone, double w1, const Vec2& v1, double h, Touch* at_end) {
       Vec2 v2, v3, v4;
-      const double w2 = rate({s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h}, &v2);
-      const double w3 = rate({s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h}, &v3);
-      const double w4 = rate({s0.c + h * v3, s0.theta + h * w3, s0.face + h}, &v4);
+      const S s2{s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h};
+      const double w2 = slope(pair_at(pair, alone, s2), s2, &v2);
+      const S s3{s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h};
+      const double w3 = slope(pair_at(pair, alone, s3), s3, &v3);
+      const S s4{s0.c + h * v3, s0.theta + h * w3, s0.face + h};
+      const double w4 = slope(pair_at(pair, alone, s4), s4, &v4);
       S s1{s0.c + h / 6 * (v1 + 2 * v2 + 2 * v3 + v4), s0.theta + h / 6 * (w1 + 2 * w2 + 2 * w3 + w4), s0.face + h,
            s0.travel + h};
-      const Touch tc = touch(active, s1.c, s1.theta, s1.face);
+      *at_end = touch(active, s1.c, s1.theta, s1.face);
+      return s1;
+    };
+    auto same_pair = [&](const Touch& a, const Touch& b) {
+      return a.core_index == b.core_index && a.core_vertex == b.core_vertex && a.core_edge == b.core_edge &&
+             (active != kFacePiece || a.core_vertex >= 0 || (a.jaw.y() > 0) == (b.jaw.y() > 0));
+    };
+    auto advance = [&](const S& s0, const Touch& pair, bool alone, double w1, const Vec2& v1, double h) {
+      Touch tc;
+      S s1 = rk4(s0, pair, alone, w1, v1, h, &tc);
+      // The search at the step's end found another pair: the step is taken again searching at each
+      // slope (as without the pair), so that the contact changes within it as the geometry has it.
+      if (alone && !same_pair(tc, pair)) s1 = rk4(s0, pair, false, w1, v1, h, &tc);
       s1.c -= tc.gap * tc.normal;
       return s1;
     };
@@ -635,7 +701,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           return kOther;
         }
       }
-      const double g2 = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
+      const double g2 = second_near(st, ta);
       if (second_initially ? g2 < -kOnFace * d : g2 <= 0) {
         m->other_piece = kPieces;
         return kOther;
@@ -676,7 +742,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     for (;;) {
       Vec2 v1;
       const double w1 = rate(st, &v1);  // every trial step below starts from st
-      S next = advance(st, w1, v1, h);
+      const Touch step_pair = touch_active(st);
+      const bool alone = !(second_near(st, step_pair) < kNoLimit);
+      S next = advance(st, step_pair, alone, w1, v1, h);
       Measures m_hi, m_lo = st_measures;
       TipEvent next_event = event_at(next, &m_hi);
       if (next_event == kNone) {
@@ -728,7 +796,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           }
         }
         if (mid == lo || mid == hi) break;
-        const S trial = advance(st, w1, v1, mid);
+        const S trial = advance(st, step_pair, alone, w1, v1, mid);
         Measures m_trial;
         const TipEvent trial_event = event_at(trial, &m_trial);
         if (trial_event != kNone) {
