@@ -271,13 +271,14 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   for (std::size_t k = 0; k < cores.size(); ++k) part_radius = std::max(part_radius, bound_center[k].norm() + bound_radius[k]);
   part_radius = part_radius * (1 + 1e-12) + 1e-9 * d;
   // The part placed at one pose, the last one asked (a step's searches, its end-side test and jaw 2's
-  // clearance share it): the angle's cosine and sine, the cores' bounding centres, and each core's
-  // vertices once a search visits it.
+  // clearance share it): the angle's cosine and sine, and the cores' bounding centres and each core's
+  // vertices once asked for.
   struct Placed {
     Vec2 center{std::numeric_limits<double>::quiet_NaN(), 0};
     double angle = std::numeric_limits<double>::quiet_NaN();
     Turn turn{0};
     std::vector<Vec2> mids;
+    bool mids_done = false;
     std::vector<std::vector<Vec2>> cores;
     std::vector<char> core_done;
   } placed_at;
@@ -286,13 +287,20 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   placed_at.core_done.resize(cores.size());
   auto place = [&](const Vec2& center, double angle) -> Placed& {
     if (!(center == placed_at.center && angle == placed_at.angle)) {
+      if (!(angle == placed_at.angle)) placed_at.turn = Turn(angle);
       placed_at.center = center;
       placed_at.angle = angle;
-      placed_at.turn = Turn(angle);
-      for (std::size_t k = 0; k < cores.size(); ++k) placed_at.mids[k] = placed_at.turn(bound_center[k]) + center;
+      placed_at.mids_done = false;
       std::fill(placed_at.core_done.begin(), placed_at.core_done.end(), 0);
     }
     return placed_at;
+  };
+  auto placed_mids = [&](Placed& at) -> const std::vector<Vec2>& {
+    if (!at.mids_done) {
+      for (std::size_t k = 0; k < cores.size(); ++k) at.mids[k] = at.turn(bound_center[k]) + at.center;
+      at.mids_done = true;
+    }
+    return at.mids;
   };
   auto placed_core = [&](Placed& at, std::size_t k) -> const std::vector<Vec2>& {
     std::vector<Vec2>& out = at.cores[k];
@@ -334,7 +342,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     if (part_far - part_radius > *cutoff) return;
     Placed& at = place(center, angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
-      const Vec2 mid = at.mids[k];
+      const Vec2 mid = placed_mids(at)[k];
       int e = -1;
       const double far = piece == kFacePiece
                              ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
@@ -474,8 +482,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       t.jaw = Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
       t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
       t.core_vertex = e == 0 ? i : e == 1 ? j : -1;
-      t.gap = Cross(poly[j] - poly[i], t.jaw - poly[i]) > 0 ? std::numeric_limits<double>::quiet_NaN()
-                                                             : (t.core - t.jaw).norm() - (tip_r + kappa);
+      // Inside an edge with the centre behind its line: deep in the core or inside it (the search).
+      t.gap = e < 0 && Cross(poly[j] - poly[i], t.jaw - poly[i]) > 0 ? std::numeric_limits<double>::quiet_NaN()
+                                                                      : (t.core - t.jaw).norm() - (tip_r + kappa);
     }
     t.vertex = t.core_vertex < 0 ? -1 : on_hull[pair.core_index][t.core_vertex];
     t.normal = (t.core - t.jaw).normalized();
@@ -508,7 +517,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto beside_end = [&](const Vec2& center, double angle, double F) {
     Placed& at = place(center, angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
-      if (at.mids[k].x() - bound_radius[k] > F - tip_r + 1e-9 * d) continue;
+      if (placed_mids(at)[k].x() - bound_radius[k] > F - tip_r + 1e-9 * d) continue;
       for (const Vec2& p : placed_core(at, k))
         if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
     }
