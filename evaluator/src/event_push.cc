@@ -657,6 +657,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       // slope (as without the pair), so that the contact changes within it as the geometry has it.
       if (alone && !same_pair(tc, pair)) s1 = rk4(s0, pair, false, w1, v1, h, &tc);
       s1.c -= tc.gap * tc.normal;
+      // The contact there is the end's pair moved with the part (the correction only moves it along
+      // its normal): the event test's touch, without another search.
+      const Touch moved = pair_touch(active, s1.c, s1.theta, s1.face, tc);
+      if (!std::isnan(moved.gap)) {
+        touched = moved;
+        touched_at = s1;
+      }
       return s1;
     };
     int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
