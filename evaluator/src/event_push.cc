@@ -24,7 +24,7 @@ constexpr double kFootBand = 0.0005;  // a flush edge whose centre of mass proje
                                       // is on a watershed (Box2D's solver decides it there)
 constexpr double kOnFace = 1e-9;      // a second vertex this close to the face is on it (a flush edge)
 constexpr int kMaxSegments = 64;      // more pivots than any hull needs: something is cycling
-constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
+constexpr int kBracketGrid = 32;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
 constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
 constexpr double kTipStep = 0.01;     // the tip contacts' RK4 step in jaw travel (2.5 of Box2D's)
