@@ -617,6 +617,23 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       return second_there;
     };
+    // What the other pieces' searches at kNear·d find (kNoLimit: nothing), without searching while
+    // the part cannot have come that near: a piece's least gap found at some state, less how far any
+    // core point can have moved against the piece since (the centre's displacement less the jaw's,
+    // and the part's radius times its turn), bounds its gap.
+    struct Clearance {
+      double gap = -kNoLimit;
+      S at;
+    };
+    Clearance clear[kPieces];
+    auto near_gap = [&](int p, const S& st) {
+      const Clearance& k = clear[p];
+      const double moved = (st.c - k.at.c - Vec2(st.face - k.at.face, 0)).norm() + part_radius * std::abs(st.theta - k.at.theta);
+      if (k.gap - moved > 2 * kNear * d) return kNoLimit;
+      const double g = touch(p, st.c, st.theta, st.face).gap;
+      clear[p] = {g, st};
+      return g < kNear * d ? g : kNoLimit;
+    };
     auto slope = [&](const Touch& tc, const S& st, Vec2* v) {
       const Twist tw = ContactTwist(tc.core - kappa * tc.normal - st.c, tc.normal, rho, mu, mode);
       *v = tw.v;
@@ -710,8 +727,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       if (watch >= 0) m->other = watched_level(st);
       for (int p = 0; p < kPieces; ++p) {
         if (p == active) continue;
-        const Touch tp = touch(p, st.c, st.theta, st.face, kNear * d);
-        const double g = tp.gap < kNear * d ? tp.gap : kNoLimit;
+        const double g = near_gap(p, st);
         if (initially[p] ? g < -kOnFace * d : g <= 0) {
           m->other_piece = p;
           return kOther;
