@@ -606,13 +606,31 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       return touched;
     };
+    auto same_pair = [&](const Touch& a, const Touch& b) {
+      return a.core_index == b.core_index && a.core_vertex == b.core_vertex && a.core_edge == b.core_edge &&
+             (active != kFacePiece || a.core_vertex >= 0 || (a.jaw.y() > 0) == (b.jaw.y() > 0));
+    };
     // second_gap(active, …, kNear·d) at a state, kept for the last state asked (a step's event test
-    // and the next step's start ask at the same state).
+    // and the next step's start ask at the same state). While the contact is the same pair, the
+    // least gap of the others found at some state bounds it as the other pieces' clearance does.
     S second_at{Vec2(kNoLimit, kNoLimit)};
     double second_there = kNoLimit;
+    double second_clear = -kNoLimit;
+    S second_clear_at;
+    Touch second_clear_pair;
     auto second_near = [&](const S& st, const Touch& ta) {
       if (!(st.c == second_at.c && st.theta == second_at.theta && st.face == second_at.face)) {
-        second_there = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
+        const double moved = (st.c - second_clear_at.c - Vec2(st.face - second_clear_at.face, 0)).norm() +
+                             part_radius * std::abs(st.theta - second_clear_at.theta);
+        if (same_pair(ta, second_clear_pair) && second_clear - moved > 2 * kNear * d) {
+          second_there = kNoLimit;
+        } else {
+          const double g = second_gap(active, st.c, st.theta, st.face, ta);
+          second_clear = g;
+          second_clear_at = st;
+          second_clear_pair = ta;
+          second_there = g < kNear * d ? g : kNoLimit;
+        }
         second_at = st;
       }
       return second_there;
@@ -662,10 +680,6 @@ PushEnd AnalyticPush(const PushProblem& pb) {
            s0.travel + h};
       *at_end = touch(active, s1.c, s1.theta, s1.face);
       return s1;
-    };
-    auto same_pair = [&](const Touch& a, const Touch& b) {
-      return a.core_index == b.core_index && a.core_vertex == b.core_vertex && a.core_edge == b.core_edge &&
-             (active != kFacePiece || a.core_vertex >= 0 || (a.jaw.y() > 0) == (b.jaw.y() > 0));
     };
     auto advance = [&](const S& s0, const Touch& pair, bool alone, double w1, const Vec2& v1, double h) {
       Touch tc;
