@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -427,6 +428,43 @@ TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
     }
   }
   EXPECT_GE(checked, 14);
+}
+
+// A corner rolling over jaw 1's tip until the square's edge lies on the face's line: the tip step
+// that meets the face there is cut by regula falsi on that pair's gap (the face's clearance of the
+// edge's far end), to a bracket of 2·10⁻¹² d in travel, and the part comes to rest on the edge (a
+// stable flush, its centre's foot inside). The closed-form root: the edge exactly on the line, the
+// angle a multiple of 90°; the ends meet it to far below the 10⁻⁹ d at which the solver calls an
+// edge flush.
+TEST(EventPush, TipPushEndsWithTheEdgeFlushWhereTheRootIs) {
+  int flush = 0;
+  for (const double mu : {0.0, 0.2, 0.6, 1.0}) {
+    for (const double theta0 : {Rad(5), Rad(10), Rad(20), Rad(35), Rad(-10), Rad(-25)}) {
+      for (const double corner_y : {25.5, 26.0, 27.0, 28.5}) {
+        PushProblem pb = TipProblem(mu, theta0, corner_y);
+        pb.jaw2_face = 400;  // far: the push ends on the part itself
+        const PushEnd end = AnalyticPush(pb);
+        if (end.kind != PushEnd::Kind::kHandOver || !end.stable_flush) continue;
+        ++flush;
+        const double quarter = std::remainder(end.theta, kPi / 2);
+        EXPECT_LT(std::abs(quarter) * 40, 1e-10 * pb.diameter) << "mu " << mu << " from " << Deg(theta0) << " y " << corner_y;
+        // The edge on jaw 1's face: both its ends at the face (through both skins).
+        double lowest = std::numeric_limits<double>::infinity(), second = lowest;
+        for (const Vec2& v : pb.hull) {
+          const double x = Rotate(v, end.theta).x() + end.center.x();
+          if (x < lowest) {
+            second = lowest;
+            lowest = x;
+          } else if (x < second) {
+            second = x;
+          }
+        }
+        EXPECT_NEAR(lowest - pb.skin, end.jaw1_face, 1e-10 * pb.diameter);
+        EXPECT_NEAR(second - pb.skin, end.jaw1_face, 1e-10 * pb.diameter);
+      }
+    }
+  }
+  EXPECT_GE(flush, 4);
 }
 
 // Moving and turning the part and the grasp together changes nothing: the same outcome, the same
