@@ -464,7 +464,7 @@ TEST(EventPush, TipPushEndsWithTheEdgeFlushWhereTheRootIs) {
       }
     }
   }
-  EXPECT_GE(flush, 4);
+  EXPECT_GE(flush, 40);  // 60 of the 96 starts
 }
 
 // Moving and turning the part and the grasp together changes nothing: the same outcome, the same
