@@ -24,7 +24,7 @@ constexpr double kFootBand = 0.0005;  // a flush edge whose centre of mass proje
                                       // is on a watershed (Box2D's solver decides it there)
 constexpr double kOnFace = 1e-9;      // a second vertex this close to the face is on it (a flush edge)
 constexpr int kMaxSegments = 64;      // more pivots than any hull needs: something is cycling
-constexpr int kBracketGrid = 64;      // the events are bracketed on this many steps of φ per segment
+constexpr int kBracketGrid = 32;      // the events are bracketed on this many steps of φ per segment
 constexpr int kBisections = 64;       // halvings of a bracket: to the last bit of φ
 constexpr double kOffTipNormal = 1e-6;  // a tip contact whose normal's x is this small: off the tip
 constexpr double kTipStep = 0.01;     // the tip contacts' RK4 step in jaw travel (2.5 of Box2D's)
@@ -74,6 +74,8 @@ struct Touch {
   Vec2 jaw{0, 0};    // the piece's core point nearest the part
   Vec2 normal{1, 0}; // jaw → part
   int vertex = -1;   // the hull vertex at `core`, or -1 inside an edge
+  // The pair: its core, and the core's vertex (-1: inside the edge) and edge.
+  int core_index = -1, core_vertex = -1, core_edge = -1;
 };
 
 // The nearest point of segment ab to p, and whether it is an end (0: a, 1: b, -1: inside).
@@ -151,10 +153,46 @@ bool HeldByTwo(const Vec2 p[2], const Vec2 n[2], const Vec2& c, double mu) {
 
 }  // namespace
 
-double Pivot::FrictionNeeded(double phi) const {
-  const double rx = a * std::cos(phi) - kappa, ry = a * std::sin(phi);
-  return std::abs(rx * ry) / (rho * rho + rx * rx);
+namespace {
+
+// Pivot::FrictionNeeded from φ's cosine and sine (the grid takes them once per φ).
+double NeedAt(const Pivot& pv, double cos_phi, double sin_phi) {
+  const double rx = pv.a * cos_phi - pv.kappa, ry = pv.a * sin_phi;
+  return std::abs(rx * ry) / (pv.rho * pv.rho + rx * rx);
 }
+
+// Pivot::Travel from one φ0 to many φ: the φ0 terms once.
+struct TravelFrom {
+  TravelFrom(const Pivot& pv, double phi0, bool sticking, double sigma) : pv(pv), sticking(sticking) {
+    if (sticking) {
+      b = pv.rho * pv.rho + pv.a * pv.a + pv.kappa * pv.kappa;
+      log_tan0 = std::log(std::abs(std::tan(0.5 * phi0)));
+      log_sin0 = std::log(std::abs(std::sin(phi0)));
+    } else {
+      // ds/dφ = ρ̄²/T − a·sin φ, T = σμ(a·cos φ − κ) − a·sin φ = −(q + p·sin(φ − β)),
+      // q = σμκ, p = a·√(1 + μ²), β = atan(σμ).
+      q = sigma * pv.mu * pv.kappa;
+      p = pv.a * std::sqrt(1 + pv.mu * pv.mu);
+      beta = std::atan(sigma * pv.mu);
+      integral0 = SlidingIntegral(phi0 - beta, q, p);
+      cos0 = std::cos(phi0);
+    }
+  }
+  double operator()(double phi, double cos_phi, double sin_phi) const {
+    // ds/dφ = −(ρ̄² + a² + κ² − 2aκ·cos φ) / (a·sin φ)
+    if (sticking)
+      return -b / pv.a * (std::log(std::abs(std::tan(0.5 * phi))) - log_tan0) +
+             2 * pv.kappa * (std::log(std::abs(sin_phi)) - log_sin0);
+    return -pv.rho * pv.rho * (SlidingIntegral(phi - beta, q, p) - integral0) + pv.a * (cos_phi - cos0);
+  }
+  const Pivot& pv;
+  bool sticking;
+  double b = 0, log_tan0 = 0, log_sin0 = 0, q = 0, p = 0, beta = 0, integral0 = 0, cos0 = 0;
+};
+
+}  // namespace
+
+double Pivot::FrictionNeeded(double phi) const { return NeedAt(*this, std::cos(phi), std::sin(phi)); }
 
 double Pivot::Rate(double phi, bool sticking, double sigma) const {
   const double rx = a * std::cos(phi) - kappa, ry = a * std::sin(phi);
@@ -164,17 +202,7 @@ double Pivot::Rate(double phi, bool sticking, double sigma) const {
 }
 
 double Pivot::Travel(double phi0, double phi, bool sticking, double sigma) const {
-  if (sticking) {
-    // ds/dφ = −(ρ̄² + a² + κ² − 2aκ·cos φ) / (a·sin φ)
-    const double b = rho * rho + a * a + kappa * kappa;
-    return -b / a * (std::log(std::abs(std::tan(0.5 * phi))) - std::log(std::abs(std::tan(0.5 * phi0)))) +
-           2 * kappa * (std::log(std::abs(std::sin(phi))) - std::log(std::abs(std::sin(phi0))));
-  }
-  // ds/dφ = ρ̄²/T − a·sin φ, T = σμ(a·cos φ − κ) − a·sin φ = −(q + p·sin(φ − β)),
-  // q = σμκ, p = a·√(1 + μ²), β = atan(σμ).
-  const double q = sigma * mu * kappa, p = a * std::sqrt(1 + mu * mu), beta = std::atan(sigma * mu);
-  return -rho * rho * (SlidingIntegral(phi - beta, q, p) - SlidingIntegral(phi0 - beta, q, p)) +
-         a * (std::cos(phi) - std::cos(phi0));
+  return TravelFrom(*this, phi0, sticking, sigma)(phi, std::cos(phi), std::sin(phi));
 }
 
 PushEnd AnalyticPush(const PushProblem& pb) {
@@ -206,25 +234,6 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // The state: the centre of mass, the angle, jaw 1's face, the travel since first contact.
   Vec2 c = pb.center;
   double theta = pb.theta, face = 0, travel = 0;
-  auto placed = [&](int i, const Vec2& center, double angle) -> Vec2 { return Rotate(hull[i], angle) + center; };
-
-  // Jaw 2's clearance: its face less the farthest core point (plus skin) of the hull clipped to the
-  // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
-  auto jaw2_gap = [&](const Vec2& center, double angle) {
-    double best = -std::numeric_limits<double>::infinity();
-    const Turn turn(angle);
-    Vec2 prev = turn(hull[n - 1]) + center;
-    for (int i = 0; i < n; ++i) {
-      const Vec2 v = turn(hull[i]) + center;
-      if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
-      for (const double border : {-strip, strip})
-        if ((prev.y() - border) * (v.y() - border) < 0)
-          best = std::max(best, prev.x() + (v.x() - prev.x()) * (border - prev.y()) / (v.y() - prev.y()));
-      prev = v;
-    }
-    return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();
-  };
-
   // How the hull's core meets one of jaw 1's pieces with jaw 1's face at F.
   // What jaw 1's tips meet: the convex cores (the hull's for a part given without them); each core
   // vertex's index on the hull, or -1.
@@ -241,7 +250,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     }
   }
   // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, their
-  // gap (distance less the distance at which they touch), the hull vertex at the core point or -1).
+  // gap (distance less the distance at which they touch), the core, the core's vertex at the core
+  // point or -1, the core's edge it lies on).
   // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
   // none of its pairs can come nearer.
   std::vector<Vec2> bound_center;
@@ -254,62 +264,134 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     bound_center.push_back(mid);
     bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
   }
-  std::vector<Vec2> core_placed;  // one core's vertices at the pose in hand
-  std::vector<Vec2> edge_nearest;  // a tip's: each of its edges' point nearest the circle's centre
-  std::vector<double> edge_distance;  // and how far that is
-  std::vector<int> edge_end;          // and whether it is an end (NearestOnSegment's)
+  double hull_radius = 0;  // a circle about the centre of mass holding the hull (margin: rounding)
+  for (const Vec2& v : hull) hull_radius = std::max(hull_radius, v.norm());
+  hull_radius = hull_radius * (1 + 1e-12) + 1e-9 * d;
+  double part_radius = 0;  // a circle about the centre of mass holding every core's (margin: rounding)
+  for (std::size_t k = 0; k < cores.size(); ++k) part_radius = std::max(part_radius, bound_center[k].norm() + bound_radius[k]);
+  part_radius = part_radius * (1 + 1e-12) + 1e-9 * d;
+  // The part placed at one pose, the last one asked (a step's searches, its end-side test and jaw 2's
+  // clearance share it): the angle's cosine and sine, and the cores' bounding centres and each core's
+  // vertices once asked for.
+  struct Placed {
+    Vec2 center{std::numeric_limits<double>::quiet_NaN(), 0};
+    double angle = std::numeric_limits<double>::quiet_NaN();
+    Turn turn{0};
+    std::vector<Vec2> mids;
+    bool mids_done = false;
+    std::vector<std::vector<Vec2>> cores;
+    std::vector<char> core_done;
+  } placed_at;
+  placed_at.mids.resize(cores.size());
+  placed_at.cores.resize(cores.size());
+  placed_at.core_done.resize(cores.size());
+  auto place = [&](const Vec2& center, double angle) -> Placed& {
+    if (!(center == placed_at.center && angle == placed_at.angle)) {
+      if (!(angle == placed_at.angle)) placed_at.turn = Turn(angle);
+      placed_at.center = center;
+      placed_at.angle = angle;
+      placed_at.mids_done = false;
+      std::fill(placed_at.core_done.begin(), placed_at.core_done.end(), 0);
+    }
+    return placed_at;
+  };
+  auto placed_mids = [&](Placed& at) -> const std::vector<Vec2>& {
+    if (!at.mids_done) {
+      for (std::size_t k = 0; k < cores.size(); ++k) at.mids[k] = at.turn(bound_center[k]) + at.center;
+      at.mids_done = true;
+    }
+    return at.mids;
+  };
+  auto placed_core = [&](Placed& at, std::size_t k) -> const std::vector<Vec2>& {
+    std::vector<Vec2>& out = at.cores[k];
+    if (!at.core_done[k]) {
+      out.resize(cores[k].size());
+      for (std::size_t i = 0; i < out.size(); ++i) out[i] = at.turn(cores[k][i]) + at.center;
+      at.core_done[k] = 1;
+    }
+    return out;
+  };
+  auto placed = [&](int i, const Vec2& center, double angle) -> Vec2 { return place(center, angle).turn(hull[i]) + center; };
+
+  // Jaw 2's clearance: its face less the farthest core point (plus skin) of the hull clipped to the
+  // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
+  auto jaw2_gap = [&](const Vec2& center, double angle) {
+    double best = -std::numeric_limits<double>::infinity();
+    const Turn& turn = place(center, angle).turn;
+    Vec2 prev = turn(hull[n - 1]) + center;
+    for (int i = 0; i < n; ++i) {
+      const Vec2 v = turn(hull[i]) + center;
+      if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
+      for (const double border : {-strip, strip})
+        if ((prev.y() - border) * (v.y() - border) < 0)
+          best = std::max(best, prev.x() + (v.x() - prev.x()) * (border - prev.y()) / (v.y() - prev.y()));
+      prev = v;
+    }
+    return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();
+  };
+
   // The cores are visited nearest bounding circle first, so that the cutoff (a caller's best gap so
   // far) soon skips the rest.
   std::vector<std::pair<double, int>> core_order(cores.size());  // (its circle's least gap, the core)
   auto for_each_pair = [&](int piece, const Vec2& center, double angle, double F, const double* cutoff, const auto& fn) {
-    const Turn turn(angle);
+    // The part's own bounding circle (about its centre of mass) first: a piece far from it meets no core.
+    int e = -1;
+    const double part_far = piece == kFacePiece
+                                ? (center - NearestOnSegment(center, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
+                                : (center - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
+    if (part_far - part_radius > *cutoff) return;
+    Placed& at = place(center, angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
-      const Vec2 mid = turn(bound_center[k]) + center;
+      const Vec2 mid = placed_mids(at)[k];
       int e = -1;
       const double far = piece == kFacePiece
                              ? (mid - NearestOnSegment(mid, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)).norm() - 2 * kappa
                              : (mid - Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y)).norm() - tip_r - kappa;
       core_order[k] = {far - bound_radius[k], static_cast<int>(k)};
     }
-    std::sort(core_order.begin(), core_order.end());
-    for (const auto& [least, k] : core_order) {
+    // In the order of a sort, taking each next nearest in turn: most searches visit one or two.
+    for (std::size_t visited = 0; visited < core_order.size(); ++visited) {
+      auto next = std::min_element(core_order.begin() + visited, core_order.end());
+      std::iter_swap(core_order.begin() + visited, next);
+      const auto [least, k] = core_order[visited];
       if (least > *cutoff) break;  // and so are the rest
-      const Polygon& poly = cores[k];
-      const int m = static_cast<int>(poly.size());
-      core_placed.resize(m);
-      for (int i = 0; i < m; ++i) core_placed[i] = turn(poly[i]) + center;
+      const std::vector<Vec2>& core_placed = placed_core(at, k);
+      const int m = static_cast<int>(core_placed.size());
       if (piece == kFacePiece) {
         const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
         for (int i = 0; i < m; ++i) {
           int e = -1;
           const Vec2 v = core_placed[i];
           const Vec2 on_face = NearestOnSegment(v, ka, kb, &e);
-          fn(v, on_face, (v - on_face).norm() - 2 * kappa, on_hull[k][i]);
+          fn(v, on_face, (v - on_face).norm() - 2 * kappa, k, i, i);
           const Vec2 w = core_placed[(i + 1) % m];
           for (const Vec2& end : {ka, kb}) {
             const Vec2 q = NearestOnSegment(end, v, w, &e);
-            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, -1);  // an edge's ends are the vertices, above
+            if (e < 0) fn(q, end, (q - end).norm() - 2 * kappa, k, -1, i);  // an edge's ends are the vertices, above
           }
         }
       } else {
         const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
         bool inside = true;
-        double nearest = std::numeric_limits<double>::infinity();
-        edge_nearest.resize(m);
-        edge_distance.resize(m);
-        edge_end.resize(m);
-        for (int i = 0; i < m; ++i) {
+        for (int i = 0; i < m && inside; ++i) {
           const Vec2 &a = core_placed[i], &b = core_placed[(i + 1) % m];
-          inside = inside && Cross(b - a, tc - a) > 0;
-          edge_nearest[i] = NearestOnSegment(tc, a, b, &edge_end[i]);
-          edge_distance[i] = (edge_nearest[i] - tc).norm();
-          nearest = std::min(nearest, edge_distance[i]);
+          inside = Cross(b - a, tc - a) > 0;
         }
         // The circle's centre inside a core: overlapping by its depth and more.
-        const double reach = inside ? tip_r + kappa + 2 * nearest : tip_r + kappa;
+        double reach = tip_r + kappa;
+        if (inside) {
+          double nearest = std::numeric_limits<double>::infinity();
+          for (int i = 0; i < m; ++i) {
+            int e = -1;
+            nearest = std::min(nearest, (NearestOnSegment(tc, core_placed[i], core_placed[(i + 1) % m], &e) - tc).norm());
+          }
+          reach += 2 * nearest;
+        }
         for (int i = 0; i < m; ++i) {
-          const int e = edge_end[i];
-          fn(edge_nearest[i], tc, edge_distance[i] - reach, e == 0 ? on_hull[k][i] : e == 1 ? on_hull[k][(i + 1) % m] : -1);
+          int e = -1;
+          const int j = (i + 1) % m;
+          const Vec2 q = NearestOnSegment(tc, core_placed[i], core_placed[j], &e);
+          fn(q, tc, (q - tc).norm() - reach, k, e == 0 ? i : e == 1 ? j : -1, i);
         }
       }
     }
@@ -320,16 +402,93 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   auto nearest = [&](int piece, const Vec2& center, double angle, double F, double limit, const Vec2* apart_from) {
     Touch best;
     best.gap = limit;
-    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int vertex) {
+    int best_k = -1, best_i = -1, best_edge = -1;
+    for_each_pair(piece, center, angle, F, &best.gap, [&](const Vec2& core, const Vec2& jaw, double gap, int k, int i, int edge) {
       if (gap < best.gap && (apart_from == nullptr || (core - *apart_from).norm() > kApart * d)) {
         best.gap = gap;
         best.core = core;
         best.jaw = jaw;
-        best.vertex = vertex;
+        best.vertex = i < 0 ? -1 : on_hull[k][i];
+        best_k = k;
+        best_i = i;
+        best_edge = edge;
       }
     });
+    best.core_index = best_k;
+    best.core_vertex = best_i;
+    best.core_edge = best_edge;
     best.normal = (best.core - best.jaw).normalized();
     return best;
+  };
+  // One pair's gap (a Touch's core feature and jaw piece) at another pose, as for_each_pair has it
+  // (but for a tip's centre inside the core).
+  auto pair_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
+    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
+    const int m = static_cast<int>(poly.size());
+    const Vec2 &a = poly[pair.core_edge], &b = poly[(pair.core_edge + 1) % m];
+    int e = -1;
+    if (piece == kFacePiece) {
+      const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
+      if (pair.core_vertex >= 0) {
+        const Vec2& v = poly[pair.core_vertex];
+        return (v - NearestOnSegment(v, ka, kb, &e)).norm() - 2 * kappa;
+      }
+      return std::min((NearestOnSegment(ka, a, b, &e) - ka).norm(), (NearestOnSegment(kb, a, b, &e) - kb).norm()) - 2 * kappa;
+    }
+    const Vec2 tc(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+    const Vec2 q = pair.core_vertex >= 0 ? poly[pair.core_vertex] : NearestOnSegment(tc, a, b, &e);
+    return (q - tc).norm() - (tip_r + kappa);
+  };
+  // How far one pair's core feature is from handing the contact to another feature of its core, at
+  // another pose (negative: past it): at a vertex, the jaw point's projection onto either edge's line
+  // short of entering it; inside an edge, the distance to its nearer end.
+  auto pair_slack = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
+    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
+    const int m = static_cast<int>(poly.size());
+    int e = -1;
+    if (pair.core_vertex >= 0) {
+      const Vec2 &u = poly[(pair.core_vertex + m - 1) % m], &v = poly[pair.core_vertex], &w = poly[(pair.core_vertex + 1) % m];
+      const Vec2 jaw = piece == kFacePiece ? NearestOnSegment(v, Vec2(F - kappa, -face_end), Vec2(F - kappa, face_end), &e)
+                                           : Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+      return std::min(-(jaw - v).dot(w - v) / (w - v).norm(), (jaw - v).dot(v - u) / (v - u).norm());
+    }
+    const Vec2 &a = poly[pair.core_edge], &b = poly[(pair.core_edge + 1) % m];
+    const Vec2 jaw = piece == kFacePiece ? Vec2(F - kappa, pair.jaw.y() > 0 ? face_end : -face_end)
+                                         : Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+    const double len = (b - a).norm(), t = (jaw - a).dot(b - a) / (len * len);
+    return std::min(t, 1 - t) * len;
+  };
+  // One pair at another pose, as for_each_pair has it (NaN gap where a tip's centre lies inside the
+  // core: the search decides there): its edge's point nearest the jaw point (a vertex pair is its
+  // core's edge that the search found it on), and the feature that is now.
+  auto pair_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
+    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
+    const int m = static_cast<int>(poly.size());
+    const int i = pair.core_edge, j = (i + 1) % m;
+    Touch t = pair;
+    int e = -1;
+    if (piece == kFacePiece) {
+      const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
+      if (pair.core_vertex >= 0) {
+        t.core = poly[pair.core_vertex];
+        t.jaw = NearestOnSegment(t.core, ka, kb, &e);
+      } else {
+        t.jaw = pair.jaw.y() > 0 ? kb : ka;
+        t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
+        if (e >= 0) t.gap = std::numeric_limits<double>::quiet_NaN();  // onto a vertex: the search's pair
+      }
+      if (!std::isnan(t.gap)) t.gap = (t.core - t.jaw).norm() - 2 * kappa;
+    } else {
+      t.jaw = Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
+      t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
+      t.core_vertex = e == 0 ? i : e == 1 ? j : -1;
+      // Inside an edge with the centre behind its line: deep in the core or inside it (the search).
+      t.gap = e < 0 && Cross(poly[j] - poly[i], t.jaw - poly[i]) > 0 ? std::numeric_limits<double>::quiet_NaN()
+                                                                      : (t.core - t.jaw).norm() - (tip_r + kappa);
+    }
+    t.vertex = t.core_vertex < 0 ? -1 : on_hull[pair.core_index][t.core_vertex];
+    t.normal = (t.core - t.jaw).normalized();
+    return t;
   };
   auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
     return nearest(piece, center, angle, F, limit, nullptr);
@@ -354,22 +513,24 @@ PushEnd AnalyticPush(const PushProblem& pb) {
 
   // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
   // a contact the tips' model does not have.
+  // (A core whose bounding circle lies wholly in front of that line is skipped.)
   auto beside_end = [&](const Vec2& center, double angle, double F) {
-    const Turn turn(angle);
-    for (const Polygon& poly : cores)
-      for (const Vec2& v : poly) {
-        const Vec2 p = turn(v) + center;
+    Placed& at = place(center, angle);
+    for (std::size_t k = 0; k < cores.size(); ++k) {
+      if (placed_mids(at)[k].x() - bound_radius[k] > F - tip_r + 1e-9 * d) continue;
+      for (const Vec2& p : placed_core(at, k))
         if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
-      }
+    }
     return false;
   };
 
   // First contact: the least jaw travel at which a piece of jaw 1 meets a feature of the cores, each
   // pair in closed form (a point moving along +x meets a vertex's disc or an edge's offset line).
   double first = std::numeric_limits<double>::infinity();
+  const Turn turn0(theta);
   for (const Polygon& poly : cores) {
     const int m = static_cast<int>(poly.size());
-    auto at = [&](int i) -> Vec2 { return Rotate(poly[i % m], theta) + c; };
+    auto at = [&](int i) -> Vec2 { return turn0(poly[i % m]) + c; };
     // A point at height y moving along +x, `lead` ahead of jaw 1's face, first `reach` from the core.
     auto meet = [&](double y, double reach, double lead) {
       for (int i = 0; i < m; ++i) {
@@ -445,22 +606,95 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       return touched;
     };
-    auto rate = [&](const S& st, Vec2* v) {
-      const Touch tc = touch_active(st);
+    auto same_pair = [&](const Touch& a, const Touch& b) {
+      return a.core_index == b.core_index && a.core_vertex == b.core_vertex && a.core_edge == b.core_edge &&
+             (active != kFacePiece || a.core_vertex >= 0 || (a.jaw.y() > 0) == (b.jaw.y() > 0));
+    };
+    // second_gap(active, …, kNear·d) at a state, kept for the last state asked (a step's event test
+    // and the next step's start ask at the same state). While the contact is the same pair, the
+    // least gap of the others found at some state bounds it as the other pieces' clearance does.
+    S second_at{Vec2(kNoLimit, kNoLimit)};
+    double second_there = kNoLimit;
+    double second_clear = -kNoLimit;
+    S second_clear_at;
+    Touch second_clear_pair;
+    auto second_near = [&](const S& st, const Touch& ta) {
+      if (!(st.c == second_at.c && st.theta == second_at.theta && st.face == second_at.face)) {
+        const double moved = (st.c - second_clear_at.c - Vec2(st.face - second_clear_at.face, 0)).norm() +
+                             part_radius * std::abs(st.theta - second_clear_at.theta);
+        if (same_pair(ta, second_clear_pair) && second_clear - moved > 2 * kNear * d) {
+          second_there = kNoLimit;
+        } else {
+          const double g = second_gap(active, st.c, st.theta, st.face, ta);
+          second_clear = g;
+          second_clear_at = st;
+          second_clear_pair = ta;
+          second_there = g < kNear * d ? g : kNoLimit;
+        }
+        second_at = st;
+      }
+      return second_there;
+    };
+    // What the other pieces' searches at kNear·d find (kNoLimit: nothing), without searching while
+    // the part cannot have come that near: a piece's least gap found at some state, less how far any
+    // core point can have moved against the piece since (the centre's displacement less the jaw's,
+    // and the part's radius times its turn), bounds its gap.
+    struct Clearance {
+      double gap = -kNoLimit;
+      S at;
+    };
+    Clearance clear[kPieces];
+    auto near_gap = [&](int p, const S& st) {
+      const Clearance& k = clear[p];
+      const double moved = (st.c - k.at.c - Vec2(st.face - k.at.face, 0)).norm() + part_radius * std::abs(st.theta - k.at.theta);
+      if (k.gap - moved > 2 * kNear * d) return kNoLimit;
+      const double g = touch(p, st.c, st.theta, st.face).gap;
+      clear[p] = {g, st};
+      return g < kNear * d ? g : kNoLimit;
+    };
+    auto slope = [&](const Touch& tc, const S& st, Vec2* v) {
       const Twist tw = ContactTwist(tc.core - kappa * tc.normal - st.c, tc.normal, rho, mu, mode);
       *v = tw.v;
       return tw.omega;
     };
+    auto rate = [&](const S& st, Vec2* v) { return slope(touch_active(st), st, v); };
+    // Within a step the contact is the step's first one (`pair`, at s0) unless a second feature of
+    // the part is within kNear·d of the piece there (`alone` false: then each slope searches): a step
+    // whose end finds another feature is an event, cut where it changes (below). Where the pair
+    // cannot say (a tip's centre inside its edge's line), the search.
+    auto pair_at = [&](const Touch& pair, bool alone, const S& st) {
+      if (!alone) return touch(active, st.c, st.theta, st.face);
+      const Touch t = pair_touch(active, st.c, st.theta, st.face, pair);
+      return std::isnan(t.gap) ? touch(active, st.c, st.theta, st.face) : t;
+    };
     // RK4 in jaw travel from s0 (whose rate is w1, v1), then the contact made exact along its normal.
-    auto advance = [&](const S& s0, double w1, const Vec2& v1, double h) {
+    auto rk4 = [&](const S& s0, const Touch& pair, bool alone, double w1, const Vec2& v1, double h, Touch* at_end) {
       Vec2 v2, v3, v4;
-      const double w2 = rate({s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h}, &v2);
-      const double w3 = rate({s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h}, &v3);
-      const double w4 = rate({s0.c + h * v3, s0.theta + h * w3, s0.face + h}, &v4);
+      const S s2{s0.c + 0.5 * h * v1, s0.theta + 0.5 * h * w1, s0.face + 0.5 * h};
+      const double w2 = slope(pair_at(pair, alone, s2), s2, &v2);
+      const S s3{s0.c + 0.5 * h * v2, s0.theta + 0.5 * h * w2, s0.face + 0.5 * h};
+      const double w3 = slope(pair_at(pair, alone, s3), s3, &v3);
+      const S s4{s0.c + h * v3, s0.theta + h * w3, s0.face + h};
+      const double w4 = slope(pair_at(pair, alone, s4), s4, &v4);
       S s1{s0.c + h / 6 * (v1 + 2 * v2 + 2 * v3 + v4), s0.theta + h / 6 * (w1 + 2 * w2 + 2 * w3 + w4), s0.face + h,
            s0.travel + h};
-      const Touch tc = touch(active, s1.c, s1.theta, s1.face);
+      *at_end = touch(active, s1.c, s1.theta, s1.face);
+      return s1;
+    };
+    auto advance = [&](const S& s0, const Touch& pair, bool alone, double w1, const Vec2& v1, double h) {
+      Touch tc;
+      S s1 = rk4(s0, pair, alone, w1, v1, h, &tc);
+      // The search at the step's end found another pair: the step is taken again searching at each
+      // slope (as without the pair), so that the contact changes within it as the geometry has it.
+      if (alone && !same_pair(tc, pair)) s1 = rk4(s0, pair, false, w1, v1, h, &tc);
       s1.c -= tc.gap * tc.normal;
+      // The contact there is the end's pair moved with the part (the correction only moves it along
+      // its normal): the event test's touch, without another search.
+      const Touch moved = pair_touch(active, s1.c, s1.theta, s1.face, tc);
+      if (!std::isnan(moved.gap)) {
+        touched = moved;
+        touched_at = s1;
+      }
       return s1;
     };
     int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
@@ -473,6 +707,20 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       double off_tip = std::numeric_limits<double>::quiet_NaN();  // kOffTip's
       double jaw2 = std::numeric_limits<double>::quiet_NaN();     // kReachJaw2's
       double stick = std::numeric_limits<double>::quiet_NaN();    // kModeChange's from sticking: μ·f_n − |f_t|
+      double feature = std::numeric_limits<double>::quiet_NaN();  // kFeature's: the contact's slack, − once moved
+      double other = std::numeric_limits<double>::quiet_NaN();    // kOther's: the watched gap (below)
+      int other_piece = -1;  // kOther's piece, kPieces: a second feature on the active one
+    };
+    // While a kOther bracket is closed, the gap of the pair that met (with the piece, kPieces: a
+    // second feature on the active piece) is measured at every trial, as kOther's function.
+    int watch = -1;
+    Touch watched;
+    // While a kFeature bracket is closed, the slack of the contact at its start, as its function.
+    bool feature_watched = false;
+    Touch feature_pair;
+    auto watched_level = [&](const S& at_state) {
+      const double g = pair_gap(watch < kPieces ? watch : active, at_state.c, at_state.theta, at_state.face, watched);
+      return (watch < kPieces ? initially[watch] : second_initially) ? g + kOnFace * d : g;
     };
     auto event_at = [&](const S& st, Measures* m) {
       *m = Measures{};
@@ -488,15 +736,22 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       if (mode_at(ta, st.c) != mode) return kModeChange;
       // From a vertex onto an edge or back: the twist's derivative jumps, so a step ends there.
+      if (feature_watched) m->feature = pair_slack(active, st.c, st.theta, st.face, feature_pair);
       if (ta.vertex != feature) return kFeature;
+      if (watch >= 0) m->other = watched_level(st);
       for (int p = 0; p < kPieces; ++p) {
         if (p == active) continue;
-        const Touch tp = touch(p, st.c, st.theta, st.face, kNear * d);
-        const double g = tp.gap < kNear * d ? tp.gap : kNoLimit;
-        if (initially[p] ? g < -kOnFace * d : g <= 0) return kOther;
+        const double g = near_gap(p, st);
+        if (initially[p] ? g < -kOnFace * d : g <= 0) {
+          m->other_piece = p;
+          return kOther;
+        }
       }
-      const double g2 = second_gap(active, st.c, st.theta, st.face, ta, kNear * d);
-      if (second_initially ? g2 < -kOnFace * d : g2 <= 0) return kOther;
+      const double g2 = second_near(st, ta);
+      if (second_initially ? g2 < -kOnFace * d : g2 <= 0) {
+        m->other_piece = kPieces;
+        return kOther;
+      }
       // Back on the flat face's inside, by more than the face loop's own test needs (a band, so that
       // the two never hand a contact at the face's end to and fro).
       if (active == kFacePiece && ta.vertex >= 0 && std::abs(placed(ta.vertex, st.c, st.theta).y()) < face_end - kOnFace * d)
@@ -509,9 +764,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       return kNone;
     };
     auto measure = [](TipEvent event, const Measures& m) {
-      return event == kOffTip      ? m.off_tip
-             : event == kReachJaw2 ? m.jaw2
+      return event == kOffTip       ? m.off_tip
+             : event == kReachJaw2  ? m.jaw2
              : event == kModeChange ? m.stick
+             : event == kFeature    ? m.feature
+             : event == kOther      ? m.other
                                     : std::numeric_limits<double>::quiet_NaN();
     };
     if (mode == 2) {
@@ -531,7 +788,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     for (;;) {
       Vec2 v1;
       const double w1 = rate(st, &v1);  // every trial step below starts from st
-      S next = advance(st, w1, v1, h);
+      const Touch step_pair = touch_active(st);
+      const bool alone = !(second_near(st, step_pair) < kNoLimit);
+      S next = advance(st, step_pair, alone, w1, v1, h);
       Measures m_hi, m_lo = st_measures;
       TipEvent next_event = event_at(next, &m_hi);
       if (next_event == kNone) {
@@ -546,37 +805,68 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       double lo = 0, hi = h, weight_lo = 1, weight_hi = 1;
       int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
       bool falsi = false;
+      // kFeature's and kOther's functions, watched from here on: at the bracket's ends now, then at
+      // every trial (event_at).
+      S s_lo = st;
+      auto watch_event = [&] {
+        feature_watched = next_event == kFeature;
+        if (feature_watched) {  // the contact at the step's start: its slack
+          feature_pair = touch(active, st.c, st.theta, st.face);
+          m_lo.feature = pair_slack(active, s_lo.c, s_lo.theta, s_lo.face, feature_pair);
+          m_hi.feature = pair_slack(active, next.c, next.theta, next.face, feature_pair);
+        }
+        watch = next_event == kOther ? m_hi.other_piece : -1;
+        if (watch >= 0) {  // the pair that met: its gap
+          if (watch < kPieces) {
+            watched = touch(watch, next.c, next.theta, next.face);
+          } else {
+            const Touch ta = touch(active, next.c, next.theta, next.face);
+            watched = second_touch(active, next.c, next.theta, next.face, ta);
+          }
+          m_lo.other = watched_level(s_lo);
+          m_hi.other = watched_level(next);
+        }
+      };
+      watch_event();
       for (int b = 0; falsi ? hi - lo > resolution && b < 4 * kTipBisections : b < kTipBisections; ++b) {
         double mid = 0.5 * (lo + hi);
         const double g_lo = measure(next_event, m_lo), g_hi = measure(next_event, m_hi);
         if (g_lo > 0 && g_hi <= 0) {
-          const double x = lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi);
+          // Kept half the resolution inside the bracket: once one end sits on the root, the next
+          // trial lands beyond it and closes the bracket.
+          const double x = std::clamp(lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi),
+                                      lo + 0.5 * resolution, hi - 0.5 * resolution);
           if (x > lo && x < hi) {
             mid = x;
             falsi = true;
           }
         }
         if (mid == lo || mid == hi) break;
-        const S trial = advance(st, w1, v1, mid);
+        const S trial = advance(st, step_pair, alone, w1, v1, mid);
         Measures m_trial;
         const TipEvent trial_event = event_at(trial, &m_trial);
         if (trial_event != kNone) {
+          const bool other_event = trial_event != next_event || (trial_event == kOther && m_trial.other_piece != watch);
           if (trial_event != next_event) weight_lo = 1;
           hi = mid;
           next = trial;
           next_event = trial_event;
           m_hi = m_trial;
+          if (other_event) watch_event();
           weight_hi = 1;
           if (moved == 1) weight_lo *= 0.5;
           moved = 1;
         } else {
           lo = mid;
+          s_lo = trial;
           m_lo = m_trial;
           weight_lo = 1;
           if (moved == -1) weight_hi *= 0.5;
           moved = -1;
         }
       }
+      watch = -1;
+      feature_watched = false;
       st = next;
       st_measures = Measures{};  // an event's state: its measures are not all known
       keep();
@@ -729,12 +1019,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     const bool sticking = pv.FrictionNeeded(probe) <= mu;
     const double rx = pv.a * std::cos(probe) - kappa, ry = pv.a * std::sin(probe);
     const double sigma = sticking ? 0.0 : Sign(rx * ry);
-    auto jammed = [&](double phi) {  // a sliding pivot whose limit surface gives no compressive push
+    // A sliding pivot whose limit surface gives no compressive push (φ's cosine and sine).
+    auto jammed_at = [&](double cos_phi, double sin_phi) {
       if (sticking) return false;
-      const double sy = pv.a * std::sin(phi), t = sigma * mu * (pv.a * std::cos(phi) - kappa) - sy;
+      const double sy = pv.a * sin_phi, t = sigma * mu * (pv.a * cos_phi - kappa) - sy;
       return pb.mean_radius * pb.mean_radius - sy * t <= 0;
     };
-    if (jammed(phi0)) return fallback("a sliding contact that jams");
+    if (jammed_at(std::cos(phi0), std::sin(phi0))) return fallback("a sliding contact that jams");
     const int dir = Sign(pv.Rate(phi0, sticking, sigma));
     if (dir == 0) return fallback("a pivot that does not turn");
     if (lifted >= 0 && !ghost) {  // the lifted end must rise off the face under this pivot's turn
@@ -777,17 +1068,27 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       Vec2 c{0, 0};
       double theta = 0, face = 0, travel = 0, qy = 0;
     };
-    // The grid tests every event at one φ: the pose is solved once there.
+    // The grid tests every event at one φ: its cosine and sine are taken once there, the pose solved
+    // once where an event needs it.
+    struct Trig {
+      double phi = std::numeric_limits<double>::quiet_NaN(), cos = 0, sin = 0;
+    } trig;
+    auto trig_at = [&](double phi) -> const Trig& {
+      if (phi != trig.phi) trig = {phi, std::cos(phi), std::sin(phi)};
+      return trig;
+    };
+    const TravelFrom travel_to(pv, phi0, sticking, sigma);
     double last_phi = std::numeric_limits<double>::quiet_NaN();
     State last;
     auto at = [&](double phi) {
       if (phi == last_phi) return last;
       State st;
-      const double ds = pv.Travel(phi0, phi, sticking, sigma);
+      const Trig& tr = trig_at(phi);
+      const double ds = travel_to(phi, tr.cos, tr.sin);
       st.face = face0 + ds;
       st.travel = travel0 + ds;
       st.theta = theta0 + (phi - phi0);
-      const Vec2 w = pv.a * Direction(phi);
+      const Vec2 w(pv.a * tr.cos, pv.a * tr.sin);
       if (sticking) {  // the contact's material point moves with the jaw: the core rolls on its skin
         st.qy = qy0 + kappa * (phi - phi0);
         st.c = Vec2(st.face + kappa - w.x(), st.qy - w.y());
@@ -802,16 +1103,30 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     };
     // The events as predicates of φ, false at φ0.
     enum Event { kMode, kTip, kJaw2, kBudget, kJam, kTipTouch, kBesideEnd, kEvents };
+    // Sticking, the travel grows with φ all the way to phi_limit (ds/dφ keeps its sign before the
+    // asymptote), so the segment's end bounds it: where that rules out the step budget and jaw 2
+    // (the hull within its circle about the centre), the grid need not solve the pose.
+    const double travel_bound = sticking ? travel_to(phi_limit, std::cos(phi_limit), std::sin(phi_limit)) + 1e-9 * d : kNoLimit;
     auto happened = [&](int event, double phi) {
       switch (event) {
-        case kMode: return sticking ? pv.FrictionNeeded(phi) > mu : pv.FrictionNeeded(phi) <= mu;
-        case kTip: return std::abs(at(phi).qy) > face_end;
+        case kMode: {
+          const Trig& tr = trig_at(phi);
+          return sticking ? NeedAt(pv, tr.cos, tr.sin) > mu : NeedAt(pv, tr.cos, tr.sin) <= mu;
+        }
+        case kTip: return std::abs(sticking ? qy0 + kappa * (phi - phi0) : at(phi).qy) > face_end;
         case kJaw2: {
+          if (travel_bound < kNoLimit &&
+              pb.jaw2_face - (face0 + travel_bound + kappa - pv.a * trig_at(phi).cos + hull_radius + kappa) > pb.jaw2_reach)
+            return false;
           const State st = at(phi);
+          if (pb.jaw2_face - (st.c.x() + hull_radius + kappa) > pb.jaw2_reach) return false;
           return jaw2_gap(st.c, st.theta) <= pb.jaw2_reach;
         }
-        case kBudget: return at(phi).travel > pb.max_travel;
-        case kJam: return jammed(phi);
+        case kBudget: return travel0 + travel_bound <= pb.max_travel ? false : at(phi).travel > pb.max_travel;
+        case kJam: {
+          const Trig& tr = trig_at(phi);
+          return jammed_at(tr.cos, tr.sin);
+        }
         case kTipTouch: {
           if (!beside) return false;
           const State st = at(phi);
@@ -829,7 +1144,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     // it is ≤ or ≥: `reached_at_zero`), the same comparison rearranged; NaN for the others.
     auto level = [&](int event, double phi) {
       switch (event) {
-        case kMode: return sticking ? pv.FrictionNeeded(phi) - mu : mu - pv.FrictionNeeded(phi);
+        case kMode: {
+          const Trig& tr = trig_at(phi);
+          return sticking ? NeedAt(pv, tr.cos, tr.sin) - mu : mu - NeedAt(pv, tr.cos, tr.sin);
+        }
         case kTip: return std::abs(at(phi).qy) - face_end;
         case kJaw2: {
           const State st = at(phi);
