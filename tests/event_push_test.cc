@@ -584,5 +584,43 @@ TEST(EventPush, AgreesWithBox2dWhereThePushMeetsJaw1sTips) {
   }
 }
 
+// A chevron whose V notch (90 wide) swallows the jaw (60 long): its hull's bottom edge spans the notch,
+// so the jaw's two tips meet the notch's two sides. The push rocks the part from one tip to the other
+// until both touch; vertices beside the jaw's ends, behind the face's line, are not on it (they used
+// to be taken for a flush edge, and the push cycled between the tips to "too many pivots" on every
+// start). Now the push is solved, with Box2D's outcomes and final push angles.
+TEST(EventPush, AChevronOnBothTipsIsPushedWithoutCycling) {
+  SimulationOptions events;
+  events.engine = Engine::kEvents;
+  const Part part = MakePart("chevron", {{0, 0}, {45, 25}, {90, 0}, {90, 30}, {45, 55}, {0, 30}});
+  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
+  Simulator box2d(box2d_scene), engine(events_scene);
+  Grasp grasp;
+  grasp.center = part.centroid;
+  grasp.angle = Rad(90);
+  grasp.opening = 100;
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> normal;
+  const int n = 40;
+  int same = 0, solved = 0;
+  std::vector<double> push_differences;
+  for (int k = 0; k < n; ++k) {
+    const PoseError error{0, 3 * normal(rng), Rad(3) * normal(rng)};
+    SimulationResult a, b;
+    box2d.Run(grasp, error, &a);
+    engine.Run(grasp, error, &b);
+    same += a.outcome == b.outcome;
+    if (engine.FellBack()) continue;
+    ++solved;
+    if (!a.phases.empty() && !b.phases.empty())
+      push_differences.push_back(Deg(std::abs(AngleDiff(a.phases[0].part_pose.theta, b.phases[0].part_pose.theta))));
+  }
+  EXPECT_GE(solved, n - 2);
+  EXPECT_EQ(same, n);
+  ASSERT_FALSE(push_differences.empty());
+  std::sort(push_differences.begin(), push_differences.end());
+  EXPECT_LT(push_differences[push_differences.size() / 2], 0.05);
+}
+
 }  // namespace
 }  // namespace pushgrasp

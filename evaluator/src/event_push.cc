@@ -901,7 +901,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           int on_line = 0, lowest = 0;
           for (int i = 0; i < n; ++i) {
             const Vec2 v = placed(i, c, theta);
-            if (v.x() - kappa - face < kOnFace * d) ++on_line;
+            if (std::abs(v.x() - kappa - face) < kOnFace * d) ++on_line;
             if (v.x() < placed(lowest, c, theta).x()) lowest = i;
           }
           if (on_line >= 2) {
