@@ -55,6 +55,27 @@ double SlidingIntegral(double psi, double q, double p) {
   return (std::log(std::abs(1 + c1 * u)) - std::log(std::abs(q + c2 * u))) / w;
 }
 
+// Regula falsi's Illinois weights on a bracket [lo, hi] whose ends' levels have opposite signs: the
+// trial point, and after each trial which end it replaced. An end kept twice in a row has its level
+// halved, so that the bracket closes from both sides.
+struct Illinois {
+  double w_lo = 1, w_hi = 1;
+  int moved = 0;  // the end the last trial replaced: −1 lo, +1 hi
+  double Trial(double lo, double hi, double g_lo, double g_hi) const {
+    return lo + (hi - lo) * (w_lo * g_lo) / (w_lo * g_lo - w_hi * g_hi);
+  }
+  void ReplacedHi() {
+    w_hi = 1;
+    if (moved == 1) w_lo *= 0.5;
+    moved = 1;
+  }
+  void ReplacedLo() {
+    w_lo = 1;
+    if (moved == -1) w_hi *= 0.5;
+    moved = -1;
+  }
+};
+
 // The smallest step dir·Δ > 0 from `from` to an angle congruent to `to` (mod `period`).
 double StepTo(double from, double to, int dir, double period) {
   double d = std::fmod(dir * (to - from), period);
@@ -802,8 +823,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       // where the event at hi is a threshold known at both ends, regula falsi with the Illinois
       // weights (its function falls smoothly through 0: a few trials instead of 32 halvings), to the
       // same bracket.
-      double lo = 0, hi = h, weight_lo = 1, weight_hi = 1;
-      int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
+      double lo = 0, hi = h;
+      Illinois weights;
       bool falsi = false;
       // kFeature's and kOther's functions, watched from here on: at the bracket's ends now, then at
       // every trial (event_at).
@@ -834,8 +855,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         if (g_lo > 0 && g_hi <= 0) {
           // Kept half the resolution inside the bracket: once one end sits on the root, the next
           // trial lands beyond it and closes the bracket.
-          const double x = std::clamp(lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi),
-                                      lo + 0.5 * resolution, hi - 0.5 * resolution);
+          const double x = std::clamp(weights.Trial(lo, hi, g_lo, g_hi), lo + 0.5 * resolution, hi - 0.5 * resolution);
           if (x > lo && x < hi) {
             mid = x;
             falsi = true;
@@ -847,22 +867,18 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         const TipEvent trial_event = event_at(trial, &m_trial);
         if (trial_event != kNone) {
           const bool other_event = trial_event != next_event || (trial_event == kOther && m_trial.other_piece != watch);
-          if (trial_event != next_event) weight_lo = 1;
+          if (trial_event != next_event) weights.w_lo = 1;
           hi = mid;
           next = trial;
           next_event = trial_event;
           m_hi = m_trial;
           if (other_event) watch_event();
-          weight_hi = 1;
-          if (moved == 1) weight_lo *= 0.5;
-          moved = 1;
+          weights.ReplacedHi();
         } else {
           lo = mid;
           s_lo = trial;
           m_lo = m_trial;
-          weight_lo = 1;
-          if (moved == -1) weight_hi *= 0.5;
-          moved = -1;
+          weights.ReplacedLo();
         }
       }
       watch = -1;
@@ -1169,14 +1185,14 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         // keeps the bracket halving), else by bisection; where the predicate turns once in the
         // bracket both end on the same last bit.
         double lo = prev, hi = phi;
-        double g_lo = level(e, lo), g_hi = level(e, hi), weight_lo = 1, weight_hi = 1;
+        double g_lo = level(e, lo), g_hi = level(e, hi);
         const bool falsi = !std::isnan(g_hi);
-        int moved = 0;  // the end the last trial moved: −1 lo, +1 hi
+        Illinois weights;
         for (int b = 0; b < (falsi ? 4 * kBisections : kBisections); ++b) {
           double mid = 0.5 * (lo + hi);
           if (mid == lo || mid == hi) break;
           if (falsi && b % 4 != 3) {
-            const double x = lo + (hi - lo) * (weight_lo * g_lo) / (weight_lo * g_lo - weight_hi * g_hi);
+            const double x = weights.Trial(lo, hi, g_lo, g_hi);
             if ((x - lo) * (x - hi) < 0) mid = x;
           }
           if (!falsi) {
@@ -1187,15 +1203,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           if (reached_at_zero(e) ? g >= 0 : g > 0) {
             hi = mid;
             g_hi = g;
-            weight_hi = 1;
-            if (moved == 1) weight_lo *= 0.5;
-            moved = 1;
+            weights.ReplacedHi();
           } else {
             lo = mid;
             g_lo = g;
-            weight_lo = 1;
-            if (moved == -1) weight_hi *= 0.5;
-            moved = -1;
+            weights.ReplacedLo();
           }
         }
         if (event < 0 || dir * (hi - hit) < 0) {
