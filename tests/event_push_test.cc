@@ -509,37 +509,51 @@ TEST(EventPush, InvariantUnderMovingPartAndGraspTogether) {
   EXPECT_GT(analytic, 20);
 }
 
+// Box2D and the event engine on the same random starts of one grasp (dy ~ N(0, dy_std), dθ ~
+// N(0, dtheta_std)): how many outcomes agree, how many starts the event engine solved itself (the
+// others fell back), and on those the push's final angle difference [°], sorted.
+struct EngineAgreement {
+  int same = 0, solved = 0;
+  std::vector<double> push_differences;
+  double MedianPushDifference() const { return push_differences[push_differences.size() / 2]; }
+};
+EngineAgreement CompareWithBox2d(const Part& part, const Grasp& grasp, int n, unsigned seed, double dy_std,
+                                 double dtheta_std_deg) {
+  SimulationOptions events;
+  events.engine = Engine::kEvents;
+  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
+  Simulator box2d(box2d_scene), engine(events_scene);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  EngineAgreement r;
+  for (int k = 0; k < n; ++k) {
+    const PoseError error{0, dy_std * normal(rng), Rad(dtheta_std_deg) * normal(rng)};
+    SimulationResult a, b;
+    box2d.Run(grasp, error, &a);
+    engine.Run(grasp, error, &b);
+    r.same += a.outcome == b.outcome;
+    if (engine.FellBack()) continue;
+    ++r.solved;
+    if (!a.phases.empty() && !b.phases.empty())
+      r.push_differences.push_back(Deg(std::abs(AngleDiff(a.phases[0].part_pose.theta, b.phases[0].part_pose.theta))));
+  }
+  std::sort(r.push_differences.begin(), r.push_differences.end());
+  return r;
+}
+
 // The event engine against Box2D on common starts of the tape dispenser: the same outcomes but for
 // a few near a watershed, and the push's final angle within Box2D's own resolution.
 TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
-  SimulationOptions events;
-  events.engine = Engine::kEvents;
   const Part part = MakePart("tape", TapeDispenserPolygon());
-  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
-  Simulator box2d(box2d_scene), engine(events_scene);
   Grasp grasp;
   grasp.center = part.centroid;
   grasp.angle = 0;
   grasp.opening = 170;
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal;
-  int same = 0, analytic = 0, n = 200;
-  std::vector<double> push_differences;
-  for (int k = 0; k < n; ++k) {
-    const PoseError error{0, 8 * normal(rng), Rad(5) * normal(rng)};
-    SimulationResult a, b;
-    box2d.Run(grasp, error, &a);
-    engine.Run(grasp, error, &b);
-    same += a.outcome == b.outcome;
-    if (engine.FellBack()) continue;
-    ++analytic;
-    if (!a.phases.empty() && !b.phases.empty())
-      push_differences.push_back(Deg(std::abs(AngleDiff(a.phases[0].part_pose.theta, b.phases[0].part_pose.theta))));
-  }
-  ASSERT_GT(analytic, n / 2);
-  std::sort(push_differences.begin(), push_differences.end());
-  EXPECT_GE(same, n - 3);
-  EXPECT_LT(push_differences[push_differences.size() / 2], 0.05);
+  const int n = 200;
+  const EngineAgreement r = CompareWithBox2d(part, grasp, n, 11, 8, 5);
+  ASSERT_GT(r.solved, n / 2);
+  EXPECT_GE(r.same, n - 3);
+  EXPECT_LT(r.MedianPushDifference(), 0.05);
 }
 
 // The event engine against Box2D where the push meets jaw 1's rounded tips: a rectangle and a
@@ -547,40 +561,19 @@ TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
 // contact is a tip on the edge or a corner on a tip; stage 1 handed every one of these to Box2D).
 // The same outcomes but for a few, few fallbacks, the push's final angle within Box2D's resolution.
 TEST(EventPush, AgreesWithBox2dWhereThePushMeetsJaw1sTips) {
-  SimulationOptions events;
-  events.engine = Engine::kEvents;
   const Polygon rectangle{{0, 0}, {120, 0}, {120, 40}, {0, 40}}, triangle{{0, 0}, {100, 0}, {50, 80}};
   for (const auto& [outline, opening] : {std::pair{rectangle, 100.0}, std::pair{triangle, 120.0}}) {
     const Part part = MakePart("long", outline);
-    const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
-    Simulator box2d(box2d_scene), engine(events_scene);
     Grasp grasp;
     grasp.center = part.centroid;
     grasp.angle = Rad(90);
     grasp.opening = opening;
-    std::mt19937_64 rng(5);
-    std::normal_distribution<double> normal;
-    int same = 0, fallbacks = 0;
     const int n = 100;
-    std::vector<double> push_differences;
-    for (int k = 0; k < n; ++k) {
-      const PoseError error{0, 6 * normal(rng), Rad(5) * normal(rng)};
-      SimulationResult a, b;
-      box2d.Run(grasp, error, &a);
-      engine.Run(grasp, error, &b);
-      same += a.outcome == b.outcome;
-      if (engine.FellBack()) {
-        ++fallbacks;
-        continue;
-      }
-      if (!a.phases.empty() && !b.phases.empty())
-        push_differences.push_back(Deg(std::abs(AngleDiff(a.phases[0].part_pose.theta, b.phases[0].part_pose.theta))));
-    }
-    ASSERT_FALSE(push_differences.empty());
-    std::sort(push_differences.begin(), push_differences.end());
-    EXPECT_LE(fallbacks, n / 20) << part.name;
-    EXPECT_GE(same, n - 2) << outline.size();
-    EXPECT_LT(push_differences[push_differences.size() / 2], 0.05) << outline.size();
+    const EngineAgreement r = CompareWithBox2d(part, grasp, n, 5, 6, 5);
+    ASSERT_FALSE(r.push_differences.empty());
+    EXPECT_LE(n - r.solved, n / 20) << part.name;
+    EXPECT_GE(r.same, n - 2) << outline.size();
+    EXPECT_LT(r.MedianPushDifference(), 0.05) << outline.size();
   }
 }
 
@@ -590,36 +583,17 @@ TEST(EventPush, AgreesWithBox2dWhereThePushMeetsJaw1sTips) {
 // to be taken for a flush edge, and the push cycled between the tips to "too many pivots" on every
 // start). Now the push is solved, with Box2D's outcomes and final push angles.
 TEST(EventPush, AChevronOnBothTipsIsPushedWithoutCycling) {
-  SimulationOptions events;
-  events.engine = Engine::kEvents;
   const Part part = MakePart("chevron", {{0, 0}, {45, 25}, {90, 0}, {90, 30}, {45, 55}, {0, 30}});
-  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
-  Simulator box2d(box2d_scene), engine(events_scene);
   Grasp grasp;
   grasp.center = part.centroid;
   grasp.angle = Rad(90);
   grasp.opening = 100;
-  std::mt19937_64 rng(17);
-  std::normal_distribution<double> normal;
   const int n = 40;
-  int same = 0, solved = 0;
-  std::vector<double> push_differences;
-  for (int k = 0; k < n; ++k) {
-    const PoseError error{0, 3 * normal(rng), Rad(3) * normal(rng)};
-    SimulationResult a, b;
-    box2d.Run(grasp, error, &a);
-    engine.Run(grasp, error, &b);
-    same += a.outcome == b.outcome;
-    if (engine.FellBack()) continue;
-    ++solved;
-    if (!a.phases.empty() && !b.phases.empty())
-      push_differences.push_back(Deg(std::abs(AngleDiff(a.phases[0].part_pose.theta, b.phases[0].part_pose.theta))));
-  }
-  EXPECT_GE(solved, n - 2);
-  EXPECT_EQ(same, n);
-  ASSERT_FALSE(push_differences.empty());
-  std::sort(push_differences.begin(), push_differences.end());
-  EXPECT_LT(push_differences[push_differences.size() / 2], 0.05);
+  const EngineAgreement r = CompareWithBox2d(part, grasp, n, 17, 3, 3);
+  EXPECT_GE(r.solved, n - 2);
+  EXPECT_EQ(r.same, n);
+  ASSERT_FALSE(r.push_differences.empty());
+  EXPECT_LT(r.MedianPushDifference(), 0.05);
 }
 
 }  // namespace
