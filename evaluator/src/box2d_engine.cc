@@ -1024,9 +1024,8 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
   // The part where the push left it, jaw 1 touching it as at a Box2D start (a slop's half inside).
   const Pose2 pose{0, 0, push.theta};
   s.analytic_rest = !s.reference;
-  s.SetUpWorld(grasp, pose, push.center, push.jaw1_face + s.contact_overlap());
   // The budget is jaw travel: the analytic push's counts as the steps it replaced.
-  s.steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
+  const int push_steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
   if (push.stable_flush && !s.reference) {
     // Resting stably on jaw 1, the part is carried along unturned: Push's settle window would end
     // after the steps below (its history spans the window from the first step's sample) with the
@@ -1035,15 +1034,21 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
     const SimulationOptions& o = scene_.options();
     const int window_steps = static_cast<int>(std::ceil(o.settle_travel * s.window_scale * kSimDiameter / s.step - 1e-9)) + 1;
     const double carried = window_steps * s.step_user();
-    const double room = s.Jaw2Face() - s.BetweenNow().max_x;
-    if (room > carried + 3 * s.step_user() && s.steps + window_steps < s.step_budget) {
-      const int steps = s.steps + window_steps;
+    const double half_opening = 0.5 * grasp.opening;  // jaw 2's face until the close
+    const double room = half_opening - ExtentBetween(s.pieces_local, s.piece_bounds, push.theta, push.center,
+                                                     0.5 * scene_.gripper().jaw_length,
+                                                     push.jaw1_face + s.contact_overlap(), half_opening,
+                                                     b2_linearSlop / s.scale, nullptr, s.extreme_pieces)
+                                           .max_x;
+    if (room > carried + 3 * s.step_user() && push_steps + window_steps < s.step_budget) {
       s.SetUpWorld(grasp, pose, push.center + Vec2(carried, 0), push.jaw1_face + carried + s.contact_overlap());
-      s.steps = steps;
+      s.steps = push_steps + window_steps;
       s.Record("push");
       return s.CloseAndJudge(false);
     }
   }
+  s.SetUpWorld(grasp, pose, push.center, push.jaw1_face + s.contact_overlap());
+  s.steps = push_steps;
   bool reached_jaw2 = false;
   if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return s.Finish(*ended);
   return s.CloseAndJudge(reached_jaw2);

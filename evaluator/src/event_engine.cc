@@ -1,6 +1,7 @@
-// The event engine (issue 29, stage 1): the push solved in closed form (event_push.h), the close
-// stepped in Box2D from where the push left the part. A sample whose push the solver does not
-// handle exactly runs on Box2D from the start, and is counted (FellBack).
+// The event engine (issue 29, stages 1 and 2): the push solved in closed form (event_push.h), the
+// close stepped in Box2D from where the push left the part and ended by the analytic static test
+// (Box2dEngine::CloseFrom). A sample whose push the solver does not handle exactly runs on Box2D
+// from the start, and is counted (FellBack).
 #include <cstdio>
 #include <cstdlib>
 

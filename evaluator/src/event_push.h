@@ -26,7 +26,7 @@ struct PushProblem {
   double half_length = 0;   // the jaws' half length
   double tip_radius = 0;    // the jaws' rounded tips
   double max_travel = 0;    // the step budget's travel; a longer push is handed to Box2D
-  double jaw2_reach = 0;    // hand over once the part comes this close to jaw 2 (Box2D's look-ahead)
+  double jaw2_reach = 0;    // hand over once the part comes this close to jaw 2 (Box2D pushes the rest)
   double diameter = 1;      // the part's: the scale of every tolerance
 };
 
