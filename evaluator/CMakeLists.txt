@@ -9,6 +9,7 @@ pushgrasp_add_module(evaluator
   src/simulator.cc
   src/box2d_engine.cc
   src/event_push.cc
+  src/quasi_static.cc
   src/event_engine.cc
   src/simulation_limits.cc
   src/text.cc

@@ -13,6 +13,8 @@
 #include <limits>
 #include <numbers>
 
+#include "quasi_static.h"
+
 namespace pushgrasp {
 namespace {
 
@@ -139,37 +141,11 @@ Twist ContactTwist(const Vec2& r, const Vec2& n, double rho, double mu, int sigm
 }
 
 // Whether two contacts on jaw 1 (surface points p, normals n, jaw → part) can push the part along
-// with the jaw, both sticking: forces in their friction cones (μ scaled by `scale`) whose sum is
-// along +x through the centre c (the twist of a pure translation with the jaw, on the limit surface).
-// A small linear program: the cones' edge rays with non-negative weights, (Σf_x, Σf_y, Στ) = (1, 0, 0);
-// feasible iff one of its basic solutions is.
+// with the jaw, both sticking: forces in their friction cones whose sum is the limit surface's
+// wrench of a pure translation with the jaw, (1, 0, 0) about the centre c.
 bool HeldByTwo(const Vec2 p[2], const Vec2 n[2], const Vec2& c, double mu) {
-  double columns[4][3];
-  for (int i = 0; i < 2; ++i)
-    for (int s = 0; s < 2; ++s) {
-      const Vec2 e = n[i] + (s == 0 ? mu : -mu) * Vec2(-n[i].y(), n[i].x());
-      double* col = columns[2 * i + s];
-      col[0] = e.x();
-      col[1] = e.y();
-      col[2] = Cross(p[i] - c, e);
-    }
-  auto det3 = [](const double* a, const double* b, const double* q) {
-    return a[0] * (b[1] * q[2] - b[2] * q[1]) - b[0] * (a[1] * q[2] - a[2] * q[1]) + q[0] * (a[1] * b[2] - a[2] * b[1]);
-  };
-  const double target[3] = {1, 0, 0};
-  for (int skip = 0; skip < 4; ++skip) {
-    const double* m[3];
-    for (int j = 0, k = 0; j < 4; ++j)
-      if (j != skip) m[k++] = columns[j];
-    double scale = 0;
-    for (const double* col : m) scale = std::max({scale, std::abs(col[0]), std::abs(col[1]), std::abs(col[2])});
-    const double det = det3(m[0], m[1], m[2]);
-    if (!(std::abs(det) > 1e-12 * scale * scale * scale)) continue;
-    // Cramer's rule: every weight non-negative.
-    if (det3(target, m[1], m[2]) / det >= 0 && det3(m[0], target, m[2]) / det >= 0 && det3(m[0], m[1], target) / det >= 0)
-      return true;
-  }
-  return false;
+  const JawContact contacts[2] = {{p[0] - c, n[0], Vec2(1, 0)}, {p[1] - c, n[1], Vec2(1, 0)}};
+  return ConesSupply(contacts, mu, Eigen::Vector3d(1, 0, 0));
 }
 
 }  // namespace
