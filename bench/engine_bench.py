@@ -37,8 +37,9 @@ def evaluate(binary, config, samples, sets, tmp, tag, accuracy="default", thread
 
 
 def evaluate_events(binary, config, samples, sets, tmp, tag):
-    """engine=events: its JSON, its --samples-out rows in index order and its fallbacks' reasons
-    (PUSHGRASP_FALLBACK_REASONS=1 prints one stderr line per fallback)."""
+    """engine=events: its JSON, its --samples-out rows in index order, its fallbacks' reasons and the
+    events where its push handed Box2D the rest (PUSHGRASP_FALLBACK_REASONS=1 prints one stderr line
+    per fallback and per such hand-over)."""
     csv_path = os.path.join(tmp, tag + ".csv")
     args = [binary, "evaluate", config, "--samples", str(samples), "--threads", "2", "--json",
             "--samples-out", csv_path]
@@ -48,9 +49,10 @@ def evaluate_events(binary, config, samples, sets, tmp, tag):
                          env=dict(os.environ, PUSHGRASP_FALLBACK_REASONS="1"))
     with open(csv_path) as f:
         rows = sorted(csv.DictReader(f), key=lambda r: int(r["index"]))
-    reasons = collections.Counter(line.split(": ", 1)[1] for line in run.stderr.splitlines()
-                                  if line.startswith("pushgrasp fallback: "))
-    return json.loads(run.stdout), rows, reasons
+    def tally(kind):
+        return collections.Counter(line.split(": ", 1)[1] for line in run.stderr.splitlines()
+                                   if line.startswith(f"pushgrasp {kind}: "))
+    return json.loads(run.stdout), rows, tally("fallback"), tally("hand-over")
 
 
 def replay_fine(binary, config, row, sets, engine):
@@ -109,7 +111,7 @@ def main():
                     continue
                 for cell, (pos, ori) in CELLS.items():
                     unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
-                    ev, _, reasons = evaluate_events(args.binary, config, args.samples, unc, tmp, name + cell)
+                    ev, _, reasons, _ = evaluate_events(args.binary, config, args.samples, unc, tmp, name + cell)
                     print(f"{name} {cell}: {ev['fallbacks']}/{args.samples}: {reasons_text(reasons)}", flush=True)
         return
 
@@ -117,14 +119,17 @@ def main():
     disagreements = []  # (scenario, cell, index, box2d, events, reference or "", box2d ×16, events ×16)
     pooled_ref_turn = {"box2d": [], "events": []}  # every cell's |turn − reference's|
     all_reasons = collections.Counter()
+    all_handovers = collections.Counter()  # events where the analytic push handed Box2D the rest
     with tempfile.TemporaryDirectory() as tmp:
         for name, config, d in scenarios(tmp):
             for cell, (pos, ori) in CELLS.items():
                 unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
                 tag = f"{name}_{cell}"
                 box, box_rows = evaluate(args.binary, config, args.samples, unc, tmp, tag + "_b")
-                ev, ev_rows, reasons = evaluate_events(args.binary, config, args.samples, unc, tmp, tag + "_e")
+                ev, ev_rows, reasons, handovers = evaluate_events(args.binary, config, args.samples, unc, tmp,
+                                                                  tag + "_e")
                 all_reasons.update(reasons)
+                all_handovers.update(handovers)
                 n_ref = args.reference_samples
                 _, ref_rows = evaluate(args.binary, config, n_ref, unc, tmp, tag + "_r", accuracy="reference")
                 same = sum(a["outcome"] == b["outcome"] for a, b in zip(box_rows, ev_rows))
@@ -148,6 +153,7 @@ def main():
                        "turn_median": statistics.median(solved) if solved else 0.0,
                        "turn_p99": quantile(solved, 0.99), "turn_over_0_1": sum(x > 0.1 for x in solved),
                        "turn_solved": len(solved), "reasons": reasons_text(reasons),
+                       "handovers": sum(handovers.values()),
                        "ref_turn": {e: (statistics.median(v) if v else float("nan"), quantile(v, 0.99))
                                     for e, v in ref_turn.items()}}
                 rows.append(row)
@@ -185,8 +191,9 @@ def main():
              "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
              "Box2D the rest of the push (its last half step to jaw 2; a push ending stably flush is carried through "
              "the settle window in closed form) and the close, which ends once the contacts bearing the squeeze are "
-             "in force closure at μ/2 (stage 2); a sample it "
-             "cannot solve exactly runs on Box2D from the start (a fallback). Same seed (1), common samples; "
+             "in force closure at μ/2 (stage 2); at an event the solver does not go past (two contacts on jaw 1 of "
+             "which one slides, the part beside jaw 1's end) Box2D pushes on from its state; a sample it "
+             "cannot solve exactly from its start runs on Box2D from the start (a fallback). Same seed (1), common samples; "
              "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts below the line (bench/fidelity_bench.py's; "
              "what was chosen on which parts: bench/RESULTS.md below the table). Final turn: |events − box2d| in degrees over the samples both "
              "engines succeed on and the events engine solved (a fallback is Box2D's run bit for bit).", "",
@@ -211,9 +218,11 @@ def main():
               + "; ".join(f"{e} {statistics.median(v):.3f}° / {quantile(v, 0.99):.2f}°" for e, v in pooled_ref_turn.items())
               + ".", "",
               "Fallbacks by reason (PushEnd::reason; per cell, most frequent first):", "",
-              "| scenario | cell | fallbacks | reasons |", "|---|---|---|---|"]
-    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} |" for r in rows]
+              "| scenario | cell | fallbacks | reasons | Box2D pushes on from an event |", "|---|---|---|---|---|"]
+    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} | {r['handovers']} |" for r in rows]
     lines += ["", f"All cells: {reasons_text(all_reasons)}.", "",
+              "Where the analytic push handed Box2D the rest at an event it does not go past (not a fallback: "
+              f"the push up to there is the solver's), all cells: {reasons_text(all_handovers)}.", "",
               "Every sample where the engines disagree, replayed with `simulation.window_scale=16` on both (the "
               "reference's outcome where the sample is among its first ones):", "",
               "| scenario | cell | sample | box2d | events | reference | box2d ×16 | events ×16 |",

@@ -596,5 +596,47 @@ TEST(EventPush, AChevronOnBothTipsIsPushedWithoutCycling) {
   EXPECT_LT(r.MedianPushDifference(), 0.05);
 }
 
+// A kite grasped at 30° turns ~44° in the push, until a vertex sits in the crease between jaw 1's
+// face and its tip (two contacts, one sliding). The solver does not go past that event; Box2D pushes
+// on from its exact state rather than running the sample from the start (which it did for 42% of
+// these starts before): every start is the engine's, with Box2D's outcomes, and the push's final
+// angle as near the reference's as Box2D's own.
+TEST(EventPush, AKiteInJaw1sCreaseIsPushedOnFromThereNotRunFromTheStart) {
+  const Part part = MakePart("kite", {{0, 0}, {70, -20}, {110, 10}, {60, 45}});
+  Grasp grasp;
+  grasp.center = part.centroid;
+  grasp.angle = Rad(30);
+  grasp.opening = 160;
+  SimulationOptions events, reference;
+  events.engine = Engine::kEvents;
+  reference.accuracy = Accuracy::kReference;
+  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events),
+      reference_scene(part, StandardGripper(), reference);
+  Simulator box2d(box2d_scene), engine(events_scene), converged(reference_scene);
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> normal;
+  const int n = 40;
+  int same = 0;
+  std::vector<double> box2d_off, events_off;  // |push angle − the reference's| [°]
+  for (int k = 0; k < n; ++k) {
+    const PoseError error{0, 6 * normal(rng), Rad(5) * normal(rng)};
+    SimulationResult a, b, ref;
+    box2d.Run(grasp, error, &a);
+    engine.Run(grasp, error, &b);
+    converged.Run(grasp, error, &ref);
+    EXPECT_FALSE(engine.FellBack()) << k;
+    same += a.outcome == b.outcome;
+    const double theta = ref.phases.at(0).part_pose.theta;
+    box2d_off.push_back(Deg(std::abs(AngleDiff(a.phases.at(0).part_pose.theta, theta))));
+    events_off.push_back(Deg(std::abs(AngleDiff(b.phases.at(0).part_pose.theta, theta))));
+  }
+  EXPECT_GE(same, n - 1);
+  std::sort(box2d_off.begin(), box2d_off.end());
+  std::sort(events_off.begin(), events_off.end());
+  // Medians: Box2D 0.07°, the events engine 0.03° (its push exact up to the crease).
+  EXPECT_LT(events_off[n / 2], 0.05);
+  EXPECT_LE(events_off[n / 2], box2d_off[n / 2]);
+}
+
 }  // namespace
 }  // namespace pushgrasp

@@ -72,17 +72,23 @@ class FallbacksCli : public testing::TempDirTest {
     TempDirTest::SetUp();
     scenario_ = Write("c_part.yaml", kBehindJaw1);
   }
+  // The scenario's own grasp (at 90°) as the only candidate: its samples fall back (the arm behind
+  // jaw 1), so every stage counts some, where generated candidates' pushes the event engine solves.
+  std::string OwnGraspCandidate() {
+    const Grasp g = LoadScenario(scenario_).grasp;
+    const std::string csv = Path("own.csv");
+    WriteCandidatesCsv(csv, {Candidate{"config", g.center, 90, g.opening, CandidateSource::kUser}});
+    return csv;
+  }
   std::string scenario_;  // the C-shaped part's scenario file
 };
 
 // One arm, the scenario's own grasp: pull j is evaluate's sample j, and the tie rule's measurement of
 // the one arm is evaluate's first choice.samples samples.
 TEST_F(FallbacksCli, RankCountsTheRankingsAndTheChoicesSamplesAsEvaluateDoes) {
-  const Scenario scenario = LoadScenario(scenario_);
-  const Grasp& g = scenario.grasp;
-  const std::string csv = Path("one.csv");
-  WriteCandidatesCsv(csv, {Candidate{"config", g.center, 90, g.opening, CandidateSource::kUser}});
-  ASSERT_DOUBLE_EQ(g.angle, 90 * 3.14159265358979323846 / 180) << "the test assumes the scenario's 90° grasp";
+  ASSERT_DOUBLE_EQ(LoadScenario(scenario_).grasp.angle, 90 * 3.14159265358979323846 / 180)
+      << "the candidate file assumes the scenario's 90° grasp";
+  const std::string csv = OwnGraspCandidate();
   const std::vector<std::string> rank = {"rank", scenario_, "--candidates", csv, "--budget", "300", "--json"};
 
   const nlohmann::json one = RunJson(Concat(Concat(rank, kEvents), {"--threads", "1"}));
@@ -111,9 +117,9 @@ TEST_F(FallbacksCli, RankCountsTheRankingsAndTheChoicesSamplesAsEvaluateDoes) {
 }
 
 TEST_F(FallbacksCli, PlanCountsEveryStage) {
-  const std::vector<std::string> plan = {"plan", scenario_, "--json", "--budget", "1000", "--set",
-                                         "refine.max_evaluations=10", "--set", "refine.samples=200", "--set",
-                                         "plan.top=2"};
+  const std::vector<std::string> plan = {"plan", scenario_, "--candidates", OwnGraspCandidate(), "--json",
+                                         "--budget", "1000", "--set", "refine.max_evaluations=10", "--set",
+                                         "refine.samples=200", "--set", "plan.top=2"};
   const nlohmann::json one = RunJson(Concat(Concat(plan, kEvents), {"--threads", "1"}));
   const nlohmann::json two = RunJson(Concat(Concat(plan, kEvents), {"--threads", "2"}));
   EXPECT_TRUE(WithoutTiming(one) == WithoutTiming(two)) << one["fallbacks"] << " vs " << two["fallbacks"];
@@ -137,8 +143,8 @@ TEST_F(FallbacksCli, PlanCountsEveryStage) {
 TEST_F(FallbacksCli, TradeoffCountsEveryLevelAndTarget) {
   const auto tradeoff = [&](const std::string& out, const std::vector<std::string>& more) {
     const std::vector<std::string> args = {"tradeoff", scenario_, "--out", Path(out), "--positions", "5,30",
-                                           "--orientations-deg", "5", "--budget", "150", "--validation-samples",
-                                           "100", "--target", "0.9", "--set", "candidates.angle_step_deg=45",
+                                           "--orientations-deg", "5", "--candidates", OwnGraspCandidate(),
+                                           "--budget", "150", "--validation-samples", "100", "--target", "0.9",
                                            "--set", "plan.refine=false"};
     const CliRun run = Pushgrasp(Concat(args, more));
     EXPECT_EQ(run.exit_code, 0) << run.err;

@@ -12,8 +12,9 @@
 namespace pushgrasp {
 namespace {
 
-// PUSHGRASP_FALLBACK_REASONS=1: every fallback's reason on stderr, one line each (bench/engine_bench.py
-// tallies them); a diagnostic, so it is read from the environment, not a scenario key.
+// PUSHGRASP_FALLBACK_REASONS=1: every fallback's reason on stderr, one line each, and every hand-over's
+// before the push's end (bench/engine_bench.py tallies them); a diagnostic, so it is read from the
+// environment, not a scenario key.
 const bool kPrintReasons = [] {
   const char* v = std::getenv("PUSHGRASP_FALLBACK_REASONS");
   return v != nullptr && v[0] == '1';
@@ -37,7 +38,8 @@ class EventEngine final : public SimulationEngine {
     }
     const PushEnd push = AnalyticPush(problem);
     fell_back_ = push.kind == PushEnd::Kind::kFallback;
-    if (fell_back_ && kPrintReasons) std::fprintf(stderr, "pushgrasp fallback: %s\n", push.reason.c_str());
+    if (kPrintReasons && !push.reason.empty())
+      std::fprintf(stderr, "pushgrasp %s: %s\n", fell_back_ ? "fallback" : "hand-over", push.reason.c_str());
     const Outcome outcome = fell_back_ ? box2d_.Run(grasp, error, detail, variation, record_steps)
                                        : box2d_.CloseFrom(grasp, push, detail, record_steps);
     if (detail) {

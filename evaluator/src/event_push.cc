@@ -231,6 +231,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // The state: the centre of mass, the angle, jaw 1's face, the travel since first contact.
   Vec2 c = pb.center;
   double theta = pb.theta, face = 0, travel = 0;
+  // Box2D pushes on from an event the solver does not go past: two contacts on jaw 1 of which one
+  // slides, three, or the part beside jaw 1's end. Up to there the push is exact, so Box2D need
+  // not run it from the start (docs/physics.md, "What falls back").
+  auto pushes_on = [&](const char* why, int segments) {
+    end.reason = why;
+    return hand_over(c, theta, face, travel, segments);
+  };
   // How the hull's core meets one of jaw 1's pieces with jaw 1's face at F.
   // What jaw 1's tips meet: the convex cores (the hull's for a part given without them); each core
   // vertex's index on the hull, or -1.
@@ -500,12 +507,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   };
   // Two contacts on jaw 1 at once: if both can stick, the part is pushed along with the jaw and Box2D
   // pushes on (its settle window, as on a stable edge); if neither friction 1% lower nor 1% higher
-  // decides it, a watershed; else a contact slides: both fall back.
+  // decides it, a watershed, which falls back; else a contact slides, and Box2D pushes on.
   auto two_contacts = [&](const Touch& a, const Touch& b, const char* sliding) {
     const Vec2 p[2] = {a.core - kappa * a.normal, b.core - kappa * b.normal}, nn[2] = {a.normal, b.normal};
     if (HeldByTwo(p, nn, c, mu * (1 - kHeldBand))) return hand_over(c, theta, face, travel, end.segments + 1);
     if (HeldByTwo(p, nn, c, mu * (1 + kHeldBand))) return fallback("two contacts on jaw 1 at a stick/slip watershed");
-    return fallback(sliding);
+    return pushes_on(sliding, end.segments + 1);
   };
 
   // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
@@ -915,14 +922,14 @@ PushEnd AnalyticPush(const PushProblem& pb) {
                                 ? "a contact sliding on the crease of jaw 1's face and tip"
                                 : "a part sliding on both of jaw 1's tips";
           if (contacts.size() == 2) two_contacts(contacts[0], contacts[1], why);
-          else fallback(why);
+          else pushes_on(why, segment + 1);
           return TipExit::kDone;
         }
         case kBackOnFace:
           pivot = ta.vertex;
           return TipExit::kFace;
         case kBesideEnd:
-          fallback("the part reaches beside jaw 1's end");
+          pushes_on("the part reaches beside jaw 1's end", segment + 1);
           return TipExit::kDone;
         case kOffTip:  // the part is left beside jaw 1: Box2D pushes on (and decides where it goes)
           hand_over(c, theta, face, travel, segment + 1);
@@ -1221,9 +1228,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           const Touch tp = touch(p, c, theta, face);
           if (tp.gap <= kOnFace * d) return two_contacts(on_face, tp, "a contact sliding on jaw 1's face and tip at once");
         }
-        return fallback("the part meets jaw 1's tip beside its face contact");
+        return pushes_on("the part meets jaw 1's tip beside its face contact", segment + 1);
       }
-      case kBesideEnd: return fallback("the part reaches beside jaw 1's end");
+      case kBesideEnd: return pushes_on("the part reaches beside jaw 1's end", segment + 1);
     }
   }
   return fallback("too many pivots");

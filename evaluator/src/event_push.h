@@ -36,7 +36,8 @@ struct PushEnd {
   // (its approach to contact). kFallback: Box2D runs the sample from the start.
   enum class Kind { kHandOver, kFallback };
   Kind kind = Kind::kFallback;
-  std::string reason;       // kFallback: what the solver does not handle exactly
+  std::string reason;       // kFallback: what the solver does not handle exactly; kHandOver: the event
+                            // it does not go past, where Box2D pushes on (empty: the push's end)
   Vec2 center{0, 0};        // the centre of mass at the end
   double theta = 0;
   double jaw1_face = 0;
