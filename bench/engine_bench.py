@@ -191,7 +191,7 @@ def main():
              "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
              "Box2D the rest of the push (its last half step to jaw 2; a push ending stably flush is carried through "
              "the settle window in closed form) and the close, which ends once the contacts bearing the squeeze are "
-             "in force closure at μ/2 (stage 2); at an event the solver does not go past (two contacts on jaw 1 of "
+             "in force closure at μ (stage 2); at an event the solver does not go past (two contacts on jaw 1 of "
              "which one slides, the part beside jaw 1's end) Box2D pushes on from its state; a sample it "
              "cannot solve exactly from its start runs on Box2D from the start (a fallback). Same seed (1), common samples; "
              "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts below the line (bench/fidelity_bench.py's; "

@@ -1,8 +1,8 @@
 // The event engine's close (issue 29, stage 2) against theory: it ends once the contacts that bear
-// the squeeze are in force closure at half of μ (docs/physics.md, "Engines"), where the stepped close
-// still spends its stall window; where the friction needed lies between half of μ and μ, it steps
-// the close to the stall window like Box2D. The theory: two flat faces squeezing a part need
-// friction g / w (the contacts' offset along the faces over the jaws' separation).
+// the squeeze are in force closure at μ (docs/physics.md, "Engines"), where the stepped close still
+// spends its stall window; where the friction needed is more than μ, it steps the close on like
+// Box2D. The theory: two flat faces squeezing a part need friction g / w (the contacts' offset along
+// the faces over the jaws' separation).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,21 +52,30 @@ TEST(EventEngine, AGraspThatNeedsNoFrictionEndsAtItsFirstBearingStep) {
   EXPECT_NEAR(r.events.jaw_separation, 40, 0.01);
 }
 
-TEST(EventEngine, AGraspNeedingMoreThanHalfOfMuIsSteppedToItsStallWindow) {
+TEST(EventEngine, AGraspNeedingLessThanMuEndsAtItsFirstBearingStep) {
   // A triangle on its base (0,0)–(0,12), its centroid's foot inside the base (a stable push), apex
-  // (14, 17) 5 beyond the base's end: g / w = 5 / 14 ≈ 0.36, between μ/2 and μ = 0.5.
+  // (14, 17) 5 beyond the base's end: g / w = 5 / 14 ≈ 0.36 < μ = 0.5.
   const BothEngines r = RunBoth({{0, 0}, {14, 17}, {0, 12}});
   ASSERT_EQ(r.box2d.outcome, Outcome::kForceClosure);
   ASSERT_EQ(r.events.outcome, Outcome::kForceClosure);
   EXPECT_NEAR(FrictionNeeded(r.box2d.contacts), 5.0 / 14, 0.015);
   EXPECT_NEAR(FrictionNeeded(r.events.contacts), 5.0 / 14, 0.015);
+  EXPECT_GE(CloseSteps(r.box2d), r.stall_steps);
+  EXPECT_LE(CloseSteps(r.events), 2);
+}
+
+TEST(EventEngine, AGraspNeedingMoreThanMuIsSteppedOnLikeBox2d) {
+  // The apex 8.4 beyond the base's end, (14, 20.4) (the centroid's foot, y = 10.8, still on the
+  // base): g / w = 0.6 > μ. No step of the squeeze is in force closure, so none ends it early.
+  const BothEngines r = RunBoth({{0, 0}, {14, 20.4}, {0, 12}});
+  EXPECT_EQ(r.events.outcome, r.box2d.outcome);
   EXPECT_GE(CloseSteps(r.events), r.stall_steps);
 }
 
 // On the tape dispenser at the default uncertainty: every close that ended before a stall window
-// could have had its bearing contacts in force closure at μ/2, so its final contacts (a superset)
-// are too; and the outcomes are Box2D's.
-TEST(EventEngine, EveryEarlyEndIsHeldAtHalfOfMuAndKeepsBox2dsOutcome) {
+// could have had its bearing contacts in force closure at μ, so its final contacts (a superset) are
+// too; and the outcomes are Box2D's.
+TEST(EventEngine, EveryEarlyEndIsHeldAtMuAndKeepsBox2dsOutcome) {
   const Part part = MakePart("tape", TapeDispenserPolygon());
   SimulationOptions events;
   events.engine = Engine::kEvents;
@@ -90,7 +99,7 @@ TEST(EventEngine, EveryEarlyEndIsHeldAtHalfOfMuAndKeepsBox2dsOutcome) {
     if (b.phases.size() < 2 || CloseSteps(b) >= stall_steps) continue;
     ++early;
     EXPECT_EQ(b.outcome, Outcome::kForceClosure) << k;
-    EXPECT_TRUE(ForceClosure(b.contacts, 0.5 * StandardGripper().friction)) << k;
+    EXPECT_TRUE(ForceClosure(b.contacts, StandardGripper().friction)) << k;
   }
   EXPECT_GT(early, n / 2);  // the default's usual close: held where jaw 2 arrives
   EXPECT_GE(same, n - 2);

@@ -41,9 +41,6 @@ constexpr double kSimDiameter = 8.0;  // part diameter in Box2D units: Box2D wan
 constexpr double kSkin = b2_polygonRadius;
 constexpr int kVelocityIterations = 8;  // Box2D's defaults: more did not change outcomes
 constexpr int kPositionIterations = 3;
-// The event engine's close ends once its contacts hold the part in force closure at this share of μ
-// (Close): a margin against the cones' edges that no creep or solver transient crosses.
-constexpr double kRestFrictionShare = 0.5;
 // Jaw travel per step, in part diameters, before step_scale.
 constexpr double kDefaultStep = 0.004;
 constexpr double kReferenceStep = 0.00025;
@@ -867,9 +864,9 @@ std::optional<Outcome> Box2dEngine::State::Close(bool reached_jaw2) {
     if (!held) static_since = commanded;
     if (held && analytic_rest && !frictionless) {
       // The event engine's static test (stage 2, docs/physics.md "Engines"): the contacts that bear
-      // the squeeze, in force closure already at kRestFrictionShare of μ, stick under it, so the part
-      // is at rest by the model; the stall window need not prove it.
-      if (ForceClosure(ReadContacts(true), kRestFrictionShare * mu)) {
+      // the squeeze, in force closure at μ, balance it with forces strictly inside their cones, so
+      // the part is at rest by the model; the stall window need not prove it.
+      if (ForceClosure(ReadContacts(true), mu)) {
         final_contacts = ReadContacts();
         held_at_rest = true;
         break;
