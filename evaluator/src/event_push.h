@@ -32,8 +32,9 @@ struct PushProblem {
 
 struct PushEnd {
   // kHandOver: Box2D pushes on from this exact state, to its own end test: the part rests on an
-  // edge with its centre's foot inside (Box2D's settle window), or jaw 2 is within Box2D's look-ahead
-  // (its approach to contact). kFallback: Box2D runs the sample from the start.
+  // edge with its centre's foot inside (Box2D's settle window), jaw 2 is within Box2D's look-ahead
+  // (its approach to contact), or the push met an event the solver does not go past (`reason`).
+  // kFallback: Box2D runs the sample from the start.
   enum class Kind { kHandOver, kFallback };
   Kind kind = Kind::kFallback;
   std::string reason;       // kFallback: what the solver does not handle exactly; kHandOver: the event
