@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "pushgrasp/candidates/candidate_csv.h"
 #include "pushgrasp/scenario/config.h"
 
 #include "cli_runner.h"
@@ -20,29 +19,9 @@ namespace {
 using testing::CliRun;
 using testing::Pushgrasp;
 
-// A C-shaped part grasped on its upper arm, jaw 1 inside the mouth: the lower arm lies behind jaw 1's
-// face, so the event engine falls back on nearly every sample ("the part reaches behind jaw 1's face
-// at the start"; the rectangle this test used once is now solved on its tips).
-const char* const kBehindJaw1 = R"(units: mm
-part:
-  name: c_part
-  vertices: [[0, 0], [100, 0], [100, 25], [30, 25], [30, 75], [100, 75], [100, 100], [0, 100]]
-gripper:
-  jaw_length: 60
-  jaw_thickness: 10
-  max_opening: 200
-  friction: 0.5
-grasp:
-  center: [70, 87.5]
-  angle_deg: 90
-  opening: 50
-uncertainty:
-  position_std: 3
-  orientation_std_deg: 3
-evaluation:
-  samples: 100
-  seed: 1
-)";
+// A C-shaped part whose lower arm lies behind jaw 1's face at its own grasp: the event engine falls
+// back on nearly every sample there (tests/fixtures/fallbacks/c_part.yaml).
+const std::string kFixtures = std::string(PUSHGRASP_SOURCE_DIR) + "/tests/fixtures/fallbacks/";
 const std::vector<std::string> kEvents = {"--set", "simulation.engine=events"};
 const std::vector<std::string> kBox2d = {"--set", "simulation.engine=box2d"};
 
@@ -68,19 +47,10 @@ nlohmann::json WithoutTiming(nlohmann::json j) {
 
 class FallbacksCli : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    TempDirTest::SetUp();
-    scenario_ = Write("c_part.yaml", kBehindJaw1);
-  }
   // The scenario's own grasp (at 90°) as the only candidate: its samples fall back (the arm behind
   // jaw 1), so every stage counts some, where generated candidates' pushes the event engine solves.
-  std::string OwnGraspCandidate() {
-    const Grasp g = LoadScenario(scenario_).grasp;
-    const std::string csv = Path("own.csv");
-    WriteCandidatesCsv(csv, {Candidate{"config", g.center, 90, g.opening, CandidateSource::kUser}});
-    return csv;
-  }
-  std::string scenario_;  // the C-shaped part's scenario file
+  static std::string OwnGraspCandidate() { return kFixtures + "own_grasp.csv"; }
+  const std::string scenario_ = kFixtures + "c_part.yaml";
 };
 
 // One arm, the scenario's own grasp: pull j is evaluate's sample j, and the tie rule's measurement of

@@ -145,9 +145,11 @@ TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
   }
 }
 
-// The event engine's fallbacks are counted on every process's share of the pulls and summed.
+// The event engine's fallbacks are counted on every process's share of the pulls and summed (on a
+// part that falls back at its own grasp: tests/fixtures/fallbacks/).
 TEST_F(Mpi, RankCountsEveryProcesssFallbacks) {
-  const std::vector<std::string> args = {"rank", std::string(PUSHGRASP_SOURCE_DIR) + "/configs/rectangle.yaml",
+  const std::string fixtures = std::string(PUSHGRASP_SOURCE_DIR) + "/tests/fixtures/fallbacks/";
+  const std::vector<std::string> args = {"rank", fixtures + "c_part.yaml", "--candidates", fixtures + "own_grasp.csv",
                                          "--budget", "200", "--threads", "1", "--json", "--set",
                                          "simulation.engine=events", "--set", "plan.robustness_samples=100"};
   const CliRun one = Pushgrasp(args);

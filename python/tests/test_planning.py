@@ -3,7 +3,7 @@ import os
 
 import pushgrasp
 
-from conftest import SCENARIOS, cli_json, without_timing
+from conftest import SCENARIOS, SOURCE, cli_json, without_timing
 
 
 def test_candidates_equal_cli(scenario_path):
@@ -50,15 +50,17 @@ def test_plan_equals_cli():
 
 
 def test_rank_and_plan_report_the_event_engines_fallbacks_as_the_cli():
-    # The rectangle falls back on some samples (its starts near jaw 1's tips); the counts equal the CLI's.
-    path = [p for p in SCENARIOS if p.endswith("rectangle.yaml")][0]
+    # A C-shaped part whose lower arm lies behind jaw 1 at its own grasp falls back on nearly every
+    # sample there (tests/fixtures/fallbacks/); the counts equal the CLI's.
+    fixtures = os.path.join(SOURCE, "tests", "fixtures", "fallbacks")
+    path, own = os.path.join(fixtures, "c_part.yaml"), os.path.join(fixtures, "own_grasp.csv")
     sets = {"simulation.engine": "events", **SMALL_PLAN}
     scenario = pushgrasp.load_scenario(path, overrides=sets)
-    flags = [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]
-    ranked = pushgrasp.rank(scenario, budget=200)
+    flags = [a for k, v in sets.items() for a in ("--set", f"{k}={v}")] + ["--candidates", own]
+    ranked = pushgrasp.rank(scenario, candidates=own, budget=200)
     assert without_timing(ranked.to_dict()) == without_timing(cli_json("rank", path, "--json", "--budget", "200", *flags))
     assert ranked.engine == "events" and ranked.fallbacks > ranked.choice.fallbacks > 0
-    planned = pushgrasp.plan(scenario, budget=200)
+    planned = pushgrasp.plan(scenario, candidates=own, budget=200)
     expected = cli_json("plan", path, "--json", "--budget", "200", *flags)
     assert planned.to_dict()["fallbacks"] == expected["fallbacks"]
     assert planned.engine == "events" and planned.fallbacks["total"] > 0
