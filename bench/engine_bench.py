@@ -55,13 +55,33 @@ def evaluate_events(binary, config, samples, sets, tmp, tag):
     return json.loads(run.stdout), rows, tally("fallback"), tally("hand-over")
 
 
-def replay_fine(binary, config, row, sets, engine):
-    """One sample (its pose error) again with every window 16× the default's: its outcome."""
-    args = [binary, "simulate", config, "--pose-error", f"{row['dx']},{row['dy']},{row['dtheta_deg']}", "--json",
-            "--set", "simulation.window_scale=16", "--set", f"simulation.engine={engine}"]
+def simulate_outcome(binary, config, row, sets, turn_deg=0.0):
+    """One sample (its pose error, its angle turned by `turn_deg`) again: its outcome."""
+    args = [binary, "simulate", config, "--pose-error", f"{row['dx']},{row['dy']},{float(row['dtheta_deg']) + turn_deg}",
+            "--json"]
     for s in sets:
         args += ["--set", s]
     return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)["outcome"]
+
+
+def replay_fine(binary, config, row, sets, engine):
+    """One sample again with every window 16× the default's: its outcome."""
+    return simulate_outcome(binary, config, row, sets + ["simulation.window_scale=16", f"simulation.engine={engine}"])
+
+
+# The issue's watershed band: a sample whose outcome changes within this turn of its start angle.
+WATERSHED_DEG = 0.05
+
+
+def on_watershed(binary, config, row, sets):
+    """Whether the events engine's or the reference's outcome changes with the start angle turned by
+    up to ±WATERSHED_DEG (at quarter and half steps)."""
+    turns = [f * WATERSHED_DEG for f in (-1, -0.5, 0.5, 1)]
+    for extra in (["simulation.engine=events"], ["simulation.accuracy=reference"]):
+        outcomes = {simulate_outcome(binary, config, row, sets + extra, t) for t in [0.0] + turns}
+        if len(outcomes) > 1:
+            return True
+    return False
 
 
 def reasons_text(reasons):
@@ -163,7 +183,8 @@ def main():
                         disagreements.append((name, cell, k, a["outcome"], b["outcome"],
                                               ref_rows[k]["outcome"] if k < n_ref else "",
                                               replay_fine(args.binary, config, a, unc, "box2d"),
-                                              replay_fine(args.binary, config, a, unc, "events")))
+                                              replay_fine(args.binary, config, a, unc, "events"),
+                                              "yes" if on_watershed(args.binary, config, a, unc) else "no"))
         default = os.path.join(ROOT, "configs", "default.yaml")
         d_default = next(d for name, _, d in scenarios(tmp) if name == "default")
         wide = [f"uncertainty.position_std={CELLS['wide'][0] * d_default:.6g}",
@@ -224,10 +245,16 @@ def main():
               "Where the analytic push handed Box2D the rest at an event it does not go past (not a fallback: "
               f"the push up to there is the solver's), all cells: {reasons_text(all_handovers)}.", "",
               "Every sample where the engines disagree, replayed with `simulation.window_scale=16` on both (the "
-              "reference's outcome where the sample is among its first ones):", "",
-              "| scenario | cell | sample | box2d | events | reference | box2d ×16 | events ×16 |",
-              "|---|---|---|---|---|---|---|---|"]
-    lines += [f"| {' | '.join(str(x) for x in d)} |" for d in disagreements] or ["| none | | | | | | | |"]
+              "reference's outcome where the sample is among its first ones), and whether it lies within "
+              f"{WATERSHED_DEG}° of a watershed (the events engine's or the reference's outcome changes with the "
+              "start angle turned by up to that much):", "",
+              "| scenario | cell | sample | box2d | events | reference | box2d ×16 | events ×16 | watershed |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {' | '.join(str(x) for x in d)} |" for d in disagreements] or ["| none | | | | | | | | |"]
+    sided = sum(d[4] == d[5] for d in disagreements)
+    banded = sum(d[4] != d[5] and d[8] == "yes" for d in disagreements)
+    lines += ["", f"Of {len(disagreements)} disagreements the reference sides with the events engine on {sided}; "
+              f"of the others, {banded} lie within {WATERSHED_DEG}° of a watershed."]
     lines += ["",
               f"Instructions per sample (callgrind, 1 thread, {args.callgrind_samples} samples of configs/default.yaml, "
               "both engines in one run):", "",
