@@ -100,15 +100,18 @@ bool SolveModes(const JawContact* c, int count, double rho, double mu, const Con
     if (!((j * xi - b).cwiseAbs().maxCoeff() <= kTolerance)) return false;
     if (!Supply(c, mu, xi.cwiseQuotient(inverse_mass), &s)) return false;
   } else if (equations > 0) {
-    Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    // Square: each mode adds as many unknowns as equations (at most three here).
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+    using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+    Small k(equations, unknowns);
+    SmallVector b(equations);
     for (int e = 0; e < equations; ++e) {
       for (int u = 0; u < unknowns; ++u) k(e, u) = rows[e].dot(inverse_mass.cwiseProduct(columns[u]));
       b[e] = rhs[e];
     }
-    const double scale = k.topLeftCorner(equations, unknowns).cwiseAbs().maxCoeff();
+    const double scale = k.cwiseAbs().maxCoeff();
     if (!(std::abs(k.determinant()) > 1e-12 * std::pow(scale, equations))) return false;
-    const Eigen::Vector3d x = k.partialPivLu().solve(b);
+    const SmallVector x = k.partialPivLu().solve(b);
     for (int u = 0; u < unknowns; ++u) xi += x[u] * inverse_mass.cwiseProduct(columns[u]);
     for (int i = 0, u = 0; i < count; ++i) {
       if (modes[i] == ContactMode::kOff) continue;
