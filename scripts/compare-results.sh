@@ -2,10 +2,13 @@
 # Checks that two pushgrasp binaries give the same results, bit for bit, for the same seed: evaluate,
 # rank and sweep --json on every bundled scenario (configs/*.yaml), plan --json and tradeoff.json on the
 # default one, compared with timing, thread and process counts left out. For refactorings that must not
-# change a number: scripts/compare-results.sh OLD_BINARY NEW_BINARY (exit 0 if all agree).
+# change a number: scripts/compare-results.sh OLD_BINARY NEW_BINARY [ARGS...] (exit 0 if all agree);
+# ARGS go to every command, e.g. --set simulation.engine=box2d to compare one engine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 old="$1" new="$2"
+shift 2
+extra=("$@")
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 # Compares two JSON files without what differs between identical runs. Keys only the new binary
@@ -29,8 +32,8 @@ sys.exit(0 if a == b else 1)'
 failures=0
 compare() {  # name, then the arguments
   local name="$1"; shift
-  "$old" "$@" --json > "$work/old.json"
-  "$new" "$@" --json > "$work/new.json"
+  "$old" "$@" "${extra[@]}" --json > "$work/old.json"
+  "$new" "$@" "${extra[@]}" --json > "$work/new.json"
   if python3 -c "$same" "$work/old.json" "$work/new.json"; then echo "same: $name"; else
     echo "DIFFERENT: $name"; diff <(python3 -m json.tool "$work/old.json") <(python3 -m json.tool "$work/new.json") | head -20 || true
     failures=$((failures + 1)); fi
@@ -44,8 +47,8 @@ done
 compare "plan default" plan configs/default.yaml --budget 1500 --threads 2 --set refine.max_evaluations=8 --set refine.samples=200
 # tradeoff writes its JSON to --out.
 tradeoff=(tradeoff configs/default.yaml --positions 5,20 --orientations-deg 5 --budget 400 --validation-samples 200 --threads 2)
-"$old" "${tradeoff[@]}" --out "$work/old" > /dev/null
-"$new" "${tradeoff[@]}" --out "$work/new" > /dev/null
+"$old" "${tradeoff[@]}" "${extra[@]}" --out "$work/old" > /dev/null
+"$new" "${tradeoff[@]}" "${extra[@]}" --out "$work/new" > /dev/null
 if python3 -c "$same" "$work/old/tradeoff.json" "$work/new/tradeoff.json"; then echo "same: tradeoff default"; else
   echo "DIFFERENT: tradeoff default"; failures=$((failures + 1)); fi
 echo "$failures difference(s)"

@@ -246,7 +246,7 @@ TEST(EventPush, StablePushIsCarriedExactlyFlushIntoTheClose) {
   const Grasp grasp = CentredGrasp(part, 0, 3.0);
   SimulationOptions events;
   events.engine = Engine::kEvents;
-  const Scene events_scene(part, g, events), box2d_scene(part, g);
+  const Scene events_scene(part, g, events), box2d_scene(part, g, Box2dOptions());
   Simulator engine(events_scene), box2d(box2d_scene);
   int checked = 0;
   for (const double start : {-35.0, -20.0, -8.0, 12.0, 20.0, 33.0}) {
@@ -269,14 +269,59 @@ TEST(EventPush, StablePushIsCarriedExactlyFlushIntoTheClose) {
   EXPECT_EQ(checked, 6);
 }
 
+// The push traced at every multiple of `step` of travel (for step records) and not: the same end,
+// bit for bit, and the trace at exactly those travels short of it.
+PushEnd Traced(PushProblem pb, double step) {
+  const PushEnd plain = AnalyticPush(pb);
+  pb.trace_step = step;
+  const PushEnd traced = AnalyticPush(pb);
+  EXPECT_TRUE(plain.trace.empty());
+  EXPECT_EQ(plain.kind, traced.kind);
+  EXPECT_EQ(plain.theta, traced.theta);
+  EXPECT_EQ(plain.center, traced.center);
+  EXPECT_EQ(plain.travel, traced.travel);
+  EXPECT_EQ(traced.trace.size(), static_cast<std::size_t>(std::max(0.0, std::ceil(traced.travel / step) - 1)));
+  for (std::size_t k = 0; k < traced.trace.size(); ++k) {
+    EXPECT_NEAR(traced.trace[k].travel, (k + 1) * step, 1e-12 * pb.diameter) << k;
+    EXPECT_NEAR(traced.trace[k].jaw1_face - traced.trace[k].travel, traced.jaw1_face - traced.travel, 1e-9 * pb.diameter) << k;
+  }
+  return traced;
+}
+
+// Checks a trace against a numerical integration (from travel 0 at `theta`, `c`) as it passes each
+// traced travel, interpolated there between its steps: the part's angle to `degrees` and its centre
+// to `distance`.
+struct TraceCheck {
+  const PushEnd& end;
+  double degrees, distance;
+  double last_travel, last_theta;
+  Vec2 last_c;
+  std::size_t next = 0;
+  void At(double travel, double theta, const Vec2& c) {
+    for (; next < end.trace.size() && end.trace[next].travel <= travel; ++next) {
+      const double w = (end.trace[next].travel - last_travel) / (travel - last_travel);
+      const double theta_at = last_theta + w * (theta - last_theta);
+      const Vec2 c_at = last_c + w * (c - last_c);
+      EXPECT_LT(Deg(std::abs(AngleDiff(theta_at, end.trace[next].theta))), degrees) << "at travel " << travel;
+      EXPECT_LT((c_at - end.trace[next].center).norm(), distance) << "at travel " << travel;
+    }
+    last_travel = travel;
+    last_theta = theta;
+    last_c = c;
+  }
+};
+
 // A whole push's closed-form end against a fine numerical integration of the same quasi-static
-// model (a forward-Euler walk of the twist on the lowest vertex, re-chosen every step).
+// model (a forward-Euler walk of the twist on the lowest vertex, re-chosen every step), and the push
+// on its way there (its trace).
 TEST(EventPush, WholePushMatchesANumericalIntegration) {
   for (const double mu : {0.0, 0.2, 0.6}) {
     for (const double theta0 : {Rad(10), Rad(-37), Rad(101)}) {
       const PushProblem pb = OpenProblem(TrianglePolygon(), mu, theta0, 0.1);
-      const PushEnd end = AnalyticPush(pb);
+      const PushEnd end = Traced(pb, 0.004 * pb.diameter);
       ASSERT_NE(end.kind, PushEnd::Kind::kFallback) << end.reason;
+      ASSERT_GT(end.trace.size(), 20u);
+      TraceCheck trace{end, 0.02, 0.02, 0, pb.theta, pb.center};
       // Numerical: forward Euler in jaw travel; the contact is the lowest core point, the mode
       // the one the limit surface allows; at a flush edge it stops if the centre's foot is inside.
       Vec2 c = pb.center;
@@ -300,7 +345,9 @@ TEST(EventPush, WholePushMatchesANumericalIntegration) {
         const Twist t = OwnTwist(r, pb.mean_radius, need <= mu, r.x() * r.y() >= 0 ? 1 : -1, mu);
         c += h * Vec2(t.vx, t.vy);
         theta += h * t.omega;
+        trace.At((step + 1) * h, theta, c);
       }
+      EXPECT_EQ(trace.next, end.trace.size());
       EXPECT_LT(Deg(std::abs(AngleDiff(theta, end.theta))), 0.02) << "mu " << mu << " from " << Deg(theta0);
       EXPECT_NEAR(c.y(), end.center.y(), 0.02) << "mu " << mu << " from " << Deg(theta0);
     }
@@ -392,7 +439,7 @@ TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
     for (const double theta0 : {Rad(20), Rad(35), Rad(-25)}) {
       for (const double corner_y : {26.0, 28.5}) {
         const PushProblem pb = TipProblem(mu, theta0, corner_y);
-        const PushEnd end = AnalyticPush(pb);
+        const PushEnd end = Traced(pb, 0.004 * pb.diameter);
         if (end.reason.find("crease") != std::string::npos) continue;  // counted, not solved
         ASSERT_EQ(end.kind, PushEnd::Kind::kHandOver) << end.reason << " mu " << mu << " from " << Deg(theta0);
         ++checked;
@@ -412,6 +459,7 @@ TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
         // 1/steps (the fixed step runs through the mode and feature changes the solver stops at).
         const int steps = static_cast<int>(std::ceil(end.travel / (0.004 * pb.diameter) * 400));
         const double h = end.travel / steps;
+        TraceCheck trace{end, 5e-4, 2e-4, 0, pb.theta, pb.center};
         for (int i = 0; i < steps; ++i) {
           const Twist k1 = rate(c, theta, face);
           const Twist k2 = rate(c + 0.5 * h * Vec2(k1.vx, k1.vy), theta + 0.5 * h * k1.omega, face + 0.5 * h);
@@ -420,7 +468,9 @@ TEST(EventPush, TipContactPushMatchesANumericalIntegration) {
           c += h / 6 * Vec2(k1.vx + 2 * k2.vx + 2 * k3.vx + k4.vx, k1.vy + 2 * k2.vy + 2 * k3.vy + k4.vy);
           theta += h / 6 * (k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega);
           face += h;
+          trace.At((i + 1) * h, theta, c);
         }
+        EXPECT_EQ(trace.next, end.trace.size());
         EXPECT_NEAR(face, end.jaw1_face, 1e-9) << "mu " << mu << " from " << Deg(theta0);
         EXPECT_LT(Deg(std::abs(AngleDiff(theta, end.theta))), 5e-4) << "mu " << mu << " from " << Deg(theta0) << " y " << corner_y;
         EXPECT_LT((c - end.center).norm(), 2e-4) << "mu " << mu << " from " << Deg(theta0) << " y " << corner_y;
@@ -521,7 +571,7 @@ EngineAgreement CompareWithBox2d(const Part& part, const Grasp& grasp, int n, un
                                  double dtheta_std_deg) {
   SimulationOptions events;
   events.engine = Engine::kEvents;
-  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
+  const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), events_scene(part, StandardGripper(), events);
   Simulator box2d(box2d_scene), engine(events_scene);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal;
@@ -554,6 +604,59 @@ TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
   ASSERT_GT(r.solved, n / 2);
   EXPECT_GE(r.same, n - 3);
   EXPECT_LT(r.MedianPushDifference(), 0.05);
+}
+
+// The event engine's step records (for animations): optional and changing nothing, one a step of
+// travel numbered as the steps Box2D would take, and the push in them at each step where Box2D's own
+// steps have it, within Box2D's resolution.
+TEST(EventPush, StepRecordsShowThePushWhereBox2dStepsIt) {
+  const Part part = MakePart("tape", TapeDispenserPolygon());
+  Grasp grasp;
+  grasp.center = part.centroid;
+  grasp.angle = 0;
+  grasp.opening = 170;
+  SimulationOptions events;
+  events.engine = Engine::kEvents;
+  const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), events_scene(part, StandardGripper(), events);
+  Simulator box2d(box2d_scene), engine(events_scene);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  std::vector<double> turn_differences;  // [°], at every push step both engines record
+  int solved = 0;
+  for (int k = 0; k < 100; ++k) {
+    const PoseError error{0, 8 * normal(rng), Rad(5) * normal(rng)};
+    SimulationResult stepped, plain, recorded;
+    box2d.Run(grasp, error, &stepped, nullptr, true);
+    engine.Run(grasp, error, &plain);
+    engine.Run(grasp, error, &recorded, nullptr, true);
+    solved += engine.FellBack() ? 0 : 1;
+    EXPECT_TRUE(plain.step_records.empty());
+    EXPECT_EQ(plain.outcome, recorded.outcome) << k;
+    EXPECT_EQ(plain.steps, recorded.steps) << k;
+    ASSERT_EQ(plain.phases.size(), recorded.phases.size()) << k;
+    for (std::size_t p = 0; p < plain.phases.size(); ++p) {
+      EXPECT_EQ(plain.phases[p].part_pose.theta, recorded.phases[p].part_pose.theta) << k;
+      EXPECT_EQ(plain.phases[p].part_pose.y, recorded.phases[p].part_pose.y) << k;
+    }
+    ASSERT_EQ(recorded.step_records.size(), static_cast<std::size_t>(recorded.steps)) << k;
+    for (std::size_t i = 0; i < recorded.step_records.size(); ++i) {
+      const PhaseRecord& r = recorded.step_records[i];
+      EXPECT_EQ(r.steps, static_cast<int>(i) + 1) << k;
+      if (i > 0 && r.name == "push") EXPECT_NEAR(r.jaw1_x - recorded.step_records[i - 1].jaw1_x, 0.004 * part.diameter, 0.01 * part.diameter) << k << " step " << i;
+      if (i < stepped.step_records.size() && r.name == "push" && stepped.step_records[i].name == "push")
+        turn_differences.push_back(Deg(std::abs(AngleDiff(r.part_pose.theta, stepped.step_records[i].part_pose.theta))));
+    }
+    if (!recorded.phases.empty()) {
+      EXPECT_EQ(recorded.step_records.back().part_pose.theta, recorded.phases.back().part_pose.theta) << k;
+      EXPECT_EQ(recorded.step_records.back().jaw1_x, recorded.phases.back().jaw1_x) << k;
+    }
+  }
+  ASSERT_GT(solved, 50);
+  std::sort(turn_differences.begin(), turn_differences.end());
+  ASSERT_GT(turn_differences.size(), 300u);
+  // The bars for the push's end, at every step (measured: median 0.010°, p99 0.30°).
+  EXPECT_LT(turn_differences[turn_differences.size() / 2], 0.05);
+  EXPECT_LT(turn_differences[turn_differences.size() * 99 / 100], 0.5);
 }
 
 // The event engine against Box2D where the push meets jaw 1's rounded tips: a rectangle and a
@@ -610,7 +713,7 @@ TEST(EventPush, AKiteInJaw1sCreaseIsPushedOnFromThereNotRunFromTheStart) {
   SimulationOptions events, reference;
   events.engine = Engine::kEvents;
   reference.accuracy = Accuracy::kReference;
-  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events),
+  const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), events_scene(part, StandardGripper(), events),
       reference_scene(part, StandardGripper(), reference);
   Simulator box2d(box2d_scene), engine(events_scene), converged(reference_scene);
   std::mt19937_64 rng(23);

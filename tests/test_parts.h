@@ -26,6 +26,13 @@ inline constexpr double kPi = std::numbers::pi;
 inline double Deg(double rad) { return rad * 180.0 / kPi; }
 inline double Rad(double deg) { return deg * kPi / 180.0; }
 
+// Box2D throughout: what the event engine is compared with.
+inline SimulationOptions Box2dOptions() {
+  SimulationOptions options;
+  options.engine = Engine::kBox2d;
+  return options;
+}
+
 // The simulation options of the physics tests (push_theory, fidelity, simulator): the engine is
 // Box2D's unless PUSHGRASP_TEST_ENGINE=events, so that one suite holds both engines to the same
 // theory (docs/physics.md, "Engines"). An unknown name fails loudly rather than test Box2D twice.

@@ -275,10 +275,10 @@ struct Box2dEngine::State {
   double contact_overlap() const { return 0.5 * b2_linearSlop / scale; }
 
   // Pose of the part in the gripper frame, user units, from the body.
-  Pose2 PartPoseNow() const {
-    const double theta = part->GetAngle();
-    const Vec2 c = FromB2(part->GetPosition()) / scale;
-    const Vec2 t = c - Rotate(body_origin, theta);
+  Pose2 PartPoseNow() const { return PartPoseAt(FromB2(part->GetPosition()) / scale, part->GetAngle()); }
+  // ... with the body's origin (the centre of mass) at `center` and the angle `theta`.
+  Pose2 PartPoseAt(const Vec2& center, double theta) const {
+    const Vec2 t = center - Rotate(body_origin, theta);
     return {t.x(), t.y(), theta};
   }
   double Jaw1Face() const { return jaw1->GetPosition().x / scale + jaw_half_x_user; }
@@ -940,7 +940,7 @@ std::vector<Contact> Box2dEngine::State::ReadContacts(bool bearing_only) const {
 }
 
 std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& error, const PartVariation* variation,
-                                          PushProblem* push) {
+                                          PushProblem* push, bool trace) {
   State& s = *state_;
   const Part& part = scene_.part();
   const Gripper& g = scene_.gripper();
@@ -992,6 +992,7 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
     push->tip_radius = s.tip_radius;
     push->max_travel = s.step_budget * s.step / s.scale;
     push->diameter = part.diameter;
+    push->trace_step = trace ? s.step_user() : 0;
     // Box2D pushes the last half step to jaw 2 (its approach to contact, one step): its close starts
     // from its own contact history (docs/physics.md, "Engines").
     push->jaw2_reach = 0.5 * s.step_user();
@@ -1023,6 +1024,15 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
   s.analytic_rest = !s.reference;
   // The budget is jaw travel: the analytic push's counts as the steps it replaced.
   const int push_steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
+  // Its step records: the trace at each step's travel, the last at the push's end (jaw 2 stands at
+  // the opening until the close).
+  auto record_push = [&](const PushState& at, int step) {
+    s.detail->step_records.push_back({"push", s.PartPoseAt(at.center, at.theta), at.jaw1_face, 0.5 * grasp.opening, step});
+  };
+  const PushState push_end{push.center, push.theta, push.jaw1_face, push.travel};
+  if (s.record_steps)
+    for (int step = 1; step <= push_steps; ++step)
+      record_push(step < push_steps && step <= static_cast<int>(push.trace.size()) ? push.trace[step - 1] : push_end, step);
   if (push.stable_flush && !s.reference) {
     // Resting stably on jaw 1, the part is carried along unturned: Push's settle window would end
     // after the steps below (its history spans the window from the first step's sample) with the
@@ -1038,6 +1048,11 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
                                                      b2_linearSlop / s.scale, nullptr, s.extreme_pieces)
                                            .max_x;
     if (room > carried + 3 * s.step_user() && push_steps + window_steps < s.step_budget) {
+      if (s.record_steps)
+        for (int step = 1; step <= window_steps; ++step) {
+          const double moved = step * s.step_user();
+          record_push({push.center + Vec2(moved, 0), push.theta, push.jaw1_face + moved, push.travel + moved}, push_steps + step);
+        }
       s.SetUpWorld(grasp, pose, push.center + Vec2(carried, 0), push.jaw1_face + carried + s.contact_overlap());
       s.steps = push_steps + window_steps;
       s.Record("push");

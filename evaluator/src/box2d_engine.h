@@ -20,11 +20,13 @@ class Box2dEngine final : public SimulationEngine {
 
   // For the event engine. Begin starts a run: the variation's friction and body (else the nominal
   // ones), the pre-grasp checks; the outcome if they decide it, else the push as the analytic solver
-  // needs it, in exactly the model Box2D simulates (its pieces' cores and skin, ρ̄, μ, the jaws).
+  // needs it, in exactly the model Box2D simulates (its pieces' cores and skin, ρ̄, μ, the jaws);
+  // `trace`: with the trace step at Box2D's step travel (for step records).
   std::optional<Outcome> Begin(const Grasp& grasp, const PoseError& error, const PartVariation* variation,
-                               PushProblem* push);
+                               PushProblem* push, bool trace = false);
   // After Begin: Box2D's push on from where the analytic push handed it over (to its own end
-  // test), its close and the verdict.
+  // test), its close and the verdict. `record_steps` records the analytic push's trace as the steps
+  // it replaced, then Box2D's.
   Outcome CloseFrom(const Grasp& grasp, const PushEnd& push, SimulationResult* detail, bool record_steps);
 
  private:

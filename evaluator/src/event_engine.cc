@@ -28,7 +28,7 @@ class EventEngine final : public SimulationEngine {
               bool record_steps) override {
     fell_back_ = false;
     PushProblem problem;
-    if (const std::optional<Outcome> decided = box2d_.Begin(grasp, error, variation, &problem)) {
+    if (const std::optional<Outcome> decided = box2d_.Begin(grasp, error, variation, &problem, detail != nullptr && record_steps)) {
       if (detail) {
         *detail = SimulationResult{};
         detail->outcome = *decided;

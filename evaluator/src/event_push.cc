@@ -238,7 +238,13 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     end.reason = why;
     return hand_over(c, theta, face, travel, segments);
   };
-  // How the hull's core meets one of jaw 1's pieces with jaw 1's face at F.
+  // With a trace step: the push at each of its multiples of travel in (from, to], from the
+  // segment's own solution (`state_at`, a travel's state) so that the trace is the push itself.
+  auto trace_between = [&](double from, double to, const auto& state_at) {
+    if (!(pb.trace_step > 0)) return;
+    for (double k = std::floor(from / pb.trace_step); k * pb.trace_step <= to; ++k)
+      if (k * pb.trace_step > from) end.trace.push_back(state_at(k * pb.trace_step));
+  };
   // What jaw 1's tips meet: the convex cores (the hull's for a part given without them); each core
   // vertex's index on the hull, or -1.
   const std::vector<Polygon> own_hull{hull};
@@ -701,6 +707,18 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       return s1;
     };
+    // The trace over an accepted step from s0 to `to`: the same step cut at each trace travel (the
+    // active touch kept for the pose it was found at, as without the trace).
+    auto trace_step = [&](const S& s0, const Touch& pair, bool alone, double w1, const Vec2& v1, const S& to) {
+      const Touch kept = touched;
+      const S kept_at = touched_at;
+      trace_between(s0.travel, to.travel, [&](double at_travel) {
+        const S st = advance(s0, pair, alone, w1, v1, at_travel - s0.travel);
+        return PushState{st.c, st.theta, st.face, st.travel};
+      });
+      touched = kept;
+      touched_at = kept_at;
+    };
     int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
     int features = 0;
     enum TipEvent { kNone, kModeChange, kFeature, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
@@ -798,6 +816,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       Measures m_hi, m_lo = st_measures;
       TipEvent next_event = event_at(next, &m_hi);
       if (next_event == kNone) {
+        trace_step(st, step_pair, alone, w1, v1, next);
         st = next;
         st_measures = m_hi;
         continue;
@@ -866,6 +885,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       }
       watch = -1;
       feature_watched = false;
+      trace_step(st, step_pair, alone, w1, v1, next);
       st = next;
       st_measures = Measures{};  // an event's state: its measures are not all known
       keep();
@@ -1202,7 +1222,19 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     }
     if (event < 0 && !reaches_flush) return fallback("a pivot that tends to rest on no event");
     // Where the pivot ends (at a flush: the edge exactly vertical).
-    const State st = at(event < 0 ? phi_end : hit);
+    const double phi_final = event < 0 ? phi_end : hit;
+    const State st = at(phi_final);
+    // The trace: φ at each trace travel by bisection (the travel is monotone in φ within a segment).
+    trace_between(travel0, st.travel, [&](double at_travel) {
+      double lo = phi0, hi = phi_final;
+      for (int b = 0; b < kBisections; ++b) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid == lo || mid == hi) break;
+        (at(mid).travel < at_travel ? lo : hi) = mid;
+      }
+      const State sh = at(hi);
+      return PushState{sh.c, sh.theta, sh.face, sh.travel};
+    });
     c = st.c;
     theta = st.theta;
     face = st.face;

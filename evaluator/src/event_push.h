@@ -28,6 +28,15 @@ struct PushProblem {
   double max_travel = 0;    // the step budget's travel; a longer push is handed to Box2D
   double jaw2_reach = 0;    // hand over once the part comes this close to jaw 2 (Box2D pushes the rest)
   double diameter = 1;      // the part's: the scale of every tolerance
+  double trace_step = 0;    // > 0: PushEnd::trace holds the push at every multiple of this travel
+};
+
+// The push at one travel from first contact: the centre of mass, the angle, jaw 1's face.
+struct PushState {
+  Vec2 center{0, 0};
+  double theta = 0;
+  double jaw1_face = 0;
+  double travel = 0;
 };
 
 struct PushEnd {
@@ -47,6 +56,9 @@ struct PushEnd {
   // strictly inside it): from here jaw 1 carries the part along unturned (Box2D's settle window).
   bool stable_flush = false;
   int segments = 0;         // closed-form segments solved
+  // With PushProblem::trace_step: the push at each of its multiples short of `travel` (for step
+  // records; tracing changes nothing else).
+  std::vector<PushState> trace;
 };
 
 PushEnd AnalyticPush(const PushProblem& problem);
