@@ -269,6 +269,70 @@ TEST(EventPush, StablePushIsCarriedExactlyFlushIntoTheClose) {
   EXPECT_EQ(checked, 6);
 }
 
+// A square pushed onto its edge, rigidly joined to a small block that lies behind jaw 1's back (its
+// centre of mass and ρ̄ given, the same with the block and without). While the block is clear of
+// jaw 1 it changes nothing: the push ends as the square's alone, though the square's pushed edge is
+// no longer an edge of the hull (the other core feature meeting the face is watched). Where the block
+// comes within jaw 1's box (its back and thickness, with the skins) the push is handed to Box2D
+// there, not run through it. (The old rule ran every sample with material behind jaw 1's face on
+// Box2D from the start.)
+PushProblem SquareWithBlockBehind(bool block, double jaw_thickness, double jaw1_face = -20) {
+  PushProblem pb;
+  const Polygon square{{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}, rear{{-40, 20}, {-35, 20}, {-35, 26}, {-40, 26}};
+  pb.pieces = {square};
+  if (block) pb.pieces.push_back(rear);
+  pb.hull = block ? Polygon{{-5, -5}, {5, -5}, {5, 5}, {-35, 26}, {-40, 26}, {-40, 20}} : square;
+  pb.skin = 0.1;
+  pb.mean_radius = 4;
+  pb.mu = 0.3;
+  pb.center = Vec2(0, 0);
+  pb.theta = Rad(12);
+  pb.jaw1_face = jaw1_face;
+  pb.jaw2_face = 100;
+  pb.half_length = 25;
+  pb.tip_radius = 1;
+  pb.max_travel = 1000;
+  pb.diameter = 55;
+  pb.jaw_thickness = jaw_thickness;
+  return pb;
+}
+// The block's least clearance behind jaw 1's back (less the two skins) at a push state.
+double BlockClearance(const PushProblem& pb, const Vec2& c, double theta, double face) {
+  double front = -1e9;
+  for (const Vec2& v : pb.pieces.at(1)) front = std::max(front, (Rotate(v, theta) + c).x());
+  return face - pb.jaw_thickness - 2 * pb.skin - front;
+}
+
+TEST(EventPush, MaterialBehindJaw1sBackChangesNothingUntilItReachesTheJaw) {
+  const PushEnd alone = AnalyticPush(SquareWithBlockBehind(false, 10));
+  ASSERT_EQ(alone.kind, PushEnd::Kind::kHandOver) << alone.reason;
+  ASSERT_TRUE(alone.stable_flush);
+  ASSERT_NEAR(Deg(AngleDiff(alone.theta, 0)), 0, 1e-9);  // on the square's edge
+  // With the block the square's pushed corner is inside the hull: the push on it is integrated (RK4)
+  // until the other corner comes onto the face, where the two hold it (Box2D settles it).
+  const PushProblem clear_pb = SquareWithBlockBehind(true, 10);
+  const PushEnd clear = AnalyticPush(clear_pb);
+  ASSERT_EQ(clear.kind, PushEnd::Kind::kHandOver) << clear.reason;
+  EXPECT_NEAR(clear.theta, alone.theta, 1e-8);
+  EXPECT_NEAR((clear.center - alone.center).norm(), 0, 1e-5);
+  EXPECT_NEAR(clear.travel, alone.travel, 1e-5);
+  // The block's clearance over the push: at the start and at the end.
+  const double start = BlockClearance(clear_pb, clear_pb.center, clear_pb.theta, clear.jaw1_face - clear.travel);
+  const double end = BlockClearance(clear_pb, clear.center, clear.theta, clear.jaw1_face);
+  ASSERT_GT(start, end) << "the block nears jaw 1 as the square turns flush";
+  ASSERT_GT(end, 0);
+  // A thicker jaw 1 (starting at contact, its back clear of the block) whose back the block reaches
+  // halfway: the push stops exactly there.
+  const PushProblem reach_pb =
+      SquareWithBlockBehind(true, 10 + end + 0.5 * (start - end), clear.jaw1_face - clear.travel - 1e-9);
+  const PushEnd reach = AnalyticPush(reach_pb);
+  ASSERT_EQ(reach.kind, PushEnd::Kind::kHandOver) << reach.reason;
+  EXPECT_EQ(reach.reason, "the part reaches beside jaw 1's end");
+  EXPECT_GT(reach.travel, 0);
+  EXPECT_LT(reach.travel, alone.travel);
+  EXPECT_NEAR(BlockClearance(reach_pb, reach.center, reach.theta, reach.jaw1_face), 0, 1e-6 * reach_pb.diameter);
+}
+
 // The push traced at every multiple of `step` of travel (for step records) and not: the same end,
 // bit for bit, and the trace at exactly those travels short of it.
 PushEnd Traced(PushProblem pb, double step) {

@@ -19,8 +19,8 @@ namespace {
 using testing::CliRun;
 using testing::Pushgrasp;
 
-// A C-shaped part whose lower arm lies behind jaw 1's face at its own grasp: the event engine falls
-// back on nearly every sample there (tests/fixtures/fallbacks/c_part.yaml).
+// A C-shaped part with a step budget shorter than most of its pushes: the event engine falls back on
+// about two thirds of the samples at its own grasp (tests/fixtures/fallbacks/c_part.yaml).
 const std::string kFixtures = std::string(PUSHGRASP_SOURCE_DIR) + "/tests/fixtures/fallbacks/";
 const std::vector<std::string> kEvents = {"--set", "simulation.engine=events"};
 const std::vector<std::string> kBox2d = {"--set", "simulation.engine=box2d"};
@@ -47,8 +47,8 @@ nlohmann::json WithoutTiming(nlohmann::json j) {
 
 class FallbacksCli : public testing::TempDirTest {
  protected:
-  // The scenario's own grasp (at 90°) as the only candidate: its samples fall back (the arm behind
-  // jaw 1), so every stage counts some, where generated candidates' pushes the event engine solves.
+  // The scenario's own grasp (at 90°) as the only candidate: its samples fall back (pushes longer
+  // than the budget), so every stage counts some.
   static std::string OwnGraspCandidate() { return kFixtures + "own_grasp.csv"; }
   const std::string scenario_ = kFixtures + "c_part.yaml";
 };
@@ -70,7 +70,7 @@ TEST_F(FallbacksCli, RankCountsTheRankingsAndTheChoicesSamplesAsEvaluateDoes) {
   const nlohmann::json evaluated =
       RunJson(Concat({"evaluate", scenario_, "--samples", "300", "--json"}, kEvents));
   const long long per_300 = evaluated["fallbacks"];
-  EXPECT_GT(per_300, 150) << "the part falls back on most samples";
+  EXPECT_GT(per_300, 150) << "the part falls back on most samples (the budget)";
   EXPECT_EQ(one["ranking"][0]["successes"], evaluated["successes"]) << "the same samples";
   EXPECT_EQ(one["choice"]["fallbacks"], per_300);
   EXPECT_EQ(one["fallbacks"], 2 * per_300) << "the ranking's 300 pulls and the choice's 300 samples";

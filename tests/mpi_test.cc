@@ -146,7 +146,7 @@ TEST_F(Mpi, RankMatchesOneProcessWithItsTrace) {
 }
 
 // The event engine's fallbacks are counted on every process's share of the pulls and summed (on a
-// part that falls back at its own grasp: tests/fixtures/fallbacks/).
+// part and a step budget that fall back on most samples: tests/fixtures/fallbacks/).
 TEST_F(Mpi, RankCountsEveryProcesssFallbacks) {
   const std::string fixtures = std::string(PUSHGRASP_SOURCE_DIR) + "/tests/fixtures/fallbacks/";
   const std::vector<std::string> args = {"rank", fixtures + "c_part.yaml", "--candidates", fixtures + "own_grasp.csv",

@@ -990,6 +990,7 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
     push->jaw2_face = half_opening;
     push->half_length = half_length;
     push->tip_radius = s.tip_radius;
+    push->jaw_thickness = g.jaw_thickness;
     push->max_travel = s.step_budget * s.step / s.scale;
     push->diameter = part.diameter;
     push->trace_step = trace ? s.step_user() : 0;

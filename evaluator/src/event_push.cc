@@ -110,6 +110,16 @@ Vec2 NearestOnSegment(const Vec2& p, const Vec2& a, const Vec2& b, int* end) {
   return a + t * e;
 }
 
+// The gap of core vertex v to jaw 1's flat face (its core segment at x = F − κ, |y| ≤ face_end,
+// nearest point `on_face`), signed where v lies across the segment's line within its span (so that
+// a step that carries a vertex through the face sees it there) but for material deeper than jaw 1
+// is thick (behind its back, which the face never meets): the distance less the touching 2κ.
+double FaceGap(const Vec2& v, const Vec2& on_face, double F, double kappa, double thickness) {
+  const double distance = (v - on_face).norm();
+  const double across = v.x() - (F - kappa);
+  return (across < 0 && across > -thickness && on_face.y() == v.y() ? -distance : distance) - 2 * kappa;
+}
+
 // The quasi-static twist per unit of jaw travel (v, ω) at one contact: surface point p, normal n
 // (jaw → part), offset r = p − c. Sticking: p moves with the jaw, (1, 0). Sliding (σ = ±1): the
 // force on the cone's edge n + σμ·t, t = n rotated +90°; p keeps the jaw's speed along n.
@@ -373,7 +383,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           int e = -1;
           const Vec2 v = core_placed[i];
           const Vec2 on_face = NearestOnSegment(v, ka, kb, &e);
-          fn(v, on_face, (v - on_face).norm() - 2 * kappa, k, i, i);
+          fn(v, on_face, FaceGap(v, on_face, F, kappa, pb.jaw_thickness), k, i, i);
           const Vec2 w = core_placed[(i + 1) % m];
           for (const Vec2& end : {ka, kb}) {
             const Vec2 q = NearestOnSegment(end, v, w, &e);
@@ -427,7 +437,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     best.core_index = best_k;
     best.core_vertex = best_i;
     best.core_edge = best_edge;
-    best.normal = (best.core - best.jaw).normalized();
+    // (Onto the face's line within its span the normal is the face's, the part on either side.)
+    best.normal = piece == kFacePiece && best.core.y() == best.jaw.y() ? Vec2(1, 0) : (best.core - best.jaw).normalized();
     return best;
   };
   // One pair's gap (a Touch's core feature and jaw piece) at another pose, as for_each_pair has it
@@ -441,7 +452,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       const Vec2 ka(F - kappa, -face_end), kb(F - kappa, face_end);
       if (pair.core_vertex >= 0) {
         const Vec2& v = poly[pair.core_vertex];
-        return (v - NearestOnSegment(v, ka, kb, &e)).norm() - 2 * kappa;
+        return FaceGap(v, NearestOnSegment(v, ka, kb, &e), F, kappa, pb.jaw_thickness);
       }
       return std::min((NearestOnSegment(ka, a, b, &e) - ka).norm(), (NearestOnSegment(kb, a, b, &e) - kb).norm()) - 2 * kappa;
     }
@@ -487,7 +498,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
         if (e >= 0) t.gap = std::numeric_limits<double>::quiet_NaN();  // onto a vertex: the search's pair
       }
-      if (!std::isnan(t.gap)) t.gap = (t.core - t.jaw).norm() - 2 * kappa;
+      if (!std::isnan(t.gap))
+        t.gap = pair.core_vertex >= 0 ? FaceGap(t.core, t.jaw, F, kappa, pb.jaw_thickness) : (t.core - t.jaw).norm() - 2 * kappa;
     } else {
       t.jaw = Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
       t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
@@ -497,7 +509,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
                                                                       : (t.core - t.jaw).norm() - (tip_r + kappa);
     }
     t.vertex = t.core_vertex < 0 ? -1 : on_hull[pair.core_index][t.core_vertex];
-    t.normal = (t.core - t.jaw).normalized();
+    t.normal = piece == kFacePiece && t.core.y() == t.jaw.y() ? Vec2(1, 0) : (t.core - t.jaw).normalized();
     return t;
   };
   auto touch = [&](int piece, const Vec2& center, double angle, double F, double limit = kNoLimit) {
@@ -521,15 +533,39 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     return pushes_on(sliding, end.segments + 1);
   };
 
-  // Core material at jaw 1's end side (behind its tips' centres, within its length and a skin):
-  // a contact the tips' model does not have.
-  // (A core whose bounding circle lies wholly in front of that line is skipped.)
+  // Core material at jaw 1's ends or back (behind its tips' centres, within its length and its
+  // thickness, each widened by the skins): a contact the tips' model does not have. Farther behind,
+  // a core is clear of jaw 1 (the push moves jaw 1 away from it) until it comes this near.
+  // Each core against that box by separating axes (the box's and the core's edges').
+  // (A core whose bounding circle lies wholly in front of it or behind it is skipped.)
+  const double back_margin = 2 * kappa + 1e-9 * d;
   auto beside_end = [&](const Vec2& center, double angle, double F) {
+    // (No core reaches farther back than the part's circle: the box's back clipped there.)
+    const double x0 = std::max(F - pb.jaw_thickness - back_margin, center.x() - 2 * part_radius);
+    const double x1 = F - tip_r, y1 = pb.half_length + kappa;
     Placed& at = place(center, angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
-      if (placed_mids(at)[k].x() - bound_radius[k] > F - tip_r + 1e-9 * d) continue;
-      for (const Vec2& p : placed_core(at, k))
-        if (p.x() < F - tip_r && std::abs(p.y()) < pb.half_length + kappa) return true;
+      const double mid_x = placed_mids(at)[k].x();
+      if (mid_x - bound_radius[k] > x1 + 1e-9 * d || mid_x + bound_radius[k] < x0) continue;
+      const std::vector<Vec2>& poly = placed_core(at, k);
+      const int m = static_cast<int>(poly.size());
+      double lo_x = kNoLimit, hi_x = -kNoLimit, lo_y = kNoLimit, hi_y = -kNoLimit;
+      for (const Vec2& p : poly) {
+        lo_x = std::min(lo_x, p.x());
+        hi_x = std::max(hi_x, p.x());
+        lo_y = std::min(lo_y, p.y());
+        hi_y = std::max(hi_y, p.y());
+      }
+      if (hi_x <= x0 || lo_x >= x1 || hi_y <= -y1 || lo_y >= y1) continue;
+      bool separated = false;
+      for (int i = 0; i < m && !separated; ++i) {
+        const Vec2 &a = poly[i], &b = poly[(i + 1) % m];
+        const Vec2 out(b.y() - a.y(), a.x() - b.x());  // outward (counter-clockwise)
+        separated = true;
+        for (const Vec2& corner : {Vec2(x0, -y1), Vec2(x1, -y1), Vec2(x1, y1), Vec2(x0, y1)})
+          separated = separated && (corner - a).dot(out) >= 0;
+      }
+      if (!separated) return true;
     }
     return false;
   };
@@ -541,6 +577,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   for (const Polygon& poly : cores) {
     const int m = static_cast<int>(poly.size());
     auto at = [&](int i) -> Vec2 { return turn0(poly[i % m]) + c; };
+    double front = -kNoLimit;  // a core wholly behind jaw 1's back never meets its face
+    for (int i = 0; i < m; ++i) front = std::max(front, at(i).x());
+    if (front + kappa < pb.jaw1_face - pb.jaw_thickness) continue;
     // A point at height y moving along +x, `lead` ahead of jaw 1's face, first `reach` from the core.
     auto meet = [&](double y, double reach, double lead) {
       for (int i = 0; i < m; ++i) {
@@ -696,7 +735,15 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       S s1 = rk4(s0, pair, alone, w1, v1, h, &tc);
       // The search at the step's end found another pair: the step is taken again searching at each
       // slope (as without the pair), so that the contact changes within it as the geometry has it.
-      if (alone && !same_pair(tc, pair)) s1 = rk4(s0, pair, false, w1, v1, h, &tc);
+      // But for another vertex onto the flat face (a second contact, not a change of feature): the
+      // step stays on its own contact, so that the event test sees the other vertex past the line.
+      if (alone && !same_pair(tc, pair)) {
+        const Touch own = active == kFacePiece && pair.core_vertex >= 0 && tc.core_vertex >= 0 && std::abs(tc.core.y()) < face_end
+                              ? pair_touch(active, s1.c, s1.theta, s1.face, pair)
+                              : Touch{.gap = std::numeric_limits<double>::quiet_NaN()};
+        if (std::isnan(own.gap)) s1 = rk4(s0, pair, false, w1, v1, h, &tc);
+        else tc = own;
+      }
       s1.c -= tc.gap * tc.normal;
       // The contact there is the end's pair moved with the part (the correction only moves it along
       // its normal): the event test's touch, without another search.
@@ -721,7 +768,42 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     };
     int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
     int features = 0;
-    enum TipEvent { kNone, kModeChange, kFeature, kOther, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
+    enum TipEvent { kNone, kModeChange, kFeature, kOther, kOnto, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
+    // On the flat face, another core vertex onto its line within its span (the least signed depth
+    // of those but the step's own contact, the material deeper than jaw 1 is thick aside): the
+    // nearest pair alone cannot tell, for past that line the other vertex is the nearer. The
+    // contact the step started on is set by the loop below.
+    const Touch* step_contact = nullptr;
+    Touch onto;  // the vertex, where onto_face last found one
+    auto onto_face = [&](const S& st) {
+      if (active != kFacePiece || step_contact == nullptr) return false;
+      Placed& at = place(st.c, st.theta);
+      const double back = -(pb.jaw_thickness + 2 * kappa);
+      for (std::size_t k = 0; k < cores.size(); ++k) {
+        const double mid_x = placed_mids(at)[k].x() - kappa - st.face;
+        if (mid_x - bound_radius[k] > 0 || mid_x + bound_radius[k] < back) continue;
+        const std::vector<Vec2>& poly = placed_core(at, k);
+        const int m = static_cast<int>(poly.size());
+        for (int i = 0; i < m; ++i) {
+          const Touch& own = *step_contact;
+          if (static_cast<int>(k) == own.core_index &&
+              (i == own.core_vertex || (own.core_vertex < 0 && (i == own.core_edge || i == (own.core_edge + 1) % m))))
+            continue;
+          const double depth = poly[i].x() - kappa - st.face;
+          if (std::abs(poly[i].y()) <= face_end && depth < -kOnFace * d && depth > back) {
+            onto = Touch{};
+            onto.core = poly[i];
+            onto.jaw = Vec2(st.face - kappa, poly[i].y());
+            onto.gap = depth;
+            onto.core_index = static_cast<int>(k);
+            onto.core_vertex = i;
+            onto.vertex = on_hull[k][i];
+            return true;
+          }
+        }
+      }
+      return false;
+    };
     // The events that end on a threshold, as functions of the state where event_at reached them
     // (NaN where it did not): positive before the event, at most 0 from it on. A bracket of one of
     // them is closed by regula falsi (below).
@@ -751,6 +833,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
       if (active != kFacePiece) m->off_tip = ta.normal.x() - kOffTipNormal;
       if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
+      if (onto_face(st)) return kOnto;
       if (mode == 0) {  // the sticking force (mode_at's) leaving the cone
         const Vec2 r = ta.core - kappa * ta.normal - st.c;
         const Vec2 f(rho * rho + r.x() * r.x(), r.x() * r.y());
@@ -811,6 +894,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       Vec2 v1;
       const double w1 = rate(st, &v1);  // every trial step below starts from st
       const Touch step_pair = touch_active(st);
+      step_contact = &step_pair;
       const bool alone = !(second_near(st, step_pair) < kNoLimit);
       S next = advance(st, step_pair, alone, w1, v1, h);
       Measures m_hi, m_lo = st_measures;
@@ -948,6 +1032,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         case kBackOnFace:
           pivot = ta.vertex;
           return TipExit::kFace;
+        case kOnto: {  // two contacts on the face, one of them not found by the nearest pair
+          onto_face(st);
+          Touch on_face = ta;
+          two_contacts(on_face, onto, "two contacts on jaw 1's face, one inside the part's hull");
+          return TipExit::kDone;
+        }
         case kBesideEnd:
           pushes_on("the part reaches beside jaw 1's end", segment + 1);
           return TipExit::kDone;
@@ -1121,7 +1211,24 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       return st;
     };
     // The events as predicates of φ, false at φ0.
-    enum Event { kMode, kTip, kJaw2, kBudget, kJam, kTipTouch, kBesideEnd, kEvents };
+    enum Event { kMode, kTip, kJaw2, kBudget, kJam, kTipTouch, kFaceTouch, kBesideEnd, kEvents };
+    // With hull material behind the face's line the pivot's hull neighbours no longer bound what
+    // meets the face next: any core vertex within the face's span that has come onto its line (past
+    // the rounding of a flush end) is watched, signed so that a grid step cannot pass it by; the
+    // material deep behind jaw 1's back (clear of it) aside.
+    auto face_met = [&](const State& st) {
+      Placed& at = place(st.c, st.theta);
+      const double back = -(pb.jaw_thickness + 2 * kappa);
+      for (std::size_t k = 0; k < cores.size(); ++k) {
+        const double mid_x = placed_mids(at)[k].x() - kappa - st.face;
+        if (mid_x - bound_radius[k] > 0 || mid_x + bound_radius[k] < back) continue;
+        for (const Vec2& p : placed_core(at, k)) {
+          const double depth = p.x() - kappa - st.face;
+          if (std::abs(p.y()) <= face_end && depth < -kOnFace * d && depth > back) return true;
+        }
+      }
+      return false;
+    };
     // Sticking, the travel grows with φ all the way to phi_limit (ds/dφ keeps its sign before the
     // asymptote), so the segment's end bounds it: where that rules out the step budget and jaw 2
     // (the hull within its circle about the centre), the grid need not solve the pose.
@@ -1150,6 +1257,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           if (!beside) return false;
           const State st = at(phi);
           return touch(kUpperTip, st.c, st.theta, st.face).gap <= 0 || touch(kLowerTip, st.c, st.theta, st.face).gap <= 0;
+        }
+        case kFaceTouch: {
+          if (!beside) return false;
+          const State st = at(phi);
+          return face_met(st);
         }
         case kBesideEnd: {
           if (!beside) return false;
@@ -1261,6 +1373,14 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           if (tp.gap <= kOnFace * d) return two_contacts(on_face, tp, "a contact sliding on jaw 1's face and tip at once");
         }
         return pushes_on("the part meets jaw 1's tip beside its face contact", segment + 1);
+      }
+      case kFaceTouch: {
+        Touch on_face;
+        on_face.core = placed(pivot, c, theta);
+        on_face.normal = Vec2(1, 0);
+        const Touch other = second_touch(kFacePiece, c, theta, face, on_face);
+        if (other.gap > kOnFace * d) return fallback("a vertex onto jaw 1's face that the contacts do not find");
+        return two_contacts(on_face, other, "two contacts on jaw 1's face, one of them not the pivot's hull neighbour");
       }
       case kBesideEnd: return pushes_on("the part reaches beside jaw 1's end", segment + 1);
     }

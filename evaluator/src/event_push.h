@@ -4,6 +4,7 @@
 // pose is its centre of mass (the limit surface's centre in this model) and its angle.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct PushProblem {
   double jaw2_face = 0;     // jaw 2's face (it stands still during the push)
   double half_length = 0;   // the jaws' half length
   double tip_radius = 0;    // the jaws' rounded tips
+  double jaw_thickness = std::numeric_limits<double>::infinity();  // jaw 1's depth behind its face (∞:
+                                                                   // every core behind it is beside its end)
   double max_travel = 0;    // the step budget's travel; a longer push is handed to Box2D
   double jaw2_reach = 0;    // hand over once the part comes this close to jaw 2 (Box2D pushes the rest)
   double diameter = 1;      // the part's: the scale of every tolerance

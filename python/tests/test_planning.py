@@ -50,8 +50,8 @@ def test_plan_equals_cli():
 
 
 def test_rank_and_plan_report_the_event_engines_fallbacks_as_the_cli():
-    # A C-shaped part whose lower arm lies behind jaw 1 at its own grasp falls back on nearly every
-    # sample there (tests/fixtures/fallbacks/); the counts equal the CLI's.
+    # A C-shaped part with a step budget shorter than most of its pushes falls back on about two
+    # thirds of the samples (tests/fixtures/fallbacks/); the counts equal the CLI's.
     fixtures = os.path.join(SOURCE, "tests", "fixtures", "fallbacks")
     path, own = os.path.join(fixtures, "c_part.yaml"), os.path.join(fixtures, "own_grasp.csv")
     sets = {"simulation.engine": "events", **SMALL_PLAN}
