@@ -570,6 +570,42 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     return false;
   };
 
+  // A core vertex within the flat face's span come onto its line (past the rounding of a flush end;
+  // signed, so that no step carries one through unseen), but `own` (a contact's vertex, or its
+  // edge's two) and the material deeper than jaw 1 is thick (behind its back): with hull material
+  // behind the face's line, the hull no longer says which vertex meets the face next. `found`, if
+  // given, gets it.
+  auto onto_face = [&](const Vec2& center, double angle, double F, const Touch* own, Touch* found) {
+    Placed& at = place(center, angle);
+    const double back = -(pb.jaw_thickness + 2 * kappa);
+    for (std::size_t k = 0; k < cores.size(); ++k) {
+      const double mid_x = placed_mids(at)[k].x() - kappa - F;
+      if (mid_x - bound_radius[k] > 0 || mid_x + bound_radius[k] < back) continue;
+      const std::vector<Vec2>& poly = placed_core(at, k);
+      const int m = static_cast<int>(poly.size());
+      for (int i = 0; i < m; ++i) {
+        if (own != nullptr && static_cast<int>(k) == own->core_index &&
+            (i == own->core_vertex || (own->core_vertex < 0 && (i == own->core_edge || i == (own->core_edge + 1) % m))))
+          continue;
+        const double depth = poly[i].x() - kappa - F;
+        if (std::abs(poly[i].y()) <= face_end && depth < -kOnFace * d && depth > back) {
+          if (found != nullptr) {
+            *found = Touch{};
+            found->core = poly[i];
+            found->jaw = Vec2(F - kappa, poly[i].y());
+            found->gap = depth;
+            found->core_index = static_cast<int>(k);
+            found->core_vertex = i;
+            found->core_edge = i;
+            found->vertex = on_hull[k][i];
+          }
+          return true;
+        }
+      }
+    }
+    return false;
+  };
+
   // First contact: the least jaw travel at which a piece of jaw 1 meets a feature of the cores, each
   // pair in closed form (a point moving along +x meets a vertex's disc or an edge's offset line).
   double first = std::numeric_limits<double>::infinity();
@@ -769,41 +805,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     int feature = t[active].vertex;  // the core feature in contact: a hull vertex, or -1 (an edge)
     int features = 0;
     enum TipEvent { kNone, kModeChange, kFeature, kOther, kOnto, kBackOnFace, kBesideEnd, kOffTip, kReachJaw2, kOverBudget };
-    // On the flat face, another core vertex onto its line within its span (the least signed depth
-    // of those but the step's own contact, the material deeper than jaw 1 is thick aside): the
-    // nearest pair alone cannot tell, for past that line the other vertex is the nearer. The
-    // contact the step started on is set by the loop below.
+    // On the flat face another vertex onto its line (onto_face): the nearest pair alone cannot tell,
+    // for past that line the other vertex is the nearer. The contact the step started on is set by
+    // the loop below.
     const Touch* step_contact = nullptr;
-    Touch onto;  // the vertex, where onto_face last found one
-    auto onto_face = [&](const S& st) {
-      if (active != kFacePiece || step_contact == nullptr) return false;
-      Placed& at = place(st.c, st.theta);
-      const double back = -(pb.jaw_thickness + 2 * kappa);
-      for (std::size_t k = 0; k < cores.size(); ++k) {
-        const double mid_x = placed_mids(at)[k].x() - kappa - st.face;
-        if (mid_x - bound_radius[k] > 0 || mid_x + bound_radius[k] < back) continue;
-        const std::vector<Vec2>& poly = placed_core(at, k);
-        const int m = static_cast<int>(poly.size());
-        for (int i = 0; i < m; ++i) {
-          const Touch& own = *step_contact;
-          if (static_cast<int>(k) == own.core_index &&
-              (i == own.core_vertex || (own.core_vertex < 0 && (i == own.core_edge || i == (own.core_edge + 1) % m))))
-            continue;
-          const double depth = poly[i].x() - kappa - st.face;
-          if (std::abs(poly[i].y()) <= face_end && depth < -kOnFace * d && depth > back) {
-            onto = Touch{};
-            onto.core = poly[i];
-            onto.jaw = Vec2(st.face - kappa, poly[i].y());
-            onto.gap = depth;
-            onto.core_index = static_cast<int>(k);
-            onto.core_vertex = i;
-            onto.vertex = on_hull[k][i];
-            return true;
-          }
-        }
-      }
-      return false;
-    };
     // The events that end on a threshold, as functions of the state where event_at reached them
     // (NaN where it did not): positive before the event, at most 0 from it on. A bracket of one of
     // them is closed by regula falsi (below).
@@ -833,7 +838,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       // surface's push vanishes as the normal turns to ±y, so this comes before the mode).
       if (active != kFacePiece) m->off_tip = ta.normal.x() - kOffTipNormal;
       if (active != kFacePiece && ta.normal.x() <= kOffTipNormal) return kOffTip;
-      if (onto_face(st)) return kOnto;
+      if (active == kFacePiece && step_contact != nullptr && onto_face(st.c, st.theta, st.face, step_contact, nullptr))
+        return kOnto;
       if (mode == 0) {  // the sticking force (mode_at's) leaving the cone
         const Vec2 r = ta.core - kappa * ta.normal - st.c;
         const Vec2 f(rho * rho + r.x() * r.x(), r.x() * r.y());
@@ -1032,10 +1038,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         case kBackOnFace:
           pivot = ta.vertex;
           return TipExit::kFace;
-        case kOnto: {  // two contacts on the face, one of them not found by the nearest pair
-          onto_face(st);
-          Touch on_face = ta;
-          two_contacts(on_face, onto, "two contacts on jaw 1's face, one inside the part's hull");
+        case kOnto: {  // two contacts on the face: the step's own, and the other vertex
+          Touch own = pair_touch(active, st.c, st.theta, st.face, *step_contact), other;
+          if (std::isnan(own.gap)) own = ta;
+          onto_face(st.c, st.theta, st.face, step_contact, &other);
+          two_contacts(own, other, "two contacts on jaw 1's face, one inside the part's hull");
           return TipExit::kDone;
         }
         case kBesideEnd:
@@ -1212,23 +1219,6 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     };
     // The events as predicates of φ, false at φ0.
     enum Event { kMode, kTip, kJaw2, kBudget, kJam, kTipTouch, kFaceTouch, kBesideEnd, kEvents };
-    // With hull material behind the face's line the pivot's hull neighbours no longer bound what
-    // meets the face next: any core vertex within the face's span that has come onto its line (past
-    // the rounding of a flush end) is watched, signed so that a grid step cannot pass it by; the
-    // material deep behind jaw 1's back (clear of it) aside.
-    auto face_met = [&](const State& st) {
-      Placed& at = place(st.c, st.theta);
-      const double back = -(pb.jaw_thickness + 2 * kappa);
-      for (std::size_t k = 0; k < cores.size(); ++k) {
-        const double mid_x = placed_mids(at)[k].x() - kappa - st.face;
-        if (mid_x - bound_radius[k] > 0 || mid_x + bound_radius[k] < back) continue;
-        for (const Vec2& p : placed_core(at, k)) {
-          const double depth = p.x() - kappa - st.face;
-          if (std::abs(p.y()) <= face_end && depth < -kOnFace * d && depth > back) return true;
-        }
-      }
-      return false;
-    };
     // Sticking, the travel grows with φ all the way to phi_limit (ds/dφ keeps its sign before the
     // asymptote), so the segment's end bounds it: where that rules out the step budget and jaw 2
     // (the hull within its circle about the centre), the grid need not solve the pose.
@@ -1261,7 +1251,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         case kFaceTouch: {
           if (!beside) return false;
           const State st = at(phi);
-          return face_met(st);
+          return onto_face(st.c, st.theta, st.face, nullptr, nullptr);  // (the pivot's own depth is 0)
         }
         case kBesideEnd: {
           if (!beside) return false;
@@ -1378,8 +1368,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         Touch on_face;
         on_face.core = placed(pivot, c, theta);
         on_face.normal = Vec2(1, 0);
-        const Touch other = second_touch(kFacePiece, c, theta, face, on_face);
-        if (other.gap > kOnFace * d) return fallback("a vertex onto jaw 1's face that the contacts do not find");
+        Touch other;
+        onto_face(c, theta, face, nullptr, &other);
         return two_contacts(on_face, other, "two contacts on jaw 1's face, one of them not the pivot's hull neighbour");
       }
       case kBesideEnd: return pushes_on("the part reaches beside jaw 1's end", segment + 1);
