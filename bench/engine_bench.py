@@ -136,7 +136,7 @@ def main():
         return
 
     rows = []
-    disagreements = []  # (scenario, cell, index, box2d, events, reference or "", box2d ×16, events ×16)
+    disagreements = []  # (scenario, cell, index, box2d, events, reference or "", box2d ×16, events ×16, watershed)
     pooled_ref_turn = {"box2d": [], "events": []}  # every cell's |turn − reference's|
     all_reasons = collections.Counter()
     all_handovers = collections.Counter()  # events where the analytic push handed Box2D the rest
@@ -145,7 +145,7 @@ def main():
             for cell, (pos, ori) in CELLS.items():
                 unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
                 tag = f"{name}_{cell}"
-                box, box_rows = evaluate(args.binary, config, args.samples, unc, tmp, tag + "_b")
+                box, box_rows = evaluate(args.binary, config, args.samples, unc + ["simulation.engine=box2d"], tmp, tag + "_b")
                 ev, ev_rows, reasons, handovers = evaluate_events(args.binary, config, args.samples, unc, tmp,
                                                                   tag + "_e")
                 all_reasons.update(reasons)
@@ -208,7 +208,7 @@ def main():
     lines = [BEGIN, "## Event engine, stages 1 and 2: the analytic push, the close's static test (issue 29)", "",
              f"`nice python3 bench/engine_bench.py --samples {args.samples} --reference-samples "
              f"{args.reference_samples} --callgrind-samples {args.callgrind_samples}` on {cpu_model()}. "
-             "`simulation.engine=events` solves the push while jaw 1 alone touches the part (in closed form on its "
+             "`simulation.engine=events` (the default) solves the push while jaw 1 alone touches the part (in closed form on its "
              "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
              "Box2D the rest of the push (its last half step to jaw 2; a push ending stably flush is carried through "
              "the settle window in closed form) and the close, which ends once the contacts bearing the squeeze are "

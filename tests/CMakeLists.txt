@@ -23,11 +23,11 @@ gtest_discover_tests(pushgrasp_tests TEST_FILTER "-${PUSHGRASP_SLOW_TESTS}" DISC
   PROPERTIES TIMEOUT 600 LABELS fast)
 gtest_discover_tests(pushgrasp_tests TEST_FILTER "${PUSHGRASP_SLOW_TESTS}" TEST_LIST pushgrasp_slow_tests
   DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
-# The physics tests once more on the event engine (test_parts.h's TestSimulationOptions): both engines
+# The physics tests once more on Box2D throughout (test_parts.h's TestSimulationOptions): both engines
 # are held to the same theory.
-add_test(NAME physics_on_events_engine COMMAND pushgrasp_tests
+add_test(NAME physics_on_box2d_engine COMMAND pushgrasp_tests
   --gtest_filter=*PushFunction.*:PushTheory.*:SqueezeFunction.*:Fidelity.*:Outcome.*:OutcomeScenes.*:Simulator.*:SimulatorShape.*:CornerCases.*)
-set_tests_properties(physics_on_events_engine PROPERTIES TIMEOUT 900 ENVIRONMENT PUSHGRASP_TEST_ENGINE=events LABELS slow)
+set_tests_properties(physics_on_box2d_engine PROPERTIES TIMEOUT 900 ENVIRONMENT PUSHGRASP_TEST_ENGINE=box2d LABELS slow)
 
 # The include order (docs/design.md, "Pipeline and modules"): a module includes only those below it,
 # no two files include each other; and the checker catches each break on trees of its own.

@@ -28,9 +28,10 @@ struct BothEngines {
 };
 BothEngines RunBoth(const Polygon& outline) {
   const Part part = MakePart("part", outline);
-  SimulationOptions events;
+  SimulationOptions box2d, events;
+  box2d.engine = Engine::kBox2d;
   events.engine = Engine::kEvents;
-  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
+  const Scene box2d_scene(part, StandardGripper(), box2d), events_scene(part, StandardGripper(), events);
   const Grasp grasp = CentredGrasp(part, 0, 3);
   BothEngines both;
   both.box2d = RunOnce(box2d_scene, grasp, PoseError{0, 0, 0});
@@ -79,7 +80,7 @@ TEST(EventEngine, EveryEarlyEndIsHeldAtMuAndKeepsBox2dsOutcome) {
   const Part part = MakePart("tape", TapeDispenserPolygon());
   SimulationOptions events;
   events.engine = Engine::kEvents;
-  const Scene box2d_scene(part, StandardGripper()), events_scene(part, StandardGripper(), events);
+  const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), events_scene(part, StandardGripper(), events);
   Simulator box2d(box2d_scene), engine(events_scene);
   Grasp grasp;
   grasp.center = Vec2(75, 30);  // the default scenario's grasp

@@ -69,6 +69,8 @@ std::map<std::string, std::string> Fields(const Scenario& s) {
   fields["part.vertices+holes"] = polygons;
   fields["part.centroid"] = Bits(s.part.centroid.x()) + "," + Bits(s.part.centroid.y());
   fields["part.mean_radius"] = Bits(s.part.mean_radius);
+  // The record says which engine ran: the reference accuracy's is always Box2D, whatever was asked.
+  fields["simulation.engine"] = ToString(EngineInUse(s.simulation));
   return fields;
 }
 
@@ -106,7 +108,7 @@ const std::vector<std::string> kEverySection = {
     "evaluation.seed=987654321987",
     "evaluation.success=force_closure",
     "simulation.accuracy=default",
-    "simulation.engine=events",
+    "simulation.engine=box2d",
     "simulation.step_scale=0.75",
     "simulation.max_steps=12345",
     "simulation.settle_travel=0.06",

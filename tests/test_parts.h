@@ -33,9 +33,10 @@ inline SimulationOptions Box2dOptions() {
   return options;
 }
 
-// The simulation options of the physics tests (push_theory, fidelity, simulator): the engine is
-// Box2D's unless PUSHGRASP_TEST_ENGINE=events, so that one suite holds both engines to the same
-// theory (docs/physics.md, "Engines"). An unknown name fails loudly rather than test Box2D twice.
+// The simulation options of the physics tests (push_theory, fidelity, simulator): the default
+// engine (events) unless PUSHGRASP_TEST_ENGINE names another, so that one suite holds both engines
+// to the same theory (docs/physics.md, "Engines"). An unknown name fails loudly rather than test one
+// engine twice.
 inline SimulationOptions TestSimulationOptions() {
   SimulationOptions options;
   if (const char* name = std::getenv("PUSHGRASP_TEST_ENGINE"); name != nullptr && *name != '\0') {

@@ -40,7 +40,7 @@ std::optional<Engine> EngineFromString(std::string_view name);
 // edge on the face, the centroid strictly between the contacts), the close when every contact sticks.
 struct SimulationOptions {
   Accuracy accuracy = Accuracy::kDefault;
-  Engine engine = Engine::kBox2d;
+  Engine engine = Engine::kEvents;
   double step_scale = 1.0;      // multiplies every step length (0.5 halves the step)
   int max_steps = 20000;        // step budget for one push-grasp, in default steps (the reference gets
                                 // as many of its 16x shorter ones as give the same travel); past it: not_settled
