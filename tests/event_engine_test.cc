@@ -28,10 +28,9 @@ struct BothEngines {
 };
 BothEngines RunBoth(const Polygon& outline) {
   const Part part = MakePart("part", outline);
-  SimulationOptions box2d, events;
-  box2d.engine = Engine::kBox2d;
+  SimulationOptions events;
   events.engine = Engine::kEvents;
-  const Scene box2d_scene(part, StandardGripper(), box2d), events_scene(part, StandardGripper(), events);
+  const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), events_scene(part, StandardGripper(), events);
   const Grasp grasp = CentredGrasp(part, 0, 3);
   BothEngines both;
   both.box2d = RunOnce(box2d_scene, grasp, PoseError{0, 0, 0});

@@ -655,14 +655,20 @@ EngineAgreement CompareWithBox2d(const Part& part, const Grasp& grasp, int n, un
   return r;
 }
 
-// The event engine against Box2D on common starts of the tape dispenser: the same outcomes but for
-// a few near a watershed, and the push's final angle within Box2D's own resolution.
-TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
-  const Part part = MakePart("tape", TapeDispenserPolygon());
+// The tape dispenser's grasp of these tests: across its centroid at 0°, 170 mm open.
+Grasp TapeGrasp(const Part& part) {
   Grasp grasp;
   grasp.center = part.centroid;
   grasp.angle = 0;
   grasp.opening = 170;
+  return grasp;
+}
+
+// The event engine against Box2D on common starts of the tape dispenser: the same outcomes but for
+// a few near a watershed, and the push's final angle within Box2D's own resolution.
+TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
+  const Part part = MakePart("tape", TapeDispenserPolygon());
+  const Grasp grasp = TapeGrasp(part);
   const int n = 200;
   const EngineAgreement r = CompareWithBox2d(part, grasp, n, 11, 8, 5);
   ASSERT_GT(r.solved, n / 2);
@@ -675,10 +681,7 @@ TEST(EventPush, AgreesWithBox2dOnCommonStarts) {
 // steps have it, within Box2D's resolution.
 TEST(EventPush, StepRecordsShowThePushWhereBox2dStepsIt) {
   const Part part = MakePart("tape", TapeDispenserPolygon());
-  Grasp grasp;
-  grasp.center = part.centroid;
-  grasp.angle = 0;
-  grasp.opening = 170;
+  const Grasp grasp = TapeGrasp(part);
   SimulationOptions events;
   events.engine = Engine::kEvents;
   const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), events_scene(part, StandardGripper(), events);
