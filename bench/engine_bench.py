@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""The event engine against Box2D (issue 29, stages 1 and 2): on the bundled scenarios and on held-out parts
+"""The event engine against Box2D (issue 29, stages 1 to 3's first case): on the bundled scenarios and on held-out parts
 (bench/fidelity_bench.py's, invented there; nothing was tuned on them), at narrow (0.055·d, 5°) and
 wide (0.3·d, 30°) uncertainty, on common samples: outcome agreement of `simulation.engine=events`
 with `box2d` and of both with `--accuracy reference`, the final turn's difference events − box2d where
-both succeed, the fallback rate and the fallbacks' reasons (PUSHGRASP_FALLBACK_REASONS=1); instructions per sample (callgrind, 1 thread) of both engines in one
+both succeed, the fallback rate and the fallbacks' reasons, the grasps held at first touch
+(PUSHGRASP_FALLBACK_REASONS=1); instructions per sample (callgrind, 1 thread) of both engines in one
 run; and that engine=events gives the same results at 1 and 2 threads. Writes its section of
 bench/RESULTS.md.
 
@@ -52,7 +53,7 @@ def evaluate_events(binary, config, samples, sets, tmp, tag):
     def tally(kind):
         return collections.Counter(line.split(": ", 1)[1] for line in run.stderr.splitlines()
                                    if line.startswith(f"pushgrasp {kind}: "))
-    return json.loads(run.stdout), rows, tally("fallback"), tally("hand-over")
+    return json.loads(run.stdout), rows, tally("fallback"), tally("hand-over"), sum(tally("held").values())
 
 
 def simulate_outcome(binary, config, row, sets, turn_deg=0.0):
@@ -131,7 +132,7 @@ def main():
                     continue
                 for cell, (pos, ori) in CELLS.items():
                     unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
-                    ev, _, reasons, _ = evaluate_events(args.binary, config, args.samples, unc, tmp, name + cell)
+                    ev, _, reasons, _, _ = evaluate_events(args.binary, config, args.samples, unc, tmp, name + cell)
                     print(f"{name} {cell}: {ev['fallbacks']}/{args.samples}: {reasons_text(reasons)}", flush=True)
         return
 
@@ -146,8 +147,8 @@ def main():
                 unc = [f"uncertainty.position_std={pos * d:.6g}", f"uncertainty.orientation_std_deg={ori}"]
                 tag = f"{name}_{cell}"
                 box, box_rows = evaluate(args.binary, config, args.samples, unc + ["simulation.engine=box2d"], tmp, tag + "_b")
-                ev, ev_rows, reasons, handovers = evaluate_events(args.binary, config, args.samples, unc, tmp,
-                                                                  tag + "_e")
+                ev, ev_rows, reasons, handovers, held = evaluate_events(args.binary, config, args.samples, unc, tmp,
+                                                                        tag + "_e")
                 all_reasons.update(reasons)
                 all_handovers.update(handovers)
                 n_ref = args.reference_samples
@@ -173,7 +174,7 @@ def main():
                        "turn_median": statistics.median(solved) if solved else 0.0,
                        "turn_p99": quantile(solved, 0.99), "turn_over_0_1": sum(x > 0.1 for x in solved),
                        "turn_solved": len(solved), "reasons": reasons_text(reasons),
-                       "handovers": sum(handovers.values()),
+                       "handovers": sum(handovers.values()), "held": held,
                        "ref_turn": {e: (statistics.median(v) if v else float("nan"), quantile(v, 0.99))
                                     for e, v in ref_turn.items()}}
                 rows.append(row)
@@ -205,14 +206,18 @@ def main():
     same = sum(r["same"] for r in rows)
     fallbacks = sum(r["fallbacks"] for r in rows)
     n_ref = sum(r["n_ref"] for r in rows)
-    lines = [BEGIN, "## Event engine, stages 1 and 2: the analytic push, the close's static test (issue 29)", "",
+    held = sum(r["held"] for r in rows)
+    lines = [BEGIN, "## Event engine, stages 1 to 3's first case: the analytic push, the grasp held at first touch, "
+             "the close's static test (issue 29)", "",
              f"`nice python3 bench/engine_bench.py --samples {args.samples} --reference-samples "
              f"{args.reference_samples} --callgrind-samples {args.callgrind_samples}` on {cpu_model()}. "
              "`simulation.engine=events` (the default) solves the push while jaw 1 alone touches the part (in closed form on its "
              "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
              "Box2D the rest of the push (its last half step to jaw 2; a push ending stably flush is carried through "
              "the settle window in closed form) and the close, which ends once the contacts bearing the squeeze are "
-             "in force closure at μ (stage 2); at an event the solver does not go past (two contacts on jaw 1 of "
+             "in force closure at μ (stage 2), unless the push, carried on to jaw 2's first touch, is held there "
+             "(stage 3's first case: force closure at μ, no motion of the squeeze consistent with the contacts; "
+             "docs/physics.md, \"Held at first touch\"); at an event the solver does not go past (two contacts on jaw 1 of "
              "which one slides, the part beside jaw 1's end) Box2D pushes on from its state; a sample it "
              "cannot solve exactly from its start runs on Box2D from the start (a fallback). Same seed (1), common samples; "
              "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts below the line (bench/fidelity_bench.py's; "
@@ -239,9 +244,11 @@ def main():
               + "; ".join(f"{e} {statistics.median(v):.3f}° / {quantile(v, 0.99):.2f}°" for e, v in pooled_ref_turn.items())
               + ".", "",
               "Fallbacks by reason (PushEnd::reason; per cell, most frequent first):", "",
-              "| scenario | cell | fallbacks | reasons | Box2D pushes on from an event |", "|---|---|---|---|---|"]
-    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} | {r['handovers']} |" for r in rows]
-    lines += ["", f"All cells: {reasons_text(all_reasons)}.", "",
+              "| scenario | cell | fallbacks | reasons | Box2D pushes on from an event | held at first touch |",
+              "|---|---|---|---|---|---|"]
+    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} | {r['handovers']} | {r['held']} |"
+              for r in rows]
+    lines += ["", f"All cells: {reasons_text(all_reasons)}. Held at first touch: {held} of {total} samples.", "",
               "Where the analytic push handed Box2D the rest at an event it does not go past (not a fallback: "
               f"the push up to there is the solver's), all cells: {reasons_text(all_handovers)}.", "",
               "Every sample where the engines disagree, replayed with `simulation.window_scale=16` on both (the "

@@ -8,6 +8,7 @@ pushgrasp_add_module(evaluator
   src/pregrasp.cc
   src/simulator.cc
   src/box2d_engine.cc
+  src/event_close.cc
   src/event_push.cc
   src/quasi_static.cc
   src/event_engine.cc

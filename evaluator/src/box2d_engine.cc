@@ -270,6 +270,11 @@ struct Box2dEngine::State {
 
   double jaw_half_x_user = 0;
   double step_user() const { return step / scale; }
+  // The steps Push's settle window ends after, its history spanning the window from the first
+  // step's sample.
+  int SettleWindowSteps() const {
+    return static_cast<int>(std::ceil(scene->options().settle_travel * window_scale * kSimDiameter / step - 1e-9)) + 1;
+  }
   // Jaws placed at contact start with this much overlap [user units], so that Box2D has the contact
   // from the first step instead of running a step into the part.
   double contact_overlap() const { return 0.5 * b2_linearSlop / scale; }
@@ -321,6 +326,15 @@ struct Box2dEngine::State {
   void UpdatePieceFixtures(bool* any_destroyed);
   b2Fixture* AddPieceFixture(std::size_t i);
   void SetPartMass();
+  // The analytic push's step records: the trace at each step's travel, `end` at the last (jaw 2
+  // stands at the opening until the close).
+  void RecordPushStep(const Grasp& grasp, const PushState& at, int step) {
+    detail->step_records.push_back({"push", PartPoseAt(at.center, at.theta), at.jaw1_face, 0.5 * grasp.opening, step});
+  }
+  void RecordPushSteps(const Grasp& grasp, const PushEnd& push, const PushState& end, int push_steps) {
+    for (int step = 1; step <= push_steps; ++step)
+      RecordPushStep(grasp, step < push_steps && step <= static_cast<int>(push.trace.size()) ? push.trace[step - 1] : end, step);
+  }
   void Record(const char* name) {
     if (detail) detail->phases.push_back({name, PartPoseNow(), Jaw1Surface(), Jaw2Surface(), steps});
   }
@@ -981,6 +995,7 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
   if (push) {
     push->hull = s.contact_hull;
     push->pieces = s.contact_pieces;
+    push->piece_excess = s.piece_excess;
     push->skin = kSkin / s.scale;
     push->mean_radius = s.mean_radius;
     push->mu = s.mu;
@@ -1025,46 +1040,78 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
   s.analytic_rest = !s.reference;
   // The budget is jaw travel: the analytic push's counts as the steps it replaced.
   const int push_steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
-  // Its step records: the trace at each step's travel, the last at the push's end (jaw 2 stands at
-  // the opening until the close).
-  auto record_push = [&](const PushState& at, int step) {
-    s.detail->step_records.push_back({"push", s.PartPoseAt(at.center, at.theta), at.jaw1_face, 0.5 * grasp.opening, step});
-  };
-  const PushState push_end{push.center, push.theta, push.jaw1_face, push.travel};
-  if (s.record_steps)
-    for (int step = 1; step <= push_steps; ++step)
-      record_push(step < push_steps && step <= static_cast<int>(push.trace.size()) ? push.trace[step - 1] : push_end, step);
-  if (push.stable_flush && !s.reference) {
-    // Resting stably on jaw 1, the part is carried along unturned: Push's settle window would end
-    // after the steps below (its history spans the window from the first step's sample) with the
-    // part moved that far along +x, unless jaw 2 is within reach by then. So it starts the close
-    // there instead (docs/physics.md, "Engines").
-    const SimulationOptions& o = scene_.options();
-    const int window_steps = static_cast<int>(std::ceil(o.settle_travel * s.window_scale * kSimDiameter / s.step - 1e-9)) + 1;
-    const double carried = window_steps * s.step_user();
-    const double half_opening = 0.5 * grasp.opening;  // jaw 2's face until the close
-    const double room = half_opening - ExtentBetween(s.pieces_local, s.piece_bounds, push.theta, push.center,
-                                                     0.5 * scene_.gripper().jaw_length,
-                                                     push.jaw1_face + s.contact_overlap(), half_opening,
-                                                     b2_linearSlop / s.scale, nullptr, s.extreme_pieces)
-                                           .max_x;
-    if (room > carried + 3 * s.step_user() && push_steps + window_steps < s.step_budget) {
-      if (s.record_steps)
-        for (int step = 1; step <= window_steps; ++step) {
-          const double moved = step * s.step_user();
-          record_push({push.center + Vec2(moved, 0), push.theta, push.jaw1_face + moved, push.travel + moved}, push_steps + step);
-        }
-      s.SetUpWorld(grasp, pose, push.center + Vec2(carried, 0), push.jaw1_face + carried + s.contact_overlap());
-      s.steps = push_steps + window_steps;
-      s.Record("push");
-      return s.CloseAndJudge(false);
-    }
+  auto record_push = [&](const PushState& at, int step) { s.RecordPushStep(grasp, at, step); };
+  if (s.record_steps) s.RecordPushSteps(grasp, push, {push.center, push.theta, push.jaw1_face, push.travel}, push_steps);
+  if (const double carried = SettleCarry(grasp, push); carried > 0) {
+    const int window_steps = s.SettleWindowSteps();
+    if (s.record_steps)
+      for (int step = 1; step <= window_steps; ++step) {
+        const double moved = step * s.step_user();
+        record_push({push.center + Vec2(moved, 0), push.theta, push.jaw1_face + moved, push.travel + moved}, push_steps + step);
+      }
+    s.SetUpWorld(grasp, pose, push.center + Vec2(carried, 0), push.jaw1_face + carried + s.contact_overlap());
+    s.steps = push_steps + window_steps;
+    s.Record("push");
+    return s.CloseAndJudge(false);
   }
   s.SetUpWorld(grasp, pose, push.center, push.jaw1_face + s.contact_overlap());
   s.steps = push_steps;
   bool reached_jaw2 = false;
   if (const std::optional<Outcome> ended = s.Push(&reached_jaw2)) return s.Finish(*ended);
   return s.CloseAndJudge(reached_jaw2);
+}
+
+Outcome Box2dEngine::FinishHeld(const Grasp& grasp, const PushEnd& push, const HeldGrasp& held, SimulationResult* detail,
+                                bool record_steps) {
+  State& s = *state_;
+  if (detail) *detail = SimulationResult{};
+  s.detail = detail;
+  const int push_steps = static_cast<int>(std::ceil(held.at.travel / s.step_user()));
+  s.steps = push_steps + 1;  // and the close's step, in which Box2D finds it held
+  if (detail) {
+    const Pose2 pose = s.PartPoseAt(held.at.center, held.at.theta);
+    const PhaseRecord push_record{"push", pose, held.at.jaw1_face, 0.5 * grasp.opening, push_steps};
+    const PhaseRecord close_record{"close", pose, held.at.jaw1_face, held.jaw2_face, s.steps};
+    if (record_steps) {
+      // The push's trace, then the part carried on to where it is held, in a straight line.
+      const PushState end{push.center, push.theta, push.jaw1_face, push.travel};
+      for (int step = 1; step <= push_steps; ++step) {
+        const double travel = step * s.step_user();
+        if (travel <= push.travel) {
+          s.RecordPushStep(grasp, step <= static_cast<int>(push.trace.size()) ? push.trace[step - 1] : end, step);
+          continue;
+        }
+        const double f = std::min(1.0, (travel - push.travel) / (held.at.travel - push.travel));
+        s.RecordPushStep(grasp, {end.center + f * (held.at.center - end.center), end.theta + f * (held.at.theta - end.theta),
+                                 end.jaw1_face + f * (held.at.jaw1_face - end.jaw1_face), end.travel + f * (held.at.travel - end.travel)},
+                         step);
+      }
+      detail->step_records.push_back(close_record);
+    }
+    detail->phases = {push_record, close_record};
+    detail->contacts = held.contacts;
+    detail->jaw_separation = held.jaw2_face - held.at.jaw1_face;
+  }
+  return s.Finish(Outcome::kForceClosure);
+}
+
+double Box2dEngine::TouchTolerance() const { return b2_linearSlop / state_->scale; }
+
+double Box2dEngine::SettleCarry(const Grasp& grasp, const PushEnd& push) const {
+  const State& s = *state_;
+  if (!push.stable_flush || s.reference) return 0;
+  // Resting stably on jaw 1, the part is carried along unturned: Push's settle window would end
+  // after its steps with the part moved that far along +x, unless jaw 2 is within reach by then.
+  // So the close starts there instead (docs/physics.md, "Engines").
+  const int window_steps = s.SettleWindowSteps();
+  const double carried = window_steps * s.step_user();
+  const double half_opening = 0.5 * grasp.opening;  // jaw 2's face until the close
+  const double room = half_opening - ExtentBetween(s.pieces_local, s.piece_bounds, push.theta, push.center,
+                                                   0.5 * scene_.gripper().jaw_length, push.jaw1_face + s.contact_overlap(),
+                                                   half_opening, b2_linearSlop / s.scale, nullptr, s.extreme_pieces)
+                                         .max_x;
+  const int push_steps = static_cast<int>(std::ceil(push.travel / s.step_user()));
+  return room > carried + 3 * s.step_user() && push_steps + window_steps < s.step_budget ? carried : 0;
 }
 
 Outcome Box2dEngine::State::CloseAndJudge(bool reached_jaw2) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 
+#include "event_close.h"
 #include "event_push.h"
 #include "simulation_engine.h"
 
@@ -28,6 +29,17 @@ class Box2dEngine final : public SimulationEngine {
   // test), its close and the verdict. `record_steps` records the analytic push's trace as the steps
   // it replaced, then Box2D's.
   Outcome CloseFrom(const Grasp& grasp, const PushEnd& push, SimulationResult* detail, bool record_steps);
+  // After Begin: the grasp held at jaw 2's first touch (HeldAtFirstTouch), in force closure,
+  // recorded as Box2D's push to there and one step of its close.
+  Outcome FinishHeld(const Grasp& grasp, const PushEnd& push, const HeldGrasp& held, SimulationResult* detail,
+                     bool record_steps);
+  // Box2D's resting overlap of a contact that bears [user units]: a point this close to touching
+  // touches (HeldAtFirstTouch's tolerance).
+  double TouchTolerance() const;
+  // After a push that ends resting stably flush on jaw 1: the travel Box2D's settle window carries
+  // the part along before the close [user units], or 0 where jaw 2 is within reach by then and
+  // Box2D pushes on (CloseFrom's carry, HeldAtFirstTouch's `settle_carry`).
+  double SettleCarry(const Grasp& grasp, const PushEnd& push) const;
 
  private:
   struct State;

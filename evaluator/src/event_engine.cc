@@ -1,20 +1,22 @@
-// The event engine (issue 29, stages 1 and 2): the push solved in closed form (event_push.h), the
-// close stepped in Box2D from where the push left the part and ended by the analytic static test
-// (Box2dEngine::CloseFrom). A sample whose push the solver does not handle exactly runs on Box2D
-// from the start, and is counted (FellBack).
+// The event engine (issue 29, stages 1 to 3's first case): the push solved in closed form
+// (event_push.h); where jaw 2's first touch already holds the part, the grasp ends there
+// (event_close.h); else the close is stepped in Box2D from where the push left the part and ended by
+// the analytic static test (Box2dEngine::CloseFrom). A sample whose push the solver does not handle
+// exactly runs on Box2D from the start, and is counted (FellBack).
 #include <cstdio>
 #include <cstdlib>
 
 #include "box2d_engine.h"
+#include "event_close.h"
 #include "event_push.h"
 #include "simulation_engine.h"
 
 namespace pushgrasp {
 namespace {
 
-// PUSHGRASP_FALLBACK_REASONS=1: every fallback's reason on stderr, one line each, and every hand-over's
-// before the push's end (bench/engine_bench.py tallies them); a diagnostic, so it is read from the
-// environment, not a scenario key.
+// PUSHGRASP_FALLBACK_REASONS=1: every fallback's reason on stderr, one line each, every hand-over's
+// before the push's end, and every grasp held at first touch (bench/engine_bench.py tallies them); a
+// diagnostic, so it is read from the environment, not a scenario key.
 const bool kPrintReasons = [] {
   const char* v = std::getenv("PUSHGRASP_FALLBACK_REASONS");
   return v != nullptr && v[0] == '1';
@@ -40,7 +42,12 @@ class EventEngine final : public SimulationEngine {
     fell_back_ = push.kind == PushEnd::Kind::kFallback;
     if (kPrintReasons && !push.reason.empty())
       std::fprintf(stderr, "pushgrasp %s: %s\n", fell_back_ ? "fallback" : "hand-over", push.reason.c_str());
+    const std::optional<HeldGrasp> held =
+        fell_back_ ? std::nullopt
+                   : HeldAtFirstTouch(problem, push, box2d_.TouchTolerance(), box2d_.SettleCarry(grasp, push));
+    if (kPrintReasons && held) std::fprintf(stderr, "pushgrasp held: at jaw 2's first touch\n");
     const Outcome outcome = fell_back_ ? box2d_.Run(grasp, error, detail, variation, record_steps)
+                            : held     ? box2d_.FinishHeld(grasp, push, *held, detail, record_steps)
                                        : box2d_.CloseFrom(grasp, push, detail, record_steps);
     if (detail) {
       detail->engine = Engine::kEvents;

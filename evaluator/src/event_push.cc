@@ -1052,6 +1052,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           hand_over(c, theta, face, travel, segment + 1);
           return TipExit::kDone;
         case kReachJaw2:
+          end.at_jaw2 = true;
+          end.omega = rate(st, &end.velocity);
           hand_over(c, theta, face, travel, segment + 1);
           return TipExit::kDone;
         case kOverBudget:
@@ -1350,8 +1352,14 @@ PushEnd AnalyticPush(const PushProblem& pb) {
       case kTip:  // on to the face's end: integrated from here
         pivot = -1;
         break;
-      case kJaw2:  // Box2D makes the contact (with any feature of jaw 2)
+      case kJaw2: {  // Box2D makes the contact (with any feature of jaw 2)
+        end.at_jaw2 = true;
+        const Twist tw = ContactTwist(placed(pivot, c, theta) - Vec2(kappa, 0) - c, Vec2(1, 0), rho, mu,
+                                      sticking ? 0 : static_cast<int>(sigma));
+        end.velocity = tw.v;
+        end.omega = tw.omega;
         return hand_over(c, theta, face, travel, segment + 1);
+      }
       case kBudget: return fallback("the push outlasts the step budget");
       case kJam: return fallback("a sliding contact that jams");
       case kTipTouch: {

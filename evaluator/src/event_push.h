@@ -17,6 +17,8 @@ struct PushProblem {
                             // mass, part frame (counter-clockwise)
   std::vector<Polygon> pieces;  // the cores themselves (convex, counter-clockwise): what jaw 1's tips
                                 // meet on a non-convex part; empty: the hull's
+  std::vector<double> piece_excess;  // per piece: how far its surface lies outside the real one (a
+                                    // sliver too thin to shrink by the skin keeps its outline), else 0
   double skin = 0;          // every core point is a disc of this radius (Box2D's polygon skin)
   double mean_radius = 0;   // ρ̄ about the centre of mass: rotational inertia m·ρ̄²
   double mu = 0;            // jaw friction
@@ -58,6 +60,9 @@ struct PushEnd {
   // kHandOver on Mason's stable push (an edge flush on jaw 1's face, the centre of mass's foot
   // strictly inside it): from here jaw 1 carries the part along unturned (Box2D's settle window).
   bool stable_flush = false;
+  bool at_jaw2 = false;     // kHandOver within jaw 2's reach (PushProblem::jaw2_reach), the part
+  Vec2 velocity{0, 0};      // then moving at this twist per unit of jaw travel (its centre of
+  double omega = 0;         // mass's velocity, its angular velocity)
   int segments = 0;         // closed-form segments solved
   // With PushProblem::trace_step: the push at each of its multiples short of `travel` (for step
   // records; tracing changes nothing else).

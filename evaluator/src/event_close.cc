@@ -1,0 +1,455 @@
+// Held at first touch (event_close.h; docs/physics.md, "Held at first touch").
+//
+// Each jaw is modelled as Box2D has it (event_push.h): a flat face whose core segment lies a skin
+// κ behind the face, |y| ≤ face_end, and two tip circles of radius R centred R behind the face at
+// y = ±(h − R); the part is its convex cores, each point a disc of radius κ. A core point touches
+// the face at gap 0 = its distance beyond the face line less κ, a tip at its distance from the
+// circle's centre less R + κ.
+#include "event_close.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "quasi_static.h"
+
+namespace pushgrasp {
+namespace {
+
+constexpr double kBears = 1e-5;    // a contact this close to touching [diameters] bears (the carried
+                                   // push's linearisation leaves less; Box2D's squeeze presses more)
+constexpr double kOnTip = 0.05;    // a tip contact's normal within this of the face's line: its end side
+constexpr int kRootTrials = 12;
+constexpr double kRootTolerance = 1e-11;  // jaw 2 touches within this [diameters]
+constexpr double kEdgeFriction = 1e-9;  // a cone's edge as a contact: friction that adds nothing
+constexpr double kFlush = 1e-9;         // a tip contact's normal this near the face's [rad]: on the face's line
+constexpr double kCarried = 0.02;  // the most travel [diameters] carried on to jaw 2 (the push hands
+                                   // over once a bound of jaw 2's gap, widened past its ends, is
+                                   // within reach: the gap itself may be a few steps more)
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kHorizon = 2 * kCarried;  // gaps are sought below this [diameters]: farther cores are skipped
+
+// Calls add(u) with the other coordinate of the points of a convex polygon clipped to the band
+// lo <= (its `axis` coordinate) <= hi that bound it: its vertices inside and where its edges cross
+// the band's borders.
+template <typename Add>
+void ClipToBand(const std::vector<Vec2>& poly, int axis, double lo, double hi, const Add& add) {
+  const int other = 1 - axis;
+  Vec2 prev = poly.back();
+  for (const Vec2& v : poly) {
+    if (v[axis] >= lo && v[axis] <= hi) add(v[other]);
+    for (const double border : {lo, hi})
+      if ((prev[axis] - border) * (v[axis] - border) < 0)
+        add(prev[other] + (v[other] - prev[other]) * (border - prev[axis]) / (v[axis] - prev[axis]));
+    prev = v;
+  }
+}
+
+// The extent in x of convex polygons clipped to a band of y.
+struct Extent {
+  double min_x = kInf, max_x = -kInf;
+  void Add(const std::vector<Vec2>& poly, double lo, double hi) {
+    ClipToBand(poly, 1, lo, hi, [this](double x) {
+      min_x = std::min(min_x, x);
+      max_x = std::max(max_x, x);
+    });
+  }
+};
+
+// Whether a convex polygon clipped to the band lo <= x <= hi reaches within |y| < reach.
+bool ReachesInBandX(const std::vector<Vec2>& poly, double lo, double hi, double reach) {
+  double min_y = kInf, max_y = -kInf;
+  ClipToBand(poly, 0, lo, hi, [&](double y) {
+    min_y = std::min(min_y, y);
+    max_y = std::max(max_y, y);
+  });
+  return min_y < reach && max_y > -reach;
+}
+
+// A lower bound of p's distance from a convex polygon (counter-clockwise) outside it: the most it
+// lies beyond any edge's line (separating axes).
+double SeparationBound(const std::vector<Vec2>& poly, const Vec2& p) {
+  double most = -kInf;
+  Vec2 prev = poly.back();
+  for (const Vec2& v : poly) {
+    const Vec2 e = v - prev;
+    most = std::max(most, Cross(p - prev, e) / e.norm());
+    prev = v;
+  }
+  return most;
+}
+
+// The point of a convex polygon nearest p, whether it is a vertex, and whether p is inside.
+struct Nearest {
+  Vec2 point{0, 0};
+  bool vertex = false, inside = true;
+};
+Nearest NearestPoint(const std::vector<Vec2>& poly, const Vec2& p) {
+  Nearest best;
+  double best_d2 = kInf;
+  Vec2 prev = poly.back();
+  for (const Vec2& v : poly) {
+    const Vec2 e = v - prev;
+    if (Cross(e, p - prev) < 0) best.inside = false;  // counter-clockwise: p right of an edge is outside
+    const double len2 = e.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - prev).dot(e) / len2, 0.0, 1.0) : 0.0;
+    const Vec2 q = prev + t * e;
+    if ((q - p).squaredNorm() < best_d2) {
+      best_d2 = (q - p).squaredNorm();
+      best.point = q;
+      best.vertex = t == 0 || t == 1;
+    }
+    prev = v;
+  }
+  return best;
+}
+
+// A contact as the close sees it: how near touching it is, and the forces it can take (within
+// half_angle of the axis, jaw → part).
+struct Touching {
+  Contact contact;
+  double gap = 0;
+  Vec2 axis{1, 0};
+  double half_angle = 0;
+  double excess = 0;  // its piece's (PushProblem::piece_excess)
+};
+
+// One jaw as the close sees it: its face line and which way it faces.
+struct Jaw {
+  int number = 1;   // 1 or 2
+  double face = 0;  // the face's x (its real surface)
+  double side = 1;  // +1: jaw 1 (the part at larger x), −1: jaw 2
+};
+
+class Geometry {
+ public:
+  explicit Geometry(const PushProblem& pb)
+      : pb_(pb), kappa_(pb.skin), tip_y_(pb.half_length - pb.tip_radius), face_end_(tip_y_ - pb.skin),
+        own_hull_(pb.pieces.empty() ? std::vector<Polygon>{pb.hull} : std::vector<Polygon>{}),
+        cores_(pb.pieces.empty() ? own_hull_ : pb.pieces), mids_(cores_.size()), placed_(cores_.size()),
+        placed_done_(cores_.size(), 0) {
+    for (const Polygon& core : cores_) {
+      Vec2 mid(0, 0);
+      for (const Vec2& v : core) mid += v / static_cast<double>(core.size());
+      double radius = 0;
+      for (const Vec2& v : core) radius = std::max(radius, (v - mid).norm());
+      bounds_.push_back({mid, radius * (1 + 1e-12) + 1e-12 * pb.diameter});
+    }
+  }
+  bool Valid() const { return face_end_ > 0 && pb_.tip_radius > 0; }
+  // The part placed at a pose: the cores' bounding circles now, each core's vertices once asked for.
+  void Place(const Vec2& center, double theta) {
+    co_ = std::cos(theta), si_ = std::sin(theta), center_ = center;
+    for (std::size_t k = 0; k < cores_.size(); ++k) mids_[k] = Turn(bounds_[k].mid) + center;
+    std::fill(placed_done_.begin(), placed_done_.end(), 0);
+  }
+  const std::vector<Vec2>& Core(std::size_t k) const {
+    if (!placed_done_[k]) {
+      placed_[k].resize(cores_[k].size());
+      for (std::size_t i = 0; i < cores_[k].size(); ++i) placed_[k][i] = Turn(cores_[k][i]) + center_;
+      placed_done_[k] = 1;
+    }
+    return placed_[k];
+  }
+  // How far core k's bounding circle lies beyond the jaw's face line (negative: across it).
+  double Beyond(std::size_t k, const Jaw& jaw) const { return jaw.side * (mids_[k].x() - jaw.face) - bounds_[k].radius; }
+  bool WithinBand(std::size_t k, double lo, double hi) const {
+    return mids_[k].y() + bounds_[k].radius >= lo && mids_[k].y() - bounds_[k].radius <= hi;
+  }
+  // The jaw's face moved along x onto the placed part from near it, to its root of the gap by
+  // secants (a face contact's gap changes one for one with the face's travel, a tip contact's by its
+  // normal's x); false if it does not converge. `horizon`: as far as the face may have to go.
+  bool Touch(const Jaw& jaw, double* face, double horizon = kHorizon) const {
+    const double d = pb_.diameter;
+    double f0 = *face, g0 = Gap({jaw.number, f0, jaw.side}, horizon * d);
+    if (std::abs(g0) <= kRootTolerance * d) return true;
+    double f1 = f0 + jaw.side * g0, g1 = Gap({jaw.number, f1, jaw.side}, horizon * d);
+    for (int trial = 0; trial < kRootTrials && std::isfinite(g1); ++trial) {
+      if (std::abs(g1) <= kRootTolerance * d) {
+        *face = f1;
+        return true;
+      }
+      if (!(g1 != g0)) break;
+      const double f2 = f1 - g1 * (f1 - f0) / (g1 - g0);
+      f0 = f1, g0 = g1, f1 = f2, g1 = Gap({jaw.number, f1, jaw.side}, horizon * d);
+    }
+    return false;
+  }
+  double Excess(std::size_t k) const { return k < pb_.piece_excess.size() ? pb_.piece_excess[k] : 0.0; }
+  double Thickness() const { return std::min(pb_.jaw_thickness, 2 * pb_.diameter); }  // (∞: as deep as matters)
+  Vec2 TipCenter(const Jaw& jaw, double sign) const { return {jaw.face - jaw.side * pb_.tip_radius, sign * tip_y_}; }
+  // The least gap of the placed part to the jaw: its face within the face's span, and its tips.
+  // A core whose bounding circle is farther than the least gap so far cannot lessen it.
+  // Within the face's span a core wholly behind the jaw's back is clear of it; one reaching from
+  // there to in front of it passes through the jaw (−∞: the close is Box2D's).
+  // Beyond `horizon`, any value at least that (a core farther cannot lessen it: it is not looked at).
+  double Gap(const Jaw& jaw, double horizon = kInf) const {
+    double gap = horizon;
+    const double back = -(Thickness() + kappa_);
+    for (std::size_t k = 0; k < cores_.size(); ++k) {
+      if (!WithinBand(k, -face_end_, face_end_) || Beyond(k, jaw) - kappa_ >= gap) continue;
+      Extent e;
+      e.Add(Core(k), -face_end_, face_end_);
+      if (!(e.min_x <= e.max_x)) continue;  // the core misses the span
+      const double near = jaw.side > 0 ? e.min_x - jaw.face : jaw.face - e.max_x;  // across the face line: < 0
+      const double far = jaw.side > 0 ? e.max_x - jaw.face : jaw.face - e.min_x;
+      if (far < back) continue;
+      if (near < back) return -kInf;
+      gap = std::min(gap, near - kappa_);
+    }
+    for (const double sign : {-1.0, 1.0}) {
+      const Vec2 center = TipCenter(jaw, sign);
+      for (std::size_t k = 0; k < cores_.size(); ++k) {
+        if ((mids_[k] - center).norm() - bounds_[k].radius - pb_.tip_radius - kappa_ >= gap ||
+            SeparationBound(Core(k), center) - pb_.tip_radius - kappa_ >= gap)
+          continue;
+        const Nearest q = NearestPoint(Core(k), center);
+        gap = std::min(gap, (q.inside ? -1 : 1) * (q.point - center).norm() - pb_.tip_radius - kappa_);  // signed: continuous
+      }
+    }
+    return gap;
+  }
+  // Every point of the placed part within `tolerance` of touching the jaw, as Box2D reports one: on
+  // the face at the face's line, on a tip at the circle; and its friction cone, narrowed where Box2D
+  // may give it another normal (below).
+  // False where the close is Box2D's: a vertex where the face meets the arc, a contact on a tip's
+  // end side, or the part touching the jaw behind its tips' centres (its ends or back).
+  bool Contacts(const Jaw& jaw, double tolerance, std::vector<Touching>* out) const {
+    const double cone = std::atan(pb_.mu);
+    // Behind the tips' centres the jaw is a box of its thickness: the part, each core point a disc
+    // of radius κ, must not reach into it there (an edge along a tip's side may touch where the
+    // side begins, as the tip's circle does).
+    const double reach = pb_.half_length + kappa_ - tolerance, behind_tips = jaw.face - jaw.side * pb_.tip_radius,
+                 back = jaw.face - jaw.side * (Thickness() + kappa_);
+    for (std::size_t k = 0; k < cores_.size(); ++k)
+      if (Beyond(k, jaw) <= -pb_.tip_radius && ReachesInBandX(Core(k), std::min(behind_tips, back), std::max(behind_tips, back), reach))
+        return false;
+    // Box2D's face fixture ends with its corner cut from a skin short of the arc: within two skins
+    // of where the face meets the arc a contact may be with that corner, and its normal the face's or
+    // (a vertex against the corner) the part's edge's. An edge lying over the crest is held whichever
+    // of its normal and the face's Box2D gives it: its cone is the two cones' common part. A vertex
+    // there is Box2D's to close.
+    const double crest = 2 * kappa_;
+    const Vec2 face_normal(jaw.side, 0);
+    for (std::size_t k = 0; k < cores_.size(); ++k) {
+      if (Beyond(k, jaw) - kappa_ > tolerance) continue;
+      for (const Vec2& v : Core(k)) {
+        const double gap = jaw.side * (v.x() - jaw.face) - kappa_;
+        if (!(std::abs(v.y()) <= face_end_ && gap <= tolerance)) continue;
+        if (std::abs(v.y()) > tip_y_ - crest) return false;
+        out->push_back({{jaw.number, Vec2(jaw.face, v.y()), face_normal, false}, gap, face_normal, cone, Excess(k)});
+      }
+    }
+    for (const double sign : {-1.0, 1.0}) {
+      const Vec2 center = TipCenter(jaw, sign);
+      for (std::size_t k = 0; k < cores_.size(); ++k) {
+        if ((mids_[k] - center).norm() - bounds_[k].radius - pb_.tip_radius - kappa_ > tolerance) continue;
+        const Nearest q = NearestPoint(Core(k), center);
+        if (q.inside) return false;
+        const double distance = (q.point - center).norm(), gap = distance - pb_.tip_radius - kappa_;
+        if (!(gap <= tolerance)) continue;
+        const Vec2 n = (q.point - center) / distance;
+        if (!(n.x() * jaw.side >= kOnTip)) return false;
+        Touching t{{jaw.number, center + pb_.tip_radius * n, n, true}, gap, n, cone, Excess(k)};
+        if (std::abs(n.y()) * pb_.tip_radius < crest) {
+          if (q.vertex) return false;
+          t.axis = (n + face_normal).normalized();
+          t.half_angle -= 0.5 * std::acos(std::min(1.0, n.dot(face_normal)));
+          if (!(t.half_angle > 0)) return false;
+        }
+        out->push_back(t);
+      }
+    }
+    return true;
+  }
+
+ private:
+  const PushProblem& pb_;
+  double kappa_, tip_y_, face_end_;
+  std::vector<Polygon> own_hull_;       // the cores of a part given without pieces: its hull
+  const std::vector<Polygon>& cores_;
+  struct Bound {
+    Vec2 mid;
+    double radius;
+  };
+  std::vector<Bound> bounds_;  // a circle about each core (part frame)
+  Vec2 Turn(const Vec2& p) const { return {co_ * p.x() - si_ * p.y(), si_ * p.x() + co_ * p.y()}; }
+  double co_ = 1, si_ = 0;
+  Vec2 center_{0, 0};
+  std::vector<Vec2> mids_;  // the circles' centres, placed
+  mutable std::vector<std::vector<Vec2>> placed_;  // the cores placed, where placed_done_
+  mutable std::vector<char> placed_done_;
+};
+
+// Whether the squeeze cannot move the part, given force closure: with jaw 1 still and jaw 2 closing,
+// no quasi-static motion is consistent with the bearing contacts (force closure admits a static
+// answer; this rules out a second, moving one, which Box2D would take: a part squeezed out over the
+// jaws' tips). Contacts on the flat faces only: their spans along the faces overlap (a motion would
+// press one jaw's contact into its jaw), or the two nearest ends jam. Else one point on each jaw,
+// which must jam (SolveQuasiStatic); more, with a tip among them, are Box2D's to close.
+bool Wedged(const std::vector<Touching>& touching, double bears, const Vec2& center, const PushProblem& pb) {
+  std::vector<const Contact*> points[2];  // each jaw's distinct bearing points (pieces share some)
+  bool on_faces = true;
+  for (const Touching& t : touching) {
+    if (!(t.gap <= bears)) continue;
+    const Contact& c = t.contact;
+    const int j = c.jaw - 1;
+    on_faces = on_faces && (!c.tip || std::abs(c.normal.y()) <= kFlush);  // (a flush edge over a tip's crest)
+    if (std::none_of(points[j].begin(), points[j].end(), [&](const Contact* p) { return (p->point - c.point).norm() <= bears; }))
+      points[j].push_back(&c);
+  }
+  if (points[0].empty() || points[1].empty()) return false;
+  // Flat faces in force closure: the spans overlap, or the nearest ends are closer along the faces
+  // than μ times the jaws' separation, where two contacts jam (tests/quasi_static_test.cc).
+  if (on_faces) return true;
+  if (points[0].size() != 1 || points[1].size() != 1) return false;
+  const JawContact pair[2] = {{points[0][0]->point - center, points[0][0]->normal, Vec2(0, 0)},
+                              {points[1][0]->point - center, points[1][0]->normal, Vec2(-1, 0)}};
+  return SolveQuasiStatic(pair, 2, pb.mean_radius, pb.mu).status == QuasiStaticTwist::Status::kJammed;
+}
+
+}  // namespace
+
+std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& push, double touch_tolerance,
+                                          double settle_carry) {
+  if (!(push.kind == PushEnd::Kind::kHandOver && (push.at_jaw2 || push.stable_flush) && pb.mu > 0 && pb.mean_radius > 0))
+    return std::nullopt;
+  Geometry part(pb);
+  if (!part.Valid()) return std::nullopt;
+  const double d = pb.diameter, bears = kBears * d;
+  Jaw jaw2{2, pb.jaw2_face, -1};
+
+  // The contacts on jaw 1 at a pose (jaw 1's face at `face`), and their twist per unit of travel.
+  std::vector<Touching> pushing;
+  auto twist_at = [&](const Vec2& center, double theta, double* face) -> std::optional<QuasiStaticTwist> {
+    part.Place(center, theta);
+    if (!part.Touch({1, *face, 1}, face)) return std::nullopt;
+    pushing.clear();
+    if (!part.Contacts({1, *face, 1}, bears, &pushing)) return std::nullopt;
+    JawContact bearing[2];
+    int count = 0;
+    for (const Touching& t : pushing) {
+      const Contact& c = t.contact;
+      const Vec2 r = c.point - center;
+      bool known = false;  // two pieces share the point
+      for (int k = 0; k < count; ++k) known = known || (bearing[k].r - r).norm() <= bears;
+      if (known) continue;
+      if (count == 2) return std::nullopt;
+      bearing[count++] = JawContact{r, c.normal, Vec2(1, 0)};
+    }
+    if (count == 0) return std::nullopt;
+    const QuasiStaticTwist twist = SolveQuasiStatic(bearing, count, pb.mean_radius, pb.mu);
+    if (twist.status != QuasiStaticTwist::Status::kMoves) return std::nullopt;
+    return twist;
+  };
+  // The travel at which the part, carried on at the twist (v, ω), first touches jaw 2: the root of
+  // jaw 2's gap, which falls smoothly at about the jaw's speed (a min of such gaps: concave, one
+  // root), by secants; NaN beyond `limit` or where they do not converge (the nearest feature
+  // changes at the root: Box2D's to close).
+  auto touch = [&](const Vec2& v, double omega, double limit) {
+    auto gap_after = [&](double s) {
+      part.Place(push.center + v * s, push.theta + omega * s);
+      return part.Gap(jaw2, limit + kHorizon * d);
+    };
+    double s0 = 0, g0 = gap_after(s0);
+    if (!(g0 > 0)) return std::numeric_limits<double>::quiet_NaN();
+    double s1 = g0, g1 = gap_after(s1);
+    for (int trial = 0; trial < kRootTrials; ++trial) {
+      if (std::abs(g1) <= kRootTolerance * d) return s1 >= 0 && s1 <= limit ? s1 : std::numeric_limits<double>::quiet_NaN();
+      if (!(g1 != g0)) break;
+      const double s2 = s1 - g1 * (s1 - s0) / (g1 - g0);
+      if (!(s2 >= 0 && s2 <= limit)) break;
+      s0 = s1, g0 = g1, s1 = s2, g1 = gap_after(s2);
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+
+  part.Place(push.center, push.theta);
+  if (!part.Contacts({1, push.jaw1_face, 1}, bears, &pushing) || pushing.empty()) return std::nullopt;
+  const std::size_t start_contacts = pushing.size();
+  HeldGrasp held;
+  PushState& at = held.at;
+  held.jaw2_face = pb.jaw2_face;
+  if (push.stable_flush) {
+    // Resting flush on jaw 1, the part is carried along unturned through Box2D's settle window
+    // (`settle_carry`; 0: jaw 2 is within reach by then, and Box2D pushes on), and jaw 2 closes onto
+    // it: its first touch is the root of its gap in its position.
+    if (!(settle_carry > 0)) return std::nullopt;
+    at = {push.center + Vec2(settle_carry, 0), push.theta, push.jaw1_face + settle_carry, push.travel + settle_carry};
+    part.Place(at.center, at.theta);
+    double face = pb.jaw2_face;
+    if (!part.Touch({2, face, -1}, &face, kInf) || !(face <= pb.jaw2_face)) return std::nullopt;
+    held.jaw2_face = jaw2.face = face;
+  } else {
+    // Carried on to jaw 2 at the push's twist where it handed over. Within one of Box2D's steps
+    // that is Box2D's own resolution (its steps are first order); farther (Heun's method: second
+    // order) at the mean of it and the twist there, which must keep the push's contacts and mode: a
+    // change on the way is an event, Box2D's to step.
+    const double s0 = touch(push.velocity, push.omega, kCarried * d);
+    if (!(s0 >= 0)) return std::nullopt;
+    Vec2 v = push.velocity;
+    double omega = push.omega, s = s0;
+    if (s0 > 2 * pb.jaw2_reach) {
+      double face = push.jaw1_face;
+      const std::optional<QuasiStaticTwist> start = twist_at(push.center, push.theta, &face);
+      double face0 = push.jaw1_face + s0;
+      const std::optional<QuasiStaticTwist> end = twist_at(push.center + v * s0, push.theta + omega * s0, &face0);
+      if (!start || !end || end->mode != start->mode || pushing.size() != start_contacts) return std::nullopt;
+      v = 0.5 * (start->v + end->v);
+      omega = 0.5 * (start->omega + end->omega);
+      s = touch(v, omega, kCarried * d);
+      if (!(s >= 0)) return std::nullopt;
+    }
+    at.center = push.center + v * s;
+    at.theta = push.theta + omega * s;
+    at.jaw1_face = push.jaw1_face + s;
+    part.Place(at.center, at.theta);
+    if (!part.Touch({1, at.jaw1_face, 1}, &at.jaw1_face)) return std::nullopt;
+    at.travel = push.travel + (at.jaw1_face - push.jaw1_face);
+  }
+  if (!(at.jaw1_face >= push.jaw1_face - bears && at.travel + 2 * pb.jaw2_reach <= pb.max_travel))  // and the close's step
+    return std::nullopt;
+
+  // The contacts then: jaw 1's as in the push (no other reached it on the way), jaw 2's first ones;
+  // those that bear must hold the part in force closure at μ.
+  std::vector<Touching> touching;
+  const Jaw jaw1{1, at.jaw1_face, 1};
+  if (!part.Contacts(jaw1, std::max(touch_tolerance, bears), &touching)) return std::nullopt;
+  std::size_t on_jaw1 = 0;
+  for (const Touching& t : touching) on_jaw1 += t.gap <= bears;
+  if (on_jaw1 != start_contacts || !part.Contacts(jaw2, std::max(touch_tolerance, bears), &touching)) return std::nullopt;
+  // Each bearing contact's cone as its two edges (ForceClosure's cones all have one μ; edges need none).
+  std::vector<Contact> edges;
+  for (const Touching& t : touching) {
+    if (!(t.gap <= bears)) continue;
+    for (const double side : {-1.0, 1.0}) {
+      Contact edge = t.contact;
+      edge.normal = Rotate(t.axis, side * t.half_angle);
+      edges.push_back(edge);
+    }
+  }
+  if (!ForceClosure(edges, kEdgeFriction)) return std::nullopt;
+  if (!Wedged(touching, bears, at.center, pb)) return std::nullopt;
+  // Every touching point, as Box2D counts one: within its resting overlap. Where a touching piece is
+  // a sliver Box2D could not shrink, its surface lies its excess outside the real one: the jaws are
+  // reported where the real surface is, as Box2D reports them (by the least excess of each jaw's
+  // points), and the points on it.
+  double excess[2] = {kInf, kInf};
+  for (const Touching& t : touching)
+    if (t.gap <= touch_tolerance) excess[t.contact.jaw - 1] = std::min(excess[t.contact.jaw - 1], t.excess);
+  at.jaw1_face += std::isfinite(excess[0]) ? excess[0] : 0.0;
+  held.jaw2_face -= std::isfinite(excess[1]) ? excess[1] : 0.0;
+  for (const Touching& t : touching) {
+    if (!(t.gap <= touch_tolerance)) continue;
+    Contact c = t.contact;
+    if (c.tip)
+      c.point += t.excess * c.normal;
+    else
+      c.point.x() = c.jaw == 1 ? at.jaw1_face : held.jaw2_face;
+    held.contacts.push_back(c);
+  }
+  return held;
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,31 @@
+// The close where the push leaves nothing to squeeze (issue 29, stage 3's first case): the push
+// brings the part onto jaw 2's flat face, and the contacts that bear there are already in force
+// closure, so the squeeze moves nothing and the grasp is held where it first touches
+// (docs/physics.md, "Held at first touch"). Gripper frame, user units, as event_push.h.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "event_push.h"
+#include "pushgrasp/evaluator/force_closure.h"
+
+namespace pushgrasp {
+
+struct HeldGrasp {
+  PushState at;                   // where jaw 2 first touches: the part, jaw 1's face, the travel
+  double jaw2_face = 0;           // jaw 2's face then
+  std::vector<Contact> contacts;  // every touching point (within `touch_tolerance` of touching)
+};
+
+// After a push that ended within reach of jaw 2 (PushEnd::at_jaw2): the push carried on to jaw 2's
+// first touch; after one that ended resting flush on jaw 1 (PushEnd::stable_flush): the part carried
+// along unturned through Box2D's settle window (`settle_carry` of travel; 0: not, Box2D pushes on)
+// and jaw 2 closed onto it. The grasp there, if its bearing contacts hold the part
+// in force closure at μ and the squeeze cannot move it; else nothing (Box2D closes it, as where a
+// contact is beside a jaw's end or the part passes behind a jaw). A point within `touch_tolerance`
+// of touching is a contact, as Box2D counts one beside a contact that bears.
+std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& problem, const PushEnd& push, double touch_tolerance,
+                                          double settle_carry);
+
+}  // namespace pushgrasp

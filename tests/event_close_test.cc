@@ -1,0 +1,218 @@
+// The event engine's close where the push leaves nothing to squeeze (issue 29, stage 3's first
+// case): held at jaw 2's first touch. Against theory (two point contacts are in force closure iff the
+// segment between them lies inside both friction cones: its angle to the faces' normal below atan μ),
+// and against Box2D's whole run on the same starts, on the tape dispenser and on parts invented here.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "evaluator/src/box2d_engine.h"
+#include "evaluator/src/event_close.h"
+#include "pushgrasp/evaluator/part.h"
+#include "pushgrasp/evaluator/simulator.h"
+#include "test_parts.h"
+
+namespace pushgrasp {
+namespace {
+
+using namespace pushgrasp::testing;
+
+// One start's push and its held grasp, if any.
+struct Start {
+  PushProblem problem;
+  PushEnd push;
+  std::optional<HeldGrasp> held;
+};
+std::optional<Start> Push(Box2dEngine& engine, const Grasp& grasp, const PoseError& error, double mu_override = 0) {
+  Start s;
+  if (engine.Begin(grasp, error, nullptr, &s.problem)) return std::nullopt;
+  s.push = AnalyticPush(s.problem);
+  if (mu_override > 0) s.problem.mu = mu_override;
+  s.held = HeldAtFirstTouch(s.problem, s.push, engine.TouchTolerance(), engine.SettleCarry(grasp, s.push));
+  return s;
+}
+
+struct Case {
+  const char* name;
+  Polygon outline;
+  Grasp (*grasp)(const Part&);
+  double dy_std, dtheta_std_deg;
+};
+Grasp DefaultGrasp(const Part&) {
+  Grasp g;
+  g.center = Vec2(75, 30);  // the default scenario's
+  g.angle = 0;
+  g.opening = 180;
+  return g;
+}
+Grasp Across(const Part& part) { return CentredGrasp(part, 0, 1.3); }
+Grasp WideOpen(const Part& part) { return CentredGrasp(part, 0, 1.9); }  // room to settle flush on jaw 1
+// The tape dispenser at the default uncertainty, and parts invented for this test (not in any
+// benchmark): an irregular pentagon, a slanted, notched block, a dart (a V) at wide uncertainty,
+// where the jaws often close on its arms' ends near their tips and squeeze it out, a slab with room
+// to settle flush on jaw 1 before jaw 2 closes onto it, and a plank longer than the jaws, whose
+// flush edges lie over both tips' crests.
+std::vector<Case> Cases() {
+  return {{"tape", TapeDispenserPolygon(), DefaultGrasp, 10, 10},
+          {"pentagon", {{0, 0}, {70, 8}, {85, 45}, {30, 70}, {-10, 35}}, Across, 8, 8},
+          {"notched", {{0, 0}, {60, -6}, {66, 30}, {40, 34}, {36, 22}, {22, 24}, {18, 40}, {-4, 36}}, Across, 6, 10},
+          {"dart", {{0, 0}, {40, 20}, {80, -5}, {75, 22}, {40, 48}, {-6, 25}}, Across, 25, 30},
+          {"slab", {{0, 0}, {70, 0}, {72, 35}, {-3, 33}}, WideOpen, 6, 8},
+          {"plank", {{0, 0}, {48, 1}, {47, 90}, {-1, 89}}, WideOpen, 3, 3}};
+}
+
+// The held grasp is where the reference (Box2D at 16x shorter steps, longer windows, stricter
+// tolerances) ends the same start: held in force closure, the part at the same angle (the issue's
+// bars for the final angle: median 0.05°, p99 0.5°), the jaws as far apart. Box2D's default steps end
+// it held too, though their close turns such a part by up to ~0.5° (its warm-started friction
+// creeps) where the reference's turns it by less than 0.001°. Most starts of each part are held so.
+TEST(EventClose, HeldAtFirstTouchIsWhereTheReferenceEndsTheGrasp) {
+  int resting = 0;      // held where jaw 2 closed onto a part resting flush on jaw 1
+  int over_crests = 0;  // ... with its edges flush over the tips' crests
+  for (const Case& c : Cases()) {
+    const Part part = MakePart(c.name, c.outline);
+    SimulationOptions reference = Box2dOptions(), events;
+    reference.accuracy = Accuracy::kReference;
+    events.engine = Engine::kEvents;
+    const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), reference_scene(part, StandardGripper(), reference),
+        events_scene(part, StandardGripper(), events);
+    Box2dEngine engine(box2d_scene);
+    Simulator box2d(box2d_scene), converged(reference_scene), event_engine(events_scene);
+    const Grasp grasp = c.grasp(part);
+    std::mt19937_64 rng(17);
+    std::normal_distribution<double> normal;
+    std::vector<double> turn;  // |Δθ| against the reference's [°]
+    const int n = 60;
+    int held = 0;
+    for (int k = 0; k < n; ++k) {
+      const PoseError error{0, c.dy_std * normal(rng), Rad(c.dtheta_std_deg) * normal(rng)};
+      const std::optional<Start> s = Push(engine, grasp, error);
+      if (!s || !s->held) continue;
+      ++held;
+      resting += s->push.stable_flush;
+      over_crests += std::any_of(s->held->contacts.begin(), s->held->contacts.end(),
+                                 [](const Contact& t) { return t.tip && std::abs(t.normal.y()) < 1e-6; });
+      SimulationResult stepped, fine, solved;
+      box2d.Run(grasp, error, &stepped);
+      converged.Run(grasp, error, &fine);
+      event_engine.Run(grasp, error, &solved);
+      EXPECT_EQ(stepped.outcome, Outcome::kForceClosure) << c.name << " " << k;
+      ASSERT_EQ(fine.outcome, Outcome::kForceClosure) << c.name << " " << k;
+      // The engine reports exactly the held grasp, one step after the push.
+      ASSERT_EQ(solved.outcome, Outcome::kForceClosure) << c.name << " " << k;
+      ASSERT_EQ(solved.phases.size(), 2u);
+      EXPECT_EQ(solved.phases[1].part_pose.theta, s->held->at.theta);
+      EXPECT_EQ(solved.phases[1].jaw1_x, s->held->at.jaw1_face);
+      EXPECT_EQ(solved.phases[1].jaw2_x, s->held->jaw2_face);
+      EXPECT_EQ(solved.jaw_separation, s->held->jaw2_face - s->held->at.jaw1_face);
+      EXPECT_EQ(solved.contacts.size(), s->held->contacts.size());
+      EXPECT_EQ(solved.steps, solved.phases[0].steps + 1);
+      turn.push_back(Deg(std::abs(AngleDiff(solved.phases[1].part_pose.theta, fine.phases.back().part_pose.theta))));
+      EXPECT_NEAR(solved.jaw_separation, fine.jaw_separation, 0.002 * part.diameter) << c.name << " " << k;
+      // Where it is (the reference's windows are longer): where Box2D's close from the same push's end
+      // (what the held grasp replaces) leaves it.
+      SimulationResult closed;
+      engine.CloseFrom(grasp, s->push, &closed, false);
+      EXPECT_EQ(closed.outcome, Outcome::kForceClosure) << c.name << " " << k;
+      EXPECT_NEAR(solved.phases[1].part_pose.x, closed.phases.back().part_pose.x, 0.008 * part.diameter) << c.name << " " << k;
+      EXPECT_NEAR(solved.phases[1].jaw1_x, closed.phases.back().jaw1_x, 0.008 * part.diameter) << c.name << " " << k;
+      EXPECT_LE(std::abs(solved.steps - closed.steps), 8) << c.name << " " << k;
+      for (const int jaw : {1, 2}) {
+        const auto on = [jaw](const Contact& t) { return t.jaw == jaw; };
+        EXPECT_GT(std::count_if(solved.contacts.begin(), solved.contacts.end(), on), 0);
+        EXPECT_GT(std::count_if(fine.contacts.begin(), fine.contacts.end(), on), 0);
+      }
+    }
+    EXPECT_GT(held, n / 3) << c.name;
+    std::sort(turn.begin(), turn.end());
+    ASSERT_FALSE(turn.empty());
+    EXPECT_LT(turn[turn.size() / 2], 0.05) << c.name;
+    EXPECT_LT(turn[turn.size() * 99 / 100], 0.5) << c.name;
+  }
+  EXPECT_GT(resting, 20);
+  EXPECT_GT(over_crests, 20);
+}
+
+// Force closure at first touch is not enough where the squeeze can also move the part: a chevron
+// whose arm ends meet both jaws near their lower tips (one of the engine benchmark's samples) is in
+// force closure there, yet the quasi-static squeeze has a consistent motion too, and Box2D (default
+// and reference) squeezes it out over the tips. Such a touch is Box2D's to close, so both engines end
+// it as the reference does.
+TEST(EventClose, APartTheSqueezeCanMoveIsNotHeld) {
+  const Part part = MakePart("chevron", {{0, 0}, {45, 25}, {90, 0}, {90, 30}, {45, 55}, {0, 30}});
+  const Grasp grasp{part.centroid, Rad(90), 100};
+  const PoseError error{0, -43.73979323220496, Rad(-66.782258891459335)};
+  const Scene box2d_scene(part, StandardGripper(), Box2dOptions());
+  SimulationOptions reference = Box2dOptions(), events;
+  reference.accuracy = Accuracy::kReference;
+  events.engine = Engine::kEvents;
+  Box2dEngine engine(box2d_scene);
+  const std::optional<Start> s = Push(engine, grasp, error);
+  ASSERT_TRUE(s && s->push.at_jaw2);
+  EXPECT_FALSE(s->held);
+  const SimulationResult fine = RunOnce(Scene(part, StandardGripper(), reference), grasp, error);
+  EXPECT_EQ(fine.outcome, Outcome::kPushedOut);
+  EXPECT_EQ(RunOnce(Scene(part, StandardGripper(), events), grasp, error).outcome, fine.outcome);
+}
+
+// Two point contacts hold a part in force closure iff the segment between them lies strictly inside
+// both friction cones (Nguyen 1988): the angle β_k between each contact's normal and the segment
+// towards the other is below atan μ. Every held grasp with one point on each jaw has tan β < μ for
+// the larger β; and the same push judged at μ just below that tan β is not held, just above it is.
+// (An edge over a tip's crest must be held with either normal Box2D may give it: its own, the
+// face's.)
+TEST(EventClose, TwoPointsAreHeldExactlyInsideTheFrictionCones) {
+  int two_points = 0, on_tips = 0, bracketed = 0;
+  for (const Case& c : Cases()) {
+    const Part part = MakePart(c.name, c.outline);
+    const Scene scene(part, StandardGripper(), Box2dOptions());
+    Box2dEngine engine(scene);
+    const Grasp grasp = c.grasp(part);
+    std::mt19937_64 rng(23);
+    std::normal_distribution<double> normal;
+    for (int k = 0; k < 150; ++k) {
+      const PoseError error{0, c.dy_std * normal(rng), Rad(c.dtheta_std_deg) * normal(rng)};
+      const std::optional<Start> s = Push(engine, grasp, error);
+      if (!s || !s->held) continue;
+      std::vector<Contact> on[2];
+      for (const Contact& t : s->held->contacts) {
+        if (!t.tip) {
+          EXPECT_EQ(t.point.x(), t.jaw == 1 ? s->held->at.jaw1_face : s->held->jaw2_face);
+        }
+        on[t.jaw - 1].push_back(t);
+      }
+      if (on[0].size() != 1 || on[1].size() != 1) continue;
+      ++two_points;
+      on_tips += on[0][0].tip || on[1][0].tip;
+      // Over a tip's crest (within two skins of where the arc meets the face) Box2D may give the
+      // contact the face's normal instead: held must hold with both.
+      const Vec2 segment = (on[1][0].point - on[0][0].point).normalized();
+      double cos_beta = 1;
+      for (int j = 0; j < 2; ++j) {
+        const Contact& t = on[j][0];
+        const Vec2 towards = j == 0 ? segment : Vec2(-segment);
+        cos_beta = std::min(cos_beta, t.normal.dot(towards));
+        if (t.tip && std::abs(t.normal.y()) * s->problem.tip_radius < 2 * s->problem.skin)
+          cos_beta = std::min(cos_beta, Vec2(j == 0 ? 1 : -1, 0).dot(towards));
+      }
+      ASSERT_GT(cos_beta, 0) << c.name << " " << k;
+      const double tan_beta = std::sqrt(1 - cos_beta * cos_beta) / cos_beta;
+      EXPECT_LT(tan_beta, s->problem.mu) << c.name << " " << k;
+      // (Judged at another μ the push on to jaw 2 is that μ's, which moves the contacts a little.)
+      if (tan_beta < 0.1) continue;
+      EXPECT_FALSE(Push(engine, grasp, error, 0.9 * tan_beta)->held) << c.name << " " << k;
+      EXPECT_TRUE(Push(engine, grasp, error, 1.1 * tan_beta)->held) << c.name << " " << k;
+      ++bracketed;
+    }
+  }
+  EXPECT_GT(two_points, 50);
+  EXPECT_GT(on_tips, 5);
+  EXPECT_GT(bracketed, 20);
+}
+
+}  // namespace
+}  // namespace pushgrasp
