@@ -1,7 +1,7 @@
 // The event engine's close where the push leaves nothing to squeeze (issue 29, stage 3's first
 // case): held at jaw 2's first touch. Against theory (two point contacts are in force closure iff the
-// segment between them lies inside both friction cones: its angle to the faces' normal below atan μ),
-// and against Box2D's whole run on the same starts, on the tape dispenser and on parts invented here.
+// segment between them lies inside both friction cones), against the reference on the same starts,
+// and against Box2D's close from the same push's end, on the tape dispenser and on parts invented here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
