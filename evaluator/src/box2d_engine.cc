@@ -326,14 +326,27 @@ struct Box2dEngine::State {
   void UpdatePieceFixtures(bool* any_destroyed);
   b2Fixture* AddPieceFixture(std::size_t i);
   void SetPartMass();
-  // The analytic push's step records: the trace at each step's travel, `end` at the last (jaw 2
-  // stands at the opening until the close).
+  // The analytic push's step records: the trace at each step's travel up to the push's end, then
+  // the part carried on from there to `end` in a straight line, `end` at the last (jaw 2 stands at
+  // the opening until the close).
   void RecordPushStep(const Grasp& grasp, const PushState& at, int step) {
     detail->step_records.push_back({"push", PartPoseAt(at.center, at.theta), at.jaw1_face, 0.5 * grasp.opening, step});
   }
   void RecordPushSteps(const Grasp& grasp, const PushEnd& push, const PushState& end, int push_steps) {
-    for (int step = 1; step <= push_steps; ++step)
-      RecordPushStep(grasp, step < push_steps && step <= static_cast<int>(push.trace.size()) ? push.trace[step - 1] : end, step);
+    const PushState from{push.center, push.theta, push.jaw1_face, push.travel};
+    for (int step = 1; step <= push_steps; ++step) {
+      const double travel = step * step_user();
+      if (step == push_steps || !(travel <= push.travel || end.travel > push.travel)) {
+        RecordPushStep(grasp, end, step);
+      } else if (travel <= push.travel) {
+        RecordPushStep(grasp, step <= static_cast<int>(push.trace.size()) ? push.trace[step - 1] : from, step);
+      } else {
+        const double f = (travel - push.travel) / (end.travel - push.travel);
+        RecordPushStep(grasp, {from.center + f * (end.center - from.center), from.theta + f * (end.theta - from.theta),
+                               from.jaw1_face + f * (end.jaw1_face - from.jaw1_face), travel},
+                       step);
+      }
+    }
   }
   void Record(const char* name) {
     if (detail) detail->phases.push_back({name, PartPoseNow(), Jaw1Surface(), Jaw2Surface(), steps});
@@ -1073,19 +1086,7 @@ Outcome Box2dEngine::FinishHeld(const Grasp& grasp, const PushEnd& push, const H
     const PhaseRecord push_record{"push", pose, held.at.jaw1_face, 0.5 * grasp.opening, push_steps};
     const PhaseRecord close_record{"close", pose, held.at.jaw1_face, held.jaw2_face, s.steps};
     if (record_steps) {
-      // The push's trace, then the part carried on to where it is held, in a straight line.
-      const PushState end{push.center, push.theta, push.jaw1_face, push.travel};
-      for (int step = 1; step <= push_steps; ++step) {
-        const double travel = step * s.step_user();
-        if (travel <= push.travel) {
-          s.RecordPushStep(grasp, step <= static_cast<int>(push.trace.size()) ? push.trace[step - 1] : end, step);
-          continue;
-        }
-        const double f = std::min(1.0, (travel - push.travel) / (held.at.travel - push.travel));
-        s.RecordPushStep(grasp, {end.center + f * (held.at.center - end.center), end.theta + f * (held.at.theta - end.theta),
-                                 end.jaw1_face + f * (held.at.jaw1_face - end.jaw1_face), end.travel + f * (held.at.travel - end.travel)},
-                         step);
-      }
+      s.RecordPushSteps(grasp, push, held.at, push_steps);
       detail->step_records.push_back(close_record);
     }
     detail->phases = {push_record, close_record};
