@@ -90,14 +90,14 @@ TEST(QuasiStatic, ASqueezeTurnsThePartAtTheRateItsWidthAllowsOrJamsInsideTheCone
 // Projected Gauss–Seidel on the same problem: sequential impulses at each contact's normal (clamped
 // at 0) and tangent (clamped to the cone), iterated until they stop changing. An independent
 // method; false where it does not converge.
-bool GaussSeidel(const JawContact* c, double rho, double mu, Vec2* v, double* omega) {
+bool GaussSeidel(const JawContact* c, double rho, double mu, Vec2* v, double* omega, int count = 2) {
   auto w = [](const Vec2& r, const Vec2& f) { return Eigen::Vector3d(f.x(), f.y(), Cross(r, f)); };
   const Eigen::Vector3d inverse_mass(1, 1, 1 / (rho * rho));
   Eigen::Vector3d xi = Eigen::Vector3d::Zero();
-  double normal[2] = {0, 0}, tangent[2] = {0, 0};
+  double normal[kMaxQuasiStaticContacts] = {}, tangent[kMaxQuasiStaticContacts] = {};
   for (int iteration = 0; iteration < 200000; ++iteration) {
     double change = 0;
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < count; ++i) {
       const Vec2 n = c[i].normal, t(-n.y(), n.x());
       const Eigen::Vector3d jn = w(c[i].r, n), jt = w(c[i].r, t);
       const double dn = -(jn.dot(xi) - n.dot(c[i].jaw_velocity)) / jn.dot(inverse_mass.cwiseProduct(jn));
@@ -155,6 +155,55 @@ TEST(QuasiStatic, AgreesWithProjectedGaussSeidelOnRandomTwoContactProblems) {
   EXPECT_GT(compared, 1500);
   EXPECT_LT(ambiguous, compared / 20);
   EXPECT_GT(both_jaw1, 700);
+}
+
+// The squeeze's contacts (event_close.cc): three or four, on both jaws, jaw 1 still and jaw 2
+// closing. Where the solver finds one motion, Gauss–Seidel converges to it; where it finds none, the
+// jaws cannot close (Gauss–Seidel's twist then leaves a contact pressed into its jaw).
+TEST(QuasiStatic, AgreesWithProjectedGaussSeidelOnSqueezesOfThreeAndFourContacts) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> coord(-50, 50), angle(-0.7, 0.7), unit(0, 1);
+  int compared = 0, jammed = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int count = 3 + trial % 2;
+    JawContact c[kMaxQuasiStaticContacts];
+    for (int i = 0; i < count; ++i) {
+      const bool jaw2 = i == count - 1 || (count == 4 && i == 2 && trial % 4 == 1);
+      const double a = angle(rng) + (jaw2 ? M_PI : 0);
+      c[i].normal = Vec2(std::cos(a), std::sin(a));
+      c[i].r = Vec2((jaw2 ? 1 : -1) * (5 + 45 * unit(rng)), coord(rng));
+      c[i].jaw_velocity = jaw2 ? Vec2(-1, 0) : Vec2(0, 0);
+    }
+    const double mu = 0.8 * unit(rng);
+    const QuasiStaticTwist tw = SolveQuasiStatic(c, count, kRho, mu);
+    if (tw.status == QuasiStaticTwist::Status::kJammed) ++jammed;
+    if (tw.status != QuasiStaticTwist::Status::kMoves) continue;
+    Vec2 v;
+    double omega;
+    if (!GaussSeidel(c, kRho, mu, &v, &omega, count)) continue;
+    EXPECT_NEAR((tw.v - v).norm(), 0, 1e-7) << trial;
+    EXPECT_NEAR(kRho * (tw.omega - omega), 0, 1e-7) << trial;
+    ++compared;
+  }
+  EXPECT_GT(compared, 300);
+  EXPECT_GT(jammed, 100);
+}
+
+// A contact the squeeze lifts off changes nothing: a flush edge on jaw 1 above the centre, jaw 2's
+// point below it, turns the part about the edge's lower end at the two bearing contacts' rate
+// (ω = 1 / (B_y − A_y), ASqueezeTurnsThePart... above), the upper end lifting off.
+TEST(QuasiStatic, AContactTheSqueezeLiftsOffChangesNothing) {
+  const JawContact three[3] = {{Vec2(-30, 10), Vec2(1, 0), Vec2(0, 0)},
+                               {Vec2(-30, 30), Vec2(1, 0), Vec2(0, 0)},
+                               {Vec2(30, -40), Vec2(-1, 0), Vec2(-1, 0)}};
+  const QuasiStaticTwist tw = SolveQuasiStatic(three, 3, kRho, kMu);
+  ASSERT_EQ(tw.status, QuasiStaticTwist::Status::kMoves);
+  EXPECT_EQ(tw.mode[1], ContactMode::kOff);
+  EXPECT_NEAR(tw.omega, 1 / (-40.0 - 10.0), 1e-12);
+  const JawContact two[2] = {three[0], three[2]};
+  const QuasiStaticTwist pair = SolveQuasiStatic(two, 2, kRho, kMu);
+  EXPECT_NEAR((tw.v - pair.v).norm(), 0, 1e-12);
+  EXPECT_NEAR(tw.omega - pair.omega, 0, 1e-12);
 }
 
 }  // namespace

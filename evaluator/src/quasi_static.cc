@@ -1,4 +1,4 @@
-// The quasi-static twist at one or two jaw contacts (quasi_static.h; docs/physics.md, "Two contacts").
+// The quasi-static twist at one to four jaw contacts (quasi_static.h; docs/physics.md, "Two contacts").
 //
 // In wrench coordinates w = (f_x, f_y, τ) a contact force f at offset r is W(f) = (f, r × f), and the
 // velocity a twist ξ = (v, ω) gives the contact point along a direction e is W(e)·ξ. A combination
@@ -7,9 +7,9 @@
 //   slide σ: force x·(n + σμ·t);   the point moves with the jaw along n;
 //   off:    no force;              the point may move away from the jaw.
 // Each square system is solved, then kept if its forces and velocities satisfy the mode's
-// inequalities. Two sticking contacts over-determine ξ (four equations, three unknowns): they hold
-// where the jaws' motions agree on one rigid twist and the cones can supply M·ξ (a small linear
-// program over the cones' edges).
+// inequalities. More than three equations (two sticking contacts, or four pressing) over-determine
+// ξ: they hold where the jaws' motions agree on one rigid twist and the cones can supply M·ξ (a
+// small linear program over the cones' edges).
 #include "quasi_static.h"
 
 #include <Eigen/Dense>
@@ -29,37 +29,78 @@ constexpr double kSameTwist = 1e-7;
 Wrench W(const Vec2& r, const Vec2& f) { return {f.x(), f.y(), Cross(r, f)}; }
 Vec2 Tangent(const Vec2& n) { return {-n.y(), n.x()}; }
 
-// ConesSupply, and the forces then (a basic solution: three of the four edges, by Cramer's rule).
-bool Supply(const JawContact* c, double mu, const Wrench& target, QuasiStaticTwist* out) {
-  Wrench edge[4];
-  for (int i = 0; i < 2; ++i)
-    for (int s = 0; s < 2; ++s)
-      edge[2 * i + s] = W(c[i].r, c[i].normal + (s == 0 ? mu : -mu) * Tangent(c[i].normal));
-  for (int skip = 0; skip < 4; ++skip) {
-    Eigen::Matrix3d m;
-    int cols[3];
-    for (int j = 0, k = 0; j < 4; ++j)
-      if (j != skip) cols[k] = j, m.col(k++) = edge[j];
-    const double scale = m.cwiseAbs().maxCoeff();
-    const double det = m.determinant();
-    if (!(std::abs(det) > 1e-12 * scale * scale * scale)) continue;
-    double weight[4] = {0, 0, 0, 0};
-    bool non_negative = true;
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Matrix3d replaced = m;
-      replaced.col(k) = target;
-      weight[cols[k]] = replaced.determinant() / det;
-      non_negative = non_negative && weight[cols[k]] >= 0;
-    }
-    if (!non_negative) continue;
-    if (out)
-      for (int i = 0; i < 2; ++i) {
-        out->normal_force[i] = weight[2 * i] + weight[2 * i + 1];
-        out->tangent_force[i] = mu * (weight[2 * i] - weight[2 * i + 1]);
+// Whether non-negative weights of `count` (≥ 3) force directions sum to `target`, and the weights
+// then: a basic solution, three of them by Cramer's rule (the triples tried leaving out the last
+// ones first).
+bool Supply(const Wrench* edge, int count, const Wrench& target, double* weight) {
+  for (int a = count - 3; a >= 0; --a)
+    for (int b = count - 2; b > a; --b)
+      for (int c = count - 1; c > b; --c) {
+        const int cols[3] = {a, b, c};
+        Eigen::Matrix3d m;
+        for (int k = 0; k < 3; ++k) m.col(k) = edge[cols[k]];
+        const double scale = m.cwiseAbs().maxCoeff();
+        const double det = m.determinant();
+        if (!(std::abs(det) > 1e-12 * scale * scale * scale)) continue;
+        bool non_negative = true;
+        for (int j = 0; j < count; ++j) weight[j] = 0;
+        for (int k = 0; k < 3; ++k) {
+          Eigen::Matrix3d replaced = m;
+          replaced.col(k) = target;
+          weight[cols[k]] = replaced.determinant() / det;
+          non_negative = non_negative && weight[cols[k]] >= 0;
+        }
+        if (non_negative) return true;
       }
-    return true;
-  }
   return false;
+}
+
+// Each contact's cone edges (a sticking one's two, a sliding one's one direction), in order.
+int ConeEdges(const JawContact* c, int count, double mu, const ContactMode* modes, Wrench* edge) {
+  int e = 0;
+  for (int i = 0; i < count; ++i) {
+    const Vec2 n = c[i].normal, t = Tangent(n);
+    switch (modes[i]) {
+      case ContactMode::kOff: break;
+      case ContactMode::kStick:
+        edge[e++] = W(c[i].r, n + mu * t);
+        edge[e++] = W(c[i].r, n + (-mu) * t);
+        break;
+      case ContactMode::kSlidePositive: edge[e++] = W(c[i].r, n + mu * t); break;
+      case ContactMode::kSlideNegative: edge[e++] = W(c[i].r, n + (-mu) * t); break;
+    }
+  }
+  return e;
+}
+
+// The rigid twist that `rows`·ξ = `rhs` asks for, if they agree on one (least squares; Rows
+// equations, more than ξ's three unknowns).
+template <int Rows>
+bool RigidTwist(const Wrench* rows, const double* rhs, Wrench* xi) {
+  Eigen::Matrix<double, Rows, 3> j;
+  Eigen::Matrix<double, Rows, 1> b;
+  for (int e = 0; e < Rows; ++e) j.row(e) = rows[e].transpose(), b[e] = rhs[e];
+  *xi = j.colPivHouseholderQr().solve(b);
+  return (j * *xi - b).cwiseAbs().maxCoeff() <= kTolerance;
+}
+
+// The forces x of a square system of N equations (rows·ξ = rhs, ξ = M⁻¹·Σ x_u·columns_u), if it has
+// one solution (fixed sizes: this runs at every step of a squeeze).
+template <int N>
+bool SolveSquare(const Wrench* rows, const Wrench* columns, const Wrench& inverse_mass, const double* rhs, double* x) {
+  Eigen::Matrix<double, N, N> k;
+  Eigen::Matrix<double, N, 1> b;
+  for (int e = 0; e < N; ++e) {
+    for (int u = 0; u < N; ++u) k(e, u) = rows[e].dot(inverse_mass.cwiseProduct(columns[u]));
+    b[e] = rhs[e];
+  }
+  const double scale = k.cwiseAbs().maxCoeff();
+  double scale_n = 1;
+  for (int e = 0; e < N; ++e) scale_n *= scale;
+  if (!(std::abs(k.determinant()) > 1e-12 * scale_n)) return false;
+  const Eigen::Matrix<double, N, 1> solution = k.partialPivLu().solve(b);
+  for (int u = 0; u < N; ++u) x[u] = solution[u];
+  return true;
 }
 
 // The combination `modes` solved: true (and *out filled) if its system has one solution and every
@@ -67,8 +108,9 @@ bool Supply(const JawContact* c, double mu, const Wrench& target, QuasiStaticTwi
 bool SolveModes(const JawContact* c, int count, double rho, double mu, const ContactMode* modes,
                 QuasiStaticTwist* out) {
   const Wrench inverse_mass(1, 1, 1 / (rho * rho));
-  Wrench columns[4], rows[4];
-  double rhs[4];
+  constexpr int kMax = 2 * kMaxQuasiStaticContacts;
+  Wrench columns[kMax], rows[kMax];
+  double rhs[kMax];
   int unknowns = 0, equations = 0;
   for (int i = 0; i < count; ++i) {
     const Vec2 n = c[i].normal, t = Tangent(n);
@@ -91,27 +133,45 @@ bool SolveModes(const JawContact* c, int count, double rho, double mu, const Con
   }
   QuasiStaticTwist s;
   Wrench xi = Wrench::Zero();
-  if (equations == 4) {
-    // Both stick: the jaws' motions must agree on one rigid twist, which the cones then supply.
-    Eigen::Matrix<double, 4, 3> j;
-    Eigen::Vector4d b;
-    for (int e = 0; e < 4; ++e) j.row(e) = rows[e].transpose(), b[e] = rhs[e];
-    xi = j.colPivHouseholderQr().solve(b);
-    if (!((j * xi - b).cwiseAbs().maxCoeff() <= kTolerance)) return false;
-    if (!Supply(c, mu, xi.cwiseQuotient(inverse_mass), &s)) return false;
+  if (equations > 3) {
+    // More equations than unknowns of ξ (two sticking, or more than three pressing): the jaws'
+    // motions must agree on one rigid twist, which the contacts' cones then supply.
+    bool rigid = false;
+    switch (equations) {
+      case 4: rigid = RigidTwist<4>(rows, rhs, &xi); break;
+      case 5: rigid = RigidTwist<5>(rows, rhs, &xi); break;
+      case 6: rigid = RigidTwist<6>(rows, rhs, &xi); break;
+      case 7: rigid = RigidTwist<7>(rows, rhs, &xi); break;
+      default: rigid = RigidTwist<8>(rows, rhs, &xi); break;
+    }
+    if (!rigid) return false;
+    Wrench edge[kMax];
+    double weight[kMax];
+    const int edges = ConeEdges(c, count, mu, modes, edge);
+    if (!Supply(edge, edges, xi.cwiseQuotient(inverse_mass), weight)) return false;
+    for (int i = 0, e = 0; i < count; ++i) {
+      switch (modes[i]) {
+        case ContactMode::kOff: break;
+        case ContactMode::kStick:
+          s.normal_force[i] = weight[e] + weight[e + 1];
+          s.tangent_force[i] = mu * (weight[e] - weight[e + 1]);
+          e += 2;
+          break;
+        case ContactMode::kSlidePositive:
+        case ContactMode::kSlideNegative:
+          s.normal_force[i] = weight[e];
+          s.tangent_force[i] = (modes[i] == ContactMode::kSlidePositive ? mu : -mu) * weight[e];
+          e += 1;
+          break;
+      }
+    }
   } else if (equations > 0) {
     // Square: each mode adds as many unknowns as equations (at most three here).
-    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-    using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
-    Small k(equations, unknowns);
-    SmallVector b(equations);
-    for (int e = 0; e < equations; ++e) {
-      for (int u = 0; u < unknowns; ++u) k(e, u) = rows[e].dot(inverse_mass.cwiseProduct(columns[u]));
-      b[e] = rhs[e];
-    }
-    const double scale = k.cwiseAbs().maxCoeff();
-    if (!(std::abs(k.determinant()) > 1e-12 * std::pow(scale, equations))) return false;
-    const SmallVector x = k.partialPivLu().solve(b);
+    double x[3];
+    const bool solved = equations == 1   ? SolveSquare<1>(rows, columns, inverse_mass, rhs, x)
+                        : equations == 2 ? SolveSquare<2>(rows, columns, inverse_mass, rhs, x)
+                                         : SolveSquare<3>(rows, columns, inverse_mass, rhs, x);
+    if (!solved) return false;
     for (int u = 0; u < unknowns; ++u) xi += x[u] * inverse_mass.cwiseProduct(columns[u]);
     for (int i = 0, u = 0; i < count; ++i) {
       if (modes[i] == ContactMode::kOff) continue;
@@ -156,8 +216,16 @@ bool SolveModes(const JawContact* c, int count, double rho, double mu, const Con
 
 }  // namespace
 
+bool SolveQuasiStaticModes(const JawContact* contacts, int count, double rho, double mu, const ContactMode* modes,
+                           QuasiStaticTwist* out) {
+  return SolveModes(contacts, count, rho, mu, modes, out);
+}
+
 bool ConesSupply(const JawContact* contacts, double mu, const Eigen::Vector3d& target) {
-  return Supply(contacts, mu, target, nullptr);
+  const ContactMode stick[2] = {ContactMode::kStick, ContactMode::kStick};
+  Wrench edge[4];
+  double weight[4];
+  return Supply(edge, ConeEdges(contacts, 2, mu, stick, edge), target, weight);
 }
 
 QuasiStaticTwist SolveQuasiStatic(const JawContact* contacts, int count, double rho, double mu) {
@@ -165,9 +233,11 @@ QuasiStaticTwist SolveQuasiStatic(const JawContact* contacts, int count, double 
                                      ContactMode::kOff};
   QuasiStaticTwist found;
   bool any = false;
-  const int combinations = count == 1 ? 4 : 16;
+  int combinations = 1;
+  for (int i = 0; i < count; ++i) combinations *= 4;
   for (int k = 0; k < combinations; ++k) {
-    ContactMode modes[2] = {kModes[k % 4], kModes[k / 4]};
+    ContactMode modes[kMaxQuasiStaticContacts];
+    for (int i = 0, rest = k; i < count; ++i, rest /= 4) modes[i] = kModes[rest % 4];
     // Frictionless: a contact either presses (one force, along n: "sliding" +) or is off.
     bool skip = false;
     for (int i = 0; i < count; ++i)
