@@ -283,6 +283,11 @@ TEST(ForceClosure, ThreeContactsCanCloseWhereNoPairDoes) {
     if (!ClearOfTheBoundary(contacts, mu_i)) continue;
     const bool expected = DualConeClosure(contacts, mu_i);
     EXPECT_EQ(ForceClosure(contacts, mu_i), expected) << "i " << i;
+    // The same cones given as their edges (the close's test, whose cones may differ).
+    std::vector<Contact> rays;
+    for (const Contact& c : contacts)
+      for (const double side : {-1.0, 1.0}) rays.push_back({c.jaw, c.point, Rotate(c.normal, side * std::atan(mu_i))});
+    EXPECT_EQ(RaysResistEveryWrench(rays), expected) << "i " << i;
     (expected ? closed : open)++;
   }
   EXPECT_GT(closed, 20);

@@ -149,6 +149,14 @@ bool ForceClosure(const std::vector<Contact>& contacts, double mu) {
   return SelfScaled(contacts).Closes(mu);
 }
 
+bool RaysResistEveryWrench(const std::vector<Contact>& rays) {
+  if (rays.size() < 3) return false;  // (two rays cannot resist a force across them)
+  const SelfScaled scaled(rays);
+  std::vector<Wrench> w;
+  for (const Contact& c : scaled.extremes) w.emplace_back(c.normal.x(), c.normal.y(), Cross(c.point - scaled.center, c.normal) / scaled.spread);
+  return OriginStrictlyInside(w, SelfScaled::kStrictTolerance);
+}
+
 bool HeldAtRest(const std::vector<Contact>& contacts, double mu, double friction_tolerance) {
   return ForceClosure(contacts, mu * (1 + friction_tolerance));
 }

@@ -22,6 +22,11 @@ struct Contact {
 // fewer than two contacts. Independent of the reference point and the torque scale.
 bool ForceClosure(const std::vector<Contact>& contacts, double mu);
 
+// Force closure by cones given as their edges: forces along the rays (each a point and a unit
+// direction, `normal`) can resist every planar wrench, their wrenches positively spanning it (for
+// cones whose half-angles differ, as where a contact's cone is narrowed).
+bool RaysResistEveryWrench(const std::vector<Contact>& rays);
+
 // The success test of a part at rest under the squeeze: force closure at μ·(1 + friction_tolerance).
 // At rest with two contacts the contact forces lie along the segment between them, so rest puts that
 // segment inside or on both cones; on a cone's edge (a limiting equilibrium, where a slip decayed) a
