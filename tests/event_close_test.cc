@@ -1,7 +1,8 @@
-// The event engine's close where the push leaves nothing to squeeze (issue 29, stage 3's first
-// case): held at jaw 2's first touch. Against theory (two point contacts are in force closure iff the
-// segment between them lies inside both friction cones), against the reference on the same starts,
-// and against Box2D's close from the same push's end, on the tape dispenser and on parts invented here.
+// The event engine's close (issue 29, stage 3): held at jaw 2's first touch, or squeezed until its
+// contacts jam. Against theory (two point contacts are in force closure iff the segment between them
+// lies inside both friction cones; a tilted square is squeezed flat at its width), against the
+// reference on the same starts, and against Box2D's close from the same push's end, on the tape
+// dispenser and on parts invented here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -71,6 +72,7 @@ std::vector<Case> Cases() {
 // it held too, though their close turns such a part by up to ~0.5° (its warm-started friction
 // creeps) where the reference's turns it by less than 0.001°. Most starts of each part are held so.
 TEST(EventClose, HeldAtFirstTouchIsWhereTheReferenceEndsTheGrasp) {
+  int squeezes = 0;
   int resting = 0;      // held where jaw 2 closed onto a part resting flush on jaw 1
   int over_crests = 0;  // ... with its edges flush over the tips' crests
   for (const Case& c : Cases()) {
@@ -105,22 +107,33 @@ TEST(EventClose, HeldAtFirstTouchIsWhereTheReferenceEndsTheGrasp) {
       // The engine reports exactly the held grasp, one step after the push.
       ASSERT_EQ(solved.outcome, Outcome::kForceClosure) << c.name << " " << k;
       ASSERT_EQ(solved.phases.size(), 2u);
-      EXPECT_EQ(solved.phases[1].part_pose.theta, s->held->at.theta);
+      EXPECT_EQ(solved.phases[1].part_pose.theta, s->held->theta);
       EXPECT_EQ(solved.phases[1].jaw1_x, s->held->at.jaw1_face);
       EXPECT_EQ(solved.phases[1].jaw2_x, s->held->jaw2_face);
       EXPECT_EQ(solved.jaw_separation, s->held->jaw2_face - s->held->at.jaw1_face);
       EXPECT_EQ(solved.contacts.size(), s->held->contacts.size());
-      EXPECT_EQ(solved.steps, solved.phases[0].steps + 1);
+      // Held at first touch: one step after the push; squeezed: its travel's steps after it too.
+      const bool squeezed = !s->held->squeeze.empty();
+      squeezes += squeezed;
+      if (squeezed)
+        EXPECT_GT(solved.steps, solved.phases[0].steps + 1);
+      else
+        EXPECT_EQ(solved.steps, solved.phases[0].steps + 1);
       turn.push_back(Deg(std::abs(AngleDiff(solved.phases[1].part_pose.theta, fine.phases.back().part_pose.theta))));
       EXPECT_NEAR(solved.jaw_separation, fine.jaw_separation, 0.002 * part.diameter) << c.name << " " << k;
-      // Where it is (the reference's windows are longer): where Box2D's close from the same push's end
-      // (what the held grasp replaces) leaves it.
+      // Where it is: where the reference ends it; but a part resting flush on jaw 1 is carried
+      // farther by the reference's longer settle window, so there where Box2D's close from the
+      // same push's end (what the held grasp replaces) leaves it.
       SimulationResult closed;
       engine.CloseFrom(grasp, s->push, &closed, false);
       EXPECT_EQ(closed.outcome, Outcome::kForceClosure) << c.name << " " << k;
-      EXPECT_NEAR(solved.phases[1].part_pose.x, closed.phases.back().part_pose.x, 0.008 * part.diameter) << c.name << " " << k;
-      EXPECT_NEAR(solved.phases[1].jaw1_x, closed.phases.back().jaw1_x, 0.008 * part.diameter) << c.name << " " << k;
-      EXPECT_LE(std::abs(solved.steps - closed.steps), 8) << c.name << " " << k;
+      const PhaseRecord& where = (s->push.stable_flush ? closed : fine).phases.back();
+      EXPECT_NEAR(solved.phases[1].part_pose.x, where.part_pose.x, 0.008 * part.diameter) << c.name << " " << k;
+      EXPECT_NEAR(solved.phases[1].jaw1_x, where.jaw1_x, 0.008 * part.diameter) << c.name << " " << k;
+      // (Box2D's squeeze takes more steps than its travel: its warm-started friction creeps.)
+      if (!squeezed) {
+        EXPECT_LE(std::abs(solved.steps - closed.steps), 8) << c.name << " " << k;
+      }
       for (const int jaw : {1, 2}) {
         const auto on = [jaw](const Contact& t) { return t.jaw == jaw; };
         EXPECT_GT(std::count_if(solved.contacts.begin(), solved.contacts.end(), on), 0);
@@ -135,6 +148,40 @@ TEST(EventClose, HeldAtFirstTouchIsWhereTheReferenceEndsTheGrasp) {
   }
   EXPECT_GT(resting, 20);
   EXPECT_GT(over_crests, 20);
+  EXPECT_GT(squeezes, 8);
+}
+
+// A square turned between the jaws, a corner on each, is squeezed flat: jaw 2 turns it about its
+// contacts until a side lies flush, where it is held at the square's width (the reference agrees),
+// whatever the friction lets the corners do on the way.
+TEST(EventClose, ATiltedSquareIsSqueezedFlatAtItsWidth) {
+  const Part part = MakePart("square", {{0, 0}, {60, 0}, {60, 60}, {0, 60}});
+  Gripper gripper = StandardGripper();
+  gripper.jaw_length = 100;  // the corners stay on the faces
+  SimulationOptions reference = Box2dOptions(), events;
+  reference.accuracy = Accuracy::kReference;
+  events.engine = Engine::kEvents;
+  const Scene box2d_scene(part, gripper, Box2dOptions()), events_scene(part, gripper, events),
+      reference_scene(part, gripper, reference);
+  Box2dEngine engine(box2d_scene);
+  int squeezed = 0;
+  for (const double opening : {86.0, 90.0})
+    for (double tilt = 14; tilt <= 26; tilt += 2) {
+      const Grasp grasp{part.centroid, 0, opening};
+      const PoseError error{0, 0, Rad(tilt)};
+      const std::optional<Start> s = Push(engine, grasp, error);
+      ASSERT_TRUE(s);
+      if (!s->held || s->held->squeeze.empty()) continue;
+      ++squeezed;
+      const SimulationResult solved = RunOnce(events_scene, grasp, error), fine = RunOnce(reference_scene, grasp, error);
+      ASSERT_EQ(solved.outcome, Outcome::kForceClosure) << opening << " " << tilt;
+      EXPECT_EQ(fine.outcome, Outcome::kForceClosure) << opening << " " << tilt;
+      EXPECT_NEAR(std::remainder(solved.phases.back().part_pose.theta, Rad(90)), 0, 1e-6) << opening << " " << tilt;
+      EXPECT_NEAR(solved.jaw_separation, 60, 1e-6 * part.diameter) << opening << " " << tilt;
+      EXPECT_LT(Deg(std::abs(AngleDiff(solved.phases.back().part_pose.theta, fine.phases.back().part_pose.theta))), 0.05);
+      EXPECT_NEAR(solved.jaw_separation, fine.jaw_separation, 0.002 * part.diameter);
+    }
+  EXPECT_GE(squeezed, 6);
 }
 
 // Force closure at first touch is not enough where the squeeze can also move the part: a chevron
@@ -204,7 +251,9 @@ TEST(EventClose, TwoPointsAreHeldExactlyInsideTheFrictionCones) {
       EXPECT_LT(tan_beta, s->problem.mu) << c.name << " " << k;
       // (Judged at another μ the push on to jaw 2 is that μ's, which moves the contacts a little.)
       if (tan_beta < 0.1) continue;
-      EXPECT_FALSE(Push(engine, grasp, error, 0.9 * tan_beta)->held) << c.name << " " << k;
+      // (Below it the squeeze may still turn the part onto a third point, where it is held.)
+      const std::optional<Start> below = Push(engine, grasp, error, 0.9 * tan_beta);
+      EXPECT_TRUE(!below->held || !below->held->squeeze.empty()) << c.name << " " << k;
       EXPECT_TRUE(Push(engine, grasp, error, 1.1 * tan_beta)->held) << c.name << " " << k;
       ++bracketed;
     }

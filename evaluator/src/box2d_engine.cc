@@ -1080,13 +1080,30 @@ Outcome Box2dEngine::FinishHeld(const Grasp& grasp, const PushEnd& push, const H
   if (detail) *detail = SimulationResult{};
   s.detail = detail;
   const int push_steps = static_cast<int>(std::ceil(held.at.travel / s.step_user()));
-  s.steps = push_steps + 1;  // and the close's step, in which Box2D finds it held
+  // The squeeze's steps (its travel in Box2D's), and the close's step in which Box2D finds it held.
+  const double squeezed = held.squeeze.empty() ? 0.0 : held.squeeze.back().travel;
+  const int squeeze_steps = static_cast<int>(std::ceil(squeezed / s.step_user()));
+  s.steps = push_steps + squeeze_steps + 1;
   if (detail) {
-    const Pose2 pose = s.PartPoseAt(held.at.center, held.at.theta);
-    const PhaseRecord push_record{"push", pose, held.at.jaw1_face, 0.5 * grasp.opening, push_steps};
-    const PhaseRecord close_record{"close", pose, held.at.jaw1_face, held.jaw2_face, s.steps};
+    const PhaseRecord push_record{"push", s.PartPoseAt(held.at.center, held.at.theta), held.at.jaw1_face,
+                                  0.5 * grasp.opening, push_steps};
+    const double jaw2_touch = held.jaw2_face + squeezed;  // jaw 2's face at its first touch
+    const PhaseRecord close_record{"close", s.PartPoseAt(held.center, held.theta), held.at.jaw1_face, held.jaw2_face, s.steps};
     if (record_steps) {
       s.RecordPushSteps(grasp, push, held.at, push_steps);
+      // The squeeze at each of Box2D's steps, between the steps it was solved at.
+      SqueezeState before{held.at.center, held.at.theta, 0};
+      std::size_t next = 0;
+      for (int step = 1; step <= squeeze_steps; ++step) {
+        const double travel = std::min(step * s.step_user(), squeezed);
+        while (next + 1 < held.squeeze.size() && held.squeeze[next].travel < travel) before = held.squeeze[next++];
+        const SqueezeState& after = held.squeeze[next];
+        const double f = after.travel > before.travel ? (travel - before.travel) / (after.travel - before.travel) : 1.0;
+        detail->step_records.push_back({"close",
+                                        s.PartPoseAt(before.center + f * (after.center - before.center),
+                                                     before.theta + f * (after.theta - before.theta)),
+                                        held.at.jaw1_face, jaw2_touch - travel, push_steps + step});
+      }
       detail->step_records.push_back(close_record);
     }
     detail->phases = {push_record, close_record};

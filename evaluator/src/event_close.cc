@@ -1,4 +1,5 @@
-// Held at first touch (event_close.h; docs/physics.md, "Held at first touch").
+// Held at first touch, or squeezed until the contacts jam (event_close.h; docs/physics.md, "Held at
+// first touch", "Squeezed until the contacts jam").
 //
 // Each jaw is modelled as Box2D has it (event_push.h): a flat face whose core segment lies a skin
 // κ behind the face, |y| ≤ face_end, and two tip circles of radius R centred R behind the face at
@@ -21,7 +22,6 @@ constexpr double kBears = 1e-5;    // a contact this close to touching [diameter
 constexpr double kOnTip = 0.05;    // a tip contact's normal within this of the face's line: its end side
 constexpr int kRootTrials = 12;
 constexpr double kRootTolerance = 1e-11;  // jaw 2 touches within this [diameters]
-constexpr double kEdgeFriction = 1e-9;  // a cone's edge as a contact: friction that adds nothing
 constexpr double kFlush = 1e-9;         // a tip contact's normal this near the face's [rad]: on the face's line
 constexpr double kCarried = 0.02;  // the most travel [diameters] carried on to jaw 2 (the push hands
                                    // over once a bound of jaw 2's gap, widened past its ends, is
@@ -80,16 +80,20 @@ double SeparationBound(const std::vector<Vec2>& poly, const Vec2& p) {
   return most;
 }
 
-// The point of a convex polygon nearest p, whether it is a vertex, and whether p is inside.
+// The point of a convex polygon nearest p, whether it is a vertex, which one (else the edge's first
+// vertex), and whether p is inside.
 struct Nearest {
   Vec2 point{0, 0};
   bool vertex = false, inside = true;
+  int index = -1;
 };
 Nearest NearestPoint(const std::vector<Vec2>& poly, const Vec2& p) {
   Nearest best;
   double best_d2 = kInf;
+  const int n = static_cast<int>(poly.size());
   Vec2 prev = poly.back();
-  for (const Vec2& v : poly) {
+  for (int i = 0; i < n; ++i) {
+    const Vec2& v = poly[i];
     const Vec2 e = v - prev;
     if (Cross(e, p - prev) < 0) best.inside = false;  // counter-clockwise: p right of an edge is outside
     const double len2 = e.squaredNorm();
@@ -99,6 +103,7 @@ Nearest NearestPoint(const std::vector<Vec2>& poly, const Vec2& p) {
       best_d2 = (q - p).squaredNorm();
       best.point = q;
       best.vertex = t == 0 || t == 1;
+      best.index = t == 1 ? i : (i + n - 1) % n;
     }
     prev = v;
   }
@@ -113,6 +118,7 @@ struct Touching {
   Vec2 axis{1, 0};
   double half_angle = 0;
   double excess = 0;  // its piece's (PushProblem::piece_excess)
+  int feature = -1;   // which feature of which core: a vertex, or an edge against a tip (below)
 };
 
 // One jaw as the close sees it: its face line and which way it faces.
@@ -176,6 +182,39 @@ class Geometry {
     }
     return false;
   }
+  // The contact `was` (as Contacts found it) with the part placed now: its feature's point, normal
+  // and gap. False where that feature no longer makes the contact (a vertex beyond the face's span,
+  // or no longer the nearest feature of its core to the tip).
+  bool Follow(const Jaw& jaw, const Touching& was, Touching* now) const {
+    const std::size_t core = static_cast<std::size_t>(was.feature / (2 * kMaxVertices));
+    const int index = (was.feature % (2 * kMaxVertices)) / 2, m = static_cast<int>(Core(core).size());
+    const std::vector<Vec2>& poly = Core(core);
+    *now = was;
+    if (!was.contact.tip) {
+      const Vec2& v = poly[index];
+      if (!(std::abs(v.y()) <= face_end_)) return false;
+      now->gap = jaw.side * (v.x() - jaw.face) - kappa_;
+      now->contact.point = Vec2(jaw.face, v.y());
+      return true;
+    }
+    const Vec2 center = TipCenter(jaw, was.contact.point.y() > 0 ? 1 : -1);
+    Vec2 q = poly[index];
+    if (was.feature % 2 == 0) {
+      if ((center - q).dot(poly[(index + 1) % m] - q) > 0 || (center - q).dot(poly[(index + m - 1) % m] - q) > 0) return false;
+    } else {
+      const Vec2 e = poly[(index + 1) % m] - q;
+      const double t = (center - q).dot(e) / e.squaredNorm();
+      if (!(t > 0 && t < 1)) return false;
+      q += t * e;
+    }
+    const double distance = (q - center).norm();
+    const Vec2 n = (q - center) / distance;
+    now->gap = distance - pb_.tip_radius - kappa_;
+    now->contact.point = center + pb_.tip_radius * n;
+    now->contact.normal = n;
+    now->axis = n;
+    return true;
+  }
   double Excess(std::size_t k) const { return k < pb_.piece_excess.size() ? pb_.piece_excess[k] : 0.0; }
   double Thickness() const { return std::min(pb_.jaw_thickness, 2 * pb_.diameter); }  // (∞: as deep as matters)
   Vec2 TipCenter(const Jaw& jaw, double sign) const { return {jaw.face - jaw.side * pb_.tip_radius, sign * tip_y_}; }
@@ -234,11 +273,22 @@ class Geometry {
     const Vec2 face_normal(jaw.side, 0);
     for (std::size_t k = 0; k < cores_.size(); ++k) {
       if (Beyond(k, jaw) - kappa_ > tolerance) continue;
+      // Within the face's span a core wholly behind the jaw's back is clear of it; one reaching from
+      // there to in front of it passes through the jaw (as Gap has them).
+      Extent e;
+      if (Beyond(k, jaw) < -(Thickness() + kappa_)) e.Add(Core(k), -face_end_, face_end_);
+      if (e.min_x <= e.max_x) {
+        const double near = jaw.side > 0 ? e.min_x - jaw.face : jaw.face - e.max_x;
+        const double far = jaw.side > 0 ? e.max_x - jaw.face : jaw.face - e.min_x;
+        if (far < -(Thickness() + kappa_)) continue;
+        if (near < -(Thickness() + kappa_)) return false;
+      }
       for (const Vec2& v : Core(k)) {
         const double gap = jaw.side * (v.x() - jaw.face) - kappa_;
         if (!(std::abs(v.y()) <= face_end_ && gap <= tolerance)) continue;
         if (std::abs(v.y()) > tip_y_ - crest) return false;
-        out->push_back({{jaw.number, Vec2(jaw.face, v.y()), face_normal, false}, gap, face_normal, cone, Excess(k)});
+        out->push_back({{jaw.number, Vec2(jaw.face, v.y()), face_normal, false}, gap, face_normal, cone, Excess(k),
+                        Feature(k, static_cast<int>(&v - Core(k).data()), true)});
       }
     }
     for (const double sign : {-1.0, 1.0}) {
@@ -251,7 +301,7 @@ class Geometry {
         if (!(gap <= tolerance)) continue;
         const Vec2 n = (q.point - center) / distance;
         if (!(n.x() * jaw.side >= kOnTip)) return false;
-        Touching t{{jaw.number, center + pb_.tip_radius * n, n, true}, gap, n, cone, Excess(k)};
+        Touching t{{jaw.number, center + pb_.tip_radius * n, n, true}, gap, n, cone, Excess(k), Feature(k, q.index, q.vertex)};
         if (std::abs(n.y()) * pb_.tip_radius < crest) {
           if (q.vertex) return false;
           t.axis = (n + face_normal).normalized();
@@ -275,6 +325,8 @@ class Geometry {
   };
   std::vector<Bound> bounds_;  // a circle about each core (part frame)
   Vec2 Turn(const Vec2& p) const { return {co_ * p.x() - si_ * p.y(), si_ * p.x() + co_ * p.y()}; }
+  static int Feature(std::size_t core, int index, bool vertex) { return static_cast<int>(core) * 2 * kMaxVertices + index * 2 + !vertex; }
+  static constexpr int kMaxVertices = 1 << 14;
   double co_ = 1, si_ = 0;
   Vec2 center_{0, 0};
   std::vector<Vec2> mids_;  // the circles' centres, placed
@@ -286,8 +338,8 @@ class Geometry {
 // no quasi-static motion is consistent with the bearing contacts (force closure admits a static
 // answer; this rules out a second, moving one, which Box2D would take: a part squeezed out over the
 // jaws' tips). Contacts on the flat faces only: their spans along the faces overlap (a motion would
-// press one jaw's contact into its jaw), or the two nearest ends jam. Else one point on each jaw,
-// which must jam (SolveQuasiStatic); more, with a tip among them, are Box2D's to close.
+// press one jaw's contact into its jaw), or the two nearest ends jam. Else up to four points, which
+// must jam (SolveQuasiStatic); more, with a tip among them, are Box2D's to close.
 bool Wedged(const std::vector<Touching>& touching, double bears, const Vec2& center, const PushProblem& pb) {
   std::vector<const Contact*> points[2];  // each jaw's distinct bearing points (pieces share some)
   bool on_faces = true;
@@ -303,11 +355,259 @@ bool Wedged(const std::vector<Touching>& touching, double bears, const Vec2& cen
   // Flat faces in force closure: the spans overlap, or the nearest ends are closer along the faces
   // than μ times the jaws' separation, where two contacts jam (tests/quasi_static_test.cc).
   if (on_faces) return true;
-  if (points[0].size() != 1 || points[1].size() != 1) return false;
-  const JawContact pair[2] = {{points[0][0]->point - center, points[0][0]->normal, Vec2(0, 0)},
-                              {points[1][0]->point - center, points[1][0]->normal, Vec2(-1, 0)}};
-  return SolveQuasiStatic(pair, 2, pb.mean_radius, pb.mu).status == QuasiStaticTwist::Status::kJammed;
+  if (points[0].size() + points[1].size() > kMaxQuasiStaticContacts) return false;
+  JawContact contacts[kMaxQuasiStaticContacts];
+  int count = 0;
+  for (int j = 0; j < 2; ++j)
+    for (const Contact* c : points[j]) contacts[count++] = {c->point - center, c->normal, j == 0 ? Vec2(0, 0) : Vec2(-1, 0)};
+  return SolveQuasiStatic(contacts, count, pb.mean_radius, pb.mu).status == QuasiStaticTwist::Status::kJammed;
 }
+
+// Whether the bearing contacts are in force closure at μ (each cone as its two edges: ForceClosure's
+// cones all have one μ).
+bool InForceClosure(const std::vector<Touching>& touching, double bears) {
+  std::vector<Contact> edges;
+  for (const Touching& t : touching) {
+    if (!(t.gap <= bears)) continue;
+    for (const double side : {-1.0, 1.0}) {
+      Contact edge = t.contact;
+      edge.normal = Rotate(t.axis, side * t.half_angle);
+      edges.push_back(edge);
+    }
+  }
+  return RaysResistEveryWrench(edges);
+}
+
+// The squeeze (docs/physics.md, "Squeezed until the contacts jam"): jaw 1 still, jaw 2 closing at
+// unit speed (or, pushing, jaw 1 moving and jaw 2 still), the part moving at its contacts'
+// quasi-static twist (SolveQuasiStatic), followed over the jaw's travel by Runge–Kutta steps (fourth
+// order) within which no contact changes its feature or mode, and across such a change by one
+// first-order step of at most kMinStep. A point that touches (found by regula falsi on its gap)
+// joins the contacts, one whose twist lifts it off leaves them, until they jam (or, pushing, jaw 2
+// is touched). Where the contacts do anything else (a jaw left without one, an ambiguous twist, a
+// vertex where the face meets the arc, a tip contact on its end side, more than four, the step
+// budget), nothing: Box2D's to close.
+class Squeeze {
+ public:
+  // `pushing`: jaw 1 pushes (jaw 2 still) until the part touches jaw 2, else jaw 2 closes (jaw 1
+  // still).
+  Squeeze(Geometry& part, const PushProblem& pb, double jaw1_face, double jaw2_face, bool pushing)
+      : part_(part), pb_(pb), jaw1_face_(jaw1_face), jaw2_face_(jaw2_face), d_(pb.diameter), bears_(kBears * d_),
+        pushing_(pushing) {}
+
+  // From travel 0 to where the contacts jam (closing) or the part first touches jaw 2 (pushing),
+  // within `budget` of travel; each step's end in `trace`.
+  std::optional<SqueezeState> Run(const SqueezeState& from, double budget, std::vector<SqueezeState>* trace) {
+    SqueezeState s = from;
+    Look at = Begin(s);
+    double h = kStep * d_;
+    int changes = 0;
+    for (int step = 0; step < kMaxSteps; ++step) {
+      if (pushing_ && at.ok && std::any_of(at.point, at.point + at.count, [](const Touching& t) { return t.contact.jaw == 2; }))
+        return step > 0 ? std::optional<SqueezeState>(s) : std::nullopt;
+      if (!pushing_ && at.ok && at.twist.status == QuasiStaticTwist::Status::kJammed) return s;
+      if (!Moves(at) || !(at.second > 0)) return std::nullopt;
+      // Carried along unturned on an edge: Box2D's settle window, its to push on.
+      if (pushing_ && at.count > 1 && std::abs(at.twist.omega) * d_ <= 1e-12 && std::abs(at.twist.v.y()) <= 1e-12) return std::nullopt;
+      h = std::min(h, budget - s.travel);
+      if (!(h > 0)) return std::nullopt;
+      SqueezeState end;
+      Look end_at;
+      if (!Advance(s, at, h, &end, &end_at)) {
+        if (h > kMinStep * d_) {
+          h *= 0.25;  // a contact changes its feature or mode within the step: closer to it
+          continue;
+        }
+        // At the change: across it in one first-order step, onto the contacts there.
+        if (++changes > kMaxChanges) return std::nullopt;
+        end = {s.center + h * at.twist.v, s.theta + h * at.twist.omega, s.travel + h};
+        end_at = Begin(end);
+      } else if (end_at.second <= 0) {
+        const std::optional<SqueezeState> touched = NextTouch(s, at, h, end_at.second);
+        if (!touched) return std::nullopt;
+        // A touch at once again is a point the twist grazes (lifted off, yet not away): a change.
+        if (touched->travel - s.travel < kMinStep * d_ && ++changes > kMaxChanges) return std::nullopt;
+        end = *touched;
+        end_at = Begin(end);
+      }
+      s = end;
+      at = end_at;
+      trace->push_back(s);
+      h = std::min(2 * h, kStep * d_);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  static constexpr int kMax = kMaxQuasiStaticContacts;
+  static constexpr double kStep = 0.03;     // the longest step [diameters of travel]
+  static constexpr double kMinStep = 1e-4;  // a feature or mode change is not sought closer [diameters]
+  static constexpr double kLook = 2e-4;     // points this near touching [diameters] are looked at
+  static constexpr int kMaxSteps = 400;
+  static constexpr int kMaxChanges = 16;    // changes crossed (or touches repeated), before it is Box2D's
+
+  struct Look {
+    bool ok = false;       // every contact followed
+    int count = 0;
+    Touching point[kMax];
+    double second = kInf;  // the least gap of any other point
+    QuasiStaticTwist twist;
+  };
+  static bool Moves(const Look& at) {
+    if (!(at.ok && at.twist.status == QuasiStaticTwist::Status::kMoves)) return false;
+    for (int i = 0; i < at.count; ++i)
+      if (at.twist.mode[i] == ContactMode::kOff) return false;
+    return true;
+  }
+  static bool Same(const Look& a, const Look& b) {
+    if (!Moves(b) || a.count != b.count || a.twist.mode != b.twist.mode) return false;
+    for (int i = 0; i < a.count; ++i)
+      if (a.point[i].feature != b.point[i].feature || a.point[i].contact.jaw != b.point[i].contact.jaw) return false;
+    return true;
+  }
+  // The contacts at s: those `prev` followed (each by its feature), else every distinct point
+  // that bears; their twist in prev's modes if `same_modes` (not consistent: status kJammed), else
+  // in whichever modes hold.
+  Look LookAt(const SqueezeState& s, const Look* prev, bool same_modes = false) const {
+    Look at;
+    part_.Place(s.center, s.theta);
+    const double same_point = 1e-9 * d_;
+    for (int j = 0; j < 2; ++j) {
+      near_[j].clear();
+      const Jaw jaw = JawAt(j, s.travel);
+      if (!part_.Contacts(jaw, kLook * d_, &near_[j])) return at;
+    }
+    auto followed_near = [&](const Touching& t) {
+      for (int i = 0; i < at.count; ++i)
+        if (at.point[i].contact.jaw == t.contact.jaw && (at.point[i].contact.point - t.contact.point).norm() <= same_point)
+          return true;
+      return false;
+    };
+    if (prev) {
+      for (int i = 0; i < prev->count; ++i) {
+        const std::vector<Touching>& near = near_[prev->point[i].contact.jaw - 1];
+        const auto t = std::find_if(near.begin(), near.end(), [&](const Touching& t) { return t.feature == prev->point[i].feature; });
+        if (t == near.end()) return at;
+        at.point[at.count++] = *t;
+      }
+    } else {
+      for (int j = 0; j < 2; ++j)
+        for (const Touching& t : near_[j]) {
+          if (!(t.gap <= bears_) || followed_near(t)) continue;
+          if (at.count == kMax) return at;
+          at.point[at.count++] = t;
+        }
+    }
+    // (An edge over a tip's crest moves on the tip's circle, with its own normal; where it jams it is
+    // held only with either normal Box2D may give it: InForceClosure's narrowed cone.)
+    JawContact contacts[kMax];
+    for (int i = 0; i < at.count; ++i) {
+      const Touching& t = at.point[i];
+      contacts[i] = {t.contact.point - s.center, t.contact.normal, JawVelocity(t.contact.jaw - 1)};
+    }
+    for (int j = 0; j < 2; ++j)
+      for (const Touching& t : near_[j])
+        if (!followed_near(t)) at.second = std::min(at.second, t.gap);
+    if (!same_modes)
+      at.twist = SolveQuasiStatic(contacts, at.count, pb_.mean_radius, pb_.mu);
+    else if (!SolveQuasiStaticModes(contacts, at.count, pb_.mean_radius, pb_.mu, prev->twist.mode.data(), &at.twist))
+      at.twist.status = QuasiStaticTwist::Status::kJammed;
+    at.ok = true;
+    return at;
+  }
+  // The contacts from s on: every point that bears, less those the twist lifts off; each jaw keeps one.
+  Look Begin(const SqueezeState& s) const {
+    Look at = LookAt(s, nullptr);
+    if (!at.ok || at.twist.status != QuasiStaticTwist::Status::kMoves) return at;
+    Look kept = at;
+    kept.count = 0;
+    bool on[2] = {false, false};
+    for (int i = 0; i < at.count; ++i)
+      if (at.twist.mode[i] != ContactMode::kOff) {
+        kept.point[kept.count++] = at.point[i];
+        on[at.point[i].contact.jaw - 1] = true;
+      }
+    if (!on[0] || (!on[1] && !pushing_)) {
+      at.ok = false;  // a jaw left without a contact: a push by the other, Box2D's
+      return at;
+    }
+    if (kept.count == at.count) return at;
+    // Lifted off: looked at again without them (the twist is the same: they bore nothing).
+    return LookAt(s, &kept);
+  }
+  // The contacts `at` follows at s (a Runge–Kutta stage: their features only), their twist in at's
+  // modes.
+  Look Stage(const SqueezeState& s, const Look& at) const {
+    Look stage = at;
+    stage.ok = false;
+    part_.Place(s.center, s.theta);
+    JawContact contacts[kMax];
+    for (int i = 0; i < at.count; ++i) {
+      const int j = at.point[i].contact.jaw - 1;
+      const Jaw jaw = JawAt(j, s.travel);
+      if (!part_.Follow(jaw, at.point[i], &stage.point[i])) return stage;
+      contacts[i] = {stage.point[i].contact.point - s.center, stage.point[i].contact.normal, JawVelocity(j)};
+    }
+    if (!SolveQuasiStaticModes(contacts, at.count, pb_.mean_radius, pb_.mu, at.twist.mode.data(), &stage.twist))
+      stage.twist.status = QuasiStaticTwist::Status::kJammed;
+    stage.ok = true;
+    return stage;
+  }
+  // One step of length h from s (looked at: `at`); false where a contact's feature or mode changes.
+  bool Advance(const SqueezeState& s, const Look& at, double h, SqueezeState* end, Look* end_at) const {
+    auto moved = [&](const QuasiStaticTwist& k, double by) {
+      return SqueezeState{s.center + by * k.v, s.theta + by * k.omega, s.travel + by};
+    };
+    const Look a2 = Stage(moved(at.twist, 0.5 * h), at);
+    if (!Same(at, a2)) return false;
+    const Look a3 = Stage(moved(a2.twist, 0.5 * h), at);
+    if (!Same(at, a3)) return false;
+    const Look a4 = Stage(moved(a3.twist, h), at);
+    if (!Same(at, a4)) return false;
+    QuasiStaticTwist mean;
+    mean.v = (at.twist.v + 2 * a2.twist.v + 2 * a3.twist.v + a4.twist.v) / 6;
+    mean.omega = (at.twist.omega + 2 * a2.twist.omega + 2 * a3.twist.omega + a4.twist.omega) / 6;
+    *end = moved(mean, h);
+    *end_at = LookAt(*end, &at, true);
+    return Same(at, *end_at);
+  }
+  // Another point touches within the step of length h from s: where its gap is 0 (Illinois).
+  std::optional<SqueezeState> NextTouch(const SqueezeState& s, const Look& at, double h, double gap_h) const {
+    double lo = 0, g_lo = at.second, hi = h, g_hi = gap_h;
+    int kept = 0;  // which end the last two estimates kept (Illinois: halve the other's gap)
+    for (int trial = 0; trial < 60; ++trial) {
+      // (A gap beyond those looked at is +∞: halve the step towards it.)
+      const double x = !std::isfinite(g_lo) || g_lo == g_hi ? 0.5 * (lo + hi) : lo + (hi - lo) * g_lo / (g_lo - g_hi);
+      SqueezeState end;
+      Look end_at;
+      if (!Advance(s, at, x, &end, &end_at)) return std::nullopt;
+      const double g = end_at.second;
+      if (std::abs(g) <= kRootTolerance * d_ || hi - lo <= kRootTolerance * d_) return end;
+      if (g > 0) {
+        lo = x, g_lo = g;
+        if (kept == 1) g_hi *= 0.5;
+        kept = 1;
+      } else {
+        hi = x, g_hi = g;
+        if (kept == -1) g_lo *= 0.5;
+        kept = -1;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // Jaw j (0: jaw 1) at a travel, and its velocity per unit of travel.
+  Jaw JawAt(int j, double travel) const {
+    return j == 0 ? Jaw{1, jaw1_face_ + (pushing_ ? travel : 0.0), 1} : Jaw{2, jaw2_face_ - (pushing_ ? 0.0 : travel), -1};
+  }
+  Vec2 JawVelocity(int j) const { return pushing_ ? Vec2(j == 0 ? 1 : 0, 0) : Vec2(j == 0 ? 0 : -1, 0); }
+
+  Geometry& part_;
+  const PushProblem& pb_;
+  double jaw1_face_, jaw2_face_, d_, bears_;
+  bool pushing_;
+  mutable std::vector<Touching> near_[2];
+};
 
 }  // namespace
 
@@ -371,6 +671,7 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
   HeldGrasp held;
   PushState& at = held.at;
   held.jaw2_face = pb.jaw2_face;
+  bool pushed_on = false;
   if (push.stable_flush) {
     // Resting flush on jaw 1, the part is carried along unturned through Box2D's settle window
     // (`settle_carry`; 0: jaw 2 is within reach by then, and Box2D pushes on), and jaw 2 closes onto
@@ -384,29 +685,44 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
   } else {
     // Carried on to jaw 2 at the push's twist where it handed over. Within one of Box2D's steps
     // that is Box2D's own resolution (its steps are first order); farther (Heun's method: second
-    // order) at the mean of it and the twist there, which must keep the push's contacts and mode: a
-    // change on the way is an event, Box2D's to step.
-    const double s0 = touch(push.velocity, push.omega, kCarried * d);
-    if (!(s0 >= 0)) return std::nullopt;
-    Vec2 v = push.velocity;
-    double omega = push.omega, s = s0;
-    if (s0 > 2 * pb.jaw2_reach) {
-      double face = push.jaw1_face;
-      const std::optional<QuasiStaticTwist> start = twist_at(push.center, push.theta, &face);
-      double face0 = push.jaw1_face + s0;
-      const std::optional<QuasiStaticTwist> end = twist_at(push.center + v * s0, push.theta + omega * s0, &face0);
-      if (!start || !end || end->mode != start->mode || pushing.size() != start_contacts) return std::nullopt;
-      v = 0.5 * (start->v + end->v);
-      omega = 0.5 * (start->omega + end->omega);
-      s = touch(v, omega, kCarried * d);
-      if (!(s >= 0)) return std::nullopt;
+    // order) at the mean of it and the twist there, which must keep the push's contacts and mode.
+    auto carry = [&] {
+      const double s0 = touch(push.velocity, push.omega, kCarried * d);
+      if (!(s0 >= 0)) return false;
+      Vec2 v = push.velocity;
+      double omega = push.omega, s = s0;
+      if (s0 > 2 * pb.jaw2_reach) {
+        double face = push.jaw1_face;
+        const std::optional<QuasiStaticTwist> start = twist_at(push.center, push.theta, &face);
+        double face0 = push.jaw1_face + s0;
+        const std::optional<QuasiStaticTwist> end = twist_at(push.center + v * s0, push.theta + omega * s0, &face0);
+        if (!start || !end || end->mode != start->mode || pushing.size() != start_contacts) return false;
+        v = 0.5 * (start->v + end->v);
+        omega = 0.5 * (start->omega + end->omega);
+        s = touch(v, omega, kCarried * d);
+        if (!(s >= 0)) return false;
+      }
+      at.center = push.center + v * s;
+      at.theta = push.theta + omega * s;
+      at.jaw1_face = push.jaw1_face + s;
+      part.Place(at.center, at.theta);
+      if (!part.Touch({1, at.jaw1_face, 1}, &at.jaw1_face)) return false;
+      at.travel = push.travel + (at.jaw1_face - push.jaw1_face);
+      return true;
+    };
+    if (!carry()) {
+      // Farther (the push hands over on a bound of jaw 2's gap, widened past its ends), or a change
+      // on the way: the push followed on as the squeeze is (Squeeze, pushing) to jaw 2's first
+      // touch, as the reference pushes (Box2D's default steps stop short where the part's extent
+      // within the strip reaches jaw 2's face line, up to a few hundredths of d short).
+      Squeeze pushed(part, pb, push.jaw1_face, pb.jaw2_face, true);
+      std::vector<SqueezeState> trace;
+      const std::optional<SqueezeState> end =
+          pushed.Run({push.center, push.theta, 0}, pb.max_travel - push.travel - 2 * pb.jaw2_reach, &trace);
+      if (!end) return std::nullopt;
+      at = {end->center, end->theta, push.jaw1_face + end->travel, push.travel + end->travel};
+      pushed_on = true;
     }
-    at.center = push.center + v * s;
-    at.theta = push.theta + omega * s;
-    at.jaw1_face = push.jaw1_face + s;
-    part.Place(at.center, at.theta);
-    if (!part.Touch({1, at.jaw1_face, 1}, &at.jaw1_face)) return std::nullopt;
-    at.travel = push.travel + (at.jaw1_face - push.jaw1_face);
   }
   if (!(at.jaw1_face >= push.jaw1_face - bears && at.travel + 2 * pb.jaw2_reach <= pb.max_travel))  // and the close's step
     return std::nullopt;
@@ -418,19 +734,27 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
   if (!part.Contacts(jaw1, std::max(touch_tolerance, bears), &touching)) return std::nullopt;
   std::size_t on_jaw1 = 0;
   for (const Touching& t : touching) on_jaw1 += t.gap <= bears;
-  if (on_jaw1 != start_contacts || !part.Contacts(jaw2, std::max(touch_tolerance, bears), &touching)) return std::nullopt;
-  // Each bearing contact's cone as its two edges (ForceClosure's cones all have one μ; edges need none).
-  std::vector<Contact> edges;
-  for (const Touching& t : touching) {
-    if (!(t.gap <= bears)) continue;
-    for (const double side : {-1.0, 1.0}) {
-      Contact edge = t.contact;
-      edge.normal = Rotate(t.axis, side * t.half_angle);
-      edges.push_back(edge);
-    }
+  if ((on_jaw1 != start_contacts && !pushed_on) || !part.Contacts(jaw2, std::max(touch_tolerance, bears), &touching))
+    return std::nullopt;
+  held.center = at.center;
+  held.theta = at.theta;
+  if (!InForceClosure(touching, bears) || !Wedged(touching, bears, held.center, pb)) {
+    // The squeeze moves the part: followed until its contacts jam.
+    Squeeze squeeze(part, pb, at.jaw1_face, held.jaw2_face, false);
+    const std::optional<SqueezeState> end =
+        squeeze.Run({at.center, at.theta, 0}, pb.max_travel - at.travel - 2 * pb.jaw2_reach, &held.squeeze);
+    if (!end) return std::nullopt;
+    held.squeeze.push_back(*end);
+    held.center = end->center;
+    held.theta = end->theta;
+    held.jaw2_face -= end->travel;
+    part.Place(held.center, held.theta);
+    touching.clear();
+    if (!part.Contacts(jaw1, std::max(touch_tolerance, bears), &touching) ||
+        !part.Contacts({2, held.jaw2_face, -1}, std::max(touch_tolerance, bears), &touching) ||
+        !InForceClosure(touching, bears))  // (and wedged: the squeeze ended where its contacts jam)
+      return std::nullopt;
   }
-  if (!ForceClosure(edges, kEdgeFriction)) return std::nullopt;
-  if (!Wedged(touching, bears, at.center, pb)) return std::nullopt;
   // Every touching point, as Box2D counts one: within its resting overlap. Where a touching piece is
   // a sliver Box2D could not shrink, its surface lies its excess outside the real one: the jaws are
   // reported where the real surface is, as Box2D reports them (by the least excess of each jaw's
