@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""The event engine against Box2D (issue 29, stages 1 to 3's first case): on the bundled scenarios and on held-out parts
+"""The event engine against Box2D (issue 29, stages 1 to 3): on the bundled scenarios and on held-out parts
 (bench/fidelity_bench.py's, invented there; nothing was tuned on them), at narrow (0.055·d, 5°) and
 wide (0.3·d, 30°) uncertainty, on common samples: outcome agreement of `simulation.engine=events`
 with `box2d` and of both with `--accuracy reference`, the final turn's difference events − box2d where
-both succeed, the fallback rate and the fallbacks' reasons, the grasps held at first touch
-(PUSHGRASP_FALLBACK_REASONS=1); instructions per sample (callgrind, 1 thread) of both engines in one
+both succeed, the fallback rate and the fallbacks' reasons, the grasps held at first touch or squeezed
+until their contacts jam (PUSHGRASP_FALLBACK_REASONS=1); instructions per sample (callgrind, 1 thread) of both engines in one
 run; and that engine=events gives the same results at 1 and 2 threads. Writes its section of
 bench/RESULTS.md.
 
@@ -53,7 +53,7 @@ def evaluate_events(binary, config, samples, sets, tmp, tag):
     def tally(kind):
         return collections.Counter(line.split(": ", 1)[1] for line in run.stderr.splitlines()
                                    if line.startswith(f"pushgrasp {kind}: "))
-    return json.loads(run.stdout), rows, tally("fallback"), tally("hand-over"), sum(tally("held").values())
+    return json.loads(run.stdout), rows, tally("fallback"), tally("hand-over"), tally("held")
 
 
 def simulate_outcome(binary, config, row, sets, turn_deg=0.0):
@@ -174,7 +174,8 @@ def main():
                        "turn_median": statistics.median(solved) if solved else 0.0,
                        "turn_p99": quantile(solved, 0.99), "turn_over_0_1": sum(x > 0.1 for x in solved),
                        "turn_solved": len(solved), "reasons": reasons_text(reasons),
-                       "handovers": sum(handovers.values()), "held": held,
+                       "handovers": sum(handovers.values()), "held": held["at jaw 2's first touch"],
+                       "squeezed": held["squeezed until its contacts jam"],
                        "ref_turn": {e: (statistics.median(v) if v else float("nan"), quantile(v, 0.99))
                                     for e, v in ref_turn.items()}}
                 rows.append(row)
@@ -207,17 +208,19 @@ def main():
     fallbacks = sum(r["fallbacks"] for r in rows)
     n_ref = sum(r["n_ref"] for r in rows)
     held = sum(r["held"] for r in rows)
-    lines = [BEGIN, "## Event engine, stages 1 to 3's first case: the analytic push, the grasp held at first touch, "
-             "the close's static test (issue 29)", "",
+    squeezed = sum(r["squeezed"] for r in rows)
+    lines = [BEGIN, "## Event engine, stages 1 to 3: the analytic push, the grasp held at first touch or squeezed until "
+             "its contacts jam, the close's static test (issue 29)", "",
              f"`nice python3 bench/engine_bench.py --samples {args.samples} --reference-samples "
              f"{args.reference_samples} --callgrind-samples {args.callgrind_samples}` on {cpu_model()}. "
              "`simulation.engine=events` (the default) solves the push while jaw 1 alone touches the part (in closed form on its "
              "flat face, integrated on the limit surface on its rounded tips: docs/physics.md, \"Engines\") and hands "
              "Box2D the rest of the push (its last half step to jaw 2; a push ending stably flush is carried through "
              "the settle window in closed form) and the close, which ends once the contacts bearing the squeeze are "
-             "in force closure at μ (stage 2), unless the push, carried on to jaw 2's first touch, is held there "
-             "(stage 3's first case: force closure at μ, no motion of the squeeze consistent with the contacts; "
-             "docs/physics.md, \"Held at first touch\"); at an event the solver does not go past (two contacts on jaw 1 of "
+             "in force closure at μ (stage 2), unless the push, carried (or followed) on to jaw 2's first touch, is held there "
+             "(stage 3: force closure at μ, no motion of the squeeze consistent with the contacts; "
+             "docs/physics.md, \"Held at first touch\") or where the squeeze, followed in Runge–Kutta steps, jams its "
+             "contacts (docs/physics.md, \"Squeezed until the contacts jam\"); at an event the solver does not go past (two contacts on jaw 1 of "
              "which one slides, the part beside jaw 1's end) Box2D pushes on from its state; a sample it "
              "cannot solve exactly from its start runs on Box2D from the start (a fallback). Same seed (1), common samples; "
              "narrow 0.055·d / 5°, wide 0.3·d / 30°; held-out parts below the line (bench/fidelity_bench.py's; "
@@ -244,11 +247,12 @@ def main():
               + "; ".join(f"{e} {statistics.median(v):.3f}° / {quantile(v, 0.99):.2f}°" for e, v in pooled_ref_turn.items())
               + ".", "",
               "Fallbacks by reason (PushEnd::reason; per cell, most frequent first):", "",
-              "| scenario | cell | fallbacks | reasons | Box2D pushes on from an event | held at first touch |",
-              "|---|---|---|---|---|---|"]
-    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} | {r['handovers']} | {r['held']} |"
-              for r in rows]
-    lines += ["", f"All cells: {reasons_text(all_reasons)}. Held at first touch: {held} of {total} samples.", "",
+              "| scenario | cell | fallbacks | reasons | Box2D pushes on from an event | held at first touch | squeezed |",
+              "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} | {r['handovers']} | {r['held']} | "
+              f"{r['squeezed']} |" for r in rows]
+    lines += ["", f"All cells: {reasons_text(all_reasons)}. Held at first touch: {held} of {total} samples; squeezed "
+              f"until the contacts jam: {squeezed}.", "",
               "Where the analytic push handed Box2D the rest at an event it does not go past (not a fallback: "
               f"the push up to there is the solver's), all cells: {reasons_text(all_handovers)}.", "",
               "Every sample where the engines disagree, replayed with `simulation.window_scale=16` on both (the "
