@@ -15,8 +15,8 @@ namespace pushgrasp {
 namespace {
 
 // PUSHGRASP_FALLBACK_REASONS=1: every fallback's reason on stderr, one line each, every hand-over's
-// before the push's end, and every grasp held at first touch (bench/engine_bench.py tallies them); a
-// diagnostic, so it is read from the environment, not a scenario key.
+// before the push's end, and every grasp held at first touch or squeezed (bench/engine_bench.py
+// tallies them); a diagnostic, so it is read from the environment, not a scenario key.
 const bool kPrintReasons = [] {
   const char* v = std::getenv("PUSHGRASP_FALLBACK_REASONS");
   return v != nullptr && v[0] == '1';
