@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <sstream>
 #include <string>
 
 #include "pushgrasp/candidates/generator.h"
 #include "pushgrasp/evaluator/error.h"
+#include "pushgrasp/evaluator/geometry.h"
 #include "pushgrasp/scenario/config.h"
 #include "pushgrasp/io/part_file.h"
 
@@ -121,6 +123,23 @@ TEST(ReaderRobustness, DxfGeometryThatWouldBeDrawnWrongIsRefused) {
   double mean_x = 0;
   for (const Vec2& p : circle.loops.at(0)) mean_x += p.x() / static_cast<double>(circle.loops[0].size());
   EXPECT_NEAR(mean_x, -5, 1e-9);
+}
+
+// An ELLIPSE's parameters (group codes 41, 42) may lie turns apart: the arc is the one between them
+// within a turn, as an ARC's angles are. A half ellipse closed by its major axis, its end given four
+// turns on, reads as that half (area π·a·b / 2); with its start 5·10⁹ turns away (fuzzing found it:
+// 10¹⁰ segments were asked for) it is the arc from there, which leaves the outline open: refused.
+TEST(ReaderRobustness, DxfEllipseParametersTurnsApartAreTheArcBetweenThem) {
+  const std::string axis = "0\nLINE\n8\n0\n10\n-10\n20\n0\n11\n10\n21\n0\n";
+  auto ellipse = [](const std::string& start, const std::string& end) {
+    return "0\nELLIPSE\n8\n0\n10\n0\n20\n0\n11\n10\n21\n0\n40\n0.5\n41\n" + start + "\n42\n" + end + "\n";
+  };
+  const TempFile half("half.dxf", Dxf(ellipse("0", "28.274333882308138") + axis));  // 9π
+  const PartFile part = ReadPartFile(half.path(), {}, "mm");
+  ASSERT_EQ(part.loops.size(), 1u);
+  EXPECT_NEAR(std::abs(SignedArea(part.loops[0])), std::numbers::pi * 10 * 5 / 2, 0.5);
+  const TempFile far("far.dxf", Dxf(ellipse("31853071796", "3.14") + axis));
+  EXPECT_THAT(ReadError(far), HasSubstr("open outline: the chain of 1 segment(s) starting with ELLIPSE on layer '0'"));
 }
 
 TEST(ReaderRobustness, CoordinatesBeyondWhatSquaredDistancesHoldAreRefusedSayingSo) {

@@ -70,6 +70,17 @@ void Transform(const Affine& map, Chain* chain) {
   }
 }
 
+namespace {
+
+// A segment count from its real-valued estimate: at least one, and at most 2^20 (reached only by
+// curves millions of tolerances across, or non-finite estimates from absurd ones; no UB either way).
+int Segments(double estimate) {
+  constexpr double kMost = 1 << 20;
+  return estimate >= 1 ? static_cast<int>(std::min(std::ceil(estimate), kMost)) : 1;
+}
+
+}  // namespace
+
 void Flatten(const Curve& c, double tolerance, Polygon* out) {
   int n = 1;
   switch (c.kind) {
@@ -80,7 +91,7 @@ void Flatten(const Curve& c, double tolerance, Polygon* out) {
       const double uu = c.u.squaredNorm(), vv = c.v.squaredNorm(), uv = c.u.dot(c.v);
       const double a = std::sqrt(0.5 * (uu + vv + std::hypot(uu - vv, 2 * uv)));  // largest singular value of [u v]
       const double step = tolerance < a ? 2 * std::acos(1 - tolerance / a) : std::numbers::pi;
-      n = std::max(static_cast<int>(std::ceil(std::abs(c.sweep) / std::min(step, std::numbers::pi / 2))), 1);
+      n = Segments(std::abs(c.sweep) / std::min(step, std::numbers::pi / 2));
       for (int i = 1; i < n; ++i) out->push_back(c.ArcPoint(c.t0 + c.sweep * i / n));
       break;
     }
@@ -92,7 +103,7 @@ void Flatten(const Curve& c, double tolerance, Polygon* out) {
       const Vec2 p0 = c.start, p1 = c.c1, p2 = cubic ? c.c2 : c.end, p3 = c.end;
       const double second = cubic ? 6 * std::max((p0 - 2 * p1 + p2).norm(), (p1 - 2 * p2 + p3).norm())
                                   : 2 * (p0 - 2 * p1 + p2).norm();
-      n = std::max(static_cast<int>(std::ceil(std::sqrt(second / (8 * tolerance)))), 1);
+      n = Segments(std::sqrt(second / (8 * tolerance)));
       for (int i = 1; i < n; ++i) {
         const double t = static_cast<double>(i) / n, s = 1 - t;
         out->push_back(cubic ? Vec2(s * s * s * p0 + 3 * s * s * t * p1 + 3 * s * t * t * p2 + t * t * t * p3)

@@ -217,7 +217,7 @@ class Collector : public DL_CreationAdapter {
     // turn from it about the extrusion direction.
     const Vec2 u(d.mx, d.my);
     const Vec2 v = d.ratio * (Extruded() < 0 ? Vec2(u.y(), -u.x()) : Vec2(-u.y(), u.x()));
-    double sweep = d.angle2 - d.angle1;
+    double sweep = std::remainder(d.angle2 - d.angle1, 2 * std::numbers::pi);  // (parameters many turns apart too)
     if (sweep <= 0) sweep += 2 * std::numbers::pi;
     Curve c = Curve::Arc({d.cx, d.cy}, u, v, d.angle1, sweep);
     const bool full = std::abs(sweep - 2 * std::numbers::pi) < 1e-12;
