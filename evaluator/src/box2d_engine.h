@@ -29,8 +29,9 @@ class Box2dEngine final : public SimulationEngine {
   // test), its close and the verdict. `record_steps` records the analytic push's trace as the steps
   // it replaced, then Box2D's.
   Outcome CloseFrom(const Grasp& grasp, const PushEnd& push, SimulationResult* detail, bool record_steps);
-  // After Begin: the grasp held at jaw 2's first touch (HeldAtFirstTouch), in force closure,
-  // recorded as Box2D's push to there and one step of its close.
+  // After Begin: the grasp HeldAtFirstTouch found (at jaw 2's first touch, or where its squeeze
+  // jammed), in force closure, recorded as Box2D's push to the first touch, the squeeze at Box2D's
+  // steps, and one step of its close.
   Outcome FinishHeld(const Grasp& grasp, const PushEnd& push, const HeldGrasp& held, SimulationResult* detail,
                      bool record_steps);
   // Box2D's resting overlap of a contact that bears [user units]: a point this close to touching

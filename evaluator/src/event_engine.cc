@@ -1,8 +1,8 @@
 // The event engine (issue 29, stages 1 to 3): the push solved in closed form (event_push.h); where
 // jaw 2's first touch already holds the part, the grasp ends there, and where the squeeze from there
-// jams its contacts, there (event_close.h); else the close is stepped in Box2D from where the push left the part and ended by
-// the analytic static test (Box2dEngine::CloseFrom). A sample whose push the solver does not handle
-// exactly runs on Box2D from the start, and is counted (FellBack).
+// jams its contacts, there (event_close.h); else the close is stepped in Box2D from where the push
+// left the part and ended by the analytic static test (Box2dEngine::CloseFrom). A sample whose push
+// the solver does not handle exactly runs on Box2D from the start, and is counted (FellBack).
 #include <cstdio>
 #include <cstdlib>
 
@@ -46,7 +46,8 @@ class EventEngine final : public SimulationEngine {
         fell_back_ ? std::nullopt
                    : HeldAtFirstTouch(problem, push, box2d_.TouchTolerance(), box2d_.SettleCarry(grasp, push));
     if (kPrintReasons && held)
-      std::fprintf(stderr, "pushgrasp held: %s\n", held->squeeze.empty() ? "at jaw 2's first touch" : "squeezed until its contacts jam");
+      std::fprintf(stderr, "pushgrasp held: %s\n",
+                   held->squeeze.empty() ? "at jaw 2's first touch" : "squeezed until its contacts jam");
     const Outcome outcome = fell_back_ ? box2d_.Run(grasp, error, detail, variation, record_steps)
                             : held     ? box2d_.FinishHeld(grasp, push, *held, detail, record_steps)
                                        : box2d_.CloseFrom(grasp, push, detail, record_steps);
