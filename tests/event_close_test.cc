@@ -22,11 +22,11 @@ namespace {
 
 using namespace pushgrasp::testing;
 
-// One start's push and its held grasp, if any.
+// One start's push and its held grasp, if any (or the squeeze it handed back to Box2D).
 struct Start {
   PushProblem problem;
   PushEnd push;
-  std::optional<HeldGrasp> held;
+  std::optional<HeldGrasp> held, handed_back;
 };
 std::optional<Start> Push(Box2dEngine& engine, const Grasp& grasp, const PoseError& error, double mu_override = 0) {
   Start s;
@@ -34,6 +34,7 @@ std::optional<Start> Push(Box2dEngine& engine, const Grasp& grasp, const PoseErr
   s.push = AnalyticPush(s.problem);
   if (mu_override > 0) s.problem.mu = mu_override;
   s.held = HeldAtFirstTouch(s.problem, s.push, engine.TouchTolerance(), engine.SettleCarry(grasp, s.push));
+  if (s.held && !s.held->held) std::swap(s.held, s.handed_back);
   return s;
 }
 
@@ -182,6 +183,61 @@ TEST(EventClose, ATiltedSquareIsSqueezedFlatAtItsWidth) {
       EXPECT_NEAR(solved.jaw_separation, fine.jaw_separation, 0.002 * part.diameter);
     }
   EXPECT_GE(squeezed, 6);
+}
+
+// Where the squeeze meets what it does not follow (a contact on a tip's end side, a vertex where the
+// face meets the arc), Box2D closes on from its last step: the records run on from there without a
+// jump, jaw 2 where the squeeze left it, and the outcome is the reference's. On the dart (its arms
+// squeezed out over the tips) and the tape dispenser at 0.3·d / 30°.
+TEST(EventClose, ASqueezeHandedBackClosesOnFromItsLastStep) {
+  const std::vector<Case> cases = {Cases()[0], Cases()[3]};
+  int handed_back = 0, agree = 0;
+  for (Case c : cases) {
+    const Part part = MakePart(c.name, c.outline);
+    c.dy_std = 0.3 * part.diameter;
+    c.dtheta_std_deg = 30;
+    SimulationOptions reference = Box2dOptions(), events;
+    reference.accuracy = Accuracy::kReference;
+    events.engine = Engine::kEvents;
+    const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), reference_scene(part, StandardGripper(), reference),
+        events_scene(part, StandardGripper(), events);
+    Box2dEngine engine(box2d_scene);
+    Simulator converged(reference_scene), event_engine(events_scene);
+    const Grasp grasp = c.grasp(part);
+    std::mt19937_64 rng(29);
+    std::normal_distribution<double> normal;
+    for (int k = 0; k < 150; ++k) {
+      const PoseError error{0, c.dy_std * normal(rng), Rad(c.dtheta_std_deg) * normal(rng)};
+      const std::optional<Start> s = Push(engine, grasp, error);
+      if (!s || !s->handed_back) continue;
+      const HeldGrasp& h = *s->handed_back;
+      ASSERT_FALSE(h.squeeze.empty());
+      EXPECT_TRUE(h.contacts.empty());
+      ++handed_back;
+      SimulationResult solved, fine;
+      event_engine.Run(grasp, error, &solved, nullptr, true);
+      converged.Run(grasp, error, &fine);
+      agree += solved.outcome == fine.outcome;
+      // The records: the push to jaw 2's first touch, the squeeze's steps to its last (jaw 2 where the
+      // squeeze left it), then Box2D's from there, each a step after the last, none a jump.
+      ASSERT_FALSE(solved.phases.empty());
+      EXPECT_EQ(solved.phases[0].jaw1_x, h.at.jaw1_face) << c.name << " " << k;
+      const auto& records = solved.step_records;
+      std::size_t last = records.size();
+      for (std::size_t i = 0; i < records.size(); ++i) {
+        if (i > 0) EXPECT_EQ(records[i].steps, records[i - 1].steps + 1) << c.name << " " << k;
+        if (std::abs(records[i].jaw2_x - h.jaw2_face) <= 1e-9 * part.diameter) last = i;
+      }
+      ASSERT_LT(last + 1, records.size()) << c.name << " " << k;
+      const PhaseRecord &a = records[last], &b = records[last + 1];
+      EXPECT_LT(std::abs(b.jaw2_x - a.jaw2_x), 0.01 * part.diameter) << c.name << " " << k;
+      EXPECT_LT((Vec2(b.part_pose.x, b.part_pose.y) - Vec2(a.part_pose.x, a.part_pose.y)).norm(), 0.01 * part.diameter)
+          << c.name << " " << k;
+      EXPECT_LT(Deg(std::abs(AngleDiff(b.part_pose.theta, a.part_pose.theta))), 1.0) << c.name << " " << k;
+    }
+  }
+  EXPECT_GT(handed_back, 10);
+  EXPECT_GE(agree, handed_back * 95 / 100);
 }
 
 // Force closure at first touch is not enough where the squeeze can also move the part: a chevron

@@ -332,6 +332,8 @@ struct Box2dEngine::State {
   void RecordPushStep(const Grasp& grasp, const PushState& at, int step) {
     detail->step_records.push_back({"push", PartPoseAt(at.center, at.theta), at.jaw1_face, 0.5 * grasp.opening, step});
   }
+  // A squeeze's steps 1 to `squeeze_steps` after the push's `push_steps` (FinishHeld's records).
+  void RecordSqueezeSteps(const HeldGrasp& held, int push_steps, int squeeze_steps);
   void RecordPushSteps(const Grasp& grasp, const PushEnd& push, const PushState& end, int push_steps) {
     const PushState from{push.center, push.theta, push.jaw1_face, push.travel};
     for (int step = 1; step <= push_steps; ++step) {
@@ -1074,6 +1076,24 @@ Outcome Box2dEngine::CloseFrom(const Grasp& grasp, const PushEnd& push, Simulati
   return s.CloseAndJudge(reached_jaw2);
 }
 
+void Box2dEngine::State::RecordSqueezeSteps(const HeldGrasp& held, int push_steps, int squeeze_steps) {
+  // The squeeze at each of Box2D's steps, between the steps it was solved at.
+  const double squeezed = held.squeeze.back().travel;
+  const double jaw2_touch = held.jaw2_face + squeezed;  // jaw 2's face at its first touch
+  SqueezeState before{held.at.center, held.at.theta, 0};
+  std::size_t next = 0;
+  for (int step = 1; step <= squeeze_steps; ++step) {
+    const double travel = std::min(step * step_user(), squeezed);
+    while (next + 1 < held.squeeze.size() && held.squeeze[next].travel < travel) before = held.squeeze[next++];
+    const SqueezeState& after = held.squeeze[next];
+    const double f = after.travel > before.travel ? (travel - before.travel) / (after.travel - before.travel) : 1.0;
+    detail->step_records.push_back({"close",
+                                    PartPoseAt(before.center + f * (after.center - before.center),
+                                               before.theta + f * (after.theta - before.theta)),
+                                    held.at.jaw1_face, jaw2_touch - travel, push_steps + step});
+  }
+}
+
 Outcome Box2dEngine::FinishHeld(const Grasp& grasp, const PushEnd& push, const HeldGrasp& held, SimulationResult* detail,
                                 bool record_steps) {
   State& s = *state_;
@@ -1087,23 +1107,10 @@ Outcome Box2dEngine::FinishHeld(const Grasp& grasp, const PushEnd& push, const H
   if (detail) {
     const PhaseRecord push_record{"push", s.PartPoseAt(held.at.center, held.at.theta), held.at.jaw1_face,
                                   0.5 * grasp.opening, push_steps};
-    const double jaw2_touch = held.jaw2_face + squeezed;  // jaw 2's face at its first touch
     const PhaseRecord close_record{"close", s.PartPoseAt(held.center, held.theta), held.at.jaw1_face, held.jaw2_face, s.steps};
     if (record_steps) {
       s.RecordPushSteps(grasp, push, held.at, push_steps);
-      // The squeeze at each of Box2D's steps, between the steps it was solved at.
-      SqueezeState before{held.at.center, held.at.theta, 0};
-      std::size_t next = 0;
-      for (int step = 1; step <= squeeze_steps; ++step) {
-        const double travel = std::min(step * s.step_user(), squeezed);
-        while (next + 1 < held.squeeze.size() && held.squeeze[next].travel < travel) before = held.squeeze[next++];
-        const SqueezeState& after = held.squeeze[next];
-        const double f = after.travel > before.travel ? (travel - before.travel) / (after.travel - before.travel) : 1.0;
-        detail->step_records.push_back({"close",
-                                        s.PartPoseAt(before.center + f * (after.center - before.center),
-                                                     before.theta + f * (after.theta - before.theta)),
-                                        held.at.jaw1_face, jaw2_touch - travel, push_steps + step});
-      }
+      if (squeeze_steps > 0) s.RecordSqueezeSteps(held, push_steps, squeeze_steps);
       detail->step_records.push_back(close_record);
     }
     detail->phases = {push_record, close_record};
@@ -1111,6 +1118,28 @@ Outcome Box2dEngine::FinishHeld(const Grasp& grasp, const PushEnd& push, const H
     detail->jaw_separation = held.jaw2_face - held.at.jaw1_face;
   }
   return s.Finish(Outcome::kForceClosure);
+}
+
+Outcome Box2dEngine::CloseFromSqueeze(const Grasp& grasp, const PushEnd& push, const HeldGrasp& squeezed,
+                                      SimulationResult* detail, bool record_steps) {
+  State& s = *state_;
+  if (detail) *detail = SimulationResult{};
+  s.detail = detail;
+  s.record_steps = detail != nullptr && record_steps;
+  s.analytic_rest = !s.reference;
+  const int push_steps = static_cast<int>(std::ceil(squeezed.at.travel / s.step_user()));
+  const int squeeze_steps = static_cast<int>(std::ceil(squeezed.squeeze.back().travel / s.step_user()));
+  if (s.record_steps) {
+    s.RecordPushSteps(grasp, push, squeezed.at, push_steps);
+    s.RecordSqueezeSteps(squeezed, push_steps, squeeze_steps);
+  }
+  if (detail)
+    detail->phases.push_back({"push", s.PartPoseAt(squeezed.at.center, squeezed.at.theta), squeezed.at.jaw1_face,
+                              0.5 * grasp.opening, push_steps});
+  s.SetUpWorld(grasp, Pose2{0, 0, squeezed.theta}, squeezed.center, squeezed.at.jaw1_face + s.contact_overlap());
+  s.jaw2->SetTransform(ToB2(Vec2(squeezed.jaw2_face - s.contact_overlap() + s.jaw_half_x_user, 0) * s.scale), 0);
+  s.steps = push_steps + squeeze_steps;
+  return s.CloseAndJudge(true);
 }
 
 double Box2dEngine::TouchTolerance() const { return b2_linearSlop / state_->scale; }

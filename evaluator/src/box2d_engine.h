@@ -34,6 +34,11 @@ class Box2dEngine final : public SimulationEngine {
   // steps, and one step of its close.
   Outcome FinishHeld(const Grasp& grasp, const PushEnd& push, const HeldGrasp& held, SimulationResult* detail,
                      bool record_steps);
+  // After Begin: a squeeze HeldAtFirstTouch followed to where it handed back (HeldGrasp::held
+  // false), recorded as FinishHeld records one, and Box2D's close on from its last step (both jaws
+  // touching the part a slop's half inside, as CloseFrom starts jaw 1), and the verdict.
+  Outcome CloseFromSqueeze(const Grasp& grasp, const PushEnd& push, const HeldGrasp& squeezed, SimulationResult* detail,
+                           bool record_steps);
   // Box2D's resting overlap of a contact that bears [user units]: a point this close to touching
   // touches (HeldAtFirstTouch's tolerance).
   double TouchTolerance() const;

@@ -216,6 +216,18 @@ class Geometry {
     return true;
   }
   double Excess(std::size_t k) const { return k < pb_.piece_excess.size() ? pb_.piece_excess[k] : 0.0; }
+  // Whether any of the placed part (its cores and their skin) lies between the two jaws' faces
+  // within their length: Box2D ends the close as pushed_out once none does.
+  bool MaterialBetween(double jaw1_face, double jaw2_face) const {
+    const double reach = pb_.half_length + kappa_;
+    for (std::size_t k = 0; k < cores_.size(); ++k) {
+      if (!WithinBand(k, -reach, reach)) continue;
+      Extent e;
+      e.Add(Core(k), -reach, reach);
+      if (e.max_x + kappa_ >= jaw1_face && e.min_x - kappa_ <= jaw2_face) return true;
+    }
+    return false;
+  }
   double Thickness() const { return std::min(pb_.jaw_thickness, 2 * pb_.diameter); }  // (∞: as deep as matters)
   Vec2 TipCenter(const Jaw& jaw, double sign) const { return {jaw.face - jaw.side * pb_.tip_radius, sign * tip_y_}; }
   // The least gap of the placed part to the jaw: its face within the face's span, and its tips.
@@ -384,9 +396,10 @@ bool InForceClosure(const std::vector<Touching>& touching, double bears) {
 // order) within which no contact changes its feature or mode, and across such a change by one
 // first-order step of at most kMinStep. A point that touches (found by regula falsi on its gap)
 // joins the contacts, one whose twist lifts it off leaves them, until they jam (or, pushing, jaw 2
-// is touched). Where the contacts do anything else (a jaw left without one, an ambiguous twist, a
-// vertex where the face meets the arc, a tip contact on its end side, more than four, the step
-// budget), nothing: Box2D's to close.
+// is touched). Where the contacts do anything else (the moving jaw left without one, an ambiguous
+// twist, a vertex where the face meets the arc, a tip contact on its end side, more than four, the
+// step budget), or no part is left between the jaws, nothing: Box2D's to close (from the last step
+// in `trace`).
 class Squeeze {
  public:
   // `pushing`: jaw 1 pushes (jaw 2 still) until the part touches jaw 2, else jaw 2 closes (jaw 1
@@ -429,6 +442,12 @@ class Squeeze {
         if (touched->travel - s.travel < kMinStep * d_ && ++changes > kMaxChanges) return std::nullopt;
         end = *touched;
         end_at = Begin(end);
+      }
+      // None of the part left between the jaws (squeezed out, or the faces past each other): Box2D's
+      // to end (pushed_out) from the last step.
+      if (!pushing_) {
+        part_.Place(end.center, end.theta);  // (where Begin or the step left it)
+        if (!part_.MaterialBetween(jaw1_face_, JawAt(1, end.travel).face)) return std::nullopt;
       }
       s = end;
       at = end_at;
@@ -507,7 +526,7 @@ class Squeeze {
     }
     for (int j = 0; j < 2; ++j)
       for (const Touching& t : near_[j])
-        if (!followed_near(t)) at.second = std::min(at.second, t.gap);
+        if (!followed_near(t)) at.second = std::min(at.second, t.gap - LiftedAt(t));
     if (!same_modes)
       at.twist = SolveQuasiStatic(contacts, at.count, pb_.mean_radius, pb_.mu);
     else if (!SolveQuasiStaticModes(contacts, at.count, pb_.mean_radius, pb_.mu, prev->twist.mode.data(), &at.twist))
@@ -515,7 +534,8 @@ class Squeeze {
     at.ok = true;
     return at;
   }
-  // The contacts from s on: every point that bears, less those the twist lifts off; each jaw keeps one.
+  // The contacts from s on: every point that bears, less those the twist lifts off. Jaw 1 keeps
+  // one; jaw 2, closing, may push the part alone (it is then pushed as jaw 1 pushes it, onto jaw 1).
   Look Begin(const SqueezeState& s) const {
     Look at = LookAt(s, nullptr);
     if (!at.ok || at.twist.status != QuasiStaticTwist::Status::kMoves) return at;
@@ -527,10 +547,12 @@ class Squeeze {
         kept.point[kept.count++] = at.point[i];
         on[at.point[i].contact.jaw - 1] = true;
       }
-    if (!on[0] || (!on[1] && !pushing_)) {
-      at.ok = false;  // a jaw left without a contact: a push by the other, Box2D's
+    if (pushing_ ? !on[0] : !on[1]) {
+      at.ok = false;  // the moving jaw left without a contact: the part left at rest, Box2D's
       return at;
     }
+    for (int i = 0; i < at.count; ++i)
+      if (at.twist.mode[i] == ContactMode::kOff) Lift(at.point[i]);
     if (kept.count == at.count) return at;
     // Lifted off: looked at again without them (the twist is the same: they bore nothing).
     return LookAt(s, &kept);
@@ -602,11 +624,34 @@ class Squeeze {
   }
   Vec2 JawVelocity(int j) const { return pushing_ ? Vec2(j == 0 ? 1 : 0, 0) : Vec2(j == 0 ? 0 : -1, 0); }
 
+  // A point the twist lifts off may overlap its jaw by up to kBears: it touches again where its gap
+  // falls back to where it left, not at once (LiftedAt: the gap, below 0, it left at, less the
+  // root's tolerance; else 0).
+  struct Lifted {
+    int jaw, feature;
+    double gap;
+  };
+  void Lift(const Touching& t) const {
+    const double gap = std::min(0.0, t.gap) - kRootTolerance * d_;
+    for (Lifted& l : lifted_)
+      if (l.jaw == t.contact.jaw && l.feature == t.feature) {
+        l.gap = gap;
+        return;
+      }
+    lifted_.push_back({t.contact.jaw, t.feature, gap});
+  }
+  double LiftedAt(const Touching& t) const {
+    for (const Lifted& l : lifted_)
+      if (l.jaw == t.contact.jaw && l.feature == t.feature) return l.gap;
+    return 0.0;
+  }
+
   Geometry& part_;
   const PushProblem& pb_;
   double jaw1_face_, jaw2_face_, d_, bears_;
   bool pushing_;
   mutable std::vector<Touching> near_[2];
+  mutable std::vector<Lifted> lifted_;
 };
 
 }  // namespace
@@ -743,7 +788,15 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
     Squeeze squeeze(part, pb, at.jaw1_face, held.jaw2_face, false);
     const std::optional<SqueezeState> end =
         squeeze.Run({at.center, at.theta, 0}, pb.max_travel - at.travel - 2 * pb.jaw2_reach, &held.squeeze);
-    if (!end) return std::nullopt;
+    if (!end) {
+      if (held.squeeze.empty()) return std::nullopt;
+      // Followed exactly up to its last step: Box2D closes on from there, not from the first touch.
+      held.held = false;
+      held.center = held.squeeze.back().center;
+      held.theta = held.squeeze.back().theta;
+      held.jaw2_face -= held.squeeze.back().travel;
+      return held;
+    }
     held.squeeze.push_back(*end);
     held.center = end->center;
     held.theta = end->theta;

@@ -27,6 +27,9 @@ struct HeldGrasp {
   double theta = 0;
   std::vector<SqueezeState> squeeze;  // the squeeze's steps, the last where held (none: held at first touch)
   std::vector<Contact> contacts;      // every touching point (within `touch_tolerance` of touching)
+  // False: the squeeze met what it does not follow after `squeeze`'s steps; jaw2_face, center and
+  // theta are its last step's, from which Box2D closes on (no contacts).
+  bool held = true;
 };
 
 // After a push that ended within reach of jaw 2 (PushEnd::at_jaw2): the push carried on (farther,
@@ -34,9 +37,10 @@ struct HeldGrasp {
 // (PushEnd::stable_flush): the part carried along unturned through Box2D's settle window
 // (`settle_carry` of travel; 0: not, Box2D pushes on) and jaw 2 closed onto it. The grasp there, if
 // its bearing contacts hold the part in force closure at μ and the squeeze cannot move it; where the
-// squeeze moves it, the grasp where its contacts jam, if they are in force closure there. Else
-// nothing (Box2D closes it, as where a contact is beside a jaw's end or the part passes behind a
-// jaw). A point within `touch_tolerance` of touching is a contact, as Box2D counts one beside a
+// squeeze moves it, the grasp where its contacts jam, if they are in force closure there; where the
+// squeeze meets what it does not follow after a step or more, its last step (`held` false: Box2D
+// closes on from there). Else nothing (Box2D closes it from the push's end, as where a contact is
+// beside a jaw's end at first touch or the part passes behind a jaw). A point within `touch_tolerance` of touching is a contact, as Box2D counts one beside a
 // contact that bears.
 std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& problem, const PushEnd& push, double touch_tolerance,
                                           double settle_carry);

@@ -46,11 +46,14 @@ class EventEngine final : public SimulationEngine {
         fell_back_ ? std::nullopt
                    : HeldAtFirstTouch(problem, push, box2d_.TouchTolerance(), box2d_.SettleCarry(grasp, push));
     if (kPrintReasons && held)
-      std::fprintf(stderr, "pushgrasp held: %s\n",
-                   held->squeeze.empty() ? "at jaw 2's first touch" : "squeezed until its contacts jam");
-    const Outcome outcome = fell_back_ ? box2d_.Run(grasp, error, detail, variation, record_steps)
-                            : held     ? box2d_.FinishHeld(grasp, push, *held, detail, record_steps)
-                                       : box2d_.CloseFrom(grasp, push, detail, record_steps);
+      std::fprintf(stderr, "pushgrasp %s\n",
+                   !held->held             ? "hand-over: squeezed to what the squeeze does not follow"
+                   : held->squeeze.empty() ? "held: at jaw 2's first touch"
+                                           : "held: squeezed until its contacts jam");
+    const Outcome outcome = fell_back_             ? box2d_.Run(grasp, error, detail, variation, record_steps)
+                            : !held                ? box2d_.CloseFrom(grasp, push, detail, record_steps)
+                            : held->held           ? box2d_.FinishHeld(grasp, push, *held, detail, record_steps)
+                                                   : box2d_.CloseFromSqueeze(grasp, push, *held, detail, record_steps);
     if (detail) {
       detail->engine = Engine::kEvents;
       detail->fell_back = fell_back_;
