@@ -658,7 +658,10 @@ class Squeeze {
 
 std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& push, double touch_tolerance,
                                           double settle_carry) {
-  if (!(push.kind == PushEnd::Kind::kHandOver && (push.at_jaw2 || push.stable_flush) && pb.mu > 0 && pb.mean_radius > 0))
+  // (A push handed over at an event it does not go past, `reason`, is followed on as below.)
+  const bool pushes_on = !push.reason.empty();
+  if (!(push.kind == PushEnd::Kind::kHandOver && (push.at_jaw2 || push.stable_flush || pushes_on) && pb.mu > 0 &&
+        pb.mean_radius > 0))
     return std::nullopt;
   Geometry part(pb);
   if (!part.Valid()) return std::nullopt;
@@ -755,7 +758,7 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
       at.travel = push.travel + (at.jaw1_face - push.jaw1_face);
       return true;
     };
-    if (!carry()) {
+    if (pushes_on || !carry()) {
       // Farther (the push hands over on a bound of jaw 2's gap, widened past its ends), or a change
       // on the way: the push followed on as the squeeze is (Squeeze, pushing) to jaw 2's first
       // touch, as the reference pushes (Box2D's default steps stop short where the part's extent
