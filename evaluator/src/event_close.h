@@ -33,15 +33,17 @@ struct HeldGrasp {
 };
 
 // After a push that ended within reach of jaw 2 (PushEnd::at_jaw2): the push carried on (farther,
-// followed on) to jaw 2's first touch; after one that ended resting flush on jaw 1
+// followed on) to jaw 2's first touch; after one handed over at an event it does not go past
+// (PushEnd::reason: two contacts on jaw 1 of which one slides, ...): followed on from there to jaw
+// 2's first touch; after one that ended resting flush on jaw 1
 // (PushEnd::stable_flush): the part carried along unturned through Box2D's settle window
 // (`settle_carry` of travel; 0: not, Box2D pushes on) and jaw 2 closed onto it. The grasp there, if
 // its bearing contacts hold the part in force closure at μ and the squeeze cannot move it; where the
 // squeeze moves it, the grasp where its contacts jam, if they are in force closure there; where the
 // squeeze meets what it does not follow after a step or more, its last step (`held` false: Box2D
 // closes on from there). Else nothing (Box2D closes it from the push's end, as where a contact is
-// beside a jaw's end at first touch or the part passes behind a jaw). A point within `touch_tolerance` of touching is a contact, as Box2D counts one beside a
-// contact that bears.
+// beside a jaw's end at first touch or the part passes behind a jaw). A point within
+// `touch_tolerance` of touching is a contact, as Box2D counts one beside a contact that bears.
 std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& problem, const PushEnd& push, double touch_tolerance,
                                           double settle_carry);
 
