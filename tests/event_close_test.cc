@@ -225,7 +225,9 @@ TEST(EventClose, ASqueezeHandedBackClosesOnFromItsLastStep) {
       const auto& records = solved.step_records;
       std::size_t last = records.size();
       for (std::size_t i = 0; i < records.size(); ++i) {
-        if (i > 0) EXPECT_EQ(records[i].steps, records[i - 1].steps + 1) << c.name << " " << k;
+        if (i > 0) {
+          EXPECT_EQ(records[i].steps, records[i - 1].steps + 1) << c.name << " " << k;
+        }
         if (std::abs(records[i].jaw2_x - h.jaw2_face) <= 1e-9 * part.diameter) last = i;
       }
       ASSERT_LT(last + 1, records.size()) << c.name << " " << k;

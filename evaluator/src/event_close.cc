@@ -420,8 +420,8 @@ class Squeeze {
         return step > 0 ? std::optional<SqueezeState>(s) : std::nullopt;
       if (!pushing_ && at.ok && at.twist.status == QuasiStaticTwist::Status::kJammed) return s;
       if (!Moves(at) || !(at.second > 0)) return std::nullopt;
-      // Carried along unturned on an edge: Box2D's settle window, its to push on.
-      if (pushing_ && at.count > 1 && std::abs(at.twist.omega) * d_ <= 1e-12 && std::abs(at.twist.v.y()) <= 1e-12) return std::nullopt;
+      // Carried along unturned, resting on jaw 1's face: Box2D's settle window, its to push on.
+      if (pushing_ && RestsOnJaw1Face(s, at)) return std::nullopt;
       h = std::min(h, budget - s.travel);
       if (!(h > 0)) return std::nullopt;
       SqueezeState end;
@@ -618,6 +618,20 @@ class Squeeze {
     return std::nullopt;
   }
 
+  // Whether the part is carried along unturned on jaw 1 with its centre of mass's foot strictly
+  // between its face contacts (Box2D's RestsStablyOnJaw1, which starts its settle window); carried
+  // on a face and a tip contact, say, Box2D pushes it on to jaw 2, and so does the squeeze.
+  bool RestsOnJaw1Face(const SqueezeState& s, const Look& at) const {
+    if (at.count < 2 || std::abs(at.twist.omega) * d_ > 1e-12 || std::abs(at.twist.v.y()) > 1e-12) return false;
+    double lo = kInf, hi = -kInf;
+    for (int i = 0; i < at.count; ++i) {
+      const Contact& c = at.point[i].contact;
+      if (c.jaw != 1 || c.tip) continue;
+      lo = std::min(lo, c.point.y());
+      hi = std::max(hi, c.point.y());
+    }
+    return lo < s.center.y() && s.center.y() < hi;
+  }
   // Jaw j (0: jaw 1) at a travel, and its velocity per unit of travel.
   Jaw JawAt(int j, double travel) const {
     return j == 0 ? Jaw{1, jaw1_face_ + (pushing_ ? travel : 0.0), 1} : Jaw{2, jaw2_face_ - (pushing_ ? 0.0 : travel), -1};

@@ -1,8 +1,9 @@
 // The event engine (issue 29, stages 1 to 3): the push solved in closed form (event_push.h); where
 // jaw 2's first touch already holds the part, the grasp ends there, and where the squeeze from there
-// jams its contacts, there (event_close.h); else the close is stepped in Box2D from where the push
-// left the part and ended by the analytic static test (Box2dEngine::CloseFrom). A sample whose push
-// the solver does not handle exactly runs on Box2D from the start, and is counted (FellBack).
+// jams its contacts, there (event_close.h); else the close is stepped in Box2D from where the squeeze
+// handed it back (Box2dEngine::CloseFromSqueeze) or the push left the part (CloseFrom), and ended by
+// the analytic static test. A sample whose push the solver does not handle exactly runs on Box2D
+// from the start, and is counted (FellBack).
 #include <cstdio>
 #include <cstdlib>
 

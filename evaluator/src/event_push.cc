@@ -528,7 +528,7 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // decides it, a watershed, which falls back; else a contact slides, and Box2D pushes on.
   auto two_contacts = [&](const Touch& a, const Touch& b, const char* sliding) {
     const Vec2 p[2] = {a.core - kappa * a.normal, b.core - kappa * b.normal}, nn[2] = {a.normal, b.normal};
-    if (HeldByTwo(p, nn, c, mu * (1 - kHeldBand))) return hand_over(c, theta, face, travel, end.segments + 1);
+    if (HeldByTwo(p, nn, c, mu * (1 - kHeldBand))) return pushes_on("two contacts on jaw 1 that both stick", end.segments + 1);
     if (HeldByTwo(p, nn, c, mu * (1 + kHeldBand))) return fallback("two contacts on jaw 1 at a stick/slip watershed");
     return pushes_on(sliding, end.segments + 1);
   };
