@@ -242,6 +242,27 @@ TEST(EventClose, ASqueezeHandedBackClosesOnFromItsLastStep) {
   EXPECT_GE(agree, handed_back * 95 / 100);
 }
 
+// A push followed on watches jaw 2 within its look only at a step's end, so a step must not carry a
+// corner from beyond the look past jaw 2's tip and back: on this tape-dispenser sample (the engine
+// benchmark's default wide cell, sample 803) a tip contact slides while a corner passes within
+// 0.2 mm of jaw 2's tip, which the reference's push stops at. The followed push ends where the
+// reference's does, and so does the grasp.
+TEST(EventClose, APushFollowedOnStopsWhereACornerPassingJaw2TouchesIt) {
+  const Part part = MakePart("tape", TapeDispenserPolygon());
+  SimulationOptions reference = Box2dOptions(), events;
+  reference.accuracy = Accuracy::kReference;
+  events.engine = Engine::kEvents;
+  const Grasp grasp = DefaultGrasp(part);
+  const PoseError error{0, -62.105213643162926, Rad(52.850801009399881)};
+  const SimulationResult fine = RunOnce(Scene(part, StandardGripper(), reference), grasp, error);
+  const SimulationResult solved = RunOnce(Scene(part, StandardGripper(), events), grasp, error);
+  ASSERT_EQ(fine.outcome, Outcome::kForceClosure);
+  EXPECT_EQ(solved.outcome, fine.outcome);
+  ASSERT_FALSE(solved.phases.empty());
+  EXPECT_NEAR(solved.phases[0].jaw1_x, fine.phases[0].jaw1_x, 0.002 * part.diameter);
+  EXPECT_NEAR(solved.jaw_separation, fine.jaw_separation, 0.002 * part.diameter);
+}
+
 // Force closure at first touch is not enough where the squeeze can also move the part: a chevron
 // whose arm ends meet both jaws near their lower tips (one of the engine benchmark's samples) is in
 // force closure there, yet the quasi-static squeeze has a consistent motion too, and Box2D (default

@@ -144,6 +144,12 @@ class Geometry {
     }
   }
   bool Valid() const { return face_end_ > 0 && pb_.tip_radius > 0; }
+  // The farthest any point of the part (its skin included) lies from its centre of mass.
+  double Reach() const {
+    double reach = 0;
+    for (const Bound& b : bounds_) reach = std::max(reach, b.mid.norm() + b.radius);
+    return reach + kappa_;
+  }
   // The part placed at a pose: the cores' bounding circles now, each core's vertices once asked for.
   void Place(const Vec2& center, double theta) {
     co_ = std::cos(theta), si_ = std::sin(theta), center_ = center;
@@ -226,6 +232,17 @@ class Geometry {
       e.Add(Core(k), -reach, reach);
       if (e.max_x + kappa_ >= jaw1_face && e.min_x - kappa_ <= jaw2_face) return true;
     }
+    return false;
+  }
+  // Whether the placed part comes within `tolerance` of the jaw behind its tips' centres (its ends
+  // or back), where the contacts model no surface but Box2D's jaw has one.
+  bool NearBehindTips(const Jaw& jaw, double tolerance) const {
+    const double reach = pb_.half_length + kappa_ + tolerance, behind_tips = jaw.face - jaw.side * pb_.tip_radius,
+                 back = jaw.face - jaw.side * (Thickness() + kappa_ + tolerance);
+    for (std::size_t k = 0; k < cores_.size(); ++k)
+      if (Beyond(k, jaw) <= -pb_.tip_radius + tolerance &&
+          ReachesInBandX(Core(k), std::min(behind_tips, back), std::max(behind_tips, back), reach))
+        return true;
     return false;
   }
   double Thickness() const { return std::min(pb_.jaw_thickness, 2 * pb_.diameter); }  // (∞: as deep as matters)
@@ -406,7 +423,7 @@ class Squeeze {
   // still).
   Squeeze(Geometry& part, const PushProblem& pb, double jaw1_face, double jaw2_face, bool pushing)
       : part_(part), pb_(pb), jaw1_face_(jaw1_face), jaw2_face_(jaw2_face), d_(pb.diameter), bears_(kBears * d_),
-        pushing_(pushing) {}
+        reach_(part.Reach()), pushing_(pushing) {}
 
   // From travel 0 to where the contacts jam (closing) or the part first touches jaw 2 (pushing),
   // within `budget` of travel; each step's end in `trace`.
@@ -420,10 +437,19 @@ class Squeeze {
         return step > 0 ? std::optional<SqueezeState>(s) : std::nullopt;
       if (!pushing_ && at.ok && at.twist.status == QuasiStaticTwist::Status::kJammed) return s;
       if (!Moves(at) || !(at.second > 0)) return std::nullopt;
-      // Carried along unturned, resting on jaw 1's face: Box2D's settle window, its to push on.
+      // Resting on jaw 1's face as Box2D tests it: its settle window may end the push there (a part
+      // turning slower than its tolerance rests), so it is Box2D's to push on.
       if (pushing_ && RestsOnJaw1Face(s, at)) return std::nullopt;
       h = std::min(h, budget - s.travel);
       if (!(h > 0)) return std::nullopt;
+      if (pushing_) {
+        // Jaw 2 is watched only within the look at a step's end, so a step must not carry a point
+        // from beyond it through jaw 2 and back (a corner passing the tip): at most as far as the
+        // clearance allows at the fastest any point can close it.
+        part_.Place(s.center, s.theta);
+        const double clear = part_.Gap(JawAt(1, s.travel)), rate = at.twist.v.norm() + std::abs(at.twist.omega) * reach_;
+        if (clear > kLook * d_ && rate > 0) h = std::min(h, std::max((clear - 0.5 * kLook * d_) / rate, kMinStep * d_));
+      }
       SqueezeState end;
       Look end_at;
       if (!Advance(s, at, h, &end, &end_at)) {
@@ -445,10 +471,11 @@ class Squeeze {
       }
       // None of the part left between the jaws (squeezed out, or the faces past each other): Box2D's
       // to end (pushed_out) from the last step.
-      if (!pushing_) {
-        part_.Place(end.center, end.theta);  // (where Begin or the step left it)
-        if (!part_.MaterialBetween(jaw1_face_, JawAt(1, end.travel).face)) return std::nullopt;
-      }
+      // Pushing, the part near jaw 2's ends or back: Box2D's push ends where it touches them.
+      part_.Place(end.center, end.theta);  // (where Begin or the step left it)
+      if (pushing_ ? part_.NearBehindTips(JawAt(1, end.travel), kLook * d_)
+                   : !part_.MaterialBetween(jaw1_face_, JawAt(1, end.travel).face))
+        return std::nullopt;
       s = end;
       at = end_at;
       trace->push_back(s);
@@ -618,11 +645,10 @@ class Squeeze {
     return std::nullopt;
   }
 
-  // Whether the part is carried along unturned on jaw 1 with its centre of mass's foot strictly
-  // between its face contacts (Box2D's RestsStablyOnJaw1, which starts its settle window); carried
-  // on a face and a tip contact, say, Box2D pushes it on to jaw 2, and so does the squeeze.
+  // Whether the part's centre of mass lies strictly between its contacts on jaw 1's face (Box2D's
+  // RestsStablyOnJaw1, under which its settle window runs); carried on a face and a tip contact,
+  // say, Box2D pushes it on to jaw 2, and so does the squeeze.
   bool RestsOnJaw1Face(const SqueezeState& s, const Look& at) const {
-    if (at.count < 2 || std::abs(at.twist.omega) * d_ > 1e-12 || std::abs(at.twist.v.y()) > 1e-12) return false;
     double lo = kInf, hi = -kInf;
     for (int i = 0; i < at.count; ++i) {
       const Contact& c = at.point[i].contact;
@@ -662,7 +688,7 @@ class Squeeze {
 
   Geometry& part_;
   const PushProblem& pb_;
-  double jaw1_face_, jaw2_face_, d_, bears_;
+  double jaw1_face_, jaw2_face_, d_, bears_, reach_;
   bool pushing_;
   mutable std::vector<Touching> near_[2];
   mutable std::vector<Lifted> lifted_;
