@@ -469,9 +469,9 @@ class Squeeze {
         end = *touched;
         end_at = Begin(end);
       }
-      // None of the part left between the jaws (squeezed out, or the faces past each other): Box2D's
-      // to end (pushed_out) from the last step.
-      // Pushing, the part near jaw 2's ends or back: Box2D's push ends where it touches them.
+      // Box2D's from the last step: closing, none of the part left between the jaws (squeezed out,
+      // or the faces past each other: pushed_out); pushing, the part near jaw 2's ends or back
+      // (Box2D's push ends where it touches them).
       part_.Place(end.center, end.theta);  // (where Begin or the step left it)
       if (pushing_ ? part_.NearBehindTips(JawAt(1, end.travel), kLook * d_)
                    : !part_.MaterialBetween(jaw1_face_, JawAt(1, end.travel).face))
