@@ -30,6 +30,8 @@ ROOT = os.path.dirname(HERE)
 BEGIN = "<!-- engine-bench:begin (written by bench/engine_bench.py) -->"
 END = "<!-- engine-bench:end -->"
 CELLS = {"narrow": (0.055, 5), "wide": (0.3, 30)}
+# The hand-over line of a squeeze Box2D closes on from its last step (evaluator/src/event_engine.cc).
+HANDED_BACK = "squeezed to what the squeeze does not follow"
 
 
 def evaluate(binary, config, samples, sets, tmp, tag, accuracy="default", threads=2):
@@ -140,7 +142,7 @@ def main():
     disagreements = []  # (scenario, cell, index, box2d, events, reference or "", box2d ×16, events ×16, watershed)
     pooled_ref_turn = {"box2d": [], "events": []}  # every cell's |turn − reference's|
     all_reasons = collections.Counter()
-    all_handovers = collections.Counter()  # events where the analytic push handed Box2D the rest
+    all_handovers = collections.Counter()  # events the analytic push does not go past, and squeezes handed back
     with tempfile.TemporaryDirectory() as tmp:
         for name, config, d in scenarios(tmp):
             for cell, (pos, ori) in CELLS.items():
@@ -247,14 +249,17 @@ def main():
               + "; ".join(f"{e} {statistics.median(v):.3f}° / {quantile(v, 0.99):.2f}°" for e, v in pooled_ref_turn.items())
               + ".", "",
               "Fallbacks by reason (PushEnd::reason; per cell, most frequent first):", "",
-              "| scenario | cell | fallbacks | reasons | Box2D pushes on from an event | held at first touch | squeezed |",
+              "| scenario | cell | fallbacks | reasons | push events handed over, squeezes handed back | held at first touch | squeezed |",
               "|---|---|---|---|---|---|---|"]
     lines += [f"| {r['scenario']} | {r['cell']} | {r['fallbacks']} | {r['reasons']} | {r['handovers']} | {r['held']} | "
               f"{r['squeezed']} |" for r in rows]
     lines += ["", f"All cells: {reasons_text(all_reasons)}. Held at first touch: {held} of {total} samples; squeezed "
               f"until the contacts jam: {squeezed}.", "",
-              "Where the analytic push handed Box2D the rest at an event it does not go past (not a fallback: "
-              f"the push up to there is the solver's), all cells: {reasons_text(all_handovers)}.", "",
+              "Where the analytic push met an event it does not go past (not a fallback: the push up to there is "
+              "the solver's; the squeeze's solver follows it on where it can, else Box2D pushes on), all cells: "
+              f"{reasons_text(collections.Counter({k: v for k, v in all_handovers.items() if k != HANDED_BACK}))}. "
+              f"Squeezed part of the way, then closed by Box2D from the squeeze's last step: "
+              f"{all_handovers[HANDED_BACK]}.", "",
               "Every sample where the engines disagree, replayed with `simulation.window_scale=16` on both (the "
               "reference's outcome where the sample is among its first ones), and whether it lies within "
               f"{WATERSHED_DEG}° of a watershed (the events engine's or the reference's outcome changes with the "
