@@ -44,6 +44,21 @@ struct Case {
   Grasp (*grasp)(const Part&);
   double dy_std, dtheta_std_deg;
 };
+// A case's pose errors, one per Next(), drawn from `seed`: across the closing axis, and turned.
+class Errors {
+ public:
+  Errors(const Case& c, unsigned seed) : dy_std_(c.dy_std), dtheta_std_(Rad(c.dtheta_std_deg)), rng_(seed) {}
+  PoseError Next() {
+    const double dy = dy_std_ * normal_(rng_);
+    return {0, dy, dtheta_std_ * normal_(rng_)};
+  }
+
+ private:
+  double dy_std_, dtheta_std_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_;
+};
+
 Grasp DefaultGrasp(const Part&) {
   Grasp g;
   g.center = Vec2(75, 30);  // the default scenario's
@@ -86,13 +101,12 @@ TEST(EventClose, HeldAtFirstTouchIsWhereTheReferenceEndsTheGrasp) {
     Box2dEngine engine(box2d_scene);
     Simulator box2d(box2d_scene), converged(reference_scene), event_engine(events_scene);
     const Grasp grasp = c.grasp(part);
-    std::mt19937_64 rng(17);
-    std::normal_distribution<double> normal;
+    Errors errors(c, 17);
     std::vector<double> turn;  // |Δθ| against the reference's [°]
     const int n = 60;
     int held = 0;
     for (int k = 0; k < n; ++k) {
-      const PoseError error{0, c.dy_std * normal(rng), Rad(c.dtheta_std_deg) * normal(rng)};
+      const PoseError error = errors.Next();
       const std::optional<Start> s = Push(engine, grasp, error);
       if (!s || !s->held) continue;
       ++held;
@@ -204,10 +218,9 @@ TEST(EventClose, ASqueezeHandedBackClosesOnFromItsLastStep) {
     Box2dEngine engine(box2d_scene);
     Simulator converged(reference_scene), event_engine(events_scene);
     const Grasp grasp = c.grasp(part);
-    std::mt19937_64 rng(29);
-    std::normal_distribution<double> normal;
+    Errors errors(c, 29);
     for (int k = 0; k < 150; ++k) {
-      const PoseError error{0, c.dy_std * normal(rng), Rad(c.dtheta_std_deg) * normal(rng)};
+      const PoseError error = errors.Next();
       const std::optional<Start> s = Push(engine, grasp, error);
       if (!s || !s->handed_back) continue;
       const HeldGrasp& h = *s->handed_back;
@@ -298,10 +311,9 @@ TEST(EventClose, TwoPointsAreHeldExactlyInsideTheFrictionCones) {
     const Scene scene(part, StandardGripper(), Box2dOptions());
     Box2dEngine engine(scene);
     const Grasp grasp = c.grasp(part);
-    std::mt19937_64 rng(23);
-    std::normal_distribution<double> normal;
+    Errors errors(c, 23);
     for (int k = 0; k < 150; ++k) {
-      const PoseError error{0, c.dy_std * normal(rng), Rad(c.dtheta_std_deg) * normal(rng)};
+      const PoseError error = errors.Next();
       const std::optional<Start> s = Push(engine, grasp, error);
       if (!s || !s->held) continue;
       std::vector<Contact> on[2];

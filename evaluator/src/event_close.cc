@@ -151,7 +151,11 @@ class Geometry {
     return reach + kappa_;
   }
   // The part placed at a pose: the cores' bounding circles now, each core's vertices once asked for.
+  // (Placed again at the same pose, nothing changes: the squeeze's steps ask twice.)
   void Place(const Vec2& center, double theta) {
+    if (placed_any_ && center == center_ && theta == theta_) return;
+    placed_any_ = true;
+    theta_ = theta;
     co_ = std::cos(theta), si_ = std::sin(theta), center_ = center;
     for (std::size_t k = 0; k < cores_.size(); ++k) mids_[k] = Turn(bounds_[k].mid) + center;
     std::fill(placed_done_.begin(), placed_done_.end(), 0);
@@ -356,7 +360,8 @@ class Geometry {
   Vec2 Turn(const Vec2& p) const { return {co_ * p.x() - si_ * p.y(), si_ * p.x() + co_ * p.y()}; }
   static int Feature(std::size_t core, int index, bool vertex) { return static_cast<int>(core) * 2 * kMaxVertices + index * 2 + !vertex; }
   static constexpr int kMaxVertices = 1 << 14;
-  double co_ = 1, si_ = 0;
+  bool placed_any_ = false;
+  double theta_ = 0, co_ = 1, si_ = 0;
   Vec2 center_{0, 0};
   std::vector<Vec2> mids_;  // the circles' centres, placed
   mutable std::vector<std::vector<Vec2>> placed_;  // the cores placed, where placed_done_
@@ -472,7 +477,7 @@ class Squeeze {
       // Box2D's from the last step: closing, none of the part left between the jaws (squeezed out,
       // or the faces past each other: pushed_out); pushing, the part near jaw 2's ends or back
       // (Box2D's push ends where it touches them).
-      part_.Place(end.center, end.theta);  // (where Begin or the step left it)
+      part_.Place(end.center, end.theta);
       if (pushing_ ? part_.NearBehindTips(JawAt(1, end.travel), kLook * d_)
                    : !part_.MaterialBetween(jaw1_face_, JawAt(1, end.travel).face))
         return std::nullopt;
