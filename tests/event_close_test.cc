@@ -255,6 +255,65 @@ TEST(EventClose, ASqueezeHandedBackClosesOnFromItsLastStep) {
   EXPECT_GE(agree, handed_back * 95 / 100);
 }
 
+// Whether at some step of a squeeze (held or handed back) a core vertex of the part touches a jaw's
+// end side: |y| = h + κ (its skin), behind the tip's centre, in front of the jaw's back.
+bool SqueezedAlongAnEndSide(const PushProblem& pb, const HeldGrasp& h) {
+  const std::vector<Polygon> cores = pb.pieces.empty() ? std::vector<Polygon>{pb.hull} : pb.pieces;
+  const double jaw2_start = h.jaw2_face + h.squeeze.back().travel;  // the squeeze's start (no sliver's excess here)
+  for (const SqueezeState& st : h.squeeze)
+    for (const Polygon& core : cores)
+      for (const Vec2& corner : core) {
+        const Vec2 v = Rotate(corner, st.theta) + st.center;
+        const double behind[2] = {h.at.jaw1_face - v.x(), v.x() - (jaw2_start - st.travel)};
+        for (const double b : behind)
+          if (std::abs(std::abs(v.y()) - pb.half_length - pb.skin) <= 1e-6 * pb.diameter && b > pb.tip_radius &&
+              b < pb.jaw_thickness)
+            return true;
+      }
+  return false;
+}
+
+// Behind a tip's centre the jaw's surface is its flat end side (|y| = h), which the arc meets
+// tangent: a squeeze that rounds a tip carries its contact on along the side (before, it handed the
+// close back to Box2D where the contact's normal came within 3° of the side's). On the tape
+// dispenser and the dart at 0.3·d / 30°, grasps squeezed along an end side end as the reference
+// ends them (those found are all handed back later, at what the squeeze does not follow).
+TEST(EventClose, ASqueezeAlongAJawsEndSideEndsWhereTheReferenceDoes) {
+  const std::vector<Case> cases = {Cases()[0], Cases()[3]};
+  int along = 0, agree = 0;
+  for (Case c : cases) {
+    const Part part = MakePart(c.name, c.outline);
+    c.dy_std = 0.3 * part.diameter;
+    c.dtheta_std_deg = 30;
+    SimulationOptions reference = Box2dOptions(), events;
+    reference.accuracy = Accuracy::kReference;
+    events.engine = Engine::kEvents;
+    const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), reference_scene(part, StandardGripper(), reference),
+        events_scene(part, StandardGripper(), events);
+    Box2dEngine engine(box2d_scene);
+    Simulator converged(reference_scene), event_engine(events_scene);
+    const Grasp grasp = c.grasp(part);
+    Errors errors(c, 31);
+    for (int k = 0; k < 400; ++k) {
+      const PoseError error = errors.Next();
+      const std::optional<Start> s = Push(engine, grasp, error);
+      if (!s) continue;
+      const std::optional<HeldGrasp>& h = s->held ? s->held : s->handed_back;
+      if (!h || h->squeeze.empty() || !SqueezedAlongAnEndSide(s->problem, *h)) continue;
+      ++along;
+      SimulationResult solved, fine;
+      event_engine.Run(grasp, error, &solved);
+      converged.Run(grasp, error, &fine);
+      agree += solved.outcome == fine.outcome;
+      if (solved.outcome == Outcome::kForceClosure && fine.outcome == Outcome::kForceClosure) {
+        EXPECT_NEAR(solved.jaw_separation, fine.jaw_separation, 0.002 * part.diameter) << c.name << " " << k;
+      }
+    }
+  }
+  EXPECT_GE(along, 5);
+  EXPECT_GE(agree, along * 95 / 100);
+}
+
 // A push followed on watches jaw 2 within its look only at a step's end, so a step must not carry a
 // corner from beyond the look past jaw 2's tip and back: on this tape-dispenser sample (the engine
 // benchmark's default wide cell, sample 803) a tip contact slides while a corner passes within

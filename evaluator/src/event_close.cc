@@ -19,7 +19,6 @@ namespace {
 
 constexpr double kBears = 1e-5;    // a contact this close to touching [diameters] bears (the carried
                                    // push's linearisation leaves less; Box2D's squeeze presses more)
-constexpr double kOnTip = 0.05;    // a tip contact's normal within this of the face's line: its end side
 constexpr int kRootTrials = 12;
 constexpr double kRootTolerance = 1e-11;  // jaw 2 touches within this [diameters]
 constexpr double kFlush = 1e-9;         // a tip contact's normal this near the face's [rad]: on the face's line
@@ -196,10 +195,18 @@ class Geometry {
   // and gap. False where that feature no longer makes the contact (a vertex beyond the face's span,
   // or no longer the nearest feature of its core to the tip).
   bool Follow(const Jaw& jaw, const Touching& was, Touching* now) const {
-    const std::size_t core = static_cast<std::size_t>(was.feature / (2 * kMaxVertices));
-    const int index = (was.feature % (2 * kMaxVertices)) / 2, m = static_cast<int>(Core(core).size());
+    const std::size_t core = static_cast<std::size_t>(was.feature / (4 * kMaxVertices));
+    const int index = (was.feature % (4 * kMaxVertices)) / 4, m = static_cast<int>(Core(core).size());
     const std::vector<Vec2>& poly = Core(core);
     *now = was;
+    if (was.feature % 4 == kSideVertex) {
+      const Vec2& v = poly[index];
+      const double sign = was.contact.normal.y() > 0 ? 1 : -1;
+      if (!OnSide(jaw, v)) return false;
+      now->gap = sign * v.y() - pb_.half_length - kappa_;
+      now->contact.point = Vec2(v.x(), sign * pb_.half_length);
+      return true;
+    }
     if (!was.contact.tip) {
       const Vec2& v = poly[index];
       if (!(std::abs(v.y()) <= face_end_)) return false;
@@ -209,7 +216,7 @@ class Geometry {
     }
     const Vec2 center = TipCenter(jaw, was.contact.point.y() > 0 ? 1 : -1);
     Vec2 q = poly[index];
-    if (was.feature % 2 == 0) {
+    if (was.feature % 4 == kVertex) {
       if ((center - q).dot(poly[(index + 1) % m] - q) > 0 || (center - q).dot(poly[(index + m - 1) % m] - q) > 0) return false;
     } else {
       const Vec2 e = poly[(index + 1) % m] - q;
@@ -219,6 +226,7 @@ class Geometry {
     }
     const double distance = (q - center).norm();
     const Vec2 n = (q - center) / distance;
+    if (!(n.x() * jaw.side > 0)) return false;  // round onto the end side
     now->gap = distance - pb_.tip_radius - kappa_;
     now->contact.point = center + pb_.tip_radius * n;
     now->contact.normal = n;
@@ -283,10 +291,10 @@ class Geometry {
     return gap;
   }
   // Every point of the placed part within `tolerance` of touching the jaw, as Box2D reports one: on
-  // the face at the face's line, on a tip at the circle; and its friction cone, narrowed where Box2D
-  // may give it another normal (below).
-  // False where the close is Box2D's: a vertex where the face meets the arc, a contact on a tip's
-  // end side, or the part touching the jaw behind its tips' centres (its ends or back).
+  // the face at the face's line, on a tip at the circle, on an end side at its line; and its friction
+  // cone, narrowed where Box2D may give it another normal (below).
+  // False where the close is Box2D's: a vertex where the face meets the arc or at the jaw's back
+  // corner, or the part reaching into the jaw behind its tips' centres.
   bool Contacts(const Jaw& jaw, double tolerance, std::vector<Touching>* out) const {
     const double cone = std::atan(pb_.mu);
     // Behind the tips' centres the jaw is a box of its thickness: the part, each core point a disc
@@ -321,7 +329,7 @@ class Geometry {
         if (!(std::abs(v.y()) <= face_end_ && gap <= tolerance)) continue;
         if (std::abs(v.y()) > tip_y_ - crest) return false;
         out->push_back({{jaw.number, Vec2(jaw.face, v.y()), face_normal, false}, gap, face_normal, cone, Excess(k),
-                        Feature(k, static_cast<int>(&v - Core(k).data()), true)});
+                        Feature(k, static_cast<int>(&v - Core(k).data()), kVertex)});
       }
     }
     for (const double sign : {-1.0, 1.0}) {
@@ -333,8 +341,9 @@ class Geometry {
         const double distance = (q.point - center).norm(), gap = distance - pb_.tip_radius - kappa_;
         if (!(gap <= tolerance)) continue;
         const Vec2 n = (q.point - center) / distance;
-        if (!(n.x() * jaw.side >= kOnTip)) return false;
-        Touching t{{jaw.number, center + pb_.tip_radius * n, n, true}, gap, n, cone, Excess(k), Feature(k, q.index, q.vertex)};
+        if (!(n.x() * jaw.side > 0)) continue;  // behind the tip's centre: the end side's (below)
+        Touching t{{jaw.number, center + pb_.tip_radius * n, n, true}, gap, n, cone, Excess(k),
+                   Feature(k, q.index, q.vertex ? kVertex : kEdge)};
         if (std::abs(n.y()) * pb_.tip_radius < crest) {
           if (q.vertex) return false;
           t.axis = (n + face_normal).normalized();
@@ -344,7 +353,29 @@ class Geometry {
         out->push_back(t);
       }
     }
+    // The end sides behind the tips' centres: flat, at |y| = h, a core vertex touching at |y| = h + κ
+    // (Box2D labels the contact a tip's). Near the jaw's back its back corner may make it: Box2D's.
+    // (Where the arc meets the side, Box2D's cut corner lies a skin inside both: a vertex rounding
+    // it is followed from the circle onto the side.)
+    for (std::size_t k = 0; k < cores_.size(); ++k) {
+      if (std::abs(mids_[k].y()) + bounds_[k].radius < pb_.half_length + kappa_ - tolerance) continue;
+      for (const Vec2& v : Core(k)) {
+        const double sign = v.y() > 0 ? 1 : -1, gap = sign * v.y() - pb_.half_length - kappa_;
+        const double behind = jaw.side * (jaw.face - v.x());  // behind the face
+        if (!(gap <= tolerance) || behind <= pb_.tip_radius || behind > Thickness() + kappa_) continue;
+        if (!OnSide(jaw, v)) return false;
+        const Vec2 n(0, sign);
+        out->push_back({{jaw.number, Vec2(v.x(), sign * pb_.half_length), n, true}, gap, n, cone, Excess(k),
+                        Feature(k, static_cast<int>(&v - Core(k).data()), kSideVertex)});
+      }
+    }
     return true;
+  }
+  // Whether a core vertex lies along the end side's flat (behind the arc, which meets it tangent;
+  // clear of the back corner by two skins).
+  bool OnSide(const Jaw& jaw, const Vec2& v) const {
+    const double behind = jaw.side * (jaw.face - v.x());
+    return behind > pb_.tip_radius && behind <= Thickness() - 2 * kappa_;
   }
 
  private:
@@ -358,7 +389,10 @@ class Geometry {
   };
   std::vector<Bound> bounds_;  // a circle about each core (part frame)
   Vec2 Turn(const Vec2& p) const { return {co_ * p.x() - si_ * p.y(), si_ * p.x() + co_ * p.y()}; }
-  static int Feature(std::size_t core, int index, bool vertex) { return static_cast<int>(core) * 2 * kMaxVertices + index * 2 + !vertex; }
+  // Which feature of which core makes a contact: a vertex (on the face or a tip), an edge (on a tip),
+  // or a vertex on the end side.
+  enum Kind { kVertex = 0, kEdge = 1, kSideVertex = 2 };
+  static int Feature(std::size_t core, int index, Kind kind) { return static_cast<int>(core) * 4 * kMaxVertices + index * 4 + kind; }
   static constexpr int kMaxVertices = 1 << 14;
   bool placed_any_ = false;
   double theta_ = 0, co_ = 1, si_ = 0;
