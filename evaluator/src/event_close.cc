@@ -358,7 +358,9 @@ class Geometry {
     // (Where the arc meets the side, Box2D's cut corner lies a skin inside both: a vertex rounding
     // it is followed from the circle onto the side.)
     for (std::size_t k = 0; k < cores_.size(); ++k) {
-      if (std::abs(mids_[k].y()) + bounds_[k].radius < pb_.half_length + kappa_ - tolerance) continue;
+      if (std::abs(mids_[k].y()) + bounds_[k].radius < pb_.half_length + kappa_ - tolerance ||
+          Beyond(k, jaw) > -pb_.tip_radius)  // (none of it behind the tips' centres)
+        continue;
       for (const Vec2& v : Core(k)) {
         const double sign = v.y() > 0 ? 1 : -1, gap = sign * v.y() - pb_.half_length - kappa_;
         const double behind = jaw.side * (jaw.face - v.x());  // behind the face
