@@ -192,8 +192,9 @@ class Geometry {
     return false;
   }
   // The contact `was` (as Contacts found it) with the part placed now: its feature's point, normal
-  // and gap. False where that feature no longer makes the contact (a vertex beyond the face's span,
-  // or no longer the nearest feature of its core to the tip).
+  // and gap. False where that feature no longer makes the contact (a vertex beyond the face's span
+  // or the end side's, no longer the nearest feature of its core to the tip, or round past the tip
+  // onto its end side).
   bool Follow(const Jaw& jaw, const Touching& was, Touching* now) const {
     const std::size_t core = static_cast<std::size_t>(was.feature / (4 * kMaxVertices));
     const int index = (was.feature % (4 * kMaxVertices)) / 4, m = static_cast<int>(Core(core).size());
@@ -455,8 +456,8 @@ bool InForceClosure(const std::vector<Touching>& touching, double bears) {
 // first-order step of at most kMinStep. A point that touches (found by regula falsi on its gap)
 // joins the contacts, one whose twist lifts it off leaves them, until they jam (or, pushing, jaw 2
 // is touched). Where the contacts do anything else (the moving jaw left without one, an ambiguous
-// twist, a vertex where the face meets the arc, a tip contact on its end side, more than four, the
-// step budget), or no part is left between the jaws, nothing: Box2D's to close (from the last step
+// twist, a vertex where the face meets the arc or at a jaw's back corner, more than four, the step
+// budget), or no part is left between the jaws, nothing: Box2D's to close (from the last step
 // in `trace`).
 class Squeeze {
  public:
