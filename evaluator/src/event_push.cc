@@ -332,6 +332,18 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     return out;
   };
   auto placed = [&](int i, const Vec2& center, double angle) -> Vec2 { return place(center, angle).turn(hull[i]) + center; };
+  // One core at the pose, for the pair tests, which need two or three of its vertices: each taken
+  // from the placed core where that is placed, else turned alone (the same arithmetic: the same bits).
+  struct CoreAt {
+    Placed& at;
+    std::size_t k;
+    const Polygon& core;
+    int size() const { return static_cast<int>(core.size()); }
+    Vec2 operator[](int i) const { return at.core_done[k] ? at.cores[k][i] : Vec2(at.turn(core[i]) + at.center); }
+  };
+  auto core_at = [&](const Vec2& center, double angle, int k) {
+    return CoreAt{place(center, angle), static_cast<std::size_t>(k), cores[k]};
+  };
 
   // Jaw 2's clearance: its face less the farthest core point (plus skin) of the hull clipped to the
   // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
@@ -444,8 +456,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // One pair's gap (a Touch's core feature and jaw piece) at another pose, as for_each_pair has it
   // (but for a tip's centre inside the core).
   auto pair_gap = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
-    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
-    const int m = static_cast<int>(poly.size());
+    const CoreAt poly = core_at(center, angle, pair.core_index);
+    const int m = poly.size();
     const Vec2 &a = poly[pair.core_edge], &b = poly[(pair.core_edge + 1) % m];
     int e = -1;
     if (piece == kFacePiece) {
@@ -464,8 +476,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // another pose (negative: past it): at a vertex, the jaw point's projection onto either edge's line
   // short of entering it; inside an edge, the distance to its nearer end.
   auto pair_slack = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
-    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
-    const int m = static_cast<int>(poly.size());
+    const CoreAt poly = core_at(center, angle, pair.core_index);
+    const int m = poly.size();
     int e = -1;
     if (pair.core_vertex >= 0) {
       const Vec2 &u = poly[(pair.core_vertex + m - 1) % m], &v = poly[pair.core_vertex], &w = poly[(pair.core_vertex + 1) % m];
@@ -483,8 +495,8 @@ PushEnd AnalyticPush(const PushProblem& pb) {
   // core: the search decides there): its edge's point nearest the jaw point (a vertex pair is its
   // core's edge that the search found it on), and the feature that is now.
   auto pair_touch = [&](int piece, const Vec2& center, double angle, double F, const Touch& pair) {
-    const std::vector<Vec2>& poly = placed_core(place(center, angle), pair.core_index);
-    const int m = static_cast<int>(poly.size());
+    const CoreAt poly = core_at(center, angle, pair.core_index);
+    const int m = poly.size();
     const int i = pair.core_edge, j = (i + 1) % m;
     Touch t = pair;
     int e = -1;
