@@ -118,6 +118,7 @@ struct Touching {
   double half_angle = 0;
   double excess = 0;  // its piece's (PushProblem::piece_excess)
   int feature = -1;   // which feature of which core: a vertex, or an edge against a tip (below)
+  bool side_crest = false;  // a vertex within two skins of where the arc meets the end side (below)
 };
 
 // One jaw as the close sees it: its face line and which way it faces.
@@ -344,7 +345,7 @@ class Geometry {
         const Vec2 n = (q.point - center) / distance;
         if (!(n.x() * jaw.side > 0)) continue;  // behind the tip's centre: the end side's (below)
         Touching t{{jaw.number, center + pb_.tip_radius * n, n, true}, gap, n, cone, Excess(k),
-                   Feature(k, q.index, q.vertex ? kVertex : kEdge)};
+                   Feature(k, q.index, q.vertex ? kVertex : kEdge), q.vertex && std::abs(n.x()) * pb_.tip_radius < crest};
         if (std::abs(n.y()) * pb_.tip_radius < crest) {
           if (q.vertex) return false;
           t.axis = (n + face_normal).normalized();
@@ -357,7 +358,8 @@ class Geometry {
     // The end sides behind the tips' centres: flat, at |y| = h, a core vertex touching at |y| = h + κ
     // (Box2D labels the contact a tip's). Near the jaw's back its back corner may make it: Box2D's.
     // (Where the arc meets the side, Box2D's cut corner lies a skin inside both: a vertex rounding
-    // it is followed from the circle onto the side.)
+    // it is followed from the circle onto the side; held there, it is Box2D's, which may give it its
+    // edge's normal as at the face's end.)
     for (std::size_t k = 0; k < cores_.size(); ++k) {
       if (std::abs(mids_[k].y()) + bounds_[k].radius < pb_.half_length + kappa_ - tolerance ||
           Beyond(k, jaw) > -pb_.tip_radius)  // (none of it behind the tips' centres)
@@ -369,7 +371,7 @@ class Geometry {
         if (!OnSide(jaw, v)) return false;
         const Vec2 n(0, sign);
         out->push_back({{jaw.number, Vec2(v.x(), sign * pb_.half_length), n, true}, gap, n, cone, Excess(k),
-                        Feature(k, static_cast<int>(&v - Core(k).data()), kSideVertex)});
+                        Feature(k, static_cast<int>(&v - Core(k).data()), kSideVertex), behind < pb_.tip_radius + crest});
       }
     }
     return true;
@@ -868,30 +870,35 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
     return std::nullopt;
   held.center = at.center;
   held.theta = at.theta;
+  auto on_side_crest = [&] {
+    return std::any_of(touching.begin(), touching.end(), [&](const Touching& t) { return t.gap <= bears && t.side_crest; });
+  };
+  if (on_side_crest()) return std::nullopt;
   if (!InForceClosure(touching, bears) || !Wedged(touching, bears, held.center, pb)) {
     // The squeeze moves the part: followed until its contacts jam.
     Squeeze squeeze(part, pb, at.jaw1_face, held.jaw2_face, false);
     const std::optional<SqueezeState> end =
         squeeze.Run({at.center, at.theta, 0}, pb.max_travel - at.travel - 2 * pb.jaw2_reach, &held.squeeze);
+    if (end) held.squeeze.push_back(*end);
+    if (held.squeeze.empty()) return std::nullopt;
+    held.center = held.squeeze.back().center;
+    held.theta = held.squeeze.back().theta;
+    held.jaw2_face -= held.squeeze.back().travel;
     if (!end) {
-      if (held.squeeze.empty()) return std::nullopt;
       // Followed exactly up to its last step: Box2D closes on from there, not from the first touch.
       held.held = false;
-      held.center = held.squeeze.back().center;
-      held.theta = held.squeeze.back().theta;
-      held.jaw2_face -= held.squeeze.back().travel;
       return held;
     }
-    held.squeeze.push_back(*end);
-    held.center = end->center;
-    held.theta = end->theta;
-    held.jaw2_face -= end->travel;
     part.Place(held.center, held.theta);
     touching.clear();
     if (!part.Contacts(jaw1, std::max(touch_tolerance, bears), &touching) ||
         !part.Contacts({2, held.jaw2_face, -1}, std::max(touch_tolerance, bears), &touching) ||
         !InForceClosure(touching, bears))  // (and wedged: the squeeze ended where its contacts jam)
       return std::nullopt;
+    if (on_side_crest()) {  // jammed there: Box2D's, from where the squeeze ended
+      held.held = false;
+      return held;
+    }
   }
   // Every touching point, as Box2D counts one: within its resting overlap. Where a touching piece is
   // a sliver Box2D could not shrink, its surface lies its excess outside the real one: the jaws are
