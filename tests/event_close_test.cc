@@ -199,25 +199,48 @@ TEST(EventClose, ATiltedSquareIsSqueezedFlatAtItsWidth) {
   EXPECT_GE(squeezed, 6);
 }
 
-// Where the squeeze meets what it does not follow (a contact on a tip's end side, a vertex where the
-// face meets the arc), Box2D closes on from its last step: the records run on from there without a
+// A case at 0.3·d / 30°: its part and grasp, Box2D's engine for the push, and the reference's and
+// the events engine's simulators.
+struct Wide {
+  static SimulationOptions Reference() {
+    SimulationOptions o = Box2dOptions();
+    o.accuracy = Accuracy::kReference;
+    return o;
+  }
+  static SimulationOptions Events() {
+    SimulationOptions o;
+    o.engine = Engine::kEvents;
+    return o;
+  }
+  explicit Wide(const Case& base)
+      : c(base), part(MakePart(c.name, c.outline)), grasp(c.grasp(part)), box2d_scene(part, StandardGripper(), Box2dOptions()),
+        reference_scene(part, StandardGripper(), Reference()), events_scene(part, StandardGripper(), Events()),
+        engine(box2d_scene), converged(reference_scene), event_engine(events_scene) {
+    c.dy_std = 0.3 * part.diameter;
+    c.dtheta_std_deg = 30;
+  }
+  Case c;
+  Part part;
+  Grasp grasp;
+  Scene box2d_scene, reference_scene, events_scene;
+  Box2dEngine engine;
+  Simulator converged, event_engine;
+};
+
+// Where the squeeze meets what it does not follow (a vertex where the face meets the arc, or at a
+// jaw's back corner), Box2D closes on from its last step: the records run on from there without a
 // jump, jaw 2 where the squeeze left it, and the outcome is the reference's. On the dart (its arms
 // squeezed out over the tips) and the tape dispenser at 0.3·d / 30°.
 TEST(EventClose, ASqueezeHandedBackClosesOnFromItsLastStep) {
   const std::vector<Case> cases = {Cases()[0], Cases()[3]};
   int handed_back = 0, agree = 0;
-  for (Case c : cases) {
-    const Part part = MakePart(c.name, c.outline);
-    c.dy_std = 0.3 * part.diameter;
-    c.dtheta_std_deg = 30;
-    SimulationOptions reference = Box2dOptions(), events;
-    reference.accuracy = Accuracy::kReference;
-    events.engine = Engine::kEvents;
-    const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), reference_scene(part, StandardGripper(), reference),
-        events_scene(part, StandardGripper(), events);
-    Box2dEngine engine(box2d_scene);
-    Simulator converged(reference_scene), event_engine(events_scene);
-    const Grasp grasp = c.grasp(part);
+  for (const Case& base : cases) {
+    Wide w(base);
+    const Case& c = w.c;
+    const Part& part = w.part;
+    const Grasp& grasp = w.grasp;
+    Box2dEngine& engine = w.engine;
+    Simulator &converged = w.converged, &event_engine = w.event_engine;
     Errors errors(c, 29);
     for (int k = 0; k < 150; ++k) {
       const PoseError error = errors.Next();
@@ -281,18 +304,13 @@ bool SqueezedAlongAnEndSide(const PushProblem& pb, const HeldGrasp& h) {
 TEST(EventClose, ASqueezeAlongAJawsEndSideEndsWhereTheReferenceDoes) {
   const std::vector<Case> cases = {Cases()[0], Cases()[3]};
   int along = 0, agree = 0;
-  for (Case c : cases) {
-    const Part part = MakePart(c.name, c.outline);
-    c.dy_std = 0.3 * part.diameter;
-    c.dtheta_std_deg = 30;
-    SimulationOptions reference = Box2dOptions(), events;
-    reference.accuracy = Accuracy::kReference;
-    events.engine = Engine::kEvents;
-    const Scene box2d_scene(part, StandardGripper(), Box2dOptions()), reference_scene(part, StandardGripper(), reference),
-        events_scene(part, StandardGripper(), events);
-    Box2dEngine engine(box2d_scene);
-    Simulator converged(reference_scene), event_engine(events_scene);
-    const Grasp grasp = c.grasp(part);
+  for (const Case& base : cases) {
+    Wide w(base);
+    const Case& c = w.c;
+    const Part& part = w.part;
+    const Grasp& grasp = w.grasp;
+    Box2dEngine& engine = w.engine;
+    Simulator &converged = w.converged, &event_engine = w.event_engine;
     Errors errors(c, 31);
     for (int k = 0; k < 400; ++k) {
       const PoseError error = errors.Next();
