@@ -239,20 +239,18 @@ TEST(EventClose, ASqueezeHandedBackClosesOnFromItsLastStep) {
     const Case& c = w.c;
     const Part& part = w.part;
     const Grasp& grasp = w.grasp;
-    Box2dEngine& engine = w.engine;
-    Simulator &converged = w.converged, &event_engine = w.event_engine;
     Errors errors(c, 29);
     for (int k = 0; k < 150; ++k) {
       const PoseError error = errors.Next();
-      const std::optional<Start> s = Push(engine, grasp, error);
+      const std::optional<Start> s = Push(w.engine, grasp, error);
       if (!s || !s->handed_back) continue;
       const HeldGrasp& h = *s->handed_back;
       ASSERT_FALSE(h.squeeze.empty());
       EXPECT_TRUE(h.contacts.empty());
       ++handed_back;
       SimulationResult solved, fine;
-      event_engine.Run(grasp, error, &solved, nullptr, true);
-      converged.Run(grasp, error, &fine);
+      w.event_engine.Run(grasp, error, &solved, nullptr, true);
+      w.converged.Run(grasp, error, &fine);
       agree += solved.outcome == fine.outcome;
       // The records: the push to jaw 2's first touch, the squeeze's steps to its last (jaw 2 where the
       // squeeze left it), then Box2D's from there, each a step after the last, none a jump.
@@ -309,19 +307,17 @@ TEST(EventClose, ASqueezeAlongAJawsEndSideEndsWhereTheReferenceDoes) {
     const Case& c = w.c;
     const Part& part = w.part;
     const Grasp& grasp = w.grasp;
-    Box2dEngine& engine = w.engine;
-    Simulator &converged = w.converged, &event_engine = w.event_engine;
     Errors errors(c, 31);
     for (int k = 0; k < 400; ++k) {
       const PoseError error = errors.Next();
-      const std::optional<Start> s = Push(engine, grasp, error);
+      const std::optional<Start> s = Push(w.engine, grasp, error);
       if (!s) continue;
       const std::optional<HeldGrasp>& h = s->held ? s->held : s->handed_back;
       if (!h || h->squeeze.empty() || !SqueezedAlongAnEndSide(s->problem, *h)) continue;
       ++along;
       SimulationResult solved, fine;
-      event_engine.Run(grasp, error, &solved);
-      converged.Run(grasp, error, &fine);
+      w.event_engine.Run(grasp, error, &solved);
+      w.converged.Run(grasp, error, &fine);
       agree += solved.outcome == fine.outcome;
       if (solved.outcome == Outcome::kForceClosure && fine.outcome == Outcome::kForceClosure) {
         EXPECT_NEAR(solved.jaw_separation, fine.jaw_separation, 0.002 * part.diameter) << c.name << " " << k;
