@@ -257,6 +257,9 @@ struct Box2dEngine::State {
   Vec2 centroid_start{0, 0};  // ... and the body's origin
   Polygon contact_hull;       // the hull of the pieces' Box2D cores about the body's origin [user units]
   std::vector<Polygon> contact_pieces;  // those cores, each convex
+  PushPart push_part;         // the event push's part data for these cores (Begin), ...
+  bool push_part_ready = false;  // ... derived once per body
+  std::vector<Polygon> placed;   // Begin's pieces at the start pose (kept: no allocation per sample)
 
   Outcome Finish(Outcome outcome) {
     if (detail) {
@@ -422,6 +425,7 @@ void Box2dEngine::State::SetBody(const std::vector<Polygon>& pieces, const Polyg
   State& s = *this;
   s.body_origin = origin;
   s.mean_radius = rho;
+  s.push_part_ready = false;
   s.pieces_local.clear();
   s.piece_bounds.clear();
   s.part_reach = 0;
@@ -994,7 +998,8 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
   // between them along one of the boxes' own edges (coordinates compared exactly); one whose circle
   // lies inside the gap overlaps only the gap, so one such piece answers for all.
   const double half_opening = 0.5 * grasp.opening, half_length = 0.5 * g.jaw_length;
-  std::vector<Polygon> placed;
+  std::vector<Polygon>& placed = s.placed;
+  std::size_t count = 0;
   bool inside_placed = false;
   for (std::size_t k = 0; k < s.pieces_local.size(); ++k) {
     const Vec2 center = Rotate(s.piece_bounds[k].center, start.theta) + centroid_start;
@@ -1003,8 +1008,10 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
     const bool inside = x + r < half_opening && y + r < half_length;
     if (inside && inside_placed) continue;
     inside_placed = inside_placed || inside;
-    placed.push_back(Transformed(s.pieces_local[k], start.theta, centroid_start));
+    if (count == placed.size()) placed.emplace_back();
+    Transform(s.pieces_local[k], start.theta, centroid_start, &placed[count++]);
   }
+  placed.resize(count);
   s.steps = 0;
   if (const std::optional<Outcome> decided = PreGraspOutcome(placed, g, grasp.opening)) return decided;
   if (push) {
@@ -1024,6 +1031,12 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
     push->max_travel = s.step_budget * s.step / s.scale;
     push->diameter = part.diameter;
     push->trace_step = trace ? s.step_user() : 0;
+    if (!s.push_part_ready) {
+      push->prepared = nullptr;
+      s.push_part = PreparePush(*push);
+      s.push_part_ready = true;
+    }
+    push->prepared = &s.push_part;
     // Box2D pushes the last half step to jaw 2 (its approach to contact, one step): its close starts
     // from its own contact history (docs/physics.md, "Engines").
     push->jaw2_reach = 0.5 * s.step_user();

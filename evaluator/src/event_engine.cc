@@ -30,7 +30,7 @@ class EventEngine final : public SimulationEngine {
   Outcome Run(const Grasp& grasp, const PoseError& error, SimulationResult* detail, const PartVariation* variation,
               bool record_steps) override {
     fell_back_ = false;
-    PushProblem problem;
+    PushProblem& problem = problem_;  // kept: its vectors' storage is reused sample to sample
     if (const std::optional<Outcome> decided = box2d_.Begin(grasp, error, variation, &problem, detail != nullptr && record_steps)) {
       if (detail) {
         *detail = SimulationResult{};
@@ -65,6 +65,7 @@ class EventEngine final : public SimulationEngine {
 
  private:
   Box2dEngine box2d_;
+  PushProblem problem_;
   bool fell_back_ = false;
 };
 

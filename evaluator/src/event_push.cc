@@ -212,6 +212,38 @@ double Pivot::Travel(double phi0, double phi, bool sticking, double sigma) const
   return TravelFrom(*this, phi0, sticking, sigma)(phi, std::cos(phi), std::sin(phi));
 }
 
+PushPart PreparePush(const PushProblem& pb) {
+  PushPart part;
+  const Polygon& hull = pb.hull;
+  const int n = static_cast<int>(hull.size());
+  const double d = pb.diameter;
+  const std::vector<Polygon> own_hull{hull};
+  const std::vector<Polygon>& cores = pb.pieces.empty() ? own_hull : pb.pieces;
+  for (const Polygon& piece : cores) {
+    part.on_hull.emplace_back();
+    for (const Vec2& v : piece) {
+      int index = -1;
+      for (int i = 0; i < n; ++i)
+        if ((hull[i] - v).norm() <= 1e-12 * d) index = i;
+      part.on_hull.back().push_back(index);
+    }
+  }
+  for (const Polygon& poly : cores) {
+    Vec2 mid(0, 0);
+    for (const Vec2& v : poly) mid += v / static_cast<double>(poly.size());
+    double radius = 0;
+    for (const Vec2& v : poly) radius = std::max(radius, (v - mid).norm());
+    part.bound_center.push_back(mid);
+    part.bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
+  }
+  for (const Vec2& v : hull) part.hull_radius = std::max(part.hull_radius, v.norm());
+  part.hull_radius = part.hull_radius * (1 + 1e-12) + 1e-9 * d;
+  for (std::size_t k = 0; k < cores.size(); ++k)
+    part.part_radius = std::max(part.part_radius, part.bound_center[k].norm() + part.bound_radius[k]);
+  part.part_radius = part.part_radius * (1 + 1e-12) + 1e-9 * d;
+  return part;
+}
+
 PushEnd AnalyticPush(const PushProblem& pb) {
   PushEnd end;
   auto fallback = [&](const char* why) {
@@ -255,41 +287,21 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     for (double k = std::floor(from / pb.trace_step); k * pb.trace_step <= to; ++k)
       if (k * pb.trace_step > from) end.trace.push_back(state_at(k * pb.trace_step));
   };
-  // What jaw 1's tips meet: the convex cores (the hull's for a part given without them); each core
-  // vertex's index on the hull, or -1.
-  const std::vector<Polygon> own_hull{hull};
+  // What jaw 1's tips meet: the convex cores (the hull's for a part given without them).
+  std::vector<Polygon> own_hull;
+  if (pb.pieces.empty()) own_hull.push_back(hull);
   const std::vector<Polygon>& cores = pb.pieces.empty() ? own_hull : pb.pieces;
-  std::vector<std::vector<int>> on_hull;
-  for (const Polygon& piece : cores) {
-    on_hull.emplace_back();
-    for (const Vec2& v : piece) {
-      int index = -1;
-      for (int i = 0; i < n; ++i)
-        if ((hull[i] - v).norm() <= 1e-12 * d) index = i;
-      on_hull.back().push_back(index);
-    }
-  }
+  const PushPart derived = pb.prepared != nullptr ? PushPart{} : PreparePush(pb);
+  const PushPart& part = pb.prepared != nullptr ? *pb.prepared : derived;
+  const std::vector<std::vector<int>>& on_hull = part.on_hull;
   // Every pair of a core feature and a feature of jaw 1's piece: fn(core point, jaw point, their
   // gap (distance less the distance at which they touch), the core, the core's vertex at the core
   // point or -1, the core's edge it lies on).
   // A core whose bounding circle is farther than `*cutoff` (plus the touching distance) is skipped:
   // none of its pairs can come nearer.
-  std::vector<Vec2> bound_center;
-  std::vector<double> bound_radius;
-  for (const Polygon& poly : cores) {
-    Vec2 mid(0, 0);
-    for (const Vec2& v : poly) mid += v / static_cast<double>(poly.size());
-    double radius = 0;
-    for (const Vec2& v : poly) radius = std::max(radius, (v - mid).norm());
-    bound_center.push_back(mid);
-    bound_radius.push_back(radius * (1 + 1e-12) + 1e-12 * d);
-  }
-  double hull_radius = 0;  // a circle about the centre of mass holding the hull (margin: rounding)
-  for (const Vec2& v : hull) hull_radius = std::max(hull_radius, v.norm());
-  hull_radius = hull_radius * (1 + 1e-12) + 1e-9 * d;
-  double part_radius = 0;  // a circle about the centre of mass holding every core's (margin: rounding)
-  for (std::size_t k = 0; k < cores.size(); ++k) part_radius = std::max(part_radius, bound_center[k].norm() + bound_radius[k]);
-  part_radius = part_radius * (1 + 1e-12) + 1e-9 * d;
+  const std::vector<Vec2>& bound_center = part.bound_center;
+  const std::vector<double>& bound_radius = part.bound_radius;
+  const double hull_radius = part.hull_radius, part_radius = part.part_radius;
   // The part placed at one pose, the last one asked (a step's searches, its end-side test and jaw 2's
   // clearance share it): the angle's cosine and sine, and the cores' bounding centres and each core's
   // vertices once asked for.

@@ -34,7 +34,19 @@ struct PushProblem {
   double jaw2_reach = 0;    // hand over once the part comes this close to jaw 2 (Box2D pushes the rest)
   double diameter = 1;      // the part's: the scale of every tolerance
   double trace_step = 0;    // > 0: PushEnd::trace holds the push at every multiple of this travel
+  // PreparePush(*this) kept by a caller that pushes the same part many times; null: derived per push.
+  const struct PushPart* prepared = nullptr;
 };
+
+// What the push derives from the part alone (its hull, pieces and diameter).
+struct PushPart {
+  std::vector<std::vector<int>> on_hull;  // each core vertex's index on the hull, or -1
+  std::vector<Vec2> bound_center;         // a circle about each core (margin: rounding)
+  std::vector<double> bound_radius;
+  double hull_radius = 0;                 // a circle about the centre of mass holding the hull
+  double part_radius = 0;                 // and one holding every core's circle
+};
+PushPart PreparePush(const PushProblem& problem);
 
 // The push at one travel from first contact: the centre of mass, the angle, jaw 1's face.
 struct PushState {

@@ -286,10 +286,14 @@ double RadiusFunction(const Polygon& polygon, const Vec2& center, double psi) {
   return Support(polygon, u) - center.dot(u);
 }
 
+void Transform(const Polygon& polygon, double angle, const Vec2& offset, Polygon* out) {
+  out->resize(polygon.size());
+  for (std::size_t i = 0; i < polygon.size(); ++i) (*out)[i] = Rotate(polygon[i], angle) + offset;
+}
+
 Polygon Transformed(const Polygon& polygon, double angle, const Vec2& offset) {
   Polygon out;
-  out.reserve(polygon.size());
-  for (const Vec2& p : polygon) out.push_back(Rotate(p, angle) + offset);
+  Transform(polygon, angle, offset, &out);
   return out;
 }
 

@@ -54,8 +54,10 @@ double Diameter(const Polygon& polygon);
 // normal has angle `psi`: r(psi) = Support(polygon, Direction(psi)) − center·Direction(psi).
 double RadiusFunction(const Polygon& polygon, const Vec2& center, double psi);
 
-// The polygon rotated by `angle` about the origin, then translated by `offset`.
+// The polygon rotated by `angle` about the origin, then translated by `offset`; Transform writes it
+// into `out` (reusing its storage).
 Polygon Transformed(const Polygon& polygon, double angle, const Vec2& offset);
+void Transform(const Polygon& polygon, double angle, const Vec2& offset, Polygon* out);
 
 // Part of a convex counter-clockwise polygon with lo <= p·axis <= hi (Sutherland–Hodgman).
 Polygon ClipToSlab(const Polygon& convex, const Vec2& axis, double lo, double hi);
