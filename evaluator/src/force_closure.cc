@@ -19,6 +19,7 @@ using Wrench = Eigen::Vector3d;  // (fx, fy, τ / torque_length)
 std::vector<Contact> Extremes(const std::vector<Contact>& contacts, double tolerance) {
   struct Line { Contact lo, hi; };
   std::vector<Line> lines;
+  lines.reserve(contacts.size());
   for (const Contact& c : contacts) {
     const Vec2 t(-c.normal.y(), c.normal.x());
     auto same = [&](const Line& l) {
@@ -33,6 +34,7 @@ std::vector<Contact> Extremes(const std::vector<Contact>& contacts, double toler
     if (t.dot(c.point) > t.dot(line->hi.point)) line->hi = c;
   }
   std::vector<Contact> out;
+  out.reserve(2 * lines.size());
   for (const Line& l : lines) {
     out.push_back(l.lo);
     if ((l.hi.point - l.lo.point).norm() > tolerance) out.push_back(l.hi);
@@ -40,18 +42,18 @@ std::vector<Contact> Extremes(const std::vector<Contact>& contacts, double toler
   return out;
 }
 
-std::vector<Wrench> EdgeWrenches(const std::vector<Contact>& contacts, double mu, const Vec2& reference,
-                                 double torque_length) {
-  std::vector<Wrench> w;
+// Each contact's two friction-cone edges as wrenches, into `w` (its storage reused).
+void EdgeWrenches(const std::vector<Contact>& contacts, double mu, const Vec2& reference, double torque_length,
+                  std::vector<Wrench>* w) {
+  w->clear();
   for (const Contact& c : contacts) {
     const Vec2 t(-c.normal.y(), c.normal.x());
     const Vec2 r = c.point - reference;
     for (const double side : {-1.0, 1.0}) {
       const Vec2 f = c.normal + side * mu * t;
-      w.emplace_back(f.x(), f.y(), Cross(r, f) / torque_length);
+      w->emplace_back(f.x(), f.y(), Cross(r, f) / torque_length);
     }
   }
-  return w;
 }
 
 // Distance from the origin to the boundary of the points' convex hull, 0 unless the origin is strictly
@@ -138,8 +140,12 @@ struct SelfScaled {
   // origin is then on the hull's boundary, not strictly inside.
   static constexpr double kStrictTolerance = 1e-10;
   bool Closes(double mu) const {
-    return OriginStrictlyInside(EdgeWrenches(extremes, mu, center, spread), kStrictTolerance);
+    EdgeWrenches(extremes, mu, center, spread, &wrenches);
+    return OriginStrictlyInside(wrenches, kStrictTolerance);
   }
+
+ private:
+  mutable std::vector<Wrench> wrenches;  // Closes' (kept: the bisection asks it many times)
 };
 
 }  // namespace
@@ -166,8 +172,9 @@ double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, cons
   if (!ForceClosure(contacts, mu)) return 0;
   double spread = 0;
   for (const Contact& c : contacts) spread = std::max(spread, (c.point - reference).norm());
-  return OriginDepth(EdgeWrenches(Extremes(contacts, 1e-9 * std::max(spread, torque_length)), mu, reference,
-                                  torque_length));
+  std::vector<Wrench> w;
+  EdgeWrenches(Extremes(contacts, 1e-9 * std::max(spread, torque_length)), mu, reference, torque_length, &w);
+  return OriginDepth(w);
 }
 
 namespace {
