@@ -990,7 +990,9 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
   // The pose error places the part frame (about the nominal centroid); the body sits at its origin.
   s.start = PartPose(part.centroid, grasp, error);
   const Pose2& start = s.start;
-  s.centroid_start = Rotate(s.body_origin, start.theta) + Vec2(start.x, start.y);
+  const double co = std::cos(start.theta), si = std::sin(start.theta);  // (Rotate's arithmetic, taken once)
+  auto turn = [&](const Vec2& p) { return Vec2(co * p.x() - si * p.y(), si * p.x() + co * p.y()); };
+  s.centroid_start = turn(s.body_origin) + Vec2(start.x, start.y);
   const Vec2& centroid_start = s.centroid_start;
 
   // Pre-grasp checks on the exact geometry, of the pieces that can change their answer. A piece whose
@@ -1002,7 +1004,7 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
   std::size_t count = 0;
   bool inside_placed = false;
   for (std::size_t k = 0; k < s.pieces_local.size(); ++k) {
-    const Vec2 center = Rotate(s.piece_bounds[k].center, start.theta) + centroid_start;
+    const Vec2 center = turn(s.piece_bounds[k].center) + centroid_start;
     const double r = s.piece_bounds[k].radius, x = std::abs(center.x()), y = std::abs(center.y());
     if (x - r >= half_opening + g.jaw_thickness || y - r >= half_length) continue;
     const bool inside = x + r < half_opening && y + r < half_length;
