@@ -1034,7 +1034,6 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
     push->diameter = part.diameter;
     push->trace_step = trace ? s.step_user() : 0;
     if (!s.push_part_ready) {
-      push->prepared = nullptr;
       s.push_part = PreparePush(*push);
       s.push_part_ready = true;
     }

@@ -12,6 +12,8 @@
 
 namespace pushgrasp {
 
+struct PushPart;
+
 struct PushProblem {
   Polygon hull;             // the contact hull: cores of the part's convex pieces about the centre of
                             // mass, part frame (counter-clockwise)
@@ -35,7 +37,7 @@ struct PushProblem {
   double diameter = 1;      // the part's: the scale of every tolerance
   double trace_step = 0;    // > 0: PushEnd::trace holds the push at every multiple of this travel
   // PreparePush(*this) kept by a caller that pushes the same part many times; null: derived per push.
-  const struct PushPart* prepared = nullptr;
+  const PushPart* prepared = nullptr;
 };
 
 // What the push derives from the part alone (its hull, pieces and diameter).
