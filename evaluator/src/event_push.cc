@@ -241,6 +241,14 @@ PushPart PreparePush(const PushProblem& pb) {
   for (std::size_t k = 0; k < cores.size(); ++k)
     part.part_radius = std::max(part.part_radius, part.bound_center[k].norm() + part.bound_radius[k]);
   part.part_radius = part.part_radius * (1 + 1e-12) + 1e-9 * d;
+  double turned = 0;
+  bool left = n >= 3;
+  for (int i = 0; i < n && left; ++i) {
+    const Vec2 e1 = hull[(i + 1) % n] - hull[i], e2 = hull[(i + 2) % n] - hull[(i + 1) % n];
+    left = Cross(e1, e2) > 0;
+    turned += std::atan2(Cross(e1, e2), e1.dot(e2));
+  }
+  part.strictly_convex = left && std::abs(turned - 2 * kPi) < 1e-6;
   return part;
 }
 
@@ -359,16 +367,43 @@ PushEnd AnalyticPush(const PushProblem& pb) {
 
   // Jaw 2's clearance: its face less the farthest core point (plus skin) of the hull clipped to the
   // strip it spans, widened by the margin (whatever feature of jaw 2 that point would meet).
+  auto with_crossings = [&](const Vec2& a, const Vec2& b, double best) {  // edge a→b's crossings of the borders
+    for (const double border : {-strip, strip})
+      if ((a.y() - border) * (b.y() - border) < 0)
+        best = std::max(best, a.x() + (b.x() - a.x()) * (border - a.y()) / (b.y() - a.y()));
+    return best;
+  };
+  int jaw2_top = 0;  // the hull vertex farthest along x at the last pose asked
   auto jaw2_gap = [&](const Vec2& center, double angle) {
-    double best = -std::numeric_limits<double>::infinity();
     const Turn& turn = place(center, angle).turn;
+    if (part.strictly_convex) {
+      // On a strictly convex hull x rises to one vertex and falls again: climbed to from the last
+      // pose's. Where it lies in the strip, clear of both neighbours, only it and its two edges'
+      // crossings can be the farthest (every other point lies nearer than the neighbours): the
+      // loop's own values, so the same bits.
+      auto at = [&](int i) -> Vec2 { return turn(hull[i]) + center; };
+      int i = jaw2_top;
+      Vec2 v = at(i);
+      for (int climbed = 0; climbed < n; ++climbed) {
+        const Vec2 up = at((i + 1) % n), down = at((i + n - 1) % n);
+        if (up.x() > v.x() && up.x() >= down.x()) {
+          i = (i + 1) % n, v = up;
+        } else if (down.x() > v.x()) {
+          i = (i + n - 1) % n, v = down;
+        } else {
+          jaw2_top = i;
+          if (std::abs(v.y()) <= strip && v.x() - std::max(up.x(), down.x()) > 1e-12 * d)
+            return pb.jaw2_face - (with_crossings(v, up, with_crossings(down, v, v.x())) + kappa);
+          break;
+        }
+      }
+    }
+    double best = -std::numeric_limits<double>::infinity();
     Vec2 prev = turn(hull[n - 1]) + center;
     for (int i = 0; i < n; ++i) {
       const Vec2 v = turn(hull[i]) + center;
       if (std::abs(v.y()) <= strip) best = std::max(best, v.x());
-      for (const double border : {-strip, strip})
-        if ((prev.y() - border) * (v.y() - border) < 0)
-          best = std::max(best, prev.x() + (v.x() - prev.x()) * (border - prev.y()) / (v.y() - prev.y()));
+      best = with_crossings(prev, v, best);
       prev = v;
     }
     return std::isfinite(best) ? pb.jaw2_face - (best + kappa) : std::numeric_limits<double>::infinity();

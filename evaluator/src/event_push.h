@@ -47,6 +47,7 @@ struct PushPart {
   std::vector<double> bound_radius;
   double hull_radius = 0;                 // a circle about the centre of mass holding the hull
   double part_radius = 0;                 // and one holding every core's circle
+  bool strictly_convex = false;           // the hull turns left at every vertex, once round
 };
 PushPart PreparePush(const PushProblem& problem);
 
