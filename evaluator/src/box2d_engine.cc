@@ -32,6 +32,7 @@
 #include "pushgrasp/evaluator/force_closure.h"
 #include "pushgrasp/evaluator/pregrasp.h"
 #include "pushgrasp/evaluator/simulation_limits.h"
+#include "turn.h"
 
 namespace pushgrasp {
 
@@ -990,8 +991,7 @@ std::optional<Outcome> Box2dEngine::Begin(const Grasp& grasp, const PoseError& e
   // The pose error places the part frame (about the nominal centroid); the body sits at its origin.
   s.start = PartPose(part.centroid, grasp, error);
   const Pose2& start = s.start;
-  const double co = std::cos(start.theta), si = std::sin(start.theta);  // (Rotate's arithmetic, taken once)
-  auto turn = [&](const Vec2& p) { return Vec2(co * p.x() - si * p.y(), si * p.x() + co * p.y()); };
+  const Turn turn(start.theta);
   s.centroid_start = turn(s.body_origin) + Vec2(start.x, start.y);
   const Vec2& centroid_start = s.centroid_start;
 

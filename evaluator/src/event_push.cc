@@ -14,6 +14,7 @@
 #include <numbers>
 
 #include "quasi_static.h"
+#include "turn.h"
 
 namespace pushgrasp {
 namespace {
@@ -37,14 +38,6 @@ constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 constexpr double kHeldBand = 0.01;    // two contacts held at μ·(1 ± it) differently: a watershed
 
 int Sign(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
-
-// Rotate(·, angle) with the angle's cosine and sine taken once, for the many points of one pose
-// (the same arithmetic: the same bits).
-struct Turn {
-  explicit Turn(double angle) : c(std::cos(angle)), s(std::sin(angle)) {}
-  Vec2 operator()(const Vec2& p) const { return {c * p.x() - s * p.y(), s * p.x() + c * p.y()}; }
-  double c, s;
-};
 
 // ∫ dψ / (q + p·sin ψ) for p > |q| (no constant): with t = tan(ψ/2) and W = √(p² − q²),
 // (1/W)·ln|(t + q/(p + W)) / (q·t + p + W)|, written in 1/t where |t| > 1 so that ψ = π is finite.

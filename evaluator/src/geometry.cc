@@ -11,6 +11,8 @@
 #include <numbers>
 #include <set>
 
+#include "turn.h"
+
 namespace pushgrasp {
 
 namespace {
@@ -287,12 +289,9 @@ double RadiusFunction(const Polygon& polygon, const Vec2& center, double psi) {
 }
 
 void Transform(const Polygon& polygon, double angle, const Vec2& offset, Polygon* out) {
-  const double c = std::cos(angle), s = std::sin(angle);  // once (Rotate's arithmetic: the same bits)
+  const Turn turn(angle);
   out->resize(polygon.size());
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Vec2& p = polygon[i];
-    (*out)[i] = Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + offset;
-  }
+  for (std::size_t i = 0; i < polygon.size(); ++i) (*out)[i] = turn(polygon[i]) + offset;
 }
 
 Polygon Transformed(const Polygon& polygon, double angle, const Vec2& offset) {
