@@ -1351,8 +1351,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           double mid = 0.5 * (lo + hi);
           if (mid == lo || mid == hi) break;
           if (falsi && b % 4 != 3) {
-            const double x = weights.Trial(lo, hi, g_lo, g_hi);
+            // A trial that rounds onto an end (or past it) puts the root within a bit of that end:
+            // the next double inside is tried, which closes the bracket if it holds the event.
+            const double x = weights.Trial(lo, hi, g_lo, g_hi), past_lo = (x - lo) * (hi - lo);
             if ((x - lo) * (x - hi) < 0) mid = x;
+            else if (past_lo <= 0) mid = std::nextafter(lo, hi);
+            else if (past_lo > 0) mid = std::nextafter(hi, lo);  // (NaN: the midpoint)
           }
           if (!falsi) {
             (happened(e, mid) ? hi : lo) = mid;
