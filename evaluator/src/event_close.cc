@@ -135,13 +135,9 @@ class Geometry {
         own_hull_(pb.pieces.empty() ? std::vector<Polygon>{pb.hull} : std::vector<Polygon>{}),
         cores_(pb.pieces.empty() ? own_hull_ : pb.pieces), mids_(cores_.size()), placed_(cores_.size()),
         placed_done_(cores_.size(), 0) {
-    for (const Polygon& core : cores_) {
-      Vec2 mid(0, 0);
-      for (const Vec2& v : core) mid += v / static_cast<double>(core.size());
-      double radius = 0;
-      for (const Vec2& v : core) radius = std::max(radius, (v - mid).norm());
-      bounds_.push_back({mid, radius * (1 + 1e-12) + 1e-12 * pb.diameter});
-    }
+    const PushPart derived = pb.prepared != nullptr ? PushPart{} : PreparePush(pb);
+    const PushPart& part = pb.prepared != nullptr ? *pb.prepared : derived;
+    for (std::size_t k = 0; k < cores_.size(); ++k) bounds_.push_back({part.bound_center[k], part.bound_radius[k]});
   }
   bool Valid() const { return face_end_ > 0 && pb_.tip_radius > 0; }
   // The farthest any point of the part (its skin included) lies from its centre of mass.
