@@ -79,6 +79,15 @@ double SeparationBound(const std::vector<Vec2>& poly, const Vec2& p) {
   return most;
 }
 
+// p's distance from the polygon's bounding box: a lower bound of its distance from the polygon
+// (cheaper than SeparationBound's); −∞ inside the box, where p may be inside the polygon.
+double BoxDistance(const std::vector<Vec2>& poly, const Vec2& p) {
+  Vec2 lo = poly.front(), hi = poly.front();
+  for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec2 out = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+  return out == Vec2(0, 0) ? -kInf : out.norm();
+}
+
 // The point of a convex polygon nearest p, whether it is a vertex, which one (else the edge's first
 // vertex), and whether p is inside.
 struct Nearest {
@@ -280,6 +289,7 @@ class Geometry {
       const Vec2 center = TipCenter(jaw, sign);
       for (std::size_t k = 0; k < cores_.size(); ++k) {
         if ((mids_[k] - center).norm() - bounds_[k].radius - pb_.tip_radius - kappa_ >= gap ||
+            BoxDistance(Core(k), center) - pb_.tip_radius - kappa_ >= gap + 1e-9 * pb_.diameter ||
             SeparationBound(Core(k), center) - pb_.tip_radius - kappa_ >= gap)
           continue;
         const Nearest q = NearestPoint(Core(k), center);
@@ -333,7 +343,10 @@ class Geometry {
     for (const double sign : {-1.0, 1.0}) {
       const Vec2 center = TipCenter(jaw, sign);
       for (std::size_t k = 0; k < cores_.size(); ++k) {
-        if ((mids_[k] - center).norm() - bounds_[k].radius - pb_.tip_radius - kappa_ > tolerance) continue;
+        // (Farther than rounding beyond the tolerance, the core's nearest point is not looked for.)
+        if ((mids_[k] - center).norm() - bounds_[k].radius - pb_.tip_radius - kappa_ > tolerance ||
+            BoxDistance(Core(k), center) - pb_.tip_radius - kappa_ > tolerance + 1e-9 * pb_.diameter)
+          continue;
         const Nearest q = NearestPoint(Core(k), center);
         if (q.inside) return false;
         const double distance = (q.point - center).norm(), gap = distance - pb_.tip_radius - kappa_;
