@@ -454,5 +454,87 @@ TEST(FrictionNeeded, AgreesWithTheLongBisectionOnRandomContactSets) {
   EXPECT_GT(frictionless, 0);  // the shortcut was exercised
 }
 
+// The force-closure test as first written, every pair's plane tried in turn where the library's stops
+// as soon as its answer is certain: the same wrenches (about the contacts' own centre, over their
+// spread) and tolerances (1e-10 of the largest wrench). For contacts with no two on one line of one
+// normal, which it would merge.
+bool ClosesByEveryPair(const std::vector<Contact>& contacts, double mu) {
+  Vec2 center(0, 0);
+  for (const Contact& c : contacts) center += c.point;
+  center /= static_cast<double>(contacts.size());
+  double spread = 0;
+  for (const Contact& c : contacts) spread = std::max(spread, (c.point - center).norm());
+  const std::vector<Eigen::Vector3d> w = Wrenches(contacts, mu, center, spread);
+  double scale = 0;
+  for (const auto& p : w) scale = std::max(scale, p.norm());
+  bool tried = false;
+  for (std::size_t i = 0; i < w.size(); ++i)
+    for (std::size_t j = i + 1; j < w.size(); ++j) {
+      Eigen::Vector3d normal = w[i].cross(w[j]);
+      const double length = normal.norm();
+      if (!(length > 1e-12 * scale * scale)) continue;
+      normal /= length;
+      tried = true;
+      bool below = true, above = true;
+      for (const auto& p : w) {
+        below = below && normal.dot(p) <= 1e-10 * scale;
+        above = above && normal.dot(p) >= -1e-10 * scale;
+      }
+      if (below || above) return false;
+    }
+  return tried;
+}
+
+// FrictionNeeded's bracket and bisection over that test.
+double FrictionNeededByEveryPair(const std::vector<Contact>& contacts) {
+  double lo = 0.5, hi = 1;
+  if (ClosesByEveryPair(contacts, hi)) {
+    if (ClosesByEveryPair(contacts, kNoFrictionNeeded)) return 0;
+    while (ClosesByEveryPair(contacts, lo)) {
+      hi = lo, lo *= 0.5;
+      if (lo < 1e-12) return hi;
+    }
+  } else {
+    do {
+      lo = hi, hi *= 2;
+      if (hi > 1e12) return std::numeric_limits<double>::infinity();
+    } while (!ClosesByEveryPair(contacts, hi));
+  }
+  while (hi - lo > kFrictionNeededTolerance * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (ClosesByEveryPair(contacts, mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+TEST(FrictionNeeded, IsBitForBitTheBisectionOfTheTestOfEveryPair) {
+  // The library's test keeps, from one μ of the bisection to the next, the pair whose plane separated
+  // and four points that held the origin well inside, and answers from them where it can: the same
+  // answers, so the same friction, to the last bit. Two to six tip contacts around a part, normals
+  // roughly inwards; and each test near the friction found, where the answers turn.
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> count(2, 6);
+  int needing = 0;
+  for (int i = 0; i < 400; ++i) {
+    std::vector<Contact> c;
+    for (int k = count(rng); k > 0; --k) {
+      const double at = 3.2 * u(rng);
+      c.push_back({1, 10 * Direction(at), Direction(at + std::numbers::pi + 1.2 * u(rng)), true});
+    }
+    const double needed = FrictionNeeded(c);
+    EXPECT_EQ(needed, FrictionNeededByEveryPair(c)) << "i " << i;
+    if (!std::isfinite(needed) || needed == 0) continue;
+    ++needing;
+    // Where the answer turns, to rounding, and from 1e-15 to 1e-7 either side of it.
+    double lo = needed * (1 - kFrictionNeededTolerance), hi = needed;
+    for (int k = 0; k < 60; ++k) (ClosesByEveryPair(c, 0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
+    for (double d = 1e-15; d < 1e-7; d *= 2)
+      for (const double mu : {lo * (1 - d), hi * (1 + d)})
+        EXPECT_EQ(ForceClosure(c, mu), ClosesByEveryPair(c, mu)) << "i " << i << " mu " << mu;
+  }
+  EXPECT_GT(needing, 200);
+}
+
 }  // namespace
 }  // namespace pushgrasp

@@ -45,13 +45,14 @@ std::vector<Contact> Extremes(const std::vector<Contact>& contacts, double toler
 // Each contact's two friction-cone edges as wrenches, into `w` (its storage reused).
 void EdgeWrenches(const std::vector<Contact>& contacts, double mu, const Vec2& reference, double torque_length,
                   std::vector<Wrench>* w) {
-  w->clear();
+  w->resize(2 * contacts.size());
+  Wrench* out = w->data();
   for (const Contact& c : contacts) {
     const Vec2 t(-c.normal.y(), c.normal.x());
     const Vec2 r = c.point - reference;
     for (const double side : {-1.0, 1.0}) {
       const Vec2 f = c.normal + side * mu * t;
-      w->emplace_back(f.x(), f.y(), Cross(r, f) / torque_length);
+      *out++ = Wrench(f.x(), f.y(), Cross(r, f) / torque_length);
     }
   }
 }
@@ -89,33 +90,100 @@ double OriginDepth(const std::vector<Wrench>& w) {
   return facet ? std::max(0.0, depth) : 0.0;
 }
 
+// What one OriginStrictlyInside learnt for the next, on points that moved a little (the bisection's
+// next μ): the pair whose plane last had every point on one side, and the tetrahedron of points that
+// last held the origin deep inside. They decide only what is tried first, never a verdict.
+struct PlaneHints {
+  std::size_t separating_i = 0, separating_j = 1;
+  std::array<std::size_t, 4> tetrahedron{0, 0, 0, 0};
+};
+
+enum class Plane { kNone, kOneSide, kCrossed };
+
+// The plane through the origin and points i and j: none (they are parallel), or with every point on
+// one side (within `tolerance`), or with points beyond it on both sides.
+Plane ThroughPair(const std::vector<Wrench>& w, std::size_t i, std::size_t j, double scale, double tolerance) {
+  Wrench normal = w[i].cross(w[j]);
+  const double length = normal.norm();
+  if (!(length > 1e-12 * scale * scale)) return Plane::kNone;
+  normal /= length;
+  bool below = true, above = true;
+  for (const Wrench& p : w) {
+    const double s = normal.dot(p);
+    below = below && s <= tolerance * scale;
+    above = above && s >= -tolerance * scale;
+    if (!below && !above) return Plane::kCrossed;
+  }
+  return Plane::kOneSide;
+}
+
+// The determinants of the tetrahedron's four faces (each face's three points), signed so that they are
+// the origin's barycentric coordinates times six times the signed volume: the least in magnitude when
+// all four have one sign (the origin is inside), otherwise 0. A face's determinant is the distance
+// from the origin to its plane times twice its area.
+double OriginInside(const std::vector<Wrench>& w, const std::array<std::size_t, 4>& q) {
+  const Wrench &p0 = w[q[0]], &p1 = w[q[1]], &p2 = w[q[2]], &p3 = w[q[3]];
+  const Wrench c01 = p0.cross(p1), c23 = p2.cross(p3);
+  const double v0 = p1.dot(c23), v1 = -p0.dot(c23), v2 = c01.dot(p3), v3 = -c01.dot(p2);
+  if (v0 > 0 && v1 > 0 && v2 > 0 && v3 > 0) return std::min({v0, v1, v2, v3});
+  if (v0 < 0 && v1 < 0 && v2 < 0 && v3 < 0) return -std::max({v0, v1, v2, v3});
+  return 0;
+}
+
 // Whether the origin lies strictly inside the points' convex hull, i.e. they positively span R³: no
 // plane through the origin has every point on one side (within `tolerance`). Such a plane, if any,
 // can be turned about the origin until it holds two independent points, so the planes through the
 // origin and two of the points are the only ones to try: O(n³), where the depth above is O(n⁴) — the
 // bisection in FrictionNeeded asks this twenty times per contact set. Points all in one plane through
 // the origin (rank < 3) are caught by that plane.
-bool OriginStrictlyInside(const std::vector<Wrench>& w, double tolerance) {
+//
+// The answer is false if some pair's plane has every point on one side, and otherwise whether some
+// pair's plane is defined: the order in which pairs are tried cannot change it, so the pair that
+// separated last is tried first. A true answer needs every pair tried, unless four of the points hold
+// a ball of radius D about the origin in their tetrahedron: then every plane through the origin has a
+// point farther than D on either side, so with D well above tolerance·scale each pair's plane is
+// crossed, rounding and all, and the answer is whether any pair's plane is defined. A face's area is
+// at most 2·scale², so face determinants of 8·tolerance·scale³ or more (OriginInside) put D at
+// 2·tolerance·scale or more: twice what is needed, where their rounding is ~1e-15·scale³ and that of a
+// point's side of a plane ~1e-16·scale (the scale's bounds keep scale³ clear of overflow and
+// underflow). Near the friction needed the origin leaves the hull through a face on the pair that
+// separated last, so the tetrahedra on that pair are the ones searched, the deepest kept for the next.
+bool OriginStrictlyInside(const std::vector<Wrench>& w, double tolerance, PlaneHints* hints) {
   double scale = 0;
   for (const Wrench& p : w) scale = std::max(scale, p.norm());
   if (!(scale > 0)) return false;
-  bool tried = false;
   const std::size_t n = w.size();
+  auto any_plane = [&] {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (ThroughPair(w, i, j, scale, tolerance) != Plane::kNone) return true;
+    return false;
+  };
+  const bool certify = n >= 4 && scale >= 1e-50 && scale <= 1e50;
+  const double deep = 8 * tolerance * scale * scale * scale;
+  if (certify && OriginInside(w, hints->tetrahedron) >= deep) return any_plane();
+  const std::size_t a = hints->separating_i, b = hints->separating_j;
+  if (b < n && ThroughPair(w, a, b, scale, tolerance) == Plane::kOneSide) return false;
+  if (certify) {
+    double deepest = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t l = k + 1; l < n; ++l) {
+        if (k == a || k == b || l == a || l == b) continue;
+        const std::array<std::size_t, 4> q{a, b, k, l};
+        if (const double d = OriginInside(w, q); d > deepest) deepest = d, hints->tetrahedron = q;
+      }
+    if (deepest >= deep) return any_plane();
+  }
+  bool tried = false;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      Wrench normal = w[i].cross(w[j]);
-      const double length = normal.norm();
-      if (!(length > 1e-12 * scale * scale)) continue;  // parallel
-      normal /= length;
+      const Plane plane = ThroughPair(w, i, j, scale, tolerance);
+      if (plane == Plane::kNone) continue;
       tried = true;
-      bool below = true, above = true;
-      for (const Wrench& p : w) {
-        const double s = normal.dot(p);
-        below = below && s <= tolerance * scale;
-        above = above && s >= -tolerance * scale;
-        if (!below && !above) break;
+      if (plane == Plane::kOneSide) {
+        hints->separating_i = i, hints->separating_j = j;
+        return false;
       }
-      if (below || above) return false;
     }
   return tried;
 }
@@ -141,11 +209,12 @@ struct SelfScaled {
   static constexpr double kStrictTolerance = 1e-10;
   bool Closes(double mu) const {
     EdgeWrenches(extremes, mu, center, spread, &wrenches);
-    return OriginStrictlyInside(wrenches, kStrictTolerance);
+    return OriginStrictlyInside(wrenches, kStrictTolerance, &hints);
   }
 
  private:
   mutable std::vector<Wrench> wrenches;  // Closes' (kept: the bisection asks it many times)
+  mutable PlaneHints hints;              // what its last test learnt
 };
 
 }  // namespace
@@ -160,7 +229,8 @@ bool RaysResistEveryWrench(const std::vector<Contact>& rays) {
   const SelfScaled scaled(rays);
   std::vector<Wrench> w;
   for (const Contact& c : scaled.extremes) w.emplace_back(c.normal.x(), c.normal.y(), Cross(c.point - scaled.center, c.normal) / scaled.spread);
-  return OriginStrictlyInside(w, SelfScaled::kStrictTolerance);
+  PlaneHints hints;
+  return OriginStrictlyInside(w, SelfScaled::kStrictTolerance, &hints);
 }
 
 bool HeldAtRest(const std::vector<Contact>& contacts, double mu, double friction_tolerance) {
