@@ -226,6 +226,23 @@ TEST(ReliabilityDecomposition, PartsTooSmallForTheirCrossProductsAreRefused) {
   EXPECT_NE(InputErrorOf([&] { MakePart("tiny", scaled(1e-16)); }).find("must be at least 1e-15"), std::string::npos);
 }
 
+TEST(ReliabilityDecomposition, SubnormalCoordinatesAreRefused) {
+  // Found by fuzz_polygon: an outline 1.6e-15 across (above the least diameter) whose vertices near
+  // the origin lie 1e-309 to 1e-178 apart; their cross products underflow, the double tests passed
+  // it, and the optimal partition, whose exact predicates see another polygon, popped an empty list
+  // (ASan: bad-free). Refused, naming the vertex; zeros and ordinary small coordinates are parts.
+  const Polygon outline = RawPolygonFromCorpus("subnormal_coordinates");
+  ASSERT_EQ(outline.size(), 5u);
+  const std::string error = InputErrorOf([&] { MakePart("fuzzed", outline); });
+  EXPECT_NE(error.find("vertex 0"), std::string::npos) << error;
+  EXPECT_NE(error.find("must be at least 1e-100"), std::string::npos) << error;
+  const Polygon small{{0, 0}, {1e-15, 1e-99}, {1e-15, 1e-15}, {1e-99, 1e-15}};
+  ExpectTiles(small, MakePart("small", small).pieces);
+  EXPECT_NE(InputErrorOf([&] { MakePart("subnormal", Polygon{{0, 0}, {1e-15, 1e-101}, {1e-15, 1e-15}, {0, 1e-15}}); })
+                .find("vertex 1"),
+            std::string::npos);
+}
+
 TEST(ReliabilityDecomposition, SmallOutlinesKeepTheOptimalPartition) {
   // The bundled gear (40 vertices, below the limit): a convex partition by diagonals needs at least
   // ⌈r/2⌉ + 1 pieces for r reflex vertices (each diagonal resolves at most two), and the optimal one

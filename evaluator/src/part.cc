@@ -18,6 +18,11 @@ constexpr double kMaxCoordinate = 1e15;
 // convexity tests far from underflow (a part 1e-156 across made them zero or subnormal, and the
 // decomposition crashed on an outline it could not partition).
 constexpr double kMinDiameter = 1e-15;
+// Smallest magnitude of a nonzero coordinate: with it, the differences of coordinates are 1e-116 or
+// more, and their products far from subnormal (an outline 1.6e-15 across with vertices 1e-309 apart
+// passed the checks above in doubles that the decomposition's exact predicates contradicted, and it
+// crashed).
+constexpr double kMinNonzeroCoordinate = 1e-100;
 
 // Checks one simple polygon and returns it counter-clockwise.
 Polygon ValidatePolygon(Polygon polygon) {
@@ -48,6 +53,15 @@ Polygon ValidatePolygon(Polygon polygon) {
     std::ostringstream msg;
     msg << "the polygon is too small: its diameter " << scale << " must be at least " << kMinDiameter;
     throw InputError(msg.str());
+  }
+  for (size_t i = 0; i < n; ++i) {
+    for (const double c : {polygon[i].x(), polygon[i].y()})
+      if (c != 0 && std::abs(c) < kMinNonzeroCoordinate) {
+        std::ostringstream msg;
+        msg << "vertex " << i << " (" << polygon[i].x() << ", " << polygon[i].y() << ") has a coordinate too small "
+            << "to compute with: a nonzero coordinate must be at least " << kMinNonzeroCoordinate << " in magnitude";
+        throw InputError(msg.str());
+      }
   }
   // All vertices on one line: say so, rather than name the overlapping edges that follow from it.
   double widest = 0;
