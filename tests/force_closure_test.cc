@@ -487,24 +487,7 @@ bool ClosesByEveryPair(const std::vector<Contact>& contacts, double mu) {
 
 // FrictionNeeded's bracket and bisection over that test.
 double FrictionNeededByEveryPair(const std::vector<Contact>& contacts) {
-  double lo = 0.5, hi = 1;
-  if (ClosesByEveryPair(contacts, hi)) {
-    if (ClosesByEveryPair(contacts, kNoFrictionNeeded)) return 0;
-    while (ClosesByEveryPair(contacts, lo)) {
-      hi = lo, lo *= 0.5;
-      if (lo < 1e-12) return hi;
-    }
-  } else {
-    do {
-      lo = hi, hi *= 2;
-      if (hi > 1e12) return std::numeric_limits<double>::infinity();
-    } while (!ClosesByEveryPair(contacts, hi));
-  }
-  while (hi - lo > kFrictionNeededTolerance * hi) {
-    const double mid = 0.5 * (lo + hi);
-    (ClosesByEveryPair(contacts, mid) ? hi : lo) = mid;
-  }
-  return hi;
+  return LeastClosingFriction([&](double mu) { return ClosesByEveryPair(contacts, mu); });
 }
 
 TEST(FrictionNeeded, IsBitForBitTheBisectionOfTheTestOfEveryPair) {

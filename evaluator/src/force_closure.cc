@@ -276,26 +276,8 @@ double FrictionNeeded(const std::vector<Contact>& contacts) {
   if (contacts.size() < 2) return std::numeric_limits<double>::infinity();
   const SelfScaled scaled(contacts);
   if (const double closed = ParallelFrictionNeeded(contacts, scaled.spread); !std::isnan(closed)) return closed;
-  // Force closure is monotone in μ (a wider cone's edges span the narrower one's): bracket by doubling
-  // or halving from 1, then bisect to kFrictionNeededTolerance.
-  double lo = 0.5, hi = 1;
-  if (scaled.Closes(hi)) {
-    if (scaled.Closes(kNoFrictionNeeded)) return 0;
-    while (scaled.Closes(lo)) {
-      hi = lo, lo *= 0.5;
-      if (lo < 1e-12) return hi;
-    }
-  } else {
-    do {
-      lo = hi, hi *= 2;
-      if (hi > 1e12) return std::numeric_limits<double>::infinity();
-    } while (!scaled.Closes(hi));
-  }
-  while (hi - lo > kFrictionNeededTolerance * hi) {
-    const double mid = 0.5 * (lo + hi);
-    (scaled.Closes(mid) ? hi : lo) = mid;
-  }
-  return hi;
+  // Force closure is monotone in μ: a wider cone's edges span the narrower one's.
+  return LeastClosingFriction([&](double mu) { return scaled.Closes(mu); });
 }
 
 bool ParallelJawForceClosure(double a1, double b1, double a2, double b2, double w, double mu) {

@@ -3,6 +3,7 @@
 // special case, kept because their closed forms are what the theory tests check against).
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "pushgrasp/evaluator/geometry.h"
@@ -48,6 +49,31 @@ double FerrariCannyEpsilon(const std::vector<Contact>& contacts, double mu, cons
 inline constexpr double kFrictionNeededTolerance = 1e-6;
 inline constexpr double kNoFrictionNeeded = 1e-9;
 double FrictionNeeded(const std::vector<Contact>& contacts);
+
+// FrictionNeeded's search over any force-closure test `closes(μ)`, monotone in μ: bracketed by
+// doubling or halving from 1, then bisected to kFrictionNeededTolerance; 0 where it closes at
+// kNoFrictionNeeded, +infinity where it does not close at 1e12.
+template <typename Closes>
+double LeastClosingFriction(const Closes& closes) {
+  double lo = 0.5, hi = 1;
+  if (closes(hi)) {
+    if (closes(kNoFrictionNeeded)) return 0;
+    while (closes(lo)) {
+      hi = lo, lo *= 0.5;
+      if (lo < 1e-12) return hi;
+    }
+  } else {
+    do {
+      lo = hi, hi *= 2;
+      if (hi > 1e12) return std::numeric_limits<double>::infinity();
+    } while (!closes(hi));
+  }
+  while (hi - lo > kFrictionNeededTolerance * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (closes(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
 
 // One contact between a jaw and the part: a point, or a segment where an edge lies flush on the jaw.
 struct ContactRegion {
