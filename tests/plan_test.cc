@@ -463,6 +463,19 @@ TEST(TieBreak, BreakingScalesBisectToTheEdgeAndStopGraspsThatCannotWin) {
   EXPECT_TRUE(std::isinf(always[0].failing));
 }
 
+// Where the lift decides success, a scale passes on the lift's lower bound, not force closure's.
+TEST(TieBreak, BreakingScalesCountTheSuccessThePlanCounts) {
+  const auto lifted = [](int, double s) {
+    QualityResult q = Step(s, 1e9);  // force closure passes everywhere
+    q.success = Success::kLift;
+    q.lift_ci_low = s < 3 ? 0.99 : 0.5;  // the lift breaks at 3
+    return q;
+  };
+  const std::vector<BreakingScale> b = BreakingScales(1, lifted, 0.98);
+  EXPECT_LT(b[0].scale, 3);
+  EXPECT_GE(b[0].failing, 3);
+}
+
 TEST(TieBreak, TheTargetMustBeReachableByTheSamplesPerScale) {
   PlanOptions o;
   EXPECT_FALSE(o.Validate());

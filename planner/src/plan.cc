@@ -104,7 +104,7 @@ std::vector<BreakingScale> BreakingScales(int grasps, const std::function<Qualit
           ++b.evaluations;
           b.samples += q.samples;
           b.fallbacks += q.fallbacks;
-          const bool passes = q.ci_low >= target;
+          const bool passes = q.chosen_interval().low >= target;
           (passes ? b.scale : b.failing) = s;
           return passes;
         },

@@ -30,9 +30,10 @@ struct TieBreakChoice {
 TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::vector<int>& tied, TieBreak rule);
 
 // The breaking scales (plan.h) of grasps 0 … grasps−1, searched one after another: evaluate(k, s)
-// gives grasp k's quality at s × the uncertainty, and s passes if its 95% lower bound reaches
-// `target`. A grasp whose failing scale is no more than the largest breaking scale found so far can
-// no longer win (nor tie); its search stops there. So the grasps with the largest breaking scale, and
+// gives grasp k's quality at s × the uncertainty, and s passes if the 95% lower bound of the success
+// it counts (QualityResult::chosen_interval: the lift's where the lift decides) reaches `target`. A
+// grasp whose failing scale is no more than the largest breaking scale found so far can no longer win
+// (nor tie); its search stops there. So the grasps with the largest breaking scale, and
 // it, do not depend on the order; the others' brackets do.
 std::vector<BreakingScale> BreakingScales(int grasps, const std::function<QualityResult(int, double)>& evaluate,
                                           double target);
