@@ -476,6 +476,41 @@ TEST(TieBreak, BreakingScalesCountTheSuccessThePlanCounts) {
   EXPECT_GE(b[0].failing, 3);
 }
 
+// The failure limit of a breaking-scale evaluation: one failure more and the lower bound misses the
+// target, and so it does for an evaluation stopped there, at any count of samples up to the full one.
+TEST(TieBreak, BreakingEvaluationsStopOnceTheirFailuresRuleOutTheTarget) {
+  for (const std::int64_t n : {500, 2000})
+    for (const double target : {0.5, 0.9, 0.98}) {
+      const std::int64_t f = MostFailuresPassing(n, target);
+      ASSERT_GE(f, 0);
+      EXPECT_GE(WilsonInterval(static_cast<double>(n - f), static_cast<double>(n)).low, target);
+      EXPECT_LT(WilsonInterval(static_cast<double>(n - f - 1), static_cast<double>(n)).low, target);
+      for (std::int64_t stopped = f + 1; stopped <= n; ++stopped)
+        ASSERT_LT(WilsonInterval(static_cast<double>(stopped - f - 1), static_cast<double>(stopped)).low, target)
+            << n << " " << target << " " << stopped;
+    }
+  EXPECT_EQ(MostFailuresPassing(500, WilsonInterval(500, 500).low), 0);
+  EXPECT_EQ(MostFailuresPassing(500, 0.995), -1);  // unreachable: every evaluation fails
+
+  // On real evaluations: every scale passes or fails as without the limit, on fewer samples.
+  const Scenario sc = LoadScenario(kConfigs + "default.yaml");
+  const Scene scene(sc.part, sc.gripper, sc.simulation);
+  QualityOptions full;
+  full.samples = 500;
+  full.stream = kValidationStream;
+  QualityOptions limited = full;
+  limited.failure_limit = MostFailuresPassing(500, 0.98);
+  int stopped = 0;
+  for (const double s : {1.0, 2.0, 4.0, 8.0}) {
+    const QualityResult a = EvaluateQuality(scene, sc.grasp, ScaledUncertainty(sc.uncertainty, s), full);
+    const QualityResult b = EvaluateQuality(scene, sc.grasp, ScaledUncertainty(sc.uncertainty, s), limited);
+    EXPECT_EQ(a.ci_low >= 0.98, b.ci_low >= 0.98) << s;
+    EXPECT_LE(b.samples, a.samples);
+    stopped += b.samples < a.samples;
+  }
+  EXPECT_GE(stopped, 2);  // the test stops evaluations
+}
+
 TEST(TieBreak, TheTargetMustBeReachableByTheSamplesPerScale) {
   PlanOptions o;
   EXPECT_FALSE(o.Validate());
@@ -529,7 +564,9 @@ TEST(PlanCliTest, SelfDescribingPlanWithTheChoiceAndTheGraspInRobotTerms) {
         EXPECT_LT(scales[k]["scale"].get<double>(), scales[k]["failing_scale"].get<double>());
       }
       EXPECT_LE(scales[k]["scale"].get<double>(), j["best"]["breaking_scale"]["scale"].get<double>());
-      EXPECT_EQ(scales[k]["samples"].get<long long>(), scales[k]["evaluations"].get<long long>() * 500);
+      // Each evaluation at least a block of 64; a failing one may stop before its 500.
+      EXPECT_LE(scales[k]["samples"].get<long long>(), scales[k]["evaluations"].get<long long>() * 500);
+      EXPECT_GE(scales[k]["samples"].get<long long>(), scales[k]["evaluations"].get<long long>() * 64);
     }
   }
   const nlohmann::json& robot = j["best"]["robot"];

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <numbers>
@@ -262,6 +263,9 @@ TEST(QualityTally, EstimatesByHand) {
   EXPECT_LE(weighted.ci_low, weighted.quality);
   EXPECT_GE(weighted.ci_high, weighted.quality);
   EXPECT_TRUE(std::isnan(QualityResult{}.quality));  // "not evaluated" until summarised
+  tally.lift_held = 1;  // one of the two force-closure samples held when lifted
+  EXPECT_EQ(tally.failures(Success::kForceClosure), 2);
+  EXPECT_EQ(tally.failures(Success::kLift), 3);
 }
 
 TEST(QualityTally, PdfWeightedIsTheRateUnderANarrowerGaussian) {
@@ -283,6 +287,10 @@ TEST(QualityTally, PdfWeightedIsTheRateUnderANarrowerGaussian) {
 
 TEST(QualityOptions, ValidateNamesTheField) {
   QualityOptions options;
+  EXPECT_FALSE(options.Validate());
+  options.failure_limit = -2;
+  EXPECT_EQ(options.Validate().field, "failure_limit");
+  options.failure_limit = 0;
   EXPECT_FALSE(options.Validate());
   options.samples = 0;
   EXPECT_EQ(options.Validate().field, "samples");
@@ -382,6 +390,56 @@ TEST_P(EvaluateQualityTest, GridCellsEqualSeparateEvaluations) {
   for (std::size_t c = 0; c < cells.size(); ++c)
     ExpectSameResult(grid.cells[c], EvaluateQuality(scene, sc.grasp, cells[c], options, {.threads = 1}));
   EXPECT_GT(grid.cells[0].mean, grid.cells[2].mean);  // more position uncertainty, lower quality
+}
+
+// With a failure limit the evaluation is the full one's first blocks: up to the end of the first
+// 64-sample block after which more samples than the limit have failed, at any thread count.
+TEST(EvaluateQualityFailureLimit, StopsAtTheEndOfTheBlockThatPassesTheLimit) {
+  const Scenario sc = Load("default.yaml", kWide);
+  const Scene scene(sc.part, sc.gripper, sc.simulation);
+  QualityOptions options;
+  options.samples = 300;  // five blocks, the last one partial
+  QualityResult full;
+  const std::vector<SampleRecord> all = Records(scene, sc.grasp, sc.uncertainty, options, &full, 1);
+  ASSERT_EQ(all.size(), 300u);
+  ASSERT_GT(full.samples - full.successes, 40);  // failures to stop on
+  const std::int64_t failed = full.samples - full.successes;
+  for (const std::int64_t limit : {std::int64_t{0}, std::int64_t{5}, std::int64_t{40}, failed - 1, failed}) {
+    std::int64_t end = 0, failures = 0;  // where the limited run must stop
+    while (end < options.samples) {
+      const std::int64_t block_end = std::min<std::int64_t>(end + 64, options.samples);
+      for (; end < block_end; ++end) failures += all[end].outcome != Outcome::kForceClosure;
+      if (failures > limit) break;
+    }
+    std::array<std::int64_t, kAllOutcomes.size()> counts{};
+    for (std::int64_t i = 0; i < end; ++i) ++counts[static_cast<int>(all[i].outcome)];
+    QualityOptions limited = options;
+    limited.failure_limit = limit;
+    for (int threads : {1, 2, 3}) {
+      QualityResult r;
+      const std::vector<SampleRecord> records = Records(scene, sc.grasp, sc.uncertainty, limited, &r, threads);
+      EXPECT_EQ(r.samples, end) << "limit " << limit << ", " << threads << " threads";
+      EXPECT_EQ(r.outcome_counts, counts) << "limit " << limit;
+      ASSERT_EQ(records.size(), static_cast<std::size_t>(end));
+      for (std::int64_t i = 0; i < end; ++i) EXPECT_EQ(records[i].outcome, all[i].outcome) << i;
+    }
+  }
+  // Not reached: every sample, the same result as without a limit.
+  options.failure_limit = failed;
+  QualityResult same;
+  Records(scene, sc.grasp, sc.uncertainty, options, &same, 2);
+  ExpectSameResult(same, full);
+
+  // In a grid each cell stops on its own failures, as alone.
+  const std::vector<Uncertainty> cells = {{2, 1 * kDegree, 0}, sc.uncertainty};
+  options.failure_limit = 3;
+  const QualityGridResult grid = EvaluateQualityGrid(scene, sc.grasp, cells, options, {.threads = 2});
+  ASSERT_EQ(grid.cells.size(), 2u);
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    ExpectSameResult(grid.cells[c], EvaluateQuality(scene, sc.grasp, cells[c], options, {.threads = 1}));
+  EXPECT_EQ(grid.cells[0].samples, 300);  // the narrow cell does not fail 3 times
+  EXPECT_LT(grid.cells[1].samples, 300);
+  EXPECT_EQ(grid.samples, grid.cells[0].samples + grid.cells[1].samples);
 }
 
 // The context's cancel flag, set from the progress callback (on the calling thread), stops the

@@ -163,6 +163,7 @@ std::uint64_t JobFingerprint(const Scene& scene, const Grasp& grasp, const std::
   h = Fingerprint(h, options.stream);
   h = Fingerprint(h, options.sampler);
   h = Fingerprint(h, options.estimator);
+  h = Fingerprint(h, options.failure_limit);
   return Fingerprint(h, options.measures);
 }
 
@@ -257,6 +258,8 @@ Interval WilsonInterval(double successes, double trials, double z) {
 FieldError QualityOptions::Validate() const {
   if (samples < 1 || samples > kMaxSamples)
     return {"samples", "must be an integer from 1 to " + std::to_string(kMaxSamples) + ", got " + std::to_string(samples)};
+  if (failure_limit < -1)
+    return {"failure_limit", "must be -1 (none) or an integer >= 0, got " + std::to_string(failure_limit)};
   return {};
 }
 
@@ -386,9 +389,17 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   std::int64_t done_before_pass = 0;  // by every process
   const std::thread::id caller = std::this_thread::get_id();  // the only thread that reports progress
   const bool report = context.progress && root;
+  // A failure limit is checked after every block; a pass of a block per worker keeps what runs past
+  // a cell's stop small. Only what is merged counts, so the results do not depend on the pass size.
+  const Success success = SuccessIn(scene);
+  const bool limited = options.failure_limit >= 0;
+  const std::int64_t pass_size =
+      limited ? std::int64_t{processes::BroadcastFromRoot(workers_arena.threads)} * processes::Count() : kPassBlocks;
+  std::vector<char> stopped(cells.size(), 0);  // per cell: past its failure limit
 
-  for (std::int64_t pass = 0; pass < layout.blocks; pass += kPassBlocks) {
-    const std::int64_t pass_blocks = std::min(kPassBlocks, layout.blocks - pass);
+  for (std::int64_t pass = 0; pass < layout.blocks; pass += pass_size) {
+    if (std::all_of(stopped.begin(), stopped.end(), [](char c) { return c != 0; })) break;
+    const std::int64_t pass_blocks = std::min(pass_size, layout.blocks - pass);
     const BlockDeal deal = DealBlocks(pass, pass_blocks, layout);
     const std::vector<std::int64_t>& mine = deal.blocks[processes::Index()];
     std::int64_t my_samples = 0;
@@ -405,6 +416,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
     const auto run_block = [&](std::int64_t slot) {
       const std::int64_t block = mine[slot];
       const int cell = layout.Cell(block);
+      if (stopped[cell]) return;
       std::unique_ptr<Worker>& worker = workers.local();
       if (!worker) worker = std::make_unique<Worker>(scene, cells[cell], options);
       if (worker->cell != cell) {
@@ -436,18 +448,23 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
     // In block order: the same floating-point sums whatever process and thread ran which block.
     for (std::int64_t b = 0; b < pass_blocks; ++b) {
       const std::int64_t block = pass + b;
+      const int cell = layout.Cell(block);
+      if (stopped[cell]) continue;
       const std::int64_t at = deal.owner[b] * deal.most + deal.slot[b];  // in the gathered arrays
-      cell_tallies[layout.Cell(block)].Merge(all.tallies[at]);
+      QualityTally& tally = cell_tallies[cell];
+      tally.Merge(all.tallies[at]);
+      stopped[cell] = limited && tally.failures(success) > options.failure_limit;
       if (options.measures)
         for (std::int64_t i = 0; i < layout.Size(block); ++i)
-          cell_measures[layout.Cell(block)].Add(static_cast<std::uint64_t>(layout.First(block) + i),
-                                                all.measures[at * kBlockSize + i]);
+          cell_measures[cell].Add(static_cast<std::uint64_t>(layout.First(block) + i), all.measures[at * kBlockSize + i]);
       if (keep_records && root)
         for (std::int64_t i = 0; i < layout.Size(block); ++i) options.sample_sink(all.records[at * kBlockSize + i]);
     }
     done_before_pass += pass_samples;
     if (report) context.progress("evaluate", done_before_pass, total_samples);
   }
+  std::int64_t evaluated = 0;
+  for (const QualityTally& tally : cell_tallies) evaluated += tally.samples();
 
   QualityGridResult result;
   for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -455,11 +472,11 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
     result.cells.back().success = SuccessIn(scene);
     if (options.measures) result.cells.back().measures = cell_measures[c].Summarize();
   }
-  result.samples = total_samples;
+  result.samples = evaluated;
   result.threads = workers_arena.arena.max_concurrency();
   result.processes = processes::Count();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.samples_per_second = result.seconds > 0 ? static_cast<double>(total_samples) / result.seconds : 0;
+  result.samples_per_second = result.seconds > 0 ? static_cast<double>(evaluated) / result.seconds : 0;
   return result;
 }
 

@@ -114,6 +114,13 @@ std::vector<BreakingScale> BreakingScales(int grasps, const std::function<Qualit
   return found;
 }
 
+std::int64_t MostFailuresPassing(std::int64_t samples, double target) {
+  std::int64_t failures = -1;
+  const double n = static_cast<double>(samples);
+  while (failures < samples && WilsonInterval(n - static_cast<double>(failures + 1), n).low >= target) ++failures;
+  return failures;
+}
+
 std::vector<int> TiedArms(const RankSummary& ranking, int most) {
   const auto recommended = std::find_if(ranking.ranking.begin(), ranking.ranking.end(),
                                         [&](const ArmSummary& a) { return a.arm == ranking.recommended; });
@@ -277,6 +284,8 @@ PlanResult Plan(const Scene& scene, const Uncertainty& uncertainty, const std::v
       QualityOptions breaking = validation;
       breaking.samples = options.breaking_samples;
       breaking.measures = false;
+      // Past this many failures a scale fails whatever the rest of its samples give: stop there.
+      breaking.failure_limit = MostFailuresPassing(options.breaking_samples, options.target);
       const std::vector<BreakingScale> scales = BreakingScales(
           static_cast<int>(tied.size()),
           [&](int k, double scale) {

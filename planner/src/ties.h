@@ -37,6 +37,10 @@ TieBreakChoice BreakTie(const std::vector<ValidatedGrasp>& grasps, const std::ve
 // it, do not depend on the order; the others' brackets do.
 std::vector<BreakingScale> BreakingScales(int grasps, const std::function<QualityResult(int, double)>& evaluate,
                                           double target);
+// The most failures of `samples` whose Wilson 95% lower bound still reaches `target` (−1 if none):
+// an evaluation of that many samples fails the target once more of them fail, and so does one stopped
+// there (QualityOptions::failure_limit), whose bound, over fewer samples, is lower still.
+std::int64_t MostFailuresPassing(std::int64_t samples, double target);
 
 // The ranking's recommendation under the same rule (the `rank` command, docs/rank.md). Tied with the
 // recommended arm are the arms among the ranking's first `most` whose 95% posterior interval overlaps

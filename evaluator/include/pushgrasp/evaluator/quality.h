@@ -72,6 +72,11 @@ struct QualityOptions {
   // process only (processes.h; the root's sink decides whether records are gathered). Costs a buffer
   // of a fixed number of records (memory stays flat in the sample count).
   std::function<void(const SampleRecord&)> sample_sink;
+  // Optional: a cell stops at the end of the first block (in sample order) after which more than
+  // this many of its samples have failed the success it counts (QualityResult::success); its result
+  // then covers the samples up to there. For a pass/fail question on `samples` samples, past that many
+  // failures the answer cannot change. −1: every sample is evaluated.
+  std::int64_t failure_limit = -1;
 
   // The first invalid field and its valid range; empty if valid.
   FieldError Validate() const;
@@ -93,6 +98,10 @@ struct QualityTally {
   void Merge(const QualityTally& other);
   std::int64_t samples() const;
   std::int64_t successes() const { return counts[static_cast<int>(Outcome::kForceClosure)]; }
+  // The samples that fail `success`: not force closure, or (kLift) not held when lifted.
+  std::int64_t failures(Success success) const {
+    return samples() - (success == Success::kLift ? lift_held : successes());
+  }
 };
 
 // Starts "not evaluated": samples 0 and NaN estimates.
