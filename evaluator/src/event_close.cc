@@ -463,7 +463,8 @@ bool InForceClosure(const std::vector<Touching>& touching, double bears) {
 // The squeeze (docs/physics.md, "Squeezed until the contacts jam"): jaw 1 still, jaw 2 closing at
 // unit speed (or, pushing, jaw 1 moving and jaw 2 still), the part moving at its contacts'
 // quasi-static twist (SolveQuasiStatic), followed over the jaw's travel by Runge–Kutta steps (fourth
-// order) within which no contact changes its feature or mode, and across such a change by one
+// order) within which no contact changes its feature or mode, and across such a change (found by
+// bisecting the step on whether it stays within the contacts' features and modes) by one
 // first-order step of at most kMinStep. A point that touches (found by regula falsi on its gap)
 // joins the contacts, one whose twist lifts it off leaves them, until they jam (or, pushing, jaw 2
 // is touched). Where the contacts do anything else (the moving jaw left without one, an ambiguous
@@ -484,6 +485,7 @@ class Squeeze {
     SqueezeState s = from;
     Look at = Begin(s);
     double h = kStep * d_;
+    double change = kInf;  // the travel by which a change lies (a step to it failed there), being approached
     int changes = 0;
     for (int step = 0; step < kMaxSteps; ++step) {
       if (pushing_ && at.ok && std::any_of(at.point, at.point + at.count, [](const Touching& t) { return t.contact.jaw == 2; }))
@@ -505,15 +507,19 @@ class Squeeze {
       }
       SqueezeState end;
       Look end_at;
+      bool onto = false;  // onto other contacts (across a change, or touched)
       if (!Advance(s, at, h, &end, &end_at)) {
         if (h > kMinStep * d_) {
-          h *= 0.25;  // a contact changes its feature or mode within the step: closer to it
+          // A contact changes its feature or mode within the step: closer to it, by bisection.
+          change = s.travel + h;
+          h *= 0.5;
           continue;
         }
         // At the change: across it in one first-order step, onto the contacts there.
         if (++changes > kMaxChanges) return std::nullopt;
         end = {s.center + h * at.twist.v, s.theta + h * at.twist.omega, s.travel + h};
         end_at = Begin(end);
+        onto = true;
       } else if (end_at.second <= 0) {
         const std::optional<SqueezeState> touched = NextTouch(s, at, h, end_at.second);
         if (!touched) return std::nullopt;
@@ -521,6 +527,7 @@ class Squeeze {
         if (touched->travel - s.travel < kMinStep * d_ && ++changes > kMaxChanges) return std::nullopt;
         end = *touched;
         end_at = Begin(end);
+        onto = true;  // (the change approached, if any, may be no more)
       }
       // Box2D's from the last step: closing, none of the part left between the jaws (squeezed out,
       // or the faces past each other: pushed_out); pushing, the part near jaw 2's ends or back
@@ -532,7 +539,15 @@ class Squeeze {
       s = end;
       at = end_at;
       trace->push_back(s);
-      h = std::min(2 * h, kStep * d_);
+      // Short of a change approached, half way to it (all the way once that is within kMinStep, so
+      // that the step across it is at most kMinStep); else back up by doubling.
+      const double left = change - s.travel;
+      if (!onto && std::isfinite(change) && left > 0) {
+        h = left > kMinStep * d_ ? 0.5 * left : left;
+      } else {
+        change = kInf;  // (past it, or none found up to it: the steps' ends differ by their errors)
+        h = std::min(2 * h, kStep * d_);
+      }
     }
     return std::nullopt;
   }
