@@ -486,6 +486,7 @@ class Squeeze {
     Look at = Begin(s);
     double h = kStep * d_;
     double change = kInf;  // the travel by which a change lies (a step to it failed there), being approached
+    double resume = 0;     // the step in use where it was met (0: none)
     int changes = 0;
     for (int step = 0; step < kMaxSteps; ++step) {
       if (pushing_ && at.ok && std::any_of(at.point, at.point + at.count, [](const Touching& t) { return t.contact.jaw == 2; }))
@@ -511,6 +512,7 @@ class Squeeze {
       if (!Advance(s, at, h, &end, &end_at)) {
         if (h > kMinStep * d_) {
           // A contact changes its feature or mode within the step: closer to it, by bisection.
+          if (!std::isfinite(change)) resume = h;
           change = s.travel + h;
           h *= 0.5;
           continue;
@@ -540,13 +542,15 @@ class Squeeze {
       at = end_at;
       trace->push_back(s);
       // Short of a change approached, half way to it (all the way once that is within kMinStep, so
-      // that the step across it is at most kMinStep); else back up by doubling.
+      // that the step across it is at most kMinStep); else back up by doubling, past a change from
+      // at least kResume of the step in use where it was met.
       const double left = change - s.travel;
       if (!onto && std::isfinite(change) && left > 0) {
         h = left > kMinStep * d_ ? 0.5 * left : left;
       } else {
         change = kInf;  // (past it, or none found up to it: the steps' ends differ by their errors)
-        h = std::min(2 * h, kStep * d_);
+        h = std::min(std::max(2 * h, kResume * resume), kStep * d_);
+        resume = 0;
       }
     }
     return std::nullopt;
@@ -556,6 +560,10 @@ class Squeeze {
   static constexpr int kMax = kMaxQuasiStaticContacts;
   static constexpr double kStep = 0.03;     // the longest step [diameters of travel]
   static constexpr double kMinStep = 1e-4;  // a feature or mode change is not sought closer [diameters]
+  // Past a change, steps grow back (doubling) from at least this much of the step in use where it was
+  // met: four doublings short of it (the steps just past it keep tracing the contacts there; at once
+  // back to it, fewer of a squeeze's steps trace a corner along a jaw's end side).
+  static constexpr double kResume = 1.0 / 16;
   static constexpr double kLook = 2e-4;     // points this near touching [diameters] are looked at
   static constexpr int kMaxSteps = 400;
   static constexpr int kMaxChanges = 16;    // changes crossed (or touches repeated), before it is Box2D's
