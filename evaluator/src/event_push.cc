@@ -69,6 +69,23 @@ struct Illinois {
     if (moved == -1) w_hi *= 0.5;
     moved = -1;
   }
+  // Anderson and Björck's weights instead of halving: the end kept twice in a row has its level
+  // scaled by 1 − g_new/g_old, of the replaced end's levels after and before (else, or where
+  // either is not known, by ½: Illinois').
+  static double AndersonBjorck(double g_new, double g_old) {
+    const double m = 1 - g_new / g_old;
+    return m > 0 && m < 1 ? m : 0.5;
+  }
+  void ReplacedHi(double g_new, double g_old) {
+    w_hi = 1;
+    if (moved == 1) w_lo *= AndersonBjorck(g_new, g_old);
+    moved = 1;
+  }
+  void ReplacedLo(double g_new, double g_old) {
+    w_lo = 1;
+    if (moved == -1) w_hi *= AndersonBjorck(g_new, g_old);
+    moved = -1;
+  }
 };
 
 // The smallest step dir·Δ > 0 from `from` to an angle congruent to `to` (mod `period`).
@@ -964,9 +981,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         continue;
       }
       // No event after lo, one after hi (the state `next`, its event `next_event`). Bisection, or
-      // where the event at hi is a threshold known at both ends, regula falsi with the Illinois
-      // weights (its function falls smoothly through 0: a few trials instead of 32 halvings), to the
-      // same bracket.
+      // where the event at hi is a threshold known at both ends, regula falsi with Anderson and
+      // Björck's weights (Illinois' on a change of mode; its function falls smoothly through 0: a
+      // few trials instead of 32 halvings), to the same bracket.
       double lo = 0, hi = h;
       Illinois weights;
       bool falsi = false;
@@ -993,6 +1010,11 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         }
       };
       watch_event();
+      // The trials' levels for Anderson and Björck's weights (fewer trials than Illinois' to the
+      // same bracket); none on a change of mode, whose brackets keep Illinois' weights (with
+      // Anderson and Björck's the state there, nearer the root, more often has the tip contact jam:
+      // on the engine benchmark 4 more fallbacks).
+      auto level = [&](const Measures& m) { return next_event == kModeChange ? kNoLimit : measure(next_event, m); };
       for (int b = 0; falsi ? hi - lo > resolution && b < 4 * kTipBisections : b < kTipBisections; ++b) {
         double mid = 0.5 * (lo + hi);
         const double g_lo = measure(next_event, m_lo), g_hi = measure(next_event, m_hi);
@@ -1012,17 +1034,18 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         if (trial_event != kNone) {
           const bool other_event = trial_event != next_event || (trial_event == kOther && m_trial.other_piece != watch);
           if (trial_event != next_event) weights.w_lo = 1;
+          const double g_new = level(m_trial);
           hi = mid;
           next = trial;
           next_event = trial_event;
           m_hi = m_trial;
           if (other_event) watch_event();
-          weights.ReplacedHi();
+          weights.ReplacedHi(g_new, g_hi);
         } else {
           lo = mid;
           s_lo = trial;
           m_lo = m_trial;
-          weights.ReplacedLo();
+          weights.ReplacedLo(level(m_trial), g_lo);
         }
       }
       watch = -1;
