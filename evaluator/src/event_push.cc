@@ -50,43 +50,34 @@ double SlidingIntegral(double psi, double q, double p) {
   return (std::log(std::abs(1 + c1 * u)) - std::log(std::abs(q + c2 * u))) / w;
 }
 
-// Regula falsi's Illinois weights on a bracket [lo, hi] whose ends' levels have opposite signs: the
-// trial point, and after each trial which end it replaced. An end kept twice in a row has its level
-// halved, so that the bracket closes from both sides.
+// Regula falsi's weights on a bracket [lo, hi] whose ends' levels have opposite signs: the trial
+// point, and after each trial which end it replaced. An end kept twice in a row has its level scaled
+// by `keep`, so that the bracket closes from both sides: Illinois' ½, or Anderson and Björck's
+// factor (AndersonBjorck).
 struct Illinois {
   double w_lo = 1, w_hi = 1;
   int moved = 0;  // the end the last trial replaced: −1 lo, +1 hi
   double Trial(double lo, double hi, double g_lo, double g_hi) const {
     return lo + (hi - lo) * (w_lo * g_lo) / (w_lo * g_lo - w_hi * g_hi);
   }
-  void ReplacedHi() {
+  void ReplacedHi(double keep = 0.5) {
     w_hi = 1;
-    if (moved == 1) w_lo *= 0.5;
+    if (moved == 1) w_lo *= keep;
     moved = 1;
   }
-  void ReplacedLo() {
+  void ReplacedLo(double keep = 0.5) {
     w_lo = 1;
-    if (moved == -1) w_hi *= 0.5;
-    moved = -1;
-  }
-  // Anderson and Björck's weights instead of halving: the end kept twice in a row has its level
-  // scaled by 1 − g_new/g_old, of the replaced end's levels after and before (else, or where
-  // either is not known, by ½: Illinois').
-  static double AndersonBjorck(double g_new, double g_old) {
-    const double m = 1 - g_new / g_old;
-    return m > 0 && m < 1 ? m : 0.5;
-  }
-  void ReplacedHi(double g_new, double g_old) {
-    w_hi = 1;
-    if (moved == 1) w_lo *= AndersonBjorck(g_new, g_old);
-    moved = 1;
-  }
-  void ReplacedLo(double g_new, double g_old) {
-    w_lo = 1;
-    if (moved == -1) w_hi *= AndersonBjorck(g_new, g_old);
+    if (moved == -1) w_hi *= keep;
     moved = -1;
   }
 };
+
+// Anderson and Björck's factor for the kept end: 1 − g_new/g_old, of the replaced end's levels after
+// and before the trial; ½ (Illinois') where that is not in (0, 1) or either level is not known.
+double AndersonBjorck(double g_new, double g_old) {
+  const double m = 1 - g_new / g_old;
+  return m > 0 && m < 1 ? m : 0.5;
+}
 
 // The smallest step dir·Δ > 0 from `from` to an angle congruent to `to` (mod `period`).
 double StepTo(double from, double to, int dir, double period) {
@@ -1040,12 +1031,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
           next_event = trial_event;
           m_hi = m_trial;
           if (other_event) watch_event();
-          weights.ReplacedHi(g_new, g_hi);
+          weights.ReplacedHi(AndersonBjorck(g_new, g_hi));
         } else {
           lo = mid;
           s_lo = trial;
           m_lo = m_trial;
-          weights.ReplacedLo(level(m_trial), g_lo);
+          weights.ReplacedLo(AndersonBjorck(level(m_trial), g_lo));
         }
       }
       watch = -1;
