@@ -389,8 +389,9 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   std::int64_t done_before_pass = 0;  // by every process
   const std::thread::id caller = std::this_thread::get_id();  // the only thread that reports progress
   const bool report = context.progress && root;
-  // A failure limit is checked after every block; a pass of a block per worker keeps what runs past
-  // a cell's stop small. Only what is merged counts, so the results do not depend on the pass size.
+  // A failure limit (of the success the cells count) is checked after every block; a pass of a block
+  // per worker keeps what runs past a cell's stop small. Only what is merged counts, so the results
+  // do not depend on the pass size.
   const Success success = SuccessIn(scene);
   const bool limited = options.failure_limit >= 0;
   const std::int64_t pass_size =
@@ -469,7 +470,7 @@ QualityGridResult EvaluateQualityGrid(const Scene& scene, const Grasp& grasp,
   QualityGridResult result;
   for (std::size_t c = 0; c < cells.size(); ++c) {
     result.cells.push_back(Summarize(cell_tallies[c], options.estimator, LiftKnown(scene.part())));
-    result.cells.back().success = SuccessIn(scene);
+    result.cells.back().success = success;
     if (options.measures) result.cells.back().measures = cell_measures[c].Summarize();
   }
   result.samples = evaluated;
