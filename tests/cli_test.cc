@@ -25,6 +25,10 @@ namespace fs = std::filesystem;
 using pushgrasp::testing::CliRun;
 using pushgrasp::testing::Pushgrasp;
 using pushgrasp::testing::Quote;
+using pushgrasp::testing::RunCommand;
+using ::testing::AllOf;
+using ::testing::AnyOf;
+using ::testing::Not;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -57,6 +61,27 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(sub_help.exit_code, 0);
   EXPECT_THAT(sub_help.out, HasSubstr("--pose-error"));
   EXPECT_THAT(sub_help.out, HasSubstr("--set"));
+}
+
+// `serve` runs pushgrasp-serve from pushgrasp's own folder, so that only it loads the HTTP server's
+// libraries: the same command line, its errors and help; without it, an error that names it.
+TEST_F(CliFiles, ServeRunsPushgraspServeTheOnlyProgramWithTheHttpServer) {
+  EXPECT_THAT(RunCommand("ldd " + Quote(PUSHGRASP_BINARY)).out, Not(AnyOf(HasSubstr("httplib"), HasSubstr("libssl"))));
+  const std::string server = (std::filesystem::path(PUSHGRASP_BINARY).parent_path() / "pushgrasp-serve").string();
+  EXPECT_THAT(RunCommand("ldd " + Quote(server)).out, HasSubstr("httplib"));
+
+  ExpectInputError(Pushgrasp({"serve", Path("missing.yaml")}), Path("missing.yaml"));
+  ExpectInputError(Pushgrasp({"serve", "--port", "70000"}), "--port");
+  const CliRun help = Pushgrasp({"serve", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, AllOf(HasSubstr("Usage: pushgrasp serve"), HasSubstr("--allow-remote")));
+
+  std::filesystem::copy_file(PUSHGRASP_BINARY, Path("pushgrasp"));
+  std::filesystem::permissions(Path("pushgrasp"), std::filesystem::perms::owner_all);
+  const CliRun alone = RunCommand(Quote(Path("pushgrasp")) + " serve");
+  EXPECT_EQ(alone.exit_code, 1);
+  EXPECT_THAT(alone.err, HasSubstr("serve runs " + Path("pushgrasp-serve")));
+  EXPECT_EQ(RunCommand(Quote(Path("pushgrasp")) + " --version").exit_code, 0);  // the rest does not need it
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
