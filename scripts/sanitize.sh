@@ -5,6 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_seconds="${FUZZ_SECONDS:-15}"
+# A fixed seed: the same build mutates the same inputs in the same order, so a run that finds a crash
+# finds it again (FUZZ_SEED=0 lets libFuzzer pick one). A crashing input is kept in build-asan/fuzz-artifacts/.
+fuzz_seed="${FUZZ_SEED:-1}"
 
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DPUSHGRASP_SANITIZE=ON -DPUSHGRASP_FUZZ=ON -DPUSHGRASP_BUILD_BENCH=OFF
@@ -31,7 +34,8 @@ for harness in fuzz_scenario fuzz_polygon fuzz_candidates_csv fuzz_simulate fuzz
   corpus="fuzz/corpus/${harness#fuzz_}"
   work="$(mktemp -d)"  # new inputs go here; the repository's corpus stays as it is
   echo "sanitize: fuzzing $harness for ${fuzz_seconds}s" >&2
-  "build-asan/bin/$harness" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
-    -max_len=4096 -print_final_stats=1 "$work" "$corpus" 2>&1 | tail -n 12
+  mkdir -p build-asan/fuzz-artifacts
+  "build-asan/bin/$harness" -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="build-asan/fuzz-artifacts/$harness-" -max_len=4096 -print_final_stats=1 "$work" "$corpus" 2>&1 | tail -n 12
   rm -rf "$work"
 done
