@@ -9,7 +9,9 @@
 #include "event_close.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "quasi_static.h"
@@ -55,6 +57,7 @@ struct Extent {
     });
   }
 };
+const Extent kNoExtent;  // (empty)
 
 // Whether a convex polygon clipped to the band lo <= x <= hi reaches within |y| < reach.
 bool ReachesInBandX(const std::vector<Vec2>& poly, double lo, double hi, double reach) {
@@ -79,14 +82,21 @@ double SeparationBound(const std::vector<Vec2>& poly, const Vec2& p) {
   return most;
 }
 
-// p's distance from the polygon's bounding box: a lower bound of its distance from the polygon
-// (cheaper than SeparationBound's); −∞ inside the box, where p may be inside the polygon.
-double BoxDistance(const std::vector<Vec2>& poly, const Vec2& p) {
-  Vec2 lo = poly.front(), hi = poly.front();
-  for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  const Vec2 out = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
-  return out == Vec2(0, 0) ? -kInf : out.norm();
-}
+// A polygon's bounding box.
+struct Box {
+  Vec2 lo{0, 0}, hi{0, 0};
+  void Fit(const std::vector<Vec2>& poly) {
+    if (poly.empty()) return;
+    lo = hi = poly.front();
+    for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  }
+  // p's distance from the box: a lower bound of its distance from the polygon (cheaper than
+  // SeparationBound's); −∞ inside the box, where p may be inside the polygon.
+  double Distance(const Vec2& p) const {
+    const Vec2 out = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+    return out == Vec2(0, 0) ? -kInf : out.norm();
+  }
+};
 
 // The point of a convex polygon nearest p, whether it is a vertex, which one (else the edge's first
 // vertex), and whether p is inside.
@@ -142,8 +152,8 @@ class Geometry {
   explicit Geometry(const PushProblem& pb)
       : pb_(pb), kappa_(pb.skin), tip_y_(pb.half_length - pb.tip_radius), face_end_(tip_y_ - pb.skin),
         own_hull_(pb.pieces.empty() ? std::vector<Polygon>{pb.hull} : std::vector<Polygon>{}),
-        cores_(pb.pieces.empty() ? own_hull_ : pb.pieces), mids_(cores_.size()), placed_(cores_.size()),
-        placed_done_(cores_.size(), 0) {
+        cores_(pb.pieces.empty() ? own_hull_ : pb.pieces), cone_(std::atan(pb.mu)), mids_(cores_.size()),
+        placed_(cores_.size()) {
     const PushPart derived = pb.prepared != nullptr ? PushPart{} : PreparePush(pb);
     const PushPart& part = pb.prepared != nullptr ? *pb.prepared : derived;
     for (std::size_t k = 0; k < cores_.size(); ++k) bounds_.push_back({part.bound_center[k], part.bound_radius[k]});
@@ -163,15 +173,32 @@ class Geometry {
     theta_ = theta;
     co_ = std::cos(theta), si_ = std::sin(theta), center_ = center;
     for (std::size_t k = 0; k < cores_.size(); ++k) mids_[k] = Turn(bounds_[k].mid) + center;
-    std::fill(placed_done_.begin(), placed_done_.end(), 0);
+    for (PlacedCore& p : placed_) p.done = p.band_done = false;
   }
-  const std::vector<Vec2>& Core(std::size_t k) const {
-    if (!placed_done_[k]) {
-      placed_[k].resize(cores_[k].size());
-      for (std::size_t i = 0; i < cores_[k].size(); ++i) placed_[k][i] = Turn(cores_[k][i]) + center_;
-      placed_done_[k] = 1;
+  const std::vector<Vec2>& Core(std::size_t k) const { return Placed(k).vertices; }
+  // ReachesInBandX of core k placed. (A core whose box lies beyond the band has no vertex in it and
+  // no edge across it.)
+  bool CoreReachesInBandX(std::size_t k, double lo, double hi, double reach) const {
+    const Box& box = CoreBox(k);
+    if (box.hi.x() < lo || box.lo.x() > hi) return false;
+    return ReachesInBandX(Core(k), lo, hi, reach);
+  }
+  // Vertex i of core k placed (the same arithmetic as Placed's: the same bits), without placing
+  // the whole core.
+  Vec2 Vertex(std::size_t k, int i) const {
+    return placed_[k].done ? placed_[k].vertices[i] : Vec2(Turn(cores_[k][i]) + center_);
+  }
+  // Core k's bounding box, placed.
+  const Box& CoreBox(std::size_t k) const { return Placed(k).box; }
+  // Core k placed, clipped to the face's span (Gap's and Contacts' for every jaw at this pose).
+  const Extent& FaceBand(std::size_t k) const {
+    PlacedCore& p = placed_[k];
+    if (!p.band_done) {
+      p.band = Extent{};
+      p.band.Add(Core(k), -face_end_, face_end_);
+      p.band_done = true;
     }
-    return placed_[k];
+    return p.band;
   }
   // How far core k's bounding circle lies beyond the jaw's face line (negative: across it).
   double Beyond(std::size_t k, const Jaw& jaw) const { return jaw.side * (mids_[k].x() - jaw.face) - bounds_[k].radius; }
@@ -203,11 +230,12 @@ class Geometry {
   // onto its end side).
   bool Follow(const Jaw& jaw, const Touching& was, Touching* now) const {
     const std::size_t core = static_cast<std::size_t>(was.feature / (4 * kMaxVertices));
-    const int index = (was.feature % (4 * kMaxVertices)) / 4, m = static_cast<int>(Core(core).size());
-    const std::vector<Vec2>& poly = Core(core);
+    const int index = (was.feature % (4 * kMaxVertices)) / 4, m = static_cast<int>(cores_[core].size());
+    // (A Runge–Kutta stage asks for two or three vertices of a core at a pose: placed alone.)
+    const auto poly = [&](int i) { return Vertex(core, i); };
     *now = was;
     if (was.feature % 4 == kSideVertex) {
-      const Vec2& v = poly[index];
+      const Vec2 v = poly(index);
       const double sign = was.contact.normal.y() > 0 ? 1 : -1;
       if (!OnSide(jaw, v)) return false;
       now->gap = sign * v.y() - pb_.half_length - kappa_;
@@ -215,18 +243,18 @@ class Geometry {
       return true;
     }
     if (!was.contact.tip) {
-      const Vec2& v = poly[index];
+      const Vec2 v = poly(index);
       if (!(std::abs(v.y()) <= face_end_)) return false;
       now->gap = jaw.side * (v.x() - jaw.face) - kappa_;
       now->contact.point = Vec2(jaw.face, v.y());
       return true;
     }
     const Vec2 center = TipCenter(jaw, was.contact.point.y() > 0 ? 1 : -1);
-    Vec2 q = poly[index];
+    Vec2 q = poly(index);
     if (was.feature % 4 == kVertex) {
-      if ((center - q).dot(poly[(index + 1) % m] - q) > 0 || (center - q).dot(poly[(index + m - 1) % m] - q) > 0) return false;
+      if ((center - q).dot(poly((index + 1) % m) - q) > 0 || (center - q).dot(poly((index + m - 1) % m) - q) > 0) return false;
     } else {
-      const Vec2 e = poly[(index + 1) % m] - q;
+      const Vec2 e = poly((index + 1) % m) - q;
       const double t = (center - q).dot(e) / e.squaredNorm();
       if (!(t > 0 && t < 1)) return false;
       q += t * e;
@@ -260,7 +288,7 @@ class Geometry {
                  back = jaw.face - jaw.side * (Thickness() + kappa_ + tolerance);
     for (std::size_t k = 0; k < cores_.size(); ++k)
       if (Beyond(k, jaw) <= -pb_.tip_radius + tolerance &&
-          ReachesInBandX(Core(k), std::min(behind_tips, back), std::max(behind_tips, back), reach))
+          CoreReachesInBandX(k, std::min(behind_tips, back), std::max(behind_tips, back), reach))
         return true;
     return false;
   }
@@ -276,8 +304,7 @@ class Geometry {
     const double back = -(Thickness() + kappa_);
     for (std::size_t k = 0; k < cores_.size(); ++k) {
       if (!WithinBand(k, -face_end_, face_end_) || Beyond(k, jaw) - kappa_ >= gap) continue;
-      Extent e;
-      e.Add(Core(k), -face_end_, face_end_);
+      const Extent& e = FaceBand(k);
       if (!(e.min_x <= e.max_x)) continue;  // the core misses the span
       const double near = jaw.side > 0 ? e.min_x - jaw.face : jaw.face - e.max_x;  // across the face line: < 0
       const double far = jaw.side > 0 ? e.max_x - jaw.face : jaw.face - e.min_x;
@@ -289,7 +316,7 @@ class Geometry {
       const Vec2 center = TipCenter(jaw, sign);
       for (std::size_t k = 0; k < cores_.size(); ++k) {
         if ((mids_[k] - center).norm() - bounds_[k].radius - pb_.tip_radius - kappa_ >= gap ||
-            BoxDistance(Core(k), center) - pb_.tip_radius - kappa_ >= gap + 1e-9 * pb_.diameter ||
+            CoreBox(k).Distance(center) - pb_.tip_radius - kappa_ >= gap + 1e-9 * pb_.diameter ||
             SeparationBound(Core(k), center) - pb_.tip_radius - kappa_ >= gap)
           continue;
         const Nearest q = NearestPoint(Core(k), center);
@@ -304,14 +331,14 @@ class Geometry {
   // False where the close is Box2D's: a vertex where the face meets the arc or at the jaw's back
   // corner, or the part reaching into the jaw behind its tips' centres.
   bool Contacts(const Jaw& jaw, double tolerance, std::vector<Touching>* out) const {
-    const double cone = std::atan(pb_.mu);
+    const double cone = cone_;
     // Behind the tips' centres the jaw is a box of its thickness: the part, each core point a disc
     // of radius κ, must not reach into it there (an edge along a tip's side may touch where the
     // side begins, as the tip's circle does).
     const double reach = pb_.half_length + kappa_ - tolerance, behind_tips = jaw.face - jaw.side * pb_.tip_radius,
                  back = jaw.face - jaw.side * (Thickness() + kappa_);
     for (std::size_t k = 0; k < cores_.size(); ++k)
-      if (Beyond(k, jaw) <= -pb_.tip_radius && ReachesInBandX(Core(k), std::min(behind_tips, back), std::max(behind_tips, back), reach))
+      if (Beyond(k, jaw) <= -pb_.tip_radius && CoreReachesInBandX(k, std::min(behind_tips, back), std::max(behind_tips, back), reach))
         return false;
     // Box2D's face fixture ends with its corner cut from a skin short of the arc: within two skins
     // of where the face meets the arc a contact may be with that corner, and its normal the face's or
@@ -324,8 +351,7 @@ class Geometry {
       if (Beyond(k, jaw) - kappa_ > tolerance) continue;
       // Within the face's span a core wholly behind the jaw's back is clear of it; one reaching from
       // there to in front of it passes through the jaw (as Gap has them).
-      Extent e;
-      if (Beyond(k, jaw) < -(Thickness() + kappa_)) e.Add(Core(k), -face_end_, face_end_);
+      const Extent& e = Beyond(k, jaw) < -(Thickness() + kappa_) ? FaceBand(k) : kNoExtent;
       if (e.min_x <= e.max_x) {
         const double near = jaw.side > 0 ? e.min_x - jaw.face : jaw.face - e.max_x;
         const double far = jaw.side > 0 ? e.max_x - jaw.face : jaw.face - e.min_x;
@@ -345,7 +371,7 @@ class Geometry {
       for (std::size_t k = 0; k < cores_.size(); ++k) {
         // (Farther than rounding beyond the tolerance, the core's nearest point is not looked for.)
         if ((mids_[k] - center).norm() - bounds_[k].radius - pb_.tip_radius - kappa_ > tolerance ||
-            BoxDistance(Core(k), center) - pb_.tip_radius - kappa_ > tolerance + 1e-9 * pb_.diameter)
+            CoreBox(k).Distance(center) - pb_.tip_radius - kappa_ > tolerance + 1e-9 * pb_.diameter)
           continue;
         const Nearest q = NearestPoint(Core(k), center);
         if (q.inside) return false;
@@ -397,6 +423,7 @@ class Geometry {
   double kappa_, tip_y_, face_end_;
   std::vector<Polygon> own_hull_;       // the cores of a part given without pieces: its hull
   const std::vector<Polygon>& cores_;
+  double cone_;  // the friction cone's half angle, atan μ
   struct Bound {
     Vec2 mid;
     double radius;
@@ -412,8 +439,24 @@ class Geometry {
   double theta_ = 0, co_ = 1, si_ = 0;
   Vec2 center_{0, 0};
   std::vector<Vec2> mids_;  // the circles' centres, placed
-  mutable std::vector<std::vector<Vec2>> placed_;  // the cores placed, where placed_done_
-  mutable std::vector<char> placed_done_;
+  // A core placed at the pose, once asked for: its vertices and box; and its clip to the face's span.
+  struct PlacedCore {
+    std::vector<Vec2> vertices;
+    Box box;
+    Extent band;
+    bool done = false, band_done = false;
+  };
+  mutable std::vector<PlacedCore> placed_;
+  const PlacedCore& Placed(std::size_t k) const {
+    PlacedCore& p = placed_[k];
+    if (!p.done) {
+      p.vertices.resize(cores_[k].size());
+      for (std::size_t i = 0; i < cores_[k].size(); ++i) p.vertices[i] = Turn(cores_[k][i]) + center_;
+      p.box.Fit(p.vertices);
+      p.done = true;
+    }
+    return p;
+  }
 };
 
 // Whether the squeeze cannot move the part, given force closure: with jaw 1 still and jaw 2 closing,
@@ -594,11 +637,18 @@ class Squeeze {
     Look at;
     part_.Place(s.center, s.theta);
     const double same_point = 1e-9 * d_;
-    for (int j = 0; j < 2; ++j) {
-      near_[j].clear();
-      const Jaw jaw = JawAt(j, s.travel);
-      if (!part_.Contacts(jaw, kLook * d_, &near_[j])) return at;
+    // (Looked at again at the same state, as Begin does after a touch or a lift-off, the points
+    // near the jaws are the same.)
+    if (!near_valid_ || !SameState(s, near_state_)) {
+      near_valid_ = true;
+      near_state_ = s;
+      near_ok_ = true;
+      for (int j = 0; j < 2 && near_ok_; ++j) {
+        near_[j].clear();
+        near_ok_ = part_.Contacts(JawAt(j, s.travel), kLook * d_, &near_[j]);
+      }
     }
+    if (!near_ok_) return at;
     auto followed_near = [&](const Touching& t) {
       for (int i = 0; i < at.count; ++i)
         if (at.point[i].contact.jaw == t.contact.jaw && (at.point[i].contact.point - t.contact.point).norm() <= same_point)
@@ -766,7 +816,14 @@ class Squeeze {
   const PushProblem& pb_;
   double jaw1_face_, jaw2_face_, d_, bears_, reach_;
   bool pushing_;
-  mutable std::vector<Touching> near_[2];
+  mutable std::vector<Touching> near_[2];  // the points near each jaw at near_state_ (LookAt's)
+  mutable SqueezeState near_state_;
+  mutable bool near_valid_ = false, near_ok_ = false;
+  static bool SameState(const SqueezeState& a, const SqueezeState& b) {
+    const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+    return bits(a.center.x()) == bits(b.center.x()) && bits(a.center.y()) == bits(b.center.y()) &&
+           bits(a.theta) == bits(b.theta) && bits(a.travel) == bits(b.travel);
+  }
   mutable std::vector<Lifted> lifted_;
 };
 
