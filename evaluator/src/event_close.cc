@@ -177,10 +177,12 @@ class Geometry {
   }
   const std::vector<Vec2>& Core(std::size_t k) const { return Placed(k).vertices; }
   // ReachesInBandX of core k placed. (A core whose box lies beyond the band has no vertex in it and
-  // no edge across it.)
+  // no edge across it; one whose box lies beyond the reach, farther than rounding, clips to nothing
+  // within it: the clip's points lie within its box but for rounding.)
   bool CoreReachesInBandX(std::size_t k, double lo, double hi, double reach) const {
     const Box& box = CoreBox(k);
-    if (box.hi.x() < lo || box.lo.x() > hi) return false;
+    const double rounding = 1e-9 * pb_.diameter;
+    if (box.hi.x() < lo || box.lo.x() > hi || box.lo.y() - rounding >= reach || box.hi.y() + rounding <= -reach) return false;
     return ReachesInBandX(Core(k), lo, hi, reach);
   }
   // Vertex i of core k placed (the same arithmetic as Placed's: the same bits), without placing
@@ -399,6 +401,12 @@ class Geometry {
       if (std::abs(mids_[k].y()) + bounds_[k].radius < pb_.half_length + kappa_ - tolerance ||
           Beyond(k, jaw) > -pb_.tip_radius)  // (none of it behind the tips' centres)
         continue;
+      // (Its box first: no vertex's gap is less than that of the box's least |y|, none lies deeper
+      // behind the face than the box's farthest x.)
+      const Box& box = CoreBox(k);
+      const double least_y = box.lo.y() > 0 ? box.lo.y() : box.hi.y() < 0 ? -box.hi.y() : 0.0;
+      const double deepest = jaw.side * (jaw.face - (jaw.side > 0 ? box.lo.x() : box.hi.x()));
+      if (!(least_y - pb_.half_length - kappa_ <= tolerance) || deepest <= pb_.tip_radius) continue;
       for (const Vec2& v : Core(k)) {
         const double sign = v.y() > 0 ? 1 : -1, gap = sign * v.y() - pb_.half_length - kappa_;
         const double behind = jaw.side * (jaw.face - v.x());  // behind the face
@@ -618,12 +626,14 @@ class Squeeze {
     double second = kInf;  // the least gap of any other point
     QuasiStaticTwist twist;
   };
-  static bool Moves(const Look& at) {
-    if (!(at.ok && at.twist.status == QuasiStaticTwist::Status::kMoves)) return false;
-    for (int i = 0; i < at.count; ++i)
-      if (at.twist.mode[i] == ContactMode::kOff) return false;
+  // Whether `count` contacts move the part at the twist, none of them off.
+  static bool Moves(const QuasiStaticTwist& twist, int count) {
+    if (twist.status != QuasiStaticTwist::Status::kMoves) return false;
+    for (int i = 0; i < count; ++i)
+      if (twist.mode[i] == ContactMode::kOff) return false;
     return true;
   }
+  static bool Moves(const Look& at) { return at.ok && Moves(at.twist, at.count); }
   static bool Same(const Look& a, const Look& b) {
     if (!Moves(b) || a.count != b.count || a.twist.mode != b.twist.mode) return false;
     for (int i = 0; i < a.count; ++i)
@@ -711,37 +721,31 @@ class Squeeze {
     return LookAt(s, &kept);
   }
   // The contacts `at` follows at s (a Runge–Kutta stage: their features only), their twist in at's
-  // modes.
-  Look Stage(const SqueezeState& s, const Look& at) const {
-    Look stage = at;
-    stage.ok = false;
+  // modes: false unless each is followed and their twist moves the part in those modes (the stage
+  // is then the same as `at`, in Same's terms: the same features, jaws and modes).
+  bool Stage(const SqueezeState& s, const Look& at, QuasiStaticTwist* twist) const {
     part_.Place(s.center, s.theta);
     JawContact contacts[kMax];
     for (int i = 0; i < at.count; ++i) {
       const int j = at.point[i].contact.jaw - 1;
-      const Jaw jaw = JawAt(j, s.travel);
-      if (!part_.Follow(jaw, at.point[i], &stage.point[i])) return stage;
-      contacts[i] = {stage.point[i].contact.point - s.center, stage.point[i].contact.normal, JawVelocity(j)};
+      Touching now;
+      if (!part_.Follow(JawAt(j, s.travel), at.point[i], &now)) return false;
+      contacts[i] = {now.contact.point - s.center, now.contact.normal, JawVelocity(j)};
     }
-    if (!SolveQuasiStaticModes(contacts, at.count, pb_.mean_radius, pb_.mu, at.twist.mode.data(), &stage.twist))
-      stage.twist.status = QuasiStaticTwist::Status::kJammed;
-    stage.ok = true;
-    return stage;
+    return SolveQuasiStaticModes(contacts, at.count, pb_.mean_radius, pb_.mu, at.twist.mode.data(), twist) &&
+           Moves(*twist, at.count) && twist->mode == at.twist.mode;
   }
   // One step of length h from s (looked at: `at`); false where a contact's feature or mode changes.
   bool Advance(const SqueezeState& s, const Look& at, double h, SqueezeState* end, Look* end_at) const {
     auto moved = [&](const QuasiStaticTwist& k, double by) {
       return SqueezeState{s.center + by * k.v, s.theta + by * k.omega, s.travel + by};
     };
-    const Look a2 = Stage(moved(at.twist, 0.5 * h), at);
-    if (!Same(at, a2)) return false;
-    const Look a3 = Stage(moved(a2.twist, 0.5 * h), at);
-    if (!Same(at, a3)) return false;
-    const Look a4 = Stage(moved(a3.twist, h), at);
-    if (!Same(at, a4)) return false;
+    QuasiStaticTwist k2, k3, k4;
+    if (!Stage(moved(at.twist, 0.5 * h), at, &k2) || !Stage(moved(k2, 0.5 * h), at, &k3) || !Stage(moved(k3, h), at, &k4))
+      return false;
     QuasiStaticTwist mean;
-    mean.v = (at.twist.v + 2 * a2.twist.v + 2 * a3.twist.v + a4.twist.v) / 6;
-    mean.omega = (at.twist.omega + 2 * a2.twist.omega + 2 * a3.twist.omega + a4.twist.omega) / 6;
+    mean.v = (at.twist.v + 2 * k2.v + 2 * k3.v + k4.v) / 6;
+    mean.omega = (at.twist.omega + 2 * k2.omega + 2 * k3.omega + k4.omega) / 6;
     *end = moved(mean, h);
     *end_at = LookAt(*end, &at, true);
     return Same(at, *end_at);
