@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 
 #include "quasi_static.h"
 
@@ -35,7 +36,7 @@ constexpr double kHorizon = 2 * kCarried;  // gaps are sought below this [diamet
 // lo <= (its `axis` coordinate) <= hi that bound it: its vertices inside and where its edges cross
 // the band's borders.
 template <typename Add>
-void ClipToBand(const std::vector<Vec2>& poly, int axis, double lo, double hi, const Add& add) {
+void ClipToBand(std::span<const Vec2> poly, int axis, double lo, double hi, const Add& add) {
   const int other = 1 - axis;
   Vec2 prev = poly.back();
   for (const Vec2& v : poly) {
@@ -50,7 +51,7 @@ void ClipToBand(const std::vector<Vec2>& poly, int axis, double lo, double hi, c
 // The extent in x of convex polygons clipped to a band of y.
 struct Extent {
   double min_x = kInf, max_x = -kInf;
-  void Add(const std::vector<Vec2>& poly, double lo, double hi) {
+  void Add(std::span<const Vec2> poly, double lo, double hi) {
     ClipToBand(poly, 1, lo, hi, [this](double x) {
       min_x = std::min(min_x, x);
       max_x = std::max(max_x, x);
@@ -60,7 +61,7 @@ struct Extent {
 const Extent kNoExtent;  // (empty)
 
 // Whether a convex polygon clipped to the band lo <= x <= hi reaches within |y| < reach.
-bool ReachesInBandX(const std::vector<Vec2>& poly, double lo, double hi, double reach) {
+bool ReachesInBandX(std::span<const Vec2> poly, double lo, double hi, double reach) {
   double min_y = kInf, max_y = -kInf;
   ClipToBand(poly, 0, lo, hi, [&](double y) {
     min_y = std::min(min_y, y);
@@ -71,7 +72,7 @@ bool ReachesInBandX(const std::vector<Vec2>& poly, double lo, double hi, double 
 
 // A lower bound of p's distance from a convex polygon (counter-clockwise) outside it: the most it
 // lies beyond any edge's line (separating axes).
-double SeparationBound(const std::vector<Vec2>& poly, const Vec2& p) {
+double SeparationBound(std::span<const Vec2> poly, const Vec2& p) {
   double most = -kInf;
   Vec2 prev = poly.back();
   for (const Vec2& v : poly) {
@@ -85,7 +86,7 @@ double SeparationBound(const std::vector<Vec2>& poly, const Vec2& p) {
 // A polygon's bounding box.
 struct Box {
   Vec2 lo{0, 0}, hi{0, 0};
-  void Fit(const std::vector<Vec2>& poly) {
+  void Fit(std::span<const Vec2> poly) {
     if (poly.empty()) return;
     lo = hi = poly.front();
     for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
@@ -105,7 +106,7 @@ struct Nearest {
   bool vertex = false, inside = true;
   int index = -1;
 };
-Nearest NearestPoint(const std::vector<Vec2>& poly, const Vec2& p) {
+Nearest NearestPoint(std::span<const Vec2> poly, const Vec2& p) {
   Nearest best;
   double best_d2 = kInf;
   const int n = static_cast<int>(poly.size());
@@ -156,7 +157,14 @@ class Geometry {
         placed_(cores_.size()) {
     const PushPart derived = pb.prepared != nullptr ? PushPart{} : PreparePush(pb);
     const PushPart& part = pb.prepared != nullptr ? *pb.prepared : derived;
-    for (std::size_t k = 0; k < cores_.size(); ++k) bounds_.push_back({part.bound_center[k], part.bound_radius[k]});
+    bounds_.reserve(cores_.size());
+    std::size_t vertices = 0;
+    for (std::size_t k = 0; k < cores_.size(); ++k) {
+      bounds_.push_back({part.bound_center[k], part.bound_radius[k]});
+      placed_[k].first = vertices;
+      vertices += cores_[k].size();
+    }
+    placed_vertices_.resize(vertices);
   }
   bool Valid() const { return face_end_ > 0 && pb_.tip_radius > 0; }
   // The farthest any point of the part (its skin included) lies from its centre of mass.
@@ -175,7 +183,7 @@ class Geometry {
     for (std::size_t k = 0; k < cores_.size(); ++k) mids_[k] = Turn(bounds_[k].mid) + center;
     for (PlacedCore& p : placed_) p.done = p.band_done = false;
   }
-  const std::vector<Vec2>& Core(std::size_t k) const { return Placed(k).vertices; }
+  std::span<const Vec2> Core(std::size_t k) const { return {placed_vertices_.data() + Placed(k).first, cores_[k].size()}; }
   // ReachesInBandX of core k placed. (A core whose box lies beyond the band has no vertex in it and
   // no edge across it; one whose box lies beyond the reach, farther than rounding, clips to nothing
   // within it: the clip's points lie within its box but for rounding.)
@@ -188,7 +196,7 @@ class Geometry {
   // Vertex i of core k placed (the same arithmetic as Placed's: the same bits), without placing
   // the whole core.
   Vec2 Vertex(std::size_t k, int i) const {
-    return placed_[k].done ? placed_[k].vertices[i] : Vec2(Turn(cores_[k][i]) + center_);
+    return placed_[k].done ? placed_vertices_[placed_[k].first + i] : Vec2(Turn(cores_[k][i]) + center_);
   }
   // Core k's bounding box, placed.
   const Box& CoreBox(std::size_t k) const { return Placed(k).box; }
@@ -449,18 +457,19 @@ class Geometry {
   std::vector<Vec2> mids_;  // the circles' centres, placed
   // A core placed at the pose, once asked for: its vertices and box; and its clip to the face's span.
   struct PlacedCore {
-    std::vector<Vec2> vertices;
+    std::size_t first = 0;  // its vertices' start in placed_vertices_
     Box box;
     Extent band;
     bool done = false, band_done = false;
   };
   mutable std::vector<PlacedCore> placed_;
+  mutable std::vector<Vec2> placed_vertices_;  // every core's, one after another
   const PlacedCore& Placed(std::size_t k) const {
     PlacedCore& p = placed_[k];
     if (!p.done) {
-      p.vertices.resize(cores_[k].size());
-      for (std::size_t i = 0; i < cores_[k].size(); ++i) p.vertices[i] = Turn(cores_[k][i]) + center_;
-      p.box.Fit(p.vertices);
+      Vec2* out = placed_vertices_.data() + p.first;
+      for (std::size_t i = 0; i < cores_[k].size(); ++i) out[i] = Turn(cores_[k][i]) + center_;
+      p.box.Fit({out, cores_[k].size()});
       p.done = true;
     }
     return p;
@@ -475,6 +484,7 @@ class Geometry {
 // must jam (SolveQuasiStatic); more, with a tip among them, are Box2D's to close.
 bool Wedged(const std::vector<Touching>& touching, double bears, const Vec2& center, const PushProblem& pb) {
   std::vector<const Contact*> points[2];  // each jaw's distinct bearing points (pieces share some)
+  for (auto& p : points) p.reserve(touching.size());
   bool on_faces = true;
   for (const Touching& t : touching) {
     if (!(t.gap <= bears)) continue;
@@ -500,6 +510,7 @@ bool Wedged(const std::vector<Touching>& touching, double bears, const Vec2& cen
 // cones all have one μ).
 bool InForceClosure(const std::vector<Touching>& touching, double bears) {
   std::vector<Contact> edges;
+  edges.reserve(2 * touching.size());
   for (const Touching& t : touching) {
     if (!(t.gap <= bears)) continue;
     for (const double side : {-1.0, 1.0}) {
@@ -528,7 +539,9 @@ class Squeeze {
   // still).
   Squeeze(Geometry& part, const PushProblem& pb, double jaw1_face, double jaw2_face, bool pushing)
       : part_(part), pb_(pb), jaw1_face_(jaw1_face), jaw2_face_(jaw2_face), d_(pb.diameter), bears_(kBears * d_),
-        reach_(part.Reach()), pushing_(pushing) {}
+        reach_(part.Reach()), pushing_(pushing) {
+    for (std::vector<Touching>& near : near_) near.reserve(kFewNear);
+  }
 
   // From travel 0 to where the contacts jam (closing) or the part first touches jaw 2 (pushing),
   // within `budget` of travel; each step's end in `trace`.
@@ -609,6 +622,7 @@ class Squeeze {
 
  private:
   static constexpr int kMax = kMaxQuasiStaticContacts;
+  static constexpr std::size_t kFewNear = 8;  // room for the points near a jaw (seldom more)
   static constexpr double kStep = 0.03;     // the longest step [diameters of travel]
   static constexpr double kMinStep = 1e-4;  // a feature or mode change is not sought closer [diameters]
   // Past a change, steps grow back (doubling) from at least this much of the step in use where it was
@@ -846,7 +860,10 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
   Jaw jaw2{2, pb.jaw2_face, -1};
 
   // The contacts on jaw 1 at a pose (jaw 1's face at `face`), and their twist per unit of travel.
+  // (Room for the few contacts a jaw has, so that collecting them seldom reallocates.)
+  constexpr std::size_t kFewContacts = 8;
   std::vector<Touching> pushing;
+  pushing.reserve(kFewContacts);
   auto twist_at = [&](const Vec2& center, double theta, double* face) -> std::optional<QuasiStaticTwist> {
     part.Place(center, theta);
     if (!part.Touch({1, *face, 1}, face)) return std::nullopt;
@@ -955,6 +972,7 @@ std::optional<HeldGrasp> HeldAtFirstTouch(const PushProblem& pb, const PushEnd& 
   // The contacts then: jaw 1's as in the push (no other reached it on the way), jaw 2's first ones;
   // those that bear must hold the part in force closure at μ.
   std::vector<Touching> touching;
+  touching.reserve(kFewContacts);
   const Jaw jaw1{1, at.jaw1_face, 1};
   if (!part.Contacts(jaw1, std::max(touch_tolerance, bears), &touching)) return std::nullopt;
   std::size_t on_jaw1 = 0;

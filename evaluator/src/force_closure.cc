@@ -17,28 +17,33 @@ using Wrench = Eigen::Vector3d;  // (fx, fy, τ / torque_length)
 // extreme points, since the wrenches are affine along the line: keep the extremes only, so that the
 // hull below stays small.
 std::vector<Contact> Extremes(const std::vector<Contact>& contacts, double tolerance) {
-  struct Line { Contact lo, hi; };
-  std::vector<Line> lines;
-  lines.reserve(contacts.size());
+  // Each line's extremes in `out` itself, lo then hi (one allocation), then the his apart from
+  // their los kept.
+  std::vector<Contact> out;
+  out.reserve(2 * contacts.size());
   for (const Contact& c : contacts) {
     const Vec2 t(-c.normal.y(), c.normal.x());
-    auto same = [&](const Line& l) {
-      return (l.lo.normal - c.normal).norm() <= 1e-9 && std::abs(c.normal.dot(l.lo.point - c.point)) <= tolerance;
+    auto same = [&](const Contact& lo) {
+      return (lo.normal - c.normal).norm() <= 1e-9 && std::abs(c.normal.dot(lo.point - c.point)) <= tolerance;
     };
-    auto line = std::find_if(lines.begin(), lines.end(), same);
-    if (line == lines.end()) {
-      lines.push_back({c, c});
+    std::size_t line = 0;
+    while (line < out.size() && !same(out[line])) line += 2;
+    if (line == out.size()) {
+      out.push_back(c);
+      out.push_back(c);
       continue;
     }
-    if (t.dot(c.point) < t.dot(line->lo.point)) line->lo = c;
-    if (t.dot(c.point) > t.dot(line->hi.point)) line->hi = c;
+    Contact &lo = out[line], &hi = out[line + 1];
+    if (t.dot(c.point) < t.dot(lo.point)) lo = c;
+    if (t.dot(c.point) > t.dot(hi.point)) hi = c;
   }
-  std::vector<Contact> out;
-  out.reserve(2 * lines.size());
-  for (const Line& l : lines) {
-    out.push_back(l.lo);
-    if ((l.hi.point - l.lo.point).norm() > tolerance) out.push_back(l.hi);
+  std::size_t kept = 0;
+  for (std::size_t line = 0; line < out.size(); line += 2) {
+    const Contact lo = out[line], hi = out[line + 1];
+    out[kept++] = lo;
+    if ((hi.point - lo.point).norm() > tolerance) out[kept++] = hi;
   }
+  out.resize(kept);
   return out;
 }
 
@@ -228,6 +233,7 @@ bool RaysResistEveryWrench(const std::vector<Contact>& rays) {
   if (rays.size() < 3) return false;  // (two rays cannot resist a force across them)
   const SelfScaled scaled(rays);
   std::vector<Wrench> w;
+  w.reserve(scaled.extremes.size());
   for (const Contact& c : scaled.extremes) w.emplace_back(c.normal.x(), c.normal.y(), Cross(c.point - scaled.center, c.normal) / scaled.spread);
   PlaneHints hints;
   return OriginStrictlyInside(w, SelfScaled::kStrictTolerance, &hints);
