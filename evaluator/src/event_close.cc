@@ -181,7 +181,7 @@ class Geometry {
     theta_ = theta;
     co_ = std::cos(theta), si_ = std::sin(theta), center_ = center;
     for (std::size_t k = 0; k < cores_.size(); ++k) mids_[k] = Turn(bounds_[k].mid) + center;
-    for (PlacedCore& p : placed_) p.done = p.band_done = false;
+    ++placement_;  // (every core's placed vertices and clip now out of date)
   }
   std::span<const Vec2> Core(std::size_t k) const { return {placed_vertices_.data() + Placed(k).first, cores_[k].size()}; }
   // ReachesInBandX of core k placed. (A core whose box lies beyond the band has no vertex in it and
@@ -196,17 +196,17 @@ class Geometry {
   // Vertex i of core k placed (the same arithmetic as Placed's: the same bits), without placing
   // the whole core.
   Vec2 Vertex(std::size_t k, int i) const {
-    return placed_[k].done ? placed_vertices_[placed_[k].first + i] : Vec2(Turn(cores_[k][i]) + center_);
+    return placed_[k].placed == placement_ ? placed_vertices_[placed_[k].first + i] : Vec2(Turn(cores_[k][i]) + center_);
   }
   // Core k's bounding box, placed.
   const Box& CoreBox(std::size_t k) const { return Placed(k).box; }
   // Core k placed, clipped to the face's span (Gap's and Contacts' for every jaw at this pose).
   const Extent& FaceBand(std::size_t k) const {
     PlacedCore& p = placed_[k];
-    if (!p.band_done) {
+    if (p.clipped != placement_) {
       p.band = Extent{};
       p.band.Add(Core(k), -face_end_, face_end_);
-      p.band_done = true;
+      p.clipped = placement_;
     }
     return p.band;
   }
@@ -285,6 +285,9 @@ class Geometry {
     const double reach = pb_.half_length + kappa_;
     for (std::size_t k = 0; k < cores_.size(); ++k) {
       if (!WithinBand(k, -reach, reach)) continue;
+      // (A vertex of it within the band and between the faces is enough; else its clip decides.)
+      for (const Vec2& v : Core(k))
+        if (v.y() >= -reach && v.y() <= reach && v.x() + kappa_ >= jaw1_face && v.x() - kappa_ <= jaw2_face) return true;
       Extent e;
       e.Add(Core(k), -reach, reach);
       if (e.max_x + kappa_ >= jaw1_face && e.min_x - kappa_ <= jaw2_face) return true;
@@ -368,6 +371,9 @@ class Geometry {
         if (far < -(Thickness() + kappa_)) continue;
         if (near < -(Thickness() + kappa_)) return false;
       }
+      // (None of its vertices is nearer the face's line than its box's nearest x.)
+      const Box& box = CoreBox(k);
+      if (!(jaw.side * ((jaw.side > 0 ? box.lo.x() : box.hi.x()) - jaw.face) - kappa_ <= tolerance)) continue;
       for (const Vec2& v : Core(k)) {
         const double gap = jaw.side * (v.x() - jaw.face) - kappa_;
         if (!(std::abs(v.y()) <= face_end_ && gap <= tolerance)) continue;
@@ -460,17 +466,18 @@ class Geometry {
     std::size_t first = 0;  // its vertices' start in placed_vertices_
     Box box;
     Extent band;
-    bool done = false, band_done = false;
+    std::uint64_t placed = 0, clipped = 0;  // the placement its vertices and box, and its clip, are for
   };
   mutable std::vector<PlacedCore> placed_;
+  std::uint64_t placement_ = 1;  // counts the poses placed at
   mutable std::vector<Vec2> placed_vertices_;  // every core's, one after another
   const PlacedCore& Placed(std::size_t k) const {
     PlacedCore& p = placed_[k];
-    if (!p.done) {
+    if (p.placed != placement_) {
       Vec2* out = placed_vertices_.data() + p.first;
       for (std::size_t i = 0; i < cores_[k].size(); ++i) out[i] = Turn(cores_[k][i]) + center_;
       p.box.Fit({out, cores_[k].size()});
-      p.done = true;
+      p.placed = placement_;
     }
     return p;
   }

@@ -606,7 +606,9 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     Placed& at = place(center, angle);
     for (std::size_t k = 0; k < cores.size(); ++k) {
       const double mid_x = placed_mids(at)[k].x();
-      if (mid_x - bound_radius[k] > x1 + 1e-9 * d || mid_x + bound_radius[k] < x0) continue;
+      if (mid_x - bound_radius[k] > x1 + 1e-9 * d || mid_x + bound_radius[k] < x0 ||
+          std::abs(placed_mids(at)[k].y()) - bound_radius[k] > y1 + 1e-9 * d)  // (beyond the box's ends)
+        continue;
       const std::vector<Vec2>& poly = placed_core(at, k);
       const int m = static_cast<int>(poly.size());
       double lo_x = kNoLimit, hi_x = -kNoLimit, lo_y = kNoLimit, hi_y = -kNoLimit;
