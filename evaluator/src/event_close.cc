@@ -204,11 +204,23 @@ class Geometry {
   const Extent& FaceBand(std::size_t k) const {
     PlacedCore& p = placed_[k];
     if (p.clipped != placement_) {
-      p.band = Extent{};
-      p.band.Add(Core(k), -face_end_, face_end_);
+      p.band = Clip(k, -face_end_, face_end_);
       p.clipped = placement_;
     }
     return p.band;
+  }
+  // Core k placed, clipped to the band lo <= y <= hi (Extent::Add's). A core whose box lies within
+  // the band has no edge across its borders (its clip is its vertices), one beyond it nothing in it.
+  Extent Clip(std::size_t k, double lo, double hi) const {
+    const Box& box = CoreBox(k);
+    Extent e;
+    if (box.hi.y() < lo || box.lo.y() > hi) return e;
+    if (box.lo.y() >= lo && box.hi.y() <= hi) {
+      for (const Vec2& v : Core(k)) e.min_x = std::min(e.min_x, v.x()), e.max_x = std::max(e.max_x, v.x());
+      return e;
+    }
+    e.Add(Core(k), lo, hi);
+    return e;
   }
   // How far core k's bounding circle lies beyond the jaw's face line (negative: across it).
   double Beyond(std::size_t k, const Jaw& jaw) const { return jaw.side * (mids_[k].x() - jaw.face) - bounds_[k].radius; }
@@ -288,8 +300,7 @@ class Geometry {
       // (A vertex of it within the band and between the faces is enough; else its clip decides.)
       for (const Vec2& v : Core(k))
         if (v.y() >= -reach && v.y() <= reach && v.x() + kappa_ >= jaw1_face && v.x() - kappa_ <= jaw2_face) return true;
-      Extent e;
-      e.Add(Core(k), -reach, reach);
+      const Extent e = Clip(k, -reach, reach);
       if (e.max_x + kappa_ >= jaw1_face && e.min_x - kappa_ <= jaw2_face) return true;
     }
     return false;
