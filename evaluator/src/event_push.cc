@@ -431,7 +431,10 @@ PushEnd AnalyticPush(const PushProblem& pb) {
     }
     // In the order of a sort, taking each next nearest in turn: most searches visit one or two.
     for (std::size_t visited = 0; visited < core_order.size(); ++visited) {
-      auto next = std::min_element(core_order.begin() + visited, core_order.end());
+      // (The pairs' own order, spelt out: cheaper than their synthesized three-way comparison.)
+      auto next = std::min_element(core_order.begin() + visited, core_order.end(), [](const auto& a, const auto& b) {
+        return a.first < b.first || (a.first == b.first && a.second < b.second);
+      });
       std::iter_swap(core_order.begin() + visited, next);
       const auto [least, k] = core_order[visited];
       if (least > *cutoff) break;  // and so are the rest
@@ -562,11 +565,12 @@ PushEnd AnalyticPush(const PushProblem& pb) {
         t.gap = pair.core_vertex >= 0 ? FaceGap(t.core, t.jaw, F, kappa, pb.jaw_thickness) : (t.core - t.jaw).norm() - 2 * kappa;
     } else {
       t.jaw = Vec2(F - tip_r, piece == kUpperTip ? tip_y : -tip_y);
-      t.core = NearestOnSegment(t.jaw, poly[i], poly[j], &e);
+      const Vec2 a = poly[i], b = poly[j];  // (each placed once)
+      t.core = NearestOnSegment(t.jaw, a, b, &e);
       t.core_vertex = e == 0 ? i : e == 1 ? j : -1;
       // Inside an edge with the centre behind its line: deep in the core or inside it (the search).
-      t.gap = e < 0 && Cross(poly[j] - poly[i], t.jaw - poly[i]) > 0 ? std::numeric_limits<double>::quiet_NaN()
-                                                                      : (t.core - t.jaw).norm() - (tip_r + kappa);
+      t.gap = e < 0 && Cross(b - a, t.jaw - a) > 0 ? std::numeric_limits<double>::quiet_NaN()
+                                                    : (t.core - t.jaw).norm() - (tip_r + kappa);
     }
     t.vertex = t.core_vertex < 0 ? -1 : on_hull[pair.core_index][t.core_vertex];
     t.normal = piece == kFacePiece && t.core.y() == t.jaw.y() ? Vec2(1, 0) : (t.core - t.jaw).normalized();
