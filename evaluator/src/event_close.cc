@@ -86,9 +86,8 @@ double SeparationBound(std::span<const Vec2> poly, const Vec2& p) {
 // A polygon's bounding box.
 struct Box {
   Vec2 lo{0, 0}, hi{0, 0};
-  void Fit(std::span<const Vec2> poly) {
-    if (poly.empty()) return;
-    lo = hi = poly.front();
+  void Fit(std::span<const Vec2> poly) {  // (no vertices: a box holding nothing)
+    lo = Vec2(kInf, kInf), hi = Vec2(-kInf, -kInf);
     for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   }
   // p's distance from the box: a lower bound of its distance from the polygon (cheaper than
