@@ -28,8 +28,8 @@ using pushgrasp::testing::Quote;
 using pushgrasp::testing::RunCommand;
 using ::testing::AllOf;
 using ::testing::AnyOf;
-using ::testing::Not;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 const std::string kDefault = std::string(PUSHGRASP_SOURCE_DIR) + "/configs/default.yaml";
@@ -67,7 +67,7 @@ TEST(Cli, VersionAndHelp) {
 // libraries: the same command line, its errors and help; without it, an error that names it.
 TEST_F(CliFiles, ServeRunsPushgraspServeTheOnlyProgramWithTheHttpServer) {
   EXPECT_THAT(RunCommand("ldd " + Quote(PUSHGRASP_BINARY)).out, Not(AnyOf(HasSubstr("httplib"), HasSubstr("libssl"))));
-  const std::string server = (std::filesystem::path(PUSHGRASP_BINARY).parent_path() / "pushgrasp-serve").string();
+  const std::string server = (fs::path(PUSHGRASP_BINARY).parent_path() / "pushgrasp-serve").string();
   EXPECT_THAT(RunCommand("ldd " + Quote(server)).out, HasSubstr("httplib"));
 
   ExpectInputError(Pushgrasp({"serve", Path("missing.yaml")}), Path("missing.yaml"));
@@ -76,8 +76,8 @@ TEST_F(CliFiles, ServeRunsPushgraspServeTheOnlyProgramWithTheHttpServer) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_THAT(help.out, AllOf(HasSubstr("Usage: pushgrasp serve"), HasSubstr("--allow-remote")));
 
-  std::filesystem::copy_file(PUSHGRASP_BINARY, Path("pushgrasp"));
-  std::filesystem::permissions(Path("pushgrasp"), std::filesystem::perms::owner_all);
+  fs::copy_file(PUSHGRASP_BINARY, Path("pushgrasp"));
+  fs::permissions(Path("pushgrasp"), fs::perms::owner_all);
   const CliRun alone = RunCommand(Quote(Path("pushgrasp")) + " serve");
   EXPECT_EQ(alone.exit_code, 1);
   EXPECT_THAT(alone.err, HasSubstr("serve runs " + Path("pushgrasp-serve")));
