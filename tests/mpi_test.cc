@@ -253,6 +253,16 @@ TEST_F(Mpi, BadConfigOnOneProcessEndsTheJob) {
   }
 }
 
+// `serve` is one process (pushgrasp-serve would start a server in every one): under mpirun it is an
+// input error on every process, and no server starts.
+TEST_F(Mpi, ServeIsAnInputErrorUnderSeveralProcesses) {
+  const CliRun run = Pushgrasp({"serve", "--port", "0"}, 2);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("pushgrasp: error: serve runs as one process, not under mpirun or srun"), std::string::npos)
+      << run.err;
+  EXPECT_EQ(run.out.find("http://"), std::string::npos) << run.out;
+}
+
 TEST_F(Mpi, DifferentJobOnOneProcessEndsTheJob) {
   // A valid config that differs (another file on one node, say) must not mix into the result: another
   // sample count, or another friction in the scene.
