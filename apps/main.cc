@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "exec_beside.h"
 #include "output_files.h"
 #include "pushgrasp/evaluator/error.h"
 #include "pushgrasp/evaluator/processes.h"
@@ -173,6 +174,15 @@ void GuardStandardStreams() {
 int main(int argc, char** argv) {
   using namespace pushgrasp;
   GuardStandardStreams();
+#ifdef PUSHGRASP_MPI_PROGRAM
+  // Started by mpirun or srun, the program without MPI (pushgrasp, which so starts without MPI's
+  // libraries) runs the one with it, installed beside it.
+  if (!processes::WithMpi() && processes::StartedByLauncher()) {
+    std::cerr << "pushgrasp: error: " << ExecBeside(PUSHGRASP_MPI_PROGRAM, std::vector<std::string>(argv, argv + argc))
+              << "\n";
+    return kExitInternal;
+  }
+#endif
   InstallInterruptHandler();
   const ProcessGroup process_group(&argc, &argv);  // MPI under mpirun or srun; else one process
   const int code = RunCommandLine(argc, argv);

@@ -31,3 +31,8 @@ if(PUSHGRASP_WITH_MPI)  # only processes.cc includes mpi.h
   target_link_libraries(pushgrasp_evaluator PRIVATE MPI::MPI_CXX)
   target_compile_definitions(pushgrasp_evaluator PRIVATE PUSHGRASP_WITH_MPI=1)
 endif()
+# processes.cc without MPI, for a program that runs one process (apps/: pushgrasp, which under a
+# launcher runs pushgrasp-mpi). Its objects come before the library's, whose processes.o is then
+# never linked, nor (with --as-needed) MPI's libraries.
+add_library(pushgrasp_processes_single OBJECT src/processes.cc)
+target_link_libraries(pushgrasp_processes_single PRIVATE pushgrasp_evaluator)

@@ -263,6 +263,25 @@ TEST_F(Mpi, ServeIsAnInputErrorUnderSeveralProcesses) {
   EXPECT_EQ(run.out.find("http://"), std::string::npos) << run.out;
 }
 
+// pushgrasp starts without MPI's libraries; started by a launcher it runs pushgrasp-mpi, the same
+// program with MPI, from its own folder (every test here runs through it), and without it fails
+// naming it. (The launcher is told by its variables: a plain run sets none.)
+TEST_F(Mpi, PushgraspRunsPushgraspMpiTheOnlyProgramWithMpi) {
+  EXPECT_EQ(RunCommand("ldd " + Quote(PUSHGRASP_BINARY)).out.find("libmpi"), std::string::npos);
+  const std::string with_mpi = (fs::path(PUSHGRASP_BINARY).parent_path() / "pushgrasp-mpi").string();
+  EXPECT_NE(RunCommand("ldd " + Quote(with_mpi)).out.find("libmpi"), std::string::npos);
+
+  const fs::path alone = dir_ / "pushgrasp";
+  fs::copy_file(PUSHGRASP_BINARY, alone);
+  fs::permissions(alone, fs::perms::owner_all);
+  EXPECT_EQ(RunCommand(Quote(alone.string()) + " --version").exit_code, 0);
+  const CliRun launched = RunCommand("OMPI_COMM_WORLD_SIZE=2 " + Quote(alone.string()) + " --version");
+  EXPECT_EQ(launched.exit_code, 1);
+  EXPECT_NE(launched.err.find("pushgrasp: error: " + (dir_ / "pushgrasp-mpi").string()), std::string::npos)
+      << launched.err;
+  EXPECT_EQ(launched.out, "");
+}
+
 TEST_F(Mpi, DifferentJobOnOneProcessEndsTheJob) {
   // A valid config that differs (another file on one node, say) must not mix into the result: another
   // sample count, or another friction in the scene.

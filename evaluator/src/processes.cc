@@ -11,6 +11,9 @@
 
 #include "pushgrasp/evaluator/error.h"
 
+#ifndef PUSHGRASP_WITH_MPI
+#define PUSHGRASP_WITH_MPI 0
+#endif
 #if PUSHGRASP_WITH_MPI
 #define OMPI_SKIP_MPICXX 1  // the C API only
 #define MPICH_SKIP_MPICXX 1
@@ -26,14 +29,6 @@ int process_index = 0, process_count = 1;
 bool mpi_started = false;  // by ProcessGroup
 bool mpi_adopted = false;  // started by the program, joined by ProcessGroup: the program finalizes it
 MPI_Comm communicator = MPI_COMM_WORLD;  // the group's; the program's own if it gave one
-
-// What the launchers set: Open MPI's mpirun, PMIx (Open MPI; Slurm's srun --mpi=pmix) and PMI (MPICH;
-// srun --mpi=pmi2). Without one MPI_Init would start a singleton, which costs ~1 s here and gains nothing.
-bool StartedByLauncher() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(name) != nullptr) return true;
-  return false;
-}
 
 // MPI counts are ints.
 int MpiCount(std::size_t bytes) {
@@ -56,7 +51,7 @@ ProcessGroup::ProcessGroup([[maybe_unused]] int* argc, [[maybe_unused]] char*** 
     mpi_started = mpi_adopted = true;
     return;
   }
-  if (!StartedByLauncher()) return;
+  if (!processes::StartedByLauncher()) return;  // (MPI_Init would start a singleton: ~1 s for nothing)
   int provided = 0;
   // Only the thread that calls the library talks to MPI; the worker threads never do.
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
@@ -93,6 +88,15 @@ namespace processes {
 
 int Index() { return process_index; }
 int Count() { return process_count; }
+bool WithMpi() { return PUSHGRASP_WITH_MPI != 0; }
+
+// What the launchers set: Open MPI's mpirun, PMIx (Open MPI; Slurm's srun --mpi=pmix) and PMI (MPICH;
+// srun --mpi=pmi2).
+bool StartedByLauncher() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(name) != nullptr) return true;
+  return false;
+}
 
 void Abort(int exit_code) {
   std::fflush(stdout);

@@ -39,6 +39,10 @@ namespace processes {
 int Index();  // 0-based, 0 is the root
 int Count();  // >= 1
 inline bool IsRoot() { return Index() == 0; }
+// Whether this build shares work over MPI (PUSHGRASP_WITH_MPI), and whether an MPI launcher (mpirun,
+// srun) started this process.
+bool WithMpi();
+bool StartedByLauncher();
 
 // Ends every process of the job with `exit_code` (MPI_Abort); with one process, std::exit. For error
 // paths: the other processes may be waiting in a collective and would otherwise wait forever.
