@@ -9,4 +9,6 @@ pushgrasp_add_module(io
   src/part_file.cc
 )
 target_link_libraries(pushgrasp_io PUBLIC pushgrasp::evaluator
-  PRIVATE PkgConfig::DXFLIB LibXml2::LibXml2 Boost::headers)
+  PRIVATE PkgConfig::DXFLIB Boost::headers ${CMAKE_DL_LIBS})
+# libxml2's headers only: svg_reader.cc loads the library when it first reads an SVG (dlopen).
+target_include_directories(pushgrasp_io PRIVATE ${LIBXML2_INCLUDE_DIRS})

@@ -84,6 +84,19 @@ TEST_F(CliFiles, ServeRunsPushgraspServeTheOnlyProgramWithTheHttpServer) {
   EXPECT_EQ(RunCommand(Quote(Path("pushgrasp")) + " --version").exit_code, 0);  // the rest does not need it
 }
 
+// libxml2 (and the ICU it brings) is loaded when an SVG part is first read, not at every start; the
+// SVG tests (part_file_test.cc, `part` below) read through it.
+TEST_F(CliFiles, StartsWithoutLibxml2AndReadsSvgThroughIt) {
+  EXPECT_THAT(RunCommand("ldd " + Quote(PUSHGRASP_BINARY)).out, Not(AnyOf(HasSubstr("libxml2"), HasSubstr("libicu"))));
+  const std::string svg = Write("p.svg",
+                                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"100mm\" height=\"50mm\" "
+                                "viewBox=\"0 0 100 50\"><polygon points=\"0,0 100,0 100,50 0,50\"/></svg>");
+  const CliRun run = Pushgrasp({"part", svg});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("5000 mm²"));
+  ExpectInputError(Pushgrasp({"part", Write("bad.svg", "not xml")}), Path("bad.svg") + ":1: malformed XML");
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(Pushgrasp({}).exit_code, 2);
   EXPECT_EQ(Pushgrasp({"simulate"}).exit_code, 2);

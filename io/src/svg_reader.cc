@@ -1,9 +1,71 @@
 // SVG through svgpp over libxml2: path (every command), polygon, polyline, rect, circle, ellipse and
 // line, with their transforms; the root's width, height and viewBox give the unit. y is flipped, so
 // that the part looks as it does on screen with y up.
+#include <dlfcn.h>
 #include <libxml/parser.h>
 #include <libxml/parserInternals.h>  // XML_MAX_TEXT_LENGTH
 #include <libxml/tree.h>  // before svgpp's libxml2 policy, which uses its types
+
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+namespace pushgrasp {
+namespace {
+
+// libxml2 is loaded on the first SVG read, not linked: with the ICU it brings it would add about
+// 2.3 ms to the start of every command, and only parts given as SVG need it. Its functions this file
+// and svgpp's libxml2 policy call, by the names below (macros, so that the policy calls them too).
+struct LibXml2 {
+  decltype(&::xmlReadMemory) read_memory;
+  decltype(&::xmlFreeDoc) free_doc;
+  decltype(&::xmlGetLastError) last_error;
+  decltype(&::xmlDocGetRootElement) root_element;
+  decltype(&::xmlGetProp) get_prop;
+  decltype(&::xmlGetLineNo) line_no;
+  decltype(&::xmlSplitQName3) split_qname3;
+  decltype(&::xmlNodeListGetString) node_list_string;
+  xmlFreeFunc* free;  // (a variable of libxml2's: its deallocator)
+};
+
+const LibXml2& Xml() {
+  static const LibXml2 lib = [] {
+    void* handle = dlopen("libxml2.so.2", RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr)
+      throw std::runtime_error(std::string("reading an SVG part needs libxml2 (libxml2.so.2), which could not be loaded: ") +
+                               dlerror());
+    auto get = [&](const char* name, auto* pointer) {
+      void* symbol = dlsym(handle, name);
+      if (symbol == nullptr) throw std::runtime_error(std::string("libxml2.so.2 has no ") + name);
+      *pointer = reinterpret_cast<std::remove_pointer_t<decltype(pointer)>>(symbol);
+    };
+    LibXml2 l{};
+    get("xmlReadMemory", &l.read_memory);
+    get("xmlFreeDoc", &l.free_doc);
+    get("xmlGetLastError", &l.last_error);
+    get("xmlDocGetRootElement", &l.root_element);
+    get("xmlGetProp", &l.get_prop);
+    get("xmlGetLineNo", &l.line_no);
+    get("xmlSplitQName3", &l.split_qname3);
+    get("xmlNodeListGetString", &l.node_list_string);
+    get("xmlFree", &l.free);
+    return l;
+  }();
+  return lib;
+}
+
+}  // namespace
+}  // namespace pushgrasp
+
+#define xmlReadMemory (pushgrasp::Xml().read_memory)
+#define xmlFreeDoc (pushgrasp::Xml().free_doc)
+#define xmlGetLastError (pushgrasp::Xml().last_error)
+#define xmlDocGetRootElement (pushgrasp::Xml().root_element)
+#define xmlGetProp (pushgrasp::Xml().get_prop)
+#define xmlGetLineNo (pushgrasp::Xml().line_no)
+#define xmlSplitQName3 (pushgrasp::Xml().split_qname3)
+#define xmlNodeListGetString (pushgrasp::Xml().node_list_string)
+#define xmlFree (*pushgrasp::Xml().free)
 
 #include <svgpp/policy/xml/libxml2.hpp>
 #include <svgpp/svgpp.hpp>
