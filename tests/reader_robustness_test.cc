@@ -103,6 +103,11 @@ TEST(ReaderRobustness, DxfCountsBeyondTheFileAreRefusedBeforeAnythingIsAllocated
   PartFileOptions layer0;
   layer0.layer = "0";
   EXPECT_THAT(ReadError(spline, layer0), HasSubstr("SPLINE on layer 'other': group code 73 counts 1000000000 items, more than"));
+  // In a section of another name, which dxflib reads all the same (found by fuzz_dxf: it ended in
+  // std::bad_array_new_length).
+  const TempFile misnamed("misnamed.dxf", "0\nSECTION\n2\nBLOCKSES\n0\nSPLINE\n8\nc\n72\n0\n73\n0853071796\n0\nENDSEC\n" +
+                                               Dxf(Square("10")));
+  EXPECT_THAT(ReadError(misnamed), HasSubstr(misnamed.path() + ":12: SPLINE on layer 'c': group code 73 counts 853071796 items"));
   // Integers that are not: $INSUNITS 1e30 was reported as -1.
   const TempFile units("units.dxf", Dxf(Square("10"), "1e30"));
   EXPECT_THAT(ReadError(units), HasSubstr(units.path() + ":8: group code 70 needs an integer from -2147483648 to 2147483647, got '1e30'"));

@@ -150,7 +150,9 @@ void CheckStructure(const std::string& path, const std::string& text, const std:
       if (value == "EOF") eof = true;
       if (value == "ENDSEC") section.clear();
       section_name_next = value == "SECTION";
-      if (section == "ENTITIES" || section == "BLOCKS") {
+      // Every entity is looked at, in whatever section: dxflib reads (and allocates the counts of)
+      // an entity wherever it meets one, a section misnamed too. Only the ENTITIES section's are drawn.
+      if (value != "SECTION" && value != "ENDSEC" && value != "EOF" && section != "HEADER") {
         entity.emplace();
         entity->type = value;
         entity->line = line - 1;
